@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because Debian's VTK config (pulled in by PCL) looks for MPI's C target.
+project(contactfuse VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CONTACTFUSE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CONTACTFUSE_BUILD_BENCH "Build the Google Benchmark binaries (needs OctoMap and PCL)" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Warnings for our own targets only.
+add_library(contactfuse_warnings INTERFACE)
+target_compile_options(contactfuse_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                                      -Wno-sign-conversion)
+
+# kernels/: pure functions over spans, no state, no I/O. src/: stateful components. include/: public API.
+add_library(contactfuse
+  kernels/voxelize.cpp
+  kernels/union_find.cpp
+  src/hypothesis_space.cpp
+  src/condensation.cpp
+  src/integrator.cpp
+  src/fuse_log.cpp
+  src/frame_writer.cpp
+  src/fuse_stream.cpp
+  src/types.cpp
+)
+target_include_directories(contactfuse
+  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kernels ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(contactfuse PUBLIC Eigen3::Eigen PRIVATE TBB::tbb nlohmann_json::nlohmann_json contactfuse_warnings)
+
+add_executable(contactfuse_cli src/cli/main.cpp src/cli/fuse_command.cpp)
+set_target_properties(contactfuse_cli PROPERTIES OUTPUT_NAME contactfuse)
+target_include_directories(contactfuse_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(contactfuse_cli PRIVATE contactfuse contactfuse_warnings)
+target_compile_definitions(contactfuse_cli PRIVATE CONTACTFUSE_VERSION="${PROJECT_VERSION}")
+
+if(CONTACTFUSE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CONTACTFUSE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

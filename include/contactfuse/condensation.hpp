@@ -1,0 +1,46 @@
+// contactfuse — contact condensation (seed §4.6.2): fused voxels in, contacts out.
+//
+//   CondensationMethod  cluster (threshold, union-find clusters, centroid per cluster), centroid, threshold
+//   CondensationConfig  method and threshold τ, with the seed's defaults
+//   condense(space, config)   one Frame's contacts from the space's live candidates
+//
+// Thread-safety: condense() only reads the space; run it while nothing writes to that space.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "contactfuse/types.hpp"
+
+namespace contactfuse {
+
+class HypothesisSpace;
+
+enum class CondensationMethod {
+  kCluster,    ///< H ≥ τ, 26-connected components (union-find), one contact each; τ = 0.1
+  kCentroid,   ///< H ≥ τ, one contact from all candidates; τ = 0.1
+  kThreshold,  ///< H ≥ τ, one contact per voxel; τ = 0.6
+};
+
+const char* to_string(CondensationMethod method);
+bool parse_condensation_method(const std::string& text, CondensationMethod& out);
+/// The seed's threshold for each method: 0.1 for cluster and centroid, 0.6 for threshold (§4.6.2).
+double default_threshold(CondensationMethod method);
+
+struct CondensationConfig {
+  CondensationMethod method = CondensationMethod::kCluster;
+  std::optional<double> threshold;  ///< τ in (0, 1]; unset = default_threshold(method)
+  double effective_threshold() const { return threshold ? *threshold : default_threshold(method); }
+};
+
+/// Throws InputError when the threshold is set and outside (0, 1].
+void validate(const CondensationConfig& config);
+
+/// Condenses the space's contact candidates at its current time into contacts sorted by descending
+/// mass (ties: by the smallest voxel Morton code, so the order is total and thread-independent).
+/// Parallel stages run in the caller's TBB arena.
+std::vector<Contact> condense(const HypothesisSpace& space, const CondensationConfig& config);
+
+
+}  // namespace contactfuse

@@ -1,0 +1,102 @@
+// contactfuse — the hypothesis space HS (seed §4.2.1, §4.6.1): a Morton-coded hash grid of voxels with
+// per-voxel, per-source entries, in structure-of-arrays.
+//
+//   HypothesisSpace space(0.005);            voxel size [m]; valid range in voxel_grid.hpp (21 bits/axis)
+//   space.add_cloud(cloud);                  fusion rules 2–3: merge the cloud's points per voxel, then
+//                                            overwrite the source's entry in each of its voxels
+//   space.expire(now_s, timeout_s);          rule 4: drop entries older than the timeout, and empty voxels
+//   space.voxel_at(p) / voxel_count() / …    inspection
+//   space.slot_codes() / source_column(s)    raw SoA views for the fusion and condensation loops
+//
+// Layout: a dense array of voxel slots (their 63-bit Morton codes), an open-addressing index from code
+// to slot, and one column per source (flags, likelihood, timestamp, optional force) indexed by slot.
+// No octree, no linked list: fusing a voxel is a walk down one row of at most kMaxSources columns.
+//
+// Thread-safety: not thread-safe. Const members may run concurrently with each other; a non-const
+// member needs exclusive access. Parallel stages run inside the caller's TBB arena.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "contactfuse/entry_columns.hpp"
+#include "contactfuse/types.hpp"
+#include "contactfuse/voxel_grid.hpp"
+
+namespace contactfuse {
+
+class HypothesisSpace {
+ public:
+  /// Sources are bits of a 64-bit mask in the fusion loops.
+  static constexpr int kMaxSources = 64;
+
+  struct Entry {
+    std::string source;
+    HypothesisType type = HypothesisType::kRegular;
+    double likelihood = 0.0;
+    double t_s = 0.0;
+    bool has_force = false;
+    Eigen::Vector3d force_n = Eigen::Vector3d::Zero();
+  };
+
+  struct VoxelState {
+    VoxelIndex index;
+    Eigen::Vector3d centre_m = Eigen::Vector3d::Zero();
+    double fused_likelihood = 0.0;  ///< Eq. 4.14 over the entries
+    bool candidate = false;         ///< ≥ 1 regular entry and no null entry
+    std::vector<Entry> entries;     ///< in source registration order
+  };
+
+  /// Throws InputError unless voxel_size_m is finite and > 0.
+  explicit HypothesisSpace(double voxel_size_m = kDefaultVoxelSizeM);
+  ~HypothesisSpace();
+  HypothesisSpace(HypothesisSpace&&) noexcept;
+  HypothesisSpace& operator=(HypothesisSpace&&) noexcept;
+
+  double voxel_size_m() const;
+
+  /// Index of a registered source, or −1.
+  int find_source(std::string_view name) const;
+  /// Registers a source (or returns its index). Throws InputError past kMaxSources or for "".
+  int register_source(const std::string& name);
+  const std::vector<std::string>& source_names() const;
+
+  /// Checks the cloud (sizes, finite values, likelihood in [0, 1], coordinates in range); throws
+  /// InputError naming the first offending point and changes nothing when it fails. Otherwise registers
+  /// the source if new, merges the cloud's points per voxel (rule 2) and sets (voxel, source) to
+  /// (likelihood, t, type[, force]) in each of those voxels (rule 3). Time order is the caller's concern.
+  void add_cloud(const HypothesisCloud& cloud);
+
+  /// Rule 4: removes every entry with now_s − t > timeout_s, and voxels left with no entry.
+  void expire(double now_s, double timeout_s);
+
+  /// Removes all entries and voxels; keeps the registered sources.
+  void clear();
+
+  std::size_t voxel_count() const;  ///< voxels that hold at least one entry
+  std::size_t entry_count() const;  ///< (voxel, source) entries
+
+  /// The voxel containing p, or nullopt when it holds no entry (or p is outside the grid).
+  std::optional<VoxelState> voxel_at(const Eigen::Vector3d& p_m) const;
+
+  // Raw views, valid until the next non-const call. Slots may include voxels emptied by expire() and
+  // not yet compacted: their flags are all zero.
+  std::span<const std::uint64_t> slot_codes() const;
+  std::size_t source_count() const;
+  SourceColumnView source_column(int source) const;
+  /// Slot of a Morton code, or ~0u.
+  std::uint32_t find_slot(std::uint64_t code) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace contactfuse

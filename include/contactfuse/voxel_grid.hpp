@@ -1,0 +1,42 @@
+// contactfuse — the voxel grid of the hypothesis space (seed §4.2, "hypothesis space").
+//
+//   voxel index   k = floor(p / v) per axis, grid origin at 0; voxel centre (k + 0.5)·v
+//   valid range   k in [kVoxelIndexMin, kVoxelIndexMax] = [−2^20, 2^20 − 1] per axis (21 bits), so
+//                 that a voxel packs into one 63-bit Morton code; at the default v = 5 mm that is
+//                 ±5242.88 m around the origin. A point outside is rejected, never wrapped.
+//
+// Thread-safety: constants and pure functions only.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+namespace contactfuse {
+
+inline constexpr int kMortonBitsPerAxis = 21;
+inline constexpr std::int64_t kVoxelIndexMin = -(std::int64_t{1} << (kMortonBitsPerAxis - 1));
+inline constexpr std::int64_t kVoxelIndexMax = (std::int64_t{1} << (kMortonBitsPerAxis - 1)) - 1;
+inline constexpr double kDefaultVoxelSizeM = 0.005;
+
+/// Integer voxel coordinates on one axis; see the range above.
+struct VoxelIndex {
+  std::int32_t x = 0, y = 0, z = 0;
+  friend bool operator==(const VoxelIndex&, const VoxelIndex&) = default;
+};
+
+/// floor(p / v) when it lies in the valid range; false (and `out` untouched) for NaN, ±Inf or a
+/// coordinate outside the range.
+inline bool voxel_index_of(double p_m, double voxel_size_m, std::int32_t& out) {
+  const double k = std::floor(p_m / voxel_size_m);
+  // Written so that NaN fails both comparisons.
+  if (!(k >= static_cast<double>(kVoxelIndexMin) && k <= static_cast<double>(kVoxelIndexMax))) return false;
+  out = static_cast<std::int32_t>(k);
+  return true;
+}
+
+/// Centre of voxel k on one axis: (k + 0.5)·v.
+inline double voxel_centre(std::int32_t k, double voxel_size_m) {
+  return (static_cast<double>(k) + 0.5) * voxel_size_m;
+}
+
+}  // namespace contactfuse

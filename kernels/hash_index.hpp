@@ -1,0 +1,71 @@
+// kernels/hash_index — open-addressing map from Morton code to a dense slot number, over caller-owned
+// arrays (the Morton hash grid's index).
+//
+//   hash_index_capacity_for(n)            power of two with load ≤ 1/2 for n keys
+//   hash_index_find(keys, slots, code)    slot, or kNoSlot
+//   hash_index_insert(keys, slots, code, slot)     serial insert (code must be absent)
+//   hash_index_insert_concurrent(keys, slots, code, slot)  lock-free insert of distinct codes
+//
+// `keys` holds kNoMortonCode in empty cells. Linear probing from a Fibonacci hash of the code: Morton
+// codes of nearby voxels differ in their low bits, and the multiplicative hash spreads those over the
+// whole table. The table never deletes: the owner rebuilds it when it compacts its slots.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <span>
+
+#include "morton.hpp"
+
+namespace contactfuse::kernels {
+
+inline constexpr std::uint32_t kNoSlot = ~std::uint32_t{0};
+
+constexpr std::size_t hash_index_capacity_for(std::size_t n) {
+  std::size_t capacity = 16;
+  while (capacity < 2 * n) capacity <<= 1;
+  return capacity;
+}
+
+/// Cell where the probe for `code` starts; `mask` = capacity − 1.
+constexpr std::size_t hash_index_home(std::uint64_t code, std::size_t mask) {
+  return static_cast<std::size_t>((code * 0x9E3779B97F4A7C15ULL) >> 32) & mask;
+}
+
+inline std::uint32_t hash_index_find(std::span<const std::uint64_t> keys, std::span<const std::uint32_t> slots,
+                                     std::uint64_t code) {
+  const std::size_t mask = keys.size() - 1;
+  for (std::size_t i = hash_index_home(code, mask);; i = (i + 1) & mask) {
+    const std::uint64_t k = keys[i];
+    if (k == code) return slots[i];
+    if (k == kNoMortonCode) return kNoSlot;
+  }
+}
+
+inline void hash_index_insert(std::span<std::uint64_t> keys, std::span<std::uint32_t> slots, std::uint64_t code,
+                              std::uint32_t slot) {
+  const std::size_t mask = keys.size() - 1;
+  std::size_t i = hash_index_home(code, mask);
+  while (keys[i] != kNoMortonCode) i = (i + 1) & mask;
+  keys[i] = code;
+  slots[i] = slot;
+}
+
+/// Concurrent insert of distinct codes: a cell is claimed by compare-and-swap on its key. The cell a
+/// code lands in may differ between runs, what hash_index_find returns does not.
+/// Readers must wait until every insert has finished (e.g. the end of the parallel_for).
+inline void hash_index_insert_concurrent(std::span<std::uint64_t> keys, std::span<std::uint32_t> slots,
+                                         std::uint64_t code, std::uint32_t slot) {
+  const std::size_t mask = keys.size() - 1;
+  for (std::size_t i = hash_index_home(code, mask);; i = (i + 1) & mask) {
+    std::atomic_ref<std::uint64_t> key(keys[i]);
+    std::uint64_t expected = kNoMortonCode;
+    if (key.load(std::memory_order_relaxed) == kNoMortonCode &&
+        key.compare_exchange_strong(expected, code, std::memory_order_relaxed)) {
+      slots[i] = slot;
+      return;
+    }
+  }
+}
+
+}  // namespace contactfuse::kernels

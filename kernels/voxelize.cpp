@@ -1,0 +1,99 @@
+#include "voxelize.hpp"
+
+#include <algorithm>
+#include <atomic>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "morton.hpp"
+#include "radix_sort.hpp"
+
+namespace contactfuse::kernels {
+namespace {
+
+constexpr std::size_t kGrain = 2048;
+
+template <class Body>
+void for_range(std::size_t n, Body&& body) {
+  if (n < kVoxelizeSerialCutoff) {
+    body(std::size_t{0}, n);
+  } else {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
+                      [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+  }
+}
+
+}  // namespace
+
+std::size_t voxelize_cloud(const CloudSpans& points, double voxel_size_m, VoxelizedCloud& out,
+                           VoxelizeScratch& scratch) {
+  const std::size_t n = points.x.size();
+  const bool with_force = !points.fx.empty();
+  auto& keys = scratch.keys;
+  keys.resize(n);
+
+  // Stage 1 (rule 1): k = floor(p / v) per axis. The smallest bad index wins, whatever the schedule.
+  std::atomic<std::size_t> first_bad{kAllInRange};
+  for_range(n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      std::int32_t kx, ky, kz;
+      if (!voxel_index_of(points.x[i], voxel_size_m, kx) || !voxel_index_of(points.y[i], voxel_size_m, ky) ||
+          !voxel_index_of(points.z[i], voxel_size_m, kz)) {
+        std::size_t seen = first_bad.load(std::memory_order_relaxed);
+        while (i < seen && !first_bad.compare_exchange_weak(seen, i, std::memory_order_relaxed)) {
+        }
+        keys[i] = {kNoMortonCode, static_cast<std::uint32_t>(i)};
+        continue;
+      }
+      keys[i] = {encode_morton(kx, ky, kz), static_cast<std::uint32_t>(i)};
+    }
+  });
+  if (first_bad.load() != kAllInRange) return first_bad.load();
+
+  // Stage 2: stable by code, so equal codes stay in index order, whatever the thread count.
+  radix_sort_by_code(keys, scratch.sort_buffer);
+
+  // Stage 3: runs of equal codes. Finding the run starts is one sequential pass over the keys;
+  // reducing each run gathers its points in index order.
+  auto& run_begin = scratch.run_begin;
+  run_begin.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i == 0 || keys[i].code != keys[i - 1].code) run_begin.push_back(static_cast<std::uint32_t>(i));
+  }
+  const std::size_t runs = run_begin.size();
+  run_begin.push_back(static_cast<std::uint32_t>(n));
+
+  out.codes.resize(runs);
+  out.likelihood.resize(runs);
+  out.fx.resize(with_force ? runs : 0);
+  out.fy.resize(with_force ? runs : 0);
+  out.fz.resize(with_force ? runs : 0);
+  for_range(runs, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t r = begin; r < end; ++r) {
+      double sum_p = 0.0, wfx = 0.0, wfy = 0.0, wfz = 0.0, fx = 0.0, fy = 0.0, fz = 0.0;
+      for (std::uint32_t k = run_begin[r]; k < run_begin[r + 1]; ++k) {
+        const std::uint32_t i = keys[k].index;
+        const double p = points.likelihood[i];
+        sum_p += p;  // Eq. 4.1: the run keeps the mass of its points
+        if (with_force) {
+          wfx += p * points.fx[i], wfy += p * points.fy[i], wfz += p * points.fz[i];
+          fx += points.fx[i], fy += points.fy[i], fz += points.fz[i];
+        }
+      }
+      out.codes[r] = keys[run_begin[r]].code;
+      out.likelihood[r] = std::min(1.0, sum_p);
+      if (with_force) {
+        // Likelihood-weighted mean; with no weight at all every point counts the same.
+        const double count = static_cast<double>(run_begin[r + 1] - run_begin[r]);
+        const bool weighted = sum_p > 0.0;
+        out.fx[r] = weighted ? wfx / sum_p : fx / count;
+        out.fy[r] = weighted ? wfy / sum_p : fy / count;
+        out.fz[r] = weighted ? wfz / sum_p : fz / count;
+      }
+    }
+  });
+  return kAllInRange;
+}
+
+}  // namespace contactfuse::kernels

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs every build and test dependency of contactfuse from Debian 12 packages. Idempotent: a second
+# run installs nothing new. Needs root (or sudo). Nothing is downloaded at build time.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev          # linear algebra (public headers use it)
+  libtbb-dev             # oneTBB: parallel_sort, parallel_for, task_arena
+  libembree-dev          # Embree 3: ray casting (OGM initialisation, scene queries)
+  libpcl-dev             # PCL 1.13: baseline EuclideanClusterExtraction, ICP, PCD I/O
+  libopenmpi-dev         # VTK's CMake config (pulled by PCL) needs MPI's target
+  liboctomap-dev         # OctoMap: the seed's OcTree baseline
+  libbenchmark-dev       # Google Benchmark
+  libgtest-dev           # GoogleTest
+  nlohmann-json3-dev     # JSON Lines parsing
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+
+if [ "${#missing[@]}" -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update
+$SUDO apt-get install -y --no-install-recommends "${packages[@]}"

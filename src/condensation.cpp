@@ -1,0 +1,165 @@
+// Contact condensation (seed §4.6.2) over the live candidates of a HypothesisSpace.
+//
+// Stages: fuse every slot (Eq. 4.14) and keep the candidates with H ≥ τ, in parallel; order them by
+// Morton code; group them (one group per voxel, one for all, or one per 26-connected component by
+// union-find); reduce each group to a contact in code order, so every sum is the same for any thread
+// count; sort by descending mass.
+#include "contactfuse/condensation.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include "contactfuse/hypothesis_space.hpp"
+#include "fusion.hpp"
+#include "morton.hpp"
+#include "union_find.hpp"
+
+namespace contactfuse {
+namespace {
+
+constexpr std::size_t kSerialCutoff = 4096;
+constexpr std::size_t kGrain = 2048;
+
+struct Candidate {
+  std::uint64_t code;
+  std::uint32_t slot;
+  double likelihood;
+  std::uint64_t sources;
+};
+
+/// Candidates with H ≥ τ, ascending by code. Codes are distinct, so the order is total.
+std::vector<Candidate> gather_candidates(const HypothesisSpace& space, std::span<const SourceColumnView> columns,
+                                         double threshold) {
+  const auto codes = space.slot_codes();
+  const std::size_t n = codes.size();
+  std::vector<double> fused(n);
+  std::vector<std::uint64_t> sources(n);
+  const auto fuse_range = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const kernels::FusedVoxel v = kernels::fuse_voxel(columns, i);
+      // A vetoed or support-only voxel is marked with −1 so that no threshold keeps it.
+      fused[i] = kernels::is_contact_candidate(v) ? v.likelihood : -1.0;
+      sources[i] = v.sources;
+    }
+  };
+  if (n < kSerialCutoff) {
+    fuse_range(0, n);
+  } else {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
+                      [&](const tbb::blocked_range<std::size_t>& r) { fuse_range(r.begin(), r.end()); });
+  }
+  std::vector<Candidate> out;
+  for (std::size_t i = 0; i < n; ++i)
+    if (fused[i] >= 0.0 && fused[i] >= threshold)
+      out.push_back({codes[i], static_cast<std::uint32_t>(i), fused[i], sources[i]});
+  const auto by_code = [](const Candidate& a, const Candidate& b) { return a.code < b.code; };
+  if (out.size() < kSerialCutoff) {
+    std::sort(out.begin(), out.end(), by_code);
+  } else {
+    tbb::parallel_sort(out.begin(), out.end(), by_code);
+  }
+  return out;
+}
+
+/// group[i] for each candidate; groups numbered 0, 1, … in order of their first (smallest-code) voxel.
+std::vector<std::uint32_t> group_candidates(const std::vector<Candidate>& candidates, CondensationMethod method,
+                                            std::size_t& group_count) {
+  const std::size_t n = candidates.size();
+  std::vector<std::uint32_t> group(n, 0);
+  switch (method) {
+    case CondensationMethod::kCentroid:
+      group_count = n == 0 ? 0 : 1;
+      break;
+    case CondensationMethod::kThreshold:
+      std::iota(group.begin(), group.end(), 0u);
+      group_count = n;
+      break;
+    case CondensationMethod::kCluster: {
+      std::vector<std::uint64_t> codes(n);
+      for (std::size_t i = 0; i < n; ++i) codes[i] = candidates[i].code;
+      std::vector<std::uint32_t> roots(n);
+      kernels::label_26_connected(codes, roots);
+      // roots[i] is the smallest index of i's component, so a component is met first at its root.
+      group_count = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        group[i] = roots[i] == i ? static_cast<std::uint32_t>(group_count++) : group[roots[i]];
+      break;
+    }
+  }
+  return group;
+}
+
+}  // namespace
+
+void validate(const CondensationConfig& config) {
+  if (config.threshold && !(*config.threshold > 0.0 && *config.threshold <= 1.0))
+    throw InputError("threshold must lie in (0, 1], got " + std::to_string(*config.threshold));
+}
+
+std::vector<Contact> condense(const HypothesisSpace& space, const CondensationConfig& config) {
+  validate(config);
+  std::vector<SourceColumnView> columns;
+  for (std::size_t s = 0; s < space.source_count(); ++s) columns.push_back(space.source_column(static_cast<int>(s)));
+  const std::vector<Candidate> candidates = gather_candidates(space, columns, config.effective_threshold());
+  std::size_t group_count = 0;
+  const std::vector<std::uint32_t> group = group_candidates(candidates, config.method, group_count);
+
+  const double v = space.voxel_size_m();
+  const auto centre = [v](std::uint64_t code) {
+    const VoxelIndex k = kernels::decode_morton(code);
+    return Eigen::Vector3d(voxel_centre(k.x, v), voxel_centre(k.y, v), voxel_centre(k.z, v));
+  };
+
+  // Reductions in code order. Σ H·c / Σ H, then a second pass for the spread about that position.
+  std::vector<Contact> contacts(group_count);
+  std::vector<std::uint64_t> source_mask(group_count, 0);
+  std::vector<Eigen::Vector3d> force_sum(group_count, Eigen::Vector3d::Zero());
+  std::vector<double> force_weight(group_count, 0.0);
+  std::vector<int> force_count(group_count, 0);
+  std::vector<Eigen::Vector3d> force_plain(group_count, Eigen::Vector3d::Zero());
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Candidate& c = candidates[i];
+    Contact& k = contacts[group[i]];
+    k.position_m += c.likelihood * centre(c.code);
+    k.mass += c.likelihood;
+    k.likelihood = std::max(k.likelihood, c.likelihood);
+    ++k.voxels;
+    source_mask[group[i]] |= c.sources;
+    Eigen::Vector3d f;
+    if (kernels::voxel_force(columns, c.slot, f)) {
+      force_sum[group[i]] += c.likelihood * f;
+      force_weight[group[i]] += c.likelihood;
+      force_plain[group[i]] += f;
+      ++force_count[group[i]];
+    }
+  }
+  // τ > 0, so every group has mass > 0.
+  for (Contact& k : contacts) k.position_m /= k.mass;
+  std::vector<double> spread(group_count, 0.0);
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Contact& k = contacts[group[i]];
+    spread[group[i]] += candidates[i].likelihood * (centre(candidates[i].code) - k.position_m).squaredNorm();
+  }
+  const auto& names = space.source_names();
+  for (std::size_t g = 0; g < group_count; ++g) {
+    Contact& k = contacts[g];
+    k.sigma_m = std::sqrt(spread[g] / k.mass);
+    for (std::size_t s = 0; s < names.size(); ++s)
+      if (source_mask[g] & (std::uint64_t{1} << s)) k.sources.push_back(names[s]);
+    std::sort(k.sources.begin(), k.sources.end());
+    if (force_count[g] > 0) {
+      k.has_force = true;
+      k.force_n = force_weight[g] > 0.0 ? Eigen::Vector3d(force_sum[g] / force_weight[g])
+                                        : Eigen::Vector3d(force_plain[g] / force_count[g]);
+    }
+  }
+  // Groups are in code order already; a stable sort keeps that order among equal masses.
+  std::stable_sort(contacts.begin(), contacts.end(), [](const Contact& a, const Contact& b) { return a.mass > b.mass; });
+  return contacts;
+}
+
+}  // namespace contactfuse

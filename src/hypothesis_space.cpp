@@ -1,0 +1,322 @@
+#include "contactfuse/hypothesis_space.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include "fusion.hpp"
+#include "hash_index.hpp"
+#include "morton.hpp"
+#include "number_format.hpp"
+#include "voxelize.hpp"
+
+namespace contactfuse {
+namespace {
+
+constexpr std::size_t kSerialCutoff = 4096;
+constexpr std::size_t kGrain = 2048;
+// Emptied slots are compacted away once they outnumber both this and the live voxels.
+constexpr std::size_t kCompactMinDead = 1024;
+
+template <class Body>
+void for_range(std::size_t n, Body&& body) {
+  if (n < kSerialCutoff) {
+    body(std::size_t{0}, n);
+  } else {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
+                      [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
+  }
+}
+
+/// Sum of body(begin, end) over the range; integer counts, so the schedule cannot change the result.
+template <class Body>
+std::size_t count_range(std::size_t n, Body&& body) {
+  if (n < kSerialCutoff) return body(std::size_t{0}, n);
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n, kGrain), std::size_t{0},
+      [&](const tbb::blocked_range<std::size_t>& r, std::size_t acc) { return acc + body(r.begin(), r.end()); },
+      [](std::size_t a, std::size_t b) { return a + b; });
+}
+
+bool finite3(double a, double b, double c) { return std::isfinite(a) && std::isfinite(b) && std::isfinite(c); }
+
+bool point_ok(const HypothesisCloud& c, std::size_t i) {
+  const double p = c.likelihood[i];
+  return finite3(c.x_m[i], c.y_m[i], c.z_m[i]) && p >= 0.0 && p <= 1.0 &&
+         (!c.has_force() || finite3(c.fx_n[i], c.fy_n[i], c.fz_n[i]));
+}
+
+std::string point_problem(const HypothesisCloud& c, std::size_t i) {
+  const std::string where = "point " + std::to_string(i) + ": ";
+  if (!finite3(c.x_m[i], c.y_m[i], c.z_m[i])) return where + "coordinate is NaN or infinite";
+  const double p = c.likelihood[i];
+  if (!std::isfinite(p)) return where + "likelihood is NaN or infinite";
+  if (!(p >= 0.0 && p <= 1.0)) return where + "likelihood " + format_number(p) + " is outside [0, 1]";
+  return where + "force is NaN or infinite";
+}
+
+/// Rejects what the kernels assume never happens; the first bad point (smallest index) is named.
+void validate_cloud(const HypothesisCloud& c) {
+  if (c.source.empty()) throw InputError("cloud has an empty source id");
+  if (!std::isfinite(c.t_s)) throw InputError("cloud time is NaN or infinite");
+  const std::size_t n = c.x_m.size();
+  if (c.y_m.size() != n || c.z_m.size() != n)
+    throw InputError("x, y and z have different lengths (" + std::to_string(n) + ", " + std::to_string(c.y_m.size()) +
+                     ", " + std::to_string(c.z_m.size()) + ")");
+  if (c.likelihood.size() != n)
+    throw InputError(std::to_string(n) + " points but " + std::to_string(c.likelihood.size()) + " likelihoods");
+  if (c.has_force() && (c.fx_n.size() != n || c.fy_n.size() != n || c.fz_n.size() != n))
+    throw InputError(std::to_string(n) + " points but " + std::to_string(c.fx_n.size()) + " force vectors");
+  if (!c.has_force() && (!c.fy_n.empty() || !c.fz_n.empty())) throw InputError("force has an empty x component");
+  if (n >= kernels::kNoSlot) throw InputError("cloud has " + std::to_string(n) + " points; the limit is 2^32 - 2");
+  std::atomic<std::size_t> first_bad{n};
+  for_range(n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      if (point_ok(c, i)) continue;
+      std::size_t seen = first_bad.load(std::memory_order_relaxed);
+      while (i < seen && !first_bad.compare_exchange_weak(seen, i, std::memory_order_relaxed)) {
+      }
+      break;  // later points of this block cannot beat i
+    }
+  });
+  if (first_bad.load() < n) throw InputError(point_problem(c, first_bad.load()));
+}
+
+struct Column {
+  std::vector<std::uint8_t> flags;
+  std::vector<double> likelihood, t_s;
+  std::vector<double> fx, fy, fz;  // allocated when the source first sends a force
+  bool force_allocated = false;
+
+  void resize(std::size_t n) {
+    flags.resize(n, 0), likelihood.resize(n, 0.0), t_s.resize(n, 0.0);
+    if (force_allocated) fx.resize(n, 0.0), fy.resize(n, 0.0), fz.resize(n, 0.0);
+  }
+};
+
+}  // namespace
+
+struct HypothesisSpace::Impl {
+  double voxel_size_m;
+  std::vector<std::string> names;
+  std::vector<Column> columns;
+  std::vector<std::uint64_t> codes;           // slot → Morton code
+  std::vector<std::uint8_t> entries_in_slot;  // present entries per slot (≤ kMaxSources)
+  std::vector<std::uint64_t> table_keys;      // code → slot index (kernels/hash_index)
+  std::vector<std::uint32_t> table_slots;
+  std::size_t live_voxels = 0;
+  std::size_t entries = 0;
+  // Reused between clouds so that a steady stream allocates nothing.
+  kernels::VoxelizedCloud voxels;
+  kernels::VoxelizeScratch scratch;
+  std::vector<std::uint32_t> slot_of;
+
+  void rebuild_index(std::size_t capacity_for) {
+    table_keys.assign(kernels::hash_index_capacity_for(capacity_for), kernels::kNoMortonCode);
+    table_slots.assign(table_keys.size(), 0);
+    for (std::size_t i = 0; i < codes.size(); ++i)
+      kernels::hash_index_insert(table_keys, table_slots, codes[i], static_cast<std::uint32_t>(i));
+  }
+
+  void compact() {
+    std::vector<std::uint32_t> keep;
+    keep.reserve(live_voxels);
+    for (std::size_t i = 0; i < codes.size(); ++i)
+      if (entries_in_slot[i] != 0) keep.push_back(static_cast<std::uint32_t>(i));
+    const auto gather = [&](auto& v) {
+      if (v.empty()) return;
+      for (std::size_t j = 0; j < keep.size(); ++j) v[j] = v[keep[j]];
+      v.resize(keep.size());
+    };
+    gather(codes), gather(entries_in_slot);
+    for (Column& c : columns) gather(c.flags), gather(c.likelihood), gather(c.t_s), gather(c.fx), gather(c.fy), gather(c.fz);
+    rebuild_index(codes.size());
+  }
+};
+
+HypothesisSpace::HypothesisSpace(double voxel_size_m) : impl_(std::make_unique<Impl>()) {
+  if (!(std::isfinite(voxel_size_m) && voxel_size_m > 0.0))
+    throw InputError("voxel size must be a finite number > 0 m, got " + std::to_string(voxel_size_m));
+  impl_->voxel_size_m = voxel_size_m;
+  impl_->rebuild_index(0);
+}
+HypothesisSpace::~HypothesisSpace() = default;
+HypothesisSpace::HypothesisSpace(HypothesisSpace&&) noexcept = default;
+HypothesisSpace& HypothesisSpace::operator=(HypothesisSpace&&) noexcept = default;
+
+double HypothesisSpace::voxel_size_m() const { return impl_->voxel_size_m; }
+
+int HypothesisSpace::find_source(std::string_view name) const {
+  const auto& names = impl_->names;
+  const auto it = std::find(names.begin(), names.end(), name);
+  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
+
+int HypothesisSpace::register_source(const std::string& name) {
+  if (const int s = find_source(name); s >= 0) return s;
+  if (name.empty()) throw InputError("source id is empty");
+  if (impl_->names.size() >= kMaxSources)
+    throw InputError("source '" + name + "' would be source number " + std::to_string(kMaxSources + 1) +
+                     "; at most " + std::to_string(kMaxSources) + " sources are supported");
+  impl_->names.push_back(name);
+  impl_->columns.emplace_back().resize(impl_->codes.size());
+  return static_cast<int>(impl_->names.size() - 1);
+}
+
+const std::vector<std::string>& HypothesisSpace::source_names() const { return impl_->names; }
+
+void HypothesisSpace::add_cloud(const HypothesisCloud& cloud) {
+  Impl& m = *impl_;
+  validate_cloud(cloud);
+  const kernels::CloudSpans spans{cloud.x_m, cloud.y_m, cloud.z_m, cloud.likelihood,
+                                  cloud.fx_n, cloud.fy_n, cloud.fz_n};
+  if (const std::size_t bad = kernels::voxelize_cloud(spans, m.voxel_size_m, m.voxels, m.scratch);
+      bad != kernels::kAllInRange) {
+    throw InputError("point " + std::to_string(bad) + " at (" + format_number(cloud.x_m[bad]) + ", " +
+                     format_number(cloud.y_m[bad]) + ", " + format_number(cloud.z_m[bad]) +
+                     ") m is outside the hypothesis space: voxel indices must lie in [" +
+                     std::to_string(kVoxelIndexMin) + ", " + std::to_string(kVoxelIndexMax) +
+                     "] per axis, about ±" + format_number(static_cast<double>(-kVoxelIndexMin) * m.voxel_size_m) +
+                     " m at " + format_number(m.voxel_size_m) + " m voxels");
+  }
+  const int s = register_source(cloud.source);  // last check that can fail: state is untouched so far
+
+  // Look up every voxel of the cloud in parallel; only the misses are inserted, serially and in code
+  // order, so slot numbers do not depend on the schedule.
+  const std::size_t nv = m.voxels.size();
+  m.slot_of.resize(nv);
+  for_range(nv, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t j = begin; j < end; ++j)
+      m.slot_of[j] = kernels::hash_index_find(m.table_keys, m.table_slots, m.voxels.codes[j]);
+  });
+  const std::size_t misses = static_cast<std::size_t>(std::count(m.slot_of.begin(), m.slot_of.end(), kernels::kNoSlot));
+  if (misses > 0) {
+    const std::size_t total = m.codes.size() + misses;
+    if (total >= kernels::kNoSlot) throw InputError("hypothesis space is full (2^32 - 1 voxels)");
+    if (2 * total > m.table_keys.size()) m.rebuild_index(total);
+    for (std::size_t j = 0; j < nv; ++j) {
+      if (m.slot_of[j] != kernels::kNoSlot) continue;
+      const auto slot = static_cast<std::uint32_t>(m.codes.size());
+      m.codes.push_back(m.voxels.codes[j]);
+      kernels::hash_index_insert(m.table_keys, m.table_slots, m.voxels.codes[j], slot);
+      m.slot_of[j] = slot;
+    }
+    m.entries_in_slot.resize(m.codes.size(), 0);
+    for (Column& c : m.columns) c.resize(m.codes.size());
+  }
+
+  // Rule 3: (voxel, s) ← (likelihood, t, type[, force]). Voxels of one cloud are distinct slots, so
+  // the writes do not race.
+  Column& col = m.columns[static_cast<std::size_t>(s)];
+  const bool with_force = cloud.has_force();
+  if (with_force && !col.force_allocated) {
+    col.force_allocated = true;
+    col.resize(m.codes.size());
+  }
+  const std::uint8_t flags = static_cast<std::uint8_t>(entry_type_flag(cloud.type) | (with_force ? kEntryHasForce : 0));
+  std::atomic<std::size_t> new_entries{0}, revived{0};
+  for_range(nv, [&](std::size_t begin, std::size_t end) {
+    std::size_t added = 0, woke = 0;
+    for (std::size_t j = begin; j < end; ++j) {
+      const std::uint32_t slot = m.slot_of[j];
+      if (col.flags[slot] == 0) {
+        ++added;
+        if (m.entries_in_slot[slot]++ == 0) ++woke;
+      }
+      col.flags[slot] = flags;
+      col.likelihood[slot] = m.voxels.likelihood[j];
+      col.t_s[slot] = cloud.t_s;
+      if (with_force) col.fx[slot] = m.voxels.fx[j], col.fy[slot] = m.voxels.fy[j], col.fz[slot] = m.voxels.fz[j];
+    }
+    new_entries += added, revived += woke;
+  });
+  m.entries += new_entries.load();
+  m.live_voxels += revived.load();
+}
+
+void HypothesisSpace::expire(double now_s, double timeout_s) {
+  Impl& m = *impl_;
+  const std::size_t n = m.codes.size();
+  std::size_t removed = 0, emptied = 0;
+  // One source at a time: within a pass every slot belongs to one thread, so entries_in_slot is safe.
+  for (Column& c : m.columns) {
+    std::atomic<std::size_t> gone{0}, empty{0};
+    for_range(n, [&](std::size_t begin, std::size_t end) {
+      std::size_t g = 0, e = 0;
+      for (std::size_t i = begin; i < end; ++i) {
+        if (c.flags[i] == 0 || !(now_s - c.t_s[i] > timeout_s)) continue;  // rule 4
+        c.flags[i] = 0;
+        ++g;
+        if (--m.entries_in_slot[i] == 0) ++e;
+      }
+      gone += g, empty += e;
+    });
+    removed += gone.load(), emptied += empty.load();
+  }
+  m.entries -= removed;
+  m.live_voxels -= emptied;
+  const std::size_t dead = m.codes.size() - m.live_voxels;
+  if (dead > kCompactMinDead && dead > m.live_voxels) m.compact();
+}
+
+void HypothesisSpace::clear() {
+  Impl& m = *impl_;
+  m.codes.clear(), m.entries_in_slot.clear();
+  for (Column& c : m.columns) c.resize(0);
+  m.live_voxels = m.entries = 0;
+  m.rebuild_index(0);
+}
+
+std::size_t HypothesisSpace::voxel_count() const { return impl_->live_voxels; }
+std::size_t HypothesisSpace::entry_count() const { return impl_->entries; }
+
+std::optional<HypothesisSpace::VoxelState> HypothesisSpace::voxel_at(const Eigen::Vector3d& p_m) const {
+  const Impl& m = *impl_;
+  VoxelIndex k;
+  if (!voxel_index_of(p_m.x(), m.voxel_size_m, k.x) || !voxel_index_of(p_m.y(), m.voxel_size_m, k.y) ||
+      !voxel_index_of(p_m.z(), m.voxel_size_m, k.z))
+    return std::nullopt;
+  const std::uint32_t slot = find_slot(kernels::encode_morton(k));
+  if (slot == kernels::kNoSlot || m.entries_in_slot[slot] == 0) return std::nullopt;
+
+  std::vector<SourceColumnView> views;
+  for (std::size_t s = 0; s < m.columns.size(); ++s) views.push_back(source_column(static_cast<int>(s)));
+  const kernels::FusedVoxel fused = kernels::fuse_voxel(views, slot);
+  VoxelState out;
+  out.index = k;
+  out.centre_m = {voxel_centre(k.x, m.voxel_size_m), voxel_centre(k.y, m.voxel_size_m), voxel_centre(k.z, m.voxel_size_m)};
+  out.fused_likelihood = fused.likelihood;
+  out.candidate = kernels::is_contact_candidate(fused);
+  for (std::size_t s = 0; s < m.columns.size(); ++s) {
+    const Column& c = m.columns[s];
+    const std::uint8_t f = c.flags[slot];
+    if (f == 0) continue;
+    Entry e;
+    e.source = m.names[s];
+    e.type = (f & kEntryNull) ? HypothesisType::kNull : (f & kEntrySupport) ? HypothesisType::kSupport : HypothesisType::kRegular;
+    e.likelihood = c.likelihood[slot];
+    e.t_s = c.t_s[slot];
+    e.has_force = (f & kEntryHasForce) != 0;
+    if (e.has_force) e.force_n = {c.fx[slot], c.fy[slot], c.fz[slot]};
+    out.entries.push_back(std::move(e));
+  }
+  return out;
+}
+
+std::span<const std::uint64_t> HypothesisSpace::slot_codes() const { return impl_->codes; }
+std::size_t HypothesisSpace::source_count() const { return impl_->names.size(); }
+
+SourceColumnView HypothesisSpace::source_column(int source) const {
+  const Column& c = impl_->columns.at(static_cast<std::size_t>(source));
+  return {c.flags, c.likelihood, c.t_s, c.fx, c.fy, c.fz};
+}
+
+std::uint32_t HypothesisSpace::find_slot(std::uint64_t code) const {
+  return kernels::hash_index_find(impl_->table_keys, impl_->table_slots, code);
+}
+
+}  // namespace contactfuse

@@ -1,0 +1,118 @@
+#include "contactfuse/integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <tbb/task_arena.h>
+
+#include "number_format.hpp"
+
+namespace contactfuse {
+
+void IntegratorConfig::validate() const {
+  if (!(std::isfinite(voxel_size_m) && voxel_size_m > 0.0))
+    throw InputError("voxel size must be a finite number > 0 m, got " + std::to_string(voxel_size_m));
+  if (!(std::isfinite(timeout_s) && timeout_s >= 0.0))
+    throw InputError("timeout must be a finite number >= 0 s, got " + std::to_string(timeout_s));
+  if (threads < 0 || threads > 1024) throw InputError("threads must lie in [0, 1024], got " + std::to_string(threads));
+  contactfuse::validate(condensation);
+}
+
+struct Integrator::Impl {
+  explicit Impl(const IntegratorConfig& c)
+      : config(c), arena(c.threads == 0 ? tbb::task_arena::automatic : c.threads), space(c.voxel_size_m) {}
+
+  IntegratorConfig config;
+  tbb::task_arena arena;
+  HypothesisSpace space;
+  double now_s = -std::numeric_limits<double>::infinity();
+  std::uint64_t active = 0;     // bit s: source s is active
+  std::uint64_t delivered = 0;  // bit s: source s sent a cloud since the last frame
+  std::vector<int> activation_order;
+
+  void check_time(double t_s) const {
+    if (!std::isfinite(t_s)) throw InputError("time is NaN or infinite");
+    if (t_s < now_s)
+      throw InputError("time goes backwards: t = " + format_number(t_s) + " s is before the newest time read, " +
+                       format_number(now_s) + " s");
+  }
+
+  void activate(int s) {
+    const std::uint64_t bit = std::uint64_t{1} << s;
+    if ((active & bit) == 0) activation_order.push_back(s);
+    active |= bit;
+  }
+
+  Frame frame() {
+    Frame out;
+    out.t_s = now_s;
+    arena.execute([&] {
+      space.expire(now_s, config.timeout_s);  // rule 4, at the newest time read
+      out.contacts = condense(space, config.condensation);
+    });
+    return out;
+  }
+};
+
+Integrator::Integrator(const IntegratorConfig& config) {
+  config.validate();
+  impl_ = std::make_unique<Impl>(config);
+}
+Integrator::~Integrator() = default;
+Integrator::Integrator(Integrator&&) noexcept = default;
+Integrator& Integrator::operator=(Integrator&&) noexcept = default;
+
+void Integrator::declare_sources(const std::vector<std::string>& sources) {
+  // Check everything first so that a bad list registers nothing.
+  std::vector<std::string> fresh;
+  for (const std::string& name : sources) {
+    if (name.empty()) throw InputError("source id is empty");
+    if (impl_->space.find_source(name) < 0 && std::find(fresh.begin(), fresh.end(), name) == fresh.end())
+      fresh.push_back(name);
+  }
+  if (impl_->space.source_count() + fresh.size() > HypothesisSpace::kMaxSources)
+    throw InputError("declaring " + std::to_string(fresh.size()) + " new sources would exceed the limit of " +
+                     std::to_string(HypothesisSpace::kMaxSources));
+  for (const std::string& name : sources) impl_->activate(impl_->space.register_source(name));
+}
+
+std::optional<Frame> Integrator::add_cloud(const HypothesisCloud& cloud) {
+  Impl& m = *impl_;
+  m.check_time(cloud.t_s);
+  m.arena.execute([&] { m.space.add_cloud(cloud); });  // throws before changing anything
+  m.now_s = cloud.t_s;
+  const int s = m.space.find_source(cloud.source);
+  m.activate(s);
+  m.delivered |= std::uint64_t{1} << s;
+  if ((m.delivered & m.active) != m.active) return std::nullopt;  // rule 6: wait for every active source
+  m.delivered = 0;
+  return m.frame();
+}
+
+void Integrator::detach(const std::string& source, double t_s) {
+  Impl& m = *impl_;
+  const int s = m.space.find_source(source);
+  if (s < 0 || (m.active & (std::uint64_t{1} << s)) == 0)
+    throw InputError("cannot detach source '" + source + "': it is not active");
+  m.check_time(t_s);
+  m.now_s = t_s;
+  m.active &= ~(std::uint64_t{1} << s);
+  m.delivered &= ~(std::uint64_t{1} << s);
+  std::erase(m.activation_order, s);
+}
+
+Frame Integrator::take_frame() { return impl_->frame(); }
+
+double Integrator::now_s() const { return impl_->now_s; }
+
+std::vector<std::string> Integrator::active_sources() const {
+  std::vector<std::string> out;
+  for (const int s : impl_->activation_order) out.push_back(impl_->space.source_names()[static_cast<std::size_t>(s)]);
+  return out;
+}
+
+const HypothesisSpace& Integrator::space() const { return impl_->space; }
+const IntegratorConfig& Integrator::config() const { return impl_->config; }
+
+}  // namespace contactfuse

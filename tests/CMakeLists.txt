@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(contactfuse_tests
+  test_morton.cpp
+  test_voxelize.cpp
+  test_union_find.cpp
+  test_hypothesis_space.cpp
+  test_condensation.cpp
+  test_integrator.cpp
+  test_reference.cpp
+  test_fuse_stream.cpp
+)
+target_include_directories(contactfuse_tests PRIVATE ${PROJECT_SOURCE_DIR}/kernels ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(contactfuse_tests PRIVATE contactfuse TBB::tbb nlohmann_json::nlohmann_json GTest::gtest_main
+                                                contactfuse_warnings)
+target_compile_definitions(contactfuse_tests PRIVATE CONTACTFUSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(contactfuse_tests DISCOVERY_TIMEOUT 60)
+
+# The CLI as a user runs it: shipped sample, help, and the exit statuses of the error paths.
+add_test(NAME cli.fuse_sample
+         COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:contactfuse_cli> -DDATA=${PROJECT_SOURCE_DIR}/data
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_checks.cmake)
