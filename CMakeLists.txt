@@ -16,10 +16,11 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-# Warnings for our own targets only.
+# Warnings for our own targets only. -Wno-restrict: GCC 12 reports std::string copies as overlapping
+# memcpy at -O2 (GCC bug 105329), a false positive in libstdc++ headers.
 add_library(contactfuse_warnings INTERFACE)
 target_compile_options(contactfuse_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                                                      -Wno-sign-conversion)
+                                                      -Wno-sign-conversion -Wno-restrict)
 
 # kernels/: pure functions over spans, no state, no I/O. src/: stateful components. include/: public API.
 add_library(contactfuse

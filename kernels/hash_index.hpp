@@ -27,9 +27,16 @@ constexpr std::size_t hash_index_capacity_for(std::size_t n) {
   return capacity;
 }
 
-/// Cell where the probe for `code` starts; `mask` = capacity − 1.
+/// Cell where the probe for `code` starts; `mask` = capacity − 1. The finaliser of splitmix64: codes of
+/// neighbouring voxels differ in a few low bits in regular patterns, which a single multiply maps to
+/// regularly spaced cells that linear probing then strings together into long runs.
 constexpr std::size_t hash_index_home(std::uint64_t code, std::size_t mask) {
-  return static_cast<std::size_t>((code * 0x9E3779B97F4A7C15ULL) >> 32) & mask;
+  code ^= code >> 30;
+  code *= 0xbf58476d1ce4e5b9ULL;
+  code ^= code >> 27;
+  code *= 0x94d049bb133111ebULL;
+  code ^= code >> 31;
+  return static_cast<std::size_t>(code) & mask;
 }
 
 inline std::uint32_t hash_index_find(std::span<const std::uint64_t> keys, std::span<const std::uint32_t> slots,

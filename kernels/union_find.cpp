@@ -9,34 +9,35 @@
 
 #include "hash_index.hpp"
 #include "morton.hpp"
+#include "radix_sort.hpp"
 
 namespace contactfuse::kernels {
 namespace {
 
 constexpr std::size_t kGrain = 1024;
+constexpr int kAxisBits = kMortonBitsPerAxis;
+constexpr std::uint64_t kAxisMask = (std::uint64_t{1} << kAxisBits) - 1;
 
-struct Offset {
-  int dx, dy, dz;
-};
+// Row-major key (z, y, x), 21 biased bits each: sorting by it puts every row of constant (y, z) in one
+// contiguous run ordered by x, so neighbours are found by merging runs instead of probing a hash per
+// neighbour — sequential memory instead of one cache miss per lookup.
+constexpr std::uint64_t row_major_key(const VoxelIndex& k) {
+  const auto b = [](std::int32_t v) { return static_cast<std::uint64_t>(std::int64_t{v} + kMortonBias); };
+  return (b(k.z) << (2 * kAxisBits)) | (b(k.y) << kAxisBits) | b(k.x);
+}
+constexpr std::uint64_t row_of(std::uint64_t key) { return key >> kAxisBits; }
+constexpr std::uint64_t x_of(std::uint64_t key) { return key & kAxisMask; }
 
-// The 13 of the 26 neighbours that come "after" a voxel in (z, y, x) order: joining each voxel to
-// these covers every adjacent pair exactly once.
-constexpr std::array<Offset, 13> kForwardNeighbours = [] {
-  std::array<Offset, 13> out{};
-  std::size_t n = 0;
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx)
-        if (dz > 0 || (dz == 0 && (dy > 0 || (dy == 0 && dx > 0)))) out[n++] = {dx, dy, dz};
-  return out;
-}();
+// Rows a voxel's forward neighbours lie in, as (dy, dz): with dx ∈ {−1, 0, 1} in each, plus (+1, 0, 0)
+// in its own row, these are the 13 of the 26 neighbours after it in (z, y, x) order.
+constexpr std::array<std::array<int, 2>, 4> kForwardRows{{{1, 0}, {-1, 1}, {0, 1}, {1, 1}}};
 
 std::uint32_t find_root(std::span<std::uint32_t> parent, std::uint32_t x) {
   for (;;) {
     std::atomic_ref<std::uint32_t> px(parent[x]);
     std::uint32_t p = px.load(std::memory_order_relaxed);
     if (p == x) return x;
-    std::uint32_t gp = std::atomic_ref<std::uint32_t>(parent[p]).load(std::memory_order_relaxed);
+    const std::uint32_t gp = std::atomic_ref<std::uint32_t>(parent[p]).load(std::memory_order_relaxed);
     if (gp != p) px.compare_exchange_weak(p, gp, std::memory_order_relaxed);  // path halving
     x = gp;
   }
@@ -68,37 +69,77 @@ void for_range(std::size_t n, Body&& body) {
 
 void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uint32_t> roots) {
   const std::size_t n = codes.size();
-  std::vector<std::uint64_t> table_keys(hash_index_capacity_for(n), kNoMortonCode);
-  std::vector<std::uint32_t> table_slots(table_keys.size());
-  for_range(n, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      hash_index_insert_concurrent(table_keys, table_slots, codes[i], static_cast<std::uint32_t>(i));
-      roots[i] = static_cast<std::uint32_t>(i);
-    }
-  });
+  if (n == 0) return;
 
+  // 1. Sort by row-major key; keys[p].index is the input index of sorted position p.
+  std::vector<CodeIndex> keys(n), buffer;
   for_range(n, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      const VoxelIndex k = decode_morton(codes[i]);
-      for (const Offset& d : kForwardNeighbours) {
-        const std::int64_t x = std::int64_t{k.x} + d.dx, y = std::int64_t{k.y} + d.dy, z = std::int64_t{k.z} + d.dz;
-        if (!index_in_range(x) || !index_in_range(y) || !index_in_range(z)) continue;
-        const std::uint32_t j = hash_index_find(
-            table_keys, table_slots,
-            encode_morton(static_cast<std::int32_t>(x), static_cast<std::int32_t>(y), static_cast<std::int32_t>(z)));
-        if (j != kNoSlot) unite(roots, static_cast<std::uint32_t>(i), j);
+    for (std::size_t i = begin; i < end; ++i)
+      keys[i] = {row_major_key(decode_morton(codes[i])), static_cast<std::uint32_t>(i)};
+  });
+  radix_sort_by_code(keys, buffer);
+
+  // 2. Runs of equal (y, z): row_begin[r] .. row_begin[r + 1], and a hash from row to run number.
+  std::vector<std::uint32_t> row_begin;
+  for (std::size_t p = 0; p < n; ++p)
+    if (p == 0 || row_of(keys[p].code) != row_of(keys[p - 1].code)) row_begin.push_back(static_cast<std::uint32_t>(p));
+  const std::size_t rows = row_begin.size();
+  row_begin.push_back(static_cast<std::uint32_t>(n));
+  std::vector<std::uint64_t> row_keys(hash_index_capacity_for(rows), kNoMortonCode);  // rows < 2^42 ≠ sentinel
+  std::vector<std::uint32_t> row_slots(row_keys.size());
+  for (std::size_t r = 0; r < rows; ++r)
+    hash_index_insert(row_keys, row_slots, row_of(keys[row_begin[r]].code), static_cast<std::uint32_t>(r));
+
+  // 3. Union over sorted positions: each row with itself (x + 1) and with its four forward rows, by a
+  //    two-pointer merge over x. Rows are independent tasks; unions are lock-free.
+  std::vector<std::uint32_t> parent(n);
+  for_range(n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t p = begin; p < end; ++p) parent[p] = static_cast<std::uint32_t>(p);
+  });
+  const auto join_row = [&](std::size_t r) {
+    const std::uint32_t a0 = row_begin[r], a1 = row_begin[r + 1];
+    for (std::uint32_t p = a0; p + 1 < a1; ++p)
+      if (x_of(keys[p + 1].code) == x_of(keys[p].code) + 1) unite(parent, p, p + 1);
+    const std::uint64_t row = row_of(keys[a0].code);
+    const auto y = static_cast<std::int64_t>(row & kAxisMask), z = static_cast<std::int64_t>(row >> kAxisBits);
+    for (const auto& [dy, dz] : kForwardRows) {
+      const std::int64_t ny = y + dy, nz = z + dz;
+      if (ny < 0 || ny > static_cast<std::int64_t>(kAxisMask) || nz > static_cast<std::int64_t>(kAxisMask)) continue;
+      const std::uint32_t other =
+          hash_index_find(row_keys, row_slots, (static_cast<std::uint64_t>(nz) << kAxisBits) | static_cast<std::uint64_t>(ny));
+      if (other == kNoSlot) continue;
+      std::uint32_t q = row_begin[other];
+      const std::uint32_t q1 = row_begin[other + 1];
+      for (std::uint32_t p = a0; p < a1 && q < q1; ++p) {
+        const std::uint64_t x = x_of(keys[p].code);
+        while (q < q1 && x_of(keys[q].code) + 1 < x) ++q;  // skip the other row's x < x − 1
+        for (std::uint32_t s = q; s < q1 && x_of(keys[s].code) <= x + 1; ++s) unite(parent, p, s);
+      }
+    }
+  };
+  if (rows < kUnionFindSerialCutoff / 8) {
+    for (std::size_t r = 0; r < rows; ++r) join_row(r);
+  } else {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, 64), [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t r = range.begin(); r < range.end(); ++r) join_row(r);
+    });
+  }
+
+  // 4. Label each input by the smallest input index of its component (the answer is unique, so it
+  //    does not depend on which root the unions happened to pick).
+  std::vector<std::uint32_t> smallest(n, kNoSlot);
+  for_range(n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t p = begin; p < end; ++p) {
+      std::atomic_ref<std::uint32_t> s(smallest[find_root(parent, static_cast<std::uint32_t>(p))]);
+      std::uint32_t seen = s.load(std::memory_order_relaxed);
+      while (keys[p].index < seen && !s.compare_exchange_weak(seen, keys[p].index, std::memory_order_relaxed)) {
       }
     }
   });
-
   for_range(n, [&](std::size_t begin, std::size_t end) {
-    // Every union has finished: this only shortens paths, concurrent readers see a parent or the root.
-    for (std::size_t i = begin; i < end; ++i) {
-      const std::uint32_t root = find_root(roots, static_cast<std::uint32_t>(i));
-      std::atomic_ref<std::uint32_t>(roots[i]).store(root, std::memory_order_relaxed);
-    }
+    for (std::size_t p = begin; p < end; ++p)
+      roots[keys[p].index] = smallest[find_root(parent, static_cast<std::uint32_t>(p))];
   });
 }
 
 }  // namespace contactfuse::kernels
-

@@ -3,11 +3,12 @@
 //   label_26_connected(codes, roots)   roots[i] = smallest index j whose voxel is 26-connected to i's
 //
 // The seed clusters with PCL's Euclidean extraction, a k-d tree radius search per point (§4.6.2, and
-// its remark that this slows down in cluttered spaces). Voxels make the neighbourhood discrete: a hash
-// of the codes answers "is the neighbour occupied" in O(1), and a lock-free union-find (link the larger
-// root under the smaller one by compare-and-swap, path halving on find) merges them in parallel. Since
-// roots only ever move to smaller indices, every component ends at its minimum index whatever the
-// schedule: the labels are identical for any thread count.
+// its remark that this slows down in cluttered spaces). On a voxel grid the neighbourhood is discrete:
+// sort the voxels row-major (z, y, x), so each row of constant (y, z) is a contiguous run, and find
+// neighbours by merging a row with the four rows after it — sequential memory, no lookup per neighbour.
+// A lock-free union-find (link the larger root under the smaller by compare-and-swap, path halving)
+// merges rows in parallel. The label of a voxel is the smallest input index in its component: unique,
+// so identical for any thread count and schedule.
 // Pure function over spans; runs in the caller's arena.
 #pragma once
 

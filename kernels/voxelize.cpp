@@ -57,12 +57,15 @@ std::size_t voxelize_cloud(const CloudSpans& points, double voxel_size_m, Voxeli
   // Stage 3: runs of equal codes. Finding the run starts is one sequential pass over the keys;
   // reducing each run gathers its points in index order.
   auto& run_begin = scratch.run_begin;
-  run_begin.clear();
+  run_begin.resize(n + 1);
+  std::size_t runs = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (i == 0 || keys[i].code != keys[i - 1].code) run_begin.push_back(static_cast<std::uint32_t>(i));
+    run_begin[runs] = static_cast<std::uint32_t>(i);
+    runs += (i + 1 == n || keys[i + 1].code != keys[i].code) ? 1 : 0;  // branch-free run ends
   }
-  const std::size_t runs = run_begin.size();
-  run_begin.push_back(static_cast<std::uint32_t>(n));
+  // run_begin[r] now holds the last index of run r; turn that into [begin, end) bounds.
+  for (std::size_t r = runs; r-- > 0;) run_begin[r + 1] = run_begin[r] + 1;
+  run_begin[0] = 0;
 
   out.codes.resize(runs);
   out.likelihood.resize(runs);

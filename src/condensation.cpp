@@ -1,9 +1,8 @@
 // Contact condensation (seed §4.6.2) over the live candidates of a HypothesisSpace.
 //
-// Stages: fuse every slot (Eq. 4.14) and keep the candidates with H ≥ τ, in parallel; order them by
-// Morton code; group them (one group per voxel, one for all, or one per 26-connected component by
-// union-find); reduce each group to a contact in code order, so every sum is the same for any thread
-// count; sort by descending mass.
+// Stages: fuse every slot (Eq. 4.14) and keep the candidates with H ≥ τ, in parallel; group them (one
+// group per voxel, one for all, or one per 26-connected component by union-find); reduce each group to
+// a contact in slot order, so every sum is the same for any thread count; sort by descending mass.
 #include "contactfuse/condensation.hpp"
 
 #include <algorithm>
@@ -11,7 +10,6 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 #include "contactfuse/hypothesis_space.hpp"
 #include "fusion.hpp"
@@ -24,16 +22,19 @@ namespace {
 constexpr std::size_t kSerialCutoff = 4096;
 constexpr std::size_t kGrain = 2048;
 
-struct Candidate {
-  std::uint64_t code;
-  std::uint32_t slot;
-  double likelihood;
-  std::uint64_t sources;
+/// Candidates with H ≥ τ, in slot order. Slot order depends only on the input sequence (slots are
+/// assigned serially, compaction is stable), so reducing in this order is thread-independent, and it
+/// reads the source columns front to back.
+struct Candidates {
+  std::vector<std::uint64_t> codes;
+  std::vector<std::uint32_t> slots;
+  std::vector<double> likelihood;
+  std::vector<std::uint64_t> sources;
+  std::size_t size() const { return codes.size(); }
 };
 
-/// Candidates with H ≥ τ, ascending by code. Codes are distinct, so the order is total.
-std::vector<Candidate> gather_candidates(const HypothesisSpace& space, std::span<const SourceColumnView> columns,
-                                         double threshold) {
+Candidates gather_candidates(const HypothesisSpace& space, std::span<const SourceColumnView> columns,
+                             double threshold) {
   const auto codes = space.slot_codes();
   const std::size_t n = codes.size();
   std::vector<double> fused(n);
@@ -52,21 +53,19 @@ std::vector<Candidate> gather_candidates(const HypothesisSpace& space, std::span
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
                       [&](const tbb::blocked_range<std::size_t>& r) { fuse_range(r.begin(), r.end()); });
   }
-  std::vector<Candidate> out;
-  for (std::size_t i = 0; i < n; ++i)
-    if (fused[i] >= 0.0 && fused[i] >= threshold)
-      out.push_back({codes[i], static_cast<std::uint32_t>(i), fused[i], sources[i]});
-  const auto by_code = [](const Candidate& a, const Candidate& b) { return a.code < b.code; };
-  if (out.size() < kSerialCutoff) {
-    std::sort(out.begin(), out.end(), by_code);
-  } else {
-    tbb::parallel_sort(out.begin(), out.end(), by_code);
+  Candidates out;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(fused[i] >= threshold)) continue;  // τ > 0 also drops the −1 marks
+    out.codes.push_back(codes[i]);
+    out.slots.push_back(static_cast<std::uint32_t>(i));
+    out.likelihood.push_back(fused[i]);
+    out.sources.push_back(sources[i]);
   }
   return out;
 }
 
-/// group[i] for each candidate; groups numbered 0, 1, … in order of their first (smallest-code) voxel.
-std::vector<std::uint32_t> group_candidates(const std::vector<Candidate>& candidates, CondensationMethod method,
+/// group[i] for each candidate; groups numbered 0, 1, … in order of their first candidate.
+std::vector<std::uint32_t> group_candidates(const Candidates& candidates, CondensationMethod method,
                                             std::size_t& group_count) {
   const std::size_t n = candidates.size();
   std::vector<std::uint32_t> group(n, 0);
@@ -79,10 +78,8 @@ std::vector<std::uint32_t> group_candidates(const std::vector<Candidate>& candid
       group_count = n;
       break;
     case CondensationMethod::kCluster: {
-      std::vector<std::uint64_t> codes(n);
-      for (std::size_t i = 0; i < n; ++i) codes[i] = candidates[i].code;
       std::vector<std::uint32_t> roots(n);
-      kernels::label_26_connected(codes, roots);
+      kernels::label_26_connected(candidates.codes, roots);
       // roots[i] is the smallest index of i's component, so a component is met first at its root.
       group_count = 0;
       for (std::size_t i = 0; i < n; ++i)
@@ -104,7 +101,7 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
   validate(config);
   std::vector<SourceColumnView> columns;
   for (std::size_t s = 0; s < space.source_count(); ++s) columns.push_back(space.source_column(static_cast<int>(s)));
-  const std::vector<Candidate> candidates = gather_candidates(space, columns, config.effective_threshold());
+  const Candidates candidates = gather_candidates(space, columns, config.effective_threshold());
   std::size_t group_count = 0;
   const std::vector<std::uint32_t> group = group_candidates(candidates, config.method, group_count);
 
@@ -114,27 +111,29 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
     return Eigen::Vector3d(voxel_centre(k.x, v), voxel_centre(k.y, v), voxel_centre(k.z, v));
   };
 
-  // Reductions in code order. Σ H·c / Σ H, then a second pass for the spread about that position.
+  // Reductions in candidate order. Σ H·c / Σ H, then a second pass for the spread about that position.
   std::vector<Contact> contacts(group_count);
-  std::vector<std::uint64_t> source_mask(group_count, 0);
+  std::vector<std::uint64_t> source_mask(group_count, 0), first_code(group_count, kernels::kNoMortonCode);
   std::vector<Eigen::Vector3d> force_sum(group_count, Eigen::Vector3d::Zero());
   std::vector<double> force_weight(group_count, 0.0);
   std::vector<int> force_count(group_count, 0);
   std::vector<Eigen::Vector3d> force_plain(group_count, Eigen::Vector3d::Zero());
   for (std::size_t i = 0; i < candidates.size(); ++i) {
-    const Candidate& c = candidates[i];
-    Contact& k = contacts[group[i]];
-    k.position_m += c.likelihood * centre(c.code);
-    k.mass += c.likelihood;
-    k.likelihood = std::max(k.likelihood, c.likelihood);
+    const std::uint32_t g = group[i];
+    const double h = candidates.likelihood[i];
+    Contact& k = contacts[g];
+    k.position_m += h * centre(candidates.codes[i]);
+    k.mass += h;
+    k.likelihood = std::max(k.likelihood, h);
     ++k.voxels;
-    source_mask[group[i]] |= c.sources;
+    source_mask[g] |= candidates.sources[i];
+    first_code[g] = std::min(first_code[g], candidates.codes[i]);
     Eigen::Vector3d f;
-    if (kernels::voxel_force(columns, c.slot, f)) {
-      force_sum[group[i]] += c.likelihood * f;
-      force_weight[group[i]] += c.likelihood;
-      force_plain[group[i]] += f;
-      ++force_count[group[i]];
+    if (kernels::voxel_force(columns, candidates.slots[i], f)) {
+      force_sum[g] += h * f;
+      force_weight[g] += h;
+      force_plain[g] += f;
+      ++force_count[g];
     }
   }
   // τ > 0, so every group has mass > 0.
@@ -142,7 +141,7 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
   std::vector<double> spread(group_count, 0.0);
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const Contact& k = contacts[group[i]];
-    spread[group[i]] += candidates[i].likelihood * (centre(candidates[i].code) - k.position_m).squaredNorm();
+    spread[group[i]] += candidates.likelihood[i] * (centre(candidates.codes[i]) - k.position_m).squaredNorm();
   }
   const auto& names = space.source_names();
   for (std::size_t g = 0; g < group_count; ++g) {
@@ -157,9 +156,16 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
                                         : Eigen::Vector3d(force_plain[g] / force_count[g]);
     }
   }
-  // Groups are in code order already; a stable sort keeps that order among equal masses.
-  std::stable_sort(contacts.begin(), contacts.end(), [](const Contact& a, const Contact& b) { return a.mass > b.mass; });
-  return contacts;
+  // Descending mass; equal masses by their smallest Morton code, which makes the order total.
+  std::vector<std::uint32_t> order(group_count);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return contacts[a].mass != contacts[b].mass ? contacts[a].mass > contacts[b].mass : first_code[a] < first_code[b];
+  });
+  std::vector<Contact> sorted;
+  sorted.reserve(group_count);
+  for (const std::uint32_t g : order) sorted.push_back(std::move(contacts[g]));
+  return sorted;
 }
 
 }  // namespace contactfuse

@@ -8,7 +8,6 @@
 // Thread-safety: constants and pure functions only.
 #pragma once
 
-#include <cmath>
 #include <cstdint>
 
 namespace contactfuse {
@@ -27,10 +26,12 @@ struct VoxelIndex {
 /// floor(p / v) when it lies in the valid range; false (and `out` untouched) for NaN, ±Inf or a
 /// coordinate outside the range.
 inline bool voxel_index_of(double p_m, double voxel_size_m, std::int32_t& out) {
-  const double k = std::floor(p_m / voxel_size_m);
-  // Written so that NaN fails both comparisons.
-  if (!(k >= static_cast<double>(kVoxelIndexMin) && k <= static_cast<double>(kVoxelIndexMax))) return false;
-  out = static_cast<std::int32_t>(k);
+  const double q = p_m / voxel_size_m;
+  // Written so that NaN fails both comparisons; the range check comes first so that the cast below
+  // is defined. floor by truncation: std::floor is a libm call on baseline x86-64 (no SSE4.1 round).
+  if (!(q >= static_cast<double>(kVoxelIndexMin) && q < static_cast<double>(kVoxelIndexMax) + 1.0)) return false;
+  const auto truncated = static_cast<std::int32_t>(q);
+  out = truncated - (static_cast<double>(truncated) > q ? 1 : 0);
   return true;
 }
 

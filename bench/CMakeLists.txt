@@ -1,0 +1,18 @@
+# Benchmarks: contactfuse's kernels and components against the seed's OctoMap-and-list design and PCL's
+# Euclidean clustering, on the same inputs in one binary.
+find_package(benchmark REQUIRED)
+find_package(octomap REQUIRED)
+# Debian's PCL config pulls VTK, whose config needs MPI's C target: find MPI first.
+find_package(MPI REQUIRED COMPONENTS C)
+find_package(PCL 1.13 REQUIRED COMPONENTS common search kdtree segmentation)
+
+# The baselines: the only place OctoMap and PCL headers are included.
+add_library(contactfuse_baselines STATIC seed_octree_baseline.cpp pcl_cluster_baseline.cpp)
+target_include_directories(contactfuse_baselines PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
+target_link_libraries(contactfuse_baselines PRIVATE ${OCTOMAP_LIBRARIES} pcl_common pcl_search pcl_kdtree
+                                                    pcl_segmentation Eigen3::Eigen)
+
+add_executable(contactfuse_bench bench_fusion.cpp bench_condensation.cpp)
+target_include_directories(contactfuse_bench PRIVATE ${PROJECT_SOURCE_DIR}/kernels)
+target_link_libraries(contactfuse_bench PRIVATE contactfuse contactfuse_baselines TBB::tbb benchmark::benchmark_main
+                                                contactfuse_warnings)
