@@ -45,10 +45,10 @@ target_include_directories(contactfuse_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/s
 target_link_libraries(contactfuse_cli PRIVATE contactfuse contactfuse_warnings)
 target_compile_definitions(contactfuse_cli PRIVATE CONTACTFUSE_VERSION="${PROJECT_VERSION}")
 
+if(CONTACTFUSE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 if(CONTACTFUSE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-endif()
-if(CONTACTFUSE_BUILD_BENCH)
-  add_subdirectory(bench)
 endif()

@@ -37,10 +37,11 @@ void BM_Condense_Contactfuse(benchmark::State& state) {
   HypothesisSpace space(kVoxelM);
   arena.execute([&] { space.add_cloud(voxels); });
   const CondensationConfig config{CondensationMethod::kCluster, 0.1};
-  const std::size_t contacts = arena.execute([&] { return condense(space, config).size(); });
+  CondensationWorkspace workspace;  // as the integrator keeps one between frames
+  const std::size_t contacts = arena.execute([&] { return condense(space, config, workspace).size(); });
   if (n <= 100'000 && contacts != pcl_cluster_count(voxels)) state.SkipWithError("cluster count differs from PCL");
   for (auto _ : state) {
-    auto out = arena.execute([&] { return condense(space, config); });
+    auto out = arena.execute([&] { return condense(space, config, workspace); });
     benchmark::DoNotOptimize(out.data());
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
@@ -56,9 +57,10 @@ void BM_UnionFind_Contactfuse(benchmark::State& state) {
                                       static_cast<std::int32_t>(std::floor(voxels.y_m[i] / kVoxelM)),
                                       static_cast<std::int32_t>(std::floor(voxels.z_m[i] / kVoxelM)));
   std::vector<std::uint32_t> roots(n);
+  kernels::UnionFindScratch scratch;
   tbb::task_arena arena(static_cast<int>(state.range(1)));
   for (auto _ : state) {
-    arena.execute([&] { kernels::label_26_connected(codes, roots); });
+    arena.execute([&] { kernels::label_26_connected(codes, roots, scratch); });
     benchmark::DoNotOptimize(roots.data());
   }
   std::size_t components = 0;

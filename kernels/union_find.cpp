@@ -67,32 +67,38 @@ void for_range(std::size_t n, Body&& body) {
 
 }  // namespace
 
-void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uint32_t> roots) {
+void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uint32_t> roots,
+                        UnionFindScratch& scratch) {
   const std::size_t n = codes.size();
   if (n == 0) return;
 
   // 1. Sort by row-major key; keys[p].index is the input index of sorted position p.
-  std::vector<CodeIndex> keys(n), buffer;
+  auto& keys = scratch.keys;
+  keys.resize(n);
   for_range(n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i)
       keys[i] = {row_major_key(decode_morton(codes[i])), static_cast<std::uint32_t>(i)};
   });
-  radix_sort_by_code(keys, buffer);
+  radix_sort_by_code(keys, scratch.sort_buffer);
 
   // 2. Runs of equal (y, z): row_begin[r] .. row_begin[r + 1], and a hash from row to run number.
-  std::vector<std::uint32_t> row_begin;
+  auto& row_begin = scratch.row_begin;
+  row_begin.clear();
   for (std::size_t p = 0; p < n; ++p)
     if (p == 0 || row_of(keys[p].code) != row_of(keys[p - 1].code)) row_begin.push_back(static_cast<std::uint32_t>(p));
   const std::size_t rows = row_begin.size();
   row_begin.push_back(static_cast<std::uint32_t>(n));
-  std::vector<std::uint64_t> row_keys(hash_index_capacity_for(rows), kNoMortonCode);  // rows < 2^42 ≠ sentinel
-  std::vector<std::uint32_t> row_slots(row_keys.size());
+  auto& row_keys = scratch.row_keys;
+  auto& row_slots = scratch.row_slots;
+  row_keys.assign(hash_index_capacity_for(rows), kNoMortonCode);  // row keys < 2^42, never the sentinel
+  row_slots.resize(row_keys.size());
   for (std::size_t r = 0; r < rows; ++r)
     hash_index_insert(row_keys, row_slots, row_of(keys[row_begin[r]].code), static_cast<std::uint32_t>(r));
 
   // 3. Union over sorted positions: each row with itself (x + 1) and with its four forward rows, by a
   //    two-pointer merge over x. Rows are independent tasks; unions are lock-free.
-  std::vector<std::uint32_t> parent(n);
+  auto& parent = scratch.parent;
+  parent.resize(n);
   for_range(n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t p = begin; p < end; ++p) parent[p] = static_cast<std::uint32_t>(p);
   });
@@ -127,7 +133,8 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
 
   // 4. Label each input by the smallest input index of its component (the answer is unique, so it
   //    does not depend on which root the unions happened to pick).
-  std::vector<std::uint32_t> smallest(n, kNoSlot);
+  auto& smallest = scratch.smallest;
+  smallest.assign(n, kNoSlot);
   for_range(n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t p = begin; p < end; ++p) {
       std::atomic_ref<std::uint32_t> s(smallest[find_root(parent, static_cast<std::uint32_t>(p))]);

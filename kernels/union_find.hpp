@@ -15,13 +15,28 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <vector>
+
+#include "voxelize.hpp"
 
 namespace contactfuse::kernels {
 
 /// Below this many voxels the stages run serially.
 inline constexpr std::size_t kUnionFindSerialCutoff = 8192;
 
+/// Buffers reused between calls (a frame-rate caller allocates them once).
+struct UnionFindScratch {
+  std::vector<CodeIndex> keys, sort_buffer;
+  std::vector<std::uint32_t> row_begin, row_slots, parent, smallest;
+  std::vector<std::uint64_t> row_keys;
+};
+
 /// Precondition: codes are distinct Morton codes (any order), codes.size() == roots.size() < 2^32 − 1.
-void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uint32_t> roots);
+void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uint32_t> roots,
+                        UnionFindScratch& scratch);
+inline void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uint32_t> roots) {
+  UnionFindScratch scratch;
+  label_26_connected(codes, roots, scratch);
+}
 
 }  // namespace contactfuse::kernels

@@ -14,6 +14,24 @@ namespace {
 
 constexpr std::size_t kGrain = 2048;
 
+/// voxel_index_of(p, v, out) bit for bit, with a multiply instead of a divide on the common path.
+/// p·(1/v) can differ from the rounded quotient fl(p / v) by an ulp or two, which only changes the
+/// floor when the quotient lies next to an integer; there the exact division decides.
+inline bool fast_voxel_index(double p, double v, double inv_v, std::int32_t& out) {
+  const double q = p * inv_v;
+  if (!(q > static_cast<double>(kVoxelIndexMin) + 1.0 && q < static_cast<double>(kVoxelIndexMax))) {
+    return voxel_index_of(p, v, out);  // NaN, ±Inf, outside or at the edge of the range
+  }
+  const auto t = static_cast<std::int32_t>(q);  // truncation toward zero
+  const double frac = q - static_cast<double>(t);  // in (−1, 1), same sign as q
+  constexpr double kNearInteger = 1e-6;
+  if (frac < kNearInteger - 1.0 || (frac > -kNearInteger && frac < kNearInteger) || frac > 1.0 - kNearInteger) {
+    return voxel_index_of(p, v, out);
+  }
+  out = t - (frac < 0.0 ? 1 : 0);
+  return true;
+}
+
 template <class Body>
 void for_range(std::size_t n, Body&& body) {
   if (n < kVoxelizeSerialCutoff) {
@@ -35,11 +53,13 @@ std::size_t voxelize_cloud(const CloudSpans& points, double voxel_size_m, Voxeli
 
   // Stage 1 (rule 1): k = floor(p / v) per axis. The smallest bad index wins, whatever the schedule.
   std::atomic<std::size_t> first_bad{kAllInRange};
+  const double inv_v = 1.0 / voxel_size_m;
   for_range(n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       std::int32_t kx, ky, kz;
-      if (!voxel_index_of(points.x[i], voxel_size_m, kx) || !voxel_index_of(points.y[i], voxel_size_m, ky) ||
-          !voxel_index_of(points.z[i], voxel_size_m, kz)) {
+      if (!fast_voxel_index(points.x[i], voxel_size_m, inv_v, kx) ||
+          !fast_voxel_index(points.y[i], voxel_size_m, inv_v, ky) ||
+          !fast_voxel_index(points.z[i], voxel_size_m, inv_v, kz)) {
         std::size_t seen = first_bad.load(std::memory_order_relaxed);
         while (i < seen && !first_bad.compare_exchange_weak(seen, i, std::memory_order_relaxed)) {
         }

@@ -31,14 +31,34 @@ struct Candidates {
   std::vector<double> likelihood;
   std::vector<std::uint64_t> sources;
   std::size_t size() const { return codes.size(); }
+  void clear() { codes.clear(), slots.clear(), likelihood.clear(), sources.clear(); }
 };
 
-Candidates gather_candidates(const HypothesisSpace& space, std::span<const SourceColumnView> columns,
-                             double threshold) {
+}  // namespace
+
+struct CondensationWorkspace::Buffers {
+  std::vector<double> fused;
+  std::vector<std::uint64_t> sources;
+  Candidates candidates;
+  std::vector<std::uint32_t> group, roots;
+  kernels::UnionFindScratch union_find;
+};
+
+CondensationWorkspace::CondensationWorkspace() : buffers_(std::make_unique<Buffers>()) {}
+CondensationWorkspace::~CondensationWorkspace() = default;
+CondensationWorkspace::CondensationWorkspace(CondensationWorkspace&&) noexcept = default;
+CondensationWorkspace& CondensationWorkspace::operator=(CondensationWorkspace&&) noexcept = default;
+
+namespace {
+
+void gather_candidates(const HypothesisSpace& space, std::span<const SourceColumnView> columns, double threshold,
+                       CondensationWorkspace::Buffers& b) {
   const auto codes = space.slot_codes();
   const std::size_t n = codes.size();
-  std::vector<double> fused(n);
-  std::vector<std::uint64_t> sources(n);
+  auto& fused = b.fused;
+  auto& sources = b.sources;
+  fused.resize(n);
+  sources.resize(n);
   const auto fuse_range = [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       const kernels::FusedVoxel v = kernels::fuse_voxel(columns, i);
@@ -53,7 +73,8 @@ Candidates gather_candidates(const HypothesisSpace& space, std::span<const Sourc
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
                       [&](const tbb::blocked_range<std::size_t>& r) { fuse_range(r.begin(), r.end()); });
   }
-  Candidates out;
+  Candidates& out = b.candidates;
+  out.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (!(fused[i] >= threshold)) continue;  // τ > 0 also drops the −1 marks
     out.codes.push_back(codes[i]);
@@ -61,14 +82,15 @@ Candidates gather_candidates(const HypothesisSpace& space, std::span<const Sourc
     out.likelihood.push_back(fused[i]);
     out.sources.push_back(sources[i]);
   }
-  return out;
 }
 
 /// group[i] for each candidate; groups numbered 0, 1, … in order of their first candidate.
-std::vector<std::uint32_t> group_candidates(const Candidates& candidates, CondensationMethod method,
-                                            std::size_t& group_count) {
+std::size_t group_candidates(CondensationMethod method, CondensationWorkspace::Buffers& b) {
+  const Candidates& candidates = b.candidates;
   const std::size_t n = candidates.size();
-  std::vector<std::uint32_t> group(n, 0);
+  std::vector<std::uint32_t>& group = b.group;
+  group.assign(n, 0);
+  std::size_t group_count = 0;
   switch (method) {
     case CondensationMethod::kCentroid:
       group_count = n == 0 ? 0 : 1;
@@ -78,16 +100,16 @@ std::vector<std::uint32_t> group_candidates(const Candidates& candidates, Conden
       group_count = n;
       break;
     case CondensationMethod::kCluster: {
-      std::vector<std::uint32_t> roots(n);
-      kernels::label_26_connected(candidates.codes, roots);
+      std::vector<std::uint32_t>& roots = b.roots;
+      roots.resize(n);
+      kernels::label_26_connected(candidates.codes, roots, b.union_find);
       // roots[i] is the smallest index of i's component, so a component is met first at its root.
-      group_count = 0;
       for (std::size_t i = 0; i < n; ++i)
         group[i] = roots[i] == i ? static_cast<std::uint32_t>(group_count++) : group[roots[i]];
       break;
     }
   }
-  return group;
+  return group_count;
 }
 
 }  // namespace
@@ -98,12 +120,20 @@ void validate(const CondensationConfig& config) {
 }
 
 std::vector<Contact> condense(const HypothesisSpace& space, const CondensationConfig& config) {
+  CondensationWorkspace workspace;
+  return condense(space, config, workspace);
+}
+
+std::vector<Contact> condense(const HypothesisSpace& space, const CondensationConfig& config,
+                              CondensationWorkspace& workspace) {
   validate(config);
   std::vector<SourceColumnView> columns;
   for (std::size_t s = 0; s < space.source_count(); ++s) columns.push_back(space.source_column(static_cast<int>(s)));
-  const Candidates candidates = gather_candidates(space, columns, config.effective_threshold());
-  std::size_t group_count = 0;
-  const std::vector<std::uint32_t> group = group_candidates(candidates, config.method, group_count);
+  CondensationWorkspace::Buffers& b = workspace.buffers();
+  gather_candidates(space, columns, config.effective_threshold(), b);
+  const std::size_t group_count = group_candidates(config.method, b);
+  const Candidates& candidates = b.candidates;
+  const std::vector<std::uint32_t>& group = b.group;
 
   const double v = space.voxel_size_m();
   const auto centre = [v](std::uint64_t code) {
@@ -159,8 +189,8 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
   // Descending mass; equal masses by their smallest Morton code, which makes the order total.
   std::vector<std::uint32_t> order(group_count);
   std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return contacts[a].mass != contacts[b].mass ? contacts[a].mass > contacts[b].mass : first_code[a] < first_code[b];
+  std::sort(order.begin(), order.end(), [&](std::uint32_t l, std::uint32_t r) {
+    return contacts[l].mass != contacts[r].mass ? contacts[l].mass > contacts[r].mass : first_code[l] < first_code[r];
   });
   std::vector<Contact> sorted;
   sorted.reserve(group_count);

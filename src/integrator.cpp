@@ -26,6 +26,7 @@ struct Integrator::Impl {
   IntegratorConfig config;
   tbb::task_arena arena;
   HypothesisSpace space;
+  CondensationWorkspace workspace;
   double now_s = -std::numeric_limits<double>::infinity();
   std::uint64_t active = 0;     // bit s: source s is active
   std::uint64_t delivered = 0;  // bit s: source s sent a cloud since the last frame
@@ -49,7 +50,7 @@ struct Integrator::Impl {
     out.t_s = now_s;
     arena.execute([&] {
       space.expire(now_s, config.timeout_s);  // rule 4, at the newest time read
-      out.contacts = condense(space, config.condensation);
+      out.contacts = condense(space, config.condensation, workspace);
     });
     return out;
   }

@@ -21,3 +21,12 @@ gtest_discover_tests(contactfuse_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME cli.fuse_sample
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:contactfuse_cli> -DDATA=${PROJECT_SOURCE_DIR}/data
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_checks.cmake)
+
+# Cross-checks of the benchmark baselines (they live in bench/, with OctoMap and PCL).
+if(CONTACTFUSE_BUILD_BENCH)
+  add_executable(contactfuse_baseline_tests test_baselines.cpp)
+  target_include_directories(contactfuse_baseline_tests PRIVATE ${PROJECT_SOURCE_DIR}/kernels ${PROJECT_SOURCE_DIR}/bench)
+  target_link_libraries(contactfuse_baseline_tests PRIVATE contactfuse contactfuse_baselines TBB::tbb GTest::gtest_main
+                                                           contactfuse_warnings)
+  gtest_discover_tests(contactfuse_baseline_tests DISCOVERY_TIMEOUT 60)
+endif()

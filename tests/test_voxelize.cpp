@@ -82,6 +82,35 @@ TEST(Voxelize, SameOutputBitForBitWithOneAndTwoThreads) {
   EXPECT_EQ(a.fz, b.fz);
 }
 
+TEST(Voxelize, CodesEqualTheVoxelRuleOnBoundariesAndRandomPoints) {
+  // The kernel multiplies by 1/v; the contract is floor(p / v). Points on and next to voxel faces,
+  // at several voxel sizes, must land exactly where voxel_index_of puts them.
+  std::mt19937_64 rng(11);
+  for (const double v : {0.005, 0.001, 0.01, 0.1, 0.003, 1.0 / 3.0}) {
+    HypothesisCloud c;
+    std::uniform_int_distribution<int> k(-200000, 200000);
+    std::uniform_real_distribution<double> u(-1000.0, 1000.0);
+    for (int i = 0; i < 20000; ++i) {
+      const double face = k(rng) * v;
+      const double x = i % 4 == 0 ? face : i % 4 == 1 ? std::nextafter(face, -1e9) : i % 4 == 2 ? std::nextafter(face, 1e9) : u(rng);
+      c.push_back(x, -x, x * 0.5, 0.1);
+    }
+    VoxelizedCloud out;
+    VoxelizeScratch scratch;
+    ASSERT_EQ(voxelize_cloud(spans(c), v, out, scratch), kAllInRange);
+    std::vector<std::uint64_t> want;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      VoxelIndex idx;
+      ASSERT_TRUE(voxel_index_of(c.x_m[i], v, idx.x) && voxel_index_of(c.y_m[i], v, idx.y) &&
+                  voxel_index_of(c.z_m[i], v, idx.z));
+      want.push_back(encode_morton(idx));
+    }
+    std::sort(want.begin(), want.end());
+    want.erase(std::unique(want.begin(), want.end()), want.end());
+    EXPECT_EQ(out.codes, want) << "voxel " << v;
+  }
+}
+
 TEST(RadixSort, MatchesStableSortOnRandomCodesWithDuplicates) {
   std::mt19937_64 rng(4);
   for (const int bits : {3, 20, 63}) {

@@ -2,11 +2,14 @@
 //
 //   CondensationMethod  cluster (threshold, union-find clusters, centroid per cluster), centroid, threshold
 //   CondensationConfig  method and threshold τ, with the seed's defaults
-//   condense(space, config)   one Frame's contacts from the space's live candidates
+//   condense(space, config[, workspace])   one Frame's contacts from the space's live candidates
+//   CondensationWorkspace                   buffers to reuse between calls at frame rate
 //
-// Thread-safety: condense() only reads the space; run it while nothing writes to that space.
+// Thread-safety: condense() only reads the space; run it while nothing writes to that space. A
+// workspace serves one call at a time.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,9 +40,27 @@ struct CondensationConfig {
 /// Throws InputError when the threshold is set and outside (0, 1].
 void validate(const CondensationConfig& config);
 
+/// Buffers for condense(), kept between calls so that a stream of frames does not allocate and
+/// page-fault its scratch memory anew each time.
+class CondensationWorkspace {
+ public:
+  CondensationWorkspace();
+  ~CondensationWorkspace();
+  CondensationWorkspace(CondensationWorkspace&&) noexcept;
+  CondensationWorkspace& operator=(CondensationWorkspace&&) noexcept;
+  struct Buffers;
+  Buffers& buffers() { return *buffers_; }
+
+ private:
+  std::unique_ptr<Buffers> buffers_;
+};
+
 /// Condenses the space's contact candidates at its current time into contacts sorted by descending
 /// mass (ties: by the smallest voxel Morton code, so the order is total and thread-independent).
 /// Parallel stages run in the caller's TBB arena.
+std::vector<Contact> condense(const HypothesisSpace& space, const CondensationConfig& config,
+                              CondensationWorkspace& workspace);
+/// The same with a temporary workspace.
 std::vector<Contact> condense(const HypothesisSpace& space, const CondensationConfig& config);
 
 
