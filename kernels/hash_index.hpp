@@ -6,9 +6,8 @@
 //   hash_index_insert(keys, slots, code, slot)     serial insert (code must be absent)
 //   hash_index_insert_concurrent(keys, slots, code, slot)  lock-free insert of distinct codes
 //
-// `keys` holds kNoMortonCode in empty cells. Linear probing from a Fibonacci hash of the code: Morton
-// codes of nearby voxels differ in their low bits, and the multiplicative hash spreads those over the
-// whole table. The table never deletes: the owner rebuilds it when it compacts its slots.
+// `keys` holds kNoMortonCode in empty cells. Linear probing from a mixed (splitmix64) hash of the
+// code. The table never deletes: the owner rebuilds it when it compacts its slots.
 #pragma once
 
 #include <atomic>

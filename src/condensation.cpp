@@ -13,6 +13,7 @@
 
 #include "contactfuse/hypothesis_space.hpp"
 #include "fusion.hpp"
+#include "text_format.hpp"
 #include "morton.hpp"
 #include "union_find.hpp"
 
@@ -116,7 +117,7 @@ std::size_t group_candidates(CondensationMethod method, CondensationWorkspace::B
 
 void validate(const CondensationConfig& config) {
   if (config.threshold && !(*config.threshold > 0.0 && *config.threshold <= 1.0))
-    throw InputError("threshold must lie in (0, 1], got " + std::to_string(*config.threshold));
+    throw InputError("threshold must lie in (0, 1], got " + format_number(*config.threshold));
 }
 
 std::vector<Contact> condense(const HypothesisSpace& space, const CondensationConfig& config) {

@@ -1,8 +1,6 @@
 #include "frame_writer.hpp"
 
-#include <cstdio>
-
-#include "number_format.hpp"
+#include "text_format.hpp"
 
 namespace contactfuse {
 namespace {
@@ -18,24 +16,6 @@ void append_vector(std::string& out, const Eigen::Vector3d& v) {
 }
 
 }  // namespace
-
-void append_json_string(std::string& out, const std::string& text) {
-  out += '"';
-  for (const char ch : text) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (c < 0x20) {
-      char escape[8];
-      std::snprintf(escape, sizeof escape, "\\u%04x", c);
-      out += escape;
-    } else {
-      out += ch;
-    }
-  }
-  out += '"';
-}
 
 void append_frame_json(std::string& out, const Frame& frame) {
   out += "{\"t\":";

@@ -15,7 +15,4 @@ namespace contactfuse {
 /// Appends the frame as one JSON line, newline included.
 void append_frame_json(std::string& out, const Frame& frame);
 
-/// Appends `text` as a JSON string literal, quotes included.
-void append_json_string(std::string& out, const std::string& text);
-
 }  // namespace contactfuse

@@ -5,15 +5,31 @@
 
 #include <nlohmann/json.hpp>
 
+#include "text_format.hpp"
+
 namespace contactfuse {
 namespace {
 
 using nlohmann::json;
 
+// A record is an object of arrays of [x, y, z] arrays: nothing deeper is valid. Refusing deeper
+// nesting while parsing also keeps nlohmann's recursive destructor and dump() off a deep stack.
+constexpr int kMaxDepth = 3;
+
+/// A short description of a value for a message: scalars as they are, containers by size (a value
+/// from the input can be arbitrarily large).
+std::string describe(const json& value) {
+  if (value.is_array()) return "an array of " + std::to_string(value.size());
+  if (value.is_object()) return "an object";
+  std::string text = value.dump();
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  return text;
+}
+
 void reject_unknown_fields(const json& record, std::initializer_list<const char*> allowed, const char* kind) {
   for (const auto& item : record.items()) {
     const bool known = std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return item.key() == a; });
-    if (!known) throw InputError("unknown field '" + item.key() + "' in a " + kind + " record");
+    if (!known) throw InputError("unknown field " + json_quoted(item.key()) + " in a " + kind + " record");
   }
 }
 
@@ -43,7 +59,7 @@ void triples(const json& value, const char* field, std::vector<double>& a, std::
   std::size_t i = 0;
   for (const json& t : value) {
     if (!t.is_array() || t.size() != 3 || !t[0].is_number() || !t[1].is_number() || !t[2].is_number())
-      throw InputError(std::string(field) + "[" + std::to_string(i) + "] must be an array of 3 numbers, got " + t.dump());
+      throw InputError(std::string(field) + "[" + std::to_string(i) + "] must be an array of 3 numbers, got " + describe(t));
     a.push_back(t[0].get<double>()), b.push_back(t[1].get<double>()), c.push_back(t[2].get<double>());
     ++i;
   }
@@ -58,7 +74,7 @@ void parse_header(const json& record, FuseRecord& out) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     std::string name = text(list[i], "sources[" + std::to_string(i) + "]");
     if (std::find(out.sources.begin(), out.sources.end(), name) != out.sources.end())
-      throw InputError("sources lists '" + name + "' twice");
+      throw InputError("sources lists " + json_quoted(name) + " twice");
     out.sources.push_back(std::move(name));
   }
 }
@@ -66,7 +82,7 @@ void parse_header(const json& record, FuseRecord& out) {
 void parse_detach(const json& record, FuseRecord& out) {
   reject_unknown_fields(record, {"t", "source", "detach"}, "detach");
   const json& flag = record["detach"];
-  if (!flag.is_boolean() || !flag.get<bool>()) throw InputError("detach must be true, got " + flag.dump());
+  if (!flag.is_boolean() || !flag.get<bool>()) throw InputError("detach must be true, got " + describe(flag));
   out.kind = FuseRecord::Kind::kDetach;
   out.cloud = HypothesisCloud{};
   out.cloud.t_s = number(require(record, "t", "detach"), "t");
@@ -82,13 +98,16 @@ void parse_cloud(const json& record, FuseRecord& out) {
   c.source = text(require(record, "source", "cloud"), "source");
   if (const auto it = record.find("type"); it != record.end()) {
     if (!parse_hypothesis_type(text(*it, "type"), c.type))
-      throw InputError("type must be \"regular\", \"support\" or \"null\", got " + it->dump());
+      throw InputError("type must be \"regular\", \"support\" or \"null\", got " + describe(*it));
   }
   triples(require(record, "points", "cloud"), "points", c.x_m, c.y_m, c.z_m);
   const std::size_t n = c.size();
   const json& p = require(record, "likelihood", "cloud");
   if (p.is_number()) {
-    c.likelihood.assign(n, p.get<double>());  // one value for every point
+    const double all = p.get<double>();
+    // Checked here as well: with no points the integrator would never see the value.
+    if (!(all >= 0.0 && all <= 1.0)) throw InputError("likelihood " + format_number(all) + " is outside [0, 1]");
+    c.likelihood.assign(n, all);  // one value for every point
   } else if (p.is_array()) {
     if (p.size() != n)
       throw InputError("likelihood has " + std::to_string(p.size()) + " values for " + std::to_string(n) + " points");
@@ -108,8 +127,20 @@ void parse_cloud(const json& record, FuseRecord& out) {
 
 void parse_fuse_record(std::string_view line, FuseRecord& out) {
   json record;
+  std::vector<std::string> keys;  // top-level keys seen so far: a repeated key would silently win
+  const json::parser_callback_t check = [&](int depth, json::parse_event_t event, json& parsed) {
+    if ((event == json::parse_event_t::object_start || event == json::parse_event_t::array_start) &&
+        depth >= kMaxDepth)
+      throw InputError("record is nested deeper than a cloud's [[x, y, z], ...] allows");
+    if (event == json::parse_event_t::key && depth == 1) {
+      const auto& key = parsed.get_ref<const std::string&>();
+      if (std::find(keys.begin(), keys.end(), key) != keys.end()) throw InputError("field " + json_quoted(key) + " appears twice");
+      keys.push_back(key);
+    }
+    return true;
+  };
   try {
-    record = json::parse(line.begin(), line.end());
+    record = json::parse(line.begin(), line.end(), check);
   } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e999
     // Drop nlohmann's "[json.exception.parse_error.101] " prefix: the reason is what matters.
     std::string what = e.what();

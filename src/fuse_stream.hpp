@@ -17,11 +17,17 @@ struct FuseStats {
   std::size_t rejected = 0;       ///< records skipped for a reason printed on the error stream
   std::size_t frames = 0;         ///< frames written
   std::size_t pending_clouds = 0; ///< clouds fused after the last frame (no frame rule met since)
+  bool write_failed = false;      ///< the output stream failed; reading stopped there
 };
 
-/// Reads records until end of input. A bad record is reported as "INPUT:LINE: reason", skipped, and
-/// changes no state. Every frame is written and flushed as soon as it is emitted.
+struct FuseStreamOptions {
+  std::size_t max_record_bytes = std::size_t{64} << 20;  ///< longer lines are rejected unparsed
+};
+
+/// Reads records until end of input (or until writing fails). A bad record is reported as
+/// "INPUT:LINE: reason", skipped, and changes no state. Every frame is written and flushed as soon as
+/// it is emitted.
 FuseStats fuse_stream(std::istream& in, const std::string& input_name, std::ostream& out, std::ostream& err,
-                      Integrator& integrator);
+                      Integrator& integrator, const FuseStreamOptions& options = {});
 
 }  // namespace contactfuse

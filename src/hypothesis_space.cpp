@@ -11,7 +11,7 @@
 #include "fusion.hpp"
 #include "hash_index.hpp"
 #include "morton.hpp"
-#include "number_format.hpp"
+#include "text_format.hpp"
 #include "voxelize.hpp"
 
 namespace contactfuse {
@@ -44,10 +44,12 @@ std::size_t count_range(std::size_t n, Body&& body) {
 
 bool finite3(double a, double b, double c) { return std::isfinite(a) && std::isfinite(b) && std::isfinite(c); }
 
+bool force_ok(double f) { return std::abs(f) <= HypothesisSpace::kMaxAbsForceN; }  // false for NaN
+
 bool point_ok(const HypothesisCloud& c, std::size_t i) {
   const double p = c.likelihood[i];
   return finite3(c.x_m[i], c.y_m[i], c.z_m[i]) && p >= 0.0 && p <= 1.0 &&
-         (!c.has_force() || finite3(c.fx_n[i], c.fy_n[i], c.fz_n[i]));
+         (!c.has_force() || (force_ok(c.fx_n[i]) && force_ok(c.fy_n[i]) && force_ok(c.fz_n[i])));
 }
 
 std::string point_problem(const HypothesisCloud& c, std::size_t i) {
@@ -56,13 +58,15 @@ std::string point_problem(const HypothesisCloud& c, std::size_t i) {
   const double p = c.likelihood[i];
   if (!std::isfinite(p)) return where + "likelihood is NaN or infinite";
   if (!(p >= 0.0 && p <= 1.0)) return where + "likelihood " + format_number(p) + " is outside [0, 1]";
-  return where + "force is NaN or infinite";
+  return where + "force is NaN, infinite or beyond ±" + format_number(HypothesisSpace::kMaxAbsForceN) + " N";
 }
 
 /// Rejects what the kernels assume never happens; the first bad point (smallest index) is named.
 void validate_cloud(const HypothesisCloud& c) {
   if (c.source.empty()) throw InputError("cloud has an empty source id");
   if (!std::isfinite(c.t_s)) throw InputError("cloud time is NaN or infinite");
+  if (static_cast<unsigned>(c.type) > static_cast<unsigned>(HypothesisType::kNull))
+    throw InputError("cloud type " + std::to_string(static_cast<unsigned>(c.type)) + " is not regular, support or null");
   const std::size_t n = c.x_m.size();
   if (c.y_m.size() != n || c.z_m.size() != n)
     throw InputError("x, y and z have different lengths (" + std::to_string(n) + ", " + std::to_string(c.y_m.size()) +
@@ -96,7 +100,19 @@ struct Column {
     flags.resize(n, 0), likelihood.resize(n, 0.0), t_s.resize(n, 0.0);
     if (force_allocated) fx.resize(n, 0.0), fy.resize(n, 0.0), fz.resize(n, 0.0);
   }
+  void reserve_for(std::size_t n);
 };
+
+/// Geometric growth, so that clouds adding a few voxels each do not reallocate every time.
+template <class T>
+void reserve_for(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(std::max(n, 2 * v.capacity()));
+}
+
+void Column::reserve_for(std::size_t n) {
+  contactfuse::reserve_for(flags, n), contactfuse::reserve_for(likelihood, n), contactfuse::reserve_for(t_s, n);
+  if (force_allocated) contactfuse::reserve_for(fx, n), contactfuse::reserve_for(fy, n), contactfuse::reserve_for(fz, n);
+}
 
 }  // namespace
 
@@ -139,8 +155,9 @@ struct HypothesisSpace::Impl {
 };
 
 HypothesisSpace::HypothesisSpace(double voxel_size_m) : impl_(std::make_unique<Impl>()) {
-  if (!(std::isfinite(voxel_size_m) && voxel_size_m > 0.0))
-    throw InputError("voxel size must be a finite number > 0 m, got " + std::to_string(voxel_size_m));
+  if (!valid_voxel_size(voxel_size_m))
+    throw InputError("voxel size must lie in [" + format_number(kMinVoxelSizeM) + ", " + format_number(kMaxVoxelSizeM) +
+                     "] m, got " + format_number(voxel_size_m));
   impl_->voxel_size_m = voxel_size_m;
   impl_->rebuild_index(0);
 }
@@ -156,14 +173,23 @@ int HypothesisSpace::find_source(std::string_view name) const {
   return it == names.end() ? -1 : static_cast<int>(it - names.begin());
 }
 
-int HypothesisSpace::register_source(const std::string& name) {
-  if (const int s = find_source(name); s >= 0) return s;
+void HypothesisSpace::check_source_limit(const std::string& name) const {
   if (name.empty()) throw InputError("source id is empty");
   if (impl_->names.size() >= kMaxSources)
-    throw InputError("source '" + name + "' would be source number " + std::to_string(kMaxSources + 1) +
+    throw InputError("source " + json_quoted(name) + " would be source number " + std::to_string(kMaxSources + 1) +
                      "; at most " + std::to_string(kMaxSources) + " sources are supported");
-  impl_->names.push_back(name);
-  impl_->columns.emplace_back().resize(impl_->codes.size());
+}
+
+int HypothesisSpace::register_source(const std::string& name) {
+  if (const int s = find_source(name); s >= 0) return s;
+  check_source_limit(name);
+  Column fresh;
+  fresh.resize(impl_->codes.size());
+  std::string copy = name;
+  impl_->names.reserve(impl_->names.size() + 1);
+  impl_->columns.reserve(impl_->columns.size() + 1);
+  impl_->names.push_back(std::move(copy));  // nothing below can throw
+  impl_->columns.push_back(std::move(fresh));
   return static_cast<int>(impl_->names.size() - 1);
 }
 
@@ -183,7 +209,12 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud) {
                      "] per axis, about ±" + format_number(static_cast<double>(-kVoxelIndexMin) * m.voxel_size_m) +
                      " m at " + format_number(m.voxel_size_m) + " m voxels");
   }
-  const int s = register_source(cloud.source);  // last check that can fail: state is untouched so far
+
+  // Prepare. Everything that can throw — a bad source, a full space, an allocation — happens before
+  // the first change to the space, so a failed call leaves it exactly as it was.
+  int s = find_source(cloud.source);
+  const bool new_source = s < 0;
+  if (new_source) check_source_limit(cloud.source);
 
   // Look up every voxel of the cloud in parallel; only the misses are inserted, serially and in code
   // order, so slot numbers do not depend on the schedule.
@@ -194,29 +225,61 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud) {
       m.slot_of[j] = kernels::hash_index_find(m.table_keys, m.table_slots, m.voxels.codes[j]);
   });
   const std::size_t misses = static_cast<std::size_t>(std::count(m.slot_of.begin(), m.slot_of.end(), kernels::kNoSlot));
-  if (misses > 0) {
-    const std::size_t total = m.codes.size() + misses;
-    if (total >= kernels::kNoSlot) throw InputError("hypothesis space is full (2^32 - 1 voxels)");
-    if (2 * total > m.table_keys.size()) m.rebuild_index(total);
-    for (std::size_t j = 0; j < nv; ++j) {
-      if (m.slot_of[j] != kernels::kNoSlot) continue;
-      const auto slot = static_cast<std::uint32_t>(m.codes.size());
-      m.codes.push_back(m.voxels.codes[j]);
-      kernels::hash_index_insert(m.table_keys, m.table_slots, m.voxels.codes[j], slot);
-      m.slot_of[j] = slot;
-    }
-    m.entries_in_slot.resize(m.codes.size(), 0);
-    for (Column& c : m.columns) c.resize(m.codes.size());
+  const std::size_t total = m.codes.size() + misses;
+  if (total >= kernels::kNoSlot) throw InputError("hypothesis space is full (2^32 - 1 voxels)");
+  const bool with_force = cloud.has_force();
+
+  reserve_for(m.codes, total);
+  reserve_for(m.entries_in_slot, total);
+  for (Column& c : m.columns) c.reserve_for(total);
+  Column fresh;  // the new source's column, complete before it joins the space
+  std::string name;
+  if (new_source) {
+    fresh.force_allocated = with_force;
+    fresh.resize(total);
+    name = cloud.source;
+    m.names.reserve(m.names.size() + 1);
+    m.columns.reserve(m.columns.size() + 1);
   }
+  std::vector<double> fx, fy, fz;  // a known source's first force: its force columns, built aside
+  if (with_force && !new_source && !m.columns[static_cast<std::size_t>(s)].force_allocated) {
+    fx.reserve(total), fy.reserve(total), fz.reserve(total);
+    fx.resize(m.codes.size(), 0.0), fy.resize(m.codes.size(), 0.0), fz.resize(m.codes.size(), 0.0);
+  }
+  std::vector<std::uint64_t> keys;
+  std::vector<std::uint32_t> slots;
+  const bool grow_index = 2 * total > m.table_keys.size();
+  if (grow_index) {
+    keys.assign(kernels::hash_index_capacity_for(total), kernels::kNoMortonCode);
+    slots.resize(keys.size());
+    for (std::size_t i = 0; i < m.codes.size(); ++i)
+      kernels::hash_index_insert(keys, slots, m.codes[i], static_cast<std::uint32_t>(i));
+  }
+
+  // Commit: no allocation and nothing that throws from here on.
+  if (grow_index) m.table_keys.swap(keys), m.table_slots.swap(slots);
+  if (new_source) {
+    m.names.push_back(std::move(name));
+    m.columns.push_back(std::move(fresh));
+    s = static_cast<int>(m.names.size() - 1);
+  }
+  Column& col = m.columns[static_cast<std::size_t>(s)];
+  if (!fx.empty() || (with_force && !col.force_allocated)) {
+    col.fx.swap(fx), col.fy.swap(fy), col.fz.swap(fz);
+    col.force_allocated = true;
+  }
+  for (std::size_t j = 0; j < nv && misses > 0; ++j) {
+    if (m.slot_of[j] != kernels::kNoSlot) continue;
+    const auto slot = static_cast<std::uint32_t>(m.codes.size());
+    m.codes.push_back(m.voxels.codes[j]);
+    kernels::hash_index_insert(m.table_keys, m.table_slots, m.voxels.codes[j], slot);
+    m.slot_of[j] = slot;
+  }
+  m.entries_in_slot.resize(total, 0);
+  for (Column& c : m.columns) c.resize(total);
 
   // Rule 3: (voxel, s) ← (likelihood, t, type[, force]). Voxels of one cloud are distinct slots, so
   // the writes do not race.
-  Column& col = m.columns[static_cast<std::size_t>(s)];
-  const bool with_force = cloud.has_force();
-  if (with_force && !col.force_allocated) {
-    col.force_allocated = true;
-    col.resize(m.codes.size());
-  }
   const std::uint8_t flags = static_cast<std::uint8_t>(entry_type_flag(cloud.type) | (with_force ? kEntryHasForce : 0));
   std::atomic<std::size_t> new_entries{0}, revived{0};
   for_range(nv, [&](std::size_t begin, std::size_t end) {

@@ -6,15 +6,16 @@
 
 #include <tbb/task_arena.h>
 
-#include "number_format.hpp"
+#include "text_format.hpp"
 
 namespace contactfuse {
 
 void IntegratorConfig::validate() const {
-  if (!(std::isfinite(voxel_size_m) && voxel_size_m > 0.0))
-    throw InputError("voxel size must be a finite number > 0 m, got " + std::to_string(voxel_size_m));
+  if (!valid_voxel_size(voxel_size_m))
+    throw InputError("voxel size must lie in [" + format_number(kMinVoxelSizeM) + ", " + format_number(kMaxVoxelSizeM) +
+                     "] m, got " + format_number(voxel_size_m));
   if (!(std::isfinite(timeout_s) && timeout_s >= 0.0))
-    throw InputError("timeout must be a finite number >= 0 s, got " + std::to_string(timeout_s));
+    throw InputError("timeout must be a finite number >= 0 s, got " + format_number(timeout_s));
   if (threads < 0 || threads > 1024) throw InputError("threads must lie in [0, 1024], got " + std::to_string(threads));
   contactfuse::validate(condensation);
 }
@@ -95,7 +96,7 @@ void Integrator::detach(const std::string& source, double t_s) {
   Impl& m = *impl_;
   const int s = m.space.find_source(source);
   if (s < 0 || (m.active & (std::uint64_t{1} << s)) == 0)
-    throw InputError("cannot detach source '" + source + "': it is not active");
+    throw InputError("cannot detach source " + json_quoted(source) + ": it is not active");
   m.check_time(t_s);
   m.now_s = t_s;
   m.active &= ~(std::uint64_t{1} << s);

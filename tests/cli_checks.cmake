@@ -47,3 +47,12 @@ expect_run(1 ${CLI} fuse ${OUT}/bad.jsonl)
 if(NOT last_err MATCHES "bad.jsonl:2: malformed JSON" OR NOT last_err MATCHES "2 records read, 1 rejected, 1 frames written")
   message(FATAL_ERROR "truncated record: ${last_err}")
 endif()
+
+# A failing output stops the run with a clear message and exit 2.
+if(EXISTS /dev/full)
+  expect_run(2 ${CLI} fuse ${DATA}/sample_fuse.jsonl -o /dev/full)
+  if(NOT last_err MATCHES "write error on '/dev/full'")
+    message(FATAL_ERROR "write failure: ${last_err}")
+  endif()
+endif()
+expect_run(2 ${CLI} fuse ${DATA}/sample_fuse.jsonl --max-record-mib 0)

@@ -53,7 +53,7 @@ const Bad kBad[] = {
     {R"({"t": 100, "source": 7, "points": [[0, 0, 0]], "likelihood": 1})", "source must be a string"},
     {R"({"t": 100, "source": "a", "points": [[0, 0]], "likelihood": 1})", "points[0] must be an array of 3 numbers"},
     {R"({"t": 100, "source": "a", "type": "maybe", "points": [[0, 0, 0]], "likelihood": 1})", "type must be"},
-    {R"({"t": 100, "source": "a", "points": [[0, 0, 0]], "likelihood": 1, "colour": 3})", "unknown field 'colour'"},
+    {R"({"t": 100, "source": "a", "points": [[0, 0, 0]], "likelihood": 1, "colour": 3})", "unknown field \"colour\""},
     {R"({"t": 100, "source": "a", "points": [[0, 0, 0], [1, 0, 0]], "likelihood": [0.1, 1.5]})",
      "point 1: likelihood 1.5 is outside [0, 1]"},
     {R"({"t": 100, "source": "a", "points": [[0, 0, 0], [1, 0, 0]], "likelihood": [0.1]})",
@@ -62,9 +62,15 @@ const Bad kBad[] = {
      "force has 2 vectors for 1 points"},
     {R"({"t": -5, "source": "a", "points": [[0, 0, 0]], "likelihood": 1})", "time goes backwards"},
     {R"({"t": 100, "source": "a", "points": [[1e7, 0, 0]], "likelihood": 1})", "is outside the hypothesis space"},
-    {R"({"t": 100, "source": "ghost", "detach": true})", "cannot detach source 'ghost'"},
+    {R"({"t": 100, "source": "ghost", "detach": true})", "cannot detach source \"ghost\""},
     {R"({"sources": ["c"]})", "must be the first record"},
     {R"([1, 2, 3])", "record must be a JSON object"},
+    {R"({"t": 100, "t": 0.2, "source": "a", "points": [[0, 0, 0]], "likelihood": 1})", "field \"t\" appears twice"},
+    {R"({"t": 100, "source": "a", "points": [[[0, 0, 0]]], "likelihood": 1})", "nested deeper"},
+    {R"({"t": 100, "source": "a", "points": [], "likelihood": 5})", "likelihood 5 is outside [0, 1]"},
+    {R"({"t": 100, "source": "a", "points": [[0, 0, 0]], "likelihood": 1, "force": [[1e300, 0, 0]]})",
+     "force is NaN, infinite or beyond"},
+    {R"({"t": 100, "source": "x\ny\u001b[31m", "detach": true})", R"(cannot detach source "x\u000ay\u001b[31m")"},
 };
 
 TEST(FuseStream, BadRecordsAreReportedWithTheirLineSkippedAndChangeNothing) {
@@ -76,7 +82,7 @@ TEST(FuseStream, BadRecordsAreReportedWithTheirLineSkippedAndChangeNothing) {
   for (std::size_t g = 0; g < std::size(kGood); ++g) {
     dirty += kGood[g] + "\n";
     ++line;
-    for (int k = 0; k < 3 && b < std::size(kBad); ++k, ++b) {
+    for (int k = 0; k < 4 && b < std::size(kBad); ++k, ++b) {
       dirty += std::string(kBad[b].record) + "\n\n";  // a blank line too: not a record
       ++line;
       bad_lines.push_back(line);
@@ -150,6 +156,32 @@ TEST(FuseStream, ShippedSampleIsCleanAndSameWithOneAndTwoThreads) {
   EXPECT_EQ(one.stats.rejected, 0u) << one.err;
   EXPECT_GT(one.stats.frames, 5u);
   EXPECT_EQ(one.out, two.out);
+}
+
+TEST(FuseStream, HeaderOnlyOnTheFirstRecordAndCrOnlyLinesAreBlank) {
+  const RunResult r = run("\r\n  \t\r\n{bad\n{\"sources\": [\"a\"]}\n");
+  EXPECT_EQ(r.stats.records, 2u);
+  EXPECT_EQ(r.stats.rejected, 2u);
+  EXPECT_NE(r.err.find("in.jsonl:3: malformed JSON"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("in.jsonl:4: a sources header must be the first record"), std::string::npos) << r.err;
+}
+
+TEST(FuseStream, OverlongRecordsAreRejectedWithoutParsing) {
+  IntegratorConfig config;
+  Integrator integrator(config);
+  std::string big = R"({"t": 0, "source": "a", "points": [)";
+  while (big.size() < 5000) big += "[0, 0, 0],";
+  big += R"([0, 0, 0]], "likelihood": 0.1})";
+  std::istringstream in(big + "\n" + R"({"t": 1, "source": "a", "points": [[0, 0, 0]], "likelihood": 0.5})" + "\n");
+  std::ostringstream out, err;
+  FuseStreamOptions options;
+  options.max_record_bytes = 4096;
+  const FuseStats stats = fuse_stream(in, "in.jsonl", out, err, integrator, options);
+  EXPECT_EQ(stats.rejected, 1u);
+  EXPECT_EQ(stats.frames, 1u);
+  EXPECT_NE(err.str().find("in.jsonl:1: record is " + std::to_string(big.size()) + " bytes; the limit is 4096"),
+            std::string::npos) << err.str();
+  EXPECT_NE(out.str().find("\"mass\":0.5,"), std::string::npos) << "the long record changed nothing: " << out.str();
 }
 
 TEST(FuseLog, ParsesEveryRecordKind) {

@@ -121,7 +121,12 @@ TEST(HypothesisSpace, BadCloudsAreRejectedAndChangeNothing) {
   expect_rejected(short_p, "2 points but 1 likelihoods");
   HypothesisCloud bad_force = cloud("b", 0, {{0, 0, 0, 0.1}});
   bad_force.fx_n = {1.0}, bad_force.fy_n = {INFINITY}, bad_force.fz_n = {0.0};
-  expect_rejected(bad_force, "force is NaN or infinite");
+  expect_rejected(bad_force, "force is NaN, infinite or beyond");
+  bad_force.fy_n = {2e12};
+  expect_rejected(bad_force, "force is NaN, infinite or beyond ±1e+12 N");
+  HypothesisCloud bad_type = cloud("b", 0, {{0, 0, 0, 0.1}});
+  bad_type.type = static_cast<HypothesisType>(3);
+  expect_rejected(bad_type, "cloud type 3 is not regular, support or null");
   bad_force.fy_n.clear();
   expect_rejected(bad_force, "1 force vectors");
   // A cloud of "a" that fails must not overwrite a's entry either.

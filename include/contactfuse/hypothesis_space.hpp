@@ -36,6 +36,9 @@ class HypothesisSpace {
  public:
   /// Sources are bits of a 64-bit mask in the fusion loops.
   static constexpr int kMaxSources = 64;
+  /// Largest accepted |force component| [N]: far beyond any robot, and small enough that sums over
+  /// 2^32 hypotheses stay finite.
+  static constexpr double kMaxAbsForceN = 1e12;
 
   struct Entry {
     std::string source;
@@ -68,8 +71,9 @@ class HypothesisSpace {
   int register_source(const std::string& name);
   const std::vector<std::string>& source_names() const;
 
-  /// Checks the cloud (sizes, finite values, likelihood in [0, 1], coordinates in range); throws
-  /// InputError naming the first offending point and changes nothing when it fails. Otherwise registers
+  /// Checks the cloud (sizes, type, finite values, likelihood in [0, 1], |force| ≤ kMaxAbsForceN,
+  /// coordinates in range); throws InputError naming the first offending point. Strong guarantee: when
+  /// it throws (InputError or std::bad_alloc) the space is unchanged. Otherwise registers
   /// the source if new, merges the cloud's points per voxel (rule 2) and sets (voxel, source) to
   /// (likelihood, t, type[, force]) in each of those voxels (rule 3). Time order is the caller's concern.
   void add_cloud(const HypothesisCloud& cloud);
@@ -95,6 +99,8 @@ class HypothesisSpace {
   std::uint32_t find_slot(std::uint64_t code) const;
 
  private:
+  void check_source_limit(const std::string& name) const;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

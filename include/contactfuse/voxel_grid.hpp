@@ -16,6 +16,14 @@ inline constexpr int kMortonBitsPerAxis = 21;
 inline constexpr std::int64_t kVoxelIndexMin = -(std::int64_t{1} << (kMortonBitsPerAxis - 1));
 inline constexpr std::int64_t kVoxelIndexMax = (std::int64_t{1} << (kMortonBitsPerAxis - 1)) - 1;
 inline constexpr double kDefaultVoxelSizeM = 0.005;
+/// Accepted voxel sizes: below a micrometre or above a kilometre is a unit mistake, and the bound keeps
+/// every coordinate, and every sum of them, far from overflow.
+inline constexpr double kMinVoxelSizeM = 1e-6;
+inline constexpr double kMaxVoxelSizeM = 1e3;
+
+inline bool valid_voxel_size(double voxel_size_m) {
+  return voxel_size_m >= kMinVoxelSizeM && voxel_size_m <= kMaxVoxelSizeM;  // false for NaN
+}
 
 /// Integer voxel coordinates on one axis; see the range above.
 struct VoxelIndex {

@@ -24,6 +24,7 @@ one frame each time every active source has delivered a cloud.
   --threshold T         keep voxels with fused likelihood H >= T, T in (0, 1]
                         (default 0.1 for cluster and centroid, 0.6 for threshold)
   --threads N           parallel threads, 0 = all cores (default 0); output never depends on it
+  --max-record-mib N    reject records longer than N MiB without parsing them (default 64)
   -h, --help            this text
 
 Input records, one JSON object a line (blank lines are skipped):
@@ -38,16 +39,17 @@ Fusion: points of one cloud in the same voxel merge (likelihood min(1, sum), for
 a cloud replaces its source's entries in its voxels; H = 1 - prod(1 - p) over a voxel's entries
 (Eq. 4.14); a voxel is a candidate when it has a regular entry and no null entry.
 
-Output, one JSON line per frame, contacts by descending mass:
-  {"t": 0.25, "contacts": [{"position": [x, y, z], "sigma": s, "mass": m, "likelihood": l,
-                            "voxels": n, "sources": ["..."], "force": [fx, fy, fz]}]}
+Output, one JSON line per frame, contacts by descending mass (printed without spaces):
+  {"t":0.25,"contacts":[{"position":[x,y,z],"sigma":s,"mass":m,"likelihood":l,"voxels":n,
+                         "sources":["..."],"force":[fx,fy,fz]}]}
   position = sum(H c) / sum(H) over voxel centres c, sigma = RMS distance to it (H-weighted),
   mass = sum(H), likelihood = max(H); force only when an input carried force.
 
 A bad record (malformed JSON, missing or mistyped field, NaN or infinite value, likelihood outside
-[0, 1], lengths that disagree, time going backwards, coordinate outside the grid) is reported on
-standard error as INPUT:LINE: reason, skipped, and changes nothing. A summary goes to standard error.
-Exit status: 0 all records accepted, 1 some rejected, 2 usage or I/O error.
+[0, 1], lengths that disagree, time going backwards, coordinate outside the grid, repeated or unknown
+field) is reported on standard error as INPUT:LINE: reason, skipped, and changes nothing. A summary
+goes to standard error.
+Exit status: 0 all records accepted, 1 some rejected, 2 usage or I/O error, 3 internal error.
 Full format reference: docs/formats.md.
 )";
 
@@ -68,6 +70,7 @@ bool parse_value(std::string_view text, T& out) {
 
 int fuse_command(int argc, char** argv) {
   IntegratorConfig config;
+  FuseStreamOptions stream_options;
   std::optional<std::string> input, output;
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
@@ -85,7 +88,7 @@ int fuse_command(int argc, char** argv) {
       return std::nullopt;
     };
     if (arg == "-o" || arg == "--output" || arg == "--voxel" || arg == "--timeout" || arg == "--method" ||
-        arg == "--threshold" || arg == "--threads") {
+        arg == "--threshold" || arg == "--threads" || arg == "--max-record-mib") {
       const std::optional<std::string> v = value();
       if (!v) return usage_error("option " + arg + " needs a value");
       if (arg == "-o" || arg == "--output") {
@@ -103,6 +106,11 @@ int fuse_command(int argc, char** argv) {
         config.condensation.threshold = t;
       } else if (arg == "--threads") {
         if (!parse_value(*v, config.threads)) return usage_error("--threads needs a whole number, got '" + *v + "'");
+      } else if (arg == "--max-record-mib") {
+        std::size_t mib = 0;
+        if (!parse_value(*v, mib) || mib == 0 || mib > 4096)
+          return usage_error("--max-record-mib needs a whole number in [1, 4096], got '" + *v + "'");
+        stream_options.max_record_bytes = mib << 20;
       }
     } else if (arg != "-" && arg.rfind('-', 0) == 0) {
       return usage_error("unknown option '" + arg + "'");
@@ -133,9 +141,14 @@ int fuse_command(int argc, char** argv) {
   std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file) : std::cout;
 
   Integrator integrator(config);
-  const FuseStats stats = fuse_stream(in, *input == "-" ? "<stdin>" : *input, out, std::cerr, integrator);
+  const FuseStats stats =
+      fuse_stream(in, *input == "-" ? "<stdin>" : *input, out, std::cerr, integrator, stream_options);
+  if (stats.write_failed || !out) {
+    std::cerr << "contactfuse fuse: write error on '" << output.value_or("<stdout>") << "' after " << stats.frames
+              << " frames; stopped at record " << stats.records << '\n';
+    return 2;
+  }
   if (in.bad()) return usage_error("read error on '" + *input + "'");
-  if (!out) return usage_error("write error on '" + output.value_or("<stdout>") + "'");
 
   std::cerr << "contactfuse fuse: " << stats.records << " records read, " << stats.rejected << " rejected, "
             << stats.frames << " frames written";
