@@ -15,6 +15,7 @@ option(CONTACTFUSE_BUILD_BENCH "Build the Google Benchmark binaries (needs OctoM
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(simdjson REQUIRED)
 
 # Warnings for our own targets only. -Wno-restrict: GCC 12 reports std::string copies as overlapping
 # memcpy at -O2 (GCC bug 105329), a false positive in libstdc++ headers.
@@ -30,6 +31,7 @@ add_library(contactfuse
   src/condensation.cpp
   src/integrator.cpp
   src/fuse_log.cpp
+  src/fuse_record_parser.cpp
   src/frame_writer.cpp
   src/fuse_stream.cpp
   src/types.cpp
@@ -37,7 +39,7 @@ add_library(contactfuse
 target_include_directories(contactfuse
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kernels ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(contactfuse PUBLIC Eigen3::Eigen PRIVATE TBB::tbb nlohmann_json::nlohmann_json contactfuse_warnings)
+target_link_libraries(contactfuse PUBLIC Eigen3::Eigen PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson contactfuse_warnings)
 
 add_executable(contactfuse_cli src/cli/main.cpp src/cli/fuse_command.cpp)
 set_target_properties(contactfuse_cli PROPERTIES OUTPUT_NAME contactfuse)

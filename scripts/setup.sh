@@ -13,7 +13,8 @@ packages=(
   liboctomap-dev         # OctoMap: the seed's OcTree baseline
   libbenchmark-dev       # Google Benchmark
   libgtest-dev           # GoogleTest
-  nlohmann-json3-dev     # JSON Lines parsing
+  nlohmann-json3-dev     # JSON Lines parsing: the reference parser, with precise error positions
+  libsimdjson-dev        # JSON Lines parsing: the fast path for well-formed records
 )
 
 missing=()

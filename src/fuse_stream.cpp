@@ -1,42 +1,70 @@
 #include "fuse_stream.hpp"
 
+#include <algorithm>
+#include <cstring>
 #include <istream>
 #include <new>
 #include <ostream>
 #include <utility>
+#include <vector>
 
 #include "frame_writer.hpp"
-#include "fuse_log.hpp"
+#include "fuse_record_parser.hpp"
 #include "text_format.hpp"
 
 namespace contactfuse {
 namespace {
 
-/// std::getline with a bound: a line longer than `limit` bytes is consumed up to its newline but not
-/// kept (its first bytes are), so a huge or unterminated record cannot exhaust memory. Returns false at
-/// end of input with nothing read; `too_long` tells whether the line was cut.
-bool read_line(std::istream& in, std::string& line, std::size_t limit, bool& too_long, std::size_t& length) {
-  line.clear();
-  too_long = false;
-  length = 0;
-  std::streambuf* buf = in.rdbuf();
-  bool any = false;
-  for (;;) {
-    const int c = buf->sbumpc();
-    if (c == std::char_traits<char>::eof()) {
-      in.setstate(std::ios::eofbit);
-      return any;
-    }
-    any = true;
-    if (c == '\n') return true;
-    ++length;
-    if (line.size() < limit) {
-      line.push_back(static_cast<char>(c));
-    } else {
-      too_long = true;
+/// Lines from a stream, read in large chunks (memchr for the newline, not a call per byte), with a
+/// bound: a line longer than `limit` bytes is consumed up to its newline but only its first `limit`
+/// bytes are kept, so a huge or unterminated record cannot exhaust memory.
+class LineReader {
+ public:
+  LineReader(std::istream& in, std::size_t limit) : in_(in), limit_(limit), buffer_(std::size_t{1} << 20) {}
+
+  /// False at end of input with nothing read. `length` is the full length of the line, newline excluded.
+  bool next(std::string& line, std::size_t& length) {
+    line.clear();
+    length = 0;
+    bool any = false;
+    for (;;) {
+      if (pos_ == end_ && !refill()) return any;
+      any = true;
+      const char* begin = buffer_.data() + pos_;
+      const std::size_t available = end_ - pos_;
+      const void* newline = std::memchr(begin, '\n', available);
+      const std::size_t take = newline ? static_cast<std::size_t>(static_cast<const char*>(newline) - begin) : available;
+      if (line.size() < limit_) line.append(begin, std::min(take, limit_ - line.size()));
+      length += take;
+      pos_ += take;
+      if (newline) {
+        ++pos_;
+        return true;
+      }
     }
   }
-}
+
+ private:
+  // Takes what the stream holds without waiting for more, and blocks only when it holds nothing: a
+  // live producer on a pipe gets each frame as soon as its record is complete.
+  bool refill() {
+    pos_ = end_ = 0;
+    std::streambuf* buf = in_.rdbuf();
+    if (buf->in_avail() <= 0) {
+      const int c = buf->sbumpc();  // waits for the next bytes (or end of input)
+      if (c == std::char_traits<char>::eof()) return false;
+      buffer_[end_++] = static_cast<char>(c);
+    }
+    end_ += static_cast<std::size_t>(buf->sgetn(buffer_.data() + end_, std::min<std::streamsize>(
+                                                    buf->in_avail(), static_cast<std::streamsize>(buffer_.size() - end_))));
+    return true;
+  }
+
+  std::istream& in_;
+  std::size_t limit_;
+  std::vector<char> buffer_;
+  std::size_t pos_ = 0, end_ = 0;
+};
 
 bool blank(const std::string& line) { return line.find_first_not_of(" \t\r") == std::string::npos; }
 
@@ -47,10 +75,13 @@ FuseStats fuse_stream(std::istream& in, const std::string& input_name, std::ostr
   FuseStats stats;
   std::string line, text;
   FuseRecord record;
+  FuseRecordParser parser;
   std::size_t line_number = 0, length = 0;
-  bool too_long = false, first = true;
-  while (read_line(in, line, options.max_record_bytes, too_long, length)) {
+  bool first = true;
+  LineReader reader(in, options.max_record_bytes);
+  while (reader.next(line, length)) {
     ++line_number;
+    const bool too_long = length > options.max_record_bytes;
     if (!too_long && blank(line)) continue;  // blank lines are not records
     if (!line.empty() && line.back() == '\r') line.pop_back();
     ++stats.records;
@@ -59,7 +90,7 @@ FuseStats fuse_stream(std::istream& in, const std::string& input_name, std::ostr
       if (too_long)
         throw InputError("record is " + std::to_string(length) + " bytes; the limit is " +
                          std::to_string(options.max_record_bytes) + " (--max-record-mib)");
-      parse_fuse_record(line, record);
+      parser.parse(line, record);
       switch (record.kind) {
         case FuseRecord::Kind::kHeader:
           if (!is_first) throw InputError("a sources header must be the first record");

@@ -10,6 +10,7 @@ add_executable(contactfuse_tests
   test_integrator.cpp
   test_reference.cpp
   test_fuse_stream.cpp
+  test_fuse_record_parser.cpp
 )
 target_include_directories(contactfuse_tests PRIVATE ${PROJECT_SOURCE_DIR}/kernels ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(contactfuse_tests PRIVATE contactfuse TBB::tbb nlohmann_json::nlohmann_json GTest::gtest_main
@@ -30,3 +31,6 @@ if(CONTACTFUSE_BUILD_BENCH)
                                                            contactfuse_warnings)
   gtest_discover_tests(contactfuse_baseline_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+add_test(NAME cli.fuse_streams_from_a_pipe COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_streaming.sh $<TARGET_FILE:contactfuse_cli>)
+set_tests_properties(cli.fuse_streams_from_a_pipe PROPERTIES TIMEOUT 30)
