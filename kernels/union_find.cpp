@@ -1,11 +1,14 @@
 #include "union_find.hpp"
 
 #include <array>
+#include <algorithm>
 #include <atomic>
+#include <type_traits>
 #include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "hash_index.hpp"
 #include "morton.hpp"
@@ -32,26 +35,53 @@ constexpr std::uint64_t x_of(std::uint64_t key) { return key & kAxisMask; }
 // in its own row, these are the 13 of the 26 neighbours after it in (z, y, x) order.
 constexpr std::array<std::array<int, 2>, 4> kForwardRows{{{1, 0}, {-1, 1}, {0, 1}, {1, 1}}};
 
+// kAtomic = false for the serial path: a lock-prefixed compare-and-swap costs ~20 cycles even when
+// nobody else is looking, and it dominated small inputs.
+template <bool kAtomic>
+std::uint32_t load(std::span<std::uint32_t> parent, std::uint32_t x) {
+  if constexpr (kAtomic) return std::atomic_ref<std::uint32_t>(parent[x]).load(std::memory_order_relaxed);
+  return parent[x];
+}
+
+template <bool kAtomic>
+bool replace(std::span<std::uint32_t> parent, std::uint32_t x, std::uint32_t expected, std::uint32_t desired) {
+  if constexpr (kAtomic) {
+    return std::atomic_ref<std::uint32_t>(parent[x]).compare_exchange_strong(expected, desired, std::memory_order_relaxed);
+  }
+  parent[x] = desired;
+  return true;
+}
+
+template <bool kAtomic>
 std::uint32_t find_root(std::span<std::uint32_t> parent, std::uint32_t x) {
   for (;;) {
-    std::atomic_ref<std::uint32_t> px(parent[x]);
-    std::uint32_t p = px.load(std::memory_order_relaxed);
+    const std::uint32_t p = load<kAtomic>(parent, x);
     if (p == x) return x;
-    const std::uint32_t gp = std::atomic_ref<std::uint32_t>(parent[p]).load(std::memory_order_relaxed);
-    if (gp != p) px.compare_exchange_weak(p, gp, std::memory_order_relaxed);  // path halving
+    const std::uint32_t gp = load<kAtomic>(parent, p);
+    if (gp != p) replace<kAtomic>(parent, x, p, gp);  // path halving; losing the race is harmless
     x = gp;
   }
 }
 
+/// Serial union by size: shallow trees, so every find is a step or two. Which root survives does not
+/// matter, the labels are the smallest index per component.
+void unite_by_size(std::span<std::uint32_t> parent, std::span<std::uint32_t> size, std::uint32_t a, std::uint32_t b) {
+  a = find_root<false>(parent, a);
+  b = find_root<false>(parent, b);
+  if (a == b) return;
+  if (size[a] < size[b]) std::swap(a, b);
+  parent[b] = a;
+  size[a] += size[b];
+}
+
+template <bool kAtomic>
 void unite(std::span<std::uint32_t> parent, std::uint32_t a, std::uint32_t b) {
   for (;;) {
-    a = find_root(parent, a);
-    b = find_root(parent, b);
+    a = find_root<kAtomic>(parent, a);
+    b = find_root<kAtomic>(parent, b);
     if (a == b) return;
     if (a < b) std::swap(a, b);  // link the larger root under the smaller
-    std::uint32_t expected = a;
-    if (std::atomic_ref<std::uint32_t>(parent[a]).compare_exchange_strong(expected, b, std::memory_order_relaxed))
-      return;
+    if (replace<kAtomic>(parent, a, a, b)) return;
   }
 }
 
@@ -102,10 +132,21 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
   for_range(n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t p = begin; p < end; ++p) parent[p] = static_cast<std::uint32_t>(p);
   });
-  const auto join_row = [&](std::size_t r) {
+  auto& size = scratch.size;
+  const auto join = [&]<bool kAtomic>(std::uint32_t a, std::uint32_t b, std::bool_constant<kAtomic>) {
+    // Most pairs are joined already, and most nodes point straight at their root: equal parents
+    // settle it without walking either path.
+    if (load<kAtomic>(parent, a) == load<kAtomic>(parent, b)) return;
+    if constexpr (kAtomic) {
+      unite<true>(parent, a, b);
+    } else {
+      unite_by_size(parent, size, a, b);
+    }
+  };
+  const auto join_row = [&]<bool kAtomic>(std::size_t r, std::bool_constant<kAtomic> atomic) {
     const std::uint32_t a0 = row_begin[r], a1 = row_begin[r + 1];
     for (std::uint32_t p = a0; p + 1 < a1; ++p)
-      if (x_of(keys[p + 1].code) == x_of(keys[p].code) + 1) unite(parent, p, p + 1);
+      if (x_of(keys[p + 1].code) == x_of(keys[p].code) + 1) join(p, p + 1, atomic);
     const std::uint64_t row = row_of(keys[a0].code);
     const auto y = static_cast<std::int64_t>(row & kAxisMask), z = static_cast<std::int64_t>(row >> kAxisBits);
     for (const auto& [dy, dz] : kForwardRows) {
@@ -119,15 +160,17 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
       for (std::uint32_t p = a0; p < a1 && q < q1; ++p) {
         const std::uint64_t x = x_of(keys[p].code);
         while (q < q1 && x_of(keys[q].code) + 1 < x) ++q;  // skip the other row's x < x − 1
-        for (std::uint32_t s = q; s < q1 && x_of(keys[s].code) <= x + 1; ++s) unite(parent, p, s);
+        for (std::uint32_t s = q; s < q1 && x_of(keys[s].code) <= x + 1; ++s) join(p, s, atomic);
       }
     }
   };
-  if (rows < kUnionFindSerialCutoff / 8) {
-    for (std::size_t r = 0; r < rows; ++r) join_row(r);
+  const bool parallel = n >= kUnionFindSerialCutoff && tbb::this_task_arena::max_concurrency() > 1;
+  if (!parallel) {
+    size.assign(n, 1);
+    for (std::size_t r = 0; r < rows; ++r) join_row(r, std::false_type{});
   } else {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, 64), [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t r = range.begin(); r < range.end(); ++r) join_row(r);
+      for (std::size_t r = range.begin(); r < range.end(); ++r) join_row(r, std::true_type{});
     });
   }
 
@@ -135,9 +178,17 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
   //    does not depend on which root the unions happened to pick).
   auto& smallest = scratch.smallest;
   smallest.assign(n, kNoSlot);
+  if (!parallel) {
+    for (std::size_t p = 0; p < n; ++p) {
+      std::uint32_t& s = smallest[find_root<false>(parent, static_cast<std::uint32_t>(p))];
+      s = std::min(s, keys[p].index);
+    }
+    for (std::size_t p = 0; p < n; ++p) roots[keys[p].index] = smallest[find_root<false>(parent, static_cast<std::uint32_t>(p))];
+    return;
+  }
   for_range(n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t p = begin; p < end; ++p) {
-      std::atomic_ref<std::uint32_t> s(smallest[find_root(parent, static_cast<std::uint32_t>(p))]);
+      std::atomic_ref<std::uint32_t> s(smallest[find_root<true>(parent, static_cast<std::uint32_t>(p))]);
       std::uint32_t seen = s.load(std::memory_order_relaxed);
       while (keys[p].index < seen && !s.compare_exchange_weak(seen, keys[p].index, std::memory_order_relaxed)) {
       }
@@ -145,7 +196,7 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
   });
   for_range(n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t p = begin; p < end; ++p)
-      roots[keys[p].index] = smallest[find_root(parent, static_cast<std::uint32_t>(p))];
+      roots[keys[p].index] = smallest[find_root<true>(parent, static_cast<std::uint32_t>(p))];
   });
 }
 

@@ -22,12 +22,12 @@
 namespace contactfuse::kernels {
 
 /// Below this many voxels the stages run serially.
-inline constexpr std::size_t kUnionFindSerialCutoff = 8192;
+inline constexpr std::size_t kUnionFindSerialCutoff = 16384;
 
 /// Buffers reused between calls (a frame-rate caller allocates them once).
 struct UnionFindScratch {
   std::vector<CodeIndex> keys, sort_buffer;
-  std::vector<std::uint32_t> row_begin, row_slots, parent, smallest;
+  std::vector<std::uint32_t> row_begin, row_slots, parent, smallest, size;
   std::vector<std::uint64_t> row_keys;
 };
 

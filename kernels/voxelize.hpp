@@ -46,7 +46,7 @@ struct VoxelizeScratch {
 
 inline constexpr std::size_t kAllInRange = static_cast<std::size_t>(-1);
 /// Below this many points every stage runs serially: TBB's task overhead would dominate.
-inline constexpr std::size_t kVoxelizeSerialCutoff = 4096;
+inline constexpr std::size_t kVoxelizeSerialCutoff = 8192;
 
 /// Precondition: x, y, z, likelihood (and fx, fy, fz when present) have one size, below 2^32, and all
 /// values are finite. Returns kAllInRange on success; otherwise the smallest index of a point whose

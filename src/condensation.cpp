@@ -20,7 +20,7 @@
 namespace contactfuse {
 namespace {
 
-constexpr std::size_t kSerialCutoff = 4096;
+constexpr std::size_t kSerialCutoff = 8192;  // below it, waking a worker costs more than the loop
 constexpr std::size_t kGrain = 2048;
 
 /// Candidates with H ≥ τ, in slot order. Slot order depends only on the input sequence (slots are
@@ -40,6 +40,7 @@ struct Candidates {
 struct CondensationWorkspace::Buffers {
   std::vector<double> fused;
   std::vector<std::uint64_t> sources;
+  std::vector<std::uint8_t> types;
   Candidates candidates;
   std::vector<std::uint32_t> group, roots;
   kernels::UnionFindScratch union_find;
@@ -60,12 +61,27 @@ void gather_candidates(const HypothesisSpace& space, std::span<const SourceColum
   auto& sources = b.sources;
   fused.resize(n);
   sources.resize(n);
+  // Eq. 4.14 column by column: each pass is a branch-free loop the compiler vectorises, and every
+  // slot still multiplies its factors in source order, so the product is the same as row by row.
+  auto& types = b.types;
+  types.resize(n);
   const auto fuse_range = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) fused[i] = 1.0, sources[i] = 0, types[i] = 0;
+    for (std::size_t s = 0; s < columns.size(); ++s) {
+      const std::uint8_t* flags = columns[s].flags.data();
+      const double* p = columns[s].likelihood.data();
+      const std::uint64_t bit = std::uint64_t{1} << s;
+      for (std::size_t i = begin; i < end; ++i) {
+        const bool present = flags[i] != 0;
+        fused[i] *= present ? 1.0 - p[i] : 1.0;
+        sources[i] |= present ? bit : 0;
+        types[i] |= flags[i];
+      }
+    }
     for (std::size_t i = begin; i < end; ++i) {
-      const kernels::FusedVoxel v = kernels::fuse_voxel(columns, i);
+      const kernels::FusedVoxel v{1.0 - fused[i], types[i], sources[i]};
       // A vetoed or support-only voxel is marked with −1 so that no threshold keeps it.
       fused[i] = kernels::is_contact_candidate(v) ? v.likelihood : -1.0;
-      sources[i] = v.sources;
     }
   };
   if (n < kSerialCutoff) {

@@ -17,8 +17,8 @@
 namespace contactfuse {
 namespace {
 
-constexpr std::size_t kSerialCutoff = 4096;
-constexpr std::size_t kGrain = 2048;
+constexpr std::size_t kSerialCutoff = 16384;  // below it, waking a worker costs more than the loop
+constexpr std::size_t kGrain = 4096;
 // Emptied slots are compacted away once they outnumber both this and the live voxels.
 constexpr std::size_t kCompactMinDead = 1024;
 
