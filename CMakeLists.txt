@@ -16,6 +16,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(simdjson REQUIRED)
+# Embree 3 ray casting arrives with the scene models (issue 3); found now so that the setup script and
+# the build agree on the whole dependency set from the first commit.
+find_package(embree 3 REQUIRED)
 
 # Warnings for our own targets only. -Wno-restrict: GCC 12 reports std::string copies as overlapping
 # memcpy at -O2 (GCC bug 105329), a false positive in libstdc++ headers.

@@ -2,9 +2,11 @@
 //
 //   radix_sort_by_code(keys, buffer)
 //
-// Precondition: keys.size() < 2^32. Why not a comparison sort: a cloud's codes share most of their high bits (a 1 m cube at 5 mm uses
-// about 24 of the 63), so sorting only the bytes that differ between the smallest and largest code
-// takes 3–4 linear passes instead of log2(n) comparisons per element. Stability keeps equal codes in
+// Precondition: keys.size() < 2^32. Why not a comparison sort: a cloud's codes share most of their
+// high bits (a 1 m cube at 5 mm uses about 24 of the 63), so sorting only the bytes that differ
+// between the smallest and largest code takes 3–4 linear passes instead of log2(n) comparisons per
+// element. Byte digits: 11-bit digits save a pass but scatter into 2048 places, which measured slower
+// on 1e6 keys. Stability keeps equal codes in
 // index order, which fixes the order of every later floating-point sum. Serial by design: the pass is
 // memory-bound and the stages around it are the parallel ones.
 #pragma once
