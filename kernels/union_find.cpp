@@ -12,12 +12,13 @@
 
 #include "hash_index.hpp"
 #include "morton.hpp"
+#include "parallel.hpp"
 #include "radix_sort.hpp"
 
 namespace contactfuse::kernels {
 namespace {
 
-constexpr std::size_t kGrain = 1024;
+constexpr Blocking kBlocking{kUnionFindSerialCutoff, 1024};
 constexpr int kAxisBits = kMortonBitsPerAxis;
 constexpr std::uint64_t kAxisMask = (std::uint64_t{1} << kAxisBits) - 1;
 
@@ -85,15 +86,6 @@ void unite(std::span<std::uint32_t> parent, std::uint32_t a, std::uint32_t b) {
   }
 }
 
-template <class Body>
-void for_range(std::size_t n, Body&& body) {
-  if (n < kUnionFindSerialCutoff) {
-    body(std::size_t{0}, n);
-  } else {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
-                      [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
-  }
-}
 
 }  // namespace
 
@@ -105,7 +97,7 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
   // 1. Sort by row-major key; keys[p].index is the input index of sorted position p.
   auto& keys = scratch.keys;
   keys.resize(n);
-  for_range(n, [&](std::size_t begin, std::size_t end) {
+  for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i)
       keys[i] = {row_major_key(decode_morton(codes[i])), static_cast<std::uint32_t>(i)};
   });
@@ -129,7 +121,7 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
   //    two-pointer merge over x. Rows are independent tasks; unions are lock-free.
   auto& parent = scratch.parent;
   parent.resize(n);
-  for_range(n, [&](std::size_t begin, std::size_t end) {
+  for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t p = begin; p < end; ++p) parent[p] = static_cast<std::uint32_t>(p);
   });
   auto& size = scratch.size;
@@ -186,7 +178,7 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
     for (std::size_t p = 0; p < n; ++p) roots[keys[p].index] = smallest[find_root<false>(parent, static_cast<std::uint32_t>(p))];
     return;
   }
-  for_range(n, [&](std::size_t begin, std::size_t end) {
+  for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t p = begin; p < end; ++p) {
       std::atomic_ref<std::uint32_t> s(smallest[find_root<true>(parent, static_cast<std::uint32_t>(p))]);
       std::uint32_t seen = s.load(std::memory_order_relaxed);
@@ -194,7 +186,7 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
       }
     }
   });
-  for_range(n, [&](std::size_t begin, std::size_t end) {
+  for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t p = begin; p < end; ++p)
       roots[keys[p].index] = smallest[find_root<true>(parent, static_cast<std::uint32_t>(p))];
   });

@@ -7,12 +7,13 @@
 #include <tbb/parallel_for.h>
 
 #include "morton.hpp"
+#include "parallel.hpp"
 #include "radix_sort.hpp"
 
 namespace contactfuse::kernels {
 namespace {
 
-constexpr std::size_t kGrain = 2048;
+constexpr Blocking kBlocking{kVoxelizeSerialCutoff, 2048};
 
 /// voxel_index_of(p, v, out) bit for bit, with a multiply instead of a divide on the common path.
 /// p·(1/v) can differ from the rounded quotient fl(p / v) by an ulp or two, which only changes the
@@ -32,15 +33,6 @@ inline bool fast_voxel_index(double p, double v, double inv_v, std::int32_t& out
   return true;
 }
 
-template <class Body>
-void for_range(std::size_t n, Body&& body) {
-  if (n < kVoxelizeSerialCutoff) {
-    body(std::size_t{0}, n);
-  } else {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
-                      [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
-  }
-}
 
 }  // namespace
 
@@ -54,7 +46,7 @@ std::size_t voxelize_cloud(const CloudSpans& points, double voxel_size_m, Voxeli
   // Stage 1 (rule 1): k = floor(p / v) per axis. The smallest bad index wins, whatever the schedule.
   std::atomic<std::size_t> first_bad{kAllInRange};
   const double inv_v = 1.0 / voxel_size_m;
-  for_range(n, [&](std::size_t begin, std::size_t end) {
+  for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       std::int32_t kx, ky, kz;
       if (!fast_voxel_index(points.x[i], voxel_size_m, inv_v, kx) ||
@@ -92,7 +84,7 @@ std::size_t voxelize_cloud(const CloudSpans& points, double voxel_size_m, Voxeli
   out.fx.resize(with_force ? runs : 0);
   out.fy.resize(with_force ? runs : 0);
   out.fz.resize(with_force ? runs : 0);
-  for_range(runs, [&](std::size_t begin, std::size_t end) {
+  for_blocks(kBlocking, runs, [&](std::size_t begin, std::size_t end) {
     for (std::size_t r = begin; r < end; ++r) {
       double sum_p = 0.0, wfx = 0.0, wfy = 0.0, wfz = 0.0, fx = 0.0, fy = 0.0, fz = 0.0;
       for (std::uint32_t k = run_begin[r]; k < run_begin[r + 1]; ++k) {

@@ -8,20 +8,18 @@
 #include <algorithm>
 #include <numeric>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "contactfuse/hypothesis_space.hpp"
 #include "fusion.hpp"
 #include "text_format.hpp"
 #include "morton.hpp"
+#include "parallel.hpp"
 #include "union_find.hpp"
 
 namespace contactfuse {
 namespace {
 
-constexpr std::size_t kSerialCutoff = 8192;  // below it, waking a worker costs more than the loop
-constexpr std::size_t kGrain = 2048;
+constexpr kernels::Blocking kBlocking{8192, 2048};
 
 /// Candidates with H ≥ τ, in slot order. Slot order depends only on the input sequence (slots are
 /// assigned serially, compaction is stable), so reducing in this order is thread-independent, and it
@@ -84,12 +82,7 @@ void gather_candidates(const HypothesisSpace& space, std::span<const SourceColum
       fused[i] = kernels::is_contact_candidate(v) ? v.likelihood : -1.0;
     }
   };
-  if (n < kSerialCutoff) {
-    fuse_range(0, n);
-  } else {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
-                      [&](const tbb::blocked_range<std::size_t>& r) { fuse_range(r.begin(), r.end()); });
-  }
+  kernels::for_blocks(kBlocking, n, fuse_range);
   Candidates& out = b.candidates;
   out.clear();
   for (std::size_t i = 0; i < n; ++i) {

@@ -11,33 +11,24 @@
 #include "fusion.hpp"
 #include "hash_index.hpp"
 #include "morton.hpp"
+#include "parallel.hpp"
 #include "text_format.hpp"
 #include "voxelize.hpp"
 
 namespace contactfuse {
 namespace {
 
-constexpr std::size_t kSerialCutoff = 16384;  // below it, waking a worker costs more than the loop
-constexpr std::size_t kGrain = 4096;
+constexpr kernels::Blocking kBlocking{16384, 4096};
 // Emptied slots are compacted away once they outnumber both this and the live voxels.
 constexpr std::size_t kCompactMinDead = 1024;
 
-template <class Body>
-void for_range(std::size_t n, Body&& body) {
-  if (n < kSerialCutoff) {
-    body(std::size_t{0}, n);
-  } else {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
-                      [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); });
-  }
-}
 
 /// Sum of body(begin, end) over the range; integer counts, so the schedule cannot change the result.
 template <class Body>
 std::size_t count_range(std::size_t n, Body&& body) {
-  if (n < kSerialCutoff) return body(std::size_t{0}, n);
+  if (n < kBlocking.serial_cutoff) return body(std::size_t{0}, n);
   return tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n, kGrain), std::size_t{0},
+      tbb::blocked_range<std::size_t>(0, n, kBlocking.grain), std::size_t{0},
       [&](const tbb::blocked_range<std::size_t>& r, std::size_t acc) { return acc + body(r.begin(), r.end()); },
       [](std::size_t a, std::size_t b) { return a + b; });
 }
@@ -78,7 +69,7 @@ void validate_cloud(const HypothesisCloud& c) {
   if (!c.has_force() && (!c.fy_n.empty() || !c.fz_n.empty())) throw InputError("force has an empty x component");
   if (n >= kernels::kNoSlot) throw InputError("cloud has " + std::to_string(n) + " points; the limit is 2^32 - 2");
   std::atomic<std::size_t> first_bad{n};
-  for_range(n, [&](std::size_t begin, std::size_t end) {
+  kernels::for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       if (point_ok(c, i)) continue;
       std::size_t seen = first_bad.load(std::memory_order_relaxed);
@@ -220,7 +211,7 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud) {
   // order, so slot numbers do not depend on the schedule.
   const std::size_t nv = m.voxels.size();
   m.slot_of.resize(nv);
-  for_range(nv, [&](std::size_t begin, std::size_t end) {
+  kernels::for_blocks(kBlocking, nv, [&](std::size_t begin, std::size_t end) {
     for (std::size_t j = begin; j < end; ++j)
       m.slot_of[j] = kernels::hash_index_find(m.table_keys, m.table_slots, m.voxels.codes[j]);
   });
@@ -282,7 +273,7 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud) {
   // the writes do not race.
   const std::uint8_t flags = static_cast<std::uint8_t>(entry_type_flag(cloud.type) | (with_force ? kEntryHasForce : 0));
   std::atomic<std::size_t> new_entries{0}, revived{0};
-  for_range(nv, [&](std::size_t begin, std::size_t end) {
+  kernels::for_blocks(kBlocking, nv, [&](std::size_t begin, std::size_t end) {
     std::size_t added = 0, woke = 0;
     for (std::size_t j = begin; j < end; ++j) {
       const std::uint32_t slot = m.slot_of[j];
@@ -308,7 +299,7 @@ void HypothesisSpace::expire(double now_s, double timeout_s) {
   // One source at a time: within a pass every slot belongs to one thread, so entries_in_slot is safe.
   for (Column& c : m.columns) {
     std::atomic<std::size_t> gone{0}, empty{0};
-    for_range(n, [&](std::size_t begin, std::size_t end) {
+    kernels::for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
       std::size_t g = 0, e = 0;
       for (std::size_t i = begin; i < end; ++i) {
         if (c.flags[i] == 0 || !(now_s - c.t_s[i] > timeout_s)) continue;  // rule 4
