@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <atomic>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "morton.hpp"
 #include "parallel.hpp"
