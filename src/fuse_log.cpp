@@ -126,6 +126,9 @@ void parse_cloud(const json& record, FuseRecord& out) {
 }  // namespace
 
 void parse_fuse_record(std::string_view line, FuseRecord& out) {
+  // nlohmann stops at a NUL as if the input ended there: the rest of the line would go unread.
+  if (const auto nul = line.find('\0'); nul != std::string_view::npos)
+    throw InputError("record contains a NUL byte at column " + std::to_string(nul + 1));
   json record;
   std::vector<std::string> keys;  // top-level keys seen so far: a repeated key would silently win
   const json::parser_callback_t check = [&](int depth, json::parse_event_t event, json& parsed) {

@@ -73,8 +73,14 @@ void FuseRecordParser::parse(std::string_view line, FuseRecord& out) {
 }
 
 bool FuseRecordParser::parse_fast(std::string_view line, FuseRecord& out) {
+  // simdjson's buffers grow to the largest document and stay: an occasional huge record gets a parser
+  // of its own, so a long stream does not keep ~14 bytes per byte of it.
+  constexpr std::size_t kSharedParserMax = std::size_t{4} << 20;
+  std::unique_ptr<dom::parser> own;
+  dom::parser* parser = &impl_->parser;
+  if (line.size() > kSharedParserMax) parser = (own = std::make_unique<dom::parser>()).get();
   dom::element doc;
-  if (impl_->parser.parse(line.data(), line.size()).get(doc) != simdjson::SUCCESS) return false;
+  if (parser->parse(line.data(), line.size()).get(doc) != simdjson::SUCCESS) return false;
   dom::object record;
   if (doc.get_object().get(record) != simdjson::SUCCESS) return false;
   unsigned seen = 0;
@@ -131,13 +137,14 @@ bool FuseRecordParser::parse_fast(std::string_view line, FuseRecord& out) {
       if (!number(e, p)) return false;
       c.likelihood.push_back(p);
     }
+    if (c.likelihood.size() != n) return false;  // simdjson's size() saturates at 2^24 − 1
   } else if (number(at(kLikelihood), all) && all >= 0.0 && all <= 1.0) {
     c.likelihood.assign(n, all);
   } else {
     return false;
   }
   if (seen & kForce) {
-    if (!triples(at(kForce), c.fx_n, c.fy_n, c.fz_n) || c.fx_n.size() != n) return false;
+    if (!triples(at(kForce), c.fx_n, c.fy_n, c.fz_n) || c.fx_n.size() != n) return false;  // counted, not size()
   }
   return true;
 }

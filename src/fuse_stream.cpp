@@ -22,24 +22,27 @@ class LineReader {
  public:
   LineReader(std::istream& in, std::size_t limit) : in_(in), limit_(limit), buffer_(std::size_t{1} << 20) {}
 
-  /// False at end of input with nothing read. `length` is the full length of the line, newline excluded.
+  /// False at end of input (or on a read error: the stream's badbit is then set) with nothing read.
+  /// `length` is the full length of the line without its newline and without a final '\r'.
   bool next(std::string& line, std::size_t& length) {
     line.clear();
     length = 0;
+    last_ = '\0';
     bool any = false;
     for (;;) {
-      if (pos_ == end_ && !refill()) return any;
+      if (pos_ == end_ && !refill()) return any && finish(line, length);
       any = true;
       const char* begin = buffer_.data() + pos_;
       const std::size_t available = end_ - pos_;
       const void* newline = std::memchr(begin, '\n', available);
       const std::size_t take = newline ? static_cast<std::size_t>(static_cast<const char*>(newline) - begin) : available;
-      if (line.size() < limit_) line.append(begin, std::min(take, limit_ - line.size()));
+      if (line.size() < limit_ + 1) line.append(begin, std::min(take, limit_ + 1 - line.size()));  // + room for '\r'
+      if (take > 0) last_ = begin[take - 1];
       length += take;
       pos_ += take;
       if (newline) {
         ++pos_;
-        return true;
+        return finish(line, length);
       }
     }
   }
@@ -50,13 +53,31 @@ class LineReader {
   bool refill() {
     pos_ = end_ = 0;
     std::streambuf* buf = in_.rdbuf();
-    if (buf->in_avail() <= 0) {
-      const int c = buf->sbumpc();  // waits for the next bytes (or end of input)
-      if (c == std::char_traits<char>::eof()) return false;
-      buffer_[end_++] = static_cast<char>(c);
+    try {
+      if (buf->in_avail() <= 0) {
+        const int c = buf->sbumpc();  // waits for the next bytes (or end of input)
+        if (c == std::char_traits<char>::eof()) {
+          in_.setstate(std::ios::eofbit);
+          return false;
+        }
+        buffer_[end_++] = static_cast<char>(c);
+      }
+      end_ += static_cast<std::size_t>(buf->sgetn(
+          buffer_.data() + end_, std::min<std::streamsize>(buf->in_avail(), static_cast<std::streamsize>(buffer_.size() - end_))));
+    } catch (const std::ios_base::failure&) {  // e.g. reading a directory: a read error, not a crash
+      in_.setstate(std::ios::badbit);
+      return false;
     }
-    end_ += static_cast<std::size_t>(buf->sgetn(buffer_.data() + end_, std::min<std::streamsize>(
-                                                    buf->in_avail(), static_cast<std::streamsize>(buffer_.size() - end_))));
+    return true;
+  }
+
+  /// A final '\r' (CRLF input) is not part of the record and does not count toward the limit.
+  bool finish(std::string& line, std::size_t& length) {
+    if (last_ == '\r') {
+      --length;
+      if (line.size() > length) line.resize(length);
+    }
+    if (line.size() > limit_) line.resize(limit_);
     return true;
   }
 
@@ -64,6 +85,7 @@ class LineReader {
   std::size_t limit_;
   std::vector<char> buffer_;
   std::size_t pos_ = 0, end_ = 0;
+  char last_ = '\0';  // last byte of the current line
 };
 
 bool blank(const std::string& line) { return line.find_first_not_of(" \t\r") == std::string::npos; }
@@ -83,7 +105,6 @@ FuseStats fuse_stream(std::istream& in, const std::string& input_name, std::ostr
     ++line_number;
     const bool too_long = length > options.max_record_bytes;
     if (!too_long && blank(line)) continue;  // blank lines are not records
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     ++stats.records;
     const bool is_first = std::exchange(first, false);
     try {
@@ -118,10 +139,14 @@ FuseStats fuse_stream(std::istream& in, const std::string& input_name, std::ostr
     } catch (const InputError& e) {
       ++stats.rejected;
       err << input_name << ':' << line_number << ": " << e.what() << '\n';
+    } catch (const FrameError& e) {
+      ++stats.failed_frames;
+      err << input_name << ':' << line_number << ": " << e.what() << '\n';
     } catch (const std::bad_alloc&) {
       // The integrator gives the strong guarantee, so the state is as before this record.
       ++stats.rejected;
-      err << input_name << ':' << line_number << ": out of memory processing this " << length << "-byte record\n";
+      err << input_name << ':' << line_number << ": out of memory reading this " << length
+          << "-byte record; it changed nothing\n";
     }
   }
   return stats;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <new>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -19,6 +20,20 @@ namespace contactfuse {
 namespace {
 
 constexpr kernels::Blocking kBlocking{16384, 4096};
+
+/// For the loops that change the space: the body must be idempotent per element. If TBB cannot
+/// allocate its tasks part-way (out of memory), the loop is finished serially, which allocates
+/// nothing, and false tells the caller that its per-block counts are incomplete.
+template <class Body>
+bool for_blocks_to_the_end(std::size_t n, Body&& body) {
+  try {
+    kernels::for_blocks(kBlocking, n, body);
+    return true;
+  } catch (const std::bad_alloc&) {
+    body(std::size_t{0}, n);
+    return false;
+  }
+}
 // Emptied slots are compacted away once they outnumber both this and the live voxels.
 constexpr std::size_t kCompactMinDead = 1024;
 
@@ -129,19 +144,37 @@ struct HypothesisSpace::Impl {
       kernels::hash_index_insert(table_keys, table_slots, codes[i], static_cast<std::uint32_t>(i));
   }
 
+  /// Drops emptied slots, keeping the order of the rest. Allocates (the kept list, the new index)
+  /// before moving anything, so an allocation failure leaves the space as it was.
   void compact() {
     std::vector<std::uint32_t> keep;
     keep.reserve(live_voxels);
     for (std::size_t i = 0; i < codes.size(); ++i)
       if (entries_in_slot[i] != 0) keep.push_back(static_cast<std::uint32_t>(i));
-    const auto gather = [&](auto& v) {
+    std::vector<std::uint64_t> keys(kernels::hash_index_capacity_for(keep.size()), kernels::kNoMortonCode);
+    std::vector<std::uint32_t> slots(keys.size());
+    const auto gather = [&](auto& v) {  // shrinking in place never allocates
       if (v.empty()) return;
       for (std::size_t j = 0; j < keep.size(); ++j) v[j] = v[keep[j]];
       v.resize(keep.size());
     };
     gather(codes), gather(entries_in_slot);
     for (Column& c : columns) gather(c.flags), gather(c.likelihood), gather(c.t_s), gather(c.fx), gather(c.fy), gather(c.fz);
-    rebuild_index(codes.size());
+    for (std::size_t i = 0; i < codes.size(); ++i)
+      kernels::hash_index_insert(keys, slots, codes[i], static_cast<std::uint32_t>(i));
+    table_keys.swap(keys), table_slots.swap(slots);
+  }
+
+  /// Counts entries and live voxels from the arrays themselves (after a loop's counts were lost).
+  void recount() {
+    entries = live_voxels = 0;
+    for (std::size_t i = 0; i < codes.size(); ++i) {
+      std::uint8_t present = 0;
+      for (const Column& c : columns) present = static_cast<std::uint8_t>(present + (c.flags[i] != 0));
+      entries_in_slot[i] = present;
+      entries += present;
+      live_voxels += present != 0;
+    }
   }
 };
 
@@ -169,6 +202,25 @@ void HypothesisSpace::check_source_limit(const std::string& name) const {
   if (impl_->names.size() >= kMaxSources)
     throw InputError("source " + json_quoted(name) + " would be source number " + std::to_string(kMaxSources + 1) +
                      "; at most " + std::to_string(kMaxSources) + " sources are supported");
+}
+
+void HypothesisSpace::register_sources(const std::vector<std::string>& names) {
+  std::vector<std::string> fresh;
+  for (const std::string& name : names) {
+    if (name.empty()) throw InputError("source id is empty");
+    if (find_source(name) < 0 && std::find(fresh.begin(), fresh.end(), name) == fresh.end()) fresh.push_back(name);
+  }
+  if (impl_->names.size() + fresh.size() > kMaxSources)
+    throw InputError("declaring " + std::to_string(fresh.size()) + " new sources would exceed the limit of " +
+                     std::to_string(kMaxSources));
+  std::vector<Column> columns(fresh.size());
+  for (Column& c : columns) c.resize(impl_->codes.size());
+  impl_->names.reserve(impl_->names.size() + fresh.size());
+  impl_->columns.reserve(impl_->columns.size() + fresh.size());
+  for (std::size_t i = 0; i < fresh.size(); ++i) {  // nothing below can throw
+    impl_->names.push_back(std::move(fresh[i]));
+    impl_->columns.push_back(std::move(columns[i]));
+  }
 }
 
 int HypothesisSpace::register_source(const std::string& name) {
@@ -273,7 +325,7 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud) {
   // the writes do not race.
   const std::uint8_t flags = static_cast<std::uint8_t>(entry_type_flag(cloud.type) | (with_force ? kEntryHasForce : 0));
   std::atomic<std::size_t> new_entries{0}, revived{0};
-  kernels::for_blocks(kBlocking, nv, [&](std::size_t begin, std::size_t end) {
+  const bool counted = for_blocks_to_the_end(nv, [&](std::size_t begin, std::size_t end) {
     std::size_t added = 0, woke = 0;
     for (std::size_t j = begin; j < end; ++j) {
       const std::uint32_t slot = m.slot_of[j];
@@ -288,6 +340,7 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud) {
     }
     new_entries += added, revived += woke;
   });
+  if (!counted) return m.recount();
   m.entries += new_entries.load();
   m.live_voxels += revived.load();
 }
@@ -296,10 +349,11 @@ void HypothesisSpace::expire(double now_s, double timeout_s) {
   Impl& m = *impl_;
   const std::size_t n = m.codes.size();
   std::size_t removed = 0, emptied = 0;
+  bool counted = true;
   // One source at a time: within a pass every slot belongs to one thread, so entries_in_slot is safe.
   for (Column& c : m.columns) {
     std::atomic<std::size_t> gone{0}, empty{0};
-    kernels::for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
+    counted &= for_blocks_to_the_end(n, [&](std::size_t begin, std::size_t end) {
       std::size_t g = 0, e = 0;
       for (std::size_t i = begin; i < end; ++i) {
         if (c.flags[i] == 0 || !(now_s - c.t_s[i] > timeout_s)) continue;  // rule 4
@@ -311,8 +365,12 @@ void HypothesisSpace::expire(double now_s, double timeout_s) {
     });
     removed += gone.load(), emptied += empty.load();
   }
-  m.entries -= removed;
-  m.live_voxels -= emptied;
+  if (counted) {
+    m.entries -= removed;
+    m.live_voxels -= emptied;
+  } else {
+    m.recount();
+  }
   const std::size_t dead = m.codes.size() - m.live_voxels;
   if (dead > kCompactMinDead && dead > m.live_voxels) m.compact();
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <new>
 
 #include <tbb/task_arena.h>
 
@@ -22,7 +23,9 @@ void IntegratorConfig::validate() const {
 
 struct Integrator::Impl {
   explicit Impl(const IntegratorConfig& c)
-      : config(c), arena(c.threads == 0 ? tbb::task_arena::automatic : c.threads), space(c.voxel_size_m) {}
+      : config(c), arena(c.threads == 0 ? tbb::task_arena::automatic : c.threads), space(c.voxel_size_m) {
+    activation_order.reserve(HypothesisSpace::kMaxSources);  // so that activate() never allocates
+  }
 
   IntegratorConfig config;
   tbb::task_arena arena;
@@ -66,17 +69,8 @@ Integrator::Integrator(Integrator&&) noexcept = default;
 Integrator& Integrator::operator=(Integrator&&) noexcept = default;
 
 void Integrator::declare_sources(const std::vector<std::string>& sources) {
-  // Check everything first so that a bad list registers nothing.
-  std::vector<std::string> fresh;
-  for (const std::string& name : sources) {
-    if (name.empty()) throw InputError("source id is empty");
-    if (impl_->space.find_source(name) < 0 && std::find(fresh.begin(), fresh.end(), name) == fresh.end())
-      fresh.push_back(name);
-  }
-  if (impl_->space.source_count() + fresh.size() > HypothesisSpace::kMaxSources)
-    throw InputError("declaring " + std::to_string(fresh.size()) + " new sources would exceed the limit of " +
-                     std::to_string(HypothesisSpace::kMaxSources));
-  for (const std::string& name : sources) impl_->activate(impl_->space.register_source(name));
+  impl_->space.register_sources(sources);  // all or nothing
+  for (const std::string& name : sources) impl_->activate(impl_->space.find_source(name));
 }
 
 std::optional<Frame> Integrator::add_cloud(const HypothesisCloud& cloud) {
@@ -88,8 +82,16 @@ std::optional<Frame> Integrator::add_cloud(const HypothesisCloud& cloud) {
   m.activate(s);
   m.delivered |= std::uint64_t{1} << s;
   if ((m.delivered & m.active) != m.active) return std::nullopt;  // rule 6: wait for every active source
+  Frame frame;
+  try {
+    frame = m.frame();
+  } catch (const std::bad_alloc&) {
+    // The cloud is in and the space consistent (expiry and compaction allocate before they move
+    // anything); the deliveries stay, so the next cloud tries the frame again.
+    throw FrameError("cloud fused, but its frame could not be condensed: out of memory");
+  }
   m.delivered = 0;
-  return m.frame();
+  return frame;
 }
 
 void Integrator::detach(const std::string& source, double t_s) {

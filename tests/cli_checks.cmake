@@ -56,3 +56,8 @@ if(EXISTS /dev/full)
   endif()
 endif()
 expect_run(2 ${CLI} fuse ${DATA}/sample_fuse.jsonl --max-record-mib 0)
+# A directory opens but cannot be read: a read error with exit 2, not a crash.
+expect_run(2 ${CLI} fuse ${DATA})
+if(NOT last_err MATCHES "read error on")
+  message(FATAL_ERROR "reading a directory: ${last_err}")
+endif()

@@ -14,3 +14,14 @@ exec 3>&-
 wait
 if [ "$frames" -ne 1 ]; then echo "want 1 frame while the pipe is open, got $frames"; exit 1; fi
 echo "streaming: 1 frame before end of input"
+
+# A reader that goes away (| head) is a write error: exit 2 with a message, not death by SIGPIPE.
+awk 'BEGIN { for (i = 0; i < 20000; ++i) printf "{\"t\":%d,\"source\":\"a\",\"points\":[[0,0,0]],\"likelihood\":0.5}\n", i }' > "$dir/many.jsonl"
+set +e
+"$cli" fuse "$dir/many.jsonl" 2> "$dir/err" | head -c 100 > /dev/null
+status=${PIPESTATUS[0]}
+set -e
+if [ "$status" -ne 2 ] || ! grep -q "write error" "$dir/err"; then
+  echo "closed pipe: want exit 2 and a write error, got $status: $(cat "$dir/err")"; exit 1
+fi
+echo "closed pipe: exit 2 with a message"

@@ -166,6 +166,17 @@ TEST(FuseStream, HeaderOnlyOnTheFirstRecordAndCrOnlyLinesAreBlank) {
   EXPECT_NE(r.err.find("in.jsonl:4: a sources header must be the first record"), std::string::npos) << r.err;
 }
 
+TEST(FuseStream, ANulByteRejectsTheWholeRecord) {
+  std::string log = R"({"t":0,"source":"a","points":[[0,0,0]],"likelihood":1})";
+  log += '\0';
+  log += R"({"t":1,"source":"b","bogus":1})";
+  log += "\n";
+  const RunResult r = run(log);
+  EXPECT_EQ(r.stats.rejected, 1u);
+  EXPECT_EQ(r.stats.frames, 0u);
+  EXPECT_NE(r.err.find("in.jsonl:1: record contains a NUL byte at column 55"), std::string::npos) << r.err;
+}
+
 TEST(FuseStream, OverlongRecordsAreRejectedWithoutParsing) {
   IntegratorConfig config;
   Integrator integrator(config);
@@ -182,6 +193,18 @@ TEST(FuseStream, OverlongRecordsAreRejectedWithoutParsing) {
   EXPECT_NE(err.str().find("in.jsonl:1: record is " + std::to_string(big.size()) + " bytes; the limit is 4096"),
             std::string::npos) << err.str();
   EXPECT_NE(out.str().find("\"mass\":0.5,"), std::string::npos) << "the long record changed nothing: " << out.str();
+
+  // A record of exactly the limit is accepted, with LF or CRLF: the '\r' is not part of it.
+  std::string exact = R"({"t": 2, "source": "a", "points": [[0, 0, 0]], "likelihood": 0.25)";
+  exact += std::string(options.max_record_bytes - exact.size() - 1, ' ') + "}";
+  ASSERT_EQ(exact.size(), options.max_record_bytes);
+  std::istringstream lf(exact + "\n" + exact + "\r\n" + exact + " \r\n");
+  std::ostringstream out2, err2;
+  Integrator second(config);
+  const FuseStats s2 = fuse_stream(lf, "in.jsonl", out2, err2, second, options);
+  EXPECT_EQ(s2.records, 3u);
+  EXPECT_EQ(s2.frames, 2u) << err2.str();
+  EXPECT_NE(err2.str().find("in.jsonl:3: record is 4097 bytes"), std::string::npos) << err2.str();
 }
 
 TEST(FuseLog, ParsesEveryRecordKind) {

@@ -69,6 +69,8 @@ class HypothesisSpace {
   int find_source(std::string_view name) const;
   /// Registers a source (or returns its index). Throws InputError past kMaxSources or for "".
   int register_source(const std::string& name);
+  /// Registers every name not yet known, all or none (InputError, std::bad_alloc: nothing changed).
+  void register_sources(const std::vector<std::string>& names);
   const std::vector<std::string>& source_names() const;
 
   /// Checks the cloud (sizes, type, finite values, likelihood in [0, 1], |force| ≤ kMaxAbsForceN,

@@ -51,7 +51,8 @@ class Integrator {
 
   /// Fuses one cloud (rules 2–3) and, when the frame rule is met, expires old entries (rule 4) and
   /// returns the condensed frame at cloud.t_s. Throws InputError (state unchanged) for a bad cloud or a
-  /// time before now_s().
+  /// time before now_s(), std::bad_alloc (state unchanged) when the cloud does not fit in memory, and
+  /// FrameError when the cloud was fused but memory ran out building the frame.
   std::optional<Frame> add_cloud(const HypothesisCloud& cloud);
 
   /// Unplugs an active source at time t_s: the frame rule stops waiting for it. Throws InputError when

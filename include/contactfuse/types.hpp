@@ -71,4 +71,11 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A cloud was fused but the frame it completed could not be built (out of memory). The space is
+/// consistent; the frame rule fires again with the next cloud.
+class FrameError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace contactfuse

@@ -148,14 +148,19 @@ int fuse_command(int argc, char** argv) {
               << " frames; stopped at record " << stats.records << '\n';
     return 2;
   }
-  if (in.bad()) return usage_error("read error on '" + *input + "'");
+  if (in.bad()) {
+    std::cerr << "contactfuse fuse: read error on '" << *input << "' after line " << stats.records << " ("
+              << stats.frames << " frames written)\n";
+    return 2;
+  }
 
   std::cerr << "contactfuse fuse: " << stats.records << " records read, " << stats.rejected << " rejected, "
             << stats.frames << " frames written";
+  if (stats.failed_frames > 0) std::cerr << "; " << stats.failed_frames << " frames lost to memory";
   if (stats.pending_clouds > 0)
     std::cerr << "; " << stats.pending_clouds << " clouds after the last frame completed no frame";
   std::cerr << '\n';
-  return stats.rejected > 0 ? 1 : 0;
+  return stats.rejected > 0 || stats.failed_frames > 0 ? 1 : 0;
 }
 
 }  // namespace contactfuse::cli

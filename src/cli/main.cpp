@@ -1,4 +1,5 @@
 // contactfuse — command-line entry: dispatches to a verb.
+#include <csignal>
 #include <cstring>
 #include <iostream>
 
@@ -23,6 +24,8 @@ verbs:
 
 int main(int argc, char** argv) {
   std::ios::sync_with_stdio(false);
+  // A closed output pipe is a write error the fuse loop reports (exit 2), not a silent death.
+  std::signal(SIGPIPE, SIG_IGN);
   if (argc < 2) {
     std::cerr << kHelp;
     return 2;
