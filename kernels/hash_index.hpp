@@ -4,13 +4,11 @@
 //   hash_index_capacity_for(n)            power of two with load ≤ 1/2 for n keys
 //   hash_index_find(keys, slots, code)    slot, or kNoSlot
 //   hash_index_insert(keys, slots, code, slot)     serial insert (code must be absent)
-//   hash_index_insert_concurrent(keys, slots, code, slot)  lock-free insert of distinct codes
 //
 // `keys` holds kNoMortonCode in empty cells. Linear probing from a mixed (splitmix64) hash of the
 // code. The table never deletes: the owner rebuilds it when it compacts its slots.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 #include <span>
 
@@ -55,23 +53,6 @@ inline void hash_index_insert(std::span<std::uint64_t> keys, std::span<std::uint
   while (keys[i] != kNoMortonCode) i = (i + 1) & mask;
   keys[i] = code;
   slots[i] = slot;
-}
-
-/// Concurrent insert of distinct codes: a cell is claimed by compare-and-swap on its key. The cell a
-/// code lands in may differ between runs, what hash_index_find returns does not.
-/// Readers must wait until every insert has finished (e.g. the end of the parallel_for).
-inline void hash_index_insert_concurrent(std::span<std::uint64_t> keys, std::span<std::uint32_t> slots,
-                                         std::uint64_t code, std::uint32_t slot) {
-  const std::size_t mask = keys.size() - 1;
-  for (std::size_t i = hash_index_home(code, mask);; i = (i + 1) & mask) {
-    std::atomic_ref<std::uint64_t> key(keys[i]);
-    std::uint64_t expected = kNoMortonCode;
-    if (key.load(std::memory_order_relaxed) == kNoMortonCode &&
-        key.compare_exchange_strong(expected, code, std::memory_order_relaxed)) {
-      slots[i] = slot;
-      return;
-    }
-  }
 }
 
 }  // namespace contactfuse::kernels

@@ -6,9 +6,10 @@
 // its remark that this slows down in cluttered spaces). On a voxel grid the neighbourhood is discrete:
 // sort the voxels row-major (z, y, x), so each row of constant (y, z) is a contiguous run, and find
 // neighbours by merging a row with the four rows after it — sequential memory, no lookup per neighbour.
-// A lock-free union-find (link the larger root under the smaller by compare-and-swap, path halving)
-// merges rows in parallel. The label of a voxel is the smallest input index in its component: unique,
-// so identical for any thread count and schedule.
+// Rows are merged in parallel by a lock-free union-find (link the larger root under the smaller by
+// compare-and-swap, path halving); small inputs, or a one-thread arena, take a plain serial union by
+// size with no atomics. The label of a voxel is the smallest input index in its component: unique, so
+// identical for either path, any thread count and any schedule.
 // Pure function over spans; runs in the caller's arena.
 #pragma once
 

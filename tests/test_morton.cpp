@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "hash_index.hpp"
 #include "morton.hpp"
 
 namespace contactfuse::kernels {
@@ -55,6 +56,22 @@ TEST(VoxelIndexOf, FloorsNegativeCoordinatesAndRejectsOutOfRange) {
   EXPECT_FALSE(voxel_index_of(INFINITY, 1.0, k));
   EXPECT_FALSE(voxel_index_of(1e300, 0.005, k));
   EXPECT_EQ(k, 7) << "a rejected coordinate leaves the output untouched";
+}
+
+TEST(HashIndex, FindsEveryInsertedCodeAndNothingElse) {
+  std::mt19937_64 rng(2);
+  std::vector<std::uint64_t> codes;
+  for (int x = 0; x < 40; ++x)  // a dense block and a scattered set: clustered and random codes
+    for (int y = 0; y < 40; ++y) codes.push_back(encode_morton(x, y, 7));
+  std::uniform_int_distribution<std::int32_t> k(-100000, 100000);
+  for (int i = 0; i < 3000; ++i) codes.push_back(encode_morton(k(rng), k(rng), k(rng) + 300000));
+  std::vector<std::uint64_t> keys(hash_index_capacity_for(codes.size()), kNoMortonCode);
+  std::vector<std::uint32_t> slots(keys.size());
+  EXPECT_GE(keys.size(), 2 * codes.size());
+  for (std::uint32_t i = 0; i < codes.size(); ++i) hash_index_insert(keys, slots, codes[i], i);
+  for (std::uint32_t i = 0; i < codes.size(); ++i) ASSERT_EQ(hash_index_find(keys, slots, codes[i]), i);
+  EXPECT_EQ(hash_index_find(keys, slots, encode_morton(41, 0, 7)), kNoSlot);
+  EXPECT_EQ(hash_index_find(keys, slots, encode_morton(0, 0, 8)), kNoSlot);
 }
 
 }  // namespace
