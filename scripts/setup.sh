@@ -13,6 +13,7 @@ packages=(
   liboctomap-dev         # OctoMap: the seed's OcTree baseline
   libbenchmark-dev       # Google Benchmark
   libgtest-dev           # GoogleTest
+  python3                # the end-to-end contract check in tests/ and the data generators
   nlohmann-json3-dev     # JSON Lines parsing: the reference parser, with precise error positions
   libsimdjson-dev        # JSON Lines parsing: the fast path for well-formed records
 )

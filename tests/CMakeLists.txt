@@ -34,3 +34,11 @@ endif()
 
 add_test(NAME cli.fuse_streams_from_a_pipe COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_streaming.sh $<TARGET_FILE:contactfuse_cli>)
 set_tests_properties(cli.fuse_streams_from_a_pipe PROPERTIES TIMEOUT 30)
+
+# The fuse contract checked end to end against an independent Python reference written from
+# docs/formats.md, on random logs the C++ tests never see.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli.contract_vs_python_reference
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/contract_check.py $<TARGET_FILE:contactfuse_cli> 40)
+endif()
