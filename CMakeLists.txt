@@ -31,6 +31,7 @@ add_library(contactfuse
   kernels/voxelize.cpp
   kernels/union_find.cpp
   src/hypothesis_space.cpp
+  src/cloud_validation.cpp
   src/condensation.cpp
   src/integrator.cpp
   src/fuse_log.cpp
