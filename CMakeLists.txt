@@ -41,15 +41,39 @@ add_library(contactfuse
   src/types.cpp
 )
 target_include_directories(contactfuse
-  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kernels ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(contactfuse PUBLIC Eigen3::Eigen PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson contactfuse_warnings)
+target_link_libraries(contactfuse PUBLIC Eigen3::Eigen
+                                  PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson
+                                          $<BUILD_INTERFACE:contactfuse_warnings>)
+add_library(contactfuse::contactfuse ALIAS contactfuse)
 
 add_executable(contactfuse_cli src/cli/main.cpp src/cli/fuse_command.cpp)
 set_target_properties(contactfuse_cli PROPERTIES OUTPUT_NAME contactfuse)
 target_include_directories(contactfuse_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(contactfuse_cli PRIVATE contactfuse contactfuse_warnings)
 target_compile_definitions(contactfuse_cli PRIVATE CONTACTFUSE_VERSION="${PROJECT_VERSION}")
+
+# Install: the library, its public headers, the CLI, and a CMake package, so that a frontend can
+# find_package(contactfuse) and link contactfuse::contactfuse.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS contactfuse EXPORT contactfuseTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS contactfuse_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/contactfuse DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT contactfuseTargets NAMESPACE contactfuse:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/contactfuse)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfig.cmake [=[
+include(CMakeFindDependencyMacro)
+find_dependency(Eigen3 3.4 NO_MODULE)
+# The static library's private dependencies must be found by whoever links it.
+find_dependency(TBB)
+find_dependency(nlohmann_json 3)
+find_dependency(simdjson)
+include(${CMAKE_CURRENT_LIST_DIR}/contactfuseTargets.cmake)
+]=])
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/contactfuse)
 
 if(CONTACTFUSE_BUILD_BENCH)
   add_subdirectory(bench)

@@ -42,3 +42,9 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME cli.contract_vs_python_reference
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/contract_check.py $<TARGET_FILE:contactfuse_cli> 40)
 endif()
+
+# The installed package works for a frontend: find_package(contactfuse), link, run.
+add_test(NAME install.consumer_builds_against_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/install_check -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
+set_tests_properties(install.consumer_builds_against_package PROPERTIES TIMEOUT 300)
