@@ -30,6 +30,7 @@ target_compile_options(contactfuse_warnings INTERFACE -Wall -Wextra -Wpedantic -
 add_library(contactfuse
   kernels/voxelize.cpp
   kernels/union_find.cpp
+  kernels/spheres.cpp
   src/hypothesis_space.cpp
   src/cloud_validation.cpp
   src/condensation.cpp
@@ -47,6 +48,8 @@ target_link_libraries(contactfuse PUBLIC Eigen3::Eigen
                                   PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson
                                           $<BUILD_INTERFACE:contactfuse_warnings>)
 add_library(contactfuse::contactfuse ALIAS contactfuse)
+# `#pragma omp simd` in the kernels: vectorisation hints only, no OpenMP runtime.
+set_source_files_properties(kernels/spheres.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno")
 
 add_executable(contactfuse_cli src/cli/main.cpp src/cli/fuse_command.cpp)
 set_target_properties(contactfuse_cli PROPERTIES OUTPUT_NAME contactfuse)

@@ -11,6 +11,7 @@ add_executable(contactfuse_tests
   test_reference.cpp
   test_fuse_stream.cpp
   test_fuse_record_parser.cpp
+  test_spheres.cpp
 )
 target_include_directories(contactfuse_tests PRIVATE ${PROJECT_SOURCE_DIR}/kernels ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(contactfuse_tests PRIVATE contactfuse TBB::tbb nlohmann_json::nlohmann_json GTest::gtest_main
