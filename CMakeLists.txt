@@ -19,6 +19,8 @@ find_package(simdjson REQUIRED)
 # Embree 3 ray casting arrives with the scene models (issue 3); found now so that the setup script and
 # the build agree on the whole dependency set from the first commit.
 find_package(embree 3 REQUIRED)
+find_package(urdfdom REQUIRED)   # robot descriptions
+find_package(yaml-cpp REQUIRED)  # sphere models and sensor descriptions
 
 # Warnings for our own targets only. -Wno-restrict: GCC 12 reports std::string copies as overlapping
 # memcpy at -O2 (GCC bug 105329), a false positive in libstdc++ headers.
@@ -40,12 +42,13 @@ add_library(contactfuse
   src/frame_writer.cpp
   src/fuse_stream.cpp
   src/types.cpp
+  src/robot_model.cpp
 )
 target_include_directories(contactfuse
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kernels ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kernels ${CMAKE_CURRENT_SOURCE_DIR}/src ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(contactfuse PUBLIC Eigen3::Eigen
-                                  PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson
+                                  PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson ${urdfdom_LIBRARIES} yaml-cpp
                                           $<BUILD_INTERFACE:contactfuse_warnings>)
 add_library(contactfuse::contactfuse ALIAS contactfuse)
 # `#pragma omp simd` in the kernels: vectorisation hints only, no OpenMP runtime.
@@ -73,6 +76,8 @@ find_dependency(Eigen3 3.4 NO_MODULE)
 find_dependency(TBB)
 find_dependency(nlohmann_json 3)
 find_dependency(simdjson)
+find_dependency(urdfdom)
+find_dependency(yaml-cpp)
 include(${CMAKE_CURRENT_LIST_DIR}/contactfuseTargets.cmake)
 ]=])
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfigVersion.cmake

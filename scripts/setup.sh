@@ -11,6 +11,8 @@ packages=(
   libpcl-dev             # PCL 1.13: baseline EuclideanClusterExtraction, ICP, PCD I/O
   libopenmpi-dev         # VTK's CMake config (pulled by PCL) needs MPI's target
   liboctomap-dev         # OctoMap: the seed's OcTree baseline
+  liburdfdom-dev         # URDF robot descriptions
+  libyaml-cpp-dev        # sphere models and sensor descriptions (YAML)
   libbenchmark-dev       # Google Benchmark
   libgtest-dev           # GoogleTest
   python3                # the end-to-end contract check in tests/ and the data generators

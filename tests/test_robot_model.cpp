@@ -1,0 +1,137 @@
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "contactfuse/robot_model.hpp"
+#include "spheres.hpp"
+
+namespace contactfuse {
+namespace {
+
+// base --(j1: revolute about z at z = 0.1)--> upper --(j2: prismatic along x, 0.2 out)--> lower
+//      --(tip: fixed, 0.05 along x, rotated 90° about y)--> tool
+const char* kChain = R"(<?xml version="1.0"?>
+<robot name="chain">
+  <link name="base"/><link name="upper"/><link name="lower"/><link name="tool"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/><child link="upper"/>
+    <origin xyz="0 0 0.1" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3.14" upper="3.14" effort="1" velocity="1"/>
+  </joint>
+  <joint name="j2" type="prismatic">
+    <parent link="upper"/><child link="lower"/>
+    <origin xyz="0.2 0 0" rpy="0 0 0"/><axis xyz="2 0 0"/>
+    <limit lower="0" upper="0.1" effort="1" velocity="1"/>
+  </joint>
+  <joint name="tip" type="fixed">
+    <parent link="lower"/><child link="tool"/>
+    <origin xyz="0.05 0 0" rpy="0 1.5707963267948966 0"/>
+  </joint>
+</robot>)";
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("contactfuse_test_" + name);
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+TEST(RobotModel, ForwardKinematicsMatchesHandComputedPoses) {
+  const RobotModel robot = RobotModel::from_urdf_string(kChain);
+  EXPECT_EQ(robot.name(), "chain");
+  ASSERT_EQ(robot.links().size(), 4u);
+  ASSERT_EQ(robot.joints().size(), 3u);
+  EXPECT_TRUE(robot.joints()[1].axis.isApprox(Eigen::Vector3d::UnitX())) << "axes are normalised";
+  std::vector<std::string> report;
+  const LinkPoses poses = robot.forward_kinematics({{"j1", M_PI / 2}, {"j2", 0.04}}, &report);
+  EXPECT_TRUE(report.empty());
+  // upper: rotated 90° about z at (0, 0, 0.1). lower: 0.2 + 0.04 along upper's x = world y.
+  const auto at = [&](const char* link) { return poses[static_cast<std::size_t>(robot.link_index(link))]; };
+  EXPECT_TRUE(at("upper").translation().isApprox(Eigen::Vector3d(0, 0, 0.1)));
+  EXPECT_TRUE(at("lower").translation().isApprox(Eigen::Vector3d(0, 0.24, 0.1), 1e-12));
+  EXPECT_TRUE(at("tool").translation().isApprox(Eigen::Vector3d(0, 0.29, 0.1), 1e-12));
+  // tool's z axis: rotated 90° about y (x), then 90° about z: world y.
+  EXPECT_TRUE((at("tool").linear() * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d(0, 1, 0), 1e-12));
+}
+
+TEST(RobotModel, ReportsMissingUnknownClampedAndFixedJoints) {
+  const RobotModel robot = RobotModel::from_urdf_string(kChain);
+  std::vector<std::string> report;
+  const LinkPoses poses = robot.forward_kinematics({{"j2", 0.5}, {"ghost", 1.0}, {"tip", 2.0}}, &report);
+  const auto has = [&](const std::string& needle) {
+    for (const auto& r : report)
+      if (r.find(needle) != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(has("unknown joint 'ghost'"));
+  EXPECT_TRUE(has("joint 'tip' is fixed"));
+  EXPECT_TRUE(has("joint 'j1' missing"));
+  EXPECT_TRUE(has("joint 'j2' clamped"));
+  EXPECT_TRUE(poses[2].translation().isApprox(Eigen::Vector3d(0.3, 0, 0.1), 1e-12)) << "j2 clamped to 0.1";
+}
+
+TEST(RobotModel, SphereYamlInRootFrameFeedsTheSphereKernels) {
+  RobotModel robot = RobotModel::from_urdf_string(kChain);
+  robot.load_sphere_yaml(write_temp("spheres.yml", R"(
+collision_spheres:
+  lower:
+    - {center: [0.0, 0.0, 0.0], radius: 0.02}
+    - {center: [0.03, 0.0, 0.0], radius: 0.015}
+  tool:
+    - center: [0, 0, 0.01]
+      radius: 0.01
+)"));
+  EXPECT_EQ(robot.sphere_count(), 3u);
+  const LinkPoses poses = robot.forward_kinematics({{"j1", 0.0}, {"j2", 0.0}});
+  SphereCloud hand;
+  robot.spheres_in_root(poses, {"lower"}, hand);
+  ASSERT_EQ(hand.size(), 2u);
+  EXPECT_DOUBLE_EQ(hand.cx[1], 0.23);
+  EXPECT_DOUBLE_EQ(hand.cz[1], 0.1);
+  SphereCloud all;
+  robot.spheres_in_root(poses, {}, all);
+  ASSERT_EQ(all.size(), 3u);
+  // tool is rotated 90° about y, which maps its z onto world x: the centre is 0.01 beyond 0.25.
+  EXPECT_NEAR(all.cx[2], 0.25 + 0.01, 1e-12);
+  const std::vector<double> px{0.2, 0.2}, py{0.0, 0.0}, pz{0.1, 0.13};
+  std::vector<double> d(2);
+  kernels::signed_distance_to_spheres({hand.cx, hand.cy, hand.cz, hand.r}, {px, py, pz}, d);
+  EXPECT_NEAR(d[0], -0.02, 1e-12);
+  EXPECT_NEAR(d[1], 0.01, 1e-12);
+  EXPECT_THROW(robot.spheres_in_root(poses, {"nope"}, all), ModelError);
+}
+
+TEST(RobotModel, BadFilesGiveClearErrorsNamingTheFile) {
+  const auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const ModelError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message([] { RobotModel::from_urdf_file("/nonexistent/robot.urdf"); }).find("cannot open URDF file '/nonexistent/robot.urdf'"),
+            std::string::npos);
+  const std::string bad = write_temp("bad.urdf", "<robot name='x'><link name='a'/><joint name='j' type='revolute'>");
+  EXPECT_NE(message([&] { RobotModel::from_urdf_file(bad); }).find(bad + ": not a valid URDF"), std::string::npos);
+  const std::string floating = write_temp("floating.urdf", R"(<robot name="f"><link name="a"/><link name="b"/>
+    <joint name="free" type="floating"><parent link="a"/><child link="b"/></joint></robot>)");
+  EXPECT_NE(message([&] { RobotModel::from_urdf_file(floating); }).find("joint 'free' is floating"), std::string::npos);
+
+  RobotModel robot = RobotModel::from_urdf_string(kChain);
+  const std::string broken = write_temp("broken.yml", "collision_spheres:\n  lower: [ {center: [0, 0\n");
+  EXPECT_NE(message([&] { robot.load_sphere_yaml(broken); }).find(broken + ":"), std::string::npos);
+  EXPECT_NE(message([&] { robot.load_sphere_yaml(broken); }).find("malformed YAML"), std::string::npos);
+  const std::string unknown = write_temp("unknown.yml", "collision_spheres:\n  elbow:\n    - {center: [0, 0, 0], radius: 0.1}\n");
+  EXPECT_NE(message([&] { robot.load_sphere_yaml(unknown); }).find(unknown + ":2: link 'elbow' is not in the URDF"),
+            std::string::npos);
+  const std::string negative = write_temp("negative.yml", "collision_spheres:\n  tool:\n    - {center: [0, 0, 0], radius: -1}\n");
+  EXPECT_NE(message([&] { robot.load_sphere_yaml(negative); }).find("radius finite and >= 0"), std::string::npos);
+  EXPECT_EQ(robot.sphere_count(), 0u) << "a failed load keeps the previous spheres";
+  EXPECT_NE(message([&] { robot.load_sphere_yaml("/nonexistent/s.yml"); }).find("cannot open sphere model file"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace contactfuse
