@@ -16,9 +16,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(simdjson REQUIRED)
-# Embree 3 ray casting arrives with the scene models (issue 3); found now so that the setup script and
-# the build agree on the whole dependency set from the first commit.
-find_package(embree 3 REQUIRED)
+find_package(embree 3 REQUIRED)  # scene ray casting and closest points
 find_package(urdfdom REQUIRED)   # robot descriptions
 find_package(yaml-cpp REQUIRED)  # sphere models and sensor descriptions
 
@@ -43,12 +41,13 @@ add_library(contactfuse
   src/fuse_stream.cpp
   src/types.cpp
   src/robot_model.cpp
+  src/scene.cpp
 )
 target_include_directories(contactfuse
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kernels ${CMAKE_CURRENT_SOURCE_DIR}/src ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(contactfuse PUBLIC Eigen3::Eigen
-                                  PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson ${urdfdom_LIBRARIES} yaml-cpp
+                                  PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson ${urdfdom_LIBRARIES} yaml-cpp embree
                                           $<BUILD_INTERFACE:contactfuse_warnings>)
 add_library(contactfuse::contactfuse ALIAS contactfuse)
 # `#pragma omp simd` in the kernels: vectorisation hints only, no OpenMP runtime.
@@ -78,6 +77,7 @@ find_dependency(nlohmann_json 3)
 find_dependency(simdjson)
 find_dependency(urdfdom)
 find_dependency(yaml-cpp)
+find_dependency(embree 3)
 include(${CMAKE_CURRENT_LIST_DIR}/contactfuseTargets.cmake)
 ]=])
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfigVersion.cmake
