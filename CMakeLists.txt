@@ -19,6 +19,7 @@ find_package(simdjson REQUIRED)
 find_package(embree 3 REQUIRED)  # scene ray casting and closest points
 find_package(urdfdom REQUIRED)   # robot descriptions
 find_package(yaml-cpp REQUIRED)  # sphere models and sensor descriptions
+find_package(tinyobjloader REQUIRED)  # object meshes
 
 # Warnings for our own targets only. -Wno-restrict: GCC 12 reports std::string copies as overlapping
 # memcpy at -O2 (GCC bug 105329), a false positive in libstdc++ headers.
@@ -42,18 +43,19 @@ add_library(contactfuse
   src/types.cpp
   src/robot_model.cpp
   src/scene.cpp
+  src/sensor_model.cpp
 )
 target_include_directories(contactfuse
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kernels ${CMAKE_CURRENT_SOURCE_DIR}/src ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(contactfuse PUBLIC Eigen3::Eigen
-                                  PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson ${urdfdom_LIBRARIES} yaml-cpp embree
+                                  PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson ${urdfdom_LIBRARIES} yaml-cpp embree tinyobjloader::tinyobjloader
                                           $<BUILD_INTERFACE:contactfuse_warnings>)
 add_library(contactfuse::contactfuse ALIAS contactfuse)
 # `#pragma omp simd` in the kernels: vectorisation hints only, no OpenMP runtime.
 set_source_files_properties(kernels/spheres.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno")
 
-add_executable(contactfuse_cli src/cli/main.cpp src/cli/fuse_command.cpp)
+add_executable(contactfuse_cli src/cli/main.cpp src/cli/fuse_command.cpp src/cli/robot_command.cpp)
 set_target_properties(contactfuse_cli PROPERTIES OUTPUT_NAME contactfuse)
 target_include_directories(contactfuse_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(contactfuse_cli PRIVATE contactfuse contactfuse_warnings)
@@ -78,6 +80,7 @@ find_dependency(simdjson)
 find_dependency(urdfdom)
 find_dependency(yaml-cpp)
 find_dependency(embree 3)
+find_dependency(tinyobjloader)
 include(${CMAKE_CURRENT_LIST_DIR}/contactfuseTargets.cmake)
 ]=])
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfigVersion.cmake

@@ -13,6 +13,7 @@ packages=(
   liboctomap-dev         # OctoMap: the seed's OcTree baseline
   liburdfdom-dev         # URDF robot descriptions
   libyaml-cpp-dev        # sphere models and sensor descriptions (YAML)
+  libtinyobjloader-dev   # object meshes (OBJ)
   libbenchmark-dev       # Google Benchmark
   libgtest-dev           # GoogleTest
   python3                # the end-to-end contract check in tests/ and the data generators

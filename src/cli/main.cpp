@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli/fuse_command.hpp"
+#include "cli/robot_command.hpp"
 
 namespace {
 
@@ -15,6 +16,8 @@ every cue the robot has into one voxel hypothesis space and condenses it into co
 verbs:
   fuse INPUT [-o OUTPUT]   fuse JSON Lines hypothesis clouds into frames of contacts
                            (contactfuse fuse --help for options and formats)
+  robot DIR                load a robot description (URDF, sphere model, sensors) and summarise it
+                           (contactfuse robot --help)
 
   -h, --help               this text
   --version                print the version
@@ -41,6 +44,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (std::strcmp(verb, "fuse") == 0) return contactfuse::cli::fuse_command(argc - 1, argv + 1);
+    if (std::strcmp(verb, "robot") == 0) return contactfuse::cli::robot_command(argc - 1, argv + 1);
   } catch (const std::exception& e) {
     // Bad input is handled per record; this is for what is left (out of memory, a broken invariant).
     std::cerr << "contactfuse: internal error: " << e.what() << '\n';

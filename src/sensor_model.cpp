@@ -1,0 +1,117 @@
+#include "contactfuse/sensor_model.hpp"
+
+#include <cmath>
+#include <fstream>
+
+#include <yaml-cpp/yaml.h>
+
+namespace contactfuse {
+namespace {
+
+struct Reader {
+  const std::string& file;
+  std::string where(const YAML::Node& n) const { return file + ":" + std::to_string(n.Mark().line + 1) + ": "; }
+
+  template <class T>
+  T get(const YAML::Node& parent, const char* key, const std::string& what) const {
+    const YAML::Node n = parent[key];
+    if (!n) throw ModelError(where(parent) + what + " needs '" + key + "'");
+    try {
+      return n.as<T>();
+    } catch (const YAML::Exception&) {
+      throw ModelError(where(n) + what + ": '" + key + "' has the wrong type");
+    }
+  }
+
+  Eigen::Vector3d vec3(const YAML::Node& parent, const char* key, const std::string& what) const {
+    const YAML::Node n = parent[key];
+    if (!n) return Eigen::Vector3d::Zero();
+    if (!n.IsSequence() || n.size() != 3) throw ModelError(where(n) + what + ": '" + key + "' must be [a, b, c]");
+    Eigen::Vector3d v;
+    try {
+      for (std::size_t i = 0; i < 3; ++i) v[static_cast<Eigen::Index>(i)] = n[i].as<double>();
+    } catch (const YAML::Exception&) {
+      throw ModelError(where(n) + what + ": '" + key + "' must hold numbers");
+    }
+    if (!v.allFinite()) throw ModelError(where(n) + what + ": '" + key + "' must be finite");
+    return v;
+  }
+
+  int link(const YAML::Node& parent, const RobotModel& robot, const std::string& what) const {
+    const std::string name = get<std::string>(parent, "link", what);
+    const int index = robot.link_index(name);
+    if (index < 0) throw ModelError(where(parent["link"]) + what + ": link '" + name + "' is not in the robot");
+    return index;
+  }
+};
+
+}  // namespace
+
+Eigen::Matrix3d rotation_from_rpy(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Eigen::Vector3d TactilePad::taxel_in_link(int i, int j) const {
+  const Eigen::Vector3d in_pad((i - (rows - 1) / 2.0) * pitch_m, (j - (cols - 1) / 2.0) * pitch_m, 0.0);
+  return origin * in_pad;
+}
+
+SensorModel SensorModel::from_yaml_file(const std::string& path, const RobotModel& robot) {
+  std::ifstream in(path);
+  if (!in) throw ModelError("cannot open sensor file '" + path + "'");
+  YAML::Node root;
+  try {
+    root = YAML::Load(in);
+  } catch (const YAML::Exception& e) {
+    throw ModelError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+  }
+  const Reader r{path};
+  SensorModel out;
+  if (const YAML::Node ft = root["force_torque"]) out.force_torque_link = r.link(ft, robot, "force_torque");
+  if (const YAML::Node pads = root["tactile_pads"]) {
+    if (!pads.IsSequence()) throw ModelError(r.where(pads) + "tactile_pads must be a list");
+    for (const YAML::Node& p : pads) {
+      TactilePad pad;
+      pad.id = r.get<std::string>(p, "id", "tactile pad");
+      const std::string what = "tactile pad '" + pad.id + "'";
+      pad.link = r.link(p, robot, what);
+      const Eigen::Vector3d xyz = r.vec3(p, "xyz", what), rpy = r.vec3(p, "rpy", what);
+      pad.origin.linear() = rotation_from_rpy(rpy.x(), rpy.y(), rpy.z());
+      pad.origin.translation() = xyz;
+      pad.rows = r.get<int>(p, "rows", what);
+      pad.cols = r.get<int>(p, "cols", what);
+      pad.pitch_m = r.get<double>(p, "pitch", what);
+      if (pad.rows <= 0 || pad.cols <= 0 || !(pad.pitch_m > 0.0) || !std::isfinite(pad.pitch_m))
+        throw ModelError(r.where(p) + what + ": rows and cols must be > 0 and pitch a positive length");
+      for (const TactilePad& other : out.pads)
+        if (other.id == pad.id) throw ModelError(r.where(p) + what + " is listed twice");
+      out.pads.push_back(pad);
+    }
+  }
+  if (const YAML::Node cam = root["depth_camera"]) {
+    DepthCamera c;
+    c.link = r.link(cam, robot, "depth_camera");
+    c.width = r.get<int>(cam, "width", "depth_camera"), c.height = r.get<int>(cam, "height", "depth_camera");
+    c.fx = r.get<double>(cam, "fx", "depth_camera"), c.fy = r.get<double>(cam, "fy", "depth_camera");
+    c.cx = r.get<double>(cam, "cx", "depth_camera"), c.cy = r.get<double>(cam, "cy", "depth_camera");
+    if (c.width <= 0 || c.height <= 0 || !(c.fx > 0) || !(c.fy > 0))
+      throw ModelError(r.where(cam) + "depth_camera: width, height, fx and fy must be > 0");
+    out.camera = c;
+  }
+  if (const YAML::Node joints = root["compliant_joints"]) {
+    if (!joints.IsSequence()) throw ModelError(r.where(joints) + "compliant_joints must be a list of joint names");
+    for (const YAML::Node& j : joints) {
+      const std::string name = j.as<std::string>();
+      const int index = robot.joint_index(name);
+      if (index < 0) throw ModelError(r.where(j) + "compliant joint '" + name + "' is not in the robot");
+      if (robot.joints()[static_cast<std::size_t>(index)].type == JointType::kFixed)
+        throw ModelError(r.where(j) + "compliant joint '" + name + "' is fixed");
+      out.compliant_joints.push_back(index);
+    }
+  }
+  return out;
+}
+
+}  // namespace contactfuse
