@@ -1,6 +1,7 @@
 // Robot model: URDF through urdfdom, forward kinematics with Eigen, sphere model from cuRobo-style YAML.
 #include "contactfuse/robot_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <queue>
@@ -34,6 +35,16 @@ std::string at_line(const std::string& file, const YAML::Node& node) {
 }
 
 }  // namespace
+
+std::vector<std::string> ReportOnce::filter(const std::vector<std::string>& report) {
+  std::vector<std::string> fresh;
+  for (const std::string& line : report) {
+    if (std::find(seen_.begin(), seen_.end(), line) != seen_.end()) continue;
+    seen_.push_back(line);
+    fresh.push_back(line);
+  }
+  return fresh;
+}
 
 RobotModel RobotModel::from_urdf_file(const std::string& path) { return from_urdf_string(read_file(path, "URDF"), path); }
 

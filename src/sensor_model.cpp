@@ -93,6 +93,9 @@ SensorModel SensorModel::from_yaml_file(const std::string& path, const RobotMode
   if (const YAML::Node cam = root["depth_camera"]) {
     DepthCamera c;
     c.link = r.link(cam, robot, "depth_camera");
+    const Eigen::Vector3d xyz = r.vec3(cam, "xyz", "depth_camera"), rpy = r.vec3(cam, "rpy", "depth_camera");
+    c.pose.linear() = rotation_from_rpy(rpy.x(), rpy.y(), rpy.z());
+    c.pose.translation() = xyz;
     c.width = r.get<int>(cam, "width", "depth_camera"), c.height = r.get<int>(cam, "height", "depth_camera");
     c.fx = r.get<double>(cam, "fx", "depth_camera"), c.fy = r.get<double>(cam, "fy", "depth_camera");
     c.cx = r.get<double>(cam, "cx", "depth_camera"), c.cy = r.get<double>(cam, "cy", "depth_camera");

@@ -71,6 +71,22 @@ TEST(RobotModel, ReportsMissingUnknownClampedAndFixedJoints) {
   EXPECT_TRUE(poses[2].translation().isApprox(Eigen::Vector3d(0.3, 0, 0.1), 1e-12)) << "j2 clamped to 0.1";
 }
 
+TEST(RobotModel, ReportOnceLetsEachMessageThroughOnce) {
+  const RobotModel robot = RobotModel::from_urdf_string(kChain);
+  ReportOnce once;
+  std::vector<std::string> report;
+  robot.forward_kinematics({{"ghost", 1.0}}, &report);
+  EXPECT_EQ(once.filter(report).size(), 3u);  // ghost, j1 missing, j2 missing
+  report.clear();
+  robot.forward_kinematics({{"ghost", 1.0}, {"j1", 0.0}}, &report);
+  EXPECT_TRUE(once.filter(report).empty()) << "the next frame repeats nothing";
+  report.clear();
+  robot.forward_kinematics({{"j1", 9.0}, {"j2", 0.0}}, &report);
+  const auto fresh = once.filter(report);
+  ASSERT_EQ(fresh.size(), 1u);
+  EXPECT_NE(fresh[0].find("clamped"), std::string::npos);
+}
+
 TEST(RobotModel, SphereYamlInRootFrameFeedsTheSphereKernels) {
   RobotModel robot = RobotModel::from_urdf_string(kChain);
   robot.load_sphere_yaml(write_temp("spheres.yml", R"(

@@ -60,6 +60,17 @@ struct SphereCloud {
   std::size_t size() const { return r.size(); }
 };
 
+/// Passes each message through the first time only: a stream of joint states reports a missing or
+/// unknown joint once, not at every frame. Not thread-safe.
+class ReportOnce {
+ public:
+  /// The messages of `report` not seen before, in order.
+  std::vector<std::string> filter(const std::vector<std::string>& report);
+
+ private:
+  std::vector<std::string> seen_;
+};
+
 class RobotModel {
  public:
   static RobotModel from_urdf_file(const std::string& path);

@@ -2,7 +2,8 @@
 //
 //   force_torque: {link: ft_sensor_link}                         the wrench's frame
 //   tactile_pads: [{id, link, xyz, rpy, rows, cols, pitch}]       taxel grids on link surfaces
-//   depth_camera: {link, width, height, fx, fy, cx, cy}           pin-hole, optical frame z forward
+//   depth_camera: {link, xyz, rpy, width, height, fx, fy, cx, cy}  pin-hole, optical frame z forward;
+//                                                                  on the root link it is a world pose
 //   compliant_joints: [joint, …]                                  watched by the finger-pose generator
 //
 // Links and joints are checked against the RobotModel; errors are ModelError naming the file and line.
@@ -31,6 +32,7 @@ struct TactilePad {
 
 struct DepthCamera {
   int link = -1;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< optical frame in the link frame (xyz, rpy)
   int width = 0, height = 0;
   double fx = 0, fy = 0, cx = 0, cy = 0;  ///< pixels
 };
