@@ -49,9 +49,12 @@ std::vector<std::string> ReportOnce::filter(const std::vector<std::string>& repo
 RobotModel RobotModel::from_urdf_file(const std::string& path) { return from_urdf_string(read_file(path, "URDF"), path); }
 
 RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::string& file) {
-  // urdfdom reports through console_bridge on stderr; our error carries the message instead.
+  // urdfdom reports through console_bridge on stderr; our error carries the message instead. The
+  // level is process-wide, so it is put back for whoever else in the process logs through it.
+  const console_bridge::LogLevel previous = console_bridge::getLogLevel();
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
+  console_bridge::setLogLevel(previous);
   if (!urdf) throw ModelError(file + ": not a valid URDF robot description");
   if (!urdf->getRoot()) throw ModelError(file + ": URDF has no root link");
 
