@@ -53,7 +53,13 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
   // level is process-wide, so it is put back for whoever else in the process logs through it.
   const console_bridge::LogLevel previous = console_bridge::getLogLevel();
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
-  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
+  urdf::ModelInterfaceSharedPtr urdf;
+  try {
+    urdf = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {  // some malformed values throw from inside urdfdom
+    console_bridge::setLogLevel(previous);
+    throw ModelError(file + ": not a valid URDF robot description (" + e.what() + ")");
+  }
   console_bridge::setLogLevel(previous);
   if (!urdf) throw ModelError(file + ": not a valid URDF robot description");
   if (!urdf->getRoot()) throw ModelError(file + ": URDF has no root link");
