@@ -121,29 +121,34 @@ void RobotModel::load_sphere_yaml(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw ModelError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
   }
+  if (!root.IsMap()) throw ModelError(path + ": expected a map with 'collision_spheres'");
   const YAML::Node spheres = root["collision_spheres"];
   if (!spheres || !spheres.IsMap()) throw ModelError(path + ": no 'collision_spheres' map of link names");
   std::vector<std::vector<LinkSphere>> loaded(links_.size());
-  for (const auto& entry : spheres) {
-    const std::string link = entry.first.as<std::string>();
-    const int index = link_index(link);
-    if (index < 0) throw ModelError(at_line(path, entry.first) + "link '" + link + "' is not in the URDF " + source_);
-    if (!entry.second.IsSequence()) throw ModelError(at_line(path, entry.second) + "spheres of '" + link + "' must be a list");
-    for (const YAML::Node& s : entry.second) {
-      const YAML::Node c = s["center"], r = s["radius"];
-      if (!c || !c.IsSequence() || c.size() != 3 || !r || !r.IsScalar())
-        throw ModelError(at_line(path, s) + "a sphere needs center: [x, y, z] and radius: r");
-      LinkSphere sphere;
-      try {
-        sphere.center_m = {c[0].as<double>(), c[1].as<double>(), c[2].as<double>()};
-        sphere.radius_m = r.as<double>();
-      } catch (const YAML::Exception&) {
-        throw ModelError(at_line(path, s) + "sphere center and radius must be numbers");
+  try {
+    for (const auto& entry : spheres) {
+      const std::string link = entry.first.as<std::string>();
+      const int index = link_index(link);
+      if (index < 0) throw ModelError(at_line(path, entry.first) + "link '" + link + "' is not in the URDF " + source_);
+      if (!entry.second.IsSequence()) throw ModelError(at_line(path, entry.second) + "spheres of '" + link + "' must be a list");
+      for (const YAML::Node& s : entry.second) {
+        const YAML::Node c = s["center"], r = s["radius"];
+        if (!c || !c.IsSequence() || c.size() != 3 || !r || !r.IsScalar())
+          throw ModelError(at_line(path, s) + "a sphere needs center: [x, y, z] and radius: r");
+        LinkSphere sphere;
+        try {
+          sphere.center_m = {c[0].as<double>(), c[1].as<double>(), c[2].as<double>()};
+          sphere.radius_m = r.as<double>();
+        } catch (const YAML::Exception&) {
+          throw ModelError(at_line(path, s) + "sphere center and radius must be numbers");
+        }
+        if (!sphere.center_m.allFinite() || !(sphere.radius_m >= 0.0) || !std::isfinite(sphere.radius_m))
+          throw ModelError(at_line(path, s) + "sphere center must be finite and radius finite and >= 0");
+        loaded[static_cast<std::size_t>(index)].push_back(sphere);
       }
-      if (!sphere.center_m.allFinite() || !(sphere.radius_m >= 0.0) || !std::isfinite(sphere.radius_m))
-        throw ModelError(at_line(path, s) + "sphere center must be finite and radius finite and >= 0");
-      loaded[static_cast<std::size_t>(index)].push_back(sphere);
     }
+  } catch (const YAML::Exception& e) {  // e.g. a link name that is not a scalar
+    throw ModelError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
   spheres_ = std::move(loaded);  // all or nothing
 }

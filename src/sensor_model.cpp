@@ -58,6 +58,8 @@ Eigen::Vector3d TactilePad::taxel_in_link(int i, int j) const {
   return origin * in_pad;
 }
 
+SensorModel read_sensors(const YAML::Node& root, const Reader& r, const RobotModel& robot);
+
 SensorModel SensorModel::from_yaml_file(const std::string& path, const RobotModel& robot) {
   std::ifstream in(path);
   if (!in) throw ModelError("cannot open sensor file '" + path + "'");
@@ -67,7 +69,15 @@ SensorModel SensorModel::from_yaml_file(const std::string& path, const RobotMode
   } catch (const YAML::Exception& e) {
     throw ModelError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
   }
-  const Reader r{path};
+  if (!root.IsMap()) throw ModelError(path + ": expected a map of sensors");
+  try {
+    return read_sensors(root, Reader{path}, robot);
+  } catch (const YAML::Exception& e) {  // a value of the wrong kind somewhere the reader did not check
+    throw ModelError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+}
+
+SensorModel read_sensors(const YAML::Node& root, const Reader& r, const RobotModel& robot) {
   SensorModel out;
   if (const YAML::Node ft = root["force_torque"]) out.force_torque_link = r.link(ft, robot, "force_torque");
   if (const YAML::Node pads = root["tactile_pads"]) {
