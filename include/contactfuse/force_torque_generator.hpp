@@ -1,0 +1,50 @@
+// contactfuse — the force-torque hypotheses generator (seed §4.4.3, Fig. 4.4; part of issue 4).
+//
+//   ForceTorqueGenerator ft(robot, sensors, config);
+//   HypothesisCloud cloud = ft.generate(force_n, torque_nm, poses, t_s);   wrench in the sensor frame
+//
+// Single-contact: below the force noise floor the cloud is empty. Otherwise the line of action
+// τ = d × f (Eq. 4.8) is sampled three ways (Eq. 4.9, one family per non-zero force component) across
+// the hand's bounding box grown by a margin, the samples within a tolerance of the hand's sphere model
+// are kept, and each gets 1/n (Eq. 4.1) and the measured force, in the root frame.
+// Thread-safety: generate() is const and may run concurrently.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "contactfuse/robot_model.hpp"
+#include "contactfuse/sensor_model.hpp"
+#include "contactfuse/types.hpp"
+
+namespace contactfuse {
+
+struct ForceTorqueGeneratorConfig {
+  std::string source = "force_torque";
+  double force_noise_floor_n = 1.0;    ///< |f| below this: no contact
+  double box_margin_m = 0.02;          ///< growth of the hand's bounding box
+  double sample_step_m = 0.0005;       ///< spacing of samples along each family's free coordinate
+  double surface_tolerance_m = 0.003;  ///< keep samples with |signed distance to the hand| ≤ this
+  std::vector<std::string> hand_links; ///< links whose spheres form the hand; empty = the sensor link's descendants
+};
+
+class ForceTorqueGenerator {
+ public:
+  /// Throws ModelError when the sensors have no force-torque link or a hand link is unknown.
+  ForceTorqueGenerator(const RobotModel& robot, const SensorModel& sensors, ForceTorqueGeneratorConfig config = {});
+
+  HypothesisCloud generate(const Eigen::Vector3d& force_n, const Eigen::Vector3d& torque_nm, const LinkPoses& poses,
+                           double t_s) const;
+
+  const std::vector<std::string>& hand_links() const { return hand_; }
+
+ private:
+  const RobotModel& robot_;
+  int sensor_link_;
+  ForceTorqueGeneratorConfig config_;
+  std::vector<std::string> hand_;
+};
+
+}  // namespace contactfuse

@@ -1,0 +1,82 @@
+#include "contactfuse/force_torque_generator.hpp"
+
+#include <cmath>
+
+#include "contactfuse/likelihood_laws.hpp"
+#include "spheres.hpp"
+
+namespace contactfuse {
+
+ForceTorqueGenerator::ForceTorqueGenerator(const RobotModel& robot, const SensorModel& sensors,
+                                           ForceTorqueGeneratorConfig config)
+    : robot_(robot), sensor_link_(sensors.force_torque_link), config_(std::move(config)) {
+  if (sensor_link_ < 0) throw ModelError("the sensor model has no force_torque link");
+  hand_ = config_.hand_links;
+  if (hand_.empty()) {
+    // Every link below the sensor: a link is below it when the sensor is on its path to the root.
+    for (std::size_t l = 0; l < robot.links().size(); ++l) {
+      for (int link = static_cast<int>(l); link >= 0;) {
+        if (link == sensor_link_) {
+          hand_.push_back(robot.links()[l].name);
+          break;
+        }
+        const int joint = robot.links()[static_cast<std::size_t>(link)].parent_joint;
+        link = joint < 0 ? -1 : robot.joints()[static_cast<std::size_t>(joint)].parent_link;
+      }
+    }
+  }
+  for (const std::string& name : hand_)
+    if (robot.link_index(name) < 0) throw ModelError("force-torque generator: no link '" + name + "'");
+}
+
+HypothesisCloud ForceTorqueGenerator::generate(const Eigen::Vector3d& force_sensor, const Eigen::Vector3d& torque_sensor,
+                                               const LinkPoses& poses, double t_s) const {
+  HypothesisCloud cloud;
+  cloud.source = config_.source;
+  cloud.t_s = t_s;
+  if (!(force_sensor.norm() >= config_.force_noise_floor_n) || !torque_sensor.allFinite()) return cloud;
+
+  // The wrench in the root frame, about the sensor origin o: τ = d × f with d = p − o (Eq. 4.8).
+  const Eigen::Isometry3d& sensor = poses.at(static_cast<std::size_t>(sensor_link_));
+  const Eigen::Vector3d f = sensor.linear() * force_sensor, tau = sensor.linear() * torque_sensor;
+  const Eigen::Vector3d o = sensor.translation();
+
+  SphereCloud hand;
+  robot_.spheres_in_root(poses, hand_, hand);
+  const kernels::SphereSpans spheres{hand.cx, hand.cy, hand.cz, hand.r};
+  const kernels::Box box = kernels::bounding_box_of_spheres(spheres, config_.box_margin_m);
+  if (box.empty()) return cloud;
+
+  // Eq. 4.9: each family fixes one coordinate of d and solves the other two, when its force component
+  // is not ~0 (a component under 1% of |f| would stretch the line across the whole box).
+  std::vector<double> x, y, z;
+  const double min_component = 0.01 * f.norm();
+  for (int axis = 0; axis < 3; ++axis) {
+    if (std::abs(f[axis]) < min_component) continue;
+    const double lo = box.min[axis] - o[axis], hi = box.max[axis] - o[axis];
+    for (double s = lo; s <= hi; s += config_.sample_step_m) {
+      Eigen::Vector3d d;
+      d[axis] = s;
+      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+      // From τ = d × f: τ_b = d_axis f_a − d_a f_axis and τ_a = d_b f_axis − d_axis f_b.
+      d[a] = (s * f[a] - tau[b]) / f[axis];
+      d[b] = (tau[a] + s * f[b]) / f[axis];
+      const Eigen::Vector3d p = o + d;
+      bool inside = true;
+      for (int k = 0; k < 3; ++k) inside &= p[k] >= box.min[k] && p[k] <= box.max[k];
+      if (inside) x.push_back(p.x()), y.push_back(p.y()), z.push_back(p.z());
+    }
+  }
+  // Keep the samples on the hand (Fig. 4.4 right).
+  std::vector<double> distance(x.size());
+  kernels::signed_distance_to_spheres(spheres, {x, y, z}, distance);
+  std::size_t kept = 0;
+  for (const double d : distance) kept += std::abs(d) <= config_.surface_tolerance_m;
+  const double share = uniform_share(kept);  // Eq. 4.1
+  cloud.reserve(kept);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (std::abs(distance[i]) <= config_.surface_tolerance_m) cloud.push_back(x[i], y[i], z[i], share, f.x(), f.y(), f.z());
+  return cloud;
+}
+
+}  // namespace contactfuse

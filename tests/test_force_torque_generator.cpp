@@ -1,0 +1,84 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "contactfuse/force_torque_generator.hpp"
+#include "contactfuse/hypothesis_space.hpp"
+#include "contactfuse/likelihood_laws.hpp"
+#include "contactfuse/robot_model.hpp"
+#include "contactfuse/sensor_model.hpp"
+
+namespace contactfuse {
+namespace {
+
+const std::string kRobot = CONTACTFUSE_DATA_DIR "/robot";
+
+struct ArmAndHand {
+  RobotModel robot = RobotModel::from_urdf_file(kRobot + "/robot.urdf");
+  SensorModel sensors;
+  LinkPoses poses;
+  ArmAndHand() {
+    robot.load_sphere_yaml(kRobot + "/spheres.yml");
+    sensors = SensorModel::from_yaml_file(kRobot + "/sensors.yml", robot);
+    poses = robot.forward_kinematics({{"arm_joint_2", 0.6}, {"arm_joint_4", -0.9}, {"finger_1_proximal_joint", 0.7},
+                                      {"finger_1_distal_joint", 0.3}});
+  }
+  /// The reading a wrist sensor gives for force f applied at point p (both in the root frame).
+  void wrench_at(const Eigen::Vector3d& p, const Eigen::Vector3d& f, Eigen::Vector3d& force, Eigen::Vector3d& torque) const {
+    const Eigen::Isometry3d& s = poses[static_cast<std::size_t>(sensors.force_torque_link)];
+    force = s.linear().transpose() * f;
+    torque = s.linear().transpose() * (p - s.translation()).cross(f);
+  }
+};
+
+TEST(LikelihoodLaws, FollowEquations43To45) {
+  EXPECT_DOUBLE_EQ(binary_likelihood(0.3), 0.3);
+  EXPECT_DOUBLE_EQ(value_likelihood(2.0, 8.0), 0.25);
+  EXPECT_DOUBLE_EQ(value_likelihood(2.0, 0.0), 0.0) << "no normalisation without a positive maximum";
+  EXPECT_DOUBLE_EQ(distance_likelihood(0.01, 0.01), 0.5);
+  EXPECT_DOUBLE_EQ(distance_likelihood(0.0, 0.01), 1.0);
+  EXPECT_DOUBLE_EQ(uniform_share(4), 0.25);
+}
+
+TEST(ForceTorqueGenerator, ForceOnAFingertipGivesHypothesesAlongItsLineOfAction) {
+  const ArmAndHand s;
+  const ForceTorqueGenerator ft(s.robot, s.sensors);
+  // A point on finger 1's distal surface, pushed along the inward normal with 5 N. It is turned 0.5 rad
+  // about the finger's axis so that it does not sit on a voxel face (the finger's plane is y = 0.025).
+  const int tip = s.robot.link_index("finger_1_distal");
+  const Eigen::Isometry3d& pose = s.poses[static_cast<std::size_t>(tip)];
+  const Eigen::Vector3d centre = pose * Eigen::Vector3d(0, 0, 0.0275), normal = pose.linear() * Eigen::Vector3d(std::cos(0.5), std::sin(0.5), 0.0);
+  const Eigen::Vector3d p = centre + 0.0099 * normal, f = -5.0 * normal;
+  Eigen::Vector3d force, torque;
+  s.wrench_at(p, f, force, torque);
+  const HypothesisCloud cloud = ft.generate(force, torque, s.poses, 1.5);
+  ASSERT_GT(cloud.size(), 0u);
+  EXPECT_EQ(cloud.source, "force_torque");
+  double mass = 0.0, nearest = 1e9;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d q(cloud.x_m[i], cloud.y_m[i], cloud.z_m[i]);
+    mass += cloud.likelihood[i];
+    nearest = std::min(nearest, (q - p).norm());
+    // Within one 5 mm voxel of the line of action through p along f.
+    const Eigen::Vector3d off = (q - p) - (q - p).dot(f.normalized()) * f.normalized();
+    EXPECT_LT(off.norm(), 0.005) << "hypothesis " << i;
+    EXPECT_TRUE(Eigen::Vector3d(cloud.fx_n[i], cloud.fy_n[i], cloud.fz_n[i]).isApprox(f, 1e-9));
+  }
+  EXPECT_NEAR(mass, 1.0, 1e-12) << "single-contact: Eq. 4.1";
+  EXPECT_LT(nearest, 0.002) << "the true contact point is sampled";
+  HypothesisSpace space;  // 5 mm voxels, as fuse uses
+  space.add_cloud(cloud);
+  EXPECT_TRUE(space.voxel_at(p)) << "the contact point's voxel holds a hypothesis";
+}
+
+TEST(ForceTorqueGenerator, NoContactBelowTheNoiseFloor) {
+  const ArmAndHand s;
+  const ForceTorqueGenerator ft(s.robot, s.sensors);
+  EXPECT_EQ(ft.generate(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), s.poses, 0.0).size(), 0u);
+  EXPECT_EQ(ft.generate(Eigen::Vector3d(0.3, 0.2, 0.1), Eigen::Vector3d(0.01, 0, 0), s.poses, 0.0).size(), 0u);
+  EXPECT_FALSE(ft.hand_links().empty());
+  for (const std::string& link : ft.hand_links()) EXPECT_EQ(link.rfind("arm_", 0), std::string::npos) << link;
+}
+
+}  // namespace
+}  // namespace contactfuse
