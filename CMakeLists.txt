@@ -45,6 +45,7 @@ add_library(contactfuse
   src/scene.cpp
   src/sensor_model.cpp
   src/force_torque_generator.cpp
+  src/tactile_generator.cpp
 )
 target_include_directories(contactfuse
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>

@@ -1,0 +1,43 @@
+// contactfuse — the tactile hypotheses generator (seed §4.4.2, Eq. 4.6; part of issue 4).
+//
+//   TactileGenerator tactile(robot, sensors, config);
+//   HypothesisCloud cloud = tactile.generate("finger_1_tip", values, poses, t_s);   rows × cols, row-major
+//
+// Multi-contact (Eq. 4.2): every taxel above the noise floor becomes a hypothesis at its position in
+// the root frame (pad geometry and forward kinematics), with the value law of Eq. 4.4: value / max of
+// the frame. Several pads can be passed at once (their maximum is shared, as one sensor's reading).
+// Thread-safety: generate() is const and may run concurrently.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "contactfuse/robot_model.hpp"
+#include "contactfuse/sensor_model.hpp"
+#include "contactfuse/types.hpp"
+
+namespace contactfuse {
+
+struct TactileGeneratorConfig {
+  std::string source = "tactile";
+  double noise_floor = 0.05;  ///< taxel values at or below this are not contacts (§4.3.1: filter first)
+};
+
+struct TactileReading {
+  std::string pad;             ///< TactilePad::id
+  std::vector<double> values;  ///< rows × cols, row-major, ≥ 0
+};
+
+class TactileGenerator {
+ public:
+  TactileGenerator(const RobotModel& robot, const SensorModel& sensors, TactileGeneratorConfig config = {});
+
+  /// Throws InputError for an unknown pad, a wrong number of values, or a negative or non-finite value.
+  HypothesisCloud generate(const std::vector<TactileReading>& readings, const LinkPoses& poses, double t_s) const;
+
+ private:
+  const SensorModel& sensors_;
+  TactileGeneratorConfig config_;
+};
+
+}  // namespace contactfuse

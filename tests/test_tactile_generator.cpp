@@ -1,0 +1,40 @@
+#include <gtest/gtest.h>
+
+#include "contactfuse/sensor_model.hpp"
+#include "contactfuse/tactile_generator.hpp"
+
+namespace contactfuse {
+namespace {
+
+const std::string kRobot = CONTACTFUSE_DATA_DIR "/robot";
+
+TEST(TactileGenerator, PressedTaxelsGiveTheirWorldPositionsWithTheValueLaw) {
+  const RobotModel robot = RobotModel::from_urdf_file(kRobot + "/robot.urdf");
+  const SensorModel sensors = SensorModel::from_yaml_file(kRobot + "/sensors.yml", robot);
+  const TactileGenerator tactile(robot, sensors);
+  const LinkPoses poses = robot.forward_kinematics({{"arm_joint_1", 0.4}, {"finger_2_proximal_joint", 1.0}});
+  TactileReading tip{"finger_2_tip", std::vector<double>(24, 0.0)}, palm{"palm", std::vector<double>(64, 0.01)};
+  tip.values[2 * 3 + 1] = 8.0;  // taxel (2, 1)
+  tip.values[5 * 3 + 0] = 2.0;  // taxel (5, 0)
+  palm.values[0] = 4.0;         // taxel (0, 0); the rest is under the noise floor
+  const HypothesisCloud cloud = tactile.generate({tip, palm}, poses, 0.5);
+  ASSERT_EQ(cloud.size(), 3u);
+  EXPECT_EQ(cloud.source, "tactile");
+  EXPECT_DOUBLE_EQ(cloud.likelihood[0], 1.0);   // 8 / 8
+  EXPECT_DOUBLE_EQ(cloud.likelihood[1], 0.25);  // 2 / 8
+  EXPECT_DOUBLE_EQ(cloud.likelihood[2], 0.5);   // 4 / 8: the maximum is the frame's
+  const TactilePad& pad = sensors.pads[1];
+  ASSERT_EQ(pad.id, "finger_2_tip");
+  const Eigen::Vector3d want = poses[static_cast<std::size_t>(pad.link)] * pad.taxel_in_link(2, 1);
+  EXPECT_TRUE(Eigen::Vector3d(cloud.x_m[0], cloud.y_m[0], cloud.z_m[0]).isApprox(want, 1e-12));
+  // Taxel (2, 1) is 1.5 pitches from the pad centre along the pad's x.
+  EXPECT_NEAR((pad.taxel_in_link(2, 1) - pad.origin.translation()).norm(), 1.5 * pad.pitch_m, 1e-12);
+
+  EXPECT_EQ(tactile.generate({{"finger_2_tip", std::vector<double>(24, 0.0)}}, poses, 0.6).size(), 0u);
+  EXPECT_THROW(tactile.generate({{"nose", {}}}, poses, 0.7), InputError);
+  EXPECT_THROW(tactile.generate({{"finger_2_tip", std::vector<double>(5, 1.0)}}, poses, 0.7), InputError);
+  EXPECT_THROW(tactile.generate({{"finger_2_tip", std::vector<double>(24, -1.0)}}, poses, 0.7), InputError);
+}
+
+}  // namespace
+}  // namespace contactfuse
