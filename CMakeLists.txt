@@ -46,6 +46,7 @@ add_library(contactfuse
   src/sensor_model.cpp
   src/force_torque_generator.cpp
   src/tactile_generator.cpp
+  src/surface_generators.cpp
 )
 target_include_directories(contactfuse
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>

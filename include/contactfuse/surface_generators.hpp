@@ -1,0 +1,82 @@
+// contactfuse — generators that place hypotheses on the robot's own surface (part of issue 4):
+//
+//   MotionEstimationGenerator  support, §4.5.1: predict q(t+1) = q(t) + (q(t) − q(t−1)) (Eq. 4.12–4.13)
+//                              and cover the predicted hand's surface with a constant likelihood (0.3)
+//   FingerPoseGenerator        regular, single-contact, §4.4.5: remember the compliant joints while the
+//                              hand is not actuated; a deviation beyond a threshold puts hypotheses,
+//                              1/n each, over that finger's surface; actuating the hand resets it
+//   NullBoxGenerator           null, §4.2.1: boxes of the world where no contact can be, sampled at a
+//                              spacing, as null clouds
+//
+// Surfaces are the union of the links' spheres (kernels/spheres), sampled about `spacing_m` apart.
+// Thread-safety: MotionEstimation and FingerPose keep the previous state, one stream per object;
+// NullBoxGenerator is const.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "contactfuse/robot_model.hpp"
+#include "contactfuse/types.hpp"
+
+namespace contactfuse {
+
+using JointValues = std::map<std::string, double>;
+
+struct MotionEstimationConfig {
+  std::string source = "motion";
+  double likelihood = 0.3;           ///< Eq. 4.3, the seed's value
+  double spacing_m = 0.005;          ///< surface sample spacing, about one per voxel
+  std::vector<std::string> links;    ///< the links predicted (e.g. the hand); empty = all
+};
+
+class MotionEstimationGenerator {
+ public:
+  MotionEstimationGenerator(const RobotModel& robot, MotionEstimationConfig config = {});
+  /// Needs two joint states; the first call returns an empty cloud.
+  HypothesisCloud generate(const JointValues& q, double t_s);
+
+ private:
+  const RobotModel& robot_;
+  MotionEstimationConfig config_;
+  std::optional<JointValues> previous_;
+};
+
+struct FingerPoseConfig {
+  std::string source = "finger_pose";
+  double threshold_rad = 0.05;  ///< deviation of a compliant joint from its reference that means contact
+  double spacing_m = 0.003;
+};
+
+class FingerPoseGenerator {
+ public:
+  /// compliant_joints: indices into robot.joints() (SensorModel::compliant_joints).
+  FingerPoseGenerator(const RobotModel& robot, std::vector<int> compliant_joints, FingerPoseConfig config = {});
+  /// `actuated`: the hand is being commanded. While it is, the references follow the joints and
+  /// nothing is generated; once it stops, deviations from the last values are contacts.
+  HypothesisCloud generate(const JointValues& q, bool actuated, double t_s);
+
+ private:
+  const RobotModel& robot_;
+  std::vector<int> joints_;
+  FingerPoseConfig config_;
+  std::map<int, double> reference_;
+};
+
+struct NullBox {
+  Eigen::Vector3d min_m, max_m;
+};
+
+struct NullBoxConfig {
+  std::string source = "null_space";
+  double spacing_m = 0.005;
+};
+
+/// Regular grid samples of each box (likelihood 1: the type, not the value, is what vetoes).
+HypothesisCloud null_box_cloud(const std::vector<NullBox>& boxes, double t_s, const NullBoxConfig& config = {});
+
+}  // namespace contactfuse

@@ -1,0 +1,106 @@
+#include "contactfuse/surface_generators.hpp"
+
+#include <cmath>
+
+#include "contactfuse/likelihood_laws.hpp"
+#include "spheres.hpp"
+
+namespace contactfuse {
+namespace {
+
+/// Samples the surface of the union of the given links' spheres at `poses`.
+void surface_of(const RobotModel& robot, const LinkPoses& poses, const std::vector<std::string>& links, double spacing_m,
+                HypothesisCloud& cloud, double likelihood) {
+  SphereCloud spheres;
+  robot.spheres_in_root(poses, links, spheres);
+  std::vector<double> x, y, z;
+  kernels::sample_sphere_surfaces({spheres.cx, spheres.cy, spheres.cz, spheres.r}, spacing_m, x, y, z);
+  cloud.reserve(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) cloud.push_back(x[i], y[i], z[i], likelihood);
+}
+
+/// The links moved by joint j: its child and everything below it.
+std::vector<std::string> links_below(const RobotModel& robot, int joint) {
+  std::vector<std::string> out;
+  const int top = robot.joints()[static_cast<std::size_t>(joint)].child_link;
+  for (std::size_t l = 0; l < robot.links().size(); ++l)
+    for (int link = static_cast<int>(l); link >= 0;) {
+      if (link == top) {
+        out.push_back(robot.links()[l].name);
+        break;
+      }
+      const int pj = robot.links()[static_cast<std::size_t>(link)].parent_joint;
+      link = pj < 0 ? -1 : robot.joints()[static_cast<std::size_t>(pj)].parent_link;
+    }
+  return out;
+}
+
+}  // namespace
+
+MotionEstimationGenerator::MotionEstimationGenerator(const RobotModel& robot, MotionEstimationConfig config)
+    : robot_(robot), config_(std::move(config)) {
+  for (const std::string& l : config_.links)
+    if (robot.link_index(l) < 0) throw ModelError("motion estimation: no link '" + l + "'");
+}
+
+HypothesisCloud MotionEstimationGenerator::generate(const JointValues& q, double t_s) {
+  HypothesisCloud cloud;
+  cloud.source = config_.source;
+  cloud.type = HypothesisType::kSupport;
+  cloud.t_s = t_s;
+  if (previous_) {
+    JointValues predicted = q;  // Eq. 4.13: q(t+1) = q(t) + (q(t) − q(t−1))
+    for (auto& [name, value] : predicted)
+      if (const auto it = previous_->find(name); it != previous_->end()) value += value - it->second;
+    surface_of(robot_, robot_.forward_kinematics(predicted), config_.links, config_.spacing_m, cloud,
+               binary_likelihood(config_.likelihood));
+  }
+  previous_ = q;
+  return cloud;
+}
+
+FingerPoseGenerator::FingerPoseGenerator(const RobotModel& robot, std::vector<int> compliant_joints, FingerPoseConfig config)
+    : robot_(robot), joints_(std::move(compliant_joints)), config_(std::move(config)) {}
+
+HypothesisCloud FingerPoseGenerator::generate(const JointValues& q, bool actuated, double t_s) {
+  HypothesisCloud cloud;
+  cloud.source = config_.source;
+  cloud.t_s = t_s;
+  std::vector<std::string> deflected;
+  for (const int j : joints_) {
+    const auto it = q.find(robot_.joints()[static_cast<std::size_t>(j)].name);
+    if (it == q.end() || !std::isfinite(it->second)) continue;
+    if (actuated || !reference_.count(j)) {
+      reference_[j] = it->second;  // the hand moves by command: follow it
+      continue;
+    }
+    if (std::abs(it->second - reference_[j]) > config_.threshold_rad) {
+      const auto below = links_below(robot_, j);
+      deflected.insert(deflected.end(), below.begin(), below.end());
+    }
+  }
+  if (deflected.empty()) return cloud;
+  surface_of(robot_, robot_.forward_kinematics(q), deflected, config_.spacing_m, cloud, 0.0);
+  const double share = uniform_share(cloud.size());  // single-contact: Eq. 4.1
+  for (double& p : cloud.likelihood) p = share;
+  return cloud;
+}
+
+HypothesisCloud null_box_cloud(const std::vector<NullBox>& boxes, double t_s, const NullBoxConfig& config) {
+  HypothesisCloud cloud;
+  cloud.source = config.source;
+  cloud.type = HypothesisType::kNull;
+  cloud.t_s = t_s;
+  const double s = config.spacing_m;
+  for (const NullBox& b : boxes) {
+    if (!(b.min_m.array() <= b.max_m.array()).all()) throw InputError("null box with min above max");
+    const Eigen::Vector3d cells = ((b.max_m - b.min_m) / s).array().ceil();
+    if (cells.prod() > 1e7) throw InputError("null box needs more than 1e7 samples at its spacing");
+    for (double x = b.min_m.x() + s / 2; x < b.max_m.x(); x += s)
+      for (double y = b.min_m.y() + s / 2; y < b.max_m.y(); y += s)
+        for (double z = b.min_m.z() + s / 2; z < b.max_m.z(); z += s) cloud.push_back(x, y, z, 1.0);
+  }
+  return cloud;
+}
+
+}  // namespace contactfuse
