@@ -47,6 +47,7 @@ add_library(contactfuse
   src/force_torque_generator.cpp
   src/tactile_generator.cpp
   src/surface_generators.cpp
+  src/simulator_generator.cpp
 )
 target_include_directories(contactfuse
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>

@@ -1,0 +1,51 @@
+// contactfuse — the simulator-prediction support generator (seed §4.5.2; part of issue 4).
+//
+//   SimulatorGenerator sim(robot, object_mesh, config);
+//   HypothesisCloud cloud = sim.generate(poses, perceived_object_pose, t_s);
+//
+// Where the robot's sphere model meets the object at its perceived pose, contacts are predicted: the
+// surface samples of the chosen links that lie within `contact_tolerance_m` of the object's surface
+// (Embree closest-point queries) become support hypotheses with a constant likelihood (0.5). The
+// seed's experiment perturbs the perceived pose with Gaussian noise (σ = 2 cm); `pose_noise_m` does
+// that with a seeded generator, so a run is reproducible.
+// Thread-safety: generate() advances the noise generator; one stream per object.
+#pragma once
+
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "contactfuse/robot_model.hpp"
+#include "contactfuse/scene.hpp"
+#include "contactfuse/types.hpp"
+
+namespace contactfuse {
+
+struct SimulatorGeneratorConfig {
+  std::string source = "simulator";
+  double likelihood = 0.5;            ///< Eq. 4.3, the seed's value
+  double contact_tolerance_m = 0.004; ///< robot surface this close to the object counts as touching
+  double spacing_m = 0.003;           ///< robot surface sample spacing
+  double pose_noise_m = 0.0;          ///< σ of Gaussian noise on the perceived position (seed: 0.02)
+  std::uint64_t noise_seed = 1;
+  std::vector<std::string> links;     ///< links that can touch (e.g. the hand); empty = all
+};
+
+class SimulatorGenerator {
+ public:
+  /// The mesh is in the object's own frame. Throws SceneError for a mesh without faces.
+  SimulatorGenerator(const RobotModel& robot, const TriangleMesh& object, SimulatorGeneratorConfig config = {});
+
+  HypothesisCloud generate(const LinkPoses& poses, const Eigen::Isometry3d& object_pose, double t_s);
+
+ private:
+  const RobotModel& robot_;
+  SimulatorGeneratorConfig config_;
+  Scene object_;  // at the identity: the robot's samples are moved into the object frame instead
+  std::mt19937_64 rng_;
+};
+
+}  // namespace contactfuse

@@ -1,0 +1,45 @@
+#include "contactfuse/simulator_generator.hpp"
+
+#include "contactfuse/likelihood_laws.hpp"
+#include "spheres.hpp"
+
+namespace contactfuse {
+
+SimulatorGenerator::SimulatorGenerator(const RobotModel& robot, const TriangleMesh& object, SimulatorGeneratorConfig config)
+    : robot_(robot), config_(std::move(config)), rng_(config_.noise_seed) {
+  object_.add_mesh("object", object, Eigen::Isometry3d::Identity());
+  object_.commit();
+  for (const std::string& l : config_.links)
+    if (robot.link_index(l) < 0) throw ModelError("simulator generator: no link '" + l + "'");
+}
+
+HypothesisCloud SimulatorGenerator::generate(const LinkPoses& poses, const Eigen::Isometry3d& object_pose, double t_s) {
+  HypothesisCloud cloud;
+  cloud.source = config_.source;
+  cloud.type = HypothesisType::kSupport;
+  cloud.t_s = t_s;
+  Eigen::Isometry3d perceived = object_pose;
+  if (config_.pose_noise_m > 0.0) {
+    std::normal_distribution<double> noise(0.0, config_.pose_noise_m);
+    perceived.translation() += Eigen::Vector3d(noise(rng_), noise(rng_), noise(rng_));
+  }
+  SphereCloud spheres;
+  robot_.spheres_in_root(poses, config_.links, spheres);
+  std::vector<double> x, y, z;
+  kernels::sample_sphere_surfaces({spheres.cx, spheres.cy, spheres.cz, spheres.r}, config_.spacing_m, x, y, z);
+  // Into the object frame, where the mesh was built once.
+  const Eigen::Isometry3d to_object = perceived.inverse();
+  std::vector<double> ox(x.size()), oy(x.size()), oz(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const Eigen::Vector3d p = to_object * Eigen::Vector3d(x[i], y[i], z[i]);
+    ox[i] = p.x(), oy[i] = p.y(), oz[i] = p.z();
+  }
+  ClosestPoints near;
+  object_.closest_points(ox, oy, oz, config_.contact_tolerance_m, near);
+  const double p = binary_likelihood(config_.likelihood);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (near.geometry[i] >= 0) cloud.push_back(x[i], y[i], z[i], p);
+  return cloud;
+}
+
+}  // namespace contactfuse
