@@ -20,6 +20,10 @@ find_package(embree 3 REQUIRED)  # scene ray casting and closest points
 find_package(urdfdom REQUIRED)   # robot descriptions
 find_package(yaml-cpp REQUIRED)  # sphere models and sensor descriptions
 find_package(tinyobjloader REQUIRED)  # object meshes
+# PCL (object tracking by ICP in the range generator, and the benchmark baselines). Debian's PCL config
+# pulls VTK, whose config needs MPI's C target: find MPI first. Link only the PCL libraries used.
+find_package(MPI REQUIRED COMPONENTS C)
+find_package(PCL 1.13 REQUIRED COMPONENTS common search kdtree segmentation registration)
 
 # Warnings for our own targets only. -Wno-restrict: GCC 12 reports std::string copies as overlapping
 # memcpy at -O2 (GCC bug 105329), a false positive in libstdc++ headers.
@@ -48,12 +52,20 @@ add_library(contactfuse
   src/tactile_generator.cpp
   src/surface_generators.cpp
   src/simulator_generator.cpp
+  src/range_generator.cpp
 )
 target_include_directories(contactfuse
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kernels ${CMAKE_CURRENT_SOURCE_DIR}/src ${urdfdom_INCLUDE_DIRS})
+# PCL's headers (and their Boost and FLANN) only where they are used. /usr/include is left out: as a
+# plain -I it would break libstdc++'s #include_next.
+set(contactfuse_pcl_includes ${PCL_INCLUDE_DIRS})
+list(REMOVE_ITEM contactfuse_pcl_includes /usr/include)
+set_source_files_properties(src/range_generator.cpp PROPERTIES INCLUDE_DIRECTORIES "${contactfuse_pcl_includes}"
+                            COMPILE_OPTIONS "-Wno-array-bounds")  # GCC 12 false positive inside PCL's Eigen code
 target_link_libraries(contactfuse PUBLIC Eigen3::Eigen
                                   PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson ${urdfdom_LIBRARIES} yaml-cpp embree tinyobjloader::tinyobjloader
+                                          pcl_common pcl_registration
                                           $<BUILD_INTERFACE:contactfuse_warnings>)
 add_library(contactfuse::contactfuse ALIAS contactfuse)
 # `#pragma omp simd` in the kernels: vectorisation hints only, no OpenMP runtime.
@@ -85,6 +97,8 @@ find_dependency(urdfdom)
 find_dependency(yaml-cpp)
 find_dependency(embree 3)
 find_dependency(tinyobjloader)
+# PCL is linked by library name (pcl_common, pcl_registration), which the linker finds on its own:
+# no find_package(PCL), and so no VTK and MPI, for whoever links contactfuse.
 include(${CMAKE_CURRENT_LIST_DIR}/contactfuseTargets.cmake)
 ]=])
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfigVersion.cmake

@@ -2,9 +2,7 @@
 # Euclidean clustering, on the same inputs in one binary.
 find_package(benchmark REQUIRED)
 find_package(octomap REQUIRED)
-# Debian's PCL config pulls VTK, whose config needs MPI's C target: find MPI first.
-find_package(MPI REQUIRED COMPONENTS C)
-find_package(PCL 1.13 REQUIRED COMPONENTS common search kdtree segmentation)
+# MPI and PCL are found at the top level (the library uses PCL's ICP).
 
 # The baselines: the only place OctoMap and PCL headers are included.
 add_library(contactfuse_baselines STATIC seed_octree_baseline.cpp pcl_cluster_baseline.cpp)

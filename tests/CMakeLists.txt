@@ -19,6 +19,7 @@ add_executable(contactfuse_tests
   test_tactile_generator.cpp
   test_surface_generators.cpp
   test_simulator_generator.cpp
+  test_range_generator.cpp
 )
 target_include_directories(contactfuse_tests PRIVATE ${PROJECT_SOURCE_DIR}/kernels ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(contactfuse_tests PRIVATE contactfuse TBB::tbb nlohmann_json::nlohmann_json GTest::gtest_main

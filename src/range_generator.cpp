@@ -1,0 +1,172 @@
+#include "contactfuse/range_generator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/registration/icp.h>
+
+#include "contactfuse/likelihood_laws.hpp"
+#include "hash_index.hpp"
+#include "morton.hpp"
+#include "spheres.hpp"
+
+namespace contactfuse {
+namespace {
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr to_pcl(const PointCloudSoA& c, const Eigen::Vector3d& origin) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr out(new pcl::PointCloud<pcl::PointXYZ>);
+  out->points.reserve(c.size());
+  for (std::size_t i = 0; i < c.size(); ++i)  // centred in double before the float cast
+    out->points.emplace_back(static_cast<float>(c.x[i] - origin.x()), static_cast<float>(c.y[i] - origin.y()),
+                             static_cast<float>(c.z[i] - origin.z()));
+  out->width = static_cast<std::uint32_t>(out->points.size());
+  out->height = 1;
+  return out;
+}
+
+void check_cloud(const PointCloudSoA& c) {
+  if (c.size() == 0) throw InputError("object point cloud is empty");
+  if (c.y.size() != c.size() || c.z.size() != c.size()) throw InputError("object point cloud: x, y, z differ in length");
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (!std::isfinite(c.x[i]) || !std::isfinite(c.y[i]) || !std::isfinite(c.z[i]))
+      throw InputError("object point " + std::to_string(i) + " is NaN or infinite");
+}
+
+}  // namespace
+
+struct RangeGenerator::Impl {
+  const RobotModel& robot;
+  const Scene& scene;
+  RangeGeneratorConfig config;
+  std::vector<std::uint64_t> codes;  // OGM voxels, ascending
+  std::vector<double> probability;
+  std::vector<std::uint64_t> keys;   // code → index (kernels/hash_index)
+  std::vector<std::uint32_t> slots;
+  PointCloudSoA previous;
+  bool moved = false;
+
+  bool code_of(const Eigen::Vector3d& p, std::uint64_t& code) const {
+    VoxelIndex k;
+    if (!voxel_index_of(p.x(), config.ogm_voxel_m, k.x) || !voxel_index_of(p.y(), config.ogm_voxel_m, k.y) ||
+        !voxel_index_of(p.z(), config.ogm_voxel_m, k.z))
+      return false;
+    code = kernels::encode_morton(k);
+    return true;
+  }
+  Eigen::Vector3d centre(std::uint64_t code) const {
+    const VoxelIndex k = kernels::decode_morton(code);
+    const double v = config.ogm_voxel_m;
+    return {voxel_centre(k.x, v), voxel_centre(k.y, v), voxel_centre(k.z, v)};
+  }
+};
+
+RangeGenerator::RangeGenerator(const RobotModel& robot, const Scene& scene, RangeGeneratorConfig config)
+    : impl_(std::make_unique<Impl>(Impl{robot, scene, std::move(config), {}, {}, {}, {}, {}, false})) {}
+RangeGenerator::~RangeGenerator() = default;
+
+void RangeGenerator::initialize(const Eigen::Vector3d& camera, const PointCloudSoA& object) {
+  Impl& m = *impl_;
+  check_cloud(object);
+  // Step 1: each point's ray from the camera goes on past the point until it meets the scene (the
+  // table); the point's voxel is occupied (1), the voxels of the occluded segment unknown (0.5).
+  const std::size_t n = object.size();
+  std::vector<double> ox(n), oy(n), oz(n), dx(n), dy(n), dz(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d p(object.x[i], object.y[i], object.z[i]);
+    const Eigen::Vector3d d = (p - camera).normalized();
+    const Eigen::Vector3d start = p + m.config.ogm_voxel_m * d;  // do not hit the point's own surface
+    ox[i] = start.x(), oy[i] = start.y(), oz[i] = start.z(), dx[i] = d.x(), dy[i] = d.y(), dz[i] = d.z();
+  }
+  RayHits hits;
+  m.scene.cast_rays({ox, oy, oz, dx, dy, dz, m.config.max_occlusion_m}, hits);
+  std::vector<std::pair<std::uint64_t, double>> cells;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d p(object.x[i], object.y[i], object.z[i]), d(dx[i], dy[i], dz[i]);
+    std::uint64_t code;
+    if (m.code_of(p, code)) cells.emplace_back(code, 1.0);
+    const double reach = std::min(std::isfinite(hits.t[i]) ? hits.t[i] + m.config.ogm_voxel_m : m.config.max_occlusion_m,
+                                  m.config.max_occlusion_m);
+    for (double s = m.config.ogm_voxel_m; s < reach; s += 0.5 * m.config.ogm_voxel_m)
+      if (m.code_of(p + s * d, code)) cells.emplace_back(code, 0.5);
+  }
+  // One entry a voxel; seen (1) wins over occluded (0.5).
+  std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.first != b.first ? a.first < b.first : a.second > b.second; });
+  m.codes.clear(), m.probability.clear();
+  for (const auto& [code, p] : cells)
+    if (m.codes.empty() || m.codes.back() != code) m.codes.push_back(code), m.probability.push_back(p);
+  m.keys.assign(kernels::hash_index_capacity_for(m.codes.size()), kernels::kNoMortonCode);
+  m.slots.assign(m.keys.size(), 0);
+  for (std::size_t i = 0; i < m.codes.size(); ++i)
+    kernels::hash_index_insert(m.keys, m.slots, m.codes[i], static_cast<std::uint32_t>(i));
+  m.previous = object;
+}
+
+HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointCloudSoA& object, double t_s) {
+  Impl& m = *impl_;
+  check_cloud(object);
+  if (m.codes.empty()) throw InputError("range generator: initialize() first");
+  HypothesisCloud cloud;
+  cloud.source = m.config.source;
+  cloud.t_s = t_s;
+
+  // Step 3 first (its answer decides step 2): ICP of this cloud onto the previous one.
+  const Eigen::Vector3d origin(m.previous.x[0], m.previous.y[0], m.previous.z[0]);
+  pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+  icp.setInputSource(to_pcl(object, origin));
+  icp.setInputTarget(to_pcl(m.previous, origin));
+  icp.setMaximumIterations(30);
+  icp.setMaxCorrespondenceDistance(0.05);
+  pcl::PointCloud<pcl::PointXYZ> aligned;
+  icp.align(aligned);
+  const Eigen::Matrix4f t = icp.getFinalTransformation();
+  const double translation = t.block<3, 1>(0, 3).cast<double>().norm();
+  const double rotation = Eigen::AngleAxisd(t.block<3, 3>(0, 0).cast<double>()).angle();
+  m.moved = icp.hasConverged() &&
+            (translation >= m.config.motion_translation_m || rotation >= m.config.motion_rotation_rad);
+  m.previous = object;
+
+  // Step 2: the virtual contact sensor (Eq. 4.10) on every OGM voxel.
+  SphereCloud spheres;
+  m.robot.spheres_in_root(poses, m.config.links, spheres);
+  const std::size_t n = m.codes.size();
+  std::vector<double> cx(n), cy(n), cz(n), d(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d c = m.centre(m.codes[i]);
+    cx[i] = c.x(), cy[i] = c.y(), cz[i] = c.z();
+  }
+  kernels::signed_distance_to_spheres({spheres.cx, spheres.cy, spheres.cz, spheres.r}, {cx, cy, cz}, d);
+  std::vector<std::size_t> touching;
+  const double tol = m.config.surface_tolerance_m;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool inside = d[i] < -tol, surface = !inside && d[i] <= tol;
+    if (!m.moved) {
+      if (inside || surface) m.probability[i] = 0.0;  // the robot is there and nothing moved: free
+      continue;
+    }
+    if (inside) {
+      m.probability[i] = 0.0;  // P(z|c) = 0
+    } else if (surface) {
+      const double z = 0.9, p = m.probability[i];  // Eq. 4.11, binary Bayes with P(z|c) = 0.9
+      m.probability[i] = p * z / (p * z + (1.0 - p) * (1.0 - z));
+      if (m.probability[i] >= m.config.occupied_threshold) touching.push_back(i);
+    }
+  }
+  // Step 4: on motion, 1/n at the likely occupied voxels that touch the robot.
+  const double share = uniform_share(touching.size());
+  for (const std::size_t i : touching) cloud.push_back(cx[i], cy[i], cz[i], share);
+  return cloud;
+}
+
+std::size_t RangeGenerator::ogm_voxels() const { return impl_->codes.size(); }
+bool RangeGenerator::last_motion() const { return impl_->moved; }
+
+double RangeGenerator::ogm_probability(const Eigen::Vector3d& p) const {
+  std::uint64_t code;
+  if (!impl_->code_of(p, code)) return -1.0;
+  const std::uint32_t slot = kernels::hash_index_find(impl_->keys, impl_->slots, code);
+  return slot == kernels::kNoSlot ? -1.0 : impl_->probability[slot];
+}
+
+}  // namespace contactfuse
