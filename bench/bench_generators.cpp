@@ -2,18 +2,40 @@
 //
 //   ForceTorque   one wrench → sample the line of action across the hand's box → keep the samples on
 //                 the hand's spheres
+//   Tactile       four pads (3 × 24 + 64 taxels), all pressed
+//   Motion        predicted hand surface (palm and three fingers) at 5 mm spacing
+//   Simulator     hand surface samples against a box mesh at its perceived pose
 #include <benchmark/benchmark.h>
 
 #include "contactfuse/force_torque_generator.hpp"
+#include "contactfuse/simulator_generator.hpp"
+#include "contactfuse/surface_generators.hpp"
+#include "contactfuse/tactile_generator.hpp"
 
 namespace contactfuse::bench {
 namespace {
 
+struct Shipped {
+  RobotModel robot = RobotModel::from_urdf_file(CONTACTFUSE_DATA_DIR "/robot/robot.urdf");
+  SensorModel sensors;
+  Shipped() {
+    robot.load_sphere_yaml(CONTACTFUSE_DATA_DIR "/robot/spheres.yml");
+    sensors = SensorModel::from_yaml_file(CONTACTFUSE_DATA_DIR "/robot/sensors.yml", robot);
+  }
+};
+
+const std::vector<std::string> kHand{"palm_link", "finger_1_proximal", "finger_1_distal", "finger_2_proximal",
+                                     "finger_2_distal", "finger_3_proximal", "finger_3_distal"};
+
+void report(benchmark::State& state, std::size_t hypotheses) {
+  state.SetItemsProcessed(state.iterations());  // frames
+  state.counters["hypotheses/frame"] = static_cast<double>(hypotheses) / static_cast<double>(state.iterations());
+}
+
 void BM_Generator_ForceTorque(benchmark::State& state) {
-  const std::string dir = CONTACTFUSE_DATA_DIR "/robot";
-  RobotModel robot = RobotModel::from_urdf_file(dir + "/robot.urdf");
-  robot.load_sphere_yaml(dir + "/spheres.yml");
-  const SensorModel sensors = SensorModel::from_yaml_file(dir + "/sensors.yml", robot);
+  const Shipped shipped;
+  const RobotModel& robot = shipped.robot;
+  const SensorModel& sensors = shipped.sensors;
   const ForceTorqueGenerator ft(robot, sensors);
   const LinkPoses poses = robot.forward_kinematics({{"arm_joint_2", 0.6}, {"finger_1_proximal_joint", 0.7}});
   const Eigen::Vector3d force(1.0, -3.0, 4.0), torque(0.05, 0.02, -0.01);
@@ -23,10 +45,46 @@ void BM_Generator_ForceTorque(benchmark::State& state) {
     hypotheses += cloud.size();
     benchmark::DoNotOptimize(cloud.x_m.data());
   }
-  state.SetItemsProcessed(state.iterations());  // frames
-  state.counters["hypotheses/frame"] = static_cast<double>(hypotheses) / static_cast<double>(state.iterations());
+  report(state, hypotheses);
 }
 BENCHMARK(BM_Generator_ForceTorque)->Unit(benchmark::kMicrosecond);
+
+void BM_Generator_Tactile(benchmark::State& state) {
+  const Shipped s;
+  const TactileGenerator tactile(s.robot, s.sensors);
+  const LinkPoses poses = s.robot.forward_kinematics({});
+  std::vector<TactileReading> frame;
+  for (const TactilePad& pad : s.sensors.pads)
+    frame.push_back({pad.id, std::vector<double>(static_cast<std::size_t>(pad.rows * pad.cols), 1.0)});
+  std::size_t hypotheses = 0;
+  for (auto _ : state) hypotheses += tactile.generate(frame, poses, 0.0).size();
+  report(state, hypotheses);
+}
+BENCHMARK(BM_Generator_Tactile)->Unit(benchmark::kMicrosecond);
+
+void BM_Generator_MotionEstimation(benchmark::State& state) {
+  const Shipped s;
+  MotionEstimationGenerator motion(s.robot, {"motion", 0.3, 0.005, kHand});
+  std::size_t hypotheses = 0;
+  double q = 0.0;
+  for (auto _ : state) hypotheses += motion.generate({{"arm_joint_1", q += 0.001}}, q).size();
+  report(state, hypotheses);
+}
+BENCHMARK(BM_Generator_MotionEstimation)->Unit(benchmark::kMicrosecond);
+
+void BM_Generator_Simulator(benchmark::State& state) {
+  const Shipped s;
+  SimulatorGeneratorConfig config;
+  config.links = kHand;
+  SimulatorGenerator sim(s.robot, TriangleMesh::box({0.08, 0.08, 0.08}), config);
+  const LinkPoses poses = s.robot.forward_kinematics({});
+  Eigen::Isometry3d box = Eigen::Isometry3d::Identity();
+  box.translation() = poses[static_cast<std::size_t>(s.robot.link_index("palm_link"))].translation() + Eigen::Vector3d(0, 0, 0.1);
+  std::size_t hypotheses = 0;
+  for (auto _ : state) hypotheses += sim.generate(poses, box, 0.0).size();
+  report(state, hypotheses);
+}
+BENCHMARK(BM_Generator_Simulator)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace contactfuse::bench
