@@ -11,6 +11,10 @@ ForceTorqueGenerator::ForceTorqueGenerator(const RobotModel& robot, const Sensor
                                            ForceTorqueGeneratorConfig config)
     : robot_(robot), sensor_link_(sensors.force_torque_link), config_(std::move(config)) {
   if (sensor_link_ < 0) throw ModelError("the sensor model has no force_torque link");
+  for (const double v : {config_.sample_step_m, config_.surface_tolerance_m})
+    if (!(std::isfinite(v) && v > 0)) throw InputError("force-torque generator: sample step and tolerance must be > 0");
+  if (!(std::isfinite(config_.box_margin_m) && config_.box_margin_m >= 0))
+    throw InputError("force-torque generator: the box margin must be >= 0");
   hand_ = config_.hand_links;
   if (hand_.empty()) {
     // Every link below the sensor: a link is below it when the sensor is on its path to the root.
@@ -34,7 +38,9 @@ HypothesisCloud ForceTorqueGenerator::generate(const Eigen::Vector3d& force_sens
   HypothesisCloud cloud;
   cloud.source = config_.source;
   cloud.t_s = t_s;
-  if (!(force_sensor.norm() >= config_.force_noise_floor_n) || !torque_sensor.allFinite()) return cloud;
+  if (poses.size() != robot_.links().size()) throw InputError("force-torque generator: link poses do not match the robot");
+  if (!force_sensor.allFinite() || !torque_sensor.allFinite()) throw InputError("wrench is NaN or infinite");
+  if (!(force_sensor.norm() >= config_.force_noise_floor_n)) return cloud;
 
   // The wrench in the root frame, about the sensor origin o: τ = d × f with d = p − o (Eq. 4.8).
   const Eigen::Isometry3d& sensor = poses.at(static_cast<std::size_t>(sensor_link_));

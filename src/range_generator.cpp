@@ -63,7 +63,13 @@ struct RangeGenerator::Impl {
 };
 
 RangeGenerator::RangeGenerator(const RobotModel& robot, const Scene& scene, RangeGeneratorConfig config)
-    : impl_(std::make_unique<Impl>(Impl{robot, scene, std::move(config), {}, {}, {}, {}, {}, false})) {}
+    : impl_(std::make_unique<Impl>(Impl{robot, scene, std::move(config), {}, {}, {}, {}, {}, false})) {
+  const RangeGeneratorConfig& c = impl_->config;
+  for (const double v : {c.ogm_voxel_m, c.surface_tolerance_m, c.max_occlusion_m})
+    if (!(std::isfinite(v) && v > 0)) throw InputError("range generator: lengths in the config must be finite and > 0");
+  for (const std::string& l : c.links)
+    if (robot.link_index(l) < 0) throw ModelError("range generator: no link '" + l + "'");
+}
 RangeGenerator::~RangeGenerator() = default;
 
 void RangeGenerator::initialize(const Eigen::Vector3d& camera, const PointCloudSoA& object) {
@@ -123,13 +129,15 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
   const Eigen::Matrix4f t = icp.getFinalTransformation();
   const double translation = t.block<3, 1>(0, 3).cast<double>().norm();
   const double rotation = Eigen::AngleAxisd(t.block<3, 3>(0, 0).cast<double>()).angle();
-  m.moved = icp.hasConverged() &&
-            (translation >= m.config.motion_translation_m || rotation >= m.config.motion_rotation_rad);
-  m.previous = object;
+  const bool moved = icp.hasConverged() &&
+                     (translation >= m.config.motion_translation_m || rotation >= m.config.motion_rotation_rad);
 
   // Step 2: the virtual contact sensor (Eq. 4.10) on every OGM voxel.
+  if (poses.size() != m.robot.links().size()) throw InputError("range generator: link poses do not match the robot");
   SphereCloud spheres;
   m.robot.spheres_in_root(poses, m.config.links, spheres);
+  m.moved = moved;  // nothing below throws: the state changes from here on
+  m.previous = object;
   const std::size_t n = m.codes.size();
   std::vector<double> cx(n), cy(n), cz(n), d(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -163,6 +171,7 @@ std::size_t RangeGenerator::ogm_voxels() const { return impl_->codes.size(); }
 bool RangeGenerator::last_motion() const { return impl_->moved; }
 
 double RangeGenerator::ogm_probability(const Eigen::Vector3d& p) const {
+  if (impl_->keys.empty()) return -1.0;  // not initialised
   std::uint64_t code;
   if (!impl_->code_of(p, code)) return -1.0;
   const std::uint32_t slot = kernels::hash_index_find(impl_->keys, impl_->slots, code);

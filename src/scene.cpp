@@ -16,6 +16,7 @@ namespace {
 constexpr kernels::Blocking kBlocking{1024, 256};
 
 /// Closest point to p on triangle (a, b, c), by the Voronoi regions of its vertices, edges and face.
+/// Zero denominators (repeated vertices, common in exported meshes) fall back to a vertex, never NaN.
 Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                     const Eigen::Vector3d& c) {
   const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
@@ -25,14 +26,18 @@ Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vecto
   const double d3 = ab.dot(bp), d4 = ac.dot(bp);
   if (d3 >= 0 && d4 <= d3) return b;
   const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return d1 - d3 > 0 ? Eigen::Vector3d(a + (d1 / (d1 - d3)) * ab) : a;
   const Eigen::Vector3d cp = p - c;
   const double d5 = ab.dot(cp), d6 = ac.dot(cp);
   if (d6 >= 0 && d5 <= d6) return c;
   const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return d2 - d6 > 0 ? Eigen::Vector3d(a + (d2 / (d2 - d6)) * ac) : a;
   const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double w = (d4 - d3) + (d5 - d6);
+    return w > 0 ? Eigen::Vector3d(b + ((d4 - d3) / w) * (c - b)) : b;
+  }
+  if (!(va + vb + vc > 0)) return a;  // a degenerate (zero-area) triangle: its vertices are all there is
   const double denom = 1.0 / (va + vb + vc);
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
@@ -224,7 +229,7 @@ void Scene::closest_points(std::span<const double> x, std::span<const double> y,
     const Eigen::Vector3d c = closest_on_triangle(q->p, v[static_cast<std::size_t>(t[0])], v[static_cast<std::size_t>(t[1])],
                                                   v[static_cast<std::size_t>(t[2])]);
     const double d = (c - q->p).norm();
-    if (d >= q->best_distance) return false;
+    if (!(d < q->best_distance)) return false;  // also refuses a NaN
     q->best_distance = d, q->best = c, q->geometry = static_cast<int>(args->geomID);
     args->query->radius = static_cast<float>(d);
     return true;

@@ -39,6 +39,7 @@ std::vector<std::string> links_below(const RobotModel& robot, int joint) {
 
 MotionEstimationGenerator::MotionEstimationGenerator(const RobotModel& robot, MotionEstimationConfig config)
     : robot_(robot), config_(std::move(config)) {
+  if (!(std::isfinite(config_.spacing_m) && config_.spacing_m > 0)) throw InputError("motion estimation: spacing must be > 0");
   for (const std::string& l : config_.links)
     if (robot.link_index(l) < 0) throw ModelError("motion estimation: no link '" + l + "'");
 }
@@ -60,7 +61,11 @@ HypothesisCloud MotionEstimationGenerator::generate(const JointValues& q, double
 }
 
 FingerPoseGenerator::FingerPoseGenerator(const RobotModel& robot, std::vector<int> compliant_joints, FingerPoseConfig config)
-    : robot_(robot), joints_(std::move(compliant_joints)), config_(std::move(config)) {}
+    : robot_(robot), joints_(std::move(compliant_joints)), config_(std::move(config)) {
+  if (!(std::isfinite(config_.spacing_m) && config_.spacing_m > 0)) throw InputError("finger pose: spacing must be > 0");
+  for (const int j : joints_)
+    if (j < 0 || static_cast<std::size_t>(j) >= robot.joints().size()) throw ModelError("finger pose: joint index out of range");
+}
 
 HypothesisCloud FingerPoseGenerator::generate(const JointValues& q, bool actuated, double t_s) {
   HypothesisCloud cloud;
@@ -94,8 +99,10 @@ HypothesisCloud null_box_cloud(const std::vector<NullBox>& boxes, double t_s, co
   const double s = config.spacing_m;
   for (const NullBox& b : boxes) {
     if (!(b.min_m.array() <= b.max_m.array()).all()) throw InputError("null box with min above max");
-    const Eigen::Vector3d cells = ((b.max_m - b.min_m) / s).array().ceil();
-    if (cells.prod() > 1e7) throw InputError("null box needs more than 1e7 samples at its spacing");
+    if (!(std::isfinite(s) && s > 0)) throw InputError("null box spacing must be > 0");
+    if (!b.min_m.allFinite() || !b.max_m.allFinite()) throw InputError("null box corners must be finite");
+    const Eigen::Vector3d cells = ((b.max_m - b.min_m) / s).array().ceil().max(1.0);
+    if (cells.maxCoeff() > 1e4 || cells.prod() > 1e7) throw InputError("null box needs more than 1e7 samples at its spacing");
     for (double x = b.min_m.x() + s / 2; x < b.max_m.x(); x += s)
       for (double y = b.min_m.y() + s / 2; y < b.max_m.y(); y += s)
         for (double z = b.min_m.z() + s / 2; z < b.max_m.z(); z += s) cloud.push_back(x, y, z, 1.0);

@@ -7,11 +7,12 @@
 
 namespace contactfuse {
 
-TactileGenerator::TactileGenerator(const RobotModel&, const SensorModel& sensors, TactileGeneratorConfig config)
-    : sensors_(sensors), config_(std::move(config)) {}
+TactileGenerator::TactileGenerator(const RobotModel& robot, const SensorModel& sensors, TactileGeneratorConfig config)
+    : sensors_(sensors), links_(robot.links().size()), config_(std::move(config)) {}
 
 HypothesisCloud TactileGenerator::generate(const std::vector<TactileReading>& readings, const LinkPoses& poses,
                                            double t_s) const {
+  if (poses.size() != links_) throw InputError("tactile generator: link poses do not match the robot");
   std::vector<const TactilePad*> pads;
   double max_value = 0.0;
   for (const TactileReading& r : readings) {

@@ -56,6 +56,8 @@ TEST(RangeGenerator, AnObjectPushedBeyondTmaxGivesHypothesesNextToTheHand) {
   RangeGeneratorConfig config;
   config.links = finger;
   RangeGenerator range(robot, table, config);
+  EXPECT_DOUBLE_EQ(range.ogm_probability(touch), -1.0) << "before initialize()";
+  EXPECT_THROW(range.generate(touching, PointCloudSoA{{0.0}, {0.0}, {0.0}}, 0.0), InputError) << "before initialize()";
   const PointCloudSoA before = seen_points(camera, box, size);
   ASSERT_GT(before.size(), 500u);
   range.initialize(camera, before);

@@ -69,6 +69,24 @@ TEST(Scene, BatchesGiveTheSameAnswerWithOneAndTwoThreads) {
   EXPECT_GT(std::count(one.geometry.begin(), one.geometry.end(), 0), 10) << "some rays must hit the box";
 }
 
+TEST(Scene, DegenerateTrianglesNeverGiveNaN) {
+  TriangleMesh mesh = TriangleMesh::box({0.1, 0.1, 0.1});
+  mesh.triangles.push_back({0, 0, 1});  // repeated vertex, as exported meshes often have
+  mesh.triangles.push_back({2, 2, 2});
+  Scene scene;
+  scene.add_mesh("box", mesh, Eigen::Isometry3d::Identity());
+  scene.commit();
+  const std::vector<double> x{0.2, -0.06, 0.0}, y{0.0, -0.06, 0.2}, z{0.0, -0.06, 0.0};
+  ClosestPoints out;
+  scene.closest_points(x, y, z, 1.0, out);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    EXPECT_TRUE(std::isfinite(out.distance[i])) << i;
+    EXPECT_TRUE(std::isfinite(out.x[i]) && std::isfinite(out.y[i]) && std::isfinite(out.z[i])) << i;
+  }
+  EXPECT_NEAR(out.distance[0], 0.15, 1e-12);
+  EXPECT_NEAR(out.distance[1], std::sqrt(3 * 0.01 * 0.01), 1e-12);
+}
+
 TEST(Scene, BadMeshesAndEarlyQueriesAreClearErrors) {
   Scene scene;
   const auto message = [&](auto&& f) {

@@ -7,6 +7,7 @@
 // τ = d × f (Eq. 4.8) is sampled three ways (Eq. 4.9, one family per non-zero force component) across
 // the hand's bounding box grown by a margin, the samples within a tolerance of the hand's sphere model
 // are kept, and each gets 1/n (Eq. 4.1) and the measured force, in the root frame.
+// Lifetime: the RobotModel must outlive the generator (it is held by reference).
 // Thread-safety: generate() is const and may run concurrently.
 #pragma once
 

@@ -10,7 +10,8 @@
 //                                                          that touch the robot
 //
 // The OGM is our own Morton grid at `ogm_voxel_m` (seed: 1 mm): sorted voxel codes with a dense
-// probability array and an open-addressing index. Thread-safety: one stream per object.
+// probability array and an open-addressing index. Lifetime: the RobotModel and Scene must outlive the
+// generator (held by reference). Thread-safety: one stream per object.
 #pragma once
 
 #include <memory>

@@ -8,6 +8,7 @@
 // (Embree closest-point queries) become support hypotheses with a constant likelihood (0.5). The
 // seed's experiment perturbs the perceived pose with Gaussian noise (σ = 2 cm); `pose_noise_m` does
 // that with a seeded generator, so a run is reproducible.
+// Lifetime: the RobotModel must outlive the generator (held by reference).
 // Thread-safety: generate() advances the noise generator; one stream per object.
 #pragma once
 

@@ -9,6 +9,7 @@
 //                              spacing, as null clouds
 //
 // Surfaces are the union of the links' spheres (kernels/spheres), sampled about `spacing_m` apart.
+// Lifetime: the RobotModel must outlive MotionEstimation and FingerPose (held by reference).
 // Thread-safety: MotionEstimation and FingerPose keep the previous state, one stream per object;
 // NullBoxGenerator is const.
 #pragma once

@@ -36,7 +36,8 @@ class TactileGenerator {
   HypothesisCloud generate(const std::vector<TactileReading>& readings, const LinkPoses& poses, double t_s) const;
 
  private:
-  const SensorModel& sensors_;
+  SensorModel sensors_;  // a copy: small, and no lifetime to get wrong
+  std::size_t links_ = 0;
   TactileGeneratorConfig config_;
 };
 
