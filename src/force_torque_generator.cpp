@@ -16,19 +16,7 @@ ForceTorqueGenerator::ForceTorqueGenerator(const RobotModel& robot, const Sensor
   if (!(std::isfinite(config_.box_margin_m) && config_.box_margin_m >= 0))
     throw InputError("force-torque generator: the box margin must be >= 0");
   hand_ = config_.hand_links;
-  if (hand_.empty()) {
-    // Every link below the sensor: a link is below it when the sensor is on its path to the root.
-    for (std::size_t l = 0; l < robot.links().size(); ++l) {
-      for (int link = static_cast<int>(l); link >= 0;) {
-        if (link == sensor_link_) {
-          hand_.push_back(robot.links()[l].name);
-          break;
-        }
-        const int joint = robot.links()[static_cast<std::size_t>(link)].parent_joint;
-        link = joint < 0 ? -1 : robot.joints()[static_cast<std::size_t>(joint)].parent_link;
-      }
-    }
-  }
+  if (hand_.empty()) hand_ = robot.links_in_subtree(sensor_link_);  // everything the sensor carries
   for (const std::string& name : hand_)
     if (robot.link_index(name) < 0) throw ModelError("force-torque generator: no link '" + name + "'");
 }

@@ -11,6 +11,8 @@
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
 
+#include "yaml_file.hpp"
+
 namespace contactfuse {
 namespace {
 
@@ -114,13 +116,7 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
 }
 
 void RobotModel::load_sphere_yaml(const std::string& path) {
-  const std::string text = read_file(path, "sphere model");
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ModelError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
-  }
+  const YAML::Node root = load_yaml_file(path, "sphere model");
   if (!root.IsMap()) throw ModelError(path + ": expected a map with 'collision_spheres'");
   const YAML::Node spheres = root["collision_spheres"];
   if (!spheres || !spheres.IsMap()) throw ModelError(path + ": no 'collision_spheres' map of link names");
@@ -151,6 +147,20 @@ void RobotModel::load_sphere_yaml(const std::string& path) {
     throw ModelError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
   spheres_ = std::move(loaded);  // all or nothing
+}
+
+std::vector<std::string> RobotModel::links_in_subtree(int top) const {
+  std::vector<std::string> out;
+  for (std::size_t l = 0; l < links_.size(); ++l)
+    for (int link = static_cast<int>(l); link >= 0;) {  // walk towards the root until top or the root
+      if (link == top) {
+        out.push_back(links_[l].name);
+        break;
+      }
+      const int joint = links_[static_cast<std::size_t>(link)].parent_joint;
+      link = joint < 0 ? -1 : joints_[static_cast<std::size_t>(joint)].parent_link;
+    }
+  return out;
 }
 
 int RobotModel::link_index(const std::string& name) const {

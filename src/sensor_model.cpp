@@ -1,9 +1,10 @@
 #include "contactfuse/sensor_model.hpp"
 
 #include <cmath>
-#include <fstream>
 
 #include <yaml-cpp/yaml.h>
+
+#include "yaml_file.hpp"
 
 namespace contactfuse {
 namespace {
@@ -61,14 +62,7 @@ Eigen::Vector3d TactilePad::taxel_in_link(int i, int j) const {
 SensorModel read_sensors(const YAML::Node& root, const Reader& r, const RobotModel& robot);
 
 SensorModel SensorModel::from_yaml_file(const std::string& path, const RobotModel& robot) {
-  std::ifstream in(path);
-  if (!in) throw ModelError("cannot open sensor file '" + path + "'");
-  YAML::Node root;
-  try {
-    root = YAML::Load(in);
-  } catch (const YAML::Exception& e) {
-    throw ModelError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
-  }
+  const YAML::Node root = load_yaml_file(path, "sensor");
   if (!root.IsMap()) throw ModelError(path + ": expected a map of sensors");
   try {
     return read_sensors(root, Reader{path}, robot);

@@ -19,22 +19,6 @@ void surface_of(const RobotModel& robot, const LinkPoses& poses, const std::vect
   for (std::size_t i = 0; i < x.size(); ++i) cloud.push_back(x[i], y[i], z[i], likelihood);
 }
 
-/// The links moved by joint j: its child and everything below it.
-std::vector<std::string> links_below(const RobotModel& robot, int joint) {
-  std::vector<std::string> out;
-  const int top = robot.joints()[static_cast<std::size_t>(joint)].child_link;
-  for (std::size_t l = 0; l < robot.links().size(); ++l)
-    for (int link = static_cast<int>(l); link >= 0;) {
-      if (link == top) {
-        out.push_back(robot.links()[l].name);
-        break;
-      }
-      const int pj = robot.links()[static_cast<std::size_t>(link)].parent_joint;
-      link = pj < 0 ? -1 : robot.joints()[static_cast<std::size_t>(pj)].parent_link;
-    }
-  return out;
-}
-
 }  // namespace
 
 MotionEstimationGenerator::MotionEstimationGenerator(const RobotModel& robot, MotionEstimationConfig config)
@@ -80,7 +64,7 @@ HypothesisCloud FingerPoseGenerator::generate(const JointValues& q, bool actuate
       continue;
     }
     if (std::abs(it->second - reference_[j]) > config_.threshold_rad) {
-      const auto below = links_below(robot_, j);
+      const auto below = robot_.links_in_subtree(robot_.joints()[static_cast<std::size_t>(j)].child_link);
       deflected.insert(deflected.end(), below.begin(), below.end());
     }
   }

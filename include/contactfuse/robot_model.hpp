@@ -84,6 +84,8 @@ class RobotModel {
   const std::vector<RobotJoint>& joints() const { return joints_; }  ///< parents before children
   int link_index(const std::string& name) const;   ///< −1 when unknown
   int joint_index(const std::string& name) const;  ///< −1 when unknown
+  /// Names of `link` and every link below it (the links a joint above `link` moves), in index order.
+  std::vector<std::string> links_in_subtree(int link) const;
   const std::vector<LinkSphere>& spheres(int link) const { return spheres_.at(static_cast<std::size_t>(link)); }
   std::size_t sphere_count() const;
 
