@@ -23,7 +23,7 @@ find_package(tinyobjloader REQUIRED)  # object meshes
 # PCL (object tracking by ICP in the range generator, and the benchmark baselines). Debian's PCL config
 # pulls VTK, whose config needs MPI's C target: find MPI first. Link only the PCL libraries used.
 find_package(MPI REQUIRED COMPONENTS C)
-find_package(PCL 1.13 REQUIRED COMPONENTS common search kdtree segmentation registration)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io search kdtree segmentation registration)
 
 # Warnings for our own targets only. -Wno-restrict: GCC 12 reports std::string copies as overlapping
 # memcpy at -O2 (GCC bug 105329), a false positive in libstdc++ headers.
@@ -53,6 +53,10 @@ add_library(contactfuse
   src/surface_generators.cpp
   src/simulator_generator.cpp
   src/range_generator.cpp
+  src/generator_set.cpp
+  src/run_config.cpp
+  src/sensor_log.cpp
+  src/generate_stream.cpp
 )
 target_include_directories(contactfuse
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
@@ -61,17 +65,17 @@ target_include_directories(contactfuse
 # plain -I it would break libstdc++'s #include_next.
 set(contactfuse_pcl_includes ${PCL_INCLUDE_DIRS})
 list(REMOVE_ITEM contactfuse_pcl_includes /usr/include)
-set_source_files_properties(src/range_generator.cpp PROPERTIES INCLUDE_DIRECTORIES "${contactfuse_pcl_includes}"
+set_source_files_properties(src/range_generator.cpp src/sensor_log.cpp PROPERTIES INCLUDE_DIRECTORIES "${contactfuse_pcl_includes}"
                             COMPILE_OPTIONS "-Wno-array-bounds")  # GCC 12 false positive inside PCL's Eigen code
 target_link_libraries(contactfuse PUBLIC Eigen3::Eigen
                                   PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson ${urdfdom_LIBRARIES} yaml-cpp embree tinyobjloader::tinyobjloader
-                                          pcl_common pcl_registration
+                                          pcl_common pcl_io pcl_registration
                                           $<BUILD_INTERFACE:contactfuse_warnings>)
 add_library(contactfuse::contactfuse ALIAS contactfuse)
 # `#pragma omp simd` in the kernels: vectorisation hints only, no OpenMP runtime.
 set_source_files_properties(kernels/spheres.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno")
 
-add_executable(contactfuse_cli src/cli/main.cpp src/cli/fuse_command.cpp src/cli/robot_command.cpp)
+add_executable(contactfuse_cli src/cli/main.cpp src/cli/fuse_command.cpp src/cli/generate_command.cpp src/cli/robot_command.cpp)
 set_target_properties(contactfuse_cli PROPERTIES OUTPUT_NAME contactfuse)
 target_include_directories(contactfuse_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(contactfuse_cli PRIVATE contactfuse contactfuse_warnings)
@@ -97,12 +101,16 @@ find_dependency(urdfdom)
 find_dependency(yaml-cpp)
 find_dependency(embree 3)
 find_dependency(tinyobjloader)
-# PCL is linked by library name (pcl_common, pcl_registration), which the linker finds on its own:
+# PCL is linked by library name (pcl_common, pcl_io, pcl_registration), which the linker finds on its own:
 # no find_package(PCL), and so no VTK and MPI, for whoever links contactfuse.
 include(${CMAKE_CURRENT_LIST_DIR}/contactfuseTargets.cmake)
 ]=])
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/contactfuse)
+
+# The simulator that wrote the shipped sample sensor logs (data/logs/); a test checks they are current.
+add_executable(make_sensor_logs data/tools/make_sensor_logs.cpp)
+target_link_libraries(make_sensor_logs PRIVATE contactfuse contactfuse_warnings)
 
 if(CONTACTFUSE_BUILD_BENCH)
   add_subdirectory(bench)

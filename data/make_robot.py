@@ -96,7 +96,8 @@ def main():
             f.write(f"  - {{id: {pad}, link: {link}, xyz: [{xyz[0]:.4f}, {xyz[1]:.4f}, {xyz[2]:.4f}], "
                     f"rpy: [{rpy[0]:.6f}, {rpy[1]:.6f}, {rpy[2]:.6f}], rows: {rows}, cols: {cols}, pitch: {pitch}}}\n")
         f.write("depth_camera:                 # pin-hole; optical frame: z forward, x right, y down\n")
-        f.write("  link: camera_link\n  width: 640\n  height: 480\n  fx: 525.0\n  fy: 525.0\n  cx: 319.5\n  cy: 239.5\n")
+        f.write("  link: camera_link\n  xyz: [0.0, 0.0, 0.0]\n  rpy: [-1.570796, 0.0, -1.570796]   # optical frame in the link frame: its z is the link's x\n")
+        f.write("  width: 640\n  height: 480\n  fx: 525.0\n  fy: 525.0\n  cx: 319.5\n  cy: 239.5\n")
         f.write("compliant_joints: [finger_1_distal_joint, finger_2_distal_joint, finger_3_distal_joint]\n")
 
     os.makedirs(os.path.join(HERE, "objects"), exist_ok=True)

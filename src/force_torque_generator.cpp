@@ -1,6 +1,7 @@
 #include "contactfuse/force_torque_generator.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "contactfuse/likelihood_laws.hpp"
 #include "spheres.hpp"
@@ -32,7 +33,12 @@ HypothesisCloud ForceTorqueGenerator::generate(const Eigen::Vector3d& force_sens
 
   // The wrench in the root frame, about the sensor origin o: τ = d × f with d = p − o (Eq. 4.8).
   const Eigen::Isometry3d& sensor = poses.at(static_cast<std::size_t>(sensor_link_));
-  const Eigen::Vector3d f = sensor.linear() * force_sensor, tau = sensor.linear() * torque_sensor;
+  const Eigen::Vector3d f = sensor.linear() * force_sensor;
+  // A point contact gives τ ⊥ f. Sensor noise adds a component along f that no contact point explains
+  // and that makes the three families of Eq. 4.9 disagree (the seed saw them differ): remove it, and
+  // the families describe one line.
+  Eigen::Vector3d tau = sensor.linear() * torque_sensor;
+  tau -= tau.dot(f) / f.squaredNorm() * f;
   const Eigen::Vector3d o = sensor.translation();
 
   SphereCloud hand;
@@ -61,15 +67,30 @@ HypothesisCloud ForceTorqueGenerator::generate(const Eigen::Vector3d& force_sens
       if (inside) x.push_back(p.x()), y.push_back(p.y()), z.push_back(p.z());
     }
   }
-  // Keep the samples on the hand (Fig. 4.4 right).
+  // Keep the samples on the hand (Fig. 4.4 right), and with push_only those where f points into it:
+  // the outward normal of the union of spheres is the direction from the nearest sphere's centre.
   std::vector<double> distance(x.size());
   kernels::signed_distance_to_spheres(spheres, {x, y, z}, distance);
+  std::vector<char> keep(x.size(), 0);
   std::size_t kept = 0;
-  for (const double d : distance) kept += std::abs(d) <= config_.surface_tolerance_m;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!(std::abs(distance[i]) <= config_.surface_tolerance_m)) continue;
+    if (config_.push_only) {
+      std::size_t nearest = 0;
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < hand.size(); ++j) {
+        const double d = std::hypot(x[i] - hand.cx[j], y[i] - hand.cy[j], z[i] - hand.cz[j]) - hand.r[j];
+        if (d < best) best = d, nearest = j;
+      }
+      const Eigen::Vector3d outward(x[i] - hand.cx[nearest], y[i] - hand.cy[nearest], z[i] - hand.cz[nearest]);
+      if (f.dot(outward) > 0.0) continue;
+    }
+    keep[i] = 1, ++kept;
+  }
   const double share = uniform_share(kept);  // Eq. 4.1
   cloud.reserve(kept);
   for (std::size_t i = 0; i < x.size(); ++i)
-    if (std::abs(distance[i]) <= config_.surface_tolerance_m) cloud.push_back(x[i], y[i], z[i], share, f.x(), f.y(), f.z());
+    if (keep[i]) cloud.push_back(x[i], y[i], z[i], share, f.x(), f.y(), f.z());
   return cloud;
 }
 

@@ -1,5 +1,7 @@
 #include "frame_writer.hpp"
 
+#include <algorithm>
+
 #include "text_format.hpp"
 
 namespace contactfuse {
@@ -47,6 +49,43 @@ void append_frame_json(std::string& out, const Frame& frame) {
     out += '}';
   }
   out += "]}\n";
+}
+
+void append_cloud_json(std::string& out, const HypothesisCloud& cloud) {
+  const auto triples = [&out](const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
+    out += '[';
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (i > 0) out += ',';
+      append_vector(out, Eigen::Vector3d(a[i], b[i], c[i]));
+    }
+    out += ']';
+  };
+  out += "{\"t\":";
+  append_number(out, cloud.t_s);
+  out += ",\"source\":";
+  append_json_string(out, cloud.source);
+  out += ",\"type\":\"";
+  out += to_string(cloud.type);
+  out += "\",\"points\":";
+  triples(cloud.x_m, cloud.y_m, cloud.z_m);
+  out += ",\"likelihood\":";
+  const bool shared = !cloud.likelihood.empty() &&
+                      std::all_of(cloud.likelihood.begin(), cloud.likelihood.end(), [&](double p) { return p == cloud.likelihood[0]; });
+  if (shared) {
+    append_number(out, cloud.likelihood[0]);
+  } else {
+    out += '[';
+    for (std::size_t i = 0; i < cloud.likelihood.size(); ++i) {
+      if (i > 0) out += ',';
+      append_number(out, cloud.likelihood[i]);
+    }
+    out += ']';
+  }
+  if (cloud.has_force()) {
+    out += ",\"force\":";
+    triples(cloud.fx_n, cloud.fy_n, cloud.fz_n);
+  }
+  out += "}\n";
 }
 
 }  // namespace contactfuse

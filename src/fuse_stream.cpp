@@ -9,88 +9,11 @@
 #include <vector>
 
 #include "frame_writer.hpp"
+#include "line_reader.hpp"
 #include "fuse_record_parser.hpp"
 #include "text_format.hpp"
 
 namespace contactfuse {
-namespace {
-
-/// Lines from a stream, read in large chunks (memchr for the newline, not a call per byte), with a
-/// bound: a line longer than `limit` bytes is consumed up to its newline but only its first `limit`
-/// bytes are kept, so a huge or unterminated record cannot exhaust memory.
-class LineReader {
- public:
-  LineReader(std::istream& in, std::size_t limit) : in_(in), limit_(limit), buffer_(std::size_t{1} << 20) {}
-
-  /// False at end of input (or on a read error: the stream's badbit is then set) with nothing read.
-  /// `length` is the full length of the line without its newline and without a final '\r'.
-  bool next(std::string& line, std::size_t& length) {
-    line.clear();
-    length = 0;
-    last_ = '\0';
-    bool any = false;
-    for (;;) {
-      if (pos_ == end_ && !refill()) return any && finish(line, length);
-      any = true;
-      const char* begin = buffer_.data() + pos_;
-      const std::size_t available = end_ - pos_;
-      const void* newline = std::memchr(begin, '\n', available);
-      const std::size_t take = newline ? static_cast<std::size_t>(static_cast<const char*>(newline) - begin) : available;
-      if (line.size() < limit_ + 1) line.append(begin, std::min(take, limit_ + 1 - line.size()));  // + room for '\r'
-      if (take > 0) last_ = begin[take - 1];
-      length += take;
-      pos_ += take;
-      if (newline) {
-        ++pos_;
-        return finish(line, length);
-      }
-    }
-  }
-
- private:
-  // Takes what the stream holds without waiting for more, and blocks only when it holds nothing: a
-  // live producer on a pipe gets each frame as soon as its record is complete.
-  bool refill() {
-    pos_ = end_ = 0;
-    std::streambuf* buf = in_.rdbuf();
-    try {
-      if (buf->in_avail() <= 0) {
-        const int c = buf->sbumpc();  // waits for the next bytes (or end of input)
-        if (c == std::char_traits<char>::eof()) {
-          in_.setstate(std::ios::eofbit);
-          return false;
-        }
-        buffer_[end_++] = static_cast<char>(c);
-      }
-      end_ += static_cast<std::size_t>(buf->sgetn(
-          buffer_.data() + end_, std::min<std::streamsize>(buf->in_avail(), static_cast<std::streamsize>(buffer_.size() - end_))));
-    } catch (const std::ios_base::failure&) {  // e.g. reading a directory: a read error, not a crash
-      in_.setstate(std::ios::badbit);
-      return false;
-    }
-    return true;
-  }
-
-  /// A final '\r' (CRLF input) is not part of the record and does not count toward the limit.
-  bool finish(std::string& line, std::size_t& length) {
-    if (last_ == '\r') {
-      --length;
-      if (line.size() > length) line.resize(length);
-    }
-    if (line.size() > limit_) line.resize(limit_);
-    return true;
-  }
-
-  std::istream& in_;
-  std::size_t limit_;
-  std::vector<char> buffer_;
-  std::size_t pos_ = 0, end_ = 0;
-  char last_ = '\0';  // last byte of the current line
-};
-
-bool blank(const std::string& line) { return line.find_first_not_of(" \t\r") == std::string::npos; }
-
-}  // namespace
 
 FuseStats fuse_stream(std::istream& in, const std::string& input_name, std::ostream& out, std::ostream& err,
                       Integrator& integrator, const FuseStreamOptions& options) {
@@ -99,22 +22,19 @@ FuseStats fuse_stream(std::istream& in, const std::string& input_name, std::ostr
   FuseRecord record;
   FuseRecordParser parser;
   std::size_t line_number = 0, length = 0;
-  bool first = true;
   LineReader reader(in, options.max_record_bytes);
   while (reader.next(line, length)) {
     ++line_number;
     const bool too_long = length > options.max_record_bytes;
-    if (!too_long && blank(line)) continue;  // blank lines are not records
+    if (!too_long && blank_line(line)) continue;  // blank lines are not records
     ++stats.records;
-    const bool is_first = std::exchange(first, false);
     try {
       if (too_long)
         throw InputError("record is " + std::to_string(length) + " bytes; the limit is " +
                          std::to_string(options.max_record_bytes) + " (--max-record-mib)");
       parser.parse(line, record);
       switch (record.kind) {
-        case FuseRecord::Kind::kHeader:
-          if (!is_first) throw InputError("a sources header must be the first record");
+        case FuseRecord::Kind::kHeader:  // anywhere: these sources are active from here on
           integrator.declare_sources(record.sources);
           break;
         case FuseRecord::Kind::kDetach:

@@ -80,5 +80,35 @@ TEST(ForceTorqueGenerator, NoContactBelowTheNoiseFloor) {
   for (const std::string& link : ft.hand_links()) EXPECT_EQ(link.rfind("arm_", 0), std::string::npos) << link;
 }
 
+TEST(ForceTorqueGenerator, PushOnlyDropsWhereTheLineLeavesTheFinger) {
+  const ArmAndHand s;
+  const int tip = s.robot.link_index("finger_1_distal");
+  const Eigen::Isometry3d& pose = s.poses[static_cast<std::size_t>(tip)];
+  const Eigen::Vector3d centre = pose * Eigen::Vector3d(0, 0, 0.0275), normal = pose.linear() * Eigen::Vector3d(std::cos(0.5), std::sin(0.5), 0.0);
+  const Eigen::Vector3d p = centre + 0.0099 * normal, f = -5.0 * normal;
+  Eigen::Vector3d force, torque;
+  s.wrench_at(p, f, force, torque);
+  // The line enters the finger at p and leaves it one diameter (19.8 mm) further along f.
+  const auto exit_samples = [&](const HypothesisCloud& c) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const double along = (Eigen::Vector3d(c.x_m[i], c.y_m[i], c.z_m[i]) - p).dot(f.normalized());
+      n += along > 0.014 && along < 0.026;
+    }
+    return n;
+  };
+  ForceTorqueGeneratorConfig seed_rule;
+  seed_rule.push_only = false;
+  const HypothesisCloud both = ForceTorqueGenerator(s.robot, s.sensors, seed_rule).generate(force, torque, s.poses, 0.0);
+  const HypothesisCloud push = ForceTorqueGenerator(s.robot, s.sensors).generate(force, torque, s.poses, 0.0);
+  EXPECT_GT(exit_samples(both), 0u) << "the seed's rule keeps the far side too";
+  EXPECT_EQ(exit_samples(push), 0u) << "a contact there would have to pull";
+  ASSERT_GT(push.size(), 0u);
+  EXPECT_LT(push.size(), both.size());
+  double mass = 0.0;
+  for (const double l : push.likelihood) mass += l;
+  EXPECT_NEAR(mass, 1.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace contactfuse

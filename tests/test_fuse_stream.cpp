@@ -63,7 +63,7 @@ const Bad kBad[] = {
     {R"({"t": -5, "source": "a", "points": [[0, 0, 0]], "likelihood": 1})", "time goes backwards"},
     {R"({"t": 100, "source": "a", "points": [[1e7, 0, 0]], "likelihood": 1})", "is outside the hypothesis space"},
     {R"({"t": 100, "source": "ghost", "detach": true})", "cannot detach source \"ghost\""},
-    {R"({"sources": ["c"]})", "must be the first record"},
+    {R"({"sources": ["c", "c"]})", "sources lists \"c\" twice"},
     {R"([1, 2, 3])", "record must be a JSON object"},
     {R"({"t": 100, "t": 0.2, "source": "a", "points": [[0, 0, 0]], "likelihood": 1})", "field \"t\" appears twice"},
     {R"({"t": 100, "source": "a", "points": [[[0, 0, 0]]], "likelihood": 1})", "nested deeper"},
@@ -158,12 +158,24 @@ TEST(FuseStream, ShippedSampleIsCleanAndSameWithOneAndTwoThreads) {
   EXPECT_EQ(one.out, two.out);
 }
 
-TEST(FuseStream, HeaderOnlyOnTheFirstRecordAndCrOnlyLinesAreBlank) {
+TEST(FuseStream, CrOnlyLinesAreBlank) {
   const RunResult r = run("\r\n  \t\r\n{bad\n{\"sources\": [\"a\"]}\n");
   EXPECT_EQ(r.stats.records, 2u);
-  EXPECT_EQ(r.stats.rejected, 2u);
+  EXPECT_EQ(r.stats.rejected, 1u);
   EXPECT_NE(r.err.find("in.jsonl:3: malformed JSON"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("in.jsonl:4: a sources header must be the first record"), std::string::npos) << r.err;
+}
+
+TEST(FuseStream, ALaterSourcesRecordMakesFramesWaitForTheNewSources) {
+  // a alone gives a frame per cloud; once b is declared, frames wait until b has delivered too.
+  const RunResult r = run(
+      "{\"t\": 0, \"source\": \"a\", \"points\": [[0, 0, 0]], \"likelihood\": 1}\n"
+      "{\"sources\": [\"a\", \"b\"]}\n"
+      "{\"t\": 1, \"source\": \"a\", \"points\": [[0, 0, 0]], \"likelihood\": 1}\n"
+      "{\"t\": 2, \"source\": \"b\", \"points\": [[0.1, 0, 0]], \"likelihood\": 1}\n");
+  EXPECT_EQ(r.stats.rejected, 0u) << r.err;
+  EXPECT_EQ(r.stats.frames, 2u);
+  EXPECT_EQ(r.out.find("\"t\":1,"), std::string::npos) << "no frame before b delivered: " << r.out;
+  EXPECT_NE(r.out.find("\"t\":2,"), std::string::npos) << r.out;
 }
 
 TEST(FuseStream, ANulByteRejectsTheWholeRecord) {

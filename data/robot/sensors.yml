@@ -8,6 +8,8 @@ tactile_pads:                 # taxel (i, j) sits at origin + (i - (rows-1)/2, j
   - {id: palm, link: palm_link, xyz: [0.0000, 0.0000, 0.0600], rpy: [0.000000, 0.000000, 0.000000], rows: 8, cols: 8, pitch: 0.007}
 depth_camera:                 # pin-hole; optical frame: z forward, x right, y down
   link: camera_link
+  xyz: [0.0, 0.0, 0.0]
+  rpy: [-1.570796, 0.0, -1.570796]   # optical frame in the link frame: its z is the link's x
   width: 640
   height: 480
   fx: 525.0

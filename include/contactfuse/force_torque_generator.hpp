@@ -3,10 +3,13 @@
 //   ForceTorqueGenerator ft(robot, sensors, config);
 //   HypothesisCloud cloud = ft.generate(force_n, torque_nm, poses, t_s);   wrench in the sensor frame
 //
-// Single-contact: below the force noise floor the cloud is empty. Otherwise the line of action
-// τ = d × f (Eq. 4.8) is sampled three ways (Eq. 4.9, one family per non-zero force component) across
+// Single-contact: below the force noise floor the cloud is empty. Otherwise the torque's component
+// along f (noise: a point contact has none) is removed and the line of action τ = d × f (Eq. 4.8) is sampled three ways (Eq. 4.9, one family per non-zero force component) across
 // the hand's bounding box grown by a margin, the samples within a tolerance of the hand's sphere model
 // are kept, and each gets 1/n (Eq. 4.1) and the measured force, in the root frame.
+// Sign convention: the wrench is what the environment exerts on the hand. A contact can only push, so
+// by default (`push_only`, not in the seed) a sample is kept only where that force points into the
+// hand's surface (f · outward normal ≤ 0): where the line leaves the hand again it would have to pull.
 // Lifetime: the RobotModel must outlive the generator (it is held by reference).
 // Thread-safety: generate() is const and may run concurrently.
 #pragma once
@@ -28,6 +31,7 @@ struct ForceTorqueGeneratorConfig {
   double box_margin_m = 0.02;          ///< growth of the hand's bounding box
   double sample_step_m = 0.0005;       ///< spacing of samples along each family's free coordinate
   double surface_tolerance_m = 0.003;  ///< keep samples with |signed distance to the hand| ≤ this
+  bool push_only = true;               ///< drop samples where f would pull the surface (false: the seed's rule)
   std::vector<std::string> hand_links; ///< links whose spheres form the hand; empty = the sensor link's descendants
 };
 

@@ -28,7 +28,7 @@ one frame each time every active source has delivered a cloud.
   -h, --help            this text
 
 Input records, one JSON object a line (blank lines are skipped):
-  {"sources": ["tactile", "force_torque"]}      optional first record: sources a frame waits for
+  {"sources": ["tactile", "force_torque"]}      optional, usually first: sources frames wait for from here on
   {"t": 0.25, "source": "force_torque", "type": "regular",
    "points": [[x, y, z], ...], "likelihood": [p, ...] or p, "force": [[fx, fy, fz], ...]}
       a hypothesis cloud: t in seconds (log time, never decreasing), points in metres,

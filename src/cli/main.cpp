@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli/fuse_command.hpp"
+#include "cli/generate_command.hpp"
 #include "cli/robot_command.hpp"
 
 namespace {
@@ -16,6 +17,9 @@ every cue the robot has into one voxel hypothesis space and condenses it into co
 verbs:
   fuse INPUT [-o OUTPUT]   fuse JSON Lines hypothesis clouds into frames of contacts
                            (contactfuse fuse --help for options and formats)
+  generate LOG --robot DIR turn a sensor log into hypothesis clouds (fuse's input)
+  run LOG --robot DIR      generate and fuse in one process: frames of contacts
+                           (contactfuse generate --help for both, the sensor log and the config)
   robot DIR                load a robot description (URDF, sphere model, sensors) and summarise it
                            (contactfuse robot --help)
 
@@ -44,6 +48,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (std::strcmp(verb, "fuse") == 0) return contactfuse::cli::fuse_command(argc - 1, argv + 1);
+    if (std::strcmp(verb, "generate") == 0 || std::strcmp(verb, "run") == 0)
+      return contactfuse::cli::generate_command(argc - 1, argv + 1);
     if (std::strcmp(verb, "robot") == 0) return contactfuse::cli::robot_command(argc - 1, argv + 1);
   } catch (const std::exception& e) {
     // Bad input is handled per record; this is for what is left (out of memory, a broken invariant).

@@ -1,0 +1,68 @@
+# contactfuse generate / run configuration: every key with its default value.
+# Every key is optional; a file with only some of them keeps the rest at these values, and running
+# without --config is the same as running with this file. Unknown keys are errors.
+# Lengths in metres, angles in radians, forces in newtons, times in seconds.
+
+threads: 0                      # parallel threads for the generators and the integrator; 0 = all cores
+
+integrator:                     # as `contactfuse fuse` (docs/formats.md)
+  voxel_size_m: 0.005
+  timeout_s: 1.0
+  method: cluster               # cluster, centroid or threshold
+  # threshold: 0.1              # unset: 0.1 for cluster and centroid, 0.6 for threshold
+
+scene:                          # static geometry for the range generator's occlusion rays
+  table: true                   # a horizontal table plane
+  table_height_m: 0.0           # its z in the robot's root frame
+  table_half_size_m: 2.0        # its half extent along x and y
+
+generators:                     # each runs whenever its input is in a sensor frame and enabled is true
+  tactile:                      # regular, multi-contact, value / max of the frame (Eq. 4.6)
+    enabled: true
+    source: tactile
+    noise_floor: 0.05           # taxel values at or below this are not contacts
+  force_torque:                 # regular, single-contact 1/n along the line of action (Eq. 4.8-4.9)
+    enabled: true
+    source: force_torque
+    force_noise_floor_n: 1.0    # |f| below this: no contact
+    box_margin_m: 0.02          # growth of the hand's bounding box, the sampling volume
+    sample_step_m: 0.0005       # sample spacing along each family's free coordinate
+    surface_tolerance_m: 0.003  # keep samples this close to the hand's sphere model
+    push_only: true             # drop samples where the force would pull the surface (false: seed rule)
+    hand_links: []              # the hand's links; empty = every link below the force-torque sensor
+  range:                        # regular, single-contact 1/n on object motion (Eq. 4.10-4.11)
+    enabled: true
+    source: range
+    ogm_voxel_m: 0.002          # occupancy grid resolution (seed: 0.001)
+    surface_tolerance_m: 0.003  # |distance to the robot| that counts as its surface
+    motion_translation_m: 0.005 # T_max: ICP translation that means the object moved
+    motion_rotation_rad: 0.05   # Θ_max: ICP rotation that means the object moved
+    occupied_threshold: 0.6     # OGM probability that makes a hypothesis on motion
+    max_occlusion_m: 0.5        # longest occluded segment behind an object point
+    links: []                   # robot links of the virtual contact sensor; empty = all
+  finger_pose:                  # regular, single-contact 1/n over a deflected compliant finger
+    enabled: true
+    source: finger_pose
+    threshold_rad: 0.05         # deviation from the reference that means contact
+    spacing_m: 0.003            # surface sample spacing
+  motion:                       # support, predicted robot surface q + (q - q_prev) (Eq. 4.12-4.13)
+    enabled: true
+    source: motion
+    likelihood: 0.3
+    spacing_m: 0.005
+    links: []                   # links predicted; empty = all
+  simulator:                    # support, robot surface touching the object at its perceived pose
+    enabled: true
+    source: simulator
+    likelihood: 0.5
+    contact_tolerance_m: 0.004  # robot surface this close to the object counts as touching
+    spacing_m: 0.003
+    pose_noise_m: 0.0           # σ of Gaussian noise on the perceived position (seed experiment: 0.02)
+    noise_seed: 1
+    links: []                   # links that can touch; empty = all
+    # mesh: objects/box.obj     # unset: the mesh the object_pose records name; relative to this file
+  null:                         # null, boxes of the world where no contact can be, every frame
+    enabled: true
+    source: null_space
+    spacing_m: 0.005
+    boxes: []                   # e.g. [{min: [-1, -1, -0.5], max: [1, 1, -0.01]}]

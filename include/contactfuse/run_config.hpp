@@ -1,0 +1,33 @@
+// contactfuse — the one YAML file that configures `contactfuse generate` and `run` (issue 4):
+// which generators run, their parameters, the integrator and the scene. Every key is optional; a
+// missing key keeps the default of the C++ config structs, listed in data/config/defaults.yml.
+//
+//   threads: 0                                   parallel threads, 0 = all cores
+//   integrator: {voxel_size_m, timeout_s, method, threshold}
+//   scene: {table, table_height_m, table_half_size_m}
+//   generators:
+//     tactile | force_torque | range | finger_pose | motion | simulator | null:
+//       {enabled: true, source: NAME, <the generator's parameters>}
+//     null: {…, boxes: [{min: [x, y, z], max: [x, y, z]}]}
+//     simulator: {…, mesh: FILE}                  relative paths are relative to the config file
+//
+// Errors: ModelError "FILE:LINE: what" for an unreadable file, malformed YAML, an unknown key (a
+// misspelt key is never ignored), or a value of the wrong type. Ranges are checked by the
+// components (IntegratorConfig::validate, the generators' constructors). Thread-safety: pure.
+#pragma once
+
+#include <string>
+
+#include "contactfuse/generator_set.hpp"
+#include "contactfuse/integrator.hpp"
+
+namespace contactfuse {
+
+struct RunConfig {
+  IntegratorConfig integrator;
+  GeneratorSetConfig generators;
+};
+
+RunConfig load_run_config(const std::string& path);
+
+}  // namespace contactfuse

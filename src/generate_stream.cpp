@@ -1,0 +1,200 @@
+#include "generate_stream.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <new>
+#include <ostream>
+
+#include "frame_writer.hpp"
+#include "line_reader.hpp"
+#include "sensor_log.hpp"
+#include "text_format.hpp"
+
+namespace contactfuse {
+namespace {
+
+class Job {
+ public:
+  Job(const std::string& name, std::ostream& out, std::ostream& err, GeneratorSet& generators, Integrator* integrator,
+      GenerateStats& stats)
+      : name_(name), out_(out), err_(err), generators_(generators), integrator_(integrator), stats_(stats) {}
+
+  /// Adds one parsed record to the open frame, closing that frame first when the record is later.
+  void add(const SensorRecord& r, std::size_t line) {
+    if (!std::isfinite(r.t_s)) throw InputError("t must be finite");
+    if (r.t_s < newest_)
+      throw InputError("time goes backwards: t = " + format_number(r.t_s) + " s is before the newest time read, " +
+                       format_number(newest_) + " s");
+    if (open_ && r.t_s > frame_.t_s) flush();
+    if (stats_.write_failed) return;
+    using Kind = SensorRecord::Kind;
+    const auto once = [&](bool taken) {
+      if (taken) throw InputError(std::string("a second ") + to_string(r.kind) + " record at t = " + format_number(r.t_s) +
+                                  " s: one a time (the first is kept)");
+    };
+    switch (r.kind) {
+      case Kind::kJoints:
+        for (const auto& [joint, value] : r.joints) frame_.joints[joint] = value;
+        frame_.joints_updated = true;
+        break;
+      case Kind::kHand:
+        if (r.commanded) frame_.hand_commanded = *r.commanded;
+        if (r.actuated) frame_.hand_actuated = *r.actuated;
+        break;
+      case Kind::kWrench:
+        once(frame_.wrench.has_value());
+        frame_.wrench = r.wrench;
+        break;
+      case Kind::kTactile:
+        once(std::any_of(frame_.tactile.begin(), frame_.tactile.end(), [&](const TactileReading& t) { return t.pad == r.tactile.pad; }));
+        frame_.tactile.push_back(r.tactile);
+        break;
+      case Kind::kPoints:
+        once(frame_.points.has_value());
+        frame_.points = r.points;
+        frame_.points_in_camera_frame = r.points_in_camera_frame;
+        break;
+      case Kind::kObjectPose:
+        once(frame_.object.has_value());
+        frame_.object = r.object;
+        break;
+    }
+    if (!open_) first_line_ = line;
+    if (!lines_.count(r.kind)) lines_[r.kind] = line;
+    open_ = true;
+    frame_.t_s = newest_ = r.t_s;
+  }
+
+  /// Runs the generators on the open frame and writes what they give.
+  void flush() {
+    if (!open_) return;
+    open_ = false;
+    ++stats_.sensor_frames;
+    const GeneratedClouds generated = generators_.generate(frame_);
+    for (const std::string& w : generated.warnings) err_ << name_ << ':' << line_for("joints") << ": warning: " << w << '\n';
+    for (const GeneratorFailure& f : generated.failures) {
+      ++stats_.failures;
+      err_ << name_ << ':' << line_for(f.generator) << ": " << f.generator << " generator: " << f.message << '\n';
+    }
+    // Sources new in this frame are declared before its first cloud, so the frame rule waits for
+    // every cloud of the frame (and `generate | fuse` does the same from the sources record).
+    std::vector<std::string> fresh;
+    for (const HypothesisCloud& cloud : generated.clouds)
+      if (std::find(declared_.begin(), declared_.end(), cloud.source) == declared_.end() &&
+          std::find(fresh.begin(), fresh.end(), cloud.source) == fresh.end())
+        fresh.push_back(cloud.source);
+    if (!fresh.empty()) {
+      declared_.insert(declared_.end(), fresh.begin(), fresh.end());
+      text_.clear();
+      if (integrator_) {
+        integrator_->declare_sources(fresh);
+      } else {
+        text_ = "{\"sources\":[";
+        for (std::size_t i = 0; i < fresh.size(); ++i) {
+          if (i > 0) text_ += ',';
+          append_json_string(text_, fresh[i]);
+        }
+        text_ += "]}\n";
+        out_ << text_ << std::flush;
+        if (!out_) return void(stats_.write_failed = true);
+      }
+    }
+    for (const HypothesisCloud& cloud : generated.clouds) {
+      ++stats_.clouds;
+      text_.clear();
+      if (!integrator_) {
+        append_cloud_json(text_, cloud);
+      } else {
+        try {
+          if (const auto fused = integrator_->add_cloud(cloud)) {
+            append_frame_json(text_, *fused);
+            ++stats_.frames;
+            stats_.pending_clouds = 0;
+          } else {
+            ++stats_.pending_clouds;
+          }
+        } catch (const std::exception& e) {  // InputError (a point off the grid), FrameError, bad_alloc
+          ++stats_.failures;
+          err_ << name_ << ':' << first_line_ << ": fusing the " << json_quoted(cloud.source) << " cloud at t = "
+               << format_number(cloud.t_s) << " s: " << e.what() << '\n';
+        }
+      }
+      if (text_.empty()) continue;
+      out_ << text_ << std::flush;  // streaming: each result leaves as soon as it exists
+      if (!out_) {
+        stats_.write_failed = true;
+        return;
+      }
+    }
+    // Inputs belong to their frame; the robot's state (joints, hand flags) carries over.
+    frame_.joints_updated = false;
+    frame_.wrench.reset(), frame_.tactile.clear(), frame_.points.reset(), frame_.object.reset();
+    lines_.clear();
+  }
+
+ private:
+  /// The line of the record that fed a generator, for its messages.
+  std::size_t line_for(const std::string& generator) const {
+    using Kind = SensorRecord::Kind;
+    static const std::map<std::string, Kind> inputs = {
+        {"tactile", Kind::kTactile}, {"force_torque", Kind::kWrench}, {"range", Kind::kPoints},
+        {"finger_pose", Kind::kJoints}, {"motion", Kind::kJoints}, {"joints", Kind::kJoints},
+        {"simulator", Kind::kObjectPose}};
+    const auto input = inputs.find(generator);
+    if (input == inputs.end()) return first_line_;
+    const auto it = lines_.find(input->second);
+    return it == lines_.end() ? first_line_ : it->second;
+  }
+
+  const std::string& name_;
+  std::ostream& out_;
+  std::ostream& err_;
+  GeneratorSet& generators_;
+  Integrator* integrator_;
+  GenerateStats& stats_;
+  SensorFrame frame_;
+  bool open_ = false;
+  double newest_ = -std::numeric_limits<double>::infinity();
+  std::size_t first_line_ = 0;
+  std::map<SensorRecord::Kind, std::size_t> lines_;
+  std::string text_;
+  std::vector<std::string> declared_;  // sources declared so far
+};
+
+}  // namespace
+
+GenerateStats generate_stream(std::istream& in, const std::string& input_name, std::ostream& out, std::ostream& err,
+                              const SensorModel& sensors, GeneratorSet& generators, Integrator* integrator,
+                              const GenerateStreamOptions& options) {
+  GenerateStats stats;
+  Job job(input_name, out, err, generators, integrator, stats);
+  LineReader reader(in, options.max_record_bytes);
+  std::string line;
+  std::size_t line_number = 0, length = 0;
+  SensorRecord record;
+  while (!stats.write_failed && reader.next(line, length)) {
+    ++line_number;
+    const bool too_long = length > options.max_record_bytes;
+    if (!too_long && blank_line(line)) continue;
+    ++stats.records;
+    try {
+      if (too_long)
+        throw InputError("record is " + std::to_string(length) + " bytes; the limit is " +
+                         std::to_string(options.max_record_bytes) + " (--max-record-mib)");
+      parse_sensor_record(line, sensors, options.base_dir, record);
+      job.add(record, line_number);
+    } catch (const InputError& e) {
+      ++stats.rejected;
+      err << input_name << ':' << line_number << ": " << e.what() << '\n';
+    } catch (const std::bad_alloc&) {
+      ++stats.rejected;
+      err << input_name << ':' << line_number << ": out of memory reading this " << length << "-byte record; it changed nothing\n";
+    }
+  }
+  if (!stats.write_failed) job.flush();
+  return stats;
+}
+
+}  // namespace contactfuse

@@ -1,0 +1,171 @@
+#include "sensor_log.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include "json_fields.hpp"
+
+namespace contactfuse {
+namespace {
+
+using namespace json_fields;
+
+// {"points": [[x, y, z]]} is the deepest a record goes.
+constexpr int kMaxDepth = 3;
+constexpr double kMaxWrench = 1e12;  // N or N·m: like fuse's force bound, anything beyond is a unit error
+
+std::string resolve(const std::string& path, const std::string& base_dir) {
+  const std::filesystem::path p(path);
+  return p.is_absolute() || base_dir.empty() ? path : (std::filesystem::path(base_dir) / p).string();
+}
+
+Eigen::Vector3d vector3(const json& value, const char* field) {
+  if (!value.is_array() || value.size() != 3)
+    throw InputError(std::string(field) + " must be an array of 3 numbers, got " + describe(value));
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) v[i] = number(value[static_cast<std::size_t>(i)], std::string(field) + "[" + std::to_string(i) + "]");
+  return v;
+}
+
+void parse_joints(const json& r, SensorRecord& out) {
+  reject_unknown_fields(r, {"t", "type", "positions"}, "joints");
+  const json& positions = require(r, "positions", "joints");
+  if (!positions.is_object()) throw InputError(std::string("positions must be an object of joint name: value, got ") + positions.type_name());
+  for (const auto& item : positions.items()) {
+    if (item.key().empty()) throw InputError("positions has an empty joint name");
+    out.joints[item.key()] = number(item.value(), "positions[" + json_quoted(item.key()) + "]");
+  }
+}
+
+void parse_hand(const json& r, SensorRecord& out) {
+  reject_unknown_fields(r, {"t", "type", "commanded", "actuated"}, "hand");
+  for (const char* field : {"commanded", "actuated"}) {
+    const auto it = r.find(field);
+    if (it == r.end()) continue;
+    if (!it->is_boolean()) throw InputError(std::string(field) + " must be true or false, got " + describe(*it));
+    (std::string(field) == "commanded" ? out.commanded : out.actuated) = it->get<bool>();
+  }
+  if (!out.commanded && !out.actuated) throw InputError("a hand record needs 'commanded' or 'actuated'");
+}
+
+void parse_wrench(const json& r, SensorRecord& out) {
+  reject_unknown_fields(r, {"t", "type", "wrench"}, "wrench");
+  const json& w = require(r, "wrench", "wrench");
+  if (!w.is_array() || w.size() != 6) throw InputError("wrench must be [fx, fy, fz, tx, ty, tz], got " + describe(w));
+  double v[6];
+  for (std::size_t i = 0; i < 6; ++i) {
+    v[i] = number(w[i], "wrench[" + std::to_string(i) + "]");
+    if (!(std::abs(v[i]) <= kMaxWrench)) throw InputError("wrench[" + std::to_string(i) + "] = " + format_number(v[i]) + " is beyond ±1e12");
+  }
+  out.wrench.force_n = {v[0], v[1], v[2]};
+  out.wrench.torque_nm = {v[3], v[4], v[5]};
+}
+
+void parse_tactile(const json& r, const SensorModel& sensors, SensorRecord& out) {
+  reject_unknown_fields(r, {"t", "type", "pad", "rows", "cols", "values"}, "tactile");
+  out.tactile.pad = text(require(r, "pad", "tactile"), "pad");
+  const TactilePad* pad = nullptr;
+  for (const TactilePad& p : sensors.pads)
+    if (p.id == out.tactile.pad) pad = &p;
+  if (!pad) throw InputError("pad " + json_quoted(out.tactile.pad) + " is not in the sensor model");
+  const double rows = number(require(r, "rows", "tactile"), "rows"), cols = number(require(r, "cols", "tactile"), "cols");
+  if (rows != pad->rows || cols != pad->cols)
+    throw InputError("pad " + json_quoted(pad->id) + " is " + std::to_string(pad->rows) + " x " + std::to_string(pad->cols) +
+                     " taxels, the record says " + format_number(rows) + " x " + format_number(cols));
+  const json& values = require(r, "values", "tactile");
+  const auto n = static_cast<std::size_t>(pad->rows * pad->cols);
+  if (!values.is_array() || values.size() != n)
+    throw InputError("values must be an array of rows x cols = " + std::to_string(n) + " numbers, got " + describe(values));
+  out.tactile.values.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = number(values[i], "values[" + std::to_string(i) + "]");
+    if (!(v >= 0.0)) throw InputError("values[" + std::to_string(i) + "] = " + format_number(v) + " is negative");
+    out.tactile.values[i] = v;
+  }
+}
+
+void read_pcd(const std::string& path, PointCloudSoA& out) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError("pcd file '" + path + "' does not exist or is not a file");
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  pcl::PCDReader reader;  // returns < 0 on failure (and prints to PCL's console, which we cannot stop)
+  if (reader.read(path, cloud) < 0) throw InputError("pcd file '" + path + "' cannot be read as x, y, z points");
+  out.x.reserve(cloud.size()), out.y.reserve(cloud.size()), out.z.reserve(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const pcl::PointXYZ& p = cloud.points[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw InputError("pcd file '" + path + "': point " + std::to_string(i) + " is NaN or infinite");
+    out.x.push_back(p.x), out.y.push_back(p.y), out.z.push_back(p.z);
+  }
+}
+
+void parse_points(const json& r, const std::string& base_dir, SensorRecord& out) {
+  reject_unknown_fields(r, {"t", "type", "frame", "points", "pcd"}, "points");
+  if (const auto it = r.find("frame"); it != r.end()) {
+    const std::string frame = text(*it, "frame");
+    if (frame != "camera" && frame != "root") throw InputError("frame must be \"camera\" or \"root\", got " + describe(*it));
+    out.points_in_camera_frame = frame == "camera";
+  }
+  const auto inline_points = r.find("points"), file = r.find("pcd");
+  if ((inline_points == r.end()) == (file == r.end())) throw InputError("a points record needs exactly one of 'points' and 'pcd'");
+  if (inline_points != r.end())
+    triples(*inline_points, "points", out.points.x, out.points.y, out.points.z);
+  else
+    read_pcd(resolve(text(*file, "pcd"), base_dir), out.points);
+}
+
+void parse_object_pose(const json& r, const std::string& base_dir, SensorRecord& out) {
+  reject_unknown_fields(r, {"t", "type", "mesh", "position", "orientation"}, "object_pose");
+  if (const auto it = r.find("mesh"); it != r.end()) out.object.mesh_path = resolve(text(*it, "mesh"), base_dir);
+  const Eigen::Vector3d position = vector3(require(r, "position", "object_pose"), "position");
+  const json& q = require(r, "orientation", "object_pose");
+  if (!q.is_array() || q.size() != 4) throw InputError("orientation must be a quaternion [qx, qy, qz, qw], got " + describe(q));
+  Eigen::Quaterniond rotation;
+  rotation.x() = number(q[0], "orientation[0]"), rotation.y() = number(q[1], "orientation[1]");
+  rotation.z() = number(q[2], "orientation[2]"), rotation.w() = number(q[3], "orientation[3]");
+  const double norm = rotation.norm();
+  if (!(std::abs(norm - 1.0) <= 0.01)) throw InputError("orientation has norm " + format_number(norm) + "; a rotation quaternion has norm 1");
+  out.object.pose = Eigen::Isometry3d::Identity();
+  out.object.pose.linear() = rotation.normalized().toRotationMatrix();
+  out.object.pose.translation() = position;
+}
+
+}  // namespace
+
+const char* to_string(SensorRecord::Kind kind) {
+  switch (kind) {
+    case SensorRecord::Kind::kJoints: return "joints";
+    case SensorRecord::Kind::kHand: return "hand";
+    case SensorRecord::Kind::kWrench: return "wrench";
+    case SensorRecord::Kind::kTactile: return "tactile";
+    case SensorRecord::Kind::kPoints: return "points";
+    case SensorRecord::Kind::kObjectPose: return "object_pose";
+  }
+  return "?";
+}
+
+void parse_sensor_record(std::string_view line, const SensorModel& sensors, const std::string& base_dir, SensorRecord& out) {
+  const json r = parse_record(line, kMaxDepth, "a points record's [[x, y, z], ...]");
+  out = SensorRecord{};
+  out.t_s = number(require(r, "t", "sensor"), "t");
+  const std::string type = text(require(r, "type", "sensor"), "type");
+  if (type == "joints") {
+    out.kind = SensorRecord::Kind::kJoints, parse_joints(r, out);
+  } else if (type == "hand") {
+    out.kind = SensorRecord::Kind::kHand, parse_hand(r, out);
+  } else if (type == "wrench") {
+    out.kind = SensorRecord::Kind::kWrench, parse_wrench(r, out);
+  } else if (type == "tactile") {
+    out.kind = SensorRecord::Kind::kTactile, parse_tactile(r, sensors, out);
+  } else if (type == "points") {
+    out.kind = SensorRecord::Kind::kPoints, parse_points(r, base_dir, out);
+  } else if (type == "object_pose") {
+    out.kind = SensorRecord::Kind::kObjectPose, parse_object_pose(r, base_dir, out);
+  } else {
+    throw InputError("type must be joints, hand, wrench, tactile, points or object_pose, got " + json_quoted(type));
+  }
+}
+
+}  // namespace contactfuse
