@@ -1,7 +1,11 @@
 #include "sensor_log.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
@@ -87,8 +91,66 @@ void parse_tactile(const json& r, const SensorModel& sensors, SensorRecord& out)
   }
 }
 
+/// Checks a PCD header before PCL reads the file: Debian's PCL 1.13 dereferences garbage on a file
+/// without a valid header instead of failing. Returns the number of points the header declares.
+std::size_t check_pcd_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("pcd file '" + path + "' cannot be opened");
+  const auto bad = [&](const std::string& why) { return InputError("pcd file '" + path + "': " + why); };
+  std::vector<std::string> fields;
+  std::vector<long long> sizes, counts;
+  long long width = -1, height = -1, points = -1;
+  std::string line, data;
+  for (int n = 0; n < 64 && data.empty(); ++n) {
+    if (!std::getline(in, line)) throw bad("the header ends before its DATA line");
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    const auto numbers = [&](std::vector<long long>& v) {
+      for (long long x; words >> x;) v.push_back(x);
+    };
+    if (key == "FIELDS") {
+      for (std::string f; words >> f;) fields.push_back(f);
+    } else if (key == "SIZE") {
+      numbers(sizes);
+    } else if (key == "COUNT") {
+      numbers(counts);
+    } else if (key == "WIDTH") {
+      words >> width;
+    } else if (key == "HEIGHT") {
+      words >> height;
+    } else if (key == "POINTS") {
+      words >> points;
+    } else if (key == "DATA") {
+      words >> data;
+    } else if (key != "VERSION" && key != "TYPE" && key != "VIEWPOINT") {
+      throw bad("unknown header line '" + line.substr(0, 40) + "'");
+    }
+  }
+  if (data.empty()) throw bad("no DATA line in the first 64 header lines");
+  if (data != "ascii" && data != "binary" && data != "binary_compressed") throw bad("DATA must be ascii, binary or binary_compressed");
+  for (const char* axis : {"x", "y", "z"})
+    if (std::find(fields.begin(), fields.end(), axis) == fields.end()) throw bad(std::string("no '") + axis + "' field");
+  if (sizes.size() != fields.size() || (!counts.empty() && counts.size() != fields.size()))
+    throw bad("FIELDS, SIZE and COUNT list different numbers of entries");
+  if (width < 0) throw bad("no WIDTH");
+  if (height < 0) height = 1;
+  if (points < 0) points = width * height;
+  if (points != width * height) throw bad("POINTS is not WIDTH x HEIGHT");
+  if (data == "binary") {
+    long long bytes = 0;
+    for (std::size_t i = 0; i < sizes.size(); ++i) bytes += sizes[i] * (counts.empty() ? 1 : counts[i]);
+    const auto header = static_cast<long long>(in.tellg());
+    if (static_cast<long long>(std::filesystem::file_size(path)) - header < points * bytes)
+      throw bad("the file is shorter than its " + std::to_string(points) + " points (truncated?)");
+  }
+  return static_cast<std::size_t>(points);
+}
+
 void read_pcd(const std::string& path, PointCloudSoA& out) {
   if (!std::filesystem::is_regular_file(path)) throw InputError("pcd file '" + path + "' does not exist or is not a file");
+  if (check_pcd_header(path) == 0) return;  // an empty view: nothing for PCL to read
   pcl::PointCloud<pcl::PointXYZ> cloud;
   pcl::PCDReader reader;  // returns < 0 on failure (and prints to PCL's console, which we cannot stop)
   if (reader.read(path, cloud) < 0) throw InputError("pcd file '" + path + "' cannot be read as x, y, z points");

@@ -20,6 +20,9 @@ add_executable(contactfuse_tests
   test_surface_generators.cpp
   test_simulator_generator.cpp
   test_range_generator.cpp
+  test_sensor_log.cpp
+  test_run_config.cpp
+  test_generate_stream.cpp
 )
 target_include_directories(contactfuse_tests PRIVATE ${PROJECT_SOURCE_DIR}/kernels ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(contactfuse_tests PRIVATE contactfuse TBB::tbb nlohmann_json::nlohmann_json GTest::gtest_main
@@ -31,6 +34,11 @@ gtest_discover_tests(contactfuse_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME cli.fuse_sample
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:contactfuse_cli> -DDATA=${PROJECT_SOURCE_DIR}/data
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_checks.cmake)
+
+# The shipped sample sensor logs are what their simulator writes today.
+add_test(NAME data.sample_logs_are_current
+         COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:make_sensor_logs> -DDATA=${PROJECT_SOURCE_DIR}/data
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/sample_logs -P ${CMAKE_CURRENT_SOURCE_DIR}/sample_logs_check.cmake)
 
 # Cross-checks of the benchmark baselines (they live in bench/, with OctoMap and PCL).
 if(CONTACTFUSE_BUILD_BENCH)

@@ -1,0 +1,165 @@
+// generate and run over streams (src/generate_stream.hpp) on the shipped sample logs and on bad input.
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "fuse_stream.hpp"
+#include "generate_stream.hpp"
+
+namespace contactfuse {
+namespace {
+
+const std::string kData = CONTACTFUSE_DATA_DIR;
+const std::string kLogs = kData + "/logs";
+
+struct Models {
+  RobotModel robot = RobotModel::from_urdf_file(kData + "/robot/robot.urdf");
+  SensorModel sensors;
+  Models() {
+    robot.load_sphere_yaml(kData + "/robot/spheres.yml");
+    sensors = SensorModel::from_yaml_file(kData + "/robot/sensors.yml", robot);
+  }
+};
+const Models& models() {
+  static const Models m;
+  return m;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Result {
+  std::string out, err;
+  GenerateStats stats;
+};
+
+/// generate (run = false) or run the log text; threads for both the generators and the integrator.
+Result go(const std::string& log, bool run, int threads = 0, GeneratorSetConfig config = {}) {
+  config.threads = threads;
+  GeneratorSet generators(models().robot, models().sensors, config);
+  IntegratorConfig ic;
+  ic.threads = threads;
+  Integrator integrator(ic);
+  std::istringstream in(log);
+  std::ostringstream out, err;
+  GenerateStreamOptions options;
+  options.base_dir = kLogs;
+  Result r;
+  r.stats = generate_stream(in, "log.jsonl", out, err, models().sensors, generators, run ? &integrator : nullptr, options);
+  r.out = out.str(), r.err = err.str();
+  return r;
+}
+
+std::string last_line(const std::string& text) {
+  const auto end = text.find_last_not_of('\n');
+  const auto begin = text.rfind('\n', end);
+  return text.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin == std::string::npos ? 0 : begin + 1) + 1);
+}
+
+class SampleLog : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SampleLog, LastFramesStrongestContactIsWithin2cmOfTheTruth) {
+  const std::string name = GetParam();
+  const Result r = go(read_file(kLogs + "/" + name + ".jsonl"), true);
+  EXPECT_EQ(r.stats.rejected, 0u) << r.err;
+  EXPECT_EQ(r.stats.failures, 0u) << r.err;
+  EXPECT_EQ(r.stats.pending_clouds, 0u) << "each sensor frame completes one frame";
+  EXPECT_EQ(r.stats.frames, r.stats.sensor_frames);
+  const nlohmann::json frame = nlohmann::json::parse(last_line(r.out));
+  ASSERT_FALSE(frame["contacts"].empty()) << r.out;
+  const nlohmann::json& strongest = frame["contacts"][0];  // sorted by mass
+  const Eigen::Vector3d p(strongest["position"][0], strongest["position"][1], strongest["position"][2]);
+  double nearest = 1e9;
+  const nlohmann::json truth = nlohmann::json::parse(read_file(kLogs + "/" + name + ".truth.json"));
+  ASSERT_FALSE(truth["contacts"].empty());
+  for (const auto& c : truth["contacts"])
+    nearest = std::min(nearest, (p - Eigen::Vector3d(c[0], c[1], c[2])).norm());
+  EXPECT_LT(nearest, 0.02) << name << ": strongest contact at " << p.transpose();
+  // The evidence is the generator the log is about.
+  const std::string expected = name == std::string("tactile_touch") ? "tactile" : name == std::string("force_touch") ? "force_torque" : "range";
+  const auto& sources = strongest["sources"];
+  EXPECT_NE(std::find(sources.begin(), sources.end(), expected), sources.end()) << strongest.dump();
+}
+
+TEST_P(SampleLog, RunIsGenerateThenFuseAndDoesNotDependOnThreads) {
+  const std::string log = read_file(kLogs + "/" + std::string(GetParam()) + ".jsonl");
+  const Result one = go(log, true, 1), two = go(log, true, 2);
+  EXPECT_EQ(one.out, two.out);
+  const Result clouds1 = go(log, false, 1), clouds2 = go(log, false, 2);
+  EXPECT_EQ(clouds1.out, clouds2.out);
+  // The clouds through `fuse` give run's frames, bit for bit.
+  Integrator integrator;
+  std::istringstream in(clouds2.out);
+  std::ostringstream frames, err;
+  const FuseStats stats = fuse_stream(in, "clouds", frames, err, integrator);
+  EXPECT_EQ(stats.rejected, 0u) << err.str();
+  EXPECT_EQ(frames.str(), one.out);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, SampleLog, ::testing::Values("tactile_touch", "force_touch", "camera_push"));
+
+TEST(GenerateStream, BadRecordsAreReportedWithTheirLineAndChangeNothing) {
+  const std::string clean = read_file(kLogs + "/tactile_touch.jsonl");
+  // The same log with bad lines after line 3 (t = 0) and line 9 (t = 0.1): each names its line.
+  std::istringstream lines(clean);
+  std::string line, dirty;
+  int n = 0;
+  while (std::getline(lines, line)) {
+    dirty += line + "\n";
+    if (++n == 3) dirty += "{\"t\": 0, \"type\": \"wrench\", \"wrench\": [9, 9, 9, 0, 0, 0]}\n";  // line 4: a second wrench
+    if (n == 8) {
+      dirty += "{\"t\": 0.05, \"type\": \"joints\", \"positions\": {}}\n";  // line 10: t = 0.05 after 0.1
+      dirty += "{\"t\": 0.1, \"type\": \"tactile\", \"pad\": \"palm\"\n";    // line 11: truncated
+      dirty += "\n";                                                          // line 12: blank, not a record
+    }
+  }
+  const Result good = go(clean, true), bad = go(dirty, true);
+  EXPECT_EQ(bad.stats.rejected, 3u) << bad.err;
+  EXPECT_EQ(bad.stats.records, good.stats.records + 3);
+  EXPECT_NE(bad.err.find("log.jsonl:4: a second wrench record at t = 0 s"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("log.jsonl:10: time goes backwards: t = 0.05 s"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("log.jsonl:11: malformed JSON"), std::string::npos) << bad.err;
+  EXPECT_EQ(bad.out, good.out) << "rejected records change nothing";
+}
+
+TEST(GenerateStream, AGeneratorThatCannotUseItsInputIsReportedAndTheOthersGoOn) {
+  const std::string log =
+      "{\"t\": 0, \"type\": \"joints\", \"positions\": {\"arm_joint_2\": 0.5, \"no_such_joint\": 1}}\n"
+      "{\"t\": 0, \"type\": \"object_pose\", \"position\": [1, 0, 0], \"orientation\": [0, 0, 0, 1]}\n"
+      "{\"t\": 0, \"type\": \"wrench\", \"wrench\": [0, 0, 0, 0, 0, 0]}\n"
+      "{\"t\": 0.1, \"type\": \"object_pose\", \"mesh\": \"missing.obj\", \"position\": [1, 0, 0], \"orientation\": [0, 0, 0, 1]}\n";
+  const Result r = go(log, false);
+  EXPECT_EQ(r.stats.rejected, 0u) << r.err;
+  EXPECT_EQ(r.stats.failures, 2u) << r.err;
+  EXPECT_NE(r.err.find("log.jsonl:2: simulator generator: the object pose names no mesh"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("log.jsonl:4: simulator generator: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("missing.obj"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("log.jsonl:1: warning: "), std::string::npos) << "kinematics reports: " << r.err;
+  EXPECT_NE(r.err.find("no_such_joint"), std::string::npos) << r.err;
+  // force_torque, finger_pose and motion delivered at t = 0 (empty: no force, no deflection, one state).
+  EXPECT_NE(r.out.find("{\"sources\":[\"force_torque\",\"finger_pose\",\"motion\"]}"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("{\"t\":0,\"source\":\"force_torque\",\"type\":\"regular\",\"points\":[],\"likelihood\":[]}"),
+            std::string::npos) << "a sub-threshold wrench gives an empty cloud: " << r.out;
+}
+
+TEST(GenerateStream, TheConfigChoosesWhichGeneratorsRun) {
+  const std::string log = read_file(kLogs + "/force_touch.jsonl");
+  GeneratorSetConfig config;
+  config.motion.enabled = false;
+  config.force_torque.config.source = "wrist";
+  config.null_boxes.push_back({Eigen::Vector3d(-0.1, -0.1, -0.1), Eigen::Vector3d(0.1, 0.1, -0.09)});
+  const Result r = go(log, false, 0, config);
+  EXPECT_EQ(r.out.find("\"source\":\"motion\""), std::string::npos);
+  EXPECT_NE(r.out.find("\"source\":\"wrist\""), std::string::npos);
+  EXPECT_NE(r.out.find("\"source\":\"null_space\",\"type\":\"null\""), std::string::npos);
+  EXPECT_EQ(r.stats.clouds, r.stats.sensor_frames * 3) << "wrist, finger_pose and null every frame";
+}
+
+}  // namespace
+}  // namespace contactfuse

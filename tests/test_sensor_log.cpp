@@ -1,0 +1,137 @@
+// The sensor log records (src/sensor_log.hpp): every type parsed, every bad input named.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "sensor_log.hpp"
+
+namespace contactfuse {
+namespace {
+
+const std::string kRobot = CONTACTFUSE_DATA_DIR "/robot";
+
+struct Models {
+  RobotModel robot = RobotModel::from_urdf_file(kRobot + "/robot.urdf");
+  SensorModel sensors = SensorModel::from_yaml_file(kRobot + "/sensors.yml", robot);
+};
+
+SensorRecord parse(const std::string& line, const std::string& base = "") {
+  static const Models m;
+  SensorRecord r;
+  parse_sensor_record(line, m.sensors, base, r);
+  return r;
+}
+
+std::string error_of(const std::string& line, const std::string& base = "") {
+  try {
+    parse(line, base);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+std::string taxels(int n, const std::string& value = "0") {
+  std::string s = "[";
+  for (int i = 0; i < n; ++i) s += (i ? "," : "") + value;
+  return s + "]";
+}
+
+TEST(SensorLog, ParsesEveryRecordType) {
+  SensorRecord j = parse(R"({"t": 0.1, "type": "joints", "positions": {"arm_joint_1": 0.3, "finger_1_distal_joint": -0.5}})");
+  EXPECT_EQ(j.kind, SensorRecord::Kind::kJoints);
+  EXPECT_DOUBLE_EQ(j.t_s, 0.1);
+  EXPECT_DOUBLE_EQ(j.joints.at("arm_joint_1"), 0.3);
+  EXPECT_DOUBLE_EQ(j.joints.at("finger_1_distal_joint"), -0.5);
+
+  SensorRecord h = parse(R"({"t": 0, "type": "hand", "actuated": true})");
+  EXPECT_FALSE(h.commanded.has_value());
+  EXPECT_EQ(h.actuated, std::optional<bool>(true));
+
+  SensorRecord w = parse(R"({"t": 0, "type": "wrench", "wrench": [1, 2, 3, 4, 5, 6]})");
+  EXPECT_EQ(w.wrench.force_n, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(w.wrench.torque_nm, Eigen::Vector3d(4, 5, 6));
+
+  SensorRecord t = parse(R"({"t": 0, "type": "tactile", "pad": "finger_1_tip", "rows": 8, "cols": 3, "values": )" + taxels(24, "0.5") + "}");
+  EXPECT_EQ(t.tactile.pad, "finger_1_tip");
+  EXPECT_EQ(t.tactile.values.size(), 24u);
+
+  SensorRecord p = parse(R"({"t": 0, "type": "points", "frame": "root", "points": [[1, 2, 3], [4, 5, 6]]})");
+  EXPECT_FALSE(p.points_in_camera_frame);
+  ASSERT_EQ(p.points.size(), 2u);
+  EXPECT_DOUBLE_EQ(p.points.z[1], 6.0);
+  EXPECT_TRUE(parse(R"({"t": 0, "type": "points", "points": []})").points_in_camera_frame) << "camera is the default";
+
+  SensorRecord o = parse(R"({"t": 0, "type": "object_pose", "mesh": "objects/box.obj", "position": [1, 2, 3], "orientation": [0, 0, 0.7071, 0.7071]})",
+                         "/logs");
+  EXPECT_EQ(o.object.mesh_path, "/logs/objects/box.obj") << "relative to the log's folder";
+  EXPECT_TRUE(o.object.pose.translation().isApprox(Eigen::Vector3d(1, 2, 3)));
+  EXPECT_TRUE((o.object.pose.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-6))
+      << "a quarter turn about z, normalised";
+}
+
+TEST(SensorLog, ReadsPcdFilesWithPcl) {
+  const auto dir = std::filesystem::temp_directory_path() / "contactfuse_sensor_log_test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "view.pcd") << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                                     "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0.5 0.25 1\n-1 2 3.5\n";
+  const SensorRecord r = parse(R"({"t": 0, "type": "points", "pcd": "view.pcd"})", dir.string());
+  ASSERT_EQ(r.points.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.points.x[0], 0.5);
+  EXPECT_DOUBLE_EQ(r.points.y[0], 0.25);
+  EXPECT_DOUBLE_EQ(r.points.z[1], 3.5);
+  EXPECT_NE(error_of(R"({"t": 0, "type": "points", "pcd": "missing.pcd"})", dir.string()).find("missing.pcd' does not exist"),
+            std::string::npos);
+  // Files PCL itself would crash on, or read past the end of, are refused with the reason.
+  const std::string header = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\n";
+  const std::pair<std::string, std::string> broken[] = {
+      {"this is not a point cloud\n", "unknown header line"},
+      {"VERSION 0.7\nFIELDS x y z\n", "the header ends before its DATA line"},
+      {"VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2\n", "no 'z' field"},
+      {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "different numbers"},
+      {header + "DATA binary\n" + std::string(20, '\0'), "shorter than its 3 points"},
+      {header + "DATA jpeg\n", "DATA must be"},
+  };
+  for (const auto& [text, reason] : broken) {
+    std::ofstream(dir / "broken.pcd", std::ios::binary) << text;
+    const std::string e = error_of(R"({"t": 0, "type": "points", "pcd": "broken.pcd"})", dir.string());
+    EXPECT_NE(e.find(reason), std::string::npos) << e;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SensorLog, BadRecordsNameWhatIsWrong) {
+  const std::pair<std::string, std::string> cases[] = {
+      {R"({"t": 0, "type": "smell"})", "type must be joints, hand, wrench, tactile, points or object_pose"},
+      {R"({"type": "joints", "positions": {}})", "missing field 't'"},
+      {R"({"t": 0, "type": "joints", "positions": {"a": 1, "a": 2}})", "field \"a\" appears twice"},
+      {R"({"t": 0, "type": "joints", "positions": {"a": "x"}})", "positions[\"a\"] must be a number"},
+      {R"({"t": 0, "type": "joints", "positions": [1]})", "positions must be an object"},
+      {R"({"t": 0, "type": "joints", "positions": {}, "colour": 1})", "unknown field \"colour\" in a joints record"},
+      {R"({"t": 0, "type": "hand"})", "needs 'commanded' or 'actuated'"},
+      {R"({"t": 0, "type": "hand", "actuated": 1})", "actuated must be true or false"},
+      {R"({"t": 0, "type": "wrench", "wrench": [1, 2, 3]})", "wrench must be [fx, fy, fz, tx, ty, tz]"},
+      {R"({"t": 0, "type": "wrench", "wrench": [1, 2, 3, 4, 5, 1e13]})", "wrench[5] = 1e+13 is beyond"},
+      {R"({"t": 0, "type": "wrench", "wrench": [1, 2, 3, 4, 5, NaN]})", "malformed JSON"},
+      {R"({"t": 0, "type": "tactile", "pad": "elbow", "rows": 8, "cols": 3, "values": []})", "pad \"elbow\" is not in the sensor model"},
+      {R"({"t": 0, "type": "tactile", "pad": "palm", "rows": 8, "cols": 3, "values": []})", "is 8 x 8 taxels, the record says 8 x 3"},
+      {R"({"t": 0, "type": "tactile", "pad": "finger_1_tip", "rows": 8, "cols": 3, "values": [1, 2]})", "rows x cols = 24 numbers"},
+      {R"({"t": 0, "type": "tactile", "pad": "finger_1_tip", "rows": 8, "cols": 3, "values": )" + taxels(24, "-1") + "}",
+       "values[0] = -1 is negative"},
+      {R"({"t": 0, "type": "points"})", "exactly one of 'points' and 'pcd'"},
+      {R"({"t": 0, "type": "points", "points": [], "pcd": "a.pcd"})", "exactly one of 'points' and 'pcd'"},
+      {R"({"t": 0, "type": "points", "frame": "world", "points": []})", "frame must be \"camera\" or \"root\""},
+      {R"({"t": 0, "type": "points", "points": [[1, 2]]})", "points[0] must be an array of 3 numbers"},
+      {R"({"t": 0, "type": "points", "points": [[[1, 2, 3]]]})", "nested deeper"},
+      {R"({"t": 0, "type": "object_pose", "position": [0, 0, 0], "orientation": [0, 0, 0, 2]})", "norm 2; a rotation quaternion"},
+      {R"({"t": 0, "type": "object_pose", "position": [0, 0], "orientation": [0, 0, 0, 1]})", "position must be an array of 3"},
+      {R"({"t": 0, "type": "object_pose", "position": [0, 0, 0]})", "missing field 'orientation'"},
+      {std::string(R"({"t": 0, "type": "hand", "actuated": true})") + std::string(1, '\0'), "NUL byte at column 43"},
+  };
+  for (const auto& [line, reason] : cases) EXPECT_NE(error_of(line).find(reason), std::string::npos) << line << " -> " << error_of(line);
+}
+
+}  // namespace
+}  // namespace contactfuse
