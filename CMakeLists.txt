@@ -54,6 +54,7 @@ add_library(contactfuse
   src/simulator_generator.cpp
   src/range_generator.cpp
   src/generator_set.cpp
+  src/surface_sampler.cpp
   src/run_config.cpp
   src/sensor_log.cpp
   src/generate_stream.cpp

@@ -37,10 +37,36 @@ void signed_distance_to_spheres(const SphereSpans& spheres, const PointSpans& po
 
 void classify_against_spheres(const SphereSpans& spheres, const PointSpans& points, double tolerance_m,
                               std::span<SurfaceClass> out) {
+  // Points come in small groups; only spheres reaching within the tolerance of a group's box can make
+  // one of its points inside or on the surface, so the others are skipped. Exact: a skipped sphere
+  // gives d > tolerance for every point of the group. Coherent input (Morton-ordered voxels) prunes
+  // most spheres.
+  constexpr std::size_t kGroup = 64;
   for_blocks(kBlocking, points.size(), [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      const double d = distance_to_union(spheres, points.x[i], points.y[i], points.z[i]);
-      out[i] = d < -tolerance_m ? SurfaceClass::kInside : d > tolerance_m ? SurfaceClass::kOutside : SurfaceClass::kSurface;
+    std::vector<double> cx, cy, cz, r;
+    for (std::size_t g = begin; g < end; g += kGroup) {
+      const std::size_t stop = std::min(end, g + kGroup);
+      double lo[3] = {points.x[g], points.y[g], points.z[g]}, hi[3] = {lo[0], lo[1], lo[2]};
+      for (std::size_t i = g + 1; i < stop; ++i) {
+        const double p[3] = {points.x[i], points.y[i], points.z[i]};
+        for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+      }
+      cx.clear(), cy.clear(), cz.clear(), r.clear();
+      for (std::size_t j = 0; j < spheres.size(); ++j) {
+        const double c[3] = {spheres.cx[j], spheres.cy[j], spheres.cz[j]};
+        double gap2 = 0.0;  // squared distance from the centre to the group's box
+        for (int a = 0; a < 3; ++a) {
+          const double d = std::max({lo[a] - c[a], 0.0, c[a] - hi[a]});
+          gap2 += d * d;
+        }
+        const double reach = spheres.r[j] + tolerance_m;
+        if (gap2 <= reach * reach) cx.push_back(c[0]), cy.push_back(c[1]), cz.push_back(c[2]), r.push_back(spheres.r[j]);
+      }
+      const SphereSpans near{cx, cy, cz, r};
+      for (std::size_t i = g; i < stop; ++i) {
+        const double d = distance_to_union(near, points.x[i], points.y[i], points.z[i]);
+        out[i] = d < -tolerance_m ? SurfaceClass::kInside : d > tolerance_m ? SurfaceClass::kOutside : SurfaceClass::kSurface;
+      }
     }
   });
 }
@@ -58,24 +84,32 @@ Box bounding_box_of_spheres(const SphereSpans& s, double margin_m) {
   return box;
 }
 
+void sphere_lattice(double cx, double cy, double cz, double r, double spacing_m, std::vector<double>& x,
+                    std::vector<double>& y, std::vector<double>& z) {
+  const double golden_angle = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  // A sphere's area over a spacing² patch each; at least a few points even for tiny spheres.
+  const auto n = static_cast<std::size_t>(std::max(4.0, std::ceil(4.0 * std::numbers::pi * r * r / (spacing_m * spacing_m))));
+  for (std::size_t k = 0; k < n; ++k) {
+    const double h = 1.0 - 2.0 * (static_cast<double>(k) + 0.5) / static_cast<double>(n);  // z in (−1, 1)
+    const double ring = std::sqrt(1.0 - h * h), phi = golden_angle * static_cast<double>(k);
+    x.push_back(cx + r * ring * std::cos(phi)), y.push_back(cy + r * ring * std::sin(phi)), z.push_back(cz + r * h);
+  }
+}
+
 void sample_sphere_surfaces(const SphereSpans& s, double spacing_m, std::vector<double>& x, std::vector<double>& y,
                             std::vector<double>& z) {
-  const double golden_angle = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  std::vector<double> px, py, pz;
   for (std::size_t j = 0; j < s.size(); ++j) {
-    const double r = s.r[j];
-    // A sphere's area over a spacing² patch each; at least a few points even for tiny spheres.
-    const auto n = static_cast<std::size_t>(std::max(4.0, std::ceil(4.0 * std::numbers::pi * r * r / (spacing_m * spacing_m))));
-    for (std::size_t k = 0; k < n; ++k) {
-      const double h = 1.0 - 2.0 * (static_cast<double>(k) + 0.5) / static_cast<double>(n);  // z in (−1, 1)
-      const double ring = std::sqrt(1.0 - h * h), phi = golden_angle * static_cast<double>(k);
-      const double px = s.cx[j] + r * ring * std::cos(phi), py = s.cy[j] + r * ring * std::sin(phi), pz = s.cz[j] + r * h;
+    px.clear(), py.clear(), pz.clear();
+    sphere_lattice(s.cx[j], s.cy[j], s.cz[j], s.r[j], spacing_m, px, py, pz);
+    for (std::size_t k = 0; k < px.size(); ++k) {
       bool covered = false;  // strictly inside another sphere: not on the union's surface
       for (std::size_t o = 0; o < s.size() && !covered; ++o) {
         if (o == j) continue;
-        const double dx = px - s.cx[o], dy = py - s.cy[o], dz = pz - s.cz[o];
+        const double dx = px[k] - s.cx[o], dy = py[k] - s.cy[o], dz = pz[k] - s.cz[o];
         covered = dx * dx + dy * dy + dz * dz < s.r[o] * s.r[o];
       }
-      if (!covered) x.push_back(px), y.push_back(py), z.push_back(pz);
+      if (!covered) x.push_back(px[k]), y.push_back(py[k]), z.push_back(pz[k]);
     }
   }
 }

@@ -7,6 +7,7 @@
 //   classify_against_spheres(spheres, points, tol, out)  inside (d < −tol), surface, outside (d > tol)
 //   bounding_box_of_spheres(spheres, margin_m)         axis-aligned box of the spheres, grown by a margin
 //   sample_sphere_surfaces(spheres, spacing_m, out)    points on the union's surface, about spacing apart
+//                                                      (the reference: src/surface_sampler caches per link)
 //
 // Spheres are in one frame (the caller has applied forward kinematics) as structure-of-arrays; a
 // subset of links is chosen by the caller passing only those spheres. Pure functions over spans: no
@@ -50,6 +51,10 @@ struct Box {
 /// The spheres' axis-aligned bounding box grown by margin_m on every side (the force-torque
 /// generator's sampling volume); empty when there are no spheres.
 Box bounding_box_of_spheres(const SphereSpans& spheres, double margin_m);
+
+/// Appends the Fibonacci lattice of one sphere's surface, points about spacing_m apart (at least 4).
+void sphere_lattice(double cx, double cy, double cz, double r, double spacing_m, std::vector<double>& x,
+                    std::vector<double>& y, std::vector<double>& z);
 
 /// Appends points on each sphere's surface, about spacing_m apart (a Fibonacci lattice), keeping only
 /// those not inside another sphere of the set: the surface of the union. Precondition: spacing_m > 0.

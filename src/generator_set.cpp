@@ -1,11 +1,16 @@
 #include "contactfuse/generator_set.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <functional>
 #include <map>
 
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
+
+#include "contactfuse/voxel_grid.hpp"
+#include "morton.hpp"
 
 namespace contactfuse {
 namespace {
@@ -24,6 +29,33 @@ void check_null_boxes(const GeneratorSetConfig& c) {
   }
 }
 
+/// Adds to `swept` (sorted Morton codes at `voxel_m`) every voxel whose centre lies deeper than
+/// `margin_m` inside one of the spheres: deeper than that inside the union too.
+void sweep_spheres(const SphereCloud& s, double voxel_m, double margin_m, std::vector<std::uint64_t>& swept) {
+  std::vector<std::uint64_t> fresh;
+  for (std::size_t j = 0; j < s.size(); ++j) {
+    const double reach = s.r[j] - margin_m;
+    if (reach <= 0) continue;
+    const Eigen::Vector3d c(s.cx[j], s.cy[j], s.cz[j]);
+    VoxelIndex lo, hi;
+    if (!voxel_index_of(c.x() - reach, voxel_m, lo.x) || !voxel_index_of(c.y() - reach, voxel_m, lo.y) ||
+        !voxel_index_of(c.z() - reach, voxel_m, lo.z) || !voxel_index_of(c.x() + reach, voxel_m, hi.x) ||
+        !voxel_index_of(c.y() + reach, voxel_m, hi.y) || !voxel_index_of(c.z() + reach, voxel_m, hi.z))
+      continue;  // off the grid: nothing there can be fused either
+    for (std::int32_t x = lo.x; x <= hi.x; ++x)
+      for (std::int32_t y = lo.y; y <= hi.y; ++y)
+        for (std::int32_t z = lo.z; z <= hi.z; ++z) {
+          const Eigen::Vector3d centre(voxel_centre(x, voxel_m), voxel_centre(y, voxel_m), voxel_centre(z, voxel_m));
+          if ((centre - c).norm() < reach) fresh.push_back(kernels::encode_morton({x, y, z}));
+        }
+  }
+  std::sort(fresh.begin(), fresh.end());
+  std::vector<std::uint64_t> merged;
+  merged.reserve(swept.size() + fresh.size());
+  std::set_union(swept.begin(), swept.end(), fresh.begin(), fresh.end(), std::back_inserter(merged));
+  swept.swap(merged);
+}
+
 }  // namespace
 
 struct GeneratorSet::Impl {
@@ -39,6 +71,7 @@ struct GeneratorSet::Impl {
   std::optional<FingerPoseGenerator> finger_pose;
   std::optional<MotionEstimationGenerator> motion;
   std::map<std::string, std::unique_ptr<SimulatorGenerator>> simulators;  // by mesh path
+  std::vector<std::uint64_t> swept;  // Morton codes of swept voxels (null.spacing_m), ascending
   ReportOnce reports;
 
   Impl(const RobotModel& r, const SensorModel& s, GeneratorSetConfig c)
@@ -47,6 +80,12 @@ struct GeneratorSet::Impl {
 
 GeneratorSet::GeneratorSet(const RobotModel& robot, const SensorModel& sensors, GeneratorSetConfig config) {
   if (config.threads < 0) throw InputError("threads must be >= 0 (0 = all cores)");
+  // "The surface of the predicted hand" (§4.5.1): with a wrist sensor, the hand is what it carries.
+  if (sensors.force_torque_link >= 0) {
+    const std::vector<std::string> hand = robot.links_in_subtree(sensors.force_torque_link);
+    if (config.motion.config.links.empty()) config.motion.config.links = hand;
+    if (config.simulator.config.links.empty()) config.simulator.config.links = hand;
+  }
   impl_ = std::make_unique<Impl>(robot, sensors, std::move(config));
   Impl& m = *impl_;
   const GeneratorSetConfig& c = m.config;
@@ -64,6 +103,10 @@ GeneratorSet::GeneratorSet(const RobotModel& robot, const SensorModel& sensors, 
   m.motion.emplace(robot, c.motion.config);
   SimulatorGenerator probe(robot, TriangleMesh::box({0.1, 0.1, 0.1}), c.simulator.config);  // checks the parameters
   check_null_boxes(c);
+  if (!(std::isfinite(c.null_swept_margin_m) && c.null_swept_margin_m >= 0))
+    throw InputError("null generator: swept_margin_m must be >= 0");
+  for (const std::string& l : c.null_swept_links)
+    if (robot.link_index(l) < 0) throw ModelError("null generator: no link '" + l + "' to sweep");
 }
 
 GeneratorSet::~GeneratorSet() = default;
@@ -84,11 +127,12 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
       c.finger_pose.enabled && frame.joints_updated && !m.sensors.compliant_joints.empty(),
       c.motion.enabled && frame.joints_updated,
       c.simulator.enabled && frame.object.has_value(),
-      c.null.enabled && !c.null_boxes.empty(),
+      c.null.enabled && (!c.null_boxes.empty() || c.null_swept),
   };
   // Forward kinematics once for every generator that needs link poses.
   LinkPoses poses;
-  if (run[kTactile] || run[kForceTorque] || run[kRange] || run[kSimulator]) {
+  const bool sweep = run[kNull] && c.null_swept && frame.joints_updated;
+  if (run[kTactile] || run[kForceTorque] || run[kRange] || run[kSimulator] || sweep) {
     std::vector<std::string> report;
     poses = m.robot.forward_kinematics(frame.joints, &report);
     out.warnings = m.reports.filter(report);
@@ -131,7 +175,22 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
       it = m.simulators.emplace(mesh, std::make_unique<SimulatorGenerator>(m.robot, TriangleMesh::load_obj(mesh), c.simulator.config)).first;
     return it->second->generate(poses, frame.object->pose, t);
   };
-  jobs[kNull] = [&] { return null_box_cloud(c.null_boxes, t, c.null.config); };
+  jobs[kNull] = [&] {
+    HypothesisCloud cloud = null_box_cloud(c.null_boxes, t, c.null.config);
+    if (!c.null_swept) return cloud;
+    if (sweep) {
+      SphereCloud spheres;
+      m.robot.spheres_in_root(poses, c.null_swept_links, spheres);
+      sweep_spheres(spheres, c.null.config.spacing_m, c.null_swept_margin_m, m.swept);
+    }
+    const double v = c.null.config.spacing_m;
+    cloud.reserve(cloud.size() + m.swept.size());
+    for (const std::uint64_t code : m.swept) {
+      const VoxelIndex k = kernels::decode_morton(code);
+      cloud.push_back(voxel_centre(k.x, v), voxel_centre(k.y, v), voxel_centre(k.z, v), 1.0);
+    }
+    return cloud;
+  };
 
   // Each job touches only its own generator and slot, so they may run at once (seed §4.6.1: the
   // generators are independent processes); the slots keep the order fixed.

@@ -44,6 +44,8 @@ struct RangeGenerator::Impl {
   std::vector<double> probability;
   std::vector<std::uint64_t> keys;   // code → index (kernels/hash_index)
   std::vector<std::uint32_t> slots;
+  std::vector<double> cx, cy, cz;    // voxel centres, parallel to codes (built once: the OGM never grows)
+  std::vector<kernels::SurfaceClass> where;  // scratch for the virtual sensor, reused frame to frame
   PointCloudSoA previous;
   bool moved = false;
 
@@ -63,7 +65,7 @@ struct RangeGenerator::Impl {
 };
 
 RangeGenerator::RangeGenerator(const RobotModel& robot, const Scene& scene, RangeGeneratorConfig config)
-    : impl_(std::make_unique<Impl>(Impl{robot, scene, std::move(config), {}, {}, {}, {}, {}, false})) {
+    : impl_(std::make_unique<Impl>(Impl{robot, scene, std::move(config), {}, {}, {}, {}, {}, {}, {}, {}, {}, false})) {
   const RangeGeneratorConfig& c = impl_->config;
   for (const double v : {c.ogm_voxel_m, c.surface_tolerance_m, c.max_occlusion_m})
     if (!(std::isfinite(v) && v > 0)) throw InputError("range generator: lengths in the config must be finite and > 0");
@@ -106,6 +108,12 @@ void RangeGenerator::initialize(const Eigen::Vector3d& camera, const PointCloudS
   m.slots.assign(m.keys.size(), 0);
   for (std::size_t i = 0; i < m.codes.size(); ++i)
     kernels::hash_index_insert(m.keys, m.slots, m.codes[i], static_cast<std::uint32_t>(i));
+  m.cx.resize(m.codes.size()), m.cy.resize(m.codes.size()), m.cz.resize(m.codes.size());
+  for (std::size_t i = 0; i < m.codes.size(); ++i) {
+    const Eigen::Vector3d c = m.centre(m.codes[i]);
+    m.cx[i] = c.x(), m.cy[i] = c.y(), m.cz[i] = c.z();
+  }
+  m.where.resize(m.codes.size());
   m.previous = object;
 }
 
@@ -139,16 +147,14 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
   m.moved = moved;  // nothing below throws: the state changes from here on
   m.previous = object;
   const std::size_t n = m.codes.size();
-  std::vector<double> cx(n), cy(n), cz(n), d(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d c = m.centre(m.codes[i]);
-    cx[i] = c.x(), cy[i] = c.y(), cz[i] = c.z();
-  }
-  kernels::signed_distance_to_spheres({spheres.cx, spheres.cy, spheres.cz, spheres.r}, {cx, cy, cz}, d);
+  const std::vector<double>&cx = m.cx, &cy = m.cy, &cz = m.cz;
+  std::vector<kernels::SurfaceClass>& where = m.where;
+  // Eq. 4.10's three cases; the voxels are in Morton order, so the kernel's pruning works well.
+  kernels::classify_against_spheres({spheres.cx, spheres.cy, spheres.cz, spheres.r}, {cx, cy, cz},
+                                    m.config.surface_tolerance_m, where);
   std::vector<std::size_t> touching;
-  const double tol = m.config.surface_tolerance_m;
   for (std::size_t i = 0; i < n; ++i) {
-    const bool inside = d[i] < -tol, surface = !inside && d[i] <= tol;
+    const bool inside = where[i] == kernels::SurfaceClass::kInside, surface = where[i] == kernels::SurfaceClass::kSurface;
     if (!m.moved) {
       if (inside || surface) m.probability[i] = 0.0;  // the robot is there and nothing moved: free
       continue;

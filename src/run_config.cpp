@@ -105,7 +105,9 @@ void read_generators(const YAML::Node& node, const Reader& r, GeneratorSetConfig
     {"null", [&](const YAML::Node& n) {
        auto& s = g.null;
        r.fields(n, "generators.null", {{"enabled", r.flag(s.enabled)}, {"source", r.name(s.config.source)},
-                                       {"spacing_m", r.real(s.config.spacing_m)},
+                                       {"spacing_m", r.real(s.config.spacing_m)}, {"swept", r.flag(g.null_swept)},
+                                       {"swept_margin_m", r.real(g.null_swept_margin_m)},
+                                       {"swept_links", r.names(g.null_swept_links)},
                                        {"boxes", [&](const YAML::Node& list) {
                                           if (!list.IsSequence()) throw ModelError(r.where(list) + "generators.null.boxes must be a list");
                                           g.null_boxes.clear();

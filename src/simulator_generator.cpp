@@ -1,7 +1,7 @@
 #include "contactfuse/simulator_generator.hpp"
 
 #include "contactfuse/likelihood_laws.hpp"
-#include "spheres.hpp"
+#include "surface_sampler.hpp"
 
 namespace contactfuse {
 
@@ -13,8 +13,12 @@ SimulatorGenerator::SimulatorGenerator(const RobotModel& robot, const TriangleMe
     throw InputError("simulator generator: pose noise must be >= 0");
   object_.add_mesh("object", object, Eigen::Isometry3d::Identity());
   object_.commit();
-  for (const std::string& l : config_.links)
-    if (robot.link_index(l) < 0) throw ModelError("simulator generator: no link '" + l + "'");
+  std::vector<int> links;
+  for (const std::string& l : config_.links) {
+    links.push_back(robot.link_index(l));
+    if (links.back() < 0) throw ModelError("simulator generator: no link '" + l + "'");
+  }
+  sampler_ = std::make_shared<const SurfaceSampler>(robot, links, config_.spacing_m);
 }
 
 HypothesisCloud SimulatorGenerator::generate(const LinkPoses& poses, const Eigen::Isometry3d& object_pose, double t_s) {
@@ -27,10 +31,8 @@ HypothesisCloud SimulatorGenerator::generate(const LinkPoses& poses, const Eigen
     std::normal_distribution<double> noise(0.0, config_.pose_noise_m);
     perceived.translation() += Eigen::Vector3d(noise(rng_), noise(rng_), noise(rng_));
   }
-  SphereCloud spheres;
-  robot_.spheres_in_root(poses, config_.links, spheres);
   std::vector<double> x, y, z;
-  kernels::sample_sphere_surfaces({spheres.cx, spheres.cy, spheres.cz, spheres.r}, config_.spacing_m, x, y, z);
+  sampler_->sample(poses, {}, x, y, z);
   // Into the object frame, where the mesh was built once.
   const Eigen::Isometry3d to_object = perceived.inverse();
   std::vector<double> ox(x.size()), oy(x.size()), oz(x.size());

@@ -3,18 +3,26 @@
 #include <cmath>
 
 #include "contactfuse/likelihood_laws.hpp"
-#include "spheres.hpp"
+#include "surface_sampler.hpp"
 
 namespace contactfuse {
 namespace {
 
-/// Samples the surface of the union of the given links' spheres at `poses`.
-void surface_of(const RobotModel& robot, const LinkPoses& poses, const std::vector<std::string>& links, double spacing_m,
+std::vector<int> link_indices(const RobotModel& robot, const std::vector<std::string>& names, const char* who) {
+  std::vector<int> out;
+  for (const std::string& l : names) {
+    const int i = robot.link_index(l);
+    if (i < 0) throw ModelError(std::string(who) + ": no link '" + l + "'");
+    out.push_back(i);
+  }
+  return out;
+}
+
+/// Samples the surface of the union of the chosen links at `poses` into the cloud.
+void surface_of(const SurfaceSampler& sampler, const LinkPoses& poses, const std::vector<int>& selected,
                 HypothesisCloud& cloud, double likelihood) {
-  SphereCloud spheres;
-  robot.spheres_in_root(poses, links, spheres);
   std::vector<double> x, y, z;
-  kernels::sample_sphere_surfaces({spheres.cx, spheres.cy, spheres.cz, spheres.r}, spacing_m, x, y, z);
+  sampler.sample(poses, selected, x, y, z);
   cloud.reserve(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) cloud.push_back(x[i], y[i], z[i], likelihood);
 }
@@ -24,8 +32,7 @@ void surface_of(const RobotModel& robot, const LinkPoses& poses, const std::vect
 MotionEstimationGenerator::MotionEstimationGenerator(const RobotModel& robot, MotionEstimationConfig config)
     : robot_(robot), config_(std::move(config)) {
   if (!(std::isfinite(config_.spacing_m) && config_.spacing_m > 0)) throw InputError("motion estimation: spacing must be > 0");
-  for (const std::string& l : config_.links)
-    if (robot.link_index(l) < 0) throw ModelError("motion estimation: no link '" + l + "'");
+  sampler_ = std::make_shared<const SurfaceSampler>(robot, link_indices(robot, config_.links, "motion estimation"), config_.spacing_m);
 }
 
 HypothesisCloud MotionEstimationGenerator::generate(const JointValues& q, double t_s) {
@@ -37,8 +44,7 @@ HypothesisCloud MotionEstimationGenerator::generate(const JointValues& q, double
     JointValues predicted = q;  // Eq. 4.13: q(t+1) = q(t) + (q(t) − q(t−1))
     for (auto& [name, value] : predicted)
       if (const auto it = previous_->find(name); it != previous_->end()) value += value - it->second;
-    surface_of(robot_, robot_.forward_kinematics(predicted), config_.links, config_.spacing_m, cloud,
-               binary_likelihood(config_.likelihood));
+    surface_of(*sampler_, robot_.forward_kinematics(predicted), {}, cloud, binary_likelihood(config_.likelihood));
   }
   previous_ = q;
   return cloud;
@@ -47,15 +53,20 @@ HypothesisCloud MotionEstimationGenerator::generate(const JointValues& q, double
 FingerPoseGenerator::FingerPoseGenerator(const RobotModel& robot, std::vector<int> compliant_joints, FingerPoseConfig config)
     : robot_(robot), joints_(std::move(compliant_joints)), config_(std::move(config)) {
   if (!(std::isfinite(config_.spacing_m) && config_.spacing_m > 0)) throw InputError("finger pose: spacing must be > 0");
-  for (const int j : joints_)
+  std::vector<int> fingers;  // every link a compliant joint moves
+  for (const int j : joints_) {
     if (j < 0 || static_cast<std::size_t>(j) >= robot.joints().size()) throw ModelError("finger pose: joint index out of range");
+    const auto below = link_indices(robot, robot.links_in_subtree(robot.joints()[static_cast<std::size_t>(j)].child_link), "finger pose");
+    fingers.insert(fingers.end(), below.begin(), below.end());
+  }
+  sampler_ = std::make_shared<const SurfaceSampler>(robot, fingers, config_.spacing_m);
 }
 
 HypothesisCloud FingerPoseGenerator::generate(const JointValues& q, bool actuated, double t_s) {
   HypothesisCloud cloud;
   cloud.source = config_.source;
   cloud.t_s = t_s;
-  std::vector<std::string> deflected;
+  std::vector<int> deflected;
   for (const int j : joints_) {
     const auto it = q.find(robot_.joints()[static_cast<std::size_t>(j)].name);
     if (it == q.end() || !std::isfinite(it->second)) continue;
@@ -64,12 +75,12 @@ HypothesisCloud FingerPoseGenerator::generate(const JointValues& q, bool actuate
       continue;
     }
     if (std::abs(it->second - reference_[j]) > config_.threshold_rad) {
-      const auto below = robot_.links_in_subtree(robot_.joints()[static_cast<std::size_t>(j)].child_link);
+      const auto below = link_indices(robot_, robot_.links_in_subtree(robot_.joints()[static_cast<std::size_t>(j)].child_link), "finger pose");
       deflected.insert(deflected.end(), below.begin(), below.end());
     }
   }
   if (deflected.empty()) return cloud;
-  surface_of(robot_, robot_.forward_kinematics(q), deflected, config_.spacing_m, cloud, 0.0);
+  surface_of(*sampler_, robot_.forward_kinematics(q), deflected, cloud, 0.0);
   const double share = uniform_share(cloud.size());  // single-contact: Eq. 4.1
   for (double& p : cloud.likelihood) p = share;
   return cloud;

@@ -161,5 +161,29 @@ TEST(GenerateStream, TheConfigChoosesWhichGeneratorsRun) {
   EXPECT_EQ(r.stats.clouds, r.stats.sensor_frames * 3) << "wrist, finger_pose and null every frame";
 }
 
+TEST(GenerateStream, SweptSpaceIsNullAndDoesNotVetoTheTouch) {
+  // The hand moves 5 cm along -y before touching: the space its palm passed through is free.
+  const std::string log = read_file(kLogs + "/force_touch.jsonl");
+  GeneratorSetConfig config;
+  config.null_swept = true;
+  config.null_swept_links = {"palm_link"};  // fingers (r ≈ 1 cm) are thinner than the 1 cm margin
+  const Result clouds = go(log, false, 0, config);
+  std::vector<std::size_t> sizes;
+  std::istringstream lines(clouds.out);
+  for (std::string line; std::getline(lines, line);)
+    if (line.find("\"source\":\"null_space\"") != std::string::npos) sizes.push_back(nlohmann::json::parse(line)["points"].size());
+  ASSERT_EQ(sizes.size(), clouds.stats.sensor_frames);
+  EXPECT_GT(sizes.front(), 0u);
+  EXPECT_GT(sizes.back(), sizes.front()) << "the swept space grows while the hand moves";
+  EXPECT_EQ(sizes.back(), sizes[5]) << "and stops growing when it stops (tick 5 on)";
+  // The touch is on the finger's surface, outside the swept interior: it survives the veto.
+  const Result run = go(log, true, 0, config);
+  const nlohmann::json frame = nlohmann::json::parse(last_line(run.out));
+  ASSERT_FALSE(frame["contacts"].empty());
+  const Eigen::Vector3d p(frame["contacts"][0]["position"][0], frame["contacts"][0]["position"][1], frame["contacts"][0]["position"][2]);
+  const nlohmann::json truth = nlohmann::json::parse(read_file(kLogs + "/force_touch.truth.json"));
+  EXPECT_LT((p - Eigen::Vector3d(truth["contacts"][0][0], truth["contacts"][0][1], truth["contacts"][0][2])).norm(), 0.02);
+}
+
 }  // namespace
 }  // namespace contactfuse

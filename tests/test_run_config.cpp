@@ -68,6 +68,9 @@ TEST(RunConfig, TheShippedDefaultsFileIsTheDefaults) {
   EXPECT_EQ(g.null.config.source, e.null.config.source);
   EXPECT_EQ(g.null.config.spacing_m, e.null.config.spacing_m);
   EXPECT_TRUE(g.null_boxes.empty());
+  EXPECT_EQ(g.null_swept, e.null_swept);
+  EXPECT_EQ(g.null_swept_margin_m, e.null_swept_margin_m);
+  EXPECT_EQ(g.null_swept_links, e.null_swept_links);
   for (const bool on : {g.tactile.enabled, g.force_torque.enabled, g.range.enabled, g.finger_pose.enabled, g.motion.enabled,
                         g.simulator.enabled, g.null.enabled})
     EXPECT_TRUE(on);

@@ -50,7 +50,7 @@ generators:                     # each runs whenever its input is in a sensor fr
     source: motion
     likelihood: 0.3
     spacing_m: 0.005
-    links: []                   # links predicted; empty = all
+    links: []                   # links predicted; empty = the hand (links below the force-torque sensor), else all
   simulator:                    # support, robot surface touching the object at its perceived pose
     enabled: true
     source: simulator
@@ -59,10 +59,13 @@ generators:                     # each runs whenever its input is in a sensor fr
     spacing_m: 0.003
     pose_noise_m: 0.0           # σ of Gaussian noise on the perceived position (seed experiment: 0.02)
     noise_seed: 1
-    links: []                   # links that can touch; empty = all
-    # mesh: objects/box.obj     # unset: the mesh the object_pose records name; relative to this file
+    links: []                   # links that can touch; empty = the hand, as for motion
+    # mesh: ../objects/box.obj  # unset: the mesh the object_pose records name; relative to this file
   null:                         # null, boxes of the world where no contact can be, every frame
     enabled: true
     source: null_space
     spacing_m: 0.005
     boxes: []                   # e.g. [{min: [-1, -1, -0.5], max: [1, 1, -0.01]}]
+    swept: false                # also the space the robot has swept (voxels of spacing_m)
+    swept_margin_m: 0.01        # a voxel centre this deep inside the sphere model counts as swept
+    swept_links: []             # links that sweep; empty = all

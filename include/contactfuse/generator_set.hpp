@@ -12,9 +12,10 @@
 //   finger_pose   frame.joints_updated, and the sensors name compliant joints (§4.4.5)
 //   motion        frame.joints_updated                             (§4.5.1)
 //   simulator     frame.object                                     (§4.5.2)
-//   null          config.null_boxes is not empty: every frame      (§4.2.1)
-// Every generator that runs delivers a cloud, empty when it finds nothing: that is what tells the
-// integrator's frame rule the source has reported.
+//   null          config.null_boxes is not empty, or null_swept: every frame (§4.2.1)
+// Every generator that runs delivers a cloud, empty when it finds nothing (and none when it fails):
+// that is what tells the integrator's frame rule the source has reported. With a force-torque sensor,
+// motion and simulator cover the hand (the links the sensor carries) unless their `links` are given.
 //
 // Thread-safety: one thread at a time per GeneratorSet (the stateful generators keep their history).
 // The generators of one frame run concurrently in a private TBB arena of `threads` threads; each is
@@ -53,6 +54,12 @@ struct GeneratorSetConfig {
   GeneratorSlot<SimulatorGeneratorConfig> simulator;
   GeneratorSlot<NullBoxConfig> null;
   std::vector<NullBox> null_boxes;   ///< world boxes where no contact can be [m]
+  /// Also null: the space the robot has swept. A voxel (null.spacing_m) whose centre was deeper than
+  /// null_swept_margin_m inside the robot's spheres at any joint state so far cannot hold an object
+  /// (objects are assumed to move only when touched, as the range generator assumes).
+  bool null_swept = false;
+  double null_swept_margin_m = 0.01;        ///< depth inside the sphere model that counts as swept
+  std::vector<std::string> null_swept_links;  ///< links that sweep; empty = all
   std::string simulator_mesh;        ///< OBJ of the object; empty = the mesh the object record names
   bool table = true;                 ///< the range generator's occlusion rays stop at a table plane
   double table_height_m = 0.0;       ///< z of the table plane in the root frame

@@ -8,7 +8,7 @@
 //   generators:
 //     tactile | force_torque | range | finger_pose | motion | simulator | null:
 //       {enabled: true, source: NAME, <the generator's parameters>}
-//     null: {…, boxes: [{min: [x, y, z], max: [x, y, z]}]}
+//     null: {…, boxes: [{min: [x, y, z], max: [x, y, z]}], swept, swept_margin_m, swept_links}
 //     simulator: {…, mesh: FILE}                  relative paths are relative to the config file
 //
 // Errors: ModelError "FILE:LINE: what" for an unreadable file, malformed YAML, an unknown key (a

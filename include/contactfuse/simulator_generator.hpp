@@ -25,6 +25,8 @@
 
 namespace contactfuse {
 
+class SurfaceSampler;
+
 struct SimulatorGeneratorConfig {
   std::string source = "simulator";
   double likelihood = 0.5;            ///< Eq. 4.3, the seed's value
@@ -45,6 +47,7 @@ class SimulatorGenerator {
  private:
   const RobotModel& robot_;
   SimulatorGeneratorConfig config_;
+  std::shared_ptr<const SurfaceSampler> sampler_;  // the chosen links' surface samples
   Scene object_;  // at the identity: the robot's samples are moved into the object frame instead
   std::mt19937_64 rng_;
 };

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,8 @@
 #include "contactfuse/types.hpp"
 
 namespace contactfuse {
+
+class SurfaceSampler;  // src/surface_sampler.hpp: each link's surface samples, built once
 
 using JointValues = std::map<std::string, double>;
 
@@ -44,6 +47,7 @@ class MotionEstimationGenerator {
  private:
   const RobotModel& robot_;
   MotionEstimationConfig config_;
+  std::shared_ptr<const SurfaceSampler> sampler_;
   std::optional<JointValues> previous_;
 };
 
@@ -65,6 +69,7 @@ class FingerPoseGenerator {
   const RobotModel& robot_;
   std::vector<int> joints_;
   FingerPoseConfig config_;
+  std::shared_ptr<const SurfaceSampler> sampler_;
   std::map<int, double> reference_;
 };
 

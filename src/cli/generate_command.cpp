@@ -52,7 +52,7 @@ Generators (run when their input is in a frame, unless the config disables them)
                           commanded nor actuated: the finger's surface, 1/n
   motion (support, 0.3)   the surface of the robot at q + (q - q_prev) (Eq. 4.12-4.13)
   simulator (support, 0.5) the robot's surface touching the object mesh at its perceived pose
-  null (null)             the config's boxes, every frame
+  null (null)             the config's boxes, and with swept: true the space the robot swept
 Every generator that runs writes a cloud, empty when it finds nothing.
 
 A bad record (malformed JSON, unknown or missing field, unknown pad, wrong taxel count, negative
