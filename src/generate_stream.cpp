@@ -18,8 +18,9 @@ namespace {
 class Job {
  public:
   Job(const std::string& name, std::ostream& out, std::ostream& err, GeneratorSet& generators, Integrator* integrator,
-      GenerateStats& stats)
-      : name_(name), out_(out), err_(err), generators_(generators), integrator_(integrator), stats_(stats) {}
+      GenerateStats& stats, double detach_after_s)
+      : name_(name), out_(out), err_(err), generators_(generators), integrator_(integrator), stats_(stats),
+        detach_after_s_(detach_after_s) {}
 
   /// Adds one parsed record to the open frame, closing that frame first when the record is later.
   void add(const SensorRecord& r, std::size_t line) {
@@ -78,6 +79,29 @@ class Job {
       ++stats_.failures;
       err_ << name_ << ':' << line_for(f.generator) << ": " << f.generator << " generator: " << f.message << '\n';
     }
+    // Sources silent for longer than detach_after_s are detached: frames stop waiting for them.
+    for (std::size_t i = 0; i < declared_.size();) {
+      const std::string& source = declared_[i];
+      const bool delivers = std::any_of(generated.clouds.begin(), generated.clouds.end(),
+                                        [&](const HypothesisCloud& c) { return c.source == source; });
+      if (delivers || !(frame_.t_s - last_delivery_[source] > detach_after_s_)) {
+        ++i;
+        continue;
+      }
+      if (integrator_) {
+        integrator_->detach(source, frame_.t_s);
+      } else {
+        text_ = "{\"t\":";
+        append_number(text_, frame_.t_s);
+        text_ += ",\"source\":";
+        append_json_string(text_, source);
+        text_ += ",\"detach\":true}\n";
+        out_ << text_ << std::flush;
+        if (!out_) return void(stats_.write_failed = true);
+      }
+      declared_.erase(declared_.begin() + static_cast<std::ptrdiff_t>(i));
+    }
+    for (const HypothesisCloud& cloud : generated.clouds) last_delivery_[cloud.source] = cloud.t_s;
     // Sources new in this frame are declared before its first cloud, so the frame rule waits for
     // every cloud of the frame (and `generate | fuse` does the same from the sources record).
     std::vector<std::string> fresh;
@@ -160,7 +184,9 @@ class Job {
   std::size_t first_line_ = 0;
   std::map<SensorRecord::Kind, std::size_t> lines_;
   std::string text_;
-  std::vector<std::string> declared_;  // sources declared so far
+  std::vector<std::string> declared_;  // sources active now (declared, not detached since)
+  std::map<std::string, double> last_delivery_;
+  double detach_after_s_;
 };
 
 }  // namespace
@@ -169,7 +195,7 @@ GenerateStats generate_stream(std::istream& in, const std::string& input_name, s
                               const SensorModel& sensors, GeneratorSet& generators, Integrator* integrator,
                               const GenerateStreamOptions& options) {
   GenerateStats stats;
-  Job job(input_name, out, err, generators, integrator, stats);
+  Job job(input_name, out, err, generators, integrator, stats, options.detach_after_s);
   LineReader reader(in, options.max_record_bytes);
   std::string line;
   std::size_t line_number = 0, length = 0;

@@ -7,6 +7,8 @@
 // Integrator, fused and every frame the integrator emits written in the `fuse` output format. So
 // `run LOG` writes exactly what `generate LOG | fuse -` does with the same integrator settings.
 // Joint values and the hand flags persist from frame to frame; the other inputs belong to one frame.
+// A generator's source is declared (a {"sources": [...]} record) before its first cloud, and
+// detached ({"t", "source", "detach": true}) once it has been silent for detach_after_s.
 //
 // Thread-safety: one call per GeneratorSet and Integrator at a time.
 #pragma once
@@ -35,6 +37,9 @@ struct GenerateStats {
 struct GenerateStreamOptions {
   std::size_t max_record_bytes = std::size_t{64} << 20;  ///< longer lines are rejected unparsed
   std::string base_dir;  ///< relative "pcd" and "mesh" paths start here (the log's folder)
+  /// A source that has delivered nothing for longer than this is detached, so frames stop waiting for
+  /// a sensor that went quiet (its entries have expired by then if this is the integrator's timeout).
+  double detach_after_s = 1.0;
 };
 
 /// `integrator` null: generate (write clouds); otherwise run (fuse, write frames).

@@ -185,5 +185,30 @@ TEST(GenerateStream, SweptSpaceIsNullAndDoesNotVetoTheTouch) {
   EXPECT_LT((p - Eigen::Vector3d(truth["contacts"][0][0], truth["contacts"][0][1], truth["contacts"][0][2])).norm(), 0.02);
 }
 
+TEST(GenerateStream, ASensorThatGoesQuietIsDetachedAndFramesGoOn) {
+  // Tactile reports until t = 0.5 s, the wrench until 2.5 s: without the detach, no frame after 0.5 s.
+  std::string log;
+  for (int k = 0; k <= 25; ++k) {
+    const std::string t = std::to_string(k * 0.1);
+    log += "{\"t\": " + t + ", \"type\": \"wrench\", \"wrench\": [0, 0, 0, 0, 0, 0]}\n";
+    if (k <= 5) {
+      std::string values = "[0";
+      for (int i = 1; i < 24; ++i) values += ", 0";
+      log += "{\"t\": " + t + ", \"type\": \"tactile\", \"pad\": \"finger_1_tip\", \"rows\": 8, \"cols\": 3, \"values\": " + values + "]}\n";
+    }
+  }
+  const Result clouds = go(log, false), frames = go(log, true);
+  EXPECT_EQ(frames.stats.rejected + frames.stats.failures, 0u) << frames.err;
+  EXPECT_NE(clouds.out.find("\"source\":\"tactile\",\"detach\":true}"), std::string::npos) << clouds.out;
+  // Frames at t = 0 ... 0.5, then from the detach (1.6 s: silent for more than the 1 s timeout) on.
+  EXPECT_EQ(frames.stats.frames, 6u + 10u) << frames.out;
+  EXPECT_NE(frames.out.find("{\"t\":2.5,"), std::string::npos) << frames.out;
+  Integrator integrator;
+  std::istringstream in(clouds.out);
+  std::ostringstream fused, err;
+  fuse_stream(in, "clouds", fused, err, integrator);
+  EXPECT_EQ(fused.str(), frames.out) << err.str();
+}
+
 }  // namespace
 }  // namespace contactfuse

@@ -53,10 +53,14 @@ Generators (run when their input is in a frame, unless the config disables them)
   motion (support, 0.3)   the surface of the robot at q + (q - q_prev) (Eq. 4.12-4.13)
   simulator (support, 0.5) the robot's surface touching the object mesh at its perceived pose
   null (null)             the config's boxes, and with swept: true the space the robot swept
-Every generator that runs writes a cloud, empty when it finds nothing.
+Every generator that runs writes a cloud, empty when it finds nothing (none when it fails). Before a
+generator's first cloud a {"sources": [...]} record declares it, so a sensor frame's clouds complete
+one frame together; a generator silent for longer than integrator.timeout_s is detached
+({"t", "source", "detach": true}), so frames do not wait for a sensor that went quiet.
 
 A bad record (malformed JSON, unknown or missing field, unknown pad, wrong taxel count, negative
-taxel, non-unit quaternion, unreadable PCD, time going backwards, a second wrench at one time) is
+taxel, non-unit quaternion, unreadable PCD, time going backwards, a second wrench, points or
+object_pose record or a second reading of one pad at one time) is
 reported on standard error as LOG:LINE: reason and skipped. A generator that cannot use its input
 is reported as LOG:LINE: GENERATOR generator: reason. A summary goes to standard error.
 Exit status: 0 all accepted, 1 some rejected or failed, 2 usage, model or I/O error, 3 internal error.
@@ -151,6 +155,7 @@ int generate_command(int argc, char** argv) {
     if (!file) return usage_error(verb, "cannot open input '" + *input + "'");
     options.base_dir = fs::path(*input).parent_path().string();
   }
+  options.detach_after_s = config.integrator.timeout_s;  // a source is detached when its entries have expired
   std::ofstream out_file;
   if (output && *output != "-") {
     out_file.open(*output);
