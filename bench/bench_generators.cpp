@@ -4,7 +4,10 @@
 //                 the hand's spheres
 //   Tactile       four pads (3 × 24 + 64 taxels), all pressed
 //   Motion        predicted hand surface (palm and three fingers) at 5 mm spacing
+//   FingerPose    a compliant distal joint deflected: its finger's surface at 3 mm spacing
+//   NullBoxes     a 60 × 60 × 5 cm box under the table at 5 mm spacing
 //   Simulator     hand surface samples against a box mesh at its perceived pose
+// The range generator is measured on a whole sensor log in bench_run.cpp (it needs an object's views).
 #include <benchmark/benchmark.h>
 
 #include "contactfuse/force_torque_generator.hpp"
@@ -30,6 +33,7 @@ const std::vector<std::string> kHand{"palm_link", "finger_1_proximal", "finger_1
 void report(benchmark::State& state, std::size_t hypotheses) {
   state.SetItemsProcessed(state.iterations());  // frames
   state.counters["hypotheses/frame"] = static_cast<double>(hypotheses) / static_cast<double>(state.iterations());
+  state.counters["hypotheses/s"] = benchmark::Counter(static_cast<double>(hypotheses), benchmark::Counter::kIsRate);
 }
 
 void BM_Generator_ForceTorque(benchmark::State& state) {
@@ -71,6 +75,25 @@ void BM_Generator_MotionEstimation(benchmark::State& state) {
   report(state, hypotheses);
 }
 BENCHMARK(BM_Generator_MotionEstimation)->Unit(benchmark::kMicrosecond);
+
+void BM_Generator_FingerPose(benchmark::State& state) {
+  const Shipped s;
+  FingerPoseGenerator finger(s.robot, s.sensors.compliant_joints);
+  finger.generate({{"finger_1_distal_joint", 0.2}}, false, 0.0);  // the reference
+  std::size_t hypotheses = 0;
+  double t = 0.0;
+  for (auto _ : state) hypotheses += finger.generate({{"finger_1_distal_joint", 0.3}}, false, t += 0.01).size();  // deflected
+  report(state, hypotheses);
+}
+BENCHMARK(BM_Generator_FingerPose)->Unit(benchmark::kMicrosecond);
+
+void BM_Generator_NullBoxes(benchmark::State& state) {
+  const std::vector<NullBox> table{{Eigen::Vector3d(0.3, -0.3, -0.05), Eigen::Vector3d(0.9, 0.3, 0.0)}};  // under a table top
+  std::size_t hypotheses = 0;
+  for (auto _ : state) hypotheses += null_box_cloud(table, 0.0).size();
+  report(state, hypotheses);
+}
+BENCHMARK(BM_Generator_NullBoxes)->Unit(benchmark::kMicrosecond);
 
 void BM_Generator_Simulator(benchmark::State& state) {
   const Shipped s;

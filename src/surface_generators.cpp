@@ -98,6 +98,7 @@ HypothesisCloud null_box_cloud(const std::vector<NullBox>& boxes, double t_s, co
     if (!b.min_m.allFinite() || !b.max_m.allFinite()) throw InputError("null box corners must be finite");
     const Eigen::Vector3d cells = ((b.max_m - b.min_m) / s).array().ceil().max(1.0);
     if (cells.maxCoeff() > 1e4 || cells.prod() > 1e7) throw InputError("null box needs more than 1e7 samples at its spacing");
+    cloud.reserve(cloud.size() + static_cast<std::size_t>(cells.prod()));
     for (double x = b.min_m.x() + s / 2; x < b.max_m.x(); x += s)
       for (double y = b.min_m.y() + s / 2; y < b.max_m.y(); y += s)
         for (double z = b.min_m.z() + s / 2; z < b.max_m.z(); z += s) cloud.push_back(x, y, z, 1.0);
