@@ -18,14 +18,8 @@
 namespace contactfuse::bench {
 namespace {
 
-struct Shipped {
-  RobotModel robot = RobotModel::from_urdf_file(CONTACTFUSE_DATA_DIR "/robot/robot.urdf");
-  SensorModel sensors;
-  Shipped() {
-    robot.load_sphere_yaml(CONTACTFUSE_DATA_DIR "/robot/spheres.yml");
-    sensors = SensorModel::from_yaml_file(CONTACTFUSE_DATA_DIR "/robot/sensors.yml", robot);
-  }
-};
+/// The shipped robot (data/robot).
+RobotDescription shipped() { return load_robot_description(CONTACTFUSE_DATA_DIR "/robot"); }
 
 const std::vector<std::string> kHand{"palm_link", "finger_1_proximal", "finger_1_distal", "finger_2_proximal",
                                      "finger_2_distal", "finger_3_proximal", "finger_3_distal"};
@@ -37,7 +31,7 @@ void report(benchmark::State& state, std::size_t hypotheses) {
 }
 
 void BM_Generator_ForceTorque(benchmark::State& state) {
-  const Shipped shipped;
+  const RobotDescription shipped = contactfuse::bench::shipped();
   const RobotModel& robot = shipped.robot;
   const SensorModel& sensors = shipped.sensors;
   const ForceTorqueGenerator ft(robot, sensors);
@@ -54,7 +48,7 @@ void BM_Generator_ForceTorque(benchmark::State& state) {
 BENCHMARK(BM_Generator_ForceTorque)->Unit(benchmark::kMicrosecond);
 
 void BM_Generator_Tactile(benchmark::State& state) {
-  const Shipped s;
+  const RobotDescription s = shipped();
   const TactileGenerator tactile(s.robot, s.sensors);
   const LinkPoses poses = s.robot.forward_kinematics({});
   std::vector<TactileReading> frame;
@@ -67,7 +61,7 @@ void BM_Generator_Tactile(benchmark::State& state) {
 BENCHMARK(BM_Generator_Tactile)->Unit(benchmark::kMicrosecond);
 
 void BM_Generator_MotionEstimation(benchmark::State& state) {
-  const Shipped s;
+  const RobotDescription s = shipped();
   MotionEstimationGenerator motion(s.robot, {"motion", 0.3, 0.005, kHand});
   std::size_t hypotheses = 0;
   double q = 0.0;
@@ -77,7 +71,7 @@ void BM_Generator_MotionEstimation(benchmark::State& state) {
 BENCHMARK(BM_Generator_MotionEstimation)->Unit(benchmark::kMicrosecond);
 
 void BM_Generator_FingerPose(benchmark::State& state) {
-  const Shipped s;
+  const RobotDescription s = shipped();
   FingerPoseGenerator finger(s.robot, s.sensors.compliant_joints);
   finger.generate({{"finger_1_distal_joint", 0.2}}, false, 0.0);  // the reference
   std::size_t hypotheses = 0;
@@ -96,7 +90,7 @@ void BM_Generator_NullBoxes(benchmark::State& state) {
 BENCHMARK(BM_Generator_NullBoxes)->Unit(benchmark::kMicrosecond);
 
 void BM_Generator_Simulator(benchmark::State& state) {
-  const Shipped s;
+  const RobotDescription s = shipped();
   SimulatorGeneratorConfig config;
   config.links = kHand;
   SimulatorGenerator sim(s.robot, TriangleMesh::box({0.08, 0.08, 0.08}), config);

@@ -16,17 +16,9 @@
 namespace contactfuse::bench {
 namespace {
 
-struct Models {
-  RobotModel robot = RobotModel::from_urdf_file(CONTACTFUSE_DATA_DIR "/robot/robot.urdf");
-  SensorModel sensors;
-  Models() {
-    robot.load_sphere_yaml(CONTACTFUSE_DATA_DIR "/robot/spheres.yml");
-    sensors = SensorModel::from_yaml_file(CONTACTFUSE_DATA_DIR "/robot/sensors.yml", robot);
-  }
-};
 
 void replay(benchmark::State& state, const std::string& log, GeneratorSetConfig config) {
-  static const Models models;
+  static const RobotDescription models = load_robot_description(CONTACTFUSE_DATA_DIR "/robot");
   const int threads = static_cast<int>(state.range(0));
   std::ifstream file(CONTACTFUSE_DATA_DIR "/logs/" + log + ".jsonl");
   std::ostringstream text;

@@ -14,14 +14,18 @@ namespace {
 const std::string kRobot = CONTACTFUSE_DATA_DIR "/robot";
 
 struct ArmAndHand {
-  RobotModel robot = RobotModel::from_urdf_file(kRobot + "/robot.urdf");
-  SensorModel sensors;
-  LinkPoses poses;
-  ArmAndHand() {
-    robot.load_sphere_yaml(kRobot + "/spheres.yml");
-    sensors = SensorModel::from_yaml_file(kRobot + "/sensors.yml", robot);
-    poses = robot.forward_kinematics({{"arm_joint_2", 0.6}, {"arm_joint_4", -0.9}, {"finger_1_proximal_joint", 0.7},
-                                      {"finger_1_distal_joint", 0.3}});
+  RobotDescription model = load_robot_description(kRobot);
+  const RobotModel& robot = model.robot;
+  const SensorModel& sensors = model.sensors;
+  LinkPoses poses = robot.forward_kinematics({{"arm_joint_2", 0.6}, {"arm_joint_4", -0.9}, {"finger_1_proximal_joint", 0.7},
+                                              {"finger_1_distal_joint", 0.3}});
+  /// A point on finger 1's distal surface and a 5 N force along its inward normal. It is turned 0.5 rad
+  /// about the finger's axis so that it does not sit on a voxel face (the finger's plane is y = 0.025).
+  void finger_1_push(Eigen::Vector3d& p, Eigen::Vector3d& f) const {
+    const Eigen::Isometry3d& pose = poses[static_cast<std::size_t>(robot.link_index("finger_1_distal"))];
+    const Eigen::Vector3d normal = pose.linear() * Eigen::Vector3d(std::cos(0.5), std::sin(0.5), 0.0);
+    p = pose * Eigen::Vector3d(0, 0, 0.0275) + 0.0099 * normal;
+    f = -5.0 * normal;
   }
   /// The reading a wrist sensor gives for force f applied at point p (both in the root frame).
   void wrench_at(const Eigen::Vector3d& p, const Eigen::Vector3d& f, Eigen::Vector3d& force, Eigen::Vector3d& torque) const {
@@ -43,12 +47,8 @@ TEST(LikelihoodLaws, FollowEquations43To45) {
 TEST(ForceTorqueGenerator, ForceOnAFingertipGivesHypothesesAlongItsLineOfAction) {
   const ArmAndHand s;
   const ForceTorqueGenerator ft(s.robot, s.sensors);
-  // A point on finger 1's distal surface, pushed along the inward normal with 5 N. It is turned 0.5 rad
-  // about the finger's axis so that it does not sit on a voxel face (the finger's plane is y = 0.025).
-  const int tip = s.robot.link_index("finger_1_distal");
-  const Eigen::Isometry3d& pose = s.poses[static_cast<std::size_t>(tip)];
-  const Eigen::Vector3d centre = pose * Eigen::Vector3d(0, 0, 0.0275), normal = pose.linear() * Eigen::Vector3d(std::cos(0.5), std::sin(0.5), 0.0);
-  const Eigen::Vector3d p = centre + 0.0099 * normal, f = -5.0 * normal;
+  Eigen::Vector3d p, f;
+  s.finger_1_push(p, f);
   Eigen::Vector3d force, torque;
   s.wrench_at(p, f, force, torque);
   const HypothesisCloud cloud = ft.generate(force, torque, s.poses, 1.5);
@@ -82,10 +82,8 @@ TEST(ForceTorqueGenerator, NoContactBelowTheNoiseFloor) {
 
 TEST(ForceTorqueGenerator, PushOnlyDropsWhereTheLineLeavesTheFinger) {
   const ArmAndHand s;
-  const int tip = s.robot.link_index("finger_1_distal");
-  const Eigen::Isometry3d& pose = s.poses[static_cast<std::size_t>(tip)];
-  const Eigen::Vector3d centre = pose * Eigen::Vector3d(0, 0, 0.0275), normal = pose.linear() * Eigen::Vector3d(std::cos(0.5), std::sin(0.5), 0.0);
-  const Eigen::Vector3d p = centre + 0.0099 * normal, f = -5.0 * normal;
+  Eigen::Vector3d p, f;
+  s.finger_1_push(p, f);
   Eigen::Vector3d force, torque;
   s.wrench_at(p, f, force, torque);
   // The line enters the finger at p and leaves it one diameter (19.8 mm) further along f.

@@ -14,16 +14,8 @@ namespace {
 const std::string kData = CONTACTFUSE_DATA_DIR;
 const std::string kLogs = kData + "/logs";
 
-struct Models {
-  RobotModel robot = RobotModel::from_urdf_file(kData + "/robot/robot.urdf");
-  SensorModel sensors;
-  Models() {
-    robot.load_sphere_yaml(kData + "/robot/spheres.yml");
-    sensors = SensorModel::from_yaml_file(kData + "/robot/sensors.yml", robot);
-  }
-};
-const Models& models() {
-  static const Models m;
+const RobotDescription& models() {
+  static const RobotDescription m = load_robot_description(kData + "/robot");
   return m;
 }
 

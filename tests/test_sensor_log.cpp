@@ -12,13 +12,9 @@ namespace {
 
 const std::string kRobot = CONTACTFUSE_DATA_DIR "/robot";
 
-struct Models {
-  RobotModel robot = RobotModel::from_urdf_file(kRobot + "/robot.urdf");
-  SensorModel sensors = SensorModel::from_yaml_file(kRobot + "/sensors.yml", robot);
-};
 
 SensorRecord parse(const std::string& line, const std::string& base = "") {
-  static const Models m;
+  static const RobotDescription m = load_robot_description(kRobot);
   SensorRecord r;
   parse_sensor_record(line, m.sensors, base, r);
   return r;

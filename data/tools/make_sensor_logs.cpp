@@ -60,13 +60,10 @@ struct Noise {
 };
 
 struct World {
-  RobotModel robot;
-  SensorModel sensors;
-  explicit World(const std::string& data)
-      : robot(RobotModel::from_urdf_file(data + "/robot/robot.urdf")) {
-    robot.load_sphere_yaml(data + "/robot/spheres.yml");
-    sensors = SensorModel::from_yaml_file(data + "/robot/sensors.yml", robot);
-  }
+  RobotDescription model;
+  const RobotModel& robot = model.robot;
+  const SensorModel& sensors = model.sensors;
+  explicit World(const std::string& data) : model(load_robot_description(data + "/robot")) {}
   const Eigen::Isometry3d& pose(const LinkPoses& p, const std::string& link) const {
     return p.at(static_cast<std::size_t>(robot.link_index(link)));
   }

@@ -46,6 +46,16 @@ struct SensorModel {
   static SensorModel from_yaml_file(const std::string& path, const RobotModel& robot);
 };
 
+/// A robot folder as the generators use it: DIR/robot.urdf, DIR/spheres.yml (the sphere model, required)
+/// and DIR/sensors.yml (optional: no sensors without it).
+struct RobotDescription {
+  RobotModel robot;
+  SensorModel sensors;
+};
+
+/// Throws ModelError naming the file that is missing or wrong.
+RobotDescription load_robot_description(const std::string& dir);
+
 /// R = Rz(yaw)·Ry(pitch)·Rx(roll), the URDF convention.
 Eigen::Matrix3d rotation_from_rpy(double roll, double pitch, double yaw);
 

@@ -126,24 +126,20 @@ int generate_command(int argc, char** argv) {
 
   namespace fs = std::filesystem;
   RunConfig config;
-  std::optional<RobotModel> robot;
-  SensorModel sensors;
+  std::optional<RobotDescription> model;
   try {
     if (config_path) config = load_run_config(*config_path);
     if (threads) config.generators.threads = config.integrator.threads = *threads;
     config.integrator.validate();
-    const fs::path dir(*robot_dir);
-    robot = RobotModel::from_urdf_file((dir / "robot.urdf").string());
-    if (!fs::exists(dir / "spheres.yml"))
-      return usage_error(verb, "no sphere model '" + (dir / "spheres.yml").string() + "': the generators need one");
-    robot->load_sphere_yaml((dir / "spheres.yml").string());
-    if (fs::exists(dir / "sensors.yml")) sensors = SensorModel::from_yaml_file((dir / "sensors.yml").string(), *robot);
+    model = load_robot_description(*robot_dir);
   } catch (const std::runtime_error& e) {  // ModelError, InputError: a file or value that cannot be used
     return usage_error(verb, e.what());
   }
+  const RobotModel& robot = model->robot;
+  const SensorModel& sensors = model->sensors;
   std::optional<GeneratorSet> generators;
   try {
-    generators.emplace(*robot, sensors, config.generators);
+    generators.emplace(robot, sensors, config.generators);
   } catch (const std::runtime_error& e) {
     return usage_error(verb, std::string("config: ") + e.what());
   }
