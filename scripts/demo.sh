@@ -12,7 +12,7 @@ cmake --build build -j2 --target contactfuse_cli
 echo "fuse: last frame (of $(wc -l < build/sample_frames.jsonl)) in build/sample_frames.jsonl:"
 tail -n 1 build/sample_frames.jsonl
 echo
-for log in tactile_touch force_touch camera_push; do
+for log in tactile_touch force_touch finger_touch camera_push; do
   ./build/contactfuse run "data/logs/$log.jsonl" --robot data/robot --config data/config/defaults.yml \
     -o "build/$log.frames.jsonl"
   python3 - "build/$log.frames.jsonl" "data/logs/$log.truth.json" "$log" <<'PY'

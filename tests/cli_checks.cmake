@@ -74,7 +74,7 @@ endif()
 expect_run(0 ${CLI} robot --help)
 
 # generate and run on the shipped sample logs.
-foreach(log tactile_touch force_touch camera_push)
+foreach(log tactile_touch force_touch finger_touch camera_push)
   expect_run(0 ${CLI} run ${DATA}/logs/${log}.jsonl --robot ${DATA}/robot --config ${DATA}/config/defaults.yml -o ${OUT}/${log}.frames.jsonl)
   if(NOT last_err MATCHES "0 rejected, [0-9]+ sensor frames, [0-9]+ clouds, [0-9]+ frames written\n$")
     message(FATAL_ERROR "run ${log}: ${last_err}")

@@ -1,5 +1,6 @@
 // generate and run over streams (src/generate_stream.hpp) on the shipped sample logs and on bad input.
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -74,7 +75,9 @@ TEST_P(SampleLog, LastFramesStrongestContactIsWithin2cmOfTheTruth) {
     nearest = std::min(nearest, (p - Eigen::Vector3d(c[0], c[1], c[2])).norm());
   EXPECT_LT(nearest, 0.02) << name << ": strongest contact at " << p.transpose();
   // The evidence is the generator the log is about.
-  const std::string expected = name == std::string("tactile_touch") ? "tactile" : name == std::string("force_touch") ? "force_torque" : "range";
+  const std::map<std::string, std::string> evidence = {
+      {"tactile_touch", "tactile"}, {"force_touch", "force_torque"}, {"finger_touch", "finger_pose"}, {"camera_push", "range"}};
+  const std::string expected = evidence.at(name);
   const auto& sources = strongest["sources"];
   EXPECT_NE(std::find(sources.begin(), sources.end(), expected), sources.end()) << strongest.dump();
 }
@@ -94,7 +97,7 @@ TEST_P(SampleLog, RunIsGenerateThenFuseAndDoesNotDependOnThreads) {
   EXPECT_EQ(frames.str(), one.out);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shipped, SampleLog, ::testing::Values("tactile_touch", "force_touch", "camera_push"));
+INSTANTIATE_TEST_SUITE_P(Shipped, SampleLog, ::testing::Values("tactile_touch", "force_touch", "finger_touch", "camera_push"));
 
 TEST(GenerateStream, BadRecordsAreReportedWithTheirLineAndChangeNothing) {
   const std::string clean = read_file(kLogs + "/tactile_touch.jsonl");

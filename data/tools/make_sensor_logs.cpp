@@ -10,6 +10,8 @@
 //
 //   tactile_touch   the hand moves sideways until finger 1's pad touches a box, then presses
 //   force_touch     the same approach; the touch is on finger 3's unsensorised side: only the wrench
+//   finger_touch    the hand still; an object presses finger 2's inner side and its compliant distal
+//                   joint gives way: the wrench and the finger-pose generator
 //   camera_push     finger 1's tip pushes a box across the table; the wrench stays under its noise floor
 //                   (a light object) and only the camera sees the object move
 #include <charconv>
@@ -223,6 +225,29 @@ void force_touch(const World& w, const std::string& out_dir) {
   write(out_dir + "/force_touch.truth.json", truth({contact}));
 }
 
+void finger_touch(const World& w, const std::string& out_dir) {
+  // The hand holds still with finger 2's distal joint at 0.3 rad; from tick 5 an object between the
+  // fingers presses finger 2's inner side, and the compliant joint gives way 0.03 rad a tick.
+  std::vector<JointValues> q = approach_joints(w, {0, 1, 0});
+  Noise noise{4};
+  std::string log = "{\"t\": 0, \"type\": \"hand\", \"commanded\": false, \"actuated\": false}\n";
+  Eigen::Vector3d contact;
+  for (int k = 0; k < Approach::kTicks; ++k) {
+    const double t = k * kDt;
+    JointValues still = q[Approach::kTouch];
+    still["finger_2_distal_joint"] = 0.3 + 0.03 * std::max(0, k - Approach::kTouch + 1);
+    const LinkPoses poses = w.robot.forward_kinematics(still);
+    const Eigen::Isometry3d& distal = w.pose(poses, "finger_2_distal");
+    contact = distal * Eigen::Vector3d(-0.0099, 0.0, 0.0275);  // the inner side: no pad there
+    const Eigen::Vector3d inward = distal.linear().col(0);       // into the finger from its inner side
+    const double force = k >= Approach::kTouch ? 1.5 * (k - Approach::kTouch + 1) : 0.0;
+    log += joints_record(t, still);
+    log += wrench_record(t, w, poses, contact, force * inward, noise, 0.05, 0.002);
+  }
+  write(out_dir + "/finger_touch.jsonl", log);
+  write(out_dir + "/finger_touch.truth.json", truth({contact}));
+}
+
 void camera_push(const World& w, const std::string& data_dir, const std::string& out_dir) {
   // The hand points forward (+x) with its palm x along +y; finger 1 straight, fingers 2 and 3 curled back out of
   // the way; finger 1's tip reaches a box at tick 6 and pushes it 8 mm a tick for three ticks.
@@ -303,11 +328,12 @@ int main(int argc, char** argv) {
     const World world(argv[1]);
     tactile_touch(world, argv[2]);
     force_touch(world, argv[2]);
+    finger_touch(world, argv[2]);
     camera_push(world, argv[1], argv[2]);
   } catch (const std::exception& e) {
     std::cerr << "make_sensor_logs: " << e.what() << '\n';
     return 1;
   }
-  std::cout << "wrote " << argv[2] << "/{tactile_touch,force_touch,camera_push}.jsonl and their .truth.json\n";
+  std::cout << "wrote " << argv[2] << "/{tactile_touch,force_touch,finger_touch,camera_push}.jsonl and their .truth.json\n";
   return 0;
 }
