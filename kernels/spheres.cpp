@@ -41,11 +41,15 @@ void classify_against_spheres(const SphereSpans& spheres, const PointSpans& poin
   // one of its points inside or on the surface, so the others are skipped. Exact: a skipped sphere
   // gives d > tolerance for every point of the group. Coherent input (Morton-ordered voxels) prunes
   // most spheres.
+  // Groups are fixed blocks of 64 from the start (not from wherever a TBB chunk begins), so which
+  // spheres a point is tested against never depends on the thread count. The prune keeps a 1 nm slack
+  // so that rounding cannot drop a sphere the full test would have counted.
   constexpr std::size_t kGroup = 64;
-  for_blocks(kBlocking, points.size(), [&](std::size_t begin, std::size_t end) {
+  const std::size_t groups = (points.size() + kGroup - 1) / kGroup;
+  for_blocks({kBlocking.serial_cutoff / kGroup, kBlocking.grain / kGroup}, groups, [&](std::size_t first, std::size_t last) {
     std::vector<double> cx, cy, cz, r;
-    for (std::size_t g = begin; g < end; g += kGroup) {
-      const std::size_t stop = std::min(end, g + kGroup);
+    for (std::size_t group = first; group < last; ++group) {
+      const std::size_t g = group * kGroup, stop = std::min(points.size(), g + kGroup);
       double lo[3] = {points.x[g], points.y[g], points.z[g]}, hi[3] = {lo[0], lo[1], lo[2]};
       for (std::size_t i = g + 1; i < stop; ++i) {
         const double p[3] = {points.x[i], points.y[i], points.z[i]};
@@ -59,13 +63,13 @@ void classify_against_spheres(const SphereSpans& spheres, const PointSpans& poin
           const double d = std::max({lo[a] - c[a], 0.0, c[a] - hi[a]});
           gap2 += d * d;
         }
-        const double reach = spheres.r[j] + tolerance_m;
-        if (gap2 <= reach * reach) cx.push_back(c[0]), cy.push_back(c[1]), cz.push_back(c[2]), r.push_back(spheres.r[j]);
+        const double reach = spheres.r[j] + tolerance_m + 1e-9;
+        if (!(gap2 > reach * reach)) cx.push_back(c[0]), cy.push_back(c[1]), cz.push_back(c[2]), r.push_back(spheres.r[j]);
       }
       const SphereSpans near{cx, cy, cz, r};
       for (std::size_t i = g; i < stop; ++i) {
         const double d = distance_to_union(near, points.x[i], points.y[i], points.z[i]);
-        out[i] = d < -tolerance_m ? SurfaceClass::kInside : d > tolerance_m ? SurfaceClass::kOutside : SurfaceClass::kSurface;
+        out[i] = d < -tolerance_m ? SurfaceClass::kInside : d <= tolerance_m ? SurfaceClass::kSurface : SurfaceClass::kOutside;
       }
     }
   });

@@ -12,8 +12,12 @@ ForceTorqueGenerator::ForceTorqueGenerator(const RobotModel& robot, const Sensor
                                            ForceTorqueGeneratorConfig config)
     : robot_(robot), sensor_link_(sensors.force_torque_link), config_(std::move(config)) {
   if (sensor_link_ < 0) throw ModelError("the sensor model has no force_torque link");
-  for (const double v : {config_.sample_step_m, config_.surface_tolerance_m})
-    if (!(std::isfinite(v) && v > 0)) throw InputError("force-torque generator: sample step and tolerance must be > 0");
+  if (!(std::isfinite(config_.sample_step_m) && config_.sample_step_m >= 1e-6))
+    throw InputError("force-torque generator: sample_step_m must be at least 1e-6 m");
+  if (!(std::isfinite(config_.surface_tolerance_m) && config_.surface_tolerance_m > 0))
+    throw InputError("force-torque generator: surface_tolerance_m must be > 0");
+  if (!(std::isfinite(config_.force_noise_floor_n) && config_.force_noise_floor_n > 0))
+    throw InputError("force-torque generator: force_noise_floor_n must be > 0 (a zero force has no line of action)");
   if (!(std::isfinite(config_.box_margin_m) && config_.box_margin_m >= 0))
     throw InputError("force-torque generator: the box margin must be >= 0");
   hand_ = config_.hand_links;
@@ -54,6 +58,8 @@ HypothesisCloud ForceTorqueGenerator::generate(const Eigen::Vector3d& force_sens
   for (int axis = 0; axis < 3; ++axis) {
     if (std::abs(f[axis]) < min_component) continue;
     const double lo = box.min[axis] - o[axis], hi = box.max[axis] - o[axis];
+    if ((hi - lo) / config_.sample_step_m > 1e7)
+      throw InputError("force-torque generator: the hand's box needs more than 1e7 samples at sample_step_m");
     for (double s = lo; s <= hi; s += config_.sample_step_m) {
       Eigen::Vector3d d;
       d[axis] = s;

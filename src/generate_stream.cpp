@@ -6,6 +6,7 @@
 #include <map>
 #include <new>
 #include <ostream>
+#include <utility>
 
 #include "frame_writer.hpp"
 #include "line_reader.hpp"
@@ -23,7 +24,7 @@ class Job {
         detach_after_s_(detach_after_s) {}
 
   /// Adds one parsed record to the open frame, closing that frame first when the record is later.
-  void add(const SensorRecord& r, std::size_t line) {
+  void add(SensorRecord& r, std::size_t line) {  // takes the record's arrays
     if (!std::isfinite(r.t_s)) throw InputError("t must be finite");
     if (r.t_s < newest_)
       throw InputError("time goes backwards: t = " + format_number(r.t_s) + " s is before the newest time read, " +
@@ -50,16 +51,16 @@ class Job {
         break;
       case Kind::kTactile:
         once(std::any_of(frame_.tactile.begin(), frame_.tactile.end(), [&](const TactileReading& t) { return t.pad == r.tactile.pad; }));
-        frame_.tactile.push_back(r.tactile);
+        frame_.tactile.push_back(std::move(r.tactile));
         break;
       case Kind::kPoints:
         once(frame_.points.has_value());
-        frame_.points = r.points;
+        frame_.points = std::move(r.points);
         frame_.points_in_camera_frame = r.points_in_camera_frame;
         break;
       case Kind::kObjectPose:
         once(frame_.object.has_value());
-        frame_.object = r.object;
+        frame_.object = std::move(r.object);
         break;
     }
     if (!open_) first_line_ = line;
@@ -68,36 +69,59 @@ class Job {
     frame_.t_s = newest_ = r.t_s;
   }
 
-  /// Runs the generators on the open frame and writes what they give.
+  /// Runs the generators on the open frame and writes what they give. Never throws: what goes wrong
+  /// is reported and counted, and the next frame starts clean either way.
   void flush() {
     if (!open_) return;
     open_ = false;
     ++stats_.sensor_frames;
-    const GeneratedClouds generated = generators_.generate(frame_);
-    for (const std::string& w : generated.warnings) err_ << name_ << ':' << line_for("joints") << ": warning: " << w << '\n';
+    // Take this frame's inputs out first; the robot's state (joints, hand flags) carries over.
+    SensorFrame frame;
+    frame.t_s = frame_.t_s;
+    frame.joints = frame_.joints;
+    frame.joints_updated = std::exchange(frame_.joints_updated, false);
+    frame.hand_commanded = frame_.hand_commanded, frame.hand_actuated = frame_.hand_actuated;
+    frame.wrench = std::exchange(frame_.wrench, std::nullopt);
+    frame.tactile = std::exchange(frame_.tactile, {});
+    frame.points = std::exchange(frame_.points, std::nullopt);
+    frame.points_in_camera_frame = frame_.points_in_camera_frame;
+    frame.object = std::exchange(frame_.object, std::nullopt);
+    const std::map<SensorRecord::Kind, std::size_t> lines = std::exchange(lines_, {});
+    try {
+      emit(frame, lines);
+    } catch (const std::exception& e) {  // bad_alloc, or an integrator refusing a declaration
+      ++stats_.failures;
+      err_ << name_ << ':' << first_line_ << ": the sensor frame at t = " << format_number(frame.t_s)
+           << " s was not completed: " << e.what() << '\n';
+    }
+  }
+
+ private:
+  void emit(const SensorFrame& frame, const std::map<SensorRecord::Kind, std::size_t>& lines) {
+    const GeneratedClouds generated = generators_.generate(frame);
+    for (const std::string& w : generated.warnings) err_ << name_ << ':' << line_for(lines, "joints", first_line_) << ": warning: " << w << '\n';
     for (const GeneratorFailure& f : generated.failures) {
       ++stats_.failures;
-      err_ << name_ << ':' << line_for(f.generator) << ": " << f.generator << " generator: " << f.message << '\n';
+      err_ << name_ << ':' << line_for(lines, f.generator, first_line_) << ": " << f.generator << " generator: " << f.message << '\n';
     }
     // Sources silent for longer than detach_after_s are detached: frames stop waiting for them.
     for (std::size_t i = 0; i < declared_.size();) {
       const std::string& source = declared_[i];
       const bool delivers = std::any_of(generated.clouds.begin(), generated.clouds.end(),
                                         [&](const HypothesisCloud& c) { return c.source == source; });
-      if (delivers || !(frame_.t_s - last_delivery_[source] > detach_after_s_)) {
+      if (delivers || !(frame.t_s - last_delivery_[source] > detach_after_s_)) {
         ++i;
         continue;
       }
       if (integrator_) {
-        integrator_->detach(source, frame_.t_s);
+        integrator_->detach(source, frame.t_s);
       } else {
         text_ = "{\"t\":";
-        append_number(text_, frame_.t_s);
+        append_number(text_, frame.t_s);
         text_ += ",\"source\":";
         append_json_string(text_, source);
         text_ += ",\"detach\":true}\n";
-        out_ << text_ << std::flush;
-        if (!out_) return void(stats_.write_failed = true);
+        if (!write(text_)) return;
       }
       declared_.erase(declared_.begin() + static_cast<std::ptrdiff_t>(i));
     }
@@ -110,8 +134,6 @@ class Job {
           std::find(fresh.begin(), fresh.end(), cloud.source) == fresh.end())
         fresh.push_back(cloud.source);
     if (!fresh.empty()) {
-      declared_.insert(declared_.end(), fresh.begin(), fresh.end());
-      text_.clear();
       if (integrator_) {
         integrator_->declare_sources(fresh);
       } else {
@@ -121,9 +143,9 @@ class Job {
           append_json_string(text_, fresh[i]);
         }
         text_ += "]}\n";
-        out_ << text_ << std::flush;
-        if (!out_) return void(stats_.write_failed = true);
+        if (!write(text_)) return;
       }
+      declared_.insert(declared_.end(), fresh.begin(), fresh.end());  // only once accepted
     }
     for (const HypothesisCloud& cloud : generated.clouds) {
       ++stats_.clouds;
@@ -145,31 +167,28 @@ class Job {
                << format_number(cloud.t_s) << " s: " << e.what() << '\n';
         }
       }
-      if (text_.empty()) continue;
-      out_ << text_ << std::flush;  // streaming: each result leaves as soon as it exists
-      if (!out_) {
-        stats_.write_failed = true;
-        return;
-      }
+      if (!text_.empty() && !write(text_)) return;  // streaming: each result leaves as soon as it exists
     }
-    // Inputs belong to their frame; the robot's state (joints, hand flags) carries over.
-    frame_.joints_updated = false;
-    frame_.wrench.reset(), frame_.tactile.clear(), frame_.points.reset(), frame_.object.reset();
-    lines_.clear();
   }
 
- private:
+  bool write(const std::string& text) {
+    out_ << text << std::flush;
+    if (!out_) stats_.write_failed = true;
+    return !stats_.write_failed;
+  }
+
   /// The line of the record that fed a generator, for its messages.
-  std::size_t line_for(const std::string& generator) const {
+  static std::size_t line_for(const std::map<SensorRecord::Kind, std::size_t>& lines, const std::string& generator,
+                              std::size_t fallback) {
     using Kind = SensorRecord::Kind;
     static const std::map<std::string, Kind> inputs = {
         {"tactile", Kind::kTactile}, {"force_torque", Kind::kWrench}, {"range", Kind::kPoints},
         {"finger_pose", Kind::kJoints}, {"motion", Kind::kJoints}, {"joints", Kind::kJoints},
         {"simulator", Kind::kObjectPose}};
     const auto input = inputs.find(generator);
-    if (input == inputs.end()) return first_line_;
-    const auto it = lines_.find(input->second);
-    return it == lines_.end() ? first_line_ : it->second;
+    if (input == inputs.end()) return fallback;
+    const auto it = lines.find(input->second);
+    return it == lines.end() ? fallback : it->second;
   }
 
   const std::string& name_;
@@ -217,9 +236,12 @@ GenerateStats generate_stream(std::istream& in, const std::string& input_name, s
     } catch (const std::bad_alloc&) {
       ++stats.rejected;
       err << input_name << ':' << line_number << ": out of memory reading this " << length << "-byte record; it changed nothing\n";
+    } catch (const std::exception& e) {  // e.g. a file system error on a pcd path: this record only
+      ++stats.rejected;
+      err << input_name << ':' << line_number << ": " << e.what() << '\n';
     }
   }
-  if (!stats.write_failed) job.flush();
+  if (!stats.write_failed) job.flush();  // reports its own failures
   return stats;
 }
 

@@ -37,6 +37,9 @@ void sweep_spheres(const SphereCloud& s, double voxel_m, double margin_m, std::v
     const double reach = s.r[j] - margin_m;
     if (reach <= 0) continue;
     const Eigen::Vector3d c(s.cx[j], s.cy[j], s.cz[j]);
+    if (std::pow(2.0 * reach / voxel_m, 3) > 1e7)
+      throw InputError("null generator: a sphere of radius " + std::to_string(s.r[j]) + " m sweeps more than 1e7 voxels of " +
+                       std::to_string(voxel_m) + " m");
     VoxelIndex lo, hi;
     if (!voxel_index_of(c.x() - reach, voxel_m, lo.x) || !voxel_index_of(c.y() - reach, voxel_m, lo.y) ||
         !voxel_index_of(c.z() - reach, voxel_m, lo.z) || !voxel_index_of(c.x() + reach, voxel_m, hi.x) ||
@@ -80,6 +83,22 @@ struct GeneratorSet::Impl {
 
 GeneratorSet::GeneratorSet(const RobotModel& robot, const SensorModel& sensors, GeneratorSetConfig config) {
   if (config.threads < 0) throw InputError("threads must be >= 0 (0 = all cores)");
+  // Every generator's source must be a distinct non-empty name: the integrator keys entries by it.
+  const std::pair<const char*, const std::string*> sources[] = {
+      {"tactile", &config.tactile.config.source},         {"force_torque", &config.force_torque.config.source},
+      {"range", &config.range.config.source},             {"finger_pose", &config.finger_pose.config.source},
+      {"motion", &config.motion.config.source},           {"simulator", &config.simulator.config.source},
+      {"null", &config.null.config.source}};
+  for (std::size_t i = 0; i < std::size(sources); ++i) {
+    if (sources[i].second->empty()) throw InputError(std::string(sources[i].first) + " generator: source must not be empty");
+    for (std::size_t j = 0; j < i; ++j)
+      if (*sources[j].second == *sources[i].second)
+        throw InputError(std::string(sources[i].first) + " and " + sources[j].first + " generators both use source '" +
+                         *sources[i].second + "'");
+  }
+  for (const double spacing : {config.motion.config.spacing_m, config.finger_pose.config.spacing_m, config.simulator.config.spacing_m,
+                               config.null.config.spacing_m})
+    if (!(std::isfinite(spacing) && spacing >= 1e-4)) throw InputError("surface and null spacings must be at least 1e-4 m");
   // "The surface of the predicted hand" (§4.5.1): with a wrist sensor, the hand is what it carries.
   if (sensors.force_torque_link >= 0) {
     const std::vector<std::string> hand = robot.links_in_subtree(sensors.force_torque_link);

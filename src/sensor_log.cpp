@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <algorithm>
+#include <charconv>
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -22,7 +25,7 @@ constexpr int kMaxDepth = 3;
 constexpr double kMaxWrench = 1e12;  // N or N·m: like fuse's force bound, anything beyond is a unit error
 
 std::string resolve(const std::string& path, const std::string& base_dir) {
-  const std::filesystem::path p(path);
+  const std::filesystem::path p(path);  // pure path arithmetic: nothing here touches the disk
   return p.is_absolute() || base_dir.empty() ? path : (std::filesystem::path(base_dir) / p).string();
 }
 
@@ -91,66 +94,105 @@ void parse_tactile(const json& r, const SensorModel& sensors, SensorRecord& out)
   }
 }
 
+/// A whole unsigned number, or nothing: "abc", "-1" and "12x" are not numbers of a header.
+std::optional<std::uint64_t> whole(const std::string& word) {
+  std::uint64_t v = 0;
+  const auto r = std::from_chars(word.data(), word.data() + word.size(), v);
+  if (r.ec != std::errc() || r.ptr != word.data() + word.size()) return std::nullopt;
+  return v;
+}
+
 /// Checks a PCD header before PCL reads the file: Debian's PCL 1.13 dereferences garbage on a file
-/// without a valid header instead of failing. Returns the number of points the header declares.
-std::size_t check_pcd_header(const std::string& path) {
+/// without a valid header, reads fields it cannot convert as zeros, and allocates whatever the header
+/// claims. Returns the number of points the header declares.
+std::size_t check_pcd_header(const std::string& path, std::uintmax_t file_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("pcd file '" + path + "' cannot be opened");
   const auto bad = [&](const std::string& why) { return InputError("pcd file '" + path + "': " + why); };
-  std::vector<std::string> fields;
-  std::vector<long long> sizes, counts;
-  long long width = -1, height = -1, points = -1;
+  constexpr std::uint64_t kMaxPoints = std::uint64_t{1} << 28;  // 268 M points: far beyond any depth image
+  std::vector<std::string> fields, types;
+  std::vector<std::uint64_t> sizes, counts;
+  std::optional<std::uint64_t> width, height, points;
   std::string line, data;
   for (int n = 0; n < 64 && data.empty(); ++n) {
     if (!std::getline(in, line)) throw bad("the header ends before its DATA line");
     if (line.empty() || line[0] == '#') continue;
     std::istringstream words(line);
-    std::string key;
+    std::string key, word;
     words >> key;
-    const auto numbers = [&](std::vector<long long>& v) {
-      for (long long x; words >> x;) v.push_back(x);
+    std::vector<std::string> rest;
+    while (words >> word) rest.push_back(word);
+    const auto numbers = [&](std::vector<std::uint64_t>& out) {
+      for (const std::string& w : rest) {
+        const auto v = whole(w);
+        if (!v) throw bad(key + " must list whole numbers, got '" + w.substr(0, 20) + "'");
+        out.push_back(*v);
+      }
+    };
+    const auto one = [&](std::optional<std::uint64_t>& out) {
+      if (rest.size() != 1 || !(out = whole(rest[0]))) throw bad(key + " must be one whole number");
     };
     if (key == "FIELDS") {
-      for (std::string f; words >> f;) fields.push_back(f);
+      fields = rest;
+    } else if (key == "TYPE") {
+      types = rest;
     } else if (key == "SIZE") {
       numbers(sizes);
     } else if (key == "COUNT") {
       numbers(counts);
     } else if (key == "WIDTH") {
-      words >> width;
+      one(width);
     } else if (key == "HEIGHT") {
-      words >> height;
+      one(height);
     } else if (key == "POINTS") {
-      words >> points;
+      one(points);
     } else if (key == "DATA") {
-      words >> data;
-    } else if (key != "VERSION" && key != "TYPE" && key != "VIEWPOINT") {
+      data = rest.empty() ? "?" : rest[0];
+    } else if (key != "VERSION" && key != "VIEWPOINT") {
       throw bad("unknown header line '" + line.substr(0, 40) + "'");
     }
   }
   if (data.empty()) throw bad("no DATA line in the first 64 header lines");
   if (data != "ascii" && data != "binary" && data != "binary_compressed") throw bad("DATA must be ascii, binary or binary_compressed");
-  for (const char* axis : {"x", "y", "z"})
-    if (std::find(fields.begin(), fields.end(), axis) == fields.end()) throw bad(std::string("no '") + axis + "' field");
-  if (sizes.size() != fields.size() || (!counts.empty() && counts.size() != fields.size()))
-    throw bad("FIELDS, SIZE and COUNT list different numbers of entries");
-  if (width < 0) throw bad("no WIDTH");
-  if (height < 0) height = 1;
-  if (points < 0) points = width * height;
-  if (points != width * height) throw bad("POINTS is not WIDTH x HEIGHT");
-  if (data == "binary") {
-    long long bytes = 0;
-    for (std::size_t i = 0; i < sizes.size(); ++i) bytes += sizes[i] * (counts.empty() ? 1 : counts[i]);
-    const auto header = static_cast<long long>(in.tellg());
-    if (static_cast<long long>(std::filesystem::file_size(path)) - header < points * bytes)
-      throw bad("the file is shorter than its " + std::to_string(points) + " points (truncated?)");
+  if (counts.empty()) counts.assign(fields.size(), 1);
+  if (sizes.size() != fields.size() || types.size() != fields.size() || counts.size() != fields.size())
+    throw bad("FIELDS, SIZE, TYPE and COUNT list different numbers of entries");
+  std::uint64_t point_bytes = 0;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8) throw bad("SIZE of '" + fields[i] + "' must be 1, 2, 4 or 8");
+    if (counts[i] == 0 || counts[i] > 4096) throw bad("COUNT of '" + fields[i] + "' must be in [1, 4096]");
+    point_bytes += sizes[i] * counts[i];
   }
-  return static_cast<std::size_t>(points);
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto it = std::find(fields.begin(), fields.end(), axis);
+    if (it == fields.end()) throw bad(std::string("no '") + axis + "' field");
+    const auto i = static_cast<std::size_t>(it - fields.begin());
+    // PCL would read any other type into a float x, y, z as 0 without a word.
+    if (types[i] != "F" || sizes[i] != 4 || counts[i] != 1)
+      throw bad(std::string("field '") + axis + "' must be TYPE F, SIZE 4, COUNT 1 (float32), as PCL's PointXYZ reads it");
+  }
+  if (!width) throw bad("no WIDTH");
+  if (!height) height = 1;
+  if (*width > kMaxPoints || *height > kMaxPoints || *width * *height > kMaxPoints)
+    throw bad("more than 2^28 points");
+  if (!points) points = *width * *height;
+  if (*points != *width * *height) throw bad("POINTS is not WIDTH x HEIGHT");
+  const auto header = static_cast<std::uint64_t>(std::max<std::streamoff>(in.tellg(), 0));
+  const std::uint64_t body = file_bytes > header ? file_bytes - header : 0;
+  // Binary data holds every point; ascii needs at least "x y z\n" a point; compressed data at least
+  // a byte for each 64 (LZF's best ratio is far worse).
+  const std::uint64_t need = data == "binary" ? *points * point_bytes : data == "ascii" ? *points * 6 : *points * point_bytes / 64;
+  if (body < need) throw bad("the file is too short for its " + std::to_string(*points) + " points (truncated?)");
+  return static_cast<std::size_t>(*points);
 }
 
 void read_pcd(const std::string& path, PointCloudSoA& out) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError("pcd file '" + path + "' does not exist or is not a file");
-  if (check_pcd_header(path) == 0) return;  // an empty view: nothing for PCL to read
+  std::error_code error;
+  const bool file = std::filesystem::is_regular_file(path, error);
+  const std::uintmax_t bytes = file ? std::filesystem::file_size(path, error) : 0;
+  if (!file || error)
+    throw InputError("pcd file '" + path + "' does not exist or is not a readable file" + (error ? " (" + error.message() + ")" : ""));
+  if (check_pcd_header(path, bytes) == 0) return;  // an empty view: nothing for PCL to read
   pcl::PointCloud<pcl::PointXYZ> cloud;
   pcl::PCDReader reader;  // returns < 0 on failure (and prints to PCL's console, which we cannot stop)
   if (reader.read(path, cloud) < 0) throw InputError("pcd file '" + path + "' cannot be read as x, y, z points");

@@ -126,10 +126,11 @@ RobotDescription load_robot_description(const std::string& dir) {
   const std::filesystem::path base(dir);
   RobotModel robot = RobotModel::from_urdf_file((base / "robot.urdf").string());
   const std::filesystem::path spheres = base / "spheres.yml", sensors = base / "sensors.yml";
-  if (!std::filesystem::exists(spheres)) throw ModelError("no sphere model '" + spheres.string() + "': the generators need one");
+  std::error_code error;
+  if (!std::filesystem::exists(spheres, error)) throw ModelError("no sphere model '" + spheres.string() + "': the generators need one");
   robot.load_sphere_yaml(spheres.string());
   SensorModel model;
-  if (std::filesystem::exists(sensors)) model = SensorModel::from_yaml_file(sensors.string(), robot);
+  if (std::filesystem::exists(sensors, error)) model = SensorModel::from_yaml_file(sensors.string(), robot);
   return {std::move(robot), std::move(model)};
 }
 

@@ -1,5 +1,6 @@
 #include "contactfuse/surface_generators.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "contactfuse/likelihood_laws.hpp"
@@ -80,6 +81,8 @@ HypothesisCloud FingerPoseGenerator::generate(const JointValues& q, bool actuate
     }
   }
   if (deflected.empty()) return cloud;
+  std::sort(deflected.begin(), deflected.end());  // nested compliant joints name a link twice
+  deflected.erase(std::unique(deflected.begin(), deflected.end()), deflected.end());
   surface_of(*sampler_, robot_.forward_kinematics(q), deflected, cloud, 0.0);
   const double share = uniform_share(cloud.size());  // single-contact: Eq. 4.1
   for (double& p : cloud.likelihood) p = share;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "contactfuse/types.hpp"
 #include "spheres.hpp"
 
 namespace contactfuse {
@@ -22,6 +23,9 @@ SurfaceSampler::SurfaceSampler(const RobotModel& robot, std::vector<int> links, 
     // The reference's test within one link, once: a lattice point strictly inside a sibling sphere.
     for (std::size_t j = 0; j < link.spheres.size(); ++j) {
       const LinkSphere& s = link.spheres[j];
+      if (4.0 * 3.14159265358979 * s.radius_m * s.radius_m / (spacing_m * spacing_m) > 1e7)
+        throw InputError("surface spacing " + std::to_string(spacing_m) + " m would put more than 1e7 samples on a sphere of radius " +
+                         std::to_string(s.radius_m) + " m");
       x.clear(), y.clear(), z.clear();
       kernels::sphere_lattice(s.center_m.x(), s.center_m.y(), s.center_m.z(), s.radius_m, spacing_m, x, y, z);
       for (std::size_t k = 0; k < x.size(); ++k) {
@@ -43,7 +47,8 @@ void SurfaceSampler::sample(const LinkPoses& poses, const std::vector<int>& sele
   } else {
     for (const int link : selected)
       if (const auto it = std::find(links_.begin(), links_.end(), link); it != links_.end())
-        chosen.push_back(static_cast<std::size_t>(it - links_.begin()));
+        if (const auto at = static_cast<std::size_t>(it - links_.begin()); std::find(chosen.begin(), chosen.end(), at) == chosen.end())
+          chosen.push_back(at);  // a link listed twice is sampled once
   }
   // Bounding spheres and sphere centres of the chosen links in the root frame.
   std::vector<Eigen::Vector3d> centre(chosen.size());

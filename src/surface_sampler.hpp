@@ -22,9 +22,11 @@ namespace contactfuse {
 
 class SurfaceSampler {
  public:
+  /// Throws InputError when spacing_m would put more than 1e7 samples on one sphere.
   SurfaceSampler(const RobotModel& robot, std::vector<int> links, double spacing_m);
 
-  /// Appends the samples of the union of `selected` (indices among links(); empty = all of them).
+  /// Appends the samples of the union of `selected` (indices among links(); empty = all of them; a
+  /// link listed twice counts once).
   void sample(const LinkPoses& poses, const std::vector<int>& selected, std::vector<double>& x, std::vector<double>& y,
               std::vector<double>& z) const;
 

@@ -205,5 +205,31 @@ TEST(GenerateStream, ASensorThatGoesQuietIsDetachedAndFramesGoOn) {
   EXPECT_EQ(fused.str(), frames.out) << err.str();
 }
 
+TEST(GenerateStream, TheGeneratorSetRefusesConfigsThatCannotWork) {
+  const auto error_of = [](GeneratorSetConfig c) {
+    try {
+      GeneratorSet set(models().robot, models().sensors, c);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  GeneratorSetConfig empty;
+  empty.tactile.config.source = "";
+  EXPECT_NE(error_of(empty).find("tactile generator: source must not be empty"), std::string::npos);
+  GeneratorSetConfig twice;
+  twice.motion.config.source = "tactile";
+  EXPECT_NE(error_of(twice).find("motion and tactile generators both use source 'tactile'"), std::string::npos);
+  GeneratorSetConfig fine;
+  fine.motion.config.spacing_m = 1e-9;
+  EXPECT_NE(error_of(fine).find("at least 1e-4 m"), std::string::npos);
+  GeneratorSetConfig floor;
+  floor.force_torque.config.force_noise_floor_n = 0.0;
+  EXPECT_NE(error_of(floor).find("force_noise_floor_n must be > 0"), std::string::npos);
+  GeneratorSetConfig step;
+  step.force_torque.config.sample_step_m = 1e-20;
+  EXPECT_NE(error_of(step).find("sample_step_m must be at least 1e-6 m"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace contactfuse

@@ -80,6 +80,9 @@ TEST(SensorLog, ReadsPcdFilesWithPcl) {
   EXPECT_DOUBLE_EQ(r.points.z[1], 3.5);
   EXPECT_NE(error_of(R"({"t": 0, "type": "points", "pcd": "missing.pcd"})", dir.string()).find("missing.pcd' does not exist"),
             std::string::npos);
+  // A name the file system refuses (too long) is a bad record too, not an exception out of the stream.
+  EXPECT_NE(error_of(R"({"t": 0, "type": "points", "pcd": ")" + std::string(300, 'a') + R"(.pcd"})", dir.string()).find("does not exist"),
+            std::string::npos);
   // Files PCL itself would crash on, or read past the end of, are refused with the reason.
   const std::string header = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\n";
   const std::pair<std::string, std::string> broken[] = {
@@ -87,8 +90,15 @@ TEST(SensorLog, ReadsPcdFilesWithPcl) {
       {"VERSION 0.7\nFIELDS x y z\n", "the header ends before its DATA line"},
       {"VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2\n", "no 'z' field"},
       {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "different numbers"},
-      {header + "DATA binary\n" + std::string(20, '\0'), "shorter than its 3 points"},
+      {header + "DATA binary\n" + std::string(20, '\0'), "too short for its 3 points"},
       {header + "DATA jpeg\n", "DATA must be"},
+      {"VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "must be TYPE F, SIZE 4"},
+      {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE I I I\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "must be TYPE F, SIZE 4"},
+      {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 4294967296\nHEIGHT 4294967296\nPOINTS 0\nDATA ascii\n",
+       "more than 2^28 points"},
+      {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH abc\nDATA ascii\n", "WIDTH must be one whole number"},
+      {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 0\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n", "SIZE of 'z' must be"},
+      {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1000\nDATA ascii\n1 2 3\n", "too short for its 1000 points"},
   };
   for (const auto& [text, reason] : broken) {
     std::ofstream(dir / "broken.pcd", std::ios::binary) << text;

@@ -140,13 +140,14 @@ int generate_command(int argc, char** argv) {
   std::optional<GeneratorSet> generators;
   try {
     generators.emplace(robot, sensors, config.generators);
-  } catch (const std::runtime_error& e) {
+  } catch (const std::exception& e) {  // ModelError, InputError, SceneError; bad_alloc for absurd sizes
     return usage_error(verb, std::string("config: ") + e.what());
   }
 
   std::ifstream file;
   if (*input != "-") {
-    if (fs::is_directory(*input)) return usage_error(verb, "input '" + *input + "' is a directory");
+    std::error_code error;
+    if (fs::is_directory(*input, error)) return usage_error(verb, "input '" + *input + "' is a directory");
     file.open(*input);
     if (!file) return usage_error(verb, "cannot open input '" + *input + "'");
     options.base_dir = fs::path(*input).parent_path().string();
