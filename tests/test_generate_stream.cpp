@@ -1,6 +1,7 @@
 // generate and run over streams (src/generate_stream.hpp) on the shipped sample logs and on bad input.
 #include <fstream>
 #include <map>
+#include <random>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -229,6 +230,38 @@ TEST(GenerateStream, TheGeneratorSetRefusesConfigsThatCannotWork) {
   GeneratorSetConfig step;
   step.force_torque.config.sample_step_m = 1e-20;
   EXPECT_NE(error_of(step).find("sample_step_m must be at least 1e-6 m"), std::string::npos);
+}
+
+TEST(GenerateStream, MangledLogsAreReportedNeverCrash) {
+  // Every line of two shipped logs cut short, a byte flipped, or a digit swapped for a letter, 400
+  // mangled logs in all: each bad record is reported and skipped; nothing throws out of the stream.
+  std::mt19937_64 rng(11);
+  for (const char* name : {"tactile_touch", "finger_touch"}) {
+    const std::string clean = read_file(kLogs + "/" + std::string(name) + ".jsonl");
+    for (int trial = 0; trial < 200; ++trial) {
+      std::istringstream lines(clean);
+      std::string mangled, line;
+      std::size_t n = 0;
+      while (std::getline(lines, line)) {
+        ++n;
+        if (rng() % 4 == 0 && !line.empty()) {
+          const std::size_t at = rng() % line.size();
+          switch (rng() % 3) {
+            case 0: line.resize(at); break;
+            case 1: line[at] = static_cast<char>(rng() % 256); if (line[at] == '\n') line[at] = ' '; break;
+            default: line[at] = "9e-]x,\"{"[rng() % 8]; break;
+          }
+        }
+        mangled += line + "\n";
+      }
+      Result r;
+      ASSERT_NO_THROW(r = go(mangled, (trial % 2) == 1)) << name << " trial " << trial;
+      EXPECT_LE(r.stats.records, n);
+      std::size_t messages = 0;
+      for (std::size_t at = r.err.find("log.jsonl:"); at != std::string::npos; at = r.err.find("log.jsonl:", at + 1)) ++messages;
+      EXPECT_GE(messages, r.stats.rejected) << "every rejection has its line";
+    }
+  }
 }
 
 }  // namespace
