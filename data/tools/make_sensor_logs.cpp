@@ -159,6 +159,9 @@ struct Approach {
   static constexpr int kTicks = 11, kTouch = 5;
 };
 
+/// The contact force of tick k: nothing before the touch, then 1.5 N more each tick.
+double press_force_n(int k) { return k >= Approach::kTouch ? 1.5 * (k - Approach::kTouch + 1) : 0.0; }
+
 std::vector<JointValues> approach_joints(const World& w, const Eigen::Vector3d& direction) {
   JointValues q = {{"arm_joint_1", 0.0}, {"arm_joint_2", 0.6}, {"arm_joint_3", 0.0}, {"arm_joint_4", -1.2},
                    {"arm_joint_5", 0.0}, {"arm_joint_6", 0.9}, {"arm_joint_7", 0.0}};
@@ -190,7 +193,7 @@ void tactile_touch(const World& w, const std::string& out_dir) {
     const Eigen::Isometry3d& link = poses.at(static_cast<std::size_t>(pad->link));
     contact = link * pad->taxel_in_link(4, 1);
     const Eigen::Vector3d normal = link.linear() * pad->origin.linear().col(2);  // out of the pad
-    const double force = k >= Approach::kTouch ? 1.5 * (k - Approach::kTouch + 1) : 0.0;  // N
+    const double force = press_force_n(k);
     log += joints_record(t, q[k]);
     log += wrench_record(t, w, poses, contact, -force * normal, noise, 0.05, 0.002);
     log += "{\"t\": " + num(t) + ", \"type\": \"tactile\", \"pad\": \"finger_1_tip\", \"rows\": 8, \"cols\": 3, \"values\": [";
@@ -217,7 +220,7 @@ void force_touch(const World& w, const std::string& out_dir) {
     const Eigen::Isometry3d& distal = w.pose(poses, "finger_3_distal");
     contact = distal * Eigen::Vector3d(0.0099, 0.0, 0.0275);  // on the distal link's outer surface
     const Eigen::Vector3d normal = distal.linear().col(0);
-    const double force = k >= Approach::kTouch ? 1.5 * (k - Approach::kTouch + 1) : 0.0;
+    const double force = press_force_n(k);
     log += joints_record(t, q[k]);
     log += wrench_record(t, w, poses, contact, -force * normal, noise, 0.05, 0.002);
   }
@@ -240,7 +243,7 @@ void finger_touch(const World& w, const std::string& out_dir) {
     const Eigen::Isometry3d& distal = w.pose(poses, "finger_2_distal");
     contact = distal * Eigen::Vector3d(-0.0099, 0.0, 0.0275);  // the inner side: no pad there
     const Eigen::Vector3d inward = distal.linear().col(0);       // into the finger from its inner side
-    const double force = k >= Approach::kTouch ? 1.5 * (k - Approach::kTouch + 1) : 0.0;
+    const double force = press_force_n(k);
     log += joints_record(t, still);
     log += wrench_record(t, w, poses, contact, force * inward, noise, 0.05, 0.002);
   }
