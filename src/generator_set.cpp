@@ -148,10 +148,11 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
       c.simulator.enabled && frame.object.has_value(),
       c.null.enabled && (!c.null_boxes.empty() || c.null_swept),
   };
-  // Forward kinematics once for every generator that needs link poses.
+  // Forward kinematics once for every generator that needs link poses, and whenever joints arrive so
+  // that an unknown or missing joint is reported at once (each message once).
   LinkPoses poses;
   const bool sweep = run[kNull] && c.null_swept && frame.joints_updated;
-  if (run[kTactile] || run[kForceTorque] || run[kRange] || run[kSimulator] || sweep) {
+  if (run[kTactile] || run[kForceTorque] || run[kRange] || run[kSimulator] || sweep || frame.joints_updated) {
     std::vector<std::string> report;
     poses = m.robot.forward_kinematics(frame.joints, &report);
     out.warnings = m.reports.filter(report);

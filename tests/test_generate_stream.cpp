@@ -264,5 +264,19 @@ TEST(GenerateStream, MangledLogsAreReportedNeverCrash) {
   }
 }
 
+TEST(GenerateStream, AnUnknownJointIsReportedOnceWhereItFirstAppears) {
+  const std::string log =
+      "{\"t\": 0, \"type\": \"joints\", \"positions\": {\"arm_joint_1\": 0.1}}\n"
+      "{\"t\": 0.1, \"type\": \"joints\", \"positions\": {\"elbow_typo\": 0.2}}\n"
+      "{\"t\": 0.2, \"type\": \"joints\", \"positions\": {\"elbow_typo\": 0.3}}\n";
+  GeneratorSetConfig only_joints;  // no generator needs link poses: the report must come anyway
+  only_joints.motion.enabled = only_joints.finger_pose.enabled = false;
+  const Result r = go(log, false, 0, only_joints);
+  const auto first = r.err.find("elbow_typo");
+  ASSERT_NE(first, std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("elbow_typo", first + 1), std::string::npos) << "once: " << r.err;
+  EXPECT_NE(r.err.find("log.jsonl:2: warning: "), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace contactfuse
