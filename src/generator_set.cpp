@@ -96,9 +96,9 @@ GeneratorSet::GeneratorSet(const RobotModel& robot, const SensorModel& sensors, 
         throw InputError(std::string(sources[i].first) + " and " + sources[j].first + " generators both use source '" +
                          *sources[i].second + "'");
   }
-  for (const double spacing : {config.motion.config.spacing_m, config.finger_pose.config.spacing_m, config.simulator.config.spacing_m,
-                               config.null.config.spacing_m})
-    if (!(std::isfinite(spacing) && spacing >= 1e-4)) throw InputError("surface and null spacings must be at least 1e-4 m");
+  // The surface generators check their own spacings; the swept-space voxels use the null spacing.
+  if (!(std::isfinite(config.null.config.spacing_m) && config.null.config.spacing_m >= 1e-4))
+    throw InputError("null generator: spacing_m must be at least 1e-4 m");
   // "The surface of the predicted hand" (§4.5.1): with a wrist sensor, the hand is what it carries.
   if (sensors.force_torque_link >= 0) {
     const std::vector<std::string> hand = robot.links_in_subtree(sensors.force_torque_link);

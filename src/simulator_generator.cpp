@@ -7,8 +7,10 @@ namespace contactfuse {
 
 SimulatorGenerator::SimulatorGenerator(const RobotModel& robot, const TriangleMesh& object, SimulatorGeneratorConfig config)
     : robot_(robot), config_(std::move(config)), rng_(config_.noise_seed) {
-  for (const double v : {config_.spacing_m, config_.contact_tolerance_m})
-    if (!(std::isfinite(v) && v > 0)) throw InputError("simulator generator: spacing and tolerance must be > 0");
+  if (!(std::isfinite(config_.spacing_m) && config_.spacing_m >= 1e-4))
+    throw InputError("simulator generator: spacing_m must be at least 1e-4 m");
+  if (!(std::isfinite(config_.contact_tolerance_m) && config_.contact_tolerance_m > 0))
+    throw InputError("simulator generator: contact_tolerance_m must be > 0");
   if (!(std::isfinite(config_.pose_noise_m) && config_.pose_noise_m >= 0))
     throw InputError("simulator generator: pose noise must be >= 0");
   object_.add_mesh("object", object, Eigen::Isometry3d::Identity());

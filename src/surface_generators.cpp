@@ -32,7 +32,7 @@ void surface_of(const SurfaceSampler& sampler, const LinkPoses& poses, const std
 
 MotionEstimationGenerator::MotionEstimationGenerator(const RobotModel& robot, MotionEstimationConfig config)
     : robot_(robot), config_(std::move(config)) {
-  if (!(std::isfinite(config_.spacing_m) && config_.spacing_m > 0)) throw InputError("motion estimation: spacing must be > 0");
+  if (!(std::isfinite(config_.spacing_m) && config_.spacing_m >= 1e-4)) throw InputError("motion estimation: spacing_m must be at least 1e-4 m");
   sampler_ = std::make_shared<const SurfaceSampler>(robot, link_indices(robot, config_.links, "motion estimation"), config_.spacing_m);
 }
 
@@ -53,7 +53,7 @@ HypothesisCloud MotionEstimationGenerator::generate(const JointValues& q, double
 
 FingerPoseGenerator::FingerPoseGenerator(const RobotModel& robot, std::vector<int> compliant_joints, FingerPoseConfig config)
     : robot_(robot), joints_(std::move(compliant_joints)), config_(std::move(config)) {
-  if (!(std::isfinite(config_.spacing_m) && config_.spacing_m > 0)) throw InputError("finger pose: spacing must be > 0");
+  if (!(std::isfinite(config_.spacing_m) && config_.spacing_m >= 1e-4)) throw InputError("finger pose: spacing_m must be at least 1e-4 m");
   std::vector<int> fingers;  // every link a compliant joint moves
   for (const int j : joints_) {
     if (j < 0 || static_cast<std::size_t>(j) >= robot.joints().size()) throw ModelError("finger pose: joint index out of range");
