@@ -103,4 +103,11 @@ std::vector<TableRow> summarize(const std::vector<TouchScore>& scores, const std
   return rows;
 }
 
+std::vector<TouchScore> touches_with(const std::vector<TouchScore>& scores, bool multi) {
+  std::vector<TouchScore> out;
+  for (const TouchScore& t : scores)
+    if ((t.contacts.size() > 1) == multi) out.push_back(t);
+  return out;
+}
+
 }  // namespace contactfuse

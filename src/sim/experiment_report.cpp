@@ -76,10 +76,10 @@ void write_table_md(const std::vector<TableRow>& rows, const std::vector<std::st
 }
 
 void write_touches_csv(const std::vector<TouchScore>& scores, const std::string& path) {
-  std::string text = "configuration,object,touch,contact,detected,frames_in_contact,frames_detected,epsilon_cm,sigma_cm,false_contacts\n";
+  std::string text = "configuration,object,touch,style,contact,detected,frames_in_contact,frames_detected,epsilon_cm,sigma_cm,false_contacts\n";
   for (const TouchScore& t : scores)
     for (const ContactScore& c : t.contacts)
-      text += csv(t.configuration) + ',' + csv(t.object) + ',' + std::to_string(t.touch) + ',' + std::to_string(c.id) + ',' +
+      text += csv(t.configuration) + ',' + csv(t.object) + ',' + std::to_string(t.touch) + ',' + csv(t.style) + ',' + std::to_string(c.id) + ',' +
               (c.detected ? "1" : "0") + ',' + std::to_string(c.frames_in_contact) + ',' + std::to_string(c.frames_detected) +
               ',' + (c.detected ? fixed(100.0 * c.epsilon_m, 3) : std::string()) + ',' +
               (c.detected ? fixed(100.0 * c.sigma_m, 3) : std::string()) + ',' + std::to_string(t.false_contacts) + '\n';

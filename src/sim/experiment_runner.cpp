@@ -240,7 +240,7 @@ ExperimentResult run_experiment(const RobotDescription& model, const std::vector
           write_space_octomap(integrator.space(), config.space_prefix + ".ot");
         }
         TouchScore s = score_touch(logs[i].truth, parse_frames(out.str()), config.metrics);
-        s.configuration = row.name, s.object = object->name, s.touch = touch.index;
+        s.configuration = row.name, s.object = object->name, s.touch = touch.index, s.style = approach_style_name(touch.style);
         scores[r * n + i] = std::move(s);
       }
       const std::size_t finished = ++done;

@@ -35,7 +35,67 @@ Scene object_scene(const std::string& name, const TriangleMesh& mesh, const Eige
   return s;
 }
 
+/// A hand posture, its spheres in the palm frame (they move rigidly with the palm during a touch) and
+/// the point of the palm frame that is put on the aim line.
+struct Approach {
+  ApproachStyle style;
+  JointValues posture;
+  SphereCloud hand_in_palm;
+  Eigen::Vector3d lead_in_palm = Eigen::Vector3d::Zero();
+};
+
+Approach approach_of(const RobotModel& robot, const SensorModel& sensors, int palm, const std::vector<std::string>& hand,
+                     ApproachStyle style) {
+  Approach a;
+  a.style = style;
+  for (const RobotJoint& j : robot.joints())
+    if (j.type != JointType::kFixed) a.posture[j.name] = 0.0;
+  // Curled fingers bend away from the lead: fingers 2 and 3 for a fingertip touch (finger 1 straight
+  // ahead, as camera_push), finger 3 alone for pads (it flexes toward palm −x, away from d).
+  const std::vector<const char*> curled = style == ApproachStyle::kFingertip
+                                              ? std::vector<const char*>{"finger_2_proximal_joint", "finger_3_proximal_joint"}
+                                              : std::vector<const char*>{"finger_3_proximal_joint"};
+  for (const char* joint : curled)
+    if (a.posture.count(joint)) a.posture[joint] = 1.2;
+  const LinkPoses rest = robot.forward_kinematics(a.posture);
+  const Eigen::Isometry3d to_palm = rest.at(static_cast<std::size_t>(palm)).inverse();
+  robot.spheres_in_root(rest, hand, a.hand_in_palm);
+  a.hand_in_palm = transformed(a.hand_in_palm, to_palm);
+  if (style == ApproachStyle::kPads) {
+    // The lead: the midpoint of the pads that face palm +x, which is put along d.
+    int facing = 0;
+    for (const TactilePad& pad : sensors.pads) {
+      const Eigen::Isometry3d in_palm = to_palm * rest.at(static_cast<std::size_t>(pad.link)) * pad.origin;
+      if (in_palm.linear().col(2).x() < 0.9) continue;
+      a.lead_in_palm += in_palm.translation(), ++facing;
+    }
+    if (facing == 0) throw ModelError("touch plan: no tactile pad faces palm +x with the fingers straight (pads style)");
+    a.lead_in_palm /= facing;
+  }
+  return a;
+}
+
+/// The palm's orientation for approach direction d (unit). Fingertip: palm z along d, palm x
+/// horizontal across it. Pads: palm x along d's horizontal part, palm z horizontal across it, so the
+/// straight fingers lie level across the approach, one above the other, with their pads facing the
+/// way the hand moves: a vertical curved wall meets a pad's centre (with d tilted down the pad would
+/// meet it on the finger's rounded side, off the pad), a flat face turned from d one end of a finger.
+/// The palm is on the side of the aim line nearer the robot's x axis, where the arm reaches it.
+Eigen::Matrix3d palm_rotation(ApproachStyle style, const Eigen::Vector3d& d) {
+  Eigen::Matrix3d r;
+  const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(d).normalized();  // horizontal, left of d
+  if (style == ApproachStyle::kFingertip) {
+    r.col(0) = across, r.col(2) = d;
+  } else {
+    r.col(0) = Eigen::Vector3d(d.x(), d.y(), 0.0).normalized(), r.col(2) = d.y() >= 0 ? -across : across;
+  }
+  r.col(1) = r.col(2).cross(r.col(0));
+  return r;
+}
+
 }  // namespace
+
+const char* approach_style_name(ApproachStyle style) { return style == ApproachStyle::kPads ? "pads" : "fingertip"; }
 
 void TouchPlanConfig::validate() const {
   const auto fail = [](const std::string& what) { throw InputError("touch plan: " + what); };
@@ -49,6 +109,7 @@ void TouchPlanConfig::validate() const {
   if (!(max_azimuth_rad >= 0 && max_azimuth_rad <= 3.0)) fail("max_azimuth_rad must lie in [0, 3]");
   if (!(max_elevation_rad >= 0 && max_elevation_rad <= 1.5)) fail("max_elevation_rad must lie in [0, 1.5]");
   if (!(aim_height_min >= 0 && aim_height_min <= aim_height_max && aim_height_max <= 1)) fail("need 0 <= aim_height_min <= aim_height_max <= 1");
+  if (styles.empty()) fail("styles must name at least one approach style");
 }
 
 std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorModel& sensors, const std::string& object,
@@ -69,17 +130,8 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
     for (const auto& l : hand) s.insert(robot.link_index(l));
     return s;
   }();
-  // The hand's posture: finger 1 straight ahead, fingers 2 and 3 curled out of the way (as camera_push).
-  JointValues base;
-  for (const RobotJoint& j : robot.joints())
-    if (j.type != JointType::kFixed) base[j.name] = 0.0;
-  for (const char* curled : {"finger_2_proximal_joint", "finger_3_proximal_joint"})
-    if (base.count(curled)) base[curled] = 1.2;
-  // Hand spheres in the palm frame: they move rigidly with the palm during a touch.
-  const LinkPoses rest = robot.forward_kinematics(base);
-  SphereCloud hand_in_palm;
-  robot.spheres_in_root(rest, hand, hand_in_palm);
-  hand_in_palm = transformed(hand_in_palm, rest.at(static_cast<std::size_t>(palm)).inverse());
+  std::vector<Approach> approaches;
+  for (const ApproachStyle style : config.styles) approaches.push_back(approach_of(robot, sensors, palm, hand, style));
 
   Eigen::AlignedBox3d box;
   for (const Eigen::Vector3d& v : mesh.vertices) box.extend(v);
@@ -100,16 +152,18 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
     Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();
     object_pose.translation() = Eigen::Vector3d(config.object_xy_m.x(), config.object_xy_m.y(), 0.0);
     const Eigen::Vector3d aim = object_pose * Eigen::Vector3d(box.center().x(), box.center().y(), box.min().z() + h * height);
-    // Palm z along d; palm x horizontal, across d (so that finger 1 leads, centred on the aim line).
-    const Eigen::Vector3d x_axis = Eigen::Vector3d::UnitZ().cross(d).normalized();
+    const Approach& approach = approaches[touches.size() % approaches.size()];
+    const Eigen::Matrix3d rotation = palm_rotation(approach.style, d);
     const double back = 0.40;
-    const Eigen::Isometry3d start = frame_of(x_axis, d, aim - back * d);
+    Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
+    start.linear() = rotation;
+    start.translation() = aim - back * d - rotation * approach.lead_in_palm;
     const Scene at_rest = object_scene(object, mesh, object_pose);
-    const double travel = travel_to_contact(transformed(hand_in_palm, start), at_rest, d, 2 * back);
+    const double travel = travel_to_contact(transformed(approach.hand_in_palm, start), at_rest, d, 2 * back);
     if (!std::isfinite(travel)) continue;  // the hand passes the object
     SimulatedTouch touch;
-    touch.object = object, touch.index = static_cast<int>(touches.size()), touch.direction = d;
-    JointValues q = base;
+    touch.object = object, touch.index = static_cast<int>(touches.size()), touch.direction = d, touch.style = approach.style;
+    JointValues q = approach.posture;
     bool usable = true;
     for (int k = 0; k < config.ticks && usable; ++k) {
       const int after = std::clamp(k - config.contact_tick, 0, config.push_ticks);
@@ -118,7 +172,8 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
       const double slide = std::max(0.0, advance - config.contact_compliance_m);
       Eigen::Isometry3d pose = object_pose;
       pose.translation() += slide * Eigen::Vector3d(d.x(), d.y(), 0.0);
-      const Eigen::Isometry3d palm_target = frame_of(x_axis, d, start.translation() + (travel + advance) * d);
+      Eigen::Isometry3d palm_target = start;
+      palm_target.translation() += (travel + advance) * d;
       try {
         solve_ik(robot, chain, "palm_link", palm_target, q, ik);
       } catch (const ModelError&) {

@@ -81,10 +81,13 @@ TEST(ExperimentReport, TablesAndFigureCarryTheRows) {
   EXPECT_NE(md.find("| Tactile | 1/2 (50.0 %) | 3.00 | ±0.50 | 2 | 9/43 (20.9 %) | 1.25 | ±0.20 |"), std::string::npos) << md;
   EXPECT_NE(md.find("Simulated."), std::string::npos);
   TouchScore t;
-  t.configuration = "Tactile", t.object = "box<1>";
+  t.configuration = "Tactile", t.object = "box<1>", t.style = "pads";
   t.contacts = {{0, true, 2, 2, 0.03, 0.005}, {1, false, 1, 0, 0.0, 0.0}};
+  // One touch of two contacts: the split by touch kind puts it with the multi-contact ones.
+  EXPECT_EQ(touches_with({t}, true).size(), 1u);
+  EXPECT_TRUE(touches_with({t}, false).empty());
   write_touches_csv({t}, (dir / "touches.csv").string());
-  EXPECT_NE(slurp((dir / "touches.csv").string()).find("Tactile,box<1>,0,0,1,2,2,3.000,0.500,0\nTactile,box<1>,0,1,0,1,0,,,0\n"),
+  EXPECT_NE(slurp((dir / "touches.csv").string()).find("Tactile,box<1>,0,pads,0,1,2,2,3.000,0.500,0\nTactile,box<1>,0,pads,1,0,1,0,,,0\n"),
             std::string::npos);
   write_figure_svg({t}, {"Tactile"}, (dir / "figure.svg").string());
   const std::string svg = slurp((dir / "figure.svg").string());

@@ -46,5 +46,38 @@ TEST(TouchPlanner, TouchesFollowTheTimelineWithExactFirstContact) {
   EXPECT_THROW((void)plan_touches(model.robot, model.sensors, "box", box, 1, config), InputError);
 }
 
+TEST(TouchPlanner, StylesAlternateAndPadTouchesPressPadsWithTwoFingers) {
+  const RobotDescription model = load_robot_description(CONTACTFUSE_DATA_DIR "/robot");
+  const TriangleMesh cylinder = TriangleMesh::load_obj(CONTACTFUSE_DATA_DIR "/objects/cylinder.obj");
+  TouchPlanConfig config;
+  const auto touches = plan_touches(model.robot, model.sensors, "cylinder", cylinder, 6, config);
+  ASSERT_EQ(touches.size(), 6u);
+  std::size_t on_pads = 0, two_contacts = 0;
+  for (const SimulatedTouch& t : touches) {
+    SCOPED_TRACE("touch " + std::to_string(t.index));
+    EXPECT_EQ(t.style, t.index % 2 == 0 ? ApproachStyle::kFingertip : ApproachStyle::kPads);
+    const TouchFrame& last = t.frames.back();
+    const LinkPoses poses = model.robot.forward_kinematics(last.joints);
+    for (const TrueContact& c : last.contacts) {
+      const std::string& link = model.robot.links()[static_cast<std::size_t>(c.link)].name;
+      if (t.style == ApproachStyle::kFingertip) {
+        EXPECT_EQ(link, "finger_1_distal") << "finger 1's tip leads";
+        continue;
+      }
+      // A pad touch of the cylinder's vertical wall: a straight finger's pad, near its centre.
+      for (const TactilePad& pad : model.sensors.pads) {
+        if (pad.link != c.link) continue;
+        const Eigen::Vector3d q = (poses[static_cast<std::size_t>(pad.link)] * pad.origin).inverse() * c.position_m;
+        if (std::abs(q.x()) <= pad.rows * pad.pitch_m / 2 && std::abs(q.y()) <= pad.cols * pad.pitch_m / 2) ++on_pads;
+      }
+    }
+    if (t.style == ApproachStyle::kPads && last.contacts.size() >= 2) ++two_contacts;
+  }
+  EXPECT_GE(on_pads, 3u) << "most pad touches of a vertical wall land on a pad";
+  EXPECT_GE(two_contacts, 1u) << "the two straight fingers meet the wall together";
+  config.styles.clear();
+  EXPECT_THROW(config.validate(), InputError);
+}
+
 }  // namespace
 }  // namespace contactfuse

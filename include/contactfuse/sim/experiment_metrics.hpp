@@ -52,6 +52,7 @@ struct ContactScore {
 struct TouchScore {
   std::string configuration, object;
   int touch = 0;
+  std::string style;                   ///< the approach style (touch_planner.hpp), set by the experiment
   std::vector<ContactScore> contacts;  ///< by id
   std::size_t false_contacts = 0;      ///< tracked contacts never near a true one
 };
@@ -79,5 +80,8 @@ struct TableRow {
 /// Rows in the order of `configurations` (scores of other configurations are ignored).
 [[nodiscard]] std::vector<TableRow> summarize(const std::vector<TouchScore>& scores,
                                               const std::vector<std::string>& configurations);
+/// The scores of touches with exactly one true contact (`multi` false) or with more (`multi` true):
+/// a single-contact generator (force-torque, range) can explain only one of simultaneous contacts.
+[[nodiscard]] std::vector<TouchScore> touches_with(const std::vector<TouchScore>& scores, bool multi);
 
 }  // namespace contactfuse

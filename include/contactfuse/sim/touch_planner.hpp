@@ -8,8 +8,14 @@
 // Per touch: direction d = (cos e cos ψ, cos e sin ψ, −sin e) from a Halton point (bases 2, 3) with a
 // seeded shift, ψ within ±max_azimuth_rad of the robot-to-object direction (+x), e in
 // [0, max_elevation_rad] (from the side to from above); an aim point at a seeded height of the object.
-// The hand (finger 1 straight, fingers 2 and 3 curled, palm z along d) is placed far back along −d and
-// sphere-traced along d to its exact first contact; ticks before contact_tick stand off by
+// Two approach styles alternate (touch i uses styles[i mod n]):
+//   fingertip — finger 1 straight, fingers 2 and 3 curled, palm z along d: finger 1's tip leads;
+//   pads      — fingers 1 and 2 straight and level, one 5 cm above the other, finger 3 curled; palm x
+//               along d's horizontal part, palm z horizontal across d: the fingers' tactile pads face
+//               the way the hand moves, so a vertical wall often meets both (two simultaneous
+//               contacts), a curved one at the pads' centres, a flat face turned from d at a finger's end.
+// The hand is placed far back along −d with its lead point (fingertip: the palm origin; pads: the
+// midpoint of the leading pads) on the aim line, and sphere-traced along d to its exact first contact; ticks before contact_tick stand off by
 // standoff_step_m a tick, then the palm pushes push_per_tick_m a tick for push_ticks ticks and holds.
 // The object stays until the hand is contact_compliance_m in, then slides along the horizontal part of
 // d with the hand. The arm is solved by inverse kinematics at every tick (warm started). A candidate
@@ -31,6 +37,10 @@
 
 namespace contactfuse {
 
+/// How the hand meets the object (see the top of this header).
+enum class ApproachStyle { kFingertip, kPads };
+[[nodiscard]] const char* approach_style_name(ApproachStyle style);
+
 struct TouchPlanConfig {
   Eigen::Vector2d object_xy_m{0.85, 0.0};  ///< where the object's reference point rests on the table (z = 0)
   double tick_s = 0.1;                      ///< 10 Hz frames, as the shipped sample logs
@@ -44,6 +54,9 @@ struct TouchPlanConfig {
   double max_azimuth_rad = 1.2;             ///< approach directions within ±69° of the robot's +x
   double max_elevation_rad = 0.9;           ///< from horizontal to 52° downward
   double aim_height_min = 0.3, aim_height_max = 0.8;  ///< aim at this fraction of the object's height
+  /// Touch i (in planning order) uses styles[i % size]. Default: alternate, so half the touches lead
+  /// with a finger pad (the tactile row needs them) and many of those make two contacts.
+  std::vector<ApproachStyle> styles{ApproachStyle::kFingertip, ApproachStyle::kPads};
   std::uint64_t seed = 1;
   void validate() const;
   friend bool operator==(const TouchPlanConfig&, const TouchPlanConfig&) = default;
@@ -61,11 +74,13 @@ struct SimulatedTouch {
   std::string object;
   int index = 0;
   Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  ///< unit, the hand's motion
+  ApproachStyle style = ApproachStyle::kFingertip;
   std::vector<TouchFrame> frames;
 };
 
 /// `count` touches of the object (a mesh resting on the table with its reference point at the origin
-/// of its frame, base at z = 0, as the shipped objects are).
+/// of its frame, base at z = 0, as the shipped objects are). Throws ModelError when the robot lacks
+/// palm_link, or for the pads style has no tactile pad facing palm +x with its fingers straight.
 [[nodiscard]] std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorModel& sensors,
                                                        const std::string& object, const TriangleMesh& mesh, int count,
                                                        const TouchPlanConfig& config = {});
