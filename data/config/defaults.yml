@@ -69,11 +69,14 @@ generators:                     # each runs whenever its input is in a sensor fr
     spacing_m: 0.003            # surface sample spacing
   motion:                       # support, predicted robot surface q + (q - q_prev) (Eq. 4.12-4.13)
     enabled: true
-    replace: false              # each cloud replaces the generator's earlier entries (rule 7)
+    replace: true               # each cloud replaces the generator's earlier entries (rule 7)
     source: motion
     likelihood: 0.3
     spacing_m: 0.005
     links: []                   # links predicted; empty = the hand (links below the force-torque sensor), else all
+    leading_only: true          # only the surface that advances along its outward normal (false: the seed's whole surface)
+    min_advance_m: 0.001        # an advance under this per frame is encoder noise
+    held_joints: []             # joints not extrapolated; empty = the compliant joints (pushed, not moved)
   simulator:                    # support, robot surface touching the object at its perceived pose
     enabled: true
     replace: false              # each cloud replaces the generator's earlier entries (rule 7)

@@ -125,6 +125,9 @@ GeneratorSet::GeneratorSet(const RobotModel& robot, const SensorModel& sensors, 
     if (config.motion.config.links.empty()) config.motion.config.links = hand;
     if (config.simulator.config.links.empty()) config.simulator.config.links = hand;
   }
+  // Compliant joints are moved by contacts, not by the robot: the motion prediction holds them.
+  if (config.motion.config.held_joints.empty())
+    for (const int j : sensors.compliant_joints) config.motion.config.held_joints.push_back(robot.joints()[static_cast<std::size_t>(j)].name);
   impl_ = std::make_unique<Impl>(robot, sensors, std::move(config));
   Impl& m = *impl_;
   const GeneratorSetConfig& c = m.config;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <limits>
 #include <optional>
 
 #include "contactfuse/generators/likelihood_laws.hpp"
@@ -36,6 +37,7 @@ void MotionEstimationConfig::validate() const {
   if (source.empty()) throw InputError("motion estimation: source must not be empty");
   if (!(likelihood >= 0.0 && likelihood <= 1.0)) throw InputError("motion estimation: likelihood must lie in [0, 1]");
   if (!(std::isfinite(spacing_m) && spacing_m >= 1e-4)) throw InputError("motion estimation: spacing_m must be at least 1e-4 m");
+  if (!(std::isfinite(min_advance_m) && min_advance_m >= 0)) throw InputError("motion estimation: min_advance_m must be finite and >= 0");
 }
 
 struct MotionEstimationGenerator::Impl {
@@ -44,6 +46,38 @@ struct MotionEstimationGenerator::Impl {
   SurfaceSampler sampler;
   std::optional<JointValues> previous;  // the last joint state, for the one-step prediction
 };
+
+namespace {
+
+/// The predicted surface points that advance along their outward normal by at least min_advance_m.
+/// A sample lies on the sphere it is nearest the surface of (the union's surface); its normal is that
+/// sphere's, its displacement the same body point's motion from `now` to `next` (Eq. 4.13's step).
+void leading_surface_of(const SurfaceSampler& sampler, const RobotModel& robot, const MotionEstimationConfig& config,
+                        const LinkPoses& now, const LinkPoses& next, HypothesisCloud& cloud) {
+  std::vector<double> x, y, z;
+  sampler.sample(next, {}, x, y, z);
+  SphereCloud spheres;
+  robot.spheres_in_root(next, config.links, spheres);
+  const double likelihood = binary_likelihood(config.likelihood);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const Eigen::Vector3d p(x[i], y[i], z[i]);
+    std::size_t best = 0;
+    double best_gap = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < spheres.size(); ++j) {
+      const double gap = std::abs((p - Eigen::Vector3d(spheres.cx[j], spheres.cy[j], spheres.cz[j])).norm() - spheres.r[j]);
+      if (gap < best_gap) best_gap = gap, best = j;
+    }
+    if (spheres.size() == 0) break;
+    const Eigen::Vector3d c(spheres.cx[best], spheres.cy[best], spheres.cz[best]);
+    const double r = (p - c).norm();
+    if (r == 0.0) continue;  // a zero-radius sphere has no direction
+    const auto link = static_cast<std::size_t>(spheres.link[best]);
+    const Eigen::Vector3d before = now[link] * (next[link].inverse() * p);
+    if ((p - before).dot((p - c) / r) >= config.min_advance_m) cloud.push_back(p.x(), p.y(), p.z(), likelihood);
+  }
+}
+
+}  // namespace
 
 MotionEstimationGenerator::MotionEstimationGenerator(const RobotModel& robot, MotionEstimationConfig config) {
   config.validate();  // before the links and the sampling: a bad config is an InputError, whatever the robot
@@ -63,9 +97,16 @@ HypothesisCloud MotionEstimationGenerator::generate(const JointValues& q, double
   cloud.t_s = t_s;
   if (m.previous) {
     JointValues predicted = q;  // Eq. 4.13: q(t+1) = q(t) + (q(t) − q(t−1))
-    for (auto& [name, value] : predicted)
+    for (auto& [name, value] : predicted) {
+      if (std::find(m.config.held_joints.begin(), m.config.held_joints.end(), name) != m.config.held_joints.end()) continue;
       if (const auto it = m.previous->find(name); it != m.previous->end()) value += value - it->second;
-    surface_of(m.sampler, m.robot.forward_kinematics(predicted), {}, cloud, binary_likelihood(m.config.likelihood));
+    }
+    const LinkPoses next = m.robot.forward_kinematics(predicted);
+    if (!m.config.leading_only) {
+      surface_of(m.sampler, next, {}, cloud, binary_likelihood(m.config.likelihood));
+    } else {
+      leading_surface_of(m.sampler, m.robot, m.config, m.robot.forward_kinematics(q), next, cloud);
+    }
   }
   m.previous = q;
   return cloud;

@@ -58,7 +58,9 @@ void read_generators(const YAML::Node& node, const Reader& r, GeneratorSetConfig
        auto& s = g.motion;
        r.fields(n, "generators.motion", {{"enabled", r.flag(s.enabled)}, {"replace", r.flag(s.replace)}, {"source", r.name(s.config.source)},
                                          {"likelihood", r.real(s.config.likelihood)}, {"spacing_m", r.real(s.config.spacing_m)},
-                                         {"links", r.names(s.config.links)}});
+                                         {"links", r.names(s.config.links)}, {"leading_only", r.flag(s.config.leading_only)},
+                                         {"min_advance_m", r.real(s.config.min_advance_m)},
+                                         {"held_joints", r.names(s.config.held_joints)}});
      }},
     {"simulator", [&](const YAML::Node& n) {
        auto& s = g.simulator;

@@ -183,7 +183,9 @@ std::vector<ExperimentConfiguration> seed_configurations() {
           {"All", {"tactile", "force_torque", "range"}},
           {"All+Simulator", {"tactile", "force_torque", "range", "simulator"}},
           {"Force (seed)", {"force_torque"}, true},
-          {"All+Simulator (seed)", {"tactile", "force_torque", "range", "simulator"}, true}};
+          {"All+Simulator (seed)", {"tactile", "force_torque", "range", "simulator"}, true},
+          {"All+Motion", {"tactile", "force_torque", "range", "motion"}},
+          {"All+Motion (seed)", {"tactile", "force_torque", "range", "motion"}, true}};
 }
 
 void ExperimentConfig::validate() const {
@@ -226,7 +228,7 @@ ExperimentResult run_experiment(const RobotDescription& model, const std::vector
       for (std::size_t r = 0; r < rows; ++r) {
         const ExperimentConfiguration& row = config.configurations[r];
         RunConfig run = with_only(config.run, row.generators);
-        if (row.seed_method) run.generators.force_torque.config.push_only = false;
+        if (row.seed_method) run.generators.force_torque.config.push_only = false, run.generators.motion.config.leading_only = false;
         GeneratorSet generators(model.robot, model.sensors, run.generators);
         Integrator integrator(run.integrator);
         GenerateStreamOptions options;

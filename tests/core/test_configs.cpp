@@ -136,6 +136,8 @@ TEST(Configs, SurfaceGenerators) {
   EXPECT_REJECTS(MotionEstimationConfig, likelihood, 1.5, "motion estimation: likelihood must lie in [0, 1]");
   EXPECT_REJECTS(MotionEstimationConfig, likelihood, kNaN, "likelihood");
   EXPECT_REJECTS(MotionEstimationConfig, spacing_m, 1e-5, "motion estimation: spacing_m must be at least 1e-4 m");
+  EXPECT_REJECTS(MotionEstimationConfig, min_advance_m, -1e-3, "motion estimation: min_advance_m must be finite and >= 0");
+  EXPECT_REJECTS(MotionEstimationConfig, min_advance_m, kNaN, "min_advance_m");
   EXPECT_REJECTS(FingerPoseConfig, source, "", "finger pose: source must not be empty");
   EXPECT_REJECTS(FingerPoseConfig, threshold_rad, -0.01, "finger pose: threshold_rad");
   EXPECT_REJECTS(FingerPoseConfig, threshold_rad, kNaN, "threshold_rad");

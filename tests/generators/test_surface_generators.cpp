@@ -29,7 +29,9 @@ double off_surface(const RobotModel& robot, const JointValues& q, const std::vec
 TEST(MotionEstimationGenerator, PredictsOneStepAheadOnTheHandSurface) {
   const RobotModel robot = shipped();
   const std::vector<std::string> hand{"palm_link", "finger_1_proximal", "finger_1_distal"};
-  MotionEstimationGenerator motion(robot, {"motion", 0.3, 0.004, hand});
+  MotionEstimationConfig seed{"motion", 0.3, 0.004, hand};
+  seed.leading_only = false;  // the seed's method: the whole predicted surface
+  MotionEstimationGenerator motion(robot, seed);
   EXPECT_EQ(motion.generate({{"arm_joint_1", 0.0}}, 0.0).size(), 0u) << "needs two states";
   const HypothesisCloud cloud = motion.generate({{"arm_joint_1", 0.1}, {"arm_joint_2", 0.3}}, 0.1);
   ASSERT_GT(cloud.size(), 100u);
@@ -38,6 +40,45 @@ TEST(MotionEstimationGenerator, PredictsOneStepAheadOnTheHandSurface) {
   // Eq. 4.13: arm_joint_1 0 → 0.1 predicts 0.2; arm_joint_2 had no previous value and stays.
   EXPECT_LT(off_surface(robot, {{"arm_joint_1", 0.2}, {"arm_joint_2", 0.3}}, hand, cloud), 1e-9);
   EXPECT_GT(off_surface(robot, {{"arm_joint_1", 0.1}, {"arm_joint_2", 0.3}}, hand, cloud), 0.01) << "not the current pose";
+}
+
+TEST(MotionEstimationGenerator, LeadingSurfaceOnlyIsTheSideMovingAhead) {
+  const RobotModel robot = shipped();
+  const std::vector<std::string> hand{"palm_link", "finger_1_proximal", "finger_1_distal"};
+  MotionEstimationConfig whole_config{"motion", 0.3, 0.004, hand};
+  whole_config.leading_only = false;
+  MotionEstimationGenerator leading(robot, {"motion", 0.3, 0.004, hand}), whole(robot, whole_config);
+  const JointValues q0{{"arm_joint_1", 0.0}, {"arm_joint_2", 0.5}}, q1{{"arm_joint_1", 0.02}, {"arm_joint_2", 0.5}};
+  (void)leading.generate(q0, 0.0), (void)whole.generate(q0, 0.0);
+  const HypothesisCloud ahead = leading.generate(q1, 0.1), all = whole.generate(q1, 0.1);
+  ASSERT_GT(ahead.size(), 10u);
+  EXPECT_LT(ahead.size(), all.size() * 3 / 4) << "only part of the surface leads";
+  EXPECT_EQ(ahead.type, HypothesisType::kSupport);
+  const JointValues predicted{{"arm_joint_1", 0.04}, {"arm_joint_2", 0.5}};
+  EXPECT_LT(off_surface(robot, predicted, hand, ahead), 1e-9) << "on the predicted surface";
+  // The leading points lie ahead of the whole surface's centre, along the palm's motion.
+  const int palm = robot.link_index("palm_link");
+  const Eigen::Vector3d motion = robot.forward_kinematics(predicted)[static_cast<std::size_t>(palm)].translation() -
+                                 robot.forward_kinematics(q1)[static_cast<std::size_t>(palm)].translation();
+  const auto centre = [](const HypothesisCloud& c) {
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < c.size(); ++i) m += Eigen::Vector3d(c.x_m[i], c.y_m[i], c.z_m[i]);
+    return Eigen::Vector3d(m / static_cast<double>(c.size()));
+  };
+  EXPECT_GT((centre(ahead) - centre(all)).dot(motion.normalized()), 0.005);
+  // A still hand predicts no new contact; the seed's method still covers the whole hand.
+  EXPECT_EQ(leading.generate(q1, 0.2).size(), 0u);
+  EXPECT_EQ(whole.generate(q1, 0.2).size(), all.size());
+  MotionEstimationConfig strict{"motion", 0.3, 0.004, hand};
+  strict.min_advance_m = 1.0;
+  MotionEstimationGenerator slow(robot, strict);
+  (void)slow.generate(q0, 0.0);
+  EXPECT_EQ(slow.generate(q1, 0.1).size(), 0u) << "an advance under min_advance_m is noise";
+  MotionEstimationConfig held_config{"motion", 0.3, 0.004, hand};
+  held_config.held_joints = {"arm_joint_1"};  // as a compliant joint: moved by a push, not extrapolated
+  MotionEstimationGenerator held(robot, held_config);
+  (void)held.generate(q0, 0.0);
+  EXPECT_EQ(held.generate(q1, 0.1).size(), 0u);
 }
 
 TEST(FingerPoseGenerator, DeflectedCompliantJointCoversItsFinger) {

@@ -1,6 +1,7 @@
 // The experiment end to end on a small run: logs that `run` reads, a table, and the same results for
 // one and two threads.
 #include <atomic>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -39,13 +40,17 @@ TEST(ExperimentRunner, ASmallRunGivesTheSameResultsForOneAndTwoThreads) {
   // The logs are sensor logs of docs/sensor_log.md: joints, wrench and object pose every frame.
   EXPECT_NE(one.logs[0].log.find("\"type\": \"wrench\""), std::string::npos);
   EXPECT_NE(one.logs[0].log.find("\"type\": \"object_pose\""), std::string::npos);
-  // The table's rows: the seed's five, then two by the seed's own force-torque rule.
+  // The table's rows: the seed's five by this project's methods, then others; every "(seed)" row uses
+  // the seed's methods, and names are unique.
   const auto rows = seed_configurations();
-  ASSERT_EQ(rows.size(), 7u);
-  EXPECT_EQ(rows[0].name, "Tactile");
-  EXPECT_EQ(rows[4].name, "All+Simulator");
-  EXPECT_FALSE(rows[4].seed_method);
-  EXPECT_TRUE(rows[5].seed_method && rows[6].seed_method);
+  ASSERT_GT(rows.size(), 5u);
+  const std::vector<std::string> five{"Tactile", "Force", "Range", "All", "All+Simulator"};
+  std::set<std::string> names;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    if (r < 5) EXPECT_EQ(rows[r].name, five[r]);
+    EXPECT_EQ(rows[r].seed_method, rows[r].name.find("(seed)") != std::string::npos) << rows[r].name;
+    EXPECT_TRUE(names.insert(rows[r].name).second) << rows[r].name;
+  }
   config.configurations = {{"Nothing", {"no_such_generator"}}};
   EXPECT_THROW((void)run_experiment(model, objects, config), InputError);
 }

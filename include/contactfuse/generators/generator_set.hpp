@@ -52,7 +52,8 @@ struct GeneratorSetConfig {
   GeneratorSlot<ForceTorqueGeneratorConfig> force_torque;
   GeneratorSlot<RangeGeneratorConfig> range;
   GeneratorSlot<FingerPoseConfig> finger_pose;
-  GeneratorSlot<MotionEstimationConfig> motion;
+  /// A one-step prediction is superseded by the next one: its clouds replace (docs/experiment.md).
+  GeneratorSlot<MotionEstimationConfig> motion{true, true, {}};
   GeneratorSlot<SimulatorGeneratorConfig> simulator;
   GeneratorSlot<NullBoxConfig> null;
   std::vector<NullBox> null_boxes;   ///< world boxes where no contact can be [m]

@@ -1,7 +1,9 @@
 // contactfuse — generators that place hypotheses on the robot's own surface:
 //
 //   MotionEstimationGenerator  support, §4.5.1: predict q(t+1) = q(t) + (q(t) − q(t−1)) (Eq. 4.12–4.13)
-//                              and cover the predicted hand's surface with a constant likelihood (0.3)
+//                              and cover the predicted hand's surface with a constant likelihood (0.3);
+//                              by default only its leading part, the surface that advances along its
+//                              own outward normal by min_advance_m or more (where a new contact can be)
 //   FingerPoseGenerator        regular, single-contact, §4.4.5: remember the compliant joints while the
 //                              hand is not actuated; a deviation beyond a threshold puts hypotheses,
 //                              1/n each, over that finger's surface; actuating the hand resets it
@@ -32,6 +34,20 @@ struct MotionEstimationConfig {
   double likelihood = 0.3;           ///< Eq. 4.3, in [0, 1]; the seed's value (§4.5.1)
   double spacing_m = 0.005;          ///< surface sample spacing [m], ≥ 1e-4; about one per 5 mm voxel
   std::vector<std::string> links;    ///< the links predicted (e.g. the hand); empty = all
+  /// Not in the seed (false is the seed's method: the whole predicted surface). True: only surface
+  /// points whose predicted displacement along their outward normal is ≥ min_advance_m, the side the
+  /// robot moves into; a still hand predicts nothing. Measured on the touch experiment
+  /// (docs/experiment.md): over the whole surface, 0.3 lifts every regular voxel of the hand above
+  /// τ = 0.1 and widens contacts; on the leading surface it narrows them.
+  bool leading_only = true;
+  /// Finite, ≥ 0 [m per frame]: an advance below this is encoder noise, not motion (the experiment's
+  /// encoders jitter the hand by ~0.2 mm; its slowest push is 4 mm a frame).
+  double min_advance_m = 0.001;
+  /// Joints held at their current value in the prediction. A compliant joint moves because something
+  /// pushes it, not because the robot moves it into anything: extrapolating it would put support on
+  /// the far side of a finger being pushed aside. Empty in a GeneratorSet = the sensor model's
+  /// compliant joints (unknown names are ignored: a joint absent from the state is not predicted).
+  std::vector<std::string> held_joints;
 
   /// Throws InputError naming the first bad field (links are checked against the robot by the
   /// generator's constructor, which calls this).
