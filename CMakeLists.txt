@@ -22,10 +22,11 @@ find_package(yaml-cpp REQUIRED)  # sphere models and sensor descriptions
 find_package(tinyobjloader REQUIRED)  # object meshes
 find_package(octomap REQUIRED)   # hypothesis spaces written as ColorOcTree files (and the seed's baseline in bench/)
 find_package(CLI11 CONFIG REQUIRED)   # the command line (header-only; the CLI target only)
-# PCL (object tracking by ICP in the range generator, and the benchmark baselines). Debian's PCL config
+# PCL (object tracking by ICP in the range generator, the convex hull (qhull) of a resting pose, and the
+# benchmark baselines). Debian's PCL config
 # pulls VTK, whose config needs MPI's C target: find MPI first. Link only the PCL libraries used.
 find_package(MPI REQUIRED COMPONENTS C)
-find_package(PCL 1.13 REQUIRED COMPONENTS common io search kdtree segmentation registration)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io search kdtree segmentation registration surface)
 
 # Warnings for our own targets only. -Wno-restrict: GCC 12 reports std::string copies as overlapping
 # memcpy at -O2 (GCC bug 105329), a false positive in libstdc++ headers.
@@ -77,6 +78,7 @@ add_library(contactfuse
   src/sim/experiment_metrics.cpp
   src/sim/experiment_report.cpp
   src/sim/touch_planner.cpp
+  src/sim/resting_pose.cpp
   src/sim/experiment_runner.cpp
 )
 target_include_directories(contactfuse
@@ -86,11 +88,11 @@ target_include_directories(contactfuse
 # plain -I it would break libstdc++'s #include_next.
 set(contactfuse_pcl_includes ${PCL_INCLUDE_DIRS})
 list(REMOVE_ITEM contactfuse_pcl_includes /usr/include)
-set_source_files_properties(src/generators/range_generator.cpp src/io/sensor_log.cpp PROPERTIES INCLUDE_DIRECTORIES "${contactfuse_pcl_includes}"
+set_source_files_properties(src/generators/range_generator.cpp src/io/sensor_log.cpp src/sim/resting_pose.cpp PROPERTIES INCLUDE_DIRECTORIES "${contactfuse_pcl_includes}"
                             COMPILE_OPTIONS "-Wno-array-bounds")  # GCC 12 false positive inside PCL's Eigen code
 target_link_libraries(contactfuse PUBLIC Eigen3::Eigen
                                   PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson ${urdfdom_LIBRARIES} yaml-cpp embree tinyobjloader::tinyobjloader ${OCTOMAP_LIBRARIES}
-                                          pcl_common pcl_io pcl_registration
+                                          pcl_common pcl_io pcl_registration pcl_surface
                                           $<BUILD_INTERFACE:contactfuse_warnings>)
 add_library(contactfuse::contactfuse ALIAS contactfuse)
 # `#pragma omp simd` in the kernels: vectorisation hints only, no OpenMP runtime.
@@ -123,7 +125,7 @@ find_dependency(yaml-cpp)
 find_dependency(embree 3)
 find_dependency(tinyobjloader)
 find_dependency(octomap)
-# PCL is linked by library name (pcl_common, pcl_io, pcl_registration), which the linker finds on its own:
+# PCL is linked by library name (pcl_common, pcl_io, pcl_registration, pcl_surface), which the linker finds on its own:
 # no find_package(PCL), and so no VTK and MPI, for whoever links contactfuse.
 include(${CMAKE_CURRENT_LIST_DIR}/contactfuseTargets.cmake)
 ]=])

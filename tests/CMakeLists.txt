@@ -33,6 +33,7 @@ add_executable(contactfuse_tests
   sim/test_experiment_metrics.cpp
   sim/test_touch_planner.cpp
   sim/test_experiment_runner.cpp
+  sim/test_resting_pose.cpp
   core/test_configs.cpp
   streams/test_generate_stream.cpp
   generators/test_surface_sampler.cpp

@@ -35,6 +35,7 @@
 #include "contactfuse/sim/force_torque_model.hpp"
 #include "contactfuse/sim/inverse_kinematics.hpp"
 #include "contactfuse/sim/noise.hpp"
+#include "contactfuse/sim/resting_pose.hpp"
 #include "contactfuse/sim/sensor_models.hpp"
 #include "contactfuse/sim/sphere_mesh.hpp"
 #include "contactfuse/sim/tactile_model.hpp"

@@ -29,8 +29,10 @@ stops at first contact plus an 8 mm push and holds, with the object sliding unde
 touch becomes a sensor log with exact ground truth; each configuration (Tactile, Force, Range, All,
 All+Simulator: the generators it enables, the same integrator) runs on every log as `contactfuse run`
 does, and the measures of the seed's Table 4.1 are printed beside the seed's figures.
-Objects: names of data/objects/NAME.obj (beside the robot folder), or paths to OBJ meshes resting on
-z = 0 with their reference point at the origin.
+Objects: names of data/objects/NAME.obj (beside the robot folder), or paths to closed OBJ meshes in any
+pose: each is set on the table in a stable resting pose (its convex hull's facet under the centre of
+mass; --rest settle: set down as given and toppled until stable, lowest: the lowest centre of mass),
+centre of mass over the table's object point. The shipped objects keep their orientation.
 Outputs in --out DIR: table.csv, table.md, touches.csv, figure.svg (Fig. 4.15 style), and
 hypotheses.ply / hypotheses.ot (the first touch's fused space under All+Simulator).
 Exit status: 0 done, 1 some generator could not use its input, 2 usage or I/O error, 3 internal error.)";
@@ -41,6 +43,7 @@ struct ExperimentArgs {
   std::optional<std::string> config_path, write_logs;
   std::string out_dir = "experiment";
   std::optional<int> threads;
+  std::string rest = "settle";
   ExperimentConfig config;
 };
 
@@ -84,6 +87,7 @@ int experiment(ExperimentArgs& args) {
   try {
     if (args.config_path) args.config.run = load_run_config(*args.config_path);
     if (args.threads) args.config.threads = *args.threads;
+    args.config.resting_rule = args.rest == "lowest" ? RestingRule::kLowestCentreOfMass : RestingRule::kSettle;
     args.config.validate();
     model = load_robot_description(args.robot_dir);
   } catch (const Error& e) {
@@ -114,6 +118,7 @@ int experiment(ExperimentArgs& args) {
   ExperimentResult result;
   try {
     result = run_experiment(*model, objects, args.config, progress);
+    for (const std::string& note : result.notes) std::cerr << "contactfuse experiment: note: " << note << '\n';
     write_table_csv(result.table, (fs::path(args.out_dir) / "table.csv").string());
     std::ostringstream notes;
     notes << "Simulated: " << objects.size() << " objects, " << args.config.touches_per_object << " touches each, seed "
@@ -182,6 +187,10 @@ Command add_experiment_command(CLI::App& app) {
       ->type_name("LIST")
       ->delimiter(',')
       ->default_str("box,cylinder,sprayer");
+  verb->add_option("--rest", args->rest, "resting pose of each object: settle (as given, toppled until stable) or lowest")
+      ->type_name("RULE")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"settle", "lowest"}));
   verb->add_option("--touches", args->config.touches_per_object, "touches per object, in [1, 1000]")
       ->type_name("N")
       ->capture_default_str()

@@ -13,6 +13,7 @@
 #include "contactfuse/io/space_export.hpp"
 #include "contactfuse/sim/depth_camera_model.hpp"
 #include "contactfuse/sim/force_torque_model.hpp"
+#include "contactfuse/sim/resting_pose.hpp"
 #include "contactfuse/sim/sensor_models.hpp"
 #include "contactfuse/sim/sphere_mesh.hpp"
 #include "contactfuse/sim/tactile_model.hpp"
@@ -32,10 +33,17 @@ std::string vec(const Eigen::Vector3d& v) {
 /// per touch (a calibration error, not frame-to-frame jitter).
 constexpr double kPoseErrorSigmaM = 0.02;
 
+/// An object's mesh in its resting pose (sim/resting_pose.hpp): `mesh` = rest · the file's vertices.
+struct PlacedObject {
+  TriangleMesh mesh;
+  Eigen::Isometry3d rest = Eigen::Isometry3d::Identity();
+};
+
 /// One touch's sensor log (docs/sensor_log.md): hand flags, then per frame the joint readings, the
-/// wrench and the perceived object pose.
-ExperimentTouchLog write_log(const RobotDescription& model, const ExperimentObject& object, const TriangleMesh& mesh,
+/// wrench and the perceived object pose (the pose of the mesh file's frame: the touch's pose · rest).
+ExperimentTouchLog write_log(const RobotDescription& model, const ExperimentObject& object, const PlacedObject& placed,
                              const SimulatedTouch& touch, const ExperimentConfig& config) {
+  const TriangleMesh& mesh = placed.mesh;
   ExperimentTouchLog out;
   out.object = object.name, out.touch = touch.index;
   const RobotModel& robot = model.robot;
@@ -121,9 +129,10 @@ ExperimentTouchLog write_log(const RobotDescription& model, const ExperimentObje
       }
       log += "]}\n";
     }
-    const Eigen::Quaterniond r(frame.object_pose.linear());
+    const Eigen::Isometry3d file_pose = frame.object_pose * placed.rest;
+    const Eigen::Quaterniond r(file_pose.linear());
     log += "{\"t\": " + t + ", \"type\": \"object_pose\", \"mesh\": " + json_quoted(object.mesh_path) + ", \"position\": " +
-           vec(frame.object_pose.translation() + pose_error) + ", \"orientation\": [" + format_number(r.x()) + ", " +
+           vec(file_pose.translation() + pose_error) + ", \"orientation\": [" + format_number(r.x()) + ", " +
            format_number(r.y()) + ", " + format_number(r.z()) + ", " + format_number(r.w()) + "]}\n";
     FrameTruth truth;
     truth.t_s = frame.t_s;
@@ -202,16 +211,25 @@ ExperimentResult run_experiment(const RobotDescription& model, const std::vector
   config.validate();
   // Plan every touch first (serially per object: the plan is cheap next to the runs).
   std::vector<std::pair<const ExperimentObject*, SimulatedTouch>> touches;
-  std::vector<TriangleMesh> meshes;
-  meshes.reserve(objects.size());
-  std::vector<const TriangleMesh*> mesh_of;
+  // Each mesh is put in its resting pose first: the planner takes it on z = 0, centre of mass at the origin.
+  std::vector<PlacedObject> placed;
+  placed.reserve(objects.size());
+  std::vector<const PlacedObject*> mesh_of;
+  ExperimentResult result;
   for (const ExperimentObject& object : objects) {
-    meshes.push_back(TriangleMesh::load_obj(object.mesh_path));
-    const TriangleMesh& mesh = meshes.back();
+    PlacedObject p;
+    p.mesh = TriangleMesh::load_obj(object.mesh_path);
+    RestingPose rest = resting_pose(p.mesh, object.mesh_path, config.resting_rule);
+    p.rest = rest.pose;
+    for (Eigen::Vector3d& v : p.mesh.vertices) v = p.rest * v;
+    if (!rest.note.empty()) result.notes.push_back(object.name + ": " + rest.note);
+    result.resting_poses.push_back(std::move(rest));
+    placed.push_back(std::move(p));
+    const PlacedObject& here = placed.back();
     TouchPlanConfig plan = config.plan;
     plan.seed = config.seed;
-    for (SimulatedTouch& t : plan_touches(model.robot, model.sensors, object.name, mesh, config.touches_per_object, plan))
-      touches.emplace_back(&object, std::move(t)), mesh_of.push_back(&mesh);
+    for (SimulatedTouch& t : plan_touches(model.robot, model.sensors, object.name, here.mesh, config.touches_per_object, plan))
+      touches.emplace_back(&object, std::move(t)), mesh_of.push_back(&here);
   }
   const std::size_t n = touches.size(), rows = config.configurations.size();
   std::vector<ExperimentTouchLog> logs(n);
@@ -247,7 +265,6 @@ ExperimentResult run_experiment(const RobotDescription& model, const std::vector
       if (progress) progress(finished, n);
     });
   });
-  ExperimentResult result;
   std::vector<std::string> names;
   for (const auto& c : config.configurations) names.push_back(c.name);
   result.table = summarize(scores, names);

@@ -25,6 +25,7 @@
 #include "contactfuse/model/scene.hpp"
 #include "contactfuse/model/sensor_model.hpp"
 #include "contactfuse/sim/experiment_metrics.hpp"
+#include "contactfuse/sim/resting_pose.hpp"
 #include "contactfuse/sim/touch_planner.hpp"
 
 namespace contactfuse {
@@ -40,7 +41,7 @@ struct ExperimentConfiguration {
 /// The seed's five rows, then Force and All+Simulator by the seed's method ("Force (seed)", …).
 [[nodiscard]] std::vector<ExperimentConfiguration> seed_configurations();
 
-/// An object of the experiment: a name (in the tables) and its mesh file.
+/// An object of the experiment: a name (in the tables) and its mesh file (any pose: see resting_rule).
 struct ExperimentObject {
   std::string name, mesh_path;
 };
@@ -51,6 +52,9 @@ struct ExperimentConfig {
   double noise_scale = 1.0;     ///< multiplies every sensor σ and fault probability (`--noise`)
   int threads = 0;              ///< 0 = all cores
   TouchPlanConfig plan;
+  /// Every object is first put in its resting pose by this rule (sim/resting_pose.hpp): on the table
+  /// (z = 0), centre of mass at the plan's object_xy_m. The shipped objects keep their orientation.
+  RestingRule resting_rule = RestingRule::kSettle;
   MetricsConfig metrics;
   RunConfig run;                ///< the generators' and integrator's parameters of every row
   std::vector<ExperimentConfiguration> configurations = seed_configurations();
@@ -74,6 +78,8 @@ struct ExperimentResult {
   std::vector<TouchScore> scores;  ///< configuration-major, then object, then touch
   std::vector<ExperimentTouchLog> logs;
   std::size_t generator_failures = 0;  ///< generator runs that could not use their input
+  std::vector<RestingPose> resting_poses;  ///< per object, as given
+  std::vector<std::string> notes;          ///< "OBJECT: …" where a resting pose needed a fallback
 };
 
 /// Called after each touch with (touches done, touches in all); from the caller's thread or a worker.
