@@ -118,6 +118,15 @@ int experiment(ExperimentArgs& args) {
   ExperimentResult result;
   try {
     result = run_experiment(*model, objects, args.config, progress);
+    for (std::size_t i = 0; i < result.resting_poses.size() && i < objects.size(); ++i) {
+      const RestingPose& rest = result.resting_poses[i];
+      if (rest.pose.linear().isIdentity(1e-12) && rest.pose.translation().norm() < 1e-9) continue;  // as given
+      std::cerr << "contactfuse experiment: " << objects[i].name << " rests on its hull facet of outward normal (" << std::fixed
+                << std::setprecision(3) << rest.facet_normal.x() << ", " << rest.facet_normal.y() << ", " << rest.facet_normal.z()
+                << ") in the file's frame, centre of mass " << std::setprecision(2) << 100 * rest.com_height_m
+                << " cm above the table, " << rest.stable_facets << " of " << rest.facets << " facets stable, " << rest.topples
+                << " topples from the facet nearest -z" << std::defaultfloat << '\n';
+    }
     for (const std::string& note : result.notes) std::cerr << "contactfuse experiment: note: " << note << '\n';
     write_table_csv(result.table, (fs::path(args.out_dir) / "table.csv").string());
     std::ostringstream notes;
