@@ -131,7 +131,8 @@ int experiment(ExperimentArgs& args) {
     write_table_csv(result.table, (fs::path(args.out_dir) / "table.csv").string());
     std::ostringstream notes;
     notes << "Simulated: " << objects.size() << " objects, " << args.config.touches_per_object << " touches each, seed "
-          << args.config.seed << ", noise scale " << format_number(args.config.noise_scale) << ", detection within "
+          << args.config.seed << ", noise scale " << format_number(args.config.noise_scale) << ", perceived pose error "
+          << format_number(100 * args.config.pose_error_m) << " cm per axis, detection within "
           << format_number(100 * args.config.metrics.detect_radius_m) << " cm. The seed's figures are from 43 touches "
           << "on a real robot (§4.7.1).";
     std::ostringstream tight;
@@ -221,6 +222,11 @@ Command add_experiment_command(CLI::App& app) {
       ->type_name("S")
       ->capture_default_str()
       ->check(number_in(0.0, 1000.0, false));
+  verb->add_option("--pose-error", args->config.pose_error_m,
+                   "sigma per axis of the perceived object pose the simulator uses, metres (the seed's 0.02); x --noise")
+      ->type_name("M")
+      ->capture_default_str()
+      ->check(number_in(0.0, 1.0, false));
   verb->add_option("--detect-radius", args->config.metrics.detect_radius_m,
                    "a true contact counts as detected within M metres")
       ->type_name("M")

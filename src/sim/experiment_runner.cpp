@@ -29,10 +29,6 @@ std::string vec(const Eigen::Vector3d& v) {
   return out;
 }
 
-/// The seed's perceived object pose: the true position plus N(0, 2 cm) per axis (§4.7.1), one error
-/// per touch (a calibration error, not frame-to-frame jitter).
-constexpr double kPoseErrorSigmaM = 0.02;
-
 /// An object's mesh in its resting pose (sim/resting_pose.hpp): `mesh` = rest · the file's vertices.
 struct PlacedObject {
   TriangleMesh mesh;
@@ -52,9 +48,9 @@ ExperimentTouchLog write_log(const RobotDescription& model, const ExperimentObje
   const EncoderModel encoder(encoders, config.seed, stream_key(object.name, touch.index, "encoders"));
   NoiseStream encoder_noise(config.seed, stream_key(object.name, touch.index, "encoder_readings"));
   NoiseStream pose_noise(config.seed, stream_key(object.name, touch.index, "perceived_pose"));
-  const Eigen::Vector3d pose_error(pose_noise.gaussian(kPoseErrorSigmaM * config.noise_scale),
-                                   pose_noise.gaussian(kPoseErrorSigmaM * config.noise_scale),
-                                   pose_noise.gaussian(kPoseErrorSigmaM * config.noise_scale));
+  const Eigen::Vector3d pose_error(pose_noise.gaussian(config.pose_error_m * config.noise_scale),
+                                   pose_noise.gaussian(config.pose_error_m * config.noise_scale),
+                                   pose_noise.gaussian(config.pose_error_m * config.noise_scale));
   std::optional<ForceTorqueModel> ft;
   if (model.sensors.force_torque_link >= 0) {
     ForceTorqueModelConfig c;
@@ -193,13 +189,14 @@ std::vector<ExperimentConfiguration> seed_configurations() {
           {"All+Simulator", {"tactile", "force_torque", "range", "simulator"}},
           {"Force (seed)", {"force_torque"}, true},
           {"All+Simulator (seed)", {"tactile", "force_torque", "range", "simulator"}, true},
-          {"All+Motion", {"tactile", "force_torque", "range", "motion"}},
-          {"All+Motion (seed)", {"tactile", "force_torque", "range", "motion"}, true}};
+          {"All+Motion", {"tactile", "force_torque", "range", "motion"}}};
 }
 
 void ExperimentConfig::validate() const {
   if (touches_per_object < 1 || touches_per_object > 1000) throw InputError("experiment: touches must lie in [1, 1000]");
   if (!(std::isfinite(noise_scale) && noise_scale >= 0)) throw InputError("experiment: noise scale must be finite and >= 0");
+  if (!(std::isfinite(pose_error_m) && pose_error_m >= 0 && pose_error_m <= 1))
+    throw InputError("experiment: pose error must lie in [0, 1] m");
   if (threads < 0 || threads > 1024) throw InputError("experiment: threads must lie in [0, 1024]");
   if (configurations.empty()) throw InputError("experiment: no configuration to evaluate");
   plan.validate();

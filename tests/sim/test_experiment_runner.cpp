@@ -1,6 +1,7 @@
 // The experiment end to end on a small run: logs that `run` reads, a table, and the same results for
 // one and two threads.
 #include <atomic>
+#include <cmath>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -51,6 +52,11 @@ TEST(ExperimentRunner, ASmallRunGivesTheSameResultsForOneAndTwoThreads) {
     EXPECT_EQ(rows[r].seed_method, rows[r].name.find("(seed)") != std::string::npos) << rows[r].name;
     EXPECT_TRUE(names.insert(rows[r].name).second) << rows[r].name;
   }
+  ExperimentConfig bad_pose = config;
+  bad_pose.pose_error_m = -0.01;
+  EXPECT_THROW(bad_pose.validate(), InputError);
+  bad_pose.pose_error_m = std::nan("");
+  EXPECT_THROW(bad_pose.validate(), InputError);
   config.configurations = {{"Nothing", {"no_such_generator"}}};
   EXPECT_THROW((void)run_experiment(model, objects, config), InputError);
 }

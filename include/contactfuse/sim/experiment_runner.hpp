@@ -50,6 +50,10 @@ struct ExperimentConfig {
   int touches_per_object = 15;  ///< the seed's 43 touches over 3 objects, rounded up to 15 each
   std::uint64_t seed = 1;
   double noise_scale = 1.0;     ///< multiplies every sensor σ and fault probability (`--noise`)
+  /// σ per axis [m] of the perceived object pose the simulator generator and the camera's crop box
+  /// use: the true position plus one N(0, σ·noise_scale) error per axis and touch (a calibration
+  /// error, not jitter). The seed's 2 cm (§4.7.1); `--pose-error`, in [0, 1].
+  double pose_error_m = 0.02;
   int threads = 0;              ///< 0 = all cores
   TouchPlanConfig plan;
   /// Every object is first put in its resting pose by this rule (sim/resting_pose.hpp): on the table
