@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
 
 #include "contactfuse/sim/inverse_kinematics.hpp"
@@ -75,12 +76,11 @@ Approach approach_of(const RobotModel& robot, const SensorModel& sensors, int pa
   return a;
 }
 
-/// The palm's orientation for approach direction d (unit). Fingertip: palm z along d, palm x
-/// horizontal across it. Pads: palm x along d's horizontal part, palm z horizontal across it, so the
-/// straight fingers lie level across the approach, one above the other, with their pads facing the
-/// way the hand moves: a vertical curved wall meets a pad's centre (with d tilted down the pad would
-/// meet it on the finger's rounded side, off the pad), a flat face turned from d one end of a finger.
-/// The palm is on the side of the aim line nearer the robot's x axis, where the arm reaches it.
+/// The palm's orientation for approach direction d (unit; for pads, the direction the pads face).
+/// Fingertip: palm z along d, palm x horizontal across it. Pads: palm x along d's horizontal part, palm
+/// z horizontal across it, so the straight fingers lie level with their pads facing that way (pads
+/// facing a d tilted down would meet a vertical wall on the finger's rounded side, 3–4 mm behind the
+/// pad plane, where no taxel is pressed). The palm is on the side nearer the robot's x axis.
 Eigen::Matrix3d palm_rotation(ApproachStyle style, const Eigen::Vector3d& d) {
   Eigen::Matrix3d r;
   const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(d).normalized();  // horizontal, left of d
@@ -91,6 +91,36 @@ Eigen::Matrix3d palm_rotation(ApproachStyle style, const Eigen::Vector3d& d) {
   }
   r.col(1) = r.col(2).cross(r.col(0));
   return r;
+}
+
+/// The object's outward surface normal where the line aim − back·d + s·d first meets it, from three
+/// rays 2 mm apart (a plane through their hits); zero when one of them misses.
+Eigen::Vector3d surface_normal_ahead(const Scene& scene, const Eigen::Vector3d& aim, const Eigen::Vector3d& d, double back) {
+  const Eigen::Vector3d u = Eigen::Vector3d::UnitZ().cross(d).normalized(), v = d.cross(u);
+  const Eigen::Vector3d origins[3] = {aim - back * d, aim - back * d + 0.002 * u, aim - back * d + 0.002 * v};
+  std::vector<double> ox, oy, oz, dx(3, d.x()), dy(3, d.y()), dz(3, d.z());
+  for (const Eigen::Vector3d& o : origins) ox.push_back(o.x()), oy.push_back(o.y()), oz.push_back(o.z());
+  RayHits hits;
+  scene.cast_rays({ox, oy, oz, dx, dy, dz, 2 * back}, hits);
+  for (const double t : hits.t)
+    if (!std::isfinite(t)) return Eigen::Vector3d::Zero();
+  const auto hit = [&](std::size_t i) { return Eigen::Vector3d(origins[i] + hits.t[i] * d); };
+  Eigen::Vector3d n = (hit(1) - hit(0)).cross(hit(2) - hit(0));
+  if (!(n.norm() > 1e-12)) return Eigen::Vector3d::Zero();
+  n.normalize();
+  return n.dot(d) > 0 ? Eigen::Vector3d(-n) : n;  // outward: against the approach
+}
+
+/// Whether a contact lies on a tactile pad's area, within 5 mm of its plane (the pad's skin is flat,
+/// the finger under it rounded).
+bool on_a_pad(const SensorModel& sensors, const LinkPoses& poses, const TrueContact& c) {
+  for (const TactilePad& pad : sensors.pads) {
+    if (pad.link != c.link) continue;
+    const Eigen::Vector3d q = (poses[static_cast<std::size_t>(pad.link)] * pad.origin).inverse() * c.position_m;
+    if (std::abs(q.x()) <= pad.rows * pad.pitch_m / 2 && std::abs(q.y()) <= pad.cols * pad.pitch_m / 2 && std::abs(q.z()) <= 0.005)
+      return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -152,52 +182,70 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
     Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();
     object_pose.translation() = Eigen::Vector3d(config.object_xy_m.x(), config.object_xy_m.y(), 0.0);
     const Eigen::Vector3d aim = object_pose * Eigen::Vector3d(box.center().x(), box.center().y(), box.min().z() + h * height);
-    const Approach& approach = approaches[touches.size() % approaches.size()];
-    const Eigen::Matrix3d rotation = palm_rotation(approach.style, d);
-    const double back = 0.40;
-    Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
-    start.linear() = rotation;
-    start.translation() = aim - back * d - rotation * approach.lead_in_palm;
-    const Scene at_rest = object_scene(object, mesh, object_pose);
-    const double travel = travel_to_contact(transformed(approach.hand_in_palm, start), at_rest, d, 2 * back);
-    if (!std::isfinite(travel)) continue;  // the hand passes the object
-    SimulatedTouch touch;
-    touch.object = object, touch.index = static_cast<int>(touches.size()), touch.direction = d, touch.style = approach.style;
-    JointValues q = approach.posture;
-    bool usable = true;
-    for (int k = 0; k < config.ticks && usable; ++k) {
-      const int after = std::clamp(k - config.contact_tick, 0, config.push_ticks);
-      const double advance = k < config.contact_tick ? -config.standoff_step_m * (config.contact_tick - k)
-                                                     : config.push_per_tick_m * after;
-      const double slide = std::max(0.0, advance - config.contact_compliance_m);
-      Eigen::Isometry3d pose = object_pose;
-      pose.translation() += slide * Eigen::Vector3d(d.x(), d.y(), 0.0);
-      Eigen::Isometry3d palm_target = start;
-      palm_target.translation() += (travel + advance) * d;
-      try {
-        solve_ik(robot, chain, "palm_link", palm_target, q, ik);
-      } catch (const ModelError&) {
-        usable = false;
+    // The scheduled style first; where it cannot touch as planned (a pads touch whose first contact is
+    // not on pads, e.g. a flat face wider than the fingers, which the palm's edge meets first) the
+    // next style, so every candidate direction is used.
+    const auto try_touch = [&](const Approach& approach) -> std::optional<SimulatedTouch> {
+      const double back = 0.40;
+      const Scene at_rest = object_scene(object, mesh, object_pose);
+      // Pads face the surface they will meet: against its normal's horizontal part where it has one.
+      Eigen::Vector3d facing = d;
+      if (approach.style == ApproachStyle::kPads) {
+        const Eigen::Vector3d n = surface_normal_ahead(at_rest, aim, d, back);
+        if (std::hypot(n.x(), n.y()) > 0.5) facing = -n;
+      }
+      const Eigen::Matrix3d rotation = palm_rotation(approach.style, facing);
+      Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
+      start.linear() = rotation;
+      start.translation() = aim - back * d - rotation * approach.lead_in_palm;
+      const double travel = travel_to_contact(transformed(approach.hand_in_palm, start), at_rest, d, 2 * back);
+      if (!std::isfinite(travel)) return std::nullopt;  // the hand passes the object
+      SimulatedTouch touch;
+      touch.object = object, touch.index = static_cast<int>(touches.size()), touch.direction = d, touch.style = approach.style;
+      JointValues q = approach.posture;
+      bool usable = true;
+      for (int k = 0; k < config.ticks && usable; ++k) {
+        const int after = std::clamp(k - config.contact_tick, 0, config.push_ticks);
+        const double advance = k < config.contact_tick ? -config.standoff_step_m * (config.contact_tick - k)
+                                                       : config.push_per_tick_m * after;
+        const double slide = std::max(0.0, advance - config.contact_compliance_m);
+        Eigen::Isometry3d pose = object_pose;
+        pose.translation() += slide * Eigen::Vector3d(d.x(), d.y(), 0.0);
+        Eigen::Isometry3d palm_target = start;
+        palm_target.translation() += (travel + advance) * d;
+        try {
+          solve_ik(robot, chain, "palm_link", palm_target, q, ik);
+        } catch (const ModelError&) {
+          usable = false;
+          break;
+        }
+        TouchFrame frame;
+        frame.t_s = k * config.tick_s, frame.joints = q, frame.object_pose = pose;
+        const LinkPoses poses = robot.forward_kinematics(q);
+        SphereCloud all;
+        robot.spheres_in_root(poses, {}, all);
+        for (std::size_t j = 0; j < all.size() && usable; ++j)
+          usable = all.cz[j] - all.r[j] > 0.002 || all.link[j] == 0;  // nothing but the base near the table
+        const Scene scene = object_scene(object, mesh, pose);
+        frame.contacts = true_contacts(all, scene);
+        for (const TrueContact& c : frame.contacts) {
+          if (!hand_links.count(c.link)) usable = false;  // the arm touched: not a hand touch
+          frame.forces_on_robot_n.push_back(config.contact_stiffness_n_per_m * c.depth_m * c.normal);
+        }
+        if (k < config.contact_tick && !frame.contacts.empty()) usable = false;  // touched early (a second part)
+        if (k == config.contact_tick && frame.contacts.empty()) usable = false;  // IK error kept it off
+        if (k == config.contact_tick && approach.style == ApproachStyle::kPads)  // a pad touch meets with pads only
+          for (const TrueContact& c : frame.contacts) usable = usable && on_a_pad(sensors, poses, c);
+        touch.frames.push_back(std::move(frame));
+      }
+      if (!usable) return std::nullopt;
+      return touch;
+    };
+    for (std::size_t k = 0; k < approaches.size(); ++k)
+      if (auto touch = try_touch(approaches[(touches.size() + k) % approaches.size()])) {
+        touches.push_back(std::move(*touch));
         break;
       }
-      TouchFrame frame;
-      frame.t_s = k * config.tick_s, frame.joints = q, frame.object_pose = pose;
-      const LinkPoses poses = robot.forward_kinematics(q);
-      SphereCloud all;
-      robot.spheres_in_root(poses, {}, all);
-      for (std::size_t j = 0; j < all.size() && usable; ++j)
-        usable = all.cz[j] - all.r[j] > 0.002 || all.link[j] == 0;  // nothing but the base near the table
-      const Scene scene = object_scene(object, mesh, pose);
-      frame.contacts = true_contacts(all, scene);
-      for (const TrueContact& c : frame.contacts) {
-        if (!hand_links.count(c.link)) usable = false;  // the arm touched: not a hand touch
-        frame.forces_on_robot_n.push_back(config.contact_stiffness_n_per_m * c.depth_m * c.normal);
-      }
-      if (k < config.contact_tick && !frame.contacts.empty()) usable = false;  // touched early (a second part)
-      if (k == config.contact_tick && frame.contacts.empty()) usable = false;  // IK error kept it off
-      touch.frames.push_back(std::move(frame));
-    }
-    if (usable) touches.push_back(std::move(touch));
   }
   return touches;
 }

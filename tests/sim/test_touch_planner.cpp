@@ -46,16 +46,16 @@ TEST(TouchPlanner, TouchesFollowTheTimelineWithExactFirstContact) {
   EXPECT_THROW((void)plan_touches(model.robot, model.sensors, "box", box, 1, config), InputError);
 }
 
-TEST(TouchPlanner, StylesAlternateAndPadTouchesPressPadsWithTwoFingers) {
+TEST(TouchPlanner, PadTouchesMeetWithThePadsOftenTwoFingersAtOnce) {
   const RobotDescription model = load_robot_description(CONTACTFUSE_DATA_DIR "/robot");
   const TriangleMesh cylinder = TriangleMesh::load_obj(CONTACTFUSE_DATA_DIR "/objects/cylinder.obj");
   TouchPlanConfig config;
   const auto touches = plan_touches(model.robot, model.sensors, "cylinder", cylinder, 6, config);
   ASSERT_EQ(touches.size(), 6u);
-  std::size_t on_pads = 0, two_contacts = 0;
+  std::size_t on_pads = 0, two_contacts = 0, pads_touches = 0;
   for (const SimulatedTouch& t : touches) {
     SCOPED_TRACE("touch " + std::to_string(t.index));
-    EXPECT_EQ(t.style, t.index % 2 == 0 ? ApproachStyle::kFingertip : ApproachStyle::kPads);
+    pads_touches += t.style == ApproachStyle::kPads;
     const TouchFrame& last = t.frames.back();
     const LinkPoses poses = model.robot.forward_kinematics(last.joints);
     for (const TrueContact& c : last.contacts) {
@@ -73,7 +73,8 @@ TEST(TouchPlanner, StylesAlternateAndPadTouchesPressPadsWithTwoFingers) {
     }
     if (t.style == ApproachStyle::kPads && last.contacts.size() >= 2) ++two_contacts;
   }
-  EXPECT_GE(on_pads, 3u) << "most pad touches of a vertical wall land on a pad";
+  EXPECT_GE(pads_touches, 2u) << "the styles alternate (a pads candidate that cannot meet with its pads falls back)";
+  EXPECT_GE(on_pads, pads_touches) << "every pads touch meets with its pads";
   EXPECT_GE(two_contacts, 1u) << "the two straight fingers meet the wall together";
   config.styles.clear();
   EXPECT_THROW(config.validate(), InputError);

@@ -8,12 +8,14 @@
 // Per touch: direction d = (cos e cos ψ, cos e sin ψ, −sin e) from a Halton point (bases 2, 3) with a
 // seeded shift, ψ within ±max_azimuth_rad of the robot-to-object direction (+x), e in
 // [0, max_elevation_rad] (from the side to from above); an aim point at a seeded height of the object.
-// Two approach styles alternate (touch i uses styles[i mod n]):
+// Two approach styles alternate (touch i is scheduled with styles[i mod n]):
 //   fingertip — finger 1 straight, fingers 2 and 3 curled, palm z along d: finger 1's tip leads;
-//   pads      — fingers 1 and 2 straight and level, one 5 cm above the other, finger 3 curled; palm x
-//               along d's horizontal part, palm z horizontal across d: the fingers' tactile pads face
-//               the way the hand moves, so a vertical wall often meets both (two simultaneous
-//               contacts), a curved one at the pads' centres, a flat face turned from d at a finger's end.
+//   pads      — fingers 1 and 2 straight and level, one 5 cm above the other, finger 3 curled; the
+//               pads face the surface ahead (against the horizontal part of its normal where the aim
+//               line meets it, else d's horizontal part), the fingers lie level across it: a vertical
+//               wall often meets both pads at once (two simultaneous contacts).
+// A candidate that cannot touch as scheduled (a pads touch whose first contact is not on pads: a flat
+// face wider than the fingers, which the palm's edge meets first) is tried in the next style.
 // The hand is placed far back along −d with its lead point (fingertip: the palm origin; pads: the
 // midpoint of the leading pads) on the aim line, and sphere-traced along d to its exact first contact; ticks before contact_tick stand off by
 // standoff_step_m a tick, then the palm pushes push_per_tick_m a tick for push_ticks ticks and holds.
