@@ -45,7 +45,7 @@ generators:                     # each runs whenever its input is in a sensor fr
     source: range
     ogm_voxel_m: 0.002          # occupancy grid resolution (seed: 0.001)
     surface_tolerance_m: 0.003  # |distance to the robot| that counts as its surface
-    motion_translation_m: 0.005 # T_max: ICP translation that means the object moved
+    motion_translation_m: 0.002 # T_max: ICP translation that means the object moved (measured; first value 0.005)
     motion_rotation_rad: 0.05   # Θ_max: ICP rotation that means the object moved
     occupied_threshold: 0.6     # OGM probability that makes a hypothesis on motion
     max_occlusion_m: 0.5        # longest occluded segment behind an object point
@@ -54,7 +54,11 @@ generators:                     # each runs whenever its input is in a sensor fr
     ogm_occluded_prior: 0.5     # initial P(c) of an occluded voxel (seed: 0.5, no information)
     sensor_inside: 0.0          # virtual contact sensor P(z|c) inside the robot, on motion (Eq. 4.10); [0, 1)
     sensor_surface: 0.9         # P(z|c) on the robot's surface, on motion (Eq. 4.10); [0, 1)
-    sensor_still: 0.0           # P(z|c) inside or on the surface while the object is still; [0, 1)
+    sensor_still: 0.0           # P(z|c) inside the robot while the object is still; [0, 1)
+    sensor_still_surface: 0.0   # P(z|c) on the robot's surface while the object is still (seed: 0; 0.5 = no information)
+    motion_reference: anchor    # ICP against: anchor (the cloud of the last detected motion) or previous (seed)
+    ogm_follows_object: true    # the OGM moves rigidly with the detected motion (false: seed, it stays)
+    share_lambda_m: 0.00025     # hypothesis shares by Eq. 4.5 on the distance outside the robot; 0 = 1/n (seed)
     icp_max_iterations: 30      # ICP object tracking: iterations at most
     icp_max_correspondence_m: 0.05  # ICP ignores point pairs farther apart
     icp_transformation_epsilon_m2: 0.0  # ICP stops on a step under sqrt(this) m and 1 - cos θ under this; 0: only a zero step

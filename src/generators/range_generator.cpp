@@ -12,6 +12,7 @@
 #include "contactfuse/generators/likelihood_laws.hpp"
 #include "core/morton_grid.hpp"
 #include "geometry/spheres.hpp"
+#include "util/enum_table.hpp"
 
 namespace contactfuse {
 namespace {
@@ -43,7 +44,13 @@ double bayes_update(double prior, double sensor) {
   return prior * sensor / (prior * sensor + (1.0 - prior) * (1.0 - sensor));
 }
 
+constexpr EnumName<MotionReference> kReferences[] = {{MotionReference::kPrevious, "previous"},
+                                                     {MotionReference::kAnchor, "anchor"}};
+
 }  // namespace
+
+const char* motion_reference_name(MotionReference r) { return name_of(kReferences, r); }
+bool parse_motion_reference(const std::string& text, MotionReference& out) { return value_of(kReferences, text, out); }
 
 struct RangeGenerator::Impl {
   const RobotModel& robot;
@@ -53,7 +60,11 @@ struct RangeGenerator::Impl {
   std::vector<double> probability;   // per slot
   std::vector<double> cx, cy, cz;    // voxel centres per slot (built once: the OGM never grows)
   std::vector<kernels::SurfaceClass> where;  // scratch for the virtual sensor, reused frame to frame
-  PointCloudSoA previous;
+  PointCloudSoA reference;           // step 3's reference cloud (the previous or the anchor cloud)
+  // The OGM's rigid pose: where its voxels are now, as a transform of where they were built. The
+  // identity unless ogm_follows_object; `reference_pose` is its value when `reference` was taken.
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity(), reference_pose = Eigen::Isometry3d::Identity();
+  Eigen::Matrix4f guess = Eigen::Matrix4f::Identity();  // the last ICP result against `reference`
   bool moved = false;
 
   bool code_of(const Eigen::Vector3d& p, std::uint64_t& code) const { return ogm.code_of(p, code); }
@@ -74,8 +85,11 @@ void RangeGeneratorConfig::validate() const {
   if (!(ogm_occluded_prior >= 0.0 && ogm_occluded_prior <= 1.0)) fail("ogm_occluded_prior must lie in [0, 1]");
   // P(z|c) = 1 would make Eq. 4.11 0 / 0 for a voxel of P(c) = 0.
   for (const auto& [name, p] : {std::pair{"sensor_inside", sensor_inside}, {"sensor_surface", sensor_surface},
-                                {"sensor_still", sensor_still}})
+                                {"sensor_still", sensor_still}, {"sensor_still_surface", sensor_still_surface}})
     if (!(p >= 0.0 && p < 1.0)) fail(std::string(name) + " must lie in [0, 1)");
+  if (motion_reference != MotionReference::kPrevious && motion_reference != MotionReference::kAnchor)
+    fail("motion_reference must be previous or anchor");
+  if (!(std::isfinite(share_lambda_m) && share_lambda_m >= 0)) fail("share_lambda_m must be finite and >= 0");
   if (!(icp_max_iterations >= 1 && icp_max_iterations <= 10000))  // a bound so that a typo cannot stall a frame
     fail("icp_max_iterations must lie in [1, 10000]");
   if (!(std::isfinite(icp_max_correspondence_m) && icp_max_correspondence_m > 0))
@@ -87,7 +101,7 @@ void RangeGeneratorConfig::validate() const {
 }
 
 RangeGenerator::RangeGenerator(const RobotModel& robot, const Scene& scene, RangeGeneratorConfig config)
-    : impl_(std::make_unique<Impl>(Impl{robot, scene, config, MortonGrid(config.ogm_voxel_m), {}, {}, {}, {}, {}, {}, false})) {
+    : impl_(std::make_unique<Impl>(Impl{robot, scene, config, MortonGrid(config.ogm_voxel_m), {}, {}, {}, {}, {}, {}})) {
   const RangeGeneratorConfig& c = impl_->config;
   c.validate();
   for (const std::string& l : c.links)
@@ -137,7 +151,10 @@ void RangeGenerator::initialize(const Eigen::Vector3d& camera, const PointCloudS
     m.cx[i] = c.x(), m.cy[i] = c.y(), m.cz[i] = c.z();
   }
   m.where.resize(voxels);
-  m.previous = object;
+  m.reference = object;
+  m.pose = m.reference_pose = Eigen::Isometry3d::Identity();
+  m.guess = Eigen::Matrix4f::Identity();
+  m.moved = false;
 }
 
 HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointCloudSoA& object, double t_s) {
@@ -148,18 +165,21 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
   cloud.source = m.config.source;
   cloud.t_s = t_s;
 
-  // Step 3 first (its answer decides step 2): ICP of this cloud onto the previous one.
-  const Eigen::Vector3d origin(m.previous.x[0], m.previous.y[0], m.previous.z[0]);
+  // Step 3 first (its answer decides step 2): ICP of this cloud onto the reference cloud, the
+  // previous one (the seed) or the anchor (the cloud of the last detected motion), so that motion
+  // below T_max a frame adds up.
+  const bool anchored = m.config.motion_reference == MotionReference::kAnchor;
+  const Eigen::Vector3d origin(m.reference.x[0], m.reference.y[0], m.reference.z[0]);
   pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
   icp.setInputSource(to_pcl(object, origin));
-  icp.setInputTarget(to_pcl(m.previous, origin));
+  icp.setInputTarget(to_pcl(m.reference, origin));
   icp.setMaximumIterations(m.config.icp_max_iterations);
   icp.setMaxCorrespondenceDistance(m.config.icp_max_correspondence_m);
   icp.setTransformationEpsilon(m.config.icp_transformation_epsilon_m2);
   icp.setTransformationRotationEpsilon(m.config.icp_rotation_epsilon);
   icp.setEuclideanFitnessEpsilon(m.config.icp_fitness_epsilon);
   pcl::PointCloud<pcl::PointXYZ> aligned;
-  icp.align(aligned);
+  icp.align(aligned, anchored ? m.guess : Eigen::Matrix4f::Identity());  // against the anchor, start from the last answer
   const Eigen::Matrix4f t = icp.getFinalTransformation();
   const double translation = t.block<3, 1>(0, 3).cast<double>().norm();
   const double rotation = Eigen::AngleAxisd(t.block<3, 3>(0, 0).cast<double>()).angle();
@@ -170,8 +190,30 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
   if (poses.size() != m.robot.links().size()) throw InputError("range generator: link poses do not match the robot");
   SphereCloud spheres;
   m.robot.spheres_in_root(poses, m.config.links, spheres);
-  m.moved = moved;  // nothing below throws: the state changes from here on
-  m.previous = object;
+  // Nothing below throws: the state changes from here on.
+  m.moved = moved;
+  if (moved && m.config.ogm_follows_object) {
+    // ICP maps this cloud onto the reference (in coordinates centred at `origin`); the object moved
+    // by the inverse, and the OGM with it (a rigid object).
+    Eigen::Isometry3d to_reference = Eigen::Isometry3d::Identity();
+    to_reference.matrix() = t.cast<double>();
+    const Eigen::Isometry3d motion =
+        Eigen::Translation3d(origin) * to_reference.inverse() * Eigen::Translation3d(-origin);
+    m.pose = motion * m.reference_pose;
+  }
+  if (!anchored || moved) {  // the next reference: this cloud
+    m.reference = object;
+    m.reference_pose = m.pose;
+    m.guess = Eigen::Matrix4f::Identity();
+  } else if (icp.hasConverged()) {
+    m.guess = t;
+  }
+  // Eq. 4.10 runs in the frame the OGM was built in: the spheres go there, the voxels stay put.
+  const Eigen::Isometry3d to_ogm = m.pose.inverse();
+  for (std::size_t k = 0; k < spheres.size(); ++k) {
+    const Eigen::Vector3d c = to_ogm * Eigen::Vector3d(spheres.cx[k], spheres.cy[k], spheres.cz[k]);
+    spheres.cx[k] = c.x(), spheres.cy[k] = c.y(), spheres.cz[k] = c.z();
+  }
   const std::size_t n = m.ogm.size();
   const std::vector<double>&cx = m.cx, &cy = m.cy, &cz = m.cz;
   std::vector<kernels::SurfaceClass>& where = m.where;
@@ -182,8 +224,8 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
   for (std::size_t i = 0; i < n; ++i) {
     const bool inside = where[i] == kernels::SurfaceClass::kInside, surface = where[i] == kernels::SurfaceClass::kSurface;
     if (!(inside || surface)) continue;  // outside: P(z|c) = 0.5 changes nothing
-    if (!m.moved) {  // the robot is there and nothing moved: free (seed: P(z|c) = 0)
-      m.probability[i] = bayes_update(m.probability[i], m.config.sensor_still);
+    if (!m.moved) {  // the robot is there and nothing moved: free (seed: P(z|c) = 0 inside and on the surface)
+      m.probability[i] = bayes_update(m.probability[i], inside ? m.config.sensor_still : m.config.sensor_still_surface);
     } else if (inside) {
       m.probability[i] = bayes_update(m.probability[i], m.config.sensor_inside);
     } else {
@@ -191,9 +233,22 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
       if (m.probability[i] >= m.config.occupied_threshold) touching.push_back(i);
     }
   }
-  // Step 4: on motion, 1/n at the likely occupied voxels that touch the robot.
-  const double share = uniform_share(touching.size());
-  for (const std::size_t i : touching) cloud.push_back(cx[i], cy[i], cz[i], share);
+  // Step 4: on motion, hypotheses at the likely occupied voxels that touch the robot: 1/n (the seed)
+  // or shares by Eq. 4.5 (share_lambda_m).
+  std::vector<double> share(touching.size(), uniform_share(touching.size()));
+  if (m.config.share_lambda_m > 0 && !touching.empty()) {  // Eq. 4.5 on the distance outside the robot, then Eq. 4.1
+    std::vector<double> px, py, pz, d(touching.size());
+    for (const std::size_t i : touching) px.push_back(cx[i]), py.push_back(cy[i]), pz.push_back(cz[i]);
+    kernels::signed_distance_to_spheres({spheres.cx, spheres.cy, spheres.cz, spheres.r}, {px, py, pz}, d);
+    double sum = 0;
+    for (std::size_t k = 0; k < d.size(); ++k) sum += share[k] = distance_likelihood(std::max(d[k], 0.0), m.config.share_lambda_m);
+    for (double& w : share) w /= sum;  // sum ≥ the largest weight > 0
+  }
+  for (std::size_t k = 0; k < touching.size(); ++k) {
+    const std::size_t i = touching[k];
+    const Eigen::Vector3d c = m.pose * Eigen::Vector3d(cx[i], cy[i], cz[i]);  // where the voxel is now
+    cloud.push_back(c.x(), c.y(), c.z(), share[k]);
+  }
   return cloud;
 }
 
@@ -201,7 +256,7 @@ std::size_t RangeGenerator::ogm_voxels() const { return impl_->ogm.size(); }
 bool RangeGenerator::last_motion() const { return impl_->moved; }
 
 double RangeGenerator::ogm_probability(const Eigen::Vector3d& p) const {
-  const std::uint32_t slot = impl_->ogm.find(p);  // kNoSlot before initialize() too
+  const std::uint32_t slot = impl_->ogm.find(impl_->pose.inverse() * p);  // kNoSlot before initialize() too
   return slot == kernels::kNoSlot ? -1.0 : impl_->probability[slot];
 }
 

@@ -42,6 +42,13 @@ void read_generators(const YAML::Node& node, const Reader& r, GeneratorSetConfig
                  {"ogm_occluded_prior", r.real(s.config.ogm_occluded_prior)},
                  {"sensor_inside", r.real(s.config.sensor_inside)}, {"sensor_surface", r.real(s.config.sensor_surface)},
                  {"sensor_still", r.real(s.config.sensor_still)},
+                 {"sensor_still_surface", r.real(s.config.sensor_still_surface)},
+                 {"motion_reference", [&](const YAML::Node& v) {
+                    if (!parse_motion_reference(v.as<std::string>(), s.config.motion_reference))
+                      r.fail(v, "generators.range.motion_reference must be previous or anchor");
+                  }},
+                 {"ogm_follows_object", r.flag(s.config.ogm_follows_object)},
+                 {"share_lambda_m", r.real(s.config.share_lambda_m)},
                  {"icp_max_iterations", r.integer(s.config.icp_max_iterations)},
                  {"icp_max_correspondence_m", r.real(s.config.icp_max_correspondence_m)},
                  {"icp_transformation_epsilon_m2", r.real(s.config.icp_transformation_epsilon_m2)},

@@ -176,6 +176,16 @@ RunConfig with_only(RunConfig run, const std::vector<std::string>& generators) {
 
 }  // namespace
 
+void use_seed_method(GeneratorSetConfig& g) {
+  g.force_torque.config.push_only = false;  // both halves of the line of action (§4.4.3)
+  RangeGeneratorConfig& r = g.range.config;  // §4.4.4 as written, at the first implementation's T_max
+  r.motion_reference = MotionReference::kPrevious;
+  r.ogm_follows_object = false;
+  r.sensor_still_surface = 0.0;
+  r.share_lambda_m = 0.0;
+  r.motion_translation_m = 0.005;
+}
+
 std::vector<ExperimentConfiguration> seed_configurations() {
   return {{"Tactile", {"tactile"}},
           {"Force", {"force_torque"}},
@@ -183,6 +193,7 @@ std::vector<ExperimentConfiguration> seed_configurations() {
           {"All", {"tactile", "force_torque", "range"}},
           {"All+Simulator", {"tactile", "force_torque", "range", "simulator"}},
           {"Force (seed)", {"force_torque"}, true},
+          {"Range (seed)", {"range"}, true},
           {"All+Simulator (seed)", {"tactile", "force_torque", "range", "simulator"}, true}};
 }
 
@@ -226,7 +237,7 @@ ExperimentResult run_experiment(const RobotDescription& model, const std::vector
       for (std::size_t r = 0; r < rows; ++r) {
         const ExperimentConfiguration& row = config.configurations[r];
         RunConfig run = with_only(config.run, row.generators);
-        if (row.seed_method) run.generators.force_torque.config.push_only = false;
+        if (row.seed_method) use_seed_method(run.generators);
         GeneratorSet generators(model.robot, model.sensors, run.generators);
         Integrator integrator(run.integrator);
         GenerateStreamOptions options;

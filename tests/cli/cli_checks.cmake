@@ -60,7 +60,7 @@ expect_run(0 ${CLI} experiment --robot ${DATA}/robot --objects box --touches 1 -
 file(STRINGS ${OUT}/experiment/table.csv table_lines)
 list(GET table_lines 0 table_header)
 list(LENGTH table_lines table_n)
-if(NOT table_header STREQUAL "configuration,detected,total,detection_rate,epsilon_cm,sigma_cm,false_contacts" OR NOT table_n EQUAL 8)
+if(NOT table_header STREQUAL "configuration,detected,total,detection_rate,epsilon_cm,sigma_cm,false_contacts" OR NOT table_n EQUAL 9)
   message(FATAL_ERROR "experiment table.csv: ${table_lines}")
 endif()
 foreach(f table.md touches.csv figure.svg hypotheses.ply hypotheses.ot logs/box_00.jsonl logs/box_00.truth.json)

@@ -116,6 +116,10 @@ TEST(Configs, Range) {
   EXPECT_REJECTS(R, sensor_inside, 1.0, "sensor_inside must lie in [0, 1)");
   EXPECT_REJECTS(R, sensor_surface, kNaN, "sensor_surface");
   EXPECT_REJECTS(R, sensor_still, -0.1, "sensor_still");
+  EXPECT_REJECTS(R, sensor_still_surface, 1.0, "sensor_still_surface must lie in [0, 1)");
+  EXPECT_REJECTS(R, share_lambda_m, -0.001, "share_lambda_m must be finite and >= 0");
+  EXPECT_REJECTS(R, share_lambda_m, kInf, "share_lambda_m");
+  EXPECT_REJECTS(R, motion_reference, static_cast<MotionReference>(7), "motion_reference must be previous or anchor");
   EXPECT_REJECTS(R, icp_max_iterations, 0, "icp_max_iterations must lie in [1, 10000]");
   EXPECT_REJECTS(R, icp_max_iterations, 10001, "icp_max_iterations");
   EXPECT_REJECTS(R, icp_max_correspondence_m, 0.0, "icp_max_correspondence_m");

@@ -79,6 +79,7 @@ TEST(RangeGenerator, AnObjectPushedBeyondTmaxGivesHypothesesNextToTheHand) {
   const Eigen::Vector3d &out = s.out, &touch = s.touch;
   RangeGeneratorConfig config;
   config.links = s.finger;
+  config.ogm_follows_object = false;  // the box moves away from the finger here; the OGM stays where the finger is
   RangeGenerator range(s.robot, s.table, config);
   EXPECT_DOUBLE_EQ(range.ogm_probability(touch), -1.0) << "before initialize()";
   EXPECT_THROW(range.generate(touching, PointCloudSoA{{0.0}, {0.0}, {0.0}}, 0.0), InputError) << "before initialize()";
@@ -118,13 +119,15 @@ TEST(RangeGenerator, TheOgmPriorsAndTheVirtualSensorAreParameters) {
   config.links = s.finger;
   config.ogm_seen_prior = 0.8;
   config.ogm_occluded_prior = 0.4;
-  config.sensor_still = 0.25;
+  config.sensor_still = 0.1;
+  config.sensor_still_surface = 0.25;  // the occluded voxel below is on the finger's surface
   config.sensor_surface = 0.7;
+  config.ogm_follows_object = false;  // the OGM stays: the voxel checked is where it was
   RangeGenerator range(s.robot, s.table, config);
   range.initialize(s.camera, before);
   EXPECT_DOUBLE_EQ(range.ogm_probability(seen_point), 0.8);
   EXPECT_DOUBLE_EQ(range.ogm_probability(occluded), 0.4);
-  // Still, the finger on the occluded voxel: Eq. 4.11 with P(z|c) = sensor_still, not the seed's 0.
+  // Still, the finger on the occluded voxel: Eq. 4.11 with P(z|c) = sensor_still_surface, not the seed's 0.
   EXPECT_EQ(range.generate(s.touching, before, 0.1).size(), 0u);
   const double still = 0.4 * 0.25 / (0.4 * 0.25 + 0.6 * 0.75);
   EXPECT_NEAR(range.ogm_probability(occluded), still, 1e-12);
@@ -154,6 +157,87 @@ TEST(RangeGenerator, TheIcpAndTheRayStepAreParameters) {
     voxels[k] = range.ogm_voxels();
   }
   EXPECT_GT(voxels[0], voxels[1]) << "a ray stepping a whole voxel skips voxels it crosses";
+}
+
+TEST(RangeGenerator, APushSlowerThanTmaxAFrameAddsUpAgainstTheAnchor) {
+  const FingerAndBox s;
+  for (const MotionReference reference : {MotionReference::kPrevious, MotionReference::kAnchor}) {
+    RangeGeneratorConfig config;
+    config.links = s.finger;
+    config.motion_translation_m = 0.005;
+    config.motion_reference = reference;
+    RangeGenerator range(s.robot, s.table, config);
+    range.initialize(s.camera, s.seen(0.0));
+    // 2 mm a frame, the hand away: each step is below T_max, the third adds up to 6 mm.
+    bool motion[3];
+    for (int k = 0; k < 3; ++k) {
+      (void)range.generate(s.away, s.seen(0.002 * (k + 1)), 0.1 * (k + 1));
+      motion[k] = range.last_motion();
+    }
+    EXPECT_FALSE(motion[0] || motion[1]) << motion_reference_name(reference);
+    EXPECT_EQ(motion[2], reference == MotionReference::kAnchor) << motion_reference_name(reference);
+    // After a detected motion the anchor is that cloud: holding still is not motion.
+    (void)range.generate(s.away, s.seen(0.006), 0.4);
+    EXPECT_FALSE(range.last_motion()) << motion_reference_name(reference);
+  }
+}
+
+TEST(RangeGenerator, TheOgmFollowsARigidMotionOfTheObject) {
+  const FingerAndBox s;
+  // The OGM is built with the box 15 mm beyond the finger; then the box moves 15 mm back, to where
+  // the finger touches it.
+  for (const bool follow : {false, true}) {
+    RangeGeneratorConfig config;
+    config.links = s.finger;
+    config.ogm_follows_object = follow;
+    RangeGenerator range(s.robot, s.table, config);
+    const PointCloudSoA before = s.seen(0.015);
+    range.initialize(s.camera, before);
+    const Eigen::Vector3d seen_point(before.x[0], before.y[0], before.z[0]);
+    const HypothesisCloud cloud = range.generate(s.touching, s.seen(0.0), 0.1);
+    ASSERT_TRUE(range.last_motion());
+    if (!follow) {
+      EXPECT_DOUBLE_EQ(range.ogm_probability(seen_point), 1.0) << "the OGM stays where it was built";
+      continue;
+    }
+    // The voxels went with the box: the first cloud's point is now 15 mm back (ICP's estimate, within
+    // a voxel), and in front of the box where it was there is nothing.
+    EXPECT_DOUBLE_EQ(range.ogm_probability(seen_point), -1.0);
+    double best = -1;
+    for (const double e : {-0.002, 0.0, 0.002}) best = std::max(best, range.ogm_probability(seen_point - (0.015 + e) * s.out));
+    EXPECT_GT(best, 0.0);
+    // The hypotheses are where the finger meets the box now.
+    ASSERT_GT(cloud.size(), 0u);
+    double mass = 0;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      mass += cloud.likelihood[i];
+      const Eigen::Vector3d q(cloud.x_m[i], cloud.y_m[i], cloud.z_m[i]);
+      EXPECT_LT(std::abs((q - s.touch).dot(s.out)), 0.025) << "across the fingertip";
+      EXPECT_LT((q - s.touch).norm(), 0.05) << "along the fingertip";
+    }
+    EXPECT_NEAR(mass, 1.0, 1e-12);
+  }
+}
+
+TEST(RangeGenerator, SharesFavourTheVoxelsTheRobotReaches) {
+  const FingerAndBox s;
+  double spread[2];  // max / min share
+  for (const bool weighted : {false, true}) {
+    RangeGeneratorConfig config;
+    config.links = s.finger;
+    config.ogm_follows_object = false;
+    config.share_lambda_m = weighted ? 0.0005 : 0.0;
+    RangeGenerator range(s.robot, s.table, config);
+    range.initialize(s.camera, s.seen(0.0));
+    const HypothesisCloud cloud = range.generate(s.touching, s.seen(0.015), 0.1);
+    ASSERT_GT(cloud.size(), 1u);
+    double mass = 0, lo = 1, hi = 0;
+    for (const double p : cloud.likelihood) mass += p, lo = std::min(lo, p), hi = std::max(hi, p);
+    EXPECT_NEAR(mass, 1.0, 1e-12) << "Eq. 4.1 either way";
+    spread[weighted] = hi / lo;
+  }
+  EXPECT_DOUBLE_EQ(spread[0], 1.0) << "the seed's 1/n";
+  EXPECT_GT(spread[1], 2.0) << "Eq. 4.5: a voxel 3 mm outside the finger weighs far less than one it reaches";
 }
 
 }  // namespace

@@ -97,7 +97,8 @@ integrator: {voxel_size_m: 0.01, method: threshold, threshold: 0.7}
 scene: {table: false}
 generators:
   force_torque: {enabled: false, push_only: false, hand_links: [palm_link], component_floor: 0.05}
-  range: {icp_max_iterations: 12, icp_max_correspondence_m: 0.02, sensor_surface: 0.8, ogm_ray_step_voxels: 0.25}
+  range: {icp_max_iterations: 12, icp_max_correspondence_m: 0.02, sensor_surface: 0.8, ogm_ray_step_voxels: 0.25,
+          motion_reference: previous, ogm_follows_object: false, share_lambda_m: 0.002, sensor_still_surface: 0.3}
   simulator: {mesh: objects/cup.obj, pose_noise_m: 0.02, noise_seed: 7}
   null: {boxes: [{min: [-1, -1, -1], max: [1, 1, 0]}]}
 )");
@@ -116,6 +117,10 @@ generators:
   EXPECT_EQ(c.generators.range.config.icp_max_correspondence_m, 0.02);
   EXPECT_EQ(c.generators.range.config.sensor_surface, 0.8);
   EXPECT_EQ(c.generators.range.config.ogm_ray_step_voxels, 0.25);
+  EXPECT_EQ(c.generators.range.config.motion_reference, MotionReference::kPrevious);
+  EXPECT_FALSE(c.generators.range.config.ogm_follows_object);
+  EXPECT_EQ(c.generators.range.config.share_lambda_m, 0.002);
+  EXPECT_EQ(c.generators.range.config.sensor_still_surface, 0.3);
   EXPECT_EQ(c.generators.range.config.sensor_inside, RangeGeneratorConfig{}.sensor_inside) << "unset keys keep their defaults";
   EXPECT_EQ(c.generators.simulator_mesh, (std::filesystem::path(path).parent_path() / "objects/cup.obj").string());
   EXPECT_EQ(c.generators.simulator.config.noise_seed, 7u);
@@ -140,6 +145,8 @@ TEST(RunConfig, MistakesAreErrorsWithTheLine) {
   EXPECT_NE(error_of("integrator:\n  voxel_size_m: big\n").find(":2: integrator.voxel_size_m has the wrong type"), std::string::npos);
   EXPECT_NE(error_of("generators: {range: {icp_max_iterations: 2.5}}\n").find("generators.range.icp_max_iterations has the wrong type"),
             std::string::npos) << "an iteration count is an integer";
+  EXPECT_NE(error_of("generators: {range: {motion_reference: last}}\n").find("generators.range.motion_reference must be previous or anchor"),
+            std::string::npos);
   EXPECT_NE(error_of("integrator: {method: kmeans}\n").find("integrator.method must be cluster, centroid or threshold"),
             std::string::npos);
   EXPECT_NE(error_of("generators: {null: {boxes: [{min: [0, 0, 0]}]}}\n").find("a null box needs min and max"), std::string::npos);

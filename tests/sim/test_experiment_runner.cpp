@@ -39,13 +39,22 @@ TEST(ExperimentRunner, ASmallRunGivesTheSameResultsForOneAndTwoThreads) {
   // The logs are sensor logs of docs/sensor_log.md: joints, wrench and object pose every frame.
   EXPECT_NE(one.logs[0].log.find("\"type\": \"wrench\""), std::string::npos);
   EXPECT_NE(one.logs[0].log.find("\"type\": \"object_pose\""), std::string::npos);
-  // The table's rows: the seed's five, then two by the seed's own force-torque rule.
+  // The table's rows: the seed's five, then three by the seed's own methods.
   const auto rows = seed_configurations();
-  ASSERT_EQ(rows.size(), 7u);
+  ASSERT_EQ(rows.size(), 8u);
   EXPECT_EQ(rows[0].name, "Tactile");
   EXPECT_EQ(rows[4].name, "All+Simulator");
   EXPECT_FALSE(rows[4].seed_method);
-  EXPECT_TRUE(rows[5].seed_method && rows[6].seed_method);
+  EXPECT_TRUE(rows[5].seed_method && rows[6].seed_method && rows[7].seed_method);
+  EXPECT_EQ(rows[6].name, "Range (seed)");
+  EXPECT_EQ(rows[6].generators, std::vector<std::string>{"range"});
+  GeneratorSetConfig seed;
+  use_seed_method(seed);
+  EXPECT_FALSE(seed.force_torque.config.push_only);
+  EXPECT_EQ(seed.range.config.motion_reference, MotionReference::kPrevious);
+  EXPECT_FALSE(seed.range.config.ogm_follows_object);
+  EXPECT_EQ(seed.range.config.share_lambda_m, 0.0);
+  EXPECT_NE(seed.range.config, GeneratorSetConfig{}.range.config) << "the defaults depart from the seed";
   config.configurations = {{"Nothing", {"no_such_generator"}}};
   EXPECT_THROW((void)run_experiment(model, objects, config), InputError);
 }

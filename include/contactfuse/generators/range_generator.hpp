@@ -5,9 +5,19 @@
 //   HypothesisCloud c = range.generate(poses, object_points, t_s);
 //                                                       2. OGM update with the virtual contact sensor
 //                                                          (Eq. 4.10) and Bayes (Eq. 4.11);
-//                                                       3. object motion by ICP against the last cloud;
+//                                                       3. object motion by ICP against the reference
+//                                                          cloud (`motion_reference`);
 //                                                       4. on motion: 1/n at the likely occupied voxels
 //                                                          that touch the robot
+//
+// Where this departs from the seed (each a setting; the seed's behaviour in brackets; measured in
+// docs/experiment.md): motion is measured against the anchor, the cloud of the last detected motion,
+// not only the previous cloud, so that a push slower than T_max a frame adds up [previous]; the OGM
+// moves rigidly with the object by the detected motion, so that the robot meets the object where it
+// is now [stays where it was built]; step 4 weighs the voxels by their distance outside the robot
+// (Eq. 4.5) before Eq. 4.1, so that the voxels the robot reaches carry the contact [1/n]. A still
+// frame may also leave the robot's surface voxels alone (`sensor_still_surface`); the default frees
+// them as the seed does, which measured better.
 //
 // The OGM is our own Morton grid at `ogm_voxel_m` (seed: 1 mm): sorted voxel codes with a dense
 // probability array and an open-addressing index. Lifetime: the RobotModel and Scene must outlive the
@@ -27,11 +37,22 @@
 
 namespace contactfuse {
 
+/// Step 3's reference: the cloud that the current one is registered onto by ICP.
+enum class MotionReference {
+  kPrevious,  ///< the previous cloud (the seed: t^k against t^(k−1))
+  kAnchor,    ///< the cloud of the last detected motion, the first cloud before any
+};
+[[nodiscard]] const char* motion_reference_name(MotionReference r);
+/// "previous" or "anchor"; false (out unchanged) for anything else.
+[[nodiscard]] bool parse_motion_reference(const std::string& text, MotionReference& out);
+
 struct RangeGeneratorConfig {
   std::string source = "range";          ///< the clouds' source id, non-empty
   double ogm_voxel_m = 0.002;            ///< OGM resolution [m], > 0 (seed: 0.001)
   double surface_tolerance_m = 0.003;    ///< |distance to the robot| that counts as on its surface [m], > 0
-  double motion_translation_m = 0.005;   ///< T_max [m], ≥ 0
+  /// T_max [m], ≥ 0. Measured on the touch experiment (docs/experiment.md): 2 mm against the anchor
+  /// (the first implementation's 5 mm missed most pushes of a few millimetres).
+  double motion_translation_m = 0.002;
   double motion_rotation_rad = 0.05;     ///< Θ_max [rad], ≥ 0
   double occupied_threshold = 0.6;       ///< OGM probability that makes a hypothesis on motion, in [0, 1]
   double max_occlusion_m = 0.5;          ///< how far behind a point the occluded segment may reach [m], > 0
@@ -45,7 +66,22 @@ struct RangeGeneratorConfig {
   /// leaves a voxel unchanged: those voxels are not updated. Each is in [0, 1); 0 sets P(c|z) to 0.
   double sensor_inside = 0.0;            ///< inside the robot, when the object moved (the seed's value)
   double sensor_surface = 0.9;           ///< on the robot's surface, when the object moved (the seed's value)
-  double sensor_still = 0.0;             ///< inside or on the surface, when it did not (the seed's value, §4.4.4)
+  double sensor_still = 0.0;             ///< inside the robot, when it did not (the seed's value, §4.4.4)
+  /// On the robot's surface, when the object did not move, in [0, 1). The seed frees these too (0);
+  /// 0.5, no information, would keep the voxels where a push below T_max already touches the object,
+  /// but measured worse (docs/experiment.md), so the default is the seed's.
+  double sensor_still_surface = 0.0;
+  /// Step 3's reference cloud (see MotionReference; the seed: kPrevious).
+  MotionReference motion_reference = MotionReference::kAnchor;
+  /// On detected motion, the OGM moves rigidly with the object by ICP's transform (the object is
+  /// rigid), so that Eq. 4.10 meets the robot with the voxels where the object is now. false: the
+  /// OGM stays where it was built (the seed).
+  bool ogm_follows_object = true;
+  /// Step 4's shares. 0: the seed's 1/n at every hypothesis. > 0: a hypothesis at distance d > 0
+  /// outside the robot's surface weighs λ² / (λ² + d²) (Eq. 4.5, λ = this [m]; 1 at d ≤ 0), and the
+  /// weights are normalised to sum 1 (Eq. 4.1), so that the voxels the robot reaches carry the contact.
+  /// Measured on the touch experiment: 0.25 mm (docs/experiment.md), ≥ 0.
+  double share_lambda_m = 0.00025;
   /// Object motion by PCL's ICP (step 3). The first implementation's values, not yet tuned.
   int icp_max_iterations = 30;           ///< iterations at most
   double icp_max_correspondence_m = 0.05;  ///< point pairs farther apart than this are ignored [m]

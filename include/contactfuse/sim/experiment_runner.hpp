@@ -33,11 +33,15 @@ namespace contactfuse {
 struct ExperimentConfiguration {
   std::string name;
   std::vector<std::string> generators;
-  /// The seed's method where this project departs from it: the force-torque generator keeps both
-  /// halves of the line of action (push_only off, §4.4.3).
+  /// The seed's method where this project departs from it (use_seed_method).
   bool seed_method = false;
 };
-/// The seed's five rows, then Force and All+Simulator by the seed's method ("Force (seed)", …).
+/// Sets the seed's method where this project's defaults depart from it: the force-torque generator
+/// keeps both halves of the line of action (push_only off, §4.4.3); the range generator registers each
+/// cloud onto the previous one, keeps the OGM where it was built, frees the robot's surface voxels
+/// while the object is still and shares 1/n (§4.4.4), at the first implementation's T_max of 5 mm.
+void use_seed_method(GeneratorSetConfig& generators);
+/// The seed's five rows, then Force, Range and All+Simulator by the seed's method ("Force (seed)", …).
 [[nodiscard]] std::vector<ExperimentConfiguration> seed_configurations();
 
 /// An object of the experiment: a name (in the tables) and its mesh file.
