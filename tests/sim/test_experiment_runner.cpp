@@ -57,6 +57,16 @@ TEST(ExperimentRunner, ASmallRunGivesTheSameResultsForOneAndTwoThreads) {
   EXPECT_THROW(bad_pose.validate(), InputError);
   bad_pose.pose_error_m = std::nan("");
   EXPECT_THROW(bad_pose.validate(), InputError);
+  GeneratorSetConfig seed;
+  use_seed_method(seed);
+  EXPECT_FALSE(seed.force_torque.config.push_only);
+  EXPECT_EQ(seed.range.config.motion_reference, MotionReference::kPrevious);
+  EXPECT_FALSE(seed.range.config.ogm_follows_object);
+  EXPECT_EQ(seed.range.config.share_lambda_m, 0.0);
+  EXPECT_FALSE(seed.motion.config.leading_only);
+  EXPECT_NE(seed.range.config, GeneratorSetConfig{}.range.config) << "the defaults depart from the seed";
+  EXPECT_NE(std::find_if(rows.begin(), rows.end(), [](const ExperimentConfiguration& c) { return c.name == "Range (seed)"; }),
+            rows.end());
   config.configurations = {{"Nothing", {"no_such_generator"}}};
   EXPECT_THROW((void)run_experiment(model, objects, config), InputError);
 }
