@@ -61,7 +61,7 @@ generators:                     # each runs whenever its input is in a sensor fr
     share_lambda_m: 0.00025     # hypothesis shares by Eq. 4.5 on the distance outside the robot; 0 = 1/n (seed)
     icp_max_iterations: 30      # ICP object tracking: iterations at most
     icp_max_correspondence_m: 0.05  # ICP ignores point pairs farther apart
-    icp_transformation_epsilon_m2: 0.0  # ICP stops on a step under sqrt(this) m and 1 - cos θ under this; 0: only a zero step
+    icp_transformation_epsilon_m2: 1.0e-10  # ICP stops on a step under sqrt(this) m and 1 - cos θ under this; 0: only a zero step
     icp_rotation_epsilon: 0.0   # cos θ of a step at or above which it counts as still; 0 = 1 - the above
     icp_fitness_epsilon: 0.0    # ICP stops when the mean squared pair distance changes by less than this fraction; 0 = off
     links: []                   # robot links of the virtual contact sensor; empty = all

@@ -88,7 +88,7 @@ struct RangeGeneratorConfig {
   /// ICP also stops once a step moves less than √this [m] (PCL's transformation epsilon, in m²) and
   /// rotates by θ with cos θ ≥ 1 − this, unless icp_rotation_epsilon is set. 0: PCL's default (only
   /// a step of exactly zero stops it).
-  double icp_transformation_epsilon_m2 = 0.0;
+  double icp_transformation_epsilon_m2 = 1e-10;  ///< 10 µm steps: 1/200 of an OGM voxel (measured: docs/experiment.md)
   /// When > 0, cos θ of a step's rotation at or above which it counts as still (PCL's transformation
   /// rotation epsilon). 0: PCL's default, 1 − icp_transformation_epsilon_m2.
   double icp_rotation_epsilon = 0.0;
