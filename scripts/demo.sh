@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Fresh machine to first result: installs dependencies, builds, fuses the shipped hypothesis log, runs
-# every generator on the four shipped sensor logs (comparing the last frame's strongest contact with the
-# log's true contact point), and re-runs the seed's touch experiment in simulation. Outputs go to build/.
+# Fresh machine to first result. The main job is the seed's touch experiment (Table 4.1) re-run in
+# simulation, last, so that its table ends the output; before it, a quick check of the shipped data:
+# the hypothesis log fused, and every generator on the four sensor logs (the last frame's strongest
+# contact against the log's true contact point). Outputs go to build/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh

@@ -25,10 +25,12 @@ namespace contactfuse::cli {
 namespace {
 
 constexpr const char* kFooter = R"(The shipped robot approaches each object on the table from seeded directions (docs/experiment.md),
+leading with finger 1's tip or with the tactile pads of two fingers (often two simultaneous contacts),
 stops at first contact plus an 8 mm push and holds, with the object sliding under the push. Every
 touch becomes a sensor log with exact ground truth; each configuration (Tactile, Force, Range, All,
-All+Simulator: the generators it enables, the same integrator) runs on every log as `contactfuse run`
-does, and the measures of the seed's Table 4.1 are printed beside the seed's figures.
+All+Simulator: the generators it enables, the same integrator; then All+Motion and the seed's own
+methods, the rows named ... (seed)) runs on every log as `contactfuse run` does, and the measures of the
+seed's Table 4.1 are printed beside the seed's figures.
 Objects: names of data/objects/NAME.obj (beside the robot folder), or paths to closed OBJ meshes in any
 pose: each is set on the table in a stable resting pose (its convex hull's facet under the centre of
 mass; --rest settle: set down as given and toppled until stable, lowest: the lowest centre of mass),
