@@ -16,28 +16,18 @@ Usage: python3 data/tools/make_unseen_objects.py   (from anywhere; rewrites the 
 """
 import math
 import os
+import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 OUT = os.path.join(os.path.dirname(HERE), "objects", "unseen")
+sys.path.insert(0, os.path.dirname(HERE))
+import make_robot  # noqa: E402  (data/make_robot.py: the shipped meshes' helpers)
 
 
 def revolved(profile, segments):
-    """A closed surface of revolution about z through (height, radius) profile points, capped."""
-    v, f = [], []
-    for h, r in profile:
-        v += [(r * math.cos(2 * math.pi * k / segments), r * math.sin(2 * math.pi * k / segments), h) for k in range(segments)]
-    for ring in range(len(profile) - 1):
-        a, b = ring * segments, (ring + 1) * segments
-        for k in range(segments):
-            k2 = (k + 1) % segments
-            f += [(a + k, a + k2, b + k2), (a + k, b + k2, b + k)]
-    bottom, top = len(v), len(v) + 1
-    v += [(0.0, 0.0, profile[0][0]), (0.0, 0.0, profile[-1][0])]
-    last = (len(profile) - 1) * segments
-    for k in range(segments):
-        k2 = (k + 1) % segments
-        f += [(bottom, k2, k), (top, last + k, last + k2)]
-    return v, f
+    """A closed surface of revolution about z through (height, radius) profile points, capped: the
+    shipped objects' generator (data/make_robot.py), reused."""
+    return make_robot.cylinder(profile, segments)
 
 
 def l_block():
