@@ -59,6 +59,7 @@ generators:                     # each runs whenever its input is in a sensor fr
     motion_reference: anchor    # ICP against: anchor (the cloud of the last detected motion) or previous (seed)
     ogm_follows_object: true    # the OGM moves rigidly with the detected motion (false: seed, it stays)
     share_lambda_m: 0.00025     # hypothesis shares by Eq. 4.5 on the distance outside the robot; 0 = 1/n (seed)
+    cloud_cluster_gap_m: 0.02   # each cloud cut to its largest component joined by steps <= this; 0 = every point (seed)
     icp_max_iterations: 30      # ICP object tracking: iterations at most
     icp_max_correspondence_m: 0.05  # ICP ignores point pairs farther apart
     icp_transformation_epsilon_m2: 1.0e-10  # ICP stops on a step under sqrt(this) m and 1 - cos θ under this; 0: only a zero step

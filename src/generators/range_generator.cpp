@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <unordered_map>
 #include <utility>
 
 #include <pcl/point_cloud.h>
@@ -34,6 +35,49 @@ void check_cloud(const PointCloudSoA& c) {
   for (std::size_t i = 0; i < c.size(); ++i)
     if (!std::isfinite(c.x[i]) || !std::isfinite(c.y[i]) || !std::isfinite(c.z[i]))
       throw InputError("object point " + std::to_string(i) + " is NaN or infinite");
+}
+
+/// The cloud's largest connected component: points joined by chains of steps of at most `gap` [m].
+/// Points the segmentation left on the robot (the self filter misses parts its spheres do not cover)
+/// lie apart from the object and fall away. gap 0: the cloud as it is.
+PointCloudSoA largest_cluster(const PointCloudSoA& c, double gap) {
+  const std::size_t n = c.size();
+  if (gap <= 0 || n < 2) return c;
+  const auto cell = [gap](double v) { return static_cast<std::int64_t>(std::floor(v / gap)); };
+  const auto key = [](std::int64_t i, std::int64_t j, std::int64_t k) {
+    return static_cast<std::uint64_t>(((i & 0x1FFFFF) << 42) | ((j & 0x1FFFFF) << 21) | (k & 0x1FFFFF));
+  };
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
+  for (std::size_t i = 0; i < n; ++i) cells[key(cell(c.x[i]), cell(c.y[i]), cell(c.z[i]))].push_back(i);
+  std::vector<std::size_t> label(n, n), stack;
+  std::size_t best = n, best_size = 0;
+  const double gap2 = gap * gap;
+  for (std::size_t seed = 0; seed < n; ++seed) {
+    if (label[seed] != n) continue;
+    std::size_t size = 0;
+    label[seed] = seed, stack.assign(1, seed);
+    while (!stack.empty()) {
+      const std::size_t a = stack.back();
+      stack.pop_back(), ++size;
+      const std::int64_t ci = cell(c.x[a]), cj = cell(c.y[a]), ck = cell(c.z[a]);
+      for (std::int64_t di = -1; di <= 1; ++di)
+        for (std::int64_t dj = -1; dj <= 1; ++dj)
+          for (std::int64_t dk = -1; dk <= 1; ++dk) {
+            const auto it = cells.find(key(ci + di, cj + dj, ck + dk));
+            if (it == cells.end()) continue;
+            for (const std::size_t b : it->second) {
+              if (label[b] != n) continue;
+              const double ex = c.x[a] - c.x[b], ey = c.y[a] - c.y[b], ez = c.z[a] - c.z[b];
+              if (ex * ex + ey * ey + ez * ez <= gap2) label[b] = seed, stack.push_back(b);
+            }
+          }
+    }
+    if (size > best_size) best = seed, best_size = size;  // ties: the component of the lowest index
+  }
+  PointCloudSoA out;
+  for (std::size_t i = 0; i < n; ++i)
+    if (label[i] == best) out.x.push_back(c.x[i]), out.y.push_back(c.y[i]), out.z.push_back(c.z[i]);
+  return out;
 }
 
 /// Eq. 4.11 for a binary voxel state: P(c|z) = P(c) P(z|c) / (P(c) P(z|c) + (1 − P(c)) (1 − P(z|c))).
@@ -90,6 +134,7 @@ void RangeGeneratorConfig::validate() const {
   if (motion_reference != MotionReference::kPrevious && motion_reference != MotionReference::kAnchor)
     fail("motion_reference must be previous or anchor");
   if (!(std::isfinite(share_lambda_m) && share_lambda_m >= 0)) fail("share_lambda_m must be finite and >= 0");
+  if (!(std::isfinite(cloud_cluster_gap_m) && cloud_cluster_gap_m >= 0)) fail("cloud_cluster_gap_m must be finite and >= 0");
   if (!(icp_max_iterations >= 1 && icp_max_iterations <= 10000))  // a bound so that a typo cannot stall a frame
     fail("icp_max_iterations must lie in [1, 10000]");
   if (!(std::isfinite(icp_max_correspondence_m) && icp_max_correspondence_m > 0))
@@ -109,9 +154,10 @@ RangeGenerator::RangeGenerator(const RobotModel& robot, const Scene& scene, Rang
 }
 RangeGenerator::~RangeGenerator() = default;
 
-void RangeGenerator::initialize(const Eigen::Vector3d& camera, const PointCloudSoA& object) {
+void RangeGenerator::initialize(const Eigen::Vector3d& camera, const PointCloudSoA& input) {
   Impl& m = *impl_;
-  check_cloud(object);
+  check_cloud(input);
+  const PointCloudSoA object = largest_cluster(input, m.config.cloud_cluster_gap_m);
   // Step 1: each point's ray from the camera goes on past the point until it meets the scene (the
   // table); the point's voxel is seen (P(c) = ogm_seen_prior, seed: 1), the voxels of the occluded
   // segment unknown (ogm_occluded_prior, seed: 0.5).
@@ -157,9 +203,10 @@ void RangeGenerator::initialize(const Eigen::Vector3d& camera, const PointCloudS
   m.moved = false;
 }
 
-HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointCloudSoA& object, double t_s) {
+HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointCloudSoA& input, double t_s) {
   Impl& m = *impl_;
-  check_cloud(object);
+  check_cloud(input);
+  const PointCloudSoA object = largest_cluster(input, m.config.cloud_cluster_gap_m);
   if (m.ogm.empty()) throw InputError("range generator: initialize() first");
   HypothesisCloud cloud;
   cloud.source = m.config.source;

@@ -49,6 +49,7 @@ void read_generators(const YAML::Node& node, const Reader& r, GeneratorSetConfig
                   }},
                  {"ogm_follows_object", r.flag(s.config.ogm_follows_object)},
                  {"share_lambda_m", r.real(s.config.share_lambda_m)},
+                 {"cloud_cluster_gap_m", r.real(s.config.cloud_cluster_gap_m)},
                  {"icp_max_iterations", r.integer(s.config.icp_max_iterations)},
                  {"icp_max_correspondence_m", r.real(s.config.icp_max_correspondence_m)},
                  {"icp_transformation_epsilon_m2", r.real(s.config.icp_transformation_epsilon_m2)},

@@ -188,6 +188,7 @@ void use_seed_method(GeneratorSetConfig& g) {
   r.ogm_follows_object = false;
   r.sensor_still_surface = 0.0;
   r.share_lambda_m = 0.0;
+  r.cloud_cluster_gap_m = 0.0;  // every point of the cloud
   r.motion_translation_m = 0.005;
   g.motion.config.leading_only = false;  // the whole predicted surface (§4.5.1)
   g.motion.replace = false;

@@ -219,6 +219,36 @@ TEST(RangeGenerator, TheOgmFollowsARigidMotionOfTheObject) {
   }
 }
 
+TEST(RangeGenerator, PointsApartFromTheObjectsCloudMakeNoOgmVoxels) {
+  const FingerAndBox s;
+  PointCloudSoA cloud = s.seen(0.0);
+  const Eigen::Vector3d box_point(cloud.x[0], cloud.y[0], cloud.z[0]);
+  // A patch the segmentation left behind (on the robot, say), 7 cm above the box's top: 3 x 3
+  // points 4 mm apart, a component of its own at the default gap.
+  const Eigen::Vector3d stray = s.box.translation() + Eigen::Vector3d(0, 0, 0.1);
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      cloud.x.push_back(stray.x() + 0.004 * i), cloud.y.push_back(stray.y() + 0.004 * j), cloud.z.push_back(stray.z());
+  for (const double gap : {0.0, RangeGeneratorConfig{}.cloud_cluster_gap_m}) {
+    RangeGeneratorConfig config;
+    config.cloud_cluster_gap_m = gap;
+    RangeGenerator range(s.robot, s.table, config);
+    range.initialize(s.camera, cloud);
+    EXPECT_DOUBLE_EQ(range.ogm_probability(box_point), 1.0) << "gap " << gap;
+    EXPECT_DOUBLE_EQ(range.ogm_probability(stray), gap == 0.0 ? 1.0 : -1.0) << "gap " << gap;
+    // The patch moves 3 cm (with the hand), the box stays: with the patch cut, no motion.
+    PointCloudSoA later = cloud;
+    for (std::size_t k = cloud.size() - 9; k < cloud.size(); ++k) later.x[k] += 0.03;
+    (void)range.generate(s.away, later, 0.1);
+    if (gap > 0) {
+      EXPECT_FALSE(range.last_motion());
+    }
+  }
+  RangeGeneratorConfig bad;
+  bad.cloud_cluster_gap_m = -0.01;
+  EXPECT_THROW(bad.validate(), InputError);
+}
+
 TEST(RangeGenerator, SharesFavourTheVoxelsTheRobotReaches) {
   const FingerAndBox s;
   double spread[2];  // max / min share

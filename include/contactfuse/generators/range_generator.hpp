@@ -82,6 +82,10 @@ struct RangeGeneratorConfig {
   /// weights are normalised to sum 1 (Eq. 4.1), so that the voxels the robot reaches carry the contact.
   /// Measured on the touch experiment: 0.25 mm (docs/experiment.md), ≥ 0.
   double share_lambda_m = 0.00025;
+  /// Each cloud is cut to its largest connected component (points joined by steps of at most this
+  /// [m]) before it builds the OGM or enters ICP, so that points the segmentation left on the robot
+  /// neither become OGM voxels nor drag ICP along with the hand. 0: every point (the seed), ≥ 0.
+  double cloud_cluster_gap_m = 0.02;
   /// Object motion by PCL's ICP (step 3). The first implementation's values, not yet tuned.
   int icp_max_iterations = 30;           ///< iterations at most
   double icp_max_correspondence_m = 0.05;  ///< point pairs farther apart than this are ignored [m]
