@@ -143,20 +143,16 @@ int experiment(ExperimentArgs& args) {
       const auto [within, total] = detected_within(result.scores, c.name, 0.02);
       tight << " " << c.name << " " << within << "/" << total << ";";
     }
+    std::vector<std::string> names;
+    for (const auto& c : args.config.configurations) names.push_back(c.name);
     std::ostringstream kinds;
     kinds << "By touch: detected contacts in touches with one true contact / in touches with two or more (the "
              "force-torque and range generators are single-contact: of simultaneous contacts they explain one at best):";
-    {
-      std::vector<std::string> names;
-      for (const auto& c : args.config.configurations) names.push_back(c.name);
-      const auto one = summarize(touches_with(result.scores, false), names), more = summarize(touches_with(result.scores, true), names);
-      for (std::size_t k = 0; k < names.size(); ++k)
-        kinds << " " << names[k] << " " << one[k].detected << "/" << one[k].total << ", " << more[k].detected << "/" << more[k].total << ";";
-    }
+    const auto one = summarize(touches_with(result.scores, false), names), more = summarize(touches_with(result.scores, true), names);
+    for (std::size_t k = 0; k < names.size(); ++k)
+      kinds << " " << names[k] << " " << one[k].detected << "/" << one[k].total << ", " << more[k].detected << "/" << more[k].total << ";";
     write_table_md(result.table, {notes.str(), tight.str(), kinds.str()}, (fs::path(args.out_dir) / "table.md").string());
     write_touches_csv(result.scores, (fs::path(args.out_dir) / "touches.csv").string());
-    std::vector<std::string> names;
-    for (const auto& c : args.config.configurations) names.push_back(c.name);
     write_figure_svg(result.scores, names, (fs::path(args.out_dir) / "figure.svg").string());
     if (args.write_logs) {
       fs::create_directories(*args.write_logs);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <unordered_map>
 #include <utility>
 
 #include <pcl/point_cloud.h>
@@ -47,8 +46,12 @@ PointCloudSoA largest_cluster(const PointCloudSoA& c, double gap) {
   const auto key = [](std::int64_t i, std::int64_t j, std::int64_t k) {
     return static_cast<std::uint64_t>(((i & 0x1FFFFF) << 42) | ((j & 0x1FFFFF) << 21) | (k & 0x1FFFFF));
   };
-  std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
-  for (std::size_t i = 0; i < n; ++i) cells[key(cell(c.x[i]), cell(c.y[i]), cell(c.z[i]))].push_back(i);
+  // (cell, point) pairs sorted by cell: a cell's points are one run, found by binary search (sort then
+  // scan, as the voxelize kernel does, instead of a hash map of vectors). Keys wrap beyond 21 bits a
+  // component; a wrapped key only adds candidates, which the distance test below rejects.
+  std::vector<std::pair<std::uint64_t, std::size_t>> cells(n);
+  for (std::size_t i = 0; i < n; ++i) cells[i] = {key(cell(c.x[i]), cell(c.y[i]), cell(c.z[i])), i};
+  std::sort(cells.begin(), cells.end());
   std::vector<std::size_t> label(n, n), stack;
   std::size_t best = n, best_size = 0;
   const double gap2 = gap * gap;
@@ -63,9 +66,10 @@ PointCloudSoA largest_cluster(const PointCloudSoA& c, double gap) {
       for (std::int64_t di = -1; di <= 1; ++di)
         for (std::int64_t dj = -1; dj <= 1; ++dj)
           for (std::int64_t dk = -1; dk <= 1; ++dk) {
-            const auto it = cells.find(key(ci + di, cj + dj, ck + dk));
-            if (it == cells.end()) continue;
-            for (const std::size_t b : it->second) {
+            const std::uint64_t k = key(ci + di, cj + dj, ck + dk);
+            for (auto it = std::lower_bound(cells.begin(), cells.end(), std::pair<std::uint64_t, std::size_t>{k, 0});
+                 it != cells.end() && it->first == k; ++it) {
+              const std::size_t b = it->second;
               if (label[b] != n) continue;
               const double ex = c.x[a] - c.x[b], ey = c.y[a] - c.y[b], ez = c.z[a] - c.z[b];
               if (ex * ex + ey * ey + ez * ez <= gap2) label[b] = seed, stack.push_back(b);

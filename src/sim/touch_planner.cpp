@@ -185,9 +185,9 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
     // The scheduled style first; where it cannot touch as planned (a pads touch whose first contact is
     // not on pads, e.g. a flat face wider than the fingers, which the palm's edge meets first) the
     // next style, so every candidate direction is used.
+    const double back = 0.40;
+    const Scene at_rest = object_scene(object, mesh, object_pose);  // one scene for every style tried
     const auto try_touch = [&](const Approach& approach) -> std::optional<SimulatedTouch> {
-      const double back = 0.40;
-      const Scene at_rest = object_scene(object, mesh, object_pose);
       // Pads face the surface they will meet: against its normal's horizontal part where it has one.
       Eigen::Vector3d facing = d;
       if (approach.style == ApproachStyle::kPads) {
