@@ -59,6 +59,7 @@ add_library(contactfuse
   src/generators/tactile_generator.cpp
   src/generators/surface_generators.cpp
   src/generators/simulator_generator.cpp
+  src/generators/pose_refinement.cpp
   src/generators/range_generator.cpp
   src/generators/generator_set.cpp
   src/generators/surface_sampler.cpp

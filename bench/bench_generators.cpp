@@ -62,7 +62,9 @@ BENCHMARK(BM_Generator_Tactile)->Unit(benchmark::kMicrosecond);
 
 void BM_Generator_MotionEstimation(benchmark::State& state) {
   const RobotDescription s = shipped();
-  MotionEstimationGenerator motion(s.robot, {"motion", 0.3, 0.005, kHand});
+  MotionEstimationConfig config;
+  config.links = kHand;
+  MotionEstimationGenerator motion(s.robot, config);
   std::size_t hypotheses = 0;
   double q = 0.0;
   for (auto _ : state) hypotheses += motion.generate({{"arm_joint_1", q += 0.001}}, q).size();

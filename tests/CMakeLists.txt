@@ -20,6 +20,7 @@ add_executable(contactfuse_tests
   generators/test_tactile_generator.cpp
   generators/test_surface_generators.cpp
   generators/test_simulator_generator.cpp
+  generators/test_pose_refinement.cpp
   generators/test_range_generator.cpp
   io/test_sensor_log.cpp
   io/test_run_config.cpp

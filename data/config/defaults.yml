@@ -93,6 +93,16 @@ generators:                     # each runs whenever its input is in a sensor fr
     noise_seed: 1
     links: []                   # links that can touch; empty = the hand, as for motion
     # mesh: ../objects/box.obj  # unset: the mesh the object_pose records name; relative to this file
+    refine:                     # the perceived pose refined on the camera's object cloud (not in the seed)
+      enabled: true             # false: the pose as given (the seed)
+      start_correspondence_m: 0.06  # first matching radius: 2 cm per axis is 3.5 cm, with room
+      final_correspondence_m: 0.006 # smallest matching radius (about twice the camera's noise at 1 m)
+      max_iterations: 40
+      converged_step_m: 0.00001 # stop when no point moves more than this in a step
+      min_points: 30            # fewer matched points at the end: the pose as it was
+      min_inlier_fraction: 0.5  # of the cloud, within the final radius at the end
+      max_rms_m: 0.004          # residual at the end, above: the pose as it was
+      max_points: 600           # the cloud is thinned (every k-th point) to at most this many
   null:                         # null, boxes of the world where no contact can be, every frame
     enabled: true
     replace: false              # each cloud replaces the generator's earlier entries (rule 7)

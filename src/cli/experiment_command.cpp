@@ -187,6 +187,14 @@ int experiment(ExperimentArgs& args) {
         std::cout << "      " << s.detected << "/" << s.total << "     " << s.epsilon_cm;
     std::cout << '\n';
   }
+  // The logs are generated, so a failure is ours or the config's: say which, never only the status.
+  constexpr std::size_t kShown = 10;
+  for (std::size_t i = 0; i < result.failure_messages.size() && i < kShown; ++i)
+    std::cerr << "contactfuse experiment: " << result.failure_messages[i] << '\n';
+  if (result.failure_messages.size() > kShown)
+    std::cerr << "contactfuse experiment: ... and " << result.failure_messages.size() - kShown << " more messages\n";
+  if (result.generator_failures > 0)
+    std::cerr << "contactfuse experiment: " << result.generator_failures << " generator runs or records failed (exit status 1)\n";
   std::cerr << "contactfuse experiment: outputs in " << args.out_dir << "/ (table.csv, table.md, touches.csv, figure.svg, "
             << "hypotheses.ply, hypotheses.ot)\n";
   return result.generator_failures > 0 ? 1 : 0;
@@ -221,7 +229,8 @@ Command add_experiment_command(CLI::App& app) {
       ->capture_default_str()
       ->check(number_in(0.0, 1000.0, false));
   verb->add_option("--pose-error", args->config.pose_error_m,
-                   "sigma per axis of the perceived object pose the simulator uses, metres (the seed's 0.02); x --noise")
+                   "sigma per axis of the perceived object pose the simulator uses, metres (the seed's 0.02); x --noise;\n"
+                   "the simulator refines it on the camera's cloud first (simulator.refine; not in the (seed) rows)")
       ->type_name("M")
       ->capture_default_str()
       ->check(number_in(0.0, 1.0, false));

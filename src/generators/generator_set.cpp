@@ -185,16 +185,33 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
     if (!m.force_torque) throw InputError("a wrench arrived but the sensor model has no force_torque sensor");
     return m.force_torque->generate(frame.wrench->force_n, frame.wrench->torque_nm, poses, t);
   };
+  // The object's points in the root frame, once, for the range generator and the simulator's pose
+  // refinement (which only reads them).
+  const bool refine = run[kSimulator] && c.simulator.config.refine.enabled && frame.points.has_value();
+  PointCloudSoA root;
+  std::string points_error;
+  if (run[kRange] || refine) {
+    if (!m.sensors.camera) {
+      points_error = "object points arrived but the sensor model has no depth_camera";
+    } else {
+      try {
+        const DepthCamera& camera = *m.sensors.camera;
+        const Eigen::Isometry3d camera_pose = poses.at(static_cast<std::size_t>(camera.link)) * camera.pose;
+        root = *frame.points;
+        if (frame.points_in_camera_frame)
+          for (std::size_t i = 0; i < root.size(); ++i) {
+            const Eigen::Vector3d p = camera_pose * Eigen::Vector3d(root.x[i], root.y[i], root.z[i]);
+            root.x[i] = p.x(), root.y[i] = p.y(), root.z[i] = p.z();
+          }
+      } catch (const std::exception& e) {  // as a job's failure: the range generator reports it
+        points_error = e.what();
+      }
+    }
+  }
   jobs[kRange] = [&] {
-    if (!m.sensors.camera) throw InputError("object points arrived but the sensor model has no depth_camera");
+    if (!points_error.empty()) throw InputError(points_error);
     const DepthCamera& camera = *m.sensors.camera;
     const Eigen::Isometry3d camera_pose = poses.at(static_cast<std::size_t>(camera.link)) * camera.pose;
-    PointCloudSoA root = *frame.points;
-    if (frame.points_in_camera_frame)
-      for (std::size_t i = 0; i < root.size(); ++i) {
-        const Eigen::Vector3d p = camera_pose * Eigen::Vector3d(root.x[i], root.y[i], root.z[i]);
-        root.x[i] = p.x(), root.y[i] = p.y(), root.z[i] = p.z();
-      }
     if (m.range_initialized) return m.range->generate(poses, root, t);
     m.range->initialize(camera_pose.translation(), root);  // step 1: the first cloud builds the OGM
     m.range_initialized = true;
@@ -212,7 +229,7 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
     auto it = m.simulators.find(mesh);
     if (it == m.simulators.end())
       it = m.simulators.emplace(mesh, std::make_unique<SimulatorGenerator>(m.robot, TriangleMesh::load_obj(mesh), c.simulator.config)).first;
-    return it->second->generate(poses, frame.object->pose, t);
+    return it->second->generate(poses, frame.object->pose, t, refine && points_error.empty() ? &root : nullptr);
   };
   jobs[kNull] = [&] {
     HypothesisCloud cloud = null_box_cloud(c.null_boxes, t, c.null.config);

@@ -27,6 +27,7 @@ void SimulatorGeneratorConfig::validate() const {
     throw InputError("simulator generator: contact_tolerance_m must be > 0");
   if (!(std::isfinite(pose_noise_m) && pose_noise_m >= 0))
     throw InputError("simulator generator: pose_noise_m must be >= 0");
+  refine.validate();
 }
 
 struct SimulatorGenerator::Impl {
@@ -35,6 +36,9 @@ struct SimulatorGenerator::Impl {
   SurfaceSampler sampler;  // the chosen links' surface samples
   Scene object;            // at the identity: the robot's samples are moved into the object frame instead
   std::mt19937_64 rng;     // the pose noise, seeded by config.noise_seed
+  Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();  // object frame: refined = perceived · correction
+  ObjectPoseRefinement refinement;
+  Eigen::Isometry3d last_pose = Eigen::Isometry3d::Identity();
 };
 
 SimulatorGenerator::SimulatorGenerator(const RobotModel& robot, const TriangleMesh& object, SimulatorGeneratorConfig config) {
@@ -49,14 +53,18 @@ SimulatorGenerator::SimulatorGenerator(const RobotModel& robot, const TriangleMe
   }
   SurfaceSampler sampler(robot, std::move(links), config.spacing_m);
   const std::uint64_t seed = config.noise_seed;
-  impl_ = std::make_unique<Impl>(Impl{robot, std::move(config), std::move(sampler), std::move(scene), std::mt19937_64(seed)});
+  impl_ = std::make_unique<Impl>(Impl{robot, std::move(config), std::move(sampler), std::move(scene), std::mt19937_64(seed), Eigen::Isometry3d::Identity(), {}, Eigen::Isometry3d::Identity()});
 }
 
 SimulatorGenerator::~SimulatorGenerator() = default;
 SimulatorGenerator::SimulatorGenerator(SimulatorGenerator&&) noexcept = default;
 SimulatorGenerator& SimulatorGenerator::operator=(SimulatorGenerator&&) noexcept = default;
 
-HypothesisCloud SimulatorGenerator::generate(const LinkPoses& poses, const Eigen::Isometry3d& object_pose, double t_s) {
+const ObjectPoseRefinement& SimulatorGenerator::last_refinement() const { return impl_->refinement; }
+const Eigen::Isometry3d& SimulatorGenerator::last_pose() const { return impl_->last_pose; }
+
+HypothesisCloud SimulatorGenerator::generate(const LinkPoses& poses, const Eigen::Isometry3d& object_pose, double t_s,
+                                             const PointCloudSoA* object_cloud_root) {
   Impl& m = *impl_;
   HypothesisCloud cloud;
   cloud.source = m.config.source;
@@ -71,6 +79,13 @@ HypothesisCloud SimulatorGenerator::generate(const LinkPoses& poses, const Eigen
     for (int axis = 0; axis < 3; ++axis) offset[axis] = m.config.pose_noise_m * standard_normal(m.rng);
     perceived.translation() += offset;
   }
+  if (m.config.refine.enabled && object_cloud_root != nullptr) {
+    // From the last correction: the object moves little between clouds, and the search is shorter.
+    m.refinement = refine_object_pose(m.object, *object_cloud_root, perceived * m.correction, m.config.refine);
+    if (m.refinement.accepted) m.correction = perceived.inverse() * m.refinement.pose;
+  }
+  perceived = perceived * m.correction;
+  m.last_pose = perceived;
   std::vector<double> x, y, z;
   m.sampler.sample(poses, {}, x, y, z);
   // Into the object frame, where the mesh was built once.

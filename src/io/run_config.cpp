@@ -77,7 +77,18 @@ void read_generators(const YAML::Node& node, const Reader& r, GeneratorSetConfig
                  {"contact_tolerance_m", r.real(s.config.contact_tolerance_m)}, {"spacing_m", r.real(s.config.spacing_m)},
                  {"pose_noise_m", r.real(s.config.pose_noise_m)},
                  {"noise_seed", [&](const YAML::Node& v) { s.config.noise_seed = v.as<std::uint64_t>(); }},
-                 {"links", r.names(s.config.links)}, {"mesh", r.path(g.simulator_mesh)}});
+                 {"links", r.names(s.config.links)}, {"mesh", r.path(g.simulator_mesh)},
+                 {"refine", [&](const YAML::Node& v) {
+                    ObjectPoseRefinementConfig& f = s.config.refine;
+                    r.fields(v, "generators.simulator.refine",
+                             {{"enabled", r.flag(f.enabled)}, {"start_correspondence_m", r.real(f.start_correspondence_m)},
+                              {"final_correspondence_m", r.real(f.final_correspondence_m)},
+                              {"max_iterations", [&](const YAML::Node& k) { f.max_iterations = k.as<int>(); }},
+                              {"converged_step_m", r.real(f.converged_step_m)},
+                              {"min_points", [&](const YAML::Node& k) { f.min_points = k.as<std::size_t>(); }},
+                              {"min_inlier_fraction", r.real(f.min_inlier_fraction)}, {"max_rms_m", r.real(f.max_rms_m)},
+                              {"max_points", [&](const YAML::Node& k) { f.max_points = k.as<std::size_t>(); }}});
+                  }}});
      }},
     {"null", [&](const YAML::Node& n) {
        auto& s = g.null;

@@ -192,6 +192,7 @@ void use_seed_method(GeneratorSetConfig& g) {
   r.motion_translation_m = 0.005;
   g.motion.config.leading_only = false;  // the whole predicted surface (§4.5.1)
   g.motion.replace = false;
+  g.simulator.config.refine.enabled = false;  // the perceived pose as given (§4.7.1)
 }
 
 std::vector<ExperimentConfiguration> seed_configurations() {
@@ -248,6 +249,7 @@ ExperimentResult run_experiment(const RobotDescription& model, const std::vector
   std::vector<ExperimentTouchLog> logs(n);
   std::vector<TouchScore> scores(n * rows);
   std::vector<std::size_t> failures(n, 0);
+  std::vector<std::vector<std::string>> messages(n);
   std::atomic<std::size_t> done{0};
   tbb::task_arena arena(config.threads == 0 ? tbb::task_arena::automatic : config.threads);
   arena.execute([&] {
@@ -266,6 +268,11 @@ ExperimentResult run_experiment(const RobotDescription& model, const std::vector
         std::ostringstream out, err;
         const GenerateStats stats = generate_stream(in, object->name, out, err, model.sensors, generators, &integrator, options);
         failures[i] += stats.failures + stats.rejected;
+        if (stats.failures + stats.rejected > 0) {
+          std::istringstream lines(err.str());
+          for (std::string line; std::getline(lines, line);)
+            if (!line.empty() && line.find(": warning: ") == std::string::npos) messages[i].push_back(row.name + ": touch " + std::to_string(touch.index) + " of " + line);
+        }
         if (!config.space_prefix.empty() && i == config.space_touch && row.name == config.space_configuration) {
           write_space_ply(integrator.space(), config.space_prefix + ".ply");
           write_space_octomap(integrator.space(), config.space_prefix + ".ot");
@@ -284,6 +291,7 @@ ExperimentResult run_experiment(const RobotDescription& model, const std::vector
   result.scores = std::move(scores);
   result.logs = std::move(logs);
   for (const std::size_t f : failures) result.generator_failures += f;
+  for (auto& m : messages) result.failure_messages.insert(result.failure_messages.end(), m.begin(), m.end());
   return result;
 }
 

@@ -159,6 +159,18 @@ TEST(Configs, SurfaceGenerators) {
   EXPECT_REJECTS(S, pose_noise_m, kInf, "pose_noise_m");
   EXPECT_ACCEPTS(S, likelihood, 0.0);
   EXPECT_ACCEPTS(S, likelihood, 1.0);
+  EXPECT_REJECTS(S, refine.max_rms_m, 0.0, "pose refinement: max_rms_m must be > 0");
+  using P = ObjectPoseRefinementConfig;
+  EXPECT_REJECTS(P, start_correspondence_m, kNaN, "pose refinement: start_correspondence_m must be > 0");
+  EXPECT_REJECTS(P, final_correspondence_m, 0.1, "pose refinement: final_correspondence_m must lie in (0, start_correspondence_m]");
+  EXPECT_REJECTS(P, final_correspondence_m, 0.0, "final_correspondence_m");
+  EXPECT_REJECTS(P, max_iterations, 0, "pose refinement: max_iterations must be >= 1");
+  EXPECT_REJECTS(P, converged_step_m, -1.0, "pose refinement: converged_step_m");
+  EXPECT_REJECTS(P, min_points, 2u, "pose refinement: min_points must be >= 3");
+  EXPECT_REJECTS(P, min_inlier_fraction, 1.5, "pose refinement: min_inlier_fraction must lie in (0, 1]");
+  EXPECT_REJECTS(P, min_inlier_fraction, 0.0, "min_inlier_fraction");
+  EXPECT_REJECTS(P, max_points, 2u, "pose refinement: max_points must be >= 3");
+  EXPECT_ACCEPTS(P, final_correspondence_m, 0.06);
 }
 
 TEST(Configs, GeneratorSetChecksItsOwnFieldsAndEveryGenerators) {

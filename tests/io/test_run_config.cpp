@@ -77,6 +77,7 @@ TEST(RunConfig, TheShippedDefaultsFileListsEveryKeyTheReaderKnows) {
       {"finger_pose", "generators: {finger_pose: {zz: 1}}\n"},
       {"motion", "generators: {motion: {zz: 1}}\n"},
       {"simulator", "generators: {simulator: {zz: 1}}\n"},
+      {"simulator.refine", "generators: {simulator: {refine: {zz: 1}}}\n"},
       {"null", "generators: {null: {zz: 1}}\n"},
   };
   std::size_t checked = 0;
@@ -99,7 +100,7 @@ generators:
   force_torque: {enabled: false, push_only: false, hand_links: [palm_link], component_floor: 0.05}
   range: {icp_max_iterations: 12, icp_max_correspondence_m: 0.02, sensor_surface: 0.8, ogm_ray_step_voxels: 0.25,
           motion_reference: previous, ogm_follows_object: false, share_lambda_m: 0.002, sensor_still_surface: 0.3}
-  simulator: {mesh: objects/cup.obj, pose_noise_m: 0.02, noise_seed: 7}
+  simulator: {mesh: objects/cup.obj, pose_noise_m: 0.02, noise_seed: 7, refine: {enabled: false, max_points: 200, max_rms_m: 0.003}}
   null: {boxes: [{min: [-1, -1, -1], max: [1, 1, 0]}]}
 )");
   const RunConfig c = load_run_config(path);
@@ -124,6 +125,10 @@ generators:
   EXPECT_EQ(c.generators.range.config.sensor_inside, RangeGeneratorConfig{}.sensor_inside) << "unset keys keep their defaults";
   EXPECT_EQ(c.generators.simulator_mesh, (std::filesystem::path(path).parent_path() / "objects/cup.obj").string());
   EXPECT_EQ(c.generators.simulator.config.noise_seed, 7u);
+  EXPECT_FALSE(c.generators.simulator.config.refine.enabled);
+  EXPECT_EQ(c.generators.simulator.config.refine.max_points, 200u);
+  EXPECT_EQ(c.generators.simulator.config.refine.max_rms_m, 0.003);
+  EXPECT_EQ(c.generators.simulator.config.refine.min_points, ObjectPoseRefinementConfig{}.min_points);
   ASSERT_EQ(c.generators.null_boxes.size(), 1u);
   EXPECT_EQ(c.generators.null_boxes[0].max_m, Eigen::Vector3d(1, 1, 0));
   EXPECT_TRUE(c.generators.tactile.enabled) << "untouched sections keep their defaults";

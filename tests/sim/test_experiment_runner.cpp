@@ -48,7 +48,9 @@ TEST(ExperimentRunner, ASmallRunGivesTheSameResultsForOneAndTwoThreads) {
   const std::vector<std::string> five{"Tactile", "Force", "Range", "All", "All+Simulator"};
   std::set<std::string> names;
   for (std::size_t r = 0; r < rows.size(); ++r) {
-    if (r < 5) EXPECT_EQ(rows[r].name, five[r]);
+    if (r < 5) {
+      EXPECT_EQ(rows[r].name, five[r]);
+    }
     EXPECT_EQ(rows[r].seed_method, rows[r].name.find("(seed)") != std::string::npos) << rows[r].name;
     EXPECT_TRUE(names.insert(rows[r].name).second) << rows[r].name;
   }

@@ -7,7 +7,9 @@
 // surface samples of the chosen links that lie within `contact_tolerance_m` of the object's surface
 // (Embree closest-point queries) become support hypotheses with a constant likelihood (0.5). The
 // seed's experiment perturbs the perceived pose with Gaussian noise (σ = 2 cm); `pose_noise_m` does
-// that with a seeded generator, so a run is reproducible.
+// that with a seeded generator, so a run is reproducible. Given the camera's cloud of the object,
+// the perceived pose is first refined on it (generators/pose_refinement.hpp, not in the seed): the
+// correction found is kept, in the object's frame, and applied to later poses until the next cloud.
 // Lifetime: the RobotModel must outlive the generator (held by reference). Move-only (it owns the
 // object's Embree scene); a moved-from one may only be assigned to or destroyed.
 // Thread-safety: generate() advances the noise generator; one stream per object.
@@ -20,6 +22,8 @@
 
 #include <Eigen/Geometry>
 
+#include "contactfuse/generators/pose_refinement.hpp"
+#include "contactfuse/generators/sensor_frame.hpp"
 #include "contactfuse/model/robot_model.hpp"
 #include "contactfuse/model/scene.hpp"
 #include "contactfuse/core/types.hpp"
@@ -36,6 +40,9 @@ struct SimulatorGeneratorConfig {
   double pose_noise_m = 0.0;          ///< σ of Gaussian noise on the perceived position [m], ≥ 0 (seed experiment: 0.02)
   std::uint64_t noise_seed = 1;       ///< seed of the noise generator: a run is reproducible
   std::vector<std::string> links;     ///< links that can touch (e.g. the hand); empty = all
+  /// Refining the perceived pose on the object's cloud; `enabled` false is the seed. Measured in
+  /// docs/experiment.md.
+  ObjectPoseRefinementConfig refine;
 
   /// Throws InputError naming the first bad field (links are checked against the robot by the
   /// generator's constructor, which calls this).
@@ -52,7 +59,14 @@ class SimulatorGenerator {
   SimulatorGenerator(SimulatorGenerator&&) noexcept;
   SimulatorGenerator& operator=(SimulatorGenerator&&) noexcept;
 
-  [[nodiscard]] HypothesisCloud generate(const LinkPoses& poses, const Eigen::Isometry3d& object_pose, double t_s);
+  /// `object_cloud_root`: the camera's points of the object this frame (root frame), or null. With
+  /// refinement enabled, the pose (after `pose_noise_m`) is refined on it first.
+  [[nodiscard]] HypothesisCloud generate(const LinkPoses& poses, const Eigen::Isometry3d& object_pose, double t_s,
+                                         const PointCloudSoA* object_cloud_root = nullptr);
+  /// The last refinement tried (default-constructed before any).
+  [[nodiscard]] const ObjectPoseRefinement& last_refinement() const;
+  /// The pose the last generate() predicted with.
+  [[nodiscard]] const Eigen::Isometry3d& last_pose() const;
 
  private:
   struct Impl;

@@ -87,6 +87,9 @@ struct ExperimentResult {
   std::vector<TouchScore> scores;  ///< configuration-major, then object, then touch
   std::vector<ExperimentTouchLog> logs;
   std::size_t generator_failures = 0;  ///< generator runs that could not use their input
+  /// Their messages (not the warnings), "CONFIGURATION: touch N of OBJECT:LINE: …", in touch and row
+  /// order.
+  std::vector<std::string> failure_messages;
   std::vector<RestingPose> resting_poses;  ///< per object, as given
   std::vector<std::string> notes;          ///< "OBJECT: …" where a resting pose needed a fallback
 };
