@@ -67,6 +67,7 @@ add_library(contactfuse
   src/io/sensor_log.cpp
   src/io/space_export.cpp
   src/streams/generate_stream.cpp
+  src/streams/batch_run.cpp
   src/sim/inverse_kinematics.cpp
   src/sim/contact_truth.cpp
   src/sim/noise.cpp

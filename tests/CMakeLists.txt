@@ -37,6 +37,7 @@ add_executable(contactfuse_tests
   sim/test_resting_pose.cpp
   core/test_configs.cpp
   streams/test_generate_stream.cpp
+  streams/test_batch_run.cpp
   generators/test_surface_sampler.cpp
   core/test_fusion_rules.cpp
   core/test_contact_tracker.cpp
@@ -87,6 +88,12 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME cli.contract_vs_python_reference
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/contract_check.py $<TARGET_FILE:contactfuse_cli> 40)
 endif()
+
+# scripts/slurm/ on a real single-node Slurm that the test starts (skipped without slurm-wlm or root).
+add_test(NAME slurm.sharded_batch_matches_one_run
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_batch.sh $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data
+                 ${PROJECT_SOURCE_DIR}/scripts)
+set_tests_properties(slurm.sharded_batch_matches_one_run PROPERTIES TIMEOUT 240 SKIP_RETURN_CODE 77)
 
 # The installed package works for a frontend: find_package(contactfuse), link, run.
 add_test(NAME install.consumer_builds_against_package

@@ -1,16 +1,23 @@
 // `contactfuse generate` and `contactfuse run`: their options and help (the work is in generate_stream).
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
 #include "cli/cli.hpp"
 #include "contactfuse/io/run_config.hpp"
+#include "contactfuse/streams/batch_run.hpp"
 #include "contactfuse/streams/generate_stream.hpp"
 
 namespace contactfuse::cli {
@@ -53,18 +60,35 @@ object_pose record or a second reading of one pad at one time) is
 reported on standard error as LOG:LINE: reason and skipped. A generator that cannot use its input
 is reported as LOG:LINE: GENERATOR generator: reason. A summary goes to standard error.
 Exit status: 0 all accepted, 1 some rejected or failed, 2 usage, model or I/O error, 3 internal error.
-Formats: docs/sensor_log.md, docs/formats.md; generators: docs/generators.md.)";
+Batch (run --out-dir DIR LOG_OR_FOLDER...): each log is an independent task, --threads of them at once;
+DIR/<name>.frames.jsonl per log (what run LOG writes, byte for byte), DIR/summary.json; --shard I/N
+runs share I of N of the sorted logs (DIR/shard-I-of-N.json); scripts/slurm/ submits a job array and
+merges the shards. Exit 2 also when some log could not be read or written (the others still run).
+Formats: docs/sensor_log.md, docs/formats.md, docs/batch.md; generators: docs/generators.md.)";
 
 struct GenerateArgs {
   std::string input, output = "-", robot_dir;
+  std::vector<std::string> inputs;  // run: one log, or with --out-dir any number of logs and folders
+  std::optional<std::string> out_dir, shard;
   std::optional<std::string> config_path;
   std::optional<int> threads;
   FrameOutputOptions frame_output;
   GenerateStreamOptions stream;
 };
 
+int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescription& model);
+
 int generate(const char* verb, bool run, GenerateArgs& args) {
   namespace fs = std::filesystem;
+  if (run) {
+    if (args.shard && !args.out_dir) return usage_error(verb, "--shard needs --out-dir");
+    if (!args.out_dir && args.inputs.size() > 1) return usage_error(verb, "several logs need --out-dir DIR");
+    if (args.out_dir && args.output != "-") return usage_error(verb, "-o and --out-dir exclude each other");
+    if (args.out_dir && args.frame_output.save_space) return usage_error(verb, "--save-space takes one log, not --out-dir");
+    if (args.out_dir && std::find(args.inputs.begin(), args.inputs.end(), "-") != args.inputs.end())
+      return usage_error(verb, "--out-dir reads files, not standard input (-)");
+    if (!args.out_dir) args.input = args.inputs.front();
+  }
   RunConfig config;
   std::optional<RobotDescription> model;
   try {
@@ -81,6 +105,7 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   } catch (const std::runtime_error& e) {  // ModelError, InputError: a file or value that cannot be used
     return usage_error(verb, e.what());
   }
+  if (run && args.out_dir) return run_batch(args, config, *model);
   const RobotModel& robot = model->robot;
   const SensorModel& sensors = model->sensors;
   std::optional<GeneratorSet> generators;
@@ -94,7 +119,9 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   std::ifstream file;
   if (args.input != "-") {
     std::error_code error;
-    if (fs::is_directory(args.input, error)) return usage_error(verb, "input '" + args.input + "' is a directory");
+    if (fs::is_directory(args.input, error))
+      return usage_error(verb, "input '" + args.input + "' is a directory" +
+                                   (run ? std::string(": give --out-dir DIR to run every *.jsonl log in it") : std::string()));
     file.open(args.input);
     if (!file) return usage_error(verb, "cannot open input '" + args.input + "'");
     options.base_dir = fs::path(args.input).parent_path().string();
@@ -135,6 +162,81 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   return stats.rejected > 0 || stats.failures > 0 ? 1 : 0;
 }
 
+/// `run --out-dir`: every log an independent task (streams/batch_run.hpp), a progress bar on a
+/// terminal, each log's messages as it finishes, a summary line and OUT/summary.json (or
+/// OUT/shard-I-of-N.json).
+int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescription& model) {
+  namespace fs = std::filesystem;
+  LogShard shard;
+  std::vector<std::string> logs;
+  try {
+    if (args.shard) shard = parse_shard(*args.shard);
+    logs = shard_logs(list_logs(args.inputs), shard);
+  } catch (const InputError& e) {
+    return usage_error("run", e.what());
+  }
+  const bool terminal = ::isatty(STDERR_FILENO) == 1;
+  const auto start = std::chrono::steady_clock::now();
+  bool bar_open = false;
+  BatchRunOptions options;
+  options.out_dir = *args.out_dir;
+  options.threads = args.threads.value_or(config.integrator.threads);
+  options.stream = args.stream;
+  options.stream.detach_after_s = config.integrator.timeout_s;
+  options.report = [&](const BatchLogResult& r, const std::string& messages) {
+    if (messages.empty() && r.error.empty()) return;
+    if (bar_open) std::cerr << '\n', bar_open = false;
+    std::cerr << messages;
+    if (!r.error.empty()) std::cerr << r.log << ": " << r.error << '\n';
+  };
+  options.progress = [&](std::size_t done, std::size_t total, std::size_t frames) {
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double rate = seconds > 0 ? static_cast<double>(frames) / seconds : 0.0;
+    const double eta = done > 0 ? seconds * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
+    std::ostringstream line;
+    line << done << "/" << total << " logs, " << std::fixed << std::setprecision(0) << rate << " sensor frames/s, ETA "
+         << std::setprecision(1) << eta << " s";
+    if (terminal) {
+      const std::size_t filled = total ? 30 * done / total : 30;
+      std::cerr << "\r[" << std::string(filled, '#') << std::string(30 - filled, '.') << "] " << line.str() << "   "
+                << (done == total ? "\n" : "") << std::flush;
+      bar_open = done != total;
+    } else {
+      std::cerr << "contactfuse run: " << line.str() << '\n';
+    }
+  };
+  BatchSummary summary;
+  try {
+    summary = run_logs(logs, model, config, options);
+  } catch (const Error& e) {  // the config (checked once, before any log) or the output folder
+    return usage_error("run", e.what());
+  }
+  const fs::path summary_path = fs::path(*args.out_dir) / (args.shard ? "shard-" + std::to_string(shard.index) + "-of-" +
+                                                                            std::to_string(shard.count) + ".json"
+                                                                      : std::string("summary.json"));
+  {
+    std::ofstream f(summary_path.string() + ".partial", std::ios::binary | std::ios::trunc);
+    f << batch_summary_json(summary, shard);
+    f.close();
+    std::error_code error;
+    if (f) fs::rename(summary_path.string() + ".partial", summary_path, error);
+    if (!f || error) {
+      std::cerr << "contactfuse run: cannot write '" << summary_path.string() << "'\n";
+      return 2;
+    }
+  }
+  std::cerr << "contactfuse run: " << summary.logs.size() << " logs";
+  if (args.shard) std::cerr << " (shard " << shard.index << "/" << shard.count << ")";
+  std::cerr << ", " << summary.records << " records, " << summary.rejected << " rejected, " << summary.sensor_frames
+            << " sensor frames, " << summary.frames << " frames written, " << summary.failures
+            << " generator or fusion failures, " << summary.errors << " logs not processed; " << std::fixed
+            << std::setprecision(1) << summary.seconds << " s (" << std::setprecision(0)
+            << (summary.seconds > 0 ? static_cast<double>(summary.sensor_frames) / summary.seconds : 0.0)
+            << " sensor frames/s); summary in " << summary_path.string() << '\n';
+  if (summary.errors > 0) return 2;
+  return summary.rejected > 0 || summary.failures > 0 ? 1 : 0;
+}
+
 }  // namespace
 
 Command add_generate_command(CLI::App& app, bool run) {
@@ -145,9 +247,25 @@ Command add_generate_command(CLI::App& app, bool run) {
                        "contacts out (what generate LOG | fuse - writes)"
                      : "turn a sensor log into hypothesis clouds (fuse's input)");
   verb->footer(kFooter);
-  verb->add_option("LOG", args->input, "JSON Lines sensor log (records below), or - for standard input")
-      ->required()
-      ->type_name("");
+  if (run) {
+    verb->add_option("LOG", args->inputs,
+                     "JSON Lines sensor log (records below), or - for standard input; with\n"
+                     "--out-dir any number of logs, a folder standing for its *.jsonl")
+        ->required()
+        ->type_name("");
+    verb->add_option("--out-dir", args->out_dir,
+                     "batch: each log runs as an independent task (in parallel, --threads) and\n"
+                     "writes DIR/<log name>.frames.jsonl; DIR/summary.json lists every log's outcome")
+        ->type_name("DIR");
+    verb->add_option("--shard", args->shard,
+                     "with --out-dir: only share I of N (0 <= I < N) of the logs sorted by path,\n"
+                     "dealt round robin; writes DIR/shard-I-of-N.json (scripts/slurm/)")
+        ->type_name("I/N");
+  } else {
+    verb->add_option("LOG", args->input, "JSON Lines sensor log (records below), or - for standard input")
+        ->required()
+        ->type_name("");
+  }
   verb->add_option("--robot", args->robot_dir,
                    "robot description folder: DIR/robot.urdf, DIR/spheres.yml (sphere model)\n"
                    "and DIR/sensors.yml (optional); formats in docs/robot.md")

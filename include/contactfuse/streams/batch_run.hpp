@@ -1,0 +1,86 @@
+// contactfuse — many sensor logs through `run` at once: the batch reprocessing of an archive.
+//
+//   std::vector<std::string> logs = list_logs({"archive/", "extra.jsonl"});   directories: their *.jsonl
+//   logs = shard_logs(logs, {index, count});                                  this machine's share
+//   BatchSummary s = run_logs(logs, model, config, options);                  OUT/<name>.frames.jsonl each
+//
+// Each log is an independent task with its own GeneratorSet and Integrator (one thread each), so a
+// log's frames are byte for byte what `contactfuse run LOG` writes, whatever the number of threads
+// and whichever logs share the batch; the logs run in parallel in the caller's thread count. A log's
+// frames go to a temporary name in the output folder and are renamed when complete, so a killed batch
+// leaves no file that looks finished. A log that cannot be read or written is reported and the batch
+// goes on with the others.
+//
+// Sharding (`--shard I/N`, for a Slurm job array or any other set of machines): the logs, sorted by
+// path, are dealt round robin; shard I takes those at positions k with k mod N = I. Every shard of
+// one list therefore sees the same split, and the shards together take every log exactly once.
+// Thread-safety: run_logs() may be called from any thread; `progress` and `report` are called from
+// the worker threads, one call at a time.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "contactfuse/io/run_config.hpp"
+#include "contactfuse/model/sensor_model.hpp"
+#include "contactfuse/streams/generate_stream.hpp"
+
+namespace contactfuse {
+
+struct LogShard {
+  std::size_t index = 0;  ///< in [0, count)
+  std::size_t count = 1;  ///< ≥ 1
+};
+
+/// Parses "I/N" (0 ≤ I < N). Throws InputError naming the text otherwise.
+[[nodiscard]] LogShard parse_shard(const std::string& text);
+
+/// Files as given; a directory stands for every regular file directly inside it whose name ends in
+/// ".jsonl" (a frames output, "*.frames.jsonl", is not a log and is left out). The result is sorted by
+/// path with duplicates removed. Throws InputError naming an input that does not exist, a directory
+/// without logs, or two logs whose outputs would have the same name.
+[[nodiscard]] std::vector<std::string> list_logs(const std::vector<std::string>& inputs);
+
+/// The logs of one shard, in their order. Throws InputError for index ≥ count or count 0.
+[[nodiscard]] std::vector<std::string> shard_logs(const std::vector<std::string>& logs, LogShard shard);
+
+/// "DIR/a/b.jsonl" → "b.frames.jsonl"; a name without ".jsonl" gets ".frames.jsonl" appended.
+[[nodiscard]] std::string frames_file_name(const std::string& log);
+
+struct BatchLogResult {
+  std::string log;             ///< as listed
+  std::string output;          ///< the frames file written (empty when none was)
+  GenerateStats stats;
+  std::string error;           ///< why the log could not be read or its output written; empty otherwise
+  double seconds = 0;          ///< wall time of this log
+  /// "ok", "rejected" (some records skipped), "failed" (some generator failed), "error" (see error).
+  [[nodiscard]] std::string status() const;
+};
+
+struct BatchSummary {
+  std::vector<BatchLogResult> logs;  ///< in the order given
+  std::size_t records = 0, rejected = 0, sensor_frames = 0, frames = 0, failures = 0, errors = 0;
+  double seconds = 0;
+};
+
+struct BatchRunOptions {
+  std::string out_dir;  ///< created if missing
+  int threads = 0;      ///< logs in parallel: 0 = all cores
+  GenerateStreamOptions stream;  ///< base_dir is set per log (its folder)
+  /// After each log: logs done, total, sensor frames done so far.
+  std::function<void(std::size_t, std::size_t, std::size_t)> progress;
+  /// Each log's messages (one per line, "LOG:LINE: reason"), when it finishes.
+  std::function<void(const BatchLogResult&, const std::string& messages)> report;
+};
+
+/// Runs every log. Throws InputError for a bad config (as GeneratorSet does), OutputError when the
+/// output folder cannot be created; everything about a single log is in its result.
+[[nodiscard]] BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescription& model,
+                                    const RunConfig& config, const BatchRunOptions& options);
+
+/// The summary as one JSON object (docs/batch.md, "Summary files"), with the shard it ran.
+[[nodiscard]] std::string batch_summary_json(const BatchSummary& summary, LogShard shard);
+
+}  // namespace contactfuse

@@ -1,0 +1,207 @@
+#include "contactfuse/streams/batch_run.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <charconv>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "contactfuse/core/errors.hpp"
+#include "util/text_format.hpp"
+
+namespace contactfuse {
+namespace fs = std::filesystem;
+
+LogShard parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  LogShard s;
+  const auto number = [&](std::string_view part, std::size_t& out) {
+    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), out);
+    return ec == std::errc() && end == part.data() + part.size() && !part.empty();
+  };
+  if (slash == std::string::npos || !number(std::string_view(text).substr(0, slash), s.index) ||
+      !number(std::string_view(text).substr(slash + 1), s.count) || s.count == 0 || s.index >= s.count)
+    throw InputError("shard '" + text + "': expected I/N with 0 <= I < N (e.g. 0/4 ... 3/4)");
+  return s;
+}
+
+namespace {
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+}  // namespace
+
+std::string frames_file_name(const std::string& log) {
+  std::string name = fs::path(log).filename().string();
+  if (ends_with(name, ".jsonl")) name.resize(name.size() - 6);
+  return name + ".frames.jsonl";
+}
+
+std::vector<std::string> list_logs(const std::vector<std::string>& inputs) {
+  std::vector<std::string> logs;
+  for (const std::string& input : inputs) {
+    std::error_code error;
+    const fs::file_status st = fs::status(input, error);
+    if (error || !fs::exists(st)) throw InputError("log '" + input + "' does not exist");
+    if (!fs::is_directory(st)) {
+      logs.push_back(input);
+      continue;
+    }
+    std::size_t found = 0;
+    for (const fs::directory_entry& e : fs::directory_iterator(input, error)) {
+      const std::string name = e.path().filename().string();
+      if (!ends_with(name, ".jsonl") || ends_with(name, ".frames.jsonl")) continue;
+      std::error_code regular_error;
+      if (!e.is_regular_file(regular_error)) continue;
+      logs.push_back(e.path().string());
+      ++found;
+    }
+    if (error) throw InputError("cannot list the folder '" + input + "': " + error.message());
+    if (found == 0) throw InputError("the folder '" + input + "' holds no *.jsonl log");
+  }
+  std::sort(logs.begin(), logs.end());
+  logs.erase(std::unique(logs.begin(), logs.end()), logs.end());
+  std::map<std::string, const std::string*> outputs;
+  for (const std::string& log : logs) {
+    const auto [it, inserted] = outputs.emplace(frames_file_name(log), &log);
+    if (!inserted)
+      throw InputError("logs '" + *it->second + "' and '" + log + "' would both write '" + it->first +
+                       "': give them different names or run them in separate batches");
+  }
+  return logs;
+}
+
+std::vector<std::string> shard_logs(const std::vector<std::string>& logs, LogShard shard) {
+  if (shard.count == 0 || shard.index >= shard.count)
+    throw InputError("shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) + ": expected 0 <= I < N");
+  std::vector<std::string> out;
+  for (std::size_t k = shard.index; k < logs.size(); k += shard.count) out.push_back(logs[k]);
+  return out;
+}
+
+std::string BatchLogResult::status() const {
+  if (!error.empty()) return "error";
+  if (stats.failures > 0) return "failed";
+  if (stats.rejected > 0) return "rejected";
+  return "ok";
+}
+
+namespace {
+
+/// One log, start to end: its own generators and integrator, frames to a temporary file renamed
+/// when complete.
+BatchLogResult run_one(const std::string& log, const RobotDescription& model, const RunConfig& config,
+                       const BatchRunOptions& options, std::string& messages) {
+  const auto start = std::chrono::steady_clock::now();
+  BatchLogResult r;
+  r.log = log;
+  std::ostringstream err;
+  std::ifstream in(log, std::ios::binary);
+  if (!in) {
+    r.error = "cannot open the log";
+  } else {
+    const fs::path output = fs::path(options.out_dir) / frames_file_name(log);
+    const fs::path partial = fs::path(output.string() + ".partial");
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      r.error = "cannot write '" + partial.string() + "'";
+    } else {
+      GeneratorSet generators(model.robot, model.sensors, config.generators);
+      Integrator integrator(config.integrator);
+      GenerateStreamOptions stream = options.stream;
+      stream.base_dir = fs::path(log).parent_path().string();
+      r.stats = generate_stream(in, log, out, err, model.sensors, generators, &integrator, stream);
+      out.close();
+      std::error_code error;
+      if (r.stats.write_failed || !out) {
+        r.error = "write error on '" + partial.string() + "'";
+      } else if (in.bad()) {
+        r.error = "read error after record " + std::to_string(r.stats.records);
+      } else {
+        fs::rename(partial, output, error);
+        if (error) r.error = "cannot rename '" + partial.string() + "' to '" + output.string() + "': " + error.message();
+        else r.output = output.string();
+      }
+      if (!r.error.empty()) fs::remove(partial, error);  // nothing that looks complete stays behind
+    }
+  }
+  messages = err.str();
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace
+
+BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescription& model, const RunConfig& input_config,
+                      const BatchRunOptions& options) {
+  RunConfig config = input_config;
+  config.generators.threads = config.integrator.threads = 1;  // the logs are the parallel unit
+  config.validate();
+  { GeneratorSet probe(model.robot, model.sensors, config.generators); }  // a bad config fails here, once
+  std::error_code error;
+  fs::create_directories(options.out_dir, error);
+  if (error || !fs::is_directory(options.out_dir))
+    throw OutputError("cannot create the output folder '" + options.out_dir + "'" + (error ? ": " + error.message() : ""));
+
+  const auto start = std::chrono::steady_clock::now();
+  BatchSummary summary;
+  summary.logs.resize(logs.size());
+  std::atomic<std::size_t> done{0}, frames_done{0};
+  std::mutex call;
+  tbb::task_arena arena(options.threads == 0 ? tbb::task_arena::automatic : options.threads);
+  arena.execute([&] {
+    // Grain 1: a log is seconds of work, and logs differ in length.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, logs.size(), 1), [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+        std::string messages;
+        try {
+          summary.logs[i] = run_one(logs[i], model, config, options, messages);
+        } catch (const std::exception& e) {  // SceneError of a mesh, bad_alloc: this log only
+          summary.logs[i].log = logs[i];
+          summary.logs[i].error = e.what();
+          std::error_code ignored;
+          fs::remove(fs::path(options.out_dir) / (frames_file_name(logs[i]) + ".partial"), ignored);
+        }
+        const std::size_t d = ++done, f = frames_done += summary.logs[i].stats.sensor_frames;
+        const std::lock_guard<std::mutex> lock(call);
+        if (options.report) options.report(summary.logs[i], messages);
+        if (options.progress) options.progress(d, logs.size(), f);
+      }
+    });
+  });
+  for (const BatchLogResult& r : summary.logs) {
+    summary.records += r.stats.records, summary.rejected += r.stats.rejected;
+    summary.sensor_frames += r.stats.sensor_frames, summary.frames += r.stats.frames;
+    summary.failures += r.stats.failures, summary.errors += !r.error.empty();
+  }
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+std::string batch_summary_json(const BatchSummary& s, LogShard shard) {
+  std::string out = "{\"shard\": [" + std::to_string(shard.index) + ", " + std::to_string(shard.count) + "], \"logs\": [";
+  for (std::size_t i = 0; i < s.logs.size(); ++i) {
+    const BatchLogResult& r = s.logs[i];
+    out += (i ? ", " : "") + std::string("{\"log\": ") + json_quoted(r.log) + ", \"output\": " + json_quoted(r.output.empty() ? std::string() : fs::path(r.output).filename().string()) +
+           ", \"status\": " + json_quoted(r.status()) + ", \"records\": " + std::to_string(r.stats.records) +
+           ", \"rejected\": " + std::to_string(r.stats.rejected) + ", \"sensor_frames\": " + std::to_string(r.stats.sensor_frames) +
+           ", \"frames\": " + std::to_string(r.stats.frames) + ", \"failures\": " + std::to_string(r.stats.failures) +
+           ", \"error\": " + json_quoted(r.error) + "}";
+  }
+  out += "], \"totals\": {\"logs\": " + std::to_string(s.logs.size()) + ", \"records\": " + std::to_string(s.records) +
+         ", \"rejected\": " + std::to_string(s.rejected) + ", \"sensor_frames\": " + std::to_string(s.sensor_frames) +
+         ", \"frames\": " + std::to_string(s.frames) + ", \"failures\": " + std::to_string(s.failures) +
+         ", \"errors\": " + std::to_string(s.errors) + "}}\n";
+  return out;
+}
+
+}  // namespace contactfuse
