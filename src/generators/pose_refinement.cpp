@@ -131,9 +131,11 @@ ObjectPoseRefinement refine_object_pose(const Scene& object, const PointCloudSoA
     const Eigen::Isometry3d a = point_to_plane_step(m);
     pose = pose * a.inverse();
     const double step = (moved(a, m.cloud) - m.cloud).colwise().norm().maxCoeff();
-    const double at_final = radius;
+    // Converged when a step barely moves the cloud and the radius no longer shrinks (it settles at
+    // three times the residual, or at the final radius).
+    const double before = radius;
     radius = std::clamp(3.0 * m.rms_m, config.final_correspondence_m, radius);
-    if (step < config.converged_step_m && at_final == config.final_correspondence_m) break;
+    if (step < config.converged_step_m && radius == before) break;
   }
   const Matches end = match(object, moved(pose.inverse(), p), config.final_correspondence_m);
   out.inliers = static_cast<std::size_t>(end.cloud.cols());
