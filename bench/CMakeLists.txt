@@ -9,8 +9,10 @@ target_include_directories(contactfuse_baselines PRIVATE ${OCTOMAP_INCLUDE_DIRS}
 target_link_libraries(contactfuse_baselines PRIVATE ${OCTOMAP_LIBRARIES} pcl_common pcl_search pcl_kdtree
                                                     pcl_segmentation Eigen3::Eigen)
 
-add_executable(contactfuse_bench bench_fusion.cpp bench_condensation.cpp bench_stream.cpp bench_spheres.cpp bench_scene.cpp bench_generators.cpp bench_run.cpp bench_batch.cpp)
+add_executable(contactfuse_bench bench_fusion.cpp bench_condensation.cpp bench_stream.cpp bench_spheres.cpp bench_scene.cpp bench_generators.cpp bench_run.cpp bench_batch.cpp bench_latency.cpp)
 target_include_directories(contactfuse_bench PRIVATE ${PROJECT_SOURCE_DIR}/kernels ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(contactfuse_bench PRIVATE contactfuse contactfuse_baselines TBB::tbb benchmark::benchmark_main
                                                 contactfuse_warnings)
-target_compile_definitions(contactfuse_bench PRIVATE CONTACTFUSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_definitions(contactfuse_bench PRIVATE CONTACTFUSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+                                                  CONTACTFUSE_CLI="$<TARGET_FILE:contactfuse_cli>")
+add_dependencies(contactfuse_bench contactfuse_cli)  # the latency benchmark runs the CLI
