@@ -3,9 +3,9 @@
 
     python3 scripts/slurm/merge_shards.py OUT N
 
-Reads OUT/shard-I-of-N.json for I = 0 .. N-1 (docs/batch.md), checks that every shard is there, that no
-log was run twice and that every log's frames file exists, and writes OUT/summary.json: the logs of
-all shards sorted by path, with the totals. Prints one line per problem and a summary. Exit status 0
+Reads OUT/shard-I-of-N.json for I = 0 .. N-1 (docs/batch.md), checks that every shard is there, that
+every log of OUT/logs.txt (when submit.sh wrote it) was run exactly once and that every log's frames
+file exists, and writes OUT/summary.json: the logs of all shards sorted by path, with the totals. Prints one line per problem and a summary. Exit status 0
 when every log is "ok", 1 when some were "rejected" or "failed" (their records are in the summary),
 2 when a shard is missing or broken, a log ran twice, a frames file is missing, or a log is "error".
 """
@@ -31,9 +31,16 @@ def main(argv):
         except (OSError, json.JSONDecodeError) as e:
             problems.append(f"{path}: cannot be read: {e}")
             continue
+        if not isinstance(shard, dict) or not isinstance(shard.get("logs"), list):
+            problems.append(f"{path}: not a shard summary (an object with a list of logs)")
+            continue
         if shard.get("shard") != [index, count]:
             problems.append(f"{path}: says shard {shard.get('shard')}, expected [{index}, {count}]")
-        logs.extend(shard.get("logs", []))
+        for entry in shard["logs"]:
+            if isinstance(entry, dict) and isinstance(entry.get("log"), str):
+                logs.append(entry)
+            else:
+                problems.append(f"{path}: an entry without a log path: {entry!r}")
     seen = {}
     for entry in logs:
         log = entry.get("log")
@@ -42,8 +49,16 @@ def main(argv):
         seen[log] = entry
         if entry.get("status") == "error":
             problems.append(f"{log}: not processed: {entry.get('error')}")
-        elif not os.path.isfile(os.path.join(out, entry.get("output", ""))):
+        elif not entry.get("output") or not os.path.isfile(os.path.join(out, str(entry.get("output")))):
             problems.append(f"{log}: its frames file {entry.get('output')!r} is missing")
+    listed = os.path.join(out, "logs.txt")
+    if os.path.isfile(listed):
+        with open(listed, encoding="utf-8") as f:
+            expected = {line.rstrip("\n") for line in f if line.strip()}
+        for log in sorted(expected - seen.keys()):
+            problems.append(f"{log}: listed in logs.txt but in no shard's summary")
+        for log in sorted(seen.keys() - expected):
+            problems.append(f"{log}: in a shard's summary but not listed in logs.txt")
     merged = sorted(seen.values(), key=lambda e: e["log"])
     keys = ("records", "rejected", "sensor_frames", "frames", "failures")
     totals = {"logs": len(merged), **{k: sum(e.get(k, 0) for e in merged) for k in keys},

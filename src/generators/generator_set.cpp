@@ -186,30 +186,33 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
     return m.force_torque->generate(frame.wrench->force_n, frame.wrench->torque_nm, poses, t);
   };
   // The object's points in the root frame, once, for the range generator and the simulator's pose
-  // refinement (which only reads them).
+  // refinement (which only reads them). Points in the camera frame need the camera's pose.
   const bool refine = run[kSimulator] && c.simulator.config.refine.enabled && frame.points.has_value();
   PointCloudSoA root;
   std::string points_error;
   if (run[kRange] || refine) {
-    if (!m.sensors.camera) {
-      points_error = "object points arrived but the sensor model has no depth_camera";
-    } else {
-      try {
+    try {
+      root = *frame.points;
+      if (frame.points_in_camera_frame) {
+        if (!m.sensors.camera) throw InputError("object points arrived but the sensor model has no depth_camera");
         const DepthCamera& camera = *m.sensors.camera;
         const Eigen::Isometry3d camera_pose = poses.at(static_cast<std::size_t>(camera.link)) * camera.pose;
-        root = *frame.points;
-        if (frame.points_in_camera_frame)
-          for (std::size_t i = 0; i < root.size(); ++i) {
-            const Eigen::Vector3d p = camera_pose * Eigen::Vector3d(root.x[i], root.y[i], root.z[i]);
-            root.x[i] = p.x(), root.y[i] = p.y(), root.z[i] = p.z();
-          }
-      } catch (const std::exception& e) {  // as a job's failure: the range generator reports it
-        points_error = e.what();
+        for (std::size_t i = 0; i < root.size(); ++i) {
+          const Eigen::Vector3d p = camera_pose * Eigen::Vector3d(root.x[i], root.y[i], root.z[i]);
+          root.x[i] = p.x(), root.y[i] = p.y(), root.z[i] = p.z();
+        }
       }
+    } catch (const std::exception& e) {  // the range generator fails with it; the simulator warns
+      points_error = e.what();
     }
+  }
+  if (refine && !points_error.empty()) {
+    const std::vector<std::string> warning{"simulator generator: pose not refined on the object points: " + points_error};
+    for (std::string& w : m.reports.filter(warning)) out.warnings.push_back(std::move(w));
   }
   jobs[kRange] = [&] {
     if (!points_error.empty()) throw InputError(points_error);
+    if (!m.sensors.camera) throw InputError("object points arrived but the sensor model has no depth_camera");
     const DepthCamera& camera = *m.sensors.camera;
     const Eigen::Isometry3d camera_pose = poses.at(static_cast<std::size_t>(camera.link)) * camera.pose;
     if (m.range_initialized) return m.range->generate(poses, root, t);

@@ -36,7 +36,8 @@ struct SimulatorGenerator::Impl {
   SurfaceSampler sampler;  // the chosen links' surface samples
   Scene object;            // at the identity: the robot's samples are moved into the object frame instead
   std::mt19937_64 rng;     // the pose noise, seeded by config.noise_seed
-  Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();  // object frame: refined = perceived · correction
+  Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();  // object frame: refined = given pose · correction
+  bool has_correction = false;                                    // a refinement was accepted
   ObjectPoseRefinement refinement;
   Eigen::Isometry3d last_pose = Eigen::Isometry3d::Identity();
 };
@@ -53,7 +54,7 @@ SimulatorGenerator::SimulatorGenerator(const RobotModel& robot, const TriangleMe
   }
   SurfaceSampler sampler(robot, std::move(links), config.spacing_m);
   const std::uint64_t seed = config.noise_seed;
-  impl_ = std::make_unique<Impl>(Impl{robot, std::move(config), std::move(sampler), std::move(scene), std::mt19937_64(seed), Eigen::Isometry3d::Identity(), {}, Eigen::Isometry3d::Identity()});
+  impl_ = std::make_unique<Impl>(Impl{robot, std::move(config), std::move(sampler), std::move(scene), std::mt19937_64(seed), Eigen::Isometry3d::Identity(), false, {}, Eigen::Isometry3d::Identity()});
 }
 
 SimulatorGenerator::~SimulatorGenerator() = default;
@@ -79,12 +80,15 @@ HypothesisCloud SimulatorGenerator::generate(const LinkPoses& poses, const Eigen
     for (int axis = 0; axis < 3; ++axis) offset[axis] = m.config.pose_noise_m * standard_normal(m.rng);
     perceived.translation() += offset;
   }
+  // The correction is kept relative to the pose as given (before pose_noise_m): the refinement is
+  // what removes the perception error that noise stands for, so a fresh draw must not undo it.
   if (m.config.refine.enabled && object_cloud_root != nullptr) {
     // From the last correction: the object moves little between clouds, and the search is shorter.
-    m.refinement = refine_object_pose(m.object, *object_cloud_root, perceived * m.correction, m.config.refine);
-    if (m.refinement.accepted) m.correction = perceived.inverse() * m.refinement.pose;
+    const Eigen::Isometry3d start = m.has_correction ? object_pose * m.correction : perceived;
+    m.refinement = refine_object_pose(m.object, *object_cloud_root, start, m.config.refine);
+    if (m.refinement.accepted) m.correction = object_pose.inverse() * m.refinement.pose, m.has_correction = true;
   }
-  perceived = perceived * m.correction;
+  if (m.has_correction) perceived = object_pose * m.correction;
   m.last_pose = perceived;
   std::vector<double> x, y, z;
   m.sampler.sample(poses, {}, x, y, z);

@@ -1,7 +1,6 @@
 #include "contactfuse/streams/batch_run.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <charconv>
 #include <filesystem>
@@ -51,18 +50,22 @@ std::vector<std::string> list_logs(const std::vector<std::string>& inputs) {
   for (const std::string& input : inputs) {
     std::error_code error;
     const fs::file_status st = fs::status(input, error);
-    if (error || !fs::exists(st)) throw InputError("log '" + input + "' does not exist");
+    if (!fs::exists(st)) throw InputError("log '" + input + "' does not exist");
+    if (error) throw InputError("log '" + input + "': " + error.message());
     if (!fs::is_directory(st)) {
       logs.push_back(input);
       continue;
     }
     std::size_t found = 0;
-    for (const fs::directory_entry& e : fs::directory_iterator(input, error)) {
-      const std::string name = e.path().filename().string();
+    // Error codes throughout: a folder that cannot be read is a message naming it, not an exception
+    // the caller did not expect.
+    fs::directory_iterator it(input, error), end;
+    for (; !error && it != end; it.increment(error)) {
+      const std::string name = it->path().filename().string();
       if (!ends_with(name, ".jsonl") || ends_with(name, ".frames.jsonl")) continue;
       std::error_code regular_error;
-      if (!e.is_regular_file(regular_error)) continue;
-      logs.push_back(e.path().string());
+      if (!it->is_regular_file(regular_error)) continue;
+      logs.push_back(it->path().string());
       ++found;
     }
     if (error) throw InputError("cannot list the folder '" + input + "': " + error.message());
@@ -100,11 +103,15 @@ namespace {
 /// One log, start to end: its own generators and integrator, frames to a temporary file renamed
 /// when complete.
 BatchLogResult run_one(const std::string& log, const RobotDescription& model, const RunConfig& config,
-                       const BatchRunOptions& options, std::string& messages) {
+                       const BatchRunOptions& options, std::ostringstream& err) {
   const auto start = std::chrono::steady_clock::now();
   BatchLogResult r;
   r.log = log;
-  std::ostringstream err;
+  {
+    // A frames file from an earlier batch must not pass for this one's if this log fails.
+    std::error_code ignored;
+    fs::remove(fs::path(options.out_dir) / frames_file_name(log), ignored);
+  }
   std::ifstream in(log, std::ios::binary);
   if (!in) {
     r.error = "cannot open the log";
@@ -134,7 +141,6 @@ BatchLogResult run_one(const std::string& log, const RobotDescription& model, co
       if (!r.error.empty()) fs::remove(partial, error);  // nothing that looks complete stays behind
     }
   }
-  messages = err.str();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
@@ -155,14 +161,14 @@ BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescripti
   const auto start = std::chrono::steady_clock::now();
   BatchSummary summary;
   summary.logs.resize(logs.size());
-  std::atomic<std::size_t> done{0}, frames_done{0};
+  std::size_t done = 0, frames_done = 0;  // under `call`
   std::mutex call;
   tbb::task_arena arena(options.threads == 0 ? tbb::task_arena::automatic : options.threads);
   arena.execute([&] {
     // Grain 1: a log is seconds of work, and logs differ in length.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, logs.size(), 1), [&](const tbb::blocked_range<std::size_t>& range) {
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
-        std::string messages;
+        std::ostringstream messages;
         try {
           summary.logs[i] = run_one(logs[i], model, config, options, messages);
         } catch (const std::exception& e) {  // SceneError of a mesh, bad_alloc: this log only
@@ -171,10 +177,11 @@ BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescripti
           std::error_code ignored;
           fs::remove(fs::path(options.out_dir) / (frames_file_name(logs[i]) + ".partial"), ignored);
         }
-        const std::size_t d = ++done, f = frames_done += summary.logs[i].stats.sensor_frames;
+        // Counted under the lock too, so that progress() sees 1, 2, 3, ... in order.
         const std::lock_guard<std::mutex> lock(call);
-        if (options.report) options.report(summary.logs[i], messages);
-        if (options.progress) options.progress(d, logs.size(), f);
+        done += 1, frames_done += summary.logs[i].stats.sensor_frames;
+        if (options.report) options.report(summary.logs[i], messages.str());
+        if (options.progress) options.progress(done, logs.size(), frames_done);
       }
     });
   });

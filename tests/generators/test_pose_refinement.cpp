@@ -71,6 +71,38 @@ TEST(ObjectPoseRefinement, RefusesACloudThatIsNotTheObject) {
   EXPECT_FALSE(refine_object_pose(object, few, truth).accepted) << "fewer than min_points";
 }
 
+TEST(ObjectPoseRefinement, RecoversARotatedStartAndRefusesAFitThatLeavesMostOfTheCloudOff) {
+  const Scene object = box_scene();
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  truth.translation() = Eigen::Vector3d(0.85, 0.0, 0.0);
+  const PointCloudSoA cloud = seen_box(truth, 0.001, 4);
+  Eigen::Isometry3d start = truth;
+  start.rotate(Eigen::AngleAxisd(0.1, Eigen::Vector3d(0.3, 0.2, 1.0).normalized()));
+  start.translation() += Eigen::Vector3d(0.01, 0.01, -0.01);
+  const ObjectPoseRefinement r = refine_object_pose(object, cloud, start);
+  ASSERT_TRUE(r.accepted) << r.reason;
+  EXPECT_LT(Eigen::AngleAxisd(r.pose.linear().transpose() * truth.linear()).angle(), 0.01);
+  EXPECT_LT((r.pose.translation() - truth.translation()).norm(), 0.003);
+  // A 40 × 40 cm plane 5 mm above the box's top: ICP can lay the top on it, but most of the plane
+  // stays off the box, so the inlier fraction refuses it.
+  PointCloudSoA plane;
+  for (double x = -0.2; x <= 0.2; x += 0.01)
+    for (double y = -0.2; y <= 0.2; y += 0.01) plane.x.push_back(0.85 + x), plane.y.push_back(y), plane.z.push_back(0.225);
+  const ObjectPoseRefinement p = refine_object_pose(object, plane, truth);
+  EXPECT_FALSE(p.accepted);
+  EXPECT_NE(p.reason.find("min_inlier_fraction"), std::string::npos) << p.reason;
+  // Noise ten times the camera's (16 mm): most points end off the surface's 6 mm band, refused.
+  const ObjectPoseRefinement n = refine_object_pose(object, seen_box(truth, 0.016, 5), truth);
+  EXPECT_FALSE(n.accepted);
+  EXPECT_NE(n.reason.find("min_inlier_fraction"), std::string::npos) << n.reason;
+  // And the residual gate, for a config whose bound is below what this noise leaves in the band.
+  ObjectPoseRefinementConfig strict;
+  strict.max_rms_m = 0.0005;
+  const ObjectPoseRefinement q = refine_object_pose(object, seen_box(truth, 0.002, 6), truth, strict);
+  EXPECT_FALSE(q.accepted);
+  EXPECT_NE(q.reason.find("max_rms_m"), std::string::npos) << q.reason;
+}
+
 TEST(ObjectPoseRefinement, SkipsNonFinitePointsAndRejectsABadConfig) {
   const Scene object = box_scene();
   Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();

@@ -9,7 +9,8 @@
 // seed's experiment perturbs the perceived pose with Gaussian noise (σ = 2 cm); `pose_noise_m` does
 // that with a seeded generator, so a run is reproducible. Given the camera's cloud of the object,
 // the perceived pose is first refined on it (generators/pose_refinement.hpp, not in the seed): the
-// correction found is kept, in the object's frame, and applied to later poses until the next cloud.
+// correction found is kept, in the object's frame relative to the pose as given, and applied to later
+// poses (then without `pose_noise_m`, the error it corrects) until a later refinement is accepted.
 // Lifetime: the RobotModel must outlive the generator (held by reference). Move-only (it owns the
 // object's Embree scene); a moved-from one may only be assigned to or destroyed.
 // Thread-safety: generate() advances the noise generator; one stream per object.

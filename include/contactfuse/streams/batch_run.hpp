@@ -7,8 +7,9 @@
 // Each log is an independent task with its own GeneratorSet and Integrator (one thread each), so a
 // log's frames are byte for byte what `contactfuse run LOG` writes, whatever the number of threads
 // and whichever logs share the batch; the logs run in parallel in the caller's thread count. A log's
-// frames go to a temporary name in the output folder and are renamed when complete, so a killed batch
-// leaves no file that looks finished. A log that cannot be read or written is reported and the batch
+// frames go to a temporary name in the output folder and are renamed when complete (a frames file
+// of the same name from an earlier batch is removed first), so a killed or failed log leaves no file
+// that looks finished. A log that cannot be read or written is reported and the batch
 // goes on with the others.
 //
 // Sharding (`--shard I/N`, for a Slurm job array or any other set of machines): the logs, sorted by
