@@ -37,6 +37,24 @@ void BM_RayCast_Embree(benchmark::State& state) {
 }
 BENCHMARK(BM_RayCast_Embree)->Args({100000, 1})->Args({100000, 2})->ArgNames({"rays", "threads"})->Unit(benchmark::kMicrosecond);
 
+/// A depth camera's rays in pixel order (row-major, 400 × 250 over the same view): coherent packets.
+void BM_RayCast_Embree_Image(benchmark::State& state) {
+  const Scene scene = box_scene();
+  constexpr std::size_t kCols = 400, kRows = 250, n = kCols * kRows;
+  std::vector<double> ox(n, 0.0), oy(n, 0.0), oz(n, 1.0), dx(n), dy(n), dz(n, -0.8);
+  for (std::size_t r = 0; r < kRows; ++r)
+    for (std::size_t c = 0; c < kCols; ++c)
+      dx[r * kCols + c] = 0.4 + 0.2 * static_cast<double>(c) / kCols, dy[r * kCols + c] = -0.1 + 0.2 * static_cast<double>(r) / kRows;
+  RayHits hits;
+  tbb::task_arena arena(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    arena.execute([&] { scene.cast_rays({ox, oy, oz, dx, dy, dz}, hits); });
+    benchmark::DoNotOptimize(hits.t.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));  // rays
+}
+BENCHMARK(BM_RayCast_Embree_Image)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMicrosecond);
+
 void BM_ClosestPoint_Embree(benchmark::State& state) {
   const Scene scene = box_scene();
   const auto n = static_cast<std::size_t>(state.range(0));

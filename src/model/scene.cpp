@@ -18,6 +18,7 @@ namespace contactfuse {
 namespace {
 
 constexpr kernels::Blocking kBlocking = kernels::kRayBlocking;
+constexpr kernels::Blocking kPacketBlocking = kernels::kRayPacketBlocking;
 
 // Far beyond any object model (the shipped ones are a few kB); tinyobjloader holds several times the
 // file in memory while it parses.
@@ -196,25 +197,58 @@ void Scene::cast_rays(const RayBatch& rays, RayHits& out) const {
   out.t.assign(n, std::numeric_limits<double>::infinity());
   out.geometry.assign(n, -1);
   RTCScene scene = impl_->scene;
-  kernels::for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
+  const float t_max = std::isfinite(rays.t_max) ? static_cast<float>(rays.t_max) : std::numeric_limits<float>::infinity();
+  // Full packets of 16 consecutive rays (rtcIntersect16, flagged coherent: the callers' rays are a
+  // camera's pixels in row order, or a camera's rays to the points of one view); the last n mod 16
+  // rays, and batches under kPacketCutoff (the touch planner's three-ray probes, where a packet's
+  // set-up costs more than it saves), one at a time. Packet p is always rays [16p, 16p + 16),
+  // whatever the number of threads, and a ray's hit is the same either way (docs/benchmarks.md).
+  constexpr std::size_t kLanes = 16, kPacketCutoff = 64;
+  const std::size_t packets = n >= kPacketCutoff ? n / kLanes : 0;
+  const auto single = [&](std::size_t i, RTCIntersectContext& context) {
+    RTCRayHit rh{};
+    rh.ray.org_x = static_cast<float>(rays.ox[i]), rh.ray.org_y = static_cast<float>(rays.oy[i]);
+    rh.ray.org_z = static_cast<float>(rays.oz[i]);
+    rh.ray.dir_x = static_cast<float>(rays.dx[i]), rh.ray.dir_y = static_cast<float>(rays.dy[i]);
+    rh.ray.dir_z = static_cast<float>(rays.dz[i]);
+    rh.ray.tnear = 0.0f;
+    rh.ray.tfar = t_max;
+    rh.ray.mask = ~0u;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene, &context, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return;
+    out.t[i] = rh.ray.tfar;
+    out.geometry[i] = static_cast<int>(rh.hit.geomID);
+  };
+  kernels::for_blocks(kPacketBlocking, packets, [&](std::size_t begin, std::size_t end) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    for (std::size_t i = begin; i < end; ++i) {
-      RTCRayHit rh{};
-      rh.ray.org_x = static_cast<float>(rays.ox[i]), rh.ray.org_y = static_cast<float>(rays.oy[i]);
-      rh.ray.org_z = static_cast<float>(rays.oz[i]);
-      rh.ray.dir_x = static_cast<float>(rays.dx[i]), rh.ray.dir_y = static_cast<float>(rays.dy[i]);
-      rh.ray.dir_z = static_cast<float>(rays.dz[i]);
-      rh.ray.tnear = 0.0f;
-      rh.ray.tfar = std::isfinite(rays.t_max) ? static_cast<float>(rays.t_max) : std::numeric_limits<float>::infinity();
-      rh.ray.mask = ~0u;
-      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      rtcIntersect1(scene, &context, &rh);
-      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-      out.t[i] = rh.ray.tfar;
-      out.geometry[i] = static_cast<int>(rh.hit.geomID);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) const int valid[kLanes] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
+    for (std::size_t p = begin; p < end; ++p) {
+      const std::size_t base = p * kLanes;
+      for (std::size_t l = 0; l < kLanes; ++l) {
+        const std::size_t i = base + l;
+        rh.ray.org_x[l] = static_cast<float>(rays.ox[i]), rh.ray.org_y[l] = static_cast<float>(rays.oy[i]);
+        rh.ray.org_z[l] = static_cast<float>(rays.oz[i]);
+        rh.ray.dir_x[l] = static_cast<float>(rays.dx[i]), rh.ray.dir_y[l] = static_cast<float>(rays.dy[i]);
+        rh.ray.dir_z[l] = static_cast<float>(rays.dz[i]);
+        rh.ray.tnear[l] = 0.0f, rh.ray.tfar[l] = t_max, rh.ray.time[l] = 0.0f;
+        rh.ray.mask[l] = ~0u, rh.ray.id[l] = static_cast<unsigned>(l), rh.ray.flags[l] = 0;
+        rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID, rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersect16(valid, scene, &context, &rh);
+      for (std::size_t l = 0; l < kLanes; ++l) {
+        if (rh.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
+        out.t[base + l] = rh.ray.tfar[l];
+        out.geometry[base + l] = static_cast<int>(rh.hit.geomID[l]);
+      }
     }
   });
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  for (std::size_t i = packets * kLanes; i < n; ++i) single(i, context);  // the tail: < 16 rays, or < 64 in all
 }
 
 void Scene::closest_points(std::span<const double> x, std::span<const double> y, std::span<const double> z,

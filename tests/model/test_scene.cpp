@@ -44,6 +44,36 @@ TEST(Scene, RaysHitTheBoxAndTableAtAnalyticPoints) {
   EXPECT_EQ(limited.geometry[0], -1) << "t_max stops the ray before the box";
 }
 
+TEST(Scene, PacketsOfSixteenGiveEachRayItsOwnAnswerWhateverItsNeighbours) {
+  // 101 rays (six packets of 16 and a tail of 5 cast one at a time): straight down onto the box's
+  // top or the table beside it, in an order that mixes both in every packet. Each ray's answer
+  // must be the analytic one, and the same when it is cast alone or beside other rays.
+  const Scene scene = box_on_table();
+  std::vector<double> ox, oy, oz, dx, dy, dz;
+  for (int i = 0; i < 101; ++i) {
+    const bool on_box = (i * 7) % 3 != 0;
+    ox.push_back(on_box ? 0.46 + 0.0008 * i : 0.2 - 0.001 * i), oy.push_back(0.0004 * i), oz.push_back(1.0);
+    dx.push_back(0), dy.push_back(0), dz.push_back(-1);
+  }
+  RayHits all;
+  scene.cast_rays({ox, oy, oz, dx, dy, dz}, all);
+  ASSERT_EQ(all.t.size(), 101u);
+  for (std::size_t i = 0; i < 101; ++i) {
+    const bool on_box = (i * 7) % 3 != 0;
+    EXPECT_EQ(all.geometry[i], on_box ? 0 : 1) << i;
+    EXPECT_NEAR(all.t[i], on_box ? 0.8 : 1.0, 1e-6) << i;
+    RayHits alone;
+    scene.cast_rays({std::span(ox).subspan(i, 1), std::span(oy).subspan(i, 1), std::span(oz).subspan(i, 1),
+                     std::span(dx).subspan(i, 1), std::span(dy).subspan(i, 1), std::span(dz).subspan(i, 1)},
+                    alone);
+    EXPECT_EQ(alone.t[0], all.t[i]) << i;
+    EXPECT_EQ(alone.geometry[0], all.geometry[i]) << i;
+  }
+  RayHits none;
+  scene.cast_rays({std::span<const double>{}, {}, {}, {}, {}, {}}, none);
+  EXPECT_TRUE(none.t.empty());
+}
+
 TEST(Scene, ClosestPointsAreExactAndRespectTheRadius) {
   const Scene scene = box_on_table();
   const std::vector<double> x{0.5, 0.5, 0.3, 3.0}, y{0, 0, 0, 3.0}, z{0.5, 0.1, 0.1, 3.0};
