@@ -215,12 +215,14 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
                                                                             std::to_string(shard.count) + ".json"
                                                                       : std::string("summary.json"));
   {
-    std::ofstream f(summary_path.string() + ".partial", std::ios::binary | std::ios::trunc);
+    const fs::path partial = summary_path.string() + ".partial";
+    std::ofstream f(partial, std::ios::binary | std::ios::trunc);
     f << batch_summary_json(summary, shard);
     f.close();
     std::error_code error;
-    if (f) fs::rename(summary_path.string() + ".partial", summary_path, error);
+    if (f) fs::rename(partial, summary_path, error);
     if (!f || error) {
+      fs::remove(partial, error);  // nothing that looks like a summary stays behind
       std::cerr << "contactfuse run: cannot write '" << summary_path.string() << "'\n";
       return 2;
     }
