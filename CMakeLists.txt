@@ -41,7 +41,7 @@ add_library(contactfuse
   kernels/geometry/spheres.cpp
   src/util/report_once.cpp
   src/core/morton_grid.cpp
-  src/core/hypothesis_space.cpp
+  src/core/hypothesis_space.cpp src/core/expiry_queue.cpp
   src/core/cloud_validation.cpp
   src/core/condensation.cpp
   src/core/contact_tracker.cpp

@@ -6,6 +6,7 @@ add_executable(contactfuse_tests
   kernels/test_voxelize.cpp
   kernels/test_union_find.cpp
   core/test_hypothesis_space.cpp
+  core/test_expiry.cpp
   core/test_condensation.cpp
   core/test_integrator.cpp
   core/test_reference.cpp

@@ -1,8 +1,9 @@
 // Contact condensation (seed §4.6.2) over the live candidates of a HypothesisSpace.
 //
-// Stages: fuse every slot (Eq. 4.14) and keep the candidates with H ≥ τ, in parallel; group them (one
-// group per voxel, one for all, or one per 26-connected component by union-find); reduce each group to
-// a contact in slot order, so every sum is the same for any thread count; sort by descending mass.
+// Stages: keep the candidates with H ≥ τ (the space keeps each slot's fused H, Eq. 4.14, up to date
+// as its entries change); group them (one group per voxel, one for all, or one per 26-connected
+// component by union-find); reduce each group to a contact in slot order, so every sum is the same for
+// any thread count; sort by descending mass.
 #include "contactfuse/core/condensation.hpp"
 
 #include <algorithm>
@@ -20,7 +21,6 @@
 namespace contactfuse {
 namespace {
 
-constexpr kernels::Blocking kBlocking = kernels::kCondensationBlocking;
 
 /// Candidates with H ≥ τ, in slot order. Slot order depends only on the input sequence (slots are
 /// assigned serially, compaction is stable), so reducing in this order is thread-independent, and it
@@ -36,9 +36,6 @@ struct Candidates {
 
 /// The workspace's contents, named here so that the stage functions below can take them.
 struct Scratch {
-  std::vector<double> fused;
-  std::vector<std::uint64_t> sources;
-  std::vector<std::uint8_t> types;
   Candidates candidates;
   std::vector<std::uint32_t> group, roots;
   kernels::UnionFindScratch union_find;
@@ -55,45 +52,19 @@ CondensationWorkspace& CondensationWorkspace::operator=(CondensationWorkspace&&)
 
 namespace {
 
-void gather_candidates(std::span<const std::uint64_t> codes, std::span<const SourceColumnView> columns, double threshold,
-                       Scratch& b) {
-  const std::size_t n = codes.size();
-  auto& fused = b.fused;
-  auto& sources = b.sources;
-  fused.resize(n);
-  sources.resize(n);
-  // Eq. 4.14 column by column: each pass is a branch-free loop the compiler vectorises, and every
-  // slot still multiplies its factors in source order, so the product is the same as row by row.
-  auto& types = b.types;
-  types.resize(n);
-  const auto fuse_range = [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) fused[i] = 1.0, sources[i] = 0, types[i] = 0;
-    for (std::size_t s = 0; s < columns.size(); ++s) {
-      const std::uint8_t* flags = columns[s].flags.data();
-      const double* p = columns[s].likelihood.data();
-      const std::uint64_t bit = std::uint64_t{1} << s;
-      for (std::size_t i = begin; i < end; ++i) {
-        const bool present = flags[i] != 0;
-        fused[i] *= present ? 1.0 - p[i] : 1.0;
-        sources[i] |= present ? bit : 0;
-        types[i] |= flags[i];
-      }
-    }
-    for (std::size_t i = begin; i < end; ++i) {
-      const kernels::FusedVoxel v{1.0 - fused[i], types[i], sources[i]};
-      // A vetoed or support-only voxel is marked with −1 so that no threshold keeps it.
-      fused[i] = kernels::is_contact_candidate(v) ? v.likelihood : -1.0;
-    }
-  };
-  kernels::for_blocks(kBlocking, n, fuse_range);
+/// The slots whose candidate_h (H of a candidate voxel, kept up to date by the space; −1 otherwise)
+/// reaches τ, in slot order.
+void gather_candidates(std::span<const std::uint64_t> codes, std::span<const double> candidate_h,
+                       std::span<const std::uint64_t> present, double threshold, Scratch& b) {
   Candidates& out = b.candidates;
   out.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!(fused[i] >= threshold - kThresholdTolerance)) continue;  // τ > 1e-12 > −1: drops the −1 marks too
+  const double keep_from = threshold - kThresholdTolerance;  // τ > 1e-12 > −1: drops the −1 marks too
+  for (std::size_t i = 0; i < codes.size(); ++i) {
+    if (!(candidate_h[i] >= keep_from)) continue;
     out.codes.push_back(codes[i]);
     out.slots.push_back(static_cast<std::uint32_t>(i));
-    out.likelihood.push_back(fused[i]);
-    out.sources.push_back(sources[i]);
+    out.likelihood.push_back(candidate_h[i]);
+    out.sources.push_back(present[i]);
   }
 }
 
@@ -145,7 +116,7 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
   const HypothesisSpace::Impl& m = *space.impl_;
   Scratch& b = *workspace.buffers_;
   const std::vector<SourceColumnView> columns = m.column_views();
-  gather_candidates(m.grid.codes(), columns, config.effective_threshold(), b);
+  gather_candidates(m.grid.codes(), m.candidate_h, m.present, config.effective_threshold(), b);
   const std::size_t group_count = group_candidates(config.method, b);
   const Candidates& candidates = b.candidates;
   const std::vector<std::uint32_t>& group = b.group;

@@ -49,14 +49,19 @@ void HypothesisSpace::Impl::compact() {
   keep.reserve(live_voxels);
   for (std::size_t i = 0; i < grid.size(); ++i)
     if (present[i] != 0) keep.push_back(static_cast<std::uint32_t>(i));
+  std::vector<std::uint32_t> old_to_new(grid.size(), kernels::kNoSlot);
+  for (std::size_t j = 0; j < keep.size(); ++j) old_to_new[keep[j]] = static_cast<std::uint32_t>(j);
   grid.compact(keep);  // may throw before it changes anything; nothing below allocates
   const auto gather = [&](auto& v) {  // shrinking in place never allocates
     if (v.empty()) return;
     for (std::size_t j = 0; j < keep.size(); ++j) v[j] = v[keep[j]];
     v.resize(keep.size());
   };
-  gather(present), gather(nulls);
-  for (SpaceColumn& c : columns) gather(c.flags), gather(c.likelihood), gather(c.t_s), gather(c.fx), gather(c.fy), gather(c.fz);
+  gather(present), gather(nulls), gather(candidate_h);
+  for (SpaceColumn& c : columns) {
+    gather(c.flags), gather(c.likelihood), gather(c.t_s), gather(c.fx), gather(c.fy), gather(c.fz);
+    c.expiry.remap(old_to_new);
+  }
 }
 
 void HypothesisSpace::Impl::recount() {
@@ -71,6 +76,7 @@ void HypothesisSpace::Impl::recount() {
     present[i] = here, nulls[i] = null_here;
     entries += static_cast<std::size_t>(std::popcount(here));
     live_voxels += here != 0;
+    refresh(i);
   }
 }
 
@@ -88,31 +94,60 @@ void HypothesisSpace::Impl::remove_all_entries_of(std::size_t s) {
     std::size_t g = 0, e = 0;
     for (std::size_t i = begin; i < end; ++i) {
       const auto [removed, empty] = remove_entry(s, i);
+      if (removed != 0) refresh(i);
       g += removed, e += empty;
     }
     gone += g, emptied += e;
   });
+  columns[s].expiry.clear();
   if (!counted) return recount();
   entries -= gone.load(), live_voxels -= emptied.load();
+}
+
+std::optional<std::pair<std::size_t, std::size_t>> HypothesisSpace::Impl::expire_by_scan(std::size_t s, double now_s,
+                                                                                        double timeout_s) {
+  const SpaceColumn& c = columns[s];
+  // Within the pass every slot belongs to one thread, so the masks are safe.
+  std::atomic<std::size_t> gone{0}, empty{0};
+  const bool counted = for_blocks_to_the_end(grid.size(), [&](std::size_t begin, std::size_t end) {
+    std::size_t g = 0, e = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      if (c.flags[i] == 0 || !(now_s - c.t_s[i] > timeout_s)) continue;
+      const auto [r, em] = remove_entry(s, i);
+      refresh(i);
+      g += r, e += em;
+    }
+    gone += g, empty += e;
+  });
+  if (!counted) return std::nullopt;
+  return std::pair{gone.load(), empty.load()};
 }
 
 void HypothesisSpace::Impl::expire_entries(double now_s, double timeout_s) {
   std::size_t removed = 0, emptied = 0;
   bool counted = true;
-  // One source at a time: within a pass every slot belongs to one thread, so the masks are safe.
   for (std::size_t s = 0; s < columns.size(); ++s) {
-    const SpaceColumn& c = columns[s];
-    std::atomic<std::size_t> gone{0}, empty{0};
-    counted &= for_blocks_to_the_end(grid.size(), [&](std::size_t begin, std::size_t end) {
-      std::size_t g = 0, e = 0;
-      for (std::size_t i = begin; i < end; ++i) {
-        if (c.flags[i] == 0 || !(now_s - c.t_s[i] > timeout_s)) continue;
-        const auto [r, em] = remove_entry(s, i);
-        g += r, e += em;
-      }
-      gone += g, empty += e;
-    });
-    removed += gone.load(), emptied += empty.load();
+    SpaceColumn& c = columns[s];
+    if (c.expiry.ordered()) {
+      // Only the batches old enough to expire, each slot checked against the column (the queue may
+      // hold slots written again since, or emptied by a null).
+      c.expiry.pop_expired(now_s, timeout_s, [&](std::uint32_t slot) {
+        if (c.flags[slot] == 0 || !(now_s - c.t_s[slot] > timeout_s)) return;
+        const auto [r, e] = remove_entry(s, slot);
+        refresh(slot);
+        removed += r, emptied += e;
+      });
+      continue;
+    }
+    if (const auto counts = expire_by_scan(s, now_s, timeout_s)) {
+      removed += counts->first, emptied += counts->second;
+    } else {
+      counted = false;
+    }
+    try {
+      c.expiry.rebuild(c.flags, c.t_s);  // back to queued expiry
+    } catch (const std::bad_alloc&) {  // stays unordered: the next expiry scans again
+    }
   }
   if (counted) {
     entries -= removed, live_voxels -= emptied;
@@ -227,6 +262,7 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
   m.grid.reserve(total);  // the grid's contents do not change: only its capacity
   reserve_geometric(m.present, total);
   reserve_geometric(m.nulls, total);
+  reserve_geometric(m.candidate_h, total);
   for (SpaceColumn& c : m.columns) c.reserve_for(total);
   SpaceColumn fresh;  // the new source's column, complete before it joins the space
   std::string name;
@@ -241,6 +277,16 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
   if (with_force && !new_source && !m.columns[static_cast<std::size_t>(s)].force_allocated) {
     fx.reserve(total), fy.reserve(total), fz.reserve(total);
     fx.resize(m.grid.size(), 0.0), fy.resize(m.grid.size(), 0.0), fz.resize(m.grid.size(), 0.0);
+  }
+
+  // The queue of the cloud's source: room for this cloud, and a rebuild from its column when it is
+  // unordered or stale slots have piled up (more than twice the slots).
+  if (!new_source) {
+    SpaceColumn& c = m.columns[static_cast<std::size_t>(s)];
+    if (!c.expiry.ordered() || c.expiry.pending() > 2 * total + 4096) c.expiry.rebuild(c.flags, c.t_s);
+    c.expiry.reserve_push(nv);
+  } else {
+    fresh.expiry.reserve_push(nv);
   }
 
   // Commit: no allocation and nothing that throws from here on.
@@ -258,7 +304,7 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
     if (m.slot_of[j] != kernels::kNoSlot) continue;
     m.slot_of[j] = m.grid.append(m.voxels.codes[j]);
   }
-  m.present.resize(total, 0), m.nulls.resize(total, 0);
+  m.present.resize(total, 0), m.nulls.resize(total, 0), m.candidate_h.resize(total, -1.0);
   for (SpaceColumn& c : m.columns) c.resize(total);
 
   // Fusion rules 5 and 7, in this order: what has expired at the cloud's time can no longer discard
@@ -281,6 +327,7 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
       const std::uint32_t slot = m.slot_of[j];
       if (!is_null && (m.nulls[slot] & ~own) != 0) {  // discarded by another source's null
         const auto [r, e] = m.remove_entry(s_index, slot);  // own older entry: replaced, then discarded
+        if (r != 0) m.refresh(slot);
         removed += r, emptied += e;
         continue;
       }
@@ -300,9 +347,11 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
       col.likelihood[slot] = m.voxels.likelihood[j];
       col.t_s[slot] = cloud.t_s;
       if (with_force) col.fx[slot] = m.voxels.fx[j], col.fy[slot] = m.voxels.fy[j], col.fz[slot] = m.voxels.fz[j];
+      m.refresh(slot);
     }
     added_total += added, removed_total += removed, woken_total += woken, emptied_total += emptied;
   });
+  col.expiry.push(cloud.t_s, m.slot_of);  // reserved above; discarded slots are checked when popped
   if (counted) {
     m.entries = m.entries + added_total.load() - removed_total.load();
     m.live_voxels = m.live_voxels + woken_total.load() - emptied_total.load();
@@ -332,8 +381,8 @@ void HypothesisSpace::remove_source_entries(std::string_view source) {
 
 void HypothesisSpace::clear() {
   Impl& m = *impl_;
-  m.grid.clear(), m.present.clear(), m.nulls.clear();
-  for (SpaceColumn& c : m.columns) c.resize(0);
+  m.grid.clear(), m.present.clear(), m.nulls.clear(), m.candidate_h.clear();
+  for (SpaceColumn& c : m.columns) c.resize(0), c.expiry.clear();
   m.live_voxels = m.entries = 0;
 }
 

@@ -7,13 +7,17 @@
 // at most kMaxSources columns (Eq. 4.14).
 #pragma once
 
+#include <bit>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "contactfuse/core/hypothesis_space.hpp"
 #include "fusion/entry_columns.hpp"
+#include "fusion/fusion.hpp"
+#include "core/expiry_queue.hpp"
 #include "core/morton_grid.hpp"
 #include "grid/voxelize.hpp"
 
@@ -25,6 +29,7 @@ struct SpaceColumn {
   std::vector<double> likelihood, t_s;
   std::vector<double> fx, fy, fz;  // allocated when the source first sends a force
   bool force_allocated = false;
+  ExpiryQueue expiry;  // the slots this source wrote, in time order (rule 5 without a scan)
 
   void resize(std::size_t n) {
     flags.resize(n, 0), likelihood.resize(n, 0.0), t_s.resize(n, 0.0);
@@ -41,6 +46,9 @@ struct HypothesisSpace::Impl {
   std::vector<SpaceColumn> columns;    // per source
   std::vector<std::uint64_t> present;  // slot → bit s set when source s has an entry there
   std::vector<std::uint64_t> nulls;    // slot → bit s set when that entry is a null (fusion rule 4)
+  // slot → H of Eq. 4.14 if the voxel is a contact candidate, else −1: kept up to date as entries
+  // change (refresh), so condensation thresholds it without fusing every slot each frame.
+  std::vector<double> candidate_h;
   std::size_t live_voxels = 0;
   std::size_t entries = 0;
   // Reused between clouds so that a steady stream allocates nothing.
@@ -55,6 +63,24 @@ struct HypothesisSpace::Impl {
     for (const SpaceColumn& c : columns) out.push_back({c.flags, c.likelihood, c.t_s, c.fx, c.fy, c.fz});
     return out;
   }
+
+  /// Recomputes candidate_h[slot] from the slot's entries, in source order: the same product as the
+  /// column-by-column pass (absent sources multiply by exactly 1).
+  void refresh(std::size_t slot) {
+    double complement = 1.0;
+    std::uint8_t types = 0;
+    for (std::uint64_t bits = present[slot]; bits != 0; bits &= bits - 1) {
+      const auto s = static_cast<std::size_t>(std::countr_zero(bits));
+      complement *= 1.0 - columns[s].likelihood[slot];
+      types |= columns[s].flags[slot];
+    }
+    const kernels::FusedVoxel fused{1.0 - complement, types, present[slot]};  // Eq. 4.14
+    candidate_h[slot] = kernels::is_contact_candidate(fused) ? fused.likelihood : -1.0;
+  }
+
+  /// Rule 5 for one source by a scan of its column (when its queue is unordered); returns
+  /// {removed, emptied}, or nullopt when the counts were lost to an allocation failure.
+  std::optional<std::pair<std::size_t, std::size_t>> expire_by_scan(std::size_t s, double now_s, double timeout_s);
 
   /// Drops emptied slots, keeping the order of the rest. Allocates (the kept list, the new index)
   /// before moving anything, so an allocation failure leaves the space as it was.
