@@ -57,15 +57,19 @@ namespace {
 void gather_candidates(std::span<const std::uint64_t> codes, std::span<const double> candidate_h,
                        std::span<const std::uint64_t> present, double threshold, Scratch& b) {
   Candidates& out = b.candidates;
-  out.clear();
+  const std::size_t n = codes.size();
+  out.codes.resize(n), out.slots.resize(n), out.likelihood.resize(n), out.sources.resize(n);
   const double keep_from = threshold - kThresholdTolerance;  // τ > 1e-12 > −1: drops the −1 marks too
-  for (std::size_t i = 0; i < codes.size(); ++i) {
-    if (!(candidate_h[i] >= keep_from)) continue;
-    out.codes.push_back(codes[i]);
-    out.slots.push_back(static_cast<std::uint32_t>(i));
-    out.likelihood.push_back(candidate_h[i]);
-    out.sources.push_back(present[i]);
+  // Branch-free: about half the slots pass, so a branch per slot would mispredict half the time.
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    out.codes[kept] = codes[i];
+    out.slots[kept] = static_cast<std::uint32_t>(i);
+    out.likelihood[kept] = candidate_h[i];
+    out.sources[kept] = present[i];
+    kept += candidate_h[i] >= keep_from ? 1 : 0;
   }
+  out.codes.resize(kept), out.slots.resize(kept), out.likelihood.resize(kept), out.sources.resize(kept);
 }
 
 /// group[i] for each candidate; groups numbered 0, 1, … in order of their first candidate.
