@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <ostream>
 #include <utility>
 
@@ -214,16 +215,23 @@ GenerateStats generate_stream(std::istream& in, const std::string& input_name, s
                               const GenerateStreamOptions& options) {
   GenerateStats stats;
   Job job(input_name, out, err, generators, integrator, stats, options.detach_after_s);
-  SensorRecord record;
   // Other exceptions reject the record: parsing may read a pcd file (a file system error there is
   // that record's problem), and it changes nothing before the record is complete. The job catches
   // its own failures (generators, fusing, FrameError included), so read.failed_frames stays 0.
-  const RecordStats read = read_records(in, input_name, {options.max_record_bytes, OtherRecordErrors::kReject}, err,
-                                        [&](std::string_view line, std::size_t line_number) {
-    parse_sensor_record(line, sensors, options.base_dir, record);
-    job.add(record, line_number);
-    return !stats.write_failed;  // the job writes when a later record closes a frame
-  });
+  // Parsing runs ahead in parallel (the generators' thread count); records reach the job in order.
+  struct SensorWork {
+    const SensorModel& sensors;
+    const std::string& base_dir;
+    SensorRecord record;
+    void parse(std::string_view line) { parse_sensor_record(line, sensors, base_dir, record); }
+  };
+  const RecordStats read = read_records_pipelined<SensorWork>(
+      in, input_name, {options.max_record_bytes, OtherRecordErrors::kReject}, err, generators.config().threads,
+      [&] { return std::make_unique<SensorWork>(SensorWork{sensors, options.base_dir, {}}); },
+      [&](SensorWork& work, std::size_t line_number) {
+        job.add(work.record, line_number);
+        return !stats.write_failed;  // the job writes when a later record closes a frame
+      });
   stats.records = read.records;
   stats.rejected = read.rejected;
   if (!stats.write_failed) job.flush();  // reports its own failures

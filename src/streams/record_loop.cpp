@@ -9,6 +9,39 @@
 
 namespace contactfuse {
 
+bool process_record(const std::string& input_name, std::size_t line_number, std::size_t length,
+                    const RecordLoopOptions& options, std::ostream& err, RecordStats& stats,
+                    const std::function<bool()>& body) {
+  ++stats.records;
+  const auto report = [&](const char* reason) { err << input_name << ':' << line_number << ": " << reason << '\n'; };
+  try {
+    if (length > options.max_record_bytes)  // LineReader kept only its first bytes: it is never parsed
+      throw InputError("record is " + std::to_string(length) + " bytes; the limit is " +
+                       std::to_string(options.max_record_bytes) + " (--max-record-mib)");
+    if (!body()) {
+      stats.write_failed = true;
+      return false;
+    }
+  } catch (const InputError& e) {
+    ++stats.rejected;
+    report(e.what());
+  } catch (const FrameError& e) {
+    ++stats.failed_frames;
+    report(e.what());
+  } catch (const std::bad_alloc&) {
+    // Reported as changing nothing: the integrator gives the strong guarantee (fuse), and the
+    // sensor-log parser writes only its output record (generate).
+    ++stats.rejected;
+    err << input_name << ':' << line_number << ": out of memory reading this " << length
+        << "-byte record; it changed nothing\n";
+  } catch (const std::exception& e) {
+    if (options.other_errors == OtherRecordErrors::kPropagate) throw;
+    ++stats.rejected;
+    report(e.what());
+  }
+  return true;
+}
+
 RecordStats read_records(std::istream& in, const std::string& input_name, const RecordLoopOptions& options,
                          std::ostream& err, const RecordHandler& handle) {
   RecordStats stats;
@@ -17,35 +50,9 @@ RecordStats read_records(std::istream& in, const std::string& input_name, const 
   LineReader reader(in, options.max_record_bytes);
   while (reader.next(line, length)) {
     ++line_number;
-    const bool too_long = length > options.max_record_bytes;
-    if (!too_long && blank_line(line)) continue;  // blank lines are not records
-    ++stats.records;
-    const auto report = [&](const char* reason) { err << input_name << ':' << line_number << ": " << reason << '\n'; };
-    try {
-      if (too_long)  // LineReader kept only its first bytes: it is never parsed
-        throw InputError("record is " + std::to_string(length) + " bytes; the limit is " +
-                         std::to_string(options.max_record_bytes) + " (--max-record-mib)");
-      if (!handle(line, line_number)) {
-        stats.write_failed = true;
-        break;
-      }
-    } catch (const InputError& e) {
-      ++stats.rejected;
-      report(e.what());
-    } catch (const FrameError& e) {
-      ++stats.failed_frames;
-      report(e.what());
-    } catch (const std::bad_alloc&) {
-      // Reported as changing nothing: the integrator gives the strong guarantee (fuse), and the
-      // sensor-log parser writes only its output record (generate).
-      ++stats.rejected;
-      err << input_name << ':' << line_number << ": out of memory reading this " << length
-          << "-byte record; it changed nothing\n";
-    } catch (const std::exception& e) {
-      if (options.other_errors == OtherRecordErrors::kPropagate) throw;
-      ++stats.rejected;
-      report(e.what());
-    }
+    if (length <= options.max_record_bytes && blank_line(line)) continue;  // blank lines are not records
+    if (!process_record(input_name, line_number, length, options, err, stats, [&] { return handle(line, line_number); }))
+      break;
   }
   return stats;
 }

@@ -7,16 +7,32 @@
 //     return bool(out);        false: the output failed, stop reading
 //   });
 //
-// Thread-safety: one call per stream; the handler runs on the calling thread.
+//   RecordStats read = read_records_pipelined(in, name, options, err, threads, make_work, apply);
+//                              the same loop as a TBB pipeline: read (serial, in order) → work.parse(line)
+//                              (parallel) → apply(work, line) (serial, in order), at most 4 × threads
+//                              records in flight; messages, counts and everything apply sees are those
+//                              of the serial loop, in the same order. threads == 1 is the serial loop.
+//
+// Thread-safety: one call per stream. read_records' handler runs on the calling thread; in the
+// pipeline, parse runs on any thread of a private arena of `threads` threads (one Work per record in
+// flight, so parse needs no locks) and apply on one thread at a time, in record order.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
+#include <exception>
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
+
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
 
 #include "contactfuse/streams/fuse_stream.hpp"  // kDefaultMaxRecordBytes
+#include "io/line_reader.hpp"
 
 namespace contactfuse {
 
@@ -48,5 +64,82 @@ using RecordHandler = std::function<bool(std::string_view record, std::size_t li
 /// longer than options.max_record_bytes is consumed without being kept and rejected unparsed.
 RecordStats read_records(std::istream& in, const std::string& input_name, const RecordLoopOptions& options,
                          std::ostream& err, const RecordHandler& handle);
+
+/// One record through the loop's error policy: counts it, rejects it unparsed when too long, runs
+/// `body` (which parses and uses it; false = the output failed) and reports what it throws. Returns
+/// false when the output failed.
+bool process_record(const std::string& input_name, std::size_t line_number, std::size_t length,
+                    const RecordLoopOptions& options, std::ostream& err, RecordStats& stats,
+                    const std::function<bool()>& body);
+
+/// Work: per-record state with `void parse(std::string_view line)` (throws to reject, like a
+/// handler); make_work() -> std::unique_ptr<Work> makes one; apply(Work&, std::size_t line) -> bool
+/// uses the parsed record (false: the output failed).
+template <class Work, class MakeWork, class Apply>
+RecordStats read_records_pipelined(std::istream& in, const std::string& input_name, const RecordLoopOptions& options,
+                                   std::ostream& err, int threads, MakeWork&& make_work, Apply&& apply) {
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  if (arena.max_concurrency() <= 1) {
+    const std::unique_ptr<Work> work = make_work();
+    return read_records(in, input_name, options, err, [&](std::string_view line, std::size_t line_number) {
+      work->parse(line);
+      return apply(*work, line_number);
+    });
+  }
+  struct Token {
+    std::string line;
+    std::size_t line_number = 0, length = 0;
+    std::unique_ptr<Work> work;
+    std::exception_ptr error;
+  };
+  const std::size_t in_flight = 4 * static_cast<std::size_t>(arena.max_concurrency());
+  // Tokens leave the last (in-order) stage in order, so the ones alive are consecutive and token k
+  // can take ring place k mod in_flight.
+  std::vector<std::unique_ptr<Token>> ring;
+  for (std::size_t i = 0; i < in_flight; ++i) ring.push_back(std::make_unique<Token>(Token{{}, 0, 0, make_work(), {}}));
+  RecordStats stats;
+  LineReader reader(in, options.max_record_bytes);
+  std::size_t line_number = 0, sequence = 0;
+  std::atomic<bool> stop{false};  // the output failed: read no further
+  const auto too_long = [&](const Token& t) { return t.length > options.max_record_bytes; };
+  arena.execute([&] {
+    tbb::parallel_pipeline(
+        in_flight,
+        tbb::make_filter<void, Token*>(tbb::filter_mode::serial_in_order,
+                                       [&](tbb::flow_control& control) -> Token* {
+                                         Token& t = *ring[sequence % in_flight];
+                                         for (;;) {
+                                           if (stop.load() || !reader.next(t.line, t.length)) {
+                                             control.stop();
+                                             return nullptr;
+                                           }
+                                           ++line_number;
+                                           if (too_long(t) || !blank_line(t.line)) break;  // blank lines are not records
+                                         }
+                                         t.line_number = line_number, t.error = nullptr;
+                                         ++sequence;
+                                         return &t;
+                                       }) &
+            tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel,
+                                             [&](Token* t) {
+                                               if (too_long(*t) || stop.load()) return t;
+                                               try {
+                                                 t->work->parse(t->line);
+                                               } catch (...) {  // reported in order, by the last stage
+                                                 t->error = std::current_exception();
+                                               }
+                                               return t;
+                                             }) &
+            tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, [&](Token* t) {
+              if (stop.load()) return;
+              const bool ok = process_record(input_name, t->line_number, t->length, options, err, stats, [&] {
+                if (t->error) std::rethrow_exception(t->error);
+                return apply(*t->work, t->line_number);
+              });
+              if (!ok) stop = true;
+            }));
+  });
+  return stats;
+}
 
 }  // namespace contactfuse

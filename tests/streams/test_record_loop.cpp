@@ -1,5 +1,7 @@
 // The record loop shared by fuse, generate and run (src/streams/record_loop.hpp), driven with a scripted
 // handler: what it counts, what it prints, and when it stops.
+#include <memory>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -94,6 +96,87 @@ TEST(RecordLoop, OverlongRecordsAreRejectedUnseen) {
   ASSERT_EQ(script.seen.size(), 2u) << "the handler sees only records within the limit";
   EXPECT_EQ(script.seen[0].first, "12345678") << "exactly the limit is fine";
   EXPECT_EQ(script.seen[1].first, "ok");
+}
+
+/// The pipelined loop's work: parse throws for "input", "memory" and "other" (in the parallel stage);
+/// apply throws FrameError for "frame" and reports a failed output for "stop".
+struct PipelineWork {
+  std::string parsed;
+  void parse(std::string_view line) {
+    if (line == "input") throw InputError("bad input");
+    if (line == "memory") throw std::bad_alloc();
+    if (line == "other") throw std::runtime_error("disk on fire");
+    parsed.assign(line);
+  }
+};
+
+struct PipelineRun {
+  RecordStats stats;
+  std::string err;
+  std::vector<std::pair<std::string, std::size_t>> applied;
+};
+
+PipelineRun run_pipelined(const std::string& text, int threads, RecordLoopOptions options = {}) {
+  std::istringstream in(text);
+  std::ostringstream err;
+  PipelineRun run;
+  run.stats = read_records_pipelined<PipelineWork>(
+      in, "in", options, err, threads, [] { return std::make_unique<PipelineWork>(); },
+      [&](PipelineWork& work, std::size_t line) {
+        run.applied.emplace_back(work.parsed, line);
+        if (work.parsed == "frame") throw FrameError("frame lost");
+        return work.parsed != "stop";
+      });
+  run.err = err.str();
+  return run;
+}
+
+TEST(RecordLoop, PipelinedLoopSeesAndSaysWhatTheSerialLoopDoes) {
+  // Thousands of records of every kind, blank and overlong lines among them: the pipeline on 2
+  // threads (8 records in flight) applies the same records in the same order, with the same
+  // messages and counts.
+  std::mt19937 rng(5);
+  const std::vector<std::string> kinds{"a", "b", "input", "frame", "memory", "other", "", "  ", "123456789012"};
+  std::string text;
+  for (int i = 0; i < 3000; ++i) text += kinds[rng() % kinds.size()] + (i % 7 == 0 ? "\r\n" : "\n");
+  RecordLoopOptions options;
+  options.max_record_bytes = 10;
+  options.other_errors = OtherRecordErrors::kReject;
+  const PipelineRun serial = run_pipelined(text, 1, options);
+  EXPECT_GT(serial.stats.rejected, 500u);
+  EXPECT_GT(serial.stats.failed_frames, 100u);
+  EXPECT_GT(serial.applied.size(), 1000u);
+  for (const int threads : {2}) {
+    const PipelineRun parallel = run_pipelined(text, threads, options);
+    EXPECT_EQ(parallel.stats.records, serial.stats.records) << threads;
+    EXPECT_EQ(parallel.stats.rejected, serial.stats.rejected) << threads;
+    EXPECT_EQ(parallel.stats.failed_frames, serial.stats.failed_frames) << threads;
+    EXPECT_EQ(parallel.err, serial.err) << threads;
+    EXPECT_EQ(parallel.applied, serial.applied) << threads;
+  }
+}
+
+TEST(RecordLoop, PipelinedLoopStopsWhereTheOutputFailedAndLetsOtherErrorsEscape) {
+  std::string text;
+  for (int i = 0; i < 500; ++i) text += i == 100 ? "stop\n" : "a\n";
+  for (const int threads : {1, 2}) {
+    const PipelineRun run = run_pipelined(text, threads);
+    EXPECT_TRUE(run.stats.write_failed) << threads;
+    EXPECT_EQ(run.stats.records, 101u) << threads << ": records read ahead are not counted";
+    EXPECT_EQ(run.applied.size(), 101u) << threads << ": nothing is applied after the failure";
+  }
+  std::string escape;
+  for (int i = 0; i < 500; ++i) escape += i == 50 ? "other\n" : "a\n";
+  for (const int threads : {1, 2}) {
+    std::istringstream in(escape);
+    std::ostringstream err;
+    std::size_t applied = 0;
+    EXPECT_THROW(read_records_pipelined<PipelineWork>(
+                     in, "in", {}, err, threads, [] { return std::make_unique<PipelineWork>(); },
+                     [&](PipelineWork&, std::size_t) { return ++applied, true; }),
+                 std::runtime_error);
+    EXPECT_EQ(applied, 50u) << threads << ": nothing after the record that threw is applied";
+  }
 }
 
 }  // namespace
