@@ -60,7 +60,7 @@ add_library(contactfuse
   src/generators/surface_generators.cpp
   src/generators/simulator_generator.cpp
   src/generators/pose_refinement.cpp
-  src/generators/range_generator.cpp
+  src/generators/range_generator.cpp src/generators/point_clusters.cpp
   src/generators/generator_set.cpp
   src/generators/surface_sampler.cpp
   src/io/run_config.cpp

@@ -23,6 +23,7 @@ add_executable(contactfuse_tests
   generators/test_simulator_generator.cpp
   generators/test_pose_refinement.cpp
   generators/test_range_generator.cpp
+  generators/test_point_clusters.cpp
   io/test_sensor_log.cpp
   io/test_run_config.cpp
   io/test_space_export.cpp

@@ -1,6 +1,7 @@
 #include "fusion/union_find.hpp"
 
 #include <array>
+#include <bit>
 #include <algorithm>
 #include <atomic>
 #include <type_traits>
@@ -19,18 +20,35 @@ namespace contactfuse::kernels {
 namespace {
 
 constexpr Blocking kBlocking = kUnionFindBlocking;
-constexpr int kAxisBits = kMortonBitsPerAxis;
-constexpr std::uint64_t kAxisMask = (std::uint64_t{1} << kAxisBits) - 1;
 
-// Row-major key (z, y, x), 21 biased bits each: sorting by it puts every row of constant (y, z) in one
-// contiguous run ordered by x, so neighbours are found by merging runs instead of probing a hash per
-// neighbour — sequential memory instead of one cache miss per lookup.
-constexpr std::uint64_t row_major_key(const VoxelIndex& k) {
-  const auto b = [](std::int32_t v) { return static_cast<std::uint64_t>(std::int64_t{v} + kMortonBias); };
-  return (b(k.z) << (2 * kAxisBits)) | (b(k.y) << kAxisBits) | b(k.x);
-}
-constexpr std::uint64_t row_of(std::uint64_t key) { return key >> kAxisBits; }
-constexpr std::uint64_t x_of(std::uint64_t key) { return key & kAxisMask; }
+// Row-major keys (z, y, x) packed to the candidates' bounding box: each axis is offset by its minimum
+// and takes just the bits its span needs (at most 21, so at most 63 in all). Sorting by the key puts
+// every row of constant (y, z) in one contiguous run ordered by x, so neighbours are found by merging
+// runs instead of probing a hash per neighbour; a small box packs into two or three bytes, so the radix
+// sort makes two or three passes instead of five or six over 21-bit axes.
+struct KeyLayout {
+  std::int64_t min_x, min_y, min_z;
+  std::int64_t span_y, span_z;  // max − min
+  int bits_x, bits_y;
+  std::uint64_t key(const VoxelIndex& k) const {
+    const auto x = static_cast<std::uint64_t>(k.x - min_x), y = static_cast<std::uint64_t>(k.y - min_y),
+               z = static_cast<std::uint64_t>(k.z - min_z);
+    return (z << (bits_x + bits_y)) | (y << bits_x) | x;
+  }
+  std::uint64_t row_of(std::uint64_t key) const { return key >> bits_x; }
+  std::uint64_t x_of(std::uint64_t key) const { return key & ((std::uint64_t{1} << bits_x) - 1); }
+  std::int64_t y_of_row(std::uint64_t row) const { return static_cast<std::int64_t>(row & ((std::uint64_t{1} << bits_y) - 1)); }
+  std::int64_t z_of_row(std::uint64_t row) const { return static_cast<std::int64_t>(row >> bits_y); }
+  std::uint64_t row(std::int64_t y, std::int64_t z) const {
+    return (static_cast<std::uint64_t>(z) << bits_y) | static_cast<std::uint64_t>(y);
+  }
+};
+
+constexpr int bits_for(std::int64_t span) { return std::max(1, static_cast<int>(std::bit_width(static_cast<std::uint64_t>(span)))); }
+
+/// Rows are looked up in a dense table indexed by the packed row when the box's rows are few next to
+/// the voxels (the usual, compact case), else in a hash table.
+constexpr std::size_t kDenseRowsPerVoxel = 8, kDenseRowsMin = 4096;
 
 // Rows a voxel's forward neighbours lie in, as (dy, dz): with dx ∈ {−1, 0, 1} in each, plus (+1, 0, 0)
 // in its own row, these are the 13 of the 26 neighbours after it in (z, y, x) order.
@@ -94,28 +112,50 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
   const std::size_t n = codes.size();
   if (n == 0) return;
 
-  // 1. Sort by row-major key; keys[p].index is the input index of sorted position p.
+  // 1. The candidates' bounding box, then sort by packed row-major key; keys[p].index is the input
+  //    index of sorted position p.
   auto& keys = scratch.keys;
   keys.resize(n);
+  auto& cells = scratch.cells;
+  cells.resize(n);
   for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i)
-      keys[i] = {row_major_key(decode_morton(codes[i])), static_cast<std::uint32_t>(i)};
+    for (std::size_t i = begin; i < end; ++i) cells[i] = decode_morton(codes[i]);
+  });
+  VoxelIndex lo = cells[0], hi = cells[0];
+  for (const VoxelIndex& c : cells) {
+    lo.x = std::min(lo.x, c.x), lo.y = std::min(lo.y, c.y), lo.z = std::min(lo.z, c.z);
+    hi.x = std::max(hi.x, c.x), hi.y = std::max(hi.y, c.y), hi.z = std::max(hi.z, c.z);
+  }
+  KeyLayout layout{lo.x, lo.y, lo.z, std::int64_t{hi.y} - lo.y, std::int64_t{hi.z} - lo.z,
+                   bits_for(std::int64_t{hi.x} - lo.x), bits_for(std::int64_t{hi.y} - lo.y)};
+  for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) keys[i] = {layout.key(cells[i]), static_cast<std::uint32_t>(i)};
   });
   radix_sort_by_code(keys, scratch.sort_buffer);
 
-  // 2. Runs of equal (y, z): row_begin[r] .. row_begin[r + 1], and a hash from row to run number.
+  // 2. Runs of equal (y, z): row_begin[r] .. row_begin[r + 1], and a table from row to run number.
   auto& row_begin = scratch.row_begin;
   row_begin.clear();
   for (std::size_t p = 0; p < n; ++p)
-    if (p == 0 || row_of(keys[p].code) != row_of(keys[p - 1].code)) row_begin.push_back(static_cast<std::uint32_t>(p));
+    if (p == 0 || layout.row_of(keys[p].code) != layout.row_of(keys[p - 1].code)) row_begin.push_back(static_cast<std::uint32_t>(p));
   const std::size_t rows = row_begin.size();
   row_begin.push_back(static_cast<std::uint32_t>(n));
   auto& row_keys = scratch.row_keys;
   auto& row_slots = scratch.row_slots;
-  row_keys.assign(hash_index_capacity_for(rows), kNoMortonCode);  // row keys < 2^42, never the sentinel
-  row_slots.resize(row_keys.size());
-  for (std::size_t r = 0; r < rows; ++r)
-    hash_index_insert(row_keys, row_slots, row_of(keys[row_begin[r]].code), static_cast<std::uint32_t>(r));
+  const std::uint64_t dense_size = (static_cast<std::uint64_t>(layout.span_z) + 1) << layout.bits_y;
+  const bool dense = dense_size <= std::max<std::uint64_t>(kDenseRowsPerVoxel * n, kDenseRowsMin);
+  if (dense) {
+    row_slots.assign(dense_size, kNoSlot);
+    for (std::size_t r = 0; r < rows; ++r) row_slots[layout.row_of(keys[row_begin[r]].code)] = static_cast<std::uint32_t>(r);
+  } else {
+    row_keys.assign(hash_index_capacity_for(rows), kNoMortonCode);  // packed rows < 2^42, never the sentinel
+    row_slots.resize(row_keys.size());
+    for (std::size_t r = 0; r < rows; ++r)
+      hash_index_insert(row_keys, row_slots, layout.row_of(keys[row_begin[r]].code), static_cast<std::uint32_t>(r));
+  }
+  const auto find_row = [&](std::uint64_t row) {
+    return dense ? row_slots[row] : hash_index_find(row_keys, row_slots, row);
+  };
 
   // 3. Union over sorted positions: each row with itself (x + 1) and with its four forward rows, by a
   //    two-pointer merge over x. Rows are independent tasks; unions are lock-free.
@@ -138,21 +178,20 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
   const auto join_row = [&]<bool kAtomic>(std::size_t r, std::bool_constant<kAtomic> atomic) {
     const std::uint32_t a0 = row_begin[r], a1 = row_begin[r + 1];
     for (std::uint32_t p = a0; p + 1 < a1; ++p)
-      if (x_of(keys[p + 1].code) == x_of(keys[p].code) + 1) join(p, p + 1, atomic);
-    const std::uint64_t row = row_of(keys[a0].code);
-    const auto y = static_cast<std::int64_t>(row & kAxisMask), z = static_cast<std::int64_t>(row >> kAxisBits);
+      if (layout.x_of(keys[p + 1].code) == layout.x_of(keys[p].code) + 1) join(p, p + 1, atomic);
+    const std::uint64_t row = layout.row_of(keys[a0].code);
+    const std::int64_t y = layout.y_of_row(row), z = layout.z_of_row(row);
     for (const auto& [dy, dz] : kForwardRows) {
       const std::int64_t ny = y + dy, nz = z + dz;
-      if (ny < 0 || ny > static_cast<std::int64_t>(kAxisMask) || nz > static_cast<std::int64_t>(kAxisMask)) continue;
-      const std::uint32_t other =
-          hash_index_find(row_keys, row_slots, (static_cast<std::uint64_t>(nz) << kAxisBits) | static_cast<std::uint64_t>(ny));
+      if (ny < 0 || ny > layout.span_y || nz > layout.span_z) continue;  // outside the box: no voxel there
+      const std::uint32_t other = find_row(layout.row(ny, nz));
       if (other == kNoSlot) continue;
       std::uint32_t q = row_begin[other];
       const std::uint32_t q1 = row_begin[other + 1];
       for (std::uint32_t p = a0; p < a1 && q < q1; ++p) {
-        const std::uint64_t x = x_of(keys[p].code);
-        while (q < q1 && x_of(keys[q].code) + 1 < x) ++q;  // skip the other row's x < x − 1
-        for (std::uint32_t s = q; s < q1 && x_of(keys[s].code) <= x + 1; ++s) join(p, s, atomic);
+        const std::uint64_t x = layout.x_of(keys[p].code);
+        while (q < q1 && layout.x_of(keys[q].code) + 1 < x) ++q;  // skip the other row's x < x − 1
+        for (std::uint32_t s = q; s < q1 && layout.x_of(keys[s].code) <= x + 1; ++s) join(p, s, atomic);
       }
     }
   };

@@ -4,8 +4,10 @@
 //
 // The seed clusters with PCL's Euclidean extraction, a k-d tree radius search per point (§4.6.2, and
 // its remark that this slows down in cluttered spaces). On a voxel grid the neighbourhood is discrete:
-// sort the voxels row-major (z, y, x), so each row of constant (y, z) is a contiguous run, and find
-// neighbours by merging a row with the four rows after it — sequential memory, no lookup per neighbour.
+// sort the voxels row-major (z, y, x), keys packed to their bounding box, so each row of constant
+// (y, z) is a contiguous run, and find neighbours by merging a row with the four rows after it —
+// sequential memory, no lookup per neighbour; a row is found in a dense table over the box when the
+// box is small next to the voxel count, else in a hash table.
 // Rows are merged in parallel by a lock-free union-find (link the larger root under the smaller by
 // compare-and-swap, path halving); small inputs, or a one-thread arena, take a plain serial union by
 // size with no atomics. The label of a voxel is the smallest input index in its component: unique, so
@@ -19,6 +21,7 @@
 #include <vector>
 
 #include "blocking.hpp"
+#include "contactfuse/core/voxel_grid.hpp"
 #include "grid/voxelize.hpp"
 
 namespace contactfuse::kernels {
@@ -31,6 +34,7 @@ struct UnionFindScratch {
   std::vector<CodeIndex> keys, sort_buffer;
   std::vector<std::uint32_t> row_begin, row_slots, parent, smallest, size;
   std::vector<std::uint64_t> row_keys;
+  std::vector<contactfuse::VoxelIndex> cells;
 };
 
 /// Precondition: codes are distinct Morton codes (any order), codes.size() == roots.size() < 2^32 − 1.

@@ -23,19 +23,25 @@ namespace contactfuse::kernels {
 inline void radix_sort_by_code(std::vector<CodeIndex>& keys, std::vector<CodeIndex>& buffer) {
   const std::size_t n = keys.size();
   if (n < 2) return;
-  // One read pass for all eight byte histograms, and for the bits that differ between codes.
-  std::array<std::array<std::uint32_t, 256>, 8> count{};
+  // First the bits that differ between codes, then histograms of just those bytes: a small or
+  // packed key set needs two or three, and zeroing all eight 256-entry tables cost more than sorting
+  // a 40-point cloud.
   std::uint64_t all_or = 0, all_and = ~std::uint64_t{0};
-  for (const CodeIndex& k : keys) {
-    all_or |= k.code, all_and &= k.code;
-    for (int b = 0; b < 8; ++b) ++count[static_cast<std::size_t>(b)][(k.code >> (8 * b)) & 0xffU];
-  }
+  for (const CodeIndex& k : keys) all_or |= k.code, all_and &= k.code;
   const std::uint64_t differing = all_or ^ all_and;
+  std::array<int, 8> digits{};
+  int used = 0;
+  for (int b = 0; b < 8; ++b)
+    if (((differing >> (8 * b)) & 0xffU) != 0) digits[static_cast<std::size_t>(used++)] = b;
+  if (used == 0) return;  // all codes equal: already in order
+  std::array<std::array<std::uint32_t, 256>, 8> count;
+  for (int d = 0; d < used; ++d) count[static_cast<std::size_t>(d)].fill(0);
+  for (const CodeIndex& k : keys)
+    for (int d = 0; d < used; ++d) ++count[static_cast<std::size_t>(d)][(k.code >> (8 * digits[static_cast<std::size_t>(d)])) & 0xffU];
   buffer.resize(n);
-  for (int b = 0; b < 8; ++b) {
-    const int shift = 8 * b;
-    if (((differing >> shift) & 0xffU) == 0) continue;  // every key has the same byte here
-    auto& offset = count[static_cast<std::size_t>(b)];
+  for (int d = 0; d < used; ++d) {
+    const int shift = 8 * digits[static_cast<std::size_t>(d)];
+    auto& offset = count[static_cast<std::size_t>(d)];
     std::uint32_t sum = 0;
     for (std::uint32_t& c : offset) sum += std::exchange(c, sum);
     for (const CodeIndex& k : keys) buffer[offset[(k.code >> shift) & 0xffU]++] = k;

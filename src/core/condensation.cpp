@@ -7,6 +7,8 @@
 #include "contactfuse/core/condensation.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstring>
 #include <numeric>
 
 
@@ -54,20 +56,49 @@ namespace {
 
 /// The slots whose candidate_h (H of a candidate voxel, kept up to date by the space; −1 otherwise)
 /// reaches τ, in slot order.
-void gather_candidates(std::span<const std::uint64_t> codes, std::span<const double> candidate_h,
-                       std::span<const std::uint64_t> present, double threshold, Scratch& b) {
+/// What gather_candidates reads of the space (its Impl is private to the space and condense()).
+struct SlotState {
+  std::span<const std::uint64_t> codes, present;
+  std::span<const double> candidate_h;
+  std::span<const std::uint8_t> above;  ///< candidate_h ≥ above_from
+  double above_from;
+};
+
+void gather_candidates(const SlotState& m, double threshold, Scratch& b) {
+  const std::span<const std::uint64_t> codes = m.codes;
   Candidates& out = b.candidates;
   const std::size_t n = codes.size();
-  out.codes.resize(n), out.slots.resize(n), out.likelihood.resize(n), out.sources.resize(n);
   const double keep_from = threshold - kThresholdTolerance;  // τ > 1e-12 > −1: drops the −1 marks too
+  const auto take = [&](std::size_t i) {
+    out.codes.push_back(codes[i]);
+    out.slots.push_back(static_cast<std::uint32_t>(i));
+    out.likelihood.push_back(m.candidate_h[i]);
+    out.sources.push_back(m.present[i]);
+  };
+  if (keep_from == m.above_from) {
+    // The space marks this threshold's candidates: eight slots a load, and most words are zero.
+    out.clear();
+    const std::uint8_t* above = m.above.data();
+    std::size_t i = 0;
+    // Byte k of a little-endian word is bits 8k..8k+7 (elsewhere the byte loop below does it all).
+    for (; std::endian::native == std::endian::little && i + 8 <= n; i += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, above + i, 8);
+      for (; word != 0; word &= word - 1) take(i + static_cast<std::size_t>(std::countr_zero(word)) / 8);
+    }
+    for (; i < n; ++i)
+      if (above[i] != 0) take(i);
+    return;
+  }
+  out.codes.resize(n), out.slots.resize(n), out.likelihood.resize(n), out.sources.resize(n);
   // Branch-free: about half the slots pass, so a branch per slot would mispredict half the time.
   std::size_t kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
     out.codes[kept] = codes[i];
     out.slots[kept] = static_cast<std::uint32_t>(i);
-    out.likelihood[kept] = candidate_h[i];
-    out.sources[kept] = present[i];
-    kept += candidate_h[i] >= keep_from ? 1 : 0;
+    out.likelihood[kept] = m.candidate_h[i];
+    out.sources[kept] = m.present[i];
+    kept += m.candidate_h[i] >= keep_from ? 1 : 0;
   }
   out.codes.resize(kept), out.slots.resize(kept), out.likelihood.resize(kept), out.sources.resize(kept);
 }
@@ -120,7 +151,7 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
   const HypothesisSpace::Impl& m = *space.impl_;
   Scratch& b = *workspace.buffers_;
   const std::vector<SourceColumnView> columns = m.column_views();
-  gather_candidates(m.grid.codes(), m.candidate_h, m.present, config.effective_threshold(), b);
+  gather_candidates({m.grid.codes(), m.present, m.candidate_h, m.above, m.above_from}, config.effective_threshold(), b);
   const std::size_t group_count = group_candidates(config.method, b);
   const Candidates& candidates = b.candidates;
   const std::vector<std::uint32_t>& group = b.group;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <new>
 
+#include "contactfuse/core/condensation.hpp"
 #include "core/cloud_validation.hpp"
 #include "fusion/fusion.hpp"
 #include "grid/morton.hpp"
@@ -57,7 +58,7 @@ void HypothesisSpace::Impl::compact() {
     for (std::size_t j = 0; j < keep.size(); ++j) v[j] = v[keep[j]];
     v.resize(keep.size());
   };
-  gather(present), gather(nulls), gather(candidate_h);
+  gather(present), gather(nulls), gather(candidate_h), gather(above);
   for (SpaceColumn& c : columns) {
     gather(c.flags), gather(c.likelihood), gather(c.t_s), gather(c.fx), gather(c.fy), gather(c.fz);
     c.expiry.remap(old_to_new);
@@ -263,6 +264,7 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
   reserve_geometric(m.present, total);
   reserve_geometric(m.nulls, total);
   reserve_geometric(m.candidate_h, total);
+  reserve_geometric(m.above, total);
   for (SpaceColumn& c : m.columns) c.reserve_for(total);
   SpaceColumn fresh;  // the new source's column, complete before it joins the space
   std::string name;
@@ -304,7 +306,7 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
     if (m.slot_of[j] != kernels::kNoSlot) continue;
     m.slot_of[j] = m.grid.append(m.voxels.codes[j]);
   }
-  m.present.resize(total, 0), m.nulls.resize(total, 0), m.candidate_h.resize(total, -1.0);
+  m.present.resize(total, 0), m.nulls.resize(total, 0), m.candidate_h.resize(total, -1.0), m.above.resize(total, 0);
   for (SpaceColumn& c : m.columns) c.resize(total);
 
   // Fusion rules 5 and 7, in this order: what has expired at the cloud's time can no longer discard
@@ -381,7 +383,7 @@ void HypothesisSpace::remove_source_entries(std::string_view source) {
 
 void HypothesisSpace::clear() {
   Impl& m = *impl_;
-  m.grid.clear(), m.present.clear(), m.nulls.clear(), m.candidate_h.clear();
+  m.grid.clear(), m.present.clear(), m.nulls.clear(), m.candidate_h.clear(), m.above.clear();
   for (SpaceColumn& c : m.columns) c.resize(0), c.expiry.clear();
   m.live_voxels = m.entries = 0;
 }
@@ -433,5 +435,12 @@ std::vector<HypothesisSpace::FusedVoxel> HypothesisSpace::voxels() const {
 }
 
 std::size_t HypothesisSpace::slot_count() const { return impl_->grid.size(); }
+
+void HypothesisSpace::set_candidate_threshold(double threshold) {
+  Impl& m = *impl_;
+  const double keep_from = threshold - kThresholdTolerance;  // as condense() computes it
+  m.above_from = keep_from;
+  for (std::size_t slot = 0; slot < m.grid.size(); ++slot) m.above[slot] = m.candidate_h[slot] >= keep_from ? 1 : 0;
+}
 
 }  // namespace contactfuse

@@ -9,6 +9,7 @@
 
 #include <bit>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -49,6 +50,11 @@ struct HypothesisSpace::Impl {
   // slot → H of Eq. 4.14 if the voxel is a contact candidate, else −1: kept up to date as entries
   // change (refresh), so condensation thresholds it without fusing every slot each frame.
   std::vector<double> candidate_h;
+  // slot → 1 when candidate_h ≥ above_from: the candidates of one threshold, so that a frame's
+  // condensation reads a byte per slot (eight at a time) instead of a double. above_from is NaN (no
+  // slot marked) until set_candidate_threshold().
+  std::vector<std::uint8_t> above;
+  double above_from = std::numeric_limits<double>::quiet_NaN();
   std::size_t live_voxels = 0;
   std::size_t entries = 0;
   // Reused between clouds so that a steady stream allocates nothing.
@@ -76,6 +82,7 @@ struct HypothesisSpace::Impl {
     }
     const kernels::FusedVoxel fused{1.0 - complement, types, present[slot]};  // Eq. 4.14
     candidate_h[slot] = kernels::is_contact_candidate(fused) ? fused.likelihood : -1.0;
+    above[slot] = candidate_h[slot] >= above_from ? 1 : 0;
   }
 
   /// Rule 5 for one source by a scan of its column (when its queue is unordered); returns

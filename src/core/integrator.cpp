@@ -26,6 +26,7 @@ struct Integrator::Impl {
   explicit Impl(const IntegratorConfig& c)
       : config(c), arena(c.threads == 0 ? tbb::task_arena::automatic : c.threads), space(c.voxel_size_m), tracker(c.tracking) {
     activation_order.reserve(HypothesisSpace::kMaxSources);  // so that activate() never allocates
+    space.set_candidate_threshold(c.condensation.effective_threshold());  // the frames' candidates, marked
   }
 
   IntegratorConfig config;

@@ -1,9 +1,15 @@
 #include "contactfuse/generators/range_generator.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <span>
 #include <string>
 #include <utility>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -11,7 +17,10 @@
 
 #include "contactfuse/generators/likelihood_laws.hpp"
 #include "core/morton_grid.hpp"
+#include "blocking.hpp"
+#include "generators/point_clusters.hpp"
 #include "geometry/spheres.hpp"
+#include "grid/morton.hpp"
 #include "util/enum_table.hpp"
 
 namespace contactfuse {
@@ -34,54 +43,6 @@ void check_cloud(const PointCloudSoA& c) {
   for (std::size_t i = 0; i < c.size(); ++i)
     if (!std::isfinite(c.x[i]) || !std::isfinite(c.y[i]) || !std::isfinite(c.z[i]))
       throw InputError("object point " + std::to_string(i) + " is NaN or infinite");
-}
-
-/// The cloud's largest connected component: points joined by chains of steps of at most `gap` [m].
-/// Points the segmentation left on the robot (the self filter misses parts its spheres do not cover)
-/// lie apart from the object and fall away. gap 0: the cloud as it is.
-PointCloudSoA largest_cluster(const PointCloudSoA& c, double gap) {
-  const std::size_t n = c.size();
-  if (gap <= 0 || n < 2) return c;
-  const auto cell = [gap](double v) { return static_cast<std::int64_t>(std::floor(v / gap)); };
-  const auto key = [](std::int64_t i, std::int64_t j, std::int64_t k) {
-    return static_cast<std::uint64_t>(((i & 0x1FFFFF) << 42) | ((j & 0x1FFFFF) << 21) | (k & 0x1FFFFF));
-  };
-  // (cell, point) pairs sorted by cell: a cell's points are one run, found by binary search (sort then
-  // scan, as the voxelize kernel does, instead of a hash map of vectors). Keys wrap beyond 21 bits a
-  // component; a wrapped key only adds candidates, which the distance test below rejects.
-  std::vector<std::pair<std::uint64_t, std::size_t>> cells(n);
-  for (std::size_t i = 0; i < n; ++i) cells[i] = {key(cell(c.x[i]), cell(c.y[i]), cell(c.z[i])), i};
-  std::sort(cells.begin(), cells.end());
-  std::vector<std::size_t> label(n, n), stack;
-  std::size_t best = n, best_size = 0;
-  const double gap2 = gap * gap;
-  for (std::size_t seed = 0; seed < n; ++seed) {
-    if (label[seed] != n) continue;
-    std::size_t size = 0;
-    label[seed] = seed, stack.assign(1, seed);
-    while (!stack.empty()) {
-      const std::size_t a = stack.back();
-      stack.pop_back(), ++size;
-      const std::int64_t ci = cell(c.x[a]), cj = cell(c.y[a]), ck = cell(c.z[a]);
-      for (std::int64_t di = -1; di <= 1; ++di)
-        for (std::int64_t dj = -1; dj <= 1; ++dj)
-          for (std::int64_t dk = -1; dk <= 1; ++dk) {
-            const std::uint64_t k = key(ci + di, cj + dj, ck + dk);
-            for (auto it = std::lower_bound(cells.begin(), cells.end(), std::pair<std::uint64_t, std::size_t>{k, 0});
-                 it != cells.end() && it->first == k; ++it) {
-              const std::size_t b = it->second;
-              if (label[b] != n) continue;
-              const double ex = c.x[a] - c.x[b], ey = c.y[a] - c.y[b], ez = c.z[a] - c.z[b];
-              if (ex * ex + ey * ey + ez * ez <= gap2) label[b] = seed, stack.push_back(b);
-            }
-          }
-    }
-    if (size > best_size) best = seed, best_size = size;  // ties: the component of the lowest index
-  }
-  PointCloudSoA out;
-  for (std::size_t i = 0; i < n; ++i)
-    if (label[i] == best) out.x.push_back(c.x[i]), out.y.push_back(c.y[i]), out.z.push_back(c.z[i]);
-  return out;
 }
 
 /// Eq. 4.11 for a binary voxel state: P(c|z) = P(c) P(z|c) / (P(c) P(z|c) + (1 − P(c)) (1 − P(z|c))).
@@ -158,6 +119,59 @@ RangeGenerator::RangeGenerator(const RobotModel& robot, const Scene& scene, Rang
 }
 RangeGenerator::~RangeGenerator() = default;
 
+/// Step 1's voxels: for each object point, its own voxel (seen) and the voxels its ray passes behind
+/// it, sampled every ogm_ray_step_voxels up to the scene hit (occluded). Returns each voxel once, in
+/// ascending code order, as code << 1 | occluded (seen wins where both meet).
+///
+/// Rays run in parallel chunks; each chunk drops the repeats along a ray (a step of half a voxel meets
+/// most voxels twice) and sorts and dedupes its own voxels, so memory follows the distinct voxels of a
+/// chunk, not every sample of every ray (a 227k-point view sampled 100 M of them: 1.6 GB of pairs).
+/// The chunks' voxels are then sorted together and deduped once more. The result is a set: the
+/// same for any chunking and thread count.
+namespace {
+
+std::vector<std::uint64_t> ogm_voxels_of_rays(const MortonGrid& grid, const RangeGeneratorConfig& config,
+                                             const PointCloudSoA& object, std::array<std::span<const double>, 3> d,
+                                             std::span<const double> hit_t) {
+  const std::size_t n = object.size();
+  const double v = config.ogm_voxel_m, step = config.ogm_ray_step_voxels * v;
+  const std::size_t chunks = (n + kernels::kOgmRaysPerChunk - 1) / kernels::kOgmRaysPerChunk;
+  std::vector<std::vector<std::uint64_t>> found(chunks);
+  const auto unique_voxels = [](std::vector<std::uint64_t>& keys) {  // sorted: seen (bit 0 clear) first
+    keys.erase(std::unique(keys.begin(), keys.end(), [](std::uint64_t a, std::uint64_t b) { return a >> 1 == b >> 1; }),
+               keys.end());
+  };
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t c = r.begin(); c < r.end(); ++c) {
+      std::vector<std::uint64_t>& keys = found[c];
+      for (std::size_t i = c * kernels::kOgmRaysPerChunk; i < std::min(n, (c + 1) * kernels::kOgmRaysPerChunk); ++i) {
+        const Eigen::Vector3d p(object.x[i], object.y[i], object.z[i]), dir(d[0][i], d[1][i], d[2][i]);
+        std::uint64_t code, last = kernels::kNoMortonCode;
+        if (grid.code_of(p, code)) keys.push_back(code << 1), last = code;
+        const double reach = std::min(std::isfinite(hit_t[i]) ? hit_t[i] + v : config.max_occlusion_m, config.max_occlusion_m);
+        for (double s = v; s < reach; s += step)
+          if (grid.code_of(p + s * dir, code) && code != last) keys.push_back(code << 1 | 1), last = code;
+      }
+      std::sort(keys.begin(), keys.end());
+      unique_voxels(keys);
+      keys.shrink_to_fit();
+    }
+  });
+  std::size_t total = 0;
+  for (const auto& f : found) total += f.size();
+  std::vector<std::uint64_t> all;
+  all.reserve(total);
+  for (auto& f : found) {
+    all.insert(all.end(), f.begin(), f.end());
+    std::vector<std::uint64_t>().swap(f);
+  }
+  tbb::parallel_sort(all.begin(), all.end());
+  unique_voxels(all);
+  return all;
+}
+
+}  // namespace
+
 void RangeGenerator::initialize(const Eigen::Vector3d& camera, const PointCloudSoA& input) {
   Impl& m = *impl_;
   check_cloud(input);
@@ -175,31 +189,21 @@ void RangeGenerator::initialize(const Eigen::Vector3d& camera, const PointCloudS
   }
   RayHits hits;
   m.scene.cast_rays({ox, oy, oz, dx, dy, dz, m.config.max_occlusion_m}, hits);
-  std::vector<std::pair<std::uint64_t, bool>> cells;  // (voxel, seen)
-  const double step = m.config.ogm_ray_step_voxels * m.config.ogm_voxel_m;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d p(object.x[i], object.y[i], object.z[i]), d(dx[i], dy[i], dz[i]);
-    std::uint64_t code;
-    if (m.code_of(p, code)) cells.emplace_back(code, true);
-    const double reach = std::min(std::isfinite(hits.t[i]) ? hits.t[i] + m.config.ogm_voxel_m : m.config.max_occlusion_m,
-                                  m.config.max_occlusion_m);
-    for (double s = m.config.ogm_voxel_m; s < reach; s += step)
-      if (m.code_of(p + s * d, code)) cells.emplace_back(code, false);
-  }
-  // One entry a voxel; seen wins over occluded, whatever their priors.
-  std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.first != b.first ? a.first < b.first : a.second > b.second; });
-  std::vector<std::uint64_t> codes;
-  m.probability.clear();
-  for (const auto& [code, seen] : cells)
-    if (codes.empty() || codes.back() != code)
-      codes.push_back(code), m.probability.push_back(seen ? m.config.ogm_seen_prior : m.config.ogm_occluded_prior);
-  m.ogm.assign(std::move(codes));
+  const std::vector<std::uint64_t> codes = ogm_voxels_of_rays(m.ogm, m.config, object, {dx, dy, dz}, hits.t);
+  m.probability.resize(codes.size());
+  for (std::size_t i = 0; i < codes.size(); ++i)
+    m.probability[i] = (codes[i] & 1) == 0 ? m.config.ogm_seen_prior : m.config.ogm_occluded_prior;
+  std::vector<std::uint64_t> voxel_codes(codes.size());
+  for (std::size_t i = 0; i < codes.size(); ++i) voxel_codes[i] = codes[i] >> 1;
+  m.ogm.assign(std::move(voxel_codes));
   const std::size_t voxels = m.ogm.size();
   m.cx.resize(voxels), m.cy.resize(voxels), m.cz.resize(voxels);
-  for (std::size_t i = 0; i < voxels; ++i) {
-    const Eigen::Vector3d c = m.ogm.centre(m.ogm.codes()[i]);
-    m.cx[i] = c.x(), m.cy[i] = c.y(), m.cz[i] = c.z();
-  }
+  kernels::for_blocks(kernels::kOgmBlocking, voxels, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const Eigen::Vector3d c = m.ogm.centre(m.ogm.codes()[i]);
+      m.cx[i] = c.x(), m.cy[i] = c.y(), m.cz[i] = c.z();
+    }
+  });
   m.where.resize(voxels);
   m.reference = object;
   m.pose = m.reference_pose = Eigen::Isometry3d::Identity();

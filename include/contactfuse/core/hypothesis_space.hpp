@@ -123,6 +123,12 @@ class HypothesisSpace {
   /// slot_count() × (16 + 17 × sources) bytes plus the index.
   [[nodiscard]] std::size_t slot_count() const;
 
+  /// Keeps the candidate voxels that pass threshold τ (H ≥ τ − kThresholdTolerance) marked as the
+  /// space changes, so that condense() with that τ reads a byte per voxel, eight at a time, instead
+  /// of its likelihood. Speed only: condense() gives the same contacts for any τ. The Integrator
+  /// sets its condensation's. O(slots).
+  void set_candidate_threshold(double threshold);
+
  private:
   friend std::vector<Contact> condense(const HypothesisSpace&, const CondensationConfig&, CondensationWorkspace&);
 

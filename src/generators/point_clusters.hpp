@@ -1,0 +1,23 @@
+// The largest connected component of a point cloud: the range generator keeps the object and drops
+// what the segmentation left on the robot (seed §4.4.4, step 1: the object's points).
+//
+//   PointCloudSoA object = largest_cluster(cloud, gap_m);   points joined by chains of steps ≤ gap_m
+//
+// Points are binned into cubes of gap/2 (any two points in one cube are within gap, so a cube is
+// connected), cubes are joined by union-find when any pair of their points lies within gap (cubes at
+// most two apart per axis; the first such pair settles it), and the component with the most points
+// wins, ties to the one holding the lowest point index. Cost: about linear in the points for dense
+// clouds (a 227k-point view: 4.5 s with a search per point, see docs/benchmarks.md), at worst the
+// product of two neighbouring cubes' point counts when they lie just beyond the gap.
+// Pure function; thread-safe.
+#pragma once
+
+#include "contactfuse/generators/sensor_frame.hpp"  // PointCloudSoA
+
+namespace contactfuse {
+
+/// The points of the largest component, in input order. gap_m <= 0 or fewer than 2 points: the cloud
+/// as it is. Precondition: finite coordinates.
+PointCloudSoA largest_cluster(const PointCloudSoA& cloud, double gap_m);
+
+}  // namespace contactfuse
