@@ -4,6 +4,7 @@
 #include <bit>
 #include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <type_traits>
 #include <vector>
 
@@ -116,20 +117,24 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
   //    index of sorted position p.
   auto& keys = scratch.keys;
   keys.resize(n);
-  auto& cells = scratch.cells;
-  cells.resize(n);
+  // Min and max are order-independent: blocks merge their boxes in any order.
+  VoxelIndex lo = decode_morton(codes[0]), hi = lo;
+  std::mutex merge;
   for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) cells[i] = decode_morton(codes[i]);
+    VoxelIndex l = decode_morton(codes[begin]), h = l;
+    for (std::size_t i = begin; i < end; ++i) {
+      const VoxelIndex c = decode_morton(codes[i]);
+      l.x = std::min(l.x, c.x), l.y = std::min(l.y, c.y), l.z = std::min(l.z, c.z);
+      h.x = std::max(h.x, c.x), h.y = std::max(h.y, c.y), h.z = std::max(h.z, c.z);
+    }
+    const std::lock_guard<std::mutex> lock(merge);
+    lo.x = std::min(lo.x, l.x), lo.y = std::min(lo.y, l.y), lo.z = std::min(lo.z, l.z);
+    hi.x = std::max(hi.x, h.x), hi.y = std::max(hi.y, h.y), hi.z = std::max(hi.z, h.z);
   });
-  VoxelIndex lo = cells[0], hi = cells[0];
-  for (const VoxelIndex& c : cells) {
-    lo.x = std::min(lo.x, c.x), lo.y = std::min(lo.y, c.y), lo.z = std::min(lo.z, c.z);
-    hi.x = std::max(hi.x, c.x), hi.y = std::max(hi.y, c.y), hi.z = std::max(hi.z, c.z);
-  }
   KeyLayout layout{lo.x, lo.y, lo.z, std::int64_t{hi.y} - lo.y, std::int64_t{hi.z} - lo.z,
                    bits_for(std::int64_t{hi.x} - lo.x), bits_for(std::int64_t{hi.y} - lo.y)};
   for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) keys[i] = {layout.key(cells[i]), static_cast<std::uint32_t>(i)};
+    for (std::size_t i = begin; i < end; ++i) keys[i] = {layout.key(decode_morton(codes[i])), static_cast<std::uint32_t>(i)};
   });
   radix_sort_by_code(keys, scratch.sort_buffer);
 
@@ -175,10 +180,15 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
       unite_by_size(parent, size, a, b);
     }
   };
+  // x of each sorted position: the merge loops below read nothing else. 64-bit on purpose: a 32-bit
+  // array may alias `parent`, and every union would then reload it (measured 30 % slower).
+  auto& xs = scratch.xs;
+  xs.resize(n);
+  for (std::size_t p = 0; p < n; ++p) xs[p] = layout.x_of(keys[p].code);
   const auto join_row = [&]<bool kAtomic>(std::size_t r, std::bool_constant<kAtomic> atomic) {
     const std::uint32_t a0 = row_begin[r], a1 = row_begin[r + 1];
     for (std::uint32_t p = a0; p + 1 < a1; ++p)
-      if (layout.x_of(keys[p + 1].code) == layout.x_of(keys[p].code) + 1) join(p, p + 1, atomic);
+      if (xs[p + 1] == xs[p] + 1) join(p, p + 1, atomic);
     const std::uint64_t row = layout.row_of(keys[a0].code);
     const std::int64_t y = layout.y_of_row(row), z = layout.z_of_row(row);
     for (const auto& [dy, dz] : kForwardRows) {
@@ -189,9 +199,9 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
       std::uint32_t q = row_begin[other];
       const std::uint32_t q1 = row_begin[other + 1];
       for (std::uint32_t p = a0; p < a1 && q < q1; ++p) {
-        const std::uint64_t x = layout.x_of(keys[p].code);
-        while (q < q1 && layout.x_of(keys[q].code) + 1 < x) ++q;  // skip the other row's x < x − 1
-        for (std::uint32_t s = q; s < q1 && layout.x_of(keys[s].code) <= x + 1; ++s) join(p, s, atomic);
+        const std::uint64_t x = xs[p];
+        while (q < q1 && xs[q] + 1 < x) ++q;  // skip the other row's x < x − 1
+        for (std::uint32_t s = q; s < q1 && xs[s] <= x + 1; ++s) join(p, s, atomic);
       }
     }
   };

@@ -21,7 +21,6 @@
 #include <vector>
 
 #include "blocking.hpp"
-#include "contactfuse/core/voxel_grid.hpp"
 #include "grid/voxelize.hpp"
 
 namespace contactfuse::kernels {
@@ -33,8 +32,7 @@ inline constexpr std::size_t kUnionFindSerialCutoff = kUnionFindBlocking.serial_
 struct UnionFindScratch {
   std::vector<CodeIndex> keys, sort_buffer;
   std::vector<std::uint32_t> row_begin, row_slots, parent, smallest, size;
-  std::vector<std::uint64_t> row_keys;
-  std::vector<contactfuse::VoxelIndex> cells;
+  std::vector<std::uint64_t> row_keys, xs;
 };
 
 /// Precondition: codes are distinct Morton codes (any order), codes.size() == roots.size() < 2^32 − 1.
