@@ -1,6 +1,7 @@
 # Benchmarks: contactfuse's kernels and components against the seed's OctoMap-and-list design and PCL's
 # Euclidean clustering, on the same inputs in one binary.
 find_package(benchmark REQUIRED)
+find_package(absl CONFIG REQUIRED)  # absl::flat_hash_map, a baseline of the fusion kernel (bench only)
 # MPI and PCL are found at the top level (the library uses PCL's ICP).
 
 # The baselines: the only place OctoMap and PCL headers are included.
@@ -11,7 +12,7 @@ target_link_libraries(contactfuse_baselines PRIVATE ${OCTOMAP_LIBRARIES} pcl_com
 
 add_executable(contactfuse_bench bench_fusion.cpp bench_condensation.cpp bench_stream.cpp bench_spheres.cpp bench_scene.cpp bench_generators.cpp bench_run.cpp bench_batch.cpp bench_latency.cpp)
 target_include_directories(contactfuse_bench PRIVATE ${PROJECT_SOURCE_DIR}/kernels ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(contactfuse_bench PRIVATE contactfuse contactfuse_baselines TBB::tbb benchmark::benchmark_main
+target_link_libraries(contactfuse_bench PRIVATE contactfuse contactfuse_baselines TBB::tbb benchmark::benchmark_main absl::flat_hash_map
                                                 contactfuse_warnings)
 target_compile_definitions(contactfuse_bench PRIVATE CONTACTFUSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                                                   CONTACTFUSE_CLI="$<TARGET_FILE:contactfuse_cli>")

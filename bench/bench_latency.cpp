@@ -6,15 +6,25 @@
 //
 // The time is the round trip a frontend sees: its write, the CLI's read, parse, fusion, condensation,
 // the frame's JSON and flush, and the frontend's read of the line.
+//
+//   BM_FuseCli_Log/threads      the whole `contactfuse fuse LOG -o /dev/null --threads N` process on a
+//                               5 000-frame log (4 sources × 40 points a cloud around a moving contact:
+//                               tactile, force-torque, a support source and a null source), written once
+//                               to a temporary file; frames/s. Peak memory is measured with farm-bench
+//                               (docs/benchmarks.md): a spawned child's ru_maxrss counts this process's
+//                               pages too (Linux keeps the high-water mark across exec)
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 
@@ -119,6 +129,64 @@ void BM_FuseLatency_LastCloudToLine(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 BENCHMARK(BM_FuseLatency_LastCloudToLine)->Arg(40)->Arg(400)->UseManualTime()->Unit(benchmark::kMicrosecond);
+
+/// The 5 000-frame log of BM_FuseCli_Log (the same generator as tests use: deterministic, seed 1).
+std::string stream_log() {
+  const std::string path = (std::filesystem::temp_directory_path() / "contactfuse_bench_stream.jsonl").string();
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  struct Source {
+    const char* name;
+    const char* type;
+    double spread_m, likelihood, offset_m;
+  };
+  const Source sources[] = {{"tactile", "regular", 0.004, 0.6, 0.0},
+                            {"force_torque", "regular", 0.02, 0.05, 0.0},
+                            {"simulator", "support", 0.006, 0.5, 0.0},
+                            {"free_space", "null", 0.01, 1.0, 0.05}};
+  std::ofstream out(path);
+  out << R"({"sources": ["tactile", "force_torque", "simulator", "free_space"]})" << '\n';
+  double t = 0.0;
+  char number[64];
+  for (int f = 0; f < 5000; ++f) {
+    const double cx = 0.4 + 0.0005 * (f % 200);  // the contact slides 10 cm and starts over
+    for (const Source& s : sources) {
+      t += 0.001;
+      std::snprintf(number, sizeof number, "%.6f", t);
+      out << R"({"t": )" << number << R"(, "source": ")" << s.name << R"(", "type": ")" << s.type << R"(", "points": [)";
+      for (int i = 0; i < 40; ++i) {
+        std::snprintf(number, sizeof number, "%s[%.6f, %.6f, %.6f]", i ? ", " : "", cx + s.offset_m + s.spread_m * unit(rng),
+                      0.1 + s.spread_m * unit(rng), 0.3 + s.spread_m * unit(rng));
+        out << number;
+      }
+      out << R"(], "likelihood": )" << s.likelihood << "}\n";
+    }
+  }
+  return path;
+}
+
+void BM_FuseCli_Log(benchmark::State& state) {
+  static const std::string log = stream_log();
+  const std::string threads = std::to_string(state.range(0));
+  for (auto _ : state) {
+    pid_t pid = -1;
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    std::string arg0 = "contactfuse", arg1 = "fuse", arg2 = log, arg3 = "-o", arg4 = "/dev/null", arg5 = "--threads",
+                arg6 = threads;
+    char* argv[] = {arg0.data(), arg1.data(), arg2.data(), arg3.data(), arg4.data(), arg5.data(), arg6.data(), nullptr};
+    const int rc = posix_spawn(&pid, CONTACTFUSE_CLI, &actions, nullptr, argv, environ);
+    posix_spawn_file_actions_destroy(&actions);
+    int status = 0;
+    if (rc != 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      state.SkipWithError("contactfuse fuse failed");
+      break;
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * 5000);  // frames
+}
+BENCHMARK(BM_FuseCli_Log)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace contactfuse::bench

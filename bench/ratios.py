@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""Speed ratios of contactfuse against its baselines from one Google Benchmark JSON run.
+"""Speed ratios of contactfuse against its baselines, and the throughput targets of issue 10, from one
+Google Benchmark JSON run.
 
     OMP_WAIT_POLICY=PASSIVE ./build/bench/contactfuse_bench --benchmark_out=bench.json --benchmark_out_format=json
     python3 bench/ratios.py bench.json
 
-Prints, per input size, baseline time / contactfuse time for 1 and 2 threads. Ratios from one run
-are what to compare: absolute times on a shared 2-core machine drift between runs.
+Prints, per input size, baseline time / contactfuse time for 1 and 2 threads; then each target with
+the figure measured in the same run and whether it is met. Ratios from one run are what to compare:
+absolute times on a shared 2-core machine drift between runs.
 """
 import json
 import re
@@ -17,7 +19,65 @@ PAIRS = [
     ("condensation", "BM_Condense_Contactfuse", "BM_EuclideanCluster_Pcl", "PCL clustering"),
     ("condensation", "BM_Condense_Contactfuse", "BM_SeedCondense_OctreePcl", "seed list+PCL"),
     ("union-find", "BM_UnionFind_Contactfuse", "BM_EuclideanCluster_Pcl", "PCL clustering"),
+    ("fusion insert", "BM_FusionInsert_Contactfuse", "BM_FusionInsert_AbslMap", "absl::flat_hash_map"),
+    ("fusion insert", "BM_FusionInsert_Contactfuse", "BM_FusionInsert_StdMap", "std::unordered_map"),
+    ("fusion update", "BM_FusionUpdate_Contactfuse", "BM_FusionUpdate_AbslMap", "absl::flat_hash_map"),
+    ("fusion update", "BM_FusionUpdate_Contactfuse", "BM_FusionUpdate_StdMap", "std::unordered_map"),
 ]
+
+
+def rates(runs):
+    """name -> items/s of the iteration runs (the name as Google Benchmark prints it)."""
+    return {r["name"]: r["items_per_second"] for r in runs
+            if r.get("run_type", "iteration") == "iteration" and not r.get("error_occurred") and "items_per_second" in r}
+
+
+def targets(runs, t):
+    """Issue 10's table: (what, measured, target, met). t is the (name, size, threads) -> µs map."""
+    rate = rates(runs)
+    rows = []
+
+    def ns_per(name, n, threads):  # ns an item, times the threads: ns per item and core
+        us = t.get((name, n, threads))
+        return None if us is None else us * 1e3 / n * threads
+
+    for label, name, goal in (("fusion insert 1e6, ns/hyp/core", "BM_FusionInsert_Contactfuse", 10),
+                              ("fusion update 1e6, ns/hyp/core", "BM_FusionUpdate_Contactfuse", 8),
+                              ("union-find 1e6 cluttered, ns/voxel/core", "BM_UnionFind_Contactfuse", 10)):
+        for threads in (1, 2):
+            v = ns_per(name, 1_000_000, threads)
+            if v is not None:
+                rows.append((f"{label} ({threads}t)", f"{v:.1f}", f"<= {goal}", v <= goal))
+    one, two = t.get(("BM_FusionInsert_Contactfuse", 1_000_000, 1)), t.get(("BM_FusionInsert_Contactfuse", 1_000_000, 2))
+    if one and two:
+        rows.append(("fusion insert 1e6, 2 threads / 1", f"{one / two:.2f}x", ">= 1.7x", one / two >= 1.7))
+    seed, ours = t.get(("BM_FusionInsert_SeedOctree", 1_000_000, 0)), t.get(("BM_FusionInsert_Contactfuse", 1_000_000, 2))
+    if seed and ours:
+        rows.append(("fusion insert 1e6 vs seed OcTree+list (2t)", f"{seed / ours:.0f}x", ">= 60x", seed / ours >= 60))
+    pcl, uf = t.get(("BM_EuclideanCluster_Pcl", 1_000_000, 0)), t.get(("BM_UnionFind_Contactfuse", 1_000_000, 2))
+    if pcl and uf:
+        rows.append(("union-find 1e6 vs PCL (2t)", f"{pcl / uf:.0f}x", ">= 400x", pcl / uf >= 400))
+    for label, name, scale, unit, goal in (
+            ("in-process stream, frames/s", "BM_Stream_Integrator/threads:{}", 1, "", 100_000),
+            ("fuse CLI 5,000 frames, frames/s", "BM_FuseCli_Log/threads:{}/", 1, "", 20_000),
+            ("Embree rays/s/core, camera image (packets)", "BM_RayCast_Embree_Image/threads:{}", 1e-6, " M", 25),
+            ("run, the experiment's logs as a batch, sensor frames/s", "BM_Batch_ExperimentLogs/{}/", 1, "", 1_000)):
+        for threads in (1, 2):
+            prefix = name.format(threads)  # names may go on with /iterations:N, /real_time
+            r = next((v for k, v in rate.items() if k == prefix or k.startswith(prefix if prefix.endswith("/") else prefix + "/")), None)
+            if r is None:
+                continue
+            per_core = "Embree" in label
+            v = r * scale / (threads if per_core else 1)
+            rows.append((f"{label} ({threads}t)", f"{v:,.1f}{unit}", f">= {goal:,}{unit}", v >= goal))
+    for threads in (1, 2):
+        us = None
+        for r in runs:
+            if r["name"].startswith(f"BM_Range_FirstView_Dense/{threads}/") and r.get("run_type", "iteration") == "iteration":
+                us = r["real_time"] * {"ms": 1e3, "us": 1.0, "ns": 1e-3, "s": 1e6}[r.get("time_unit", "us")]
+        if us is not None:
+            rows.append((f"range first view, 227k points, s ({threads}t)", f"{us / 1e6:.2f}", "<= 2", us / 1e6 <= 2))
+    return rows
 
 
 def main(path):
@@ -36,6 +96,12 @@ def main(path):
             if b is None or o1 is None or o2 is None:
                 continue
             print(f"{stage:14} {label:18} {n:>9} {o1:>11.1f} {o2:>11.1f} {b:>11.1f} {b / o1:>7.1f} {b / o2:>7.1f}")
+    rows = targets(runs, t)
+    if rows:
+        print()
+        print(f"{'target (issue 10)':58} {'measured':>12} {'target':>12}  met")
+        for what, measured, goal, met in rows:
+            print(f"{what:58} {measured:>12} {goal:>12}  {'yes' if met else 'no'}")
 
 
 if __name__ == "__main__":

@@ -15,6 +15,7 @@ packages=(
   libyaml-cpp-dev        # sphere models and sensor descriptions (YAML)
   libtinyobjloader-dev   # object meshes (OBJ)
   libbenchmark-dev       # Google Benchmark
+  libabsl-dev            # absl::flat_hash_map: a baseline of the fusion kernel in bench/
   libgtest-dev           # GoogleTest
   python3                # the end-to-end contract check in tests/ and the data generators
   nlohmann-json3-dev     # JSON Lines parsing: the reference parser, with precise error positions
