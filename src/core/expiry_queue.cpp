@@ -53,6 +53,19 @@ void ExpiryQueue::remap(std::span<const std::uint32_t> old_to_new) noexcept {
   head_slot_ = head_batch_ = 0;
 }
 
+void ExpiryQueue::drop_stale(std::span<const std::uint8_t> flags, std::span<const double> t_s) noexcept {
+  std::size_t out = 0, in = head_slot_, kept_batches = 0;
+  for (std::size_t b = head_batch_; b < batches_.size(); ++b) {
+    const double t = batches_[b].t_s;
+    for (; in < batches_[b].end; ++in)
+      if (const std::uint32_t slot = slots_[in]; flags[slot] != 0 && t_s[slot] == t) slots_[out++] = slot;
+    if (kept_batches > 0 && out == batches_[kept_batches - 1].end) continue;  // emptied
+    batches_[kept_batches++] = {t, out};
+  }
+  slots_.resize(out), batches_.resize(kept_batches);  // shrinking: no allocation
+  head_slot_ = head_batch_ = 0;
+}
+
 void ExpiryQueue::rebuild(std::span<const std::uint8_t> flags, std::span<const double> t_s) {
   std::vector<std::pair<double, std::uint32_t>> entries;
   for (std::size_t i = 0; i < flags.size(); ++i)

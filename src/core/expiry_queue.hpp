@@ -7,6 +7,7 @@
 //                                    forgets those batches
 //   queue.remap(old_to_new)          after the space compacts its slots
 //   queue.rebuild(flags, t_s)        from the column itself: sorted, no stale items
+//   queue.drop_stale(flags, t_s)     keeps only the items that still name their entry: linear, in place
 //
 // The queue is a hint, never the truth: f must check the column (an entry written again later has a
 // newer time; one removed by a null, a replace or a detach has no flag). A slot may be queued more
@@ -15,7 +16,7 @@
 // and rebuilds (HypothesisSpace allows any time order; the Integrator enforces it).
 //
 // Memory: 4 bytes a queued slot plus 16 a batch. Slots written again stay queued (stale) until their
-// batch expires, so the owner rebuilds when pending() outgrows its slot count (hypothesis_space.cpp).
+// batch expires, so the owner drops them when pending() outgrows its slot count (hypothesis_space.cpp).
 //
 // Thread-safety: not thread-safe; one queue per source column, changed with the space.
 #pragma once
@@ -52,6 +53,9 @@ class ExpiryQueue {
   /// Rebuilds from the column: every present entry once, in (time, slot) order. Builds aside, so
   /// std::bad_alloc leaves the queue as it was.
   void rebuild(std::span<const std::uint8_t> flags, std::span<const double> t_s);
+  /// Drops, in place and in one pass, every queued slot whose entry is gone or was written again since
+  /// (its time is no longer the batch's). Ordered queues only.
+  void drop_stale(std::span<const std::uint8_t> flags, std::span<const double> t_s) noexcept;
   /// Empty and ordered: every entry of the source is gone.
   void clear() noexcept;
 

@@ -252,8 +252,11 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
   const std::size_t nv = m.voxels.size();
   m.slot_of.resize(nv);
   kernels::for_blocks(kBlocking, nv, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t j = begin; j < end; ++j)
+    constexpr std::size_t kAhead = 16;  // probes in flight; measured on BM_FusionUpdate at 1e6
+    for (std::size_t j = begin; j < end; ++j) {
+      if (j + kAhead < end) m.grid.prefetch(m.voxels.codes[j + kAhead]);
       m.slot_of[j] = m.grid.find(m.voxels.codes[j]);
+    }
   });
   const std::size_t misses = static_cast<std::size_t>(std::count(m.slot_of.begin(), m.slot_of.end(), kernels::kNoSlot));
   const std::size_t total = m.grid.size() + misses;
@@ -281,11 +284,16 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
     fx.resize(m.grid.size(), 0.0), fy.resize(m.grid.size(), 0.0), fz.resize(m.grid.size(), 0.0);
   }
 
-  // The queue of the cloud's source: room for this cloud, and a rebuild from its column when it is
-  // unordered or stale slots have piled up (more than twice the slots).
+  // The queue of the cloud's source: room for this cloud; a rebuild from its column when it is
+  // unordered; when stale slots (written again since) have piled up past twice the slots, one pass
+  // drops them (a source that rewrites its voxels every cloud would otherwise grow it without bound).
   if (!new_source) {
     SpaceColumn& c = m.columns[static_cast<std::size_t>(s)];
-    if (!c.expiry.ordered() || c.expiry.pending() > 2 * total + 4096) c.expiry.rebuild(c.flags, c.t_s);
+    if (!c.expiry.ordered()) {
+      c.expiry.rebuild(c.flags, c.t_s);
+    } else if (c.expiry.pending() > 2 * total + 4096) {
+      c.expiry.drop_stale(c.flags, c.t_s);
+    }
     c.expiry.reserve_push(nv);
   } else {
     fresh.expiry.reserve_push(nv);

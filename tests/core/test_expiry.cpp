@@ -194,5 +194,42 @@ TEST(ExpiryQueue, PopsOnlyExpiredBatchesAndRemapsAfterCompaction) {
   EXPECT_EQ(seen, (std::vector<std::uint32_t>{2, 0})) << "present entries only, oldest first";
 }
 
+TEST(ExpiryQueue, DropStaleKeepsOnlyTheItemsThatNameTheirEntry) {
+  ExpiryQueue q;
+  const std::vector<std::uint32_t> a{0, 1, 2}, b{1}, c{2, 3};
+  q.reserve_push(6);
+  q.push(1.0, a), q.push(2.0, b), q.push(3.0, c);
+  // Slot 0 gone, 1 rewritten at t = 2, 2 rewritten at t = 3, 3 written at t = 3.
+  const std::vector<std::uint8_t> flags{0, 1, 1, 1};
+  const std::vector<double> times{1.0, 2.0, 3.0, 3.0};
+  q.drop_stale(flags, times);
+  EXPECT_EQ(q.pending(), 3u);
+  std::vector<std::uint32_t> seen;
+  q.pop_expired(2.5, 0.0, [&](std::uint32_t s) { seen.push_back(s); });
+  EXPECT_EQ(seen, (std::vector<std::uint32_t>{1})) << "the batch at t = 1 is empty now; t = 2 keeps slot 1";
+  seen.clear();
+  q.pop_expired(9.0, 0.0, [&](std::uint32_t s) { seen.push_back(s); });
+  EXPECT_EQ(seen, (std::vector<std::uint32_t>{2, 3}));
+}
+
+TEST(Expiry, ASourceRewritingItsVoxelsStillExpiresAfterItsStaleSlotsAreDropped) {
+  // The same 1 000 voxels from one source, 200 clouds, nothing expires: its queue passes twice the
+  // slots every other cloud and drops its stale slots; every entry must still expire when its newest
+  // write is old enough, and not before.
+  HypothesisSpace space(kVoxel);
+  HypothesisCloud c;
+  c.source = "a";
+  for (int i = 0; i < 1000; ++i) c.push_back(kVoxel * (i % 10 + 0.5), kVoxel * (i / 10 % 10 + 0.5), kVoxel * (i / 100 + 0.5), 0.5);
+  for (int k = 0; k < 200; ++k) {
+    c.t_s = k;
+    space.add_cloud(c, HypothesisSpace::Expiry{c.t_s, 1e9});
+  }
+  EXPECT_EQ(space.entry_count(), 1000u);
+  space.expire(198.0 + 1e9 + 0.5, 1e9);
+  EXPECT_EQ(space.entry_count(), 1000u) << "written at t = 199: not yet";
+  space.expire(199.0 + 1e9 + 1.0, 1e9);
+  EXPECT_EQ(space.entry_count(), 0u) << "every entry still expires once its newest write is old enough";
+}
+
 }  // namespace
 }  // namespace contactfuse
