@@ -4,7 +4,6 @@
 //   hash_index_capacity_for(n)            power of two with load ≤ 1/2 for n keys
 //   hash_index_find(keys, slots, code)    slot, or kNoSlot
 //   hash_index_insert(keys, slots, code, slot)     serial insert (code must be absent)
-//   hash_index_prefetch(keys, slots, code) asks the cache for code's home cell (a probe a few ahead)
 //
 // `keys` holds kNoMortonCode in empty cells. Linear probing from a mixed (splitmix64) hash of the
 // code. The table never deletes: the owner rebuilds it when it compacts its slots.
@@ -45,15 +44,6 @@ inline std::uint32_t hash_index_find(std::span<const std::uint64_t> keys, std::s
     if (k == code) return slots[i];
     if (k == kNoMortonCode) return kNoSlot;
   }
-}
-
-/// A lookup a few codes ahead of the one being made: the home cell is a cache miss in a table larger
-/// than the cache, and the miss then overlaps the probes before it.
-inline void hash_index_prefetch(std::span<const std::uint64_t> keys, std::span<const std::uint32_t> slots,
-                                std::uint64_t code) {
-  const std::size_t home = hash_index_home(code, keys.size() - 1);
-  __builtin_prefetch(keys.data() + home);
-  __builtin_prefetch(slots.data() + home);
 }
 
 inline void hash_index_insert(std::span<std::uint64_t> keys, std::span<std::uint32_t> slots, std::uint64_t code,

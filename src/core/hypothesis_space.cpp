@@ -252,11 +252,7 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
   const std::size_t nv = m.voxels.size();
   m.slot_of.resize(nv);
   kernels::for_blocks(kBlocking, nv, [&](std::size_t begin, std::size_t end) {
-    constexpr std::size_t kAhead = 16;  // probes in flight; measured on BM_FusionUpdate at 1e6
-    for (std::size_t j = begin; j < end; ++j) {
-      if (j + kAhead < end) m.grid.prefetch(m.voxels.codes[j + kAhead]);
-      m.slot_of[j] = m.grid.find(m.voxels.codes[j]);
-    }
+    for (std::size_t j = begin; j < end; ++j) m.slot_of[j] = m.grid.find(m.voxels.codes[j]);
   });
   const std::size_t misses = static_cast<std::size_t>(std::count(m.slot_of.begin(), m.slot_of.end(), kernels::kNoSlot));
   const std::size_t total = m.grid.size() + misses;

@@ -43,8 +43,6 @@ class MortonGrid {
 
   /// Slot of a code, or kernels::kNoSlot.
   std::uint32_t find(std::uint64_t code) const { return kernels::hash_index_find(keys_, slots_, code); }
-  /// Starts loading the index cell of a code that find() will be asked for soon.
-  void prefetch(std::uint64_t code) const { kernels::hash_index_prefetch(keys_, slots_, code); }
   /// Slot of the voxel holding p, or kernels::kNoSlot (also off the grid).
   std::uint32_t find(const Eigen::Vector3d& p_m) const;
 
