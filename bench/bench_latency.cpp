@@ -186,7 +186,7 @@ void BM_FuseCli_Log(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * 5000);  // frames
 }
-BENCHMARK(BM_FuseCli_Log)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FuseCli_Log)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
 
 }  // namespace
 }  // namespace contactfuse::bench

@@ -11,7 +11,8 @@
 //                              the same loop as a TBB pipeline: read (serial, in order) → work.parse(line)
 //                              (parallel) → apply(work, line) (serial, in order), at most 4 × threads
 //                              records in flight; messages, counts and everything apply sees are those
-//                              of the serial loop, in the same order. threads == 1 is the serial loop.
+//                              of the serial loop, in the same order. threads == 1 is the serial loop,
+//                              and so is a stream whose first 64 records are short (options).
 //
 // Thread-safety: one call per stream. read_records' handler runs on the calling thread; in the
 // pipeline, parse runs on any thread of a private arena of `threads` threads (one Work per record in
@@ -43,9 +44,17 @@ enum class OtherRecordErrors {
   kReject,     ///< report it and count the record as rejected, like an InputError
 };
 
+/// read_records_pipelined runs its first records serially and pipelines the rest only when they
+/// average at least pipeline_min_record_bytes.
+inline constexpr std::size_t kPipelineProbeRecords = 64;
+
 struct RecordLoopOptions {
   std::size_t max_record_bytes = kDefaultMaxRecordBytes;  ///< longer lines are rejected unparsed
   OtherRecordErrors other_errors = OtherRecordErrors::kPropagate;
+  /// Below this mean record length the pipeline costs more than parsing ahead saves. Chosen between
+  /// the two streams measured (fuse, 2 threads, docs/benchmarks.md): 40-point clouds (1.3 KB a
+  /// record) were 4-20 % slower pipelined, 400-point clouds (13 KB) 37 % faster; not swept.
+  std::size_t pipeline_min_record_bytes = 4096;
 };
 
 struct RecordStats {
@@ -86,6 +95,29 @@ RecordStats read_records_pipelined(std::istream& in, const std::string& input_na
       return apply(*work, line_number);
     });
   }
+  RecordStats stats;
+  LineReader reader(in, options.max_record_bytes);
+  std::size_t line_number = 0;
+  // The first records run serially; the pipeline takes over only when they are long enough for
+  // parsing ahead to pay for handing records between threads (see pipeline_min_record_bytes).
+  {
+    const std::unique_ptr<Work> work = make_work();
+    std::string line;
+    std::size_t length = 0, probed = 0, probed_bytes = 0;
+    bool serial = false;
+    while ((serial || probed < kPipelineProbeRecords) && reader.next(line, length)) {
+      ++line_number;
+      if (length <= options.max_record_bytes && blank_line(line)) continue;  // blank lines are not records
+      ++probed, probed_bytes += length;
+      if (!process_record(input_name, line_number, length, options, err, stats, [&] {
+            work->parse(line);
+            return apply(*work, line_number);
+          }))
+        return stats;
+      if (!serial && probed == kPipelineProbeRecords) serial = probed_bytes < options.pipeline_min_record_bytes * probed;
+    }
+    if (serial || probed < kPipelineProbeRecords) return stats;  // short records, or the input ended
+  }
   struct Token {
     std::string line;
     std::size_t line_number = 0, length = 0;
@@ -97,9 +129,7 @@ RecordStats read_records_pipelined(std::istream& in, const std::string& input_na
   // can take ring place k mod in_flight.
   std::vector<std::unique_ptr<Token>> ring;
   for (std::size_t i = 0; i < in_flight; ++i) ring.push_back(std::make_unique<Token>(Token{{}, 0, 0, make_work(), {}}));
-  RecordStats stats;
-  LineReader reader(in, options.max_record_bytes);
-  std::size_t line_number = 0, sequence = 0;
+  std::size_t sequence = 0;
   std::atomic<bool> stop{false};  // the output failed: read no further
   const auto too_long = [&](const Token& t) { return t.length > options.max_record_bytes; };
   arena.execute([&] {

@@ -143,6 +143,7 @@ TEST(RecordLoop, PipelinedLoopSeesAndSaysWhatTheSerialLoopDoes) {
   options.max_record_bytes = 10;
   options.other_errors = OtherRecordErrors::kReject;
   const PipelineRun serial = run_pipelined(text, 1, options);
+  options.pipeline_min_record_bytes = 0;  // pipelined after the first 64 records, however short
   EXPECT_GT(serial.stats.rejected, 500u);
   EXPECT_GT(serial.stats.failed_frames, 100u);
   EXPECT_GT(serial.applied.size(), 1000u);
@@ -154,28 +155,34 @@ TEST(RecordLoop, PipelinedLoopSeesAndSaysWhatTheSerialLoopDoes) {
     EXPECT_EQ(parallel.err, serial.err) << threads;
     EXPECT_EQ(parallel.applied, serial.applied) << threads;
   }
+  options.pipeline_min_record_bytes = 4096;  // these short records stay in the serial loop
+  const PipelineRun probed = run_pipelined(text, 2, options);
+  EXPECT_EQ(probed.err, serial.err);
+  EXPECT_EQ(probed.applied, serial.applied);
 }
 
 TEST(RecordLoop, PipelinedLoopStopsWhereTheOutputFailedAndLetsOtherErrorsEscape) {
   std::string text;
   for (int i = 0; i < 500; ++i) text += i == 100 ? "stop\n" : "a\n";
+  RecordLoopOptions pipelined;
+  pipelined.pipeline_min_record_bytes = 0;
   for (const int threads : {1, 2}) {
-    const PipelineRun run = run_pipelined(text, threads);
+    const PipelineRun run = run_pipelined(text, threads, pipelined);
     EXPECT_TRUE(run.stats.write_failed) << threads;
     EXPECT_EQ(run.stats.records, 101u) << threads << ": records read ahead are not counted";
     EXPECT_EQ(run.applied.size(), 101u) << threads << ": nothing is applied after the failure";
   }
   std::string escape;
-  for (int i = 0; i < 500; ++i) escape += i == 50 ? "other\n" : "a\n";
+  for (int i = 0; i < 500; ++i) escape += i == 200 ? "other\n" : "a\n";
   for (const int threads : {1, 2}) {
     std::istringstream in(escape);
     std::ostringstream err;
     std::size_t applied = 0;
     EXPECT_THROW(read_records_pipelined<PipelineWork>(
-                     in, "in", {}, err, threads, [] { return std::make_unique<PipelineWork>(); },
+                     in, "in", pipelined, err, threads, [] { return std::make_unique<PipelineWork>(); },
                      [&](PipelineWork&, std::size_t) { return ++applied, true; }),
                  std::runtime_error);
-    EXPECT_EQ(applied, 50u) << threads << ": nothing after the record that threw is applied";
+    EXPECT_EQ(applied, 200u) << threads << ": nothing after the record that threw is applied";
   }
 }
 
