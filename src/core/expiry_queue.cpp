@@ -57,8 +57,14 @@ void ExpiryQueue::drop_stale(std::span<const std::uint8_t> flags, std::span<cons
   std::size_t out = 0, in = head_slot_, kept_batches = 0;
   for (std::size_t b = head_batch_; b < batches_.size(); ++b) {
     const double t = batches_[b].t_s;
+    const std::size_t first = out;
     for (; in < batches_[b].end; ++in)
       if (const std::uint32_t slot = slots_[in]; flags[slot] != 0 && t_s[slot] == t) slots_[out++] = slot;
+    // Clouds at the same time share a batch: a slot they all wrote is queued once per cloud, and each
+    // copy still names its entry. Order within a batch does not matter; sorting is in place.
+    std::sort(slots_.begin() + static_cast<std::ptrdiff_t>(first), slots_.begin() + static_cast<std::ptrdiff_t>(out));
+    out = static_cast<std::size_t>(std::unique(slots_.begin() + static_cast<std::ptrdiff_t>(first),
+                                               slots_.begin() + static_cast<std::ptrdiff_t>(out)) - slots_.begin());
     if (kept_batches > 0 && out == batches_[kept_batches - 1].end) continue;  // emptied
     batches_[kept_batches++] = {t, out};
   }

@@ -53,8 +53,8 @@ class ExpiryQueue {
   /// Rebuilds from the column: every present entry once, in (time, slot) order. Builds aside, so
   /// std::bad_alloc leaves the queue as it was.
   void rebuild(std::span<const std::uint8_t> flags, std::span<const double> t_s);
-  /// Drops, in place and in one pass, every queued slot whose entry is gone or was written again since
-  /// (its time is no longer the batch's). Ordered queues only.
+  /// Drops, in place, every queued slot whose entry is gone or was written again since (its time is no
+  /// longer the batch's), and repeats of a slot within a batch. Ordered queues only.
   void drop_stale(std::span<const std::uint8_t> flags, std::span<const double> t_s) noexcept;
   /// Empty and ordered: every entry of the source is gone.
   void clear() noexcept;

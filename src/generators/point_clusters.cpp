@@ -1,6 +1,7 @@
 #include "generators/point_clusters.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -13,7 +14,6 @@ namespace contactfuse {
 namespace {
 
 constexpr int kAxisBits = 21;
-constexpr std::int64_t kAxisCells = std::int64_t{1} << kAxisBits;
 
 std::uint32_t find(std::vector<std::uint32_t>& parent, std::uint32_t x) {
   while (parent[x] != x) x = parent[x] = parent[parent[x]];  // path halving
@@ -29,33 +29,59 @@ PointCloudSoA largest_cluster(const PointCloudSoA& c, double gap) {
   const double cube = gap / 2;
   const double x0 = *std::min_element(c.x.begin(), c.x.end()), y0 = *std::min_element(c.y.begin(), c.y.end()),
                z0 = *std::min_element(c.z.begin(), c.z.end());
-  const auto cell = [cube](double v, double v0) { return static_cast<std::int64_t>(std::floor((v - v0) / cube)); };
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);  // (cube key, point)
+  const auto cell = [cube](double v, double v0) {
+    const double q = std::floor((v - v0) / cube);  // ≥ 0
+    // Beyond 2^62 cubes (10^12 m at a 1 µm gap) every point shares one far cube.
+    return q < 0x1p62 ? static_cast<std::int64_t>(q) : std::int64_t{1} << 62;
+  };
+  // Points sorted by cube; the hash key wraps each axis to 21 bits, so distinct cubes more than 2^21
+  // apart can share a key: they stay distinct runs (sorted by their exact indices), and a lookup walks
+  // the runs of its key.
+  struct Keyed {
+    std::uint64_t key;
+    std::array<std::int64_t, 3> cube;
+    std::uint32_t point;
+    bool operator<(const Keyed& o) const {
+      return key != o.key ? key < o.key : cube != o.cube ? cube < o.cube : point < o.point;
+    }
+  };
+  const auto key_of = [](const std::array<std::int64_t, 3>& q) {
+    constexpr std::uint64_t kMask = (std::uint64_t{1} << kAxisBits) - 1;
+    return (static_cast<std::uint64_t>(q[0]) & kMask) << (2 * kAxisBits) | (static_cast<std::uint64_t>(q[1]) & kMask) << kAxisBits |
+           (static_cast<std::uint64_t>(q[2]) & kMask);
+  };
+  std::vector<Keyed> keyed(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t a = cell(c.x[i], x0), b = cell(c.y[i], y0), k = cell(c.z[i], z0);
-    // A cloud wider than 2^21 cubes (21 km at a 2 cm gap) would wrap the key: then nothing is dropped.
-    if (a >= kAxisCells - 2 || b >= kAxisCells - 2 || k >= kAxisCells - 2) return c;
-    keyed[i] = {static_cast<std::uint64_t>(a) << (2 * kAxisBits) | static_cast<std::uint64_t>(b) << kAxisBits |
-                    static_cast<std::uint64_t>(k),
-                static_cast<std::uint32_t>(i)};
+    const std::array<std::int64_t, 3> q{cell(c.x[i], x0), cell(c.y[i], y0), cell(c.z[i], z0)};
+    keyed[i] = {key_of(q), q, static_cast<std::uint32_t>(i)};
   }
   std::sort(keyed.begin(), keyed.end());
-  // Cubes: runs of equal keys, begin[q] .. begin[q + 1], found by key through a hash index.
+  // Cubes: runs of equal cube indices, begin[q] .. begin[q + 1]; the index maps a key to its first run.
   std::vector<std::uint32_t> begin;
   for (std::uint32_t p = 0; p < n; ++p)
-    if (p == 0 || keyed[p].first != keyed[p - 1].first) begin.push_back(p);
+    if (p == 0 || keyed[p].cube != keyed[p - 1].cube) begin.push_back(p);
   const std::size_t cubes = begin.size();
   begin.push_back(static_cast<std::uint32_t>(n));
   std::vector<std::uint64_t> index_keys(kernels::hash_index_capacity_for(cubes), kernels::kNoMortonCode);
   std::vector<std::uint32_t> index_slots(index_keys.size());
-  for (std::uint32_t q = 0; q < cubes; ++q) kernels::hash_index_insert(index_keys, index_slots, keyed[begin[q]].first, q);
+  for (std::uint32_t q = 0; q < cubes; ++q)
+    if (q == 0 || keyed[begin[q]].key != keyed[begin[q - 1]].key)
+      kernels::hash_index_insert(index_keys, index_slots, keyed[begin[q]].key, q);
+  const auto find_cube = [&](const std::array<std::int64_t, 3>& q) -> std::uint32_t {
+    const std::uint64_t key = key_of(q);
+    std::uint32_t r = kernels::hash_index_find(index_keys, index_slots, key);
+    if (r == kernels::kNoSlot) return r;
+    for (; r < cubes && keyed[begin[r]].key == key; ++r)
+      if (keyed[begin[r]].cube == q) return r;
+    return kernels::kNoSlot;
+  };
 
   const double gap2 = gap * gap;
   const auto near = [&](std::uint32_t qa, std::uint32_t qb) {  // any pair within gap
     for (std::uint32_t p = begin[qa]; p < begin[qa + 1]; ++p) {
-      const std::uint32_t a = keyed[p].second;
+      const std::uint32_t a = keyed[p].point;
       for (std::uint32_t r = begin[qb]; r < begin[qb + 1]; ++r) {
-        const std::uint32_t b = keyed[r].second;
+        const std::uint32_t b = keyed[r].point;
         const double ex = c.x[a] - c.x[b], ey = c.y[a] - c.y[b], ez = c.z[a] - c.z[b];
         if (ex * ex + ey * ey + ez * ez <= gap2) return true;
       }
@@ -64,22 +90,16 @@ PointCloudSoA largest_cluster(const PointCloudSoA& c, double gap) {
   };
   std::vector<std::uint32_t> parent(cubes);
   std::iota(parent.begin(), parent.end(), 0u);
-  constexpr std::uint64_t kMask = kAxisCells - 1;
   for (std::uint32_t q = 0; q < cubes; ++q) {
-    const std::uint64_t key = keyed[begin[q]].first;
-    const auto a = static_cast<std::int64_t>(key >> (2 * kAxisBits)), b = static_cast<std::int64_t>((key >> kAxisBits) & kMask),
-               k = static_cast<std::int64_t>(key & kMask);
+    const std::array<std::int64_t, 3> here = keyed[begin[q]].cube;
     // Points within gap lie at most two cubes apart per axis; each pair of cubes is visited once, from
-    // the one with the smaller key.
+    // the one with the smaller indices.
     for (std::int64_t da = -2; da <= 2; ++da)
       for (std::int64_t db = -2; db <= 2; ++db)
         for (std::int64_t dk = -2; dk <= 2; ++dk) {
-          const std::int64_t na = a + da, nb = b + db, nk = k + dk;
-          if (na < 0 || nb < 0 || nk < 0) continue;
-          const std::uint64_t other_key =
-              static_cast<std::uint64_t>(na) << (2 * kAxisBits) | static_cast<std::uint64_t>(nb) << kAxisBits | static_cast<std::uint64_t>(nk);
-          if (other_key <= key) continue;
-          const std::uint32_t other = kernels::hash_index_find(index_keys, index_slots, other_key);
+          const std::array<std::int64_t, 3> there{here[0] + da, here[1] + db, here[2] + dk};
+          if (there[0] < 0 || there[1] < 0 || there[2] < 0 || !(here < there)) continue;
+          const std::uint32_t other = find_cube(there);
           if (other == kernels::kNoSlot) continue;
           const std::uint32_t ra = find(parent, q), rb = find(parent, other);
           if (ra != rb && near(q, other)) parent[std::max(ra, rb)] = std::min(ra, rb);
@@ -92,9 +112,9 @@ PointCloudSoA largest_cluster(const PointCloudSoA& c, double gap) {
   for (std::uint32_t q = 0; q < cubes; ++q) {
     const std::uint32_t r = find(parent, q);
     for (std::uint32_t p = begin[q]; p < begin[q + 1]; ++p) {
-      root_of_point[keyed[p].second] = r;
+      root_of_point[keyed[p].point] = r;
       ++size[r];
-      lowest[r] = std::min(lowest[r], keyed[p].second);
+      lowest[r] = std::min(lowest[r], keyed[p].point);
     }
   }
   std::uint32_t best = 0;

@@ -6,7 +6,8 @@
 // Points are binned into cubes of gap/2 (any two points in one cube are within gap, so a cube is
 // connected), cubes are joined by union-find when any pair of their points lies within gap (cubes at
 // most two apart per axis; the first such pair settles it), and the component with the most points
-// wins, ties to the one holding the lowest point index. Cost: about linear in the points for dense
+// wins, ties to the one holding the lowest point index. Exact for any extent: cubes are told apart by
+// their full indices (only the hash key wraps), up to 2^62 cubes from the cloud's corner. Cost: about linear in the points for dense
 // clouds (a 227k-point view: 4.5 s with a search per point, see docs/benchmarks.md), at worst the
 // product of two neighbouring cubes' point counts when they lie just beyond the gap.
 // Pure function; thread-safe.

@@ -231,5 +231,24 @@ TEST(Expiry, ASourceRewritingItsVoxelsStillExpiresAfterItsStaleSlotsAreDropped) 
   EXPECT_EQ(space.entry_count(), 0u) << "every entry still expires once its newest write is old enough";
 }
 
+TEST(ExpiryQueue, CloudsAtOneTimeDoNotPileUpInTheQueue) {
+  // Time stands still (allowed: equal times) and one source resends the same slots: the batch at that
+  // time collects a copy per cloud; dropping stale slots must also drop the repeats.
+  ExpiryQueue q;
+  const std::vector<std::uint32_t> slots{4, 2, 0};
+  const std::vector<std::uint8_t> flags{1, 0, 1, 0, 1};
+  const std::vector<double> times(5, 7.0);
+  for (int k = 0; k < 100; ++k) {
+    q.reserve_push(slots.size());
+    q.push(7.0, slots);
+  }
+  EXPECT_EQ(q.pending(), 300u);
+  q.drop_stale(flags, times);
+  EXPECT_EQ(q.pending(), 3u);
+  std::vector<std::uint32_t> seen;
+  q.pop_expired(9.0, 1.0, [&](std::uint32_t s) { seen.push_back(s); });
+  EXPECT_EQ(seen, (std::vector<std::uint32_t>{0, 2, 4}));
+}
+
 }  // namespace
 }  // namespace contactfuse

@@ -80,5 +80,18 @@ TEST(LargestCluster, ADenseViewIsOneComponent) {
   EXPECT_EQ(largest_cluster(c, 0.02).size(), 90000u);
 }
 
+TEST(LargestCluster, ExactWhenTheCloudSpansMoreCubesThanTheHashKeyHolds) {
+  // A 10 µm gap over 60 m: 1.2e7 cubes an axis, more than the key's 2^21, so cubes 2^21 apart share a
+  // key. Two tight groups that collide that way must stay apart, and a stray point far away falls off.
+  const double gap = 1e-5, cube = gap / 2, wrap = cube * 2097152.0;
+  PointCloudSoA c;
+  for (int i = 0; i < 5; ++i) push(c, 1e-6 * i, 0, 0);         // 5 points within 4 µm
+  for (int i = 0; i < 3; ++i) push(c, wrap + 1e-6 * i, 0, 0);  // 3 points a key-wrap away
+  push(c, 60.0, 0, 0);
+  const PointCloudSoA kept = largest_cluster(c, gap);
+  EXPECT_EQ(kept.size(), 5u);
+  EXPECT_EQ(kept.x, brute_force_largest(c, gap).x);
+}
+
 }  // namespace
 }  // namespace contactfuse
