@@ -39,8 +39,14 @@ struct Candidates {
 /// The workspace's contents, named here so that the stage functions below can take them.
 struct Scratch {
   Candidates candidates;
-  std::vector<std::uint32_t> group, roots;
+  std::vector<std::uint32_t> group, roots, order;
   kernels::UnionFindScratch union_find;
+  // Per-group sums of the reduction, reused from frame to frame.
+  std::vector<std::uint64_t> source_mask, first_code;
+  std::vector<Eigen::Vector3d> force_sum, force_plain;
+  std::vector<double> force_weight, spread;
+  std::vector<int> force_count;
+  std::vector<SourceColumnView> columns;
 };
 
 }  // namespace
@@ -150,7 +156,9 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
   config.validate();
   const HypothesisSpace::Impl& m = *space.impl_;
   Scratch& b = *workspace.buffers_;
-  const std::vector<SourceColumnView> columns = m.column_views();
+  std::vector<SourceColumnView>& columns = b.columns;
+  columns.clear();
+  for (const SpaceColumn& c : m.columns) columns.push_back({c.flags, c.likelihood, c.t_s, c.fx, c.fy, c.fz});
   gather_candidates({m.grid.codes(), m.present, m.candidate_h, m.above, m.above_from}, config.effective_threshold(), b);
   const std::size_t group_count = group_candidates(config.method, b);
   const Candidates& candidates = b.candidates;
@@ -161,11 +169,15 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
 
   // Reductions in candidate order. Σ H·c / Σ H, then a second pass for the spread about that position.
   std::vector<Contact> contacts(group_count);
-  std::vector<std::uint64_t> source_mask(group_count, 0), first_code(group_count, kernels::kNoMortonCode);
-  std::vector<Eigen::Vector3d> force_sum(group_count, Eigen::Vector3d::Zero());
-  std::vector<double> force_weight(group_count, 0.0);
-  std::vector<int> force_count(group_count, 0);
-  std::vector<Eigen::Vector3d> force_plain(group_count, Eigen::Vector3d::Zero());
+  auto& source_mask = b.source_mask;
+  auto& first_code = b.first_code;
+  auto& force_sum = b.force_sum;
+  auto& force_weight = b.force_weight;
+  auto& force_count = b.force_count;
+  auto& force_plain = b.force_plain;
+  source_mask.assign(group_count, 0), first_code.assign(group_count, kernels::kNoMortonCode);
+  force_sum.assign(group_count, Eigen::Vector3d::Zero()), force_plain.assign(group_count, Eigen::Vector3d::Zero());
+  force_weight.assign(group_count, 0.0), force_count.assign(group_count, 0);
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const std::uint32_t g = group[i];
     const double h = candidates.likelihood[i];
@@ -186,7 +198,8 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
   }
   // τ > 0, so every group has mass > 0.
   for (Contact& k : contacts) k.position_m /= k.mass;
-  std::vector<double> spread(group_count, 0.0);
+  auto& spread = b.spread;
+  spread.assign(group_count, 0.0);
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const Contact& k = contacts[group[i]];
     spread[group[i]] += candidates.likelihood[i] * (centre(candidates.codes[i]) - k.position_m).squaredNorm();
@@ -205,7 +218,8 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
     }
   }
   // Descending mass; equal masses by their smallest Morton code, which makes the order total.
-  std::vector<std::uint32_t> order(group_count);
+  auto& order = b.order;
+  order.resize(group_count);
   std::iota(order.begin(), order.end(), 0u);
   std::sort(order.begin(), order.end(), [&](std::uint32_t l, std::uint32_t r) {
     return contacts[l].mass != contacts[r].mass ? contacts[l].mass > contacts[r].mass : first_code[l] < first_code[r];
