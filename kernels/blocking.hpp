@@ -17,6 +17,8 @@ inline constexpr std::size_t kUnionFindRowGrain = 64;            ///< fusion/uni
 inline constexpr Blocking kSphereBlocking{8192, 2048};           ///< geometry/spheres: per point
 inline constexpr Blocking kCloudValidationBlocking{16384, 4096}; ///< core/cloud_validation: per point
 inline constexpr Blocking kSpaceUpdateBlocking{16384, 4096};     ///< core/hypothesis_space: per voxel
+inline constexpr std::size_t kRadixPartitionCutoff = 65536;    ///< grid/radix_sort: from here, partition first (bench/ figures)
+inline constexpr std::size_t kRadixPartitionBlock = 16384;     ///< grid/radix_sort: keys a block of the partition pass
 inline constexpr Blocking kOgmBlocking{8192, 2048};              ///< generators/range: per OGM voxel
 inline constexpr std::size_t kOgmRaysPerChunk = 2048;            ///< generators/range: occlusion rays a task (their voxels deduped together)
 inline constexpr Blocking kRayBlocking{1024, 256};               ///< model/scene: per closest-point query

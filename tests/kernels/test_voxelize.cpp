@@ -112,19 +112,27 @@ TEST(Voxelize, CodesEqualTheVoxelRuleOnBoundariesAndRandomPoints) {
 }
 
 TEST(RadixSort, MatchesStableSortOnRandomCodesWithDuplicates) {
+  // Below and above kRadixPartitionCutoff (the partitioned path), uniform and skewed codes (most keys
+  // in one part of the partition), with 1 and 2 threads.
   std::mt19937_64 rng(4);
-  for (const int bits : {3, 20, 63}) {
-    std::vector<CodeIndex> keys(50000);
-    for (std::uint32_t i = 0; i < keys.size(); ++i) keys[i] = {rng() >> (64 - bits), i};
-    std::vector<CodeIndex> expected = keys, buffer;
-    std::stable_sort(expected.begin(), expected.end(),
-                     [](const CodeIndex& a, const CodeIndex& b) { return a.code < b.code; });
-    radix_sort_by_code(keys, buffer);
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      ASSERT_EQ(keys[i].code, expected[i].code) << bits << " bits, at " << i;
-      ASSERT_EQ(keys[i].index, expected[i].index) << bits << " bits, at " << i;
-    }
-  }
+  for (const std::size_t n : {std::size_t{50000}, std::size_t{300000}})
+    for (const int bits : {3, 9, 20, 63})
+      for (const bool skewed : {false, true})
+        for (const int threads : {1, 2}) {
+          std::vector<CodeIndex> keys(n);
+          for (std::uint32_t i = 0; i < keys.size(); ++i) {
+            const std::uint64_t code = rng() >> (64 - bits);
+            keys[i] = {skewed && i % 10 != 0 ? code & ((std::uint64_t{1} << (bits / 2)) - 1) : code, i};
+          }
+          std::vector<CodeIndex> expected = keys, buffer;
+          std::stable_sort(expected.begin(), expected.end(),
+                           [](const CodeIndex& a, const CodeIndex& b) { return a.code < b.code; });
+          test::in_arena(threads, [&] { radix_sort_by_code(keys, buffer); });
+          for (std::size_t i = 0; i < keys.size(); ++i) {
+            ASSERT_EQ(keys[i].code, expected[i].code) << n << " keys, " << bits << " bits, skewed " << skewed << ", at " << i;
+            ASSERT_EQ(keys[i].index, expected[i].index) << n << " keys, " << bits << " bits, skewed " << skewed << ", at " << i;
+          }
+        }
 }
 
 }  // namespace
