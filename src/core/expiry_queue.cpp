@@ -41,35 +41,34 @@ void ExpiryQueue::trim_front() noexcept {
   head_slot_ = head_batch_ = 0;
 }
 
-void ExpiryQueue::remap(std::span<const std::uint32_t> old_to_new) noexcept {
-  std::size_t out = 0, in = head_slot_, kept_batches = 0;
-  for (std::size_t b = head_batch_; b < batches_.size(); ++b) {
-    for (; in < batches_[b].end; ++in)
-      if (const std::uint32_t slot = old_to_new[slots_[in]]; slot != kernels::kNoSlot) slots_[out++] = slot;
-    if (kept_batches > 0 && out == batches_[kept_batches - 1].end) continue;  // emptied: merged away
-    batches_[kept_batches++] = {batches_[b].t_s, out};
-  }
-  slots_.resize(out), batches_.resize(kept_batches);  // shrinking: no allocation
-  head_slot_ = head_batch_ = 0;
-}
-
-void ExpiryQueue::drop_stale(std::span<const std::uint8_t> flags, std::span<const double> t_s) noexcept {
+template <class Keep>
+void ExpiryQueue::filter(Keep&& keep, bool dedupe) noexcept {
   std::size_t out = 0, in = head_slot_, kept_batches = 0;
   for (std::size_t b = head_batch_; b < batches_.size(); ++b) {
     const double t = batches_[b].t_s;
     const std::size_t first = out;
     for (; in < batches_[b].end; ++in)
-      if (const std::uint32_t slot = slots_[in]; flags[slot] != 0 && t_s[slot] == t) slots_[out++] = slot;
-    // Clouds at the same time share a batch: a slot they all wrote is queued once per cloud, and each
-    // copy still names its entry. Order within a batch does not matter; sorting is in place.
-    std::sort(slots_.begin() + static_cast<std::ptrdiff_t>(first), slots_.begin() + static_cast<std::ptrdiff_t>(out));
-    out = static_cast<std::size_t>(std::unique(slots_.begin() + static_cast<std::ptrdiff_t>(first),
-                                               slots_.begin() + static_cast<std::ptrdiff_t>(out)) - slots_.begin());
-    if (kept_batches > 0 && out == batches_[kept_batches - 1].end) continue;  // emptied
+      if (const std::uint32_t slot = keep(slots_[in], t); slot != kernels::kNoSlot) slots_[out++] = slot;
+    if (dedupe) {  // order within a batch does not matter; sorting is in place
+      const auto begin = slots_.begin() + static_cast<std::ptrdiff_t>(first);
+      std::sort(begin, slots_.begin() + static_cast<std::ptrdiff_t>(out));
+      out = static_cast<std::size_t>(std::unique(begin, slots_.begin() + static_cast<std::ptrdiff_t>(out)) - slots_.begin());
+    }
+    if (kept_batches > 0 && out == batches_[kept_batches - 1].end) continue;  // emptied: merged away
     batches_[kept_batches++] = {t, out};
   }
   slots_.resize(out), batches_.resize(kept_batches);  // shrinking: no allocation
   head_slot_ = head_batch_ = 0;
+}
+
+void ExpiryQueue::remap(std::span<const std::uint32_t> old_to_new) noexcept {
+  filter([&](std::uint32_t slot, double) { return old_to_new[slot]; }, false);
+}
+
+void ExpiryQueue::drop_stale(std::span<const std::uint8_t> flags, std::span<const double> t_s) noexcept {
+  // Clouds at the same time share a batch: a slot they all wrote is queued once per cloud, and each
+  // copy still names its entry, so repeats go too.
+  filter([&](std::uint32_t slot, double t) { return flags[slot] != 0 && t_s[slot] == t ? slot : kernels::kNoSlot; }, true);
 }
 
 void ExpiryQueue::rebuild(std::span<const std::uint8_t> flags, std::span<const double> t_s) {

@@ -66,6 +66,10 @@ class ExpiryQueue {
   };
   /// Drops the popped prefix in place once it is most of the storage (no allocation).
   void trim_front() noexcept;
+  /// Rewrites the pending slots in place: keep(slot, batch time) gives the slot to keep or kNoSlot;
+  /// with dedupe, repeats within a batch go too. Emptied batches merge away; no allocation.
+  template <class Keep>
+  void filter(Keep&& keep, bool dedupe) noexcept;
 
   std::vector<std::uint32_t> slots_;
   std::vector<Batch> batches_;

@@ -119,6 +119,8 @@ RangeGenerator::RangeGenerator(const RobotModel& robot, const Scene& scene, Rang
 }
 RangeGenerator::~RangeGenerator() = default;
 
+namespace {
+
 /// Step 1's voxels: for each object point, its own voxel (seen) and the voxels its ray passes behind
 /// it, sampled every ogm_ray_step_voxels up to the scene hit (occluded). Returns each voxel once, in
 /// ascending code order, as code << 1 | occluded (seen wins where both meet).
@@ -128,8 +130,6 @@ RangeGenerator::~RangeGenerator() = default;
 /// chunk, not every sample of every ray (a 227k-point view sampled 100 M of them: 1.6 GB of pairs).
 /// The chunks' voxels are then sorted together and deduped once more. The result is a set: the
 /// same for any chunking and thread count.
-namespace {
-
 std::vector<std::uint64_t> ogm_voxels_of_rays(const MortonGrid& grid, const RangeGeneratorConfig& config,
                                              const PointCloudSoA& object, std::array<std::span<const double>, 3> d,
                                              std::span<const double> hit_t) {
