@@ -1,6 +1,7 @@
 #include "streams/record_loop.hpp"
 
 #include <exception>
+#include <limits>
 #include <new>
 #include <ostream>
 
@@ -42,18 +43,27 @@ bool process_record(const std::string& input_name, std::size_t line_number, std:
   return true;
 }
 
+bool read_serially(LineReader& reader, std::size_t& line_number, const std::string& input_name,
+                   const RecordLoopOptions& options, std::ostream& err, RecordStats& stats, const RecordHandler& handle,
+                   std::size_t max_records) {
+  std::string line;
+  std::size_t length = 0, taken = 0;
+  while (taken < max_records && reader.next(line, length)) {
+    ++line_number;
+    if (length <= options.max_record_bytes && blank_line(line)) continue;  // blank lines are not records
+    ++taken;
+    if (!process_record(input_name, line_number, length, options, err, stats, [&] { return handle(line, line_number); }))
+      return false;
+  }
+  return taken == max_records;
+}
+
 RecordStats read_records(std::istream& in, const std::string& input_name, const RecordLoopOptions& options,
                          std::ostream& err, const RecordHandler& handle) {
   RecordStats stats;
-  std::string line;
-  std::size_t line_number = 0, length = 0;
+  std::size_t line_number = 0;
   LineReader reader(in, options.max_record_bytes);
-  while (reader.next(line, length)) {
-    ++line_number;
-    if (length <= options.max_record_bytes && blank_line(line)) continue;  // blank lines are not records
-    if (!process_record(input_name, line_number, length, options, err, stats, [&] { return handle(line, line_number); }))
-      break;
-  }
+  read_serially(reader, line_number, input_name, options, err, stats, handle, std::numeric_limits<std::size_t>::max());
   return stats;
 }
 

@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <exception>
 #include <functional>
+#include <limits>
 #include <iosfwd>
 #include <memory>
 #include <string>
@@ -81,6 +82,13 @@ bool process_record(const std::string& input_name, std::size_t line_number, std:
                     const RecordLoopOptions& options, std::ostream& err, RecordStats& stats,
                     const std::function<bool()>& body);
 
+/// The serial loop over `reader`, lines counted on from `line_number`: at most max_records records.
+/// True when it stopped at max_records (there may be more), false at the end of input or when the
+/// output failed (stats.write_failed).
+bool read_serially(LineReader& reader, std::size_t& line_number, const std::string& input_name,
+                   const RecordLoopOptions& options, std::ostream& err, RecordStats& stats, const RecordHandler& handle,
+                   std::size_t max_records);
+
 /// Work: per-record state with `void parse(std::string_view line)` (throws to reject, like a
 /// handler); make_work() -> std::unique_ptr<Work> makes one; apply(Work&, std::size_t line) -> bool
 /// uses the parsed record (false: the output failed).
@@ -102,21 +110,18 @@ RecordStats read_records_pipelined(std::istream& in, const std::string& input_na
   // parsing ahead to pay for handing records between threads (see pipeline_min_record_bytes).
   {
     const std::unique_ptr<Work> work = make_work();
-    std::string line;
-    std::size_t length = 0, probed = 0, probed_bytes = 0;
-    bool serial = false;
-    while ((serial || probed < kPipelineProbeRecords) && reader.next(line, length)) {
-      ++line_number;
-      if (length <= options.max_record_bytes && blank_line(line)) continue;  // blank lines are not records
-      ++probed, probed_bytes += length;
-      if (!process_record(input_name, line_number, length, options, err, stats, [&] {
-            work->parse(line);
-            return apply(*work, line_number);
-          }))
-        return stats;
-      if (!serial && probed == kPipelineProbeRecords) serial = probed_bytes < options.pipeline_min_record_bytes * probed;
+    std::size_t probed_bytes = 0;
+    const RecordHandler serial = [&](std::string_view line, std::size_t n) {
+      probed_bytes += line.size();
+      work->parse(line);
+      return apply(*work, n);
+    };
+    if (!read_serially(reader, line_number, input_name, options, err, stats, serial, kPipelineProbeRecords))
+      return stats;  // the input ended, or the output failed
+    if (probed_bytes < options.pipeline_min_record_bytes * kPipelineProbeRecords) {
+      read_serially(reader, line_number, input_name, options, err, stats, serial, std::numeric_limits<std::size_t>::max());
+      return stats;
     }
-    if (serial || probed < kPipelineProbeRecords) return stats;  // short records, or the input ended
   }
   struct Token {
     std::string line;
