@@ -37,6 +37,7 @@ target_compile_options(contactfuse_warnings INTERFACE -Wall -Wextra -Wpedantic -
 # kernels/: pure functions over spans, no state, no I/O. src/: stateful components. include/: public API.
 add_library(contactfuse
   kernels/grid/voxelize.cpp
+  kernels/grid/reduce_by_slot.cpp
   kernels/fusion/union_find.cpp
   kernels/geometry/spheres.cpp
   src/util/report_once.cpp

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(contactfuse_tests
   kernels/test_morton.cpp
   kernels/test_voxelize.cpp
+  kernels/test_reduce_by_slot.cpp
   kernels/test_union_find.cpp
   core/test_hypothesis_space.cpp
   core/test_expiry.cpp

@@ -14,6 +14,7 @@
 #include "core/hypothesis_space_impl.hpp"
 #include "blocking.hpp"
 #include "util/text_format.hpp"
+#include "grid/reduce_by_slot.hpp"
 #include "grid/voxelize.hpp"
 
 namespace contactfuse {
@@ -59,6 +60,7 @@ void HypothesisSpace::Impl::compact() {
     v.resize(keep.size());
   };
   gather(present), gather(nulls), gather(candidate_h), gather(above);
+  local_of_slot.resize(keep.size());  // all kNoSlot between clouds: shrinking keeps that
   for (SpaceColumn& c : columns) {
     gather(c.flags), gather(c.likelihood), gather(c.t_s), gather(c.fx), gather(c.fy), gather(c.fz);
     c.expiry.remap(old_to_new);
@@ -231,8 +233,8 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
   validate_cloud(cloud);
   const kernels::CloudSpans spans{cloud.x_m, cloud.y_m, cloud.z_m, cloud.likelihood,
                                   cloud.fx_n, cloud.fy_n, cloud.fz_n};
-  if (const std::size_t bad = kernels::voxelize_cloud(spans, m.grid.voxel_size_m(), m.voxels, m.scratch);
-      bad != kernels::kAllInRange) {
+  auto& keys = m.scratch.keys;
+  if (const std::size_t bad = kernels::voxel_keys(spans, m.grid.voxel_size_m(), keys); bad != kernels::kAllInRange) {
     throw InputError("point " + std::to_string(bad) + " at (" + format_number(cloud.x_m[bad]) + ", " +
                      format_number(cloud.y_m[bad]) + ", " + format_number(cloud.z_m[bad]) +
                      ") m is outside the hypothesis space: voxel indices must lie in [" +
@@ -241,20 +243,34 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
                      " m at " + format_number(m.grid.voxel_size_m()) + " m voxels");
   }
 
+  // Rule 2 in two halves. Each point's voxel is looked up in parallel. Points whose voxel already has
+  // a slot are reduced by slot, with no sort (kernels/reduce_by_slot): the steady state of a stream,
+  // where a cloud revisits the voxels of the last ones. Only the rest are sorted by code into new
+  // voxels, appended below in code order, so slot numbers do not depend on the schedule. Either way
+  // a voxel's sums run over its points in index order, as a sort of the whole cloud would have them.
+  const std::size_t np = keys.size();
+  m.point_slot.resize(np);
+  kernels::for_blocks(kBlocking, np, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) m.point_slot[i] = m.grid.find(keys[i].code);
+  });
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < np; ++i) {  // the misses' keys, still in index order
+    keys[w] = keys[i];
+    w += m.point_slot[i] == kernels::kNoSlot ? 1 : 0;
+  }
+  keys.resize(w);
+  kernels::group_voxels(keys, spans, m.voxels, m.scratch);
+  if (m.local_of_slot.size() < m.grid.size()) m.local_of_slot.resize(m.grid.size(), kernels::kNoSlot);
+  kernels::reduce_by_slot(m.point_slot, spans, m.grid.size(), std::span(m.local_of_slot).first(m.grid.size()), m.hits,
+                          m.slot_scratch);
+
   // Prepare. Everything that can throw — a bad source, a full space, an allocation — happens before
   // the first change to the space, so a failed call leaves it exactly as it was.
   int s = find_source(cloud.source);
   const bool new_source = s < 0;
   if (new_source) check_source_limit(cloud.source);
 
-  // Look up every voxel of the cloud in parallel; only the misses are inserted, serially and in code
-  // order, so slot numbers do not depend on the schedule.
-  const std::size_t nv = m.voxels.size();
-  m.slot_of.resize(nv);
-  kernels::for_blocks(kBlocking, nv, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t j = begin; j < end; ++j) m.slot_of[j] = m.grid.find(m.voxels.codes[j]);
-  });
-  const std::size_t misses = static_cast<std::size_t>(std::count(m.slot_of.begin(), m.slot_of.end(), kernels::kNoSlot));
+  const std::size_t hits = m.hits.size(), misses = m.voxels.size(), nv = hits + misses;
   const std::size_t total = m.grid.size() + misses;
   if (total >= kernels::kNoSlot) throw InputError("hypothesis space is full (2^32 - 1 voxels)");
   const bool with_force = cloud.has_force();
@@ -264,6 +280,8 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
   reserve_geometric(m.nulls, total);
   reserve_geometric(m.candidate_h, total);
   reserve_geometric(m.above, total);
+  reserve_geometric(m.local_of_slot, total);
+  m.slot_of.resize(nv);
   for (SpaceColumn& c : m.columns) c.reserve_for(total);
   SpaceColumn fresh;  // the new source's column, complete before it joins the space
   std::string name;
@@ -306,11 +324,10 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
     col.fx.swap(fx), col.fy.swap(fy), col.fz.swap(fz);
     col.force_allocated = true;
   }
-  for (std::size_t j = 0; j < nv && misses > 0; ++j) {
-    if (m.slot_of[j] != kernels::kNoSlot) continue;
-    m.slot_of[j] = m.grid.append(m.voxels.codes[j]);
-  }
+  std::copy(m.hits.slots.begin(), m.hits.slots.end(), m.slot_of.begin());
+  for (std::size_t j = 0; j < misses; ++j) m.slot_of[hits + j] = m.grid.append(m.voxels.codes[j]);
   m.present.resize(total, 0), m.nulls.resize(total, 0), m.candidate_h.resize(total, -1.0), m.above.resize(total, 0);
+  m.local_of_slot.resize(total, kernels::kNoSlot);
   for (SpaceColumn& c : m.columns) c.resize(total);
 
   // Fusion rules 5 and 7, in this order: what has expired at the cloud's time can no longer discard
@@ -350,9 +367,15 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
       m.present[slot] |= own;
       m.nulls[slot] = is_null ? (m.nulls[slot] | own) : (m.nulls[slot] & ~own);
       col.flags[slot] = flags;
-      col.likelihood[slot] = m.voxels.likelihood[j];
       col.t_s[slot] = cloud.t_s;
-      if (with_force) col.fx[slot] = m.voxels.fx[j], col.fy[slot] = m.voxels.fy[j], col.fz[slot] = m.voxels.fz[j];
+      if (j < hits) {  // voxels that had a slot first, then the new ones
+        col.likelihood[slot] = m.hits.likelihood[j];
+        if (with_force) col.fx[slot] = m.hits.fx[j], col.fy[slot] = m.hits.fy[j], col.fz[slot] = m.hits.fz[j];
+      } else {
+        const std::size_t k = j - hits;
+        col.likelihood[slot] = m.voxels.likelihood[k];
+        if (with_force) col.fx[slot] = m.voxels.fx[k], col.fy[slot] = m.voxels.fy[k], col.fz[slot] = m.voxels.fz[k];
+      }
       m.refresh(slot);
     }
     added_total += added, removed_total += removed, woken_total += woken, emptied_total += emptied;
@@ -388,6 +411,7 @@ void HypothesisSpace::remove_source_entries(std::string_view source) {
 void HypothesisSpace::clear() {
   Impl& m = *impl_;
   m.grid.clear(), m.present.clear(), m.nulls.clear(), m.candidate_h.clear(), m.above.clear();
+  m.local_of_slot.clear();
   for (SpaceColumn& c : m.columns) c.resize(0), c.expiry.clear();
   m.live_voxels = m.entries = 0;
 }

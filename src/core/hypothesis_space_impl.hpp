@@ -20,6 +20,7 @@
 #include "fusion/fusion.hpp"
 #include "core/expiry_queue.hpp"
 #include "core/morton_grid.hpp"
+#include "grid/reduce_by_slot.hpp"
 #include "grid/voxelize.hpp"
 
 namespace contactfuse {
@@ -58,9 +59,13 @@ struct HypothesisSpace::Impl {
   std::size_t live_voxels = 0;
   std::size_t entries = 0;
   // Reused between clouds so that a steady stream allocates nothing.
-  kernels::VoxelizedCloud voxels;
+  kernels::VoxelizedCloud voxels;  // the cloud's new voxels (no slot yet), in code order
+  kernels::SlotVoxels hits;        // the cloud's voxels that have a slot, slots ascending
   kernels::VoxelizeScratch scratch;
-  std::vector<std::uint32_t> slot_of;
+  kernels::SlotReduceScratch slot_scratch;
+  std::vector<std::uint32_t> point_slot;     // point → slot of its voxel, or kNoSlot
+  std::vector<std::uint32_t> local_of_slot;  // slot → kNoSlot between clouds (reduce_by_slot's map)
+  std::vector<std::uint32_t> slot_of;        // the cloud's voxels (hits, then new ones) → slot
 
   /// Read-only views of every source's column, in source order, for the fusion loops.
   std::vector<SourceColumnView> column_views() const {

@@ -111,6 +111,35 @@ TEST(Voxelize, CodesEqualTheVoxelRuleOnBoundariesAndRandomPoints) {
   }
 }
 
+TEST(Voxelize, KeysAtTheEdgesOfTheGridFollowTheScalarRule) {
+  // The vector path (two points a step) and the scalar tail must agree with voxel_index_of at the
+  // range's ends, in either lane, and report the first point off the grid.
+  const double v = 0.005;
+  const double lo = static_cast<double>(kVoxelIndexMin) * v, hi = (static_cast<double>(kVoxelIndexMax) + 1.0) * v;
+  const std::vector<double> edge = {lo, std::nextafter(lo, 0.0), std::nextafter(hi, 0.0), -0.0, 0.0,
+                                    std::nextafter(0.0, -1.0), v, std::nextafter(v, 0.0)};
+  for (std::size_t lane = 0; lane < 3; ++lane) {
+    HypothesisCloud c;
+    for (std::size_t i = 0; i < lane; ++i) c.push_back(0.001, 0.002, 0.003, 0.1);  // shifts the lanes
+    for (const double x : edge) c.push_back(x, -x * 0.5, x, 0.1);
+    std::vector<CodeIndex> keys;
+    ASSERT_EQ(voxel_keys(spans(c), v, keys), kAllInRange) << "lane shift " << lane;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      VoxelIndex k;
+      ASSERT_TRUE(voxel_index_of(c.x_m[i], v, k.x) && voxel_index_of(c.y_m[i], v, k.y) && voxel_index_of(c.z_m[i], v, k.z));
+      EXPECT_EQ(keys[i].code, encode_morton(k)) << "point " << i << ", lane shift " << lane;
+      EXPECT_EQ(keys[i].index, i);
+    }
+    for (const double bad : {hi, std::nextafter(lo, -1e9)}) {
+      HypothesisCloud d = c;
+      d.push_back(0.0, 0.0, 0.0, 0.1);
+      d.push_back(0.0, 0.0, 0.0, 0.1);
+      d.z_m[lane + 1] = bad;  // one lane of a pair, or the other
+      EXPECT_EQ(voxel_keys(spans(d), v, keys), lane + 1) << "lane shift " << lane;
+    }
+  }
+}
+
 TEST(RadixSort, MatchesStableSortOnRandomCodesWithDuplicates) {
   // Below and above kRadixPartitionCutoff (the partitioned path), uniform and skewed codes (most keys
   // in one part of the partition), with 1 and 2 threads.
