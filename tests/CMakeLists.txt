@@ -103,3 +103,8 @@ add_test(NAME install.consumer_builds_against_package
          COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/install_check -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
 set_tests_properties(install.consumer_builds_against_package PROPERTIES TIMEOUT 300)
+
+# Steady-state fusion allocates nothing per cloud (its own binary: it replaces the global operator new).
+add_executable(contactfuse_alloc_tests alloc/test_steady_state_allocations.cpp)
+target_link_libraries(contactfuse_alloc_tests PRIVATE contactfuse TBB::tbb GTest::gtest_main contactfuse_warnings)
+gtest_discover_tests(contactfuse_alloc_tests DISCOVERY_TIMEOUT 60)

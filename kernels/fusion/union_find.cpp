@@ -136,7 +136,7 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
   for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) keys[i] = {layout.key(decode_morton(codes[i])), static_cast<std::uint32_t>(i)};
   });
-  radix_sort_by_code(keys, scratch.sort_buffer);
+  radix_sort_by_code(keys, scratch.sort_buffer, scratch.sort_counts);
 
   // 2. Runs of equal (y, z): row_begin[r] .. row_begin[r + 1], and a table from row to run number.
   auto& row_begin = scratch.row_begin;

@@ -15,6 +15,7 @@
 // Pure function over spans; runs in the caller's arena.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -31,6 +32,7 @@ inline constexpr std::size_t kUnionFindSerialCutoff = kUnionFindBlocking.serial_
 /// Buffers reused between calls (a frame-rate caller allocates them once).
 struct UnionFindScratch {
   std::vector<CodeIndex> keys, sort_buffer;
+  std::vector<std::array<std::uint32_t, 256>> sort_counts;  // radix_sort_by_code's block counts
   std::vector<std::uint32_t> row_begin, row_slots, parent, smallest, size;
   std::vector<std::uint64_t> row_keys, xs;
 };

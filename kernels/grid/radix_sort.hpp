@@ -1,6 +1,7 @@
 // kernels/radix_sort — stable radix sort of (Morton code, index) pairs by code.
 //
-//   radix_sort_by_code(keys, buffer)
+//   radix_sort_by_code(keys, buffer[, block_counts])   block_counts: the partition's per-block counts,
+//                                                      kept by a caller that sorts every frame
 //
 // Precondition: keys.size() < 2^32. Why not a comparison sort: a cloud's codes share most of their
 // high bits (a 1 m cube at 5 mm uses about 24 of the 63), so sorting only the bytes that differ
@@ -81,7 +82,9 @@ inline void lsd_sort(CodeIndex* data, CodeIndex* scratch, std::size_t n, std::ui
 
 }  // namespace detail
 
-inline void radix_sort_by_code(std::vector<CodeIndex>& keys, std::vector<CodeIndex>& buffer) {
+using RadixBlockCounts = std::vector<std::array<std::uint32_t, 256>>;
+
+inline void radix_sort_by_code(std::vector<CodeIndex>& keys, std::vector<CodeIndex>& buffer, RadixBlockCounts& count) {
   const std::size_t n = keys.size();
   if (n < 2) return;
   std::uint64_t all_or = 0, all_and = ~std::uint64_t{0};
@@ -99,7 +102,7 @@ inline void radix_sort_by_code(std::vector<CodeIndex>& keys, std::vector<CodeInd
   const int shift = top - 7;
   const auto part = [shift](const CodeIndex& k) { return static_cast<std::size_t>((k.code >> shift) & 0xffU); };
   const std::size_t blocks = (n + kRadixPartitionBlock - 1) / kRadixPartitionBlock;
-  std::vector<std::array<std::uint32_t, 256>> count(blocks);
+  count.resize(blocks);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t b = r.begin(); b < r.end(); ++b) {
       count[b].fill(0);
@@ -126,6 +129,11 @@ inline void radix_sort_by_code(std::vector<CodeIndex>& keys, std::vector<CodeInd
       detail::lsd_sort(buffer.data() + part_begin[p], keys.data() + part_begin[p], part_begin[p + 1] - part_begin[p], below);
   });
   keys.swap(buffer);
+}
+
+inline void radix_sort_by_code(std::vector<CodeIndex>& keys, std::vector<CodeIndex>& buffer) {
+  RadixBlockCounts count;
+  radix_sort_by_code(keys, buffer, count);
 }
 
 }  // namespace contactfuse::kernels

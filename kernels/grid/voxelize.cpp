@@ -98,7 +98,7 @@ void group_voxels(std::vector<CodeIndex>& keys, const CloudSpans& points, Voxeli
   const bool with_force = !points.fx.empty();
 
   // Stage 2: stable by code, so equal codes stay in index order, whatever the thread count.
-  radix_sort_by_code(keys, scratch.sort_buffer);
+  radix_sort_by_code(keys, scratch.sort_buffer, scratch.sort_counts);
 
   // Stage 3: runs of equal codes. Finding the run starts is one sequential pass over the keys;
   // reducing each run gathers its points in index order.

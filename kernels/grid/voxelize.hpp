@@ -15,10 +15,11 @@
 // Pure functions over spans; `scratch` only saves allocations between calls. Run in the caller's arena.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
-#include <algorithm>
 #include <vector>
 
 #include "blocking.hpp"
@@ -54,6 +55,7 @@ struct VoxelSums {
 struct VoxelizeScratch {
   std::vector<CodeIndex> keys;
   std::vector<CodeIndex> sort_buffer;
+  std::vector<std::array<std::uint32_t, 256>> sort_counts;  // radix_sort_by_code's block counts
   std::vector<std::uint32_t> run_begin;
 };
 
