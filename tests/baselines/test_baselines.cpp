@@ -38,22 +38,25 @@ Voxels random_voxels(std::size_t n, int side, std::uint64_t seed) {
 }
 
 TEST(Baselines, PclClustersAreTheUnionFindComponents) {
-  for (const auto& [n, side] : {std::pair{3000, 20}, std::pair{20000, 60}}) {
-    const Voxels v = random_voxels(static_cast<std::size_t>(n), side, static_cast<std::uint64_t>(side));
-    std::vector<int> pcl;
-    const std::size_t clusters = bench::pcl_euclidean_clusters(v.x, v.y, v.z, 1.866 * kV, pcl);
-    std::vector<std::uint32_t> roots(v.codes.size());
-    kernels::label_26_connected(v.codes, roots);
-    // Same partition: the map between labels is a bijection.
-    std::map<int, std::uint32_t> forward;
-    std::map<std::uint32_t, int> backward;
-    for (std::size_t i = 0; i < roots.size(); ++i) {
-      ASSERT_TRUE(forward.emplace(pcl[i], roots[i]).first->second == roots[i]) << "voxel " << i;
-      ASSERT_TRUE(backward.emplace(roots[i], pcl[i]).first->second == pcl[i]) << "voxel " << i;
+  // Any tolerance strictly between √3·v (corner neighbours) and 2·v (the next voxel but one) is
+  // 26-adjacency on the grid: both ends of that range (less PCL's float rounding) and its middle.
+  for (const double tolerance : {1.74 * kV, 1.866 * kV, 1.99 * kV})
+    for (const auto& [n, side] : {std::pair{3000, 20}, std::pair{20000, 60}}) {
+      const Voxels v = random_voxels(static_cast<std::size_t>(n), side, static_cast<std::uint64_t>(side));
+      std::vector<int> pcl;
+      const std::size_t clusters = bench::pcl_euclidean_clusters(v.x, v.y, v.z, tolerance, pcl);
+      std::vector<std::uint32_t> roots(v.codes.size());
+      kernels::label_26_connected(v.codes, roots);
+      // Same partition: the map between labels is a bijection.
+      std::map<int, std::uint32_t> forward;
+      std::map<std::uint32_t, int> backward;
+      for (std::size_t i = 0; i < roots.size(); ++i) {
+        ASSERT_TRUE(forward.emplace(pcl[i], roots[i]).first->second == roots[i]) << "voxel " << i << ", tolerance " << tolerance;
+        ASSERT_TRUE(backward.emplace(roots[i], pcl[i]).first->second == pcl[i]) << "voxel " << i << ", tolerance " << tolerance;
+      }
+      EXPECT_EQ(forward.size(), clusters);
+      EXPECT_GT(clusters, 1u);
     }
-    EXPECT_EQ(forward.size(), clusters);
-    EXPECT_GT(clusters, 1u);
-  }
 }
 
 TEST(Baselines, SeedOctreeFusesLikeTheHypothesisSpace) {
