@@ -45,6 +45,16 @@ struct KeyLayout {
   }
 };
 
+/// A voxel index as three biased 21-bit fields (x low): decoded once, read by both paths.
+constexpr std::uint64_t pack_index(const VoxelIndex& k) {
+  const auto u = [](std::int32_t v) { return static_cast<std::uint64_t>(std::int64_t{v} + kMortonBias); };
+  return u(k.x) | (u(k.y) << 21) | (u(k.z) << 42);
+}
+constexpr VoxelIndex unpack_index(std::uint64_t p) {
+  const auto s = [](std::uint64_t u) { return static_cast<std::int32_t>(static_cast<std::int64_t>(u & 0x1fffffULL) - static_cast<std::int64_t>(kMortonBias)); };
+  return {s(p), s(p >> 21), s(p >> 42)};
+}
+
 constexpr int bits_for(std::int64_t span) { return std::max(1, static_cast<int>(std::bit_width(static_cast<std::uint64_t>(span)))); }
 
 /// Rows are looked up in a dense table indexed by the packed row when the box's rows are few next to
@@ -106,6 +116,187 @@ void unite(std::span<std::uint32_t> parent, std::uint32_t a, std::uint32_t b) {
 }
 
 
+/// The dense path is taken when the box's bit grid takes at most this many 64-bit words a voxel
+/// (fill ≥ 1/256) plus a constant: compact clusters and clutter alike (bench/: cluttered 1e6 at fill
+/// 0.3 takes 0.07 words a voxel). Sparse spreads keep the sort.
+constexpr std::uint64_t kDenseWordsPerVoxel = 4, kDenseWordsMin = 4096;
+
+/// Bits set in x, inlined: baseline x86-64 has no popcount instruction, and std::popcount there is a
+/// call into libgcc, which took a fifth of the dense path's time (perf, cluttered 1e6).
+constexpr int popcount64(std::uint64_t x) {
+  x -= (x >> 1) & 0x5555555555555555ULL;
+  x = (x & 0x3333333333333333ULL) + ((x >> 2) & 0x3333333333333333ULL);
+  x = (x + (x >> 4)) & 0x0f0f0f0f0f0f0f0fULL;
+  return static_cast<int>((x * 0x0101010101010101ULL) >> 56);
+}
+static_assert(popcount64(0) == 0 && popcount64(~std::uint64_t{0}) == 64 && popcount64(0x8000000000000001ULL) == 2);
+
+/// The box as a bit grid, row-major (z, y, x), rows of `words` 64-bit words; a run is a maximal set of
+/// consecutive x in a row, numbered in grid order. id(row, x) is one popcount away: runs started in
+/// the words before x's, plus those started in its word up to x, minus one.
+struct RunGrid {
+  const std::uint64_t* bits;    // voxel present
+  const std::uint64_t* starts;  // run starts here: bit set and x − 1 not
+  const std::uint32_t* rank;    // runs started before each word, in grid order
+  std::size_t words;
+  bool test(std::size_t row, std::uint64_t x) const {
+    return (x >> 6) < words && ((bits[row * words + (x >> 6)] >> (x & 63)) & 1) != 0;
+  }
+  std::uint32_t id(std::size_t row, std::uint64_t x) const { return id_at((static_cast<std::uint64_t>(row * words) << 6) + x); }
+  /// Run of grid bit b (precondition: set).
+  std::uint32_t id_at(std::uint64_t b) const {
+    const std::size_t w = static_cast<std::size_t>(b >> 6);
+    const std::uint64_t upto = starts[w] & (~std::uint64_t{0} >> (63 - (b & 63)));
+    return rank[w] + static_cast<std::uint32_t>(popcount64(upto)) - 1;
+  }
+};
+
+/// Calls on_pair(run of row a, run of row b) at least once for every pair of runs that touch (x
+/// within 1 of each other: 26-adjacency between neighbouring rows), and only for such pairs. With
+/// O = a ∧ dilate(b), the a voxels next to a b voxel: a run of b touching a stretch [s, e] of O either
+/// starts in [s, e + 1] — (ii) pairs it with the a voxel at its start, or the one before — or holds
+/// s − 1 — (i) pairs the stretch's first voxel with s − 1. Bit operations per word, a branch per
+/// pair of runs, not per voxel.
+template <class OnPair>
+void touching_runs(const RunGrid& g, std::size_t a, std::size_t b, OnPair&& on_pair) {
+  const std::uint64_t* ma = g.bits + a * g.words;
+  const std::uint64_t* mb = g.bits + b * g.words;
+  std::uint64_t o_prev = 0;
+  for (std::size_t w = 0; w < g.words; ++w) {
+    const std::uint64_t bw = mb[w], b_prev = w > 0 ? mb[w - 1] : 0, b_next = w + 1 < g.words ? mb[w + 1] : 0;
+    const std::uint64_t o = ma[w] & (bw | (bw << 1) | (bw >> 1) | (b_prev >> 63) | (b_next << 63));
+    const std::uint64_t o_left = (o << 1) | (o_prev >> 63);  // bit x: x − 1 is in O
+    o_prev = o;
+    if ((o | o_left) == 0) continue;
+    const std::uint64_t base = static_cast<std::uint64_t>(w) << 6;
+    const std::uint64_t b_left = (bw << 1) | (b_prev >> 63);  // bit x: x − 1 is in b
+    for (std::uint64_t t = o & ~o_left & b_left; t != 0; t &= t - 1) {  // (i)
+      const std::uint64_t x = base + static_cast<std::uint64_t>(std::countr_zero(t));
+      on_pair(g.id(a, x), g.id(b, x - 1));
+    }
+    const std::uint64_t b_starts = bw & ~b_left;
+    for (std::uint64_t t = b_starts & (o | o_left); t != 0; t &= t - 1) {  // (ii)
+      const int bit = std::countr_zero(t);
+      const std::uint64_t x = base + static_cast<std::uint64_t>(bit);
+      on_pair(g.id(a, ((o >> bit) & 1) != 0 ? x : x - 1), g.id(b, x));
+    }
+  }
+}
+
+
+/// Labels through the box's bit grid (see kDenseWordsPerVoxel): no sort and no row table. Unions
+/// join runs, not voxels, so a full row is one node; then each voxel takes its run's label.
+void label_dense_box(std::span<std::uint32_t> roots, UnionFindScratch& scratch, const VoxelIndex& lo,
+                     const VoxelIndex& hi, bool parallel) {
+  const std::size_t n = roots.size();
+  const auto sx = static_cast<std::uint64_t>(std::int64_t{hi.x} - lo.x + 1);
+  const auto sy = static_cast<std::uint64_t>(std::int64_t{hi.y} - lo.y + 1);
+  const auto sz = static_cast<std::uint64_t>(std::int64_t{hi.z} - lo.z + 1);
+  const std::size_t words = static_cast<std::size_t>((sx + 63) >> 6), rows = static_cast<std::size_t>(sy * sz);
+  const std::size_t total = words * rows;
+
+  // 1. Each voxel's bit (row · 64 · words + x), in place of its packed index, and the grid. Bits are
+  //    set serially: the grid is a few hundred kB for a million voxels, so the scattered writes stay
+  //    in cache.
+  auto& bit_of = scratch.xs;
+  for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const VoxelIndex k = unpack_index(bit_of[i]);
+      const auto row = static_cast<std::uint64_t>(std::int64_t{k.z} - lo.z) * sy + static_cast<std::uint64_t>(std::int64_t{k.y} - lo.y);
+      bit_of[i] = (row * words << 6) + static_cast<std::uint64_t>(std::int64_t{k.x} - lo.x);
+    }
+  });
+  auto& grid = scratch.row_keys;  // reused: the sort path's row hash is not needed here
+  grid.assign(total, 0);
+  for (std::size_t i = 0; i < n; ++i) grid[bit_of[i] >> 6] |= std::uint64_t{1} << (bit_of[i] & 63);
+
+  // 2. Run starts per word (a run may continue from the word before, in the same row), and the runs
+  //    started before each word: one prefix over the grid, in grid order.
+  auto& starts = scratch.run_starts;
+  auto& rank = scratch.run_rank;
+  starts.resize(total), rank.resize(total);
+  std::uint32_t runs = 0;
+  for (std::size_t w = 0; w < total; ++w) {
+    const std::uint64_t carry = w % words != 0 ? grid[w - 1] >> 63 : 0;
+    starts[w] = grid[w] & ~((grid[w] << 1) | carry);
+    rank[w] = runs;
+    runs += static_cast<std::uint32_t>(popcount64(starts[w]));
+  }
+  const RunGrid g{grid.data(), starts.data(), rank.data(), words};
+
+  // 3. Union over runs: each row with its four forward rows (the rows of the 13 forward neighbours;
+  //    its own row needs nothing, a run is one node). Rows are independent tasks; unions lock-free.
+  auto& parent = scratch.parent;
+  parent.resize(runs);
+  for_blocks(kBlocking, runs, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t r = begin; r < end; ++r) parent[r] = static_cast<std::uint32_t>(r);
+  });
+  auto& size = scratch.size;
+  const auto join_row = [&]<bool kAtomic>(std::size_t row, std::bool_constant<kAtomic>) {
+    const std::uint64_t y = row % sy, z = row / sy;
+    for (const auto& [dy, dz] : kForwardRows) {
+      if ((dy < 0 && y == 0) || (dy > 0 && y + 1 == sy) || (dz > 0 && z + 1 == sz)) continue;  // outside the box
+      const std::size_t other = static_cast<std::size_t>((z + static_cast<std::uint64_t>(dz)) * sy + y + static_cast<std::uint64_t>(static_cast<std::int64_t>(dy)));
+      touching_runs(g, row, other, [&](std::uint32_t a, std::uint32_t b) {
+        if (load<kAtomic>(parent, a) == load<kAtomic>(parent, b)) return;  // joined already, usually
+        if constexpr (kAtomic) {
+          unite<true>(parent, a, b);
+        } else {
+          unite_by_size(parent, size, a, b);
+        }
+      });
+    }
+  };
+  if (!parallel) {
+    size.assign(runs, 1);
+    for (std::size_t row = 0; row < rows; ++row) join_row(row, std::false_type{});
+  } else {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, kUnionFindRowGrain), [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t row = range.begin(); row < range.end(); ++row) join_row(row, std::true_type{});
+    });
+  }
+
+  // 4. Each voxel's run, then the smallest input index per component (unique: the same for either
+  //    path, any thread count and any schedule).
+  auto& run_of = scratch.row_begin;  // reused
+  run_of.resize(n);
+  for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) run_of[i] = g.id_at(bit_of[i]);
+  });
+  // Every run's root first (one pass in run order; parent is only read), so that a voxel's label is
+  // two loads instead of a walk up its tree.
+  auto& root_of = scratch.run_root;
+  root_of.resize(runs);
+  for_blocks(kBlocking, runs, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t r = begin; r < end; ++r) {
+      std::uint32_t root = static_cast<std::uint32_t>(r);
+      while (parent[root] != root) root = parent[root];
+      root_of[r] = root;
+    }
+  });
+  auto& smallest = scratch.smallest;
+  smallest.assign(runs, kNoSlot);
+  if (!parallel) {
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t& m = smallest[root_of[run_of[i]]];
+      m = std::min(m, static_cast<std::uint32_t>(i));
+    }
+    for (std::size_t i = 0; i < n; ++i) roots[i] = smallest[root_of[run_of[i]]];
+    return;
+  }
+  for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      std::atomic_ref<std::uint32_t> m(smallest[root_of[run_of[i]]]);
+      std::uint32_t seen = m.load(std::memory_order_relaxed);
+      while (i < seen && !m.compare_exchange_weak(seen, static_cast<std::uint32_t>(i), std::memory_order_relaxed)) {
+      }
+    }
+  });
+  for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) roots[i] = smallest[root_of[run_of[i]]];
+  });
+}
+
 }  // namespace
 
 void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uint32_t> roots,
@@ -118,12 +309,16 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
   auto& keys = scratch.keys;
   keys.resize(n);
   // Min and max are order-independent: blocks merge their boxes in any order.
+  // Each index is decoded once, into cells (packed), for the path below to read.
+  auto& cells = scratch.xs;
+  cells.resize(n);
   VoxelIndex lo = decode_morton(codes[0]), hi = lo;
   std::mutex merge;
   for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
     VoxelIndex l = decode_morton(codes[begin]), h = l;
     for (std::size_t i = begin; i < end; ++i) {
       const VoxelIndex c = decode_morton(codes[i]);
+      cells[i] = pack_index(c);
       l.x = std::min(l.x, c.x), l.y = std::min(l.y, c.y), l.z = std::min(l.z, c.z);
       h.x = std::max(h.x, c.x), h.y = std::max(h.y, c.y), h.z = std::max(h.z, c.z);
     }
@@ -131,10 +326,18 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
     lo.x = std::min(lo.x, l.x), lo.y = std::min(lo.y, l.y), lo.z = std::min(lo.z, l.z);
     hi.x = std::max(hi.x, h.x), hi.y = std::max(hi.y, h.y), hi.z = std::max(hi.z, h.z);
   });
+  const bool parallel = n >= kUnionFindSerialCutoff && tbb::this_task_arena::max_concurrency() > 1;
+  {
+    const auto span = [](std::int32_t a, std::int32_t b) { return static_cast<std::uint64_t>(std::int64_t{b} - a + 1); };
+    const std::uint64_t words = (span(lo.x, hi.x) + 63) >> 6;
+    // words × rows, each factor < 2^21: no overflow in 64 bits.
+    if (words * span(lo.y, hi.y) * span(lo.z, hi.z) <= kDenseWordsPerVoxel * n + kDenseWordsMin)
+      return label_dense_box(roots, scratch, lo, hi, parallel);
+  }
   KeyLayout layout{lo.x, lo.y, lo.z, std::int64_t{hi.y} - lo.y, std::int64_t{hi.z} - lo.z,
                    bits_for(std::int64_t{hi.x} - lo.x), bits_for(std::int64_t{hi.y} - lo.y)};
   for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) keys[i] = {layout.key(decode_morton(codes[i])), static_cast<std::uint32_t>(i)};
+    for (std::size_t i = begin; i < end; ++i) keys[i] = {layout.key(unpack_index(cells[i])), static_cast<std::uint32_t>(i)};
   });
   radix_sort_by_code(keys, scratch.sort_buffer, scratch.sort_counts);
 
@@ -205,7 +408,6 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
       }
     }
   };
-  const bool parallel = n >= kUnionFindSerialCutoff && tbb::this_task_arena::max_concurrency() > 1;
   if (!parallel) {
     size.assign(n, 1);
     for (std::size_t r = 0; r < rows; ++r) join_row(r, std::false_type{});

@@ -34,7 +34,8 @@ struct UnionFindScratch {
   std::vector<CodeIndex> keys, sort_buffer;
   std::vector<std::array<std::uint32_t, 256>> sort_counts;  // radix_sort_by_code's block counts
   std::vector<std::uint32_t> row_begin, row_slots, parent, smallest, size;
-  std::vector<std::uint64_t> row_keys, xs;
+  std::vector<std::uint64_t> row_keys, xs, run_starts;
+  std::vector<std::uint32_t> run_rank, run_root;
 };
 
 /// Precondition: codes are distinct Morton codes (any order), codes.size() == roots.size() < 2^32 − 1.
