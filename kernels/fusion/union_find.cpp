@@ -116,10 +116,13 @@ void unite(std::span<std::uint32_t> parent, std::uint32_t a, std::uint32_t b) {
 }
 
 
-/// The dense path is taken when the box's bit grid takes at most this many 64-bit words a voxel
-/// (fill ≥ 1/256) plus a constant: compact clusters and clutter alike (bench/: cluttered 1e6 at fill
-/// 0.3 takes 0.07 words a voxel). Sparse spreads keep the sort.
-constexpr std::uint64_t kDenseWordsPerVoxel = 4, kDenseWordsMin = 4096;
+/// The dense path is taken when the box's bit grid takes at most this many 64-bit words a voxel:
+/// compact clusters and clutter (the bench's cluttered sets at fill 0.3 take 0.05–0.3). Measured
+/// crossovers, random voxels in a cube, 1 thread: 1e5 voxels, dense ×1.6 faster at 2 words a voxel
+/// (fill 0.008) and even at 3 (fill 0.005); 300 voxels, even at 0.75 (fill 0.1), dense ×1.4 slower at
+/// 1.2 (fill 0.05). Each row costs a visit of its four forward rows, which small sets cannot amortise.
+constexpr std::uint64_t kDenseWordsPerVoxelSmall = 1, kDenseWordsPerVoxelLarge = 3;
+constexpr std::size_t kDenseLargeFrom = 16384;  // voxels
 
 /// Bits set in x, inlined: baseline x86-64 has no popcount instruction, and std::popcount there is a
 /// call into libgcc, which took a fifth of the dense path's time (perf, cluttered 1e6).
@@ -184,7 +187,7 @@ void touching_runs(const RunGrid& g, std::size_t a, std::size_t b, OnPair&& on_p
 }
 
 
-/// Labels through the box's bit grid (see kDenseWordsPerVoxel): no sort and no row table. Unions
+/// Labels through the box's bit grid (see kDenseWordsPerVoxelLarge): no sort and no row table. Unions
 /// join runs, not voxels, so a full row is one node; then each voxel takes its run's label.
 void label_dense_box(std::span<std::uint32_t> roots, UnionFindScratch& scratch, const VoxelIndex& lo,
                      const VoxelIndex& hi, bool parallel) {
@@ -331,7 +334,8 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
     const auto span = [](std::int32_t a, std::int32_t b) { return static_cast<std::uint64_t>(std::int64_t{b} - a + 1); };
     const std::uint64_t words = (span(lo.x, hi.x) + 63) >> 6;
     // words × rows, each factor < 2^21: no overflow in 64 bits.
-    if (words * span(lo.y, hi.y) * span(lo.z, hi.z) <= kDenseWordsPerVoxel * n + kDenseWordsMin)
+    const std::uint64_t per_voxel = n < kDenseLargeFrom ? kDenseWordsPerVoxelSmall : kDenseWordsPerVoxelLarge;
+    if (words * span(lo.y, hi.y) * span(lo.z, hi.z) <= per_voxel * n)
       return label_dense_box(roots, scratch, lo, hi, parallel);
   }
   KeyLayout layout{lo.x, lo.y, lo.z, std::int64_t{hi.y} - lo.y, std::int64_t{hi.z} - lo.z,

@@ -3,12 +3,17 @@
 //   label_26_connected(codes, roots)   roots[i] = smallest index j whose voxel is 26-connected to i's
 //
 // The seed clusters with PCL's Euclidean extraction, a k-d tree radius search per point (§4.6.2, and
-// its remark that this slows down in cluttered spaces). On a voxel grid the neighbourhood is discrete:
-// sort the voxels row-major (z, y, x), keys packed to their bounding box, so each row of constant
-// (y, z) is a contiguous run, and find neighbours by merging a row with the four rows after it —
-// sequential memory, no lookup per neighbour; a row is found in a dense table over the box when the
-// box is small next to the voxel count, else in a hash table.
-// Rows are merged in parallel by a lock-free union-find (link the larger root under the smaller by
+// its remark that this slows down in cluttered spaces). On a voxel grid the neighbourhood is discrete,
+// and the path is chosen by density:
+//   dense  — the candidates' bounding box as a bit grid (rows of constant (y, z), bits over x) takes
+//            at most 1 word a voxel (3 from 16Ki voxels): compact contacts and clutter. No sort: each run of consecutive x
+//            is one node, and a row is joined to the four rows after it by word-wide bit operations,
+//            a branch per pair of touching runs rather than per voxel;
+//   sparse — otherwise: sort the voxels row-major (z, y, x), keys packed to their bounding box, so each
+//            row is a contiguous run, and merge each row with the four rows after it; a row is found
+//            in a dense table over the box when the box is small next to the voxel count, else in a
+//            hash table.
+// Either way the union-find is lock-free in parallel (link the larger root under the smaller by
 // compare-and-swap, path halving); small inputs, or a one-thread arena, take a plain serial union by
 // size with no atomics. The label of a voxel is the smallest input index in its component: unique, so
 // identical for either path, any thread count and any schedule.
