@@ -19,7 +19,7 @@ inline constexpr Blocking kCloudValidationBlocking{16384, 4096}; ///< core/cloud
 inline constexpr Blocking kSpaceUpdateBlocking{16384, 4096};     ///< core/hypothesis_space: per voxel
 inline constexpr std::size_t kRadixPartitionCutoff = 65536;    ///< grid/radix_sort: from here, partition first (bench/ figures)
 inline constexpr std::size_t kRadixPartitionBlock = 16384;     ///< grid/radix_sort: keys a block of the partition pass
-inline constexpr std::size_t kSlotReducePartitionCutoff = 32768; ///< grid/reduce_by_slot: from here, partition by slot first
+inline constexpr std::size_t kSlotReducePartitionCutoff = 8192;  ///< grid/reduce_by_slot: from here, partition by slot first (1e4-point update x1.2 over serial)
 inline constexpr Blocking kOgmBlocking{8192, 2048};              ///< generators/range: per OGM voxel
 inline constexpr std::size_t kOgmRaysPerChunk = 2048;            ///< generators/range: occlusion rays a task (their voxels deduped together)
 inline constexpr Blocking kRayBlocking{1024, 256};               ///< model/scene: per closest-point query

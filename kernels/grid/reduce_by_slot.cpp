@@ -27,7 +27,7 @@ void for_each_index(std::size_t n, Body&& body) {
 /// Reduces one part: entries [begin, end), whose slots lie in [slot_lo, slot_hi). Writes the part's
 /// voxels met (touched, sums) and their slot order (order) from `begin` on, and returns their count.
 std::uint32_t reduce_part(SlotReduceScratch& s, const CloudSpans& points, bool with_force, std::size_t begin,
-                          std::size_t end, std::size_t slot_lo, std::size_t slot_hi,
+                          std::size_t end, std::size_t slot_lo, std::size_t slot_hi, bool in_slot_order,
                           std::span<std::uint32_t> local_of_slot) {
   std::uint32_t met = 0;
   for (std::size_t k = begin; k < end; ++k) {  // in index order: the partition is stable
@@ -42,8 +42,12 @@ std::uint32_t reduce_part(SlotReduceScratch& s, const CloudSpans& points, bool w
     detail::add_point(s.sums[begin + local], e.p, points, e.index, with_force);
   }
   // Slot order: scan the part's slice when the voxels fill a sixteenth of it or more, else sort.
+  // Unordered (a small cloud, in cache either way): the order of first points.
   std::uint32_t* order = s.order.data() + begin;
-  if (slot_hi - slot_lo <= 16 * static_cast<std::size_t>(met)) {
+  if (!in_slot_order) {
+    const std::uint32_t* touched = s.touched.data() + begin;
+    for (std::uint32_t k = 0; k < met; ++k) order[k] = k, local_of_slot[touched[k]] = kNoSlot;
+  } else if (slot_hi - slot_lo <= 16 * static_cast<std::size_t>(met)) {
     std::uint32_t k = 0;
     for (std::size_t slot = slot_lo; slot < slot_hi; ++slot) {
       const std::uint32_t local = local_of_slot[slot];
@@ -68,7 +72,11 @@ void reduce_by_slot(std::span<const std::uint32_t> point_slot, const CloudSpans&
   const bool with_force = !points.fx.empty();
   // Everything is sized before local_of_slot is first written, so nothing below allocates while
   // it is in use (an allocation failure leaves it as it was found).
-  s.entries.resize(n), s.touched.resize(n), s.order.resize(n), s.sums.resize(n);
+  // Grown only: a stream alternating cloud sizes would otherwise re-initialise the tail every cloud.
+  const auto at_least = [n](auto& v) {
+    if (v.size() < n) v.resize(n);
+  };
+  at_least(s.entries), at_least(s.touched), at_least(s.order), at_least(s.sums);
 
   // 1. The points with a slot, as entries; from the cut-off on, partitioned stably by slot >> shift
   //    into parts of 2^shift consecutive slots.
@@ -114,7 +122,7 @@ void reduce_by_slot(std::span<const std::uint32_t> point_slot, const CloudSpans&
   // 2. Each part on its own: its voxels met, in index order, then put in slot order.
   const auto reduce = [&](std::size_t p) {
     const std::size_t lo = p << shift, hi = partition ? std::min(slot_count, (p + 1) << shift) : slot_count;
-    s.part_voxels[p] = reduce_part(s, points, with_force, s.part_begin[p], s.part_begin[p + 1], lo, hi, local_of_slot);
+    s.part_voxels[p] = reduce_part(s, points, with_force, s.part_begin[p], s.part_begin[p + 1], lo, hi, partition, local_of_slot);
   };
   if (partition) {
     for_each_index(parts, reduce);

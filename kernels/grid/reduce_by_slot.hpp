@@ -4,16 +4,17 @@
 //
 // The steady state of a stream: a cloud revisits the voxels the last clouds left, so its points are
 // found in the grid, and grouping them by slot replaces sorting them by code (kernels/voxelize
-// sorts only the rest). Output: one voxel per distinct slot, slots ascending, so that the writes
-// that follow walk the columns in order; each voxel's sums run over its points in index order
-// (detail::add_point's arithmetic), bit for bit what group_voxels would compute.
+// sorts only the rest). Output: one voxel per distinct slot; each voxel's sums run over its points in
+// index order (detail::add_point's arithmetic), bit for bit what group_voxels would compute.
 //
 // From kSlotReducePartitionCutoff points on, the points are first partitioned stably by the high
 // bits of their slot (a counting scatter in fixed blocks, as in kernels/radix_sort) into at most 256
 // parts of consecutive slots; the parts are then reduced in parallel, each touching only its own
-// slice of the slot range, which stays in cache. Below the cut-off, one serial pass. Each part
-// orders its voxels by scanning its slice when that is dense, else by sorting them. The result does
-// not depend on the thread count. Pure function over spans; runs in the caller's arena.
+// slice of the slot range, which stays in cache, and the voxels come out slots ascending (a part
+// scans its slice when that is dense, else sorts), so that the writes that follow walk the columns
+// in order. Below the cut-off, one serial pass, voxels in the order of their first points: a small
+// cloud's writes stay in cache, and sorting them cost a tenth of a stream frame. Which order depends
+// only on the point count, never on the thread count. Pure function over spans; runs in the caller's arena.
 #pragma once
 
 #include <array>
@@ -26,7 +27,7 @@
 
 namespace contactfuse::kernels {
 
-/// Voxels that already have a slot, slots ascending.
+/// Voxels that already have a slot (in slot order from the cut-off on, see above).
 struct SlotVoxels {
   std::vector<std::uint32_t> slots;
   std::vector<double> likelihood;  ///< min(1, Σ p) per voxel

@@ -1,5 +1,5 @@
-// reduce_by_slot must form the voxels the sort would have formed, bit for bit, in slot order, and
-// leave its slot map as it found it; the partitioned path (from kSlotReducePartitionCutoff points)
+// reduce_by_slot must form the voxels the sort would have formed, bit for bit (in slot order when
+// partitioned, else in the order of their first points), and leave its slot map as it found it; the partitioned path (from kSlotReducePartitionCutoff points)
 // must agree with the serial one, with 1 and 2 threads.
 #include <algorithm>
 #include <map>
@@ -40,7 +40,7 @@ struct Case {
   bool with_force;
 };
 
-TEST(ReduceBySlot, SameVoxelsAsTheSortInSlotOrderBitForBit) {
+TEST(ReduceBySlot, SameVoxelsAsTheSortBitForBit) {
   std::mt19937_64 rng(8);
   // Serial and partitioned, dense (many points a voxel) and sparse, with and without force.
   for (const Case& k : {Case{2000, 0.05, false}, Case{2000, 0.5, true}, Case{120000, 0.2, false},
@@ -86,20 +86,27 @@ TEST(ReduceBySlot, SameVoxelsAsTheSortInSlotOrderBitForBit) {
       });
       const std::string what = std::to_string(k.points) + " points, " + std::to_string(threads) + " threads";
       ASSERT_EQ(got.size(), want.size()) << what;
-      EXPECT_TRUE(std::is_sorted(got.slots.begin(), got.slots.end())) << what;
+      if (k.points >= kSlotReducePartitionCutoff) {
+        EXPECT_TRUE(std::is_sorted(got.slots.begin(), got.slots.end())) << what << ": partitioned, slots ascending";
+      } else {  // serial: in the order of each voxel's first point
+        std::map<std::uint32_t, std::size_t> first;
+        for (std::size_t i = 0; i < point_slot.size(); ++i)
+          if (point_slot[i] != kNoSlot) first.emplace(point_slot[i], i);
+        for (std::size_t j = 1; j < got.size(); ++j) ASSERT_LT(first.at(got.slots[j - 1]), first.at(got.slots[j])) << what;
+      }
       EXPECT_TRUE(std::all_of(local_of_slot.begin(), local_of_slot.end(), [](std::uint32_t l) { return l == kNoSlot; }))
           << what << ": the slot map is left as it was found";
       EXPECT_EQ(got.fx.size(), k.with_force ? got.size() : 0u) << what;
-      std::size_t j = 0;
-      for (const auto& [slot, w] : want_at_slot) {  // both in slot order
-        ASSERT_EQ(got.slots[j], slot) << what;
-        ASSERT_EQ(got.likelihood[j], want.likelihood[w]) << what << ", slot " << slot;  // bit for bit
+      for (std::size_t j = 0; j < got.size(); ++j) {
+        const auto it = want_at_slot.find(got.slots[j]);
+        ASSERT_NE(it, want_at_slot.end()) << what << ", slot " << got.slots[j];
+        const std::size_t w = it->second;
+        ASSERT_EQ(got.likelihood[j], want.likelihood[w]) << what << ", slot " << got.slots[j];  // bit for bit
         if (k.with_force) {
-          ASSERT_EQ(got.fx[j], want.fx[w]) << what << ", slot " << slot;
-          ASSERT_EQ(got.fy[j], want.fy[w]) << what << ", slot " << slot;
-          ASSERT_EQ(got.fz[j], want.fz[w]) << what << ", slot " << slot;
+          ASSERT_EQ(got.fx[j], want.fx[w]) << what << ", slot " << got.slots[j];
+          ASSERT_EQ(got.fy[j], want.fy[w]) << what << ", slot " << got.slots[j];
+          ASSERT_EQ(got.fz[j], want.fz[w]) << what << ", slot " << got.slots[j];
         }
-        ++j;
       }
     }
   }
