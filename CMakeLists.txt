@@ -98,6 +98,21 @@ target_link_libraries(contactfuse PUBLIC Eigen3::Eigen
                                           pcl_common pcl_io pcl_registration pcl_surface
                                           $<BUILD_INTERFACE:contactfuse_warnings>)
 add_library(contactfuse::contactfuse ALIAS contactfuse)
+# Position-independent, so that libcontactfuse.so below can take it in whole.
+set_target_properties(contactfuse PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The C API (include/contactfuse/contactfuse.h) as libcontactfuse.so: the static library inside, and
+# only the cf_* functions exported (src/capi/exports.map), so it can sit beside anything.
+add_library(contactfuse_c SHARED src/capi/contactfuse_c.cpp)
+set_target_properties(contactfuse_c PROPERTIES OUTPUT_NAME contactfuse VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                                               CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+                                               LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/capi/exports.map)
+target_include_directories(contactfuse_c PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/kernels)
+target_link_libraries(contactfuse_c PRIVATE contactfuse contactfuse_warnings)
+target_link_options(contactfuse_c PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/capi/exports.map -Wl,--no-undefined)
+target_compile_definitions(contactfuse_c PRIVATE CONTACTFUSE_VERSION="${PROJECT_VERSION}")
+add_library(contactfuse::c ALIAS contactfuse_c)
 # `#pragma omp simd` in the kernels: vectorisation hints only, no OpenMP runtime.
 set_source_files_properties(kernels/geometry/spheres.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno")
 
@@ -112,6 +127,7 @@ target_compile_definitions(contactfuse_cli PRIVATE CONTACTFUSE_VERSION="${PROJEC
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS contactfuse EXPORT contactfuseTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS contactfuse_c LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS contactfuse_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/contactfuse DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT contactfuseTargets NAMESPACE contactfuse:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/contactfuse)

@@ -108,3 +108,21 @@ set_tests_properties(install.consumer_builds_against_package PROPERTIES TIMEOUT 
 add_executable(contactfuse_alloc_tests alloc/test_steady_state_allocations.cpp)
 target_link_libraries(contactfuse_alloc_tests PRIVATE contactfuse TBB::tbb GTest::gtest_main contactfuse_warnings)
 gtest_discover_tests(contactfuse_alloc_tests DISCOVERY_TIMEOUT 60)
+
+# The C API: unit tests through the shared library alone, and a C99 program that reproduces `fuse`,
+# compared byte for byte with the CLI on the shipped sample.
+add_executable(contactfuse_capi_tests capi/test_capi.cpp)
+target_link_libraries(contactfuse_capi_tests PRIVATE contactfuse_c GTest::gtest_main contactfuse_warnings)
+gtest_discover_tests(contactfuse_capi_tests DISCOVERY_TIMEOUT 60)
+add_executable(capi_fuse_log capi/fuse_log.c)
+set_target_properties(capi_fuse_log PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(capi_fuse_log PRIVATE -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(capi_fuse_log PRIVATE contactfuse_c)
+add_test(NAME capi.c_example_matches_the_cli
+         COMMAND ${CMAKE_COMMAND} -DEXAMPLE=$<TARGET_FILE:capi_fuse_log> -DCLI=$<TARGET_FILE:contactfuse_cli>
+                 -DLOG=${PROJECT_SOURCE_DIR}/data/sample_fuse.jsonl -DOUT=${CMAKE_CURRENT_BINARY_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/capi/capi_matches_cli.cmake)
+# Only the C API leaves the shared library.
+add_test(NAME capi.exports_only_the_c_api
+         COMMAND bash -c "nm -D --defined-only \"$0\" | awk '{print $3}' | grep -v '^cf_' | grep -v '^$' | grep -v '^CONTACTFUSE_' ; test $? -eq 1"
+                 $<TARGET_FILE:contactfuse_c>)

@@ -6,7 +6,7 @@ import re
 import sys
 
 # Component order, lowest first; a component may include itself and anything lower.
-ORDER = ["kernels", "util", "core", "model", "generators", "io", "streams", "sim"]
+ORDER = ["kernels", "util", "core", "model", "generators", "io", "streams", "sim", "capi"]
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"', re.M)
 
 
@@ -17,6 +17,8 @@ def component_of(path):
         return "kernels", False
     if parts[0] == "src" and len(parts) > 2:
         return parts[1], False
+    if parts == ["include", "contactfuse", "contactfuse.h"]:
+        return "capi", True  # the C API's header
     if parts[:2] == ["include", "contactfuse"]:
         return (parts[2] if len(parts) > 3 else "umbrella"), True
     return None

@@ -1,0 +1,320 @@
+// The C API (include/contactfuse/contactfuse.h) over the C++ library: every entry point catches
+// everything, maps it to a cf_status and keeps the message for cf_last_error(). Only cf_* symbols are
+// exported from libcontactfuse.so (src/capi/exports.map).
+#include "contactfuse/contactfuse.h"
+
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <new>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "contactfuse/core/errors.hpp"
+#include "contactfuse/core/integrator.hpp"
+#include "contactfuse/streams/fuse_stream.hpp"
+#include "io/frame_writer.hpp"
+#include "io/fuse_log.hpp"
+#include "io/fuse_record_parser.hpp"
+#include "io/line_reader.hpp"
+
+struct cf_integrator {
+  contactfuse::Integrator integrator;
+  contactfuse::Frame frame;  // the current frame
+  std::string json;          // cf_frame_json's text
+};
+
+struct cf_log {
+  std::string path;
+  std::ifstream file;
+  contactfuse::LineReader reader;
+  contactfuse::FuseRecordParser parser;
+  contactfuse::FuseRecord record;
+  std::string line;
+  std::size_t line_number = 0;
+  std::vector<const char*> source_names;
+  cf_log(const char* p) : path(p), file(p, std::ios::binary), reader(file, contactfuse::kDefaultMaxRecordBytes) {}
+};
+
+namespace {
+
+thread_local std::string g_last_error;
+
+cf_status fail(cf_status status, std::string message) {
+  try {
+    g_last_error = std::move(message);
+  } catch (...) {  // no memory for the message: the status still says what happened
+  }
+  return status;
+}
+
+/// Runs f, mapping every exception to a status and a message.
+template <class F>
+cf_status guarded(F&& f) {
+  try {
+    return f();
+  } catch (const contactfuse::FrameError& e) {
+    return fail(CF_FRAME_FAILED, e.what());
+  } catch (const contactfuse::InputError& e) {
+    return fail(CF_INVALID_INPUT, e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(CF_OUT_OF_MEMORY, "out of memory");
+  } catch (const std::exception& e) {
+    return fail(CF_INTERNAL_ERROR, e.what());
+  } catch (...) {
+    return fail(CF_INTERNAL_ERROR, "unknown error");
+  }
+}
+
+cf_status null_argument(const char* function, const char* what) {
+  return fail(CF_INVALID_ARGUMENT, std::string(function) + ": " + what + " is NULL");
+}
+
+contactfuse::HypothesisCloud to_cloud(const cf_cloud& c) {
+  using contactfuse::HypothesisType;
+  if (c.source == nullptr) throw contactfuse::InputError("cloud source is NULL");
+  if (c.type != CF_REGULAR && c.type != CF_SUPPORT && c.type != CF_NULL)
+    throw contactfuse::InputError("cloud type " + std::to_string(static_cast<int>(c.type)) + " is not regular, support or null");
+  if (c.size > 0 && (c.x_m == nullptr || c.y_m == nullptr || c.z_m == nullptr || c.likelihood == nullptr))
+    throw contactfuse::InputError("cloud of " + std::to_string(c.size) + " points has a NULL coordinate or likelihood array");
+  const int forces = (c.fx_n != nullptr) + (c.fy_n != nullptr) + (c.fz_n != nullptr);
+  if (forces != 0 && forces != 3) throw contactfuse::InputError("cloud force arrays: give all of fx, fy, fz or none");
+  contactfuse::HypothesisCloud cloud;
+  cloud.source = c.source;
+  cloud.t_s = c.t_s;
+  cloud.type = c.type == CF_REGULAR ? HypothesisType::kRegular : c.type == CF_SUPPORT ? HypothesisType::kSupport : HypothesisType::kNull;
+  cloud.replace = c.replace != 0;
+  cloud.x_m.assign(c.x_m, c.x_m + c.size), cloud.y_m.assign(c.y_m, c.y_m + c.size), cloud.z_m.assign(c.z_m, c.z_m + c.size);
+  cloud.likelihood.assign(c.likelihood, c.likelihood + c.size);
+  if (forces == 3 && c.size > 0) {
+    cloud.fx_n.assign(c.fx_n, c.fx_n + c.size), cloud.fy_n.assign(c.fy_n, c.fy_n + c.size), cloud.fz_n.assign(c.fz_n, c.fz_n + c.size);
+  }
+  return cloud;
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* cf_version(void) { return CONTACTFUSE_VERSION; }
+
+const char* cf_last_error(void) { return g_last_error.c_str(); }
+
+void cf_config_default(cf_config* config) {
+  if (config == nullptr) return;
+  const contactfuse::IntegratorConfig d;
+  config->voxel_size_m = d.voxel_size_m;
+  config->timeout_s = d.timeout_s;
+  config->method = CF_CLUSTER;
+  config->threshold = 0.0;
+  config->tracking = d.tracking.enabled ? 1 : 0;
+  config->track_radius_m = d.tracking.track_radius_m;
+  config->end_after_frames = d.tracking.end_after_frames;
+  config->move_threshold_m = d.tracking.move_threshold_m;
+  config->threads = d.threads;
+}
+
+cf_status cf_integrator_create(const cf_config* config, cf_integrator** out) {
+  if (out == nullptr) return null_argument("cf_integrator_create", "out");
+  *out = nullptr;
+  return guarded([&] {
+    contactfuse::IntegratorConfig c;
+    if (config != nullptr) {
+      using contactfuse::CondensationMethod;
+      if (config->method != CF_CLUSTER && config->method != CF_CENTROID && config->method != CF_THRESHOLD)
+        throw contactfuse::InputError("condensation method " + std::to_string(static_cast<int>(config->method)) + " is unknown");
+      c.voxel_size_m = config->voxel_size_m;
+      c.timeout_s = config->timeout_s;
+      c.condensation.method = config->method == CF_CLUSTER    ? CondensationMethod::kCluster
+                              : config->method == CF_CENTROID ? CondensationMethod::kCentroid
+                                                              : CondensationMethod::kThreshold;
+      if (config->threshold != 0.0) c.condensation.threshold = config->threshold;  // validated below
+      c.tracking.enabled = config->tracking != 0;
+      c.tracking.track_radius_m = config->track_radius_m;
+      c.tracking.end_after_frames = config->end_after_frames;
+      c.tracking.move_threshold_m = config->move_threshold_m;
+      c.threads = config->threads;
+    }
+    *out = new cf_integrator{contactfuse::Integrator(c), {}, {}};  // the constructor validates c
+    return CF_OK;
+  });
+}
+
+void cf_integrator_destroy(cf_integrator* integrator) { delete integrator; }
+
+cf_status cf_declare_sources(cf_integrator* integrator, const char* const* names, size_t count) {
+  if (integrator == nullptr) return null_argument("cf_declare_sources", "integrator");
+  if (names == nullptr && count > 0) return null_argument("cf_declare_sources", "names");
+  return guarded([&] {
+    std::vector<std::string> sources;
+    for (size_t i = 0; i < count; ++i) {
+      if (names[i] == nullptr) throw contactfuse::InputError("source name " + std::to_string(i) + " is NULL");
+      sources.emplace_back(names[i]);
+    }
+    integrator->integrator.declare_sources(sources);
+    return CF_OK;
+  });
+}
+
+cf_status cf_add_cloud(cf_integrator* integrator, const cf_cloud* cloud, int* frame_ready) {
+  if (frame_ready != nullptr) *frame_ready = 0;
+  if (integrator == nullptr) return null_argument("cf_add_cloud", "integrator");
+  if (cloud == nullptr) return null_argument("cf_add_cloud", "cloud");
+  return guarded([&] {
+    const contactfuse::HypothesisCloud c = to_cloud(*cloud);
+    if (std::optional<contactfuse::Frame> frame = integrator->integrator.add_cloud(c)) {
+      integrator->frame = std::move(*frame);
+      if (frame_ready != nullptr) *frame_ready = 1;
+    }
+    return CF_OK;
+  });
+}
+
+cf_status cf_detach(cf_integrator* integrator, const char* source, double t_s) {
+  if (integrator == nullptr) return null_argument("cf_detach", "integrator");
+  if (source == nullptr) return null_argument("cf_detach", "source");
+  return guarded([&] {
+    integrator->integrator.detach(source, t_s);
+    return CF_OK;
+  });
+}
+
+cf_status cf_take_frame(cf_integrator* integrator) {
+  if (integrator == nullptr) return null_argument("cf_take_frame", "integrator");
+  return guarded([&] {
+    integrator->frame = integrator->integrator.take_frame();
+    return CF_OK;
+  });
+}
+
+double cf_frame_time(const cf_integrator* integrator) { return integrator != nullptr ? integrator->frame.t_s : NAN; }
+
+size_t cf_frame_contact_count(const cf_integrator* integrator) {
+  return integrator != nullptr ? integrator->frame.contacts.size() : 0;
+}
+
+cf_status cf_frame_contact(const cf_integrator* integrator, size_t i, cf_contact* out) {
+  if (integrator == nullptr) return null_argument("cf_frame_contact", "integrator");
+  if (out == nullptr) return null_argument("cf_frame_contact", "out");
+  const auto& contacts = integrator->frame.contacts;
+  if (i >= contacts.size())
+    return fail(CF_INVALID_ARGUMENT, "cf_frame_contact: contact " + std::to_string(i) + " of " + std::to_string(contacts.size()));
+  const contactfuse::Contact& c = contacts[i];
+  for (int k = 0; k < 3; ++k) out->position_m[k] = c.position_m[k], out->force_n[k] = c.force_n[k];
+  out->sigma_m = c.sigma_m, out->mass = c.mass, out->likelihood = c.likelihood;
+  out->voxels = c.voxels, out->source_count = c.sources.size();
+  out->has_force = c.has_force ? 1 : 0;
+  out->id = c.id;
+  return CF_OK;
+}
+
+const char* cf_frame_contact_source(const cf_integrator* integrator, size_t contact, size_t k) {
+  if (integrator == nullptr || contact >= integrator->frame.contacts.size()) return nullptr;
+  const auto& sources = integrator->frame.contacts[contact].sources;
+  return k < sources.size() ? sources[k].c_str() : nullptr;
+}
+
+size_t cf_frame_event_count(const cf_integrator* integrator) {
+  return integrator != nullptr ? integrator->frame.events.size() : 0;
+}
+
+cf_status cf_frame_event(const cf_integrator* integrator, size_t i, cf_event* out) {
+  if (integrator == nullptr) return null_argument("cf_frame_event", "integrator");
+  if (out == nullptr) return null_argument("cf_frame_event", "out");
+  const auto& events = integrator->frame.events;
+  if (i >= events.size())
+    return fail(CF_INVALID_ARGUMENT, "cf_frame_event: event " + std::to_string(i) + " of " + std::to_string(events.size()));
+  const contactfuse::ContactEvent& e = events[i];
+  out->event = static_cast<cf_event_type>(static_cast<int>(e.event));  // same numbering
+  out->id = e.id;
+  for (int k = 0; k < 3; ++k) out->position_m[k] = e.position_m[k];
+  out->likelihood = e.likelihood;
+  out->source_count = e.sources.size();
+  return CF_OK;
+}
+
+const char* cf_frame_event_source(const cf_integrator* integrator, size_t event, size_t k) {
+  if (integrator == nullptr || event >= integrator->frame.events.size()) return nullptr;
+  const auto& sources = integrator->frame.events[event].sources;
+  return k < sources.size() ? sources[k].c_str() : nullptr;
+}
+
+cf_status cf_frame_json(cf_integrator* integrator, int with_events, const char** text, size_t* length) {
+  if (integrator == nullptr) return null_argument("cf_frame_json", "integrator");
+  if (text == nullptr) return null_argument("cf_frame_json", "text");
+  return guarded([&] {
+    integrator->json.clear();
+    contactfuse::append_frame_json(integrator->json, integrator->frame, with_events != 0);
+    *text = integrator->json.c_str();
+    if (length != nullptr) *length = integrator->json.size();
+    return CF_OK;
+  });
+}
+
+cf_status cf_log_open(const char* path, cf_log** out) {
+  if (out == nullptr) return null_argument("cf_log_open", "out");
+  *out = nullptr;
+  if (path == nullptr) return null_argument("cf_log_open", "path");
+  return guarded([&] {
+    auto log = std::make_unique<cf_log>(path);
+    if (!log->file) return fail(CF_IO_ERROR, std::string(path) + ": cannot open for reading");
+    *out = log.release();
+    return CF_OK;
+  });
+}
+
+void cf_log_close(cf_log* log) { delete log; }
+
+cf_status cf_log_next(cf_log* log, cf_record* record, int* has_record) {
+  if (has_record != nullptr) *has_record = 0;
+  if (log == nullptr) return null_argument("cf_log_next", "log");
+  if (record == nullptr) return null_argument("cf_log_next", "record");
+  if (has_record == nullptr) return null_argument("cf_log_next", "has_record");
+  return guarded([&] {
+    std::size_t length = 0;
+    for (;;) {
+      if (!log->reader.next(log->line, length)) {
+        if (log->file.bad()) return fail(CF_IO_ERROR, log->path + ":" + std::to_string(log->line_number + 1) + ": read error");
+        return CF_OK;  // the end
+      }
+      ++log->line_number;
+      if (length <= contactfuse::kDefaultMaxRecordBytes && contactfuse::blank_line(log->line)) continue;
+      break;
+    }
+    const std::string where = log->path + ":" + std::to_string(log->line_number) + ": ";
+    if (length > contactfuse::kDefaultMaxRecordBytes)
+      return fail(CF_INVALID_INPUT, where + "record is " + std::to_string(length) + " bytes; the limit is " +
+                                        std::to_string(contactfuse::kDefaultMaxRecordBytes));
+    try {
+      log->parser.parse(log->line, log->record);
+    } catch (const contactfuse::InputError& e) {
+      return fail(CF_INVALID_INPUT, where + e.what());
+    }
+    const contactfuse::FuseRecord& r = log->record;
+    *record = cf_record{};
+    record->line = log->line_number;
+    log->source_names.clear();
+    for (const std::string& name : r.sources) log->source_names.push_back(name.c_str());
+    record->source_count = log->source_names.size();
+    record->sources = log->source_names.data();
+    cf_cloud& c = record->cloud;
+    c.source = r.cloud.source.c_str();
+    c.t_s = r.cloud.t_s;
+    c.type = r.cloud.type == contactfuse::HypothesisType::kRegular   ? CF_REGULAR
+             : r.cloud.type == contactfuse::HypothesisType::kSupport ? CF_SUPPORT
+                                                                     : CF_NULL;
+    c.replace = r.cloud.replace ? 1 : 0;
+    c.size = r.cloud.size();
+    c.x_m = r.cloud.x_m.data(), c.y_m = r.cloud.y_m.data(), c.z_m = r.cloud.z_m.data();
+    c.likelihood = r.cloud.likelihood.data();
+    if (r.cloud.has_force()) c.fx_n = r.cloud.fx_n.data(), c.fy_n = r.cloud.fy_n.data(), c.fz_n = r.cloud.fz_n.data();
+    record->kind = r.kind == contactfuse::FuseRecord::Kind::kHeader   ? CF_RECORD_HEADER
+                   : r.kind == contactfuse::FuseRecord::Kind::kDetach ? CF_RECORD_DETACH
+                                                                      : CF_RECORD_CLOUD;
+    *has_record = 1;
+    return CF_OK;
+  });
+}
+
+}  // extern "C"
