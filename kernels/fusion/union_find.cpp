@@ -124,6 +124,20 @@ void unite(std::span<std::uint32_t> parent, std::uint32_t a, std::uint32_t b) {
 constexpr std::uint64_t kDenseWordsPerVoxelSmall = 1, kDenseWordsPerVoxelLarge = 3;
 constexpr std::size_t kDenseLargeFrom = 16384;  // voxels
 
+/// Runs join_row(row, atomic) over every row: serially with plain unions by size over `nodes` nodes,
+/// or in parallel tasks of kUnionFindRowGrain rows with lock-free unions. Both paths use it.
+template <class JoinRow>
+void join_all_rows(std::size_t rows, std::size_t nodes, bool parallel, std::vector<std::uint32_t>& size, JoinRow&& join_row) {
+  if (!parallel) {
+    size.assign(nodes, 1);
+    for (std::size_t row = 0; row < rows; ++row) join_row(row, std::false_type{});
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, kUnionFindRowGrain), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t row = range.begin(); row < range.end(); ++row) join_row(row, std::true_type{});
+  });
+}
+
 /// Bits set in x, inlined: baseline x86-64 has no popcount instruction, and std::popcount there is a
 /// call into libgcc, which took a fifth of the dense path's time (perf, cluttered 1e6).
 constexpr int popcount64(std::uint64_t x) {
@@ -250,14 +264,7 @@ void label_dense_box(std::span<std::uint32_t> roots, UnionFindScratch& scratch, 
       });
     }
   };
-  if (!parallel) {
-    size.assign(runs, 1);
-    for (std::size_t row = 0; row < rows; ++row) join_row(row, std::false_type{});
-  } else {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, kUnionFindRowGrain), [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t row = range.begin(); row < range.end(); ++row) join_row(row, std::true_type{});
-    });
-  }
+  join_all_rows(rows, runs, parallel, size, join_row);
 
   // 4. Each voxel's run, then the smallest input index per component (unique: the same for either
   //    path, any thread count and any schedule).
@@ -412,14 +419,7 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
       }
     }
   };
-  if (!parallel) {
-    size.assign(n, 1);
-    for (std::size_t r = 0; r < rows; ++r) join_row(r, std::false_type{});
-  } else {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, kUnionFindRowGrain), [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t r = range.begin(); r < range.end(); ++r) join_row(r, std::true_type{});
-    });
-  }
+  join_all_rows(rows, n, parallel, size, join_row);
 
   // 4. Label each input by the smallest input index of its component (the answer is unique, so it
   //    does not depend on which root the unions happened to pick).
