@@ -19,8 +19,8 @@
  * Ownership and lifetime: the caller owns what it creates (an integrator, a log) and frees it with the
  * matching destroy or close; NULL is accepted there. Every pointer the library returns into a frame
  * (source names, the JSON text) or a record (names, the cloud's arrays) stays valid until the next
- * call that takes the same handle non-const (cf_add_cloud, cf_detach, cf_take_frame, cf_log_next, or
- * destroy/close); copy what must outlive it. The cloud a caller passes in is only read during the
+ * call that takes the same handle non-const (cf_add_cloud, cf_detach, cf_take_frame, cf_frame_json,
+ * cf_log_next, or destroy/close); copy what must outlive it. The cloud a caller passes in is only read during the
  * call: the arrays are not kept.
  *
  * Thread-safety: different handles may be used from different threads at once. One handle must not
@@ -39,6 +39,13 @@
 #define CF_API
 #else
 #define CF_API __attribute__((visibility("default")))
+#endif
+
+/* Nothing throws across the boundary; C++ callers see it in the declarations. */
+#ifdef __cplusplus
+#define CF_NOEXCEPT noexcept
+#else
+#define CF_NOEXCEPT
 #endif
 
 #ifdef __cplusplus
@@ -116,33 +123,33 @@ typedef struct cf_integrator cf_integrator;
 typedef struct cf_log cf_log;
 
 /* The library's version, "MAJOR.MINOR.PATCH"; static storage. */
-CF_API const char* cf_version(void);
+CF_API const char* cf_version(void) CF_NOEXCEPT;
 /* The calling thread's last error message ("" if none); valid until that thread's next failing call. */
-CF_API const char* cf_last_error(void);
+CF_API const char* cf_last_error(void) CF_NOEXCEPT;
 
-CF_API void cf_config_default(cf_config* config);
-CF_API cf_status cf_integrator_create(const cf_config* config, cf_integrator** out);
-CF_API void cf_integrator_destroy(cf_integrator* integrator);
+CF_API void cf_config_default(cf_config* config) CF_NOEXCEPT;
+CF_API cf_status cf_integrator_create(const cf_config* config, cf_integrator** out) CF_NOEXCEPT;
+CF_API void cf_integrator_destroy(cf_integrator* integrator) CF_NOEXCEPT;
 
 /* Makes these sources active (a log's header record). */
-CF_API cf_status cf_declare_sources(cf_integrator* integrator, const char* const* names, size_t count);
+CF_API cf_status cf_declare_sources(cf_integrator* integrator, const char* const* names, size_t count) CF_NOEXCEPT;
 /* Fuses one cloud; *frame_ready (may be NULL) is set to 1 when it completed a frame, else 0. */
-CF_API cf_status cf_add_cloud(cf_integrator* integrator, const cf_cloud* cloud, int* frame_ready);
+CF_API cf_status cf_add_cloud(cf_integrator* integrator, const cf_cloud* cloud, int* frame_ready) CF_NOEXCEPT;
 /* Unplugs an active source at t_s (fusion rule 6): the frame rule stops waiting for it. */
-CF_API cf_status cf_detach(cf_integrator* integrator, const char* source, double t_s);
+CF_API cf_status cf_detach(cf_integrator* integrator, const char* source, double t_s) CF_NOEXCEPT;
 /* Condenses now, whether or not the frame rule is met: the result is the current frame. */
-CF_API cf_status cf_take_frame(cf_integrator* integrator);
+CF_API cf_status cf_take_frame(cf_integrator* integrator) CF_NOEXCEPT;
 
 /* The current frame: the last one completed or taken (empty at time 0 before any). */
-CF_API double cf_frame_time(const cf_integrator* integrator);
-CF_API size_t cf_frame_contact_count(const cf_integrator* integrator);
-CF_API cf_status cf_frame_contact(const cf_integrator* integrator, size_t i, cf_contact* out);
-CF_API const char* cf_frame_contact_source(const cf_integrator* integrator, size_t contact, size_t k);
-CF_API size_t cf_frame_event_count(const cf_integrator* integrator);
-CF_API cf_status cf_frame_event(const cf_integrator* integrator, size_t i, cf_event* out);
-CF_API const char* cf_frame_event_source(const cf_integrator* integrator, size_t event, size_t k);
+CF_API double cf_frame_time(const cf_integrator* integrator) CF_NOEXCEPT;
+CF_API size_t cf_frame_contact_count(const cf_integrator* integrator) CF_NOEXCEPT;
+CF_API cf_status cf_frame_contact(const cf_integrator* integrator, size_t i, cf_contact* out) CF_NOEXCEPT;
+CF_API const char* cf_frame_contact_source(const cf_integrator* integrator, size_t contact, size_t k) CF_NOEXCEPT;
+CF_API size_t cf_frame_event_count(const cf_integrator* integrator) CF_NOEXCEPT;
+CF_API cf_status cf_frame_event(const cf_integrator* integrator, size_t i, cf_event* out) CF_NOEXCEPT;
+CF_API const char* cf_frame_event_source(const cf_integrator* integrator, size_t event, size_t k) CF_NOEXCEPT;
 /* The frame as the line `contactfuse fuse` writes (newline included), events when with_events. */
-CF_API cf_status cf_frame_json(cf_integrator* integrator, int with_events, const char** text, size_t* length);
+CF_API cf_status cf_frame_json(cf_integrator* integrator, int with_events, const char** text, size_t* length) CF_NOEXCEPT;
 
 /* A `fuse` log (JSON Lines, docs/formats.md), read record by record. */
 typedef enum cf_record_kind { CF_RECORD_HEADER = 0, CF_RECORD_CLOUD = 1, CF_RECORD_DETACH = 2 } cf_record_kind;
@@ -154,11 +161,11 @@ typedef struct cf_record {
   cf_cloud cloud;             /* cloud: the whole cloud; detach: source and t_s */
 } cf_record;
 
-CF_API cf_status cf_log_open(const char* path, cf_log** out);
-CF_API void cf_log_close(cf_log* log);
+CF_API cf_status cf_log_open(const char* path, cf_log** out) CF_NOEXCEPT;
+CF_API void cf_log_close(cf_log* log) CF_NOEXCEPT;
 /* The next record: CF_OK and *has_record = 1, or CF_OK and 0 at the end. A malformed record returns
  * CF_INVALID_INPUT with "PATH:LINE: reason" and is skipped: the next call reads on after it. */
-CF_API cf_status cf_log_next(cf_log* log, cf_record* record, int* has_record);
+CF_API cf_status cf_log_next(cf_log* log, cf_record* record, int* has_record) CF_NOEXCEPT;
 
 #ifdef __cplusplus
 }

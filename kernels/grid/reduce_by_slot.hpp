@@ -12,9 +12,10 @@
 // parts of consecutive slots; the parts are then reduced in parallel, each touching only its own
 // slice of the slot range, which stays in cache, and the voxels come out slots ascending (a part
 // scans its slice when that is dense, else sorts), so that the writes that follow walk the columns
-// in order. Below the cut-off, one serial pass, voxels in the order of their first points: a small
-// cloud's writes stay in cache, and sorting them cost a tenth of a stream frame. Which order depends
-// only on the point count, never on the thread count. Pure function over spans; runs in the caller's arena.
+// in order. Below the cut-off (or in a grid of at most 256 slots), one serial pass, voxels in the
+// order of their first points: a small cloud's writes stay in cache, and sorting them cost a tenth
+// of a stream frame. Which order depends only on the point and slot counts, never on the thread
+// count. Pure function over spans; runs in the caller's arena.
 #pragma once
 
 #include <array>
@@ -27,7 +28,8 @@
 
 namespace contactfuse::kernels {
 
-/// Voxels that already have a slot (in slot order from the cut-off on, see above).
+/// Voxels that already have a slot: slots ascending when partitioned (from the cut-off on, in a grid of
+/// more than 256 slots), else in the order of their first points.
 struct SlotVoxels {
   std::vector<std::uint32_t> slots;
   std::vector<double> likelihood;  ///< min(1, Σ p) per voxel

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <atomic>
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && defined(__x86_64__)
 #include <emmintrin.h>
 #endif
 
@@ -26,7 +26,7 @@ inline bool scalar_key(const CloudSpans& points, double v, std::size_t i, CodeIn
   return true;
 }
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && defined(__x86_64__)
 /// voxel_index_of on two coordinates at once, biased by 2^20 and spread for the Morton code
 /// (spread_bits_3d's steps on 64-bit lanes). `ok` gets two all-ones lanes where the index is in range.
 inline __m128i spread_axis(__m128d p, __m128d v, __m128d& ok) {
@@ -66,7 +66,7 @@ std::size_t voxel_keys(const CloudSpans& points, double voxel_size_m, std::vecto
   };
   for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
     std::size_t i = begin;
-#if defined(__SSE2__)
+#if defined(__SSE2__) && defined(__x86_64__)
     // Two points a step on baseline x86-64: the scalar loop's three divisions and conversions were
     // 18 ns a point, most of a steady-state update (docs/benchmarks.md).
     const __m128d v = _mm_set1_pd(voxel_size_m);

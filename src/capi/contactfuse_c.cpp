@@ -4,11 +4,14 @@
 #include "contactfuse/contactfuse.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <new>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "contactfuse/core/errors.hpp"
@@ -39,19 +42,28 @@ struct cf_log {
 
 namespace {
 
+static_assert(sizeof(cf_hypothesis_type) == sizeof(int) && sizeof(cf_condensation) == sizeof(int),
+              "C enums are read back as int");
+
 thread_local std::string g_last_error;
 
-cf_status fail(cf_status status, std::string message) {
+/// Keeps the message for cf_last_error(). Builds it here, inside the try: out of memory for the text
+/// leaves the previous message, never an exception in a C caller's frame.
+template <class... Parts>
+cf_status fail(cf_status status, const Parts&... parts) noexcept {
   try {
-    g_last_error = std::move(message);
-  } catch (...) {  // no memory for the message: the status still says what happened
+    std::string message;
+    (message.append(std::string_view(parts)), ...);
+    g_last_error.swap(message);
+  } catch (...) {
+    g_last_error.clear();  // never allocates
   }
   return status;
 }
 
 /// Runs f, mapping every exception to a status and a message.
 template <class F>
-cf_status guarded(F&& f) {
+cf_status guarded(F&& f) noexcept {
   try {
     return f();
   } catch (const contactfuse::FrameError& e) {
@@ -67,15 +79,24 @@ cf_status guarded(F&& f) {
   }
 }
 
-cf_status null_argument(const char* function, const char* what) {
-  return fail(CF_INVALID_ARGUMENT, std::string(function) + ": " + what + " is NULL");
+cf_status null_argument(const char* function, const char* what) noexcept {
+  return fail(CF_INVALID_ARGUMENT, function, ": ", what, " is NULL");
+}
+
+/// An index past the end, in the words of the function that got it.
+cf_status out_of_range(const char* function, const char* what, std::size_t i, std::size_t count) noexcept {
+  char text[96];
+  std::snprintf(text, sizeof text, "%s %zu of %zu", what, i, count);
+  return fail(CF_INVALID_ARGUMENT, function, ": ", text);
 }
 
 contactfuse::HypothesisCloud to_cloud(const cf_cloud& c) {
   using contactfuse::HypothesisType;
   if (c.source == nullptr) throw contactfuse::InputError("cloud source is NULL");
-  if (c.type != CF_REGULAR && c.type != CF_SUPPORT && c.type != CF_NULL)
-    throw contactfuse::InputError("cloud type " + std::to_string(static_cast<int>(c.type)) + " is not regular, support or null");
+  int type;  // read as the int a C caller stored: values outside the enum are not enumerators in C++
+  std::memcpy(&type, &c.type, sizeof type);
+  if (type != CF_REGULAR && type != CF_SUPPORT && type != CF_NULL)
+    throw contactfuse::InputError("cloud type " + std::to_string(type) + " is not regular, support or null");
   if (c.size > 0 && (c.x_m == nullptr || c.y_m == nullptr || c.z_m == nullptr || c.likelihood == nullptr))
     throw contactfuse::InputError("cloud of " + std::to_string(c.size) + " points has a NULL coordinate or likelihood array");
   const int forces = (c.fx_n != nullptr) + (c.fy_n != nullptr) + (c.fz_n != nullptr);
@@ -83,7 +104,7 @@ contactfuse::HypothesisCloud to_cloud(const cf_cloud& c) {
   contactfuse::HypothesisCloud cloud;
   cloud.source = c.source;
   cloud.t_s = c.t_s;
-  cloud.type = c.type == CF_REGULAR ? HypothesisType::kRegular : c.type == CF_SUPPORT ? HypothesisType::kSupport : HypothesisType::kNull;
+  cloud.type = type == CF_REGULAR ? HypothesisType::kRegular : type == CF_SUPPORT ? HypothesisType::kSupport : HypothesisType::kNull;
   cloud.replace = c.replace != 0;
   cloud.x_m.assign(c.x_m, c.x_m + c.size), cloud.y_m.assign(c.y_m, c.y_m + c.size), cloud.z_m.assign(c.z_m, c.z_m + c.size);
   cloud.likelihood.assign(c.likelihood, c.likelihood + c.size);
@@ -97,11 +118,11 @@ contactfuse::HypothesisCloud to_cloud(const cf_cloud& c) {
 
 extern "C" {
 
-const char* cf_version(void) { return CONTACTFUSE_VERSION; }
+const char* cf_version(void) noexcept { return CONTACTFUSE_VERSION; }
 
-const char* cf_last_error(void) { return g_last_error.c_str(); }
+const char* cf_last_error(void) noexcept { return g_last_error.c_str(); }
 
-void cf_config_default(cf_config* config) {
+void cf_config_default(cf_config* config) noexcept {
   if (config == nullptr) return;
   const contactfuse::IntegratorConfig d;
   config->voxel_size_m = d.voxel_size_m;
@@ -115,20 +136,22 @@ void cf_config_default(cf_config* config) {
   config->threads = d.threads;
 }
 
-cf_status cf_integrator_create(const cf_config* config, cf_integrator** out) {
+cf_status cf_integrator_create(const cf_config* config, cf_integrator** out) noexcept {
   if (out == nullptr) return null_argument("cf_integrator_create", "out");
   *out = nullptr;
   return guarded([&] {
     contactfuse::IntegratorConfig c;
     if (config != nullptr) {
       using contactfuse::CondensationMethod;
-      if (config->method != CF_CLUSTER && config->method != CF_CENTROID && config->method != CF_THRESHOLD)
-        throw contactfuse::InputError("condensation method " + std::to_string(static_cast<int>(config->method)) + " is unknown");
+      int method;  // as the int a C caller stored (see to_cloud)
+      std::memcpy(&method, &config->method, sizeof method);
+      if (method != CF_CLUSTER && method != CF_CENTROID && method != CF_THRESHOLD)
+        throw contactfuse::InputError("condensation method " + std::to_string(method) + " is unknown");
       c.voxel_size_m = config->voxel_size_m;
       c.timeout_s = config->timeout_s;
-      c.condensation.method = config->method == CF_CLUSTER    ? CondensationMethod::kCluster
-                              : config->method == CF_CENTROID ? CondensationMethod::kCentroid
-                                                              : CondensationMethod::kThreshold;
+      c.condensation.method = method == CF_CLUSTER    ? CondensationMethod::kCluster
+                              : method == CF_CENTROID ? CondensationMethod::kCentroid
+                                                      : CondensationMethod::kThreshold;
       if (config->threshold != 0.0) c.condensation.threshold = config->threshold;  // validated below
       c.tracking.enabled = config->tracking != 0;
       c.tracking.track_radius_m = config->track_radius_m;
@@ -141,9 +164,9 @@ cf_status cf_integrator_create(const cf_config* config, cf_integrator** out) {
   });
 }
 
-void cf_integrator_destroy(cf_integrator* integrator) { delete integrator; }
+void cf_integrator_destroy(cf_integrator* integrator) noexcept { delete integrator; }
 
-cf_status cf_declare_sources(cf_integrator* integrator, const char* const* names, size_t count) {
+cf_status cf_declare_sources(cf_integrator* integrator, const char* const* names, size_t count) noexcept {
   if (integrator == nullptr) return null_argument("cf_declare_sources", "integrator");
   if (names == nullptr && count > 0) return null_argument("cf_declare_sources", "names");
   return guarded([&] {
@@ -157,7 +180,7 @@ cf_status cf_declare_sources(cf_integrator* integrator, const char* const* names
   });
 }
 
-cf_status cf_add_cloud(cf_integrator* integrator, const cf_cloud* cloud, int* frame_ready) {
+cf_status cf_add_cloud(cf_integrator* integrator, const cf_cloud* cloud, int* frame_ready) noexcept {
   if (frame_ready != nullptr) *frame_ready = 0;
   if (integrator == nullptr) return null_argument("cf_add_cloud", "integrator");
   if (cloud == nullptr) return null_argument("cf_add_cloud", "cloud");
@@ -171,7 +194,7 @@ cf_status cf_add_cloud(cf_integrator* integrator, const cf_cloud* cloud, int* fr
   });
 }
 
-cf_status cf_detach(cf_integrator* integrator, const char* source, double t_s) {
+cf_status cf_detach(cf_integrator* integrator, const char* source, double t_s) noexcept {
   if (integrator == nullptr) return null_argument("cf_detach", "integrator");
   if (source == nullptr) return null_argument("cf_detach", "source");
   return guarded([&] {
@@ -180,7 +203,7 @@ cf_status cf_detach(cf_integrator* integrator, const char* source, double t_s) {
   });
 }
 
-cf_status cf_take_frame(cf_integrator* integrator) {
+cf_status cf_take_frame(cf_integrator* integrator) noexcept {
   if (integrator == nullptr) return null_argument("cf_take_frame", "integrator");
   return guarded([&] {
     integrator->frame = integrator->integrator.take_frame();
@@ -188,18 +211,18 @@ cf_status cf_take_frame(cf_integrator* integrator) {
   });
 }
 
-double cf_frame_time(const cf_integrator* integrator) { return integrator != nullptr ? integrator->frame.t_s : NAN; }
+double cf_frame_time(const cf_integrator* integrator) noexcept { return integrator != nullptr ? integrator->frame.t_s : NAN; }
 
-size_t cf_frame_contact_count(const cf_integrator* integrator) {
+size_t cf_frame_contact_count(const cf_integrator* integrator) noexcept {
   return integrator != nullptr ? integrator->frame.contacts.size() : 0;
 }
 
-cf_status cf_frame_contact(const cf_integrator* integrator, size_t i, cf_contact* out) {
+cf_status cf_frame_contact(const cf_integrator* integrator, size_t i, cf_contact* out) noexcept {
   if (integrator == nullptr) return null_argument("cf_frame_contact", "integrator");
   if (out == nullptr) return null_argument("cf_frame_contact", "out");
   const auto& contacts = integrator->frame.contacts;
   if (i >= contacts.size())
-    return fail(CF_INVALID_ARGUMENT, "cf_frame_contact: contact " + std::to_string(i) + " of " + std::to_string(contacts.size()));
+    return out_of_range("cf_frame_contact", "contact", i, contacts.size());
   const contactfuse::Contact& c = contacts[i];
   for (int k = 0; k < 3; ++k) out->position_m[k] = c.position_m[k], out->force_n[k] = c.force_n[k];
   out->sigma_m = c.sigma_m, out->mass = c.mass, out->likelihood = c.likelihood;
@@ -209,22 +232,22 @@ cf_status cf_frame_contact(const cf_integrator* integrator, size_t i, cf_contact
   return CF_OK;
 }
 
-const char* cf_frame_contact_source(const cf_integrator* integrator, size_t contact, size_t k) {
+const char* cf_frame_contact_source(const cf_integrator* integrator, size_t contact, size_t k) noexcept {
   if (integrator == nullptr || contact >= integrator->frame.contacts.size()) return nullptr;
   const auto& sources = integrator->frame.contacts[contact].sources;
   return k < sources.size() ? sources[k].c_str() : nullptr;
 }
 
-size_t cf_frame_event_count(const cf_integrator* integrator) {
+size_t cf_frame_event_count(const cf_integrator* integrator) noexcept {
   return integrator != nullptr ? integrator->frame.events.size() : 0;
 }
 
-cf_status cf_frame_event(const cf_integrator* integrator, size_t i, cf_event* out) {
+cf_status cf_frame_event(const cf_integrator* integrator, size_t i, cf_event* out) noexcept {
   if (integrator == nullptr) return null_argument("cf_frame_event", "integrator");
   if (out == nullptr) return null_argument("cf_frame_event", "out");
   const auto& events = integrator->frame.events;
   if (i >= events.size())
-    return fail(CF_INVALID_ARGUMENT, "cf_frame_event: event " + std::to_string(i) + " of " + std::to_string(events.size()));
+    return out_of_range("cf_frame_event", "event", i, events.size());
   const contactfuse::ContactEvent& e = events[i];
   out->event = static_cast<cf_event_type>(static_cast<int>(e.event));  // same numbering
   out->id = e.id;
@@ -234,13 +257,13 @@ cf_status cf_frame_event(const cf_integrator* integrator, size_t i, cf_event* ou
   return CF_OK;
 }
 
-const char* cf_frame_event_source(const cf_integrator* integrator, size_t event, size_t k) {
+const char* cf_frame_event_source(const cf_integrator* integrator, size_t event, size_t k) noexcept {
   if (integrator == nullptr || event >= integrator->frame.events.size()) return nullptr;
   const auto& sources = integrator->frame.events[event].sources;
   return k < sources.size() ? sources[k].c_str() : nullptr;
 }
 
-cf_status cf_frame_json(cf_integrator* integrator, int with_events, const char** text, size_t* length) {
+cf_status cf_frame_json(cf_integrator* integrator, int with_events, const char** text, size_t* length) noexcept {
   if (integrator == nullptr) return null_argument("cf_frame_json", "integrator");
   if (text == nullptr) return null_argument("cf_frame_json", "text");
   return guarded([&] {
@@ -252,21 +275,21 @@ cf_status cf_frame_json(cf_integrator* integrator, int with_events, const char**
   });
 }
 
-cf_status cf_log_open(const char* path, cf_log** out) {
+cf_status cf_log_open(const char* path, cf_log** out) noexcept {
   if (out == nullptr) return null_argument("cf_log_open", "out");
   *out = nullptr;
   if (path == nullptr) return null_argument("cf_log_open", "path");
   return guarded([&] {
     auto log = std::make_unique<cf_log>(path);
-    if (!log->file) return fail(CF_IO_ERROR, std::string(path) + ": cannot open for reading");
+    if (!log->file) return fail(CF_IO_ERROR, path, ": cannot open for reading");
     *out = log.release();
     return CF_OK;
   });
 }
 
-void cf_log_close(cf_log* log) { delete log; }
+void cf_log_close(cf_log* log) noexcept { delete log; }
 
-cf_status cf_log_next(cf_log* log, cf_record* record, int* has_record) {
+cf_status cf_log_next(cf_log* log, cf_record* record, int* has_record) noexcept {
   if (has_record != nullptr) *has_record = 0;
   if (log == nullptr) return null_argument("cf_log_next", "log");
   if (record == nullptr) return null_argument("cf_log_next", "record");
@@ -275,7 +298,7 @@ cf_status cf_log_next(cf_log* log, cf_record* record, int* has_record) {
     std::size_t length = 0;
     for (;;) {
       if (!log->reader.next(log->line, length)) {
-        if (log->file.bad()) return fail(CF_IO_ERROR, log->path + ":" + std::to_string(log->line_number + 1) + ": read error");
+        if (log->file.bad()) return fail(CF_IO_ERROR, log->path, ":", std::to_string(log->line_number + 1), ": read error");
         return CF_OK;  // the end
       }
       ++log->line_number;
@@ -284,34 +307,48 @@ cf_status cf_log_next(cf_log* log, cf_record* record, int* has_record) {
     }
     const std::string where = log->path + ":" + std::to_string(log->line_number) + ": ";
     if (length > contactfuse::kDefaultMaxRecordBytes)
-      return fail(CF_INVALID_INPUT, where + "record is " + std::to_string(length) + " bytes; the limit is " +
-                                        std::to_string(contactfuse::kDefaultMaxRecordBytes));
+      return fail(CF_INVALID_INPUT, where, "record is ", std::to_string(length), " bytes; the limit is ",
+                  std::to_string(contactfuse::kDefaultMaxRecordBytes));
     try {
       log->parser.parse(log->line, log->record);
     } catch (const contactfuse::InputError& e) {
-      return fail(CF_INVALID_INPUT, where + e.what());
+      return fail(CF_INVALID_INPUT, where, e.what());
+    } catch (const std::bad_alloc&) {  // skipped like a malformed record, with its place
+      return fail(CF_OUT_OF_MEMORY, where, "out of memory");
     }
+    // Only the kind's own fields: the parser leaves the other kinds' fields of its last record.
     const contactfuse::FuseRecord& r = log->record;
     *record = cf_record{};
     record->line = log->line_number;
     log->source_names.clear();
-    for (const std::string& name : r.sources) log->source_names.push_back(name.c_str());
-    record->source_count = log->source_names.size();
-    record->sources = log->source_names.data();
-    cf_cloud& c = record->cloud;
-    c.source = r.cloud.source.c_str();
-    c.t_s = r.cloud.t_s;
-    c.type = r.cloud.type == contactfuse::HypothesisType::kRegular   ? CF_REGULAR
-             : r.cloud.type == contactfuse::HypothesisType::kSupport ? CF_SUPPORT
-                                                                     : CF_NULL;
-    c.replace = r.cloud.replace ? 1 : 0;
-    c.size = r.cloud.size();
-    c.x_m = r.cloud.x_m.data(), c.y_m = r.cloud.y_m.data(), c.z_m = r.cloud.z_m.data();
-    c.likelihood = r.cloud.likelihood.data();
-    if (r.cloud.has_force()) c.fx_n = r.cloud.fx_n.data(), c.fy_n = r.cloud.fy_n.data(), c.fz_n = r.cloud.fz_n.data();
-    record->kind = r.kind == contactfuse::FuseRecord::Kind::kHeader   ? CF_RECORD_HEADER
-                   : r.kind == contactfuse::FuseRecord::Kind::kDetach ? CF_RECORD_DETACH
-                                                                      : CF_RECORD_CLOUD;
+    switch (r.kind) {
+      case contactfuse::FuseRecord::Kind::kHeader:
+        record->kind = CF_RECORD_HEADER;
+        for (const std::string& name : r.sources) log->source_names.push_back(name.c_str());
+        record->source_count = log->source_names.size();
+        record->sources = log->source_names.data();
+        break;
+      case contactfuse::FuseRecord::Kind::kDetach:
+        record->kind = CF_RECORD_DETACH;
+        record->cloud.source = r.cloud.source.c_str();
+        record->cloud.t_s = r.cloud.t_s;
+        break;
+      case contactfuse::FuseRecord::Kind::kCloud: {
+        record->kind = CF_RECORD_CLOUD;
+        cf_cloud& c = record->cloud;
+        c.source = r.cloud.source.c_str();
+        c.t_s = r.cloud.t_s;
+        c.type = r.cloud.type == contactfuse::HypothesisType::kRegular   ? CF_REGULAR
+                 : r.cloud.type == contactfuse::HypothesisType::kSupport ? CF_SUPPORT
+                                                                         : CF_NULL;
+        c.replace = r.cloud.replace ? 1 : 0;
+        c.size = r.cloud.size();
+        c.x_m = r.cloud.x_m.data(), c.y_m = r.cloud.y_m.data(), c.z_m = r.cloud.z_m.data();
+        c.likelihood = r.cloud.likelihood.data();
+        if (r.cloud.has_force()) c.fx_n = r.cloud.fx_n.data(), c.fy_n = r.cloud.fy_n.data(), c.fz_n = r.cloud.fz_n.data();
+        break;
+      }
+    }
     *has_record = 1;
     return CF_OK;
   });

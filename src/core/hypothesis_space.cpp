@@ -60,7 +60,7 @@ void HypothesisSpace::Impl::compact() {
     v.resize(keep.size());
   };
   gather(present), gather(nulls), gather(candidate_h), gather(above);
-  local_of_slot.resize(keep.size());  // all kNoSlot between clouds: shrinking keeps that
+  local_of_slot.resize(keep.size(), kernels::kNoSlot);  // all kNoSlot between clouds
   for (SpaceColumn& c : columns) {
     gather(c.flags), gather(c.likelihood), gather(c.t_s), gather(c.fx), gather(c.fy), gather(c.fz);
     c.expiry.remap(old_to_new);

@@ -60,7 +60,7 @@ struct HypothesisSpace::Impl {
   std::size_t entries = 0;
   // Reused between clouds so that a steady stream allocates nothing.
   kernels::VoxelizedCloud voxels;  // the cloud's new voxels (no slot yet), in code order
-  kernels::SlotVoxels hits;        // the cloud's voxels that have a slot, slots ascending
+  kernels::SlotVoxels hits;        // the cloud's voxels that have a slot (order: kernels/grid/reduce_by_slot)
   kernels::VoxelizeScratch scratch;
   kernels::SlotReduceScratch slot_scratch;
   std::vector<std::uint32_t> point_slot;     // point → slot of its voxel, or kNoSlot

@@ -138,7 +138,8 @@ TEST(CApi, LogReaderReportsABadRecordAndReadsOn) {
   {
     std::ofstream f(path);
     f << "{\"sources\": [\"a\"]}\n\n{\"t\": 1, \"source\": \"a\", \"points\": [[0, 0]], \"likelihood\": 0.5}\n"
-      << "{\"t\": 1, \"source\": \"a\", \"type\": \"regular\", \"points\": [[0.001, 0, 0], [0.002, 0, 0]], \"likelihood\": [0.5, 0.25]}\n";
+      << "{\"t\": 1, \"source\": \"a\", \"type\": \"regular\", \"points\": [[0.001, 0, 0], [0.002, 0, 0]], \"likelihood\": [0.5, 0.25]}\n"
+      << "{\"t\": 2, \"source\": \"a\", \"detach\": true}\n{\"sources\": [\"b\"]}\n";
   }
   cf_log* log = nullptr;
   ASSERT_EQ(cf_log_open(path.c_str(), &log), CF_OK) << cf_last_error();
@@ -158,6 +159,20 @@ TEST(CApi, LogReaderReportsABadRecordAndReadsOn) {
   ASSERT_EQ(r.cloud.size, 2u);
   EXPECT_EQ(r.cloud.likelihood[1], 0.25);
   EXPECT_EQ(r.cloud.fx_n, nullptr);
+  EXPECT_EQ(r.source_count, 0u) << "a cloud record carries no header fields";
+  EXPECT_EQ(r.sources, nullptr);
+  ASSERT_EQ(cf_log_next(log, &r, &has), CF_OK);  // a detach: source and time only
+  ASSERT_EQ(has, 1);
+  EXPECT_EQ(r.kind, CF_RECORD_DETACH);
+  EXPECT_STREQ(r.cloud.source, "a");
+  EXPECT_EQ(r.cloud.t_s, 2.0);
+  EXPECT_EQ(r.cloud.size, 0u);
+  EXPECT_EQ(r.cloud.x_m, nullptr);
+  ASSERT_EQ(cf_log_next(log, &r, &has), CF_OK);  // a header again: no cloud fields
+  ASSERT_EQ(has, 1);
+  EXPECT_EQ(r.kind, CF_RECORD_HEADER);
+  EXPECT_EQ(r.cloud.source, nullptr);
+  EXPECT_EQ(r.cloud.size, 0u);
   ASSERT_EQ(cf_log_next(log, &r, &has), CF_OK);
   EXPECT_EQ(has, 0);
   cf_log_close(log);
