@@ -122,6 +122,25 @@ target_include_directories(contactfuse_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/s
 target_link_libraries(contactfuse_cli PRIVATE contactfuse CLI11::CLI11 contactfuse_warnings)
 target_compile_definitions(contactfuse_cli PRIVATE CONTACTFUSE_VERSION="${PROJECT_VERSION}")
 
+# The Python module `contactfuse` (pybind11, numpy), when Debian's pybind11-dev and python3-dev are
+# there. Debian's interpreter first: its numpy and pytest are the ones scripts/setup.sh installs.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND AND Python3_Development.Module_FOUND)
+  pybind11_add_module(contactfuse_python MODULE NO_EXTRAS src/python/contactfuse_py.cpp)  # no LTO: build time on 2 cores
+  set_target_properties(contactfuse_python PROPERTIES OUTPUT_NAME contactfuse LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python)
+  target_include_directories(contactfuse_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/kernels)
+  target_link_libraries(contactfuse_python PRIVATE contactfuse)
+  target_compile_definitions(contactfuse_python PRIVATE CONTACTFUSE_VERSION="${PROJECT_VERSION}")
+  install(TARGETS contactfuse_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
+else()
+  message(STATUS "contactfuse: no pybind11-dev or python3-dev, so no Python module (scripts/setup.sh installs them)")
+endif()
+
 # Install: the library, its public headers, the CLI, and a CMake package, so that a frontend can
 # find_package(contactfuse) and link contactfuse::contactfuse.
 include(GNUInstallDirs)

@@ -18,6 +18,8 @@ packages=(
   libabsl-dev            # absl::flat_hash_map: a baseline of the fusion kernel in bench/
   libgtest-dev           # GoogleTest
   python3                # the end-to-end contract check in tests/ and the data generators
+  python3-dev pybind11-dev  # the Python module `contactfuse` (src/python)
+  python3-numpy python3-pytest  # its arrays, and its tests
   nlohmann-json3-dev     # JSON Lines parsing: the reference parser, with precise error positions
   libsimdjson-dev        # JSON Lines parsing: the fast path for well-formed records
   libcli11-dev           # CLI11 2.1: the command line's verbs, options and --help (header-only)

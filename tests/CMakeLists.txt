@@ -126,3 +126,10 @@ add_test(NAME capi.c_example_matches_the_cli
 add_test(NAME capi.exports_only_the_c_api
          COMMAND bash -c "nm -D --defined-only \"$0\" | awk '{print $3}' | grep -v '^cf_' | grep -v '^$' | grep -v '^CONTACTFUSE_' ; test $? -eq 1"
                  $<TARGET_FILE:contactfuse_c>)
+
+# The Python module: pytest against the CLI (skipped when the module is not built).
+if(TARGET contactfuse_python)
+  add_test(NAME python.module_matches_the_cli COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.module_matches_the_cli PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:contactfuse_python>;CF_CLI=$<TARGET_FILE:contactfuse_cli>;CF_DATA=${PROJECT_SOURCE_DIR}/data")
+endif()

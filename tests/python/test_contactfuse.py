@@ -1,0 +1,128 @@
+"""The Python module against the CLI: the same frames on the shipped sample and on a random log (fed
+from numpy arrays, not through the reader), the CLI's messages as exceptions, and the GIL released
+while a cloud is fused. Run by CTest with PYTHONPATH at the build's python/ folder and CF_CLI, CF_DATA
+set (tests/CMakeLists.txt)."""
+import json
+import os
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import contactfuse as cf
+
+CLI = os.environ["CF_CLI"]
+DATA = os.environ["CF_DATA"]
+
+
+def cli_frames(log, tmp_path, events):
+    out = tmp_path / "cli.jsonl"
+    subprocess.run([CLI, "fuse", str(log), "-o", str(out)] + (["--events"] if events else []), check=True)
+    return out.read_text()
+
+
+def python_frames(log, events):
+    fuser = cf.Integrator(events=events)
+    text = []
+    for r in cf.read_log(str(log)):
+        if r.kind == "header":
+            fuser.declare_sources(r.sources)
+        elif r.kind == "detach":
+            fuser.detach(r.source, r.t)
+        else:
+            frame = fuser.add_cloud(r.source, r.t, r.points, r.likelihood, type=r.type, force=r.force, replace=r.replace)
+            if frame is not None:
+                text.append(frame.json)
+    return "".join(text)
+
+
+@pytest.mark.parametrize("events", [False, True])
+def test_sample_log_gives_the_clis_frames(tmp_path, events):
+    log = os.path.join(DATA, "sample_fuse.jsonl")
+    want = cli_frames(log, tmp_path, events)
+    assert want.count("\n") >= 10
+    assert python_frames(log, events) == want
+
+
+def test_random_log_from_numpy_gives_the_clis_frames(tmp_path):
+    rng = np.random.default_rng(5)
+    sources = [("tactile", "regular"), ("force_torque", "regular"), ("simulator", "support"), ("free_space", "null")]
+    clouds, lines = [], [json.dumps({"sources": [s for s, _ in sources]})]
+    t = 0.0
+    for frame in range(60):
+        for name, kind in sources:
+            t += 0.001
+            n = int(rng.integers(1, 60))
+            points = rng.normal([0.4 + 0.001 * frame, 0.1, 0.3], 0.01, size=(n, 3))
+            likelihood = rng.uniform(0.0, 1.0, size=n)
+            force = rng.normal(0.0, 2.0, size=(n, 3)) if name == "force_torque" else None
+            replace = name == "tactile" and frame % 7 == 3
+            clouds.append((name, t, points, likelihood, kind, force, replace))
+            record = {"t": t, "source": name, "type": kind, "points": points.tolist(), "likelihood": likelihood.tolist()}
+            if force is not None:
+                record["force"] = force.tolist()
+            if replace:
+                record["replace"] = True
+            lines.append(json.dumps(record))  # repr of a double round-trips exactly
+    log = tmp_path / "random.jsonl"
+    log.write_text("\n".join(lines) + "\n")
+    want = cli_frames(log, tmp_path, True)
+    fuser = cf.Integrator(events=True)
+    fuser.declare_sources([s for s, _ in sources])
+    got = []
+    for name, t, points, likelihood, kind, force, replace in clouds:
+        frame = fuser.add_cloud(name, t, points, likelihood, type=kind, force=force, replace=replace)
+        if frame is not None:
+            got.append(frame.json)
+            for c in frame.contacts:
+                assert c.position.shape == (3,) and c.mass > 0 and c.id is not None
+    assert "".join(got) == want
+
+
+def test_bad_input_raises_the_clis_message(tmp_path):
+    log = tmp_path / "bad.jsonl"
+    log.write_text('{"t": 1.0, "source": "a", "points": [[0.1, 0.2, NaN]], "likelihood": 0.5}\n'
+                   '{"t": 1.0, "source": "a", "points": [[0.1, 0.2, 1e9]], "likelihood": 0.5}\n')
+    cli = subprocess.run([CLI, "fuse", str(log), "-o", str(tmp_path / "out.jsonl")], capture_output=True, text=True)
+    assert cli.returncode != 0
+    messages = [line for line in cli.stderr.splitlines() if line.startswith(str(log) + ":")]
+    assert len(messages) == 2
+    records = cf.read_log(str(log))
+    with pytest.raises(cf.InputError) as first:
+        next(records)
+    assert str(first.value) == messages[0]  # the reader reports PATH:LINE: reason, as the CLI does
+    second = next(records)  # the reader goes on after a bad record
+    fuser = cf.Integrator()
+    with pytest.raises(cf.InputError) as far:
+        fuser.add_cloud(second.source, second.t, second.points, second.likelihood)
+    assert messages[1].endswith(": " + str(far.value))
+    with pytest.raises(cf.InputError):
+        fuser.add_cloud("a", 1.0, np.zeros((4, 2)), 0.5)  # points of two coordinates
+    with pytest.raises(cf.InputError):
+        fuser.add_cloud("a", 1.0, np.zeros((4, 3)), np.ones(3))  # 3 likelihoods for 4 points
+    with pytest.raises(cf.InputError):
+        cf.Integrator(voxel=0.0)
+    with pytest.raises(cf.InputError):
+        cf.read_log(str(tmp_path / "missing.jsonl"))
+    assert fuser.voxel_count == 0  # nothing of it was fused
+
+
+def test_add_cloud_releases_the_gil():
+    rng = np.random.default_rng(1)
+    points = rng.uniform(0.0, 0.5, size=(2_000_000, 3))
+    fuser = cf.Integrator(threads=1)
+    ticks = 0
+    done = threading.Event()
+
+    def fuse():
+        fuser.add_cloud("a", 0.0, points, 0.1)
+        done.set()
+
+    worker = threading.Thread(target=fuse)
+    worker.start()
+    while not done.is_set():  # runs only while the worker's call has let go of the GIL
+        ticks += 1
+    worker.join()
+    assert fuser.voxel_count > 0
+    assert ticks > 1000
