@@ -49,6 +49,7 @@ add_library(contactfuse
   src/core/integrator.cpp
   src/io/fuse_log.cpp
   src/io/fuse_record_parser.cpp
+  src/io/fuse_log_reader.cpp
   src/io/frame_writer.cpp
   src/streams/record_loop.cpp
   src/streams/fuse_stream.cpp

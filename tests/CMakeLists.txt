@@ -14,6 +14,7 @@ add_executable(contactfuse_tests
   streams/test_record_loop.cpp
   streams/test_fuse_stream.cpp
   io/test_fuse_record_parser.cpp
+  io/test_fuse_log_reader.cpp
   kernels/test_spheres.cpp
   model/test_robot_model.cpp
   model/test_scene.cpp

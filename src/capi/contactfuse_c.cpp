@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <memory>
 #include <new>
 #include <optional>
@@ -18,9 +17,7 @@
 #include "contactfuse/core/integrator.hpp"
 #include "contactfuse/streams/fuse_stream.hpp"
 #include "io/frame_writer.hpp"
-#include "io/fuse_log.hpp"
-#include "io/fuse_record_parser.hpp"
-#include "io/line_reader.hpp"
+#include "io/fuse_log_reader.hpp"
 
 struct cf_integrator {
   contactfuse::Integrator integrator;
@@ -30,14 +27,10 @@ struct cf_integrator {
 
 struct cf_log {
   std::string path;
-  std::ifstream file;
-  contactfuse::LineReader reader;
-  contactfuse::FuseRecordParser parser;
+  contactfuse::FuseLogReader reader;
   contactfuse::FuseRecord record;
-  std::string line;
-  std::size_t line_number = 0;
   std::vector<const char*> source_names;
-  cf_log(const char* p) : path(p), file(p, std::ios::binary), reader(file, contactfuse::kDefaultMaxRecordBytes) {}
+  explicit cf_log(const char* p) : path(p), reader(path, contactfuse::kDefaultMaxRecordBytes) {}
 };
 
 namespace {
@@ -280,9 +273,11 @@ cf_status cf_log_open(const char* path, cf_log** out) noexcept {
   *out = nullptr;
   if (path == nullptr) return null_argument("cf_log_open", "path");
   return guarded([&] {
-    auto log = std::make_unique<cf_log>(path);
-    if (!log->file) return fail(CF_IO_ERROR, path, ": cannot open for reading");
-    *out = log.release();
+    try {
+      *out = new cf_log(path);
+    } catch (const contactfuse::FuseLogReader::ReadError& e) {
+      return fail(CF_IO_ERROR, e.what());
+    }
     return CF_OK;
   });
 }
@@ -295,31 +290,19 @@ cf_status cf_log_next(cf_log* log, cf_record* record, int* has_record) noexcept 
   if (record == nullptr) return null_argument("cf_log_next", "record");
   if (has_record == nullptr) return null_argument("cf_log_next", "has_record");
   return guarded([&] {
-    std::size_t length = 0;
-    for (;;) {
-      if (!log->reader.next(log->line, length)) {
-        if (log->file.bad()) return fail(CF_IO_ERROR, log->path, ":", std::to_string(log->line_number + 1), ": read error");
-        return CF_OK;  // the end
-      }
-      ++log->line_number;
-      if (length <= contactfuse::kDefaultMaxRecordBytes && contactfuse::blank_line(log->line)) continue;
-      break;
-    }
-    const std::string where = log->path + ":" + std::to_string(log->line_number) + ": ";
-    if (length > contactfuse::kDefaultMaxRecordBytes)
-      return fail(CF_INVALID_INPUT, where, "record is ", std::to_string(length), " bytes; the limit is ",
-                  std::to_string(contactfuse::kDefaultMaxRecordBytes));
+    bool got = false;
     try {
-      log->parser.parse(log->line, log->record);
-    } catch (const contactfuse::InputError& e) {
-      return fail(CF_INVALID_INPUT, where, e.what());
+      got = log->reader.next(log->record);  // InputError for a bad record: guarded() says so, and it is skipped
+    } catch (const contactfuse::FuseLogReader::ReadError& e) {
+      return fail(CF_IO_ERROR, e.what());
     } catch (const std::bad_alloc&) {  // skipped like a malformed record, with its place
-      return fail(CF_OUT_OF_MEMORY, where, "out of memory");
+      return fail(CF_OUT_OF_MEMORY, log->path, ":", std::to_string(log->reader.line()), ": out of memory");
     }
+    if (!got) return CF_OK;  // the end
     // Only the kind's own fields: the parser leaves the other kinds' fields of its last record.
     const contactfuse::FuseRecord& r = log->record;
     *record = cf_record{};
-    record->line = log->line_number;
+    record->line = log->reader.line();
     log->source_names.clear();
     switch (r.kind) {
       case contactfuse::FuseRecord::Kind::kHeader:

@@ -14,7 +14,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,9 +23,7 @@
 #include "contactfuse/core/integrator.hpp"
 #include "contactfuse/streams/fuse_stream.hpp"
 #include "io/frame_writer.hpp"
-#include "io/fuse_log.hpp"
-#include "io/fuse_record_parser.hpp"
-#include "io/line_reader.hpp"
+#include "io/fuse_log_reader.hpp"
 
 namespace py = pybind11;
 using namespace contactfuse;
@@ -169,42 +166,25 @@ class PyIntegrator {
   Integrator integrator_;
 };
 
-/// A `fuse` log, record by record; a malformed record raises InputError("PATH:LINE: reason") and the
-/// iteration can go on after it.
+/// A `fuse` log, record by record (io/fuse_log_reader): a malformed record raises
+/// InputError("PATH:LINE: reason") and the iteration can go on after it; a file that cannot be read
+/// raises OSError.
 class LogReader {
  public:
-  explicit LogReader(const std::string& path) : path_(path), file_(path, std::ios::binary), reader_(file_, kDefaultMaxRecordBytes) {
-    if (!file_) throw InputError(path + ": cannot open for reading");
-  }
+  explicit LogReader(const std::string& path) : reader_(open(path)) {}
 
   py::object next() {
-    std::size_t length = 0;
+    FuseRecord& r = record_;
     bool got = false;
-    {
-      py::gil_scoped_release release;
-      for (;;) {
-        if (!reader_.next(line_, length)) break;
-        ++line_number_;
-        if (length <= kDefaultMaxRecordBytes && blank_line(line_)) continue;
-        got = true;
-        break;
-      }
-    }
-    if (!got) {
-      if (file_.bad()) throw InputError(path_ + ":" + std::to_string(line_number_ + 1) + ": read error");
-      throw py::stop_iteration();
-    }
-    const std::string where = path_ + ":" + std::to_string(line_number_) + ": ";
-    if (length > kDefaultMaxRecordBytes)
-      throw InputError(where + "record is " + std::to_string(length) + " bytes; the limit is " + std::to_string(kDefaultMaxRecordBytes));
-    FuseRecord r;
     try {
-      parser_.parse(line_, r);
-    } catch (const InputError& e) {
-      throw InputError(where + e.what());
+      py::gil_scoped_release release;
+      got = reader_->next(r);
+    } catch (const FuseLogReader::ReadError& e) {
+      throw os_error(e);
     }
+    if (!got) throw py::stop_iteration();
     py::dict d;
-    d["line"] = line_number_;
+    d["line"] = reader_->line();
     switch (r.kind) {
       case FuseRecord::Kind::kHeader:
         d["kind"] = "header", d["sources"] = r.sources;
@@ -235,12 +215,19 @@ class LogReader {
   }
 
  private:
-  std::string path_;
-  std::ifstream file_;
-  LineReader reader_;
-  FuseRecordParser parser_;
-  std::string line_;
-  std::size_t line_number_ = 0;
+  static py::error_already_set os_error(const FuseLogReader::ReadError& e) {
+    PyErr_SetString(PyExc_OSError, e.what());
+    return py::error_already_set();
+  }
+  static std::unique_ptr<FuseLogReader> open(const std::string& path) {
+    try {
+      return std::make_unique<FuseLogReader>(path, kDefaultMaxRecordBytes);
+    } catch (const FuseLogReader::ReadError& e) {
+      throw os_error(e);
+    }
+  }
+  std::unique_ptr<FuseLogReader> reader_;
+  FuseRecord record_;
 };
 
 }  // namespace

@@ -103,7 +103,7 @@ def test_bad_input_raises_the_clis_message(tmp_path):
         fuser.add_cloud("a", 1.0, np.zeros((4, 3)), np.ones(3))  # 3 likelihoods for 4 points
     with pytest.raises(cf.InputError):
         cf.Integrator(voxel=0.0)
-    with pytest.raises(cf.InputError):
+    with pytest.raises(OSError, match="cannot open"):
         cf.read_log(str(tmp_path / "missing.jsonl"))
     assert fuser.voxel_count == 0  # nothing of it was fused
 
