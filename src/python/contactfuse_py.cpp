@@ -14,14 +14,20 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "contactfuse/core/errors.hpp"
 #include "contactfuse/core/integrator.hpp"
+#include "contactfuse/io/run_config.hpp"
+#include "contactfuse/model/sensor_model.hpp"
 #include "contactfuse/streams/fuse_stream.hpp"
+#include "contactfuse/streams/generate_stream.hpp"
 #include "io/frame_writer.hpp"
 #include "io/fuse_log_reader.hpp"
 
@@ -230,6 +236,46 @@ class LogReader {
   FuseRecord record_;
 };
 
+/// `contactfuse run` (or `generate`) on a sensor log, in process: the robot folder and an optional run
+/// config in, the output lines and the messages back. The lines are what the CLI writes, byte for byte.
+py::object run_log(const std::string& log, const std::string& robot, const std::optional<std::string>& config_path,
+                   bool events, const std::optional<int>& threads, bool generate) {
+  RunConfig config = config_path ? load_run_config(*config_path) : RunConfig{};
+  if (threads) config.generators.threads = config.integrator.threads = *threads;
+  config.integrator.tracking.enabled = config.integrator.tracking.enabled || events;
+  config.validate();
+  const RobotDescription model = load_robot_description(robot);
+  GeneratorSet generators(model.robot, model.sensors, config.generators);
+  std::ifstream in(log, std::ios::binary);
+  if (!in) {
+    PyErr_SetString(PyExc_OSError, (log + ": cannot open for reading").c_str());
+    throw py::error_already_set();
+  }
+  GenerateStreamOptions options;
+  options.base_dir = std::filesystem::path(log).parent_path().string();
+  options.detach_after_s = config.integrator.timeout_s;  // as the CLI: a quiet source is detached once its entries expired
+  std::optional<Integrator> integrator;
+  if (!generate) integrator.emplace(config.integrator);
+  std::ostringstream out, err;
+  GenerateStats stats;
+  {
+    py::gil_scoped_release release;
+    stats = generate_stream(in, log, out, err, model.sensors, generators, integrator ? &*integrator : nullptr, options);
+  }
+  const std::string text = out.str();
+  py::list lines;
+  for (std::size_t begin = 0; begin < text.size();) {
+    const std::size_t end = text.find('\n', begin);
+    lines.append(py::str(text.substr(begin, end - begin + 1)));
+    begin = end == std::string::npos ? text.size() : end + 1;
+  }
+  py::dict d;
+  d["lines"] = lines, d["text"] = text, d["messages"] = err.str();
+  d["records"] = stats.records, d["rejected"] = stats.rejected, d["sensor_frames"] = stats.sensor_frames;
+  d["clouds"] = stats.clouds, d["failures"] = stats.failures, d["frames"] = stats.frames;
+  return py::module_::import("types").attr("SimpleNamespace")(**d);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(contactfuse, m) {
@@ -269,6 +315,11 @@ PYBIND11_MODULE(contactfuse, m) {
       .def(py::init<const std::string&>(), py::arg("path"))
       .def("__iter__", [](LogReader& r) -> LogReader& { return r; })
       .def("__next__", &LogReader::next);
+  m.def("run", &run_log, py::arg("log"), py::arg("robot"), py::arg("config") = py::none(), py::arg("events") = false,
+        py::arg("threads") = py::none(), py::arg("generate") = false,
+        "`contactfuse run LOG --robot DIR` in process (generate=True: `contactfuse generate`): returns .lines "
+        "(the CLI's output lines), .text, .messages (one per bad record) and the counts. Raises InputError, "
+        "Error (robot or config files) or OSError.");
   m.def("read_log", [](const std::string& path) { return std::make_unique<LogReader>(path); }, py::arg("path"),
         "Iterates over a `fuse` log's records (kind header, cloud or detach).");
 }

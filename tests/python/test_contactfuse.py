@@ -126,3 +126,21 @@ def test_add_cloud_releases_the_gil():
     worker.join()
     assert fuser.voxel_count > 0
     assert ticks > 1000
+
+
+@pytest.mark.parametrize("name", ["camera_push", "finger_touch", "force_touch", "tactile_touch"])
+def test_run_and_generate_give_the_clis_output(tmp_path, name):
+    log, robot = os.path.join(DATA, "logs", name + ".jsonl"), os.path.join(DATA, "robot")
+    for verb, extra in (("run", []), ("run", ["--events"]), ("generate", [])):
+        out = tmp_path / f"{verb}.jsonl"
+        subprocess.run([CLI, verb, log, "--robot", robot, "-o", str(out)] + extra, check=True)
+        got = cf.run(log, robot, events=bool(extra), generate=verb == "generate")
+        assert got.text == out.read_text(), f"{name}: {verb} {extra}"
+        assert len(got.lines) == got.text.count("\n") and got.records > 0 and got.messages == ""
+
+
+def test_run_reports_a_robot_folder_that_cannot_be_used(tmp_path):
+    with pytest.raises(cf.Error):
+        cf.run(os.path.join(DATA, "logs", "force_touch.jsonl"), str(tmp_path))
+    with pytest.raises(OSError):
+        cf.run(str(tmp_path / "missing.jsonl"), os.path.join(DATA, "robot"))
