@@ -46,6 +46,7 @@ py::array_t<double> vector3(const Eigen::Vector3d& v) {
 }
 
 py::object to_python(const Frame& frame, bool with_events) {
+  const py::object record = py::module_::import("types").attr("SimpleNamespace");  // once a frame
   py::list contacts, events;
   for (const Contact& c : frame.contacts) {
     py::dict d;
@@ -54,19 +55,19 @@ py::object to_python(const Frame& frame, bool with_events) {
     d["sources"] = c.sources;
     d["force"] = c.has_force ? py::object(vector3(c.force_n)) : py::object(py::none());
     d["id"] = c.id >= 0 ? py::object(py::int_(c.id)) : py::object(py::none());
-    contacts.append(py::module_::import("types").attr("SimpleNamespace")(**d));
+    contacts.append(record(**d));
   }
   for (const ContactEvent& e : frame.events) {
     py::dict d;
     d["event"] = to_string(e.event), d["id"] = e.id, d["position"] = vector3(e.position_m);
     d["likelihood"] = e.likelihood, d["sources"] = e.sources;
-    events.append(py::module_::import("types").attr("SimpleNamespace")(**d));
+    events.append(record(**d));
   }
   std::string json;
   append_frame_json(json, frame, with_events);
   py::dict d;
   d["t"] = frame.t_s, d["contacts"] = contacts, d["events"] = events, d["json"] = json;
-  return py::module_::import("types").attr("SimpleNamespace")(**d);
+  return record(**d);
 }
 
 /// The cloud from numpy: points (N, 3); likelihood (N,) or one value for all; force (N, 3) or None.
