@@ -83,7 +83,8 @@ cf_status out_of_range(const char* function, const char* what, std::size_t i, st
   return fail(CF_INVALID_ARGUMENT, function, ": ", text);
 }
 
-contactfuse::HypothesisCloud to_cloud(const cf_cloud& c) {
+/// The caller's arrays as they are: nothing is copied before fusion.
+contactfuse::HypothesisCloudView to_cloud(const cf_cloud& c) {
   using contactfuse::HypothesisType;
   if (c.source == nullptr) throw contactfuse::InputError("cloud source is NULL");
   int type;  // read as the int a C caller stored: values outside the enum are not enumerators in C++
@@ -94,15 +95,15 @@ contactfuse::HypothesisCloud to_cloud(const cf_cloud& c) {
     throw contactfuse::InputError("cloud of " + std::to_string(c.size) + " points has a NULL coordinate or likelihood array");
   const int forces = (c.fx_n != nullptr) + (c.fy_n != nullptr) + (c.fz_n != nullptr);
   if (forces != 0 && forces != 3) throw contactfuse::InputError("cloud force arrays: give all of fx, fy, fz or none");
-  contactfuse::HypothesisCloud cloud;
+  contactfuse::HypothesisCloudView cloud;
   cloud.source = c.source;
   cloud.t_s = c.t_s;
   cloud.type = type == CF_REGULAR ? HypothesisType::kRegular : type == CF_SUPPORT ? HypothesisType::kSupport : HypothesisType::kNull;
   cloud.replace = c.replace != 0;
-  cloud.x_m.assign(c.x_m, c.x_m + c.size), cloud.y_m.assign(c.y_m, c.y_m + c.size), cloud.z_m.assign(c.z_m, c.z_m + c.size);
-  cloud.likelihood.assign(c.likelihood, c.likelihood + c.size);
-  if (forces == 3 && c.size > 0) {
-    cloud.fx_n.assign(c.fx_n, c.fx_n + c.size), cloud.fy_n.assign(c.fy_n, c.fy_n + c.size), cloud.fz_n.assign(c.fz_n, c.fz_n + c.size);
+  if (c.size > 0) {
+    cloud.x_m = {c.x_m, c.size}, cloud.y_m = {c.y_m, c.size}, cloud.z_m = {c.z_m, c.size};
+    cloud.likelihood = {c.likelihood, c.size};
+    if (forces == 3) cloud.fx_n = {c.fx_n, c.size}, cloud.fy_n = {c.fy_n, c.size}, cloud.fz_n = {c.fz_n, c.size};
   }
   return cloud;
 }
@@ -178,7 +179,7 @@ cf_status cf_add_cloud(cf_integrator* integrator, const cf_cloud* cloud, int* fr
   if (integrator == nullptr) return null_argument("cf_add_cloud", "integrator");
   if (cloud == nullptr) return null_argument("cf_add_cloud", "cloud");
   return guarded([&] {
-    const contactfuse::HypothesisCloud c = to_cloud(*cloud);
+    const contactfuse::HypothesisCloudView c = to_cloud(*cloud);
     if (std::optional<contactfuse::Frame> frame = integrator->integrator.add_cloud(c)) {
       integrator->frame = std::move(*frame);
       if (frame_ready != nullptr) *frame_ready = 1;

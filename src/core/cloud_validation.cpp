@@ -18,13 +18,13 @@ bool finite3(double a, double b, double c) { return std::isfinite(a) && std::isf
 
 bool force_ok(double f) { return std::abs(f) <= HypothesisSpace::kMaxAbsForceN; }  // false for NaN
 
-bool point_ok(const HypothesisCloud& c, std::size_t i) {
+bool point_ok(const HypothesisCloudView& c, std::size_t i) {
   const double p = c.likelihood[i];
   return finite3(c.x_m[i], c.y_m[i], c.z_m[i]) && p >= 0.0 && p <= 1.0 &&
          (!c.has_force() || (force_ok(c.fx_n[i]) && force_ok(c.fy_n[i]) && force_ok(c.fz_n[i])));
 }
 
-std::string point_problem(const HypothesisCloud& c, std::size_t i) {
+std::string point_problem(const HypothesisCloudView& c, std::size_t i) {
   const std::string where = "point " + std::to_string(i) + ": ";
   if (!finite3(c.x_m[i], c.y_m[i], c.z_m[i])) return where + "coordinate is NaN or infinite";
   const double p = c.likelihood[i];
@@ -36,7 +36,7 @@ std::string point_problem(const HypothesisCloud& c, std::size_t i) {
 /// Rejects what the kernels assume never happens; the first bad point (smallest index) is named.
 }  // namespace
 
-void validate_cloud(const HypothesisCloud& c) {
+void validate_cloud(const HypothesisCloudView& c) {
   if (c.source.empty()) throw InputError("cloud has an empty source id");
   if (!std::isfinite(c.t_s)) throw InputError("cloud time is NaN or infinite");
   if (static_cast<unsigned>(c.type) > static_cast<unsigned>(HypothesisType::kNull))

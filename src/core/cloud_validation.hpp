@@ -7,6 +7,6 @@
 namespace contactfuse {
 
 /// Throws InputError naming the first offending point (the smallest index, whatever the schedule).
-void validate_cloud(const HypothesisCloud& cloud);
+void validate_cloud(const HypothesisCloudView& cloud);
 
 }  // namespace contactfuse

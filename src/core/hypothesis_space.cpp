@@ -227,7 +227,7 @@ int HypothesisSpace::register_source(const std::string& name) {
 
 const std::vector<std::string>& HypothesisSpace::source_names() const { return impl_->names; }
 
-void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expiry> expire_first) {
+void HypothesisSpace::add_cloud(const HypothesisCloudView& cloud, std::optional<Expiry> expire_first) {
   Impl& m = *impl_;
   if (expire_first) check_expiry(*expire_first);
   validate_cloud(cloud);
@@ -268,7 +268,7 @@ void HypothesisSpace::add_cloud(const HypothesisCloud& cloud, std::optional<Expi
   // the first change to the space, so a failed call leaves it exactly as it was.
   int s = find_source(cloud.source);
   const bool new_source = s < 0;
-  if (new_source) check_source_limit(cloud.source);
+  if (new_source) check_source_limit(std::string(cloud.source));
 
   const std::size_t hits = m.hits.size(), misses = m.voxels.size(), nv = hits + misses;
   const std::size_t total = m.grid.size() + misses;

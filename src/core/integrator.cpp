@@ -77,7 +77,7 @@ void Integrator::declare_sources(const std::vector<std::string>& sources) {
   for (const std::string& name : sources) impl_->activate(impl_->space.find_source(name));
 }
 
-std::optional<Frame> Integrator::add_cloud(const HypothesisCloud& cloud) {
+std::optional<Frame> Integrator::add_cloud(const HypothesisCloudView& cloud) {
   Impl& m = *impl_;
   m.check_time(cloud.t_s);
   // Rule 5: expiry at the cloud's time comes first, so an expired null no longer discards and a silent

@@ -9,7 +9,8 @@
 //
 // The heavy calls (add_cloud, detach, take_frame, a log's next record) run with the GIL released, so
 // other Python threads go on meanwhile; one Integrator must still be used by one thread at a time.
-// A cloud's arrays are copied once, into the cloud's structure of arrays (points arrive interleaved).
+// A cloud's arrays are used in place when they are float64 with contiguous columns (points and force
+// as (N, 3) in Fortran order, likelihood 1-D); other layouts are copied once into columns.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -18,6 +19,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -71,43 +73,68 @@ py::object to_python(const Frame& frame, bool with_events) {
 }
 
 /// The cloud from numpy: points (N, 3); likelihood (N,) or one value for all; force (N, 3) or None.
-HypothesisCloud make_cloud(const std::string& source, double t_s, const Array& points, const py::object& likelihood,
-                           const std::string& type, const py::object& force, bool replace) {
-  HypothesisCloud c;
-  c.source = source;
-  c.t_s = t_s;
-  c.replace = replace;
-  if (!parse_hypothesis_type(type, c.type)) throw InputError("type \"" + type + "\" is not regular, support or null");
-  if (points.ndim() != 2 || points.shape(1) != 3)
-    throw InputError("points must be an array of shape (N, 3), got " + std::to_string(points.ndim()) + " dimensions");
-  const auto n = static_cast<std::size_t>(points.shape(0));
-  auto p = points.unchecked<2>();
-  c.reserve(n);
-  c.x_m.resize(n), c.y_m.resize(n), c.z_m.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto k = static_cast<py::ssize_t>(i);
-    c.x_m[i] = p(k, 0), c.y_m[i] = p(k, 1), c.z_m[i] = p(k, 2);
+/// A cloud handed to the integrator: a view of the caller's arrays where their layout is the
+/// integrator's (float64, each column contiguous), else of copies held here. `keep` holds the
+/// converted arrays alive as long as the view.
+struct PyCloud {
+  HypothesisCloudView view;
+  std::vector<double> owned[7];  // x, y, z, likelihood, fx, fy, fz: filled only when copied
+  std::vector<py::object> keep;
+};
+
+/// Columns of an (N, 3) array: without a copy when it is float64 in Fortran order (columns
+/// contiguous, e.g. np.asfortranarray(p) or a (3, N) array's .T), else copied into `x`, `y`, `z`.
+void columns(const py::object& value, const char* what, std::size_t expect_n, bool check_n, PyCloud& c,
+             std::span<const double>& x, std::span<const double>& y, std::span<const double>& z, int first_owned) {
+  using F = py::array_t<double, py::array::f_style>;
+  py::array a = py::array::ensure(value);
+  if (!a) throw InputError(std::string(what) + " must be an array of shape (N, 3)");
+  if (a.ndim() != 2 || a.shape(1) != 3)
+    throw InputError(std::string(what) + " must be an array of shape (N, 3), got " + std::to_string(a.ndim()) + " dimensions");
+  const auto n = static_cast<std::size_t>(a.shape(0));
+  if (check_n && n != expect_n)
+    throw InputError(std::string(what) + " must be an array of shape (" + std::to_string(expect_n) + ", 3), one vector a point");
+  if (n == 0) return;
+  if (F::check_(a) && (a.flags() & py::array::f_style) && a.strides(0) == static_cast<py::ssize_t>(sizeof(double))) {
+    const auto* base = static_cast<const double*>(a.data());
+    const auto column = static_cast<std::size_t>(a.strides(1)) / sizeof(double);
+    x = {base, n}, y = {base + column, n}, z = {base + 2 * column, n};
+    c.keep.push_back(a);
+    return;
   }
+  const Array p = Array::ensure(a);
+  if (!p) throw InputError(std::string(what) + " must be an array of numbers");
+  auto v = p.unchecked<2>();
+  std::vector<double>* out = &c.owned[first_owned];
+  for (int k = 0; k < 3; ++k) out[k].resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto r = static_cast<py::ssize_t>(i);
+    out[0][i] = v(r, 0), out[1][i] = v(r, 1), out[2][i] = v(r, 2);
+  }
+  x = out[0], y = out[1], z = out[2];
+}
+
+void make_cloud(const std::string& source, double t_s, const py::object& points, const py::object& likelihood,
+                const std::string& type, const py::object& force, bool replace, PyCloud& c) {
+  HypothesisCloudView& v = c.view;
+  v.source = source;
+  v.t_s = t_s;
+  v.replace = replace;
+  if (!parse_hypothesis_type(type, v.type)) throw InputError("type \"" + type + "\" is not regular, support or null");
+  columns(points, "points", 0, false, c, v.x_m, v.y_m, v.z_m, 0);
+  const std::size_t n = v.x_m.size();
   if (py::isinstance<py::float_>(likelihood) || py::isinstance<py::int_>(likelihood)) {
-    c.likelihood.assign(n, likelihood.cast<double>());
+    c.owned[3].assign(n, likelihood.cast<double>());
+    v.likelihood = c.owned[3];
   } else {
-    const Array l = likelihood.cast<Array>();
+    const Array l = Array::ensure(likelihood);  // a float64 contiguous array is taken as it is
+    if (!l) throw InputError("likelihood must be a number or an array of numbers");
     if (l.ndim() != 1 || static_cast<std::size_t>(l.shape(0)) != n)
       throw InputError("likelihood has " + std::to_string(l.ndim() == 1 ? l.shape(0) : -1) + " values for " + std::to_string(n) + " points");
-    c.likelihood.assign(l.data(), l.data() + n);
+    if (n > 0) v.likelihood = {l.data(), n};
+    c.keep.push_back(l);
   }
-  if (!force.is_none()) {
-    const Array f = force.cast<Array>();
-    if (f.ndim() != 2 || f.shape(1) != 3 || static_cast<std::size_t>(f.shape(0)) != n)
-      throw InputError("force must be an array of shape (" + std::to_string(n) + ", 3), one vector a point");
-    auto fv = f.unchecked<2>();
-    c.fx_n.resize(n), c.fy_n.resize(n), c.fz_n.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto k = static_cast<py::ssize_t>(i);
-      c.fx_n[i] = fv(k, 0), c.fy_n[i] = fv(k, 1), c.fz_n[i] = fv(k, 2);
-    }
-  }
-  return c;
+  if (!force.is_none()) columns(force, "force", n, true, c, v.fx_n, v.fy_n, v.fz_n, 4);
 }
 
 py::array_t<double> points_of(const HypothesisCloud& c) {
@@ -128,13 +155,14 @@ class PyIntegrator {
 
   void declare_sources(const std::vector<std::string>& sources) { integrator_.declare_sources(sources); }
 
-  py::object add_cloud(const std::string& source, double t, const Array& points, const py::object& likelihood,
+  py::object add_cloud(const std::string& source, double t, const py::object& points, const py::object& likelihood,
                        const std::string& type, const py::object& force, bool replace) {
-    const HypothesisCloud cloud = make_cloud(source, t, points, likelihood, type, force, replace);
+    PyCloud cloud;
+    make_cloud(source, t, points, likelihood, type, force, replace, cloud);
     std::optional<Frame> frame;
     {
-      py::gil_scoped_release release;
-      frame = integrator_.add_cloud(cloud);
+      py::gil_scoped_release release;  // the arrays stay alive: `cloud.keep` and the arguments hold them
+      frame = integrator_.add_cloud(cloud.view);
     }
     return frame ? to_python(*frame, events()) : py::object(py::none());
   }

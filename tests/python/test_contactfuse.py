@@ -78,6 +78,19 @@ def test_random_log_from_numpy_gives_the_clis_frames(tmp_path):
             for c in frame.contacts:
                 assert c.position.shape == (3,) and c.mass > 0 and c.id is not None
     assert "".join(got) == want
+    # Arrays whose columns are contiguous (Fortran order) are fused in place, others are copied into
+    # columns: every layout gives the same frames.
+    layouts = [np.asfortranarray, lambda a: a.T.copy().T, lambda a: a.tolist(), lambda a: a[::1]]
+    fuser = cf.Integrator(events=True)
+    fuser.declare_sources([s for s, _ in sources])
+    again = []
+    for k, (name, t, points, likelihood, kind, force, replace) in enumerate(clouds):
+        layout = layouts[k % len(layouts)]
+        frame = fuser.add_cloud(name, t, layout(points), likelihood if k % 2 else likelihood.tolist(), type=kind,
+                                force=None if force is None else layout(force), replace=replace)
+        if frame is not None:
+            again.append(frame.json)
+    assert "".join(again) == want
 
 
 def test_bad_input_raises_the_clis_message(tmp_path):
@@ -101,6 +114,8 @@ def test_bad_input_raises_the_clis_message(tmp_path):
         fuser.add_cloud("a", 1.0, np.zeros((4, 2)), 0.5)  # points of two coordinates
     with pytest.raises(cf.InputError):
         fuser.add_cloud("a", 1.0, np.zeros((4, 3)), np.ones(3))  # 3 likelihoods for 4 points
+    with pytest.raises(cf.InputError):
+        fuser.add_cloud("a", 1.0, np.asfortranarray(np.zeros((4, 3))), 0.5, force=np.zeros((3, 3), order="F"))
     with pytest.raises(cf.InputError):
         cf.Integrator(voxel=0.0)
     with pytest.raises(OSError, match="cannot open"):

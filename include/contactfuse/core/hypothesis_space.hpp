@@ -92,7 +92,7 @@ class HypothesisSpace {
   /// (likelihood, t, type[, force]) in each of those voxels, where a null entry deletes every other
   /// entry of its voxel, and a regular or support entry is not stored in a voxel holding another
   /// source's null. Time order is the caller's concern.
-  void add_cloud(const HypothesisCloud& cloud, std::optional<Expiry> expire_first = std::nullopt);
+  void add_cloud(const HypothesisCloudView& cloud, std::optional<Expiry> expire_first = std::nullopt);
 
   /// Removes every entry with now_s − t > timeout_s, and voxels left with no entry.
   void expire(double now_s, double timeout_s);

@@ -58,7 +58,7 @@ class Integrator {
   /// returns the condensed frame at cloud.t_s. Throws InputError (state unchanged) for a bad cloud or a
   /// time before now_s(), std::bad_alloc (state unchanged) when the cloud does not fit in memory, and
   /// FrameError when the cloud was fused but memory ran out building the frame.
-  [[nodiscard]] std::optional<Frame> add_cloud(const HypothesisCloud& cloud);
+  [[nodiscard]] std::optional<Frame> add_cloud(const HypothesisCloudView& cloud);
 
   /// Unplugs an active source at time t_s: the frame rule stops waiting for it, and its entries are
   /// removed (rule 6). Throws InputError when

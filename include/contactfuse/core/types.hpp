@@ -2,6 +2,7 @@
 //
 //   HypothesisType   regular / support / null (seed §4.2.1)
 //   HypothesisCloud  one generator's output at one time, structure-of-arrays
+//   HypothesisCloudView  the same over memory the caller owns (a mapped log, numpy or C arrays)
 //   Contact, Frame   what condensation returns (seed §4.6.2)
 //   errors           contactfuse/core/errors.hpp (InputError and the rest), included here
 //
@@ -9,7 +10,9 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -48,6 +51,26 @@ struct HypothesisCloud {
   void reserve(std::size_t n);
   void push_back(double x, double y, double z, double p);
   void push_back(double x, double y, double z, double p, double fx, double fy, double fz);
+};
+
+/// A hypothesis cloud whose arrays belong to someone else: the spans of a memory-mapped .cfl log, a
+/// caller's numpy or C arrays. What the integrator takes; nothing is copied before fusion. It holds
+/// pointers only: valid while the memory it views is, and a HypothesisCloud converts to it implicitly.
+struct HypothesisCloudView {
+  std::string_view source;
+  HypothesisType type = HypothesisType::kRegular;
+  double t_s = 0.0;                                     ///< [s]
+  std::span<const double> x_m, y_m, z_m, likelihood;    ///< [m], [m], [m], in [0, 1]
+  std::span<const double> fx_n, fy_n, fz_n;             ///< [N]: all empty or all size()
+  bool replace = false;
+
+  HypothesisCloudView() = default;
+  HypothesisCloudView(const HypothesisCloud& c)  // NOLINT(google-explicit-constructor): a cloud is a view
+      : source(c.source), type(c.type), t_s(c.t_s), x_m(c.x_m), y_m(c.y_m), z_m(c.z_m), likelihood(c.likelihood),
+        fx_n(c.fx_n), fy_n(c.fy_n), fz_n(c.fz_n), replace(c.replace) {}
+
+  std::size_t size() const { return x_m.size(); }
+  bool has_force() const { return !fx_n.empty(); }
 };
 
 /// One condensed contact (seed §4.6.2): a likelihood-weighted summary of a set of voxels.
