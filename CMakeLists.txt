@@ -22,6 +22,12 @@ find_package(yaml-cpp REQUIRED)  # sphere models and sensor descriptions
 find_package(tinyobjloader REQUIRED)  # object meshes
 find_package(octomap REQUIRED)   # hypothesis spaces written as ColorOcTree files (and the seed's baseline in bench/)
 find_package(CLI11 CONFIG REQUIRED)   # the command line (header-only; the CLI target only)
+# .cfl logs: per-chunk zstd compression (libzstd-dev) and XXH3-64 checksums (libxxhash-dev). Linked by
+# name, like PCL below, so the installed package needs no find module for them.
+find_path(ZSTD_INCLUDE_DIR zstd.h REQUIRED)
+find_library(ZSTD_LIBRARY zstd REQUIRED)
+find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
+find_library(XXHASH_LIBRARY xxhash REQUIRED)
 # PCL (object tracking by ICP in the range generator, the convex hull (qhull) of a resting pose, and the
 # benchmark baselines). Debian's PCL config
 # pulls VTK, whose config needs MPI's C target: find MPI first. Link only the PCL libraries used.
@@ -50,9 +56,10 @@ add_library(contactfuse
   src/io/fuse_log.cpp
   src/io/fuse_record_parser.cpp
   src/io/fuse_log_reader.cpp
+  src/io/cfl_reader.cpp src/io/cfl_writer.cpp src/io/cfl_records.cpp src/io/cfl_value.cpp
   src/io/frame_writer.cpp
   src/streams/record_loop.cpp
-  src/streams/fuse_stream.cpp
+  src/streams/fuse_stream.cpp src/streams/log_input.cpp src/streams/convert_stream.cpp
   src/core/types.cpp
   src/model/robot_model.cpp
   src/model/scene.cpp
@@ -96,7 +103,7 @@ set_source_files_properties(src/generators/range_generator.cpp src/io/sensor_log
                             COMPILE_OPTIONS "-Wno-array-bounds")  # GCC 12 false positive inside PCL's Eigen code
 target_link_libraries(contactfuse PUBLIC Eigen3::Eigen
                                   PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson ${urdfdom_LIBRARIES} yaml-cpp embree tinyobjloader::tinyobjloader ${OCTOMAP_LIBRARIES}
-                                          pcl_common pcl_io pcl_registration pcl_surface
+                                          pcl_common pcl_io pcl_registration pcl_surface zstd xxhash
                                           $<BUILD_INTERFACE:contactfuse_warnings>)
 add_library(contactfuse::contactfuse ALIAS contactfuse)
 # Position-independent, so that libcontactfuse.so below can take it in whole.
@@ -105,7 +112,7 @@ set_target_properties(contactfuse PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The C API (include/contactfuse/contactfuse.h) as libcontactfuse.so: the static library inside, and
 # only the cf_* functions exported (src/capi/exports.map), so it can sit beside anything.
 add_library(contactfuse_c SHARED src/capi/contactfuse_c.cpp)
-set_target_properties(contactfuse_c PROPERTIES OUTPUT_NAME contactfuse VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+set_target_properties(contactfuse_c PROPERTIES OUTPUT_NAME contactfuse EXPORT_NAME c VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
                                                CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
                                                LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/capi/exports.map)
 target_include_directories(contactfuse_c PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
@@ -117,7 +124,7 @@ add_library(contactfuse::c ALIAS contactfuse_c)
 # `#pragma omp simd` in the kernels: vectorisation hints only, no OpenMP runtime.
 set_source_files_properties(kernels/geometry/spheres.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno")
 
-add_executable(contactfuse_cli src/cli/main.cpp src/cli/fuse_command.cpp src/cli/generate_command.cpp src/cli/robot_command.cpp src/cli/experiment_command.cpp)
+add_executable(contactfuse_cli src/cli/main.cpp src/cli/fuse_command.cpp src/cli/convert_command.cpp src/cli/generate_command.cpp src/cli/robot_command.cpp src/cli/experiment_command.cpp)
 set_target_properties(contactfuse_cli PROPERTIES OUTPUT_NAME contactfuse)
 target_include_directories(contactfuse_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(contactfuse_cli PRIVATE contactfuse CLI11::CLI11 contactfuse_warnings)
@@ -143,11 +150,12 @@ else()
 endif()
 
 # Install: the library, its public headers, the CLI, and a CMake package, so that a frontend can
-# find_package(contactfuse) and link contactfuse::contactfuse.
+# find_package(contactfuse) and link contactfuse::contactfuse (C++, static) or contactfuse::c (the C
+# API, libcontactfuse.so).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS contactfuse EXPORT contactfuseTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(TARGETS contactfuse_c LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS contactfuse_c EXPORT contactfuseTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS contactfuse_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/contactfuse DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT contactfuseTargets NAMESPACE contactfuse:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/contactfuse)
@@ -164,7 +172,7 @@ find_dependency(yaml-cpp)
 find_dependency(embree 3)
 find_dependency(tinyobjloader)
 find_dependency(octomap)
-# PCL is linked by library name (pcl_common, pcl_io, pcl_registration, pcl_surface), which the linker finds on its own:
+# PCL, zstd and xxhash are linked by library name (pcl_common, pcl_io, pcl_registration, pcl_surface), which the linker finds on its own:
 # no find_package(PCL), and so no VTK and MPI, for whoever links contactfuse.
 include(${CMAKE_CURRENT_LIST_DIR}/contactfuseTargets.cmake)
 ]=])

@@ -42,6 +42,8 @@ void add_max_record_option(CLI::App& verb, std::size_t& max_record_bytes);
 /// A finite number in [lo, hi], or (lo, hi] when lo_open (hi may be infinite), parsed once and
 /// correctly rounded (CLI11's own reading can round twice).
 CLI::Validator number_in(double lo, double hi, bool lo_open);
+/// A plain decimal whole number in [lo, hi] (no sign, no 0x, no octal).
+CLI::Validator whole_number_in(long long lo, long long hi);
 
 /// What fuse and run add to their frames: --events, --track-radius M, --end-after K,
 /// --move-threshold M (contact tracking), and --save-space PREFIX (the final hypothesis space).
@@ -71,6 +73,8 @@ struct ReadFile {
 /// counts) is refused before anything is opened, as is standard output when it is one: opening it
 /// would truncate a file the verb has yet to read. Returns the reason when the output cannot be used.
 std::optional<std::string> open_output(const std::string& output, const std::vector<ReadFile>& reads,
-                                       std::ofstream& file);
+                                       std::ofstream& file, std::ios::openmode mode = std::ios::out);
+
+Command add_convert_command(CLI::App& app);
 
 }  // namespace contactfuse::cli

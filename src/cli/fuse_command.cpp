@@ -42,6 +42,9 @@ A bad record (malformed JSON, missing or mistyped field, NaN or infinite value, 
 [0, 1], lengths that disagree, time going backwards, coordinate outside the grid, repeated or unknown
 field) is reported on standard error as INPUT:LINE: reason, skipped, and changes nothing. A summary
 goes to standard error.
+A .cfl log (contactfuse convert) gives the same frames. Its records are chunks, reported as
+INPUT: chunk N (byte O): reason; a truncated or corrupted one is fused up to the damage, which is
+reported as INPUT: byte O, chunk N: why (exit status 1).
 Exit status: 0 all records accepted, 1 some rejected, 2 usage or I/O error, 3 internal error.
 Full format reference: docs/formats.md.)";
 
@@ -63,25 +66,29 @@ int fuse(FuseArgs& args) {
     return usage_error("fuse", e.what());
   }
 
-  std::ifstream file;
-  if (args.input != "-") {
-    file.open(args.input);
-    if (!file) return usage_error("fuse", "cannot open input '" + args.input + "'");
+  std::optional<LogInput> log;
+  try {
+    log.emplace(LogInput::open(args.input, args.stream.max_record_bytes));
+  } catch (const InputError& e) {
+    return usage_error("fuse", e.what());
   }
   std::ofstream out_file;
   if (const auto error = open_output(args.output, {{"input", args.input}}, out_file)) return usage_error("fuse", *error);
-  std::istream& in = args.input == "-" ? std::cin : file;
   std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file) : std::cout;
 
   Integrator integrator(config);
-  const FuseStats stats =
-      fuse_stream(in, args.input == "-" ? "<stdin>" : args.input, out, std::cerr, integrator, args.stream);
+  FuseStats stats;
+  try {
+    stats = fuse_log(*log, out, std::cerr, integrator, args.stream);
+  } catch (const InputError& e) {  // a .cfl sensor log
+    return usage_error("fuse", e.what());
+  }
   if (stats.write_failed || !out) {
     std::cerr << "contactfuse fuse: write error on '" << (out_file.is_open() ? args.output : "<stdout>") << "' after "
               << stats.frames << " frames; stopped at record " << stats.records << '\n';
     return 2;
   }
-  if (in.bad()) {
+  if (log->read_failed()) {
     std::cerr << "contactfuse fuse: read error on '" << args.input << "' after line " << stats.records << " ("
               << stats.frames << " frames written)\n";
     return 2;
@@ -93,8 +100,9 @@ int fuse(FuseArgs& args) {
   if (stats.failed_frames > 0) std::cerr << "; " << stats.failed_frames << " frames lost to memory";
   if (stats.pending_clouds > 0)
     std::cerr << "; " << stats.pending_clouds << " clouds after the last frame completed no frame";
+  if (stats.damaged) std::cerr << "; the log is damaged: it was read up to the damage reported above";
   std::cerr << '\n';
-  return stats.rejected > 0 || stats.failed_frames > 0 ? 1 : 0;
+  return stats.rejected > 0 || stats.failed_frames > 0 || stats.damaged ? 1 : 0;
 }
 
 }  // namespace
@@ -104,10 +112,11 @@ Command add_fuse_command(CLI::App& app) {
   IntegratorConfig& config = args->config;
   CLI::App* verb = app.add_subcommand(
       "fuse",
-      "fuse JSON Lines hypothesis clouds into frames of contacts,\n"
+      "fuse hypothesis clouds (JSON Lines or .cfl) into frames of contacts,\n"
       "one frame each time every active source has delivered a cloud");
   verb->footer(kFooter);
-  verb->add_option("INPUT", args->input, "JSON Lines file of records (below), or - for standard input")
+  verb->add_option("INPUT", args->input,
+                   "JSON Lines file of records (below), or the same as a .cfl binary log\n(contactfuse convert; recognised by its first bytes), or - for standard input")
       ->required()
       ->type_name("");
   add_output_option(*verb, args->output, "where frames go");

@@ -57,7 +57,8 @@ one frame together; a generator silent for longer than integrator.timeout_s is d
 A bad record (malformed JSON, unknown or missing field, unknown pad, wrong taxel count, negative
 taxel, non-unit quaternion, unreadable PCD, time going backwards, a second wrench, points or
 object_pose record or a second reading of one pad at one time) is
-reported on standard error as LOG:LINE: reason and skipped. A generator that cannot use its input
+reported on standard error as LOG:LINE: reason (LOG: chunk N (byte O): reason in a .cfl log) and
+skipped; a damaged .cfl log is read up to the damage, reported as LOG: byte O, chunk N: why. A generator that cannot use its input
 is reported as LOG:LINE: GENERATOR generator: reason. A summary goes to standard error.
 Exit status: 0 all accepted, 1 some rejected or failed, 2 usage, model or I/O error, 3 internal error.
 Batch (run --out-dir DIR LOG_OR_FOLDER...): each log is an independent task, --threads of them at once;
@@ -71,6 +72,7 @@ struct GenerateArgs {
   std::vector<std::string> inputs;  // run: one log, or with --out-dir any number of logs and folders
   std::optional<std::string> out_dir, shard;
   std::optional<std::string> config_path;
+  std::optional<std::string> output_format;  // generate: jsonl or cfl
   std::optional<int> threads;
   FrameOutputOptions frame_output;
   GenerateStreamOptions stream;
@@ -116,16 +118,24 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   }
 
   GenerateStreamOptions& options = args.stream;
-  std::ifstream file;
+  std::optional<LogInput> log;
   if (args.input != "-") {
     std::error_code error;
     if (fs::is_directory(args.input, error))
       return usage_error(verb, "input '" + args.input + "' is a directory" +
-                                   (run ? std::string(": give --out-dir DIR to run every *.jsonl log in it") : std::string()));
-    file.open(args.input);
-    if (!file) return usage_error(verb, "cannot open input '" + args.input + "'");
+                                   (run ? std::string(": give --out-dir DIR to run every *.jsonl and *.cfl log in it") : std::string()));
     options.base_dir = fs::path(args.input).parent_path().string();
   }
+  try {
+    log.emplace(LogInput::open(args.input, options.max_record_bytes));
+  } catch (const InputError& e) {
+    return usage_error(verb, e.what());
+  }
+  const bool binary = args.output_format ? *args.output_format == "cfl"
+                                         : args.output.size() > 4 && args.output.compare(args.output.size() - 4, 4, ".cfl") == 0;
+  options.output_format = binary && !run ? LogFormat::kCfl : LogFormat::kJsonl;
+  if (binary && !run && args.output == "-" && isatty(STDOUT_FILENO))
+    return usage_error(verb, "refusing to write a binary .cfl log to a terminal: give -o FILE or redirect");
   options.detach_after_s = config.integrator.timeout_s;  // a source is detached when its entries have expired
   std::ofstream out_file;
   std::vector<ReadFile> reads = {{"input", args.input},
@@ -134,20 +144,22 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
                                  {"sensor description", (fs::path(args.robot_dir) / "sensors.yml").string()}};
   if (args.config_path) reads.push_back({"config", *args.config_path});
   if (const auto error = open_output(args.output, reads, out_file)) return usage_error(verb, *error);
-  std::istream& in = args.input == "-" ? std::cin : file;
   std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file) : std::cout;
 
   std::optional<Integrator> integrator;
   if (run) integrator.emplace(config.integrator);
-  const std::string name = args.input == "-" ? "<stdin>" : args.input;
-  const GenerateStats stats = generate_stream(in, name, out, std::cerr, sensors, *generators,
-                                              integrator ? &*integrator : nullptr, options);
+  GenerateStats stats;
+  try {
+    stats = generate_log(*log, out, std::cerr, sensors, *generators, integrator ? &*integrator : nullptr, options);
+  } catch (const InputError& e) {  // a .cfl hypothesis-cloud log
+    return usage_error(verb, e.what());
+  }
   if (stats.write_failed || !out) {
     std::cerr << "contactfuse " << verb << ": write error on '" << (out_file.is_open() ? args.output : "<stdout>")
               << "'; stopped at record " << stats.records << '\n';
     return 2;
   }
-  if (in.bad()) {
+  if (log->read_failed()) {
     std::cerr << "contactfuse " << verb << ": read error on '" << args.input << "' after record " << stats.records << '\n';
     return 2;
   }
@@ -158,8 +170,9 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   if (run) std::cerr << ", " << stats.frames << " frames written";
   if (stats.failures > 0) std::cerr << "; " << stats.failures << " generator or fusion failures";
   if (run && stats.pending_clouds > 0) std::cerr << "; " << stats.pending_clouds << " clouds after the last frame completed no frame";
+  if (stats.damaged) std::cerr << "; the log is damaged: it was read up to the damage reported above";
   std::cerr << '\n';
-  return stats.rejected > 0 || stats.failures > 0 ? 1 : 0;
+  return stats.rejected > 0 || stats.failures > 0 || stats.damaged ? 1 : 0;
 }
 
 /// `run --out-dir`: every log an independent task (streams/batch_run.hpp), a progress bar on a
@@ -236,7 +249,7 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
             << (summary.seconds > 0 ? static_cast<double>(summary.sensor_frames) / summary.seconds : 0.0)
             << " sensor frames/s); summary in " << summary_path.string() << '\n';
   if (summary.errors > 0) return 2;
-  return summary.rejected > 0 || summary.failures > 0 ? 1 : 0;
+  return summary.rejected > 0 || summary.failures > 0 || summary.damaged > 0 ? 1 : 0;
 }
 
 }  // namespace
@@ -251,8 +264,9 @@ Command add_generate_command(CLI::App& app, bool run) {
   verb->footer(kFooter);
   if (run) {
     verb->add_option("LOG", args->inputs,
-                     "JSON Lines sensor log (records below), or - for standard input; with\n"
-                     "--out-dir any number of logs, a folder standing for its *.jsonl")
+                     "sensor log: JSON Lines (records below) or .cfl (contactfuse convert), or - for\n"
+                     "standard input; with --out-dir any number of logs, a folder standing for its\n"
+                     "*.jsonl and *.cfl")
         ->required()
         ->type_name("");
     verb->add_option("--out-dir", args->out_dir,
@@ -264,7 +278,8 @@ Command add_generate_command(CLI::App& app, bool run) {
                      "dealt round robin; writes DIR/shard-I-of-N.json (scripts/slurm/)")
         ->type_name("I/N");
   } else {
-    verb->add_option("LOG", args->input, "JSON Lines sensor log (records below), or - for standard input")
+    verb->add_option("LOG", args->input,
+                     "sensor log: JSON Lines (records below) or .cfl (contactfuse convert), or - for\nstandard input")
         ->required()
         ->type_name("");
   }
@@ -277,7 +292,20 @@ Command add_generate_command(CLI::App& app, bool run) {
                    "YAML: which generators run, their parameters, integrator and scene\n"
                    "(every key optional; data/config/defaults.yml has them all)")
       ->type_name("FILE");
-  add_output_option(*verb, args->output, run ? "where frames go" : "where clouds go");
+  add_output_option(*verb, args->output, run ? "where frames go" : "where clouds go (FILE.cfl: a .cfl binary log)");
+  if (!run) {
+    verb->add_option("--output-format", args->output_format,
+                     "jsonl or cfl: the format of the clouds written, whatever -o's extension\n"
+                     "(default: cfl for a FILE.cfl, else jsonl)")
+        ->type_name("FORMAT")
+        ->check(CLI::IsMember({"jsonl", "cfl"}));
+    verb->add_option("--zstd", args->stream.zstd_level,
+                     "with .cfl output, compress each chunk with zstd at level L in [1, 19] where\n"
+                     "it saves bytes (0: stored, read in place when mapped)")
+        ->type_name("L")
+        ->capture_default_str()
+        ->check(whole_number_in(0, 19));
+  }
   if (run) add_frame_output_options(*verb, args->frame_output);
   add_threads_option(*verb, args->threads, "the config's threads, else 0");
   add_max_record_option(*verb, args->stream.max_record_bytes);

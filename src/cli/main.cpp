@@ -19,7 +19,6 @@
 #include "util/text_format.hpp"
 
 namespace contactfuse::cli {
-namespace {
 
 // CLI11 reads integers with strtoll in base 0, so 010 would be 8 and 0x10 16, and it takes a sign
 // and leading spaces: here a whole number is plain decimal digits. The text is rewritten in canonical
@@ -39,6 +38,7 @@ CLI::Validator whole_number_in(long long lo, long long hi) {
       "");  // no description: the option's help says the range in words
 }
 
+namespace {
 
 struct FileId {
   dev_t device;
@@ -175,7 +175,7 @@ int usage_error(const std::string& verb, const std::string& message) {
 }
 
 std::optional<std::string> open_output(const std::string& output, const std::vector<ReadFile>& reads,
-                                       std::ofstream& file) {
+                                       std::ofstream& file, std::ios::openmode mode) {
   const bool to_stdout = output == "-";
   if (const auto out = to_stdout ? regular_file_id(STDOUT_FILENO) : regular_file_id(output))
     for (const ReadFile& read : reads)
@@ -184,7 +184,7 @@ std::optional<std::string> open_output(const std::string& output, const std::vec
                read.what + (read.path == "-" ? " (standard input)" : " '" + read.path + "'") +
                ": refusing to write over a file being read; choose another output";
   if (to_stdout) return std::nullopt;
-  file.open(output);
+  file.open(output, mode | std::ios::out | std::ios::trunc);
   if (!file) return "cannot open output '" + output + "' for writing";
   return std::nullopt;
 }
@@ -202,7 +202,8 @@ Options take their value as --opt VALUE or --opt=VALUE; -o FILE is --output FILE
 or output file is standard input or output.
 Exit status: 0 ok, 1 some record rejected (or a generator failed), 2 usage or I/O error,
 3 internal error.
-Formats: docs/formats.md (fuse), docs/sensor_log.md (generate, run), docs/robot.md (robot).)";
+Formats: docs/formats.md (fuse; .cfl binary logs, convert), docs/sensor_log.md (generate, run),
+docs/robot.md (robot).)";
 
 // CLI11's help with the usage line first, then what the verb does: what a user reads first.
 class HelpFormatter : public CLI::Formatter {
@@ -255,6 +256,7 @@ int main(int argc, char** argv) {
     verbs.push_back({verb, std::move(run)});
   };
   add(add_fuse_command(app));
+  add(add_convert_command(app));
   add(add_generate_command(app, false));
   add(add_generate_command(app, true));
   add(add_robot_command(app));

@@ -1,5 +1,9 @@
 #include "io/frame_writer.hpp"
 
+#include <bit>
+#include <cstdint>
+#include <span>
+
 #include <algorithm>
 
 #include "util/text_format.hpp"
@@ -65,33 +69,40 @@ void append_frame_json(std::string& out, const Frame& frame, bool with_events) {
   out += "}\n";
 }
 
-void append_cloud_json(std::string& out, const HypothesisCloud& cloud) {
-  const auto triples = [&out](const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& c) {
+void append_cloud_json(std::string& out, const HypothesisCloudView& cloud) {
+  const auto triples = [&out](std::span<const double> a, std::span<const double> b, std::span<const double> c) {
     out += '[';
     for (std::size_t i = 0; i < a.size(); ++i) {
       if (i > 0) out += ',';
-      append_vector(out, Eigen::Vector3d(a[i], b[i], c[i]));
+      out += '[';
+      append_log_number(out, a[i]);
+      out += ',';
+      append_log_number(out, b[i]);
+      out += ',';
+      append_log_number(out, c[i]);
+      out += ']';
     }
     out += ']';
   };
   out += "{\"t\":";
-  append_number(out, cloud.t_s);
+  append_log_number(out, cloud.t_s);
   out += ",\"source\":";
-  append_json_string(out, cloud.source);
+  append_json_string(out, std::string(cloud.source));
   out += ",\"type\":\"";
   out += to_string(cloud.type);
   out += "\",\"points\":";
   triples(cloud.x_m, cloud.y_m, cloud.z_m);
   out += ",\"likelihood\":";
-  const bool shared = !cloud.likelihood.empty() &&
-                      std::all_of(cloud.likelihood.begin(), cloud.likelihood.end(), [&](double p) { return p == cloud.likelihood[0]; });
+  const std::span<const double> p = cloud.likelihood;
+  // Shared only when bit for bit the same (0 and -0 are not), so that reading it back is lossless.
+  const bool shared = !p.empty() && std::all_of(p.begin(), p.end(), [&](double v) { return std::bit_cast<std::uint64_t>(v) == std::bit_cast<std::uint64_t>(p[0]); });
   if (shared) {
-    append_number(out, cloud.likelihood[0]);
+    append_log_number(out, p[0]);
   } else {
     out += '[';
-    for (std::size_t i = 0; i < cloud.likelihood.size(); ++i) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
       if (i > 0) out += ',';
-      append_number(out, cloud.likelihood[i]);
+      append_log_number(out, p[i]);
     }
     out += ']';
   }
@@ -101,6 +112,23 @@ void append_cloud_json(std::string& out, const HypothesisCloud& cloud) {
   }
   if (cloud.replace) out += ",\"replace\":true";
   out += "}\n";
+}
+
+void append_sources_json(std::string& out, const std::vector<std::string>& sources) {
+  out += "{\"sources\":[";
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    if (i > 0) out += ',';
+    append_json_string(out, sources[i]);
+  }
+  out += "]}\n";
+}
+
+void append_detach_json(std::string& out, std::string_view source, double t_s) {
+  out += "{\"t\":";
+  append_log_number(out, t_s);
+  out += ",\"source\":";
+  append_json_string(out, std::string(source));
+  out += ",\"detach\":true}\n";
 }
 
 }  // namespace contactfuse

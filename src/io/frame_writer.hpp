@@ -14,6 +14,8 @@
 #pragma once
 
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "contactfuse/core/types.hpp"
 
@@ -24,7 +26,11 @@ namespace contactfuse {
 void append_frame_json(std::string& out, const Frame& frame, bool with_events = false);
 
 /// Appends the cloud as one `fuse` input record, newline included. A likelihood shared by every point
-/// is written once.
-void append_cloud_json(std::string& out, const HypothesisCloud& cloud);
+/// (bit for bit) is written once. Numbers are exact (append_log_number): the record reads back to the
+/// same doubles. Every value must be finite (JSON has no NaN): the caller checks.
+void append_cloud_json(std::string& out, const HypothesisCloudView& cloud);
+/// {"sources":[...]} and {"t":T,"source":S,"detach":true}, newline included.
+void append_sources_json(std::string& out, const std::vector<std::string>& sources);
+void append_detach_json(std::string& out, std::string_view source, double t_s);
 
 }  // namespace contactfuse

@@ -16,6 +16,7 @@
 
 #include "util/enum_table.hpp"
 #include "util/file_reading.hpp"
+#include "io/cfl_value.hpp"
 #include "io/json_fields.hpp"
 
 namespace contactfuse {
@@ -269,8 +270,10 @@ constexpr EnumName<SensorRecord::Kind> kKindNames[] = {
 
 const char* to_string(SensorRecord::Kind kind) { return name_of(kKindNames, kind); }
 
-void parse_sensor_record(std::string_view line, const SensorModel& sensors, const std::string& base_dir, SensorRecord& out) {
-  const json r = parse_record(line, kMaxDepth, "a points record's [[x, y, z], ...]");
+namespace {
+
+void parse_sensor_value(const json& r, const SensorModel& sensors, const std::string& base_dir, SensorRecord& out) {
+  if (!r.is_object()) throw InputError(std::string("record must be a JSON object, got ") + r.type_name());
   out = SensorRecord{};
   out.t_s = number(require(r, "t", "sensor"), "t");
   const std::string type = text(require(r, "type", "sensor"), "type");
@@ -284,6 +287,37 @@ void parse_sensor_record(std::string_view line, const SensorModel& sensors, cons
     case SensorRecord::Kind::kPoints: return parse_points(r, base_dir, out);
     case SensorRecord::Kind::kObjectPose: return parse_object_pose(r, base_dir, out);
   }
+}
+
+}  // namespace
+
+void parse_sensor_record(std::string_view line, const SensorModel& sensors, const std::string& base_dir, SensorRecord& out) {
+  parse_sensor_value(parse_record(line, kMaxDepth, "a points record's [[x, y, z], ...]"), sensors, base_dir, out);
+}
+
+void parse_sensor_chunk(std::span<const std::byte> payload, const SensorModel& sensors, const std::string& base_dir,
+                        SensorRecord& out) {
+  parse_sensor_value(cfl::decode_value_tree(payload, kMaxDepth), sensors, base_dir, out);
+}
+
+void sensor_record_to_value_tree(std::string_view line, std::string& payload) {
+  cfl::encode_value_tree(line, kMaxDepth, payload);
+}
+
+void sensor_value_tree_to_json(std::span<const std::byte> payload, std::string& line) {
+  const json value = cfl::decode_value_tree(payload, kMaxDepth);
+  if (!value.is_object()) throw InputError(std::string("record must be a JSON object, got ") + value.type_name());
+  line = value.dump();
+}
+
+RecordFamily guess_record_family(std::string_view line) {
+  try {
+    const json r = parse_record(line, kMaxDepth, "the format");
+    if (r.contains("source") || r.contains("sources")) return RecordFamily::kFuse;
+    if (r.contains("type")) return RecordFamily::kSensor;
+  } catch (const InputError&) {
+  }
+  return RecordFamily::kUnknown;
 }
 
 }  // namespace contactfuse

@@ -15,7 +15,9 @@
 // Thread-safety: pure function (reading a PCD file is its only I/O).
 #pragma once
 
+#include <cstddef>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -42,5 +44,18 @@ const char* to_string(SensorRecord::Kind kind);
 
 void parse_sensor_record(std::string_view line, const SensorModel& sensors, const std::string& base_dir,
                          SensorRecord& out);
+/// The same from a sensor-record chunk of a .cfl log (a value tree, io/cfl_value.hpp).
+void parse_sensor_chunk(std::span<const std::byte> payload, const SensorModel& sensors, const std::string& base_dir,
+                        SensorRecord& out);
+
+/// `convert`: a JSON Lines record to a chunk's value tree (checked as JSON, not against a robot) and
+/// back to compact JSON text. Both throw InputError.
+void sensor_record_to_value_tree(std::string_view line, std::string& payload);
+void sensor_value_tree_to_json(std::span<const std::byte> payload, std::string& line);
+
+/// What a JSON Lines record is, by its top-level fields: a `fuse` record ("source" or "sources"), a
+/// sensor record ("type" and neither of those), or neither (also when it is not a JSON object).
+enum class RecordFamily { kUnknown, kFuse, kSensor };
+RecordFamily guess_record_family(std::string_view line);
 
 }  // namespace contactfuse

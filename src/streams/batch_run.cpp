@@ -1,5 +1,7 @@
 #include "contactfuse/streams/batch_run.hpp"
 
+#include "contactfuse/streams/log_input.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <charconv>
@@ -42,6 +44,7 @@ bool ends_with(const std::string& s, const std::string& tail) {
 std::string frames_file_name(const std::string& log) {
   std::string name = fs::path(log).filename().string();
   if (ends_with(name, ".jsonl")) name.resize(name.size() - 6);
+  else if (ends_with(name, ".cfl")) name.resize(name.size() - 4);
   return name + ".frames.jsonl";
 }
 
@@ -62,14 +65,14 @@ std::vector<std::string> list_logs(const std::vector<std::string>& inputs) {
     fs::directory_iterator it(input, error), end;
     for (; !error && it != end; it.increment(error)) {
       const std::string name = it->path().filename().string();
-      if (!ends_with(name, ".jsonl") || ends_with(name, ".frames.jsonl")) continue;
+      if ((!ends_with(name, ".jsonl") && !ends_with(name, ".cfl")) || ends_with(name, ".frames.jsonl")) continue;
       std::error_code regular_error;
       if (!it->is_regular_file(regular_error)) continue;
       logs.push_back(it->path().string());
       ++found;
     }
     if (error) throw InputError("cannot list the folder '" + input + "': " + error.message());
-    if (found == 0) throw InputError("the folder '" + input + "' holds no *.jsonl log");
+    if (found == 0) throw InputError("the folder '" + input + "' holds no *.jsonl or *.cfl log");
   }
   std::sort(logs.begin(), logs.end());
   logs.erase(std::unique(logs.begin(), logs.end()), logs.end());
@@ -94,6 +97,7 @@ std::vector<std::string> shard_logs(const std::vector<std::string>& logs, LogSha
 std::string BatchLogResult::status() const {
   if (!error.empty()) return "error";
   if (stats.failures > 0) return "failed";
+  if (stats.damaged) return "damaged";
   if (stats.rejected > 0) return "rejected";
   return "ok";
 }
@@ -112,10 +116,13 @@ BatchLogResult run_one(const std::string& log, const RobotDescription& model, co
     std::error_code ignored;
     fs::remove(fs::path(options.out_dir) / frames_file_name(log), ignored);
   }
-  std::ifstream in(log, std::ios::binary);
-  if (!in) {
-    r.error = "cannot open the log";
-  } else {
+  std::optional<LogInput> in;
+  try {
+    in.emplace(LogInput::open(log, options.stream.max_record_bytes));
+  } catch (const InputError& e) {
+    r.error = e.what();
+  }
+  if (r.error.empty()) {
     const fs::path output = fs::path(options.out_dir) / frames_file_name(log);
     const fs::path partial = fs::path(output.string() + ".partial");
     std::ofstream out(partial, std::ios::binary | std::ios::trunc);
@@ -126,12 +133,17 @@ BatchLogResult run_one(const std::string& log, const RobotDescription& model, co
       Integrator integrator(config.integrator);
       GenerateStreamOptions stream = options.stream;
       stream.base_dir = fs::path(log).parent_path().string();
-      r.stats = generate_stream(in, log, out, err, model.sensors, generators, &integrator, stream);
+      try {
+        r.stats = generate_log(*in, out, err, model.sensors, generators, &integrator, stream);
+      } catch (const InputError& e) {  // a .cfl hypothesis-cloud log, not a sensor log
+        r.error = e.what();
+      }
       out.close();
       std::error_code error;
-      if (r.stats.write_failed || !out) {
+      if (!r.error.empty()) {
+      } else if (r.stats.write_failed || !out) {
         r.error = "write error on '" + partial.string() + "'";
-      } else if (in.bad()) {
+      } else if (in->read_failed()) {
         r.error = "read error after record " + std::to_string(r.stats.records);
       } else {
         fs::rename(partial, output, error);
@@ -187,6 +199,7 @@ BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescripti
   });
   for (const BatchLogResult& r : summary.logs) {
     summary.records += r.stats.records, summary.rejected += r.stats.rejected;
+    summary.damaged += r.stats.damaged ? 1 : 0;
     summary.sensor_frames += r.stats.sensor_frames, summary.frames += r.stats.frames;
     summary.failures += r.stats.failures, summary.errors += !r.error.empty();
   }

@@ -5,10 +5,13 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <utility>
 
+#include "io/cfl_writer.hpp"
 #include "io/frame_writer.hpp"
+#include "streams/log_input_impl.hpp"
 #include "streams/record_loop.hpp"
 #include "io/sensor_log.hpp"
 #include "util/text_format.hpp"
@@ -19,9 +22,12 @@ namespace {
 class Job {
  public:
   Job(const std::string& name, std::ostream& out, std::ostream& err, GeneratorSet& generators, Integrator* integrator,
-      GenerateStats& stats, double detach_after_s)
+      GenerateStats& stats, const GenerateStreamOptions& options)
       : name_(name), out_(out), err_(err), generators_(generators), integrator_(integrator), stats_(stats),
-        detach_after_s_(detach_after_s) {}
+        detach_after_s_(options.detach_after_s) {
+    if (!integrator_ && options.output_format == LogFormat::kCfl)
+      binary_.emplace(out_, cfl::Content::kClouds, cfl::WriterOptions{options.zstd_level});
+  }
 
   /// Adds one parsed record to the open frame, closing that frame first when the record is later.
   void add(SensorRecord& r, std::size_t line) {  // takes the record's arrays
@@ -116,12 +122,13 @@ class Job {
       if (integrator_) {
         integrator_->detach(source, frame.t_s);
       } else {
-        text_ = "{\"t\":";
-        append_number(text_, frame.t_s);
-        text_ += ",\"source\":";
-        append_json_string(text_, source);
-        text_ += ",\"detach\":true}\n";
-        if (!write(text_)) return;
+        if (binary_) {
+          if (!written(binary_->detach(source, frame.t_s))) return;
+        } else {
+          text_.clear();
+          append_detach_json(text_, source, frame.t_s);
+          if (!write(text_)) return;
+        }
       }
       declared_.erase(declared_.begin() + static_cast<std::ptrdiff_t>(i));
     }
@@ -137,20 +144,22 @@ class Job {
       if (integrator_) {
         integrator_->declare_sources(fresh);
       } else {
-        text_ = "{\"sources\":[";
-        for (std::size_t i = 0; i < fresh.size(); ++i) {
-          if (i > 0) text_ += ',';
-          append_json_string(text_, fresh[i]);
+        if (binary_) {
+          if (!written(binary_->sources(fresh))) return;
+        } else {
+          text_.clear();
+          append_sources_json(text_, fresh);
+          if (!write(text_)) return;
         }
-        text_ += "]}\n";
-        if (!write(text_)) return;
       }
       declared_.insert(declared_.end(), fresh.begin(), fresh.end());  // only once accepted
     }
     for (const HypothesisCloud& cloud : generated.clouds) {
       ++stats_.clouds;
       text_.clear();
-      if (!integrator_) {
+      if (binary_) {
+        if (!written(binary_->cloud(cloud))) return;
+      } else if (!integrator_) {
         append_cloud_json(text_, cloud);
       } else {
         try {
@@ -169,6 +178,12 @@ class Job {
       }
       if (!text_.empty() && !write(text_)) return;  // streaming: each result leaves as soon as it exists
     }
+  }
+
+  bool written(bool ok) {
+    if (ok) out_.flush();  // streaming, as for text
+    if (!ok || !out_) stats_.write_failed = true;
+    return !stats_.write_failed;
   }
 
   bool write(const std::string& text) {
@@ -206,6 +221,7 @@ class Job {
   std::vector<std::string> declared_;  // sources active now (declared, not detached since)
   std::map<std::string, double> last_delivery_;
   double detach_after_s_;
+  std::optional<cfl::Writer> binary_;  // generate with LogFormat::kCfl
 };
 
 }  // namespace
@@ -214,7 +230,7 @@ GenerateStats generate_stream(std::istream& in, const std::string& input_name, s
                               const SensorModel& sensors, GeneratorSet& generators, Integrator* integrator,
                               const GenerateStreamOptions& options) {
   GenerateStats stats;
-  Job job(input_name, out, err, generators, integrator, stats, options.detach_after_s);
+  Job job(input_name, out, err, generators, integrator, stats, options);
   // Other exceptions reject the record: parsing may read a pcd file (a file system error there is
   // that record's problem), and it changes nothing before the record is complete. The job catches
   // its own failures (generators, fusing, FrameError included), so read.failed_frames stays 0.
@@ -235,6 +251,33 @@ GenerateStats generate_stream(std::istream& in, const std::string& input_name, s
   stats.records = read.records;
   stats.rejected = read.rejected;
   if (!stats.write_failed) job.flush();  // reports its own failures
+  return stats;
+}
+
+GenerateStats generate_log(LogInput& log, std::ostream& out, std::ostream& err, const SensorModel& sensors,
+                           GeneratorSet& generators, Integrator* integrator, const GenerateStreamOptions& options) {
+  LogInput::Impl& in = log.impl();
+  if (!in.cfl) return generate_stream(*in.text, in.name, out, err, sensors, generators, integrator, options);
+  cfl::Reader& reader = *in.cfl;
+  const std::string& input_name = in.name;
+  if (!reader.header_damaged() && reader.content() != cfl::Content::kSensors)
+    throw InputError(input_name + ": a .cfl " + cfl::to_string(reader.content()) + ", not a sensor log: give it to fuse");
+  GenerateStats stats;
+  Job job(input_name, out, err, generators, integrator, stats, options);
+  SensorRecord record;
+  const RecordStats read = read_chunks(reader, input_name, {options.max_record_bytes, OtherRecordErrors::kReject}, err,
+                                       [&](const cfl::Chunk& chunk) {
+                                         if (chunk.kind != cfl::ChunkKind::kSensorRecord)
+                                           throw InputError("chunk kind " + std::to_string(static_cast<std::uint32_t>(chunk.kind)) +
+                                                            " is not a sensor record (16)");
+                                         parse_sensor_chunk(chunk.payload, sensors, options.base_dir, record);
+                                         job.add(record, chunk.number);
+                                         return !stats.write_failed;
+                                       });
+  stats.records = read.records;
+  stats.rejected = read.rejected;
+  stats.damaged = read.damaged;
+  if (!stats.write_failed) job.flush();
   return stats;
 }
 

@@ -6,15 +6,26 @@
 #include <ostream>
 
 #include "contactfuse/core/types.hpp"
+#include "io/cfl_reader.hpp"
 #include "io/line_reader.hpp"
 
 namespace contactfuse {
 
+std::ostream& operator<<(std::ostream& out, const RecordPlace& place) {
+  if (place.chunk) return out << place.input << ": chunk " << place.number << " (byte " << place.offset << ')';
+  return out << place.input << ':' << place.number;
+}
+
 bool process_record(const std::string& input_name, std::size_t line_number, std::size_t length,
                     const RecordLoopOptions& options, std::ostream& err, RecordStats& stats,
                     const std::function<bool()>& body) {
+  return process_record(RecordPlace{input_name, line_number, 0, false}, length, options, err, stats, body);
+}
+
+bool process_record(const RecordPlace& place, std::size_t length, const RecordLoopOptions& options, std::ostream& err,
+                    RecordStats& stats, const std::function<bool()>& body) {
   ++stats.records;
-  const auto report = [&](const char* reason) { err << input_name << ':' << line_number << ": " << reason << '\n'; };
+  const auto report = [&](const char* reason) { err << place << ": " << reason << '\n'; };
   try {
     if (length > options.max_record_bytes)  // LineReader kept only its first bytes: it is never parsed
       throw InputError("record is " + std::to_string(length) + " bytes; the limit is " +
@@ -33,7 +44,7 @@ bool process_record(const std::string& input_name, std::size_t line_number, std:
     // Reported as changing nothing: the integrator gives the strong guarantee (fuse), and the
     // sensor-log parser writes only its output record (generate).
     ++stats.rejected;
-    err << input_name << ':' << line_number << ": out of memory reading this " << length
+    err << place << ": out of memory reading this " << length
         << "-byte record; it changed nothing\n";
   } catch (const std::exception& e) {
     if (options.other_errors == OtherRecordErrors::kPropagate) throw;
@@ -64,6 +75,21 @@ RecordStats read_records(std::istream& in, const std::string& input_name, const 
   std::size_t line_number = 0;
   LineReader reader(in, options.max_record_bytes);
   read_serially(reader, line_number, input_name, options, err, stats, handle, std::numeric_limits<std::size_t>::max());
+  return stats;
+}
+
+RecordStats read_chunks(cfl::Reader& reader, const std::string& input_name, const RecordLoopOptions& options,
+                        std::ostream& err, const ChunkHandler& handle) {
+  RecordStats stats;
+  cfl::Chunk chunk;
+  while (reader.next(chunk)) {
+    const RecordPlace place{input_name, chunk.number, chunk.offset, true};
+    if (!process_record(place, chunk.payload.size(), options, err, stats, [&] { return handle(chunk); })) return stats;
+  }
+  if (reader.damage()) {
+    stats.damaged = true;
+    err << input_name << ": " << *reader.damage() << '\n';
+  }
   return stats;
 }
 

@@ -21,6 +21,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <exception>
 #include <functional>
 #include <limits>
@@ -35,6 +36,11 @@
 
 #include "contactfuse/streams/fuse_stream.hpp"  // kDefaultMaxRecordBytes
 #include "io/line_reader.hpp"
+
+namespace contactfuse::cfl {
+class Reader;
+struct Chunk;
+}  // namespace contactfuse::cfl
 
 namespace contactfuse {
 
@@ -63,7 +69,17 @@ struct RecordStats {
   std::size_t rejected = 0;       ///< records skipped for a reason printed on the error stream
   std::size_t failed_frames = 0;  ///< records taken whose frame could not be built (FrameError, printed)
   bool write_failed = false;      ///< the handler reported a failed output; reading stopped there
+  bool damaged = false;           ///< a .cfl log ended at damage (reported on the error stream)
 };
+
+/// Where a record is, for its messages: "INPUT:LINE" in a text log, "INPUT: chunk N (byte O)" in a .cfl log.
+struct RecordPlace {
+  const std::string& input;
+  std::uint64_t number = 0;  ///< line or chunk, 1-based
+  std::uint64_t offset = 0;  ///< chunk: byte offset of its header
+  bool chunk = false;
+};
+std::ostream& operator<<(std::ostream& out, const RecordPlace& place);
 
 /// Handles one non-blank record of at most max_record_bytes (its 1-based line number alongside).
 /// Returns false when its output has failed. Throws InputError to reject the record (which must
@@ -81,6 +97,19 @@ RecordStats read_records(std::istream& in, const std::string& input_name, const 
 bool process_record(const std::string& input_name, std::size_t line_number, std::size_t length,
                     const RecordLoopOptions& options, std::ostream& err, RecordStats& stats,
                     const std::function<bool()>& body);
+
+bool process_record(const RecordPlace& place, std::size_t length, const RecordLoopOptions& options, std::ostream& err,
+                    RecordStats& stats, const std::function<bool()>& body);
+
+/// Handles one chunk of a .cfl log (its payload valid during the call); the same contract as a
+/// RecordHandler.
+using ChunkHandler = std::function<bool(const cfl::Chunk& chunk)>;
+
+/// The record loop over a .cfl log: every chunk through process_record's error policy (messages
+/// "INPUT: chunk N (byte O): reason"), then, when the log ends at damage, "INPUT: byte O, chunk N: why"
+/// and stats.damaged. The limit on a record is the reader's.
+RecordStats read_chunks(cfl::Reader& reader, const std::string& input_name, const RecordLoopOptions& options,
+                        std::ostream& err, const ChunkHandler& handle);
 
 /// The serial loop over `reader`, lines counted on from `line_number`: at most max_records records.
 /// True when it stopped at max_records (there may be more), false at the end of input or when the

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -12,6 +13,16 @@ inline void append_number(std::string& out, double value) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
   out.append(buffer, result.ptr);
+}
+
+/// append_number for logs that are read back: -0 is written "-0.0", since JSON's "-0" is the integer 0
+/// to a reader and would lose the sign. Other values as append_number (finite values only).
+inline void append_log_number(std::string& out, double value) {
+  if (value == 0.0 && std::signbit(value)) {
+    out += "-0.0";
+    return;
+  }
+  append_number(out, value);
 }
 
 inline std::string format_number(double value) {

@@ -86,7 +86,7 @@ endfunction()
 expect_run(0 ${CLI} --help)
 expect_words("--help" "${last_out}" fuse generate run robot --version "Exit status: 0" "2 usage or I/O error"
              "3 internal error" docs/formats.md docs/sensor_log.md docs/robot.md)
-foreach(verb fuse generate run robot help)
+foreach(verb fuse convert generate run robot help)
   if(NOT last_out MATCHES "\nVerbs:\n(  [^\n]*\n)*  ${verb} +[a-z]")
     message(FATAL_ERROR "--help does not list the verb ${verb}:\n${last_out}")
   endif()

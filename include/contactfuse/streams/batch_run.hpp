@@ -39,7 +39,7 @@ struct LogShard {
 [[nodiscard]] LogShard parse_shard(const std::string& text);
 
 /// Files as given; a directory stands for every regular file directly inside it whose name ends in
-/// ".jsonl" (a frames output, "*.frames.jsonl", is not a log and is left out). The result is sorted by
+/// ".jsonl" or ".cfl" (a frames output, "*.frames.jsonl", is not a log and is left out). The result is sorted by
 /// path with duplicates removed. Throws InputError naming an input that does not exist, a directory
 /// without logs, or two logs whose outputs would have the same name.
 [[nodiscard]] std::vector<std::string> list_logs(const std::vector<std::string>& inputs);
@@ -47,7 +47,7 @@ struct LogShard {
 /// The logs of one shard, in their order. Throws InputError for index ≥ count or count 0.
 [[nodiscard]] std::vector<std::string> shard_logs(const std::vector<std::string>& logs, LogShard shard);
 
-/// "DIR/a/b.jsonl" → "b.frames.jsonl"; a name without ".jsonl" gets ".frames.jsonl" appended.
+/// "DIR/a/b.jsonl" and "DIR/a/b.cfl" → "b.frames.jsonl"; another name gets ".frames.jsonl" appended.
 [[nodiscard]] std::string frames_file_name(const std::string& log);
 
 struct BatchLogResult {
@@ -56,13 +56,15 @@ struct BatchLogResult {
   GenerateStats stats;
   std::string error;           ///< why the log could not be read or its output written; empty otherwise
   double seconds = 0;          ///< wall time of this log
-  /// "ok", "rejected" (some records skipped), "failed" (some generator failed), "error" (see error).
+  /// "ok", "rejected" (some records skipped), "failed" (some generator failed), "damaged" (a .cfl
+  /// log read up to damage, which its messages locate), "error" (see error).
   [[nodiscard]] std::string status() const;
 };
 
 struct BatchSummary {
   std::vector<BatchLogResult> logs;  ///< in the order given
   std::size_t records = 0, rejected = 0, sensor_frames = 0, frames = 0, failures = 0, errors = 0;
+  std::size_t damaged = 0;  ///< .cfl logs read only up to damage (status "damaged")
   double seconds = 0;
 };
 

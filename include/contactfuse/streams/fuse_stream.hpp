@@ -9,11 +9,10 @@
 #include <string>
 
 #include "contactfuse/core/integrator.hpp"
+#include "contactfuse/streams/log_input.hpp"  // kDefaultMaxRecordBytes
 
 namespace contactfuse {
 
-/// Records (lines) longer than this are rejected without being parsed (`--max-record-mib`, default 64).
-inline constexpr std::size_t kDefaultMaxRecordBytes = std::size_t{64} << 20;
 
 struct FuseStats {
   std::size_t records = 0;        ///< non-blank lines read
@@ -22,6 +21,7 @@ struct FuseStats {
   std::size_t pending_clouds = 0; ///< clouds fused after the last frame (no frame rule met since)
   std::size_t failed_frames = 0;  ///< clouds fused whose frame could not be built (out of memory)
   bool write_failed = false;      ///< the output stream failed; reading stopped there
+  bool damaged = false;           ///< a .cfl log ended at damage (reported on the error stream)
 };
 
 struct FuseStreamOptions {
@@ -35,5 +35,12 @@ struct FuseStreamOptions {
 /// it is emitted.
 [[nodiscard]] FuseStats fuse_stream(std::istream& in, const std::string& input_name, std::ostream& out, std::ostream& err,
                                     Integrator& integrator, const FuseStreamOptions& options = {});
+
+/// The same over a log in either format (log_input.hpp). A .cfl log's records are its chunks: a bad
+/// one is reported as "INPUT: chunk N (byte O): reason", and a log that ends at damage is fused up to
+/// it, then "INPUT: byte O, chunk N: why" is reported and stats.damaged set. The frames are those of
+/// the same log in JSON Lines, byte for byte. Throws InputError for a .cfl sensor log.
+[[nodiscard]] FuseStats fuse_log(LogInput& log, std::ostream& out, std::ostream& err, Integrator& integrator,
+                                 const FuseStreamOptions& options = {});
 
 }  // namespace contactfuse

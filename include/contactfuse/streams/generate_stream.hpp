@@ -33,6 +33,7 @@ struct GenerateStats {
   std::size_t frames = 0;         ///< run: frames written
   std::size_t pending_clouds = 0; ///< run: clouds after the last frame that completed none
   bool write_failed = false;      ///< the output stream failed; reading stopped there
+  bool damaged = false;           ///< a .cfl log ended at damage (reported on the error stream)
 };
 
 struct GenerateStreamOptions {
@@ -41,11 +42,21 @@ struct GenerateStreamOptions {
   /// A source that has delivered nothing for longer than this is detached, so frames stop waiting for
   /// a sensor that went quiet (its entries have expired by then if this is the integrator's timeout).
   double detach_after_s = 1.0;
+  /// How generate writes its clouds (JSON Lines, or a .cfl log); run writes frames, always JSON Lines.
+  LogFormat output_format = LogFormat::kJsonl;
+  int zstd_level = 0;  ///< .cfl output: 0 stores every chunk, 1–19 compresses where it saves bytes
 };
 
 /// `integrator` null: generate (write clouds); otherwise run (fuse, write frames).
 [[nodiscard]] GenerateStats generate_stream(std::istream& in, const std::string& input_name, std::ostream& out,
                                             std::ostream& err, const SensorModel& sensors, GeneratorSet& generators,
                                             Integrator* integrator, const GenerateStreamOptions& options = {});
+
+/// The same over a sensor log in either format (log_input.hpp), with fuse_log's conventions for a
+/// .cfl log (chunk numbers in messages, damage reported last and in stats.damaged). Throws InputError
+/// for a .cfl hypothesis-cloud log.
+[[nodiscard]] GenerateStats generate_log(LogInput& log, std::ostream& out, std::ostream& err, const SensorModel& sensors,
+                                         GeneratorSet& generators, Integrator* integrator,
+                                         const GenerateStreamOptions& options = {});
 
 }  // namespace contactfuse

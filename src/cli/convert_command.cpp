@@ -1,0 +1,113 @@
+// `contactfuse convert IN OUT`: JSON Lines ↔ .cfl, for hypothesis-cloud logs and sensor logs, lossless.
+#include <unistd.h>
+
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/cli.hpp"
+#include "contactfuse/streams/convert_stream.hpp"
+
+namespace contactfuse::cli {
+namespace {
+
+constexpr const char* kFooter = R"X(IN is read as what it is: a .cfl log when it starts with the .cfl magic, else JSON Lines. OUT's
+format is its extension's (.cfl or .jsonl; - or another name needs --output-format). A JSONL log is
+a hypothesis-cloud log (fuse input) when its first record has "sources" or "source", else a sensor
+log (generate and run input); --kind says which when the first record does not tell.
+
+Lossless: JSONL -> .cfl -> JSONL gives back every record with the same fields and every number bit
+for bit (a cloud's likelihood shared by all its points may come back as the one number), and
+.cfl -> JSONL -> .cfl gives the same file. Records are checked as records (fields, types, lengths),
+not against a robot or the fusion rules: fuse and run still check values.
+
+A bad record is reported as IN:LINE: reason (IN: chunk N (byte O): reason for a .cfl input) and
+left out; a damaged .cfl input is converted up to the damage, reported as IN: byte O, chunk N: why.
+Exit status: 0 every record converted, 1 some left out or a damaged input, 2 usage or I/O error.
+Format: docs/formats.md, "Binary logs (.cfl)".)X";
+
+struct ConvertArgs {
+  std::string input, output;
+  std::optional<std::string> output_format;
+  ConvertOptions options;
+  std::size_t max_record_bytes = kDefaultMaxRecordBytes;
+};
+
+bool ends_with(const std::string& s, const char* tail) {
+  const std::string t(tail);
+  return s.size() >= t.size() && s.compare(s.size() - t.size(), t.size(), t) == 0;
+}
+
+int convert(ConvertArgs& args) {
+  ConvertOptions& options = args.options;
+  if (args.output_format) options.output_format = *args.output_format == "cfl" ? LogFormat::kCfl : LogFormat::kJsonl;
+  else if (ends_with(args.output, ".cfl")) options.output_format = LogFormat::kCfl;
+  else if (ends_with(args.output, ".jsonl") || args.output == "-") options.output_format = LogFormat::kJsonl;
+  else return usage_error("convert", "cannot tell the format of '" + args.output + "' from its extension: give --output-format jsonl or cfl");
+  if (options.output_format == LogFormat::kCfl && args.output == "-" && isatty(STDOUT_FILENO))
+    return usage_error("convert", "refusing to write a binary .cfl log to a terminal: give OUT or redirect");
+
+  std::optional<LogInput> in;
+  try {
+    in.emplace(LogInput::open(args.input, args.max_record_bytes));
+  } catch (const InputError& e) {
+    return usage_error("convert", e.what());
+  }
+  std::ofstream out_file;
+  if (const auto error = open_output(args.output, {{"input", args.input}}, out_file, std::ios::binary))
+    return usage_error("convert", *error);
+  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file) : std::cout;
+
+  const ConvertStats stats = convert_log(*in, out, std::cerr, options);
+  if (stats.write_failed) {
+    std::cerr << "contactfuse convert: write error on '" << (out_file.is_open() ? args.output : "<stdout>") << "' after record "
+              << stats.records << '\n';
+    return 2;
+  }
+  if (in->read_failed()) {
+    std::cerr << "contactfuse convert: read error on '" << args.input << "' after record " << stats.records << '\n';
+    return 2;
+  }
+  std::cerr << "contactfuse convert: " << stats.records << " records";
+  if (stats.content) std::cerr << " of a " << to_string(*stats.content);
+  std::cerr << " read, " << stats.records - stats.rejected << " written as "
+            << (options.output_format == LogFormat::kCfl ? ".cfl" : "JSON Lines") << ", " << stats.rejected << " left out";
+  if (stats.damaged) std::cerr << "; the input is damaged: it was converted up to the damage reported above";
+  std::cerr << '\n';
+  return stats.rejected > 0 || stats.damaged ? 1 : 0;
+}
+
+}  // namespace
+
+Command add_convert_command(CLI::App& app) {
+  auto args = std::make_shared<ConvertArgs>();
+  CLI::App* verb = app.add_subcommand("convert",
+                                      "convert a log between JSON Lines and the .cfl binary format,\n"
+                                      "losslessly (hypothesis-cloud logs and sensor logs)");
+  verb->footer(kFooter);
+  verb->add_option("IN", args->input, "the log to read: JSON Lines or .cfl, or - for standard input")->required()->type_name("");
+  verb->add_option("OUT", args->output, "the log to write: its extension (.cfl, .jsonl) picks the format; - is standard output")
+      ->required()
+      ->type_name("");
+  verb->add_option("--output-format", args->output_format, "jsonl or cfl, whatever OUT's extension")
+      ->type_name("FORMAT")
+      ->check(CLI::IsMember({"jsonl", "cfl"}));
+  verb->add_option_function<std::string>(
+          "--kind", [args](const std::string& k) { args->options.content = k == "clouds" ? LogContent::kClouds : LogContent::kSensors; },
+          "clouds (fuse input) or sensors (generate and run input): what a JSON Lines\nIN is, when its first record does not say")
+      ->type_name("KIND")
+      ->check(CLI::IsMember({"clouds", "sensors"}));
+  verb->add_option("--zstd", args->options.zstd_level,
+                   "with .cfl output, compress each chunk with zstd at level L in [1, 19] where it\n"
+                   "saves bytes (0, the default, stores them: mapped clouds are then read in place)")
+      ->type_name("L")
+      ->capture_default_str()
+      ->check(whole_number_in(0, 19));
+  add_max_record_option(*verb, args->max_record_bytes);
+  return [args] { return convert(*args); };
+}
+
+}  // namespace contactfuse::cli

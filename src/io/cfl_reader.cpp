@@ -1,0 +1,189 @@
+#include "io/cfl_reader.hpp"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <optional>
+#include <utility>
+
+#include <xxhash.h>
+#include <zstd.h>
+
+namespace contactfuse::cfl {
+
+/// A read-only private mapping of a whole file, unmapped on destruction.
+struct Reader::Mapping {
+  void* address = nullptr;
+  std::size_t bytes = 0;
+  ~Mapping() {
+    if (address != nullptr) munmap(address, bytes);
+  }
+};
+
+namespace {
+
+std::string hex(std::uint64_t v) {
+  char text[24];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(v));
+  return text;
+}
+
+/// The file header's checks: throws OpenError for a file that is not .cfl or is of a newer version;
+/// returns why the header is damaged (cut off, checksum), or nothing.
+std::optional<std::string> check_file_header(std::span<const std::byte> data, const std::string& name, Content& content) {
+  if (data.size() < sizeof kMagic || !has_cfl_magic(data))
+    throw OpenError(name + ": not a .cfl file (its first bytes are not the .cfl magic)");
+  if (data.size() < 12) return "the file header is cut off: " + std::to_string(data.size()) + " of " + std::to_string(kFileHeaderBytes) + " bytes";
+  const auto major = load<std::uint16_t>(data.data() + 8), minor = load<std::uint16_t>(data.data() + 10);
+  // A newer minor version may add chunk kinds; this reader would have to skip them, and it skips nothing.
+  if (major != kVersionMajor || minor > kVersionMinor)
+    throw OpenError(name + ": written in .cfl format version " + std::to_string(major) + "." + std::to_string(minor) +
+                    "; this contactfuse reads version " + std::to_string(kVersionMajor) + "." + std::to_string(kVersionMinor) +
+                    " (a newer contactfuse wrote it, or it is damaged)");
+  if (data.size() < kFileHeaderBytes)
+    return "the file header is cut off: " + std::to_string(data.size()) + " of " + std::to_string(kFileHeaderBytes) + " bytes";
+  if (XXH3_64bits(data.data(), 24) != load<std::uint64_t>(data.data() + 24)) return std::string("the file header is damaged (checksum mismatch)");
+  const auto stored = load<std::uint32_t>(data.data() + 12);
+  if (stored != static_cast<std::uint32_t>(Content::kClouds) && stored != static_cast<std::uint32_t>(Content::kSensors))
+    throw OpenError(name + ": unknown .cfl content " + std::to_string(stored) + " (1: hypothesis clouds, 2: sensor records)");
+  if (load<std::uint32_t>(data.data() + 16) != kFileHeaderBytes)
+    throw OpenError(name + ": the .cfl file header declares " + std::to_string(load<std::uint32_t>(data.data() + 16)) +
+                    " bytes, version 1 has 32");
+  content = static_cast<Content>(stored);
+  return std::nullopt;
+}
+
+}  // namespace
+
+const char* to_string(Content content) { return content == Content::kClouds ? "hypothesis-cloud log" : "sensor log"; }
+
+bool has_cfl_magic(std::span<const std::byte> bytes) {
+  return bytes.size() >= sizeof kMagic && std::memcmp(bytes.data(), kMagic, sizeof kMagic) == 0;
+}
+
+bool has_cfl_magic(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[sizeof kMagic];
+  return in && in.read(head, sizeof head) && std::memcmp(head, kMagic, sizeof kMagic) == 0;
+}
+
+Reader::Reader(std::unique_ptr<Mapping> mapping, std::vector<std::byte> owned, const std::string& name,
+               std::size_t max_chunk_bytes)
+    : mapping_(std::move(mapping)), owned_(std::move(owned)), name_(name), max_chunk_bytes_(max_chunk_bytes) {
+  data_ = mapping_ ? std::span<const std::byte>(static_cast<const std::byte*>(mapping_->address), mapping_->bytes)
+                   : std::span<const std::byte>(owned_);
+  if (auto damage = check_file_header(data_, name_, content_)) {
+    damage_ = "byte 0, the file header: " + *damage + "; none of the file's " + std::to_string(data_.size()) + " bytes were read";
+    position_ = data_.size();
+  }
+}
+
+Reader::~Reader() { ZSTD_freeDCtx(static_cast<ZSTD_DCtx*>(zstd_)); }
+Reader::Reader(Reader&& other) noexcept { *this = std::move(other); }
+Reader& Reader::operator=(Reader&& other) noexcept {
+  if (this == &other) return *this;
+  ZSTD_freeDCtx(static_cast<ZSTD_DCtx*>(zstd_));
+  mapping_ = std::move(other.mapping_);
+  owned_ = std::move(other.owned_);
+  data_ = other.data_;  // a vector's buffer moves with it, so the span stays valid
+  name_ = std::move(other.name_);
+  max_chunk_bytes_ = other.max_chunk_bytes_;
+  content_ = other.content_;
+  position_ = other.position_, number_ = other.number_;
+  unpacked_ = std::move(other.unpacked_);
+  zstd_ = std::exchange(other.zstd_, nullptr);
+  damage_ = std::move(other.damage_);
+  return *this;
+}
+
+Reader Reader::open(const std::string& path, std::size_t max_chunk_bytes) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);  // O_NONBLOCK: a FIFO must not hang us
+  if (fd < 0) throw OpenError(path + ": cannot open for reading: " + std::strerror(errno));
+  struct stat st {};
+  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw OpenError(path + ": not a regular file; a .cfl log is read from a file (or from standard input with -)");
+  }
+  auto mapping = std::make_unique<Mapping>();
+  mapping->bytes = static_cast<std::size_t>(st.st_size);
+  if (mapping->bytes > 0) {
+    void* address = mmap(nullptr, mapping->bytes, PROT_READ, MAP_PRIVATE, fd, 0);
+    if (address == MAP_FAILED) {
+      const int error = errno;
+      ::close(fd);
+      throw OpenError(path + ": cannot map the file: " + std::strerror(error));
+    }
+    mapping->address = address;
+    madvise(address, mapping->bytes, MADV_SEQUENTIAL);
+  }
+  ::close(fd);  // the mapping keeps the file
+  return Reader(std::move(mapping), {}, path, max_chunk_bytes);
+}
+
+Reader Reader::from_bytes(std::vector<std::byte> bytes, const std::string& name, std::size_t max_chunk_bytes) {
+  return Reader(nullptr, std::move(bytes), name, max_chunk_bytes);
+}
+
+bool Reader::fail(std::uint64_t number, std::uint64_t offset, const std::string& why) {
+  damage_ = "byte " + std::to_string(offset) + ", chunk " + std::to_string(number) + ": " + why + "; the last " +
+            std::to_string(data_.size() - offset) + " bytes of the file were not read";
+  position_ = data_.size();
+  return false;
+}
+
+bool Reader::next(Chunk& out) {
+  if (damage_ || position_ >= data_.size()) return false;
+  const std::uint64_t at = position_, number = number_ + 1;
+  const std::uint64_t left = data_.size() - at;
+  if (left < kChunkHeaderBytes)
+    return fail(number, at, "truncated: " + std::to_string(left) + " bytes where a " + std::to_string(kChunkHeaderBytes) +
+                                "-byte chunk header was due");
+  const std::byte* head = data_.data() + at;
+  const auto kind = load<std::uint32_t>(head), codec = load<std::uint32_t>(head + 4);
+  const auto stored = load<std::uint64_t>(head + 8), raw = load<std::uint64_t>(head + 16);
+  const auto checksum = load<std::uint64_t>(head + 24);
+  if (codec != static_cast<std::uint32_t>(Codec::kStored) && codec != static_cast<std::uint32_t>(Codec::kZstd))
+    return fail(number, at, "unknown codec " + std::to_string(codec) + " in the chunk header (damaged?)");
+  if (raw > max_chunk_bytes_ || stored > max_chunk_bytes_)
+    return fail(number, at, "the chunk header declares " + std::to_string(std::max(raw, stored)) + " bytes, beyond the " +
+                                std::to_string(max_chunk_bytes_ >> 20) + " MiB record limit (damaged? see --max-record-mib)");
+  if (codec == static_cast<std::uint32_t>(Codec::kStored) && raw != stored)
+    return fail(number, at, "a stored chunk whose two sizes differ (damaged)");
+  if (stored > left - kChunkHeaderBytes)
+    return fail(number, at, "truncated: the chunk needs " + std::to_string(stored) + " payload bytes, " +
+                                std::to_string(left - kChunkHeaderBytes) + " remain");
+  const std::byte* payload = head + kChunkHeaderBytes;
+  const std::uint64_t want = XXH3_64bits_withSeed(payload, stored, XXH3_64bits(head, 24));
+  if (want != checksum)
+    return fail(number, at, "checksum mismatch (stored " + hex(checksum) + ", computed " + hex(want) + "): the chunk is damaged");
+  const std::uint64_t end = std::min<std::uint64_t>(at + kChunkHeaderBytes + padded(stored), data_.size());
+  for (const std::byte* p = payload + stored; p < data_.data() + end; ++p)
+    if (*p != std::byte{0}) return fail(number, at, "non-zero padding after the payload (damaged)");
+  if (at + kChunkHeaderBytes + padded(stored) > data_.size()) return fail(number, at, "truncated in the chunk's padding");
+
+  out.kind = static_cast<ChunkKind>(kind);
+  out.number = number;
+  out.offset = at;
+  if (codec == static_cast<std::uint32_t>(Codec::kStored)) {
+    out.payload = {payload, stored};
+  } else {
+    if (zstd_ == nullptr && (zstd_ = ZSTD_createDCtx()) == nullptr) throw std::bad_alloc();
+    const unsigned long long size = ZSTD_getFrameContentSize(payload, stored);
+    if (size != raw) return fail(number, at, "the zstd frame does not declare the chunk's size " + std::to_string(raw));
+    unpacked_.resize(raw / 8 + 1);
+    const std::size_t got = ZSTD_decompressDCtx(static_cast<ZSTD_DCtx*>(zstd_), unpacked_.data(), raw, payload, stored);
+    if (ZSTD_isError(got) || got != raw)
+      return fail(number, at, std::string("zstd: ") + (ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short output"));
+    out.payload = {reinterpret_cast<const std::byte*>(unpacked_.data()), raw};
+  }
+  position_ = at + kChunkHeaderBytes + padded(stored);
+  number_ = number;
+  return true;
+}
+
+}  // namespace contactfuse::cfl

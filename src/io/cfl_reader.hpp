@@ -1,0 +1,87 @@
+// Reading a .cfl log chunk by chunk from a memory-mapped file (or from bytes in memory, for standard
+// input). A stored chunk's payload is a span into the mapping: nothing is copied, and a cloud's
+// columns reach the integrator as they lie in the file (cfl_records.hpp). A zstd chunk is unpacked
+// into the reader's buffer.
+//
+//   cfl::Reader log = cfl::Reader::open("clouds.cfl", max_chunk_bytes);   throws OpenError
+//   cfl::Chunk chunk;
+//   while (log.next(chunk)) use(chunk.kind, chunk.payload);   valid until the next call
+//   if (log.damage()) report(*log.damage());                  "byte O, chunk N: why; K bytes not read"
+//
+// Every chunk is checked before it is handed out: a complete header, a known codec, a payload inside
+// the file and within the limit, its checksum, zero padding. The first chunk that fails ends the
+// reading (its lengths cannot be trusted, so nothing after it can be found) and damage() says where,
+// so a truncated or corrupted log is processed up to the damage and the rest is never skipped silently.
+// Thread-safety: one reader, one thread at a time.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "contactfuse/core/errors.hpp"
+#include "io/cfl_format.hpp"
+
+namespace contactfuse::cfl {
+
+/// The file cannot be used at all: not readable, not a .cfl file, a newer version. (A damaged or cut
+/// off file header is damage: the reader opens, reads no chunk, and says so in damage().)
+class OpenError : public Error {
+ public:
+  using Error::Error;
+};
+
+struct Chunk {
+  ChunkKind kind = ChunkKind::kSources;  ///< as stored: may be a kind this reader does not know
+  std::uint64_t number = 0;              ///< 1-based, in file order
+  std::uint64_t offset = 0;              ///< byte offset of its chunk header in the file
+  std::span<const std::byte> payload;    ///< unpacked; 8-byte aligned
+};
+
+/// True when the file starts with the .cfl magic (false when it cannot be read or is shorter).
+[[nodiscard]] bool has_cfl_magic(const std::string& path);
+[[nodiscard]] bool has_cfl_magic(std::span<const std::byte> bytes);
+
+class Reader {
+ public:
+  /// Maps a regular file. Throws OpenError naming the path and the reason.
+  static Reader open(const std::string& path, std::size_t max_chunk_bytes);
+  /// Reads from `bytes` (e.g. all of standard input); `name` is used in messages.
+  static Reader from_bytes(std::vector<std::byte> bytes, const std::string& name, std::size_t max_chunk_bytes);
+  ~Reader();
+  Reader(Reader&&) noexcept;
+  Reader& operator=(Reader&&) noexcept;
+
+  /// What the file header says; meaningless when the header is damaged (damage() before any next()).
+  [[nodiscard]] Content content() const { return content_; }
+  /// True when the file header itself is damaged: no chunk can be read.
+  [[nodiscard]] bool header_damaged() const { return damage_.has_value() && number_ == 0; }
+  [[nodiscard]] std::uint64_t size_bytes() const { return data_.size(); }
+
+  /// The next chunk; false at the end of the file or at damage (then damage() is set).
+  bool next(Chunk& out);
+  /// Where and why reading stopped early, or nothing.
+  [[nodiscard]] const std::optional<std::string>& damage() const { return damage_; }
+
+ private:
+  struct Mapping;
+  Reader(std::unique_ptr<Mapping> mapping, std::vector<std::byte> owned, const std::string& name, std::size_t max_chunk_bytes);
+  bool fail(std::uint64_t number, std::uint64_t offset, const std::string& why);
+
+  std::unique_ptr<Mapping> mapping_;
+  std::vector<std::byte> owned_;
+  std::span<const std::byte> data_;
+  std::string name_;
+  std::size_t max_chunk_bytes_;
+  Content content_ = Content::kClouds;
+  std::uint64_t position_ = kFileHeaderBytes, number_ = 0;
+  std::vector<std::uint64_t> unpacked_;  // zstd payloads, 8-byte aligned
+  void* zstd_ = nullptr;                 // ZSTD_DCtx, made on the first compressed chunk
+  std::optional<std::string> damage_;
+};
+
+}  // namespace contactfuse::cfl

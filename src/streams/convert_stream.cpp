@@ -1,0 +1,133 @@
+#include "contactfuse/streams/convert_stream.hpp"
+
+#include <cmath>
+#include <memory>
+#include <ostream>
+#include <string>
+
+#include "io/cfl_records.hpp"
+#include "io/cfl_writer.hpp"
+#include "io/frame_writer.hpp"
+#include "io/fuse_record_parser.hpp"
+#include "io/sensor_log.hpp"
+#include "streams/log_input_impl.hpp"
+#include "streams/record_loop.hpp"
+
+namespace contactfuse {
+namespace {
+
+/// Writes records in one format. Each call throws InputError for a record the format cannot hold.
+class Sink {
+ public:
+  Sink(std::ostream& out, bool binary, cfl::Content content, int zstd_level) : out_(out) {
+    if (binary) writer_ = std::make_unique<cfl::Writer>(out, content, cfl::WriterOptions{zstd_level});
+  }
+  bool fuse(const FuseRecord::Kind kind, const std::vector<std::string>& sources, const HypothesisCloudView& c) {
+    if (writer_) {
+      switch (kind) {
+        case FuseRecord::Kind::kHeader: return writer_->sources(sources);
+        case FuseRecord::Kind::kDetach: return writer_->detach(c.source, c.t_s);
+        case FuseRecord::Kind::kCloud: return writer_->cloud(c);
+      }
+    }
+    text_.clear();
+    if (kind == FuseRecord::Kind::kHeader) {
+      append_sources_json(text_, sources);
+    } else {
+      check_finite(c);  // JSON has no NaN or infinity; a .cfl log can hold them
+      if (kind == FuseRecord::Kind::kDetach) append_detach_json(text_, c.source, c.t_s);
+      else append_cloud_json(text_, c);
+    }
+    return static_cast<bool>(out_ << text_);
+  }
+  bool sensor_chunk(std::span<const std::byte> payload) {
+    if (writer_) return writer_->chunk(cfl::ChunkKind::kSensorRecord, {reinterpret_cast<const char*>(payload.data()), payload.size()});
+    sensor_value_tree_to_json(payload, text_);
+    text_ += '\n';
+    return static_cast<bool>(out_ << text_);
+  }
+  bool sensor_line(std::string_view line) {
+    sensor_record_to_value_tree(line, payload_);
+    return sensor_chunk({reinterpret_cast<const std::byte*>(payload_.data()), payload_.size()});
+  }
+  [[nodiscard]] bool ok() const { return static_cast<bool>(out_); }
+
+ private:
+  static void check_finite(const HypothesisCloudView& c) {
+    const auto column = [](std::span<const double> v, const char* name) {
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (!std::isfinite(v[i]))
+          throw InputError(std::string(name) + "[" + std::to_string(i) + "] is NaN or infinite, which JSON cannot hold");
+    };
+    if (!std::isfinite(c.t_s)) throw InputError("t is NaN or infinite, which JSON cannot hold");
+    column(c.x_m, "x"), column(c.y_m, "y"), column(c.z_m, "z"), column(c.likelihood, "likelihood");
+    column(c.fx_n, "fx"), column(c.fy_n, "fy"), column(c.fz_n, "fz");
+  }
+
+  std::ostream& out_;
+  std::unique_ptr<cfl::Writer> writer_;
+  std::string text_, payload_;
+};
+
+}  // namespace
+
+ConvertStats convert_log(LogInput& log, std::ostream& out, std::ostream& err, const ConvertOptions& options) {
+  if (options.zstd_level < 0 || options.zstd_level > 19)
+    throw InputError("zstd level " + std::to_string(options.zstd_level) + " is outside [0, 19]");
+  LogInput::Impl& in = log.impl();
+  ConvertStats stats;
+  stats.content = options.content;
+  if (in.cfl && !in.cfl->header_damaged()) stats.content = log.cfl_content();
+  const bool binary = options.output_format == LogFormat::kCfl;
+  // Made at the first record whose kind is known (a .cfl file header says what its records are).
+  std::unique_ptr<Sink> sink;
+  const auto sink_for = [&](LogContent content) -> Sink& {
+    if (!sink) {
+      stats.content = content;
+      sink = std::make_unique<Sink>(out, binary, content == LogContent::kClouds ? cfl::Content::kClouds : cfl::Content::kSensors,
+                                    options.zstd_level);
+    }
+    return *sink;
+  };
+  if (stats.content) sink_for(*stats.content);
+  const RecordLoopOptions loop{in.max_record_bytes, OtherRecordErrors::kPropagate};
+  RecordStats read;
+  if (in.cfl) {
+    cfl::FuseRecordView record;
+    read = read_chunks(*in.cfl, in.name, loop, err, [&](const cfl::Chunk& chunk) {
+      if (*stats.content == LogContent::kSensors) {
+        if (chunk.kind != cfl::ChunkKind::kSensorRecord)
+          throw InputError("chunk kind " + std::to_string(static_cast<std::uint32_t>(chunk.kind)) + " is not a sensor record (16)");
+        return sink->sensor_chunk(chunk.payload);
+      }
+      cfl::decode_fuse_chunk(chunk, record);
+      return sink->fuse(record.kind, record.sources, record.cloud);
+    });
+  } else {
+    FuseRecordParser parser;
+    FuseRecord record;
+    read = read_records(*in.text, in.name, loop, err, [&](std::string_view line, std::size_t) {
+      if (!stats.content) {
+        switch (guess_record_family(line)) {
+          case RecordFamily::kFuse: sink_for(LogContent::kClouds); break;
+          case RecordFamily::kSensor: sink_for(LogContent::kSensors); break;
+          case RecordFamily::kUnknown:
+            throw InputError("neither a hypothesis-cloud record (\"source\" or \"sources\") nor a sensor record "
+                             "(\"type\"), so the log's kind is still unknown (convert --kind says it)");
+        }
+      }
+      if (*stats.content == LogContent::kSensors) return sink->sensor_line(line);
+      parser.parse(line, record);
+      return sink->fuse(record.kind, record.sources, record.cloud);
+    });
+  }
+  if (!sink && binary) sink_for(LogContent::kClouds);  // no record told: an empty log of either kind
+  out.flush();
+  stats.records = read.records;
+  stats.rejected = read.rejected;
+  stats.damaged = read.damaged;
+  stats.write_failed = read.write_failed || !out;
+  return stats;
+}
+
+}  // namespace contactfuse
