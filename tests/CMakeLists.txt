@@ -15,6 +15,7 @@ add_executable(contactfuse_tests
   streams/test_fuse_stream.cpp
   io/test_fuse_record_parser.cpp
   io/test_fuse_log_reader.cpp
+  io/test_cfl.cpp
   kernels/test_spheres.cpp
   model/test_robot_model.cpp
   model/test_scene.cpp
@@ -73,6 +74,10 @@ if(CONTACTFUSE_BUILD_BENCH)
                                                            contactfuse_warnings)
   gtest_discover_tests(contactfuse_baseline_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# convert and .cfl logs through every verb: round trips, the same frames, damage located (exit 1).
+add_test(NAME cli.convert_and_cfl_logs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_convert.sh $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(cli.convert_and_cfl_logs PROPERTIES TIMEOUT 120)
 
 add_test(NAME cli.fuse_streams_from_a_pipe COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_streaming.sh $<TARGET_FILE:contactfuse_cli>)
 set_tests_properties(cli.fuse_streams_from_a_pipe PROPERTIES TIMEOUT 30)

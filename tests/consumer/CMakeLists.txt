@@ -1,7 +1,10 @@
 # A frontend that embeds contactfuse through its installed CMake package (see tests/install_check.cmake).
 cmake_minimum_required(VERSION 3.25)
-project(contactfuse_consumer CXX)
+project(contactfuse_consumer C CXX)
 set(CMAKE_CXX_STANDARD 20)
 find_package(contactfuse 0.1 REQUIRED)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE contactfuse::contactfuse)
+# The C API through the same package: contactfuse::c is libcontactfuse.so.
+add_executable(consumer_c consumer_c.c)
+target_link_libraries(consumer_c PRIVATE contactfuse::c)

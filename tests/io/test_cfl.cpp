@@ -1,0 +1,315 @@
+// The .cfl format: records written and read back bit for bit (stored and zstd), clouds read in place
+// from the mapping, damage found at the chunk where it is with everything before it intact, newer
+// versions refused, malformed payloads rejected with a reason, value trees lossless.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "io/cfl_reader.hpp"
+#include "io/cfl_records.hpp"
+#include "io/cfl_value.hpp"
+#include "io/cfl_writer.hpp"
+
+namespace contactfuse {
+namespace {
+
+namespace fs = std::filesystem;
+using cfl::Chunk;
+using cfl::FuseRecordView;
+using cfl::Reader;
+
+constexpr std::size_t kLimit = std::size_t{64} << 20;
+
+HypothesisCloud random_cloud(std::mt19937_64& rng, int k) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  HypothesisCloud c;
+  c.source = "source_" + std::to_string(k % 3);
+  c.t_s = 0.01 * k;
+  c.type = static_cast<HypothesisType>(k % 3);
+  c.replace = k % 4 == 1;
+  const int n = static_cast<int>(rng() % 50);
+  for (int i = 0; i < n; ++i) {
+    if (k % 2) c.push_back(u(rng), u(rng), u(rng), 0.5 * (u(rng) + 1), u(rng), u(rng), u(rng));
+    else c.push_back(u(rng), u(rng), u(rng), 0.5 * (u(rng) + 1));
+  }
+  if (n > 2) c.x_m[1] = -0.0, c.y_m[2] = std::numeric_limits<double>::denorm_min();  // sign and subnormals kept
+  return c;
+}
+
+std::vector<std::uint64_t> bits(std::span<const double> v) {
+  std::vector<std::uint64_t> out;
+  for (double x : v) out.push_back(std::bit_cast<std::uint64_t>(x));
+  return out;
+}
+
+void expect_same(const HypothesisCloud& want, const HypothesisCloudView& got) {
+  EXPECT_EQ(got.source, want.source);
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(got.t_s), std::bit_cast<std::uint64_t>(want.t_s));
+  EXPECT_EQ(got.type, want.type);
+  EXPECT_EQ(got.replace, want.replace);
+  EXPECT_EQ(bits(got.x_m), bits(want.x_m));
+  EXPECT_EQ(bits(got.y_m), bits(want.y_m));
+  EXPECT_EQ(bits(got.z_m), bits(want.z_m));
+  EXPECT_EQ(bits(got.likelihood), bits(want.likelihood));
+  EXPECT_EQ(bits(got.fx_n), bits(want.fx_n));
+  EXPECT_EQ(bits(got.fz_n), bits(want.fz_n));
+}
+
+/// A log of a header, 40 clouds and a detach, written to a string.
+std::string write_log(const std::vector<HypothesisCloud>& clouds, int zstd_level) {
+  std::ostringstream out;
+  cfl::Writer writer(out, cfl::Content::kClouds, {zstd_level});
+  EXPECT_TRUE(writer.sources({"source_0", "source_1"}));
+  for (const HypothesisCloud& c : clouds) EXPECT_TRUE(writer.cloud(c));
+  EXPECT_TRUE(writer.detach("source_1", 9.5));
+  return out.str();
+}
+
+std::vector<HypothesisCloud> clouds(int n) {
+  std::mt19937_64 rng(7);
+  std::vector<HypothesisCloud> out;
+  for (int k = 0; k < n; ++k) out.push_back(random_cloud(rng, k));
+  return out;
+}
+
+Reader reader_of(const std::string& bytes) {
+  const auto* p = reinterpret_cast<const std::byte*>(bytes.data());
+  return Reader::from_bytes(std::vector<std::byte>(p, p + bytes.size()), "log.cfl", kLimit);
+}
+
+/// Reads every chunk; returns how many decoded.
+std::size_t read_all(Reader& r, const std::vector<HypothesisCloud>& want) {
+  Chunk chunk;
+  FuseRecordView record;
+  std::size_t n = 0;
+  while (r.next(chunk)) {
+    EXPECT_EQ(chunk.number, n + 1);
+    cfl::decode_fuse_chunk(chunk, record);
+    if (n == 0) {
+      EXPECT_EQ(record.kind, FuseRecord::Kind::kHeader);
+      EXPECT_EQ(record.sources, (std::vector<std::string>{"source_0", "source_1"}));
+    } else if (n <= want.size()) {
+      EXPECT_EQ(record.kind, FuseRecord::Kind::kCloud);
+      expect_same(want[n - 1], record.cloud);
+    } else {
+      EXPECT_EQ(record.kind, FuseRecord::Kind::kDetach);
+      EXPECT_EQ(record.cloud.source, "source_1");
+      EXPECT_EQ(record.cloud.t_s, 9.5);
+    }
+    ++n;
+  }
+  return n;
+}
+
+TEST(Cfl, RecordsComeBackBitForBitStoredAndCompressed) {
+  const auto want = clouds(40);
+  for (int level : {0, 3}) {
+    const std::string bytes = write_log(want, level);
+    Reader r = reader_of(bytes);
+    EXPECT_EQ(r.content(), cfl::Content::kClouds);
+    EXPECT_EQ(read_all(r, want), want.size() + 2) << "zstd level " << level;
+    EXPECT_FALSE(r.damage());
+  }
+  // The clouds have random doubles: zstd gains little on them, and a chunk it would grow stays stored.
+  EXPECT_LE(write_log(want, 3).size(), write_log(want, 0).size());
+}
+
+TEST(Cfl, MappedCloudsAreReadInPlace) {
+  const auto want = clouds(10);
+  const fs::path path = fs::temp_directory_path() / "contactfuse_test_in_place.cfl";
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << write_log(want, 0);
+  }
+  Reader r = Reader::open(path.string(), kLimit);
+  Chunk chunk;
+  FuseRecordView record;
+  ASSERT_TRUE(r.next(chunk));  // the header
+  const std::byte* first = nullptr;
+  while (r.next(chunk)) {
+    cfl::decode_fuse_chunk(chunk, record);
+    if (record.kind != FuseRecord::Kind::kCloud || record.cloud.size() == 0) continue;
+    // The columns are the chunk's payload, 8-byte aligned, and successive chunks lie in one mapping.
+    const auto* x = reinterpret_cast<const std::byte*>(record.cloud.x_m.data());
+    EXPECT_GE(x, chunk.payload.data());
+    EXPECT_LT(x, chunk.payload.data() + chunk.payload.size());
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(x) % 8, 0u);
+    if (first == nullptr) first = chunk.payload.data() - chunk.offset;
+    EXPECT_EQ(chunk.payload.data() - chunk.offset, first) << "chunk " << chunk.number << " is not in the mapping";
+  }
+  fs::remove(path);
+}
+
+TEST(Cfl, TruncationAnywhereStopsAtTheChunkItCuts) {
+  const auto want = clouds(12);
+  const std::string bytes = write_log(want, 0);
+  // Chunk starts, from a clean read.
+  std::vector<std::uint64_t> starts;
+  {
+    Reader r = reader_of(bytes);
+    Chunk c;
+    while (r.next(c)) starts.push_back(c.offset);
+  }
+  ASSERT_EQ(starts.size(), want.size() + 2);
+  for (std::size_t cut = cfl::kFileHeaderBytes; cut < bytes.size(); cut += 97) {
+    Reader r = reader_of(bytes.substr(0, cut));
+    Chunk chunk;
+    std::size_t complete = 0;
+    while (r.next(chunk)) ++complete;
+    // Every chunk that ends before the cut is read; the one the cut falls in is the damage.
+    std::size_t expect = 0;
+    while (expect + 1 < starts.size() && starts[expect + 1] <= cut) ++expect;
+    if (cut == starts[expect]) {  // a cut on a chunk boundary leaves whole chunks: nothing is damaged
+      EXPECT_EQ(complete, expect);
+      continue;
+    }
+    EXPECT_EQ(complete, expect) << "cut at " << cut;
+    ASSERT_TRUE(r.damage()) << "cut at " << cut;
+    EXPECT_NE(r.damage()->find("byte " + std::to_string(starts[expect]) + ", chunk " + std::to_string(expect + 1) + ": truncated"),
+              std::string::npos)
+        << *r.damage();
+  }
+}
+
+TEST(Cfl, AFlippedByteIsFoundInItsChunk) {
+  const auto want = clouds(12);
+  const std::string bytes = write_log(want, 0);
+  std::vector<std::uint64_t> starts;
+  {
+    Reader r = reader_of(bytes);
+    Chunk c;
+    while (r.next(c)) starts.push_back(c.offset);
+  }
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::string damaged = bytes;
+    const std::size_t at = cfl::kFileHeaderBytes + rng() % (bytes.size() - cfl::kFileHeaderBytes);
+    damaged[at] = static_cast<char>(damaged[at] ^ (1 << (rng() % 8)));
+    Reader r = reader_of(damaged);
+    Chunk chunk;
+    std::size_t complete = 0;
+    while (r.next(chunk)) ++complete;
+    const auto hit = static_cast<std::size_t>(std::upper_bound(starts.begin(), starts.end(), at) - starts.begin()) - 1;
+    ASSERT_TRUE(r.damage()) << "flip at " << at;
+    EXPECT_EQ(complete, hit) << "flip at " << at << ": " << *r.damage();
+    EXPECT_NE(r.damage()->find("byte " + std::to_string(starts[hit]) + ", chunk " + std::to_string(hit + 1)), std::string::npos)
+        << *r.damage();
+  }
+}
+
+TEST(Cfl, TheFileHeaderIsChecked) {
+  const std::string bytes = write_log(clouds(2), 0);
+  std::string newer = bytes;
+  newer[10] = 1;  // version 1.1
+  try {
+    (void)reader_of(newer);
+    FAIL() << "a newer version was read";
+  } catch (const cfl::OpenError& e) {
+    EXPECT_NE(std::string(e.what()).find("version 1.1; this contactfuse reads version 1.0"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)reader_of("{\"t\": 0}\n" + bytes), cfl::OpenError);  // not .cfl
+  std::string bad = bytes;
+  bad[13] ^= 1;  // content, under the header checksum
+  Reader r = reader_of(bad);
+  Chunk chunk;
+  EXPECT_FALSE(r.next(chunk));
+  ASSERT_TRUE(r.damage());
+  EXPECT_NE(r.damage()->find("file header is damaged"), std::string::npos);
+  Reader cut = reader_of(bytes.substr(0, 20));
+  EXPECT_TRUE(cut.header_damaged());
+}
+
+TEST(Cfl, AChunkBeyondTheLimitIsDamageNotAnAllocation) {
+  const std::string bytes = write_log(clouds(3), 0);
+  const auto* p = reinterpret_cast<const std::byte*>(bytes.data());
+  Reader r = Reader::from_bytes(std::vector<std::byte>(p, p + bytes.size()), "log.cfl", 64);  // a tiny limit
+  Chunk chunk;
+  std::size_t n = 0;
+  while (r.next(chunk)) ++n;
+  ASSERT_TRUE(r.damage());
+  EXPECT_NE(r.damage()->find("record limit"), std::string::npos) << *r.damage();
+  EXPECT_GE(n, 1u);  // the sources record is small
+}
+
+TEST(Cfl, MalformedPayloadsAreRejectedWithAReason) {
+  // Well-formed chunks (valid checksums) whose payloads do not hold their records.
+  HypothesisCloud c;
+  c.source = "a";
+  c.push_back(0.1, 0.2, 0.3, 0.5);
+  std::string payload;
+  cfl::encode_cloud(c, payload);
+  const auto decode = [](cfl::ChunkKind kind, const std::string& p) {
+    const std::string bytes = [&] {
+      std::ostringstream out;
+      cfl::Writer w(out, cfl::Content::kClouds);
+      w.chunk(kind, p);
+      return out.str();
+    }();
+    Reader r = reader_of(bytes);
+    Chunk chunk;
+    EXPECT_TRUE(r.next(chunk));
+    FuseRecordView record;
+    cfl::decode_fuse_chunk(chunk, record);
+  };
+  EXPECT_NO_THROW(decode(cfl::ChunkKind::kCloud, payload));
+  EXPECT_THROW(decode(cfl::ChunkKind::kCloud, payload.substr(0, payload.size() - 8)), InputError);  // a column short
+  EXPECT_THROW(decode(cfl::ChunkKind::kCloud, payload + std::string(8, '\0')), InputError);          // bytes left over
+  std::string huge = payload;
+  const std::uint64_t points = std::uint64_t{1} << 61;  // n · 8 would overflow
+  std::memcpy(huge.data() + 8, &points, sizeof points);
+  EXPECT_THROW(decode(cfl::ChunkKind::kCloud, huge), InputError);
+  std::string type = payload;
+  type[16] = 7;
+  EXPECT_THROW(decode(cfl::ChunkKind::kCloud, type), InputError);
+  EXPECT_THROW(decode(cfl::ChunkKind::kSensorRecord, payload), InputError);  // not a cloud log's kind
+  EXPECT_THROW(decode(static_cast<cfl::ChunkKind>(99), payload), InputError);
+  std::string sources;
+  cfl::encode_sources({"a", "b"}, sources);
+  EXPECT_THROW(decode(cfl::ChunkKind::kSources, sources.substr(0, sources.size() - 1)), InputError);
+}
+
+TEST(CflValueTree, JsonValuesComeBackTheSame) {
+  const std::vector<std::string> records = {
+      R"({"t": 0, "type": "joints", "positions": {"a": 0.5, "b": -1, "c": 2, "d": 1e300, "e": -0.0}})",
+      R"({"t": 0.1, "type": "points", "frame": "camera", "points": [[0.1, 0.2, 0.3], [-0.0, 5e-324, 1.5]]})",
+      R"({"t": 0.1, "type": "points", "points": [[1, 2, 3]], "x": [], "y": [0.5, 1], "s": "caf\u00e9 \"q\"", "n": null, "b": [true, false]})",
+      R"({"t": 18446744073709551615, "type": "tactile", "values": [0.25, 0.5, 0.75], "v": -9223372036854775808})",
+  };
+  for (const std::string& line : records) {
+    std::string payload, again;
+    cfl::encode_value_tree(line, 3, payload);
+    const nlohmann::json back = cfl::decode_value_tree({reinterpret_cast<const std::byte*>(payload.data()), payload.size()}, 3);
+    const nlohmann::json want = nlohmann::json::parse(line);
+    EXPECT_EQ(back, want) << line;
+    EXPECT_EQ(back.dump(), want.dump()) << line;  // the same types too: 2 stays an integer, -0.0 a float
+    cfl::encode_value_tree(back.dump(), 3, again);
+    EXPECT_EQ(again, payload) << line;
+  }
+}
+
+TEST(CflValueTree, BadTreesAreRejected) {
+  std::string payload;
+  cfl::encode_value_tree(R"({"points": [[0.1, 0.2, 0.3]], "k": "v"})", 3, payload);
+  const auto decode = [](const std::string& p, int depth) {
+    return cfl::decode_value_tree({reinterpret_cast<const std::byte*>(p.data()), p.size()}, depth);
+  };
+  EXPECT_NO_THROW(decode(payload, 3));
+  EXPECT_THROW(decode(payload, 2), InputError);  // deeper than allowed
+  for (std::size_t cut = 0; cut < payload.size(); ++cut) EXPECT_THROW(decode(payload.substr(0, cut), 3), InputError);
+  EXPECT_THROW(decode(payload + "x", 3), InputError);
+  EXPECT_THROW(decode(std::string(1, '\x63'), 3), InputError);  // unknown tag
+  std::string deep(100000, '\x07');  // arrays of one array, 100 000 deep: refused, not a stack overflow
+  EXPECT_THROW(decode(deep, 3), InputError);
+}
+
+}  // namespace
+}  // namespace contactfuse
