@@ -9,6 +9,7 @@
  *   cf_integrator_destroy(fuser);
  *
  *   cf_log* log;  cf_log_open("clouds.jsonl", &log);  cf_log_next(log, &record)   a `fuse` log, record by record
+ *                                                  (JSON Lines or .cfl; a .cfl log's arrays are its mapped columns)
  *
  * Errors: every call that can fail returns a cf_status; CF_OK is 0. After a failure,
  * cf_last_error() returns the message (the same text the CLI prints), for the calling thread, until
@@ -164,7 +165,9 @@ typedef struct cf_record {
 CF_API cf_status cf_log_open(const char* path, cf_log** out) CF_NOEXCEPT;
 CF_API void cf_log_close(cf_log* log) CF_NOEXCEPT;
 /* The next record: CF_OK and *has_record = 1, or CF_OK and 0 at the end. A malformed record returns
- * CF_INVALID_INPUT with "PATH:LINE: reason" and is skipped: the next call reads on after it. */
+ * CF_INVALID_INPUT with "PATH:LINE: reason" ("PATH: chunk N (byte O): reason" in a .cfl log) and is
+ * skipped: the next call reads on after it. A damaged .cfl log returns CF_INVALID_INPUT once with
+ * "PATH: byte O, chunk N: why", then ends. record->line is the line, or the chunk of a .cfl log. */
 CF_API cf_status cf_log_next(cf_log* log, cf_record* record, int* has_record) CF_NOEXCEPT;
 
 #ifdef __cplusplus

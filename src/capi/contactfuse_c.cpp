@@ -28,7 +28,8 @@ struct cf_integrator {
 struct cf_log {
   std::string path;
   contactfuse::FuseLogReader reader;
-  contactfuse::FuseRecord record;
+  contactfuse::FuseRecordView record;  // a .cfl log's cloud: the mapped file's columns, not a copy
+  std::string source;                  // the record's source, NUL-terminated for C
   std::vector<const char*> source_names;
   explicit cf_log(const char* p) : path(p), reader(path, contactfuse::kDefaultMaxRecordBytes) {}
 };
@@ -301,7 +302,7 @@ cf_status cf_log_next(cf_log* log, cf_record* record, int* has_record) noexcept 
     }
     if (!got) return CF_OK;  // the end
     // Only the kind's own fields: the parser leaves the other kinds' fields of its last record.
-    const contactfuse::FuseRecord& r = log->record;
+    const contactfuse::FuseRecordView& r = log->record;
     *record = cf_record{};
     record->line = log->reader.line();
     log->source_names.clear();
@@ -314,13 +315,15 @@ cf_status cf_log_next(cf_log* log, cf_record* record, int* has_record) noexcept 
         break;
       case contactfuse::FuseRecord::Kind::kDetach:
         record->kind = CF_RECORD_DETACH;
-        record->cloud.source = r.cloud.source.c_str();
+        log->source.assign(r.cloud.source);
+        record->cloud.source = log->source.c_str();
         record->cloud.t_s = r.cloud.t_s;
         break;
       case contactfuse::FuseRecord::Kind::kCloud: {
         record->kind = CF_RECORD_CLOUD;
         cf_cloud& c = record->cloud;
-        c.source = r.cloud.source.c_str();
+        log->source.assign(r.cloud.source);
+        c.source = log->source.c_str();
         c.t_s = r.cloud.t_s;
         c.type = r.cloud.type == contactfuse::HypothesisType::kRegular   ? CF_REGULAR
                  : r.cloud.type == contactfuse::HypothesisType::kSupport ? CF_SUPPORT

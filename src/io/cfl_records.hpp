@@ -22,14 +22,8 @@ void encode_sources(const std::vector<std::string>& names, std::string& payload)
 void encode_cloud(const HypothesisCloudView& cloud, std::string& payload);
 void encode_detach(std::string_view source, double t_s, std::string& payload);
 
-/// A `fuse` record read in place from a chunk of a hypothesis-cloud log.
-struct FuseRecordView {
-  FuseRecord::Kind kind = FuseRecord::Kind::kCloud;
-  std::vector<std::string> sources;  ///< header
-  HypothesisCloudView cloud;         ///< cloud (spans into the chunk); detach: source and t_s only
-};
-
-/// Throws InputError when the payload does not hold a whole record of its kind, or the kind is not
+/// A `fuse` record read in place from a chunk of a hypothesis-cloud log: the cloud's spans point
+/// into the chunk. Throws InputError when the payload does not hold a whole record of its kind, or the kind is not
 /// one of a hypothesis-cloud log. The view is valid while the chunk's payload is.
 void decode_fuse_chunk(const Chunk& chunk, FuseRecordView& out);
 

@@ -25,6 +25,13 @@ struct FuseRecord {
   HypothesisCloud cloud;             ///< cloud; for detach only source and t_s are set
 };
 
+/// A record whose cloud is a view: of a FuseRecord's arrays, or of a .cfl chunk's columns in place.
+struct FuseRecordView {
+  FuseRecord::Kind kind = FuseRecord::Kind::kCloud;
+  std::vector<std::string> sources;  ///< header
+  HypothesisCloudView cloud;         ///< cloud; detach: source and t_s only
+};
+
 /// Parses one line (without its newline) into `out`. Throws InputError; `out` is then unspecified.
 void parse_fuse_record(std::string_view line, FuseRecord& out);
 

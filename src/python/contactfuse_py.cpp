@@ -5,7 +5,7 @@
 //   fuser = cf.Integrator(voxel=0.005, timeout=1.0, method="cluster", events=False, threads=0)
 //   frame = fuser.add_cloud("tactile", 0.25, points, likelihood)   # points (N, 3), likelihood (N,) or a float
 //   if frame: [(c.position, c.mass) for c in frame.contacts]
-//   for record in cf.read_log("clouds.jsonl"): ...
+//   for record in cf.read_log("clouds.jsonl"): ...         or "clouds.cfl"
 //
 // The heavy calls (add_cloud, detach, take_frame, a log's next record) run with the GIL released, so
 // other Python threads go on meanwhile; one Integrator must still be used by one thread at a time.
@@ -137,7 +137,7 @@ void make_cloud(const std::string& source, double t_s, const py::object& points,
   if (!force.is_none()) columns(force, "force", n, true, c, v.fx_n, v.fy_n, v.fz_n, 4);
 }
 
-py::array_t<double> points_of(const HypothesisCloud& c) {
+py::array_t<double> points_of(const HypothesisCloudView& c) {
   py::array_t<double> out({static_cast<py::ssize_t>(c.size()), py::ssize_t{3}});
   auto m = out.mutable_unchecked<2>();
   for (std::size_t i = 0; i < c.size(); ++i) {
@@ -209,7 +209,7 @@ class LogReader {
   explicit LogReader(const std::string& path) : reader_(open(path)) {}
 
   py::object next() {
-    FuseRecord& r = record_;
+    FuseRecordView& r = record_;
     bool got = false;
     try {
       py::gil_scoped_release release;
@@ -225,10 +225,10 @@ class LogReader {
         d["kind"] = "header", d["sources"] = r.sources;
         break;
       case FuseRecord::Kind::kDetach:
-        d["kind"] = "detach", d["source"] = r.cloud.source, d["t"] = r.cloud.t_s;
+        d["kind"] = "detach", d["source"] = std::string(r.cloud.source), d["t"] = r.cloud.t_s;
         break;
       case FuseRecord::Kind::kCloud: {
-        d["kind"] = "cloud", d["source"] = r.cloud.source, d["t"] = r.cloud.t_s;
+        d["kind"] = "cloud", d["source"] = std::string(r.cloud.source), d["t"] = r.cloud.t_s;
         d["type"] = to_string(r.cloud.type), d["replace"] = r.cloud.replace;
         d["points"] = points_of(r.cloud);
         d["likelihood"] = py::array_t<double>(static_cast<py::ssize_t>(r.cloud.size()), r.cloud.likelihood.data());
@@ -262,7 +262,7 @@ class LogReader {
     }
   }
   std::unique_ptr<FuseLogReader> reader_;
-  FuseRecord record_;
+  FuseRecordView record_;
 };
 
 /// `contactfuse run` (or `generate`) on a sensor log, in process: the robot folder and an optional run
@@ -340,7 +340,7 @@ PYBIND11_MODULE(contactfuse, m) {
       .def_property_readonly("now", &PyIntegrator::now)
       .def_property_readonly("voxel_count", &PyIntegrator::voxel_count);
 
-  py::class_<LogReader>(m, "LogReader", "A `fuse` log (JSON Lines), record by record.")
+  py::class_<LogReader>(m, "LogReader", "A `fuse` log (JSON Lines or .cfl), record by record.")
       .def(py::init<const std::string&>(), py::arg("path"))
       .def("__iter__", [](LogReader& r) -> LogReader& { return r; })
       .def("__next__", &LogReader::next);
@@ -350,5 +350,7 @@ PYBIND11_MODULE(contactfuse, m) {
         "(the CLI's output lines), .text, .messages (one per bad record) and the counts. Raises InputError, "
         "Error (robot or config files) or OSError.");
   m.def("read_log", [](const std::string& path) { return std::make_unique<LogReader>(path); }, py::arg("path"),
-        "Iterates over a `fuse` log's records (kind header, cloud or detach).");
+        "Iterates over a `fuse` log's records (kind header, cloud or detach), JSON Lines or .cfl (told by its "
+        "first bytes). .line is the record's line, or its chunk in a .cfl log. A bad record raises InputError "
+        "and the iteration can go on; damage in a .cfl log raises InputError once, then the log ends.");
 }

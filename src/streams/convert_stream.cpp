@@ -93,7 +93,7 @@ ConvertStats convert_log(LogInput& log, std::ostream& out, std::ostream& err, co
   const RecordLoopOptions loop{in.max_record_bytes, OtherRecordErrors::kPropagate};
   RecordStats read;
   if (in.cfl) {
-    cfl::FuseRecordView record;
+    FuseRecordView record;
     read = read_chunks(*in.cfl, in.name, loop, err, [&](const cfl::Chunk& chunk) {
       if (*stats.content == LogContent::kSensors) {
         if (chunk.kind != cfl::ChunkKind::kSensorRecord)

@@ -94,7 +94,7 @@ FuseStats fuse_log(LogInput& log, std::ostream& out, std::ostream& err, Integrat
   if (!reader.header_damaged() && reader.content() != cfl::Content::kClouds)
     throw InputError(input_name + ": a .cfl " + cfl::to_string(reader.content()) + ", not a hypothesis-cloud log: give it to generate or run");
   FuseApplier applier(out, integrator, stats);
-  cfl::FuseRecordView record;
+  FuseRecordView record;
   // No parse stage to run ahead: a stored cloud's columns are read where they lie in the mapped file.
   const RecordStats read = read_chunks(reader, input_name, {}, err, [&](const cfl::Chunk& chunk) {
     cfl::decode_fuse_chunk(chunk, record);

@@ -1,9 +1,16 @@
-# The C example against the CLI on one log, with and without events: the frames must be byte-identical.
-# -DEXAMPLE= -DCLI= -DLOG= -DOUT=
-foreach(mode plain events)
+# The C example against the CLI on one log, with and without events, and on the log converted to .cfl
+# (read by cf_log_next from the mapped file): the frames must be byte-identical. -DEXAMPLE= -DCLI= -DLOG= -DOUT=
+execute_process(COMMAND ${CLI} convert ${LOG} ${OUT}/capi_log.cfl RESULT_VARIABLE rc ERROR_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "convert ${LOG} to .cfl exited ${rc}")
+endif()
+foreach(mode plain events cfl)
   set(flag "")
-  if(mode STREQUAL "events")
+  if(NOT mode STREQUAL "plain")
     set(flag "--events")
+  endif()
+  if(mode STREQUAL "cfl")
+    set(LOG ${OUT}/capi_log.cfl)
   endif()
   execute_process(COMMAND ${EXAMPLE} ${LOG} ${OUT}/capi_${mode}.jsonl ${flag} RESULT_VARIABLE rc_c)
   execute_process(COMMAND ${CLI} fuse ${LOG} -o ${OUT}/cli_${mode}.jsonl ${flag} RESULT_VARIABLE rc_cli)

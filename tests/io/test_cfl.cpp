@@ -24,7 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using cfl::Chunk;
-using cfl::FuseRecordView;
 using cfl::Reader;
 
 constexpr std::size_t kLimit = std::size_t{64} << 20;

@@ -45,6 +45,29 @@ def test_sample_log_gives_the_clis_frames(tmp_path, events):
     assert python_frames(log, events) == want
 
 
+def test_cfl_log_reads_as_its_jsonl(tmp_path):
+    log = os.path.join(DATA, "sample_fuse.jsonl")
+    binary = tmp_path / "sample.cfl"
+    subprocess.run([CLI, "convert", log, str(binary)], check=True, capture_output=True)
+    assert binary.read_bytes()[:4] == b"\x89CFL"
+    want = cli_frames(log, tmp_path, True)
+    assert python_frames(binary, True) == want
+    text, cfl = list(cf.read_log(log)), list(cf.read_log(str(binary)))
+    assert len(text) == len(cfl) > 10
+    for a, b in zip(text, cfl):
+        assert a.kind == b.kind
+        if a.kind == "cloud":
+            assert a.source == b.source and a.t == b.t and np.array_equal(a.points, b.points)
+            assert np.array_equal(a.likelihood, b.likelihood)
+    cut = tmp_path / "cut.cfl"
+    cut.write_bytes(binary.read_bytes()[: binary.stat().st_size // 2])
+    records = cf.read_log(str(cut))
+    with pytest.raises(cf.InputError, match=r"cut.cfl: byte \d+, chunk \d+: truncated"):
+        for _ in records:
+            pass
+    assert next(records, None) is None  # the damage is reported once, then the log ends
+
+
 def test_random_log_from_numpy_gives_the_clis_frames(tmp_path):
     rng = np.random.default_rng(5)
     sources = [("tactile", "regular"), ("force_torque", "regular"), ("simulator", "support"), ("free_space", "null")]
