@@ -94,7 +94,7 @@ Reader& Reader::operator=(Reader&& other) noexcept {
   name_ = std::move(other.name_);
   max_chunk_bytes_ = other.max_chunk_bytes_;
   content_ = other.content_;
-  position_ = other.position_, number_ = other.number_;
+  position_ = other.position_, number_ = other.number_, released_ = other.released_;
   unpacked_ = std::move(other.unpacked_);
   zstd_ = std::exchange(other.zstd_, nullptr);
   damage_ = std::move(other.damage_);
@@ -166,6 +166,14 @@ bool Reader::next(Chunk& out) {
     if (*p != std::byte{0}) return fail(number, at, "non-zero padding after the payload (damaged)");
   if (at + kChunkHeaderBytes + padded(stored) > data_.size()) return fail(number, at, "truncated in the chunk's padding");
 
+  // The chunks before this one are done with (a chunk's payload is valid until the next call): their
+  // pages are let go now and then, so a mapped log of many GB stays a bounded part of our memory.
+  if (mapping_ && at - released_ >= kReleaseBytes) {
+    const std::uint64_t page = static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE));
+    const std::uint64_t end = at / page * page;
+    if (end > released_) madvise(static_cast<char*>(mapping_->address) + released_, end - released_, MADV_DONTNEED);
+    released_ = end;
+  }
   out.kind = static_cast<ChunkKind>(kind);
   out.number = number;
   out.offset = at;

@@ -79,6 +79,8 @@ class Reader {
   std::size_t max_chunk_bytes_;
   Content content_ = Content::kClouds;
   std::uint64_t position_ = kFileHeaderBytes, number_ = 0;
+  std::uint64_t released_ = 0;  // bytes of the mapping given back (madvise) as reading went past them
+  static constexpr std::uint64_t kReleaseBytes = std::uint64_t{32} << 20;
   std::vector<std::uint64_t> unpacked_;  // zstd payloads, 8-byte aligned
   void* zstd_ = nullptr;                 // ZSTD_DCtx, made on the first compressed chunk
   std::optional<std::string> damage_;
