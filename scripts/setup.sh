@@ -23,6 +23,7 @@ packages=(
   nlohmann-json3-dev     # JSON Lines parsing: the reference parser, with precise error positions
   libsimdjson-dev        # JSON Lines parsing: the fast path for well-formed records
   libcli11-dev           # CLI11 2.1: the command line's verbs, options and --help (header-only)
+  libzstd-dev libxxhash-dev  # .cfl binary logs: per-chunk zstd compression, XXH3-64 checksums
   slurm-wlm munge        # the test of scripts/slurm/ starts a single-node Slurm (docs/batch.md)
 )
 
