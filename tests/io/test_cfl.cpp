@@ -85,6 +85,15 @@ Reader reader_of(const std::string& bytes) {
   return Reader::from_bytes(std::vector<std::byte>(p, p + bytes.size()), "log.cfl", kLimit);
 }
 
+/// Where each chunk starts, from a clean read.
+std::vector<std::uint64_t> chunk_starts(const std::string& bytes) {
+  std::vector<std::uint64_t> starts;
+  Reader r = reader_of(bytes);
+  Chunk c;
+  while (r.next(c)) starts.push_back(c.offset);
+  return starts;
+}
+
 /// Reads every chunk; returns how many decoded.
 std::size_t read_all(Reader& r, const std::vector<HypothesisCloud>& want) {
   Chunk chunk;
@@ -151,13 +160,7 @@ TEST(Cfl, MappedCloudsAreReadInPlace) {
 TEST(Cfl, TruncationAnywhereStopsAtTheChunkItCuts) {
   const auto want = clouds(12);
   const std::string bytes = write_log(want, 0);
-  // Chunk starts, from a clean read.
-  std::vector<std::uint64_t> starts;
-  {
-    Reader r = reader_of(bytes);
-    Chunk c;
-    while (r.next(c)) starts.push_back(c.offset);
-  }
+  const std::vector<std::uint64_t> starts = chunk_starts(bytes);
   ASSERT_EQ(starts.size(), want.size() + 2);
   for (std::size_t cut = cfl::kFileHeaderBytes; cut < bytes.size(); cut += 97) {
     Reader r = reader_of(bytes.substr(0, cut));
@@ -182,12 +185,7 @@ TEST(Cfl, TruncationAnywhereStopsAtTheChunkItCuts) {
 TEST(Cfl, AFlippedByteIsFoundInItsChunk) {
   const auto want = clouds(12);
   const std::string bytes = write_log(want, 0);
-  std::vector<std::uint64_t> starts;
-  {
-    Reader r = reader_of(bytes);
-    Chunk c;
-    while (r.next(c)) starts.push_back(c.offset);
-  }
+  const std::vector<std::uint64_t> starts = chunk_starts(bytes);
   std::mt19937 rng(3);
   for (int trial = 0; trial < 200; ++trial) {
     std::string damaged = bytes;
