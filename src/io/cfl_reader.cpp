@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <istream>
 #include <optional>
 #include <utility>
 
@@ -33,27 +34,31 @@ std::string hex(std::uint64_t v) {
   return text;
 }
 
-/// The file header's checks: throws OpenError for a file that is not .cfl or is of a newer version;
-/// returns why the header is damaged (cut off, checksum), or nothing.
+/// The file header's checks. Throws OpenError for a file that is not .cfl or that this reader does
+/// not read (another version, content or header size, with a header whose checksum holds); returns
+/// why the header is damaged (cut off, checksum), or nothing.
 std::optional<std::string> check_file_header(std::span<const std::byte> data, const std::string& name, Content& content) {
-  if (data.size() < sizeof kMagic || !has_cfl_magic(data))
+  const std::size_t head = std::min(data.size(), sizeof kMagic);
+  if (head == 0 || std::memcmp(data.data(), kMagic, head) != 0)
     throw OpenError(name + ": not a .cfl file (its first bytes are not the .cfl magic)");
-  if (data.size() < 12) return "the file header is cut off: " + std::to_string(data.size()) + " of " + std::to_string(kFileHeaderBytes) + " bytes";
-  const auto major = load<std::uint16_t>(data.data() + 8), minor = load<std::uint16_t>(data.data() + 10);
-  // A newer minor version may add chunk kinds; this reader would have to skip them, and it skips nothing.
-  if (major != kVersionMajor || minor > kVersionMinor)
-    throw OpenError(name + ": written in .cfl format version " + std::to_string(major) + "." + std::to_string(minor) +
-                    "; this contactfuse reads version " + std::to_string(kVersionMajor) + "." + std::to_string(kVersionMinor) +
-                    " (a newer contactfuse wrote it, or it is damaged)");
   if (data.size() < kFileHeaderBytes)
     return "the file header is cut off: " + std::to_string(data.size()) + " of " + std::to_string(kFileHeaderBytes) + " bytes";
-  if (XXH3_64bits(data.data(), 24) != load<std::uint64_t>(data.data() + 24)) return std::string("the file header is damaged (checksum mismatch)");
+  const auto major = load<std::uint16_t>(data.data() + 8), minor = load<std::uint16_t>(data.data() + 10);
+  const std::string version = std::to_string(major) + "." + std::to_string(minor);
+  // The checksum first, so that a flipped bit reads as damage; the version decides only a header that
+  // holds together (bytes 0-31 keep their meaning in every version).
+  if (XXH3_64bits(data.data(), 24) != load<std::uint64_t>(data.data() + 24))
+    return "the file header is damaged (checksum mismatch; it says format version " + version + ")";
+  // A newer minor version may add chunk kinds; this reader would have to skip them, and it skips nothing.
+  if (major != kVersionMajor || minor > kVersionMinor)
+    throw OpenError(name + ": written in .cfl format version " + version + "; this contactfuse reads version " +
+                    std::to_string(kVersionMajor) + "." + std::to_string(kVersionMinor) +
+                    (major > kVersionMajor || (major == kVersionMajor && minor > kVersionMinor) ? " (a newer contactfuse wrote it)" : ""));
   const auto stored = load<std::uint32_t>(data.data() + 12);
   if (stored != static_cast<std::uint32_t>(Content::kClouds) && stored != static_cast<std::uint32_t>(Content::kSensors))
     throw OpenError(name + ": unknown .cfl content " + std::to_string(stored) + " (1: hypothesis clouds, 2: sensor records)");
-  if (load<std::uint32_t>(data.data() + 16) != kFileHeaderBytes)
-    throw OpenError(name + ": the .cfl file header declares " + std::to_string(load<std::uint32_t>(data.data() + 16)) +
-                    " bytes, version 1 has 32");
+  if (load<std::uint32_t>(data.data() + 16) != kFileHeaderBytes || load<std::uint32_t>(data.data() + 20) != 0)
+    throw OpenError(name + ": the .cfl file header has a size other than 32 or non-zero reserved bytes, which version 1.0 does not");
   content = static_cast<Content>(stored);
   return std::nullopt;
 }
@@ -79,6 +84,7 @@ Reader::Reader(std::unique_ptr<Mapping> mapping, std::vector<std::byte> owned, c
                    : std::span<const std::byte>(owned_);
   if (auto damage = check_file_header(data_, name_, content_)) {
     damage_ = "byte 0, the file header: " + *damage + "; none of the file's " + std::to_string(data_.size()) + " bytes were read";
+    header_damaged_ = true;
     position_ = data_.size();
   }
 }
@@ -95,6 +101,7 @@ Reader& Reader::operator=(Reader&& other) noexcept {
   max_chunk_bytes_ = other.max_chunk_bytes_;
   content_ = other.content_;
   position_ = other.position_, number_ = other.number_, released_ = other.released_;
+  header_damaged_ = other.header_damaged_;
   unpacked_ = std::move(other.unpacked_);
   zstd_ = std::exchange(other.zstd_, nullptr);
   damage_ = std::move(other.damage_);
@@ -125,6 +132,17 @@ Reader Reader::open(const std::string& path, std::size_t max_chunk_bytes) {
   return Reader(std::move(mapping), {}, path, max_chunk_bytes);
 }
 
+Reader Reader::from_stream(std::istream& in, const std::string& name, std::size_t max_chunk_bytes) {
+  std::vector<std::byte> bytes;
+  char block[1 << 16];
+  while (in.read(block, sizeof block) || in.gcount() > 0) {
+    const auto* p = reinterpret_cast<const std::byte*>(block);
+    bytes.insert(bytes.end(), p, p + in.gcount());
+  }
+  if (in.bad()) throw OpenError(name + ": read error");
+  return from_bytes(std::move(bytes), name, max_chunk_bytes);
+}
+
 Reader Reader::from_bytes(std::vector<std::byte> bytes, const std::string& name, std::size_t max_chunk_bytes) {
   return Reader(nullptr, std::move(bytes), name, max_chunk_bytes);
 }
@@ -149,9 +167,6 @@ bool Reader::next(Chunk& out) {
   const auto checksum = load<std::uint64_t>(head + 24);
   if (codec != static_cast<std::uint32_t>(Codec::kStored) && codec != static_cast<std::uint32_t>(Codec::kZstd))
     return fail(number, at, "unknown codec " + std::to_string(codec) + " in the chunk header (damaged?)");
-  if (raw > max_chunk_bytes_ || stored > max_chunk_bytes_)
-    return fail(number, at, "the chunk header declares " + std::to_string(std::max(raw, stored)) + " bytes, beyond the " +
-                                std::to_string(max_chunk_bytes_ >> 20) + " MiB record limit (damaged? see --max-record-mib)");
   if (codec == static_cast<std::uint32_t>(Codec::kStored) && raw != stored)
     return fail(number, at, "a stored chunk whose two sizes differ (damaged)");
   if (stored > left - kChunkHeaderBytes)
@@ -177,20 +192,29 @@ bool Reader::next(Chunk& out) {
   out.kind = static_cast<ChunkKind>(kind);
   out.number = number;
   out.offset = at;
+  out.raw_bytes = raw;
+  position_ = at + kChunkHeaderBytes + padded(stored);
+  number_ = number;
+  if (raw > max_chunk_bytes_) {  // a whole chunk, only too big: the caller rejects it unread, as a long line
+    out.payload = {};
+    return true;
+  }
   if (codec == static_cast<std::uint32_t>(Codec::kStored)) {
     out.payload = {payload, stored};
   } else {
     if (zstd_ == nullptr && (zstd_ = ZSTD_createDCtx()) == nullptr) throw std::bad_alloc();
     const unsigned long long size = ZSTD_getFrameContentSize(payload, stored);
     if (size != raw) return fail(number, at, "the zstd frame does not declare the chunk's size " + std::to_string(raw));
-    unpacked_.resize(raw / 8 + 1);
+    try {
+      unpacked_.resize(raw / 8 + 1);
+    } catch (const std::bad_alloc&) {
+      return fail(number, at, "out of memory unpacking the chunk's " + std::to_string(raw) + " bytes");
+    }
     const std::size_t got = ZSTD_decompressDCtx(static_cast<ZSTD_DCtx*>(zstd_), unpacked_.data(), raw, payload, stored);
     if (ZSTD_isError(got) || got != raw)
       return fail(number, at, std::string("zstd: ") + (ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short output"));
     out.payload = {reinterpret_cast<const std::byte*>(unpacked_.data()), raw};
   }
-  position_ = at + kChunkHeaderBytes + padded(stored);
-  number_ = number;
   return true;
 }
 

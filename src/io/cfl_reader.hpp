@@ -9,14 +9,20 @@
 //   if (log.damage()) report(*log.damage());                  "byte O, chunk N: why; K bytes not read"
 //
 // Every chunk is checked before it is handed out: a complete header, a known codec, a payload inside
-// the file and within the limit, its checksum, zero padding. The first chunk that fails ends the
-// reading (its lengths cannot be trusted, so nothing after it can be found) and damage() says where,
-// so a truncated or corrupted log is processed up to the damage and the rest is never skipped silently.
+// the file, its checksum, zero padding. The first chunk that fails ends the reading (its lengths
+// cannot be trusted, so nothing after it can be found) and damage() says where, so a truncated or
+// corrupted log is processed up to the damage and the rest is never skipped silently. A whole chunk
+// whose record is over the limit is handed out with an empty payload and its raw_bytes, for the caller
+// to reject unread (as a text log's over-long line), and reading goes on.
+//
+// A mapped file must not shrink while it is read: a truncation from outside (another process
+// rewriting it) makes the kernel end the process with SIGBUS. Write a new log under another name.
 // Thread-safety: one reader, one thread at a time.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <iosfwd>
 #include <memory>
 #include <optional>
 #include <span>
@@ -39,7 +45,8 @@ struct Chunk {
   ChunkKind kind = ChunkKind::kSources;  ///< as stored: may be a kind this reader does not know
   std::uint64_t number = 0;              ///< 1-based, in file order
   std::uint64_t offset = 0;              ///< byte offset of its chunk header in the file
-  std::span<const std::byte> payload;    ///< unpacked; 8-byte aligned
+  std::span<const std::byte> payload;    ///< unpacked; 8-byte aligned; empty when over the limit
+  std::uint64_t raw_bytes = 0;           ///< the record's size: > the limit means rejected unread
 };
 
 /// True when the file starts with the .cfl magic (false when it cannot be read or is shorter).
@@ -50,6 +57,8 @@ class Reader {
  public:
   /// Maps a regular file. Throws OpenError naming the path and the reason.
   static Reader open(const std::string& path, std::size_t max_chunk_bytes);
+  /// Reads the whole stream first (a pipe cannot be mapped). Throws OpenError.
+  static Reader from_stream(std::istream& in, const std::string& name, std::size_t max_chunk_bytes);
   /// Reads from `bytes` (e.g. all of standard input); `name` is used in messages.
   static Reader from_bytes(std::vector<std::byte> bytes, const std::string& name, std::size_t max_chunk_bytes);
   ~Reader();
@@ -59,7 +68,7 @@ class Reader {
   /// What the file header says; meaningless when the header is damaged (damage() before any next()).
   [[nodiscard]] Content content() const { return content_; }
   /// True when the file header itself is damaged: no chunk can be read.
-  [[nodiscard]] bool header_damaged() const { return damage_.has_value() && number_ == 0; }
+  [[nodiscard]] bool header_damaged() const { return header_damaged_; }
   [[nodiscard]] std::uint64_t size_bytes() const { return data_.size(); }
 
   /// The next chunk; false at the end of the file or at damage (then damage() is set).
@@ -84,6 +93,7 @@ class Reader {
   std::vector<std::uint64_t> unpacked_;  // zstd payloads, 8-byte aligned
   void* zstd_ = nullptr;                 // ZSTD_DCtx, made on the first compressed chunk
   std::optional<std::string> damage_;
+  bool header_damaged_ = false;
 };
 
 }  // namespace contactfuse::cfl

@@ -1,6 +1,9 @@
 #include "io/cfl_records.hpp"
 
+#include <algorithm>
 #include <limits>
+
+#include "util/utf8.hpp"
 
 namespace contactfuse::cfl {
 namespace {
@@ -30,15 +33,25 @@ class Cursor {
   T read(const char* what) {
     return load<T>(take(sizeof(T), what));
   }
+  /// A source name: non-empty UTF-8, as the text logs require.
   std::string_view name(std::uint64_t n, const char* what) {
-    return {reinterpret_cast<const char*>(take(n, what)), static_cast<std::size_t>(n)};
+    const std::string_view s(reinterpret_cast<const char*>(take(n, what)), static_cast<std::size_t>(n));
+    if (s.empty()) throw InputError(std::string(what) + " is empty");
+    if (!valid_utf8(s)) throw InputError(std::string(what) + " is not valid UTF-8");
+    return s;
   }
+  std::size_t left() const { return bytes_.size() - at_; }
   std::span<const double> column(std::uint64_t n, const char* what) {
     if (n > (bytes_.size() - at_) / sizeof(double))
       throw InputError(std::string("the payload ends inside ") + what + " (" + std::to_string(bytes_.size()) + " bytes)");
     return {reinterpret_cast<const double*>(take(n * sizeof(double), what)), static_cast<std::size_t>(n)};
   }
-  void skip_padding() { at_ = std::min(bytes_.size(), padded(at_)); }
+  void skip_padding(const char* what) {
+    const std::size_t end = padded(at_);
+    if (end > bytes_.size()) throw InputError(std::string("the payload ends inside ") + what);
+    for (; at_ < end; ++at_)
+      if (bytes_[at_] != std::byte{0}) throw InputError(std::string("non-zero bytes in ") + what);
+  }
   void finish(const char* kind) const {
     if (at_ != bytes_.size())
       throw InputError(std::to_string(bytes_.size() - at_) + " bytes after the end of the " + kind + " record in its chunk");
@@ -88,9 +101,13 @@ void decode_fuse_chunk(const Chunk& chunk, FuseRecordView& out) {
       out.kind = FuseRecord::Kind::kHeader;
       out.sources.clear();
       const auto count = in.read<std::uint32_t>("the source count");
+      if (count > in.left() / 5) throw InputError(std::to_string(count) + " sources in a shorter payload");
       for (std::uint32_t i = 0; i < count; ++i) {
         const auto n = in.read<std::uint32_t>("a source name's length");
-        out.sources.emplace_back(in.name(n, "a source name"));
+        const std::string_view name = in.name(n, "a source name");
+        if (std::find(out.sources.begin(), out.sources.end(), name) != out.sources.end())
+          throw InputError("sources lists \"" + std::string(name) + "\" twice");
+        out.sources.emplace_back(name);
       }
       in.finish("sources");
       return;
@@ -108,11 +125,12 @@ void decode_fuse_chunk(const Chunk& chunk, FuseRecordView& out) {
       c.type = static_cast<HypothesisType>(fixed.type);
       c.replace = (fixed.flags & kCloudReplace) != 0;
       c.source = in.name(fixed.source_bytes, "the source name");
-      in.skip_padding();
+      in.skip_padding("the source name's padding");
       const std::uint64_t n = fixed.points;
       c.x_m = in.column(n, "the x column"), c.y_m = in.column(n, "the y column"), c.z_m = in.column(n, "the z column");
       c.likelihood = in.column(n, "the likelihood column");
-      if ((fixed.flags & kCloudHasForce) != 0 && n > 0)
+      if ((fixed.flags & kCloudHasForce) != 0 && n == 0) throw InputError("a cloud of no points flagged as carrying force");
+      if ((fixed.flags & kCloudHasForce) != 0)
         c.fx_n = in.column(n, "the fx column"), c.fy_n = in.column(n, "the fy column"), c.fz_n = in.column(n, "the fz column");
       in.finish("cloud");
       return;
@@ -122,7 +140,8 @@ void decode_fuse_chunk(const Chunk& chunk, FuseRecordView& out) {
       out.cloud = HypothesisCloudView{};
       out.cloud.t_s = in.read<double>("the detach time");
       const auto n = in.read<std::uint32_t>("the source name's length");
-      (void)in.read<std::uint32_t>("the detach record's reserved field");
+      if (in.read<std::uint32_t>("the detach record's reserved field") != 0)
+        throw InputError("a non-zero reserved field in a detach record");
       out.cloud.source = in.name(n, "the source name");
       in.finish("detach");
       return;

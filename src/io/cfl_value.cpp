@@ -1,9 +1,11 @@
 #include "io/cfl_value.hpp"
 
+#include <cmath>
 #include <limits>
 
 #include "io/cfl_format.hpp"
 #include "io/json_fields.hpp"
+#include "util/utf8.hpp"
 
 namespace contactfuse::cfl {
 namespace {
@@ -86,31 +88,32 @@ class Decoder {
       case kTrue: return true;
       case kInteger: return read<std::int64_t>();
       case kUnsigned: return read<std::uint64_t>();
-      case kFloat: return read<double>();
-      case kString: {
-        const auto n = read<std::uint32_t>();
-        return std::string(reinterpret_cast<const char*>(take(n)), n);
-      }
+      case kFloat: return finite(read<double>());
+      case kString: return text(read<std::uint32_t>(), "a string");
       case kArray: case kObject: case kFloatColumn: case kTripleColumns: break;
       default: throw InputError("unknown value tag " + std::to_string(int(tag)) + " at byte " + std::to_string(at_ - 1) + " of the payload");
     }
     if (depth >= max_depth_) throw InputError("the record is nested deeper than " + std::to_string(max_depth_) + " levels");
     const auto n = read<std::uint32_t>();
+    // Every element takes at least one byte (an object member five): a count the payload cannot hold
+    // is refused before anything is built for it.
+    if (tag == kArray && n > bytes_.size() - at_) throw InputError("an array of " + std::to_string(n) + " values in a shorter payload");
+    if (tag == kObject && n > (bytes_.size() - at_) / 5) throw InputError("an object of " + std::to_string(n) + " members in a shorter payload");
     json out = tag == kObject ? json::object() : json::array();
     if (tag == kFloatColumn) {
       const std::byte* p = take(std::uint64_t{n} * 8);
-      for (std::uint32_t i = 0; i < n; ++i) out.push_back(load<double>(p + 8 * i));
+      for (std::uint32_t i = 0; i < n; ++i) out.push_back(finite(load<double>(p + 8 * i)));
     } else if (tag == kTripleColumns) {
       if (depth + 1 >= max_depth_) throw InputError("the record is nested deeper than " + std::to_string(max_depth_) + " levels");
       const std::byte* p = take(std::uint64_t{n} * 24);
       for (std::uint32_t i = 0; i < n; ++i)
-        out.push_back({load<double>(p + 8 * i), load<double>(p + 8 * (n + i)), load<double>(p + 8 * (2 * std::uint64_t{n} + i))});
+        out.push_back({finite(load<double>(p + 8 * i)), finite(load<double>(p + 8 * (n + std::uint64_t{i}))),
+                       finite(load<double>(p + 8 * (2 * std::uint64_t{n} + i)))});
     } else if (tag == kArray) {
       for (std::uint32_t i = 0; i < n; ++i) out.push_back(value(depth + 1));
     } else {
       for (std::uint32_t i = 0; i < n; ++i) {
-        const auto k = read<std::uint32_t>();
-        std::string key(reinterpret_cast<const char*>(take(k)), k);
+        std::string key = text(read<std::uint32_t>(), "a key");
         if (out.contains(key)) throw InputError("field \"" + key + "\" appears twice");
         out[key] = value(depth + 1);
       }
@@ -132,6 +135,16 @@ class Decoder {
   template <class T>
   T read() {
     return load<T>(take(sizeof(T)));
+  }
+  /// What JSON can hold: finite numbers, UTF-8 text.
+  static double finite(double v) {
+    if (!std::isfinite(v)) throw InputError("a NaN or infinite number, which a JSON record cannot hold");
+    return v;
+  }
+  std::string text(std::uint32_t n, const char* what) {
+    std::string s(reinterpret_cast<const char*>(take(n)), n);
+    if (!valid_utf8(s)) throw InputError(std::string(what) + " that is not valid UTF-8");
+    return s;
   }
 
   std::span<const std::byte> bytes_;

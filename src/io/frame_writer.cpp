@@ -94,8 +94,10 @@ void append_cloud_json(std::string& out, const HypothesisCloudView& cloud) {
   triples(cloud.x_m, cloud.y_m, cloud.z_m);
   out += ",\"likelihood\":";
   const std::span<const double> p = cloud.likelihood;
-  // Shared only when bit for bit the same (0 and -0 are not), so that reading it back is lossless.
-  const bool shared = !p.empty() && std::all_of(p.begin(), p.end(), [&](double v) { return std::bit_cast<std::uint64_t>(v) == std::bit_cast<std::uint64_t>(p[0]); });
+  // Shared only when bit for bit the same (0 and -0 are not), so that reading it back is lossless,
+  // and within [0, 1]: a reader refuses a single likelihood outside it (an array is checked later).
+  const bool shared = !p.empty() && p[0] >= 0.0 && p[0] <= 1.0 &&
+                      std::all_of(p.begin(), p.end(), [&](double v) { return std::bit_cast<std::uint64_t>(v) == std::bit_cast<std::uint64_t>(p[0]); });
   if (shared) {
     append_log_number(out, p[0]);
   } else {

@@ -10,10 +10,14 @@ FuseLogReader::FuseLogReader(const std::string& path, std::size_t max_record_byt
     : path_(path), max_record_bytes_(max_record_bytes), file_(path, std::ios::binary) {
   if (!file_) throw ReadError(path + ": cannot open for reading");
   struct stat st {};
-  if (file_.peek() == cfl::kMagic[0] && ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
-    file_.close();
+  if (file_.peek() == cfl::kMagic[0]) {  // a .cfl log: mapped, or read whole from a pipe
     try {
-      cfl_.emplace(cfl::Reader::open(path, max_record_bytes));
+      if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
+        file_.close();
+        cfl_.emplace(cfl::Reader::open(path, max_record_bytes));
+      } else {
+        cfl_.emplace(cfl::Reader::from_stream(file_, path, max_record_bytes));
+      }
     } catch (const cfl::OpenError& e) {
       throw ReadError(e.what());
     }
@@ -38,6 +42,8 @@ bool FuseLogReader::next_chunk(FuseRecordView& out) {
   }
   line_number_ = chunk.number;
   try {
+    if (chunk.raw_bytes > max_record_bytes_)
+      throw InputError("record is " + std::to_string(chunk.raw_bytes) + " bytes; the limit is " + std::to_string(max_record_bytes_));
     cfl::decode_fuse_chunk(chunk, out);
   } catch (const InputError& e) {
     throw InputError(path_ + ": chunk " + std::to_string(chunk.number) + " (byte " + std::to_string(chunk.offset) + "): " + e.what());

@@ -311,12 +311,9 @@ void sensor_value_tree_to_json(std::span<const std::byte> payload, std::string& 
 }
 
 RecordFamily guess_record_family(std::string_view line) {
-  try {
-    const json r = parse_record(line, kMaxDepth, "the format");
-    if (r.contains("source") || r.contains("sources")) return RecordFamily::kFuse;
-    if (r.contains("type")) return RecordFamily::kSensor;
-  } catch (const InputError&) {
-  }
+  const json r = parse_record(line, kMaxDepth, "the format");  // a malformed record: its own reason
+  if (r.contains("source") || r.contains("sources")) return RecordFamily::kFuse;
+  if (r.contains("type")) return RecordFamily::kSensor;
   return RecordFamily::kUnknown;
 }
 

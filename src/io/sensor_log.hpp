@@ -54,7 +54,7 @@ void sensor_record_to_value_tree(std::string_view line, std::string& payload);
 void sensor_value_tree_to_json(std::span<const std::byte> payload, std::string& line);
 
 /// What a JSON Lines record is, by its top-level fields: a `fuse` record ("source" or "sources"), a
-/// sensor record ("type" and neither of those), or neither (also when it is not a JSON object).
+/// sensor record ("type" and neither of those), or neither. Throws InputError for malformed JSON.
 enum class RecordFamily { kUnknown, kFuse, kSensor };
 RecordFamily guess_record_family(std::string_view line);
 

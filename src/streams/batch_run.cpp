@@ -96,8 +96,8 @@ std::vector<std::string> shard_logs(const std::vector<std::string>& logs, LogSha
 
 std::string BatchLogResult::status() const {
   if (!error.empty()) return "error";
+  if (stats.damaged) return "damaged";  // before failed: the log was not read whole
   if (stats.failures > 0) return "failed";
-  if (stats.damaged) return "damaged";
   if (stats.rejected > 0) return "rejected";
   return "ok";
 }
@@ -215,7 +215,7 @@ std::string batch_summary_json(const BatchSummary& s, LogShard shard) {
            ", \"status\": " + json_quoted(r.status()) + ", \"records\": " + std::to_string(r.stats.records) +
            ", \"rejected\": " + std::to_string(r.stats.rejected) + ", \"sensor_frames\": " + std::to_string(r.stats.sensor_frames) +
            ", \"frames\": " + std::to_string(r.stats.frames) + ", \"failures\": " + std::to_string(r.stats.failures) +
-           ", \"error\": " + json_quoted(r.error) + "}";
+           ", \"damaged\": " + (r.stats.damaged ? "true" : "false") + ", \"error\": " + json_quoted(r.error) + "}";
   }
   out += "], \"totals\": {\"logs\": " + std::to_string(s.logs.size()) + ", \"records\": " + std::to_string(s.records) +
          ", \"rejected\": " + std::to_string(s.rejected) + ", \"sensor_frames\": " + std::to_string(s.sensor_frames) +

@@ -19,7 +19,8 @@ namespace {
 /// Writes records in one format. Each call throws InputError for a record the format cannot hold.
 class Sink {
  public:
-  Sink(std::ostream& out, bool binary, cfl::Content content, int zstd_level) : out_(out) {
+  Sink(std::ostream& out, bool binary, cfl::Content content, int zstd_level, std::size_t max_record_bytes)
+      : out_(out), max_record_bytes_(max_record_bytes) {
     if (binary) writer_ = std::make_unique<cfl::Writer>(out, content, cfl::WriterOptions{zstd_level});
   }
   bool fuse(const FuseRecord::Kind kind, const std::vector<std::string>& sources, const HypothesisCloudView& c) {
@@ -27,7 +28,9 @@ class Sink {
       switch (kind) {
         case FuseRecord::Kind::kHeader: return writer_->sources(sources);
         case FuseRecord::Kind::kDetach: return writer_->detach(c.source, c.t_s);
-        case FuseRecord::Kind::kCloud: return writer_->cloud(c);
+        case FuseRecord::Kind::kCloud:
+          fits(cloud_payload_bytes(c));
+          return writer_->cloud(c);
       }
     }
     text_.clear();
@@ -41,13 +44,14 @@ class Sink {
     return static_cast<bool>(out_ << text_);
   }
   bool sensor_chunk(std::span<const std::byte> payload) {
+    sensor_value_tree_to_json(payload, text_);  // checked as a record either way, not copied blind
     if (writer_) return writer_->chunk(cfl::ChunkKind::kSensorRecord, {reinterpret_cast<const char*>(payload.data()), payload.size()});
-    sensor_value_tree_to_json(payload, text_);
     text_ += '\n';
     return static_cast<bool>(out_ << text_);
   }
   bool sensor_line(std::string_view line) {
     sensor_record_to_value_tree(line, payload_);
+    if (writer_) fits(payload_.size());
     return sensor_chunk({reinterpret_cast<const std::byte*>(payload_.data()), payload_.size()});
   }
   [[nodiscard]] bool ok() const { return static_cast<bool>(out_); }
@@ -64,7 +68,18 @@ class Sink {
     column(c.fx_n, "fx"), column(c.fy_n, "fy"), column(c.fz_n, "fz");
   }
 
+  /// A record the reader would reject for its size is refused here, where the input's place is known.
+  void fits(std::size_t bytes) const {
+    if (bytes > max_record_bytes_)
+      throw InputError("the record is " + std::to_string(bytes) + " bytes as .cfl, beyond the limit of " +
+                       std::to_string(max_record_bytes_) + " a reader applies (--max-record-mib)");
+  }
+  static std::size_t cloud_payload_bytes(const HypothesisCloudView& c) {
+    return sizeof(cfl::CloudFixed) + cfl::padded(c.source.size()) + (c.has_force() ? 7 : 4) * c.size() * sizeof(double);
+  }
+
   std::ostream& out_;
+  std::size_t max_record_bytes_;
   std::unique_ptr<cfl::Writer> writer_;
   std::string text_, payload_;
 };
@@ -85,7 +100,7 @@ ConvertStats convert_log(LogInput& log, std::ostream& out, std::ostream& err, co
     if (!sink) {
       stats.content = content;
       sink = std::make_unique<Sink>(out, binary, content == LogContent::kClouds ? cfl::Content::kClouds : cfl::Content::kSensors,
-                                    options.zstd_level);
+                                    options.zstd_level, in.max_record_bytes);
     }
     return *sink;
   };

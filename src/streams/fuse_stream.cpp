@@ -96,7 +96,8 @@ FuseStats fuse_log(LogInput& log, std::ostream& out, std::ostream& err, Integrat
   FuseApplier applier(out, integrator, stats);
   FuseRecordView record;
   // No parse stage to run ahead: a stored cloud's columns are read where they lie in the mapped file.
-  const RecordStats read = read_chunks(reader, input_name, {}, err, [&](const cfl::Chunk& chunk) {
+  const RecordStats read = read_chunks(reader, input_name, {options.max_record_bytes, OtherRecordErrors::kPropagate}, err,
+                                       [&](const cfl::Chunk& chunk) {
     cfl::decode_fuse_chunk(chunk, record);
     return applier.apply(record.kind, record.sources, record.cloud);
   });

@@ -3,24 +3,11 @@
 #include <sys/stat.h>
 
 #include <iostream>
-#include <vector>
 
 #include "streams/log_input_impl.hpp"
 
 namespace contactfuse {
 namespace {
-
-/// The whole of a stream, for a .cfl log that cannot be mapped (a pipe, standard input).
-std::vector<std::byte> read_all(std::istream& in, const std::string& name) {
-  std::vector<std::byte> bytes;
-  char block[1 << 16];
-  while (in.read(block, sizeof block) || in.gcount() > 0) {
-    const auto* p = reinterpret_cast<const std::byte*>(block);
-    bytes.insert(bytes.end(), p, p + in.gcount());
-  }
-  if (in.bad()) throw InputError(name + ": read error");
-  return bytes;
-}
 
 bool regular_file(const std::string& path) {
   struct stat st {};
@@ -54,7 +41,7 @@ LogInput LogInput::open(const std::string& path, std::size_t max_record_bytes) {
         impl->file.close();
         impl->cfl.emplace(cfl::Reader::open(path, max_record_bytes));
       } else {
-        impl->cfl.emplace(cfl::Reader::from_bytes(read_all(*in, impl->name), impl->name, max_record_bytes));
+        impl->cfl.emplace(cfl::Reader::from_stream(*in, impl->name, max_record_bytes));
       }
     } else {
       impl->text = in;

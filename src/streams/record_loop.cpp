@@ -84,7 +84,8 @@ RecordStats read_chunks(cfl::Reader& reader, const std::string& input_name, cons
   cfl::Chunk chunk;
   while (reader.next(chunk)) {
     const RecordPlace place{input_name, chunk.number, chunk.offset, true};
-    if (!process_record(place, chunk.payload.size(), options, err, stats, [&] { return handle(chunk); })) return stats;
+    // A chunk over the limit comes without its payload: process_record rejects it by its size.
+    if (!process_record(place, chunk.raw_bytes, options, err, stats, [&] { return handle(chunk); })) return stats;
   }
   if (reader.damage()) {
     stats.damaged = true;

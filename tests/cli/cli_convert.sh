@@ -126,8 +126,18 @@ grep -q '"status": "damaged"' "$dir/batch_out2/summary.json" || fail "the batch 
 echo "damage: located, everything before it fused, exit 1"
 
 # A newer format version is refused; so is an output whose format cannot be told.
-cp "$dir/logs/sample_fuse.cfl" "$dir/newer.cfl"
-printf '\x02' | dd of="$dir/newer.cfl" bs=1 seek=8 conv=notrunc 2>/dev/null
+# Version 2.0 with its header checksum recomputed (XXH3-64 through the system's libxxhash), as a newer
+# writer would leave it; the same byte changed without the checksum is header damage (exit 1).
+python3 - "$dir/logs/sample_fuse.cfl" "$dir/newer.cfl" "$dir/flipped.cfl" <<'EOF2'
+import ctypes, struct, sys
+xxh = ctypes.CDLL("libxxhash.so.0")
+xxh.XXH3_64bits.restype, xxh.XXH3_64bits.argtypes = ctypes.c_uint64, [ctypes.c_char_p, ctypes.c_size_t]
+data = bytearray(open(sys.argv[1], "rb").read())
+data[8] = 2
+open(sys.argv[3], "wb").write(data)
+data[24:32] = struct.pack("<Q", xxh.XXH3_64bits(bytes(data[:24]), 24))
+open(sys.argv[2], "wb").write(data)
+EOF2
 set +e
 "$cli" fuse "$dir/newer.cfl" -o /dev/null 2> "$dir/newer.err"
 status=$?
@@ -135,8 +145,12 @@ status=$?
 ext_status=$?
 "$cli" fuse "$dir/logs/camera_push.cfl" -o /dev/null 2> "$dir/kind.err"
 kind_status=$?
+"$cli" fuse "$dir/flipped.cfl" -o /dev/null 2> "$dir/flipped.err"
+flipped_status=$?
 set -e
 [ "$status" -eq 2 ] && grep -q "version 2.0; this contactfuse reads version 1.0" "$dir/newer.err" || fail "newer version: $status $(cat "$dir/newer.err")"
+[ "$flipped_status" -eq 1 ] && grep -q "byte 0, the file header: the file header is damaged" "$dir/flipped.err" ||
+  fail "a damaged version field: $flipped_status $(cat "$dir/flipped.err")"
 [ "$ext_status" -eq 2 ] && grep -q "output-format" "$dir/ext.err" || fail "unknown extension: $ext_status $(cat "$dir/ext.err")"
 [ "$kind_status" -eq 2 ] && grep -q "not a hypothesis-cloud log" "$dir/kind.err" || fail "fuse of a sensor log: $(cat "$dir/kind.err")"
 
@@ -149,3 +163,25 @@ set -e
 [ "$status" -eq 1 ] && grep -q "bad.jsonl:4: points\[0\]" "$dir/bad.err" && grep -q "4 records .* 3 written" "$dir/bad.err" ||
   fail "a bad record: $status $(cat "$dir/bad.err")"
 echo "refusals and bad records: clear messages"
+
+# A record over --max-record-mib in a .cfl log is rejected unread, like an over-long line, and the
+# records after it are fused; a likelihood outside [0, 1] given as an array stays an array.
+python3 -c "
+import json
+print(json.dumps({'sources': ['a']}))
+print(json.dumps({'t': 0.0, 'source': 'a', 'points': [[0.1, 0.2, 0.3]] * 40000, 'likelihood': 0.5}))
+print(json.dumps({'t': 0.1, 'source': 'a', 'points': [[0.1, 0.2, 0.3]], 'likelihood': 0.5}))
+print(json.dumps({'t': 0.2, 'source': 'a', 'points': [[0.1, 0.2, 0.3]] * 2, 'likelihood': [1.5, 1.5]}))
+" > "$dir/limit.jsonl"
+"$cli" convert "$dir/limit.jsonl" "$dir/limit.cfl" 2>/dev/null
+"$cli" convert "$dir/limit.cfl" "$dir/limit.back.jsonl" 2>/dev/null
+"$cli" convert "$dir/limit.back.jsonl" "$dir/limit.again.cfl" 2>/dev/null || fail "[1.5, 1.5] did not survive the round trip"
+cmp -s "$dir/limit.cfl" "$dir/limit.again.cfl" || fail "limit.cfl round trip"
+set +e
+"$cli" fuse "$dir/limit.cfl" --max-record-mib 1 -o "$dir/limit.frames" 2> "$dir/limit.err"
+status=$?
+set -e
+[ "$status" -eq 1 ] && grep -q "limit.cfl: chunk 2 (byte 80): record is 1280032 bytes; the limit is 1048576" "$dir/limit.err" &&
+  ! grep -q damaged "$dir/limit.err" && [ "$(wc -l < "$dir/limit.frames")" -eq 1 ] ||
+  fail "a record over the limit: $status $(cat "$dir/limit.err")"
+echo "over the limit: rejected unread, the rest fused"

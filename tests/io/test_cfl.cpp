@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <xxhash.h>
 
 #include "io/cfl_reader.hpp"
 #include "io/cfl_records.hpp"
@@ -206,7 +207,9 @@ TEST(Cfl, AFlippedByteIsFoundInItsChunk) {
 TEST(Cfl, TheFileHeaderIsChecked) {
   const std::string bytes = write_log(clouds(2), 0);
   std::string newer = bytes;
-  newer[10] = 1;  // version 1.1
+  newer[10] = 1;  // version 1.1, written by a newer writer: the header checksum holds
+  const std::uint64_t sum = XXH3_64bits(newer.data(), 24);
+  std::memcpy(newer.data() + 24, &sum, sizeof sum);
   try {
     (void)reader_of(newer);
     FAIL() << "a newer version was read";
@@ -214,6 +217,12 @@ TEST(Cfl, TheFileHeaderIsChecked) {
     EXPECT_NE(std::string(e.what()).find("version 1.1; this contactfuse reads version 1.0"), std::string::npos) << e.what();
   }
   EXPECT_THROW((void)reader_of("{\"t\": 0}\n" + bytes), cfl::OpenError);  // not .cfl
+  std::string flipped = bytes;
+  flipped[10] = 1;  // the same byte flipped by damage: the checksum says so, and it is damage, not a version
+  Reader damaged = reader_of(flipped);
+  EXPECT_TRUE(damaged.header_damaged());
+  EXPECT_NE(damaged.damage()->find("checksum mismatch; it says format version 1.1"), std::string::npos) << *damaged.damage();
+  EXPECT_TRUE(reader_of(bytes.substr(0, 5)).header_damaged());  // cut inside the magic
   std::string bad = bytes;
   bad[13] ^= 1;  // content, under the header checksum
   Reader r = reader_of(bad);
@@ -225,16 +234,26 @@ TEST(Cfl, TheFileHeaderIsChecked) {
   EXPECT_TRUE(cut.header_damaged());
 }
 
-TEST(Cfl, AChunkBeyondTheLimitIsDamageNotAnAllocation) {
-  const std::string bytes = write_log(clouds(3), 0);
+TEST(Cfl, AChunkOverTheLimitIsHandedOutUnreadAndReadingGoesOn) {
+  const auto want = clouds(6);
+  const std::string bytes = write_log(want, 0);
   const auto* p = reinterpret_cast<const std::byte*>(bytes.data());
   Reader r = Reader::from_bytes(std::vector<std::byte>(p, p + bytes.size()), "log.cfl", 64);  // a tiny limit
   Chunk chunk;
-  std::size_t n = 0;
-  while (r.next(chunk)) ++n;
-  ASSERT_TRUE(r.damage());
-  EXPECT_NE(r.damage()->find("record limit"), std::string::npos) << *r.damage();
-  EXPECT_GE(n, 1u);  // the sources record is small
+  std::size_t over = 0, under = 0;
+  while (r.next(chunk)) {
+    if (chunk.raw_bytes > 64) {
+      EXPECT_TRUE(chunk.payload.empty()) << "chunk " << chunk.number;  // nothing unpacked or decoded for it
+      ++over;
+    } else {
+      EXPECT_EQ(chunk.payload.size(), chunk.raw_bytes);
+      ++under;
+    }
+  }
+  EXPECT_FALSE(r.damage()) << *r.damage();  // too big is the record's problem, not the file's
+  EXPECT_EQ(over + under, want.size() + 2);
+  EXPECT_GE(under, 2u);  // the sources and the detach record are small
+  EXPECT_GE(over, 1u);
 }
 
 TEST(Cfl, MalformedPayloadsAreRejectedWithAReason) {
@@ -271,7 +290,26 @@ TEST(Cfl, MalformedPayloadsAreRejectedWithAReason) {
   EXPECT_THROW(decode(static_cast<cfl::ChunkKind>(99), payload), InputError);
   std::string sources;
   cfl::encode_sources({"a", "b"}, sources);
+  EXPECT_NO_THROW(decode(cfl::ChunkKind::kSources, sources));
   EXPECT_THROW(decode(cfl::ChunkKind::kSources, sources.substr(0, sources.size() - 1)), InputError);
+  std::string twice;
+  cfl::encode_sources({"a", "a"}, twice);
+  EXPECT_THROW(decode(cfl::ChunkKind::kSources, twice), InputError);  // as the text log refuses it
+  std::string many = sources;
+  const std::uint32_t count = 0xFFFFFFFF;
+  std::memcpy(many.data(), &count, sizeof count);  // 4 G names in a few bytes: refused before any is made
+  EXPECT_THROW(decode(cfl::ChunkKind::kSources, many), InputError);
+  HypothesisCloud named = c;
+  named.source = "\xff\xfe";  // not UTF-8: it could not be written back as JSON
+  std::string bad_name;
+  cfl::encode_cloud(named, bad_name);
+  EXPECT_THROW(decode(cfl::ChunkKind::kCloud, bad_name), InputError);
+  named.source = "";
+  cfl::encode_cloud(named, bad_name);
+  EXPECT_THROW(decode(cfl::ChunkKind::kCloud, bad_name), InputError);
+  std::string padding = payload;
+  padding[24 + 1] = 'x';  // inside the source name's padding
+  EXPECT_THROW(decode(cfl::ChunkKind::kCloud, padding), InputError);
 }
 
 TEST(CflValueTree, JsonValuesComeBackTheSame) {
@@ -304,8 +342,15 @@ TEST(CflValueTree, BadTreesAreRejected) {
   for (std::size_t cut = 0; cut < payload.size(); ++cut) EXPECT_THROW(decode(payload.substr(0, cut), 3), InputError);
   EXPECT_THROW(decode(payload + "x", 3), InputError);
   EXPECT_THROW(decode(std::string(1, '\x63'), 3), InputError);  // unknown tag
-  std::string deep(100000, '\x07');  // arrays of one array, 100 000 deep: refused, not a stack overflow
-  EXPECT_THROW(decode(deep, 3), InputError);
+  std::string nan_tree(1, '\x05');
+  const double nan = std::nan("");
+  nan_tree.append(reinterpret_cast<const char*>(&nan), 8);
+  EXPECT_THROW(decode(nan_tree, 3), InputError);  // JSON cannot hold it
+  EXPECT_THROW(decode(std::string("\x06\x01\x00\x00\x00\xff", 6), 3), InputError);  // a string that is not UTF-8
+  EXPECT_THROW(decode(std::string("\x07\xff\xff\xff\x7f\x00", 6), 3), InputError);  // 2^31 values in 6 bytes
+  std::string deep;  // arrays of one array, 100 000 deep
+  for (int i = 0; i < 100000; ++i) deep += std::string("\x07\x01\x00\x00\x00", 5);
+  EXPECT_THROW(decode(deep, 3), InputError);  // refused at depth 3, not a stack overflow
 }
 
 }  // namespace
