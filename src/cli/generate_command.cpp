@@ -73,6 +73,7 @@ struct GenerateArgs {
   std::optional<std::string> out_dir, shard;
   std::optional<std::string> config_path;
   std::optional<std::string> output_format;  // generate: jsonl or cfl
+  bool strict_robot = false;
   std::optional<int> threads;
   FrameOutputOptions frame_output;
   GenerateStreamOptions stream;
@@ -103,10 +104,11 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
       if (!args.config_path) throw;
       throw ConfigError("config '" + *args.config_path + "' (or an option): " + e.what());
     }
-    model = load_robot_description(args.robot_dir);
+    model = load_robot_description(args.robot_dir, {.strict_links = args.strict_robot});
   } catch (const std::runtime_error& e) {  // ModelError, InputError: a file or value that cannot be used
     return usage_error(verb, e.what());
   }
+  for (const std::string& w : model->spheres.warnings) std::cerr << "contactfuse " << verb << ": warning: " << w << '\n';
   if (run && args.out_dir) return run_batch(args, config, *model);
   const RobotModel& robot = model->robot;
   const SensorModel& sensors = model->sensors;
@@ -170,6 +172,7 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   if (run) std::cerr << ", " << stats.frames << " frames written";
   if (stats.failures > 0) std::cerr << "; " << stats.failures << " generator or fusion failures";
   if (run && stats.pending_clouds > 0) std::cerr << "; " << stats.pending_clouds << " clouds after the last frame completed no frame";
+  if (stats.dropped_points > 0) std::cerr << "; " << stats.dropped_points << " PCD points without depth (NaN) dropped";
   if (stats.damaged) std::cerr << "; the log is damaged: it was read up to the damage reported above";
   std::cerr << '\n';
   return stats.rejected > 0 || stats.failures > 0 || stats.damaged ? 1 : 0;
@@ -288,6 +291,8 @@ Command add_generate_command(CLI::App& app, bool run) {
                    "and DIR/sensors.yml (optional); formats in docs/robot.md")
       ->type_name("DIR")
       ->required();
+  verb->add_flag("--strict-robot", args->strict_robot,
+                 "a link of the sphere model that the URDF lacks is an error\n(by default its spheres are left out, with a warning)");
   verb->add_option("--config", args->config_path,
                    "YAML: which generators run, their parameters, integrator and scene\n"
                    "(every key optional; data/config/defaults.yml has them all)")

@@ -1,10 +1,13 @@
 // `contactfuse robot DIR`: loads a robot description and prints what it found.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -20,16 +23,33 @@ namespace {
 constexpr const char* kFooter = R"(By default it reads DIR/robot.urdf, DIR/spheres.yml and DIR/sensors.yml; the sphere and sensor
 files are optional. data/robot/ is a complete example (data/make_robot.py).
   robot.urdf     kinematic tree: fixed, revolute, continuous and prismatic joints
-  spheres.yml    collision_spheres: {link: [{center: [x, y, z], radius: r}, ...]}, link frames, metres
+  spheres.yml    collision_spheres: {link: [{center: [x, y, z], radius: r}, ...]}, link frames, metres;
+                 or a cuRobo robot config (robot_cfg: kinematics: collision_spheres: map or FILE,
+                 collision_link_names); a negative radius disables a sphere
   sensors.yml    force_torque: {link}, tactile_pads: [{id, link, xyz, rpy, rows, cols, pitch}],
-                 depth_camera: {link, width, height, fx, fy, cx, cy}, compliant_joints: [names]
+                 depth_camera: {link, xyz, rpy, width, height, fx, fy, cx, cy}, compliant_joints: [names]
+                 (unknown keys are errors, with FILE:LINE)
 Formats: docs/robot.md.
 Exit status: 0 loaded, 2 usage error or a file that cannot be used (the message names it).)";
 
 struct RobotArgs {
   std::optional<std::string> dir, urdf, spheres, sensors;
   std::string output = "-";
+  bool strict = false;
 };
+
+/// " at xyz (x, y, z) m, rpy (r, p, y) rad": a pose in its link, the URDF's convention.
+std::string pose_text(const Eigen::Isometry3d& pose) {
+  const Eigen::Vector3d t = pose.translation();
+  // R = Rz(yaw) Ry(pitch) Rx(roll), pitch in [-pi/2, pi/2]: the angles a URDF author writes.
+  const Eigen::Matrix3d& R = pose.linear();
+  const double roll = std::atan2(R(2, 1), R(2, 2)) + 0.0, pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0)) + 0.0,
+               yaw = std::atan2(R(1, 0), R(0, 0)) + 0.0;  // + 0.0: no "-0" printed
+  std::ostringstream out;
+  out << " at xyz (" << t.x() + 0.0 << ", " << t.y() + 0.0 << ", " << t.z() + 0.0 << ") m, rpy (" << roll << ", " << pitch
+      << ", " << yaw << ") rad";
+  return out.str();
+}
 
 int robot(const RobotArgs& args) {
   if (!args.dir && !args.urdf) return usage_error("robot", "missing DIR (a folder with robot.urdf), or --urdf FILE");
@@ -44,10 +64,11 @@ int robot(const RobotArgs& args) {
   std::optional<RobotModel> model;
   std::optional<std::string> spheres_path, sensors_path;
   std::optional<SensorModel> sensor_model;
+  SphereLoadReport sphere_report;
   try {
     model = RobotModel::from_urdf_file(urdf_path);
     spheres_path = optional_file(args.spheres, "spheres.yml");
-    if (spheres_path) model->load_sphere_yaml(*spheres_path);
+    if (spheres_path) sphere_report = model->load_sphere_yaml(*spheres_path, {.strict_links = args.strict});
     sensors_path = optional_file(args.sensors, "sensors.yml");
     if (sensors_path) sensor_model = SensorModel::from_yaml_file(*sensors_path, *model);
   } catch (const ModelError& e) {
@@ -84,17 +105,23 @@ int robot(const RobotArgs& args) {
     for (std::size_t l = 0; l < robot.links().size(); ++l)
       if (const auto n = robot.spheres(static_cast<int>(l)).size(); n > 0) out << ' ' << robot.links()[l].name << '=' << n;
     out << '\n';
+    if (sphere_report.disabled_spheres > 0) out << "  " << sphere_report.disabled_spheres << " disabled spheres (negative radius) skipped\n";
+    if (sphere_report.links_left_out > 0)
+      out << "  " << sphere_report.links_left_out << " links with spheres not in collision_link_names left out\n";
+    for (const std::string& w : sphere_report.warnings) out << "  warning: " << w << '\n';
   }
   if (sensor_model) {
     const auto link = [&](int i) { return robot.links()[static_cast<std::size_t>(i)].name; };
     out << "sensors (" << *sensors_path << "):\n";
-    out << "  force-torque: " << (sensor_model->force_torque_link >= 0 ? link(sensor_model->force_torque_link) : "none") << '\n';
+    out << "  force-torque: "
+        << (sensor_model->force_torque_link >= 0 ? link(sensor_model->force_torque_link) + " (the wrench in its frame)" : "none")
+        << '\n';
     for (const TactilePad& p : sensor_model->pads)
-      out << "  tactile pad " << p.id << " on " << link(p.link) << ": " << p.rows << " x " << p.cols << " taxels, pitch "
-          << p.pitch_m * 1000 << " mm\n";
+      out << "  tactile pad " << p.id << " on " << link(p.link) << pose_text(p.origin) << ": " << p.rows << " x " << p.cols
+          << " taxels, pitch " << p.pitch_m * 1000 << " mm\n";
     if (const auto& c = sensor_model->camera)
-      out << "  depth camera on " << link(c->link) << ": " << c->width << " x " << c->height << " px, fx " << c->fx
-          << ", fy " << c->fy << ", cx " << c->cx << ", cy " << c->cy << '\n';
+      out << "  depth camera on " << link(c->link) << pose_text(c->pose) << ": " << c->width << " x " << c->height
+          << " px, fx " << c->fx << ", fy " << c->fy << ", cx " << c->cx << ", cy " << c->cy << '\n';
     out << "  compliant joints:";
     for (const int j : sensor_model->compliant_joints) out << ' ' << robot.joints()[static_cast<std::size_t>(j)].name;
     out << '\n';
@@ -121,6 +148,8 @@ Command add_robot_command(CLI::App& app) {
   verb->add_option("--urdf", args->urdf, "the URDF to read instead of DIR/robot.urdf")->type_name("FILE");
   verb->add_option("--spheres", args->spheres, "the sphere model to read instead of DIR/spheres.yml")->type_name("FILE");
   verb->add_option("--sensors", args->sensors, "the sensor description to read instead of DIR/sensors.yml")->type_name("FILE");
+  verb->add_flag("--strict", args->strict,
+                 "a link of the sphere model that the URDF lacks is an error\n(by default its spheres are left out, with a warning)");
   add_output_option(*verb, args->output, "where the summary goes");
   return [args] { return robot(*args); };
 }

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <vector>
 
+#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
@@ -214,18 +215,38 @@ std::size_t check_pcd_header(const std::string& path, std::uintmax_t file_bytes)
   return static_cast<std::size_t>(*points);
 }
 
-void read_pcd(const std::string& path, PointCloudSoA& out) {
+/// PCL's console says nothing while it lives (its messages went to stderr bare, with no log line);
+/// our own checks above give the reasons. The level is process-wide and is put back.
+class QuietPcl {
+ public:
+  QuietPcl() : previous_(pcl::console::getVerbosityLevel()) { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
+  ~QuietPcl() { pcl::console::setVerbosityLevel(previous_); }
+  QuietPcl(const QuietPcl&) = delete;
+  QuietPcl& operator=(const QuietPcl&) = delete;
+
+ private:
+  pcl::console::VERBOSITY_LEVEL previous_;
+};
+
+/// Reads x, y, z; points without depth (NaN or infinite, as an organised cloud marks them) are dropped
+/// and counted in `dropped`.
+void read_pcd(const std::string& path, PointCloudSoA& out, std::size_t& dropped) {
   // The size bound is the header's (check_pcd_header): points, fields and, compressed, the size words.
   const std::uintmax_t bytes = regular_file_size<InputError>(path, std::numeric_limits<std::uintmax_t>::max(), "pcd file");
   if (check_pcd_header(path, bytes) == 0) return;  // an empty view: nothing for PCL to read
   pcl::PointCloud<pcl::PointXYZ> cloud;
-  pcl::PCDReader reader;  // returns < 0 on failure (and prints to PCL's console, which we cannot stop)
-  if (reader.read(path, cloud) < 0) throw InputError("pcd file '" + path + "' cannot be read as x, y, z points");
+  pcl::PCDReader reader;  // returns < 0 on failure
+  {
+    const QuietPcl quiet;
+    if (reader.read(path, cloud) < 0) throw InputError("pcd file '" + path + "' cannot be read as x, y, z points");
+  }
   out.x.reserve(cloud.size()), out.y.reserve(cloud.size()), out.z.reserve(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const pcl::PointXYZ& p = cloud.points[i];
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      throw InputError("pcd file '" + path + "': point " + std::to_string(i) + " is NaN or infinite");
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+      ++dropped;  // no depth at this pixel: not a point
+      continue;
+    }
     out.x.push_back(p.x), out.y.push_back(p.y), out.z.push_back(p.z);
   }
 }
@@ -242,7 +263,7 @@ void parse_points(const json& r, const std::string& base_dir, SensorRecord& out)
   if (inline_points != r.end())
     triples(*inline_points, "points", out.points.x, out.points.y, out.points.z);
   else
-    read_pcd(resolve(text(*file, "pcd"), base_dir), out.points);
+    read_pcd(resolve(text(*file, "pcd"), base_dir), out.points, out.dropped_points);
 }
 
 void parse_object_pose(const json& r, const std::string& base_dir, SensorRecord& out) {

@@ -35,6 +35,7 @@ struct SensorRecord {
   Wrench wrench;
   TactileReading tactile;
   PointCloudSoA points;
+  std::size_t dropped_points = 0;  ///< a PCD's points without depth (NaN), left out of `points`
   bool points_in_camera_frame = true;
   ObjectPose object;
 };

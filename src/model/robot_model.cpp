@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <queue>
 #include <sstream>
 
@@ -73,6 +75,41 @@ void check_xml_depth(const std::string& xml, const std::string& file) {
   }
 }
 
+/// Catches what urdfdom logs (warnings and errors) while it lives, in place of console_bridge's
+/// output to stderr, and puts the previous handler and level back when it goes.
+class UrdfMessages : public console_bridge::OutputHandler {
+ public:
+  UrdfMessages() : previous_level_(console_bridge::getLogLevel()) {
+    console_bridge::useOutputHandler(this);
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_WARN);
+  }
+  ~UrdfMessages() override {
+    console_bridge::restorePreviousOutputHandler();
+    console_bridge::setLogLevel(previous_level_);
+  }
+  UrdfMessages(const UrdfMessages&) = delete;
+  UrdfMessages& operator=(const UrdfMessages&) = delete;
+
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN && texts_.size() < 8) texts_.push_back(text);
+  }
+  /// " (urdfdom: first; second)", or nothing when it said nothing.
+  [[nodiscard]] std::string reason() const {
+    if (texts_.empty()) return "";
+    std::string out = " (urdfdom: ";
+    for (std::size_t i = 0; i < texts_.size(); ++i) {
+      std::string t = texts_[i];
+      while (!t.empty() && (t.back() == '\n' || t.back() == ' ')) t.pop_back();
+      out += (i ? "; " : "") + t;
+    }
+    return out + ")";
+  }
+
+ private:
+  console_bridge::LogLevel previous_level_;
+  std::vector<std::string> texts_;
+};
+
 }  // namespace
 
 const char* to_string(JointType type) { return name_of(kJointTypeNames, type); }
@@ -80,20 +117,17 @@ const char* to_string(JointType type) { return name_of(kJointTypeNames, type); }
 RobotModel RobotModel::from_urdf_file(const std::string& path) { return from_urdf_string(read_regular_file<ModelError>(path, kMaxUrdfBytes, "URDF file"), path); }
 
 RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::string& file) {
-  // urdfdom reports through console_bridge on stderr; our error carries the message instead. The
-  // level is process-wide, so it is put back for whoever else in the process logs through it.
   check_xml_depth(xml, file);
-  const console_bridge::LogLevel previous = console_bridge::getLogLevel();
-  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+  // urdfdom says why it refuses a file through console_bridge, on stderr: its words are caught here
+  // and carried by our error instead. Handler and level are process-wide, so both are put back.
+  UrdfMessages messages;
   urdf::ModelInterfaceSharedPtr urdf;
   try {
     urdf = urdf::parseURDF(xml);
   } catch (const std::exception& e) {  // some malformed values throw from inside urdfdom
-    console_bridge::setLogLevel(previous);
     throw ModelError(file + ": not a valid URDF robot description (" + e.what() + ")");
   }
-  console_bridge::setLogLevel(previous);
-  if (!urdf) throw ModelError(file + ": not a valid URDF robot description");
+  if (!urdf) throw ModelError(file + ": not a valid URDF robot description" + messages.reason());
   if (!urdf->getRoot()) throw ModelError(file + ": URDF has no root link");
 
   RobotModel model;
@@ -106,6 +140,7 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
     model.link_by_name_.emplace(name, static_cast<int>(model.links_.size()));
     model.links_.push_back({name, parent_joint});
   };
+  std::vector<std::pair<int, std::string>> mimics;  // a <mimic> joint and the name of the joint it follows
   std::queue<std::pair<urdf::LinkConstSharedPtr, int>> todo;  // a link and its index
   todo.push({urdf->getRoot(), 0});
   add_link(urdf->getRoot()->name, -1);
@@ -148,6 +183,13 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
         if (!(joint.lower <= joint.upper))
           throw ModelError(file + ": joint '" + j->name + "' has lower limit above upper limit");
       }
+      if (j->mimic && joint.type != JointType::kFixed) {
+        mimics.push_back({static_cast<int>(model.joints_.size()), j->mimic->joint_name});
+        joint.mimic_multiplier = j->mimic->multiplier;
+        joint.mimic_offset = j->mimic->offset;
+        if (!std::isfinite(joint.mimic_multiplier) || !std::isfinite(joint.mimic_offset))
+          throw ModelError(file + ": joint '" + j->name + "' has a mimic multiplier or offset that is not finite");
+      }
       joint.parent_link = parent;
       joint.child_link = static_cast<int>(model.links_.size());
       todo.push({child, joint.child_link});
@@ -156,41 +198,118 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
       model.joints_.push_back(joint);
     }
   }
+  for (const auto& [follower, leader_name] : mimics) {
+    RobotJoint& joint = model.joints_[static_cast<std::size_t>(follower)];
+    const int leader = model.joint_index(leader_name);
+    if (leader < 0) throw ModelError(file + ": joint '" + joint.name + "' mimics joint '" + leader_name + "', which is not in the URDF");
+    if (model.joints_[static_cast<std::size_t>(leader)].type == JointType::kFixed)
+      throw ModelError(file + ": joint '" + joint.name + "' mimics joint '" + leader_name + "', which is fixed");
+    joint.mimic_of = leader;
+  }
+  // Followers after their leaders (a follower may lead another); a ring of mimics has no first value.
+  std::vector<char> placed(model.joints_.size(), 0);
+  for (std::size_t j = 0; j < model.joints_.size(); ++j) placed[j] = model.joints_[j].mimic_of < 0;
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (const auto& [follower, name] : mimics) {
+      const auto f = static_cast<std::size_t>(follower);
+      if (placed[f] || !placed[static_cast<std::size_t>(model.joints_[f].mimic_of)]) continue;
+      placed[f] = 1, progress = true;
+      model.mimic_order_.push_back(follower);
+    }
+  }
+  if (model.mimic_order_.size() != mimics.size())
+    throw ModelError(file + ": the <mimic> joints follow each other in a ring; one of them must move on its own");
   model.spheres_.resize(model.links_.size());
   return model;
 }
 
-void RobotModel::load_sphere_yaml(const std::string& path) {
-  const YamlReader<ModelError> r(path, "sphere model file");
+SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const SphereLoadOptions& options) {
+  using Reader = YamlReader<ModelError>;
+  const Reader r(path, "sphere model file");
   const YAML::Node& root = r.root();
-  if (!root.IsMap()) throw ModelError(path + ": expected a map with 'collision_spheres'");
-  const YAML::Node spheres = root["collision_spheres"];
-  if (!spheres || !spheres.IsMap()) throw ModelError(path + ": no 'collision_spheres' map of link names");
+  if (!root.IsMap()) throw ModelError(path + ": expected a map with 'collision_spheres' (or a cuRobo robot_cfg)");
+  SphereLoadReport report;
   std::vector<std::vector<LinkSphere>> loaded(links_.size());
   r.guarded([&] {
-    for (const auto& entry : spheres) {
-      const std::string link = entry.first.as<std::string>();
-      const int index = link_index(link);
-      if (index < 0) r.fail(entry.first, "link '" + link + "' is not in the URDF " + source_);
-      if (!entry.second.IsSequence()) r.fail(entry.second, "spheres of '" + link + "' must be a list");
-      for (const YAML::Node& s : entry.second) {
-        const YAML::Node c = s["center"], radius = s["radius"];
-        if (!c || !c.IsSequence() || c.size() != 3 || !radius || !radius.IsScalar())
-          r.fail(s, "a sphere needs center: [x, y, z] and radius: r");
-        LinkSphere sphere;
-        try {
-          sphere.center_m = {c[0].as<double>(), c[1].as<double>(), c[2].as<double>()};
-          sphere.radius_m = radius.as<double>();
-        } catch (const YAML::Exception&) {
-          r.fail(s, "sphere center and radius must be numbers");
-        }
-        if (!sphere.center_m.allFinite() || !(sphere.radius_m >= 0.0) || !std::isfinite(sphere.radius_m))
-          r.fail(s, "sphere center must be finite and radius finite and >= 0");
-        loaded[static_cast<std::size_t>(index)].push_back(sphere);
-      }
+    // Our format: collision_spheres (and collision_link_names) at the top, nothing else. cuRobo's robot
+    // config: the same two under robot_cfg: kinematics:, among keys of cuRobo's own that are not ours
+    // to check.
+    YAML::Node holder = root;
+    if (const YAML::Node cfg = root["robot_cfg"]) {
+      holder = cfg["kinematics"];
+      if (!holder || !holder.IsMap()) r.fail(cfg, "a cuRobo robot_cfg needs a 'kinematics' map holding collision_spheres");
+    } else {
+      r.known_keys(root, "the sphere model", {"collision_spheres", "collision_link_names"});
     }
+    std::optional<std::vector<std::string>> keep;  // collision_link_names: only these links' spheres
+    if (const YAML::Node names = holder["collision_link_names"]; names && !names.IsNull()) {
+      if (!names.IsSequence()) r.fail(names, "collision_link_names must be a list of link names");
+      keep = r.as<std::vector<std::string>>(names, "collision_link_names");
+      for (const std::string& name : *keep)
+        if (link_index(name) < 0)
+          report.warnings.push_back(r.where(names) + "collision_link_names names link '" + name + "', which is not in the URDF " + source_);
+    }
+    YAML::Node spheres = holder["collision_spheres"];
+    if (!spheres) r.fail(holder, "no 'collision_spheres' map of link names");
+    // cuRobo keeps the spheres in a file of their own, named relative to the config.
+    std::optional<Reader> other;
+    const Reader* in = &r;
+    if (spheres.IsScalar()) {
+      const std::filesystem::path named(r.as<std::string>(spheres, "collision_spheres"));
+      const std::string file = named.is_absolute() ? named.string() : (std::filesystem::path(path).parent_path() / named).string();
+      other.emplace(file, "sphere file");
+      if (!other->root().IsMap()) throw ModelError(file + ": expected a map with 'collision_spheres'");
+      other->known_keys(other->root(), "the sphere file", {"collision_spheres"});
+      spheres = other->root()["collision_spheres"];
+      if (!spheres) throw ModelError(file + ": no 'collision_spheres' map of link names");
+      in = &*other;
+    }
+    if (!spheres.IsMap()) in->fail(spheres, "collision_spheres must be a map of link names to lists of spheres");
+    in->guarded([&] {
+      for (const auto& entry : spheres) {
+        const std::string link = in->as<std::string>(entry.first, "a link name");
+        if (!entry.second.IsSequence()) in->fail(entry.second, "spheres of '" + link + "' must be a list");
+        std::vector<LinkSphere> list;
+        for (const YAML::Node& s : entry.second) {
+          in->known_keys(s, "a sphere", {"center", "radius"});
+          const YAML::Node c = s["center"], radius = s["radius"];
+          if (!c || !c.IsSequence() || c.size() != 3 || !radius || !radius.IsScalar())
+            in->fail(s, "a sphere needs center: [x, y, z] and radius: r");
+          LinkSphere sphere;
+          try {
+            sphere.center_m = {c[0].as<double>(), c[1].as<double>(), c[2].as<double>()};
+            sphere.radius_m = radius.as<double>();
+          } catch (const YAML::Exception&) {
+            in->fail(s, "sphere center and radius must be numbers");
+          }
+          if (!sphere.center_m.allFinite() || !std::isfinite(sphere.radius_m))
+            in->fail(s, "sphere center and radius must be finite");
+          if (sphere.radius_m < 0.0) {  // cuRobo's convention: a disabled sphere
+            ++report.disabled_spheres;
+            continue;
+          }
+          list.push_back(sphere);
+        }
+        const int index = link_index(link);
+        if (index < 0) {
+          // Sphere files are shared between variants of a robot (with and without a gripper, ...).
+          if (options.strict_links) in->fail(entry.first, "link '" + link + "' is not in the URDF " + source_);
+          report.warnings.push_back(in->where(entry.first) + "link '" + link + "' is not in the URDF " + source_ + ": its " +
+                                    std::to_string(list.size()) + " spheres are left out");
+          continue;
+        }
+        if (keep && std::find(keep->begin(), keep->end(), link) == keep->end()) {
+          ++report.links_left_out;  // cuRobo: spheres of a link not in collision_link_names are not used
+          continue;
+        }
+        auto& to = loaded[static_cast<std::size_t>(index)];
+        to.insert(to.end(), list.begin(), list.end());
+      }
+    });
   });  // e.g. a link name that is not a scalar: FILE:LINE from yaml-cpp
   spheres_ = std::move(loaded);  // all or nothing
+  return report;
 }
 
 std::vector<std::string> RobotModel::links_in_subtree(int top) const {
@@ -236,10 +355,11 @@ LinkPoses RobotModel::forward_kinematics(const std::map<std::string, double>& va
     if (j < 0) note("unknown joint '" + name + "' ignored");
     else if (joints_[static_cast<std::size_t>(j)].type == JointType::kFixed) note("joint '" + name + "' is fixed; its value is ignored");
   }
-  LinkPoses poses(links_.size(), Eigen::Isometry3d::Identity());
-  for (const RobotJoint& joint : joints_) {  // parents first
+  std::vector<double> position(joints_.size(), 0.0);
+  for (std::size_t index = 0; index < joints_.size(); ++index) {
+    const RobotJoint& joint = joints_[index];
     double q = 0.0;
-    if (joint.type != JointType::kFixed) {
+    if (joint.type != JointType::kFixed && joint.mimic_of < 0) {
       const auto it = values.find(joint.name);
       if (it == values.end()) {
         note("joint '" + joint.name + "' missing; using its default");
@@ -253,6 +373,23 @@ LinkPoses RobotModel::forward_kinematics(const std::map<std::string, double>& va
         q = std::clamp(q, joint.lower, joint.upper);
       }
     }
+    position[index] = q;
+  }
+  for (const int follower : mimic_order_) {  // each after its leader
+    const RobotJoint& joint = joints_[static_cast<std::size_t>(follower)];
+    double q = joint.mimic_multiplier * position[static_cast<std::size_t>(joint.mimic_of)] + joint.mimic_offset;
+    if (joint.limited) q = std::clamp(q, joint.lower, joint.upper);
+    // A log that also gives the follower's value (a gripper's JointState lists both fingers): the
+    // URDF's rule wins; only a value that disagrees with it is worth a word.
+    if (const auto it = values.find(joint.name); it != values.end() && !(std::abs(it->second - q) <= 1e-9))
+      note("joint '" + joint.name + "' mimics '" + joints_[static_cast<std::size_t>(joint.mimic_of)].name +
+           "': its value is taken from that joint, not from the log");
+    position[static_cast<std::size_t>(follower)] = q;
+  }
+  LinkPoses poses(links_.size(), Eigen::Isometry3d::Identity());
+  for (std::size_t index = 0; index < joints_.size(); ++index) {  // parents first
+    const RobotJoint& joint = joints_[index];
+    const double q = position[index];
     Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
     if (joint.type == JointType::kRevolute || joint.type == JointType::kContinuous) {
       motion.rotate(Eigen::AngleAxisd(q, joint.axis));

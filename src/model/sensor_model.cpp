@@ -49,11 +49,16 @@ SensorModel SensorModel::from_yaml_file(const std::string& path, const RobotMode
 
 SensorModel read_sensors(const YAML::Node& root, const Reader& r, const RobotModel& robot) {
   SensorModel out;
-  if (const YAML::Node ft = root["force_torque"]) out.force_torque_link = link_of(r, ft, robot, "force_torque");
+  r.known_keys(root, "the sensor file", {"force_torque", "tactile_pads", "depth_camera", "compliant_joints"});
+  if (const YAML::Node ft = root["force_torque"]) {
+    r.known_keys(ft, "force_torque", {"link"});
+    out.force_torque_link = link_of(r, ft, robot, "force_torque");
+  }
   if (const YAML::Node pads = root["tactile_pads"]) {
     if (!pads.IsSequence()) r.fail(pads, "tactile_pads must be a list");
     for (const YAML::Node& p : pads) {
       TactilePad pad;
+      r.known_keys(p, "a tactile pad", {"id", "link", "xyz", "rpy", "rows", "cols", "pitch"});
       pad.id = r.get<std::string>(p, "id", "tactile pad");
       const std::string what = "tactile pad '" + pad.id + "'";
       pad.link = link_of(r, p, robot, what);
@@ -76,6 +81,7 @@ SensorModel read_sensors(const YAML::Node& root, const Reader& r, const RobotMod
   }
   if (const YAML::Node cam = root["depth_camera"]) {
     DepthCamera c;
+    r.known_keys(cam, "depth_camera", {"link", "xyz", "rpy", "width", "height", "fx", "fy", "cx", "cy"});
     c.link = link_of(r, cam, robot, "depth_camera");
     const Eigen::Vector3d xyz = vec3_or_zero(r, cam, "xyz", "depth_camera"), rpy = vec3_or_zero(r, cam, "rpy", "depth_camera");
     c.pose.linear() = rotation_from_rpy(rpy.x(), rpy.y(), rpy.z());
@@ -101,16 +107,16 @@ SensorModel read_sensors(const YAML::Node& root, const Reader& r, const RobotMod
   return out;
 }
 
-RobotDescription load_robot_description(const std::string& dir) {
+RobotDescription load_robot_description(const std::string& dir, const SphereLoadOptions& options) {
   const std::filesystem::path base(dir);
   RobotModel robot = RobotModel::from_urdf_file((base / "robot.urdf").string());
   const std::filesystem::path spheres = base / "spheres.yml", sensors = base / "sensors.yml";
   std::error_code error;
   if (!std::filesystem::exists(spheres, error)) throw ModelError("no sphere model '" + spheres.string() + "': the generators need one");
-  robot.load_sphere_yaml(spheres.string());
+  SphereLoadReport report = robot.load_sphere_yaml(spheres.string(), options);
   SensorModel model;
   if (std::filesystem::exists(sensors, error)) model = SensorModel::from_yaml_file(sensors.string(), robot);
-  return {std::move(robot), std::move(model)};
+  return {std::move(robot), std::move(model), std::move(report)};
 }
 
 }  // namespace contactfuse

@@ -275,9 +275,11 @@ py::object run_log(const std::string& log, const std::string& robot, const std::
   config.validate();
   const RobotDescription model = load_robot_description(robot);
   GeneratorSet generators(model.robot, model.sensors, config.generators);
-  std::ifstream in(log, std::ios::binary);
-  if (!in) {
-    PyErr_SetString(PyExc_OSError, (log + ": cannot open for reading").c_str());
+  std::optional<LogInput> in;  // JSON Lines or .cfl
+  try {
+    in.emplace(LogInput::open(log));
+  } catch (const InputError& e) {
+    PyErr_SetString(PyExc_OSError, e.what());
     throw py::error_already_set();
   }
   GenerateStreamOptions options;
@@ -286,10 +288,11 @@ py::object run_log(const std::string& log, const std::string& robot, const std::
   std::optional<Integrator> integrator;
   if (!generate) integrator.emplace(config.integrator);
   std::ostringstream out, err;
+  for (const std::string& w : model.spheres.warnings) err << "warning: " << w << '\n';
   GenerateStats stats;
   {
     py::gil_scoped_release release;
-    stats = generate_stream(in, log, out, err, model.sensors, generators, integrator ? &*integrator : nullptr, options);
+    stats = generate_log(*in, out, err, model.sensors, generators, integrator ? &*integrator : nullptr, options);
   }
   const std::string text = out.str();
   py::list lines;

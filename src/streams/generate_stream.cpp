@@ -61,6 +61,7 @@ class Job {
         break;
       case Kind::kPoints:
         once(frame_.points.has_value());
+        stats_.dropped_points += r.dropped_points;
         frame_.points = std::move(r.points);
         frame_.points_in_camera_frame = r.points_in_camera_frame;
         break;

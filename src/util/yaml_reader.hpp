@@ -8,6 +8,7 @@
 //   r.get<T>(map, "key", what) / r.as<T>(node, what) a required, typed value
 //   r.vec3(node, what)                               [x, y, z], finite
 //   r.fields(map, what, {{"key", r.real(x)}, …})      every key known, each applied by its setter
+//   r.known_keys(map, what, {"a", "b"})             every key one of these
 //   r.guarded([&] { … })                             any stray yaml-cpp exception becomes Error at its line
 //
 // Error is the caller's exception type: ModelError for robot files, ConfigError for run configs.
@@ -92,6 +93,21 @@ class YamlReader {
       } catch (const YAML::Exception&) {
         fail(item.second, what + "." + key + " has the wrong type");
       }
+    }
+  }
+
+  /// Fails at the first key of the map `node` not among `keys`, naming it and the known ones: a
+  /// misspelt key must not be dropped without a word.
+  void known_keys(const YAML::Node& node, const std::string& what, std::initializer_list<const char*> keys) const {
+    if (!node.IsMap()) fail(node, what + " must be a map of keys");
+    for (const auto& item : node) {
+      const std::string key = as<std::string>(item.first, what + " key");
+      bool known = false;
+      for (const char* k : keys) known = known || key == k;
+      if (known) continue;
+      std::string list;
+      for (const char* k : keys) list += (list.empty() ? "" : ", ") + std::string(k);
+      fail(item.first, "unknown key '" + key + "' in " + what + " (known: " + list + ")");
     }
   }
 

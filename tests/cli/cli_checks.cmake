@@ -196,6 +196,9 @@ expect_run(0 ${CLI} robot ${DATA}/robot)
 if(NOT last_out MATCHES "20 links, 19 joints" OR NOT last_out MATCHES "tactile pad finger_1_tip")
   message(FATAL_ERROR "robot summary: ${last_out}")
 endif()
+# Every sensor with its pose in its link, in the angles sensors.yml gives.
+expect_words("robot summary" "${last_out}" "tactile pad finger_1_tip on finger_1_distal at xyz (0.0099, 0, 0.0275) m, rpy (0, 1.5708, 0) rad"
+             "depth camera on camera_link at xyz (0, 0, 0) m, rpy (-1.5708, 0, -1.5708) rad" "force-torque: ft_sensor_link")
 expect_run(2 ${CLI} robot ${OUT})
 if(NOT last_err MATCHES "cannot read URDF file .*: it does not exist or is not a regular file")
   message(FATAL_ERROR "robot without URDF: ${last_err}")

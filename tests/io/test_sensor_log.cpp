@@ -79,6 +79,15 @@ TEST(SensorLog, ReadsPcdFilesWithPcl) {
   EXPECT_DOUBLE_EQ(r.points.x[0], 0.5);
   EXPECT_DOUBLE_EQ(r.points.y[0], 0.25);
   EXPECT_DOUBLE_EQ(r.points.z[1], 3.5);
+  EXPECT_EQ(r.dropped_points, 0u);
+  // An organised cloud (WIDTH x HEIGHT pixels) marks pixels without depth with NaN: they are dropped
+  // and counted, and the record stands.
+  std::ofstream(dir / "organised.pcd") << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                                          "WIDTH 2\nHEIGHT 2\nPOINTS 4\nDATA ascii\n0.5 0.25 1\nnan nan nan\n-1 2 3.5\nnan nan nan\n";
+  const SensorRecord organised = parse(R"({"t": 0, "type": "points", "pcd": "organised.pcd"})", dir.string());
+  ASSERT_EQ(organised.points.size(), 2u);
+  EXPECT_EQ(organised.dropped_points, 2u);
+  EXPECT_DOUBLE_EQ(organised.points.x[1], -1.0);
   EXPECT_NE(error_of(R"({"t": 0, "type": "points", "pcd": "missing.pcd"})", dir.string()).find("missing.pcd': it does not exist or is not a regular file"),
             std::string::npos);
   // A name the file system refuses (too long) is a bad record too, not an exception out of the stream.

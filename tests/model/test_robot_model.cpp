@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "contactfuse/model/robot_model.hpp"
+#include "contactfuse/model/sensor_model.hpp"
 #include "geometry/spheres.hpp"
 #include "util/report_once.hpp"
 
@@ -231,15 +232,184 @@ TEST(RobotModel, BadFilesGiveClearErrorsNamingTheFile) {
   EXPECT_NE(message([&] { robot.load_sphere_yaml(broken); }).find(broken + ":"), std::string::npos);
   EXPECT_NE(message([&] { robot.load_sphere_yaml(broken); }).find("malformed YAML"), std::string::npos);
   const std::string unknown = write_temp("unknown.yml", "collision_spheres:\n  elbow:\n    - {center: [0, 0, 0], radius: 0.1}\n");
-  EXPECT_NE(message([&] { robot.load_sphere_yaml(unknown); }).find(unknown + ":2: link 'elbow' is not in the URDF"),
+  EXPECT_NE(message([&] { robot.load_sphere_yaml(unknown, {.strict_links = true}); }).find(unknown + ":2: link 'elbow' is not in the URDF"),
             std::string::npos);
-  const std::string negative = write_temp("negative.yml", "collision_spheres:\n  tool:\n    - {center: [0, 0, 0], radius: -1}\n");
-  EXPECT_NE(message([&] { robot.load_sphere_yaml(negative); }).find("radius finite and >= 0"), std::string::npos);
+  const std::string infinite = write_temp("infinite.yml", "collision_spheres:\n  tool:\n    - {center: [0, 0, 0], radius: .inf}\n");
+  EXPECT_NE(message([&] { robot.load_sphere_yaml(infinite); }).find("must be finite"), std::string::npos);
+  const std::string typo = write_temp("typo.yml", "collision_sphere:\n  tool:\n    - {center: [0, 0, 0], radius: 0.1}\n");
+  EXPECT_NE(message([&] { robot.load_sphere_yaml(typo); }).find(typo + ":1: unknown key 'collision_sphere' in the sphere model"),
+            std::string::npos);
+  const std::string raduis = write_temp("raduis.yml", "collision_spheres:\n  tool:\n    - {center: [0, 0, 0], raduis: 0.1}\n");
+  EXPECT_NE(message([&] { robot.load_sphere_yaml(raduis); }).find(raduis + ":3: unknown key 'raduis' in a sphere"), std::string::npos);
   EXPECT_EQ(robot.sphere_count(), 0u) << "a failed load keeps the previous spheres";
   EXPECT_NE(message([&] { robot.load_sphere_yaml("/nonexistent/s.yml"); }).find("cannot read sphere model file '/nonexistent/s.yml'"),
             std::string::npos);
   EXPECT_NE(message([&] { robot.load_sphere_yaml("/dev/zero"); }).find("sphere model file '/dev/zero': it does not exist or is not a regular file"),
             std::string::npos);
+}
+
+// cuRobo's robot configs, in the shapes its real files have (ur5e.yml: spheres inline under
+// robot_cfg: kinematics:; franka.yml: a path to a spheres file; negative radii; links of a gripper the
+// URDF at hand does not have).
+TEST(RobotModel, CuroboRobotConfigsLoadAsCuroboReadsThem) {
+  RobotModel robot = RobotModel::from_urdf_string(kChain, "chain.urdf");
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "contactfuse_test_curobo";
+  std::filesystem::create_directories(dir / "spheres");
+  std::ofstream(dir / "spheres" / "chain.yml") << R"(# a cuRobo spheres file
+collision_spheres:
+  upper:
+    - "center": [0.0, 0.0, 0.0]
+      "radius": 0.05
+  lower:
+    - "center": [0.0, 0.0, 0.0]
+      "radius": 0.02
+    - "center": [0.01, 0.0, 0.0]
+      "radius": -10.0
+  tool:
+    - "center": [0.0, 0.0, 0.01]
+      "radius": 0.01
+  panda_leftfinger:
+    - "center": [0.0, 0.01, 0.043]
+      "radius": 0.011
+)";
+  const std::string config = (dir / "chain_robot.yml").string();
+  std::ofstream(config) << R"(robot_cfg:
+  kinematics:
+    urdf_path: "robot/chain.urdf"
+    base_link: "base"
+    ee_link: "tool"
+    collision_link_names: ['lower', 'tool', 'ghost']
+    collision_spheres: "spheres/chain.yml"
+    collision_sphere_buffer: 0.005
+    self_collision_ignore: {"lower": ["tool"]}
+    cspace:
+      joint_names: ['j1', 'j2']
+)";
+  const SphereLoadReport report = robot.load_sphere_yaml(config);
+  EXPECT_EQ(robot.sphere_count(), 2u);  // lower's enabled sphere and tool's; upper is not a collision link
+  EXPECT_EQ(robot.spheres(robot.link_index("upper")).size(), 0u);
+  EXPECT_EQ(report.disabled_spheres, 1u);
+  EXPECT_EQ(report.links_left_out, 1u);
+  ASSERT_EQ(report.warnings.size(), 2u);
+  EXPECT_NE(report.warnings[0].find(config + ":6: collision_link_names names link 'ghost', which is not in the URDF chain.urdf"),
+            std::string::npos)
+      << report.warnings[0];
+  EXPECT_NE(report.warnings[1].find((dir / "spheres" / "chain.yml").string() + ":14: link 'panda_leftfinger' is not in the URDF"),
+            std::string::npos)
+      << report.warnings[1];
+  try {
+    (void)robot.load_sphere_yaml(config, {.strict_links = true});
+    FAIL() << "strict loading took a link the URDF lacks";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("chain.yml:14: link 'panda_leftfinger'"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(robot.sphere_count(), 2u) << "a failed load keeps the previous spheres";
+
+  // ur5e.yml's shape: the spheres inline, every link kept (no collision_link_names), a link left with
+  // its only sphere disabled.
+  const std::string inline_config = write_temp("curobo_inline.yml", R"(robot_cfg:
+  kinematics:
+    collision_link_names: null
+    collision_spheres:
+      upper:
+        - "center": [0.0, 0.0, 0.0]
+          "radius": 0.05
+      tool:
+        - "center": [0.0, 0.0, 0.0]
+          "radius": -1
+)");
+  const SphereLoadReport inline_report = robot.load_sphere_yaml(inline_config);
+  EXPECT_EQ(robot.sphere_count(), 1u);
+  EXPECT_EQ(inline_report.disabled_spheres, 1u);
+  EXPECT_TRUE(inline_report.warnings.empty());
+  EXPECT_THROW((void)robot.load_sphere_yaml(write_temp("curobo_bad.yml", "robot_cfg:\n  kinematics: 3\n")), ModelError);
+  std::filesystem::remove_all(dir);
+}
+
+// A gripper's second finger follows the first through <mimic>: value = multiplier · leader + offset.
+TEST(RobotModel, MimicJointsFollowTheirLeader) {
+  const char* urdf = R"(<robot name="gripper">
+  <link name="palm"/><link name="left"/><link name="right"/>
+  <joint name="left_joint" type="prismatic"><parent link="palm"/><child link="left"/>
+    <axis xyz="0 1 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>
+  <joint name="right_joint" type="prismatic"><parent link="palm"/><child link="right"/>
+    <axis xyz="0 1 0"/><limit lower="-0.05" upper="0.05" effort="1" velocity="1"/>
+    <mimic joint="left_joint" multiplier="-1" offset="0.001"/></joint>
+</robot>)";
+  const RobotModel robot = RobotModel::from_urdf_string(urdf, "gripper.urdf");
+  const RobotJoint& right = robot.joints()[static_cast<std::size_t>(robot.joint_index("right_joint"))];
+  EXPECT_EQ(right.mimic_of, robot.joint_index("left_joint"));
+  std::vector<std::string> notes;
+  const LinkPoses poses = robot.forward_kinematics({{"left_joint", 0.03}}, &notes);
+  EXPECT_NEAR(poses[static_cast<std::size_t>(robot.link_index("left"))].translation().y(), 0.03, 1e-15);
+  EXPECT_NEAR(poses[static_cast<std::size_t>(robot.link_index("right"))].translation().y(), -0.029, 1e-15);
+  EXPECT_TRUE(notes.empty()) << notes.front();  // a follower is not "missing"
+  notes.clear();
+  (void)robot.forward_kinematics({{"left_joint", 0.03}, {"right_joint", -0.029}}, &notes);
+  EXPECT_TRUE(notes.empty()) << "a log that agrees with the mimic rule is not worth a word";
+  (void)robot.forward_kinematics({{"left_joint", 0.03}, {"right_joint", 0.02}}, &notes);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("'right_joint' mimics 'left_joint'"), std::string::npos);
+
+  const auto error = [](const std::string& text) {
+    try {
+      (void)RobotModel::from_urdf_string(text, "m.urdf");
+    } catch (const ModelError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::string unknown = urdf;
+  unknown.replace(unknown.find("joint=\"left_joint\""), 18, "joint=\"thumb\"");
+  EXPECT_NE(error(unknown).find("m.urdf: joint 'right_joint' mimics joint 'thumb', which is not in the URDF"), std::string::npos)
+      << error(unknown);
+  std::string ring = urdf;
+  const std::string left_limit = "<limit lower=\"0\" upper=\"0.04\" effort=\"1\" velocity=\"1\"/>";
+  ring.replace(ring.find(left_limit), left_limit.size(), left_limit + "<mimic joint=\"right_joint\"/>");
+  EXPECT_NE(error(ring).find("ring"), std::string::npos) << error(ring);
+}
+
+// A misspelt key in sensors.yml is an error with its line: a camera whose "xyz" is misspelt used to
+// stay at the link's origin without a word.
+TEST(SensorModel, UnknownKeysAreErrorsWithTheirLine) {
+  const RobotModel robot = RobotModel::from_urdf_string(kChain);
+  const auto error = [&](const std::string& name, const std::string& text) {
+    const std::string path = write_temp(name, text);
+    try {
+      (void)SensorModel::from_yaml_file(path, robot);
+    } catch (const ModelError& e) {
+      return std::string(e.what()).substr(path.size());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("s1.yml", "forcetorque:\n  link: tool\n").rfind(":1: unknown key 'forcetorque' in the sensor file", 0), 0u);
+  EXPECT_EQ(error("s2.yml", "depth_camera:\n  link: tool\n  xzy: [0, 0, 0]\n  width: 4\n  height: 4\n  fx: 1\n  fy: 1\n  cx: 2\n  cy: 2\n")
+                .rfind(":3: unknown key 'xzy' in depth_camera", 0),
+            0u);
+  EXPECT_EQ(error("s3.yml", "tactile_pads:\n  - {id: p, link: tool, rows: 2, cols: 2, pitch: 0.01, pich: 1}\n")
+                .rfind(":2: unknown key 'pich' in a tactile pad", 0),
+            0u);
+  EXPECT_EQ(error("s4.yml", "force_torque:\n  link: tool\n  frame: x\n").rfind(":3: unknown key 'frame' in force_torque", 0), 0u);
+  EXPECT_EQ(error("s5.yml", "force_torque:\n  link: tool\n"), "no error");
+}
+
+// When urdfdom refuses a file, its own reason comes with ours (it used to be printed bare on stderr).
+TEST(RobotModel, TheUrdfParsersReasonIsPassedOn) {
+  const auto error = [](const std::string& text) {
+    try {
+      (void)RobotModel::from_urdf_string(text, "r.urdf");
+    } catch (const ModelError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string two_roots = error(R"(<robot name="r"><link name="a"/><link name="b"/></robot>)");
+  EXPECT_NE(two_roots.find("r.urdf: not a valid URDF robot description (urdfdom: "), std::string::npos) << two_roots;
+  EXPECT_NE(two_roots.find("root"), std::string::npos) << two_roots;
+  const std::string no_parent = error(R"(<robot name="r"><link name="a"/><link name="b"/>
+    <joint name="j" type="fixed"><parent link="nowhere"/><child link="b"/></joint></robot>)");
+  EXPECT_NE(no_parent.find("(urdfdom: "), std::string::npos) << no_parent;
+  EXPECT_NE(no_parent.find("nowhere"), std::string::npos) << no_parent;
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 // kinematics, and the sphere model of seed Appendix B in the cuRobo YAML convention.
 //
 //   RobotModel robot = RobotModel::from_urdf_file("robot.urdf");   fixed, revolute, continuous, prismatic
-//   robot.load_sphere_yaml("spheres.yml");      collision_spheres: {link: [{center: [x, y, z], radius: r}]}
+//   robot.load_sphere_yaml("spheres.yml");      collision_spheres: {link: [{center: [x, y, z], radius: r}]},
+//                                                or a cuRobo robot config (robot_cfg: kinematics: ...)
 //   LinkPoses poses = robot.forward_kinematics({{"joint1", 0.3}}, &report);   root frame
 //   robot.spheres_in_root(poses, {"palm", "finger_1"}, spheres);                SoA for kernels/spheres
 //
@@ -34,6 +35,10 @@ struct RobotJoint {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();           ///< unit, in the joint frame
   bool limited = false;                            ///< revolute and prismatic: lower ≤ q ≤ upper
   double lower = 0.0, upper = 0.0;                 ///< [rad] or [m]
+  /// A URDF <mimic> joint follows another: q = mimic_multiplier · q[mimic_of] + mimic_offset (then
+  /// its own limits); −1 when it moves on its own.
+  int mimic_of = -1;
+  double mimic_multiplier = 1.0, mimic_offset = 0.0;
 };
 
 struct RobotLink {
@@ -57,13 +62,32 @@ struct SphereCloud {
   [[nodiscard]] std::size_t size() const { return r.size(); }
 };
 
+/// How a sphere model's surprises are met.
+struct SphereLoadOptions {
+  /// A link the URDF does not have is an error. Off by default: sphere files are shared between
+  /// variants of a robot (cuRobo's list a gripper's links), so such a link is left out with a warning.
+  bool strict_links = false;
+};
+
+/// What loading a sphere model left out.
+struct SphereLoadReport {
+  std::vector<std::string> warnings;   ///< "FILE:LINE: ..." for links the URDF lacks, and the like
+  std::size_t disabled_spheres = 0;    ///< radius < 0: cuRobo's disabled spheres, skipped
+  std::size_t links_left_out = 0;      ///< links with spheres that collision_link_names does not list
+};
+
 class RobotModel {
  public:
   [[nodiscard]] static RobotModel from_urdf_file(const std::string& path);
   [[nodiscard]] static RobotModel from_urdf_string(const std::string& xml, const std::string& name_for_errors = "<urdf>");
 
-  /// Reads `collision_spheres:` from a YAML file; every link named must exist, radii must be ≥ 0.
-  void load_sphere_yaml(const std::string& path);
+  /// Reads a sphere model (docs/robot.md): `collision_spheres: {link: [{center, radius}]}` at the top,
+  /// or cuRobo's robot config (`robot_cfg: kinematics: collision_spheres:`), where collision_spheres
+  /// may name another YAML file (relative to this one) and `collision_link_names`, when given, picks
+  /// the links whose spheres are used. A negative radius disables a sphere. Unknown keys are errors
+  /// (in a cuRobo config only those of our two keys' values). Throws ModelError "FILE:LINE: ..."; on
+  /// error the spheres are unchanged.
+  SphereLoadReport load_sphere_yaml(const std::string& path, const SphereLoadOptions& options = {});
 
   [[nodiscard]] const std::string& name() const { return name_; }
   [[nodiscard]] const std::vector<RobotLink>& links() const { return links_; }
@@ -90,6 +114,7 @@ class RobotModel {
   std::vector<RobotJoint> joints_;
   std::unordered_map<std::string, int> link_by_name_, joint_by_name_;  // name → index: lookups stay O(1) on long chains
   std::vector<std::vector<LinkSphere>> spheres_;
+  std::vector<int> mimic_order_;  // the mimic joints, each after the joint it follows
 };
 
 }  // namespace contactfuse

@@ -58,10 +58,12 @@ struct SensorModel {
 struct RobotDescription {
   RobotModel robot;
   SensorModel sensors;
+  SphereLoadReport spheres;  ///< what the sphere model left out (warnings to show the user)
 };
 
-/// Throws ModelError naming the file that is missing or wrong.
-[[nodiscard]] RobotDescription load_robot_description(const std::string& dir);
+/// DIR/robot.urdf, DIR/spheres.yml and DIR/sensors.yml (optional). Throws ModelError naming the file
+/// that is missing or wrong.
+[[nodiscard]] RobotDescription load_robot_description(const std::string& dir, const SphereLoadOptions& options = {});
 
 /// R = Rz(yaw)·Ry(pitch)·Rx(roll), the URDF convention.
 [[nodiscard]] Eigen::Matrix3d rotation_from_rpy(double roll, double pitch, double yaw);
