@@ -22,6 +22,7 @@ scene:                          # static geometry for the range generator's occl
   table_half_size_m: 2.0        # its half extent along x and y
 
 generators:                     # each runs whenever its input is in a sensor frame and enabled is true
+  joints_hold_s: 0.5            # a frame without joints: finger_pose and motion use the newest joint state this old or less
   tactile:                      # regular, multi-contact, value / max of the frame (Eq. 4.6)
     enabled: true
     replace: false              # each cloud replaces the generator's earlier entries (rule 7)

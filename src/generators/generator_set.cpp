@@ -70,6 +70,7 @@ struct GeneratorSet::Impl {
   bool range_initialized = false;
   std::optional<FingerPoseGenerator> finger_pose;
   std::optional<MotionEstimationGenerator> motion;
+  std::optional<HypothesisCloud> last_motion;  // held frames deliver it again, at their time
   std::map<std::string, std::unique_ptr<SimulatorGenerator>> simulators;  // by mesh path
   MortonGrid swept;  // voxels swept by the robot so far, at the null spacing
   ReportOnce reports;
@@ -81,6 +82,7 @@ struct GeneratorSet::Impl {
 
 void GeneratorSetConfig::validate() const {
   if (threads < 0) throw InputError("threads must be >= 0 (0 = all cores)");
+  if (!(joints_hold_s >= 0.0) || !std::isfinite(joints_hold_s)) throw InputError("joints_hold_s must be finite and >= 0");
   // Every generator's source must be a distinct non-empty name: the integrator keys entries by it.
   const std::pair<const char*, const std::string*> sources[] = {
       {"tactile", &tactile.config.source},         {"force_torque", &force_torque.config.source},
@@ -157,13 +159,15 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
   const GeneratorSetConfig& c = m.config;
   const double t = frame.t_s;
   GeneratedClouds out;
+  // A joint state of this frame, or one held from at most joints_hold_s ago (multi-rate sensors).
+  const bool joints_fresh = frame.joints_updated || (t - frame.joints_t_s <= c.joints_hold_s);
 
   const bool run[kSlots] = {
       c.tactile.enabled && !frame.tactile.empty(),
       c.force_torque.enabled && frame.wrench.has_value(),
       c.range.enabled && frame.points.has_value(),
-      c.finger_pose.enabled && frame.joints_updated && !m.sensors.compliant_joints.empty(),
-      c.motion.enabled && frame.joints_updated,
+      c.finger_pose.enabled && joints_fresh && !m.sensors.compliant_joints.empty(),
+      c.motion.enabled && (frame.joints_updated || (joints_fresh && m.last_motion.has_value())),
       c.simulator.enabled && frame.object.has_value(),
       c.null.enabled && (!c.null_boxes.empty() || c.null_swept),
   };
@@ -224,7 +228,16 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
     return none;
   };
   jobs[kFingerPose] = [&] { return m.finger_pose->generate(frame.joints, frame.hand_commanded || frame.hand_actuated, t); };
-  jobs[kMotion] = [&] { return m.motion->generate(frame.joints, t); };
+  jobs[kMotion] = [&] {
+    if (!frame.joints_updated) {  // held: the prediction from the newest joint state stands
+      HypothesisCloud again = *m.last_motion;
+      again.t_s = t;
+      return again;
+    }
+    HypothesisCloud cloud = m.motion->generate(frame.joints, t);
+    m.last_motion = cloud;
+    return cloud;
+  };
   jobs[kSimulator] = [&] {
     const std::string& mesh = c.simulator_mesh.empty() ? frame.object->mesh_path : c.simulator_mesh;
     if (mesh.empty())

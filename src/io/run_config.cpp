@@ -108,6 +108,7 @@ void read_generators(const YAML::Node& node, const Reader& r, GeneratorSetConfig
                                           }
                                         }}});
      }},
+    {"joints_hold_s", r.real(g.joints_hold_s)},
   });
 }
 

@@ -46,6 +46,7 @@ class Job {
       case Kind::kJoints:
         for (const auto& [joint, value] : r.joints) frame_.joints[joint] = value;
         frame_.joints_updated = true;
+        frame_.joints_t_s = r.t_s;
         break;
       case Kind::kHand:
         if (r.commanded) frame_.hand_commanded = *r.commanded;
@@ -87,6 +88,7 @@ class Job {
     frame.t_s = frame_.t_s;
     frame.joints = frame_.joints;
     frame.joints_updated = std::exchange(frame_.joints_updated, false);
+    frame.joints_t_s = frame_.joints_t_s;
     frame.hand_commanded = frame_.hand_commanded, frame.hand_actuated = frame_.hand_actuated;
     frame.wrench = std::exchange(frame_.wrench, std::nullopt);
     frame.tactile = std::exchange(frame_.tactile, {});

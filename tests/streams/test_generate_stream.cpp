@@ -266,6 +266,40 @@ TEST(GenerateStream, ASensorThatGoesQuietIsDetachedAndFramesGoOn) {
   EXPECT_EQ(fused.str(), frames.out) << err.str();
 }
 
+// Multi-rate sensors: a 100 Hz wrench with 10 Hz joints. The joint generators (motion, finger_pose)
+// deliver on every sensor frame from the newest joint state while it is at most joints_hold_s old, so
+// every wrench makes a frame; with no holding only the joint-rate frames come out.
+TEST(GenerateStream, AWrenchFasterThanTheJointsMakesAFrameEveryWrench) {
+  std::string log;
+  const std::string joints = R"("positions": {"arm_joint_1": 0.3, "arm_joint_2": 0.6, "arm_joint_4": -0.9})";
+  for (int k = 0; k <= 30; ++k) {
+    const std::string t = std::to_string(k * 0.01);
+    if (k % 10 == 0) log += "{\"t\": " + t + ", \"type\": \"joints\", " + joints + "}\n";
+    log += "{\"t\": " + t + ", \"type\": \"wrench\", \"wrench\": [0, 0, 0, 0, 0, 0]}\n";
+  }
+  GeneratorSetConfig held;
+  const Result frames = go(log, true, 1, held);
+  EXPECT_EQ(frames.stats.rejected + frames.stats.failures, 0u) << frames.err;
+  EXPECT_EQ(frames.stats.sensor_frames, 31u);
+  EXPECT_EQ(frames.stats.frames, 31u) << frames.out;  // one a wrench
+  GeneratorSetConfig waiting;
+  waiting.joints_hold_s = 0.0;  // no holding: frames wait for the joint generators
+  const Result joint_rate = go(log, true, 1, waiting);
+  EXPECT_EQ(joint_rate.stats.frames, 4u) << joint_rate.out;  // t = 0, 0.1, 0.2, 0.3
+  GeneratorSetConfig short_hold;
+  short_hold.joints_hold_s = 0.05;  // joints 0.06 s old are too old: frames wait again
+  const Result some = go(log, true, 1, short_hold);
+  EXPECT_GT(some.stats.frames, 4u);
+  EXPECT_LT(some.stats.frames, 31u);
+  // The held clouds are those generate writes too: generate | fuse gives run's frames.
+  const Result clouds = go(log, false, 1, held);
+  Integrator integrator;
+  std::istringstream in(clouds.out);
+  std::ostringstream fused, err;
+  (void)fuse_stream(in, "clouds", fused, err, integrator);
+  EXPECT_EQ(fused.str(), frames.out) << err.str();
+}
+
 TEST(GenerateStream, TheGeneratorSetRefusesConfigsThatCannotWork) {
   const auto error_of = [](GeneratorSetConfig c) {
     try {

@@ -70,6 +70,14 @@ struct GeneratorSetConfig {
   double table_height_m = 0.0;       ///< z of the table plane in the root frame [m], finite
   double table_half_size_m = 2.0;    ///< its half extent along x and y [m], > 0
   int threads = 0;                   ///< generators run in parallel on this many threads, ≥ 0; 0 = all cores
+  /// Multi-rate sensors: on a sensor frame without a joint state, the generators that need joints
+  /// (finger_pose, motion) still deliver, from the newest joint state if it is at most this old [s],
+  /// ≥ 0: finger_pose on the held joints, motion its last prediction again. So a 100 Hz wrench
+  /// stream with 10 Hz joints gives a frame every wrench, not every joint state. Older joints: they
+  /// wait for the next joint state (and are detached once silent past the timeout). 0.5 s is half
+  /// the integrator's default timeout, chosen on reasoning (a joint stream silent for longer has
+  /// stalled), not measured.
+  double joints_hold_s = 0.5;
 
   /// Throws InputError naming the first bad field, the generator's included: threads, the sources
   /// (non-empty and distinct), every generator's config (its validate()), the table, the null boxes

@@ -20,6 +20,7 @@
 
 #include <cstddef>
 #include <map>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -71,6 +72,9 @@ struct SensorFrame {
   /// and GeneratedClouds::warnings says so once. Link poses (root frame) come from these.
   JointValues joints;
   bool joints_updated = false;  ///< a joint state arrived at this time: finger_pose and motion run
+  /// When the newest joint state arrived [s] (−∞: none yet); frames without one hold it for
+  /// GeneratorSetConfig::joints_hold_s.
+  double joints_t_s = -std::numeric_limits<double>::infinity();
   /// The fingers are being moved by a command, or are actively applying force: while either holds, the
   /// finger-pose generator follows the joints and generates nothing.
   bool hand_commanded = false;
