@@ -27,6 +27,8 @@ find_package(CLI11 CONFIG REQUIRED)   # the command line (header-only; the CLI t
 find_path(ZSTD_INCLUDE_DIR zstd.h REQUIRED)
 find_library(ZSTD_LIBRARY zstd REQUIRED)
 find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
+find_path(ASSIMP_INCLUDE_DIR assimp/Importer.hpp REQUIRED)  # STL, PLY, DAE meshes (libassimp-dev)
+find_library(ASSIMP_LIBRARY assimp REQUIRED)
 find_library(XXHASH_LIBRARY xxhash REQUIRED)
 # PCL (object tracking by ICP in the range generator, the convex hull (qhull) of a resting pose, and the
 # benchmark baselines). Debian's PCL config
@@ -46,7 +48,7 @@ add_library(contactfuse
   kernels/grid/reduce_by_slot.cpp
   kernels/fusion/union_find.cpp
   kernels/geometry/spheres.cpp
-  src/util/report_once.cpp
+  src/util/report_once.cpp src/util/pcl_console.cpp
   src/core/morton_grid.cpp
   src/core/hypothesis_space.cpp src/core/expiry_queue.cpp
   src/core/cloud_validation.cpp
@@ -62,7 +64,7 @@ add_library(contactfuse
   src/streams/fuse_stream.cpp src/streams/log_input.cpp src/streams/convert_stream.cpp
   src/core/types.cpp
   src/model/robot_model.cpp
-  src/model/scene.cpp
+  src/model/scene.cpp src/model/mesh_loading.cpp
   src/model/sensor_model.cpp
   src/generators/force_torque_generator.cpp
   src/generators/tactile_generator.cpp
@@ -99,11 +101,11 @@ target_include_directories(contactfuse
 # plain -I it would break libstdc++'s #include_next.
 set(contactfuse_pcl_includes ${PCL_INCLUDE_DIRS})
 list(REMOVE_ITEM contactfuse_pcl_includes /usr/include)
-set_source_files_properties(src/generators/range_generator.cpp src/io/sensor_log.cpp src/sim/resting_pose.cpp PROPERTIES INCLUDE_DIRECTORIES "${contactfuse_pcl_includes}"
+set_source_files_properties(src/generators/range_generator.cpp src/io/sensor_log.cpp src/sim/resting_pose.cpp src/util/pcl_console.cpp PROPERTIES INCLUDE_DIRECTORIES "${contactfuse_pcl_includes}"
                             COMPILE_OPTIONS "-Wno-array-bounds")  # GCC 12 false positive inside PCL's Eigen code
 target_link_libraries(contactfuse PUBLIC Eigen3::Eigen
                                   PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson ${urdfdom_LIBRARIES} yaml-cpp embree tinyobjloader::tinyobjloader ${OCTOMAP_LIBRARIES}
-                                          pcl_common pcl_io pcl_registration pcl_surface zstd xxhash
+                                          pcl_common pcl_io pcl_registration pcl_surface zstd xxhash assimp
                                           $<BUILD_INTERFACE:contactfuse_warnings>)
 add_library(contactfuse::contactfuse ALIAS contactfuse)
 # Position-independent, so that libcontactfuse.so below can take it in whole.
@@ -172,7 +174,7 @@ find_dependency(yaml-cpp)
 find_dependency(embree 3)
 find_dependency(tinyobjloader)
 find_dependency(octomap)
-# PCL, zstd and xxhash are linked by library name (pcl_common, pcl_io, pcl_registration, pcl_surface), which the linker finds on its own:
+# PCL, zstd, xxhash and assimp are linked by library name (pcl_common, pcl_io, pcl_registration, pcl_surface), which the linker finds on its own:
 # no find_package(PCL), and so no VTK and MPI, for whoever links contactfuse.
 include(${CMAKE_CURRENT_LIST_DIR}/contactfuseTargets.cmake)
 ]=])

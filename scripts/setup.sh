@@ -14,6 +14,7 @@ packages=(
   liburdfdom-dev         # URDF robot descriptions
   libyaml-cpp-dev        # sphere models and sensor descriptions (YAML)
   libtinyobjloader-dev   # object meshes (OBJ)
+  libassimp-dev          # object meshes in STL, PLY, DAE (Assimp)
   libbenchmark-dev       # Google Benchmark
   libabsl-dev            # absl::flat_hash_map: a baseline of the fusion kernel in bench/
   libgtest-dev           # GoogleTest

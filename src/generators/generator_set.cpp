@@ -244,7 +244,7 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
       throw InputError("the object pose names no mesh: give the record a \"mesh\" or set generators.simulator.mesh");
     auto it = m.simulators.find(mesh);
     if (it == m.simulators.end())
-      it = m.simulators.emplace(mesh, std::make_unique<SimulatorGenerator>(m.robot, TriangleMesh::load_obj(mesh), c.simulator.config)).first;
+      it = m.simulators.emplace(mesh, std::make_unique<SimulatorGenerator>(m.robot, TriangleMesh::load(mesh), c.simulator.config)).first;
     return it->second->generate(poses, frame.object->pose, t, refine && points_error.empty() ? &root : nullptr);
   };
   jobs[kNull] = [&] {

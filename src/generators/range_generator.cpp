@@ -22,6 +22,7 @@
 #include "geometry/spheres.hpp"
 #include "grid/morton.hpp"
 #include "util/enum_table.hpp"
+#include "util/pcl_console.hpp"
 
 namespace contactfuse {
 namespace {
@@ -114,6 +115,7 @@ RangeGenerator::RangeGenerator(const RobotModel& robot, const Scene& scene, Rang
     : impl_(std::make_unique<Impl>(Impl{robot, scene, config, MortonGrid(config.ogm_voxel_m), {}, {}, {}, {}, {}, {}})) {
   const RangeGeneratorConfig& c = impl_->config;
   c.validate();
+  silence_pcl_console();  // ICP's "not enough correspondences" would go to stderr bare, a line a frame
   for (const std::string& l : c.links)
     if (robot.link_index(l) < 0) throw ModelError("range generator: no link '" + l + "'");
 }

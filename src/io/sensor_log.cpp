@@ -11,11 +11,11 @@
 #include <sstream>
 #include <vector>
 
-#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
 #include "util/enum_table.hpp"
+#include "util/pcl_console.hpp"
 #include "util/file_reading.hpp"
 #include "io/cfl_value.hpp"
 #include "io/json_fields.hpp"
@@ -215,19 +215,6 @@ std::size_t check_pcd_header(const std::string& path, std::uintmax_t file_bytes)
   return static_cast<std::size_t>(*points);
 }
 
-/// PCL's console says nothing while it lives (its messages went to stderr bare, with no log line);
-/// our own checks above give the reasons. The level is process-wide and is put back.
-class QuietPcl {
- public:
-  QuietPcl() : previous_(pcl::console::getVerbosityLevel()) { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
-  ~QuietPcl() { pcl::console::setVerbosityLevel(previous_); }
-  QuietPcl(const QuietPcl&) = delete;
-  QuietPcl& operator=(const QuietPcl&) = delete;
-
- private:
-  pcl::console::VERBOSITY_LEVEL previous_;
-};
-
 /// Reads x, y, z; points without depth (NaN or infinite, as an organised cloud marks them) are dropped
 /// and counted in `dropped`.
 void read_pcd(const std::string& path, PointCloudSoA& out, std::size_t& dropped) {
@@ -236,10 +223,8 @@ void read_pcd(const std::string& path, PointCloudSoA& out, std::size_t& dropped)
   if (check_pcd_header(path, bytes) == 0) return;  // an empty view: nothing for PCL to read
   pcl::PointCloud<pcl::PointXYZ> cloud;
   pcl::PCDReader reader;  // returns < 0 on failure
-  {
-    const QuietPcl quiet;
-    if (reader.read(path, cloud) < 0) throw InputError("pcd file '" + path + "' cannot be read as x, y, z points");
-  }
+  silence_pcl_console();  // the reasons are ours (check_pcd_header), not PCL's bare lines
+  if (reader.read(path, cloud) < 0) throw InputError("pcd file '" + path + "' cannot be read as x, y, z points");
   out.x.reserve(cloud.size()), out.y.reserve(cloud.size()), out.z.reserve(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const pcl::PointXYZ& p = cloud.points[i];

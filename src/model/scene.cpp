@@ -8,9 +8,7 @@
 #include <mutex>
 
 #include <embree3/rtcore.h>
-#include <tiny_obj_loader.h>
 
-#include "util/file_reading.hpp"
 
 #include "blocking.hpp"
 
@@ -19,10 +17,6 @@ namespace {
 
 constexpr kernels::Blocking kBlocking = kernels::kRayBlocking;
 constexpr kernels::Blocking kPacketBlocking = kernels::kRayPacketBlocking;
-
-// Far beyond any object model (the shipped ones are a few kB); tinyobjloader holds several times the
-// file in memory while it parses.
-constexpr std::uintmax_t kMaxMeshBytes = std::uintmax_t{256} << 20;
 
 /// Closest point to p on triangle (a, b, c), by the Voronoi regions of its vertices, edges and face.
 /// Zero denominators (repeated vertices, common in exported meshes) fall back to a vertex, never NaN.
@@ -92,32 +86,6 @@ TriangleMesh TriangleMesh::box(const Eigen::Vector3d& size) {
   const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& f : faces) m.triangles.emplace_back(f[0], f[1], f[2]), m.triangles.emplace_back(f[0], f[2], f[3]);
   return m;
-}
-
-TriangleMesh TriangleMesh::load_obj(const std::string& path) {
-  // Checked (stat, following symlinks) before anything opens the path, and read here, at most the size
-  // checked, then parsed from memory: tinyobjloader would also open the files its mtllib lines name
-  // (materials, which we do not use) without any of these checks.
-  const std::string text = read_regular_file<SceneError>(path, kMaxMeshBytes, "mesh");
-  tinyobj::ObjReader reader;
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = true;
-  config.vertex_color = false;
-  if (!reader.ParseFromString(text, "", config)) {
-    std::string why = reader.Error();
-    while (!why.empty() && (why.back() == '\n' || why.back() == '\r')) why.pop_back();
-    throw SceneError("cannot read mesh '" + path + "': " + (why.empty() ? "unknown error" : why));
-  }
-  TriangleMesh mesh;
-  const auto& v = reader.GetAttrib().vertices;
-  for (std::size_t i = 0; i + 2 < v.size(); i += 3) mesh.vertices.emplace_back(v[i], v[i + 1], v[i + 2]);
-  for (const tinyobj::shape_t& shape : reader.GetShapes()) {
-    const auto& idx = shape.mesh.indices;
-    for (std::size_t f = 0; f + 2 < idx.size(); f += 3)
-      mesh.triangles.emplace_back(idx[f].vertex_index, idx[f + 1].vertex_index, idx[f + 2].vertex_index);
-  }
-  if (mesh.triangles.empty()) throw SceneError("mesh '" + path + "' has no faces");
-  return mesh;
 }
 
 Scene::Scene() : impl_(std::make_unique<Impl>()) {

@@ -232,7 +232,7 @@ ExperimentResult run_experiment(const RobotDescription& model, const std::vector
   ExperimentResult result;
   for (const ExperimentObject& object : objects) {
     PlacedObject p;
-    p.mesh = TriangleMesh::load_obj(object.mesh_path);
+    p.mesh = TriangleMesh::load(object.mesh_path);
     RestingPose rest = resting_pose(p.mesh, object.mesh_path, config.resting_rule);
     p.rest = rest.pose;
     for (Eigen::Vector3d& v : p.mesh.vertices) v = p.rest * v;

@@ -13,6 +13,7 @@
 #include <pcl/surface/convex_hull.h>
 
 #include "contactfuse/core/errors.hpp"
+#include "util/pcl_console.hpp"
 
 namespace contactfuse {
 namespace {
@@ -150,6 +151,7 @@ RestingPose resting_pose(const TriangleMesh& mesh, const std::string& name, Rest
     const Eigen::Vector3d p = V(i) - mean;
     cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
   }
+  silence_pcl_console();  // a degenerate hull's complaint is ours to word (fail() below)
   pcl::ConvexHull<pcl::PointXYZ> qhull;
   qhull.setInputCloud(cloud);
   qhull.setDimension(3);

@@ -70,6 +70,12 @@ foreach(f table.md touches.csv figure.svg hypotheses.ply hypotheses.ot logs/box_
 endforeach()
 expect_run(0 ${CLI} run ${OUT}/experiment/logs/box_00.jsonl --robot ${DATA}/robot)  # the logs are run's input
 expect_run(2 ${CLI} experiment --touches 0)
+# PCL's console (ICP, qhull, the PCD reader) prints nothing bare: our messages say what matters. Two
+# touches of each object are enough for ICP to find too few correspondences (28 bare lines before).
+expect_run(0 ${CLI} experiment --robot ${DATA}/robot --touches 2 --threads 2 --out ${OUT}/experiment_pcl)
+if(last_err MATCHES "\\[pcl::")
+  message(FATAL_ERROR "PCL printed to stderr during the experiment:\n${last_err}")
+endif()
 expect_run(2 ${CLI} experiment --robot ${DATA}/robot --objects ${OUT}/no_such.obj --touches 1 --out ${OUT}/experiment_bad)
 
 # FATAL_ERROR unless `text` holds every one of the words that follow (no square brackets in them: a CMake

@@ -1,5 +1,6 @@
 // The shipped robot (data/robot) and test objects (data/objects) load, and their geometry is what
 // data/make_robot.py says it is.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -85,6 +86,85 @@ TEST(ShippedObjects, UnreadableOrEmptyMeshesNameTheFile) {
   } catch (const SceneError& e) {
     EXPECT_EQ(std::string(e.what()), "mesh '" + path + "' has no faces");
   }
+}
+
+// Object meshes as they come: STL, PLY and DAE through Assimp; an empty file or a Git LFS pointer (a
+// repository cloned without LFS) named as such rather than "no faces" or a parse error.
+TEST(Meshes, StlPlyAndDaeLoadThroughAssimp) {
+  const auto dir = std::filesystem::temp_directory_path() / "contactfuse_meshes";
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream((dir / name).string(), std::ios::binary) << text;
+    return (dir / name).string();
+  };
+  // One triangle of a 0.1 m square, in each format.
+  const TriangleMesh stl = TriangleMesh::load(write("tri.STL", R"(solid t
+facet normal 0 0 1
+ outer loop
+  vertex 0 0 0
+  vertex 0.1 0 0
+  vertex 0 0.1 0
+ endloop
+endfacet
+endsolid t
+)"));
+  ASSERT_EQ(stl.triangles.size(), 1u);
+  ASSERT_EQ(stl.vertices.size(), 3u);
+  double max_x = 0;
+  for (const auto& v : stl.vertices) max_x = std::max(max_x, v.x());
+  EXPECT_NEAR(max_x, 0.1, 1e-7);
+  const TriangleMesh ply = TriangleMesh::load(write("quad.ply", R"(ply
+format ascii 1.0
+element vertex 4
+property float x
+property float y
+property float z
+element face 1
+property list uchar int vertex_indices
+end_header
+0 0 0
+0.1 0 0
+0.1 0.1 0
+0 0.1 0
+4 0 1 2 3
+)"));
+  EXPECT_EQ(ply.triangles.size(), 2u);  // the quad triangulated
+  // A COLLADA file in millimetres: the unit is applied, so the mesh comes out in metres.
+  const TriangleMesh dae = TriangleMesh::load(write("tri.dae", R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="millimeter" meter="0.001"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries><geometry id="g"><mesh>
+    <source id="p"><float_array id="pa" count="9">0 0 0 100 0 0 0 100 0</float_array>
+      <technique_common><accessor source="#pa" count="3" stride="3">
+        <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+      </accessor></technique_common></source>
+    <vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+    <triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n"><instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+)"));
+  ASSERT_EQ(dae.triangles.size(), 1u);
+  double extent = 0;
+  for (const auto& v : dae.vertices) extent = std::max(extent, v.norm());
+  EXPECT_NEAR(extent, 0.1, 1e-6) << "the file's millimetres were not turned into metres";
+
+  const auto message = [](const std::string& path) {
+    try {
+      (void)TriangleMesh::load(path);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string lfs = write("arm.stl", "version https://git-lfs.github.com/spec/v1\noid sha256:4d7a\nsize 1234\n");
+  EXPECT_EQ(message(lfs), "mesh '" + lfs + "' is a Git LFS pointer, not the mesh: fetch it (git lfs pull) first");
+  const std::string empty = write("empty.obj", "");
+  EXPECT_EQ(message(empty), "mesh '" + empty + "' is an empty file (0 bytes)");
+  const std::string junk = write("junk.stl", "this is not an STL file at all, nor anything else\n");
+  EXPECT_EQ(message(junk).rfind("cannot read mesh '" + junk + "': ", 0), 0u) << message(junk);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
