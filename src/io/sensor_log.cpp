@@ -160,7 +160,10 @@ std::size_t check_pcd_header(const std::string& path, std::uintmax_t file_bytes)
     } else if (key == "DATA") {
       data = rest.empty() ? "?" : rest[0];
     } else if (key != "VERSION" && key != "VIEWPOINT") {
-      throw bad("unknown header line '" + line.substr(0, 40) + "'");
+      // Nothing of the file is quoted: a path that names some other file (../../etc/passwd) must not
+      // have its contents copied into our messages.
+      throw bad(n == 0 || (fields.empty() && types.empty() && !width) ? std::string("not a PCD file: its first line is not a PCD header line")
+                                                                    : "line " + std::to_string(n + 1) + " of the header is not a PCD header line");
     }
   }
   if (data.empty()) throw bad("no DATA line in the first 64 header lines");

@@ -266,6 +266,7 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
       in = &*other;
     }
     if (!spheres.IsMap()) in->fail(spheres, "collision_spheres must be a map of link names to lists of spheres");
+    in->no_repeated_keys(spheres, "collision_spheres");
     in->guarded([&] {
       for (const auto& entry : spheres) {
         const std::string link = in->as<std::string>(entry.first, "a link name");

@@ -1,6 +1,8 @@
 #include "contactfuse/streams/log_input.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <iostream>
 
@@ -12,6 +14,16 @@ namespace {
 bool regular_file(const std::string& path) {
   struct stat st {};
   return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+/// A device other than a terminal or /dev/null (/dev/zero, /dev/urandom, a disk) is an endless or
+/// unbounded stream, not a log: reading it would never end. Files, pipes, sockets, terminals and
+/// /dev/null (an empty log) are read.
+void refuse_devices(int fd, const struct stat& st, const std::string& name) {
+  struct stat null {};
+  const bool is_null = S_ISCHR(st.st_mode) && ::stat("/dev/null", &null) == 0 && null.st_rdev == st.st_rdev;  // empty: fine
+  if ((S_ISCHR(st.st_mode) && !isatty(fd) && !is_null) || S_ISBLK(st.st_mode))
+    throw InputError("input '" + name + "' is a device, not a log: give a file, a pipe or - for standard input");
 }
 
 }  // namespace
@@ -28,7 +40,22 @@ LogInput LogInput::open(const std::string& path, std::size_t max_record_bytes) {
   impl->name = path == "-" ? "<stdin>" : path;
   impl->max_record_bytes = max_record_bytes;
   std::istream* in = &std::cin;
-  if (path != "-") {
+  struct stat st {};
+  if (path == "-") {
+    if (::fstat(STDIN_FILENO, &st) == 0) refuse_devices(STDIN_FILENO, st, "<stdin>");
+  } else {
+    // Opened first (a FIFO's writer may come later), then looked at through the same descriptor.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd >= 0) {
+      const bool ok = ::fstat(fd, &st) == 0;
+      try {
+        if (ok) refuse_devices(fd, st, path);
+      } catch (...) {
+        ::close(fd);
+        throw;
+      }
+      ::close(fd);
+    }
     impl->file.open(path, std::ios::binary);
     if (!impl->file) throw InputError("cannot open input '" + path + "'");
     in = &impl->file;

@@ -78,6 +78,7 @@ class YamlReader {
   /// Applies each key of the map `node` to its setter; a key without one is an error naming the known ones.
   void fields(const YAML::Node& node, const std::string& what, std::initializer_list<std::pair<const char*, Setter>> setters) const {
     if (!node.IsMap()) fail(node, what + " must be a map of keys");
+    no_repeated_keys(node, what);
     for (const auto& item : node) {
       const std::string key = as<std::string>(item.first, what + " key");
       const Setter* setter = nullptr;
@@ -100,6 +101,7 @@ class YamlReader {
   /// misspelt key must not be dropped without a word.
   void known_keys(const YAML::Node& node, const std::string& what, std::initializer_list<const char*> keys) const {
     if (!node.IsMap()) fail(node, what + " must be a map of keys");
+    no_repeated_keys(node, what);
     for (const auto& item : node) {
       const std::string key = as<std::string>(item.first, what + " key");
       bool known = false;
@@ -108,6 +110,19 @@ class YamlReader {
       std::string list;
       for (const char* k : keys) list += (list.empty() ? "" : ", ") + std::string(k);
       fail(item.first, "unknown key '" + key + "' in " + what + " (known: " + list + ")");
+    }
+  }
+
+  /// yaml-cpp keeps both entries of a key given twice, and a reader would take one of them silently:
+  /// a repeated key is an error at its second place, naming the first.
+  void no_repeated_keys(const YAML::Node& node, const std::string& what) const {
+    std::vector<std::pair<std::string, int>> seen;  // key, line: maps here have a handful of keys
+    for (const auto& item : node) {
+      if (!item.first.IsScalar()) continue;  // reported as a wrong key type by the caller
+      const std::string key = item.first.Scalar();
+      for (const auto& [k, line] : seen)
+        if (k == key) fail(item.first, "key '" + key + "' appears twice in " + what + " (first at line " + std::to_string(line) + ")");
+      seen.emplace_back(key, item.first.Mark().line + 1);
     }
   }
 

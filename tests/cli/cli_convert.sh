@@ -185,3 +185,15 @@ set -e
   ! grep -q damaged "$dir/limit.err" && [ "$(wc -l < "$dir/limit.frames")" -eq 1 ] ||
   fail "a record over the limit: $status $(cat "$dir/limit.err")"
 echo "over the limit: rejected unread, the rest fused"
+
+# A device is not a log: /dev/zero would be read for ever. /dev/null is an empty log.
+for verb in "fuse /dev/zero -o /dev/null" "fuse - -o /dev/null" "convert /dev/zero $dir/z.cfl" "run /dev/zero --robot $data/robot -o /dev/null"; do
+  set +e
+  # shellcheck disable=SC2086
+  timeout 20 "$cli" $verb < /dev/zero > /dev/null 2> "$dir/device.err"
+  status=$?
+  set -e
+  [ "$status" -eq 2 ] && grep -q "is a device, not a log" "$dir/device.err" || fail "$verb: $status $(cat "$dir/device.err")"
+done
+"$cli" fuse /dev/null -o /dev/null 2>/dev/null || fail "fuse /dev/null: an empty log is fine"
+echo "devices refused, /dev/null empty"

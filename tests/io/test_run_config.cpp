@@ -148,6 +148,11 @@ TEST(RunConfig, MistakesAreErrorsWithTheLine) {
   EXPECT_NE(error_of("generators:\n  sonar: {}\n").find("unknown key 'sonar' in generators (known: tactile, force_torque"),
             std::string::npos);
   EXPECT_NE(error_of("integrator:\n  voxel_size_m: big\n").find(":2: integrator.voxel_size_m has the wrong type"), std::string::npos);
+  // A key given twice was taken silently (the last or the first, as yaml-cpp iterates).
+  EXPECT_NE(error_of("threads: 1\nthreads: 2\n").find(":2: key 'threads' appears twice in the config (first at line 1)"),
+            std::string::npos) << error_of("threads: 1\nthreads: 2\n");
+  EXPECT_NE(error_of("integrator:\n  timeout_s: 1\n  timeout_s: 2\n").find(":3: key 'timeout_s' appears twice in integrator"),
+            std::string::npos);
   EXPECT_NE(error_of("generators: {range: {icp_max_iterations: 2.5}}\n").find("generators.range.icp_max_iterations has the wrong type"),
             std::string::npos) << "an iteration count is an integer";
   EXPECT_NE(error_of("generators: {range: {motion_reference: last}}\n").find("generators.range.motion_reference must be previous or anchor"),

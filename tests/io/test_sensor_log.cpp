@@ -96,7 +96,8 @@ TEST(SensorLog, ReadsPcdFilesWithPcl) {
   // Files PCL itself would crash on, or read past the end of, are refused with the reason.
   const std::string header = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\n";
   const std::pair<std::string, std::string> broken[] = {
-      {"this is not a point cloud\n", "unknown header line"},
+      {"this is not a point cloud\n", "not a PCD file: its first line is not a PCD header line"},
+      {"root:x:0:0:root:/root:/bin/bash\n", "not a PCD file"},
       {"VERSION 0.7\nFIELDS x y z\n", "the header ends before its DATA line"},
       {"VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2\n", "no 'z' field"},
       {"VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n", "different numbers"},
@@ -114,6 +115,7 @@ TEST(SensorLog, ReadsPcdFilesWithPcl) {
     std::ofstream(dir / "broken.pcd", std::ios::binary) << text;
     const std::string e = error_of(R"({"t": 0, "type": "points", "pcd": "broken.pcd"})", dir.string());
     EXPECT_NE(e.find(reason), std::string::npos) << e;
+    EXPECT_EQ(e.find("bash"), std::string::npos) << "the message quotes a file that is not a PCD: " << e;
   }
   std::filesystem::remove_all(dir);
 }

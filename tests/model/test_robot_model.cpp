@@ -391,6 +391,11 @@ TEST(SensorModel, UnknownKeysAreErrorsWithTheirLine) {
             0u);
   EXPECT_EQ(error("s4.yml", "force_torque:\n  link: tool\n  frame: x\n").rfind(":3: unknown key 'frame' in force_torque", 0), 0u);
   EXPECT_EQ(error("s5.yml", "force_torque:\n  link: tool\n"), "no error");
+  // yaml-cpp keeps both entries of a repeated key; a reader took one of them without a word.
+  EXPECT_EQ(error("s6.yml", "force_torque:\n  link: tool\nforce_torque:\n  link: lower\n")
+                .rfind(":3: key 'force_torque' appears twice in the sensor file (first at line 1)", 0),
+            0u)
+      << error("s6.yml", "force_torque:\n  link: tool\nforce_torque:\n  link: lower\n");
 }
 
 // When urdfdom refuses a file, its own reason comes with ours (it used to be printed bare on stderr).
