@@ -415,6 +415,16 @@ TEST(RobotModel, TheUrdfParsersReasonIsPassedOn) {
     <joint name="j" type="fixed"><parent link="nowhere"/><child link="b"/></joint></robot>)");
   EXPECT_NE(no_parent.find("(urdfdom: "), std::string::npos) << no_parent;
   EXPECT_NE(no_parent.find("nowhere"), std::string::npos) << no_parent;
+  // The cases issue 13 lists as "only 'not a valid URDF robot description'": each now says why.
+  const std::string nan_origin = error(R"(<robot name="r"><link name="a"/><link name="b"/>
+    <joint name="j" type="fixed"><parent link="a"/><child link="b"/><origin xyz="nan 0 0"/></joint></robot>)");
+  EXPECT_NE(nan_origin.find("origin element for joint [j]"), std::string::npos) << nan_origin;
+  const std::string nan_limit = error(R"(<robot name="r"><link name="a"/><link name="b"/>
+    <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="nan" upper="1" effort="1" velocity="1"/></joint></robot>)");
+  EXPECT_NE(nan_limit.find("limit element for joint [j]"), std::string::npos) << nan_limit;
+  const std::string twice = error(R"(<robot name="r"><link name="a"/><link name="a"/></robot>)");
+  EXPECT_NE(twice.find("link 'a' is not unique"), std::string::npos) << twice;
 }
 
 }  // namespace
