@@ -115,6 +115,11 @@ void GeneratorSetConfig::validate() const {
     if (!b.min_m.allFinite() || !b.max_m.allFinite() || (b.max_m.array() < b.min_m.array()).any())
       throw InputError("null generator: box " + std::to_string(i) + " needs finite min <= max on every axis");
   }
+  try {  // all the boxes' samples together: refused with the config, not at every frame
+    (void)null_box_samples(null_boxes, null.config.spacing_m);
+  } catch (const InputError& e) {
+    throw InputError(std::string("null generator: ") + e.what());
+  }
   if (!(std::isfinite(null_swept_margin_m) && null_swept_margin_m >= 0))
     throw InputError("null generator: swept_margin_m must be >= 0");
 }

@@ -91,6 +91,13 @@ void RangeGeneratorConfig::validate() const {
   if (!(occupied_threshold >= 0.0 && occupied_threshold <= 1.0)) fail("occupied_threshold must lie in [0, 1]");
   // Above one voxel a ray skips voxels it crosses; below 1/100 it visits each a hundred times for nothing.
   if (!(ogm_ray_step_voxels >= 0.01 && ogm_ray_step_voxels <= 1.0)) fail("ogm_ray_step_voxels must lie in [0.01, 1]");
+  // Refused here, not after a first frame of minutes: a finer grid makes every occlusion ray
+  // max_occlusion_m / (ogm_ray_step_voxels · ogm_voxel_m) samples long (500 at the defaults).
+  if (ogm_voxel_m < 1e-4) fail("ogm_voxel_m must be at least 1e-4 m (0.1 mm; the seed's is 1 mm)");
+  if (max_occlusion_m / (ogm_ray_step_voxels * ogm_voxel_m) > 1e5)
+    fail("max_occlusion_m / (ogm_ray_step_voxels * ogm_voxel_m) is " +
+         std::to_string(static_cast<long long>(max_occlusion_m / (ogm_ray_step_voxels * ogm_voxel_m))) +
+         " samples a ray; at most 1e5 (500 at the defaults)");
   if (!(ogm_seen_prior >= 0.0 && ogm_seen_prior <= 1.0)) fail("ogm_seen_prior must lie in [0, 1]");
   if (!(ogm_occluded_prior >= 0.0 && ogm_occluded_prior <= 1.0)) fail("ogm_occluded_prior must lie in [0, 1]");
   // P(z|c) = 1 would make Eq. 4.11 0 / 0 for a voxel of P(c) = 0.

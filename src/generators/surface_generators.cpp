@@ -176,19 +176,32 @@ void NullBoxConfig::validate() const {
   if (!(std::isfinite(spacing_m) && spacing_m >= 1e-4)) throw InputError("null generator: spacing_m must be at least 1e-4 m");
 }
 
+std::size_t null_box_samples(const std::vector<NullBox>& boxes, double spacing_m) {
+  double total = 0;
+  for (const NullBox& b : boxes) {
+    if (!(b.min_m.array() <= b.max_m.array()).all()) throw InputError("null box with min above max");
+    if (!b.min_m.allFinite() || !b.max_m.allFinite()) throw InputError("null box corners must be finite");
+    const Eigen::Vector3d cells = ((b.max_m - b.min_m) / spacing_m).array().ceil().max(1.0);
+    if (cells.maxCoeff() > 1e4) throw InputError("null box needs more than 1e4 samples along an edge at its spacing");
+    total += cells.prod();
+  }
+  // One bound on all the boxes together: 200 boxes each under a per-box bound took 5.4 GB.
+  if (total > kMaxNullBoxSamples)
+    throw InputError("the null boxes need " + std::to_string(static_cast<long long>(total)) + " samples at spacing_m " +
+                     std::to_string(spacing_m) + "; at most 1e7 together");
+  return static_cast<std::size_t>(total);
+}
+
 HypothesisCloud null_box_cloud(const std::vector<NullBox>& boxes, double t_s, const NullBoxConfig& config) {
   config.validate();
+  const std::size_t samples = null_box_samples(boxes, config.spacing_m);
   HypothesisCloud cloud;
   cloud.source = config.source;
   cloud.type = HypothesisType::kNull;
   cloud.t_s = t_s;
   const double s = config.spacing_m;
+  cloud.reserve(samples);
   for (const NullBox& b : boxes) {
-    if (!(b.min_m.array() <= b.max_m.array()).all()) throw InputError("null box with min above max");
-    if (!b.min_m.allFinite() || !b.max_m.allFinite()) throw InputError("null box corners must be finite");
-    const Eigen::Vector3d cells = ((b.max_m - b.min_m) / s).array().ceil().max(1.0);
-    if (cells.maxCoeff() > 1e4 || cells.prod() > 1e7) throw InputError("null box needs more than 1e7 samples at its spacing");
-    cloud.reserve(cloud.size() + static_cast<std::size_t>(cells.prod()));
     for (double x = b.min_m.x() + s / 2; x < b.max_m.x(); x += s)
       for (double y = b.min_m.y() + s / 2; y < b.max_m.y(); y += s)
         for (double z = b.min_m.z() + s / 2; z < b.max_m.z(); z += s) cloud.push_back(x, y, z, 1.0);

@@ -111,6 +111,9 @@ TEST(Configs, Range) {
   EXPECT_REJECTS(R, occupied_threshold, 1.01, "occupied_threshold must lie in [0, 1]");
   EXPECT_REJECTS(R, ogm_ray_step_voxels, 0.005, "ogm_ray_step_voxels must lie in [0.01, 1]");
   EXPECT_REJECTS(R, ogm_ray_step_voxels, 1.5, "ogm_ray_step_voxels");
+  // Refused up front: at 1e-7 m the first frame took 38 s and every later one said "initialize() first".
+  EXPECT_REJECTS(R, ogm_voxel_m, 1e-7, "ogm_voxel_m must be at least 1e-4 m");
+  EXPECT_REJECTS(R, max_occlusion_m, 1000.0, "samples a ray; at most 1e5");
   EXPECT_REJECTS(R, ogm_seen_prior, 1.5, "ogm_seen_prior");
   EXPECT_REJECTS(R, ogm_occluded_prior, -0.5, "ogm_occluded_prior");
   EXPECT_REJECTS(R, sensor_inside, 1.0, "sensor_inside must lie in [0, 1)");
@@ -184,6 +187,15 @@ TEST(Configs, GeneratorSetChecksItsOwnFieldsAndEveryGenerators) {
   EXPECT_REJECTS(G, null_boxes, (std::vector<NullBox>{{{0, 0, 0}, {1, 1, 1}}, {{0, 0, 0}, {1, -1, 1}}}),
                  "null generator: box 1 needs finite min <= max");
   EXPECT_REJECTS(G, null_boxes, (std::vector<NullBox>{{{0, 0, kNaN}, {1, 1, 1}}}), "box 0");
+  // One bound on all the boxes together (each under a per-box bound, 200 boxes took 5.4 GB); at the
+  // default 5 mm spacing a 0.5 m cube is 1e6 samples, so eleven of them are over 1e7.
+  EXPECT_REJECTS(G, null_boxes, (std::vector<NullBox>(11, NullBox{{0, 0, 0}, {0.5, 0.5, 0.5}})),
+                 "null generator: the null boxes need 11000000 samples");
+  EXPECT_NO_THROW([] {
+    G ten;
+    ten.null_boxes.assign(10, NullBox{{0, 0, 0}, {0.5, 0.5, 0.5}});
+    ten.validate();
+  }());
   {
     G table_off;  // without a table its size is not used
     table_off.table = false;

@@ -113,6 +113,12 @@ struct NullBoxConfig {
   friend bool operator==(const NullBoxConfig&, const NullBoxConfig&) = default;
 };
 
+/// The null boxes' samples together are at most this many (1e7 points: 320 MB as a cloud).
+inline constexpr double kMaxNullBoxSamples = 1e7;
+/// How many samples the boxes take at `spacing_m`. Throws InputError for a bad box (min above max, not
+/// finite, over 1e4 samples an edge) or more than kMaxNullBoxSamples together.
+[[nodiscard]] std::size_t null_box_samples(const std::vector<NullBox>& boxes, double spacing_m);
+
 /// Regular grid samples of each box (likelihood 1: the type, not the value, is what vetoes). Throws
 /// InputError for a bad config, a box with min above max or non-finite corners, or one that needs
 /// more than 1e7 samples.
