@@ -68,12 +68,33 @@ struct ReadFile {
   std::string what, path;
 };
 
+/// An -o FILE as it is written: under FILE.partial-PID in FILE's folder, renamed to FILE by commit(),
+/// so that a failed or killed run never leaves a file that looks complete (and an earlier FILE stays
+/// until the new one is whole). Destroyed uncommitted, it removes the partial file. An output that is
+/// not a regular file (/dev/null, a FIFO) is written in place.
+class OutputFile {
+ public:
+  OutputFile() = default;
+  ~OutputFile();
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  [[nodiscard]] bool is_open() const { return stream.is_open(); }
+  /// Flushes, closes and renames into place; returns the reason when that fails. Nothing for stdout.
+  std::optional<std::string> commit();
+
+  std::ofstream stream;
+  std::string path, partial;  ///< FILE, and the name it is written under
+};
+
 /// Opens `output` for writing into `file`; "-" leaves `file` closed (standard output). An output that
 /// is the same regular file as one of `reads` (same device and inode: a symlink or hard link to it
-/// counts) is refused before anything is opened, as is standard output when it is one: opening it
-/// would truncate a file the verb has yet to read. Returns the reason when the output cannot be used.
+/// counts) is refused before anything is opened, as is standard output when it is one: writing it
+/// would replace a file the verb has yet to read. Returns the reason when the output cannot be used.
 std::optional<std::string> open_output(const std::string& output, const std::vector<ReadFile>& reads,
-                                       std::ofstream& file, std::ios::openmode mode = std::ios::out);
+                                       OutputFile& file, std::ios::openmode mode = std::ios::out);
+/// file.commit(); on failure prints "contactfuse VERB: reason" and returns 2, else 0.
+int commit_output(const std::string& verb, OutputFile& file);
 
 Command add_convert_command(CLI::App& app);
 

@@ -56,10 +56,10 @@ int convert(ConvertArgs& args) {
   } catch (const InputError& e) {
     return usage_error("convert", e.what());
   }
-  std::ofstream out_file;
+  OutputFile out_file;
   if (const auto error = open_output(args.output, {{"input", args.input}}, out_file, std::ios::binary))
     return usage_error("convert", *error);
-  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file) : std::cout;
+  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream) : std::cout;
 
   const ConvertStats stats = convert_log(*in, out, std::cerr, options);
   if (stats.write_failed) {
@@ -71,6 +71,7 @@ int convert(ConvertArgs& args) {
     std::cerr << "contactfuse convert: read error on '" << args.input << "' after record " << stats.records << '\n';
     return 2;
   }
+  if (const int status = commit_output("convert", out_file)) return status;
   std::cerr << "contactfuse convert: " << stats.records << " records";
   if (stats.content) std::cerr << " of a " << to_string(*stats.content);
   std::cerr << " read, " << stats.records - stats.rejected << " written as "

@@ -72,9 +72,9 @@ int fuse(FuseArgs& args) {
   } catch (const InputError& e) {
     return usage_error("fuse", e.what());
   }
-  std::ofstream out_file;
+  OutputFile out_file;
   if (const auto error = open_output(args.output, {{"input", args.input}}, out_file)) return usage_error("fuse", *error);
-  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file) : std::cout;
+  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream) : std::cout;
 
   Integrator integrator(config);
   FuseStats stats;
@@ -93,6 +93,7 @@ int fuse(FuseArgs& args) {
               << stats.frames << " frames written)\n";
     return 2;
   }
+  if (const int status = commit_output("fuse", out_file)) return status;
 
   if (const int status = save_space_files("fuse", args.frame_output, integrator.space())) return status;
   std::cerr << "contactfuse fuse: " << stats.records << " records read, " << stats.rejected << " rejected, "

@@ -139,14 +139,14 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   if (binary && !run && args.output == "-" && isatty(STDOUT_FILENO))
     return usage_error(verb, "refusing to write a binary .cfl log to a terminal: give -o FILE or redirect");
   options.detach_after_s = config.integrator.timeout_s;  // a source is detached when its entries have expired
-  std::ofstream out_file;
+  OutputFile out_file;
   std::vector<ReadFile> reads = {{"input", args.input},
                                  {"URDF", (fs::path(args.robot_dir) / "robot.urdf").string()},
                                  {"sphere model", (fs::path(args.robot_dir) / "spheres.yml").string()},
                                  {"sensor description", (fs::path(args.robot_dir) / "sensors.yml").string()}};
   if (args.config_path) reads.push_back({"config", *args.config_path});
   if (const auto error = open_output(args.output, reads, out_file)) return usage_error(verb, *error);
-  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file) : std::cout;
+  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream) : std::cout;
 
   std::optional<Integrator> integrator;
   if (run) integrator.emplace(config.integrator);
@@ -165,6 +165,7 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
     std::cerr << "contactfuse " << verb << ": read error on '" << args.input << "' after record " << stats.records << '\n';
     return 2;
   }
+  if (const int status = commit_output(verb, out_file)) return status;
   if (integrator)
     if (const int status = save_space_files(verb, args.frame_output, integrator->space())) return status;
   std::cerr << "contactfuse " << verb << ": " << stats.records << " records read, " << stats.rejected << " rejected, "

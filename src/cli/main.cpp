@@ -174,8 +174,35 @@ int usage_error(const std::string& verb, const std::string& message) {
   return 2;
 }
 
+OutputFile::~OutputFile() {
+  if (stream.is_open() && partial != path) {
+    stream.close();
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);  // not committed: nothing that looks complete stays
+  }
+}
+
+std::optional<std::string> OutputFile::commit() {
+  if (!stream.is_open()) return std::nullopt;
+  stream.close();
+  if (!stream) return "write error on '" + path + "' (closing it)";
+  if (partial == path) return std::nullopt;  // written in place (a device or a pipe)
+  std::error_code error;
+  std::filesystem::rename(partial, path, error);
+  if (error) return "cannot rename '" + partial + "' to '" + path + "': " + error.message();
+  return std::nullopt;
+}
+
+int commit_output(const std::string& verb, OutputFile& file) {
+  if (const auto error = file.commit()) {
+    std::cerr << "contactfuse " << verb << ": " << *error << '\n';
+    return 2;
+  }
+  return 0;
+}
+
 std::optional<std::string> open_output(const std::string& output, const std::vector<ReadFile>& reads,
-                                       std::ofstream& file, std::ios::openmode mode) {
+                                       OutputFile& file, std::ios::openmode mode) {
   const bool to_stdout = output == "-";
   if (const auto out = to_stdout ? regular_file_id(STDOUT_FILENO) : regular_file_id(output))
     for (const ReadFile& read : reads)
@@ -184,8 +211,20 @@ std::optional<std::string> open_output(const std::string& output, const std::vec
                read.what + (read.path == "-" ? " (standard input)" : " '" + read.path + "'") +
                ": refusing to write over a file being read; choose another output";
   if (to_stdout) return std::nullopt;
-  file.open(output, mode | std::ios::out | std::ios::trunc);
-  if (!file) return "cannot open output '" + output + "' for writing";
+  // Only a regular file (or none yet) is written aside and renamed into place. A device or a pipe
+  // (/dev/null, /dev/full, a FIFO) is written as it is: renaming onto it would replace the device with
+  // a file. A symlink's target is what gets replaced, so the link stays a link.
+  struct stat st {};
+  const bool exists = ::stat(output.c_str(), &st) == 0;
+  const bool special = exists && !S_ISREG(st.st_mode);
+  std::error_code ignored;
+  file.path = exists && !special && std::filesystem::is_symlink(output, ignored)
+                  ? std::filesystem::canonical(output, ignored).string()
+                  : output;
+  if (file.path.empty()) file.path = output;
+  file.partial = special ? output : file.path + ".partial-" + std::to_string(::getpid());
+  file.stream.open(file.partial, mode | std::ios::out | std::ios::trunc);
+  if (!file.stream) return "cannot open output '" + output + "' for writing (as '" + file.partial + "')";
   return std::nullopt;
 }
 
@@ -199,7 +238,8 @@ every cue the robot has into one voxel hypothesis space and condenses it into co
 
 constexpr const char* kFooter = R"(Every verb has --help: what it reads and writes, its options with their units and defaults.
 Options take their value as --opt VALUE or --opt=VALUE; -o FILE is --output FILE; - as an input
-or output file is standard input or output.
+or output file is standard input or output. -o FILE appears when complete (written as
+FILE.partial-PID, then renamed): to watch frames as they come, write to standard output.
 Exit status: 0 ok, 1 some record rejected (or a generator failed), 2 usage or I/O error,
 3 internal error.
 Formats: docs/formats.md (fuse; .cfl binary logs, convert), docs/sensor_log.md (generate, run),

@@ -76,12 +76,12 @@ int robot(const RobotArgs& args) {
     return 2;
   }
   const RobotModel& robot = *model;
-  std::ofstream out_file;
+  OutputFile out_file;
   std::vector<ReadFile> reads = {{"URDF", urdf_path}};
   if (spheres_path) reads.push_back({"sphere model", *spheres_path});
   if (sensors_path) reads.push_back({"sensor description", *sensors_path});
   if (const auto error = open_output(args.output, reads, out_file)) return usage_error("robot", *error);
-  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file) : std::cout;
+  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream) : std::cout;
 
   std::size_t counts[4] = {0, 0, 0, 0}, with_spheres = 0;
   for (const RobotJoint& j : robot.joints()) ++counts[static_cast<int>(j.type)];
@@ -131,7 +131,7 @@ int robot(const RobotArgs& args) {
     std::cerr << "contactfuse robot: write error on '" << (out_file.is_open() ? args.output : "<stdout>") << "'\n";
     return 2;
   }
-  return 0;
+  return commit_output("robot", out_file);
 }
 
 }  // namespace

@@ -197,3 +197,40 @@ for verb in "fuse /dev/zero -o /dev/null" "fuse - -o /dev/null" "convert /dev/ze
 done
 "$cli" fuse /dev/null -o /dev/null 2>/dev/null || fail "fuse /dev/null: an empty log is fine"
 echo "devices refused, /dev/null empty"
+
+# -o FILE is whole or absent: written as FILE.partial-PID and renamed when complete. A run killed on
+# the way leaves no FILE; a finished one leaves no partial file; an earlier FILE stays until replaced.
+mkdir -p "$dir/atomic"
+echo "old frames" > "$dir/atomic/frames.jsonl"
+mkfifo "$dir/atomic/in"
+"$cli" fuse "$dir/atomic/in" -o "$dir/atomic/frames.jsonl" 2>/dev/null &
+pid=$!
+exec 4>"$dir/atomic/in"
+echo '{"t":0,"source":"a","points":[[0,0,0]],"likelihood":0.5}' >&4
+for _ in $(seq 50); do ls "$dir/atomic"/frames.jsonl.partial-* > /dev/null 2>&1 && break; sleep 0.1; done
+ls "$dir/atomic"/frames.jsonl.partial-* > /dev/null 2>&1 || fail "no partial file while fuse runs"
+[ "$(cat "$dir/atomic/frames.jsonl")" = "old frames" ] || fail "the earlier output was replaced before the new one was whole"
+kill -9 "$pid"
+wait "$pid" 2>/dev/null || true
+exec 4>&-
+[ "$(cat "$dir/atomic/frames.jsonl")" = "old frames" ] || fail "a killed run replaced the earlier output"
+rm -f "$dir/atomic"/frames.jsonl.partial-*
+for verb in "fuse $data/sample_fuse.jsonl" "convert $data/sample_fuse.jsonl" "run $data/logs/force_touch.jsonl --robot $data/robot" \
+            "generate $data/logs/force_touch.jsonl --robot $data/robot" "robot $data/robot"; do
+  rm -f "$dir/atomic/out.jsonl"
+  # shellcheck disable=SC2086
+  case $verb in convert*) "$cli" $verb "$dir/atomic/out.jsonl" 2>/dev/null ;; *) "$cli" $verb -o "$dir/atomic/out.jsonl" 2>/dev/null ;; esac ||
+    fail "$verb -o"
+  [ -s "$dir/atomic/out.jsonl" ] || fail "$verb: no output"
+  ! ls "$dir/atomic"/*.partial-* > /dev/null 2>&1 || fail "$verb left a partial file"
+done
+echo "-o: whole or absent"
+# Outputs that are not regular files are written in place, never replaced by a file: /dev/null stays a
+# device. Through a symlink the target is replaced and the link stays a link.
+"$cli" fuse "$data/sample_fuse.jsonl" -o /dev/null 2>/dev/null
+[ -c /dev/null ] || fail "/dev/null is no longer a device"
+echo old > "$dir/atomic/target.jsonl"
+ln -s target.jsonl "$dir/atomic/link.jsonl"
+"$cli" fuse "$data/sample_fuse.jsonl" -o "$dir/atomic/link.jsonl" 2>/dev/null
+[ -L "$dir/atomic/link.jsonl" ] && [ "$(wc -l < "$dir/atomic/target.jsonl")" -gt 5 ] || fail "-o through a symlink"
+echo "devices written in place, symlinks kept"

@@ -5,7 +5,8 @@ cli=$1
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 mkfifo "$dir/in"
-"$cli" fuse "$dir/in" -o "$dir/out" 2>/dev/null &
+# Streamed to standard output (-o FILE appears only once complete: written as FILE.partial-PID).
+"$cli" fuse "$dir/in" > "$dir/out" 2>/dev/null &
 exec 3>"$dir/in"
 echo '{"t":0,"source":"a","points":[[0,0,0]],"likelihood":0.5}' >&3
 for _ in $(seq 50); do [ -s "$dir/out" ] && break; sleep 0.1; done
@@ -18,7 +19,7 @@ echo "streaming: 1 frame before end of input"
 # The same when the records are long enough to be pipelined (>= 4 KiB each after the first 64, on
 # 2 threads): each frame is out before the next record goes in.
 mkfifo "$dir/in2"
-"$cli" fuse "$dir/in2" -o "$dir/out2" --threads 2 2>/dev/null &
+"$cli" fuse "$dir/in2" --threads 2 > "$dir/out2" 2>/dev/null &
 exec 3>"$dir/in2"
 points=$(awk 'BEGIN { for (i = 0; i < 300; ++i) printf "%s[0.5,%.4f,0.1]", (i ? "," : ""), i * 0.0001 }')
 for k in $(seq 0 79); do
