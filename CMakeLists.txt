@@ -11,6 +11,13 @@ endif()
 
 option(CONTACTFUSE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CONTACTFUSE_BUILD_BENCH "Build the Google Benchmark binaries (needs OctoMap and PCL)" ON)
+# Sanitizers for every target: -DCONTACTFUSE_SANITIZE=address,undefined (or thread), in a build folder
+# of its own (docs/architecture.md, "Sanitizers"). Debian's TBB, PCL and the rest are not instrumented.
+set(CONTACTFUSE_SANITIZE "" CACHE STRING "sanitizers for every target, e.g. address,undefined; empty: none")
+if(CONTACTFUSE_SANITIZE)
+  add_compile_options(-fsanitize=${CONTACTFUSE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=${CONTACTFUSE_SANITIZE})
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)

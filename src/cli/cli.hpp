@@ -71,7 +71,8 @@ struct ReadFile {
 /// An -o FILE as it is written: under FILE.partial-PID in FILE's folder, renamed to FILE by commit(),
 /// so that a failed or killed run never leaves a file that looks complete (and an earlier FILE stays
 /// until the new one is whole). Destroyed uncommitted, it removes the partial file. An output that is
-/// not a regular file (/dev/null, a FIFO) is written in place.
+/// not a regular file (/dev/null, a FIFO, anything under /dev or /proc, a dangling symlink) is
+/// written in place; through a symlink to a regular file, the target is replaced.
 class OutputFile {
  public:
   OutputFile() = default;
@@ -84,7 +85,10 @@ class OutputFile {
   std::optional<std::string> commit();
 
   std::ofstream stream;
-  std::string path, partial;  ///< FILE, and the name it is written under
+  std::string path, partial;  ///< FILE (a symlink's target), and the name it is written under
+
+ private:
+  bool committed_ = false;
 };
 
 /// Opens `output` for writing into `file`; "-" leaves `file` closed (standard output). An output that

@@ -95,6 +95,7 @@ int experiment(ExperimentArgs& args) {
   } catch (const Error& e) {
     return usage_error("experiment", e.what());
   }
+  for (const std::string& w : model->spheres.warnings) std::cerr << "contactfuse experiment: warning: " << w << '\n';
   const std::vector<ExperimentObject> objects = resolve_objects(args);
   std::error_code error;
   fs::create_directories(args.out_dir, error);

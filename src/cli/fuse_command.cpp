@@ -90,7 +90,7 @@ int fuse(FuseArgs& args) {
   }
   if (log->read_failed()) {
     std::cerr << "contactfuse fuse: read error on '" << args.input << "' after line " << stats.records << " ("
-              << stats.frames << " frames written)\n";
+              << stats.frames << " frames" << (out_file.is_open() ? "; the output file is not kept" : " written") << ")\n";
     return 2;
   }
   if (const int status = commit_output("fuse", out_file)) return status;

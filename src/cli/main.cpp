@@ -1,5 +1,8 @@
 // contactfuse — command-line entry: the verbs under one CLI11 app, the options they share, and the
 // mapping of parse errors and exceptions to the documented exit statuses.
+#include <fcntl.h>
+#include <cerrno>
+#include <cstring>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -175,21 +178,28 @@ int usage_error(const std::string& verb, const std::string& message) {
 }
 
 OutputFile::~OutputFile() {
-  if (stream.is_open() && partial != path) {
-    stream.close();
-    std::error_code ignored;
-    std::filesystem::remove(partial, ignored);  // not committed: nothing that looks complete stays
-  }
+  if (committed_ || partial.empty() || partial == path) return;
+  if (stream.is_open()) stream.close();
+  std::error_code ignored;
+  std::filesystem::remove(partial, ignored);  // not committed: nothing that looks complete stays
 }
 
 std::optional<std::string> OutputFile::commit() {
   if (!stream.is_open()) return std::nullopt;
   stream.close();
   if (!stream) return "write error on '" + path + "' (closing it)";
-  if (partial == path) return std::nullopt;  // written in place (a device or a pipe)
+  if (partial == path) {  // written in place (a device, a pipe, a descriptor alias)
+    committed_ = true;
+    return std::nullopt;
+  }
+  // The destination is checked again: only a regular file, or nothing, is ever replaced.
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    return "'" + path + "' is no longer a regular file; the output is left in '" + partial + "'";
   std::error_code error;
   std::filesystem::rename(partial, path, error);
   if (error) return "cannot rename '" + partial + "' to '" + path + "': " + error.message();
+  committed_ = true;
   return std::nullopt;
 }
 
@@ -211,20 +221,42 @@ std::optional<std::string> open_output(const std::string& output, const std::vec
                read.what + (read.path == "-" ? " (standard input)" : " '" + read.path + "'") +
                ": refusing to write over a file being read; choose another output";
   if (to_stdout) return std::nullopt;
-  // Only a regular file (or none yet) is written aside and renamed into place. A device or a pipe
-  // (/dev/null, /dev/full, a FIFO) is written as it is: renaming onto it would replace the device with
-  // a file. A symlink's target is what gets replaced, so the link stays a link.
-  struct stat st {};
-  const bool exists = ::stat(output.c_str(), &st) == 0;
-  const bool special = exists && !S_ISREG(st.st_mode);
-  std::error_code ignored;
-  file.path = exists && !special && std::filesystem::is_symlink(output, ignored)
-                  ? std::filesystem::canonical(output, ignored).string()
-                  : output;
-  if (file.path.empty()) file.path = output;
-  file.partial = special ? output : file.path + ".partial-" + std::to_string(::getpid());
-  file.stream.open(file.partial, mode | std::ios::out | std::ios::trunc);
-  if (!file.stream) return "cannot open output '" + output + "' for writing (as '" + file.partial + "')";
+  // Only a regular file (or none yet) is written aside and renamed into place. Everything else is
+  // written as it is: a device or a pipe (/dev/null, /dev/full, a FIFO), whatever is under /dev or
+  // /proc (/dev/stdout names the shell's file: renaming onto it would drop what it held), a dangling
+  // symlink. A symlink to a regular file: its target is replaced, and the link stays a link.
+  file.path = output;
+  file.partial = output;
+  const bool alias = output.rfind("/dev/", 0) == 0 || output.rfind("/proc/", 0) == 0;
+  struct stat link {}, st {};
+  const bool present = ::lstat(output.c_str(), &link) == 0;
+  bool aside = !alias && (!present || S_ISREG(link.st_mode));
+  if (!alias && present && S_ISLNK(link.st_mode) && ::stat(output.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
+    std::error_code error;
+    const std::string target = std::filesystem::canonical(output, error).string();
+    if (!error && !target.empty()) file.path = target, aside = true;
+  }
+  if (aside) {
+    // A fresh name, created here and nowhere else (O_EXCL, no symlink followed): a name planted in a
+    // shared folder cannot redirect the write.
+    for (int k = 0;; ++k) {
+      file.partial = file.path + ".partial-" + std::to_string(::getpid()) + (k ? "-" + std::to_string(k) : "");
+      const int fd = ::open(file.partial.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+      if (fd >= 0) {
+        ::close(fd);
+        break;
+      }
+      if (errno != EEXIST || k > 100) return "cannot create '" + file.partial + "' to write output '" + output + "': " + std::strerror(errno);
+    }
+  }
+  // In place, nothing is truncated: /dev/stdout reopened with O_TRUNC would empty a file the shell
+  // opened for appending (>>); a device or pipe has nothing to truncate.
+  file.stream.open(file.partial, mode | std::ios::out | (aside ? std::ios::trunc : std::ios::app));
+  if (!file.stream) {
+    if (file.partial != file.path) ::unlink(file.partial.c_str());
+    file.partial.clear();
+    return "cannot open output '" + output + "' for writing";
+  }
   return std::nullopt;
 }
 

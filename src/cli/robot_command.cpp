@@ -43,8 +43,12 @@ std::string pose_text(const Eigen::Isometry3d& pose) {
   const Eigen::Vector3d t = pose.translation();
   // R = Rz(yaw) Ry(pitch) Rx(roll), pitch in [-pi/2, pi/2]: the angles a URDF author writes.
   const Eigen::Matrix3d& R = pose.linear();
-  const double roll = std::atan2(R(2, 1), R(2, 2)) + 0.0, pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0)) + 0.0,
-               yaw = std::atan2(R(1, 0), R(0, 0)) + 0.0;  // + 0.0: no "-0" printed
+  double roll = std::atan2(R(2, 1), R(2, 2)) + 0.0, pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0)) + 0.0,
+         yaw = std::atan2(R(1, 0), R(0, 0)) + 0.0;  // + 0.0: no "-0" printed
+  if (std::abs(R(2, 0)) > 1.0 - 1e-12) {  // pitch ±pi/2: only roll ∓ yaw is defined; say it as yaw, roll 0
+    roll = 0.0;
+    yaw = std::atan2(-R(0, 1), R(1, 1)) + 0.0;
+  }
   std::ostringstream out;
   out << " at xyz (" << t.x() + 0.0 << ", " << t.y() + 0.0 << ", " << t.z() + 0.0 << ") m, rpy (" << roll << ", " << pitch
       << ", " << yaw << ") rad";

@@ -115,8 +115,8 @@ void GeneratorSetConfig::validate() const {
     if (!b.min_m.allFinite() || !b.max_m.allFinite() || (b.max_m.array() < b.min_m.array()).any())
       throw InputError("null generator: box " + std::to_string(i) + " needs finite min <= max on every axis");
   }
-  try {  // all the boxes' samples together: refused with the config, not at every frame
-    (void)null_box_samples(null_boxes, null.config.spacing_m);
+  try {  // all the boxes' samples together, when they are used: refused with the config, not at every frame
+    if (null.enabled) (void)null_box_samples(null_boxes, null.config.spacing_m);
   } catch (const InputError& e) {
     throw InputError(std::string("null generator: ") + e.what());
   }
@@ -239,6 +239,7 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
       again.t_s = t;
       return again;
     }
+    m.last_motion.reset();  // a failure below leaves nothing stale to repeat on the held frames
     HypothesisCloud cloud = m.motion->generate(frame.joints, t);
     m.last_motion = cloud;
     return cloud;

@@ -1,5 +1,5 @@
-// Meshes from files: OBJ through tinyobjloader, STL, PLY, DAE (and the rest Assimp reads) through
-// Assimp, both parsed from memory after the file's checks, so that neither opens files of its own.
+// Meshes from files: OBJ through tinyobjloader, STL, PLY, DAE and OFF through Assimp, parsed from
+// memory after the file's checks. Only single-file formats: no parser opens files of its own.
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
@@ -92,6 +92,10 @@ TriangleMesh TriangleMesh::load_obj(const std::string& path) {
 TriangleMesh TriangleMesh::load(const std::string& path) {
   const std::string ext = lower_extension(path);
   if (ext == "obj") return load_obj(path);
+  // Formats that hold their geometry in the one file. Others (glTF with its .bin, ...) would make
+  // Assimp open further files from disk, unchecked, even when it reads from memory.
+  if (ext != "stl" && ext != "ply" && ext != "dae" && ext != "off")
+    throw SceneError("mesh '" + path + "': the format '." + ext + "' is not read; give OBJ, STL, PLY, DAE or OFF");
   const std::string bytes = mesh_bytes(path);
   TriangleMesh mesh = parse_with_assimp(bytes, path, ext);
   if (mesh.triangles.empty()) throw SceneError("mesh '" + path + "' has no faces");

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <queue>
 #include <sstream>
@@ -75,24 +76,30 @@ void check_xml_depth(const std::string& xml, const std::string& file) {
   }
 }
 
-/// Catches what urdfdom logs (warnings and errors) while it lives, in place of console_bridge's
-/// output to stderr, and puts the previous handler and level back when it goes.
-class UrdfMessages : public console_bridge::OutputHandler {
+/// Catches what urdfdom logs (warnings and errors) while a URDF is parsed, in place of console_bridge's
+/// output to stderr. console_bridge keeps one current and one "previous" handler, process-wide, and
+/// restoring swaps them: so the handler installed is one that lives as long as the process and hands
+/// anything logged outside a parse to the handler it replaced. One parse captures at a time.
+class UrdfMessages {
  public:
-  UrdfMessages() : previous_level_(console_bridge::getLogLevel()) {
-    console_bridge::useOutputHandler(this);
+  UrdfMessages() : lock_(mutex()) {
+    Forwarder& f = forwarder();
+    previous_ = console_bridge::getOutputHandler();
+    previous_level_ = console_bridge::getLogLevel();
+    f.forward = previous_ == &f ? f.forward : previous_;
+    f.sink = &texts_;
+    console_bridge::useOutputHandler(&f);
     console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_WARN);
   }
-  ~UrdfMessages() override {
-    console_bridge::restorePreviousOutputHandler();
+  ~UrdfMessages() {
+    Forwarder& f = forwarder();
+    f.sink = nullptr;
+    console_bridge::useOutputHandler(previous_);  // the "previous" slot now holds the forwarder: it lives on
     console_bridge::setLogLevel(previous_level_);
   }
   UrdfMessages(const UrdfMessages&) = delete;
   UrdfMessages& operator=(const UrdfMessages&) = delete;
 
-  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN && texts_.size() < 8) texts_.push_back(text);
-  }
   /// " (urdfdom: first; second)", or nothing when it said nothing.
   [[nodiscard]] std::string reason() const {
     if (texts_.empty()) return "";
@@ -106,7 +113,29 @@ class UrdfMessages : public console_bridge::OutputHandler {
   }
 
  private:
-  console_bridge::LogLevel previous_level_;
+  struct Forwarder : console_bridge::OutputHandler {
+    std::vector<std::string>* sink = nullptr;  // set while a parse captures
+    console_bridge::OutputHandler* forward = nullptr;
+    void log(const std::string& text, console_bridge::LogLevel level, const char* file, int line) override {
+      if (sink != nullptr) {
+        if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN && sink->size() < 8) sink->push_back(text);
+      } else if (forward != nullptr && forward != this) {
+        forward->log(text, level, file, line);
+      }
+    }
+  };
+  static Forwarder& forwarder() {
+    static Forwarder* f = new Forwarder;  // never destroyed: console_bridge may point at it to the end
+    return *f;
+  }
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+
+  std::lock_guard<std::mutex> lock_;
+  console_bridge::OutputHandler* previous_ = nullptr;
+  console_bridge::LogLevel previous_level_ = console_bridge::CONSOLE_BRIDGE_LOG_ERROR;
   std::vector<std::string> texts_;
 };
 
@@ -125,7 +154,7 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
   try {
     urdf = urdf::parseURDF(xml);
   } catch (const std::exception& e) {  // some malformed values throw from inside urdfdom
-    throw ModelError(file + ": not a valid URDF robot description (" + e.what() + ")");
+    throw ModelError(file + ": not a valid URDF robot description (" + e.what() + ")" + messages.reason());
   }
   if (!urdf) throw ModelError(file + ": not a valid URDF robot description" + messages.reason());
   if (!urdf->getRoot()) throw ModelError(file + ": URDF has no root link");
@@ -240,7 +269,7 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
       holder = cfg["kinematics"];
       if (!holder || !holder.IsMap()) r.fail(cfg, "a cuRobo robot_cfg needs a 'kinematics' map holding collision_spheres");
     } else {
-      r.known_keys(root, "the sphere model", {"collision_spheres", "collision_link_names"});
+      r.known_keys(root, "the sphere model", {"collision_spheres", "collision_link_names", "robot"});
     }
     std::optional<std::vector<std::string>> keep;  // collision_link_names: only these links' spheres
     if (const YAML::Node names = holder["collision_link_names"]; names && !names.IsNull()) {
@@ -257,10 +286,14 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
     const Reader* in = &r;
     if (spheres.IsScalar()) {
       const std::filesystem::path named(r.as<std::string>(spheres, "collision_spheres"));
-      const std::string file = named.is_absolute() ? named.string() : (std::filesystem::path(path).parent_path() / named).string();
+      // Relative to the config itself: a symlink to cuRobo's file finds cuRobo's spheres folder.
+      std::error_code error;
+      const std::filesystem::path real = std::filesystem::canonical(path, error);
+      const std::filesystem::path folder = (error ? std::filesystem::path(path) : real).parent_path();
+      const std::string file = named.is_absolute() ? named.string() : (folder / named).string();
       other.emplace(file, "sphere file");
       if (!other->root().IsMap()) throw ModelError(file + ": expected a map with 'collision_spheres'");
-      other->known_keys(other->root(), "the sphere file", {"collision_spheres"});
+      other->known_keys(other->root(), "the sphere file", {"collision_spheres", "robot"});  // cuRobo's files name their robot
       spheres = other->root()["collision_spheres"];
       if (!spheres) throw ModelError(file + ": no 'collision_spheres' map of link names");
       in = &*other;
@@ -271,6 +304,11 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
       for (const auto& entry : spheres) {
         const std::string link = in->as<std::string>(entry.first, "a link name");
         if (!entry.second.IsSequence()) in->fail(entry.second, "spheres of '" + link + "' must be a list");
+        // cuRobo uses only the spheres of collision_link_names: the others are not ours to check.
+        if (keep && std::find(keep->begin(), keep->end(), link) == keep->end()) {
+          ++report.links_left_out;
+          continue;
+        }
         std::vector<LinkSphere> list;
         for (const YAML::Node& s : entry.second) {
           in->known_keys(s, "a sphere", {"center", "radius"});
@@ -298,10 +336,6 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
           if (options.strict_links) in->fail(entry.first, "link '" + link + "' is not in the URDF " + source_);
           report.warnings.push_back(in->where(entry.first) + "link '" + link + "' is not in the URDF " + source_ + ": its " +
                                     std::to_string(list.size()) + " spheres are left out");
-          continue;
-        }
-        if (keep && std::find(keep->begin(), keep->end(), link) == keep->end()) {
-          ++report.links_left_out;  // cuRobo: spheres of a link not in collision_link_names are not used
           continue;
         }
         auto& to = loaded[static_cast<std::size_t>(index)];

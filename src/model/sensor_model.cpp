@@ -101,6 +101,8 @@ SensorModel read_sensors(const YAML::Node& root, const Reader& r, const RobotMod
       if (index < 0) r.fail(j, "compliant joint '" + name + "' is not in the robot");
       if (robot.joints()[static_cast<std::size_t>(index)].type == JointType::kFixed)
         r.fail(j, "compliant joint '" + name + "' is fixed");
+      if (robot.joints()[static_cast<std::size_t>(index)].mimic_of >= 0)
+        r.fail(j, "compliant joint '" + name + "' follows another joint (<mimic>): its value is not its own");
       out.compliant_joints.push_back(index);
     }
   }

@@ -18,12 +18,21 @@ bool regular_file(const std::string& path) {
 
 /// A device other than a terminal or /dev/null (/dev/zero, /dev/urandom, a disk) is an endless or
 /// unbounded stream, not a log: reading it would never end. Files, pipes, sockets, terminals and
-/// /dev/null (an empty log) are read.
-void refuse_devices(int fd, const struct stat& st, const std::string& name) {
+/// /dev/null (an empty log) are read. Decided from stat(), without opening anything but a character
+/// device (to ask whether it is a terminal): opening a FIFO to look at it would wake its writer early.
+void refuse_devices(const struct stat& st, int fd, const std::string& path, const std::string& name) {
+  if (S_ISBLK(st.st_mode)) throw InputError("input '" + name + "' is a device, not a log: give a file, a pipe or - for standard input");
+  if (!S_ISCHR(st.st_mode)) return;
   struct stat null {};
-  const bool is_null = S_ISCHR(st.st_mode) && ::stat("/dev/null", &null) == 0 && null.st_rdev == st.st_rdev;  // empty: fine
-  if ((S_ISCHR(st.st_mode) && !isatty(fd) && !is_null) || S_ISBLK(st.st_mode))
-    throw InputError("input '" + name + "' is a device, not a log: give a file, a pipe or - for standard input");
+  if (::stat("/dev/null", &null) == 0 && S_ISCHR(null.st_mode) && null.st_rdev == st.st_rdev) return;  // empty: fine
+  bool terminal = false;
+  if (fd >= 0) {
+    terminal = isatty(fd) != 0;
+  } else if (const int probe = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC); probe >= 0) {
+    terminal = isatty(probe) != 0;
+    ::close(probe);
+  }
+  if (!terminal) throw InputError("input '" + name + "' is a device, not a log: give a file, a pipe or - for standard input");
 }
 
 }  // namespace
@@ -42,20 +51,9 @@ LogInput LogInput::open(const std::string& path, std::size_t max_record_bytes) {
   std::istream* in = &std::cin;
   struct stat st {};
   if (path == "-") {
-    if (::fstat(STDIN_FILENO, &st) == 0) refuse_devices(STDIN_FILENO, st, "<stdin>");
+    if (::fstat(STDIN_FILENO, &st) == 0) refuse_devices(st, STDIN_FILENO, path, "<stdin>");
   } else {
-    // Opened first (a FIFO's writer may come later), then looked at through the same descriptor.
-    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (fd >= 0) {
-      const bool ok = ::fstat(fd, &st) == 0;
-      try {
-        if (ok) refuse_devices(fd, st, path);
-      } catch (...) {
-        ::close(fd);
-        throw;
-      }
-      ::close(fd);
-    }
+    if (::stat(path.c_str(), &st) == 0) refuse_devices(st, -1, path, path);
     impl->file.open(path, std::ios::binary);
     if (!impl->file) throw InputError("cannot open input '" + path + "'");
     in = &impl->file;

@@ -19,6 +19,7 @@
 #include <functional>
 #include <initializer_list>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -116,13 +117,12 @@ class YamlReader {
   /// yaml-cpp keeps both entries of a key given twice, and a reader would take one of them silently:
   /// a repeated key is an error at its second place, naming the first.
   void no_repeated_keys(const YAML::Node& node, const std::string& what) const {
-    std::vector<std::pair<std::string, int>> seen;  // key, line: maps here have a handful of keys
+    std::unordered_map<std::string, int> seen;  // key → line; hashed: a sphere file may list 1e5 links
     for (const auto& item : node) {
       if (!item.first.IsScalar()) continue;  // reported as a wrong key type by the caller
       const std::string key = item.first.Scalar();
-      for (const auto& [k, line] : seen)
-        if (k == key) fail(item.first, "key '" + key + "' appears twice in " + what + " (first at line " + std::to_string(line) + ")");
-      seen.emplace_back(key, item.first.Mark().line + 1);
+      const auto [at, fresh] = seen.emplace(key, item.first.Mark().line + 1);
+      if (!fresh) fail(item.first, "key '" + key + "' appears twice in " + what + " (first at line " + std::to_string(at->second) + ")");
     }
   }
 

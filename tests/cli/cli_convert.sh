@@ -234,3 +234,12 @@ ln -s target.jsonl "$dir/atomic/link.jsonl"
 "$cli" fuse "$data/sample_fuse.jsonl" -o "$dir/atomic/link.jsonl" 2>/dev/null
 [ -L "$dir/atomic/link.jsonl" ] && [ "$(wc -l < "$dir/atomic/target.jsonl")" -gt 5 ] || fail "-o through a symlink"
 echo "devices written in place, symlinks kept"
+# Descriptor aliases and dangling symlinks are written in place too: /dev/stdout appends to the shell's
+# file (renaming onto it would drop what the file held), a dangling link stays a link.
+echo "kept" > "$dir/atomic/shell.log"
+"$cli" fuse "$data/sample_fuse.jsonl" -o /dev/stdout >> "$dir/atomic/shell.log" 2>/dev/null
+[ "$(head -n 1 "$dir/atomic/shell.log")" = "kept" ] && [ "$(wc -l < "$dir/atomic/shell.log")" -gt 5 ] || fail "-o /dev/stdout >> FILE"
+ln -s nowhere.jsonl "$dir/atomic/dangling.jsonl"
+"$cli" fuse "$data/sample_fuse.jsonl" -o "$dir/atomic/dangling.jsonl" 2>/dev/null
+[ -L "$dir/atomic/dangling.jsonl" ] || fail "a dangling symlink was replaced by a file"
+echo "aliases and dangling links written in place"

@@ -256,6 +256,7 @@ TEST(RobotModel, CuroboRobotConfigsLoadAsCuroboReadsThem) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "contactfuse_test_curobo";
   std::filesystem::create_directories(dir / "spheres");
   std::ofstream(dir / "spheres" / "chain.yml") << R"(# a cuRobo spheres file
+robot: 'chain'
 collision_spheres:
   upper:
     - "center": [0.0, 0.0, 0.0]
@@ -271,6 +272,9 @@ collision_spheres:
   panda_leftfinger:
     - "center": [0.0, 0.01, 0.043]
       "radius": 0.011
+  camera_mount:
+    - "center": [0.0, 0.0, 0.0]
+      "radius": 0.02
 )";
   const std::string config = (dir / "chain_robot.yml").string();
   std::ofstream(config) << R"(robot_cfg:
@@ -278,7 +282,7 @@ collision_spheres:
     urdf_path: "robot/chain.urdf"
     base_link: "base"
     ee_link: "tool"
-    collision_link_names: ['lower', 'tool', 'ghost']
+    collision_link_names: ['lower', 'tool', 'panda_leftfinger']
     collision_spheres: "spheres/chain.yml"
     collision_sphere_buffer: 0.005
     self_collision_ignore: {"lower": ["tool"]}
@@ -289,19 +293,21 @@ collision_spheres:
   EXPECT_EQ(robot.sphere_count(), 2u);  // lower's enabled sphere and tool's; upper is not a collision link
   EXPECT_EQ(robot.spheres(robot.link_index("upper")).size(), 0u);
   EXPECT_EQ(report.disabled_spheres, 1u);
-  EXPECT_EQ(report.links_left_out, 1u);
+  // upper and camera_mount are not collision links: left out unchecked (camera_mount is not even in
+  // the URDF, as in cuRobo's ur10e.yml), as cuRobo leaves them.
+  EXPECT_EQ(report.links_left_out, 2u);
   ASSERT_EQ(report.warnings.size(), 2u);
-  EXPECT_NE(report.warnings[0].find(config + ":6: collision_link_names names link 'ghost', which is not in the URDF chain.urdf"),
+  EXPECT_NE(report.warnings[0].find(config + ":6: collision_link_names names link 'panda_leftfinger', which is not in the URDF chain.urdf"),
             std::string::npos)
       << report.warnings[0];
-  EXPECT_NE(report.warnings[1].find((dir / "spheres" / "chain.yml").string() + ":14: link 'panda_leftfinger' is not in the URDF"),
+  EXPECT_NE(report.warnings[1].find((dir / "spheres" / "chain.yml").string() + ":15: link 'panda_leftfinger' is not in the URDF"),
             std::string::npos)
       << report.warnings[1];
   try {
     (void)robot.load_sphere_yaml(config, {.strict_links = true});
     FAIL() << "strict loading took a link the URDF lacks";
   } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find("chain.yml:14: link 'panda_leftfinger'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("chain.yml:15: link 'panda_leftfinger'"), std::string::npos) << e.what();
   }
   EXPECT_EQ(robot.sphere_count(), 2u) << "a failed load keeps the previous spheres";
 
@@ -391,6 +397,18 @@ TEST(SensorModel, UnknownKeysAreErrorsWithTheirLine) {
             0u);
   EXPECT_EQ(error("s4.yml", "force_torque:\n  link: tool\n  frame: x\n").rfind(":3: unknown key 'frame' in force_torque", 0), 0u);
   EXPECT_EQ(error("s5.yml", "force_torque:\n  link: tool\n"), "no error");
+  const RobotModel gripper = RobotModel::from_urdf_string(R"(<robot name="g"><link name="palm"/><link name="l"/><link name="r"/>
+    <joint name="lj" type="prismatic"><parent link="palm"/><child link="l"/><axis xyz="0 1 0"/>
+      <limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>
+    <joint name="rj" type="prismatic"><parent link="palm"/><child link="r"/><axis xyz="0 1 0"/>
+      <limit lower="-0.04" upper="0" effort="1" velocity="1"/><mimic joint="lj" multiplier="-1"/></joint></robot>)");
+  const std::string follower = write_temp("s7.yml", "compliant_joints: [rj]\n");
+  try {
+    (void)SensorModel::from_yaml_file(follower, gripper);
+    ADD_FAILURE() << "a <mimic> follower was taken as a compliant joint";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("compliant joint 'rj' follows another joint"), std::string::npos) << e.what();
+  }
   // yaml-cpp keeps both entries of a repeated key; a reader took one of them without a word.
   EXPECT_EQ(error("s6.yml", "force_torque:\n  link: tool\nforce_torque:\n  link: lower\n")
                 .rfind(":3: key 'force_torque' appears twice in the sensor file (first at line 1)", 0),

@@ -162,6 +162,8 @@ end_header
   EXPECT_EQ(message(lfs), "mesh '" + lfs + "' is a Git LFS pointer, not the mesh: fetch it (git lfs pull) first");
   const std::string empty = write("empty.obj", "");
   EXPECT_EQ(message(empty), "mesh '" + empty + "' is an empty file (0 bytes)");
+  const std::string gltf = write("part.gltf", "{}");
+  EXPECT_NE(message(gltf).find("the format '.gltf' is not read"), std::string::npos) << message(gltf);  // would open its .bin
   const std::string junk = write("junk.stl", "this is not an STL file at all, nor anything else\n");
   EXPECT_EQ(message(junk).rfind("cannot read mesh '" + junk + "': ", 0), 0u) << message(junk);
   std::filesystem::remove_all(dir);

@@ -35,10 +35,10 @@ struct TriangleMesh {
   /// naming the file when it is not a regular file (checked before it is opened), is larger than
   /// 256 MiB, cannot be read, is malformed, or has no faces.
   [[nodiscard]] static TriangleMesh load_obj(const std::string& path);
-  /// Reads a mesh by its extension: .obj as load_obj, .stl, .ply, .dae and the other formats Assimp
-  /// reads through Assimp (node transforms and the file's unit applied, points and lines dropped).
-  /// Throws SceneError naming the file for the same reasons, and for an empty file or a Git LFS
-  /// pointer standing where the mesh should be.
+  /// Reads a mesh by its extension: .obj as load_obj; .stl, .ply, .dae and .off through Assimp (node
+  /// transforms and a DAE's unit applied; STL, PLY and OFF have no unit and are taken as metres;
+  /// points and lines dropped). Throws SceneError naming the file for the same reasons, for another
+  /// extension, and for an empty file or a Git LFS pointer standing where the mesh should be.
   [[nodiscard]] static TriangleMesh load(const std::string& path);
 };
 
