@@ -17,9 +17,9 @@ namespace {
 constexpr const char* kFooter = R"X(IN is read as what it is: a .cfl log when it starts with the .cfl magic, else JSON Lines. OUT's
 format is its extension's (.cfl or .jsonl); - (standard output) is JSON Lines unless --output-format
 says cfl; another name needs --output-format. OUT appears when complete (written as
-OUT.partial-PID, then renamed). A JSONL log is
-a hypothesis-cloud log (fuse input) when its first record has "sources" or "source", else a sensor
-log (generate and run input); --kind says which when the first record does not tell.
+OUT.partial-PID, then renamed). A JSONL log is a hypothesis-cloud log (fuse input) when its first
+record has "sources" or "source", else a sensor log (generate and run input); --kind says which
+when the first record does not tell.
 
 Lossless: JSONL -> .cfl -> JSONL gives back every record with the same values, every number bit for
 bit (a cloud's likelihood shared by all its points may come back as the one number, defaults such as

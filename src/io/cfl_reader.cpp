@@ -185,9 +185,9 @@ bool Reader::next(Chunk& out) {
   // pages are let go now and then, so a mapped log of many GB stays a bounded part of our memory.
   if (mapping_ && at - released_ >= kReleaseBytes) {
     const std::uint64_t page = static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE));
-    const std::uint64_t end = at / page * page;
-    if (end > released_) madvise(static_cast<char*>(mapping_->address) + released_, end - released_, MADV_DONTNEED);
-    released_ = end;
+    const std::uint64_t upto = at / page * page;
+    if (upto > released_) madvise(static_cast<char*>(mapping_->address) + released_, upto - released_, MADV_DONTNEED);
+    released_ = upto;
   }
   out.kind = static_cast<ChunkKind>(kind);
   out.number = number;
