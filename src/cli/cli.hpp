@@ -11,6 +11,7 @@
 
 #include "contactfuse/core/contact_tracker.hpp"
 #include "contactfuse/core/hypothesis_space.hpp"
+#include "contactfuse/streams/log_input.hpp"
 
 namespace CLI {
 class App;
@@ -38,6 +39,16 @@ void add_output_option(CLI::App& verb, std::string& output, const std::string& w
 void add_threads_option(CLI::App& verb, std::optional<int>& threads, const std::string& default_text);
 /// --max-record-mib N, N in [1, 4096]: sets `max_record_bytes` (its value is the default shown).
 void add_max_record_option(CLI::App& verb, std::size_t& max_record_bytes);
+
+/// What -o writes when it is a log (convert, generate): --output-format jsonl|cfl, and --zstd L in
+/// [0, 19] for .cfl output. `what_default` ends the format option's help.
+void add_log_output_options(CLI::App& verb, std::optional<std::string>& output_format, int& zstd_level,
+                            const std::string& what_default);
+/// The format -o gets: --output-format when given, else by the name: "X.cfl" is .cfl, "-" and "X.jsonl"
+/// are JSON Lines, another name is `other` (nothing: the caller refuses it). Refuses (returns the
+/// reason) a .cfl log for standard output on a terminal.
+std::optional<std::string> log_output_format(const std::string& output, const std::optional<std::string>& output_format,
+                                             std::optional<LogFormat> other, LogFormat& format);
 
 /// A finite number in [lo, hi], or (lo, hi] when lo_open (hi may be infinite), parsed once and
 /// correctly rounded (CLI11's own reading can round twice).

@@ -1,6 +1,4 @@
 // `contactfuse convert IN OUT`: JSON Lines ↔ .cfl, for hypothesis-cloud logs and sensor logs, lossless.
-#include <unistd.h>
-
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -38,19 +36,10 @@ struct ConvertArgs {
   std::size_t max_record_bytes = kDefaultMaxRecordBytes;
 };
 
-bool ends_with(const std::string& s, const char* tail) {
-  const std::string t(tail);
-  return s.size() >= t.size() && s.compare(s.size() - t.size(), t.size(), t) == 0;
-}
-
 int convert(ConvertArgs& args) {
   ConvertOptions& options = args.options;
-  if (args.output_format) options.output_format = *args.output_format == "cfl" ? LogFormat::kCfl : LogFormat::kJsonl;
-  else if (ends_with(args.output, ".cfl")) options.output_format = LogFormat::kCfl;
-  else if (ends_with(args.output, ".jsonl") || args.output == "-") options.output_format = LogFormat::kJsonl;
-  else return usage_error("convert", "cannot tell the format of '" + args.output + "' from its extension: give --output-format jsonl or cfl");
-  if (options.output_format == LogFormat::kCfl && args.output == "-" && isatty(STDOUT_FILENO))
-    return usage_error("convert", "refusing to write a binary .cfl log to a terminal: give OUT or redirect");
+  if (const auto error = log_output_format(args.output, args.output_format, std::nullopt, options.output_format))
+    return usage_error("convert", *error);
 
   std::optional<LogInput> in;
   try {
@@ -95,20 +84,12 @@ Command add_convert_command(CLI::App& app) {
   verb->add_option("OUT", args->output, "the log to write: its extension (.cfl, .jsonl) picks the format; - is standard output")
       ->required()
       ->type_name("");
-  verb->add_option("--output-format", args->output_format, "jsonl or cfl, whatever OUT's extension")
-      ->type_name("FORMAT")
-      ->check(CLI::IsMember({"jsonl", "cfl"}));
   verb->add_option_function<std::string>(
           "--kind", [args](const std::string& k) { args->options.content = k == "clouds" ? LogContent::kClouds : LogContent::kSensors; },
           "clouds (fuse input) or sensors (generate and run input): what a JSON Lines\nIN is, when its first record does not say")
       ->type_name("KIND")
       ->check(CLI::IsMember({"clouds", "sensors"}));
-  verb->add_option("--zstd", args->options.zstd_level,
-                   "with .cfl output, compress each chunk with zstd at level L in [1, 19] where it\n"
-                   "saves bytes (0, the default, stores them: mapped clouds are then read in place)")
-      ->type_name("L")
-      ->capture_default_str()
-      ->check(whole_number_in(0, 19));
+  add_log_output_options(*verb, args->output_format, args->options.zstd_level, "default: by OUT's name");
   add_max_record_option(*verb, args->max_record_bytes);
   return [args] { return convert(*args); };
 }

@@ -133,11 +133,10 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   } catch (const InputError& e) {
     return usage_error(verb, e.what());
   }
-  const bool binary = args.output_format ? *args.output_format == "cfl"
-                                         : args.output.size() > 4 && args.output.compare(args.output.size() - 4, 4, ".cfl") == 0;
-  options.output_format = binary && !run ? LogFormat::kCfl : LogFormat::kJsonl;
-  if (binary && !run && args.output == "-" && isatty(STDOUT_FILENO))
-    return usage_error(verb, "refusing to write a binary .cfl log to a terminal: give -o FILE or redirect");
+  options.output_format = LogFormat::kJsonl;  // run writes frames
+  if (!run)
+    if (const auto error = log_output_format(args.output, args.output_format, LogFormat::kJsonl, options.output_format))
+      return usage_error(verb, *error);
   options.detach_after_s = config.integrator.timeout_s;  // a source is detached when its entries have expired
   OutputFile out_file;
   std::vector<ReadFile> reads = {{"input", args.input},
@@ -300,17 +299,7 @@ Command add_generate_command(CLI::App& app, bool run) {
       ->type_name("FILE");
   add_output_option(*verb, args->output, run ? "where frames go" : "where clouds go (FILE.cfl: a .cfl binary log)");
   if (!run) {
-    verb->add_option("--output-format", args->output_format,
-                     "jsonl or cfl: the format of the clouds written, whatever -o's extension\n"
-                     "(default: cfl for a FILE.cfl, else jsonl)")
-        ->type_name("FORMAT")
-        ->check(CLI::IsMember({"jsonl", "cfl"}));
-    verb->add_option("--zstd", args->stream.zstd_level,
-                     "with .cfl output, compress each chunk with zstd at level L in [1, 19] where\n"
-                     "it saves bytes (0: stored, read in place when mapped)")
-        ->type_name("L")
-        ->capture_default_str()
-        ->check(whole_number_in(0, 19));
+    add_log_output_options(*verb, args->output_format, args->stream.zstd_level, "default: cfl for FILE.cfl, else jsonl");
   }
   if (run) add_frame_output_options(*verb, args->frame_output);
   add_threads_option(*verb, args->threads, "the config's threads, else 0");

@@ -125,6 +125,35 @@ void add_max_record_option(CLI::App& verb, std::size_t& max_record_bytes) {
       ->check(whole_number_in(1, 4096));
 }
 
+void add_log_output_options(CLI::App& verb, std::optional<std::string>& output_format, int& zstd_level,
+                            const std::string& what_default) {
+  verb.add_option("--output-format", output_format, "jsonl or cfl, whatever the output's name\n(" + what_default + ")")
+      ->type_name("FORMAT")
+      ->check(CLI::IsMember({"jsonl", "cfl"}));
+  verb.add_option("--zstd", zstd_level,
+                  "with .cfl output, compress each chunk with zstd at level L in [1, 19] where\n"
+                  "it saves bytes (0: stored, so that mapped clouds are read in place)")
+      ->type_name("L")
+      ->capture_default_str()
+      ->check(whole_number_in(0, 19));
+}
+
+std::optional<std::string> log_output_format(const std::string& output, const std::optional<std::string>& output_format,
+                                             std::optional<LogFormat> other, LogFormat& format) {
+  const auto ends_with = [&](const char* tail) {
+    const std::string t(tail);
+    return output.size() >= t.size() && output.compare(output.size() - t.size(), t.size(), t) == 0;
+  };
+  if (output_format) format = *output_format == "cfl" ? LogFormat::kCfl : LogFormat::kJsonl;
+  else if (ends_with(".cfl")) format = LogFormat::kCfl;
+  else if (ends_with(".jsonl") || output == "-") format = LogFormat::kJsonl;
+  else if (other) format = *other;
+  else return "cannot tell the format of '" + output + "' from its name: give --output-format jsonl or cfl";
+  if (format == LogFormat::kCfl && output == "-" && isatty(STDOUT_FILENO))
+    return std::string("refusing to write a binary .cfl log to a terminal: give an output file or redirect");
+  return std::nullopt;
+}
+
 void FrameOutputOptions::apply(TrackingConfig& config) const {
   if (events) config.enabled = true;
   if (track_radius_m) config.track_radius_m = *track_radius_m;

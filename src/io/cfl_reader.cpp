@@ -67,16 +67,6 @@ std::optional<std::string> check_file_header(std::span<const std::byte> data, co
 
 const char* to_string(Content content) { return content == Content::kClouds ? "hypothesis-cloud log" : "sensor log"; }
 
-bool has_cfl_magic(std::span<const std::byte> bytes) {
-  return bytes.size() >= sizeof kMagic && std::memcmp(bytes.data(), kMagic, sizeof kMagic) == 0;
-}
-
-bool has_cfl_magic(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  char head[sizeof kMagic];
-  return in && in.read(head, sizeof head) && std::memcmp(head, kMagic, sizeof kMagic) == 0;
-}
-
 Reader::Reader(std::unique_ptr<Mapping> mapping, std::vector<std::byte> owned, const std::string& name,
                std::size_t max_chunk_bytes)
     : mapping_(std::move(mapping)), owned_(std::move(owned)), name_(name), max_chunk_bytes_(max_chunk_bytes) {
@@ -141,6 +131,12 @@ Reader Reader::from_stream(std::istream& in, const std::string& name, std::size_
   }
   if (in.bad()) throw OpenError(name + ": read error");
   return from_bytes(std::move(bytes), name, max_chunk_bytes);
+}
+
+Reader Reader::open_as(std::istream& in, const std::string& path, const std::string& name, std::size_t max_chunk_bytes) {
+  struct stat st {};
+  if (path != "-" && ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) return open(path, max_chunk_bytes);
+  return from_stream(in, name, max_chunk_bytes);
 }
 
 Reader Reader::from_bytes(std::vector<std::byte> bytes, const std::string& name, std::size_t max_chunk_bytes) {

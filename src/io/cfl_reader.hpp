@@ -49,9 +49,6 @@ struct Chunk {
   std::uint64_t raw_bytes = 0;           ///< the record's size: > the limit means rejected unread
 };
 
-/// True when the file starts with the .cfl magic (false when it cannot be read or is shorter).
-[[nodiscard]] bool has_cfl_magic(const std::string& path);
-[[nodiscard]] bool has_cfl_magic(std::span<const std::byte> bytes);
 
 class Reader {
  public:
@@ -59,6 +56,9 @@ class Reader {
   static Reader open(const std::string& path, std::size_t max_chunk_bytes);
   /// Reads the whole stream first (a pipe cannot be mapped). Throws OpenError.
   static Reader from_stream(std::istream& in, const std::string& name, std::size_t max_chunk_bytes);
+  /// The .cfl log `in` reads (opened from `path`, "-" for standard input): mapped when `path` is a
+  /// regular file, else read whole from `in`. Throws OpenError.
+  static Reader open_as(std::istream& in, const std::string& path, const std::string& name, std::size_t max_chunk_bytes);
   /// Reads from `bytes` (e.g. all of standard input); `name` is used in messages.
   static Reader from_bytes(std::vector<std::byte> bytes, const std::string& name, std::size_t max_chunk_bytes);
   ~Reader();

@@ -25,8 +25,6 @@ Writer::Writer(std::ostream& out, Content content, WriterOptions options) : out_
 
 Writer::~Writer() { ZSTD_freeCCtx(static_cast<ZSTD_CCtx*>(zstd_)); }
 
-bool Writer::ok() const { return static_cast<bool>(out_); }
-
 bool Writer::chunk(ChunkKind kind, std::string_view payload) {
   if (!out_) return false;
   Codec codec = Codec::kStored;

@@ -34,7 +34,6 @@ class Writer {
   bool sources(const std::vector<std::string>& names);
   bool cloud(const HypothesisCloudView& cloud);
   bool detach(std::string_view source, double t_s);
-  [[nodiscard]] bool ok() const;
 
  private:
   std::ostream& out_;

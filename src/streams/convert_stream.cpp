@@ -54,7 +54,6 @@ class Sink {
     if (writer_) fits(payload_.size());
     return sensor_chunk({reinterpret_cast<const std::byte*>(payload_.data()), payload_.size()});
   }
-  [[nodiscard]] bool ok() const { return static_cast<bool>(out_); }
 
  private:
   static void check_finite(const HypothesisCloudView& c) {

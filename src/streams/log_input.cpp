@@ -11,10 +11,6 @@
 namespace contactfuse {
 namespace {
 
-bool regular_file(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-}
 
 /// A device other than a terminal or /dev/null (/dev/zero, /dev/urandom, a disk) is an endless or
 /// unbounded stream, not a log: reading it would never end. Files, pipes, sockets, terminals and
@@ -62,12 +58,8 @@ LogInput LogInput::open(const std::string& path, std::size_t max_record_bytes) {
   // A JSON Lines log cannot start with 0x89 (a UTF-8 continuation byte).
   try {
     if (in->peek() == cfl::kMagic[0]) {
-      if (path != "-" && regular_file(path)) {
-        impl->file.close();
-        impl->cfl.emplace(cfl::Reader::open(path, max_record_bytes));
-      } else {
-        impl->cfl.emplace(cfl::Reader::from_stream(*in, impl->name, max_record_bytes));
-      }
+      impl->cfl.emplace(cfl::Reader::open_as(*in, path, impl->name, max_record_bytes));
+      if (impl->file.is_open()) impl->file.close();
     } else {
       impl->text = in;
     }

@@ -33,6 +33,22 @@ const char* kChain = R"(<?xml version="1.0"?>
   </joint>
 </robot>)";
 
+/// What f() throws as ModelError, or `none` when it throws nothing.
+template <class F>
+std::string error_of(F&& f, const char* none = "no error") {
+  try {
+    f();
+  } catch (const ModelError& e) {
+    return std::string(e.what());
+  }
+  return none;
+}
+
+/// The ModelError for a URDF given as text, named `name` in messages; "(loaded)" when it loads.
+std::string urdf_error(const std::string& text, const std::string& name = "hostile.urdf") {
+  return error_of([&] { (void)RobotModel::from_urdf_string(text, name); }, "(loaded)");
+}
+
 std::string write_temp(const std::string& name, const std::string& text) {
   const auto path = std::filesystem::temp_directory_path() / ("contactfuse_test_" + name);
   std::ofstream(path) << text;
@@ -89,15 +105,6 @@ TEST(RobotModel, ReportOnceLetsEachMessageThroughOnce) {
   EXPECT_NE(fresh[0].find("clamped"), std::string::npos);
 }
 
-std::string model_error(const std::string& xml) {
-  try {
-    (void)RobotModel::from_urdf_string(xml, "hostile.urdf");
-  } catch (const ModelError& e) {
-    return e.what();
-  }
-  return "(loaded)";
-}
-
 std::string fixed_joint(const std::string& name, const std::string& parent, const std::string& child) {
   return "<joint name=\"" + name + "\" type=\"fixed\"><parent link=\"" + parent + "\"/><child link=\"" + child + "\"/></joint>";
 }
@@ -106,16 +113,16 @@ TEST(RobotModel, JointsThatDoNotFormATreeAreRejectedNamingTheJoint) {
   // urdfdom accepts these (each has one root); the walk from the root used to go round them for ever.
   const std::string links = "<robot name=\"r\"><link name=\"base\"/><link name=\"a\"/><link name=\"b\"/>";
   const std::string cycle = links + fixed_joint("to_a", "base", "a") + fixed_joint("a_b", "a", "b") + fixed_joint("b_a", "b", "a") + "</robot>";
-  EXPECT_NE(model_error(cycle).find("hostile.urdf: joint 'b_a' leads back to link 'a', which joint 'to_a' already reaches"),
-            std::string::npos) << model_error(cycle);
+  EXPECT_NE(urdf_error(cycle).find("hostile.urdf: joint 'b_a' leads back to link 'a', which joint 'to_a' already reaches"),
+            std::string::npos) << urdf_error(cycle);
   const std::string self = links + fixed_joint("to_a", "base", "a") + fixed_joint("to_b", "base", "b") + fixed_joint("a_a", "a", "a") + "</robot>";
-  EXPECT_NE(model_error(self).find("hostile.urdf: joint 'a_a' has link 'a' as both parent and child"), std::string::npos)
-      << model_error(self);
+  EXPECT_NE(urdf_error(self).find("hostile.urdf: joint 'a_a' has link 'a' as both parent and child"), std::string::npos)
+      << urdf_error(self);
   // Two parents without a cycle: not a tree either, and it would list 'c' twice.
   const std::string diamond = links + "<link name=\"c\"/>" + fixed_joint("to_a", "base", "a") + fixed_joint("to_b", "base", "b") +
                               fixed_joint("a_c", "a", "c") + fixed_joint("b_c", "b", "c") + "</robot>";
-  EXPECT_NE(model_error(diamond).find("joint 'b_c' leads back to link 'c', which joint 'a_c' already reaches"), std::string::npos)
-      << model_error(diamond);
+  EXPECT_NE(urdf_error(diamond).find("joint 'b_c' leads back to link 'c', which joint 'a_c' already reaches"), std::string::npos)
+      << urdf_error(diamond);
 }
 
 TEST(RobotModel, DeeplyNestedXmlIsRejectedBeforeTheParserRecursesIntoIt) {
@@ -124,10 +131,10 @@ TEST(RobotModel, DeeplyNestedXmlIsRejectedBeforeTheParserRecursesIntoIt) {
   for (int i = 0; i < 100000; ++i) deep += "<a>";
   for (int i = 0; i < 100000; ++i) deep += "</a>";
   deep += "</robot>";
-  EXPECT_NE(model_error(deep).find("hostile.urdf: XML elements nested more than 100 deep"), std::string::npos) << model_error(deep).substr(0, 200);
+  EXPECT_NE(urdf_error(deep).find("hostile.urdf: XML elements nested more than 100 deep"), std::string::npos) << urdf_error(deep).substr(0, 200);
   std::string unclosed = "<robot name=\"r\">";
   for (int i = 0; i < 100000; ++i) unclosed += "<a b='>'>";
-  EXPECT_NE(model_error(unclosed).find("nested more than 100 deep"), std::string::npos);
+  EXPECT_NE(urdf_error(unclosed).find("nested more than 100 deep"), std::string::npos);
   // What is not an element does not count: comments, CDATA, declarations, self-closing tags, '>' in values.
   std::string shallow = "<?xml version=\"1.0\"?><!DOCTYPE robot><robot name=\"r\"><!-- ";
   for (int i = 0; i < 200; ++i) shallow += "<a>";
@@ -136,7 +143,7 @@ TEST(RobotModel, DeeplyNestedXmlIsRejectedBeforeTheParserRecursesIntoIt) {
   shallow += "]]>";
   for (int i = 0; i < 200; ++i) shallow += "<note text=\"a > b\"/>";
   shallow += "</link><link name=\"tip\"/>" + fixed_joint("to_tip", "base", "tip") + "</robot>";
-  EXPECT_EQ(model_error(shallow), "(loaded)");
+  EXPECT_EQ(urdf_error(shallow), "(loaded)");
 }
 
 TEST(RobotModel, LongChainsLoadAndWalkInLinearTime) {
@@ -208,14 +215,7 @@ collision_spheres:
 }
 
 TEST(RobotModel, BadFilesGiveClearErrorsNamingTheFile) {
-  const auto message = [](auto&& f) {
-    try {
-      f();
-    } catch (const ModelError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto message = [](auto&& f) { return error_of(f); };
   EXPECT_NE(message([] { (void)RobotModel::from_urdf_file("/nonexistent/robot.urdf"); }).find("cannot read URDF file '/nonexistent/robot.urdf': it does not exist or is not a regular file"),
             std::string::npos);
   // Checked before anything opens the path: /dev/zero would be read until memory runs out.
@@ -357,14 +357,7 @@ TEST(RobotModel, MimicJointsFollowTheirLeader) {
   ASSERT_EQ(notes.size(), 1u);
   EXPECT_NE(notes[0].find("'right_joint' mimics 'left_joint'"), std::string::npos);
 
-  const auto error = [](const std::string& text) {
-    try {
-      (void)RobotModel::from_urdf_string(text, "m.urdf");
-    } catch (const ModelError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto error = [](const std::string& text) { return urdf_error(text, "m.urdf"); };
   std::string unknown = urdf;
   unknown.replace(unknown.find("joint=\"left_joint\""), 18, "joint=\"thumb\"");
   EXPECT_NE(error(unknown).find("m.urdf: joint 'right_joint' mimics joint 'thumb', which is not in the URDF"), std::string::npos)
@@ -381,12 +374,8 @@ TEST(SensorModel, UnknownKeysAreErrorsWithTheirLine) {
   const RobotModel robot = RobotModel::from_urdf_string(kChain);
   const auto error = [&](const std::string& name, const std::string& text) {
     const std::string path = write_temp(name, text);
-    try {
-      (void)SensorModel::from_yaml_file(path, robot);
-    } catch (const ModelError& e) {
-      return std::string(e.what()).substr(path.size());
-    }
-    return std::string("no error");
+    const std::string e = error_of([&] { (void)SensorModel::from_yaml_file(path, robot); });
+    return e == "no error" ? e : e.substr(path.size());
   };
   EXPECT_EQ(error("s1.yml", "forcetorque:\n  link: tool\n").rfind(":1: unknown key 'forcetorque' in the sensor file", 0), 0u);
   EXPECT_EQ(error("s2.yml", "depth_camera:\n  link: tool\n  xzy: [0, 0, 0]\n  width: 4\n  height: 4\n  fx: 1\n  fy: 1\n  cx: 2\n  cy: 2\n")
@@ -418,14 +407,7 @@ TEST(SensorModel, UnknownKeysAreErrorsWithTheirLine) {
 
 // When urdfdom refuses a file, its own reason comes with ours (it used to be printed bare on stderr).
 TEST(RobotModel, TheUrdfParsersReasonIsPassedOn) {
-  const auto error = [](const std::string& text) {
-    try {
-      (void)RobotModel::from_urdf_string(text, "r.urdf");
-    } catch (const ModelError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto error = [](const std::string& text) { return urdf_error(text, "r.urdf"); };
   const std::string two_roots = error(R"(<robot name="r"><link name="a"/><link name="b"/></robot>)");
   EXPECT_NE(two_roots.find("r.urdf: not a valid URDF robot description (urdfdom: "), std::string::npos) << two_roots;
   EXPECT_NE(two_roots.find("root"), std::string::npos) << two_roots;
