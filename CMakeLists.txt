@@ -11,6 +11,7 @@ endif()
 
 option(CONTACTFUSE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CONTACTFUSE_BUILD_BENCH "Build the Google Benchmark binaries (needs OctoMap and PCL)" ON)
+option(CONTACTFUSE_WITH_ROS "Read and write ROS 1 bags with rosbag (librosbag-dev) when it is found" ON)
 # Sanitizers for every target: -DCONTACTFUSE_SANITIZE=address,undefined (or thread), in a build folder
 # of its own (docs/architecture.md, "Sanitizers"). Debian's TBB, PCL and the rest are not instrumented.
 set(CONTACTFUSE_SANITIZE "" CACHE STRING "sanitizers for every target, e.g. address,undefined; empty: none")
@@ -83,6 +84,7 @@ add_library(contactfuse
   src/generators/surface_sampler.cpp
   src/io/run_config.cpp
   src/io/sensor_log.cpp
+  src/io/bag_topics.cpp src/io/ros_bag_output.cpp
   src/io/space_export.cpp
   src/streams/generate_stream.cpp
   src/streams/batch_run.cpp
@@ -115,6 +117,62 @@ target_link_libraries(contactfuse PUBLIC Eigen3::Eigen
                                           pcl_common pcl_io pcl_registration pcl_surface zstd xxhash assimp
                                           $<BUILD_INTERFACE:contactfuse_warnings>)
 add_library(contactfuse::contactfuse ALIAS contactfuse)
+
+# ROS 1 bags (docs/ros.md) through rosbag_storage, when Debian's librosbag-dev and the message packages
+# are there; otherwise a stub that refuses bags with a message saying why. Debian's ROS CMake configs
+# are a mix of catkin and ament and do not configure, so headers and libraries are found by hand. The
+# one file that includes ROS is compiled as C++17: the generated message headers use
+# std::allocator<void>::rebind, which C++20 removed.
+set(contactfuse_ros_found OFF)
+if(CONTACTFUSE_WITH_ROS)
+  set(contactfuse_ros_includes)
+  set(contactfuse_ros_missing)
+  # Header → the folder to add (Debian keeps pluginlib and its ROS 2 helpers one level down).
+  foreach(pair "rosbag/bag.h|" "sensor_msgs/PointCloud2.h|" "geometry_msgs/WrenchStamped.h|" "std_msgs/Float32MultiArray.h|"
+               "visualization_msgs/MarkerArray.h|" "pluginlib/class_loader.hpp|pluginlib" "class_loader/class_loader.hpp|class_loader"
+               "rcpputils/shared_library.hpp|rcpputils" "rcutils/types.h|rcutils" "ament_index_cpp/get_package_prefix.hpp|ament_index_cpp")
+    string(REPLACE "|" ";" pair "${pair}")
+    list(GET pair 0 header)
+    list(LENGTH pair n)
+    set(suffix "")
+    if(n GREATER 1)
+      list(GET pair 1 suffix)
+    endif()
+    string(MAKE_C_IDENTIFIER "CF_ROS_${header}" var)
+    find_path(${var} ${header} PATH_SUFFIXES ${suffix})
+    if(NOT ${var})
+      list(APPEND contactfuse_ros_missing ${header})
+    elseif(NOT ${var} STREQUAL "/usr/include")
+      list(APPEND contactfuse_ros_includes ${${var}})
+    endif()
+  endforeach()
+  set(contactfuse_ros_libraries)
+  foreach(lib rosbag_storage roscpp_serialization rostime cpp_common console_bridge boost_filesystem)
+    find_library(CF_ROS_LIB_${lib} ${lib})
+    if(CF_ROS_LIB_${lib})
+      list(APPEND contactfuse_ros_libraries ${CF_ROS_LIB_${lib}})
+    else()
+      list(APPEND contactfuse_ros_missing lib${lib})
+    endif()
+  endforeach()
+  if(contactfuse_ros_missing)
+    message(STATUS "contactfuse: no ROS bag support, missing ${contactfuse_ros_missing} (scripts/setup.sh installs librosbag-dev and the message packages)")
+  else()
+    set(contactfuse_ros_found ON)
+  endif()
+endif()
+if(contactfuse_ros_found)
+  add_library(contactfuse_rosbag OBJECT src/io/ros_bag_io.cpp)
+  set_target_properties(contactfuse_rosbag PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(contactfuse_rosbag PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_include_directories(contactfuse_rosbag SYSTEM PRIVATE ${contactfuse_ros_includes})
+  target_link_libraries(contactfuse_rosbag PRIVATE contactfuse_warnings)
+  target_sources(contactfuse PRIVATE $<TARGET_OBJECTS:contactfuse_rosbag>)
+  target_link_libraries(contactfuse PRIVATE ${contactfuse_ros_libraries})
+  message(STATUS "contactfuse: ROS bag support on")
+else()
+  target_sources(contactfuse PRIVATE src/io/ros_bag_unavailable.cpp)
+endif()
 # Position-independent, so that libcontactfuse.so below can take it in whole.
 set_target_properties(contactfuse PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

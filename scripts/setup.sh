@@ -25,6 +25,10 @@ packages=(
   libsimdjson-dev        # JSON Lines parsing: the fast path for well-formed records
   libcli11-dev           # CLI11 2.1: the command line's verbs, options and --help (header-only)
   libzstd-dev libxxhash-dev  # .cfl binary logs: per-chunk zstd compression, XXH3-64 checksums
+  librosbag-dev libsensor-msgs-dev libgeometry-msgs-dev libstd-msgs-dev libvisualization-msgs-dev
+                         # ROS 1 bags in and out (docs/ros.md); CONTACTFUSE_WITH_ROS=OFF builds without
+  python3-rosbag python3-sensor-msgs python3-geometry-msgs python3-std-msgs python3-visualization-msgs
+                         # the bag test writes its bags with python3-rosbag, not with contactfuse
   slurm-wlm munge        # the test of scripts/slurm/ starts a single-node Slurm (docs/batch.md)
 )
 

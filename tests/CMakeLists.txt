@@ -16,6 +16,7 @@ add_executable(contactfuse_tests
   io/test_fuse_record_parser.cpp
   io/test_fuse_log_reader.cpp
   io/test_cfl.cpp
+  io/test_bag_topics.cpp
   kernels/test_spheres.cpp
   model/test_robot_model.cpp
   model/test_scene.cpp
@@ -76,6 +77,16 @@ if(CONTACTFUSE_BUILD_BENCH)
 endif()
 
 # convert and .cfl logs through every verb: round trips, the same frames, damage located (exit 1).
+# ROS bags written by python3-rosbag (Debian), when contactfuse has ROS support and the module is there.
+if(contactfuse_ros_found AND Python3_EXECUTABLE)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import rosbag, sensor_msgs.msg, geometry_msgs.msg, std_msgs.msg"
+                  RESULT_VARIABLE contactfuse_python_rosbag ERROR_QUIET OUTPUT_QUIET)
+  if(contactfuse_python_rosbag EQUAL 0)
+    add_test(NAME cli.ros_bags COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/rosbag_check.py $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
+  else()
+    message(STATUS "contactfuse: python3-rosbag not found, so no cli.ros_bags test (scripts/setup.sh installs it)")
+  endif()
+endif()
 add_test(NAME cli.convert_and_cfl_logs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_convert.sh $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli.convert_and_cfl_logs PROPERTIES TIMEOUT 120)
 

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/cli.hpp"
+#include "contactfuse/io/bag_topics.hpp"
 #include "contactfuse/streams/convert_stream.hpp"
 
 namespace contactfuse::cli {
@@ -24,14 +25,18 @@ bit (a cloud's likelihood shared by all its points may come back as the one numb
 "replace": false are left out), and .cfl -> JSONL -> .cfl gives the same file. Records are checked as records (fields, types, lengths),
 not against a robot or the fusion rules: fuse and run still check values.
 
-A bad record is reported as IN:LINE: reason (IN: chunk N (byte O): reason for a .cfl input) and
-left out; a damaged .cfl input is converted up to the damage, reported as IN: byte O, chunk N: why.
+A ROS bag (IN only; it must be a file) becomes a sensor log: its mapped topics' messages in stamp
+order, each as the record its sensor reads (docs/ros.md); topics the map does not name are listed
+once and not read.
+
+A bad record is reported as IN:LINE: reason (IN: chunk N (byte O): reason for a .cfl input, IN:
+message N on TOPIC: reason for a bag) and left out; a damaged .cfl input is converted up to the damage, reported as IN: byte O, chunk N: why.
 Exit status: 0 every record converted, 1 some left out or a damaged input, 2 usage or I/O error.
 Format: docs/formats.md, "Binary logs (.cfl)".)X";
 
 struct ConvertArgs {
   std::string input, output;
-  std::optional<std::string> output_format;
+  std::optional<std::string> output_format, topics_path;
   ConvertOptions options;
   std::size_t max_record_bytes = kDefaultMaxRecordBytes;
 };
@@ -47,12 +52,30 @@ int convert(ConvertArgs& args) {
   } catch (const InputError& e) {
     return usage_error("convert", e.what());
   }
+  std::vector<ReadFile> reads = {{"input", args.input}};
+  if (in->format() == LogFormat::kRosBag) {
+    if (!args.topics_path)
+      return usage_error("convert", "input '" + args.input + "' is a ROS bag: give --topics FILE, the map of its topics to the sensors (docs/ros.md)");
+    try {
+      options.bag_topics = load_bag_topic_map(*args.topics_path);
+    } catch (const ConfigError& e) {
+      return usage_error("convert", e.what());
+    }
+    reads.push_back({"topic map", *args.topics_path});
+  } else if (args.topics_path) {
+    std::cerr << "contactfuse convert: warning: --topics is for ROS bags; '" << args.input << "' is not one, so it is not read\n";
+  }
   OutputFile out_file;
-  if (const auto error = open_output(args.output, {{"input", args.input}}, out_file, std::ios::binary))
+  if (const auto error = open_output(args.output, reads, out_file, std::ios::binary))
     return usage_error("convert", *error);
   std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream) : std::cout;
 
-  const ConvertStats stats = convert_log(*in, out, std::cerr, options);
+  ConvertStats stats;
+  try {
+    stats = convert_log(*in, out, std::cerr, options);
+  } catch (const InputError& e) {  // a bag that cannot be read
+    return usage_error("convert", e.what());
+  }
   if (stats.write_failed) {
     std::cerr << "contactfuse convert: write error on '" << (out_file.is_open() ? args.output : "<stdout>") << "' after record "
               << stats.records << '\n';
@@ -80,7 +103,7 @@ Command add_convert_command(CLI::App& app) {
                                       "convert a log between JSON Lines and the .cfl binary format,\n"
                                       "losslessly (hypothesis-cloud logs and sensor logs)");
   verb->footer(kFooter);
-  verb->add_option("IN", args->input, "the log to read: JSON Lines or .cfl, or - for standard input")->required()->type_name("");
+  verb->add_option("IN", args->input, "the log to read: JSON Lines, .cfl or a ROS bag (--topics), or - for standard input")->required()->type_name("");
   verb->add_option("OUT", args->output, "the log to write: its extension (.cfl, .jsonl) picks the format; - is standard output")
       ->required()
       ->type_name("");
@@ -89,6 +112,9 @@ Command add_convert_command(CLI::App& app) {
           "clouds (fuse input) or sensors (generate and run input): what a JSON Lines\nIN is, when its first record does not say")
       ->type_name("KIND")
       ->check(CLI::IsMember({"clouds", "sensors"}));
+  verb->add_option("--topics", args->topics_path,
+                   "IN a ROS bag: the topic map that makes its messages sensor records\n(docs/ros.md); OUT is then a sensor log")
+      ->type_name("FILE");
   add_log_output_options(*verb, args->output_format, args->options.zstd_level, "default: by OUT's name");
   add_max_record_option(*verb, args->max_record_bytes);
   return [args] { return convert(*args); };

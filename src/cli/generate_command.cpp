@@ -16,6 +16,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/cli.hpp"
+#include "contactfuse/io/bag_topics.hpp"
+#include "contactfuse/io/ros_bag_output.hpp"
 #include "contactfuse/io/run_config.hpp"
 #include "contactfuse/streams/batch_run.hpp"
 #include "contactfuse/streams/generate_stream.hpp"
@@ -73,6 +75,8 @@ struct GenerateArgs {
   std::optional<std::string> out_dir, shard;
   std::optional<std::string> config_path;
   std::optional<std::string> output_format;  // generate: jsonl or cfl
+  std::optional<std::string> topics_path;    // a ROS bag's topic map (default: ROBOT/topics.yml)
+  std::optional<std::string> bag_out;        // run: frames also as a ROS bag
   bool strict_robot = false;
   std::optional<int> threads;
   FrameOutputOptions frame_output;
@@ -133,6 +137,21 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   } catch (const InputError& e) {
     return usage_error(verb, e.what());
   }
+  std::string topics_file;
+  if (log->format() == LogFormat::kRosBag) {
+    topics_file = args.topics_path.value_or((fs::path(args.robot_dir) / "topics.yml").string());
+    std::error_code error;
+    if (!args.topics_path && !fs::exists(topics_file, error))
+      return usage_error(verb, "input '" + args.input + "' is a ROS bag: give --topics FILE, the map of its topics to the sensors (" +
+                                   topics_file + " does not exist; docs/ros.md)");
+    try {
+      options.bag_topics = load_bag_topic_map(topics_file);
+    } catch (const ConfigError& e) {
+      return usage_error(verb, e.what());
+    }
+  } else if (args.topics_path) {
+    std::cerr << "contactfuse " << verb << ": warning: --topics is for ROS bags; '" << args.input << "' is not one, so it is not read\n";
+  }
   options.output_format = LogFormat::kJsonl;  // run writes frames
   if (!run)
     if (const auto error = log_output_format(args.output, args.output_format, LogFormat::kJsonl, options.output_format))
@@ -144,11 +163,29 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
                                  {"sphere model", (fs::path(args.robot_dir) / "spheres.yml").string()},
                                  {"sensor description", (fs::path(args.robot_dir) / "sensors.yml").string()}};
   if (args.config_path) reads.push_back({"config", *args.config_path});
+  if (!topics_file.empty()) reads.push_back({"topic map", topics_file});
   if (const auto error = open_output(args.output, reads, out_file)) return usage_error(verb, *error);
   std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream) : std::cout;
 
   std::optional<Integrator> integrator;
   if (run) integrator.emplace(config.integrator);
+  // --bag-out: the same frames as a ROS bag, written aside and renamed when complete, like -o.
+  OutputFile bag_file;
+  std::optional<RosBagFrameWriter> bag;
+  if (args.bag_out) {
+    reads.push_back({"output", args.output});
+    if (const auto error = open_output(*args.bag_out, reads, bag_file)) return usage_error(verb, *error);
+    bag_file.stream.close();  // rosbag writes it by name
+    std::string root;
+    for (const RobotLink& link : robot.links())
+      if (link.parent_joint < 0) root = link.name;
+    try {
+      bag.emplace(bag_file.partial, root);
+    } catch (const OutputError& e) {
+      return usage_error(verb, e.what());
+    }
+    options.on_frame = [&bag](const Frame& frame, const Integrator& fused) { bag->write(frame, fused.space()); };
+  }
   GenerateStats stats;
   try {
     stats = generate_log(*log, out, std::cerr, sensors, *generators, integrator ? &*integrator : nullptr, options);
@@ -165,6 +202,15 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
     return 2;
   }
   if (const int status = commit_output(verb, out_file)) return status;
+  if (bag) {
+    try {
+      bag->close();
+    } catch (const OutputError& e) {
+      std::cerr << "contactfuse " << verb << ": " << e.what() << '\n';
+      return 2;
+    }
+    if (const int status = commit_output(verb, bag_file)) return status;
+  }
   if (integrator)
     if (const int status = save_space_files(verb, args.frame_output, integrator->space())) return status;
   std::cerr << "contactfuse " << verb << ": " << stats.records << " records read, " << stats.rejected << " rejected, "
@@ -172,7 +218,7 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   if (run) std::cerr << ", " << stats.frames << " frames written";
   if (stats.failures > 0) std::cerr << "; " << stats.failures << " generator or fusion failures";
   if (run && stats.pending_clouds > 0) std::cerr << "; " << stats.pending_clouds << " clouds after the last frame completed no frame";
-  if (stats.dropped_points > 0) std::cerr << "; " << stats.dropped_points << " PCD points without depth (NaN) dropped";
+  if (stats.dropped_points > 0) std::cerr << "; " << stats.dropped_points << " points without depth (NaN, in PCD files or PointCloud2) dropped";
   if (stats.damaged) std::cerr << "; the log is damaged: it was read up to the damage reported above";
   std::cerr << '\n';
   return stats.rejected > 0 || stats.failures > 0 || stats.damaged ? 1 : 0;
@@ -267,9 +313,9 @@ Command add_generate_command(CLI::App& app, bool run) {
   verb->footer(kFooter);
   if (run) {
     verb->add_option("LOG", args->inputs,
-                     "sensor log: JSON Lines (records below) or .cfl (contactfuse convert), or - for\n"
-                     "standard input; with --out-dir any number of logs, a folder standing for its\n"
-                     "*.jsonl and *.cfl")
+                     "sensor log: JSON Lines (records below), .cfl (contactfuse convert) or a ROS\n"
+                     "bag (--topics), or - for standard input; with --out-dir any number of logs,\n"
+                     "a folder standing for its *.jsonl and *.cfl")
         ->required()
         ->type_name("");
     verb->add_option("--out-dir", args->out_dir,
@@ -282,7 +328,7 @@ Command add_generate_command(CLI::App& app, bool run) {
         ->type_name("I/N");
   } else {
     verb->add_option("LOG", args->input,
-                     "sensor log: JSON Lines (records below) or .cfl (contactfuse convert), or - for\nstandard input")
+                     "sensor log: JSON Lines (records below), .cfl (contactfuse convert) or a ROS\nbag (--topics), or - for standard input")
         ->required()
         ->type_name("");
   }
@@ -298,6 +344,16 @@ Command add_generate_command(CLI::App& app, bool run) {
                    "(every key optional; data/config/defaults.yml has them all)")
       ->type_name("FILE");
   add_output_option(*verb, args->output, run ? "where frames go" : "where clouds go (FILE.cfl: a .cfl binary log)");
+  verb->add_option("--topics", args->topics_path,
+                   "a ROS bag LOG's topic map: which topic feeds which sensor (docs/ros.md);\n"
+                   "default: DIR/topics.yml of --robot")
+      ->type_name("FILE");
+  if (run)
+    verb->add_option("--bag-out", args->bag_out,
+                     "also write the frames as a ROS bag for RViz: /contactfuse/contacts\n"
+                     "(MarkerArray, spheres of diameter 2 sigma coloured by likelihood) and\n"
+                     "/contactfuse/hypotheses (PointCloud2: x y z likelihood candidate)")
+        ->type_name("FILE.bag");
   if (!run) {
     add_log_output_options(*verb, args->output_format, args->stream.zstd_level, "default: cfl for FILE.cfl, else jsonl");
   }

@@ -214,9 +214,11 @@ OutputFile::~OutputFile() {
 }
 
 std::optional<std::string> OutputFile::commit() {
-  if (!stream.is_open()) return std::nullopt;
-  stream.close();
-  if (!stream) return "write error on '" + path + "' (closing it)";
+  if (partial.empty()) return std::nullopt;  // standard output
+  if (stream.is_open()) {  // closed already when another library wrote the partial file by name
+    stream.close();
+    if (!stream) return "write error on '" + path + "' (closing it)";
+  }
   if (partial == path) {  // written in place (a device, a pipe, a descriptor alias)
     committed_ = true;
     return std::nullopt;

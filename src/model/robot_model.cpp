@@ -10,10 +10,10 @@
 #include <queue>
 #include <sstream>
 
-#include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
 
+#include "util/console_capture.hpp"
 #include "util/enum_table.hpp"
 #include "util/file_reading.hpp"
 #include "util/yaml_reader.hpp"
@@ -76,67 +76,20 @@ void check_xml_depth(const std::string& xml, const std::string& file) {
   }
 }
 
-/// Catches what urdfdom logs (warnings and errors) while a URDF is parsed, in place of console_bridge's
-/// output to stderr. console_bridge keeps one current and one "previous" handler, process-wide, and
-/// restoring swaps them: so the handler installed is one that lives as long as the process and hands
-/// anything logged outside a parse to the handler it replaced. One parse captures at a time.
+/// What urdfdom said while a URDF was parsed (util/console_capture.hpp), for the refusal's message.
 class UrdfMessages {
  public:
-  UrdfMessages() : lock_(mutex()) {
-    Forwarder& f = forwarder();
-    previous_ = console_bridge::getOutputHandler();
-    previous_level_ = console_bridge::getLogLevel();
-    f.forward = previous_ == &f ? f.forward : previous_;
-    f.sink = &texts_;
-    console_bridge::useOutputHandler(&f);
-    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_WARN);
-  }
-  ~UrdfMessages() {
-    Forwarder& f = forwarder();
-    f.sink = nullptr;
-    console_bridge::useOutputHandler(previous_);  // the "previous" slot now holds the forwarder: it lives on
-    console_bridge::setLogLevel(previous_level_);
-  }
-  UrdfMessages(const UrdfMessages&) = delete;
-  UrdfMessages& operator=(const UrdfMessages&) = delete;
-
   /// " (urdfdom: first; second)", or nothing when it said nothing.
   [[nodiscard]] std::string reason() const {
-    if (texts_.empty()) return "";
+    const std::vector<std::string>& texts = capture_.texts();
+    if (texts.empty()) return "";
     std::string out = " (urdfdom: ";
-    for (std::size_t i = 0; i < texts_.size(); ++i) {
-      std::string t = texts_[i];
-      while (!t.empty() && (t.back() == '\n' || t.back() == ' ')) t.pop_back();
-      out += (i ? "; " : "") + t;
-    }
+    for (std::size_t i = 0; i < texts.size(); ++i) out += (i ? "; " : "") + texts[i];
     return out + ")";
   }
 
  private:
-  struct Forwarder : console_bridge::OutputHandler {
-    std::vector<std::string>* sink = nullptr;  // set while a parse captures
-    console_bridge::OutputHandler* forward = nullptr;
-    void log(const std::string& text, console_bridge::LogLevel level, const char* file, int line) override {
-      if (sink != nullptr) {
-        if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN && sink->size() < 8) sink->push_back(text);
-      } else if (forward != nullptr && forward != this) {
-        forward->log(text, level, file, line);
-      }
-    }
-  };
-  static Forwarder& forwarder() {
-    static Forwarder* f = new Forwarder;  // never destroyed: console_bridge may point at it to the end
-    return *f;
-  }
-  static std::mutex& mutex() {
-    static std::mutex m;
-    return m;
-  }
-
-  std::lock_guard<std::mutex> lock_;
-  console_bridge::OutputHandler* previous_ = nullptr;
-  console_bridge::LogLevel previous_level_ = console_bridge::CONSOLE_BRIDGE_LOG_ERROR;
-  std::vector<std::string> texts_;
+  ConsoleBridgeCapture capture_;
 };
 
 }  // namespace

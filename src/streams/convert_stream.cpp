@@ -8,10 +8,12 @@
 #include "io/cfl_records.hpp"
 #include "io/cfl_writer.hpp"
 #include "io/frame_writer.hpp"
+#include "io/ros_bag_io.hpp"
 #include "io/fuse_record_parser.hpp"
 #include "io/sensor_log.hpp"
 #include "streams/log_input_impl.hpp"
 #include "streams/record_loop.hpp"
+#include "util/text_format.hpp"
 
 namespace contactfuse {
 namespace {
@@ -106,7 +108,30 @@ ConvertStats convert_log(LogInput& log, std::ostream& out, std::ostream& err, co
   if (stats.content) sink_for(*stats.content);
   const RecordLoopOptions loop{in.max_record_bytes, OtherRecordErrors::kPropagate};
   RecordStats read;
-  if (in.cfl) {
+  if (!in.bag_path.empty()) {
+    if (!options.bag_topics)
+      throw InputError(in.name + " is a ROS bag: it needs a topic map saying which topic feeds which sensor (--topics FILE; docs/ros.md)");
+    if (options.content == LogContent::kClouds) throw InputError(in.name + " is a ROS bag: it converts to a sensor log, not a hypothesis-cloud log");
+    Sink& to = sink_for(LogContent::kSensors);
+    std::string line;
+    read = read_bag(in.bag_path, *options.bag_topics, in.name, loop, err, [&](rosbag_io::Message& m) {
+      if (m.kind != rosbag_io::Message::Kind::kPoints) return to.sensor_line(m.record);
+      line = "{\"t\":";
+      append_log_number(line, m.t_s);
+      line += m.camera_frame ? ",\"type\":\"points\",\"frame\":\"camera\",\"points\":[" : ",\"type\":\"points\",\"frame\":\"root\",\"points\":[";
+      for (std::size_t i = 0; i < m.x.size(); ++i) {
+        if (i) line += ',';
+        line += '[';
+        append_log_number(line, m.x[i]), line += ',', append_log_number(line, m.y[i]), line += ',', append_log_number(line, m.z[i]);
+        line += ']';
+      }
+      line += "]}";
+      if (m.dropped_points)
+        err << in.name << ": message " << m.number << " on " << m.topic << ": " << m.dropped_points
+            << " points without depth (NaN) left out of the cloud\n";
+      return to.sensor_line(line);
+    });
+  } else if (in.cfl) {
     FuseRecordView record;
     read = read_chunks(*in.cfl, in.name, loop, err, [&](const cfl::Chunk& chunk) {
       if (*stats.content == LogContent::kSensors) {

@@ -87,6 +87,8 @@ FuseStats fuse_stream(std::istream& in, const std::string& input_name, std::ostr
 FuseStats fuse_log(LogInput& log, std::ostream& out, std::ostream& err, Integrator& integrator,
                    const FuseStreamOptions& options) {
   LogInput::Impl& in = log.impl();
+  if (!in.bag_path.empty())
+    throw InputError(in.name + " is a ROS bag: a sensor log, for generate or run (fuse reads hypothesis clouds)");
   if (!in.cfl) return fuse_stream(*in.text, in.name, out, err, integrator, options);
   cfl::Reader& reader = *in.cfl;
   const std::string& input_name = in.name;

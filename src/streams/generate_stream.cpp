@@ -11,6 +11,7 @@
 
 #include "io/cfl_writer.hpp"
 #include "io/frame_writer.hpp"
+#include "io/ros_bag_io.hpp"
 #include "streams/log_input_impl.hpp"
 #include "streams/record_loop.hpp"
 #include "io/sensor_log.hpp"
@@ -24,7 +25,7 @@ class Job {
   Job(const std::string& name, std::ostream& out, std::ostream& err, GeneratorSet& generators, Integrator* integrator,
       GenerateStats& stats, const GenerateStreamOptions& options)
       : name_(name), out_(out), err_(err), generators_(generators), integrator_(integrator), stats_(stats),
-        detach_after_s_(options.detach_after_s) {
+        detach_after_s_(options.detach_after_s), on_frame_(options.on_frame) {
     if (!integrator_ && options.output_format == LogFormat::kCfl)
       binary_.emplace(out_, cfl::Content::kClouds, cfl::WriterOptions{options.zstd_level});
   }
@@ -160,14 +161,16 @@ class Job {
     for (const HypothesisCloud& cloud : generated.clouds) {
       ++stats_.clouds;
       text_.clear();
+      std::optional<Frame> written_frame;  // run: handed to on_frame once written
       if (binary_) {
         if (!written(binary_->cloud(cloud))) return;
       } else if (!integrator_) {
         append_cloud_json(text_, cloud);
       } else {
         try {
-          if (const auto fused = integrator_->add_cloud(cloud)) {
+          if (auto fused = integrator_->add_cloud(cloud)) {
             append_frame_json(text_, *fused, integrator_->config().tracking.enabled);
+            if (on_frame_) written_frame = std::move(*fused);
             ++stats_.frames;
             stats_.pending_clouds = 0;
           } else {
@@ -180,6 +183,15 @@ class Job {
         }
       }
       if (!text_.empty() && !write(text_)) return;  // streaming: each result leaves as soon as it exists
+      if (written_frame) {
+        try {
+          on_frame_(*written_frame, *integrator_);
+        } catch (const std::exception& e) {
+          err_ << name_ << ": " << e.what() << '\n';
+          stats_.write_failed = true;
+          return;
+        }
+      }
     }
   }
 
@@ -224,6 +236,7 @@ class Job {
   std::vector<std::string> declared_;  // sources active now (declared, not detached since)
   std::map<std::string, double> last_delivery_;
   double detach_after_s_;
+  const std::function<void(const Frame&, const Integrator&)>& on_frame_;
   std::optional<cfl::Writer> binary_;  // generate with LogFormat::kCfl
 };
 
@@ -257,9 +270,44 @@ GenerateStats generate_stream(std::istream& in, const std::string& input_name, s
   return stats;
 }
 
+namespace {
+
+/// generate_log on a ROS bag: its mapped messages are the records, numbered in bag-time order.
+GenerateStats generate_bag(LogInput::Impl& in, std::ostream& out, std::ostream& err, const SensorModel& sensors,
+                           GeneratorSet& generators, Integrator* integrator, const GenerateStreamOptions& options) {
+  if (!options.bag_topics)
+    throw InputError(in.name + " is a ROS bag: it needs a topic map saying which topic feeds which sensor (--topics FILE; docs/ros.md)");
+  GenerateStats stats;
+  Job job(in.name, out, err, generators, integrator, stats, options);
+  SensorRecord record;
+  const RecordStats read = read_bag(in.bag_path, *options.bag_topics, in.name, {options.max_record_bytes, OtherRecordErrors::kReject},
+                                    err, [&](rosbag_io::Message& m) {
+                                      if (m.kind == rosbag_io::Message::Kind::kPoints) {
+                                        record = SensorRecord{};
+                                        record.kind = SensorRecord::Kind::kPoints;
+                                        record.t_s = m.t_s;
+                                        record.points.x = std::move(m.x), record.points.y = std::move(m.y), record.points.z = std::move(m.z);
+                                        record.points_in_camera_frame = m.camera_frame;
+                                        record.dropped_points = m.dropped_points;
+                                      } else {
+                                        parse_sensor_record(m.record, sensors, options.base_dir, record);
+                                      }
+                                      job.add(record, m.number);
+                                      return !stats.write_failed;
+                                    });
+  stats.records = read.records;
+  stats.rejected = read.rejected;
+  stats.damaged = read.damaged;
+  if (!stats.write_failed) job.flush();
+  return stats;
+}
+
+}  // namespace
+
 GenerateStats generate_log(LogInput& log, std::ostream& out, std::ostream& err, const SensorModel& sensors,
                            GeneratorSet& generators, Integrator* integrator, const GenerateStreamOptions& options) {
   LogInput::Impl& in = log.impl();
+  if (!in.bag_path.empty()) return generate_bag(in, out, err, sensors, generators, integrator, options);
   if (!in.cfl) return generate_stream(*in.text, in.name, out, err, sensors, generators, integrator, options);
   cfl::Reader& reader = *in.cfl;
   const std::string& input_name = in.name;

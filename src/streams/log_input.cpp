@@ -6,6 +6,7 @@
 
 #include <iostream>
 
+#include "contactfuse/io/bag_topics.hpp"
 #include "streams/log_input_impl.hpp"
 
 namespace contactfuse {
@@ -50,6 +51,10 @@ LogInput LogInput::open(const std::string& path, std::size_t max_record_bytes) {
     if (::fstat(STDIN_FILENO, &st) == 0) refuse_devices(st, STDIN_FILENO, path, "<stdin>");
   } else {
     if (::stat(path.c_str(), &st) == 0) refuse_devices(st, -1, path, path);
+    if (is_ros_bag(path)) {  // rosbag opens it by name: its index is at the end
+      impl->bag_path = path;
+      return LogInput(std::move(impl));
+    }
     impl->file.open(path, std::ios::binary);
     if (!impl->file) throw InputError("cannot open input '" + path + "'");
     in = &impl->file;
@@ -72,7 +77,10 @@ LogInput LogInput::open(const std::string& path, std::size_t max_record_bytes) {
 }
 
 const std::string& LogInput::name() const { return impl_->name; }
-LogFormat LogInput::format() const { return impl_->cfl ? LogFormat::kCfl : LogFormat::kJsonl; }
+LogFormat LogInput::format() const {
+  if (!impl_->bag_path.empty()) return LogFormat::kRosBag;
+  return impl_->cfl ? LogFormat::kCfl : LogFormat::kJsonl;
+}
 LogContent LogInput::cfl_content() const {
   return impl_->cfl && impl_->cfl->content() == cfl::Content::kSensors ? LogContent::kSensors : LogContent::kClouds;
 }

@@ -17,6 +17,7 @@ struct LogInput::Impl {
   std::optional<cfl::Reader> cfl;  ///< a .cfl log
   std::ifstream file;              ///< a JSON Lines file
   std::istream* text = nullptr;    ///< the JSON Lines stream: &file or &std::cin
+  std::string bag_path;            ///< a ROS bag: opened by its reader (rosbag needs the path)
 };
 
 }  // namespace contactfuse

@@ -34,6 +34,7 @@
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
+#include "contactfuse/io/bag_topics.hpp"
 #include "contactfuse/streams/fuse_stream.hpp"  // kDefaultMaxRecordBytes
 #include "io/line_reader.hpp"
 
@@ -41,6 +42,9 @@ namespace contactfuse::cfl {
 class Reader;
 struct Chunk;
 }  // namespace contactfuse::cfl
+namespace contactfuse::rosbag_io {
+struct Message;
+}  // namespace contactfuse::rosbag_io
 
 namespace contactfuse {
 
@@ -72,12 +76,14 @@ struct RecordStats {
   bool damaged = false;           ///< a .cfl log ended at damage (reported on the error stream)
 };
 
-/// Where a record is, for its messages: "INPUT:LINE" in a text log, "INPUT: chunk N (byte O)" in a .cfl log.
+/// Where a record is, for its messages: "INPUT:LINE" in a text log, "INPUT: chunk N (byte O)" in a .cfl
+/// log, "INPUT: message N on TOPIC" in a ROS bag (N counts the mapped messages in bag-time order).
 struct RecordPlace {
   const std::string& input;
   std::uint64_t number = 0;  ///< line or chunk, 1-based
   std::uint64_t offset = 0;  ///< chunk: byte offset of its header
   bool chunk = false;
+  const std::string* topic = nullptr;  ///< a ROS bag's message: "INPUT: message N on TOPIC"
 };
 std::ostream& operator<<(std::ostream& out, const RecordPlace& place);
 
@@ -110,6 +116,17 @@ using ChunkHandler = std::function<bool(const cfl::Chunk& chunk)>;
 /// and stats.damaged. The limit on a record is the reader's.
 RecordStats read_chunks(cfl::Reader& reader, const std::string& input_name, const RecordLoopOptions& options,
                         std::ostream& err, const ChunkHandler& handle);
+
+/// Handles one mapped message of a ROS bag (not kRejected: the loop rejects those); the contract of a
+/// RecordHandler.
+using BagHandler = std::function<bool(rosbag_io::Message& message)>;
+
+/// The record loop over a ROS bag's mapped messages, in t order (io/ros_bag_io.hpp): the reader's
+/// notes first, as "INPUT: warning: …"; messages "INPUT: message N on TOPIC: reason"; a damaged bag
+/// read up to the damage and reported last (stats.damaged). Throws InputError when the bag cannot be
+/// opened or a mapped topic has the wrong type.
+RecordStats read_bag(const std::string& path, const BagTopicMap& topics, const std::string& input_name,
+                     const RecordLoopOptions& options, std::ostream& err, const BagHandler& handle);
 
 /// The serial loop over `reader`, lines counted on from `line_number`: at most max_records records.
 /// True when it stopped at max_records (there may be more), false at the end of input or when the

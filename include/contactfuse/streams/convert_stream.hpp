@@ -1,5 +1,6 @@
 // contactfuse — `convert`: a log from one format to the other (JSON Lines ↔ .cfl), losslessly, for
-// hypothesis-cloud logs and sensor logs (docs/formats.md, "Binary logs").
+// hypothesis-cloud logs and sensor logs (docs/formats.md, "Binary logs"); a ROS bag to a sensor log
+// in either (its mapped topics as records, docs/ros.md).
 //
 //   LogInput in = LogInput::open("clouds.jsonl");
 //   ConvertStats s = convert_log(in, out, std::cerr, {.output_format = LogFormat::kCfl});
@@ -16,6 +17,7 @@
 #include <iosfwd>
 #include <optional>
 
+#include "contactfuse/io/bag_topics.hpp"
 #include "contactfuse/streams/log_input.hpp"
 
 namespace contactfuse {
@@ -26,6 +28,8 @@ struct ConvertOptions {
   /// clouds; "type": sensors). A .cfl log says it in its header.
   std::optional<LogContent> content;
   int zstd_level = 0;  ///< .cfl output: 0 stores every chunk; 1–19 compresses where it saves bytes
+  /// A ROS bag input's topics → sensors (docs/ros.md): the bag becomes a sensor log.
+  std::optional<BagTopicMap> bag_topics;
 };
 
 struct ConvertStats {

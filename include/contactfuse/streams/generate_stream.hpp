@@ -15,10 +15,13 @@
 
 #include <cstddef>
 #include <iosfwd>
+#include <functional>
+#include <optional>
 #include <string>
 
 #include "contactfuse/generators/generator_set.hpp"
 #include "contactfuse/core/integrator.hpp"
+#include "contactfuse/io/bag_topics.hpp"
 #include "contactfuse/model/sensor_model.hpp"
 #include "contactfuse/streams/fuse_stream.hpp"  // kDefaultMaxRecordBytes
 
@@ -46,6 +49,11 @@ struct GenerateStreamOptions {
   /// How generate writes its clouds (JSON Lines, or a .cfl log); run writes frames, always JSON Lines.
   LogFormat output_format = LogFormat::kJsonl;
   int zstd_level = 0;  ///< .cfl output: 0 stores every chunk, 1–19 compresses where it saves bytes
+  /// A ROS bag's topics → sensors (docs/ros.md); a bag without one is refused.
+  std::optional<BagTopicMap> bag_topics;
+  /// run: called with every frame written, after it is written (e.g. to replay it in RViz, ros_bag.hpp).
+  /// What it throws ends the run as an output failure.
+  std::function<void(const Frame& frame, const Integrator& integrator)> on_frame;
 };
 
 /// `integrator` null: generate (write clouds); otherwise run (fuse, write frames).
@@ -53,9 +61,10 @@ struct GenerateStreamOptions {
                                             std::ostream& err, const SensorModel& sensors, GeneratorSet& generators,
                                             Integrator* integrator, const GenerateStreamOptions& options = {});
 
-/// The same over a sensor log in either format (log_input.hpp), with fuse_log's conventions for a
-/// .cfl log (chunk numbers in messages, damage reported last and in stats.damaged). Throws InputError
-/// for a .cfl hypothesis-cloud log.
+/// The same over a sensor log in any format (log_input.hpp), with fuse_log's conventions for a .cfl
+/// log (chunk numbers in messages, damage reported last and in stats.damaged); a ROS bag's mapped
+/// messages are its records, numbered in bag-time order (options.bag_topics). Throws InputError for a
+/// .cfl hypothesis-cloud log, a bag without a topic map, or a bag that cannot be read.
 [[nodiscard]] GenerateStats generate_log(LogInput& log, std::ostream& out, std::ostream& err, const SensorModel& sensors,
                                          GeneratorSet& generators, Integrator* integrator,
                                          const GenerateStreamOptions& options = {});

@@ -1,5 +1,6 @@
-// contactfuse — a log opened for reading, whichever of its two formats it is in: JSON Lines, or the
-// .cfl binary format (docs/formats.md, "Binary logs"), recognised by its first bytes, not its name.
+// contactfuse — a log opened for reading, whichever of its formats it is in: JSON Lines, the .cfl
+// binary format (docs/formats.md, "Binary logs"), or a ROS 1 bag (a sensor log through a topic map,
+// docs/ros.md), recognised by its first bytes, not its name.
 //
 //   LogInput log = LogInput::open("clouds.cfl");          or "clouds.jsonl", or "-" for standard input
 //   FuseStats s = fuse_log(log, std::cout, std::cerr, integrator);         (fuse_stream.hpp)
@@ -23,8 +24,8 @@ inline constexpr std::size_t kDefaultMaxRecordBytes = std::size_t{64} << 20;
 
 /// What a log holds: hypothesis clouds (`fuse` input) or sensor records (`generate` and `run` input).
 enum class LogContent { kClouds, kSensors };
-/// How a log is written.
-enum class LogFormat { kJsonl, kCfl };
+/// How a log is written. A ROS bag is input only (generate, run, convert), and must be a file.
+enum class LogFormat { kJsonl, kCfl, kRosBag };
 
 [[nodiscard]] const char* to_string(LogContent content);  ///< "hypothesis-cloud log", "sensor log"
 

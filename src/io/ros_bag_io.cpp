@@ -1,0 +1,494 @@
+// ROS 1 bags (src/io/ros_bag_io.hpp). Compiled as C++17: the generated ROS message headers use
+// std::allocator<void>::rebind, which C++20 removed.
+#include "io/ros_bag_io.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <queue>
+#include <set>
+#include <utility>
+
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/WrenchStamped.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/Bool.h>
+#include <std_msgs/Float32MultiArray.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "contactfuse/core/errors.hpp"
+#include "util/console_capture.hpp"
+#include "util/text_format.hpp"
+
+namespace contactfuse {
+
+bool ros_bags_supported() { return true; }
+
+namespace rosbag_io {
+namespace {
+
+/// What each mapped topic becomes.
+enum class Role { kJoints, kWrench, kPoints, kTactile, kObjectPose, kCommanded, kActuated };
+
+struct Route {
+  Role role;
+  std::string expected_type;  ///< the ROS message type its sensor reads
+  const BagTopicMap::Tactile* tactile = nullptr;
+};
+
+/// A message's t: its header stamp (sec + nsec / 1e9), or the bag's receipt time when the map says
+/// so, the type has no header, or the stamp is zero (ROS's "not set").
+double stamp_s(const ros::Time& stamp, const ros::Time& received, bool header_stamps) {
+  const ros::Time& t = header_stamps && !stamp.isZero() ? stamp : received;
+  return static_cast<double>(t.sec) + static_cast<double>(t.nsec) / 1e9;
+}
+
+void begin_record(std::string& out, double t, const char* type) {
+  out = "{\"t\":";
+  append_log_number(out, t);
+  out += ",\"type\":\"";
+  out += type;
+  out += '"';
+}
+
+void append_finite(std::string& out, double v, const std::string& what) {
+  if (!std::isfinite(v)) throw InputError(what + " is not finite");
+  append_log_number(out, v);
+}
+
+void joints_record(const sensor_msgs::JointState& m, double t, std::string& out) {
+  if (m.name.size() != m.position.size())
+    throw InputError("JointState has " + std::to_string(m.name.size()) + " names and " + std::to_string(m.position.size()) +
+                     " positions");
+  begin_record(out, t, "joints");
+  out += ",\"positions\":{";
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < m.name.size(); ++i) {
+    if (!seen.insert(m.name[i]).second) throw InputError("JointState names joint " + json_quoted(m.name[i]) + " twice");
+    if (i) out += ',';
+    append_json_string(out, m.name[i]);
+    out += ':';
+    append_finite(out, m.position[i], "the position of joint " + json_quoted(m.name[i]));
+  }
+  out += "}}";
+}
+
+void wrench_record(const geometry_msgs::WrenchStamped& m, double t, std::string& out) {
+  begin_record(out, t, "wrench");
+  out += ",\"wrench\":[";
+  const double v[6] = {m.wrench.force.x, m.wrench.force.y, m.wrench.force.z, m.wrench.torque.x, m.wrench.torque.y, m.wrench.torque.z};
+  static const char* const names[6] = {"force.x", "force.y", "force.z", "torque.x", "torque.y", "torque.z"};
+  for (int i = 0; i < 6; ++i) {
+    if (i) out += ',';
+    append_finite(out, v[i], std::string("wrench.") + names[i]);
+  }
+  out += "]}";
+}
+
+void tactile_record(const std_msgs::Float32MultiArray& m, const BagTopicMap::Tactile& pad, double t, std::string& out) {
+  std::size_t rows = static_cast<std::size_t>(pad.rows), cols = static_cast<std::size_t>(pad.cols);
+  const auto& dims = m.layout.dim;
+  if (!dims.empty()) {
+    if (dims.size() != 2) throw InputError("Float32MultiArray layout has " + std::to_string(dims.size()) + " dimensions; a pad has 2 (rows, cols)");
+    if (rows && (dims[0].size != rows || dims[1].size != cols))
+      throw InputError("Float32MultiArray layout is " + std::to_string(dims[0].size) + " x " + std::to_string(dims[1].size) +
+                       "; topics.yml gives " + std::to_string(rows) + " x " + std::to_string(cols));
+    rows = dims[0].size, cols = dims[1].size;
+    if (dims[1].stride != cols || dims[0].stride != rows * cols)
+      throw InputError("Float32MultiArray layout strides are " + std::to_string(dims[0].stride) + ", " +
+                       std::to_string(dims[1].stride) + "; only dense row-major (" + std::to_string(rows * cols) + ", " +
+                       std::to_string(cols) + ") is read");
+  } else if (!rows) {
+    throw InputError("Float32MultiArray has no layout: give rows and cols for pad " + json_quoted(pad.pad) + " in topics.yml");
+  }
+  const std::size_t offset = m.layout.data_offset, n = rows * cols;
+  if (offset > m.data.size() || m.data.size() - offset != n)
+    throw InputError("Float32MultiArray holds " + std::to_string(m.data.size()) + " values from offset " +
+                     std::to_string(offset) + "; " + std::to_string(rows) + " x " + std::to_string(cols) + " needs " +
+                     std::to_string(n));
+  begin_record(out, t, "tactile");
+  out += ",\"pad\":";
+  append_json_string(out, pad.pad);
+  out += ",\"rows\":" + std::to_string(rows) + ",\"cols\":" + std::to_string(cols) + ",\"values\":[";
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i) out += ',';
+    append_finite(out, static_cast<double>(m.data[offset + i]), "value " + std::to_string(i));
+  }
+  out += "]}";
+}
+
+void pose_record(const geometry_msgs::PoseStamped& m, const std::string& mesh, double t, std::string& out) {
+  begin_record(out, t, "object_pose");
+  if (!mesh.empty()) {
+    out += ",\"mesh\":";
+    append_json_string(out, mesh);
+  }
+  const auto& p = m.pose.position;
+  const auto& q = m.pose.orientation;
+  out += ",\"position\":[";
+  append_finite(out, p.x, "position.x"), out += ',', append_finite(out, p.y, "position.y"), out += ',';
+  append_finite(out, p.z, "position.z");
+  out += "],\"orientation\":[";
+  append_finite(out, q.x, "orientation.x"), out += ',', append_finite(out, q.y, "orientation.y"), out += ',';
+  append_finite(out, q.z, "orientation.z"), out += ',', append_finite(out, q.w, "orientation.w");
+  out += "]}";
+}
+
+void hand_record(bool value, bool commanded, double t, std::string& out) {
+  begin_record(out, t, "hand");
+  out += commanded ? ",\"commanded\":" : ",\"actuated\":";
+  out += value ? "true}" : "false}";
+}
+
+/// PointCloud2 → finite x, y, z [m]: float32 or float64 fields named x, y and z, little-endian,
+/// anywhere in the point; points with a NaN (a pixel without depth) are counted, not kept.
+void points_of(const sensor_msgs::PointCloud2& m, Message& out) {
+  if (m.is_bigendian) throw InputError("PointCloud2 is big-endian; only little-endian clouds are read");
+  struct Field {
+    std::uint32_t offset = 0;
+    std::uint8_t type = 0;
+  } f[3];
+  const char* const names[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    const auto it = std::find_if(m.fields.begin(), m.fields.end(), [&](const sensor_msgs::PointField& pf) { return pf.name == names[k]; });
+    if (it == m.fields.end()) throw InputError(std::string("PointCloud2 has no field ") + names[k] + "; it needs x, y and z");
+    if (it->datatype != sensor_msgs::PointField::FLOAT32 && it->datatype != sensor_msgs::PointField::FLOAT64)
+      throw InputError(std::string("PointCloud2 field ") + names[k] + " has datatype " + std::to_string(it->datatype) +
+                       "; x, y and z must be FLOAT32 (7) or FLOAT64 (8)");
+    const std::uint32_t size = it->datatype == sensor_msgs::PointField::FLOAT32 ? 4 : 8;
+    if (std::uint64_t{it->offset} + size > m.point_step)
+      throw InputError(std::string("PointCloud2 field ") + names[k] + " at offset " + std::to_string(it->offset) +
+                       " does not fit in point_step " + std::to_string(m.point_step));
+    f[k] = {it->offset, it->datatype};
+  }
+  const std::uint64_t width = m.width, height = m.height, step = m.point_step, row = m.row_step;
+  if (width && step * width > row)
+    throw InputError("PointCloud2 row_step " + std::to_string(row) + " is less than width x point_step = " + std::to_string(step * width));
+  if (row * height > m.data.size())
+    throw InputError("PointCloud2 data holds " + std::to_string(m.data.size()) + " bytes; height x row_step needs " +
+                     std::to_string(row * height));
+  out.x.clear(), out.y.clear(), out.z.clear();
+  out.x.reserve(width * height), out.y.reserve(width * height), out.z.reserve(width * height);
+  const auto read = [&](const std::uint8_t* p, const Field& field) {
+    if (field.type == sensor_msgs::PointField::FLOAT32) {
+      float v;
+      std::memcpy(&v, p + field.offset, sizeof v);
+      return static_cast<double>(v);
+    }
+    double v;
+    std::memcpy(&v, p + field.offset, sizeof v);
+    return v;
+  };
+  out.dropped_points = 0;
+  for (std::uint64_t r = 0; r < height; ++r)
+    for (std::uint64_t c = 0; c < width; ++c) {
+      const std::uint8_t* p = m.data.data() + r * row + c * step;
+      const double x = read(p, f[0]), y = read(p, f[1]), z = read(p, f[2]);
+      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
+        ++out.dropped_points;
+        continue;
+      }
+      out.x.push_back(x), out.y.push_back(y), out.z.push_back(z);
+    }
+}
+
+std::string type_name_of(Role role) {
+  switch (role) {
+    case Role::kJoints: return "sensor_msgs/JointState";
+    case Role::kWrench: return "geometry_msgs/WrenchStamped";
+    case Role::kPoints: return "sensor_msgs/PointCloud2";
+    case Role::kTactile: return "std_msgs/Float32MultiArray";
+    case Role::kObjectPose: return "geometry_msgs/PoseStamped";
+    case Role::kCommanded:
+    case Role::kActuated: return "std_msgs/Bool";
+  }
+  return "";
+}
+
+const char* role_name(Role role) {
+  switch (role) {
+    case Role::kJoints: return "joints";
+    case Role::kWrench: return "wrench";
+    case Role::kPoints: return "points";
+    case Role::kTactile: return "tactile";
+    case Role::kObjectPose: return "object_pose";
+    case Role::kCommanded: return "hand.commanded";
+    case Role::kActuated: return "hand.actuated";
+  }
+  return "";
+}
+
+}  // namespace
+
+struct SensorReader::Impl {
+  std::string path;
+  BagTopicMap topics;
+  rosbag::Bag bag;
+  std::unique_ptr<rosbag::View> view;
+  rosbag::View::iterator it;
+  std::map<std::string, Route> routes;
+  std::vector<std::string> notes;
+  std::string damage;
+  std::vector<std::string> late_notes;  ///< what rosbag said while messages were read, without damage
+  std::uint64_t read = 0;
+  std::size_t refusals = 0;  ///< what rosbag logged at open: index entries it will not load
+  bool exhausted = false;
+  // The reorder buffer: messages by (t, order read), released once a message stamped reorder_s later
+  // has been read, or at the end.
+  struct Pending {
+    double t;
+    std::uint64_t number;
+    std::shared_ptr<Message> message;
+    bool operator>(const Pending& o) const { return t != o.t ? t > o.t : number > o.number; }
+  };
+  std::priority_queue<Pending, std::vector<Pending>, std::greater<Pending>> pending;
+  double newest_t = -1.0;
+
+  void convert(const rosbag::MessageInstance& m, Message& out) {
+    out = Message{};
+    out.number = ++read;
+    out.topic = m.getTopic();
+    const Route& route = routes.at(out.topic);
+    const bool hs = topics.header_stamps;
+    out.t_s = stamp_s(ros::Time(), m.getTime(), false);
+    try {
+      switch (route.role) {
+        case Role::kJoints: {
+          const auto msg = m.instantiate<sensor_msgs::JointState>();
+          if (!msg) throw InputError("not a sensor_msgs/JointState");
+          out.t_s = stamp_s(msg->header.stamp, m.getTime(), hs);
+          joints_record(*msg, out.t_s, out.record);
+          break;
+        }
+        case Role::kWrench: {
+          const auto msg = m.instantiate<geometry_msgs::WrenchStamped>();
+          if (!msg) throw InputError("not a geometry_msgs/WrenchStamped");
+          out.t_s = stamp_s(msg->header.stamp, m.getTime(), hs);
+          wrench_record(*msg, out.t_s, out.record);
+          break;
+        }
+        case Role::kPoints: {
+          const auto msg = m.instantiate<sensor_msgs::PointCloud2>();
+          if (!msg) throw InputError("not a sensor_msgs/PointCloud2");
+          out.t_s = stamp_s(msg->header.stamp, m.getTime(), hs);
+          points_of(*msg, out);
+          out.kind = Message::Kind::kPoints;
+          out.camera_frame = topics.points.camera_frame;
+          break;
+        }
+        case Role::kTactile: {
+          const auto msg = m.instantiate<std_msgs::Float32MultiArray>();
+          if (!msg) throw InputError("not a std_msgs/Float32MultiArray");
+          tactile_record(*msg, *route.tactile, out.t_s, out.record);
+          break;
+        }
+        case Role::kObjectPose: {
+          const auto msg = m.instantiate<geometry_msgs::PoseStamped>();
+          if (!msg) throw InputError("not a geometry_msgs/PoseStamped");
+          out.t_s = stamp_s(msg->header.stamp, m.getTime(), hs);
+          pose_record(*msg, topics.object_pose.mesh, out.t_s, out.record);
+          break;
+        }
+        case Role::kCommanded:
+        case Role::kActuated: {
+          const auto msg = m.instantiate<std_msgs::Bool>();
+          if (!msg) throw InputError("not a std_msgs/Bool");
+          hand_record(msg->data != 0, route.role == Role::kCommanded, out.t_s, out.record);
+          break;
+        }
+      }
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {  // InputError, or a message whose bytes do not deserialize
+      out.kind = Message::Kind::kRejected;
+      out.error = std::string(role_name(route.role)) + " message: " + e.what();
+      out.record.clear(), out.x.clear(), out.y.clear(), out.z.clear();
+    }
+  }
+};
+
+SensorReader::SensorReader(const std::string& path, const BagTopicMap& topics) : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.path = path;
+  s.topics = topics;
+  const auto add = [&](const std::string& topic, Role role, const BagTopicMap::Tactile* pad = nullptr) {
+    if (!topic.empty()) s.routes.emplace(topic, Route{role, type_name_of(role), pad});
+  };
+  add(topics.joints, Role::kJoints);
+  add(topics.wrench, Role::kWrench);
+  add(topics.points.topic, Role::kPoints);
+  for (const auto& pad : s.topics.tactile) add(pad.topic, Role::kTactile, &pad);
+  add(topics.object_pose.topic, Role::kObjectPose);
+  add(topics.hand.commanded, Role::kCommanded);
+  add(topics.hand.actuated, Role::kActuated);
+  if (s.routes.empty()) throw InputError("the topic map " + topics.file + " maps no topic");
+  ConsoleBridgeCapture said(64);  // rosbag's own words (such as a message it will not load) become notes
+  const auto pass_on = [&] {
+    for (const std::string& text : said.texts()) s.notes.push_back("rosbag: " + text);
+    if (said.uncounted()) s.notes.push_back("rosbag: " + std::to_string(said.uncounted()) + " more messages like these");
+    s.refusals = said.texts().size() + said.uncounted();
+  };
+  try {
+    s.bag.open(path, rosbag::bagmode::Read);
+    rosbag::View all(s.bag);
+    std::map<std::string, std::string> types;
+    for (const rosbag::ConnectionInfo* c : all.getConnections()) types[c->topic] = c->datatype;
+    std::vector<std::string> wanted;
+    for (const auto& [topic, route] : s.routes) {
+      const auto t = types.find(topic);
+      if (t == types.end()) {
+        s.notes.push_back("topic " + topic + " (" + role_name(route.role) + ") is not in the bag");
+        continue;
+      }
+      if (t->second != route.expected_type)
+        throw InputError("ROS bag '" + path + "': topic " + topic + " carries " + t->second + ", but the topic map maps it to " +
+                         role_name(route.role) + ", which reads " + route.expected_type);
+      wanted.push_back(topic);
+    }
+    for (const auto& [topic, type] : types)
+      if (!s.routes.count(topic)) {
+        rosbag::View one(s.bag, rosbag::TopicQuery(topic));
+        s.notes.push_back("topic " + topic + " (" + type + ", " + std::to_string(one.size()) + " messages) is not in the topic map: not read");
+      }
+    s.view = std::make_unique<rosbag::View>(s.bag, rosbag::TopicQuery(wanted));
+    s.it = s.view->begin();
+    if (wanted.empty()) s.exhausted = true;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {  // rosbag::BagException and friends
+    std::string words;
+    for (const std::string& text : said.texts()) words += "; rosbag: " + text;
+    throw InputError("ROS bag '" + path + "' cannot be read: " + e.what() + words +
+                     " (a bag cut short, such as a recording that was killed, has no index: `rosbag reindex` repairs it)");
+  }
+  pass_on();
+}
+
+SensorReader::~SensorReader() = default;
+
+bool SensorReader::next(Message& out) {
+  Impl& s = *impl_;
+  ConsoleBridgeCapture said(8);
+  struct PassOn {  // what rosbag says while reading a chunk goes with the damage, or after the notes
+    ConsoleBridgeCapture& said;
+    Impl& s;
+    ~PassOn() {
+      for (const std::string& text : said.texts())
+        if (s.damage.empty()) s.late_notes.push_back("rosbag: " + text);
+        else s.damage += "; rosbag: " + text;
+    }
+  } pass_on{said, s};
+  while (!s.exhausted) {
+    if (!s.pending.empty() && s.pending.top().t <= s.newest_t - s.topics.reorder_s) break;
+    try {
+      if (s.it == s.view->end()) {
+        s.exhausted = true;
+        break;
+      }
+      auto message = std::make_shared<Message>();
+      s.convert(*s.it, *message);
+      s.newest_t = std::max(s.newest_t, message->t_s);
+      s.pending.push({message->t_s, message->number, std::move(message)});
+      ++s.it;
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {  // a chunk rosbag cannot read: the bag ends there
+      s.damage = std::string("reading stopped after message ") + std::to_string(s.read) + ": " + e.what();
+      s.exhausted = true;
+    }
+  }
+  if (s.pending.empty()) return false;
+  out = std::move(*s.pending.top().message);
+  s.pending.pop();
+  return true;
+}
+
+const std::string& SensorReader::damage() const { return impl_->damage; }
+const std::vector<std::string>& SensorReader::notes() const { return impl_->notes; }
+const std::vector<std::string>& SensorReader::late_notes() const { return impl_->late_notes; }
+std::size_t SensorReader::rosbag_refusals() const { return impl_->refusals; }
+
+struct FrameWriter::Impl {
+  std::string path;
+  rosbag::Bag bag;
+  bool open = false;
+};
+
+FrameWriter::FrameWriter(const std::string& path) : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  try {
+    impl_->bag.open(path, rosbag::bagmode::Write);
+    impl_->open = true;
+  } catch (const std::exception& e) {
+    throw OutputError("cannot write ROS bag '" + path + "': " + e.what());
+  }
+}
+
+FrameWriter::~FrameWriter() {
+  if (impl_ && impl_->open) try {
+      impl_->bag.close();
+    } catch (...) {  // a destructor does not throw; close() reports
+    }
+}
+
+void FrameWriter::write(double t_s, const std::string& frame_id, const std::vector<MarkerSphere>& contacts,
+                        const std::vector<float>& voxels) {
+  if (!(t_s >= 0.0 && t_s < 4294967295.0))
+    throw OutputError("ROS bag '" + impl_->path + "': a frame at t = " + format_number(t_s) + " s has no ROS time (0 to 2^32 s)");
+  ros::Time stamp;
+  stamp.fromSec(t_s);
+  visualization_msgs::MarkerArray markers;
+  visualization_msgs::Marker clear;
+  clear.header.frame_id = frame_id, clear.header.stamp = stamp;
+  clear.ns = "contacts";
+  clear.action = visualization_msgs::Marker::DELETEALL;
+  markers.markers.push_back(clear);
+  for (const MarkerSphere& c : contacts) {
+    visualization_msgs::Marker m;
+    m.header = clear.header;
+    m.ns = "contacts", m.id = c.id;
+    m.type = visualization_msgs::Marker::SPHERE, m.action = visualization_msgs::Marker::ADD;
+    m.pose.position.x = c.x, m.pose.position.y = c.y, m.pose.position.z = c.z;
+    m.pose.orientation.w = 1.0;
+    m.scale.x = m.scale.y = m.scale.z = c.diameter_m;
+    m.color.r = c.r, m.color.g = c.g, m.color.b = c.b, m.color.a = c.a;
+    markers.markers.push_back(m);
+  }
+  sensor_msgs::PointCloud2 cloud;
+  cloud.header = clear.header;
+  const char* const names[5] = {"x", "y", "z", "likelihood", "candidate"};
+  for (std::uint32_t k = 0; k < 5; ++k) {
+    sensor_msgs::PointField f;
+    f.name = names[k], f.offset = 4 * k, f.datatype = sensor_msgs::PointField::FLOAT32, f.count = 1;
+    cloud.fields.push_back(f);
+  }
+  cloud.height = 1;
+  cloud.width = static_cast<std::uint32_t>(voxels.size() / 5);
+  cloud.point_step = 20, cloud.row_step = 20 * cloud.width;
+  cloud.is_bigendian = false, cloud.is_dense = true;
+  cloud.data.resize(voxels.size() * sizeof(float));
+  if (!voxels.empty()) std::memcpy(cloud.data.data(), voxels.data(), cloud.data.size());
+  try {
+    impl_->bag.write("/contactfuse/contacts", stamp, markers);
+    impl_->bag.write("/contactfuse/hypotheses", stamp, cloud);
+  } catch (const std::exception& e) {
+    throw OutputError("writing ROS bag '" + impl_->path + "' failed: " + e.what());
+  }
+}
+
+void FrameWriter::close() {
+  if (!impl_->open) return;
+  impl_->open = false;
+  try {
+    impl_->bag.close();
+  } catch (const std::exception& e) {
+    throw OutputError("writing ROS bag '" + impl_->path + "' failed: " + e.what());
+  }
+}
+
+}  // namespace rosbag_io
+}  // namespace contactfuse

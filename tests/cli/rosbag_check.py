@@ -1,0 +1,296 @@
+#!/usr/bin/python3
+"""ROS 1 bags end to end, with bags written here by python3-rosbag (not by contactfuse).
+
+Each shipped sensor log is written as a bag of the real message types (JointState, WrenchStamped,
+Float32MultiArray, PointCloud2, PoseStamped, Bool) together with the JSON Lines log of exactly what the
+bag holds (tactile values rounded to float32, t = sec + nsec / 1e9). Then:
+  - `run` and `generate` on the bag write, byte for byte, what they write on that JSON Lines log;
+  - `convert BAG OUT.jsonl` gives a log that `run` turns into the same frames;
+  - `run --bag-out` writes a bag that rosbag reads: one MarkerArray and one PointCloud2 per frame, the
+    markers at the contacts of the frames written;
+  - hostile messages are rejected one by one, named by message number and topic, the rest kept;
+    a wrong message type, a truncated bag, a bad topic map and a missing one are refused (exit 2).
+
+usage: rosbag_check.py CONTACTFUSE DATA_DIR
+"""
+import json
+import math
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import rosbag
+import rospy
+from geometry_msgs.msg import PoseStamped, WrenchStamped
+from sensor_msgs.msg import JointState, PointCloud2, PointField
+from std_msgs.msg import Bool, Float32MultiArray, MultiArrayDimension
+
+CLI, DATA = sys.argv[1], os.path.abspath(sys.argv[2])
+ROBOT = os.path.join(DATA, "robot")
+failures = []
+
+
+def check(condition, what):
+    if not condition:
+        failures.append(what)
+        print("FAIL:", what)
+
+
+def run(*args, stdin=None):
+    p = subprocess.run([CLI, *args], capture_output=True, text=True, input=stdin)
+    return p.returncode, p.stdout, p.stderr
+
+
+def stamp(t):
+    return rospy.Time(int(math.floor(t)), int(round((t - math.floor(t)) * 1e9)))
+
+
+def seconds(s):
+    """What contactfuse reads as t: sec + nsec / 1e9, in doubles (docs/ros.md)."""
+    return float(s.secs) + float(s.nsecs) / 1e9
+
+
+def cloud_msg(points, t, float64=True, frame="camera"):
+    m = PointCloud2()
+    m.header.stamp = stamp(t)
+    m.header.frame_id = frame
+    m.height, m.width = 1, len(points)
+    kind, size, code = (PointField.FLOAT64, 8, "d") if float64 else (PointField.FLOAT32, 4, "f")
+    m.fields = [PointField(n, i * size, kind, 1) for i, n in enumerate("xyz")]
+    m.point_step, m.row_step = 3 * size, 3 * size * len(points)
+    m.is_bigendian, m.is_dense = False, True
+    m.data = b"".join(struct.pack("<3" + code, *p) for p in points)
+    return m
+
+
+def read_pcd(path):
+    lines = open(path).read().splitlines()
+    start = next(i for i, l in enumerate(lines) if l.startswith("DATA")) + 1
+    return [tuple(float(v) for v in l.split()) for l in lines[start:] if l.strip()]
+
+
+TOPICS = """joints: /joint_states
+wrench: /wrist_ft/wrench
+points: {topic: /object/points, frame: camera}
+tactile:
+%s
+object_pose: {topic: /object/pose, mesh: %s}
+hand: {commanded: /hand/commanded, actuated: /hand/actuated}
+"""
+
+
+def log_to_bag(log, bag_path, jsonl_path, topics_path):
+    """Writes `log`'s records as bag messages, and the JSON Lines of what the bag holds."""
+    records = [json.loads(l) for l in open(log) if l.strip()]
+    pads = sorted({r["pad"] for r in records if r["type"] == "tactile"}) or ["finger_1_tip"]
+    mesh = os.path.join(DATA, "objects", "box.obj")
+    with open(topics_path, "w") as f:
+        f.write(TOPICS % ("\n".join("  %s: /tactile/%s" % (p, p) for p in pads), mesh))
+    bag = rosbag.Bag(bag_path, "w")
+    out = []
+    for r in records:
+        s = stamp(r["t"] + 100.0)  # rosbag does not load a message at bag time 0 (ROS time starts at 1 ns)
+        t = seconds(s)
+        kind = r["type"]
+        if kind == "joints":
+            m = JointState()
+            m.header.stamp = s
+            m.name = list(r["positions"].keys())
+            m.position = [float(v) for v in r["positions"].values()]
+            bag.write("/joint_states", m, t=s)
+            out.append({"t": t, "type": "joints", "positions": dict(zip(m.name, m.position))})
+        elif kind == "hand":
+            for flag in ("commanded", "actuated"):
+                bag.write("/hand/" + flag, Bool(r[flag]), t=s)
+                out.append({"t": t, "type": "hand", flag: r[flag]})
+        elif kind == "wrench":
+            m = WrenchStamped()
+            m.header.stamp = s
+            w = m.wrench
+            w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z = r["wrench"]
+            bag.write("/wrist_ft/wrench", m, t=s)
+            out.append({"t": t, "type": "wrench", "wrench": r["wrench"]})
+        elif kind == "tactile":
+            m = Float32MultiArray()
+            m.layout.dim = [MultiArrayDimension("rows", r["rows"], r["rows"] * r["cols"]), MultiArrayDimension("cols", r["cols"], r["cols"])]
+            m.data = r["values"]
+            bag.write("/tactile/" + r["pad"], m, t=s)
+            values = [float(v) for v in np.asarray(r["values"], dtype=np.float32)]
+            out.append({"t": t, "type": "tactile", "pad": r["pad"], "rows": r["rows"], "cols": r["cols"], "values": values})
+        elif kind == "points":
+            if "pcd" in r:  # float32 in the file: float32 in the bag
+                pts = read_pcd(os.path.join(os.path.dirname(log), r["pcd"]))
+                m = cloud_msg(pts, t, float64=False)
+                pts = [tuple(float(v) for v in np.asarray(p, dtype=np.float32)) for p in pts]
+            else:
+                pts = [tuple(p) for p in r["points"]]
+                m = cloud_msg(pts, t)
+            m.header.stamp = s
+            bag.write("/object/points", m, t=s)
+            out.append({"t": t, "type": "points", "frame": "camera", "points": [list(p) for p in pts]})
+        elif kind == "object_pose":
+            m = PoseStamped()
+            m.header.stamp = s
+            p, q = m.pose.position, m.pose.orientation
+            p.x, p.y, p.z = r["position"]
+            q.x, q.y, q.z, q.w = r["orientation"]
+            bag.write("/object/pose", m, t=s)
+            out.append({"t": t, "type": "object_pose", "mesh": mesh, "position": r["position"], "orientation": r["orientation"]})
+    bag.close()
+    with open(jsonl_path, "w") as f:
+        for r in out:
+            f.write(json.dumps(r) + "\n")
+
+
+def frames(text):
+    return [json.loads(l) for l in text.splitlines() if l.strip()]
+
+
+def main():
+    work = tempfile.mkdtemp()
+    try:
+        for name in ("tactile_touch", "camera_push", "force_touch", "finger_touch"):
+            log = os.path.join(DATA, "logs", name + ".jsonl")
+            bag, jsonl, topics = (os.path.join(work, name + ext) for ext in (".bag", ".jsonl", ".topics.yml"))
+            log_to_bag(log, bag, jsonl, topics)
+            for verb in ("run", "generate"):
+                a = run(verb, bag, "--robot", ROBOT, "--topics", topics)
+                b = run(verb, jsonl, "--robot", ROBOT)
+                check(a[0] == b[0], f"{name}: {verb} exit {a[0]} on the bag, {b[0]} on the JSON Lines\n{a[2]}\n{b[2]}")
+                check(a[1] == b[1] and a[1], f"{name}: {verb} writes other output on the bag than on its JSON Lines")
+            # convert: the bag as a sensor log, which runs to the same frames.
+            converted = os.path.join(work, name + ".converted.jsonl")
+            c = run("convert", bag, converted, "--topics", topics)
+            check(c[0] == 0, f"{name}: convert exit {c[0]}: {c[2]}")
+            a = run("run", converted, "--robot", ROBOT)
+            b = run("run", jsonl, "--robot", ROBOT)
+            check(a[1] == b[1], f"{name}: the converted bag runs to other frames")
+            # --bag-out: read back with rosbag.
+            out_bag = os.path.join(work, name + ".out.bag")
+            a = run("run", bag, "--robot", ROBOT, "--topics", topics, "--bag-out", out_bag)
+            written = frames(a[1])
+            check(os.path.exists(out_bag) and not any(f.startswith(name + ".out.bag.partial") for f in os.listdir(work)),
+                  f"{name}: --bag-out left no bag, or a partial file")
+            markers, clouds = [], []
+            for topic, msg, t in rosbag.Bag(out_bag).read_messages():
+                (markers if topic == "/contactfuse/contacts" else clouds).append((msg, t))
+            check(len(markers) == len(written) == len(clouds) and written, f"{name}: {len(markers)} marker arrays, {len(clouds)} clouds, {len(written)} frames")
+            for (m, t), f in zip(markers, written):
+                spheres = m.markers[1:]
+                check(m.markers[0].action == 3, f"{name}: a marker array does not start with DELETEALL")
+                check(abs(t.to_sec() - f["t"]) < 1e-6, f"{name}: marker time {t.to_sec()} for frame {f['t']}")
+                check(len(spheres) == len(f["contacts"]), f"{name}: {len(spheres)} markers for {len(f['contacts'])} contacts")
+                for s, c in zip(spheres, f["contacts"]):
+                    p = s.pose.position
+                    check(max(abs(p.x - c["position"][0]), abs(p.y - c["position"][1]), abs(p.z - c["position"][2])) < 1e-9,
+                          f"{name}: a marker is not at its contact")
+                    check(s.scale.x >= 2 * c["sigma"] - 1e-12 and s.header.frame_id, f"{name}: marker size or frame")
+            for m, t in clouds:
+                check([fl.name for fl in m.fields] == ["x", "y", "z", "likelihood", "candidate"] and m.point_step == 20,
+                      f"{name}: the hypotheses cloud's fields")
+                check(len(m.data) == m.width * 20, f"{name}: the hypotheses cloud's size")
+            if name == "tactile_touch":
+                check(any(m.width > 0 for m, _ in clouds), f"{name}: every hypotheses cloud is empty")
+        hostile(work)
+    finally:
+        shutil.rmtree(work)
+    print("rosbag_check:", "FAILED" if failures else "all passed", f"({len(failures)} failures)")
+    return 1 if failures else 0
+
+
+def hostile(work):
+    topics = os.path.join(work, "h.topics.yml")
+    with open(topics, "w") as f:
+        f.write("joints: /joint_states\nwrench: /wrench\npoints: {topic: /points, frame: root}\n"
+                "tactile:\n  finger_1_tip: {topic: /tactile, rows: 8, cols: 3}\nreorder_s: 0.5\n")
+    bag_path = os.path.join(work, "h.bag")
+    bag = rosbag.Bag(bag_path, "w")
+    js = JointState()
+    js.header.stamp = stamp(1.0)
+    js.name, js.position = ["arm_joint_1", "arm_joint_2"], [0.1]  # 1: names and positions differ
+    bag.write("/joint_states", js, t=stamp(1.0))
+    w = WrenchStamped()
+    w.header.stamp = stamp(1.01)
+    w.wrench.force.x = float("nan")  # 2: NaN force
+    bag.write("/wrench", w, t=stamp(1.01))
+    nz = cloud_msg([(0.0, 0.0, 1.0)], 1.02)
+    nz.fields = nz.fields[:2]  # 3: no z
+    bag.write("/points", nz, t=stamp(1.02))
+    be = cloud_msg([(0.0, 0.0, 1.0)], 1.1)
+    be.is_bigendian = True  # 4: big-endian
+    bag.write("/points", be, t=stamp(1.1))
+    short = Float32MultiArray()
+    short.data = [0.0] * 5  # 5: 5 values for 8 x 3
+    bag.write("/tactile", short, t=stamp(1.2))
+    good = JointState()
+    good.header.stamp = stamp(1.3)
+    good.name, good.position = ["arm_joint_1"], [0.2]
+    bag.write("/joint_states", good, t=stamp(1.3))  # 6: fine
+    holes = cloud_msg([(0.0, 0.0, 1.0), (float("nan"), 0.0, 0.0), (0.1, 0.0, 1.0)], 1.4)
+    bag.write("/points", holes, t=stamp(1.4))  # 7: fine, one point without depth
+    late = JointState()
+    late.header.stamp = stamp(1.35)  # 8: stamped before message 7, read after it: put in order
+    late.name, late.position = ["arm_joint_1"], [0.25]
+    bag.write("/joint_states", late, t=stamp(1.45))
+    later = JointState()
+    later.header.stamp = stamp(2.0)  # 9: fine; releases messages stamped up to 1.5
+    later.name, later.position = ["arm_joint_1"], [0.3]
+    bag.write("/joint_states", later, t=stamp(2.0))
+    stale = JointState()
+    stale.header.stamp = stamp(0.2)  # 10: more than reorder_s late: time goes backwards
+    stale.name, stale.position = ["arm_joint_1"], [0.3]
+    bag.write("/joint_states", stale, t=stamp(2.5))
+    bag.write("/camera/image", Bool(True), t=stamp(1.0))  # not in the map
+    bag.close()
+
+    code, out, err = run("generate", bag_path, "--robot", ROBOT, "--topics", topics)
+    check(code == 1, f"hostile bag: generate exit {code}, not 1\n{err}")
+    for n, topic, what in [(1, "/joint_states", "1 positions"), (2, "/wrench", "not finite"), (3, "/points", "no field z"),
+                           (4, "/points", "big-endian"), (5, "/tactile", "needs 24"), (10, "/joint_states", "time goes backwards")]:
+        check(f"h.bag: message {n} on {topic}: " in err and what in err, f"hostile bag: message {n} ({what}) not reported\n{err}")
+    for n in (6, 7, 8, 9):
+        check(f"message {n} on" not in err, f"hostile bag: good message {n} reported\n{err}")
+    check("/camera/image (std_msgs/Bool, 1 messages) is not in the topic map" in err, f"an unmapped topic is not named\n{err}")
+    check("10 records read, 6 rejected" in err and "; 1 points without depth (NaN" in err, f"hostile bag: summary\n{err}")
+
+    # rosbag itself will not load a message at bag time 0: said with its words, counted as rejected.
+    zero = os.path.join(work, "zero.bag")
+    bag = rosbag.Bag(zero, "w")
+    bag.write("/joint_states", good, t=rospy.Time(0))
+    bag.write("/joint_states", later, t=stamp(2.0))
+    bag.close()
+    code, _, err = run("run", zero, "--robot", ROBOT, "--topics", topics)
+    check(code == 1 and "zero.bag: warning: rosbag: Index entry for topic /joint_states contains invalid time" in err
+          and "2 records read, 1 rejected" in err and "\nError:" not in "\n" + err, f"a message at bag time 0: exit {code}\n{err}")
+
+    # Refused outright (exit 2), each with its reason.
+    wrong = os.path.join(work, "wrong.yml")
+    with open(wrong, "w") as f:
+        f.write("wrench: /joint_states\n")
+    code, _, err = run("run", bag_path, "--robot", ROBOT, "--topics", wrong)
+    check(code == 2 and "topic /joint_states carries sensor_msgs/JointState" in err and "geometry_msgs/WrenchStamped" in err,
+          f"a topic of the wrong type: exit {code}\n{err}")
+    truncated = os.path.join(work, "truncated.bag")
+    with open(bag_path, "rb") as f, open(truncated, "wb") as g:
+        g.write(f.read()[: os.path.getsize(bag_path) // 2])
+    code, _, err = run("run", truncated, "--robot", ROBOT, "--topics", topics)
+    check(code == 2 and "truncated.bag' cannot be read" in err and "rosbag reindex" in err, f"a truncated bag: exit {code}\n{err}")
+    typo = os.path.join(work, "typo.yml")
+    with open(typo, "w") as f:
+        f.write("joints: /joint_states\nwrenches: /wrench\n")
+    code, _, err = run("run", bag_path, "--robot", ROBOT, "--topics", typo)
+    check(code == 2 and "typo.yml:2: unknown key 'wrenches'" in err, f"a misspelt topic map key: exit {code}\n{err}")
+    code, _, err = run("run", bag_path, "--robot", ROBOT)
+    check(code == 2 and "is a ROS bag: give --topics FILE" in err, f"a bag without a topic map: exit {code}\n{err}")
+    code, _, err = run("fuse", bag_path)
+    check(code == 2 and "is a ROS bag" in err, f"fuse on a bag: exit {code}\n{err}")
+    code, _, err = run("run", "-", "--robot", ROBOT, "--topics", topics, stdin=open(bag_path, "rb").read().decode("latin-1"))
+    check(code != 0 and code != 3 and "Traceback" not in err, f"a bag on standard input: exit {code}\n{err[:300]}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
