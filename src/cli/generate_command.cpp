@@ -40,6 +40,9 @@ Sensor log records, one JSON object a line, in time order; records with the same
   {"t": 0.1, "type": "object_pose", "mesh": "objects/box.obj", "position": [x, y, z],
    "orientation": [qx, qy, qz, qw]}                                         perceived object, root frame
 Relative paths are relative to the log's folder. Joint values and hand flags persist.
+A ROS 1 bag is read through a topic map (--topics, default DIR/topics.yml of --robot): JointState,
+WrenchStamped, PointCloud2, PoseStamped, Float32MultiArray (tactile) and Bool (hand) messages become
+these records, t from their header stamps; messages are numbered in bag order (docs/ros.md).
 
 Generators (run when their input is in a frame, unless the config disables them):
   tactile (regular)       taxels above a noise floor, value / max (Eq. 4.6)
@@ -59,8 +62,8 @@ one frame together; a generator silent for longer than integrator.timeout_s is d
 A bad record (malformed JSON, unknown or missing field, unknown pad, wrong taxel count, negative
 taxel, non-unit quaternion, unreadable PCD, time going backwards, a second wrench, points or
 object_pose record or a second reading of one pad at one time) is
-reported on standard error as LOG:LINE: reason (LOG: chunk N (byte O): reason in a .cfl log) and
-skipped; a damaged .cfl log is read up to the damage, reported as LOG: byte O, chunk N: why. A generator that cannot use its input
+reported on standard error as LOG:LINE: reason (LOG: chunk N (byte O): reason in a .cfl log, LOG:
+message N on TOPIC: reason in a bag) and skipped; a damaged .cfl log is read up to the damage, reported as LOG: byte O, chunk N: why. A generator that cannot use its input
 is reported as LOG:LINE: GENERATOR generator: reason. A summary goes to standard error.
 Exit status: 0 all accepted, 1 some rejected or failed, 2 usage, model or I/O error, 3 internal error.
 Batch (run --out-dir DIR LOG_OR_FOLDER...): each log is an independent task, --threads of them at once;
@@ -180,7 +183,7 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
     for (const RobotLink& link : robot.links())
       if (link.parent_joint < 0) root = link.name;
     try {
-      bag.emplace(bag_file.partial, root);
+      bag.emplace(bag_file.partial, root, *args.bag_out);
     } catch (const OutputError& e) {
       return usage_error(verb, e.what());
     }

@@ -82,7 +82,11 @@ BagTopicMap load_bag_topic_map(const std::string& path) {
                  r.known_keys(n, "object_pose", {"topic", "mesh"});
                  if (!n["topic"]) r.fail(n, "object_pose needs 'topic'");
                  map.object_pose.topic = topic(n["topic"], "object_pose.topic");
-                 if (n["mesh"]) map.object_pose.mesh = r.as<std::string>(n["mesh"], "object_pose.mesh");
+                 if (n["mesh"]) {  // relative to this file's folder, as a config's paths are
+                   const std::string mesh = r.as<std::string>(n["mesh"], "object_pose.mesh");
+                   if (mesh.empty()) r.fail(n["mesh"], "object_pose.mesh is empty");
+                   r.path(map.object_pose.mesh)(n["mesh"]);
+                 }
                }},
               {"hand",
                [&](const YAML::Node& n) {

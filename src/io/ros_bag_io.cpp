@@ -418,13 +418,13 @@ struct FrameWriter::Impl {
   bool open = false;
 };
 
-FrameWriter::FrameWriter(const std::string& path) : impl_(std::make_unique<Impl>()) {
-  impl_->path = path;
+FrameWriter::FrameWriter(const std::string& path, const std::string& name) : impl_(std::make_unique<Impl>()) {
+  impl_->path = name;
   try {
     impl_->bag.open(path, rosbag::bagmode::Write);
     impl_->open = true;
   } catch (const std::exception& e) {
-    throw OutputError("cannot write ROS bag '" + path + "': " + e.what());
+    throw OutputError("cannot write ROS bag '" + name + "': " + e.what());
   }
 }
 

@@ -74,8 +74,9 @@ struct MarkerSphere {
 
 class FrameWriter {
  public:
-  /// Creates the bag at `path` (replacing it). Throws OutputError.
-  explicit FrameWriter(const std::string& path);
+  /// Creates the bag at `path` (replacing it); messages name it `name` (the file it will become).
+  /// Throws OutputError.
+  FrameWriter(const std::string& path, const std::string& name);
   ~FrameWriter();
   FrameWriter(const FrameWriter&) = delete;
   FrameWriter& operator=(const FrameWriter&) = delete;

@@ -29,7 +29,7 @@ const std::vector<std::string>& SensorReader::notes() const {
 }
 
 struct FrameWriter::Impl {};
-FrameWriter::FrameWriter(const std::string& path) { throw OutputError("ROS bag '" + path + "': " + kWhy); }
+FrameWriter::FrameWriter(const std::string&, const std::string& name) { throw OutputError("ROS bag '" + name + "': " + kWhy); }
 FrameWriter::~FrameWriter() = default;
 void FrameWriter::write(double, const std::string&, const std::vector<MarkerSphere>&, const std::vector<float>&) {}
 void FrameWriter::close() {}

@@ -49,6 +49,21 @@ LogInput LogInput::open(const std::string& path, std::size_t max_record_bytes) {
   struct stat st {};
   if (path == "-") {
     if (::fstat(STDIN_FILENO, &st) == 0) refuse_devices(st, STDIN_FILENO, path, "<stdin>");
+    // A ROS bag is opened by name (its index is at its end): on a pipe it is refused, not read as
+    // text. Only a first '#' (which no JSON record and no .cfl log starts with) is looked into, and
+    // what was read to look is served again.
+    if (std::cin.peek() == '#') {
+      static constexpr char kBag[] = "#ROSBAG V";
+      std::string head(sizeof kBag - 1, '\0');
+      std::cin.read(head.data(), static_cast<std::streamsize>(head.size()));
+      head.resize(static_cast<std::size_t>(std::cin.gcount()));
+      if (head == kBag)
+        throw InputError("standard input is a ROS bag: give it as a file (rosbag reads a bag's index at its end)");
+      std::cin.clear();
+      impl->prefixed = std::make_unique<PrefixedBuffer>(std::move(head), std::cin.rdbuf());
+      impl->prefixed_stream = std::make_unique<std::istream>(impl->prefixed.get());
+      in = impl->prefixed_stream.get();
+    }
   } else {
     if (::stat(path.c_str(), &st) == 0) refuse_devices(st, -1, path, path);
     if (is_ros_bag(path)) {  // rosbag opens it by name: its index is at the end

@@ -3,6 +3,8 @@
 
 #include <fstream>
 #include <istream>
+#include <memory>
+#include <streambuf>
 #include <optional>
 #include <string>
 
@@ -11,6 +13,28 @@
 
 namespace contactfuse {
 
+/// Serves `prefix` (bytes already taken from `rest` to look at them), then the rest of `rest`.
+class PrefixedBuffer : public std::streambuf {
+ public:
+  PrefixedBuffer(std::string prefix, std::streambuf* rest) : prefix_(std::move(prefix)), rest_(rest) {
+    setg(prefix_.data(), prefix_.data(), prefix_.data() + prefix_.size());
+  }
+
+ protected:
+  int_type underflow() override {
+    if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+    const std::streamsize n = rest_->sgetn(buffer_, sizeof buffer_);
+    if (n <= 0) return traits_type::eof();
+    setg(buffer_, buffer_, buffer_ + n);
+    return traits_type::to_int_type(*gptr());
+  }
+
+ private:
+  std::string prefix_;
+  std::streambuf* rest_;
+  char buffer_[1 << 16];
+};
+
 struct LogInput::Impl {
   std::string name;
   std::size_t max_record_bytes = kDefaultMaxRecordBytes;
@@ -18,6 +42,8 @@ struct LogInput::Impl {
   std::ifstream file;              ///< a JSON Lines file
   std::istream* text = nullptr;    ///< the JSON Lines stream: &file or &std::cin
   std::string bag_path;            ///< a ROS bag: opened by its reader (rosbag needs the path)
+  std::unique_ptr<PrefixedBuffer> prefixed;  ///< standard input that began with '#', looked at
+  std::unique_ptr<std::istream> prefixed_stream;
 };
 
 }  // namespace contactfuse

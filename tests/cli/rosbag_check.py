@@ -2,8 +2,9 @@
 """ROS 1 bags end to end, with bags written here by python3-rosbag (not by contactfuse).
 
 Each shipped sensor log is written as a bag of the real message types (JointState, WrenchStamped,
-Float32MultiArray, PointCloud2, PoseStamped, Bool) together with the JSON Lines log of exactly what the
-bag holds (tactile values rounded to float32, t = sec + nsec / 1e9). Then:
+Float32MultiArray, PointCloud2, PoseStamped, Bool) by data/tools/sensor_log_to_bag.py, together with
+the JSON Lines log of exactly what the bag holds (tactile values rounded to float32, t = sec + nsec /
+1e9). With data/robot/topics.yml:
   - `run` and `generate` on the bag write, byte for byte, what they write on that JSON Lines log;
   - `convert BAG OUT.jsonl` gives a log that `run` turns into the same frames;
   - `run --bag-out` writes a bag that rosbag reads: one MarkerArray and one PointCloud2 per frame, the
@@ -14,20 +15,17 @@ bag holds (tactile values rounded to float32, t = sec + nsec / 1e9). Then:
 usage: rosbag_check.py CONTACTFUSE DATA_DIR
 """
 import json
-import math
 import os
 import shutil
-import struct
 import subprocess
 import sys
 import tempfile
 
-import numpy as np
 import rosbag
 import rospy
-from geometry_msgs.msg import PoseStamped, WrenchStamped
-from sensor_msgs.msg import JointState, PointCloud2, PointField
-from std_msgs.msg import Bool, Float32MultiArray, MultiArrayDimension
+from geometry_msgs.msg import WrenchStamped
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Bool, Float32MultiArray
 
 CLI, DATA = sys.argv[1], os.path.abspath(sys.argv[2])
 ROBOT = os.path.join(DATA, "robot")
@@ -45,105 +43,12 @@ def run(*args, stdin=None):
     return p.returncode, p.stdout, p.stderr
 
 
-def stamp(t):
-    return rospy.Time(int(math.floor(t)), int(round((t - math.floor(t)) * 1e9)))
-
-
-def seconds(s):
-    """What contactfuse reads as t: sec + nsec / 1e9, in doubles (docs/ros.md)."""
-    return float(s.secs) + float(s.nsecs) / 1e9
+sys.path.insert(0, os.path.join(DATA, "tools"))
+from sensor_log_to_bag import cloud_msg as _cloud_msg, log_to_bag, stamp  # noqa: E402
 
 
 def cloud_msg(points, t, float64=True, frame="camera"):
-    m = PointCloud2()
-    m.header.stamp = stamp(t)
-    m.header.frame_id = frame
-    m.height, m.width = 1, len(points)
-    kind, size, code = (PointField.FLOAT64, 8, "d") if float64 else (PointField.FLOAT32, 4, "f")
-    m.fields = [PointField(n, i * size, kind, 1) for i, n in enumerate("xyz")]
-    m.point_step, m.row_step = 3 * size, 3 * size * len(points)
-    m.is_bigendian, m.is_dense = False, True
-    m.data = b"".join(struct.pack("<3" + code, *p) for p in points)
-    return m
-
-
-def read_pcd(path):
-    lines = open(path).read().splitlines()
-    start = next(i for i, l in enumerate(lines) if l.startswith("DATA")) + 1
-    return [tuple(float(v) for v in l.split()) for l in lines[start:] if l.strip()]
-
-
-TOPICS = """joints: /joint_states
-wrench: /wrist_ft/wrench
-points: {topic: /object/points, frame: camera}
-tactile:
-%s
-object_pose: {topic: /object/pose, mesh: %s}
-hand: {commanded: /hand/commanded, actuated: /hand/actuated}
-"""
-
-
-def log_to_bag(log, bag_path, jsonl_path, topics_path):
-    """Writes `log`'s records as bag messages, and the JSON Lines of what the bag holds."""
-    records = [json.loads(l) for l in open(log) if l.strip()]
-    pads = sorted({r["pad"] for r in records if r["type"] == "tactile"}) or ["finger_1_tip"]
-    mesh = os.path.join(DATA, "objects", "box.obj")
-    with open(topics_path, "w") as f:
-        f.write(TOPICS % ("\n".join("  %s: /tactile/%s" % (p, p) for p in pads), mesh))
-    bag = rosbag.Bag(bag_path, "w")
-    out = []
-    for r in records:
-        s = stamp(r["t"] + 100.0)  # rosbag does not load a message at bag time 0 (ROS time starts at 1 ns)
-        t = seconds(s)
-        kind = r["type"]
-        if kind == "joints":
-            m = JointState()
-            m.header.stamp = s
-            m.name = list(r["positions"].keys())
-            m.position = [float(v) for v in r["positions"].values()]
-            bag.write("/joint_states", m, t=s)
-            out.append({"t": t, "type": "joints", "positions": dict(zip(m.name, m.position))})
-        elif kind == "hand":
-            for flag in ("commanded", "actuated"):
-                bag.write("/hand/" + flag, Bool(r[flag]), t=s)
-                out.append({"t": t, "type": "hand", flag: r[flag]})
-        elif kind == "wrench":
-            m = WrenchStamped()
-            m.header.stamp = s
-            w = m.wrench
-            w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z = r["wrench"]
-            bag.write("/wrist_ft/wrench", m, t=s)
-            out.append({"t": t, "type": "wrench", "wrench": r["wrench"]})
-        elif kind == "tactile":
-            m = Float32MultiArray()
-            m.layout.dim = [MultiArrayDimension("rows", r["rows"], r["rows"] * r["cols"]), MultiArrayDimension("cols", r["cols"], r["cols"])]
-            m.data = r["values"]
-            bag.write("/tactile/" + r["pad"], m, t=s)
-            values = [float(v) for v in np.asarray(r["values"], dtype=np.float32)]
-            out.append({"t": t, "type": "tactile", "pad": r["pad"], "rows": r["rows"], "cols": r["cols"], "values": values})
-        elif kind == "points":
-            if "pcd" in r:  # float32 in the file: float32 in the bag
-                pts = read_pcd(os.path.join(os.path.dirname(log), r["pcd"]))
-                m = cloud_msg(pts, t, float64=False)
-                pts = [tuple(float(v) for v in np.asarray(p, dtype=np.float32)) for p in pts]
-            else:
-                pts = [tuple(p) for p in r["points"]]
-                m = cloud_msg(pts, t)
-            m.header.stamp = s
-            bag.write("/object/points", m, t=s)
-            out.append({"t": t, "type": "points", "frame": "camera", "points": [list(p) for p in pts]})
-        elif kind == "object_pose":
-            m = PoseStamped()
-            m.header.stamp = s
-            p, q = m.pose.position, m.pose.orientation
-            p.x, p.y, p.z = r["position"]
-            q.x, q.y, q.z, q.w = r["orientation"]
-            bag.write("/object/pose", m, t=s)
-            out.append({"t": t, "type": "object_pose", "mesh": mesh, "position": r["position"], "orientation": r["orientation"]})
-    bag.close()
-    with open(jsonl_path, "w") as f:
-        for r in out:
-            f.write(json.dumps(r) + "\n")
+    return _cloud_msg(points, stamp(t), float64, frame)
 
 
 def frames(text):
@@ -155,10 +60,11 @@ def main():
     try:
         for name in ("tactile_touch", "camera_push", "force_touch", "finger_touch"):
             log = os.path.join(DATA, "logs", name + ".jsonl")
-            bag, jsonl, topics = (os.path.join(work, name + ext) for ext in (".bag", ".jsonl", ".topics.yml"))
-            log_to_bag(log, bag, jsonl, topics)
+            bag, jsonl = (os.path.join(work, name + ext) for ext in (".bag", ".jsonl"))
+            topics = os.path.join(ROBOT, "topics.yml")  # the shipped map, which the tool's topics follow
+            log_to_bag(log, bag, jsonl)
             for verb in ("run", "generate"):
-                a = run(verb, bag, "--robot", ROBOT, "--topics", topics)
+                a = run(verb, bag, "--robot", ROBOT)  # the topic map by default: ROBOT/topics.yml
                 b = run(verb, jsonl, "--robot", ROBOT)
                 check(a[0] == b[0], f"{name}: {verb} exit {a[0]} on the bag, {b[0]} on the JSON Lines\n{a[2]}\n{b[2]}")
                 check(a[1] == b[1] and a[1], f"{name}: {verb} writes other output on the bag than on its JSON Lines")
@@ -284,12 +190,21 @@ def hostile(work):
         f.write("joints: /joint_states\nwrenches: /wrench\n")
     code, _, err = run("run", bag_path, "--robot", ROBOT, "--topics", typo)
     check(code == 2 and "typo.yml:2: unknown key 'wrenches'" in err, f"a misspelt topic map key: exit {code}\n{err}")
-    code, _, err = run("run", bag_path, "--robot", ROBOT)
-    check(code == 2 and "is a ROS bag: give --topics FILE" in err, f"a bag without a topic map: exit {code}\n{err}")
+    bare = os.path.join(work, "robot_without_topics")
+    shutil.copytree(ROBOT, bare)
+    os.remove(os.path.join(bare, "topics.yml"))
+    code, _, err = run("run", bag_path, "--robot", bare)
+    check(code == 2 and "is a ROS bag: give --topics FILE" in err and "robot_without_topics/topics.yml does not exist" in err,
+          f"a bag without a topic map: exit {code}\n{err}")
     code, _, err = run("fuse", bag_path)
     check(code == 2 and "is a ROS bag" in err, f"fuse on a bag: exit {code}\n{err}")
     code, _, err = run("run", "-", "--robot", ROBOT, "--topics", topics, stdin=open(bag_path, "rb").read().decode("latin-1"))
-    check(code != 0 and code != 3 and "Traceback" not in err, f"a bag on standard input: exit {code}\n{err[:300]}")
+    check(code == 2 and "standard input is a ROS bag: give it as a file" in err, f"a bag on standard input: exit {code}\n{err[:300]}")
+    # Looking for a bag on standard input loses nothing of a log whose first line starts with '#'.
+    log = os.path.join(DATA, "logs", "tactile_touch.jsonl")
+    code, out, err = run("run", "-", "--robot", ROBOT, stdin="#ROSBAG? no: a comment\n" + open(log).read())
+    check(code == 1 and "<stdin>:1: " in err and out == run("run", log, "--robot", ROBOT)[1],
+          f"a log starting with '#' on standard input: exit {code}\n{err[-300:]}")
 
 
 if __name__ == "__main__":

@@ -39,7 +39,7 @@ struct BagTopicMap {
   std::vector<Tactile> tactile;
   struct ObjectPose {
     std::string topic;  ///< geometry_msgs/PoseStamped: the perceived object's pose in the root frame
-    std::string mesh;   ///< its mesh, as a sensor log's "mesh" (relative to the bag's folder); "" = none
+    std::string mesh;   ///< its mesh (a relative path in the file starts at the file's folder); "" = none
   } object_pose;
   struct Hand {
     std::string commanded, actuated;  ///< std_msgs/Bool topics

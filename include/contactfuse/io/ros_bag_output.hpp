@@ -27,7 +27,8 @@ class FrameWriter;
 
 class RosBagFrameWriter {
  public:
-  RosBagFrameWriter(const std::string& path, std::string frame_id);
+  /// Creates the bag at `path`; messages call it `name` ("" = path), e.g. the file a partial one becomes.
+  RosBagFrameWriter(const std::string& path, std::string frame_id, const std::string& name = "");
   ~RosBagFrameWriter();
   RosBagFrameWriter(const RosBagFrameWriter&) = delete;
   RosBagFrameWriter& operator=(const RosBagFrameWriter&) = delete;
