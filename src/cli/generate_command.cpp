@@ -88,6 +88,31 @@ struct GenerateArgs {
 
 int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescription& model);
 
+/// A ROS bag's topic map into args.stream.bag_topics: --topics, else DIR/topics.yml of --robot.
+/// `bag` names the bag that needs it. Returns the file read, or the usage error's status in `status`.
+std::string load_topics(const char* verb, GenerateArgs& args, const std::string& bag, int& status) {
+  namespace fs = std::filesystem;
+  status = 0;
+  if (!ros_bags_supported()) {
+    status = usage_error(verb, "input '" + bag + "' is a ROS bag, and this contactfuse was built without ROS bag support "
+                               "(librosbag-dev was not found, or CONTACTFUSE_WITH_ROS=OFF; scripts/setup.sh installs it)");
+    return "";
+  }
+  const std::string file = args.topics_path.value_or((fs::path(args.robot_dir) / "topics.yml").string());
+  std::error_code error;
+  if (!args.topics_path && !fs::exists(file, error)) {
+    status = usage_error(verb, "input '" + bag + "' is a ROS bag: give --topics FILE, the map of its topics to the sensors (" +
+                                   file + " does not exist; docs/ros.md)");
+    return "";
+  }
+  try {
+    args.stream.bag_topics = load_bag_topic_map(file);
+  } catch (const ConfigError& e) {
+    status = usage_error(verb, e.what());
+  }
+  return file;
+}
+
 int generate(const char* verb, bool run, GenerateArgs& args) {
   namespace fs = std::filesystem;
   if (run) {
@@ -116,7 +141,10 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
     return usage_error(verb, e.what());
   }
   for (const std::string& w : model->spheres.warnings) std::cerr << "contactfuse " << verb << ": warning: " << w << '\n';
-  if (run && args.out_dir) return run_batch(args, config, *model);
+  if (run && args.out_dir) {
+    if (args.bag_out) return usage_error(verb, "--bag-out takes one log, not --out-dir");
+    return run_batch(args, config, *model);
+  }
   const RobotModel& robot = model->robot;
   const SensorModel& sensors = model->sensors;
   std::optional<GeneratorSet> generators;
@@ -142,16 +170,9 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   }
   std::string topics_file;
   if (log->format() == LogFormat::kRosBag) {
-    topics_file = args.topics_path.value_or((fs::path(args.robot_dir) / "topics.yml").string());
-    std::error_code error;
-    if (!args.topics_path && !fs::exists(topics_file, error))
-      return usage_error(verb, "input '" + args.input + "' is a ROS bag: give --topics FILE, the map of its topics to the sensors (" +
-                                   topics_file + " does not exist; docs/ros.md)");
-    try {
-      options.bag_topics = load_bag_topic_map(topics_file);
-    } catch (const ConfigError& e) {
-      return usage_error(verb, e.what());
-    }
+    int status = 0;
+    topics_file = load_topics(verb, args, args.input, status);
+    if (status) return status;
   } else if (args.topics_path) {
     std::cerr << "contactfuse " << verb << ": warning: --topics is for ROS bags; '" << args.input << "' is not one, so it is not read\n";
   }
@@ -176,7 +197,13 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   OutputFile bag_file;
   std::optional<RosBagFrameWriter> bag;
   if (args.bag_out) {
-    reads.push_back({"output", args.output});
+    // The frames file is not there yet (or is standard output): compared by name and by what
+    // standard output is.
+    std::error_code e1, e2;
+    if (*args.bag_out == "-" ||
+        (args.output != "-" && fs::weakly_canonical(*args.bag_out, e1) == fs::weakly_canonical(args.output, e2)))
+      return usage_error(verb, "--bag-out '" + *args.bag_out + "' is where -o writes the frames: give the bag another name");
+    if (args.output == "-") reads.push_back({"standard output", "/dev/stdout"});
     if (const auto error = open_output(*args.bag_out, reads, bag_file)) return usage_error(verb, *error);
     bag_file.stream.close();  // rosbag writes it by name
     std::string root;
@@ -195,6 +222,10 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   } catch (const InputError& e) {  // a .cfl hypothesis-cloud log
     return usage_error(verb, e.what());
   }
+  if (stats.sink_failed) {  // --bag-out: reported where it happened, with the bag's name
+    std::cerr << "contactfuse " << verb << ": stopped at record " << stats.records << ": the ROS bag could not be written\n";
+    return 2;
+  }
   if (stats.write_failed || !out) {
     std::cerr << "contactfuse " << verb << ": write error on '" << (out_file.is_open() ? args.output : "<stdout>")
               << "'; stopped at record " << stats.records << '\n';
@@ -204,16 +235,17 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
     std::cerr << "contactfuse " << verb << ": read error on '" << args.input << "' after record " << stats.records << '\n';
     return 2;
   }
-  if (const int status = commit_output(verb, out_file)) return status;
-  if (bag) {
+  if (bag) {  // closed first: a bag that cannot be finished leaves neither output in place
     try {
       bag->close();
     } catch (const OutputError& e) {
       std::cerr << "contactfuse " << verb << ": " << e.what() << '\n';
       return 2;
     }
-    if (const int status = commit_output(verb, bag_file)) return status;
   }
+  if (const int status = commit_output(verb, out_file)) return status;
+  if (bag)
+    if (const int status = commit_output(verb, bag_file)) return status;
   if (integrator)
     if (const int status = save_space_files(verb, args.frame_output, integrator->space())) return status;
   std::cerr << "contactfuse " << verb << ": " << stats.records << " records read, " << stats.rejected << " rejected, "
@@ -239,6 +271,12 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
     logs = shard_logs(list_logs(args.inputs), shard);
   } catch (const InputError& e) {
     return usage_error("run", e.what());
+  }
+  // Bags given by name run with the topic map (folders stand for their *.jsonl and *.cfl only).
+  if (const auto bag = std::find_if(logs.begin(), logs.end(), [](const std::string& l) { return is_ros_bag(l); }); bag != logs.end()) {
+    int status = 0;
+    (void)load_topics("run", args, *bag, status);
+    if (status) return status;
   }
   const bool terminal = ::isatty(STDERR_FILENO) == 1;
   const auto start = std::chrono::steady_clock::now();

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 
@@ -86,6 +87,10 @@ BagTopicMap load_bag_topic_map(const std::string& path) {
                    const std::string mesh = r.as<std::string>(n["mesh"], "object_pose.mesh");
                    if (mesh.empty()) r.fail(n["mesh"], "object_pose.mesh is empty");
                    r.path(map.object_pose.mesh)(n["mesh"]);
+                   // Absolute: records made from the bag are used, and converted logs read, from elsewhere.
+                   std::error_code error;
+                   const std::filesystem::path absolute = std::filesystem::absolute(map.object_pose.mesh, error);
+                   if (!error) map.object_pose.mesh = absolute.lexically_normal().string();
                  }
                }},
               {"hand",

@@ -21,6 +21,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "contactfuse/core/errors.hpp"
+#include "io/ros_bag_check.hpp"
 #include "util/console_capture.hpp"
 #include "util/text_format.hpp"
 
@@ -31,6 +32,11 @@ bool ros_bags_supported() { return true; }
 namespace rosbag_io {
 namespace {
 
+/// The reorder buffer's bound in bytes (records and points), whatever reorder_s holds.
+constexpr std::size_t kMaxPendingBytes = std::size_t{1} << 30;
+/// rosbag's words while reading kept for the end (one line each); beyond these, counted.
+constexpr std::size_t kMaxLateNotes = 100;
+
 /// What each mapped topic becomes.
 enum class Role { kJoints, kWrench, kPoints, kTactile, kObjectPose, kCommanded, kActuated };
 
@@ -39,6 +45,35 @@ struct Route {
   std::string expected_type;  ///< the ROS message type its sensor reads
   const BagTopicMap::Tactile* tactile = nullptr;
 };
+
+std::string md5_of(Role role) {
+  namespace mt = ros::message_traits;
+  switch (role) {
+    case Role::kJoints: return mt::MD5Sum<sensor_msgs::JointState>::value();
+    case Role::kWrench: return mt::MD5Sum<geometry_msgs::WrenchStamped>::value();
+    case Role::kPoints: return mt::MD5Sum<sensor_msgs::PointCloud2>::value();
+    case Role::kTactile: return mt::MD5Sum<std_msgs::Float32MultiArray>::value();
+    case Role::kObjectPose: return mt::MD5Sum<geometry_msgs::PoseStamped>::value();
+    case Role::kCommanded:
+    case Role::kActuated: return mt::MD5Sum<std_msgs::Bool>::value();
+  }
+  return "";
+}
+
+/// A message of type T from its bytes, each length checked first (check_message_lengths): rosbag's
+/// own instantiate() would allocate whatever a corrupt length prefix claims.
+template <class T>
+T read_message(const rosbag::MessageInstance& m, WireType type, std::vector<std::uint8_t>& bytes) {
+  const std::uint32_t n = m.size();
+  bytes.resize(n);
+  ros::serialization::OStream out(bytes.data(), n);
+  m.write(out);
+  check_message_lengths(bytes.data(), n, type);
+  T message;
+  ros::serialization::IStream in(bytes.data(), n);
+  ros::serialization::deserialize(in, message);
+  return message;
+}
 
 /// A message's t: its header stamp (sec + nsec / 1e9), or the bag's receipt time when the map says
 /// so, the type has no header, or the stamp is zero (ROS's "not set").
@@ -227,7 +262,9 @@ const char* role_name(Role role) {
 struct SensorReader::Impl {
   std::string path;
   BagTopicMap topics;
-  rosbag::Bag bag;
+  /// rosbag::Bag's destructor closes the bag, and throws when that fails: after a failed call the
+  /// Bag is let go of (its memory and descriptor kept until exit) rather than destroyed.
+  std::unique_ptr<rosbag::Bag> bag = std::make_unique<rosbag::Bag>();
   std::unique_ptr<rosbag::View> view;
   rosbag::View::iterator it;
   std::map<std::string, Route> routes;
@@ -235,18 +272,25 @@ struct SensorReader::Impl {
   std::string damage;
   std::vector<std::string> late_notes;  ///< what rosbag said while messages were read, without damage
   std::uint64_t read = 0;
-  std::size_t refusals = 0;  ///< what rosbag logged at open: index entries it will not load
+  std::size_t refusals = 0;  ///< what rosbag logged at open about mapped topics: entries it will not load
+  std::size_t late_dropped = 0;  ///< rosbag's words while reading beyond kMaxLateNotes
   bool exhausted = false;
-  // The reorder buffer: messages by (t, order read), released once a message stamped reorder_s later
-  // has been read, or at the end.
+  // The reorder buffer: messages by (t, order read). The smallest t leaves once the bag's receipt
+  // clock has passed its receipt time by reorder_s (or the bag ends, or the buffer holds more than
+  // kMaxPendingBytes), so stamps out of receipt order by up to reorder_s come out in order and the
+  // buffer holds reorder_s of bag time, whatever the stamps say.
   struct Pending {
     double t;
     std::uint64_t number;
+    double receipt_s;
+    std::size_t bytes;
     std::shared_ptr<Message> message;
     bool operator>(const Pending& o) const { return t != o.t ? t > o.t : number > o.number; }
   };
   std::priority_queue<Pending, std::vector<Pending>, std::greater<Pending>> pending;
-  double newest_t = -1.0;
+  double newest_receipt_s = -1.0;
+  std::size_t pending_bytes = 0;  ///< of the messages in the reorder buffer
+  std::vector<std::uint8_t> bytes;  ///< a message's serialized bytes, reused
 
   void convert(const rosbag::MessageInstance& m, Message& out) {
     out = Message{};
@@ -258,52 +302,48 @@ struct SensorReader::Impl {
     try {
       switch (route.role) {
         case Role::kJoints: {
-          const auto msg = m.instantiate<sensor_msgs::JointState>();
-          if (!msg) throw InputError("not a sensor_msgs/JointState");
-          out.t_s = stamp_s(msg->header.stamp, m.getTime(), hs);
-          joints_record(*msg, out.t_s, out.record);
+          const auto msg = read_message<sensor_msgs::JointState>(m, WireType::kJointState, bytes);
+          out.t_s = stamp_s(msg.header.stamp, m.getTime(), hs);
+          joints_record(msg, out.t_s, out.record);
           break;
         }
         case Role::kWrench: {
-          const auto msg = m.instantiate<geometry_msgs::WrenchStamped>();
-          if (!msg) throw InputError("not a geometry_msgs/WrenchStamped");
-          out.t_s = stamp_s(msg->header.stamp, m.getTime(), hs);
-          wrench_record(*msg, out.t_s, out.record);
+          const auto msg = read_message<geometry_msgs::WrenchStamped>(m, WireType::kWrenchStamped, bytes);
+          out.t_s = stamp_s(msg.header.stamp, m.getTime(), hs);
+          wrench_record(msg, out.t_s, out.record);
           break;
         }
         case Role::kPoints: {
-          const auto msg = m.instantiate<sensor_msgs::PointCloud2>();
-          if (!msg) throw InputError("not a sensor_msgs/PointCloud2");
-          out.t_s = stamp_s(msg->header.stamp, m.getTime(), hs);
-          points_of(*msg, out);
+          const auto msg = read_message<sensor_msgs::PointCloud2>(m, WireType::kPointCloud2, bytes);
+          out.t_s = stamp_s(msg.header.stamp, m.getTime(), hs);
+          points_of(msg, out);
           out.kind = Message::Kind::kPoints;
           out.camera_frame = topics.points.camera_frame;
           break;
         }
         case Role::kTactile: {
-          const auto msg = m.instantiate<std_msgs::Float32MultiArray>();
-          if (!msg) throw InputError("not a std_msgs/Float32MultiArray");
-          tactile_record(*msg, *route.tactile, out.t_s, out.record);
+          const auto msg = read_message<std_msgs::Float32MultiArray>(m, WireType::kFloat32MultiArray, bytes);
+          tactile_record(msg, *route.tactile, out.t_s, out.record);
           break;
         }
         case Role::kObjectPose: {
-          const auto msg = m.instantiate<geometry_msgs::PoseStamped>();
-          if (!msg) throw InputError("not a geometry_msgs/PoseStamped");
-          out.t_s = stamp_s(msg->header.stamp, m.getTime(), hs);
-          pose_record(*msg, topics.object_pose.mesh, out.t_s, out.record);
+          const auto msg = read_message<geometry_msgs::PoseStamped>(m, WireType::kPoseStamped, bytes);
+          out.t_s = stamp_s(msg.header.stamp, m.getTime(), hs);
+          pose_record(msg, topics.object_pose.mesh, out.t_s, out.record);
           break;
         }
         case Role::kCommanded:
         case Role::kActuated: {
-          const auto msg = m.instantiate<std_msgs::Bool>();
-          if (!msg) throw InputError("not a std_msgs/Bool");
-          hand_record(msg->data != 0, route.role == Role::kCommanded, out.t_s, out.record);
+          const auto msg = read_message<std_msgs::Bool>(m, WireType::kBool, bytes);
+          hand_record(msg.data != 0, route.role == Role::kCommanded, out.t_s, out.record);
           break;
         }
       }
-    } catch (const std::bad_alloc&) {
-      throw;
-    } catch (const std::exception& e) {  // InputError, or a message whose bytes do not deserialize
+    } catch (const std::bad_alloc&) {  // a cloud larger than memory: this message only
+      out.kind = Message::Kind::kRejected;
+      out.error = std::string(role_name(route.role)) + " message of " + std::to_string(m.size()) + " bytes: out of memory";
+      out.record.clear(), std::vector<double>().swap(out.x), std::vector<double>().swap(out.y), std::vector<double>().swap(out.z);
+    } catch (const std::exception& e) {  // InputError, or bytes rosbag or ROS cannot read
       out.kind = Message::Kind::kRejected;
       out.error = std::string(role_name(route.role)) + " message: " + e.what();
       out.record.clear(), out.x.clear(), out.y.clear(), out.z.clear();
@@ -326,17 +366,25 @@ SensorReader::SensorReader(const std::string& path, const BagTopicMap& topics) :
   add(topics.hand.commanded, Role::kCommanded);
   add(topics.hand.actuated, Role::kActuated);
   if (s.routes.empty()) throw InputError("the topic map " + topics.file + " maps no topic");
+  // Before rosbag, which trusts every length and offset.
+  for (const std::uint64_t at : check_bag_structure(path).unpackable_chunks)
+    s.notes.push_back("the compressed chunk at byte " + std::to_string(at) + " does not unpack: each of its messages is rejected");
   ConsoleBridgeCapture said(64);  // rosbag's own words (such as a message it will not load) become notes
   const auto pass_on = [&] {
-    for (const std::string& text : said.texts()) s.notes.push_back("rosbag: " + text);
-    if (said.uncounted()) s.notes.push_back("rosbag: " + std::to_string(said.uncounted()) + " more messages like these");
-    s.refusals = said.texts().size() + said.uncounted();
+    for (const std::string& text : said.texts()) {
+      s.notes.push_back("rosbag: " + text);
+      // "Index entry for topic T contains invalid time. This message will not be loaded.": a lost
+      // record when T is read.
+      for (const auto& [topic, route] : s.routes)
+        if (text.find("for topic " + topic + " ") != std::string::npos) ++s.refusals;
+    }
+    if (said.uncounted()) s.notes.push_back("rosbag: " + std::to_string(said.uncounted()) + " more messages like these (not counted)");
   };
   try {
-    s.bag.open(path, rosbag::bagmode::Read);
-    rosbag::View all(s.bag);
-    std::map<std::string, std::string> types;
-    for (const rosbag::ConnectionInfo* c : all.getConnections()) types[c->topic] = c->datatype;
+    s.bag->open(path, rosbag::bagmode::Read);
+    rosbag::View all(*s.bag);
+    std::map<std::string, std::pair<std::string, std::string>> types;  // topic → type, md5
+    for (const rosbag::ConnectionInfo* c : all.getConnections()) types[c->topic] = {c->datatype, c->md5sum};
     std::vector<std::string> wanted;
     for (const auto& [topic, route] : s.routes) {
       const auto t = types.find(topic);
@@ -344,22 +392,29 @@ SensorReader::SensorReader(const std::string& path, const BagTopicMap& topics) :
         s.notes.push_back("topic " + topic + " (" + role_name(route.role) + ") is not in the bag");
         continue;
       }
-      if (t->second != route.expected_type)
-        throw InputError("ROS bag '" + path + "': topic " + topic + " carries " + t->second + ", but the topic map maps it to " +
+      if (t->second.first != route.expected_type)
+        throw InputError("ROS bag '" + path + "': topic " + topic + " carries " + t->second.first + ", but the topic map maps it to " +
                          role_name(route.role) + ", which reads " + route.expected_type);
+      if (t->second.second != md5_of(route.role) && t->second.second != "*")
+        throw InputError("ROS bag '" + path + "': topic " + topic + "'s " + t->second.first + " has definition md5 " +
+                         t->second.second + "; this contactfuse reads " + md5_of(route.role) + " (another version of the message)");
       wanted.push_back(topic);
     }
     for (const auto& [topic, type] : types)
       if (!s.routes.count(topic)) {
-        rosbag::View one(s.bag, rosbag::TopicQuery(topic));
-        s.notes.push_back("topic " + topic + " (" + type + ", " + std::to_string(one.size()) + " messages) is not in the topic map: not read");
+        rosbag::View one(*s.bag, rosbag::TopicQuery(topic));
+        s.notes.push_back("topic " + topic + " (" + type.first + ", " + std::to_string(one.size()) + " messages) is not in the topic map: not read");
       }
-    s.view = std::make_unique<rosbag::View>(s.bag, rosbag::TopicQuery(wanted));
+    s.view = std::make_unique<rosbag::View>(*s.bag, rosbag::TopicQuery(wanted));
     s.it = s.view->begin();
     if (wanted.empty()) s.exhausted = true;
   } catch (const InputError&) {
+    s.view.reset();
+    (void)s.bag.release();
     throw;
   } catch (const std::exception& e) {  // rosbag::BagException and friends
+    s.view.reset();
+    (void)s.bag.release();
     std::string words;
     for (const std::string& text : said.texts()) words += "; rosbag: " + text;
     throw InputError("ROS bag '" + path + "' cannot be read: " + e.what() + words +
@@ -373,17 +428,22 @@ SensorReader::~SensorReader() = default;
 bool SensorReader::next(Message& out) {
   Impl& s = *impl_;
   ConsoleBridgeCapture said(8);
-  struct PassOn {  // what rosbag says while reading a chunk goes with the damage, or after the notes
+  struct PassOn {  // what rosbag says while reading goes with the damage, or after the notes
     ConsoleBridgeCapture& said;
     Impl& s;
     ~PassOn() {
       for (const std::string& text : said.texts())
-        if (s.damage.empty()) s.late_notes.push_back("rosbag: " + text);
-        else s.damage += "; rosbag: " + text;
+        if (!s.damage.empty()) s.damage += "; rosbag: " + text;
+        else if (s.late_notes.size() < kMaxLateNotes) s.late_notes.push_back("rosbag: " + text);
+        else ++s.late_dropped;
+      s.late_dropped += said.uncounted();
     }
   } pass_on{said, s};
-  while (!s.exhausted) {
-    if (!s.pending.empty() && s.pending.top().t <= s.newest_t - s.topics.reorder_s) break;
+  const auto due = [&] {
+    const Impl::Pending& top = s.pending.top();
+    return top.receipt_s <= s.newest_receipt_s - s.topics.reorder_s || s.pending_bytes > kMaxPendingBytes;
+  };
+  while (!s.exhausted && (s.pending.empty() || !due())) {
     try {
       if (s.it == s.view->end()) {
         s.exhausted = true;
@@ -391,18 +451,25 @@ bool SensorReader::next(Message& out) {
       }
       auto message = std::make_shared<Message>();
       s.convert(*s.it, *message);
-      s.newest_t = std::max(s.newest_t, message->t_s);
-      s.pending.push({message->t_s, message->number, std::move(message)});
+      const ros::Time receipt = s.it->getTime();
+      const double receipt_s = static_cast<double>(receipt.sec) + static_cast<double>(receipt.nsec) / 1e9;
+      const std::size_t bytes = message->record.size() + 24 * message->x.size();
+      s.newest_receipt_s = std::max(s.newest_receipt_s, receipt_s);
+      s.pending_bytes += bytes;
+      s.pending.push({message->t_s, message->number, receipt_s, bytes, std::move(message)});
       ++s.it;
-    } catch (const std::bad_alloc&) {
-      throw;
-    } catch (const std::exception& e) {  // a chunk rosbag cannot read: the bag ends there
+    } catch (const std::exception& e) {  // the index or a chunk rosbag cannot read: the bag ends there
       s.damage = std::string("reading stopped after message ") + std::to_string(s.read) + ": " + e.what();
       s.exhausted = true;
     }
   }
+  if (s.late_dropped && s.exhausted && s.pending.size() <= 1) {
+    s.late_notes.push_back("rosbag: " + std::to_string(s.late_dropped) + " more messages while reading");
+    s.late_dropped = 0;
+  }
   if (s.pending.empty()) return false;
   out = std::move(*s.pending.top().message);
+  s.pending_bytes -= s.pending.top().bytes;
   s.pending.pop();
   return true;
 }
@@ -414,33 +481,43 @@ std::size_t SensorReader::rosbag_refusals() const { return impl_->refusals; }
 
 struct FrameWriter::Impl {
   std::string path;
-  rosbag::Bag bag;
+  /// As in SensorReader: after rosbag fails, the Bag is let go of, not destroyed (its destructor
+  /// would close it again and throw).
+  std::unique_ptr<rosbag::Bag> bag = std::make_unique<rosbag::Bag>();
   bool open = false;
+  [[noreturn]] void fail(const std::string& what, const std::exception& e) {
+    open = false;
+    (void)bag.release();
+    throw OutputError(what + " ROS bag '" + path + "' failed: " + e.what());
+  }
 };
 
 FrameWriter::FrameWriter(const std::string& path, const std::string& name) : impl_(std::make_unique<Impl>()) {
   impl_->path = name;
   try {
-    impl_->bag.open(path, rosbag::bagmode::Write);
+    impl_->bag->open(path, rosbag::bagmode::Write);
     impl_->open = true;
   } catch (const std::exception& e) {
-    throw OutputError("cannot write ROS bag '" + name + "': " + e.what());
+    impl_->fail("creating", e);
   }
 }
 
 FrameWriter::~FrameWriter() {
   if (impl_ && impl_->open) try {
-      impl_->bag.close();
-    } catch (...) {  // a destructor does not throw; close() reports
+      impl_->bag->close();
+    } catch (...) {  // a destructor does not throw (close() reports); the Bag must not close again
+      (void)impl_->bag.release();
     }
 }
 
 void FrameWriter::write(double t_s, const std::string& frame_id, const std::vector<MarkerSphere>& contacts,
                         const std::vector<float>& voxels) {
+  if (!impl_->open) throw OutputError("ROS bag '" + impl_->path + "' is closed");
   if (!(t_s >= 0.0 && t_s < 4294967295.0))
     throw OutputError("ROS bag '" + impl_->path + "': a frame at t = " + format_number(t_s) + " s has no ROS time (0 to 2^32 s)");
   ros::Time stamp;
   stamp.fromSec(t_s);
+  if (stamp < ros::TIME_MIN) stamp = ros::TIME_MIN;  // rosbag refuses time 0: a frame at t = 0 is at 1 ns
   visualization_msgs::MarkerArray markers;
   visualization_msgs::Marker clear;
   clear.header.frame_id = frame_id, clear.header.stamp = stamp;
@@ -473,20 +550,20 @@ void FrameWriter::write(double t_s, const std::string& frame_id, const std::vect
   cloud.data.resize(voxels.size() * sizeof(float));
   if (!voxels.empty()) std::memcpy(cloud.data.data(), voxels.data(), cloud.data.size());
   try {
-    impl_->bag.write("/contactfuse/contacts", stamp, markers);
-    impl_->bag.write("/contactfuse/hypotheses", stamp, cloud);
+    impl_->bag->write("/contactfuse/contacts", stamp, markers);
+    impl_->bag->write("/contactfuse/hypotheses", stamp, cloud);
   } catch (const std::exception& e) {
-    throw OutputError("writing ROS bag '" + impl_->path + "' failed: " + e.what());
+    impl_->fail("writing", e);
   }
 }
 
 void FrameWriter::close() {
   if (!impl_->open) return;
-  impl_->open = false;
   try {
-    impl_->bag.close();
+    impl_->bag->close();
+    impl_->open = false;
   } catch (const std::exception& e) {
-    throw OutputError("writing ROS bag '" + impl_->path + "' failed: " + e.what());
+    impl_->fail("closing", e);
   }
 }
 

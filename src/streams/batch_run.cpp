@@ -44,7 +44,7 @@ bool ends_with(const std::string& s, const std::string& tail) {
 std::string frames_file_name(const std::string& log) {
   std::string name = fs::path(log).filename().string();
   if (ends_with(name, ".jsonl")) name.resize(name.size() - 6);
-  else if (ends_with(name, ".cfl")) name.resize(name.size() - 4);
+  else if (ends_with(name, ".cfl") || ends_with(name, ".bag")) name.resize(name.size() - 4);
   return name + ".frames.jsonl";
 }
 

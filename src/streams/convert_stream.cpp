@@ -126,6 +126,12 @@ ConvertStats convert_log(LogInput& log, std::ostream& out, std::ostream& err, co
         line += ']';
       }
       line += "]}";
+      // The record limit is on the text a JSON Lines reader would meet (a float32 coordinate takes
+      // up to 17 digits): a record over it is left out here, not written for every reader to refuse.
+      if (!binary && line.size() > loop.max_record_bytes)
+        throw InputError("as JSON Lines this cloud of " + std::to_string(m.x.size()) + " points is " + std::to_string(line.size()) +
+                         " bytes, over the record limit of " + std::to_string(loop.max_record_bytes) +
+                         " (--max-record-mib); convert to .cfl, which holds it");
       if (m.dropped_points)
         err << in.name << ": message " << m.number << " on " << m.topic << ": " << m.dropped_points
             << " points without depth (NaN) left out of the cloud\n";

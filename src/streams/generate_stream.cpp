@@ -30,6 +30,9 @@ class Job {
       binary_.emplace(out_, cfl::Content::kClouds, cfl::WriterOptions{options.zstd_level});
   }
 
+  /// A ROS bag's records are its messages: places read "INPUT: message N", not "INPUT:N".
+  void number_messages() { messages_ = true; }
+
   /// Adds one parsed record to the open frame, closing that frame first when the record is later.
   void add(SensorRecord& r, std::size_t line) {  // takes the record's arrays
     if (!std::isfinite(r.t_s)) throw InputError("t must be finite");
@@ -101,7 +104,7 @@ class Job {
       emit(frame, lines);
     } catch (const std::exception& e) {  // bad_alloc, or an integrator refusing a declaration
       ++stats_.failures;
-      err_ << name_ << ':' << first_line_ << ": the sensor frame at t = " << format_number(frame.t_s)
+      err_ << at(first_line_) << ": the sensor frame at t = " << format_number(frame.t_s)
            << " s was not completed: " << e.what() << '\n';
     }
   }
@@ -109,10 +112,10 @@ class Job {
  private:
   void emit(const SensorFrame& frame, const std::map<SensorRecord::Kind, std::size_t>& lines) {
     const GeneratedClouds generated = generators_.generate(frame);
-    for (const std::string& w : generated.warnings) err_ << name_ << ':' << line_for(lines, "joints", first_line_) << ": warning: " << w << '\n';
+    for (const std::string& w : generated.warnings) err_ << at(line_for(lines, "joints", first_line_)) << ": warning: " << w << '\n';
     for (const GeneratorFailure& f : generated.failures) {
       ++stats_.failures;
-      err_ << name_ << ':' << line_for(lines, f.generator, first_line_) << ": " << f.generator << " generator: " << f.message << '\n';
+      err_ << at(line_for(lines, f.generator, first_line_)) << ": " << f.generator << " generator: " << f.message << '\n';
     }
     // Sources silent for longer than detach_after_s are detached: frames stop waiting for them.
     for (std::size_t i = 0; i < declared_.size();) {
@@ -178,7 +181,7 @@ class Job {
           }
         } catch (const std::exception& e) {  // InputError (a point off the grid), FrameError, bad_alloc
           ++stats_.failures;
-          err_ << name_ << ':' << first_line_ << ": fusing the " << json_quoted(cloud.source) << " cloud at t = "
+          err_ << at(first_line_) << ": fusing the " << json_quoted(cloud.source) << " cloud at t = "
                << format_number(cloud.t_s) << " s: " << e.what() << '\n';
         }
       }
@@ -187,13 +190,23 @@ class Job {
         try {
           on_frame_(*written_frame, *integrator_);
         } catch (const std::exception& e) {
-          err_ << name_ << ": " << e.what() << '\n';
-          stats_.write_failed = true;
+          err_ << name_ << ": the frame at t = " << format_number(written_frame->t_s) << " s: " << e.what() << '\n';
+          stats_.write_failed = stats_.sink_failed = true;
           return;
         }
       }
     }
   }
+
+  struct Place {
+    const std::string& name;
+    std::size_t number;
+    bool message;
+    friend std::ostream& operator<<(std::ostream& o, const Place& p) {
+      return p.message ? o << p.name << ": message " << p.number : o << p.name << ':' << p.number;
+    }
+  };
+  Place at(std::size_t number) const { return {name_, number, messages_}; }
 
   bool written(bool ok) {
     if (ok) out_.flush();  // streaming, as for text
@@ -231,6 +244,7 @@ class Job {
   bool open_ = false;
   double newest_ = -std::numeric_limits<double>::infinity();
   std::size_t first_line_ = 0;
+  bool messages_ = false;
   std::map<SensorRecord::Kind, std::size_t> lines_;
   std::string text_;
   std::vector<std::string> declared_;  // sources active now (declared, not detached since)
@@ -279,6 +293,7 @@ GenerateStats generate_bag(LogInput::Impl& in, std::ostream& out, std::ostream& 
     throw InputError(in.name + " is a ROS bag: it needs a topic map saying which topic feeds which sensor (--topics FILE; docs/ros.md)");
   GenerateStats stats;
   Job job(in.name, out, err, generators, integrator, stats, options);
+  job.number_messages();
   SensorRecord record;
   const RecordStats read = read_bag(in.bag_path, *options.bag_topics, in.name, {options.max_record_bytes, OtherRecordErrors::kReject},
                                     err, [&](rosbag_io::Message& m) {

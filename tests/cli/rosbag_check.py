@@ -17,6 +17,7 @@ usage: rosbag_check.py CONTACTFUSE DATA_DIR
 import json
 import os
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
@@ -27,7 +28,7 @@ from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float32MultiArray
 
-CLI, DATA = sys.argv[1], os.path.abspath(sys.argv[2])
+CLI, DATA = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 ROBOT = os.path.join(DATA, "robot")
 failures = []
 
@@ -102,6 +103,7 @@ def main():
             if name == "tactile_touch":
                 check(any(m.width > 0 for m, _ in clouds), f"{name}: every hypotheses cloud is empty")
         hostile(work)
+        robustness(work)
     finally:
         shutil.rmtree(work)
     print("rosbag_check:", "FAILED" if failures else "all passed", f"({len(failures)} failures)")
@@ -205,6 +207,106 @@ def hostile(work):
     code, out, err = run("run", "-", "--robot", ROBOT, stdin="#ROSBAG? no: a comment\n" + open(log).read())
     check(code == 1 and "<stdin>:1: " in err and out == run("run", log, "--robot", ROBOT)[1],
           f"a log starting with '#' on standard input: exit {code}\n{err[-300:]}")
+
+
+def joints_msg(t, value=0.1):
+    m = JointState()
+    m.header.stamp = stamp(t)
+    m.name, m.position = ["arm_joint_1"], [value]
+    return m
+
+
+def corrupt_index(src, dst, offset):
+    """Sets the first index entry of the bag's first chunk to `offset` (into the unpacked chunk)."""
+    b = rosbag.Bag(src)
+    pos = b._chunks[0].pos
+    b.close()
+    data = bytearray(open(src, "rb").read())
+    header_len = struct.unpack_from("<I", data, pos)[0]
+    index = pos + 8 + header_len + struct.unpack_from("<I", data, pos + 4 + header_len)[0]  # the index record after the chunk
+    index_data = index + 4 + struct.unpack_from("<I", data, index)[0]
+    struct.pack_into("<I", data, index_data + 4 + 8, offset)
+    open(dst, "wb").write(data)
+
+
+def robustness(work):
+    """What the review of the first version found: each a crash, a lost record or a wrong place."""
+    topics = os.path.join(work, "r.topics.yml")
+    with open(topics, "w") as f:
+        f.write("joints: /joint_states\nwrench: /wrench\npoints: {topic: /points, frame: root}\nreorder_s: 0.1\n")
+    for compression in ("none", "lz4", "bz2"):
+        good = os.path.join(work, f"good_{compression}.bag")
+        bag = rosbag.Bag(good, "w", compression=compression)
+        for k in range(5):
+            bag.write("/joint_states", joints_msg(1.0 + 0.1 * k), t=stamp(1.0 + 0.1 * k))
+        bag.close()
+        code, _, err = run("generate", good, "--robot", ROBOT, "--topics", topics)
+        check(code == 0 and "5 records read, 0 rejected" in err, f"a {compression} bag: exit {code}\n{err[-400:]}")
+        # An index entry pointing past its chunk made rosbag read outside its buffer (a crash).
+        bad = os.path.join(work, f"badindex_{compression}.bag")
+        corrupt_index(good, bad, 0x7FFFFF00)
+        code, _, err = run("convert", bad, os.path.join(work, "bi.jsonl"), "--topics", topics)
+        check(code == 2 and "damaged at byte" in err and "where no message record starts" in err, f"a bad index ({compression}): exit {code}\n{err[-400:]}")
+        check(not any(n.startswith("bi.jsonl") for n in os.listdir(work)), f"a refused bag left an output ({compression})")
+    # A message claiming 2^32 names in 24 bytes: rejected by its length, not gigabytes allocated.
+    raw = os.path.join(work, "raw.bag")
+    bag = rosbag.Bag(raw, "w")
+    bag.write("/joint_states", joints_msg(1.0), t=stamp(1.0))
+    claim = struct.pack("<III", 0, 1, 100000000) + struct.pack("<I", 0) + struct.pack("<I", 0xFFFFFFFF)
+    bag.write("/joint_states", (JointState._type, claim, JointState._md5sum, None, JointState), t=stamp(1.1), raw=True)
+    bag.write("/joint_states", joints_msg(1.2), t=stamp(1.2))
+    bag.close()
+    code, _, err = run("generate", raw, "--robot", ROBOT, "--topics", topics)
+    check(code == 1 and "message 2 on /joint_states: joints message: the message claims 4294967295 elements of name" in err
+          and "3 records read, 1 rejected" in err, f"a message claiming 2^32 names: exit {code}\n{err[-400:]}")
+    # Stamps: a message stamped far in the future does not stop the reordering of the others, and
+    # frozen stamps do not hold the whole bag in memory (released by receipt time).
+    jitter = os.path.join(work, "jitter.bag")
+    bag = rosbag.Bag(jitter, "w")
+    bag.write("/joint_states", joints_msg(1.00), t=stamp(1.00))
+    w = WrenchStamped()
+    w.header.stamp = stamp(5000.0)
+    bag.write("/wrench", w, t=stamp(1.01))
+    bag.write("/joint_states", joints_msg(1.10), t=stamp(1.05))  # stamped after the next one
+    bag.write("/joint_states", joints_msg(1.05), t=stamp(1.10))
+    for k in range(10):
+        bag.write("/joint_states", joints_msg(1.2 + 0.1 * k), t=stamp(1.2 + 0.1 * k))
+    bag.close()
+    code, out, err = run("convert", jitter, "-", "--topics", topics)
+    ts = [json.loads(l)["t"] for l in out.splitlines()]
+    check(code == 0 and ts == sorted(ts) and len(ts) == 14 and ts[-1] == 5000.0, f"reordering with a future stamp: exit {code}, t = {ts}\n{err[-300:]}")
+    # The object mesh of the shipped map is found from any working folder.
+    cp = os.path.join(work, "cp.bag")
+    log_to_bag(os.path.join(DATA, "logs", "camera_push.jsonl"), cp)
+    rel = subprocess.run([CLI, "run", cp, "--robot", os.path.relpath(ROBOT, work)], capture_output=True, text=True, cwd=work)
+    check(rel.returncode == 0 and "cannot read mesh" not in rel.stderr, f"a relative --robot: exit {rel.returncode}\n{rel.stderr[-300:]}")
+    # A cloud whose JSON Lines text is over the record limit is left out of a JSONL conversion, with the reason.
+    big = os.path.join(work, "big.bag")
+    bag = rosbag.Bag(big, "w")
+    pts = [(0.1 + 1e-5 * i, 0.2, 1.1) for i in range(40000)]
+    bag.write("/points", cloud_msg(pts, 1.0, float64=False), t=stamp(1.0))
+    bag.close()
+    code, _, err = run("convert", big, os.path.join(work, "big.jsonl"), "--topics", topics, "--max-record-mib", "1")
+    check(code == 1 and "over the record limit" in err and "convert to .cfl" in err, f"a cloud over the limit as JSONL: exit {code}\n{err[-300:]}")
+    code, _, err = run("convert", big, os.path.join(work, "big.cfl"), "--topics", topics, "--max-record-mib", "1")
+    check(code == 0, f"the same cloud to .cfl: exit {code}\n{err[-300:]}")
+    # --bag-out: a log starting at t = 0 (ROS time starts at 1 ns), failures that do not abort, and
+    # the frames file never overwritten by the bag.
+    log = os.path.join(DATA, "logs", "tactile_touch.jsonl")
+    zero_out = os.path.join(work, "zero_out.bag")
+    code, out, err = run("run", log, "--robot", ROBOT, "--bag-out", zero_out)
+    stamps = [t.to_nsec() for _, _, t in rosbag.Bag(zero_out).read_messages(topics=["/contactfuse/contacts"])] if code == 0 else []
+    check(code == 0 and stamps and stamps[0] == 1 and len(stamps) == len(frames(out)), f"--bag-out of a log from t = 0: exit {code}\n{err[-300:]}")
+    code, _, err = run("run", log, "--robot", ROBOT, "--bag-out", "/dev/full")
+    check(code == 2 and "ROS bag '/dev/full'" in err, f"--bag-out /dev/full: exit {code} (134 is an abort)\n{err[-300:]}")
+    same = os.path.join(work, "same.out")
+    code, _, err = run("run", log, "--robot", ROBOT, "-o", same, "--bag-out", same)
+    check(code == 2 and "is where -o writes the frames" in err and not os.path.exists(same), f"-o and --bag-out one file: exit {code}\n{err[-300:]}")
+    # Batches take bags given by name, with the topic map; --bag-out is one log's.
+    code, _, err = run("run", cp, log, "--robot", ROBOT, "--out-dir", os.path.join(work, "batch"))
+    check(code == 0 and os.path.exists(os.path.join(work, "batch", "cp.frames.jsonl")), f"a batch with a bag: exit {code}\n{err[-300:]}")
+    code, _, err = run("run", cp, "--robot", ROBOT, "--out-dir", os.path.join(work, "batch2"), "--bag-out", os.path.join(work, "b.bag"))
+    check(code == 2 and "--bag-out takes one log" in err, f"--bag-out with --out-dir: exit {code}\n{err[-300:]}")
 
 
 if __name__ == "__main__":

@@ -63,7 +63,7 @@ TEST_F(BagTopicsTest, ReadsEveryFormOfEveryKey) {
   EXPECT_EQ(m.tactile[1].rows, 8);
   EXPECT_EQ(m.tactile[1].cols, 3);
   EXPECT_EQ(m.object_pose.topic, "/obj/pose");
-  EXPECT_EQ(m.object_pose.mesh, (dir_ / "objects/box.obj").string());  // from the file's folder
+  EXPECT_EQ(m.object_pose.mesh, fs::absolute(dir_ / "objects/box.obj").lexically_normal().string());  // from the file's folder
   EXPECT_EQ(m.hand.commanded, "/hand/cmd");
   EXPECT_EQ(m.hand.actuated, "/hand/act");
   EXPECT_FALSE(m.header_stamps);

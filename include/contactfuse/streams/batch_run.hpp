@@ -47,7 +47,7 @@ struct LogShard {
 /// The logs of one shard, in their order. Throws InputError for index ≥ count or count 0.
 [[nodiscard]] std::vector<std::string> shard_logs(const std::vector<std::string>& logs, LogShard shard);
 
-/// "DIR/a/b.jsonl" and "DIR/a/b.cfl" → "b.frames.jsonl"; another name gets ".frames.jsonl" appended.
+/// "DIR/a/b.jsonl", "DIR/a/b.cfl" and "DIR/a/b.bag" → "b.frames.jsonl"; another name gets ".frames.jsonl" appended.
 [[nodiscard]] std::string frames_file_name(const std::string& log);
 
 struct BatchLogResult {

@@ -37,6 +37,7 @@ struct GenerateStats {
   std::size_t pending_clouds = 0; ///< run: clouds after the last frame that completed none
   std::size_t dropped_points = 0; ///< points of PCD files without depth (NaN: an organised cloud's holes)
   bool write_failed = false;      ///< the output stream failed; reading stopped there
+  bool sink_failed = false;       ///< run: on_frame threw (reported); reading stopped there
   bool damaged = false;           ///< a .cfl log ended at damage (reported on the error stream)
 };
 

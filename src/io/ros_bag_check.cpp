@@ -1,0 +1,273 @@
+// A bag's structure and a message's lengths, checked before rosbag reads them (ros_bag_check.hpp).
+// The layout is ROS's bag format 2.0: "#ROSBAG V2.0\n", then records of
+//   u32 header_len, header (fields: u32 len, "name=value"), u32 data_len, data
+// with op 0x03 the bag header (index_pos), 0x05 a chunk (compression, size: unpacked bytes; its data
+// holds message records 0x02 and connection records 0x07), 0x04 the index of the chunk before it
+// (count entries of u32 sec, u32 nsec, u32 offset into the unpacked chunk), 0x07 connections and
+// 0x06 chunk infos (chunk_pos) after index_pos.
+#include "io/ros_bag_check.hpp"
+
+#include <bzlib.h>
+#include <roslz4/lz4s.h>
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "contactfuse/core/errors.hpp"
+
+namespace contactfuse::rosbag_io {
+namespace {
+
+std::uint32_t u32(const std::uint8_t* p) {
+  std::uint32_t v;
+  std::memcpy(&v, p, 4);
+  return v;  // the format is little-endian, as is every machine contactfuse is built for
+}
+
+/// One record's header fields, by name.
+using Fields = std::map<std::string, std::string>;
+
+/// Parses header bytes [p, p + n) into fields; false when a field does not fit or has no '='.
+bool parse_fields(const std::uint8_t* p, std::size_t n, Fields& out) {
+  out.clear();
+  std::size_t at = 0;
+  while (at < n) {
+    if (n - at < 4) return false;
+    const std::uint32_t len = u32(p + at);
+    at += 4;
+    if (len > n - at) return false;
+    const char* f = reinterpret_cast<const char*>(p + at);
+    const char* eq = static_cast<const char*>(std::memchr(f, '=', len));
+    if (!eq) return false;
+    out[std::string(f, eq)] = std::string(eq + 1, f + len);
+    at += len;
+  }
+  return true;
+}
+
+bool field_u32(const Fields& f, const char* name, std::uint32_t& v) {
+  const auto it = f.find(name);
+  if (it == f.end() || it->second.size() != 4) return false;
+  v = u32(reinterpret_cast<const std::uint8_t*>(it->second.data()));
+  return true;
+}
+bool field_u64(const Fields& f, const char* name, std::uint64_t& v) {
+  const auto it = f.find(name);
+  if (it == f.end() || it->second.size() != 8) return false;
+  std::memcpy(&v, it->second.data(), 8);
+  return true;
+}
+int op_of(const Fields& f) {
+  const auto it = f.find("op");
+  return it == f.end() || it->second.size() != 1 ? -1 : static_cast<std::uint8_t>(it->second[0]);
+}
+
+struct Failure {
+  const std::string& path;
+  [[noreturn]] void operator()(std::uint64_t at, const std::string& why) const {
+    throw InputError("ROS bag '" + path + "' cannot be read: it is damaged at byte " + std::to_string(at) + ": " + why +
+                     " (nothing of it is read: rosbag trusts these lengths; a bag cut short, such as a recording that was "
+                     "killed, has no index: `rosbag reindex` repairs it)");
+  }
+};
+
+/// The start offsets of the message records (op 0x02) of an unpacked chunk, each inside it.
+std::vector<std::uint32_t> message_records(const std::vector<std::uint8_t>& chunk, std::uint64_t chunk_at, const Failure& fail) {
+  std::vector<std::uint32_t> starts;
+  std::size_t at = 0;
+  Fields f;
+  while (at < chunk.size()) {
+    const std::size_t left = chunk.size() - at;
+    if (left < 8) fail(chunk_at, "the chunk's record at its byte " + std::to_string(at) + " is cut short");
+    const std::uint32_t header_len = u32(chunk.data() + at);
+    if (header_len > left - 8) fail(chunk_at, "the chunk's record at its byte " + std::to_string(at) + " has a header longer than the chunk");
+    const std::uint32_t data_len = u32(chunk.data() + at + 4 + header_len);
+    if (data_len > left - 8 - header_len) fail(chunk_at, "the chunk's record at its byte " + std::to_string(at) + " has data longer than the chunk");
+    if (!parse_fields(chunk.data() + at + 4, header_len, f)) fail(chunk_at, "the chunk's record at its byte " + std::to_string(at) + " has a malformed header");
+    if (op_of(f) == 0x02) starts.push_back(static_cast<std::uint32_t>(at));
+    at += 8 + std::size_t{header_len} + data_len;
+  }
+  return starts;
+}
+
+/// The unpacked chunk; nullopt when its lz4 or bz2 data does not unpack (rosbag then fails on each of
+/// its messages, safely: it unpacks before it reads).
+std::optional<std::vector<std::uint8_t>> unpack(const std::string& compression, std::vector<std::uint8_t>& packed,
+                                                std::uint32_t size, std::uint64_t at, const Failure& fail) {
+  if (size > kMaxChunkBytes) fail(at, "a chunk of " + std::to_string(size) + " bytes; at most 1 GiB is read");
+  if (compression == "none") {
+    if (packed.size() != size) fail(at, "an uncompressed chunk of " + std::to_string(packed.size()) + " bytes says it has " + std::to_string(size));
+    return std::move(packed);
+  }
+  std::vector<std::uint8_t> out(size);
+  unsigned int produced = size;
+  if (compression == "lz4") {
+    if (roslz4_buffToBuffDecompress(reinterpret_cast<char*>(packed.data()), static_cast<unsigned int>(packed.size()),
+                                    reinterpret_cast<char*>(out.data()), &produced) < 0)
+      return std::nullopt;
+  } else if (compression == "bz2") {
+    if (BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &produced, reinterpret_cast<char*>(packed.data()),
+                                   static_cast<unsigned int>(packed.size()), 0, 0) != BZ_OK)
+      return std::nullopt;
+  } else {
+    fail(at, "a chunk compressed with '" + compression + "' (rosbag writes none, lz4 and bz2)");
+  }
+  if (produced != size) return std::nullopt;
+  return out;
+}
+
+}  // namespace
+
+BagStructure check_bag_structure(const std::string& path) {
+  BagStructure report;
+  const Failure fail{path};
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot open ROS bag '" + path + "'");
+  in.seekg(0, std::ios::end);
+  const std::uint64_t file_size = static_cast<std::uint64_t>(in.tellg());
+  in.seekg(0);
+  char magic[13] = {};
+  in.read(magic, 13);
+  if (!in || std::memcmp(magic, "#ROSBAG V", 9) != 0) fail(0, "it does not start with #ROSBAG V");
+  if (std::memcmp(magic, "#ROSBAG V2.0\n", 13) != 0)
+    throw InputError("ROS bag '" + path + "' is of format " + std::string(magic + 8, 4) +
+                     "; contactfuse reads format 2.0 (`rosbag fix` migrates older bags)");
+  std::uint64_t at = 13, index_pos = 0;
+  std::vector<std::uint8_t> header, data;
+  Fields f;
+  std::vector<std::uint64_t> chunk_starts;
+  std::vector<std::uint32_t> messages;  // of the last chunk, for the index records after it
+  bool in_chunk_index = false, unreadable = false;
+  while (at < file_size) {
+    const std::uint64_t left = file_size - at;
+    if (left < 8) fail(at, "a record is cut short");
+    std::uint8_t len[4];
+    in.read(reinterpret_cast<char*>(len), 4);
+    const std::uint32_t header_len = u32(len);
+    if (header_len > left - 8 || header_len > (1u << 24)) fail(at, "a record header of " + std::to_string(header_len) + " bytes");
+    header.resize(header_len);
+    in.read(reinterpret_cast<char*>(header.data()), header_len);
+    in.read(reinterpret_cast<char*>(len), 4);
+    if (!in) fail(at, "the file cannot be read here");
+    const std::uint32_t data_len = u32(len);
+    if (data_len > left - 8 - header_len) fail(at, "a record's data of " + std::to_string(data_len) + " bytes runs past the end of the file");
+    if (!parse_fields(header.data(), header_len, f)) fail(at, "a malformed record header");
+    const int op = op_of(f);
+    const std::uint64_t next = at + 8 + header_len + data_len;
+    if (op == 0x05) {  // a chunk: unpacked and walked, its index records follow
+      std::uint32_t size = 0;
+      const auto compression = f.find("compression");
+      if (compression == f.end() || !field_u32(f, "size", size)) fail(at, "a chunk without compression or size");
+      if (data_len > kMaxChunkBytes) fail(at, "a chunk of " + std::to_string(data_len) + " bytes; at most 1 GiB is read");
+      data.resize(data_len);
+      in.read(reinterpret_cast<char*>(data.data()), data_len);
+      if (!in) fail(at, "the file cannot be read here");
+      const std::optional<std::vector<std::uint8_t>> chunk = unpack(compression->second, data, size, at, fail);
+      unreadable = !chunk;
+      if (chunk) messages = message_records(*chunk, at, fail);
+      else report.unpackable_chunks.push_back(at);
+      chunk_starts.push_back(at);
+      in_chunk_index = true;
+    } else if (op == 0x04) {  // the index of the chunk just read
+      std::uint32_t ver = 0, count = 0;
+      if (!in_chunk_index) fail(at, "an index record that follows no chunk");
+      if (!field_u32(f, "ver", ver) || !field_u32(f, "count", count) || ver != 1) fail(at, "an index record without ver 1 or count");
+      if (std::uint64_t{count} * 12 != data_len) fail(at, "an index record of " + std::to_string(count) + " entries in " + std::to_string(data_len) + " bytes");
+      data.resize(data_len);
+      in.read(reinterpret_cast<char*>(data.data()), data_len);
+      if (!in) fail(at, "the file cannot be read here");
+      for (std::uint32_t k = 0; k < count && !unreadable; ++k) {
+        const std::uint32_t offset = u32(data.data() + 12 * k + 8);
+        if (!std::binary_search(messages.begin(), messages.end(), offset))
+          fail(at, "index entry " + std::to_string(k) + " points at byte " + std::to_string(offset) + " of its chunk, where no message record starts");
+      }
+    } else {
+      if (op == 0x03) {
+        if (!field_u64(f, "index_pos", index_pos)) fail(at, "a bag header without index_pos");
+      } else if (op == 0x06) {
+        std::uint64_t chunk_pos = 0;
+        if (!field_u64(f, "chunk_pos", chunk_pos) || !std::binary_search(chunk_starts.begin(), chunk_starts.end(), chunk_pos))
+          fail(at, "a chunk info that points at no chunk");
+      } else if (op != 0x07 && op != 0x02) {
+        fail(at, "a record of unknown op " + std::to_string(op));
+      }
+      if (op != 0x07 && op != 0x02) in_chunk_index = false;
+      in.seekg(static_cast<std::streamoff>(next));
+    }
+    at = next;
+  }
+  if (index_pos == 0) fail(13, "the bag header gives no index (the recording did not finish)");
+  if (index_pos > file_size) fail(13, "the index's place is past the end of the file");
+  return report;
+}
+
+namespace {
+
+/// Walks a serialized message, checking each length against the bytes left.
+class Cursor {
+ public:
+  Cursor(const std::uint8_t* p, std::size_t n) : p_(p), n_(n) {}
+  void skip(std::size_t bytes, const char* what) {
+    if (bytes > n_ - at_) throw InputError(std::string("the message is cut short in ") + what);
+    at_ += bytes;
+  }
+  std::uint32_t count(const char* what, std::size_t min_element_bytes) {
+    if (4 > n_ - at_) throw InputError(std::string("the message is cut short in ") + what);
+    const std::uint32_t v = u32(p_ + at_);
+    at_ += 4;
+    if (min_element_bytes && v > (n_ - at_) / min_element_bytes)
+      throw InputError(std::string("the message claims ") + std::to_string(v) + " elements of " + what + " in " +
+                       std::to_string(n_ - at_) + " bytes");
+    return v;
+  }
+  void string(const char* what) { skip(count(what, 1), what); }
+  void header() {
+    skip(12, "header");
+    string("header.frame_id");
+  }
+
+ private:
+  const std::uint8_t* p_;
+  std::size_t n_, at_ = 0;
+};
+
+}  // namespace
+
+void check_message_lengths(const std::uint8_t* bytes, std::size_t size, WireType type) {
+  Cursor c(bytes, size);
+  switch (type) {
+    case WireType::kJointState: {
+      c.header();
+      const std::uint32_t names = c.count("name", 4);
+      for (std::uint32_t i = 0; i < names; ++i) c.string("name");
+      for (const char* field : {"position", "velocity", "effort"}) c.skip(8 * std::size_t{c.count(field, 8)}, field);
+      return;
+    }
+    case WireType::kWrenchStamped: c.header(), c.skip(48, "wrench"); return;
+    case WireType::kPoseStamped: c.header(), c.skip(56, "pose"); return;
+    case WireType::kBool: c.skip(1, "data"); return;
+    case WireType::kPointCloud2: {
+      c.header();
+      c.skip(8, "height, width");
+      const std::uint32_t fields = c.count("fields", 13);
+      for (std::uint32_t i = 0; i < fields; ++i) c.string("fields.name"), c.skip(9, "fields");
+      c.skip(9, "is_bigendian, point_step, row_step");
+      c.skip(c.count("data", 1), "data");
+      c.skip(1, "is_dense");
+      return;
+    }
+    case WireType::kFloat32MultiArray: {
+      const std::uint32_t dims = c.count("layout.dim", 12);
+      for (std::uint32_t i = 0; i < dims; ++i) c.string("layout.dim.label"), c.skip(8, "layout.dim");
+      c.skip(4, "layout.data_offset");
+      c.skip(4 * std::size_t{c.count("data", 4)}, "data");
+      return;
+    }
+  }
+}
+
+}  // namespace contactfuse::rosbag_io
