@@ -51,6 +51,8 @@ generators:                     # each runs whenever its input is in a sensor fr
     occupied_threshold: 0.6     # OGM probability that makes a hypothesis on motion
     max_occlusion_m: 0.5        # longest occluded segment behind an object point
     ogm_ray_step_voxels: 0.5    # step along an occlusion ray, in OGM voxel edges; [0.01, 1]
+    ogm_one_ray_per_voxel: true # one occlusion ray per OGM voxel of the first view (false: per point, the seed)
+    ogm_max_voxels: 16777216    # the OGM's bound (about 115 bytes a voxel): a first view that makes more fails; [1, 2^32]
     ogm_seen_prior: 1.0         # initial P(c) of a voxel holding an object point (seed: 1)
     ogm_occluded_prior: 0.5     # initial P(c) of an occluded voxel (seed: 0.5, no information)
     sensor_inside: 0.0          # virtual contact sensor P(z|c) inside the robot, on motion (Eq. 4.10); [0, 1)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <span>
 #include <string>
@@ -100,6 +101,7 @@ void RangeGeneratorConfig::validate() const {
          " samples a ray; at most 1e5 (500 at the defaults)");
   if (!(ogm_seen_prior >= 0.0 && ogm_seen_prior <= 1.0)) fail("ogm_seen_prior must lie in [0, 1]");
   if (!(ogm_occluded_prior >= 0.0 && ogm_occluded_prior <= 1.0)) fail("ogm_occluded_prior must lie in [0, 1]");
+  if (ogm_max_voxels < 1 || ogm_max_voxels > (std::size_t{1} << 32)) fail("ogm_max_voxels must lie in [1, 2^32]");
   // P(z|c) = 1 would make Eq. 4.11 0 / 0 for a voxel of P(c) = 0.
   for (const auto& [name, p] : {std::pair{"sensor_inside", sensor_inside}, {"sensor_surface", sensor_surface},
                                 {"sensor_still", sensor_still}, {"sensor_still_surface", sensor_still_surface}})
@@ -146,12 +148,23 @@ std::vector<std::uint64_t> ogm_voxels_of_rays(const MortonGrid& grid, const Rang
   const double v = config.ogm_voxel_m, step = config.ogm_ray_step_voxels * v;
   const std::size_t chunks = (n + kernels::kOgmRaysPerChunk - 1) / kernels::kOgmRaysPerChunk;
   std::vector<std::vector<std::uint64_t>> found(chunks);
+  // The OGM's bound. The chunks' own distinct voxels add up to at least the distinct voxels of all:
+  // past twice the bound (a voxel in more than two chunks' rays is rare) the chunks stop before they
+  // take the memory; otherwise the exact count decides, once the chunks are merged.
+  std::atomic<std::size_t> kept{0};
+  const std::size_t stop_at = 2 * config.ogm_max_voxels;
+  const auto too_many = [&] {
+    return InputError("the first view (" + std::to_string(n) + " rays) would make more than " +
+                      std::to_string(config.ogm_max_voxels) + " OGM voxels (generators.range.ogm_max_voxels, about 115 bytes " +
+                      "each); give a coarser ogm_voxel_m or a shorter max_occlusion_m");
+  };
   const auto unique_voxels = [](std::vector<std::uint64_t>& keys) {  // sorted: seen (bit 0 clear) first
     keys.erase(std::unique(keys.begin(), keys.end(), [](std::uint64_t a, std::uint64_t b) { return a >> 1 == b >> 1; }),
                keys.end());
   };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t c = r.begin(); c < r.end(); ++c) {
+      if (kept.load() > stop_at) break;  // over the bound already: no more memory for this view
       std::vector<std::uint64_t>& keys = found[c];
       for (std::size_t i = c * kernels::kOgmRaysPerChunk; i < std::min(n, (c + 1) * kernels::kOgmRaysPerChunk); ++i) {
         const Eigen::Vector3d p(object.x[i], object.y[i], object.z[i]), dir(d[0][i], d[1][i], d[2][i]);
@@ -164,10 +177,12 @@ std::vector<std::uint64_t> ogm_voxels_of_rays(const MortonGrid& grid, const Rang
       std::sort(keys.begin(), keys.end());
       unique_voxels(keys);
       keys.shrink_to_fit();
+      if (kept.fetch_add(keys.size()) + keys.size() > stop_at) break;
     }
   });
   std::size_t total = 0;
   for (const auto& f : found) total += f.size();
+  if (kept.load() > stop_at) throw too_many();
   std::vector<std::uint64_t> all;
   all.reserve(total);
   for (auto& f : found) {
@@ -176,7 +191,31 @@ std::vector<std::uint64_t> ogm_voxels_of_rays(const MortonGrid& grid, const Rang
   }
   tbb::parallel_sort(all.begin(), all.end());
   unique_voxels(all);
+  if (all.size() > config.ogm_max_voxels) throw too_many();
   return all;
+}
+
+/// The first point of each OGM voxel, in the cloud's order (points off the grid kept as they are).
+/// The same for any thread count: pairs of (voxel, index) sorted, the first of each voxel kept.
+PointCloudSoA one_point_per_voxel(const MortonGrid& grid, const PointCloudSoA& c) {
+  const std::size_t n = c.size();
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8192), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      std::uint64_t code;
+      if (!grid.code_of(Eigen::Vector3d(c.x[i], c.y[i], c.z[i]), code)) code = kernels::kNoMortonCode;
+      keyed[i] = {code, static_cast<std::uint32_t>(i)};
+    }
+  });
+  tbb::parallel_sort(keyed.begin(), keyed.end());
+  std::vector<std::uint32_t> kept;
+  for (std::size_t i = 0; i < n; ++i)
+    if (i == 0 || keyed[i].first != keyed[i - 1].first || keyed[i].first == kernels::kNoMortonCode) kept.push_back(keyed[i].second);
+  std::sort(kept.begin(), kept.end());
+  PointCloudSoA out;
+  out.x.reserve(kept.size()), out.y.reserve(kept.size()), out.z.reserve(kept.size());
+  for (const std::uint32_t i : kept) out.x.push_back(c.x[i]), out.y.push_back(c.y[i]), out.z.push_back(c.z[i]);
+  return out;
 }
 
 }  // namespace
@@ -185,20 +224,24 @@ void RangeGenerator::initialize(const Eigen::Vector3d& camera, const PointCloudS
   Impl& m = *impl_;
   check_cloud(input);
   const PointCloudSoA object = largest_cluster(input, m.config.cloud_cluster_gap_m);
+  // One occlusion ray per OGM voxel of the view: points that share a voxel make the same seen voxel,
+  // and rays from at most a voxel apart cross nearly the same occluded ones. So a dense view costs
+  // its surface in voxels, not its points (a 1.2 M-point view at 2 mm: ~40 k rays).
+  const PointCloudSoA rays_from = m.config.ogm_one_ray_per_voxel ? one_point_per_voxel(m.ogm, object) : object;
   // Step 1: each point's ray from the camera goes on past the point until it meets the scene (the
   // table); the point's voxel is seen (P(c) = ogm_seen_prior, seed: 1), the voxels of the occluded
   // segment unknown (ogm_occluded_prior, seed: 0.5).
-  const std::size_t n = object.size();
+  const std::size_t n = rays_from.size();
   std::vector<double> ox(n), oy(n), oz(n), dx(n), dy(n), dz(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d p(object.x[i], object.y[i], object.z[i]);
+    const Eigen::Vector3d p(rays_from.x[i], rays_from.y[i], rays_from.z[i]);
     const Eigen::Vector3d d = (p - camera).normalized();
     const Eigen::Vector3d start = p + m.config.ogm_voxel_m * d;  // do not hit the point's own surface
     ox[i] = start.x(), oy[i] = start.y(), oz[i] = start.z(), dx[i] = d.x(), dy[i] = d.y(), dz[i] = d.z();
   }
   RayHits hits;
   m.scene.cast_rays({ox, oy, oz, dx, dy, dz, m.config.max_occlusion_m}, hits);
-  const std::vector<std::uint64_t> codes = ogm_voxels_of_rays(m.ogm, m.config, object, {dx, dy, dz}, hits.t);
+  const std::vector<std::uint64_t> codes = ogm_voxels_of_rays(m.ogm, m.config, rays_from, {dx, dy, dz}, hits.t);
   m.probability.resize(codes.size());
   for (std::size_t i = 0; i < codes.size(); ++i)
     m.probability[i] = (codes[i] & 1) == 0 ? m.config.ogm_seen_prior : m.config.ogm_occluded_prior;

@@ -38,6 +38,8 @@ void read_generators(const YAML::Node& node, const Reader& r, GeneratorSetConfig
                  {"occupied_threshold", r.real(s.config.occupied_threshold)},
                  {"max_occlusion_m", r.real(s.config.max_occlusion_m)},
                  {"ogm_ray_step_voxels", r.real(s.config.ogm_ray_step_voxels)},
+                 {"ogm_one_ray_per_voxel", r.flag(s.config.ogm_one_ray_per_voxel)},
+                 {"ogm_max_voxels", [&s](const YAML::Node& v) { s.config.ogm_max_voxels = v.as<std::size_t>(); }},
                  {"ogm_seen_prior", r.real(s.config.ogm_seen_prior)},
                  {"ogm_occluded_prior", r.real(s.config.ogm_occluded_prior)},
                  {"sensor_inside", r.real(s.config.sensor_inside)}, {"sensor_surface", r.real(s.config.sensor_surface)},

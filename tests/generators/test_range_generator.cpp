@@ -159,6 +159,64 @@ TEST(RangeGenerator, TheIcpAndTheRayStepAreParameters) {
   EXPECT_GT(voxels[0], voxels[1]) << "a ray stepping a whole voxel skips voxels it crosses";
 }
 
+TEST(RangeGenerator, ADenseViewCastsOneRayPerVoxel) {
+  const FingerAndBox s;
+  const PointCloudSoA view = s.seen(0.0);
+  // The same view with 8 more points in each point's voxel, after it: a camera 8× denser.
+  PointCloudSoA dense = view;
+  for (int k = 1; k <= 8; ++k)
+    for (std::size_t i = 0; i < view.size(); ++i) {
+      const double v = 0.002, cx = (std::floor(view.x[i] / v) + 0.5) * v, cy = (std::floor(view.y[i] / v) + 0.5) * v,
+                   cz = (std::floor(view.z[i] / v) + 0.5) * v;
+      // Toward the voxel's centre: still in the point's voxel.
+      dense.x.push_back(view.x[i] + (cx - view.x[i]) * k / 9.0), dense.y.push_back(view.y[i] + (cy - view.y[i]) * k / 9.0);
+      dense.z.push_back(view.z[i] + (cz - view.z[i]) * k / 9.0);
+    }
+  std::size_t voxels[2][2];  // [one ray per voxel][dense]
+  for (const bool one : {false, true})
+    for (const bool more : {false, true}) {
+      RangeGeneratorConfig c;
+      c.ogm_one_ray_per_voxel = one;
+      RangeGenerator range(s.robot, s.table, c);
+      range.initialize(s.camera, more ? dense : view);
+      voxels[one][more] = range.ogm_voxels();
+      if (one && more) {  // the very OGM of the sparse view: same voxels, same probabilities
+        RangeGenerator sparse(s.robot, s.table, c);
+        sparse.initialize(s.camera, view);
+        for (std::size_t i = 0; i < dense.size(); i += 7) {
+          const Eigen::Vector3d p(dense.x[i], dense.y[i], dense.z[i]);
+          ASSERT_EQ(range.ogm_probability(p), sparse.ogm_probability(p));
+          const Eigen::Vector3d behind = p + 0.05 * (p - s.camera).normalized();
+          ASSERT_EQ(range.ogm_probability(behind), sparse.ogm_probability(behind));
+        }
+      }
+    }
+  EXPECT_EQ(voxels[1][1], voxels[1][0]) << "the points a voxel adds cast no more rays";
+  EXPECT_GE(voxels[0][1], voxels[0][0]) << "one ray per point (the seed) can only reach more voxels";
+}
+
+TEST(RangeGenerator, AFirstViewOverTheVoxelBoundFailsBeforeItTakesTheMemory) {
+  const FingerAndBox s;
+  RangeGeneratorConfig c;
+  RangeGenerator full(s.robot, s.table, c);
+  full.initialize(s.camera, s.seen(0.0));
+  c.ogm_max_voxels = full.ogm_voxels() / 2;
+  RangeGenerator bounded(s.robot, s.table, c);
+  try {
+    bounded.initialize(s.camera, s.seen(0.0));
+    FAIL() << "a view of " << full.ogm_voxels() << " voxels was taken under a bound of " << c.ogm_max_voxels;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("generators.range.ogm_max_voxels"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(bounded.ogm_voxels(), 0u) << "nothing kept";
+  c.ogm_max_voxels = full.ogm_voxels();  // exactly enough
+  RangeGenerator enough(s.robot, s.table, c);
+  enough.initialize(s.camera, s.seen(0.0));
+  EXPECT_EQ(enough.ogm_voxels(), full.ogm_voxels());
+  c.ogm_max_voxels = 0;
+  EXPECT_THROW(c.validate(), InputError);
+}
+
 TEST(RangeGenerator, APushSlowerThanTmaxAFrameAddsUpAgainstTheAnchor) {
   const FingerAndBox s;
   for (const MotionReference reference : {MotionReference::kPrevious, MotionReference::kAnchor}) {

@@ -59,6 +59,14 @@ struct RangeGeneratorConfig {
   /// Step along each occlusion ray when the OGM is built, in OGM voxel edges. First implementation's
   /// value, not yet tuned: half a voxel, so that a ray misses few of the voxels it crosses.
   double ogm_ray_step_voxels = 0.5;
+  /// Step 1 casts one occlusion ray per OGM voxel of the first view (from its first point) instead of
+  /// one per point (false: the seed). The seen voxels are the same; a dense view's cost follows its
+  /// surface in voxels, not its points (measured: docs/generators.md, "Range: the first view's cost").
+  bool ogm_one_ray_per_voxel = true;
+  /// The OGM's bound, in voxels (about 115 bytes each, 1.9 GB at the default): a first view that
+  /// would make more is a generator failure naming this, before it takes the memory. 2^24: 20× the
+  /// densest views measured (0.8–1.5 M voxels, docs/generators.md), in [1, 2^32].
+  std::size_t ogm_max_voxels = std::size_t{1} << 24;
   double ogm_seen_prior = 1.0;           ///< initial P(c) of a voxel holding an object point (the seed's value)
   double ogm_occluded_prior = 0.5;       ///< initial P(c) of an occluded voxel: no information (the seed's value)
   /// The virtual contact sensor, P(z|c) of Eq. 4.10, by where a voxel is relative to the robot's
