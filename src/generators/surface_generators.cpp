@@ -132,7 +132,7 @@ FingerPoseGenerator::FingerPoseGenerator(const RobotModel& robot, std::vector<in
   std::vector<int> fingers;  // every link a compliant joint moves
   for (const int j : compliant_joints) {
     if (j < 0 || static_cast<std::size_t>(j) >= robot.joints().size()) throw ModelError("finger pose: joint index out of range");
-    const auto below = link_indices(robot, robot.links_in_subtree(robot.joints()[static_cast<std::size_t>(j)].child_link), "finger pose");
+    const auto below = link_indices(robot, robot.links_moved_by(j), "finger pose");  // a mimic-coupled finger too
     fingers.insert(fingers.end(), below.begin(), below.end());
   }
   SurfaceSampler sampler(robot, std::move(fingers), config.spacing_m);
@@ -157,7 +157,8 @@ HypothesisCloud FingerPoseGenerator::generate(const JointValues& q, bool actuate
       continue;
     }
     if (std::abs(it->second - m.reference[j]) > m.config.threshold_rad) {
-      const auto below = link_indices(m.robot, m.robot.links_in_subtree(m.robot.joints()[static_cast<std::size_t>(j)].child_link), "finger pose");
+      // A contact that pushes a finger pushes the finger coupled to it (<mimic>) as well.
+      const auto below = link_indices(m.robot, m.robot.links_moved_by(j), "finger pose");
       deflected.insert(deflected.end(), below.begin(), below.end());
     }
   }

@@ -120,7 +120,19 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
   // in a cycle or give a link two parents as long as there is a root, and the walk must not follow them.
   const auto add_link = [&](const std::string& name, int parent_joint) {
     model.link_by_name_.emplace(name, static_cast<int>(model.links_.size()));
-    model.links_.push_back({name, parent_joint});
+    RobotLink link{name, parent_joint, ""};
+    if (const urdf::LinkConstSharedPtr l = urdf->getLink(name)) {
+      const urdf::CollisionSharedPtr c = l->collision ? l->collision : (l->collision_array.empty() ? nullptr : l->collision_array.front());
+      if (c && c->geometry) {
+        switch (c->geometry->type) {
+          case urdf::Geometry::MESH: link.collision = "mesh '" + static_cast<const urdf::Mesh&>(*c->geometry).filename + "'"; break;
+          case urdf::Geometry::BOX: link.collision = "box"; break;
+          case urdf::Geometry::CYLINDER: link.collision = "cylinder"; break;
+          case urdf::Geometry::SPHERE: link.collision = "sphere"; break;
+        }
+      }
+    }
+    model.links_.push_back(std::move(link));
   };
   std::vector<std::pair<int, std::string>> mimics;  // a <mimic> joint and the name of the joint it follows
   std::queue<std::pair<urdf::LinkConstSharedPtr, int>> todo;  // a link and its index
@@ -297,6 +309,17 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
     });
   });  // e.g. a link name that is not a scalar: FILE:LINE from yaml-cpp
   spheres_ = std::move(loaded);  // all or nothing
+  // The robot is its spheres: a link the URDF gives collision geometry but the sphere model leaves
+  // without spheres cannot be touched, and a user converting a URDF should hear which ones.
+  std::size_t bare = 0;
+  for (std::size_t l = 0; l < links_.size(); ++l) {
+    if (links_[l].collision.empty() || !spheres_[l].empty()) continue;
+    if (++bare <= 20)
+      report.warnings.push_back(path + ": link '" + links_[l].name + "' has collision geometry in the URDF (" + links_[l].collision +
+                                ") but no spheres: contactfuse models the robot by its spheres only (URDF meshes are not "
+                                "read), so no contact on it can be found; give it spheres (docs/robot.md)");
+  }
+  if (bare > 20) report.warnings.push_back(path + ": " + std::to_string(bare - 20) + " more links with collision geometry and no spheres");
   return report;
 }
 
@@ -313,6 +336,25 @@ std::vector<std::string> RobotModel::links_in_subtree(int top) const {
       below[l] = 1;
       out.push_back(links_[l].name);
     }
+  }
+  return out;
+}
+
+std::vector<std::string> RobotModel::links_moved_by(int joint) const {
+  if (joint < 0 || static_cast<std::size_t>(joint) >= joints_.size()) return {};
+  // The joint and its followers: mimic_order_ puts each follower after the joint it follows.
+  std::vector<char> moving(joints_.size(), 0);
+  moving[static_cast<std::size_t>(joint)] = 1;
+  for (const int follower : mimic_order_)
+    if (moving[static_cast<std::size_t>(joints_[static_cast<std::size_t>(follower)].mimic_of)]) moving[static_cast<std::size_t>(follower)] = 1;
+  std::vector<char> below(links_.size(), 0);
+  for (std::size_t j = 0; j < joints_.size(); ++j)
+    if (moving[j]) below[static_cast<std::size_t>(joints_[j].child_link)] = 1;
+  std::vector<std::string> out;
+  for (std::size_t l = 0; l < links_.size(); ++l) {  // a parent link before its children (breadth-first)
+    const int parent = links_[l].parent_joint;
+    if (parent >= 0 && below[static_cast<std::size_t>(joints_[static_cast<std::size_t>(parent)].parent_link)]) below[l] = 1;
+    if (below[l]) out.push_back(links_[l].name);
   }
   return out;
 }

@@ -1,3 +1,6 @@
+#include <filesystem>
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 #include "contactfuse/model/sensor_model.hpp"
@@ -99,6 +102,36 @@ TEST(FingerPoseGenerator, DeflectedCompliantJointCoversItsFinger) {
   EXPECT_LT(off_surface(robot, q, {"finger_1_distal"}, cloud), 1e-9) << "only the deflected finger's distal link";
   EXPECT_EQ(fingers.generate(q, true, 0.4).size(), 0u) << "actuating the hand resets";
   EXPECT_EQ(fingers.generate(q, false, 0.5).size(), 0u);
+}
+
+// A parallel gripper whose right finger follows the left (<mimic>): a push that deflects the left
+// finger's joint moves both fingers, so both fingers' surfaces are hypotheses.
+TEST(FingerPoseGenerator, ADeflectedLeaderCoversTheFingerThatMimicsIt) {
+  RobotModel robot = RobotModel::from_urdf_string(R"(<robot name="gripper">
+  <link name="palm"/><link name="left"/><link name="right"/>
+  <joint name="left_joint" type="prismatic"><parent link="palm"/><child link="left"/>
+    <axis xyz="0 1 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>
+  <joint name="right_joint" type="prismatic"><parent link="palm"/><child link="right"/>
+    <axis xyz="0 1 0"/><limit lower="-0.04" upper="0" effort="1" velocity="1"/><mimic joint="left_joint" multiplier="-1"/></joint>
+</robot>)", "gripper.urdf");
+  const std::string spheres = (std::filesystem::temp_directory_path() / "cf_gripper_spheres.yml").string();
+  std::ofstream(spheres) << "collision_spheres:\n  left: [{center: [0, 0, 0.02], radius: 0.008}]\n"
+                            "  right: [{center: [0, 0, 0.02], radius: 0.008}]\n  palm: [{center: [0, 0, 0], radius: 0.02}]\n";
+  robot.load_sphere_yaml(spheres);
+  std::filesystem::remove(spheres);
+  FingerPoseConfig config;
+  config.threshold_rad = 0.005;  // a prismatic finger: 5 mm
+  FingerPoseGenerator fingers(robot, {robot.joint_index("left_joint")}, config);
+  JointValues q{{"left_joint", 0.02}};
+  EXPECT_EQ(fingers.generate(q, false, 0.0).size(), 0u) << "the reference";
+  q["left_joint"] = 0.03;  // pushed open by 1 cm
+  const HypothesisCloud cloud = fingers.generate(q, false, 0.1);
+  ASSERT_GT(cloud.size(), 10u);
+  EXPECT_LT(off_surface(robot, q, {"left", "right"}, cloud), 1e-9);
+  std::size_t on_right = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) on_right += cloud.y_m[i] < 0;  // the right finger is at y = -0.03
+  EXPECT_GT(on_right, cloud.size() / 4) << "the coupled finger is covered too";
+  EXPECT_LT(on_right, cloud.size()) << "and the leader's finger";
 }
 
 TEST(NullBoxGenerator, SamplesBoxesAsNullHypotheses) {

@@ -332,6 +332,24 @@ collision_spheres:
   std::filesystem::remove_all(dir);
 }
 
+// URDF collision meshes are not read (the robot is its spheres): a link with collision geometry and
+// no spheres is named, with its mesh URI as written.
+TEST(RobotModel, ALinkWithCollisionGeometryButNoSpheresIsNamed) {
+  RobotModel robot = RobotModel::from_urdf_string(R"(<robot name="r">
+  <link name="base"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+  <link name="arm"><collision><geometry><mesh filename="package://r_description/meshes/arm.stl"/></geometry></collision></link>
+  <link name="marker"/>
+  <joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="k" type="fixed"><parent link="arm"/><child link="marker"/></joint>
+</robot>)", "r.urdf");
+  EXPECT_EQ(robot.links()[static_cast<std::size_t>(robot.link_index("arm"))].collision, "mesh 'package://r_description/meshes/arm.stl'");
+  const SphereLoadReport report = robot.load_sphere_yaml(write_temp("r_spheres.yml", "collision_spheres:\n  base: [{center: [0, 0, 0], radius: 0.05}]\n"));
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_NE(report.warnings[0].find("link 'arm' has collision geometry in the URDF (mesh 'package://r_description/meshes/arm.stl') but no spheres"),
+            std::string::npos) << report.warnings[0];
+}
+
 // A gripper's second finger follows the first through <mimic>: value = multiplier · leader + offset.
 TEST(RobotModel, MimicJointsFollowTheirLeader) {
   const char* urdf = R"(<robot name="gripper">
@@ -356,6 +374,13 @@ TEST(RobotModel, MimicJointsFollowTheirLeader) {
   (void)robot.forward_kinematics({{"left_joint", 0.03}, {"right_joint", 0.02}}, &notes);
   ASSERT_EQ(notes.size(), 1u);
   EXPECT_NE(notes[0].find("'right_joint' mimics 'left_joint'"), std::string::npos);
+
+  // What moves with a joint: its subtree and its followers'. The tree alone says only "left".
+  EXPECT_EQ(robot.links_in_subtree(robot.link_index("left")), std::vector<std::string>{"left"});
+  EXPECT_EQ(robot.links_moved_by(robot.joint_index("left_joint")), (std::vector<std::string>{"left", "right"}));
+  EXPECT_EQ(robot.links_moved_by(robot.joint_index("right_joint")), std::vector<std::string>{"right"}) << "a follower leads nothing";
+  EXPECT_TRUE(robot.links_moved_by(-1).empty());
+  EXPECT_TRUE(robot.links_moved_by(99).empty());
 
   const auto error = [](const std::string& text) { return urdf_error(text, "m.urdf"); };
   std::string unknown = urdf;

@@ -1,6 +1,7 @@
 // Inverse kinematics on the shipped arm: the chain, reaching a pose, and a pose out of reach.
 #include <gtest/gtest.h>
 
+#include "contactfuse/model/robot_model.hpp"
 #include "contactfuse/model/sensor_model.hpp"
 #include "contactfuse/sim/inverse_kinematics.hpp"
 
@@ -13,6 +14,25 @@ TEST(InverseKinematics, TheArmChainIsTheMovableJointsFromTheRoot) {
   ASSERT_EQ(chain.size(), 7u);
   for (std::size_t j = 0; j < 7; ++j) EXPECT_EQ(chain[j], "arm_joint_" + std::to_string(j + 1));
   EXPECT_THROW((void)arm_chain(model.robot, "no_such_link"), ModelError);
+}
+
+TEST(InverseKinematics, AMimicFollowerIsNoVariableOfTheChain) {
+  // A telescoping arm whose second stage follows the first (<mimic>): the tip's chain is the leader only.
+  const RobotModel robot = RobotModel::from_urdf_string(R"(<robot name="telescope">
+  <link name="base"/><link name="stage1"/><link name="stage2"/>
+  <joint name="lead" type="prismatic"><parent link="base"/><child link="stage1"/>
+    <axis xyz="1 0 0"/><limit lower="0" upper="0.5" effort="1" velocity="1"/></joint>
+  <joint name="follow" type="prismatic"><parent link="stage1"/><child link="stage2"/>
+    <axis xyz="1 0 0"/><limit lower="0" upper="0.5" effort="1" velocity="1"/><mimic joint="lead"/></joint>
+</robot>)", "telescope.urdf");
+  const auto chain = arm_chain(robot, "stage2");
+  ASSERT_EQ(chain, std::vector<std::string>{"lead"});
+  JointValues q{{"lead", 0.0}};
+  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+  target.translation() = Eigen::Vector3d(0.6, 0, 0);  // 0.3 each stage
+  solve_ik(robot, chain, "stage2", target, q);
+  EXPECT_NEAR(q.at("lead"), 0.3, 1e-9);
+  EXPECT_EQ(q.count("follow"), 0u);
 }
 
 TEST(InverseKinematics, SolvedPosesReachTheTargetAndUnreachableOnesAreNamed) {

@@ -44,6 +44,9 @@ struct RobotJoint {
 struct RobotLink {
   std::string name;
   int parent_joint = -1;  ///< −1 for the root
+  /// The URDF's first <collision> geometry of the link, for messages: "mesh FILENAME" (as written,
+  /// package:// URIs included: meshes are not read), "box", "cylinder", "sphere"; "" when none.
+  std::string collision;
 };
 
 struct LinkSphere {
@@ -96,6 +99,10 @@ class RobotModel {
   [[nodiscard]] int joint_index(const std::string& name) const;  ///< −1 when unknown
   /// Names of `link` and every link below it (the links a joint above `link` moves), in index order.
   [[nodiscard]] std::vector<std::string> links_in_subtree(int link) const;
+  /// Names of every link that moves when joint `joint` moves, in index order: the subtree below it and
+  /// below each joint that mimics it (directly or through another mimic), so that a gripper's coupled
+  /// finger moves with the one it follows. Empty for an index out of range.
+  [[nodiscard]] std::vector<std::string> links_moved_by(int joint) const;
   [[nodiscard]] const std::vector<LinkSphere>& spheres(int link) const { return spheres_.at(static_cast<std::size_t>(link)); }
   [[nodiscard]] std::size_t sphere_count() const;
 

@@ -30,7 +30,8 @@ struct IkConfig {
   friend bool operator==(const IkConfig&, const IkConfig&) = default;
 };
 
-/// The movable joints on the path from the root to `link`, root first. Throws ModelError for an
+/// The movable joints on the path from the root to `link`, root first; a <mimic> follower is left out
+/// (its value follows its leader's, so it is no variable of the solve). Throws ModelError for an
 /// unknown link.
 [[nodiscard]] std::vector<std::string> arm_chain(const RobotModel& robot, const std::string& link);
 
