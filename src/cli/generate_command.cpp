@@ -1,5 +1,6 @@
 // `contactfuse generate` and `contactfuse run`: their options and help (the work is in generate_stream).
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -70,6 +72,8 @@ Batch (run --out-dir DIR LOG_OR_FOLDER...): each log is an independent task, --t
 DIR/<name>.frames.jsonl per log (what run LOG writes, byte for byte), DIR/summary.json; --shard I/N
 runs share I of N of the sorted logs (DIR/shard-I-of-N.json); scripts/slurm/ submits a job array and
 merges the shards. Exit 2 also when some log could not be read or written (the others still run).
+SIGINT or SIGTERM stops a batch: finished outputs stay, the unfinished are removed, summary.json
+says which ("interrupted"), exit 130.
 Formats: docs/sensor_log.md, docs/formats.md, docs/batch.md; generators: docs/generators.md.)";
 
 struct GenerateArgs {
@@ -262,6 +266,32 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
 /// `run --out-dir`: every log an independent task (streams/batch_run.hpp), a progress bar on a
 /// terminal, each log's messages as it finishes, a summary line and OUT/summary.json (or
 /// OUT/shard-I-of-N.json).
+/// Set by SIGINT or SIGTERM during a batch: lock-free, so the handler may store to it.
+std::atomic<bool> batch_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void stop_batch(int) { batch_stop.store(true); }
+
+/// SIGINT and SIGTERM set batch_stop while it lives; the earlier handlers come back after.
+class BatchSignals {
+ public:
+  BatchSignals() {
+    struct sigaction action {};
+    action.sa_handler = stop_batch;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(SIGINT, &action, &old_int_);
+    ::sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~BatchSignals() {
+    ::sigaction(SIGINT, &old_int_, nullptr);
+    ::sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  BatchSignals(const BatchSignals&) = delete;
+  BatchSignals& operator=(const BatchSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
 int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescription& model) {
   namespace fs = std::filesystem;
   LogShard shard;
@@ -308,12 +338,19 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
       std::cerr << "contactfuse run: " << line.str() << '\n';
     }
   };
+  // Ctrl-C or a scheduler's SIGTERM: finished logs keep their outputs, running ones stop and lose
+  // theirs, and the summary below still says which is which.
+  options.stop = &batch_stop;
   BatchSummary summary;
-  try {
-    summary = run_logs(logs, model, config, options);
-  } catch (const Error& e) {  // the config (checked once, before any log) or the output folder
-    return usage_error("run", e.what());
+  {
+    const BatchSignals signals;
+    try {
+      summary = run_logs(logs, model, config, options);
+    } catch (const Error& e) {  // the config (checked once, before any log) or the output folder
+      return usage_error("run", e.what());
+    }
   }
+  if (bar_open) std::cerr << '\n', bar_open = false;
   const fs::path summary_path = fs::path(*args.out_dir) / (args.shard ? "shard-" + std::to_string(shard.index) + "-of-" +
                                                                             std::to_string(shard.count) + ".json"
                                                                       : std::string("summary.json"));
@@ -338,6 +375,11 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
             << std::setprecision(1) << summary.seconds << " s (" << std::setprecision(0)
             << (summary.seconds > 0 ? static_cast<double>(summary.sensor_frames) / summary.seconds : 0.0)
             << " sensor frames/s); summary in " << summary_path.string() << '\n';
+  if (summary.interrupted > 0) {
+    std::cerr << "contactfuse run: interrupted: " << summary.logs.size() - summary.interrupted << " logs finished (their outputs kept), "
+              << summary.interrupted << " stopped or not started (no output; status \"interrupted\" in " << summary_path.string() << ")\n";
+    return 130;  // the shell's code for a run ended by SIGINT
+  }
   if (summary.errors > 0) return 2;
   return summary.rejected > 0 || summary.failures > 0 || summary.damaged > 0 ? 1 : 0;
 }

@@ -195,9 +195,11 @@ std::vector<std::uint64_t> ogm_voxels_of_rays(const MortonGrid& grid, const Rang
   return all;
 }
 
-/// The first point of each OGM voxel, in the cloud's order (points off the grid kept as they are).
-/// The same for any thread count: pairs of (voxel, index) sorted, the first of each voxel kept.
-PointCloudSoA one_point_per_voxel(const MortonGrid& grid, const PointCloudSoA& c) {
+/// The rays' points in Morton order of their OGM voxels (ties by index), all of them or the first of
+/// each voxel (points off the grid kept as they are). The OGM is a set, the same for any order; in
+/// this order each chunk of rays covers one compact region, so the chunks' own voxels overlap little
+/// and the ogm_max_voxels guard on their sum stays near the true count. The same for any thread count.
+PointCloudSoA rays_in_voxel_order(const MortonGrid& grid, const PointCloudSoA& c, bool one_per_voxel) {
   const std::size_t n = c.size();
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8192), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -210,8 +212,8 @@ PointCloudSoA one_point_per_voxel(const MortonGrid& grid, const PointCloudSoA& c
   tbb::parallel_sort(keyed.begin(), keyed.end());
   std::vector<std::uint32_t> kept;
   for (std::size_t i = 0; i < n; ++i)
-    if (i == 0 || keyed[i].first != keyed[i - 1].first || keyed[i].first == kernels::kNoMortonCode) kept.push_back(keyed[i].second);
-  std::sort(kept.begin(), kept.end());
+    if (!one_per_voxel || i == 0 || keyed[i].first != keyed[i - 1].first || keyed[i].first == kernels::kNoMortonCode)
+      kept.push_back(keyed[i].second);
   PointCloudSoA out;
   out.x.reserve(kept.size()), out.y.reserve(kept.size()), out.z.reserve(kept.size());
   for (const std::uint32_t i : kept) out.x.push_back(c.x[i]), out.y.push_back(c.y[i]), out.z.push_back(c.z[i]);
@@ -227,7 +229,7 @@ void RangeGenerator::initialize(const Eigen::Vector3d& camera, const PointCloudS
   // One occlusion ray per OGM voxel of the view: points that share a voxel make the same seen voxel,
   // and rays from at most a voxel apart cross nearly the same occluded ones. So a dense view costs
   // its surface in voxels, not its points (a 1.2 M-point view at 2 mm: ~40 k rays).
-  const PointCloudSoA rays_from = m.config.ogm_one_ray_per_voxel ? one_point_per_voxel(m.ogm, object) : object;
+  const PointCloudSoA rays_from = rays_in_voxel_order(m.ogm, object, m.config.ogm_one_ray_per_voxel);
   // Step 1: each point's ray from the camera goes on past the point until it meets the scene (the
   // table); the point's voxel is seen (P(c) = ogm_seen_prior, seed: 1), the voxels of the occluded
   // segment unknown (ogm_occluded_prior, seed: 0.5).

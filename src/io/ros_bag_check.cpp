@@ -112,7 +112,10 @@ std::optional<std::vector<std::uint8_t>> unpack(const std::string& compression, 
   } else if (compression == "bz2") {
     if (BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &produced, reinterpret_cast<char*>(packed.data()),
                                    static_cast<unsigned int>(packed.size()), 0, 0) != BZ_OK)
-      return std::nullopt;
+      return std::nullopt;  // rosbag fails on it too, before reading
+    // rosbag's bz2 path does not compare the unpacked length with `size` and would read the rest of
+    // its buffer at offsets nobody checked.
+    if (produced != size) fail(at, "a bz2 chunk unpacks to " + std::to_string(produced) + " bytes but says " + std::to_string(size));
   } else {
     fail(at, "a chunk compressed with '" + compression + "' (rosbag writes none, lz4 and bz2)");
   }
@@ -139,7 +142,7 @@ BagStructure check_bag_structure(const std::string& path) {
   std::uint64_t at = 13, index_pos = 0;
   std::vector<std::uint8_t> header, data;
   Fields f;
-  std::vector<std::uint64_t> chunk_starts;
+  std::vector<std::uint64_t> chunk_starts, record_starts;
   std::vector<std::uint32_t> messages;  // of the last chunk, for the index records after it
   bool in_chunk_index = false, unreadable = false;
   while (at < file_size) {
@@ -158,6 +161,11 @@ BagStructure check_bag_structure(const std::string& path) {
     if (!parse_fields(header.data(), header_len, f)) fail(at, "a malformed record header");
     const int op = op_of(f);
     const std::uint64_t next = at + 8 + header_len + data_len;
+    record_starts.push_back(at);
+    // rosbag reads the bag header at byte 13, and from its index_pos on only connections and chunk
+    // infos: anything else there, or a bag header elsewhere, is a bag rosbag would read differently.
+    if ((op == 0x03) != (at == 13)) fail(at, at == 13 ? "the first record is not the bag header" : "a second bag header");
+    if (index_pos != 0 && at >= index_pos && op != 0x07 && op != 0x06) fail(at, "a record of op " + std::to_string(op) + " in the index, where only connections and chunk infos belong");
     if (op == 0x05) {  // a chunk: unpacked and walked, its index records follow
       std::uint32_t size = 0;
       const auto compression = f.find("compression");
@@ -201,7 +209,9 @@ BagStructure check_bag_structure(const std::string& path) {
     at = next;
   }
   if (index_pos == 0) fail(13, "the bag header gives no index (the recording did not finish)");
-  if (index_pos > file_size) fail(13, "the index's place is past the end of the file");
+  if (index_pos != file_size && !std::binary_search(record_starts.begin(), record_starts.end(), index_pos))
+    fail(13, "the bag header's index_pos " + std::to_string(index_pos) + " is not where a record starts");
+  if (!chunk_starts.empty() && index_pos <= chunk_starts.back()) fail(13, "the bag header's index_pos is before its last chunk");
   return report;
 }
 

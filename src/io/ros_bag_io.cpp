@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <deque>
 #include <queue>
+#include <unordered_set>
 #include <set>
 #include <utility>
 
@@ -276,9 +278,10 @@ struct SensorReader::Impl {
   std::size_t late_dropped = 0;  ///< rosbag's words while reading beyond kMaxLateNotes
   bool exhausted = false;
   // The reorder buffer: messages by (t, order read). The smallest t leaves once the bag's receipt
-  // clock has passed its receipt time by reorder_s (or the bag ends, or the buffer holds more than
-  // kMaxPendingBytes), so stamps out of receipt order by up to reorder_s come out in order and the
-  // buffer holds reorder_s of bag time, whatever the stamps say.
+  // clock has passed its receipt time by reorder_s, and so does it whenever the oldest message read
+  // (by receipt) is overdue, or the buffer holds more than kMaxPendingBytes, or the bag ends. So
+  // stamps out of receipt order by up to reorder_s come out in order, and the buffer holds reorder_s
+  // of bag time whatever the stamps say (a topic stamped ahead of the others included).
   struct Pending {
     double t;
     std::uint64_t number;
@@ -288,6 +291,8 @@ struct SensorReader::Impl {
     bool operator>(const Pending& o) const { return t != o.t ? t > o.t : number > o.number; }
   };
   std::priority_queue<Pending, std::vector<Pending>, std::greater<Pending>> pending;
+  std::deque<std::pair<std::uint64_t, double>> arrivals;  ///< (number, receipt) of pending messages, by receipt
+  std::unordered_set<std::uint64_t> released;              ///< numbers that left before their turn in `arrivals`
   double newest_receipt_s = -1.0;
   std::size_t pending_bytes = 0;  ///< of the messages in the reorder buffer
   std::vector<std::uint8_t> bytes;  ///< a message's serialized bytes, reused
@@ -297,6 +302,14 @@ struct SensorReader::Impl {
     out.number = ++read;
     out.topic = m.getTopic();
     const Route& route = routes.at(out.topic);
+    // A topic may have several connections (a merged bag): each message is checked, not only the first.
+    if (m.getDataType() != route.expected_type || (m.getMD5Sum() != "*" && m.getMD5Sum() != md5_of(route.role))) {
+      out.kind = Message::Kind::kRejected;
+      out.t_s = stamp_s(ros::Time(), m.getTime(), false);
+      out.error = std::string(role_name(route.role)) + " message: it is a " + m.getDataType() + " (md5 " + m.getMD5Sum() +
+                  "); " + role_name(route.role) + " reads " + route.expected_type + " (md5 " + md5_of(route.role) + ")";
+      return;
+    }
     const bool hs = topics.header_stamps;
     out.t_s = stamp_s(ros::Time(), m.getTime(), false);
     try {
@@ -383,8 +396,14 @@ SensorReader::SensorReader(const std::string& path, const BagTopicMap& topics) :
   try {
     s.bag->open(path, rosbag::bagmode::Read);
     rosbag::View all(*s.bag);
-    std::map<std::string, std::pair<std::string, std::string>> types;  // topic → type, md5
-    for (const rosbag::ConnectionInfo* c : all.getConnections()) types[c->topic] = {c->datatype, c->md5sum};
+    // topic → type, md5 of its first connection; a topic whose connections disagree is refused.
+    std::map<std::string, std::pair<std::string, std::string>> types;
+    for (const rosbag::ConnectionInfo* c : all.getConnections()) {
+      const auto [it, fresh] = types.emplace(c->topic, std::pair{c->datatype, c->md5sum});
+      if (!fresh && it->second != std::pair{c->datatype, c->md5sum} && s.routes.count(c->topic))
+        throw InputError("ROS bag '" + path + "': topic " + c->topic + " has connections of two types (" + it->second.first +
+                         " and " + c->datatype + "); a mapped topic must carry one");
+    }
     std::vector<std::string> wanted;
     for (const auto& [topic, route] : s.routes) {
       const auto t = types.find(topic);
@@ -441,7 +460,10 @@ bool SensorReader::next(Message& out) {
   } pass_on{said, s};
   const auto due = [&] {
     const Impl::Pending& top = s.pending.top();
-    return top.receipt_s <= s.newest_receipt_s - s.topics.reorder_s || s.pending_bytes > kMaxPendingBytes;
+    while (!s.arrivals.empty() && s.released.erase(s.arrivals.front().first)) s.arrivals.pop_front();
+    const double limit = s.newest_receipt_s - s.topics.reorder_s;
+    return top.receipt_s <= limit || (!s.arrivals.empty() && s.arrivals.front().second <= limit) ||
+           s.pending_bytes > kMaxPendingBytes;
   };
   while (!s.exhausted && (s.pending.empty() || !due())) {
     try {
@@ -453,9 +475,11 @@ bool SensorReader::next(Message& out) {
       s.convert(*s.it, *message);
       const ros::Time receipt = s.it->getTime();
       const double receipt_s = static_cast<double>(receipt.sec) + static_cast<double>(receipt.nsec) / 1e9;
-      const std::size_t bytes = message->record.size() + 24 * message->x.size();
+      const std::size_t bytes = sizeof(Message) + sizeof(Impl::Pending) + 2 * sizeof(void*) + message->record.capacity() +
+                                message->topic.capacity() + message->error.capacity() + 24 * message->x.capacity();
       s.newest_receipt_s = std::max(s.newest_receipt_s, receipt_s);
       s.pending_bytes += bytes;
+      s.arrivals.emplace_back(message->number, receipt_s);
       s.pending.push({message->t_s, message->number, receipt_s, bytes, std::move(message)});
       ++s.it;
     } catch (const std::exception& e) {  // the index or a chunk rosbag cannot read: the bag ends there
@@ -463,13 +487,11 @@ bool SensorReader::next(Message& out) {
       s.exhausted = true;
     }
   }
-  if (s.late_dropped && s.exhausted && s.pending.size() <= 1) {
-    s.late_notes.push_back("rosbag: " + std::to_string(s.late_dropped) + " more messages while reading");
-    s.late_dropped = 0;
-  }
   if (s.pending.empty()) return false;
   out = std::move(*s.pending.top().message);
   s.pending_bytes -= s.pending.top().bytes;
+  if (!s.arrivals.empty() && s.arrivals.front().first == out.number) s.arrivals.pop_front();
+  else s.released.insert(out.number);
   s.pending.pop();
   return true;
 }
@@ -478,6 +500,7 @@ const std::string& SensorReader::damage() const { return impl_->damage; }
 const std::vector<std::string>& SensorReader::notes() const { return impl_->notes; }
 const std::vector<std::string>& SensorReader::late_notes() const { return impl_->late_notes; }
 std::size_t SensorReader::rosbag_refusals() const { return impl_->refusals; }
+std::size_t SensorReader::late_uncounted() const { return impl_->late_dropped; }
 
 struct FrameWriter::Impl {
   std::string path;

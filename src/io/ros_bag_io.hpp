@@ -58,6 +58,7 @@ class SensorReader {
   [[nodiscard]] std::size_t rosbag_refusals() const;
   /// What rosbag itself logged while messages were read (when it did not stop the reading).
   [[nodiscard]] const std::vector<std::string>& late_notes() const;
+  [[nodiscard]] std::size_t late_uncounted() const;  ///< rosbag's words beyond the late notes kept
 
  private:
   struct Impl;

@@ -23,6 +23,7 @@ const std::string& SensorReader::damage() const {
 }
 const std::vector<std::string>& SensorReader::late_notes() const { return notes(); }
 std::size_t SensorReader::rosbag_refusals() const { return 0; }
+std::size_t SensorReader::late_uncounted() const { return 0; }
 const std::vector<std::string>& SensorReader::notes() const {
   static const std::vector<std::string> none;
   return none;

@@ -95,6 +95,7 @@ std::vector<std::string> shard_logs(const std::vector<std::string>& logs, LogSha
 }
 
 std::string BatchLogResult::status() const {
+  if (interrupted) return "interrupted";
   if (!error.empty()) return "error";
   if (stats.damaged) return "damaged";  // before failed: the log was not read whole
   if (stats.failures > 0) return "failed";
@@ -133,6 +134,7 @@ BatchLogResult run_one(const std::string& log, const RobotDescription& model, co
       Integrator integrator(config.integrator);
       GenerateStreamOptions stream = options.stream;
       stream.base_dir = fs::path(log).parent_path().string();
+      stream.stop = options.stop;
       try {
         r.stats = generate_log(*in, out, err, model.sensors, generators, &integrator, stream);
       } catch (const InputError& e) {  // a .cfl hypothesis-cloud log, not a sensor log
@@ -141,6 +143,8 @@ BatchLogResult run_one(const std::string& log, const RobotDescription& model, co
       out.close();
       std::error_code error;
       if (!r.error.empty()) {
+      } else if (r.stats.interrupted) {
+        r.interrupted = true;
       } else if (r.stats.write_failed || !out) {
         r.error = "write error on '" + partial.string() + "'";
       } else if (in->read_failed()) {
@@ -150,7 +154,7 @@ BatchLogResult run_one(const std::string& log, const RobotDescription& model, co
         if (error) r.error = "cannot rename '" + partial.string() + "' to '" + output.string() + "': " + error.message();
         else r.output = output.string();
       }
-      if (!r.error.empty()) fs::remove(partial, error);  // nothing that looks complete stays behind
+      if (!r.error.empty() || r.interrupted) fs::remove(partial, error);  // nothing that looks complete stays behind
     }
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -182,7 +186,12 @@ BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescripti
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
         std::ostringstream messages;
         try {
-          summary.logs[i] = run_one(logs[i], model, config, options, messages);
+          if (options.stop && options.stop->load()) {  // not started: nothing of it is written
+            summary.logs[i].log = logs[i];
+            summary.logs[i].interrupted = true;
+          } else {
+            summary.logs[i] = run_one(logs[i], model, config, options, messages);
+          }
         } catch (const std::exception& e) {  // SceneError of a mesh, bad_alloc: this log only
           summary.logs[i].log = logs[i];
           summary.logs[i].error = e.what();
@@ -201,7 +210,8 @@ BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescripti
     summary.records += r.stats.records, summary.rejected += r.stats.rejected;
     summary.damaged += r.stats.damaged ? 1 : 0;
     summary.sensor_frames += r.stats.sensor_frames, summary.frames += r.stats.frames;
-    summary.failures += r.stats.failures, summary.errors += !r.error.empty();
+    summary.failures += r.stats.failures, summary.errors += !r.error.empty() && !r.interrupted;
+    summary.interrupted += r.interrupted ? 1 : 0;
   }
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
@@ -220,7 +230,7 @@ std::string batch_summary_json(const BatchSummary& s, LogShard shard) {
   out += "], \"totals\": {\"logs\": " + std::to_string(s.logs.size()) + ", \"records\": " + std::to_string(s.records) +
          ", \"rejected\": " + std::to_string(s.rejected) + ", \"sensor_frames\": " + std::to_string(s.sensor_frames) +
          ", \"frames\": " + std::to_string(s.frames) + ", \"failures\": " + std::to_string(s.failures) +
-         ", \"errors\": " + std::to_string(s.errors) + "}}\n";
+         ", \"errors\": " + std::to_string(s.errors) + ", \"interrupted\": " + std::to_string(s.interrupted) + "}}\n";
   return out;
 }
 

@@ -275,12 +275,13 @@ GenerateStats generate_stream(std::istream& in, const std::string& input_name, s
       in, input_name, {options.max_record_bytes, OtherRecordErrors::kReject}, err, generators.config().threads,
       [&] { return std::make_unique<SensorWork>(SensorWork{sensors, options.base_dir, {}}); },
       [&](SensorWork& work, std::size_t line_number) {
+        if (options.stop && options.stop->load()) return !(stats.interrupted = true);
         job.add(work.record, line_number);
         return !stats.write_failed;  // the job writes when a later record closes a frame
       });
   stats.records = read.records;
   stats.rejected = read.rejected;
-  if (!stats.write_failed) job.flush();  // reports its own failures
+  if (!stats.write_failed && !stats.interrupted) job.flush();  // reports its own failures
   return stats;
 }
 
@@ -297,6 +298,7 @@ GenerateStats generate_bag(LogInput::Impl& in, std::ostream& out, std::ostream& 
   SensorRecord record;
   const RecordStats read = read_bag(in.bag_path, *options.bag_topics, in.name, {options.max_record_bytes, OtherRecordErrors::kReject},
                                     err, [&](rosbag_io::Message& m) {
+                                      if (options.stop && options.stop->load()) return !(stats.interrupted = true);
                                       if (m.kind == rosbag_io::Message::Kind::kPoints) {
                                         record = SensorRecord{};
                                         record.kind = SensorRecord::Kind::kPoints;
@@ -307,13 +309,20 @@ GenerateStats generate_bag(LogInput::Impl& in, std::ostream& out, std::ostream& 
                                       } else {
                                         parse_sensor_record(m.record, sensors, options.base_dir, record);
                                       }
-                                      job.add(record, m.number);
+                                      try {
+                                        job.add(record, m.number);
+                                      } catch (const InputError& e) {
+                                        if (std::string_view(e.what()).rfind("time goes backwards", 0) != 0) throw;
+                                        throw InputError(std::string(e.what()) + " (more than reorder_s late in stamp order; "
+                                                         "when one topic's stamps run on another clock, stamps: bag in the "
+                                                         "topic map orders by the bag's receipt times)");
+                                      }
                                       return !stats.write_failed;
                                     });
   stats.records = read.records;
   stats.rejected = read.rejected;
   stats.damaged = read.damaged;
-  if (!stats.write_failed) job.flush();
+  if (!stats.write_failed && !stats.interrupted) job.flush();
   return stats;
 }
 
@@ -333,6 +342,7 @@ GenerateStats generate_log(LogInput& log, std::ostream& out, std::ostream& err, 
   SensorRecord record;
   const RecordStats read = read_chunks(reader, input_name, {options.max_record_bytes, OtherRecordErrors::kReject}, err,
                                        [&](const cfl::Chunk& chunk) {
+                                         if (options.stop && options.stop->load()) return !(stats.interrupted = true);
                                          if (chunk.kind != cfl::ChunkKind::kSensorRecord)
                                            throw InputError("chunk kind " + std::to_string(static_cast<std::uint32_t>(chunk.kind)) +
                                                             " is not a sensor record (16)");
@@ -343,7 +353,7 @@ GenerateStats generate_log(LogInput& log, std::ostream& out, std::ostream& err, 
   stats.records = read.records;
   stats.rejected = read.rejected;
   stats.damaged = read.damaged;
-  if (!stats.write_failed) job.flush();
+  if (!stats.write_failed && !stats.interrupted) job.flush();
   return stats;
 }
 

@@ -114,6 +114,7 @@ RecordStats read_bag(const std::string& path, const BagTopicMap& topics, const s
       return stats;
   }
   for (const std::string& note : reader.late_notes()) err << input_name << ": warning: " << note << '\n';
+  if (reader.late_uncounted()) err << input_name << ": warning: rosbag: " << reader.late_uncounted() << " more messages while reading\n";
   if (!reader.damage().empty()) {
     stats.damaged = true;
     err << input_name << ": the bag is damaged, " << reader.damage() << "; the rest was not read\n";

@@ -248,6 +248,36 @@ def robustness(work):
         code, _, err = run("convert", bad, os.path.join(work, "bi.jsonl"), "--topics", topics)
         check(code == 2 and "damaged at byte" in err and "where no message record starts" in err, f"a bad index ({compression}): exit {code}\n{err[-400:]}")
         check(not any(n.startswith("bi.jsonl") for n in os.listdir(work)), f"a refused bag left an output ({compression})")
+    # The bag header's index_pos pointing into its own padding (where records the walk never saw
+    # could hide), and a bz2 chunk that unpacks short of its size (rosbag's bz2 path does not check):
+    # both made rosbag read outside its buffers; both are refused now.
+    good = os.path.join(work, "good_bz2.bag")
+    data = bytearray(open(good, "rb").read())
+    header_len = struct.unpack_from("<I", data, 13)[0]
+    fields, at = {}, 17
+    while at < 17 + header_len:
+        n = struct.unpack_from("<I", data, at)[0]
+        name, _, value = bytes(data[at + 4: at + 4 + n]).partition(b"=")
+        fields[name] = (at + 4 + len(name) + 1, value)
+        at += 4 + n
+    moved = bytearray(data)
+    struct.pack_into("<Q", moved, fields[b"index_pos"][0], 13 + 4 + header_len + 4 + 8)  # inside the padding
+    open(os.path.join(work, "moved_index.bag"), "wb").write(moved)
+    code, _, err = run("convert", os.path.join(work, "moved_index.bag"), "-", "--topics", topics)
+    check(code == 2 and "damaged at byte" in err, f"index_pos into the padding: exit {code}\n{err[-300:]}")
+    b = rosbag.Bag(good)
+    chunk = b._chunks[0].pos
+    b.close()
+    chunk_header_len = struct.unpack_from("<I", data, chunk)[0]
+    at = chunk + 4
+    while at < chunk + 4 + chunk_header_len:
+        n = struct.unpack_from("<I", data, at)[0]
+        if bytes(data[at + 4: at + 9]) == b"size=":
+            struct.pack_into("<I", data, at + 9, struct.unpack_from("<I", data, at + 9)[0] + 64)
+        at += 4 + n
+    open(os.path.join(work, "bz_short.bag"), "wb").write(data)
+    code, _, err = run("convert", os.path.join(work, "bz_short.bag"), "-", "--topics", topics)
+    check(code == 2 and "a bz2 chunk unpacks to" in err, f"a bz2 chunk shorter than its size: exit {code}\n{err[-300:]}")
     # A message claiming 2^32 names in 24 bytes: rejected by its length, not gigabytes allocated.
     raw = os.path.join(work, "raw.bag")
     bag = rosbag.Bag(raw, "w")
@@ -274,7 +304,15 @@ def robustness(work):
     bag.close()
     code, out, err = run("convert", jitter, "-", "--topics", topics)
     ts = [json.loads(l)["t"] for l in out.splitlines()]
-    check(code == 0 and ts == sorted(ts) and len(ts) == 14 and ts[-1] == 5000.0, f"reordering with a future stamp: exit {code}, t = {ts}\n{err[-300:]}")
+    # The jitter is put in order; the far-future stamp leaves once its receipt time is reorder_s old
+    # (the buffer holds reorder_s of bag time, whatever the stamps say), and what follows it is late.
+    check(code == 0 and len(ts) == 14 and ts[:4] == [1.0, 1.05, 1.1, 1.2] and ts[4] == 5000.0, f"reordering with a future stamp: exit {code}, t = {ts}\n{err[-300:]}")
+    code, out, err = run("generate", jitter, "--robot", ROBOT, "--topics", topics)
+    check(code == 1 and "time goes backwards" in err and "stamps: bag" in err, f"records after a future stamp: exit {code}\n{err[-300:]}")
+    with open(os.path.join(work, "bag_stamps.yml"), "w") as f:
+        f.write("joints: /joint_states\nwrench: /wrench\nstamps: bag\n")
+    code, out, err = run("generate", jitter, "--robot", ROBOT, "--topics", os.path.join(work, "bag_stamps.yml"))
+    check(code == 0, f"the same bag by receipt time: exit {code}\n{err[-300:]}")
     # The object mesh of the shipped map is found from any working folder.
     cp = os.path.join(work, "cp.bag")
     log_to_bag(os.path.join(DATA, "logs", "camera_push.jsonl"), cp)

@@ -19,6 +19,7 @@
 // the worker threads, one call at a time.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -56,8 +57,10 @@ struct BatchLogResult {
   GenerateStats stats;
   std::string error;           ///< why the log could not be read or its output written; empty otherwise
   double seconds = 0;          ///< wall time of this log
+  bool interrupted = false;    ///< BatchRunOptions::stop was set before it ended: no output
   /// "ok", "rejected" (some records skipped), "failed" (some generator failed), "damaged" (a .cfl
-  /// log read up to damage, which its messages locate), "error" (see error).
+  /// log read up to damage, which its messages locate), "error" (see error), "interrupted" (stopped,
+  /// or never started, because BatchRunOptions::stop was set: its output removed).
   [[nodiscard]] std::string status() const;
 };
 
@@ -65,6 +68,7 @@ struct BatchSummary {
   std::vector<BatchLogResult> logs;  ///< in the order given
   std::size_t records = 0, rejected = 0, sensor_frames = 0, frames = 0, failures = 0, errors = 0;
   std::size_t damaged = 0;  ///< .cfl logs read only up to damage (status "damaged")
+  std::size_t interrupted = 0;  ///< logs stopped or not started (status "interrupted")
   double seconds = 0;
 };
 
@@ -76,6 +80,10 @@ struct BatchRunOptions {
   std::function<void(std::size_t, std::size_t, std::size_t)> progress;
   /// Each log's messages (one per line, "LOG:LINE: reason"), when it finishes.
   std::function<void(const BatchLogResult&, const std::string& messages)> report;
+  /// When set (by a SIGINT or SIGTERM handler, say): logs not started are not run, running logs stop
+  /// at their next record and their partial output is removed; finished outputs stay. All of them
+  /// are "interrupted" in the summary.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// Runs every log. Throws InputError for a bad config (as GeneratorSet does), OutputError when the

@@ -13,6 +13,7 @@
 // Thread-safety: one call per GeneratorSet and Integrator at a time.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <iosfwd>
 #include <functional>
@@ -38,6 +39,7 @@ struct GenerateStats {
   std::size_t dropped_points = 0; ///< points of PCD files without depth (NaN: an organised cloud's holes)
   bool write_failed = false;      ///< the output stream failed; reading stopped there
   bool sink_failed = false;       ///< run: on_frame threw (reported); reading stopped there
+  bool interrupted = false;       ///< options.stop was set: reading stopped there, the open frame dropped
   bool damaged = false;           ///< a .cfl log ended at damage (reported on the error stream)
 };
 
@@ -55,6 +57,9 @@ struct GenerateStreamOptions {
   /// run: called with every frame written, after it is written (e.g. to replay it in RViz, ros_bag.hpp).
   /// What it throws ends the run as an output failure.
   std::function<void(const Frame& frame, const Integrator& integrator)> on_frame;
+  /// When set (a signal handler may set it: it is lock-free), reading stops before the next record
+  /// and stats.interrupted says so; the frame being gathered is not generated.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 /// `integrator` null: generate (write clouds); otherwise run (fuse, write frames).

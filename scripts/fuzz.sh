@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Every libFuzzer target (tests/fuzz/) for a bounded time each, on a copy of its seed corpus
+# (tests/fuzz/corpus/<target>/: the shipped logs' records, robot files, config, a .cfl and a bag),
+# built by clang with AddressSanitizer and UndefinedBehaviorSanitizer in build-fuzz/.
+#   scripts/fuzz.sh                 20 s a target (what .ci/run does)
+#   scripts/fuzz.sh 3600            an hour a target (nightly)
+# A crash, a leak, a sanitizer report, a hang over 10 s or 2 GB of memory stops the target, leaves
+# its input as build-fuzz/findings/<target>/crash-* (turn it into a regression test with its input)
+# and makes this script fail. Prints each target's executions.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-20}
+dir=build-fuzz
+CC=clang CXX=clang++ cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCONTACTFUSE_FUZZ=ON \
+  -DCONTACTFUSE_SANITIZE=address,undefined -DCONTACTFUSE_BUILD_TESTS=OFF -DCONTACTFUSE_BUILD_BENCH=OFF > "$dir.configure.log" \
+  || { cat "$dir.configure.log"; exit 1; }
+targets=$(cd tests/fuzz && ls fuzz_*.cpp | sed 's/^fuzz_//; s/\.cpp$//')
+built=()
+for t in $targets; do
+  if grep -q "fuzz_$t:" <(cmake --build "$dir" --target help); then built+=("fuzz_$t"); fi
+done
+cmake --build "$dir" -j2 --target "${built[@]}"
+# urdfdom leaks what it built of a URDF it refuses (its own code): not ours to fix.
+export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+status=0
+for exe in "${built[@]}"; do
+  t=${exe#fuzz_}
+  work=$(mktemp -d)
+  cp -r "tests/fuzz/corpus/$t/." "$work/"
+  mkdir -p "$dir/findings/$t"
+  if "$dir/tests/fuzz/$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+       -artifact_prefix="$dir/findings/$t/" -print_final_stats=1 "$work" > "$dir/findings/$t.log" 2>&1; then
+    echo "fuzz $t: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$dir/findings/$t.log" | grep -o '[0-9]*$') executions in ${seconds} s, clean"
+  else
+    status=1
+    echo "fuzz $t: FOUND A PROBLEM (input in $dir/findings/$t/):"
+    grep -E "ERROR|SUMMARY|runtime error|deadly signal|Timeout|out-of-memory" "$dir/findings/$t.log" | head -5
+  fi
+  rm -rf "$work"
+done
+exit $status

@@ -1,0 +1,20 @@
+# libFuzzer targets, one per parser and loader (docs/reliability: RELIABILITY.md). Built with
+# -DCONTACTFUSE_FUZZ=ON by clang (Debian's clang and libfuzzer-14-dev), in a build folder of its own;
+# scripts/fuzz.sh configures it with ASan + UBSan, builds, and runs each target for a bounded time on
+# a copy of its seed corpus (tests/fuzz/corpus/<target>/).
+set(contactfuse_fuzz_targets fuse_record sensor_record pcd cfl urdf yaml c_api)
+if(contactfuse_ros_found)
+  list(APPEND contactfuse_fuzz_targets ros_bag)
+endif()
+foreach(target ${contactfuse_fuzz_targets})
+  add_executable(fuzz_${target} fuzz_${target}.cpp)
+  target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/include)
+  target_compile_definitions(fuzz_${target} PRIVATE CONTACTFUSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  if(target STREQUAL "c_api")
+    target_link_libraries(fuzz_${target} PRIVATE contactfuse_c)
+  else()
+    target_link_libraries(fuzz_${target} PRIVATE contactfuse TBB::tbb)
+  endif()
+endforeach()
