@@ -57,7 +57,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io search kdtree segmentation r
 # memcpy at -O2 (GCC bug 105329), a false positive in libstdc++ headers.
 add_library(contactfuse_warnings INTERFACE)
 target_compile_options(contactfuse_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                                                      -Wno-sign-conversion -Wno-restrict)
+                                                      -Wno-sign-conversion $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 # kernels/: pure functions over spans, no state, no I/O. src/: stateful components. include/: public API.
 add_library(contactfuse
@@ -195,7 +195,10 @@ set_target_properties(contactfuse_c PROPERTIES OUTPUT_NAME contactfuse EXPORT_NA
 target_include_directories(contactfuse_c PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/kernels)
 target_link_libraries(contactfuse_c PRIVATE contactfuse contactfuse_warnings)
-target_link_options(contactfuse_c PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/capi/exports.map -Wl,--no-undefined)
+target_link_options(contactfuse_c PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/capi/exports.map)
+if(NOT CONTACTFUSE_SANITIZE)  # clang's sanitizer runtimes come with the executable, not the library
+  target_link_options(contactfuse_c PRIVATE -Wl,--no-undefined)
+endif()
 target_compile_definitions(contactfuse_c PRIVATE CONTACTFUSE_VERSION="${PROJECT_VERSION}")
 add_library(contactfuse::c ALIAS contactfuse_c)
 # `#pragma omp simd` in the kernels: vectorisation hints only, no OpenMP runtime.

@@ -17,6 +17,7 @@ add_executable(contactfuse_tests
   io/test_fuse_log_reader.cpp
   io/test_cfl.cpp
   io/test_bag_topics.cpp
+  util/test_atomic_file.cpp
   kernels/test_spheres.cpp
   model/test_robot_model.cpp
   model/test_scene.cpp

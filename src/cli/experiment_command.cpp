@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/cli.hpp"
+#include "util/atomic_file.hpp"
 #include "contactfuse/io/run_config.hpp"
 #include "contactfuse/sim/experiment_report.hpp"
 #include "contactfuse/sim/experiment_runner.hpp"
@@ -60,12 +61,7 @@ std::vector<ExperimentObject> resolve_objects(const ExperimentArgs& args) {
   return out;
 }
 
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.flush();
-  if (!out) throw OutputError("cannot write '" + path.string() + "'");
-}
+void write_text(const std::filesystem::path& path, const std::string& text) { write_file_atomically<OutputError>(path.string(), text, "log"); }
 
 std::string truth_json(const ExperimentTouchLog& log) {
   const auto points = [](const FrameTruth& f) {

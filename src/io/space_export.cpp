@@ -9,6 +9,8 @@
 
 #include "util/text_format.hpp"
 
+#include "util/atomic_file.hpp"
+
 namespace contactfuse {
 namespace {
 
@@ -29,8 +31,8 @@ VoxelColour likelihood_colour(double h, bool candidate) {
 
 std::size_t write_space_ply(const HypothesisSpace& space, const std::string& path) {
   const std::vector<HypothesisSpace::FusedVoxel> voxels = space.voxels();
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw OutputError("cannot write PLY file '" + path + "'");
+  AtomicFile<OutputError> file(path, "PLY file");  // whole or not at all
+  std::ofstream& out = file.stream();
   out << "ply\nformat ascii 1.0\ncomment contactfuse hypothesis space, voxel " << format_number(space.voxel_size_m())
       << " m\nelement vertex " << voxels.size()
       << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
@@ -44,8 +46,7 @@ std::size_t write_space_ply(const HypothesisSpace& space, const std::string& pat
     line += format_number(v.fused_likelihood) + ' ' + (v.candidate ? "1" : "0") + '\n';
     out << line;
   }
-  out.flush();
-  if (!out) throw OutputError("writing PLY file '" + path + "' failed");
+  file.commit();
   return voxels.size();
 }
 
@@ -66,7 +67,9 @@ std::size_t write_space_octomap(const HypothesisSpace& space, const std::string&
     tree.setNodeColor(key, c.r, c.g, c.b);
   }
   tree.updateInnerOccupancy();
-  if (!tree.write(path)) throw OutputError("cannot write OctoMap file '" + path + "'");
+  AtomicFile<OutputError> file(path, "OctoMap file");  // whole or not at all
+  if (!tree.write(file.partial())) throw OutputError("cannot write OctoMap file '" + path + "'");
+  file.commit();
   return voxels.size();
 }
 

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "util/atomic_file.hpp"
+
 namespace contactfuse {
 namespace {
 
@@ -15,13 +17,8 @@ std::string fixed(double v, int decimals) {
   return b;
 }
 
-void write_file(const std::string& path, const std::string& text, const char* what) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw OutputError(std::string("cannot write ") + what + " '" + path + "'");
-  out << text;
-  out.flush();
-  if (!out) throw OutputError(std::string("writing ") + what + " '" + path + "' failed");
-}
+/// Whole or not at all (util/atomic_file.hpp): a killed experiment leaves no table that looks complete.
+void write_file(const std::string& path, const std::string& text, const char* what) { write_file_atomically<OutputError>(path, text, what); }
 
 /// CSV field: quoted when it holds a comma, a quote or a line break.
 std::string csv(const std::string& s) {

@@ -1,5 +1,7 @@
 // The C API's add-cloud call with clouds made of the input's bytes: sizes, times, types, NaN and
 // huge coordinates, likelihoods outside [0, 1], missing forces, detaches and frames taken.
+#include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
