@@ -11,8 +11,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-20}
 dir=build-fuzz
+# The same configuration as scripts/sanitized.sh (which also builds and runs the test suite here).
 CC=clang CXX=clang++ cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCONTACTFUSE_FUZZ=ON \
-  -DCONTACTFUSE_SANITIZE=address,undefined -DCONTACTFUSE_BUILD_TESTS=OFF -DCONTACTFUSE_BUILD_BENCH=OFF > "$dir.configure.log" \
+  -DCONTACTFUSE_SANITIZE=address,undefined -DCONTACTFUSE_BUILD_TESTS=ON -DCONTACTFUSE_BUILD_BENCH=OFF > "$dir.configure.log" \
   || { cat "$dir.configure.log"; exit 1; }
 targets=$(cd tests/fuzz && ls fuzz_*.cpp | sed 's/^fuzz_//; s/\.cpp$//')
 built=()

@@ -30,6 +30,7 @@ packages=(
   python3-rosbag python3-sensor-msgs python3-geometry-msgs python3-std-msgs python3-visualization-msgs
                          # the bag test writes its bags with python3-rosbag, not with contactfuse
   slurm-wlm munge        # the test of scripts/slurm/ starts a single-node Slurm (docs/batch.md)
+  clang libfuzzer-14-dev # the sanitized suite and the fuzz targets (scripts/sanitized.sh, RELIABILITY.md)
 )
 
 missing=()

@@ -137,6 +137,9 @@ add_executable(capi_fuse_log capi/fuse_log.c)
 set_target_properties(capi_fuse_log PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(capi_fuse_log PRIVATE -Wall -Wextra -Wpedantic -Werror)
 target_link_libraries(capi_fuse_log PRIVATE contactfuse_c)
+if(CONTACTFUSE_SANITIZE)  # the library's C++ sanitizer runtime (UBSan's C++ checks) comes with a C++ link
+  set_target_properties(capi_fuse_log PROPERTIES LINKER_LANGUAGE CXX)
+endif()
 add_test(NAME capi.c_example_matches_the_cli
          COMMAND ${CMAKE_COMMAND} -DEXAMPLE=$<TARGET_FILE:capi_fuse_log> -DCLI=$<TARGET_FILE:contactfuse_cli>
                  -DLOG=${PROJECT_SOURCE_DIR}/data/sample_fuse.jsonl -DOUT=${CMAKE_CURRENT_BINARY_DIR}
