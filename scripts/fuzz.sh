@@ -2,7 +2,7 @@
 # Every libFuzzer target (tests/fuzz/) for a bounded time each, on a copy of its seed corpus
 # (tests/fuzz/corpus/<target>/: the shipped logs' records, robot files, config, a .cfl and a bag),
 # built by clang with AddressSanitizer and UndefinedBehaviorSanitizer in build-fuzz/.
-#   scripts/fuzz.sh                 20 s a target (what .ci/run does)
+#   scripts/fuzz.sh                 20 s a target (.ci/run gives each 10 s, through scripts/sanitized.sh)
 #   scripts/fuzz.sh 3600            an hour a target (nightly)
 # A crash, a leak, a sanitizer report, a hang over 10 s or 2 GB of memory stops the target, leaves
 # its input as build-fuzz/findings/<target>/crash-* (turn it into a regression test with its input)
@@ -10,20 +10,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-20}
-dir=build-fuzz
-# The same configuration as scripts/sanitized.sh (which also builds and runs the test suite here).
-CC=clang CXX=clang++ cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCONTACTFUSE_FUZZ=ON \
-  -DCONTACTFUSE_SANITIZE=address,undefined -DCONTACTFUSE_BUILD_TESTS=ON -DCONTACTFUSE_BUILD_BENCH=OFF > "$dir.configure.log" \
-  || { cat "$dir.configure.log"; exit 1; }
+source scripts/configure_sanitized.sh
 targets=$(cd tests/fuzz && ls fuzz_*.cpp | sed 's/^fuzz_//; s/\.cpp$//')
 built=()
 for t in $targets; do
   if grep -q "fuzz_$t:" <(cmake --build "$dir" --target help); then built+=("fuzz_$t"); fi
 done
 cmake --build "$dir" -j2 --target "${built[@]}"
-# urdfdom leaks what it built of a URDF it refuses (its own code): not ours to fix.
-export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp:print_suppressions=0"
-export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 status=0
 for exe in "${built[@]}"; do
   t=${exe#fuzz_}
