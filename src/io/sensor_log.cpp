@@ -3,6 +3,7 @@
 #include <cmath>
 #include <algorithm>
 #include <charconv>
+#include <cstring>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -192,6 +193,37 @@ std::size_t check_pcd_header(const std::string& path, std::uintmax_t file_bytes)
   if (!points) points = *width * *height;
   if (*points != *width * *height) throw bad("POINTS is not WIDTH x HEIGHT");
   const auto header = static_cast<std::uint64_t>(std::max<std::streamoff>(in.tellg(), 0));
+  {
+    // PCL 1.13 goes on parsing header lines after DATA: a line of the data that starts with a header
+    // keyword (COLUMNS, WIDTH, ...) is taken as one, and crashes it (found by tests/fuzz, fuzz_pcd).
+    // Refused here, naming nothing of the file; ascii data are numbers and never look like that. The
+    // data is scanned in blocks (a binary body may hold no line break at all); PCL matches a keyword
+    // only at the start of a line.
+    static constexpr const char* kKeywords[] = {"VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT",
+                                                "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+    constexpr std::size_t kCarry = 16;  // longer than any keyword
+    std::vector<char> block(std::size_t{1} << 20);
+    std::string window = "\n";  // the data starts a line
+    std::uint64_t window_at = header - 1;  // file offset of window[0]
+    for (;;) {
+      in.read(block.data(), static_cast<std::streamsize>(block.size()));
+      const auto got = static_cast<std::size_t>(in.gcount());
+      if (got == 0) break;
+      window.append(block.data(), got);
+      const std::size_t scan_end = in ? window.size() - std::min(window.size(), kCarry) : window.size();
+      for (std::size_t i = window.find('\n'); i != std::string::npos && i < scan_end; i = window.find('\n', i + 1))
+        for (const char* k : kKeywords)
+          if (window.compare(i + 1, std::strlen(k), k) == 0)
+            throw bad("byte " + std::to_string(window_at + i + 1) + " of the file starts a data line with the header keyword " +
+                      k + ", which PCL would read as a header line; the file is refused");
+      const std::size_t keep = std::min(window.size(), kCarry);
+      window_at += window.size() - keep;
+      window.erase(0, window.size() - keep);
+      if (!in) break;
+    }
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(header));
+  }
   const std::uint64_t body = file_bytes > header ? file_bytes - header : 0;
   // Binary data holds every point; ascii needs at least "x y z\n" a point; compressed data starts with
   // its two sizes, checked below.

@@ -128,6 +128,33 @@ std::string compressed_pcd(std::uint64_t points, std::uint32_t packed, std::uint
   return text + lzf;
 }
 
+// Found by fuzz_pcd (tests/fuzz): PCL 1.13 parses a data line that starts with a header keyword as a
+// header line and crashes. Such a file is refused before PCL sees it, at the byte where the line starts.
+TEST(SensorLog, APcdWhoseDataLooksLikeAHeaderLineIsRefusedBeforePcl) {
+  const auto dir = std::filesystem::temp_directory_path() / "contactfuse_sensor_log_keyword";
+  std::filesystem::create_directories(dir);
+  const std::string header =
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 2\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\nDATA binary\n";
+  const auto error_for = [&](const std::string& body) {
+    std::ofstream(dir / "k.pcd", std::ios::binary) << header << body;
+    return error_of(R"({"t": 0, "type": "points", "pcd": "k.pcd"})", dir.string());
+  };
+  std::string body(48, '\x01');
+  body.replace(0, 7, "COLUMNS");  // the data's first line
+  const std::string at_start = error_for(body);
+  EXPECT_NE(at_start.find("byte " + std::to_string(header.size()) + " of the file starts a data line with the header keyword COLUMNS"),
+            std::string::npos) << at_start;
+  body = std::string(48, '\x01');
+  body.replace(20, 6, "\nWIDTH");  // a later line
+  EXPECT_NE(error_for(body).find("header keyword WIDTH"), std::string::npos);
+  body = std::string(48, '\x01');
+  body.replace(20, 6, "\n WIDT");  // not at a line's start, or not a keyword: read as data
+  const std::string fine = error_for(body);
+  EXPECT_EQ(fine, "(accepted)") << fine;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(SensorLog, CompressedPcdSizesAreCheckedAgainstTheFileAndTheHeader) {
   const auto dir = std::filesystem::temp_directory_path() / "contactfuse_sensor_log_compressed";
   std::filesystem::create_directories(dir);
