@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 
 #include "contactfuse/core/errors.hpp"
@@ -27,6 +28,13 @@ BagTopicMap load_bag_topic_map(const std::string& path) {
     if (!fresh) r.fail(n, "topic " + name + " is mapped twice (first at line " + std::to_string(at->second) + ")");
     return name;
   };
+  // A sensor's entry: its topic alone, or a map of `topic` and the sensor's other keys.
+  const auto entry = [&](const YAML::Node& n, const std::string& what, std::initializer_list<const char*> keys) {
+    if (n.IsScalar()) return topic(n, what);
+    r.known_keys(n, what, keys);
+    if (!n["topic"]) r.fail(n, what + " needs 'topic'");
+    return topic(n["topic"], what + ".topic");
+  };
   const YAML::Node& root = r.root();
   if (!root || root.IsNull()) r.fail(root, "the topic map is empty: map at least one topic (docs/ros.md)");
   r.guarded([&] {
@@ -35,14 +43,8 @@ BagTopicMap load_bag_topic_map(const std::string& path) {
               {"wrench", [&](const YAML::Node& n) { map.wrench = topic(n, "wrench"); }},
               {"points",
                [&](const YAML::Node& n) {
-                 if (n.IsScalar()) {
-                   map.points.topic = topic(n, "points");
-                   return;
-                 }
-                 r.known_keys(n, "points", {"topic", "frame"});
-                 if (!n["topic"]) r.fail(n, "points needs 'topic'");
-                 map.points.topic = topic(n["topic"], "points.topic");
-                 if (n["frame"]) {
+                 map.points.topic = entry(n, "points", {"topic", "frame"});
+                 if (n.IsMap() && n["frame"]) {
                    const std::string frame = r.as<std::string>(n["frame"], "points.frame");
                    if (frame != "camera" && frame != "root") r.fail(n["frame"], "points.frame must be camera or root, got '" + frame + "'");
                    map.points.camera_frame = frame == "camera";
@@ -57,12 +59,8 @@ BagTopicMap load_bag_topic_map(const std::string& path) {
                    t.pad = r.as<std::string>(item.first, "tactile pad name");
                    const YAML::Node& v = item.second;
                    const std::string what = "tactile." + t.pad;
-                   if (v.IsScalar()) {
-                     t.topic = topic(v, what);
-                   } else {
-                     r.known_keys(v, what, {"topic", "rows", "cols"});
-                     if (!v["topic"]) r.fail(v, what + " needs 'topic'");
-                     t.topic = topic(v["topic"], what + ".topic");
+                   t.topic = entry(v, what, {"topic", "rows", "cols"});
+                   if (v.IsMap()) {
                      if (!v["rows"] != !v["cols"]) r.fail(v, what + " needs both rows and cols, or neither");
                      if (v["rows"]) {
                        t.rows = r.as<int>(v["rows"], what + ".rows");
@@ -76,14 +74,8 @@ BagTopicMap load_bag_topic_map(const std::string& path) {
                }},
               {"object_pose",
                [&](const YAML::Node& n) {
-                 if (n.IsScalar()) {
-                   map.object_pose.topic = topic(n, "object_pose");
-                   return;
-                 }
-                 r.known_keys(n, "object_pose", {"topic", "mesh"});
-                 if (!n["topic"]) r.fail(n, "object_pose needs 'topic'");
-                 map.object_pose.topic = topic(n["topic"], "object_pose.topic");
-                 if (n["mesh"]) {  // relative to this file's folder, as a config's paths are
+                 map.object_pose.topic = entry(n, "object_pose", {"topic", "mesh"});
+                 if (n.IsMap() && n["mesh"]) {  // relative to this file's folder, as a config's paths are
                    const std::string mesh = r.as<std::string>(n["mesh"], "object_pose.mesh");
                    if (mesh.empty()) r.fail(n["mesh"], "object_pose.mesh is empty");
                    r.path(map.object_pose.mesh)(n["mesh"]);
