@@ -105,10 +105,15 @@ set_tests_properties(cli.output_that_is_an_input_is_refused PROPERTIES TIMEOUT 6
 # docs/formats.md, on random logs the C++ tests never see.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
-  # The include rules of docs/architecture.md: each component includes only the ones below it.
-  add_test(NAME cli.memory_limits COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/memory_limits.py $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
-  set_tests_properties(cli.memory_limits PROPERTIES RUN_SERIAL TRUE)  # its peaks, measured alone
+  set(contactfuse_module_dir "")
+  if(TARGET contactfuse_python)
+    set(contactfuse_module_dir $<TARGET_FILE_DIR:contactfuse_python>)
+  endif()
+  add_test(NAME cli.memory_limits COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/memory_limits.py $<TARGET_FILE:contactfuse_cli>
+                                          ${PROJECT_SOURCE_DIR}/data ${contactfuse_module_dir})
+  set_tests_properties(cli.memory_limits PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)  # its peaks, measured alone
   add_test(NAME cli.hostile_inputs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_inputs.py $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
+  # The include rules of docs/architecture.md: each component includes only the ones below it.
   add_test(NAME layout.include_rules COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout_check.py ${PROJECT_SOURCE_DIR})
   add_test(NAME cli.contract_vs_python_reference
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/contract_check.py $<TARGET_FILE:contactfuse_cli> 40)

@@ -15,6 +15,8 @@ integrator:                     # as `contactfuse fuse` (docs/formats.md)
     track_radius_m: 0.02        # a contact continues the nearest track this close
     end_after_frames: 1         # a track ends after this many frames without its contact
     move_threshold_m: 0.005     # a moved event beyond this distance from the last reported position
+  max_cloud_points: 16777216    # 2^24: a cloud with more points is rejected (RELIABILITY.md, bounded memory)
+  max_voxels: 4194304           # 2^22: a cloud that would make the space hold more voxels is rejected
 
 scene:                          # static geometry for the range generator's occlusion rays
   table: true                   # a horizontal table plane

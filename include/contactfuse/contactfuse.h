@@ -80,6 +80,9 @@ typedef struct cf_config {
   int end_after_frames;       /* a track ends after this many frames without a contact, >= 1; default 1 */
   double move_threshold_m;    /* moved: farther than this from the last reported position [m]; default 0.005 */
   int threads;                /* worker threads of the parallel stages, in [0, 1024]; 0 = all cores (default) */
+  /* Bounded memory: a cloud past either limit is refused (CF_INVALID_INPUT, nothing changed). */
+  size_t max_cloud_points;    /* points in one cloud, >= 1; default 2^24 */
+  size_t max_voxels;          /* voxels the space holds, in [1, 2^32 - 2]; default 2^22 (RELIABILITY.md) */
 } cf_config;
 
 /* One hypothesis cloud from one source at one time, as structure-of-arrays (`size` points). fx, fy,

@@ -129,6 +129,8 @@ void cf_config_default(cf_config* config) noexcept {
   config->end_after_frames = d.tracking.end_after_frames;
   config->move_threshold_m = d.tracking.move_threshold_m;
   config->threads = d.threads;
+  config->max_cloud_points = d.limits.max_cloud_points;
+  config->max_voxels = d.limits.max_voxels;
 }
 
 cf_status cf_integrator_create(const cf_config* config, cf_integrator** out) noexcept {
@@ -153,6 +155,8 @@ cf_status cf_integrator_create(const cf_config* config, cf_integrator** out) noe
       c.tracking.end_after_frames = config->end_after_frames;
       c.tracking.move_threshold_m = config->move_threshold_m;
       c.threads = config->threads;
+      c.limits.max_cloud_points = config->max_cloud_points;
+      c.limits.max_voxels = config->max_voxels;
     }
     *out = new cf_integrator{contactfuse::Integrator(c), {}, {}};  // the constructor validates c
     return CF_OK;

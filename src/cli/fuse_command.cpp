@@ -157,6 +157,16 @@ Command add_fuse_command(CLI::App& app) {
       ->type_name("T")
       ->check(number_in(0.0, 1.0, true));
   add_frame_output_options(*verb, args->frame_output);
+  verb->add_option("--max-voxels", config.limits.max_voxels,
+                   "voxels the space may hold, in [1, 2^32 - 2]; a cloud that would pass\nit is rejected (named, counted) and the log goes on")
+      ->type_name("N")
+      ->capture_default_str()
+      ->check(whole_number_in(1, 0xFFFFFFFE));
+  verb->add_option("--max-cloud-points", config.limits.max_cloud_points,
+                   "points a cloud may have, in [1, 2^40]; a larger one is rejected\n(limits: RELIABILITY.md)")
+      ->type_name("N")
+      ->capture_default_str()
+      ->check(whole_number_in(1, 1LL << 40));
   add_threads_option(*verb, args->threads, "0");
   add_max_record_option(*verb, args->stream.max_record_bytes);
   return [args] { return fuse(*args); };

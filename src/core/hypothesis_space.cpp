@@ -168,17 +168,33 @@ void HypothesisSpace::Impl::compact_if_sparse() {
   }
 }
 
-HypothesisSpace::HypothesisSpace(double voxel_size_m) {
+void HypothesisSpaceLimits::validate() const {
+  if (max_cloud_points < 1) throw InputError("max_cloud_points must be at least 1, got 0");
+  // Slot numbers are 32-bit, and kNoSlot = 2^32 - 1 marks "none".
+  constexpr std::size_t kMostVoxels = std::size_t{kernels::kNoSlot} - 1;
+  if (max_voxels < 1 || max_voxels > kMostVoxels)
+    throw InputError("max_voxels must lie in [1, " + std::to_string(kMostVoxels) + "], got " + std::to_string(max_voxels));
+}
+
+void HypothesisSpaceLimits::check_cloud_points(std::size_t points) const {
+  if (points > max_cloud_points)
+    throw InputError("cloud of " + std::to_string(points) + " points is over the limit of " +
+                     std::to_string(max_cloud_points) + " points a cloud (max_cloud_points)");
+}
+
+HypothesisSpace::HypothesisSpace(double voxel_size_m, const Limits& limits) {
   if (!valid_voxel_size(voxel_size_m))
     throw InputError("voxel size must lie in [" + format_number(kMinVoxelSizeM) + ", " + format_number(kMaxVoxelSizeM) +
                      "] m, got " + format_number(voxel_size_m));
-  impl_ = std::make_unique<Impl>(voxel_size_m);
+  limits.validate();
+  impl_ = std::make_unique<Impl>(voxel_size_m, limits);
 }
 HypothesisSpace::~HypothesisSpace() = default;
 HypothesisSpace::HypothesisSpace(HypothesisSpace&&) noexcept = default;
 HypothesisSpace& HypothesisSpace::operator=(HypothesisSpace&&) noexcept = default;
 
 double HypothesisSpace::voxel_size_m() const { return impl_->grid.voxel_size_m(); }
+const HypothesisSpace::Limits& HypothesisSpace::limits() const { return impl_->limits; }
 
 int HypothesisSpace::find_source(std::string_view name) const {
   const auto& names = impl_->names;
@@ -230,6 +246,7 @@ const std::vector<std::string>& HypothesisSpace::source_names() const { return i
 void HypothesisSpace::add_cloud(const HypothesisCloudView& cloud, std::optional<Expiry> expire_first) {
   Impl& m = *impl_;
   if (expire_first) check_expiry(*expire_first);
+  m.limits.check_cloud_points(cloud.size());  // before any scratch is taken for it
   validate_cloud(cloud);
   const kernels::CloudSpans spans{cloud.x_m, cloud.y_m, cloud.z_m, cloud.likelihood,
                                   cloud.fx_n, cloud.fy_n, cloud.fz_n};
@@ -271,8 +288,17 @@ void HypothesisSpace::add_cloud(const HypothesisCloudView& cloud, std::optional<
   if (new_source) check_source_limit(std::string(cloud.source));
 
   const std::size_t hits = m.hits.size(), misses = m.voxels.size(), nv = hits + misses;
+  if (m.live_voxels + misses > m.limits.max_voxels)
+    throw InputError("cloud would add " + std::to_string(misses) + " voxels to the " + std::to_string(m.live_voxels) +
+                     " held, over the limit of " + std::to_string(m.limits.max_voxels) + " voxels (max_voxels)");
+  if (m.grid.size() + misses > m.limits.max_voxels) {
+    // Under the limit once emptied slots are dropped: compact (the voxels and their order stay) and
+    // look the cloud up again. The second call does not come back here: slots = live voxels then.
+    m.compact();
+    add_cloud(cloud, expire_first);
+    return;
+  }
   const std::size_t total = m.grid.size() + misses;
-  if (total >= kernels::kNoSlot) throw InputError("hypothesis space is full (2^32 - 1 voxels)");
   const bool with_force = cloud.has_force();
 
   m.grid.reserve(total);  // the grid's contents do not change: only its capacity

@@ -41,9 +41,10 @@ struct SpaceColumn {
 };
 
 struct HypothesisSpace::Impl {
-  explicit Impl(double voxel_size_m) : grid(voxel_size_m) {}
+  Impl(double voxel_size_m, const HypothesisSpace::Limits& l) : grid(voxel_size_m), limits(l) {}
 
   MortonGrid grid;                     // slot ↔ voxel; the columns below are indexed by slot
+  HypothesisSpace::Limits limits;
   std::vector<std::string> names;
   std::vector<SpaceColumn> columns;    // per source
   std::vector<std::uint64_t> present;  // slot → bit s set when source s has an entry there

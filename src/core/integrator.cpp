@@ -20,11 +20,12 @@ void IntegratorConfig::validate() const {
   if (threads < 0 || threads > 1024) throw InputError("threads must lie in [0, 1024], got " + std::to_string(threads));
   condensation.validate();
   tracking.validate();
+  limits.validate();
 }
 
 struct Integrator::Impl {
   explicit Impl(const IntegratorConfig& c)
-      : config(c), arena(c.threads == 0 ? tbb::task_arena::automatic : c.threads), space(c.voxel_size_m), tracker(c.tracking) {
+      : config(c), arena(c.threads == 0 ? tbb::task_arena::automatic : c.threads), space(c.voxel_size_m, c.limits), tracker(c.tracking) {
     activation_order.reserve(HypothesisSpace::kMaxSources);  // so that activate() never allocates
     space.set_candidate_threshold(c.condensation.effective_threshold());  // the frames' candidates, marked
   }

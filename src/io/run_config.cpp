@@ -144,6 +144,8 @@ RunConfig load_run_config(const std::string& path) {
                                                   {"end_after_frames", r.integer(t.end_after_frames)},
                                                   {"move_threshold_m", r.real(t.move_threshold_m)}});
             }},
+           {"max_cloud_points", r.count(c.integrator.limits.max_cloud_points)},
+           {"max_voxels", r.count(c.integrator.limits.max_voxels)},
          });
        }},
       {"scene", [&](const YAML::Node& n) {

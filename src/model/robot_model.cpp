@@ -220,7 +220,7 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
 
 SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const SphereLoadOptions& options) {
   using Reader = YamlReader<ModelError>;
-  const Reader r(path, "sphere model file");
+  const Reader r(path, "sphere model file", kMaxSphereFileBytes);
   const YAML::Node& root = r.root();
   if (!root.IsMap()) throw ModelError(path + ": expected a map with 'collision_spheres' (or a cuRobo robot_cfg)");
   SphereLoadReport report;
@@ -256,7 +256,7 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
       const std::filesystem::path real = std::filesystem::canonical(path, error);
       const std::filesystem::path folder = (error ? std::filesystem::path(path) : real).parent_path();
       const std::string file = named.is_absolute() ? named.string() : (folder / named).string();
-      other.emplace(file, "sphere file");
+      other.emplace(file, "sphere file", kMaxSphereFileBytes);
       if (!other->root().IsMap()) throw ModelError(file + ": expected a map with 'collision_spheres'");
       other->known_keys(other->root(), "the sphere file", {"collision_spheres", "robot"});  // cuRobo's files name their robot
       spheres = other->root()["collision_spheres"];
@@ -265,6 +265,7 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
     }
     if (!spheres.IsMap()) in->fail(spheres, "collision_spheres must be a map of link names to lists of spheres");
     in->no_repeated_keys(spheres, "collision_spheres");
+    std::size_t sphere_count = 0;  // enabled spheres of the links used
     in->guarded([&] {
       for (const auto& entry : spheres) {
         const std::string link = in->as<std::string>(entry.first, "a link name");
@@ -275,6 +276,7 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
           continue;
         }
         std::vector<LinkSphere> list;
+        const bool known = link_index(link) >= 0;
         for (const YAML::Node& s : entry.second) {
           in->known_keys(s, "a sphere", {"center", "radius"});
           const YAML::Node c = s["center"], radius = s["radius"];
@@ -293,6 +295,9 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
             ++report.disabled_spheres;
             continue;
           }
+          if (known && ++sphere_count > kMaxSpheres)  // a link the URDF lacks is left out (below)
+            in->fail(s, "more than " + std::to_string(kMaxSpheres) + " spheres: a sphere model may have at most " +
+                            std::to_string(kMaxSpheres) + " (every generator measures its points against each)");
           list.push_back(sphere);
         }
         const int index = link_index(link);

@@ -91,6 +91,12 @@ SensorModel read_sensors(const YAML::Node& root, const Reader& r, const RobotMod
     c.cx = r.get<double>(cam, "cx", "depth_camera"), c.cy = r.get<double>(cam, "cy", "depth_camera");
     if (c.width <= 0 || c.height <= 0 || !(c.fx > 0) || !(c.fy > 0))
       r.fail(cam, "depth_camera: width, height, fx and fy must be > 0");
+    if (!std::isfinite(c.fx) || !std::isfinite(c.fy) || !std::isfinite(c.cx) || !std::isfinite(c.cy))
+      r.fail(cam, "depth_camera: fx, fy, cx and cy must be finite");
+    if (!c.within_limits())
+      r.fail(cam, "depth_camera: " + std::to_string(c.width) + " x " + std::to_string(c.height) +
+                      " pixels is too many; width and height must be at most " + std::to_string(DepthCamera::kMaxSide) +
+                      " and width x height at most " + std::to_string(DepthCamera::kMaxPixels));
     out.camera = c;
   }
   if (const YAML::Node joints = root["compliant_joints"]) {

@@ -85,7 +85,8 @@ struct PyCloud {
 /// Columns of an (N, 3) array: without a copy when it is float64 in Fortran order (columns
 /// contiguous, e.g. np.asfortranarray(p) or a (3, N) array's .T), else copied into `x`, `y`, `z`.
 void columns(const py::object& value, const char* what, std::size_t expect_n, bool check_n, PyCloud& c,
-             std::span<const double>& x, std::span<const double>& y, std::span<const double>& z, int first_owned) {
+             std::span<const double>& x, std::span<const double>& y, std::span<const double>& z, int first_owned,
+             const HypothesisSpaceLimits& limits) {
   using F = py::array_t<double, py::array::f_style>;
   py::array a = py::array::ensure(value);
   if (!a) throw InputError(std::string(what) + " must be an array of shape (N, 3)");
@@ -94,6 +95,7 @@ void columns(const py::object& value, const char* what, std::size_t expect_n, bo
   const auto n = static_cast<std::size_t>(a.shape(0));
   if (check_n && n != expect_n)
     throw InputError(std::string(what) + " must be an array of shape (" + std::to_string(expect_n) + ", 3), one vector a point");
+  limits.check_cloud_points(n);  // before the copy below
   if (n == 0) return;
   if (F::check_(a) && (a.flags() & py::array::f_style) && a.strides(0) == static_cast<py::ssize_t>(sizeof(double))) {
     const auto* base = static_cast<const double*>(a.data());
@@ -115,13 +117,14 @@ void columns(const py::object& value, const char* what, std::size_t expect_n, bo
 }
 
 void make_cloud(const std::string& source, double t_s, const py::object& points, const py::object& likelihood,
-                const std::string& type, const py::object& force, bool replace, PyCloud& c) {
+                const std::string& type, const py::object& force, bool replace, const HypothesisSpaceLimits& limits,
+                PyCloud& c) {
   HypothesisCloudView& v = c.view;
   v.source = source;
   v.t_s = t_s;
   v.replace = replace;
   if (!parse_hypothesis_type(type, v.type)) throw InputError("type \"" + type + "\" is not regular, support or null");
-  columns(points, "points", 0, false, c, v.x_m, v.y_m, v.z_m, 0);
+  columns(points, "points", 0, false, c, v.x_m, v.y_m, v.z_m, 0, limits);
   const std::size_t n = v.x_m.size();
   if (py::isinstance<py::float_>(likelihood) || py::isinstance<py::int_>(likelihood)) {
     c.owned[3].assign(n, likelihood.cast<double>());
@@ -134,7 +137,7 @@ void make_cloud(const std::string& source, double t_s, const py::object& points,
     if (n > 0) v.likelihood = {l.data(), n};
     c.keep.push_back(l);
   }
-  if (!force.is_none()) columns(force, "force", n, true, c, v.fx_n, v.fy_n, v.fz_n, 4);
+  if (!force.is_none()) columns(force, "force", n, true, c, v.fx_n, v.fy_n, v.fz_n, 4, limits);
 }
 
 py::array_t<double> points_of(const HypothesisCloudView& c) {
@@ -150,15 +153,15 @@ py::array_t<double> points_of(const HypothesisCloudView& c) {
 class PyIntegrator {
  public:
   PyIntegrator(double voxel, double timeout, const std::string& method, std::optional<double> threshold, bool events,
-               int threads)
-      : integrator_(config(voxel, timeout, method, threshold, events, threads)) {}
+               int threads, std::size_t max_cloud_points, std::size_t max_voxels)
+      : integrator_(config(voxel, timeout, method, threshold, events, threads, {max_cloud_points, max_voxels})) {}
 
   void declare_sources(const std::vector<std::string>& sources) { integrator_.declare_sources(sources); }
 
   py::object add_cloud(const std::string& source, double t, const py::object& points, const py::object& likelihood,
                        const std::string& type, const py::object& force, bool replace) {
     PyCloud cloud;
-    make_cloud(source, t, points, likelihood, type, force, replace, cloud);
+    make_cloud(source, t, points, likelihood, type, force, replace, integrator_.config().limits, cloud);
     std::optional<Frame> frame;
     {
       py::gil_scoped_release release;  // the arrays stay alive: `cloud.keep` and the arguments hold them
@@ -187,8 +190,9 @@ class PyIntegrator {
 
  private:
   static IntegratorConfig config(double voxel, double timeout, const std::string& method, std::optional<double> threshold,
-                                 bool events, int threads) {
+                                 bool events, int threads, const HypothesisSpace::Limits& limits) {
     IntegratorConfig c;
+    c.limits = limits;
     c.voxel_size_m = voxel;
     c.timeout_s = timeout;
     if (!parse_condensation_method(method, c.condensation.method))
@@ -329,11 +333,15 @@ PYBIND11_MODULE(contactfuse, m) {
   });
 
   py::class_<PyIntegrator>(m, "Integrator", "Clouds in, frames of contacts out (the `fuse` job). One thread at a time.")
-      .def(py::init<double, double, const std::string&, std::optional<double>, bool, int>(), py::arg("voxel") = kDefaultVoxelSizeM,
-           py::arg("timeout") = 1.0, py::arg("method") = "cluster", py::arg("threshold") = py::none(),
-           py::arg("events") = false, py::arg("threads") = 0,
+      .def(py::init<double, double, const std::string&, std::optional<double>, bool, int, std::size_t, std::size_t>(),
+           py::arg("voxel") = kDefaultVoxelSizeM, py::arg("timeout") = 1.0, py::arg("method") = "cluster",
+           py::arg("threshold") = py::none(), py::arg("events") = false, py::arg("threads") = 0,
+           py::arg("max_cloud_points") = HypothesisSpace::Limits{}.max_cloud_points,
+           py::arg("max_voxels") = HypothesisSpace::Limits{}.max_voxels,
            "voxel edge [m]; timeout [s]; method cluster, centroid or threshold; threshold None = the method's "
-           "default; events: track contacts and report events; threads 0 = all cores")
+           "default; events: track contacts and report events; threads 0 = all cores; a cloud of more than "
+           "max_cloud_points points, or one that would make the space hold more than max_voxels voxels, "
+           "raises InputError (nothing changed)")
       .def("declare_sources", &PyIntegrator::declare_sources, py::arg("sources"))
       .def("add_cloud", &PyIntegrator::add_cloud, py::arg("source"), py::arg("t"), py::arg("points"), py::arg("likelihood"),
            py::arg("type") = "regular", py::arg("force") = py::none(), py::arg("replace") = false,

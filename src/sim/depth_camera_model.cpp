@@ -63,8 +63,9 @@ double measured_depth_m(double z_m, double fx_px, const DepthCameraModelConfig& 
 PointCloudSoA render_depth(const Scene& scene, const DepthCamera& camera, const Eigen::Isometry3d& camera_pose,
                            const DepthCameraModelConfig& config, NoiseStream& noise, const PixelWindow& window) {
   config.validate();
-  if (camera.width < 1 || camera.height < 1 || !(camera.fx > 0) || !(camera.fy > 0))
-    throw InputError("depth camera model: the camera needs a positive size and focal lengths");
+  if (!camera.within_limits() || !(camera.fx > 0) || !(camera.fy > 0) || !std::isfinite(camera.fx) ||
+      !std::isfinite(camera.fy) || !std::isfinite(camera.cx) || !std::isfinite(camera.cy))
+    throw InputError("depth camera model: the camera needs a size within DepthCamera's limits and finite, positive focal lengths");
   const PixelWindow w = window.empty() ? PixelWindow{0, 0, camera.width, camera.height} : window;
   const int width = w.u_end - w.u_begin, height = w.v_end - w.v_begin;
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);

@@ -37,9 +37,10 @@ class YamlReader {
   /// A YAML file this large is not a robot description or a config.
   static constexpr std::uintmax_t kMaxBytes = std::uintmax_t{16} << 20;
 
-  /// `what` names the file's role in messages ("sphere model file", "config file").
-  YamlReader(std::string path, const std::string& what) : file_(std::move(path)) {
-    const std::string text = read_regular_file<Error>(file_, kMaxBytes, what);
+  /// `what` names the file's role in messages ("sphere model file", "config file"). A file over
+  /// max_bytes is refused before it is parsed: yaml-cpp's tree takes about 100 bytes a byte of text.
+  YamlReader(std::string path, const std::string& what, std::uintmax_t max_bytes = kMaxBytes) : file_(std::move(path)) {
+    const std::string text = read_regular_file<Error>(file_, max_bytes, what);
     try {
       root_ = YAML::Load(text);
     } catch (const YAML::Exception& e) {
@@ -129,6 +130,8 @@ class YamlReader {
   // Setters for fields(): each writes one typed value.
   Setter real(double& out) const { return [&out](const YAML::Node& n) { out = n.as<double>(); }; }
   Setter integer(int& out) const { return [&out](const YAML::Node& n) { out = n.as<int>(); }; }
+  /// A count: yaml-cpp refuses a sign or a fraction for an unsigned type.
+  Setter count(std::size_t& out) const { return [&out](const YAML::Node& n) { out = n.as<std::size_t>(); }; }
   Setter flag(bool& out) const { return [&out](const YAML::Node& n) { out = n.as<bool>(); }; }
   Setter name(std::string& out) const { return [&out](const YAML::Node& n) { out = n.as<std::string>(); }; }
   Setter names(std::vector<std::string>& out) const {

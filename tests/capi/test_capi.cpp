@@ -47,6 +47,34 @@ TEST(CApi, VersionAndDefaults) {
   EXPECT_EQ(config.threshold, 0.0);
   EXPECT_EQ(config.tracking, 0);
   EXPECT_EQ(config.end_after_frames, 1);
+  EXPECT_EQ(config.max_cloud_points, size_t{1} << 24);  // the header's documented defaults
+  EXPECT_EQ(config.max_voxels, size_t{1} << 22);
+}
+
+TEST(CApi, CloudsPastTheLimitsAreInvalidInputAndChangeNothing) {
+  cf_config config;
+  cf_config_default(&config);
+  config.max_cloud_points = 3;
+  config.max_voxels = 2;
+  cf_integrator* fuser = nullptr;
+  ASSERT_EQ(cf_integrator_create(&config, &fuser), CF_OK) << cf_last_error();
+  Points four{{0.001, 0.002, 0.003, 0.004}, {0, 0, 0, 0}, {0, 0, 0, 0}, {0.5, 0.5, 0.5, 0.5}};
+  cf_cloud cloud = cloud_of(four, "a", 1.0);
+  EXPECT_EQ(cf_add_cloud(fuser, &cloud, nullptr), CF_INVALID_INPUT);
+  EXPECT_NE(std::string(cf_last_error()).find("max_cloud_points"), std::string::npos) << cf_last_error();
+  Points three{{0.0025, 0.0075, 0.0125}, {0, 0, 0}, {0, 0, 0}, {0.5, 0.5, 0.5}};  // three voxels
+  cloud = cloud_of(three, "a", 1.0);
+  EXPECT_EQ(cf_add_cloud(fuser, &cloud, nullptr), CF_INVALID_INPUT);
+  EXPECT_NE(std::string(cf_last_error()).find("max_voxels"), std::string::npos) << cf_last_error();
+  three.x.pop_back(), three.y.pop_back(), three.z.pop_back(), three.p.pop_back();
+  cloud = cloud_of(three, "a", 1.0);
+  ASSERT_EQ(cf_add_cloud(fuser, &cloud, nullptr), CF_OK) << cf_last_error();
+  ASSERT_EQ(cf_take_frame(fuser), CF_OK);
+  EXPECT_EQ(cf_frame_contact_count(fuser), 1u) << "two adjacent voxels, one cluster";
+  cf_integrator_destroy(fuser);
+  config.max_voxels = 0;
+  EXPECT_EQ(cf_integrator_create(&config, &fuser), CF_INVALID_INPUT);
+  EXPECT_NE(std::string(cf_last_error()).find("max_voxels must lie in"), std::string::npos) << cf_last_error();
 }
 
 TEST(CApi, BadConfigAndNullArgumentsAreStatusesWithMessages) {

@@ -9,12 +9,20 @@ through GNU time (getrusage of that child alone), and must stay under the docume
     space holds one cloud a source, so the peak is within 64 MB of the peak after 1 000 clouds;
   - a first view of 1.2 M points (the range generator's OGM): under 600 MB, as docs/generators.md
     measures;
-  - a record over the limit (a 100 MB line) is rejected without being held: under 200 MB.
+  - a record over the limit (a 100 MB line) is rejected without being held: under 200 MB;
+  - the voxel limit's worst case: a cloud of 2^22 isolated voxels (the default max_voxels), each
+    its own contact in the frame: under 6 GB;
+  - a 10,000-link chain with 1e6 spheres (a 40 MB sphere file): refused before it is parsed, under
+    200 MB (the chain's URDF takes 85); with 100 000 spheres (the limit) it loads, under 1 GB; a
+    camera of 100 000 x 100 000 pixels is refused when sensors.yml is read, under 200 MB;
+  - through the Python module (when built): a 1e7-point cloud in a 10 cm cube, fused; the same
+    spread over +-4 km, refused by max_voxels; one over max_cloud_points, refused before it is
+    copied; and a stream of clouds filling the space to max_voxels, the next one refused.
 
 The bounds are about twice what was measured on 2026-12-16 (printed by this test), so that a
 regression that doubles memory fails. They are not tuned.
 
-usage: memory_limits.py CONTACTFUSE DATA_DIR
+usage: memory_limits.py CONTACTFUSE DATA_DIR [PYTHON_MODULE_DIR]
 """
 import json
 import os
@@ -25,6 +33,7 @@ import sys
 import tempfile
 
 CLI, DATA = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+MODULE = os.path.abspath(sys.argv[3]) if len(sys.argv) > 3 else None
 failures = []
 
 
@@ -34,15 +43,53 @@ def check(ok, what):
         print("FAIL:", what)
 
 
-def peak_mb(args):
-    """Runs CLI args; returns (exit status, peak RSS in MB, stderr). The child is started by GNU time
-    (a small process), not forked from this Python one: Linux keeps a forked child's peak from before
-    its exec, which would count this script's own memory."""
+def peak_mb(args, program=None, env=None):
+    """Runs CLI args (or the program given); returns (exit status, peak RSS in MB, stderr), and the
+    standard output when a program is given. The child is started by GNU time (a small process), not
+    forked from this Python one: Linux keeps a forked child's peak from before its exec, which would
+    count this script's own memory."""
     with tempfile.NamedTemporaryFile("r") as rss:
-        p = subprocess.run(["/usr/bin/time", "-f", "%M", "-o", rss.name, CLI, *args], stdout=subprocess.DEVNULL,
-                           stderr=subprocess.PIPE)
+        p = subprocess.run(["/usr/bin/time", "-f", "%M", "-o", rss.name, *(program or [CLI]), *args],
+                           stdout=subprocess.PIPE if program else subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
         kb = int(open(rss.name).read().split()[-1])
-    return p.returncode, kb / 1024.0, p.stderr.decode("utf-8", "replace")
+    result = (p.returncode, kb / 1024.0, p.stderr.decode("utf-8", "replace"))
+    return result + (p.stdout.decode("utf-8", "replace"),) if program else result
+
+
+# The Python module's cases, each run as its own python3 process: argv[1] is the case.
+MODULE_CASE = r"""
+import sys
+import numpy as np
+import contactfuse as cf
+case = sys.argv[1]
+rng = np.random.default_rng(11)
+n = 10_000_000
+if case == "compact":      # 1e7 points in a 10 cm cube: 8 000 voxels
+    fuser, pts = cf.Integrator(threads=2), rng.uniform(-0.05, 0.05, size=(n, 3))
+elif case == "spread":     # 1e7 points over +-4 km: a voxel each, past the default max_voxels
+    fuser, pts = cf.Integrator(threads=2), rng.uniform(-4000, 4000, size=(n, 3))
+elif case == "points":     # past max_cloud_points: refused before the module copies the array
+    fuser, pts = cf.Integrator(threads=2, max_cloud_points=1_000_000), rng.uniform(-0.05, 0.05, size=(n, 3))
+if case in ("compact", "spread", "points"):
+    try:
+        fuser.add_cloud("a", 0.0, pts, 0.5)
+        print("accepted", fuser.voxel_count)
+    except cf.InputError as e:
+        print("refused", fuser.voxel_count, e)
+elif case == "fill":       # clouds of 100 000 new voxels each, until max_voxels (2^20) refuses one
+    fuser = cf.Integrator(threads=2, max_voxels=1 << 20, timeout=1e9)
+    fuser.declare_sources(["a", "quiet"])   # "quiet" never reports: no frame, only the space grows
+    x = np.arange(100_000) * 0.005 + 0.0025
+    for k in range(12):
+        pts = np.column_stack([x, np.full_like(x, 0.005 * k + 0.0025), np.full_like(x, 0.0025)])
+        try:
+            fuser.add_cloud("a", float(k), pts, 0.5)
+        except cf.InputError as e:
+            print("refused", k, fuser.voxel_count, e)
+            break
+    else:
+        print("accepted all", fuser.voxel_count)
+"""
 
 
 def write_cloud_log(path, clouds):
@@ -117,6 +164,76 @@ def main():
         code, mb, err = peak_mb(["fuse", long_line])
         print(f"a 100 MB line: exit {code}, peak {mb:.0f} MB")
         check(code == 1 and "the limit is" in err and mb < 200, f"a 100 MB line: exit {code}, {mb:.0f} MB (bound 200)\n{err[-300:]}")
+
+        # The default voxel limit's worst case: 2^22 isolated voxels, each a contact of the frame.
+        n = 1 << 22
+        wide = os.path.join(work, "widest.jsonl")
+        with open(wide, "w") as f:
+            f.write('{"t": 0, "source": "a", "likelihood": 0.5, "points": [')
+            f.write(",".join(f"[{rng.uniform(-4999, 4999):.3f},{rng.uniform(-4999, 4999):.3f},{rng.uniform(-4999, 4999):.3f}]"
+                             for _ in range(n)))
+            f.write("]}\n")
+        code = subprocess.run([CLI, "convert", "--max-record-mib", "512", wide, wide + ".cfl"], capture_output=True).returncode
+        check(code == 0, f"converting the 2^22-voxel cloud: exit {code}")
+        os.remove(wide)
+        code, mb, err = peak_mb(["fuse", "--max-record-mib", "512", wide + ".cfl", "-o", os.path.join(work, "widest.frames")])
+        frames = open(os.path.join(work, "widest.frames")).read() if code == 0 else ""
+        print(f"2^22 isolated voxels (the default max_voxels), each a contact: exit {code}, peak {mb:.0f} MB")
+        check(code == 0 and frames.count('"position"') == n and mb < 6000,
+              f"2^22 isolated voxels: exit {code}, {frames.count(chr(34) + 'position' + chr(34))} contacts, {mb:.0f} MB (bound 6000)\n{err[-300:]}")
+        os.remove(wide + ".cfl")
+        frames = None
+
+        # A 10,000-link chain: 1e6 spheres, then 100 000 (the limit), then a 100 000 x 100 000 camera.
+        robot = os.path.join(work, "chain")
+        os.makedirs(robot)
+        with open(os.path.join(robot, "robot.urdf"), "w") as f:
+            f.write('<robot name="chain">\n' + "".join(f'<link name="l{i}"/>\n' for i in range(10000)))
+            f.write("".join(f'<joint name="j{i}" type="revolute"><parent link="l{i - 1}"/><child link="l{i}"/>'
+                            f'<origin xyz="0 0 0.01"/><axis xyz="0 0 1"/>'
+                            f'<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>\n' for i in range(1, 10000)))
+            f.write("</robot>\n")
+
+        def spheres(per_link):
+            with open(os.path.join(robot, "spheres.yml"), "w") as f:
+                f.write("collision_spheres:\n")
+                for i in range(10000):
+                    f.write(f"  l{i}:\n" + "    - {center: [0, 0, 0.005], radius: 0.01}\n" * per_link)
+
+        spheres(100)
+        code, mb, err = peak_mb(["robot", robot])
+        print(f"a 10,000-link chain with 1e6 spheres: exit {code}, peak {mb:.0f} MB")
+        check(code != 0 and "8 MiB limit" in err and mb < 200, f"1e6 spheres: exit {code}, {mb:.0f} MB (bound 200)\n{err[-300:]}")
+        spheres(10)
+        code, mb, err = peak_mb(["robot", robot])
+        print(f"a 10,000-link chain with 100 000 spheres: exit {code}, peak {mb:.0f} MB")
+        check(code == 0 and mb < 1000, f"100 000 spheres: exit {code}, {mb:.0f} MB (bound 1000)\n{err[-300:]}")
+        spheres(1)
+        with open(os.path.join(robot, "sensors.yml"), "w") as f:
+            f.write("depth_camera: {link: l0, width: 100000, height: 100000, fx: 500, fy: 500, cx: 50000, cy: 50000}\n")
+        code, mb, err = peak_mb(["robot", robot])
+        print(f"a camera of 100 000 x 100 000 pixels: exit {code}, peak {mb:.0f} MB")
+        check(code != 0 and "sensors.yml:1: depth_camera: 100000 x 100000 pixels is too many" in err and mb < 200,
+              f"a 100 000 x 100 000 camera: exit {code}, {mb:.0f} MB (bound 200)\n{err[-300:]}")
+
+        if MODULE:
+            case_script = os.path.join(work, "module_case.py")
+            with open(case_script, "w") as f:
+                f.write(MODULE_CASE)
+            env = dict(os.environ, PYTHONPATH=MODULE)
+            expected = {  # case: (first word of the output, a text it must contain, bound in MB)
+                "compact": ("accepted", "accepted 8000", 3600),
+                "spread": ("refused", "over the limit of 4194304 voxels (max_voxels)", 4000),
+                "points": ("refused", "cloud of 10000000 points is over the limit of 1000000 points a cloud", 500),
+                "fill": ("refused", "refused 10 1000000 cloud would add 100000 voxels to the 1000000 held", 400),
+            }
+            for case, (word, text, bound) in expected.items():
+                code, mb, err, out = peak_mb([case_script, case], program=[sys.executable], env=env)
+                print(f"Python module, {case}: exit {code}, peak {mb:.0f} MB: {out.strip()[:120]}")
+                check(code == 0 and out.startswith(word) and text in out and mb < bound,
+                      f"Python module, {case}: exit {code}, {mb:.0f} MB (bound {bound}): {out.strip()[:200]}\n{err[-300:]}")
+        else:
+            print("Python module cases: the module is not built (no pybind11)")
     finally:
         shutil.rmtree(work)
     print("memory_limits:", "FAILED" if failures else "all passed", f"({len(failures)} failures)")

@@ -162,5 +162,81 @@ TEST(HypothesisSpace, AtMost64Sources) {
   EXPECT_THROW(HypothesisSpace(std::nan("")), InputError);
 }
 
+// A row of n points along x, one a voxel (1 cm voxels), from voxel `first` on.
+HypothesisCloud row(const std::string& source, double t, int first, int n, double likelihood = 0.5) {
+  HypothesisCloud c;
+  c.source = source;
+  c.t_s = t;
+  for (int i = first; i < first + n; ++i) c.push_back(0.01 * (i + 0.5), 0.005, 0.005, likelihood);
+  return c;
+}
+
+TEST(HypothesisSpace, ACloudOverThePointLimitIsRefusedWholeAndChangesNothing) {
+  HypothesisSpace space(0.01, {.max_cloud_points = 100, .max_voxels = 1000});
+  space.add_cloud(row("a", 0, 0, 100));  // exactly at the limit: accepted
+  try {
+    space.add_cloud(row("b", 1, 0, 101));
+    ADD_FAILURE() << "a cloud of 101 points passed a limit of 100";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "cloud of 101 points is over the limit of 100 points a cloud (max_cloud_points)");
+  }
+  EXPECT_EQ(space.voxel_count(), 100u);
+  EXPECT_EQ(space.entry_count(), 100u);
+  EXPECT_EQ(space.source_names(), std::vector<std::string>{"a"}) << "the refused cloud's source was not registered";
+}
+
+TEST(HypothesisSpace, ACloudThatWouldPassTheVoxelLimitIsRefusedAndChangesNothing) {
+  HypothesisSpace space(0.01, {.max_cloud_points = 1000, .max_voxels = 150});
+  space.add_cloud(row("a", 0, 0, 100));
+  // 60 points: 40 in a's voxels (hits, no new voxel) and 20 new ones → 120 voxels, under the limit.
+  space.add_cloud(row("b", 0.1, 60, 60));
+  EXPECT_EQ(space.voxel_count(), 120u);
+  space.add_cloud(row("c", 0.2, 100, 31));  // 20 hits and 11 new voxels: 131
+  try {
+    space.add_cloud(row("c", 0.3, 125, 36));  // 6 hits and 30 new: 161
+    ADD_FAILURE() << "a cloud took the space past 150 voxels";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "cloud would add 30 voxels to the 131 held, over the limit of 150 voxels (max_voxels)");
+  }
+  EXPECT_EQ(space.voxel_count(), 131u);
+  EXPECT_EQ(space.entry_count(), 100u + 60u + 31u);
+  EXPECT_FALSE(space.voxel_at({0.01 * 140.5, 0.005, 0.005}));
+  const auto v = space.voxel_at({0.01 * 128.5, 0.005, 0.005});
+  ASSERT_TRUE(v);
+  ASSERT_EQ(v->entries.size(), 1u);
+  EXPECT_DOUBLE_EQ(v->entries[0].t_s, 0.2) << "the refused cloud did not overwrite c's entries";
+  space.add_cloud(row("c", 0.3, 131, 19));  // up to the limit exactly
+  EXPECT_EQ(space.voxel_count(), 150u);
+}
+
+TEST(HypothesisSpace, EmptiedSlotsAreCompactedAwayBeforeTheVoxelLimitRefusesACloud) {
+  // 90 voxels expire; their slots stay until compaction. A cloud of 80 new voxels fits the live
+  // count (10 + 80 ≤ 100) but not the slots (100 + 80): the space compacts and takes it.
+  HypothesisSpace space(0.01, {.max_cloud_points = 1000, .max_voxels = 100});
+  space.add_cloud(row("old", 0, 0, 90));
+  space.add_cloud(row("new", 5, 200, 10, 0.25));
+  space.expire(5.0, 1.0);  // 90 dead slots against 10 live: fewer than the compaction minimum, so kept
+  ASSERT_EQ(space.voxel_count(), 10u);
+  const std::size_t slots_before = space.slot_count();
+  space.add_cloud(row("new", 5.5, 300, 80, 0.3));
+  EXPECT_EQ(space.voxel_count(), 90u);
+  EXPECT_LE(space.slot_count(), 100u) << "slots before: " << slots_before;
+  const auto kept = space.voxel_at({0.01 * 205.5, 0.005, 0.005});
+  ASSERT_TRUE(kept);
+  EXPECT_DOUBLE_EQ(kept->fused_likelihood, 0.25);
+  const auto added = space.voxel_at({0.01 * 379.5, 0.005, 0.005});
+  ASSERT_TRUE(added);
+  EXPECT_DOUBLE_EQ(added->fused_likelihood, 0.3);
+  EXPECT_THROW(space.add_cloud(row("new", 5.6, 400, 11)), InputError) << "90 + 11 > 100";
+}
+
+TEST(HypothesisSpace, LimitsAreValidated) {
+  EXPECT_THROW(HypothesisSpace(0.01, {.max_cloud_points = 0}), InputError);
+  EXPECT_THROW(HypothesisSpace(0.01, {.max_voxels = 0}), InputError);
+  EXPECT_THROW(HypothesisSpace(0.01, {.max_voxels = std::size_t{1} << 32}), InputError);
+  EXPECT_NO_THROW(HypothesisSpace(0.01, {.max_voxels = (std::size_t{1} << 32) - 2}));
+  EXPECT_EQ(HypothesisSpace(0.01, {.max_cloud_points = 7}).limits().max_cloud_points, 7u);
+}
+
 }  // namespace
 }  // namespace contactfuse

@@ -167,6 +167,50 @@ TEST(RobotModel, LongChainsLoadAndWalkInLinearTime) {
   EXPECT_EQ(robot.forward_kinematics({}).size(), static_cast<std::size_t>(kLinks));
 }
 
+// The hostile robot: a 10,000-link chain with 1e6 spheres. A file that large is refused
+// before yaml-cpp reads it (its tree took 3.9 GB); a smaller one with too many spheres is refused at
+// the first sphere over the limit, naming its line; the spheres loaded before stay.
+TEST(RobotModel, SphereModelsAreBoundedInSpheresAndFileSize) {
+  constexpr int kLinks = 10000;
+  std::string xml = "<robot name=\"chain\">";
+  for (int i = 0; i < kLinks; ++i) xml += "<link name=\"l" + std::to_string(i) + "\"/>";
+  for (int i = 1; i < kLinks; ++i) xml += fixed_joint("j" + std::to_string(i), "l" + std::to_string(i - 1), "l" + std::to_string(i));
+  xml += "</robot>";
+  RobotModel robot = RobotModel::from_urdf_string(xml);
+  const auto spheres = [&](int per_link, int links) {
+    std::string text = "collision_spheres:\n";
+    for (int i = 0; i < links; ++i) {
+      text += "  l" + std::to_string(i) + ":\n";
+      for (int k = 0; k < per_link; ++k) text += "    - {center: [0, 0, " + std::to_string(k) + "], radius: 0.01}\n";
+    }
+    return text;
+  };
+  robot.load_sphere_yaml(write_temp("few.yml", spheres(1, 3)));
+  const std::size_t before = robot.sphere_count();
+  ASSERT_EQ(before, 3u);
+
+  const std::string million = write_temp("million.yml", spheres(100, kLinks));  // 1e6 spheres, ≈ 40 MB
+  const std::string big = error_of([&] { robot.load_sphere_yaml(million); });
+  EXPECT_NE(big.find("bytes is more than the 8 MiB limit"), std::string::npos) << big;
+  std::filesystem::remove(million);
+
+  // 10 spheres on each of the 10,000 links: the limit exactly.
+  std::string over = spheres(10, kLinks);
+  over += "  extra:\n    - {center: [0, 0, 0], radius: 0.01}\n";  // a link the URDF lacks: left out, not counted
+  const std::string at_limit = write_temp("at_limit.yml", over);
+  EXPECT_NO_THROW(robot.load_sphere_yaml(at_limit)) << "exactly 100,000 spheres";
+  EXPECT_EQ(robot.sphere_count(), RobotModel::kMaxSpheres);
+  over = spheres(10, kLinks);
+  over.insert(over.find("  l1:\n"), "    - {center: [1, 1, 1], radius: 0.01}\n");  // an 11th sphere on l0
+  const std::string too_many = write_temp("too_many.yml", over);
+  const std::string e = error_of([&] { robot.load_sphere_yaml(too_many); });
+  EXPECT_NE(e.find("more than 100000 spheres: a sphere model may have at most 100000"), std::string::npos) << e;
+  // The 100,001st sphere is l9999's last, on the file's last line.
+  const std::string last_line = std::to_string(std::count(over.begin(), over.end(), '\n'));
+  EXPECT_EQ(e.rfind(too_many + ":" + last_line + ": ", 0), 0u) << "the line of the first sphere over: " << e;
+  EXPECT_EQ(robot.sphere_count(), RobotModel::kMaxSpheres) << "on error the spheres are unchanged";
+}
+
 TEST(RobotModel, ReportOnceRemembersBoundedlyAndSaysWhatItStopsListing) {
   ReportOnce once;
   std::vector<std::string> report;
@@ -391,6 +435,28 @@ TEST(RobotModel, MimicJointsFollowTheirLeader) {
   const std::string left_limit = "<limit lower=\"0\" upper=\"0.04\" effort=\"1\" velocity=\"1\"/>";
   ring.replace(ring.find(left_limit), left_limit.size(), left_limit + "<mimic joint=\"right_joint\"/>");
   EXPECT_NE(error(ring).find("ring"), std::string::npos) << error(ring);
+}
+
+// A camera of 100,000 x 100,000 pixels would need 2 TB for one simulated image: refused with its
+// line when sensors.yml is read, as are focal lengths and centres that are not finite.
+TEST(SensorModel, CameraSizeIsBoundedAndItsIntrinsicsFinite) {
+  const RobotModel robot = RobotModel::from_urdf_string(kChain);
+  const auto error = [&](int width, int height, const std::string& cx = "2") {
+    const std::string path = write_temp("cam.yml", "depth_camera:\n  link: tool\n  width: " + std::to_string(width) +
+                                                       "\n  height: " + std::to_string(height) + "\n  fx: 1\n  fy: 1\n  cx: " + cx + "\n  cy: 2\n");
+    const std::string e = error_of([&] { (void)SensorModel::from_yaml_file(path, robot); });
+    return e == "no error" ? e : e.substr(path.size());
+  };
+  EXPECT_EQ(error(100000, 100000),
+            ":2: depth_camera: 100000 x 100000 pixels is too many; width and height must be at most 16384 and "
+            "width x height at most 8388608");
+  EXPECT_NE(error(16385, 1).find("16385 x 1 pixels is too many"), std::string::npos);
+  EXPECT_NE(error(4096, 4096).find("4096 x 4096 pixels is too many"), std::string::npos)
+      << "each side fits, the product does not";
+  EXPECT_EQ(error(3840, 2160), "no error") << "a 4K sensor fits";
+  EXPECT_EQ(error(16384, 512), "no error") << "2^23 pixels is the limit";
+  EXPECT_NE(error(4, 4, ".nan").find("fx, fy, cx and cy must be finite"), std::string::npos);
+  EXPECT_NE(error(4, 4, ".inf").find("must be finite"), std::string::npos);
 }
 
 // A misspelt key in sensors.yml is an error with its line: a camera whose "xyz" is misspelt used to

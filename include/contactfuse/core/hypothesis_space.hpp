@@ -2,6 +2,7 @@
 // per-voxel, per-source entries, in structure-of-arrays.
 //
 //   HypothesisSpace space(0.005);            voxel size [m]; valid range in voxel_grid.hpp (21 bits/axis)
+//   HypothesisSpace space(0.005, {.max_voxels = 1 << 20});   bounded memory: see Limits
 //   space.add_cloud(cloud, Expiry{t, T});    expire at t (rule 5), drop the source's entries if the cloud
 //                                            replaces (rule 7), merge points per voxel (rule 2), overwrite
 //                                            the source's entry in each voxel (rule 3), nulls discard (rule 4)
@@ -37,6 +38,26 @@ namespace contactfuse {
 struct CondensationConfig;
 class CondensationWorkspace;
 
+/// Bounds on what one space holds, so that no input can take more memory than they allow. A cloud
+/// that would pass one is refused whole (InputError naming the limit) and the space is unchanged.
+/// Defaults: RELIABILITY.md, "Bounded memory and time", gives what they were chosen on.
+struct HypothesisSpaceLimits {
+  /// Points in one cloud. add_cloud's scratch, kept for the next cloud, is at most about 150 bytes a
+  /// point (measured: 1.45 GB for 1e7 points), so 2^24 bounds it near 2.4 GB.
+  std::size_t max_cloud_points = std::size_t{1} << 24;
+  /// Voxels held, counted before the cloud's own expiry and replacement. A voxel of two sources costs
+  /// about 150 bytes, 17 more a source (measured: 1e6 voxels, 150 MB); a frame in which every voxel
+  /// is a contact adds about 600 bytes a voxel (2^22 isolated voxels through `fuse`: 3.1 GB).
+  /// At most 2^32 − 2.
+  std::size_t max_voxels = std::size_t{1} << 22;
+  /// Throws InputError naming the first bad field (each ≥ 1, max_voxels ≤ 2^32 − 2).
+  void validate() const;
+  /// Throws InputError when a cloud of `points` points is over max_cloud_points. add_cloud calls it;
+  /// a frontend that copies a cloud in (the Python module) calls it before the copy.
+  void check_cloud_points(std::size_t points) const;
+  friend bool operator==(const HypothesisSpaceLimits&, const HypothesisSpaceLimits&) = default;
+};
+
 class HypothesisSpace {
  public:
   /// Sources are bits of a 64-bit mask in the fusion loops.
@@ -44,6 +65,8 @@ class HypothesisSpace {
   /// Largest accepted |force component| [N]: far beyond any robot, and small enough that sums over
   /// 2^32 hypotheses stay finite.
   static constexpr double kMaxAbsForceN = 1e12;
+
+  using Limits = HypothesisSpaceLimits;
 
   struct Entry {
     std::string source;
@@ -62,13 +85,15 @@ class HypothesisSpace {
     std::vector<Entry> entries;     ///< in source registration order
   };
 
-  /// Throws InputError unless voxel_size_m lies in [kMinVoxelSizeM, kMaxVoxelSizeM] (voxel_grid.hpp).
-  explicit HypothesisSpace(double voxel_size_m = kDefaultVoxelSizeM);
+  /// Throws InputError unless voxel_size_m lies in [kMinVoxelSizeM, kMaxVoxelSizeM] (voxel_grid.hpp)
+  /// and the limits are valid.
+  explicit HypothesisSpace(double voxel_size_m = kDefaultVoxelSizeM, const Limits& limits = {});
   ~HypothesisSpace();
   HypothesisSpace(HypothesisSpace&&) noexcept;
   HypothesisSpace& operator=(HypothesisSpace&&) noexcept;
 
   [[nodiscard]] double voxel_size_m() const;
+  [[nodiscard]] const Limits& limits() const;
 
   /// Index of a registered source, or −1.
   [[nodiscard]] int find_source(std::string_view name) const;
@@ -85,7 +110,7 @@ class HypothesisSpace {
   };
 
   /// Checks the cloud (sizes, type, finite values, likelihood in [0, 1], |force| ≤ kMaxAbsForceN,
-  /// coordinates in range); throws InputError naming the first offending point. Strong guarantee: when
+  /// coordinates in range, Limits); throws InputError naming the first offending point or the limit. Strong guarantee: when
   /// it throws (InputError or std::bad_alloc) the space is unchanged. Otherwise, in this order: registers
   /// the source if new; expires entries at `expire_first` if given; removes every entry of the source
   /// if cloud.replace; merges the cloud's points per voxel and sets (voxel, source) to

@@ -37,6 +37,7 @@ struct IntegratorConfig {
   CondensationConfig condensation;           ///< method and threshold τ
   int threads = 0;                           ///< parallelism of the stages, in [0, 1024]; 0 = all cores
   TrackingConfig tracking;                   ///< enabled: frames carry contact ids and events
+  HypothesisSpace::Limits limits;            ///< points a cloud and voxels held; a cloud past one is refused
 
   /// Throws InputError naming the first bad field. The constructor of Integrator calls it.
   void validate() const;

@@ -12,6 +12,8 @@
 // Thread-safety: a loaded RobotModel is immutable; its const members may run concurrently.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <unordered_map>
@@ -81,6 +83,12 @@ struct SphereLoadReport {
 
 class RobotModel {
  public:
+  /// Limits of a sphere model, checked as it is read. Every generator measures its points against
+  /// every sphere, and cuRobo's robots have tens to a few thousand; a sphere file's YAML tree takes
+  /// about 100 bytes a byte of text (an 8 MiB file: ≈ 0.8 GB and 4 s to parse).
+  static constexpr std::size_t kMaxSpheres = 100000;
+  static constexpr std::uintmax_t kMaxSphereFileBytes = std::uintmax_t{8} << 20;
+
   [[nodiscard]] static RobotModel from_urdf_file(const std::string& path);
   [[nodiscard]] static RobotModel from_urdf_string(const std::string& xml, const std::string& name_for_errors = "<urdf>");
 

@@ -38,10 +38,18 @@ struct TactilePad {
 };
 
 struct DepthCamera {
+  /// Limits checked when sensors.yml is read. A full image costs the simulated camera (sim/) about
+  /// 200 bytes a pixel in rays and hits: 2^23 pixels (a 3840 × 2160 sensor fits) is ≈ 1.7 GB.
+  static constexpr int kMaxSide = 16384, kMaxPixels = 1 << 23;
   int link = -1;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< optical frame in the link frame (xyz, rpy)
   int width = 0, height = 0;
   double fx = 0, fy = 0, cx = 0, cy = 0;  ///< pixels
+  /// width and height in [1, kMaxSide], width · height ≤ kMaxPixels.
+  [[nodiscard]] bool within_limits() const {
+    return width >= 1 && height >= 1 && width <= kMaxSide && height <= kMaxSide &&
+           static_cast<long long>(width) * height <= kMaxPixels;
+  }
 };
 
 struct SensorModel {
