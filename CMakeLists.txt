@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 # C is enabled because Debian's VTK config (pulled in by PCL) looks for MPI's C target.
-project(contactfuse VERSION 0.1.0 LANGUAGES C CXX)
+project(contactfuse VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -188,8 +188,14 @@ set_target_properties(contactfuse PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The C API (include/contactfuse/contactfuse.h) as libcontactfuse.so: the static library inside, and
 # only the cf_* functions exported (src/capi/exports.map), so it can sit beside anything.
+# Before 1.0 a minor version may change the ABI (cf_config grew in 0.2), so the soname is MAJOR.MINOR.
 add_library(contactfuse_c SHARED src/capi/contactfuse_c.cpp)
-set_target_properties(contactfuse_c PROPERTIES OUTPUT_NAME contactfuse EXPORT_NAME c VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(contactfuse_soversion ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+else()
+  set(contactfuse_soversion ${PROJECT_VERSION_MAJOR})
+endif()
+set_target_properties(contactfuse_c PROPERTIES OUTPUT_NAME contactfuse EXPORT_NAME c VERSION ${PROJECT_VERSION} SOVERSION ${contactfuse_soversion}
                                                CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
                                                LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/capi/exports.map)
 target_include_directories(contactfuse_c PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>

@@ -27,8 +27,9 @@ for exe in "${built[@]}"; do
   # from the first input on, and its heap scans cut 4,700 runs a second to 25); a reference leak in the
   # module would still grow past -rss_limit_mb. Its RSS levels off near 640 MB (ASan's quarantine).
   extra=()
-  if [ "$t" = python ]; then extra=(-detect_leaks=0); fi
-  if "$dir/tests/fuzz/$exe" "${extra[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  asan=${ASAN_OPTIONS:-}
+  if [ "$t" = python ]; then extra=(-detect_leaks=0); asan="${asan:+$asan:}detect_leaks=0"; fi
+  if ASAN_OPTIONS="$asan" "$dir/tests/fuzz/$exe" "${extra[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
        -artifact_prefix="$dir/findings/$t/" -print_final_stats=1 "$work" > "$dir/findings/$t.log" 2>&1; then
     echo "fuzz $t: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$dir/findings/$t.log" | grep -o '[0-9]*$') executions in ${seconds} s, clean"
   else

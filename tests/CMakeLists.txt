@@ -58,6 +58,30 @@ target_link_libraries(contactfuse_tests PRIVATE contactfuse TBB::tbb nlohmann_js
 target_compile_definitions(contactfuse_tests PRIVATE CONTACTFUSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(contactfuse_tests DISCOVERY_TIMEOUT 60)
 
+# ThreadSanitizer (-DCONTACTFUSE_SANITIZE=thread, scripts/tsan.sh): the kernels and the core compiled
+# again with their parallel loops on std::threads (kernels/parallel.hpp), which TSan sees, and their
+# tests. Debian's TBB is not instrumented, so the rest of the suite cannot be checked this way.
+if(CONTACTFUSE_SANITIZE MATCHES "thread")
+  find_package(Threads REQUIRED)
+  add_executable(contactfuse_tsan_tests
+    ${PROJECT_SOURCE_DIR}/kernels/grid/voxelize.cpp ${PROJECT_SOURCE_DIR}/kernels/grid/reduce_by_slot.cpp
+    ${PROJECT_SOURCE_DIR}/kernels/fusion/union_find.cpp ${PROJECT_SOURCE_DIR}/kernels/geometry/spheres.cpp
+    ${PROJECT_SOURCE_DIR}/src/core/morton_grid.cpp ${PROJECT_SOURCE_DIR}/src/core/hypothesis_space.cpp
+    ${PROJECT_SOURCE_DIR}/src/core/expiry_queue.cpp ${PROJECT_SOURCE_DIR}/src/core/cloud_validation.cpp
+    ${PROJECT_SOURCE_DIR}/src/core/condensation.cpp ${PROJECT_SOURCE_DIR}/src/core/contact_tracker.cpp
+    ${PROJECT_SOURCE_DIR}/src/core/integrator.cpp ${PROJECT_SOURCE_DIR}/src/core/types.cpp
+    kernels/test_morton.cpp kernels/test_voxelize.cpp kernels/test_reduce_by_slot.cpp kernels/test_union_find.cpp
+    kernels/test_spheres.cpp
+    core/test_hypothesis_space.cpp core/test_expiry.cpp core/test_condensation.cpp core/test_integrator.cpp
+    core/test_fusion_rules.cpp core/test_contact_tracker.cpp core/test_morton_grid.cpp)
+  target_compile_definitions(contactfuse_tsan_tests PRIVATE CONTACTFUSE_STD_THREAD_BACKEND)
+  target_include_directories(contactfuse_tsan_tests PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/kernels
+                                                            ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(contactfuse_tsan_tests PRIVATE Eigen3::Eigen TBB::tbb GTest::gtest_main Threads::Threads)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/kernels/geometry/spheres.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno")
+  gtest_discover_tests(contactfuse_tsan_tests TEST_PREFIX tsan. DISCOVERY_TIMEOUT 60)
+endif()
+
 # The CLI as a user runs it: shipped sample, help, and the exit statuses of the error paths.
 add_test(NAME cli.fuse_sample
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:contactfuse_cli> -DDATA=${PROJECT_SOURCE_DIR}/data

@@ -69,7 +69,10 @@ typedef enum cf_condensation { CF_CLUSTER = 0, CF_CENTROID = 1, CF_THRESHOLD = 2
 
 typedef enum cf_event_type { CF_STARTED = 0, CF_MOVED = 1, CF_ENDED = 2 } cf_event_type;
 
-/* The integrator's settings; cf_config_default() gives the CLI's defaults. */
+/* The integrator's settings; cf_config_default() gives the CLI's defaults. Always fill it with
+ * cf_config_default() first, then set fields: the struct grows between minor versions while the
+ * major version is 0 (0.2.0 added max_cloud_points and max_voxels), so a program built against an
+ * older header must be rebuilt; the library's soname carries MAJOR.MINOR until 1.0. */
 typedef struct cf_config {
   double voxel_size_m;        /* voxel edge [m], in [1e-6, 1e3]; default 0.005 (the seed's 5 mm) */
   double timeout_s;           /* entries older than now - timeout are dropped [s], >= 0; default 1 */

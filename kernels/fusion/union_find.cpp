@@ -8,10 +8,6 @@
 #include <type_traits>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include "grid/hash_index.hpp"
 #include "grid/morton.hpp"
 #include "blocking.hpp"
@@ -133,8 +129,8 @@ void join_all_rows(std::size_t rows, std::size_t nodes, bool parallel, std::vect
     for (std::size_t row = 0; row < rows; ++row) join_row(row, std::false_type{});
     return;
   }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, kUnionFindRowGrain), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t row = range.begin(); row < range.end(); ++row) join_row(row, std::true_type{});
+  parallel_range(rows, kUnionFindRowGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t row = begin; row < end; ++row) join_row(row, std::true_type{});
   });
 }
 
@@ -336,7 +332,7 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
     lo.x = std::min(lo.x, l.x), lo.y = std::min(lo.y, l.y), lo.z = std::min(lo.z, l.z);
     hi.x = std::max(hi.x, h.x), hi.y = std::max(hi.y, h.y), hi.z = std::max(hi.z, h.z);
   });
-  const bool parallel = n >= kUnionFindSerialCutoff && tbb::this_task_arena::max_concurrency() > 1;
+  const bool parallel = n >= kUnionFindSerialCutoff && max_concurrency() > 1;
   {
     const auto span = [](std::int32_t a, std::int32_t b) { return static_cast<std::uint64_t>(std::int64_t{b} - a + 1); };
     const std::uint64_t words = (span(lo.x, hi.x) + 63) >> 6;

@@ -25,9 +25,6 @@
 #include <utility>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "blocking.hpp"
 #include "grid/voxelize.hpp"
 
@@ -103,8 +100,8 @@ inline void radix_sort_by_code(std::vector<CodeIndex>& keys, std::vector<CodeInd
   const auto part = [shift](const CodeIndex& k) { return static_cast<std::size_t>((k.code >> shift) & 0xffU); };
   const std::size_t blocks = (n + kRadixPartitionBlock - 1) / kRadixPartitionBlock;
   count.resize(blocks);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t b = r.begin(); b < r.end(); ++b) {
+  parallel_range(blocks, 1, [&](std::size_t first, std::size_t last) {
+    for (std::size_t b = first; b < last; ++b) {
       count[b].fill(0);
       for (std::size_t i = b * kRadixPartitionBlock; i < std::min(n, (b + 1) * kRadixPartitionBlock); ++i) ++count[b][part(keys[i])];
     }
@@ -116,16 +113,16 @@ inline void radix_sort_by_code(std::vector<CodeIndex>& keys, std::vector<CodeInd
     for (std::size_t b = 0; b < blocks; ++b) sum += std::exchange(count[b][p], sum);
   }
   part_begin[256] = sum;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t b = r.begin(); b < r.end(); ++b)
+  parallel_range(blocks, 1, [&](std::size_t first, std::size_t last) {
+    for (std::size_t b = first; b < last; ++b)
       for (std::size_t i = b * kRadixPartitionBlock; i < std::min(n, (b + 1) * kRadixPartitionBlock); ++i)
         buffer[count[b][part(keys[i])]++] = keys[i];
   });
   // 2. Each part on the bits below `shift` (the bits above are equal within a part), in parallel,
   //    into keys as scratch; the result stays in buffer, which then becomes keys.
   const std::uint64_t below = differing & ((std::uint64_t{1} << shift) - 1);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, 256, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t p = r.begin(); p < r.end(); ++p)
+  parallel_range(256, 1, [&](std::size_t first, std::size_t last) {
+    for (std::size_t p = first; p < last; ++p)
       detail::lsd_sort(buffer.data() + part_begin[p], keys.data() + part_begin[p], part_begin[p + 1] - part_begin[p], below);
   });
   keys.swap(buffer);

@@ -4,9 +4,6 @@
 #include <bit>
 #include <utility>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "blocking.hpp"
 #include "grid/hash_index.hpp"
 
@@ -19,8 +16,8 @@ using Entry = SlotReduceScratch::Entry;
 /// independent of the thread count.
 template <class Body>
 void for_each_index(std::size_t n, Body&& body) {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t b = r.begin(); b < r.end(); ++b) body(b);
+  parallel_range(n, 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t b = begin; b < end; ++b) body(b);
   });
 }
 

@@ -243,6 +243,26 @@ int HypothesisSpace::register_source(const std::string& name) {
 
 const std::vector<std::string>& HypothesisSpace::source_names() const { return impl_->names; }
 
+std::pair<std::size_t, std::size_t> HypothesisSpace::Impl::count_after(const std::optional<Expiry>& expiry, int replaced,
+                                                                        std::span<const std::uint32_t> hit_slots,
+                                                                        std::size_t misses) const {
+  // A voxel survives when one of its entries is neither expired (the test of expire_entries) nor
+  // the replaced source's.
+  const auto survives = [&](std::size_t slot) {
+    for (std::uint64_t bits = present[slot]; bits != 0; bits &= bits - 1) {
+      const int k = std::countr_zero(bits);
+      if (k == replaced) continue;
+      if (expiry && expiry->now_s - columns[static_cast<std::size_t>(k)].t_s[slot] > expiry->timeout_s) continue;
+      return true;
+    }
+    return false;
+  };
+  std::size_t kept = 0, added = misses;
+  for (std::size_t slot = 0; slot < grid.size(); ++slot) kept += survives(slot) ? 1 : 0;
+  for (const std::uint32_t slot : hit_slots) added += survives(slot) ? 0 : 1;
+  return {kept, added};
+}
+
 void HypothesisSpace::add_cloud(const HypothesisCloudView& cloud, std::optional<Expiry> expire_first) {
   Impl& m = *impl_;
   if (expire_first) check_expiry(*expire_first);
@@ -288,12 +308,21 @@ void HypothesisSpace::add_cloud(const HypothesisCloudView& cloud, std::optional<
   if (new_source) check_source_limit(std::string(cloud.source));
 
   const std::size_t hits = m.hits.size(), misses = m.voxels.size(), nv = hits + misses;
-  if (m.live_voxels + misses > m.limits.max_voxels)
-    throw InputError("cloud would add " + std::to_string(misses) + " voxels to the " + std::to_string(m.live_voxels) +
-                     " held, over the limit of " + std::to_string(m.limits.max_voxels) + " voxels (max_voxels)");
-  if (m.grid.size() + misses > m.limits.max_voxels) {
-    // Under the limit once emptied slots are dropped: compact (the voxels and their order stay) and
-    // look the cloud up again. The second call does not come back here: slots = live voxels then.
+  // Limits. The cloud's hits in emptied slots come back as voxels too, so live + misses + those is
+  // what the space would hold at most. Only past the limit is the exact count taken: what survives
+  // the cloud's own expiry (rule 5) and replacement (rule 7), and the cloud's voxels not among it.
+  std::size_t revived = 0;
+  for (const std::uint32_t slot : m.hits.slots) revived += m.present[slot] == 0 ? 1 : 0;
+  if (m.live_voxels + misses + revived > m.limits.max_voxels) {
+    const auto [kept, added] = m.count_after(expire_first, cloud.replace ? s : -1, m.hits.slots, misses);
+    if (kept + added > m.limits.max_voxels)
+      throw InputError("cloud would add " + std::to_string(added) + " voxels to the " + std::to_string(kept) +
+                       " held, over the limit of " + std::to_string(m.limits.max_voxels) + " voxels (max_voxels)");
+  }
+  if (m.grid.size() + misses > m.limits.max_voxels && m.grid.size() > m.live_voxels) {
+    // The slots, emptied ones included, would pass the limit: compact (the voxels stay, in their
+    // order) and look the cloud up again. That call does not come back here (slots = live voxels
+    // then), and it passes the check above as this one did: only std::bad_alloc can stop it.
     m.compact();
     add_cloud(cloud, expire_first);
     return;

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -98,6 +99,12 @@ struct HypothesisSpace::Impl {
   /// Drops emptied slots, keeping the order of the rest. Allocates (the kept list, the new index)
   /// before moving anything, so an allocation failure leaves the space as it was.
   void compact();
+
+  /// {voxels kept, voxels added} if a cloud whose voxels are `hit_slots` (slots) and `misses` (new)
+  /// were added after expiry at `expiry` and the removal of source `replaced`'s entries (−1: none).
+  /// Reads only; O(slots × sources). add_cloud's exact limit check.
+  std::pair<std::size_t, std::size_t> count_after(const std::optional<HypothesisSpace::Expiry>& expiry, int replaced,
+                                                  std::span<const std::uint32_t> hit_slots, std::size_t misses) const;
 
   /// Counts entries and live voxels from the arrays themselves (after a loop's counts were lost).
   void recount();

@@ -130,7 +130,7 @@ class YamlReader {
   // Setters for fields(): each writes one typed value.
   Setter real(double& out) const { return [&out](const YAML::Node& n) { out = n.as<double>(); }; }
   Setter integer(int& out) const { return [&out](const YAML::Node& n) { out = n.as<int>(); }; }
-  /// A count: yaml-cpp refuses a sign or a fraction for an unsigned type.
+  /// A count: yaml-cpp refuses a minus sign or a fraction for an unsigned type (it takes `+1` and hex).
   Setter count(std::size_t& out) const { return [&out](const YAML::Node& n) { out = n.as<std::size_t>(); }; }
   Setter flag(bool& out) const { return [&out](const YAML::Node& n) { out = n.as<bool>(); }; }
   Setter name(std::string& out) const { return [&out](const YAML::Node& n) { out = n.as<std::string>(); }; }

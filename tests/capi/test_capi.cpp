@@ -66,11 +66,16 @@ TEST(CApi, CloudsPastTheLimitsAreInvalidInputAndChangeNothing) {
   cloud = cloud_of(three, "a", 1.0);
   EXPECT_EQ(cf_add_cloud(fuser, &cloud, nullptr), CF_INVALID_INPUT);
   EXPECT_NE(std::string(cf_last_error()).find("max_voxels"), std::string::npos) << cf_last_error();
+  ASSERT_EQ(cf_take_frame(fuser), CF_OK);
+  EXPECT_EQ(cf_frame_contact_count(fuser), 0u) << "neither refused cloud reached the space";
   three.x.pop_back(), three.y.pop_back(), three.z.pop_back(), three.p.pop_back();
   cloud = cloud_of(three, "a", 1.0);
   ASSERT_EQ(cf_add_cloud(fuser, &cloud, nullptr), CF_OK) << cf_last_error();
   ASSERT_EQ(cf_take_frame(fuser), CF_OK);
-  EXPECT_EQ(cf_frame_contact_count(fuser), 1u) << "two adjacent voxels, one cluster";
+  ASSERT_EQ(cf_frame_contact_count(fuser), 1u) << "two adjacent voxels, one cluster";
+  cf_contact c;
+  ASSERT_EQ(cf_frame_contact(fuser, 0, &c), CF_OK);
+  EXPECT_EQ(c.voxels, 2u);
   cf_integrator_destroy(fuser);
   config.max_voxels = 0;
   EXPECT_EQ(cf_integrator_create(&config, &fuser), CF_INVALID_INPUT);

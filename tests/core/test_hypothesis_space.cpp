@@ -220,7 +220,7 @@ TEST(HypothesisSpace, EmptiedSlotsAreCompactedAwayBeforeTheVoxelLimitRefusesAClo
   const std::size_t slots_before = space.slot_count();
   space.add_cloud(row("new", 5.5, 300, 80, 0.3));
   EXPECT_EQ(space.voxel_count(), 90u);
-  EXPECT_LE(space.slot_count(), 100u) << "slots before: " << slots_before;
+  EXPECT_EQ(space.slot_count(), 90u) << "slots before: " << slots_before;
   const auto kept = space.voxel_at({0.01 * 205.5, 0.005, 0.005});
   ASSERT_TRUE(kept);
   EXPECT_DOUBLE_EQ(kept->fused_likelihood, 0.25);
@@ -228,6 +228,48 @@ TEST(HypothesisSpace, EmptiedSlotsAreCompactedAwayBeforeTheVoxelLimitRefusesAClo
   ASSERT_TRUE(added);
   EXPECT_DOUBLE_EQ(added->fused_likelihood, 0.3);
   EXPECT_THROW(space.add_cloud(row("new", 5.6, 400, 11)), InputError) << "90 + 11 > 100";
+}
+
+TEST(HypothesisSpace, ACloudBackInEmptiedSlotsCountsAsNewAndARefusalDoesNotCompact) {
+  // 90 emptied slots and 10 live voxels; a cloud over the 90 emptied voxels and one more brings 91
+  // voxels back: 101 > 100. Refused before anything moves: the slots are not compacted either.
+  HypothesisSpace space(0.01, {.max_cloud_points = 1000, .max_voxels = 100});
+  space.add_cloud(row("old", 0, 0, 90));
+  space.add_cloud(row("new", 5, 200, 10));
+  space.expire(5.0, 1.0);
+  ASSERT_EQ(space.slot_count(), 100u);
+  try {
+    space.add_cloud(row("new", 5.5, 0, 91));
+    ADD_FAILURE() << "101 voxels passed a limit of 100";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "cloud would add 91 voxels to the 10 held, over the limit of 100 voxels (max_voxels)");
+  }
+  EXPECT_EQ(space.slot_count(), 100u);
+  EXPECT_EQ(space.voxel_count(), 10u);
+  space.add_cloud(row("new", 5.5, 0, 90));  // exactly 100: taken
+  EXPECT_EQ(space.voxel_count(), 100u);
+}
+
+TEST(HypothesisSpace, TheVoxelLimitCountsWhatSurvivesTheCloudsOwnExpiryAndReplacement) {
+  HypothesisSpace space(0.01, {.max_cloud_points = 1000, .max_voxels = 100});
+  space.add_cloud(row("old", 0, 0, 90));
+  space.add_cloud(row("fresh", 4.5, 200, 10));
+  // At t = 5 with a 1 s timeout old's 90 voxels expire first: 10 kept and 80 added.
+  space.add_cloud(row("fresh", 5, 300, 80), HypothesisSpace::Expiry{5.0, 1.0});
+  EXPECT_EQ(space.voxel_count(), 90u);
+  // Without that expiry the same cloud is refused: 100 held, 20 more.
+  HypothesisSpace held(0.01, {.max_cloud_points = 1000, .max_voxels = 100});
+  held.add_cloud(row("a", 0, 0, 100));
+  EXPECT_THROW(held.add_cloud(row("b", 0.1, 100, 20)), InputError);
+  // A cloud that replaces its source's 100 voxels with 100 others fits (rule 7 removes them first);
+  // the same cloud without replace does not.
+  HypothesisCloud other = row("a", 0.2, 500, 100);
+  EXPECT_THROW(held.add_cloud(other), InputError);
+  other.replace = true;
+  held.add_cloud(other);
+  EXPECT_EQ(held.voxel_count(), 100u);
+  EXPECT_TRUE(held.voxel_at({0.01 * 500.5, 0.005, 0.005}));
+  EXPECT_FALSE(held.voxel_at({0.005, 0.005, 0.005}));
 }
 
 TEST(HypothesisSpace, LimitsAreValidated) {

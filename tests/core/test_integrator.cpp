@@ -74,6 +74,32 @@ TEST(Integrator, FramesExpireEntriesOlderThanTheTimeout) {
   EXPECT_NEAR(later->contacts[0].position_m.x(), 1.0025, 1e-12);
 }
 
+// A sensor sweeping new ground near the voxel limit: what it saw a second ago has expired by the time
+// of its next cloud, so the limit, counted after that cloud's own expiry, never stops the stream.
+TEST(Integrator, ASweepingSensorAtTheVoxelLimitKeepsFusing) {
+  IntegratorConfig config;
+  config.voxel_size_m = 0.01;
+  config.timeout_s = 0.5;
+  config.limits.max_voxels = 100;
+  Integrator integrator(config);
+  for (int k = 0; k < 6; ++k) {
+    HypothesisCloud c;
+    c.source = "camera";
+    c.t_s = k;
+    for (int i = 0; i < 60; ++i) c.push_back(0.01 * (100 * k + 2 * i + 0.5), 0.005, 0.005, 0.5);  // 60 isolated voxels
+    const auto frame = integrator.add_cloud(c);
+    ASSERT_TRUE(frame) << "cloud " << k;
+    EXPECT_EQ(frame->contacts.size(), 60u) << "cloud " << k << ": only its own voxels are left";
+  }
+  HypothesisCloud wide;
+  wide.source = "camera";
+  wide.t_s = 6.0;
+  for (int i = 0; i < 101; ++i) wide.push_back(0.01 * (2000 + 2 * i + 0.5), 0.005, 0.005, 0.5);
+  EXPECT_THROW((void)integrator.add_cloud(wide), InputError) << "101 voxels at once still pass the limit";
+  EXPECT_EQ(integrator.space().voxel_count(), 60u);
+  EXPECT_DOUBLE_EQ(integrator.now_s(), 5.0) << "a refused cloud does not move time on";
+}
+
 TEST(Integrator, RejectsBadConfiguration) {
   IntegratorConfig config;
   config.voxel_size_m = -1;

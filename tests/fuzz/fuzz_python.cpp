@@ -7,7 +7,8 @@
 //
 // What must hold: add_cloud returns a frame or None, or raises InputError or TypeError (pybind11's
 // "incompatible arguments"); any other exception, a crash or a sanitizer report is a finding. A call
-// that raises changes nothing: the space's voxel count is the same after it.
+// that raises changes nothing as far as the voxel count shows: it is the same after it. The limits are
+// small (64 points, 256 voxels) so that inputs reach them.
 //
 // The module is the one built in this (sanitized) build folder: CONTACTFUSE_PY_MODULE_DIR.
 #include <cstdint>
@@ -38,7 +39,7 @@ struct Python {
 // Never destroyed: finalizing the interpreter at exit is not what is being tested.
 Python& python() {
   static Python* p = [] {
-    setenv("PYTHONMALLOC", "malloc", 1);  // every object on malloc: LeakSanitizer sees what pymalloc's arenas would hide
+    setenv("PYTHONMALLOC", "malloc", 1);  // every object on malloc, so that ASan sees an overrun of one
     return new Python();
   }();
   return *p;
@@ -79,14 +80,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   FuzzedDataProvider in(data, size);
   py::gil_scoped_acquire gil;
   py::object fuser = p.cf.attr("Integrator")(py::arg("threads") = 1, py::arg("events") = in.ConsumeBool(),
-                                             py::arg("max_cloud_points") = 4096, py::arg("max_voxels") = 1 << 16);
+                                             py::arg("max_cloud_points") = 64, py::arg("max_voxels") = 256);
   for (int step = 0; step < 8 && in.remaining_bytes() > 0; ++step) {
     const int op = in.ConsumeIntegralInRange(0, 9);
     const double t = in.ConsumeBool() ? in.ConsumeFloatingPoint<double>() : step * 0.01;
     const char* source = kSources[in.ConsumeIntegralInRange<std::size_t>(0, std::size(kSources) - 1)];
     py::object points, likelihood, force = py::none();
     try {  // building the arguments may fail in numpy (a string that is no number): not a finding
-      const std::size_t n = in.ConsumeIntegralInRange<std::size_t>(0, 40);
+      const std::size_t n = in.ConsumeIntegralInRange<std::size_t>(0, 80);
       points = array_of(p, in, n);
       const int l = in.ConsumeIntegralInRange(0, 4);
       likelihood = l == 0   ? py::object(py::float_(in.ConsumeFloatingPoint<double>()))

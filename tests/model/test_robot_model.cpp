@@ -192,6 +192,7 @@ TEST(RobotModel, SphereModelsAreBoundedInSpheresAndFileSize) {
   const std::string million = write_temp("million.yml", spheres(100, kLinks));  // 1e6 spheres, ≈ 40 MB
   const std::string big = error_of([&] { robot.load_sphere_yaml(million); });
   EXPECT_NE(big.find("bytes is more than the 8 MiB limit"), std::string::npos) << big;
+  EXPECT_EQ(robot.sphere_count(), before) << "the spheres loaded before stay";
   std::filesystem::remove(million);
 
   // 10 spheres on each of the 10,000 links: the limit exactly.

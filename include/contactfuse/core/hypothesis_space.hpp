@@ -45,7 +45,8 @@ struct HypothesisSpaceLimits {
   /// Points in one cloud. add_cloud's scratch, kept for the next cloud, is at most about 150 bytes a
   /// point (measured: 1.45 GB for 1e7 points), so 2^24 bounds it near 2.4 GB.
   std::size_t max_cloud_points = std::size_t{1} << 24;
-  /// Voxels held, counted before the cloud's own expiry and replacement. A voxel of two sources costs
+  /// Voxels held once the cloud is in, after its own expiry and replacement (a cloud back in an
+  /// emptied voxel counts as new). A voxel of two sources costs
   /// about 150 bytes, 17 more a source (measured: 1e6 voxels, 150 MB); a frame in which every voxel
   /// is a contact adds about 600 bytes a voxel (2^22 isolated voxels through `fuse`: 3.1 GB).
   /// At most 2^32 − 2.
