@@ -161,7 +161,7 @@ Command add_fuse_command(CLI::App& app) {
                    "voxels the space may hold, in [1, 2^32 - 2]; a cloud that would pass\nit is rejected (named, counted) and the log goes on")
       ->type_name("N")
       ->capture_default_str()
-      ->check(whole_number_in(1, 0xFFFFFFFE));
+      ->check(whole_number_in(1, static_cast<long long>(HypothesisSpaceLimits::kMostVoxels)));
   verb->add_option("--max-cloud-points", config.limits.max_cloud_points,
                    "points a cloud may have, in [1, 2^40]; a larger one is rejected\n(limits: RELIABILITY.md)")
       ->type_name("N")

@@ -170,8 +170,7 @@ void HypothesisSpace::Impl::compact_if_sparse() {
 
 void HypothesisSpaceLimits::validate() const {
   if (max_cloud_points < 1) throw InputError("max_cloud_points must be at least 1, got 0");
-  // Slot numbers are 32-bit, and kNoSlot = 2^32 - 1 marks "none".
-  constexpr std::size_t kMostVoxels = std::size_t{kernels::kNoSlot} - 1;
+  static_assert(kMostVoxels == std::size_t{kernels::kNoSlot} - 1, "slot numbers are 32-bit, kNoSlot marks none");
   if (max_voxels < 1 || max_voxels > kMostVoxels)
     throw InputError("max_voxels must lie in [1, " + std::to_string(kMostVoxels) + "], got " + std::to_string(max_voxels));
 }
@@ -311,13 +310,16 @@ void HypothesisSpace::add_cloud(const HypothesisCloudView& cloud, std::optional<
   // Limits. The cloud's hits in emptied slots come back as voxels too, so live + misses + those is
   // what the space would hold at most. Only past the limit is the exact count taken: what survives
   // the cloud's own expiry (rule 5) and replacement (rule 7), and the cloud's voxels not among it.
-  std::size_t revived = 0;
-  for (const std::uint32_t slot : m.hits.slots) revived += m.present[slot] == 0 ? 1 : 0;
-  if (m.live_voxels + misses + revived > m.limits.max_voxels) {
-    const auto [kept, added] = m.count_after(expire_first, cloud.replace ? s : -1, m.hits.slots, misses);
-    if (kept + added > m.limits.max_voxels)
-      throw InputError("cloud would add " + std::to_string(added) + " voxels to the " + std::to_string(kept) +
-                       " held, over the limit of " + std::to_string(m.limits.max_voxels) + " voxels (max_voxels)");
+  // live + every cloud voxel bounds that again without a look at the hits: the steady state stops here.
+  if (m.live_voxels + nv > m.limits.max_voxels) {
+    std::size_t revived = 0;
+    for (const std::uint32_t slot : m.hits.slots) revived += m.present[slot] == 0 ? 1 : 0;
+    if (m.live_voxels + misses + revived > m.limits.max_voxels) {
+      const auto [kept, added] = m.count_after(expire_first, cloud.replace ? s : -1, m.hits.slots, misses);
+      if (kept + added > m.limits.max_voxels)
+        throw InputError("cloud would add " + std::to_string(added) + " voxels to the " + std::to_string(kept) +
+                         " held, over the limit of " + std::to_string(m.limits.max_voxels) + " voxels (max_voxels)");
+    }
   }
   if (m.grid.size() + misses > m.limits.max_voxels && m.grid.size() > m.live_voxels) {
     // The slots, emptied ones included, would pass the limit: compact (the voxels stay, in their

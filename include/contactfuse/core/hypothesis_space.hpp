@@ -42,6 +42,8 @@ class CondensationWorkspace;
 /// that would pass one is refused whole (InputError naming the limit) and the space is unchanged.
 /// Defaults: RELIABILITY.md, "Bounded memory and time", gives what they were chosen on.
 struct HypothesisSpaceLimits {
+  /// The largest max_voxels: slot numbers are 32-bit, and 2^32 − 1 marks "no slot".
+  static constexpr std::size_t kMostVoxels = (std::size_t{1} << 32) - 2;
   /// Points in one cloud. add_cloud's scratch, kept for the next cloud, is at most about 150 bytes a
   /// point (measured: 1.45 GB for 1e7 points), so 2^24 bounds it near 2.4 GB.
   std::size_t max_cloud_points = std::size_t{1} << 24;
