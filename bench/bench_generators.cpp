@@ -49,7 +49,7 @@ BENCHMARK(BM_Generator_ForceTorque)->Unit(benchmark::kMicrosecond);
 
 void BM_Generator_Tactile(benchmark::State& state) {
   const RobotDescription s = shipped();
-  const TactileGenerator tactile(s.robot, s.sensors);
+  TactileGenerator tactile(s.robot, s.sensors);
   const LinkPoses poses = s.robot.forward_kinematics({});
   std::vector<TactileReading> frame;
   for (const TactilePad& pad : s.sensors.pads)

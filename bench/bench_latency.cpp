@@ -10,7 +10,7 @@
 //   BM_FuseCli_Log/threads      the whole `contactfuse fuse LOG -o /dev/null --threads N` process on a
 //                               5 000-frame log (4 sources × 40 points a cloud around a moving contact:
 //                               tactile, force-torque, a support source and a null source), written once
-//                               to a temporary file; frames/s. Peak memory is measured with farm-bench
+//                               to a temporary file; frames/s. Peak memory is measured with /usr/bin/time -v
 //                               (docs/benchmarks.md): a spawned child's ru_maxrss counts this process's
 //                               pages too (Linux keeps the high-water mark across exec)
 #include <fcntl.h>

@@ -29,8 +29,13 @@ generators:                     # each runs whenever its input is in a sensor fr
     enabled: true
     replace: false              # each cloud replaces the generator's earlier entries (rule 7)
     source: tactile
-    noise_floor: 0.05           # taxel values at or below this are not contacts
+    noise_floor: 0.05           # pad units (docs/sensor_log.md): values at or below this above the baseline are not contacts
     drop_isolated_taxels: true  # drop a taxel above the floor with no neighbour above it (spikes)
+    estimate_floor: true        # per-taxel baseline and per-pad noise from contact-free frames (seed: false, noise_floor only)
+    floor_sigmas: 5.0           # a taxel counts above baseline + max(5 sigma, noise_floor)
+    floor_min_frames: 3         # contact-free frames of a pad before its estimate is used
+    floor_window_frames: 100    # the estimate follows the last 100 contact-free frames
+    tare_max: 0.25              # in the first frames, a taxel above this (pad units) means the pad is loaded
   force_torque:                 # regular, single-contact 1/n along the line of action (Eq. 4.8-4.9)
     enabled: true
     replace: false              # each cloud replaces the generator's earlier entries (rule 7)
@@ -61,6 +66,7 @@ generators:                     # each runs whenever its input is in a sensor fr
     sensor_surface: 0.9         # P(z|c) on the robot's surface, on motion (Eq. 4.10); [0, 1)
     sensor_still: 0.0           # P(z|c) inside the robot while the object is still; [0, 1)
     sensor_still_surface: 0.0   # P(z|c) on the robot's surface while the object is still (seed: 0; 0.5 = no information)
+    hold_contact: true          # keep the last motion's hypotheses while the robot stays on them and the object is still (seed: false)
     motion_reference: anchor    # ICP against: anchor (the cloud of the last detected motion) or previous (seed)
     ogm_follows_object: true    # the OGM moves rigidly with the detected motion (false: seed, it stays)
     share_lambda_m: 0.00025     # hypothesis shares by Eq. 4.5 on the distance outside the robot; 0 = 1/n (seed)

@@ -1,66 +1,69 @@
 #!/usr/bin/env python3
 """Runs `contactfuse experiment` on several seeds and prints the Markdown tables of docs/experiment.md.
 
-    python3 data/tools/experiment_tables.py --seeds 1 2 3 [--objects LIST] [--config FILE] [--pose-error M]
-        [--cli build/contactfuse] [--out build/tables]
+    python3 data/tools/experiment_tables.py --seeds 1 2 3 [--noise S] [--objects LIST] [--config FILE]
+        [--extra "--exact-models ..."] [--cli build/contactfuse] [--out build/tables]
 
-Each cell is "detected/total, ε ±σ cm, false contacts" of one seed (read from DIR/table.csv), then the
-counts within 2 cm and the split by touch kind (read from DIR/table.md). The runs go to OUT/seed_N.
+Each cell holds the strict measures of one seed, read from DIR/table.csv (docs/experiment.md, Measures):
+contacts matched one-to-one within 2 cm at the hold / true contacts, touches detected / touches, ε cm,
+false contacts per touch; then the persistence and latency, and the loose measure for comparison. The
+runs go to OUT/seed_N.
 """
 import argparse
 import csv
 import os
-import re
+import shlex
 import subprocess
 import sys
 
 
 def run(args, seed):
     out = os.path.join(args.out, f"seed_{seed}")
-    cmd = [args.cli, "experiment", "--seed", str(seed), "--threads", str(args.threads), "--out", out]
+    cmd = [args.cli, "experiment", "--seed", str(seed), "--threads", str(args.threads), "--out", out,
+           "--noise", str(args.noise)]
     if args.objects:
         cmd += ["--objects", args.objects]
     if args.config:
         cmd += ["--config", args.config]
-    if args.pose_error is not None:
-        cmd += ["--pose-error", str(args.pose_error)]
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    cmd += shlex.split(args.extra)
+    subprocess.run(cmd, check=False, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     with open(os.path.join(out, "table.csv")) as f:
-        rows = list(csv.DictReader(f))
-    with open(os.path.join(out, "table.md")) as f:
-        md = f.read()
-    within = dict(re.findall(r" ([^;:]+?) (\d+)/\d+;", md.split("Detected within 2 cm", 1)[1].split("\n", 1)[0]))
-    kinds = dict((name.strip(), (one, more)) for name, one, more in
-                 re.findall(r" ([^;:]+?) (\d+/\d+), (\d+/\d+);", md.split("By touch:", 1)[1].split("\n", 1)[0]))
-    return rows, within, kinds
+        return list(csv.DictReader(f))
 
 
 def cell(r):
-    if int(r["detected"]) == 0:
-        return f"0/{r['total']}, {r['false_contacts']} false"
-    return f"{r['detected']}/{r['total']}, {float(r['epsilon_cm']):.2f} ±{float(r['sigma_cm']):.2f}, {r['false_contacts']}"
+    touches = int(r["touches_total"]) or 1
+    eps = f"{float(r['epsilon_cm']):.2f}" if r["epsilon_cm"] else "–"
+    return (f"{r['detected']}/{r['total']}, {r['touches_detected']}/{r['touches_total']}, {eps}, "
+            f"{int(r['false_contacts']) / touches:.2f}")
+
+
+def side(r):
+    latency = f"{float(r['latency_s']):.2f}" if r["latency_s"] else "–"
+    loose = f"{r['detected_10cm_any_frame']}/{r['total']}"
+    return f"{100 * float(r['persistence']):.0f} %, {latency} s, {loose}"
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
+    p.add_argument("--noise", type=float, default=1.0)
     p.add_argument("--objects")
     p.add_argument("--config")
-    p.add_argument("--pose-error", type=float)
+    p.add_argument("--extra", default="", help="more experiment options, one string")
     p.add_argument("--cli", default="build/contactfuse")
     p.add_argument("--out", default="build/tables")
     p.add_argument("--threads", type=int, default=2)
     args = p.parse_args()
     results = [run(args, s) for s in args.seeds]
-    names = [r["configuration"] for r in results[0][0]]
-    seeds = args.seeds
-    print("| configuration | " + " | ".join(f"seed {s}" for s in seeds) + " | within 2 cm | one-contact / multi-contact touches |")
-    print("|---|" + "---|" * len(seeds) + "---|---|")
+    names = [r["configuration"] for r in results[0]]
+    print("| configuration | " + " | ".join(f"seed {s}" for s in args.seeds) +
+          " | persistence, latency, loose (any frame ≤ 10 cm) |")
+    print("|---|" + "---|" * len(args.seeds) + "---|")
     for k, name in enumerate(names):
-        cells = [cell(res[0][k]) for res in results]
-        within = ", ".join(res[1].get(name, "?") for res in results)
-        kinds = ", ".join("{} / {}".format(*res[2].get(name, ("?", "?"))) for res in results)
-        print(f"| {name} | " + " | ".join(cells) + f" | {within} | {kinds} |")
+        cells = [cell(res[k]) for res in results]
+        sides = "; ".join(side(res[k]) for res in results)
+        print(f"| {name} | " + " | ".join(cells) + f" | {sides} |")
     return 0
 
 

@@ -27,11 +27,19 @@ namespace {
 
 constexpr const char* kFooter = R"(The shipped robot approaches each object on the table from seeded directions (docs/experiment.md),
 leading with finger 1's tip or with the tactile pads of two fingers (often two simultaneous contacts),
-stops at first contact plus an 8 mm push and holds, with the object sliding under the push. Every
-touch becomes a sensor log with exact ground truth; each configuration (Tactile, Force, Range, All,
-All+Simulator: the generators it enables, the same integrator; then All+Motion and the seed's own
-methods, the rows named ... (seed)) runs on every log as `contactfuse run` does, and the measures of the
-seed's Table 4.1 are printed beside the seed's figures.
+stops at first contact plus an 8 mm push and holds, with the object sliding under the push (or fixed:
+--fixed-object). Every touch becomes a sensor log with exact ground truth; each configuration (Tactile,
+Force, Range, All, All+Simulator: the generators it enables, the same integrator; then All+Motion and
+the seed's own methods, the rows named ... (seed)) runs on every log as `contactfuse run` does.
+Model errors a real robot has are on by default: joint calibration offsets (--joint-offset), camera
+extrinsic error (--camera-translation-error, --camera-rotation-error) and contact friction (--friction);
+--exact-models turns them off.
+Measures (strict, at the last frame of each touch, the hold): true and reported contacts matched one to
+one within --match-radius (2 cm); matched/total contacts, touches whose every contact is matched, ε and
+σ over matched contacts, false = unmatched reported contacts at that frame, persistence (share of the
+frames in contact where the contact is matched), latency (first true contact of 0.1 N to the first
+started event within the radius). The loose measure (nearest contact of any frame within 10 cm) is
+printed last, for comparison only.
 Objects: names of data/objects/NAME.obj (beside the robot folder), or paths to closed OBJ meshes in any
 pose: each is set on the table in a stable resting pose (its convex hull's facet under the centre of
 mass; --rest settle: set down as given and toppled until stable, lowest: the lowest centre of mass),
@@ -47,6 +55,7 @@ struct ExperimentArgs {
   std::string out_dir = "experiment";
   std::optional<int> threads;
   std::string rest = "settle";
+  bool exact_models = false;
   ExperimentConfig config;
 };
 
@@ -61,13 +70,22 @@ std::vector<ExperimentObject> resolve_objects(const ExperimentArgs& args) {
   return out;
 }
 
+/// The model errors of the run, for table.md's first note.
+std::string model_errors_note(const ExperimentConfig& c) {
+  const ModelErrorConfig& e = c.errors;
+  return "; model errors: joint offsets σ " + format_number(1000 * e.joint_offset_rad) + " mrad, camera extrinsics σ " +
+         format_number(1000 * e.camera_translation_m) + " mm and " + format_number(1000 * e.camera_rotation_rad) +
+         " mrad per axis, contact friction μ " + format_number(c.plan.friction_coefficient) +
+         (c.plan.object_fixed ? ", the object fixed to the table" : ", the object free to slide");
+}
+
 void write_text(const std::filesystem::path& path, const std::string& text) { write_file_atomically<OutputError>(path.string(), text, "log"); }
 
 std::string truth_json(const ExperimentTouchLog& log) {
   const auto points = [](const FrameTruth& f) {
     std::string s = "[";
     for (std::size_t i = 0; i < f.contacts.size(); ++i) {
-      const Eigen::Vector3d& p = f.contacts[i].second;
+      const Eigen::Vector3d& p = f.contacts[i].position_m;
       if (i > 0) s += ", ";
       append_triple(s, p.x(), p.y(), p.z(), ", ");
     }
@@ -85,6 +103,7 @@ int experiment(ExperimentArgs& args) {
   try {
     if (args.config_path) args.config.run = load_run_config(*args.config_path);
     if (args.threads) args.config.threads = *args.threads;
+    if (args.exact_models) args.config.errors = {0.0, 0.0, 0.0}, args.config.plan.friction_coefficient = 0.0;
     args.config.resting_rule = args.rest == "lowest" ? RestingRule::kLowestCentreOfMass : RestingRule::kSettle;
     args.config.validate();
     model = load_robot_description(args.robot_dir);
@@ -131,24 +150,23 @@ int experiment(ExperimentArgs& args) {
     std::ostringstream notes;
     notes << "Simulated: " << objects.size() << " objects, " << args.config.touches_per_object << " touches each, seed "
           << args.config.seed << ", noise scale " << format_number(args.config.noise_scale) << ", perceived pose error "
-          << format_number(100 * args.config.pose_error_m) << " cm per axis, detection within "
-          << format_number(100 * args.config.metrics.detect_radius_m) << " cm. The seed's figures are from 43 touches "
-          << "on a real robot (§4.7.1).";
-    std::ostringstream tight;
-    tight << "Detected within 2 cm (nearest contact of any frame):";
-    for (const auto& c : args.config.configurations) {
-      const auto [within, total] = detected_within(result.scores, c.name, 0.02);
-      tight << " " << c.name << " " << within << "/" << total << ";";
-    }
+          << format_number(100 * args.config.pose_error_m) << " cm per axis" << model_errors_note(args.config)
+          << ". Scored at each touch's last frame (the hold), one-to-one within "
+          << format_number(100 * args.config.metrics.match_radius_m) << " cm; persistence over every frame in contact; latency from "
+          << "the first true contact of " << format_number(args.config.metrics.started_force_n)
+          << " N to the first started event within the match radius (in brackets: the touches that have one). The loose column "
+          << "is the earlier measure (nearest contact of any frame within " << format_number(100 * args.config.metrics.any_frame_radius_m)
+          << " cm, not one-to-one), for comparison only. The seed's figures are from 43 touches on a real robot (§4.7.1), "
+          << "scored by hand, one contact a touch.";
     std::vector<std::string> names;
     for (const auto& c : args.config.configurations) names.push_back(c.name);
     std::ostringstream kinds;
-    kinds << "By touch: detected contacts in touches with one true contact / in touches with two or more (the "
+    kinds << "By touch: contacts matched at the hold in touches with one true contact / in touches with two or more (the "
              "force-torque and range generators are single-contact: of simultaneous contacts they explain one at best):";
     const auto one = summarize(touches_with(result.scores, false), names), more = summarize(touches_with(result.scores, true), names);
     for (std::size_t k = 0; k < names.size(); ++k)
       kinds << " " << names[k] << " " << one[k].detected << "/" << one[k].total << ", " << more[k].detected << "/" << more[k].total << ";";
-    write_table_md(result.table, {notes.str(), tight.str(), kinds.str()}, (fs::path(args.out_dir) / "table.md").string());
+    write_table_md(result.table, {notes.str(), kinds.str()}, (fs::path(args.out_dir) / "table.md").string());
     write_touches_csv(result.scores, (fs::path(args.out_dir) / "touches.csv").string());
     write_figure_svg(result.scores, names, (fs::path(args.out_dir) / "figure.svg").string());
     if (args.write_logs) {
@@ -166,22 +184,28 @@ int experiment(ExperimentArgs& args) {
   } catch (const Error& e) {  // a mesh that cannot be read, an object no approach reaches
     return usage_error("experiment", e.what());
   }
-  std::cout << std::left << std::setw(22) << "configuration" << std::setw(18) << "detected" << std::setw(10) << "eps cm"
-            << std::setw(10) << "sigma cm" << "false   seed: detected  eps cm\n";
+  // The strict measures first (experiment_metrics.hpp); the loose one last, for comparison.
+  std::cout << std::left << std::setw(22) << "configuration" << std::setw(16) << "matched" << std::setw(10) << "touches"
+            << std::setw(8) << "eps cm" << std::setw(10) << "sigma cm" << std::setw(7) << "false" << std::setw(9) << "persist"
+            << std::setw(10) << "latency s" << "loose(10cm any frame)  seed: detected eps cm\n";
   for (const TableRow& r : result.table) {
-    std::ostringstream detected;
-    detected << r.detected << "/" << r.total << " (" << std::fixed << std::setprecision(1) << 100 * r.detection_rate << "%)";
-    const auto cm = [&](double v) {  // nothing detected: no ε or σ to show
+    std::ostringstream matched, touches, loose;
+    matched << r.detected << "/" << r.total << " (" << std::fixed << std::setprecision(0) << 100 * r.detection_rate << "%)";
+    touches << r.touches_detected << "/" << r.touches_total;
+    loose << r.detected_any_frame << "/" << r.total;
+    if (r.detected_any_frame) loose << ", " << std::fixed << std::setprecision(2) << r.epsilon_any_frame_cm;
+    const auto number = [](bool defined, double v) {  // nothing matched: no ε or σ to show
       std::ostringstream f;
-      if (r.detected) f << std::fixed << std::setprecision(2) << v;
+      if (defined) f << std::fixed << std::setprecision(2) << v;
       else f << "-";
       return f.str();
     };
-    std::cout << std::setw(22) << r.configuration << std::setw(18) << detected.str() << std::setw(10) << cm(r.epsilon_cm)
-              << std::setw(10) << cm(r.sigma_cm) << std::setw(8) << r.false_contacts;
+    std::cout << std::setw(22) << r.configuration << std::setw(16) << matched.str() << std::setw(10) << touches.str() << std::setw(8)
+              << number(r.detected, r.epsilon_cm) << std::setw(10) << number(r.detected, r.sigma_cm) << std::setw(7) << r.false_contacts
+              << std::setw(9) << number(true, r.persistence) << std::setw(10) << number(r.latency_s.has_value(), r.latency_s.value_or(0))
+              << std::setw(23) << loose.str();
     for (const SeedRow& s : kSeedTable)
-      if (r.configuration == s.configuration)
-        std::cout << "      " << s.detected << "/" << s.total << "     " << s.epsilon_cm;
+      if (r.configuration == s.configuration) std::cout << s.detected << "/" << s.total << "  " << s.epsilon_cm;
     std::cout << '\n';
   }
   // The logs are generated, so a failure is ours or the config's: say which, never only the status.
@@ -231,11 +255,40 @@ Command add_experiment_command(CLI::App& app) {
       ->type_name("M")
       ->capture_default_str()
       ->check(number_in(0.0, 1.0, false));
-  verb->add_option("--detect-radius", args->config.metrics.detect_radius_m,
-                   "a true contact counts as detected within M metres")
+  verb->add_option("--match-radius", args->config.metrics.match_radius_m,
+                   "a true contact is matched, one to one, to a reported contact within M metres at the hold")
       ->type_name("M")
       ->capture_default_str()
       ->check(number_in(0.0, 10.0, true));
+  verb->add_option("--any-frame-radius", args->config.metrics.any_frame_radius_m,
+                   "radius of the loose comparison column (nearest contact of any frame), metres")
+      ->type_name("M")
+      ->capture_default_str()
+      ->check(number_in(0.0, 10.0, true));
+  verb->add_option("--joint-offset", args->config.errors.joint_offset_rad,
+                   "sigma of each joint's calibration offset for the run, radians (0 = exact kinematics)")
+      ->type_name("RAD")
+      ->capture_default_str()
+      ->check(number_in(0.0, 1.0, false));
+  verb->add_option("--camera-translation-error", args->config.errors.camera_translation_m,
+                   "sigma per axis of the camera's extrinsic translation error for the run, metres")
+      ->type_name("M")
+      ->capture_default_str()
+      ->check(number_in(0.0, 1.0, false));
+  verb->add_option("--camera-rotation-error", args->config.errors.camera_rotation_rad,
+                   "sigma per axis of the camera's extrinsic rotation error for the run, radians")
+      ->type_name("RAD")
+      ->capture_default_str()
+      ->check(number_in(0.0, 1.0, false));
+  verb->add_option("--friction", args->config.plan.friction_coefficient,
+                   "Coulomb friction coefficient at the hand's contacts (0 = frictionless)")
+      ->type_name("MU")
+      ->capture_default_str()
+      ->check(number_in(0.0, 10.0, false));
+  verb->add_flag("--fixed-object", args->config.plan.object_fixed,
+                 "fix the object to the table, as the seed did (it never slides; the hand presses 3 mm)");
+  verb->add_flag("--exact-models", args->exact_models,
+                 "no model error: joint offsets, camera extrinsic error and friction all 0 (the earlier experiment)");
   verb->add_option("--config", args->config_path, "YAML run config of every row (data/config/defaults.yml)")->type_name("FILE");
   verb->add_option("--out", args->out_dir, "folder for the tables and pictures")->type_name("DIR")->capture_default_str();
   verb->add_option("--write-logs", args->write_logs, "also write every touch's sensor log and truth here")->type_name("DIR");

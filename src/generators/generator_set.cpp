@@ -284,6 +284,8 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
         });
     group.wait();
   });
+  if (run[kRange] && m.range)  // what made the range generator use less of its cloud, each once
+    for (std::string& w : m.reports.filter(m.range->last_warnings())) out.warnings.push_back(std::move(w));
   const bool replace[kSlots] = {c.tactile.replace, c.force_torque.replace, c.range.replace, c.finger_pose.replace,
                                 c.motion.replace,  c.simulator.replace,    c.null.replace};
   for (int s = 0; s < kSlots; ++s) {

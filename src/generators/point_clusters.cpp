@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <utility>
 #include <vector>
@@ -123,6 +124,41 @@ PointCloudSoA largest_cluster(const PointCloudSoA& c, double gap) {
   PointCloudSoA out;
   for (std::size_t i = 0; i < n; ++i)
     if (root_of_point[i] == best) out.x.push_back(c.x[i]), out.y.push_back(c.y[i]), out.z.push_back(c.z[i]);
+  return out;
+}
+
+double median_point_spacing(const PointCloudSoA& c, std::size_t samples) {
+  const std::size_t n = c.size();
+  if (n < 2 || samples == 0) return std::numeric_limits<double>::infinity();
+  const std::size_t count = std::min(samples, n), stride = n / count;
+  std::vector<double> nearest;
+  nearest.reserve(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = k * stride;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double dx = c.x[j] - c.x[i], dy = c.y[j] - c.y[i], dz = c.z[j] - c.z[i];
+      best = std::min(best, dx * dx + dy * dy + dz * dz);
+    }
+    nearest.push_back(std::sqrt(best));
+  }
+  std::nth_element(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(count / 2), nearest.end());
+  return nearest[count / 2];
+}
+
+ClusterGap cluster_gap_for(const PointCloudSoA& cloud, double gap_m, PointCloudSoA& largest) {
+  ClusterGap out;
+  out.gap_m = gap_m;
+  largest = largest_cluster(cloud, gap_m);
+  // Only a cloud the configured gap shatters pays for the spacing (the dense views of a depth camera
+  // keep most of their points in one piece and never get here).
+  if (gap_m <= 0 || cloud.size() < 3 || 2 * largest.size() >= cloud.size()) return out;
+  out.spacing_m = median_point_spacing(cloud);
+  if (!(std::isfinite(out.spacing_m) && out.spacing_m > gap_m / 2)) return out;  // several pieces, each dense
+  out.gap_m = 2.5 * out.spacing_m;
+  out.widened = true;
+  largest = largest_cluster(cloud, out.gap_m);
   return out;
 }
 

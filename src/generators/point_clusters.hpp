@@ -17,6 +17,23 @@
 
 namespace contactfuse {
 
+/// Median distance from a point to its nearest other point, over an evenly strided sample of at most
+/// `samples` points, each searched against the whole cloud (exact; cost samples × points). +∞ for
+/// fewer than 2 points.
+[[nodiscard]] double median_point_spacing(const PointCloudSoA& cloud, std::size_t samples = 64);
+
+/// The gap that joins a cloud whose points lie farther apart than `gap_m`: when the largest component
+/// at gap_m keeps under half the points and the median spacing is above gap_m / 2, the gap follows the
+/// spacing (2.5 × the median spacing: a surface sampled on a grid of pitch s has its nearest
+/// neighbours at s and its diagonal ones at 1.41 s). Otherwise gap_m. `largest` receives the largest
+/// component at the returned gap.
+struct ClusterGap {
+  double gap_m = 0.0;
+  double spacing_m = 0.0;  ///< the median spacing when it was measured, else 0
+  bool widened = false;
+};
+[[nodiscard]] ClusterGap cluster_gap_for(const PointCloudSoA& cloud, double gap_m, PointCloudSoA& largest);
+
 /// The points of the largest component, in input order. gap_m <= 0 or fewer than 2 points: the cloud
 /// as it is. Precondition: finite coordinates.
 PointCloudSoA largest_cluster(const PointCloudSoA& cloud, double gap_m);

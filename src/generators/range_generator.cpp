@@ -4,6 +4,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <span>
 #include <string>
 #include <utility>
@@ -24,6 +25,7 @@
 #include "grid/morton.hpp"
 #include "util/enum_table.hpp"
 #include "util/pcl_console.hpp"
+#include "util/text_format.hpp"
 
 namespace contactfuse {
 namespace {
@@ -39,12 +41,41 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr to_pcl(const PointCloudSoA& c, const Eigen::
   return out;
 }
 
+/// Below this many points a cloud gives ICP too little to register (a warning, not an error).
+constexpr std::size_t kFewestIcpPoints = 10;
+
 void check_cloud(const PointCloudSoA& c) {
   if (c.size() == 0) throw InputError("object point cloud is empty");
   if (c.y.size() != c.size() || c.z.size() != c.size()) throw InputError("object point cloud: x, y, z differ in length");
   for (std::size_t i = 0; i < c.size(); ++i)
     if (!std::isfinite(c.x[i]) || !std::isfinite(c.y[i]) || !std::isfinite(c.z[i]))
       throw InputError("object point " + std::to_string(i) + " is NaN or infinite");
+}
+
+/// The object's points: the cloud's largest component (cloud_cluster_gap_m, widened to the cloud's
+/// point spacing when the gap shatters it), with a warning for each way the cloud was cut short.
+PointCloudSoA object_points(const PointCloudSoA& input, double gap_m, std::vector<std::string>& warnings) {
+  PointCloudSoA object;
+  const ClusterGap gap = cluster_gap_for(input, gap_m, object);
+  const auto cm = [](double m) {  // to 0.1 mm: the message is for people
+    char text[32];
+    std::snprintf(text, sizeof text, "%.2f", 100 * m);
+    std::string s = text;
+    while (s.back() == '0') s.pop_back();
+    if (s.back() == '.') s.pop_back();
+    return s;
+  };
+  if (gap.widened)
+    warnings.push_back("range generator: the object points lie " + cm(gap.spacing_m) + " cm apart (median), beyond cloud_cluster_gap_m " +
+                       cm(gap_m) + " cm: joined at " + cm(gap.gap_m) + " cm instead (a sparse or subsampled cloud)");
+  if (object.size() < input.size() / 2)
+    warnings.push_back("range generator: only " + std::to_string(object.size()) + " of " + std::to_string(input.size()) +
+                       " object points form the largest piece: the cloud holds several objects or is not segmented "
+                       "(docs/sensor_log.md, points)");
+  if (object.size() < kFewestIcpPoints)
+    warnings.push_back("range generator: " + std::to_string(object.size()) + " object points are too few to track the object (ICP "
+                       "wants at least " + std::to_string(kFewestIcpPoints) + "): motion may be missed");
+  return object;
 }
 
 /// Eq. 4.11 for a binary voxel state: P(c|z) = P(c) P(z|c) / (P(c) P(z|c) + (1 − P(c)) (1 − P(z|c))).
@@ -77,6 +108,11 @@ struct RangeGenerator::Impl {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity(), reference_pose = Eigen::Isometry3d::Identity();
   Eigen::Matrix4f guess = Eigen::Matrix4f::Identity();  // the last ICP result against `reference`
   bool moved = false;
+  // hold_contact: the voxels (slots) of the last motion's hypotheses and their shares.
+  std::vector<std::size_t> latched;
+  std::vector<double> latched_share;
+  std::vector<std::uint8_t> is_latched;  // per slot
+  std::vector<std::string> warnings;     // of the last call
 
   bool code_of(const Eigen::Vector3d& p, std::uint64_t& code) const { return ogm.code_of(p, code); }
 };
@@ -225,7 +261,8 @@ PointCloudSoA rays_in_voxel_order(const MortonGrid& grid, const PointCloudSoA& c
 void RangeGenerator::initialize(const Eigen::Vector3d& camera, const PointCloudSoA& input) {
   Impl& m = *impl_;
   check_cloud(input);
-  const PointCloudSoA object = largest_cluster(input, m.config.cloud_cluster_gap_m);
+  m.warnings.clear();
+  const PointCloudSoA object = object_points(input, m.config.cloud_cluster_gap_m, m.warnings);
   // One occlusion ray per OGM voxel of the view: points that share a voxel make the same seen voxel,
   // and rays from at most a voxel apart cross nearly the same occluded ones. So a dense view costs
   // its surface in voxels, not its points (a 1.2 M-point view at 2 mm: ~40 k rays).
@@ -263,13 +300,20 @@ void RangeGenerator::initialize(const Eigen::Vector3d& camera, const PointCloudS
   m.pose = m.reference_pose = Eigen::Isometry3d::Identity();
   m.guess = Eigen::Matrix4f::Identity();
   m.moved = false;
+  m.latched.clear(), m.latched_share.clear();
+  m.is_latched.assign(voxels, 0);
 }
 
 HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointCloudSoA& input, double t_s) {
   Impl& m = *impl_;
-  check_cloud(input);
-  const PointCloudSoA object = largest_cluster(input, m.config.cloud_cluster_gap_m);
+  // An empty cloud (the hand hides the object, or the crop missed it) is no error once the OGM is
+  // built: no motion can be seen, so the frame is a still one (Eq. 4.10 and the held contact go on).
+  const bool seen = input.size() > 0;
+  if (seen) check_cloud(input);
   if (m.ogm.empty()) throw InputError("range generator: initialize() first");
+  m.warnings.clear();
+  const PointCloudSoA object = seen ? object_points(input, m.config.cloud_cluster_gap_m, m.warnings) : PointCloudSoA{};
+  if (!seen) m.warnings.push_back("range generator: an empty object cloud (occluded or cropped away): no motion test on that frame");
   HypothesisCloud cloud;
   cloud.source = m.config.source;
   cloud.t_s = t_s;
@@ -279,21 +323,25 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
   // below T_max a frame adds up.
   const bool anchored = m.config.motion_reference == MotionReference::kAnchor;
   const Eigen::Vector3d origin(m.reference.x[0], m.reference.y[0], m.reference.z[0]);
-  pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-  icp.setInputSource(to_pcl(object, origin));
-  icp.setInputTarget(to_pcl(m.reference, origin));
-  icp.setMaximumIterations(m.config.icp_max_iterations);
-  icp.setMaxCorrespondenceDistance(m.config.icp_max_correspondence_m);
-  icp.setTransformationEpsilon(m.config.icp_transformation_epsilon_m2);
-  icp.setTransformationRotationEpsilon(m.config.icp_rotation_epsilon);
-  icp.setEuclideanFitnessEpsilon(m.config.icp_fitness_epsilon);
-  pcl::PointCloud<pcl::PointXYZ> aligned;
-  icp.align(aligned, anchored ? m.guess : Eigen::Matrix4f::Identity());  // against the anchor, start from the last answer
-  const Eigen::Matrix4f t = icp.getFinalTransformation();
+  Eigen::Matrix4f t = Eigen::Matrix4f::Identity();
+  bool converged = false;
+  if (seen) {
+    pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+    icp.setInputSource(to_pcl(object, origin));
+    icp.setInputTarget(to_pcl(m.reference, origin));
+    icp.setMaximumIterations(m.config.icp_max_iterations);
+    icp.setMaxCorrespondenceDistance(m.config.icp_max_correspondence_m);
+    icp.setTransformationEpsilon(m.config.icp_transformation_epsilon_m2);
+    icp.setTransformationRotationEpsilon(m.config.icp_rotation_epsilon);
+    icp.setEuclideanFitnessEpsilon(m.config.icp_fitness_epsilon);
+    pcl::PointCloud<pcl::PointXYZ> aligned;
+    icp.align(aligned, anchored ? m.guess : Eigen::Matrix4f::Identity());  // against the anchor, start from the last answer
+    t = icp.getFinalTransformation();
+    converged = icp.hasConverged();
+  }
   const double translation = t.block<3, 1>(0, 3).cast<double>().norm();
   const double rotation = Eigen::AngleAxisd(t.block<3, 3>(0, 0).cast<double>()).angle();
-  const bool moved = icp.hasConverged() &&
-                     (translation >= m.config.motion_translation_m || rotation >= m.config.motion_rotation_rad);
+  const bool moved = converged && (translation >= m.config.motion_translation_m || rotation >= m.config.motion_rotation_rad);
 
   // Step 2: the virtual contact sensor (Eq. 4.10) on every OGM voxel.
   if (poses.size() != m.robot.links().size()) throw InputError("range generator: link poses do not match the robot");
@@ -310,11 +358,11 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
         Eigen::Translation3d(origin) * to_reference.inverse() * Eigen::Translation3d(-origin);
     m.pose = motion * m.reference_pose;
   }
-  if (!anchored || moved) {  // the next reference: this cloud
+  if (seen && (!anchored || moved)) {  // the next reference: this cloud
     m.reference = object;
     m.reference_pose = m.pose;
     m.guess = Eigen::Matrix4f::Identity();
-  } else if (icp.hasConverged()) {
+  } else if (converged) {
     m.guess = t;
   }
   // Eq. 4.10 runs in the frame the OGM was built in: the spheres go there, the voxels stay put.
@@ -333,6 +381,7 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
   for (std::size_t i = 0; i < n; ++i) {
     const bool inside = where[i] == kernels::SurfaceClass::kInside, surface = where[i] == kernels::SurfaceClass::kSurface;
     if (!(inside || surface)) continue;  // outside: P(z|c) = 0.5 changes nothing
+    if (!m.moved && m.is_latched[i]) continue;  // hold_contact: the held contact's voxels keep their belief
     if (!m.moved) {  // the robot is there and nothing moved: free (seed: P(z|c) = 0 inside and on the surface)
       m.probability[i] = bayes_update(m.probability[i], inside ? m.config.sensor_still : m.config.sensor_still_surface);
     } else if (inside) {
@@ -353,6 +402,27 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
     for (std::size_t k = 0; k < d.size(); ++k) sum += share[k] = distance_likelihood(std::max(d[k], 0.0), m.config.share_lambda_m);
     for (double& w : share) w /= sum;  // sum ≥ the largest weight > 0
   }
+  if (m.config.hold_contact && m.moved) {  // latch this motion's hypotheses
+    for (const std::size_t i : m.latched) m.is_latched[i] = 0;
+    m.latched = touching, m.latched_share = share;
+    for (const std::size_t i : m.latched) m.is_latched[i] = 1;
+  } else if (m.config.hold_contact && !m.latched.empty()) {  // still: the latched voxels the robot still meets
+    std::vector<std::size_t> kept;
+    std::vector<double> kept_share;
+    double sum = 0;
+    for (std::size_t k = 0; k < m.latched.size(); ++k) {
+      const std::size_t i = m.latched[k];
+      if (where[i] == kernels::SurfaceClass::kOutside) continue;
+      kept.push_back(i), kept_share.push_back(m.latched_share[k]), sum += m.latched_share[k];
+    }
+    if (kept.empty() || !(sum > 0)) {  // the robot let go: so does the latch
+      for (const std::size_t i : m.latched) m.is_latched[i] = 0;
+      m.latched.clear(), m.latched_share.clear();
+    } else {
+      touching = std::move(kept), share = std::move(kept_share);
+      for (double& w : share) w /= sum;  // Eq. 4.1 over what is held
+    }
+  }
   for (std::size_t k = 0; k < touching.size(); ++k) {
     const std::size_t i = touching[k];
     const Eigen::Vector3d c = m.pose * Eigen::Vector3d(cx[i], cy[i], cz[i]);  // where the voxel is now
@@ -363,6 +433,7 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
 
 std::size_t RangeGenerator::ogm_voxels() const { return impl_->ogm.size(); }
 bool RangeGenerator::last_motion() const { return impl_->moved; }
+const std::vector<std::string>& RangeGenerator::last_warnings() const { return impl_->warnings; }
 
 double RangeGenerator::ogm_probability(const Eigen::Vector3d& p) const {
   const std::uint32_t slot = impl_->ogm.find(impl_->pose.inverse() * p);  // kNoSlot before initialize() too

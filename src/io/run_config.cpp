@@ -18,7 +18,12 @@ void read_generators(const YAML::Node& node, const Reader& r, GeneratorSetConfig
        auto& s = g.tactile;
        r.fields(n, "generators.tactile", {{"enabled", r.flag(s.enabled)}, {"replace", r.flag(s.replace)}, {"source", r.name(s.config.source)},
                                           {"noise_floor", r.real(s.config.noise_floor)},
-                                          {"drop_isolated_taxels", r.flag(s.config.drop_isolated_taxels)}});
+                                          {"drop_isolated_taxels", r.flag(s.config.drop_isolated_taxels)},
+                                          {"estimate_floor", r.flag(s.config.estimate_floor)},
+                                          {"floor_sigmas", r.real(s.config.floor_sigmas)},
+                                          {"floor_min_frames", r.integer(s.config.floor_min_frames)},
+                                          {"floor_window_frames", r.integer(s.config.floor_window_frames)},
+                                          {"tare_max", r.real(s.config.tare_max)}});
      }},
     {"force_torque", [&](const YAML::Node& n) {
        auto& s = g.force_torque;
@@ -45,6 +50,7 @@ void read_generators(const YAML::Node& node, const Reader& r, GeneratorSetConfig
                  {"sensor_inside", r.real(s.config.sensor_inside)}, {"sensor_surface", r.real(s.config.sensor_surface)},
                  {"sensor_still", r.real(s.config.sensor_still)},
                  {"sensor_still_surface", r.real(s.config.sensor_still_surface)},
+                 {"hold_contact", r.flag(s.config.hold_contact)},
                  {"motion_reference", [&](const YAML::Node& v) {
                     if (!parse_motion_reference(v.as<std::string>(), s.config.motion_reference))
                       r.fail(v, "generators.range.motion_reference must be previous or anchor");

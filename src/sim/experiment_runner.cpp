@@ -46,6 +46,20 @@ ExperimentTouchLog write_log(const RobotDescription& model, const ExperimentObje
   EncoderModelConfig encoders;
   encoders.noise_scale = config.noise_scale;
   const EncoderModel encoder(encoders, config.seed, stream_key(object.name, touch.index, "encoders"));
+  // Calibration errors of the run (ModelErrorConfig): one draw per joint, and one camera pose error.
+  JointValues joint_offset;
+  for (const auto& [name, value] : touch.frames.front().joints)
+    joint_offset[name] = NoiseStream(config.seed, "run/joint_offset/" + name).gaussian(config.errors.joint_offset_rad);
+  NoiseStream extrinsic(config.seed, "run/camera_extrinsic");
+  Eigen::Isometry3d camera_error = Eigen::Isometry3d::Identity();  // believed = true · camera_error
+  {
+    const double tx = extrinsic.gaussian(config.errors.camera_translation_m), ty = extrinsic.gaussian(config.errors.camera_translation_m),
+                 tz = extrinsic.gaussian(config.errors.camera_translation_m);
+    const Eigen::Vector3d rotation(extrinsic.gaussian(config.errors.camera_rotation_rad), extrinsic.gaussian(config.errors.camera_rotation_rad),
+                                   extrinsic.gaussian(config.errors.camera_rotation_rad));
+    camera_error.translation() = Eigen::Vector3d(tx, ty, tz);
+    if (rotation.norm() > 0) camera_error.linear() = Eigen::AngleAxisd(rotation.norm(), rotation.normalized()).toRotationMatrix();
+  }
   NoiseStream encoder_noise(config.seed, stream_key(object.name, touch.index, "encoder_readings"));
   NoiseStream pose_noise(config.seed, stream_key(object.name, touch.index, "perceived_pose"));
   const Eigen::Vector3d pose_error(pose_noise.gaussian(config.pose_error_m * config.noise_scale),
@@ -77,7 +91,8 @@ ExperimentTouchLog write_log(const RobotDescription& model, const ExperimentObje
   log = "{\"t\": 0, \"type\": \"hand\", \"commanded\": false, \"actuated\": false}\n";
   for (const TouchFrame& frame : touch.frames) {
     const std::string t = format_number(frame.t_s);
-    const JointValues read = encoder.measure(frame.joints, encoder_noise);
+    JointValues read = encoder.measure(frame.joints, encoder_noise);
+    for (auto& [name, value] : read) value += joint_offset.count(name) ? joint_offset.at(name) : 0.0;
     log += "{\"t\": " + t + ", \"type\": \"joints\", \"positions\": {";
     bool first = true;
     for (const auto& [name, value] : read) log += (first ? "\"" : ", \"") + name + "\": " + format_number(value), first = false;
@@ -113,8 +128,14 @@ ExperimentTouchLog write_log(const RobotDescription& model, const ExperimentObje
       scene.commit();
       Eigen::AlignedBox3d box;
       for (int corner = 0; corner < 8; ++corner) box.extend(frame.object_pose * mesh_box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)));
-      const PointCloudSoA cloud =
+      PointCloudSoA cloud =
           render_depth(scene, camera, camera_pose, camera_config, camera_noise, box_window(camera, camera_pose, box, 0.05));
+      // The robot maps the camera's points to root through the pose it believes it has (an extrinsic error).
+      const Eigen::Isometry3d believed_from_true = camera_pose * camera_error * camera_pose.inverse();
+      for (std::size_t i = 0; i < cloud.size(); ++i) {
+        const Eigen::Vector3d p = believed_from_true * Eigen::Vector3d(cloud.x[i], cloud.y[i], cloud.z[i]);
+        cloud.x[i] = p.x(), cloud.y[i] = p.y(), cloud.z[i] = p.z();
+      }
       SphereCloud logged_spheres;
       robot.spheres_in_root(robot.forward_kinematics(read), {}, logged_spheres);
       const PointCloudSoA seen = segment_object(cloud, logged_spheres, frame.object_pose.translation() + pose_error);
@@ -132,7 +153,8 @@ ExperimentTouchLog write_log(const RobotDescription& model, const ExperimentObje
            format_number(r.y()) + ", " + format_number(r.z()) + ", " + format_number(r.w()) + "]}\n";
     FrameTruth truth;
     truth.t_s = frame.t_s;
-    for (std::size_t i = 0; i < frame.contacts.size(); ++i) truth.contacts.emplace_back(static_cast<int>(i), frame.contacts[i].position_m);
+    for (std::size_t i = 0; i < frame.contacts.size(); ++i)
+      truth.contacts.push_back({static_cast<int>(i), frame.contacts[i].position_m, frame.forces_on_robot_n[i].norm()});
     out.truth.push_back(std::move(truth));
   }
   return out;
@@ -157,6 +179,16 @@ std::vector<Frame> parse_frames(const std::string& text) {
       if (c.contains("id")) k.id = c.at("id").get<std::int64_t>();
       f.contacts.push_back(std::move(k));
     }
+    if (j.contains("events"))  // the latency measure reads the started events
+      for (const auto& e : j.at("events")) {
+        ContactEvent event;
+        const std::string type = e.at("event").get<std::string>();
+        event.event = type == "started" ? ContactEventType::kStarted : type == "moved" ? ContactEventType::kMoved : ContactEventType::kEnded;
+        event.id = e.at("id").get<std::int64_t>();
+        const auto& p = e.at("position");
+        event.position_m = {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+        f.events.push_back(std::move(event));
+      }
     frames.push_back(std::move(f));
   }
   return frames;
@@ -190,6 +222,9 @@ void use_seed_method(GeneratorSetConfig& g) {
   r.share_lambda_m = 0.0;
   r.cloud_cluster_gap_m = 0.0;  // every point of the cloud
   r.motion_translation_m = 0.005;
+  r.hold_contact = false;  // hypotheses only on frames of motion
+  g.tactile.config.drop_isolated_taxels = false;  // every taxel over the fixed floor
+  g.tactile.config.estimate_floor = false;
   g.motion.config.leading_only = false;  // the whole predicted surface (§4.5.1)
   g.motion.replace = false;
   g.simulator.config.refine.enabled = false;  // the perceived pose as given (§4.7.1)
@@ -207,6 +242,12 @@ std::vector<ExperimentConfiguration> seed_configurations() {
           {"All+Simulator (seed)", {"tactile", "force_torque", "range", "simulator"}, true}};
 }
 
+void ModelErrorConfig::validate() const {
+  for (const auto& [name, v] : {std::pair{"joint_offset_rad", joint_offset_rad}, {"camera_translation_m", camera_translation_m},
+                                {"camera_rotation_rad", camera_rotation_rad}})
+    if (!(std::isfinite(v) && v >= 0 && v <= 1)) throw InputError(std::string("experiment: ") + name + " must lie in [0, 1]");
+}
+
 void ExperimentConfig::validate() const {
   if (touches_per_object < 1 || touches_per_object > 1000) throw InputError("experiment: touches must lie in [1, 1000]");
   if (!(std::isfinite(noise_scale) && noise_scale >= 0)) throw InputError("experiment: noise scale must be finite and >= 0");
@@ -215,6 +256,7 @@ void ExperimentConfig::validate() const {
   if (threads < 0 || threads > 1024) throw InputError("experiment: threads must lie in [0, 1024]");
   if (configurations.empty()) throw InputError("experiment: no configuration to evaluate");
   plan.validate();
+  errors.validate();
   metrics.validate();
   run.validate();
   for (const ExperimentConfiguration& c : configurations) (void)with_only(run, c.generators);

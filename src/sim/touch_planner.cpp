@@ -134,7 +134,8 @@ void TouchPlanConfig::validate() const {
   if (contact_tick < 1 || ticks <= contact_tick + push_ticks) fail("need 1 <= contact_tick and contact_tick + push_ticks < ticks");
   if (push_ticks < 0) fail("push_ticks must be >= 0");
   for (const auto& [name, v] : {std::pair{"standoff_step_m", standoff_step_m}, {"push_per_tick_m", push_per_tick_m},
-                                {"contact_compliance_m", contact_compliance_m}, {"contact_stiffness_n_per_m", contact_stiffness_n_per_m}})
+                                {"contact_compliance_m", contact_compliance_m}, {"contact_stiffness_n_per_m", contact_stiffness_n_per_m},
+                                {"friction_coefficient", friction_coefficient}, {"fixed_push_m", fixed_push_m}})
     if (!(std::isfinite(v) && v >= 0)) fail(std::string(name) + " must be finite and >= 0");
   if (!(max_azimuth_rad >= 0 && max_azimuth_rad <= 3.0)) fail("max_azimuth_rad must lie in [0, 3]");
   if (!(max_elevation_rad >= 0 && max_elevation_rad <= 1.5)) fail("max_elevation_rad must lie in [0, 1.5]");
@@ -204,11 +205,17 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
       touch.object = object, touch.index = static_cast<int>(touches.size()), touch.direction = d, touch.style = approach.style;
       JointValues q = approach.posture;
       bool usable = true;
+      double last_advance = 0.0, last_slide = 0.0;
+      Eigen::Vector3d sliding = d;  // the hand's last motion relative to the object (friction opposes it)
       for (int k = 0; k < config.ticks && usable; ++k) {
         const int after = std::clamp(k - config.contact_tick, 0, config.push_ticks);
-        const double advance = k < config.contact_tick ? -config.standoff_step_m * (config.contact_tick - k)
-                                                       : config.push_per_tick_m * after;
-        const double slide = std::max(0.0, advance - config.contact_compliance_m);
+        double advance = k < config.contact_tick ? -config.standoff_step_m * (config.contact_tick - k)
+                                                 : config.push_per_tick_m * after;
+        if (config.object_fixed) advance = std::min(advance, config.fixed_push_m);
+        const double slide = config.object_fixed ? 0.0 : std::max(0.0, advance - config.contact_compliance_m);
+        const Eigen::Vector3d relative = (advance - last_advance) * d - (slide - last_slide) * Eigen::Vector3d(d.x(), d.y(), 0.0);
+        if (relative.norm() > 1e-9) sliding = relative.normalized();  // still (the hold): stuck, as it last slid
+        last_advance = advance, last_slide = slide;
         Eigen::Isometry3d pose = object_pose;
         pose.translation() += slide * Eigen::Vector3d(d.x(), d.y(), 0.0);
         Eigen::Isometry3d palm_target = start;
@@ -230,7 +237,11 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
         frame.contacts = true_contacts(all, scene);
         for (const TrueContact& c : frame.contacts) {
           if (!hand_links.count(c.link)) usable = false;  // the arm touched: not a hand touch
-          frame.forces_on_robot_n.push_back(config.contact_stiffness_n_per_m * c.depth_m * c.normal);
+          const double normal_n = config.contact_stiffness_n_per_m * c.depth_m;
+          const Eigen::Vector3d tangential = sliding - sliding.dot(c.normal) * c.normal;  // in the contact plane
+          Eigen::Vector3d force = normal_n * c.normal;
+          if (tangential.norm() > 1e-9) force -= config.friction_coefficient * normal_n * tangential.normalized();
+          frame.forces_on_robot_n.push_back(force);
         }
         if (k < config.contact_tick && !frame.contacts.empty()) usable = false;  // touched early (a second part)
         if (k == config.contact_tick && frame.contacts.empty()) usable = false;  // IK error kept it off

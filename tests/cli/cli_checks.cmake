@@ -60,7 +60,7 @@ expect_run(0 ${CLI} experiment --robot ${DATA}/robot --objects box --touches 1 -
 file(STRINGS ${OUT}/experiment/table.csv table_lines)
 list(GET table_lines 0 table_header)
 list(LENGTH table_lines table_n)
-if(NOT table_header STREQUAL "configuration,detected,total,detection_rate,epsilon_cm,sigma_cm,false_contacts" OR table_n LESS 6)
+if(NOT table_header STREQUAL "configuration,detected,total,detection_rate,epsilon_cm,sigma_cm,false_contacts,touches_detected,touches_total,persistence,latency_s,detected_10cm_any_frame,epsilon_10cm_any_frame_cm" OR table_n LESS 6)
   message(FATAL_ERROR "experiment table.csv: ${table_lines}")
 endif()
 foreach(f table.md touches.csv figure.svg hypotheses.ply hypotheses.ot logs/box_00.jsonl logs/box_00.truth.json)
@@ -70,6 +70,9 @@ foreach(f table.md touches.csv figure.svg hypotheses.ply hypotheses.ot logs/box_
 endforeach()
 expect_run(0 ${CLI} run ${OUT}/experiment/logs/box_00.jsonl --robot ${DATA}/robot)  # the logs are run's input
 expect_run(2 ${CLI} experiment --touches 0)
+expect_run(2 ${CLI} experiment --match-radius 0)
+expect_run(2 ${CLI} experiment --joint-offset -0.1)
+expect_run(2 ${CLI} experiment --friction nan)
 # PCL's console (ICP, qhull, the PCD reader) prints nothing bare: our messages say what matters. Two
 # touches of each object are enough for ICP to find too few correspondences (28 bare lines before).
 expect_run(0 ${CLI} experiment --robot ${DATA}/robot --touches 2 --threads 2 --out ${OUT}/experiment_pcl)

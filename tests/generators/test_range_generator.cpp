@@ -111,6 +111,68 @@ TEST(RangeGenerator, AnObjectPushedBeyondTmaxGivesHypothesesNextToTheHand) {
   EXPECT_NEAR(mass, 1.0, 1e-12);
 }
 
+TEST(RangeGenerator, TheContactIsHeldWhileTheHandStaysOnTheStillObject) {
+  const FingerAndBox s;
+  RangeGeneratorConfig config;
+  config.links = s.finger;
+  config.ogm_follows_object = false;
+  RangeGenerator held(s.robot, s.table, config);
+  config.hold_contact = false;  // the seed: hypotheses on frames of motion only
+  RangeGenerator seed(s.robot, s.table, config);
+  for (RangeGenerator* r : {&held, &seed}) {
+    r->initialize(s.camera, s.seen(0.0));
+    ASSERT_GT(r->generate(s.touching, s.seen(0.015), 0.1).size(), 0u);
+  }
+  // The push has stopped; the finger still presses: the held contact stays, the seed's is cleared.
+  const HypothesisCloud still = held.generate(s.touching, s.seen(0.015), 0.2);
+  EXPECT_FALSE(held.last_motion());
+  ASSERT_GT(still.size(), 0u);
+  double mass = 0;
+  for (std::size_t i = 0; i < still.size(); ++i) {
+    mass += still.likelihood[i];
+    EXPECT_LT((Eigen::Vector3d(still.x_m[i], still.y_m[i], still.z_m[i]) - s.touch).norm(), 0.05);
+  }
+  EXPECT_NEAR(mass, 1.0, 1e-12) << "shares renormalised over what is held";
+  EXPECT_EQ(seed.generate(s.touching, s.seen(0.015), 0.2).size(), 0u);
+  // A frame whose cloud is empty (the hand hides the object) is a still frame, said once, not a failure.
+  EXPECT_GT(held.generate(s.touching, PointCloudSoA{}, 0.25).size(), 0u) << "the held contact stays";
+  ASSERT_EQ(held.last_warnings().size(), 1u);
+  EXPECT_NE(held.last_warnings()[0].find("empty object cloud"), std::string::npos);
+  // The hand lets go: the latch goes with it, and does not come back when the hand returns.
+  EXPECT_EQ(held.generate(s.away, s.seen(0.015), 0.3).size(), 0u);
+  EXPECT_EQ(held.generate(s.touching, s.seen(0.015), 0.4).size(), 0u);
+}
+
+TEST(RangeGenerator, ASparseCloudIsJoinedAtItsSpacingWithAWarning) {
+  const FingerAndBox s;
+  RangeGeneratorConfig config;
+  config.links = s.finger;
+  RangeGenerator range(s.robot, s.table, config);
+  // A lattice of 10 × 10 points 2.5 cm apart facing the camera (a subsampled view), beyond the 2 cm gap.
+  const Eigen::Vector3d toward = (s.camera - s.box.translation()).normalized();
+  const Eigen::Vector3d u = toward.cross(Eigen::Vector3d::UnitZ()).normalized(), v = toward.cross(u);
+  PointCloudSoA sparse;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j) {
+      const Eigen::Vector3d p = s.box.translation() + 0.025 * (i - 4.5) * u + 0.025 * (j - 4.5) * v;
+      sparse.x.push_back(p.x()), sparse.y.push_back(p.y()), sparse.z.push_back(p.z());
+    }
+  range.initialize(s.camera, s.seen(0.0));
+  EXPECT_TRUE(range.last_warnings().empty()) << "a dense view is used whole";
+  range.initialize(s.camera, PointCloudSoA{{sparse.x[0]}, {sparse.y[0]}, {sparse.z[0]}});
+  const std::size_t one_point_voxels = range.ogm_voxels();
+  range.initialize(s.camera, sparse);
+  ASSERT_FALSE(range.last_warnings().empty());
+  EXPECT_NE(range.last_warnings()[0].find("2.5 cm apart (median), beyond cloud_cluster_gap_m 2 cm"), std::string::npos)
+      << range.last_warnings()[0];
+  EXPECT_GT(range.ogm_voxels(), 50 * one_point_voxels) << "the whole lattice builds the OGM, not one point";
+  // Too few points for ICP: said, not silent.
+  range.initialize(s.camera, PointCloudSoA{{sparse.x[0]}, {sparse.y[0]}, {sparse.z[0]}});
+  bool few = false;
+  for (const std::string& w : range.last_warnings()) few = few || w.find("too few to track") != std::string::npos;
+  EXPECT_TRUE(few);
+}
+
 TEST(RangeGenerator, TheOgmPriorsAndTheVirtualSensorAreParameters) {
   const FingerAndBox s;
   const PointCloudSoA before = s.seen(0.0);

@@ -16,7 +16,7 @@ TEST(TactileGenerator, PressedTaxelsGiveTheirWorldPositionsWithTheValueLaw) {
   const SensorModel sensors = SensorModel::from_yaml_file(kRobot + "/sensors.yml", robot);
   TactileGeneratorConfig seed_method;  // single taxels count (the value law on its own)
   seed_method.drop_isolated_taxels = false;
-  const TactileGenerator tactile(robot, sensors, seed_method);
+  TactileGenerator tactile(robot, sensors, seed_method);
   const LinkPoses poses = robot.forward_kinematics({{"arm_joint_1", 0.4}, {"finger_2_proximal_joint", 1.0}});
   TactileReading tip{"finger_2_tip", std::vector<double>(24, 0.0)}, palm{"palm", std::vector<double>(64, 0.01)};
   tip.values[2 * 3 + 1] = 8.0;  // taxel (2, 1)
@@ -44,7 +44,7 @@ TEST(TactileGenerator, PressedTaxelsGiveTheirWorldPositionsWithTheValueLaw) {
 TEST(TactileGenerator, IsolatedTaxelsAreDroppedAndDoNotNormaliseTheOthers) {
   const RobotModel robot = RobotModel::from_urdf_file(kRobot + "/robot.urdf");
   const SensorModel sensors = SensorModel::from_yaml_file(kRobot + "/sensors.yml", robot);
-  const TactileGenerator tactile(robot, sensors);  // default: isolated taxels dropped
+  TactileGenerator tactile(robot, sensors);  // default: isolated taxels dropped
   const LinkPoses poses = robot.forward_kinematics({});
   TactileReading tip{"finger_2_tip", std::vector<double>(24, 0.0)};
   tip.values[0 * 3 + 0] = 9.0;  // a spike alone in a corner
@@ -57,6 +57,47 @@ TEST(TactileGenerator, IsolatedTaxelsAreDroppedAndDoNotNormaliseTheOthers) {
   TactileGeneratorConfig keep;
   keep.drop_isolated_taxels = false;
   EXPECT_EQ(TactileGenerator(robot, sensors, keep).generate({tip}, poses, 0.1).size(), 3u);
+}
+
+TEST(TactileGenerator, TheFloorIsEstimatedFromContactFreeFramesSoNoiseIsNoContact) {
+  const RobotModel robot = RobotModel::from_urdf_file(kRobot + "/robot.urdf");
+  const SensorModel sensors = SensorModel::from_yaml_file(kRobot + "/sensors.yml", robot);
+  const LinkPoses poses = robot.forward_kinematics({});
+  // A noisy pad: baselines of 0.05–0.12 and ±0.03 of noise (twice the experiment's sensor), far above
+  // the fixed floor of 0.05.
+  const auto noisy = [](int frame) {
+    TactileReading r{"finger_2_tip", std::vector<double>(24, 0.0)};
+    for (int i = 0; i < 24; ++i) r.values[static_cast<std::size_t>(i)] = 0.05 + 0.003 * i + 0.03 * (((i * 7 + frame * 13) % 5) - 2) / 2.0;
+    return r;
+  };
+  TactileGeneratorConfig fixed;
+  fixed.estimate_floor = false;
+  TactileGenerator seed_floor(robot, sensors, fixed), estimated(robot, sensors);
+  for (int f = 0; f < 6; ++f) {
+    (void)seed_floor.generate({noisy(f)}, poses, 0.1 * f);
+    (void)estimated.generate({noisy(f)}, poses, 0.1 * f);
+  }
+  EXPECT_GT(seed_floor.generate({noisy(6)}, poses, 0.6).size(), 10u) << "the fixed floor takes noise for contact";
+  EXPECT_EQ(estimated.generate({noisy(6)}, poses, 0.6).size(), 0u) << "the estimated floor does not";
+  const auto [floor, frames] = estimated.floor_of("finger_2_tip");
+  EXPECT_EQ(frames, 7) << "every frame so far was contact-free";
+  EXPECT_GT(floor, 0.05);
+  EXPECT_LT(floor, 0.25) << "5 sigma of a noise of about 0.02";
+  // A press of 0.6 over four taxels stands out; its likelihood is its excess over the baseline.
+  TactileReading press = noisy(7);
+  for (const int i : {7, 8, 10, 11}) press.values[static_cast<std::size_t>(i)] += 0.6;
+  const HypothesisCloud cloud = estimated.generate({press}, poses, 0.7);
+  EXPECT_EQ(cloud.size(), 4u);
+  EXPECT_EQ(estimated.floor_of("finger_2_tip").second, 7) << "a loaded frame does not enter the estimate";
+  // Before floor_min_frames contact-free frames, the fixed floor applies.
+  TactileGenerator fresh(robot, sensors);
+  EXPECT_EQ(fresh.floor_of("finger_2_tip"), (std::pair<double, int>{0.05, 0}));
+  TactileGeneratorConfig bad;
+  bad.floor_sigmas = 0;
+  EXPECT_THROW(TactileGenerator(robot, sensors, bad), InputError);
+  bad = {};
+  bad.floor_window_frames = 1, bad.floor_min_frames = 2;
+  EXPECT_THROW(TactileGenerator(robot, sensors, bad), InputError);
 }
 
 TEST(TactileGenerator, PadGridsAreBoundedWhenTheSensorModelIsRead) {

@@ -34,10 +34,13 @@ TEST(ExperimentRunner, ASmallRunGivesTheSameResultsForOneAndTwoThreads) {
     EXPECT_EQ(one.table[r].total, two.table[r].total);
     EXPECT_EQ(one.table[r].epsilon_cm, two.table[r].epsilon_cm);
     EXPECT_EQ(one.table[r].false_contacts, two.table[r].false_contacts);
+    EXPECT_EQ(one.table[r].persistence, two.table[r].persistence);
+    EXPECT_EQ(one.table[r].latency_s, two.table[r].latency_s);
+    EXPECT_EQ(one.table[r].touches_detected, two.table[r].touches_detected);
     EXPECT_GE(one.table[r].total, 2u) << "every touch has at least one true contact";
   }
   EXPECT_EQ(one.generator_failures, 0u);
-  EXPECT_GT(one.table[0].detected, 0u) << "the wrist sensor sees a push of a few newtons";
+  EXPECT_GT(one.table[0].detected_any_frame, 0u) << "the wrist sensor sees a push of a few newtons";
   // The logs are sensor logs of docs/sensor_log.md: joints, wrench and object pose every frame.
   EXPECT_NE(one.logs[0].log.find("\"type\": \"wrench\""), std::string::npos);
   EXPECT_NE(one.logs[0].log.find("\"type\": \"object_pose\""), std::string::npos);
@@ -69,6 +72,24 @@ TEST(ExperimentRunner, ASmallRunGivesTheSameResultsForOneAndTwoThreads) {
   EXPECT_NE(seed.range.config, GeneratorSetConfig{}.range.config) << "the defaults depart from the seed";
   EXPECT_NE(std::find_if(rows.begin(), rows.end(), [](const ExperimentConfiguration& c) { return c.name == "Range (seed)"; }),
             rows.end());
+  // The model errors change what the robot reads, never the truth.
+  ExperimentConfig exact = config;
+  exact.errors = {0.0, 0.0, 0.0};
+  const ExperimentResult e = run_experiment(model, objects, exact);
+  ASSERT_EQ(e.logs.size(), one.logs.size());
+  EXPECT_NE(e.logs[0].log, one.logs[0].log) << "joint offsets and the camera's extrinsic error are in the readings";
+  ASSERT_EQ(e.logs[0].truth.size(), one.logs[0].truth.size());
+  for (std::size_t k = 0; k < e.logs[0].truth.size(); ++k) {
+    ASSERT_EQ(e.logs[0].truth[k].contacts.size(), one.logs[0].truth[k].contacts.size());
+    for (std::size_t c = 0; c < e.logs[0].truth[k].contacts.size(); ++c)
+      EXPECT_EQ(e.logs[0].truth[k].contacts[c].position_m, one.logs[0].truth[k].contacts[c].position_m);
+  }
+  ExperimentConfig bad_errors = config;
+  bad_errors.errors.joint_offset_rad = -1e-3;
+  EXPECT_THROW(bad_errors.validate(), InputError);
+  bad_errors = config;
+  bad_errors.plan.friction_coefficient = std::nan("");
+  EXPECT_THROW(bad_errors.validate(), InputError);
   config.configurations = {{"Nothing", {"no_such_generator"}}};
   EXPECT_THROW((void)run_experiment(model, objects, config), InputError);
 }

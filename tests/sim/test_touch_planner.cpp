@@ -30,7 +30,10 @@ TEST(TouchPlanner, TouchesFollowTheTimelineWithExactFirstContact) {
       EXPECT_LE(c.depth_m, config.push_per_tick_m * config.push_ticks + 1e-9);
       const std::string& link = model.robot.links()[static_cast<std::size_t>(c.link)].name;
       EXPECT_NE(std::find(hand.begin(), hand.end(), link), hand.end()) << link << " is not part of the hand";
-      EXPECT_NEAR(last.forces_on_robot_n[i].norm(), config.contact_stiffness_n_per_m * c.depth_m, 1e-9);
+      const Eigen::Vector3d& f = last.forces_on_robot_n[i];
+      const double normal_n = config.contact_stiffness_n_per_m * c.depth_m;
+      EXPECT_NEAR(f.dot(c.normal), normal_n, 1e-9) << "the normal part is the stiffness law";
+      EXPECT_LE((f - f.dot(c.normal) * c.normal).norm(), config.friction_coefficient * normal_n + 1e-9) << "Coulomb's bound";
     }
     const double slid = (last.object_pose.translation() - t.frames.front().object_pose.translation()).norm();
     EXPECT_GT(slid, 0.0) << "the push moved the object";
@@ -42,6 +45,29 @@ TEST(TouchPlanner, TouchesFollowTheTimelineWithExactFirstContact) {
   config.seed = 2;
   const auto other = plan_touches(model.robot, model.sensors, "box", box, 1, config);
   EXPECT_NE(other[0].direction, touches[0].direction);
+  // Friction opposes the hand's motion across the surface; a fixed object stays where it is.
+  TouchPlanConfig fixed = config;
+  fixed.object_fixed = true, fixed.seed = 1;
+  const auto held = plan_touches(model.robot, model.sensors, "box", box, 3, fixed);
+  TouchPlanConfig frictionless = fixed;
+  frictionless.friction_coefficient = 0.0;
+  const auto smooth = plan_touches(model.robot, model.sensors, "box", box, 3, frictionless);
+  ASSERT_EQ(held.size(), 3u);
+  bool some_tangential = false;
+  for (std::size_t i = 0; i < held.size(); ++i) {
+    EXPECT_EQ(held[i].frames.back().object_pose.translation(), held[i].frames.front().object_pose.translation()) << "fixed";
+    for (const TrueContact& c : held[i].frames.back().contacts) EXPECT_LE(c.depth_m, fixed.fixed_push_m + 1e-9);
+    const TouchFrame& a = held[i].frames.back();
+    const TouchFrame& b = smooth[i].frames.back();
+    ASSERT_EQ(a.contacts.size(), b.contacts.size()) << "friction changes forces, not where the contacts are";
+    for (std::size_t k = 0; k < a.contacts.size(); ++k) {
+      const Eigen::Vector3d tangential = a.forces_on_robot_n[k] - a.forces_on_robot_n[k].dot(a.contacts[k].normal) * a.contacts[k].normal;
+      some_tangential = some_tangential || tangential.norm() > 0.1 * a.forces_on_robot_n[k].dot(a.contacts[k].normal);
+      EXPECT_LE(tangential.dot(held[i].direction), 1e-9) << "friction on the robot resists the hand's motion";
+      EXPECT_NEAR((b.forces_on_robot_n[k] - b.forces_on_robot_n[k].dot(b.contacts[k].normal) * b.contacts[k].normal).norm(), 0.0, 1e-9);
+    }
+  }
+  EXPECT_TRUE(some_tangential) << "a touch not square to the surface feels friction";
   config.push_ticks = 100;
   EXPECT_THROW((void)plan_touches(model.robot, model.sensors, "box", box, 1, config), InputError);
 }

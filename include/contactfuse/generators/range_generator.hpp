@@ -79,6 +79,13 @@ struct RangeGeneratorConfig {
   /// 0.5, no information, would keep the voxels where a push below T_max already touches the object,
   /// but measured worse (docs/experiment.md), so the default is the seed's.
   double sensor_still_surface = 0.0;
+  /// The contact is held while the object is still (not in the seed): once motion has produced
+  /// hypotheses, a still frame on which the robot is still on (or in) some of those voxels keeps them
+  /// (no Eq. 4.10 update there) and delivers them again, shares renormalised; the latch is let go when
+  /// the robot leaves all of them. Without it the contact is cleared as soon as the pushed object stops
+  /// while the hand still presses (Range matched 8 of 31 contacts at the hold against 17 at its best
+  /// frame on logs of an independent physics engine). false: the seed.
+  bool hold_contact = true;
   /// Step 3's reference cloud (see MotionReference; the seed: kPrevious).
   MotionReference motion_reference = MotionReference::kAnchor;
   /// On detected motion, the OGM moves rigidly with the object by ICP's transform (the object is
@@ -93,6 +100,9 @@ struct RangeGeneratorConfig {
   /// Each cloud is cut to its largest connected component (points joined by steps of at most this
   /// [m]) before it builds the OGM or enters ICP, so that points the segmentation left on the robot
   /// neither become OGM voxels nor drag ICP along with the hand. 0: every point (the seed), ≥ 0.
+  /// A cloud whose points lie farther apart than this (the largest component keeps under half of
+  /// them, the median spacing is above half the gap) is joined at 2.5 × its median spacing instead,
+  /// with a warning (point_clusters.hpp: cluster_gap_for); a 2.5 cm lattice was cut to one point.
   double cloud_cluster_gap_m = 0.02;
   /// Object motion by PCL's ICP (step 3). The first implementation's values, not yet tuned.
   int icp_max_iterations = 30;           ///< iterations at most
@@ -130,6 +140,9 @@ class RangeGenerator {
   /// OGM probability of the voxel holding p, or −1 when the OGM has no such voxel.
   [[nodiscard]] double ogm_probability(const Eigen::Vector3d& p_m) const;
   [[nodiscard]] bool last_motion() const;  ///< whether the last generate() saw the object move
+  /// What made the last initialize() or generate() use less of its cloud than given, in words (the
+  /// cluster gap widened to the cloud's point spacing; a cloud too sparse for ICP): empty when nothing.
+  [[nodiscard]] const std::vector<std::string>& last_warnings() const;
 
  private:
   struct Impl;

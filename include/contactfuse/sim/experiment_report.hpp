@@ -1,11 +1,15 @@
 // contactfuse — the experiment's outputs: Table 4.1 as measured beside the seed's, per-touch results,
 // and a picture in the style of the seed's Fig. 4.15.
 //
-//   write_table_csv(rows, "out/table.csv")     configuration,detected,total,detection_rate,epsilon_cm,sigma_cm,false_contacts
+//   write_table_csv(rows, "out/table.csv")     configuration,detected,total,detection_rate,epsilon_cm,sigma_cm,
+//                                              false_contacts (the strict measures, experiment_metrics.hpp), then
+//                                              touches_detected,touches_total,persistence,latency_s,
+//                                              detected_10cm_any_frame,epsilon_10cm_any_frame_cm
 //   write_table_md(rows, notes, "out/table.md")  measured beside the seed's Table 4.1
 //   write_touches_csv(scores, "out/touches.csv") one row per configuration × true contact
 //   write_figure_svg(scores, configurations, "out/figure.svg")  a panel per configuration, a slot per
-//                                              true contact, a bar for ε and a whisker for ±σ
+//                                              true contact of a last frame, a bar for ε and a whisker for ±σ
+//                                              where it was matched at the hold
 //
 // Errors: OutputError naming the file. Thread-safety: pure functions.
 #pragma once
@@ -29,8 +33,7 @@ inline constexpr SeedRow kSeedTable[] = {{"Tactile", 9, 43, 1.25, 0.20},
                                          {"All", 39, 43, 4.31, 1.10},
                                          {"All+Simulator", 39, 43, 3.33, 1.11}};
 
-/// The exact header the issue asks for; numbers: rate with 4 decimals, ε and σ in cm with 3, empty
-/// when nothing was detected.
+/// Numbers: rates with 4 decimals, ε and σ in cm with 3, latency in s with 3; empty when undefined.
 void write_table_csv(const std::vector<TableRow>& rows, const std::string& path);
 /// A Markdown table of the measured rows beside the seed's, then `notes` (parameters of the run,
 /// why figures differ) as paragraphs.

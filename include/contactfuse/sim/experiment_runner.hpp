@@ -51,6 +51,24 @@ struct ExperimentObject {
   std::string name, mesh_path;
 };
 
+/// Errors of a real robot that the sensor models alone lack (the joint encoders' own bias is 0.5 mrad,
+/// the camera's pose exact): each drawn once per run (a calibration, not jitter), on by default at the
+/// size a calibrated lab robot has, so that the headline figures carry them; all zero reproduces the
+/// exact-model experiment. Not multiplied by `--noise`. The touch plan holds the contact's friction and
+/// whether the object is fixed (TouchPlanConfig).
+struct ModelErrorConfig {
+  /// σ [rad] of a zero offset per joint, added to every reading of that joint. 3 mrad (0.17°): a
+  /// kinematically calibrated arm's residual (0.1–0.3°); 5 mm at the fingertip over the shipped arm.
+  double joint_offset_rad = 0.003;
+  /// σ per axis of the depth camera's extrinsic error: the points are logged in the root frame through
+  /// the pose the robot believes, off from the true one by this translation [m] and rotation [rad]. A
+  /// hand-eye calibration's residual: 5 mm and 5 mrad (0.3°).
+  double camera_translation_m = 0.005;
+  double camera_rotation_rad = 0.005;
+  void validate() const;  ///< throws InputError naming the field
+  friend bool operator==(const ModelErrorConfig&, const ModelErrorConfig&) = default;
+};
+
 struct ExperimentConfig {
   int touches_per_object = 15;  ///< the seed's 43 touches over 3 objects, rounded up to 15 each
   std::uint64_t seed = 1;
@@ -64,6 +82,7 @@ struct ExperimentConfig {
   /// Every object is first put in its resting pose by this rule (sim/resting_pose.hpp): on the table
   /// (z = 0), centre of mass at the plan's object_xy_m. The shipped objects keep their orientation.
   RestingRule resting_rule = RestingRule::kSettle;
+  ModelErrorConfig errors;
   MetricsConfig metrics;
   RunConfig run;                ///< the generators' and integrator's parameters of every row
   std::vector<ExperimentConfiguration> configurations = seed_configurations();

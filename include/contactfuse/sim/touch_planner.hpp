@@ -53,6 +53,15 @@ struct TouchPlanConfig {
   int push_ticks = 2;                       ///< … for this many ticks (8 mm in all), then holds
   double contact_compliance_m = 0.002;      ///< the object starts to slide once the hand is this far in
   double contact_stiffness_n_per_m = 2000;  ///< contact force = stiffness × depth (4 N at 2 mm)
+  /// Coulomb friction at the robot–object contact: a tangential force of up to μ × the normal force
+  /// against the hand's motion relative to the object's surface (kept, stuck, through the hold). 0.3:
+  /// dry plastic or painted metal on a hard rubber pad (0.3–0.6); 0 = the frictionless contact of the
+  /// earlier experiment. Changes the wrench only, not where the contact is.
+  double friction_coefficient = 0.3;
+  /// The object is fixed to the table, as in the seed (§4.7.1, "the object is fixed and cannot be
+  /// moved"): it never slides, and the hand presses at most fixed_push_m past first contact.
+  bool object_fixed = false;
+  double fixed_push_m = 0.003;              ///< 6 N at the default stiffness
   double max_azimuth_rad = 1.2;             ///< approach directions within ±69° of the robot's +x
   double max_elevation_rad = 0.9;           ///< from horizontal to 52° downward
   double aim_height_min = 0.3, aim_height_max = 0.8;  ///< aim at this fraction of the object's height
