@@ -10,6 +10,7 @@ integrator:                     # as `contactfuse fuse` (docs/formats.md)
   timeout_s: 1.0
   method: cluster               # cluster, centroid or threshold
   # threshold: 0.1              # unset: 0.1 for cluster and centroid, 0.6 for threshold
+  merge_radius_m: 0.03          # cluster: pieces whose centroids lie this close are one contact (seed: 0)
   tracking:                     # contact ids and started/moved/ended events (`run --events`)
     enabled: false
     track_radius_m: 0.02        # a contact continues the nearest track this close
@@ -46,6 +47,9 @@ generators:                     # each runs whenever its input is in a sensor fr
     surface_tolerance_m: 0.003  # keep samples this close to the hand's sphere model
     component_floor: 0.01       # a force component under this fraction of |f| samples no line (Eq. 4.9); (0, 0.577]
     push_only: true             # drop samples where the force would pull the surface (false: seed rule)
+    friction_cone_rad: 1.0      # with push_only: keep samples whose force lies within this of the inward normal (pi/2: any push)
+    first_entry_only: true      # keep where the line of action first enters the hand (seed: every place on the line)
+    entry_gap_m: 0.01           # the first run of samples along the force ends at a gap longer than this
     hand_links: []              # the hand's links; empty = every link below the force-torque sensor
   range:                        # regular, single-contact 1/n on object motion (Eq. 4.10-4.11)
     enabled: true

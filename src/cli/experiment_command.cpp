@@ -1,6 +1,7 @@
 // `contactfuse experiment`: the seed's touch experiment (§4.7.1, Table 4.1) re-run in simulation.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -56,6 +57,7 @@ struct ExperimentArgs {
   std::optional<int> threads;
   std::string rest = "settle";
   bool exact_models = false;
+  std::vector<std::string> rows;  // empty: every configuration
   ExperimentConfig config;
 };
 
@@ -103,6 +105,22 @@ int experiment(ExperimentArgs& args) {
   try {
     if (args.config_path) args.config.run = load_run_config(*args.config_path);
     if (args.threads) args.config.threads = *args.threads;
+    if (!args.rows.empty()) {
+      std::vector<ExperimentConfiguration> chosen;
+      for (const std::string& name : args.rows) {
+        const auto& all = args.config.configurations;
+        const auto it = std::find_if(all.begin(), all.end(), [&](const ExperimentConfiguration& c) { return c.name == name; });
+        if (it == all.end()) {
+          std::string known;
+          for (const auto& c : all) known += (known.empty() ? "" : ", ") + c.name;
+          throw InputError("--rows: no configuration '" + name + "' (known: " + known + ")");
+        }
+        chosen.push_back(*it);
+      }
+      args.config.configurations = chosen;
+      if (std::none_of(chosen.begin(), chosen.end(), [&](const auto& c) { return c.name == args.config.space_configuration; }))
+        args.config.space_configuration = chosen.front().name;
+    }
     if (args.exact_models) args.config.errors = {0.0, 0.0, 0.0}, args.config.plan.friction_coefficient = 0.0;
     args.config.resting_rule = args.rest == "lowest" ? RestingRule::kLowestCentreOfMass : RestingRule::kSettle;
     args.config.validate();
@@ -289,6 +307,9 @@ Command add_experiment_command(CLI::App& app) {
                  "fix the object to the table, as the seed did (it never slides; the hand presses 3 mm)");
   verb->add_flag("--exact-models", args->exact_models,
                  "no model error: joint offsets, camera extrinsic error and friction all 0 (the earlier experiment)");
+  verb->add_option("--rows", args->rows, "only these configurations, comma-separated (default: all nine)")
+      ->type_name("LIST")
+      ->delimiter(',');
   verb->add_option("--config", args->config_path, "YAML run config of every row (data/config/defaults.yml)")->type_name("FILE");
   verb->add_option("--out", args->out_dir, "folder for the tables and pictures")->type_name("DIR")->capture_default_str();
   verb->add_option("--write-logs", args->write_logs, "also write every touch's sensor log and truth here")->type_name("DIR");

@@ -6,6 +6,10 @@
 // any thread count; sort by descending mass.
 #include "contactfuse/core/condensation.hpp"
 
+#include <cmath>
+
+#include <unordered_map>
+
 #include <algorithm>
 #include <bit>
 #include <cstring>
@@ -137,6 +141,65 @@ std::size_t group_candidates(CondensationMethod method, Scratch& b) {
   return group_count;
 }
 
+/// merge_radius_m: groups whose centroids lie within radius_m of each other become one (single linkage,
+/// found through a hash of centroid cells of the radius: only the 27 cells around a centroid are
+/// compared). Groups stay numbered in order of their first candidate, so the result is the same for
+/// any order of comparison and any thread count.
+std::size_t merge_near_groups(double radius_m, double voxel_m, std::size_t group_count, Scratch& b) {
+  const Candidates& candidates = b.candidates;
+  std::vector<std::uint32_t>& group = b.group;
+  std::vector<Eigen::Vector3d> centroid(group_count, Eigen::Vector3d::Zero());
+  std::vector<double> mass(group_count, 0.0);
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const double h = candidates.likelihood[i];
+    centroid[group[i]] += h * kernels::voxel_code_centre(candidates.codes[i], voxel_m), mass[group[i]] += h;
+  }
+  const auto cell_of = [&](const Eigen::Vector3d& c) {
+    return Eigen::Vector3i(static_cast<int>(std::floor(c.x() / radius_m)), static_cast<int>(std::floor(c.y() / radius_m)),
+                           static_cast<int>(std::floor(c.z() / radius_m)));
+  };
+  const auto key_of = [](const Eigen::Vector3i& c) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.x()) & 0x1FFFFF) << 42) |
+           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.y()) & 0x1FFFFF) << 21) |
+           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.z()) & 0x1FFFFF));
+  };
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
+  cells.reserve(group_count);
+  for (std::size_t g = 0; g < group_count; ++g) {
+    centroid[g] /= mass[g];  // τ > 0: every group has mass
+    cells[key_of(cell_of(centroid[g]))].push_back(static_cast<std::uint32_t>(g));
+  }
+  std::vector<std::uint32_t> parent(group_count);
+  std::iota(parent.begin(), parent.end(), 0u);
+  const auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (std::size_t g = 0; g < group_count; ++g) {
+    const Eigen::Vector3i c = cell_of(centroid[g]);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells.find(key_of(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == cells.end()) continue;
+          for (const std::uint32_t q : it->second) {
+            if (q <= g || (centroid[q] - centroid[g]).norm() > radius_m) continue;
+            const std::uint32_t a = find(static_cast<std::uint32_t>(g)), r = find(q);
+            if (a != r) parent[std::max(a, r)] = std::min(a, r);  // the smaller index stays the root
+          }
+        }
+  }
+  // Renumber in order of first candidate: a group's root is its smallest member, met first.
+  std::vector<std::uint32_t> label(group_count, 0);
+  std::size_t merged = 0;
+  for (std::size_t g = 0; g < group_count; ++g) {
+    const std::uint32_t r = find(static_cast<std::uint32_t>(g));
+    label[g] = r == g ? static_cast<std::uint32_t>(merged++) : label[r];
+  }
+  for (std::uint32_t& g : group) g = label[g];
+  return merged;
+}
+
 }  // namespace
 
 void CondensationConfig::validate() const {
@@ -144,6 +207,8 @@ void CondensationConfig::validate() const {
     throw InputError("method must be cluster, centroid or threshold, got " + std::to_string(static_cast<int>(method)));
   if (threshold && !(*threshold > 0.0 && *threshold <= 1.0))
     throw InputError("threshold must lie in (0, 1], got " + format_number(*threshold));
+  if (!(std::isfinite(merge_radius_m) && merge_radius_m >= 0.0))
+    throw InputError("merge_radius_m must be finite and >= 0, got " + format_number(merge_radius_m));
 }
 
 std::vector<Contact> condense(const HypothesisSpace& space, const CondensationConfig& config) {
@@ -160,7 +225,9 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
   columns.clear();
   for (const SpaceColumn& c : m.columns) columns.push_back({c.flags, c.likelihood, c.t_s, c.fx, c.fy, c.fz});
   gather_candidates({m.grid.codes(), m.present, m.candidate_h, m.above, m.above_from}, config.effective_threshold(), b);
-  const std::size_t group_count = group_candidates(config.method, b);
+  std::size_t group_count = group_candidates(config.method, b);
+  if (config.method == CondensationMethod::kCluster && config.merge_radius_m > 0 && group_count > 1)
+    group_count = merge_near_groups(config.merge_radius_m, space.voxel_size_m(), group_count, b);
   const Candidates& candidates = b.candidates;
   const std::vector<std::uint32_t>& group = b.group;
 

@@ -1,5 +1,6 @@
 #include "contactfuse/generators/force_torque_generator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -18,6 +19,9 @@ void ForceTorqueGeneratorConfig::validate() const {
     throw InputError("force-torque generator: force_noise_floor_n must be > 0 (a zero force has no line of action)");
   if (!(std::isfinite(box_margin_m) && box_margin_m >= 0))
     throw InputError("force-torque generator: box_margin_m must be >= 0");
+  if (!(std::isfinite(entry_gap_m) && entry_gap_m > 0)) throw InputError("force-torque generator: entry_gap_m must be finite and > 0");
+  if (!(friction_cone_rad > 0 && friction_cone_rad <= std::acos(0.0) + 1e-12))
+    throw InputError("force-torque generator: friction_cone_rad must lie in (0, pi/2]");
   if (!(component_floor > 0 && component_floor <= 1.0 / std::sqrt(3.0)))
     throw InputError("force-torque generator: component_floor must lie in (0, 1/√3 = 0.577]");
 }
@@ -86,6 +90,7 @@ HypothesisCloud ForceTorqueGenerator::generate(const Eigen::Vector3d& force_sens
   kernels::signed_distance_to_spheres(spheres, {x, y, z}, distance);
   std::vector<char> keep(x.size(), 0);
   std::size_t kept = 0;
+  const double cone_cos = std::max(0.0, std::cos(config_.friction_cone_rad));  // π/2: f · outward ≤ 0
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!(std::abs(distance[i]) <= config_.surface_tolerance_m)) continue;
     if (config_.push_only) {
@@ -96,9 +101,22 @@ HypothesisCloud ForceTorqueGenerator::generate(const Eigen::Vector3d& force_sens
         if (d < best) best = d, nearest = j;
       }
       const Eigen::Vector3d outward(x[i] - hand.cx[nearest], y[i] - hand.cy[nearest], z[i] - hand.cz[nearest]);
-      if (f.dot(outward) > 0.0) continue;
+      // In the cone: the angle between −f and the outward normal at most friction_cone_rad.
+      if (-f.dot(outward) < cone_cos * f.norm() * outward.norm()) continue;
     }
     keep[i] = 1, ++kept;
+  }
+  if (config_.first_entry_only && kept > 0) {  // the first run of samples along f, where the line enters the hand
+    const Eigen::Vector3d along = f.normalized();
+    std::vector<double> s;
+    s.reserve(kept);
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (keep[i]) s.push_back(along.dot(Eigen::Vector3d(x[i], y[i], z[i]) - o));
+    std::sort(s.begin(), s.end());
+    double end = s.front();
+    for (std::size_t k = 1; k < s.size() && s[k] - end <= config_.entry_gap_m; ++k) end = s[k];
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (keep[i] && along.dot(Eigen::Vector3d(x[i], y[i], z[i]) - o) > end) keep[i] = 0, --kept;
   }
   const double share = uniform_share(kept);  // Eq. 4.1
   cloud.reserve(kept);

@@ -31,7 +31,9 @@ void read_generators(const YAML::Node& node, const Reader& r, GeneratorSetConfig
                 {{"enabled", r.flag(s.enabled)}, {"replace", r.flag(s.replace)}, {"source", r.name(s.config.source)},
                  {"force_noise_floor_n", r.real(s.config.force_noise_floor_n)}, {"box_margin_m", r.real(s.config.box_margin_m)},
                  {"sample_step_m", r.real(s.config.sample_step_m)}, {"surface_tolerance_m", r.real(s.config.surface_tolerance_m)},
-                 {"component_floor", r.real(s.config.component_floor)}, {"push_only", r.flag(s.config.push_only)}, {"hand_links", r.names(s.config.hand_links)}});
+                 {"component_floor", r.real(s.config.component_floor)}, {"push_only", r.flag(s.config.push_only)},
+                 {"friction_cone_rad", r.real(s.config.friction_cone_rad)}, {"first_entry_only", r.flag(s.config.first_entry_only)},
+                 {"entry_gap_m", r.real(s.config.entry_gap_m)}, {"hand_links", r.names(s.config.hand_links)}});
      }},
     {"range", [&](const YAML::Node& n) {
        auto& s = g.range;
@@ -144,6 +146,7 @@ RunConfig load_run_config(const std::string& path) {
                 r.fail(v, "integrator.method must be cluster, centroid or threshold");
             }},
            {"threshold", [&](const YAML::Node& v) { c.integrator.condensation.threshold = v.as<double>(); }},
+           {"merge_radius_m", r.real(c.integrator.condensation.merge_radius_m)},
            {"tracking", [&](const YAML::Node& v) {
               TrackingConfig& t = c.integrator.tracking;
               r.fields(v, "integrator.tracking", {{"enabled", r.flag(t.enabled)}, {"track_radius_m", r.real(t.track_radius_m)},

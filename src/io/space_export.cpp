@@ -66,7 +66,7 @@ std::size_t write_space_octomap(const HypothesisSpace& space, const std::string&
     const VoxelColour c = likelihood_colour(v.fused_likelihood, v.candidate);
     tree.setNodeColor(key, c.r, c.g, c.b);
   }
-  tree.updateInnerOccupancy();
+  if (tree.getRoot() != nullptr) tree.updateInnerOccupancy();  // an empty space has no root: OctoMap would dereference it
   AtomicFile<OutputError> file(path, "OctoMap file");  // whole or not at all
   if (!tree.write(file.partial())) throw OutputError("cannot write OctoMap file '" + path + "'");
   file.commit();

@@ -44,6 +44,31 @@ TEST(Condensation, ClusterGivesOneContactPerConnectedComponent) {
   EXPECT_TRUE(pair.force_n.isApprox(Eigen::Vector3d(0, 0, -2)));
 }
 
+TEST(Condensation, ClustersWithinTheMergeRadiusAreOneContact) {
+  // Three pieces: (0,0,0)+(1,0,0) (centroid x ≈ 0.83), (3,0,0) two voxels past it (a gap of one voxel),
+  // and (9,0,0) far away.
+  HypothesisSpace space(1.0);
+  space.add_cloud(cloud("a", 0, {{0.2, 0.2, 0.2, 0.5}, {1.2, 0.2, 0.2, 0.25}, {3.2, 0.2, 0.2, 0.4}, {9.2, 0.2, 0.2, 0.3}}));
+  CondensationConfig seed{CondensationMethod::kCluster, std::nullopt};
+  EXPECT_EQ(condense(space, seed).size(), 3u) << "the seed's components";
+  CondensationConfig merged = seed;
+  merged.merge_radius_m = 3.0;
+  const auto contacts = condense(space, merged);
+  ASSERT_EQ(contacts.size(), 2u) << "centroids 2.7 m apart merge; the one 5.5 m further does not";
+  EXPECT_DOUBLE_EQ(contacts[0].mass, 1.15);
+  EXPECT_EQ(contacts[0].voxels, 3u);
+  EXPECT_NEAR(contacts[0].position_m.x(), (0.5 * 0.5 + 0.25 * 1.5 + 0.4 * 3.5) / 1.15, 1e-12);
+  EXPECT_DOUBLE_EQ(contacts[0].likelihood, 0.5);
+  EXPECT_TRUE(contacts[1].position_m.isApprox(Eigen::Vector3d(9.5, 0.5, 0.5)));
+  // Single linkage: a chain of pieces each within the radius of the next is one contact.
+  merged.merge_radius_m = 6.0;
+  EXPECT_EQ(condense(space, merged).size(), 1u);
+  merged.merge_radius_m = 2.0;
+  EXPECT_EQ(condense(space, merged).size(), 3u) << "2.67 m between the first two centroids";
+  merged.merge_radius_m = -1.0;
+  EXPECT_THROW((void)condense(space, merged), InputError);
+}
+
 TEST(Condensation, CentroidGivesOneContactFromAllCandidates) {
   const auto contacts = condense(two_blobs(), {CondensationMethod::kCentroid, std::nullopt});
   ASSERT_EQ(contacts.size(), 1u);

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -97,6 +98,7 @@ TEST(ForceTorqueGenerator, PushOnlyDropsWhereTheLineLeavesTheFinger) {
   };
   ForceTorqueGeneratorConfig seed_rule;
   seed_rule.push_only = false;
+  seed_rule.first_entry_only = false;  // the seed: every place on the line
   const HypothesisCloud both = ForceTorqueGenerator(s.robot, s.sensors, seed_rule).generate(force, torque, s.poses, 0.0);
   const HypothesisCloud push = ForceTorqueGenerator(s.robot, s.sensors).generate(force, torque, s.poses, 0.0);
   EXPECT_GT(exit_samples(both), 0u) << "the seed's rule keeps the far side too";
@@ -106,6 +108,53 @@ TEST(ForceTorqueGenerator, PushOnlyDropsWhereTheLineLeavesTheFinger) {
   double mass = 0.0;
   for (const double l : push.likelihood) mass += l;
   EXPECT_NEAR(mass, 1.0, 1e-12);
+}
+
+TEST(ForceTorqueGenerator, TheFrictionConeAndTheFirstEntryKeepOnlyWhereTheForceCanPush) {
+  const ArmAndHand s;
+  const Eigen::Isometry3d& tip = s.poses[static_cast<std::size_t>(s.robot.link_index("finger_1_distal"))];
+  const Eigen::Vector3d normal = tip.linear() * Eigen::Vector3d(std::cos(0.5), std::sin(0.5), 0.0);
+  const Eigen::Vector3d axis = tip.linear() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d p = tip * Eigen::Vector3d(0, 0, 0.0275) + 0.0099 * normal;
+  Eigen::Vector3d force, torque;
+  const auto near_p = [&](const HypothesisCloud& c) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) n += (Eigen::Vector3d(c.x_m[i], c.y_m[i], c.z_m[i]) - p).norm() < 0.004;
+    return n;
+  };
+  // 80° from the inward normal: the line grazes the finger at p; no friction cone of μ < 5.7 holds it.
+  const Eigen::Vector3d grazing = -5.0 * (std::cos(1.4) * normal + std::sin(1.4) * axis);
+  s.wrench_at(p, grazing, force, torque);
+  ForceTorqueGeneratorConfig any_push;
+  any_push.friction_cone_rad = std::acos(0.0);
+  EXPECT_GT(near_p(ForceTorqueGenerator(s.robot, s.sensors, any_push).generate(force, torque, s.poses, 0.0)), 0u);
+  EXPECT_EQ(near_p(ForceTorqueGenerator(s.robot, s.sensors).generate(force, torque, s.poses, 0.0)), 0u)
+      << "outside the default cone of 1 rad";
+  // A push 20° off the normal is inside the cone; with first_entry_only the kept samples are one run
+  // along f (no gap over entry_gap_m), starting where the line enters at p.
+  const Eigen::Vector3d pushing = -5.0 * (std::cos(0.35) * normal + std::sin(0.35) * axis);
+  s.wrench_at(p, pushing, force, torque);
+  ForceTorqueGeneratorConfig every_entry;
+  every_entry.first_entry_only = false;
+  const HypothesisCloud all = ForceTorqueGenerator(s.robot, s.sensors, every_entry).generate(force, torque, s.poses, 0.0);
+  const HypothesisCloud first = ForceTorqueGenerator(s.robot, s.sensors).generate(force, torque, s.poses, 0.0);
+  ASSERT_GT(first.size(), 0u);
+  EXPECT_GT(near_p(first), 0u);
+  EXPECT_LE(first.size(), all.size());
+  std::vector<double> along;
+  for (std::size_t i = 0; i < first.size(); ++i) along.push_back((Eigen::Vector3d(first.x_m[i], first.y_m[i], first.z_m[i]) - p).dot(pushing.normalized()));
+  std::sort(along.begin(), along.end());
+  for (std::size_t k = 1; k < along.size(); ++k) EXPECT_LE(along[k] - along[k - 1], ForceTorqueGeneratorConfig{}.entry_gap_m + 1e-12);
+  EXPECT_LT(along.front(), 0.004) << "the run starts at the entry point p";
+  double mass = 0.0;
+  for (const double l : first.likelihood) mass += l;
+  EXPECT_NEAR(mass, 1.0, 1e-12);
+  ForceTorqueGeneratorConfig bad;
+  bad.friction_cone_rad = 2.0;
+  EXPECT_THROW(ForceTorqueGenerator(s.robot, s.sensors, bad), InputError);
+  bad = {};
+  bad.entry_gap_m = 0.0;
+  EXPECT_THROW(ForceTorqueGenerator(s.robot, s.sensors, bad), InputError);
 }
 
 TEST(ForceTorqueGenerator, TheComponentFloorDecidesWhichFamiliesSample) {

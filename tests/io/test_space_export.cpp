@@ -84,6 +84,11 @@ TEST(SpaceExport, OctomapFileReadsBackAsAColorOcTreeOnTheSameGrid) {
   HypothesisSpace far(0.005);
   far.add_cloud(cloud("a", 0, {{300.0, 0, 0, 0.5}}));  // 60000 voxels out: beyond OctoMap's 2^15
   EXPECT_THROW(write_space_octomap(far, path), OutputError);
+  // An empty space (a configuration that saw nothing) is an empty tree, not a crash in OctoMap.
+  ASSERT_EQ(write_space_octomap(HypothesisSpace(0.005), path), 0u);
+  std::unique_ptr<octomap::AbstractOcTree> empty(octomap::AbstractOcTree::read(path));
+  ASSERT_TRUE(empty);
+  EXPECT_EQ(empty->size(), 0u);
 }
 
 }  // namespace

@@ -21,7 +21,7 @@ namespace contactfuse {
 class HypothesisSpace;
 
 enum class CondensationMethod {
-  kCluster,    ///< H ≥ τ, 26-connected components (union-find), one contact each; τ = 0.1
+  kCluster,    ///< H ≥ τ, 26-connected components (union-find), one contact each (merge_radius_m); τ = 0.1
   kCentroid,   ///< H ≥ τ, one contact from all candidates; τ = 0.1
   kThreshold,  ///< H ≥ τ, one contact per voxel; τ = 0.6
 };
@@ -38,6 +38,13 @@ inline constexpr double kThresholdTolerance = 1e-12;
 struct CondensationConfig {
   CondensationMethod method = CondensationMethod::kCluster;  ///< the seed's experiments use cluster (§4.7.1)
   std::optional<double> threshold;  ///< τ in (0, 1]; unset = default_threshold(method)
+  /// cluster only: clusters whose centroids lie within this distance [m] of each other (single
+  /// linkage) are one contact (not in the seed; 0 = the seed's 26-connected components alone). A
+  /// single contact's hypotheses above τ often come in pieces a voxel or two apart (a force-torque
+  /// line crossing a voxel row, a range patch split by the robot's surface band), which the seed's
+  /// rule reports as several contacts a centimetre apart. ≥ 0; the run config's default is measured
+  /// on the touch experiment (docs/experiment.md).
+  double merge_radius_m = 0.0;
   double effective_threshold() const { return threshold ? *threshold : default_threshold(method); }
 
   /// Throws InputError naming the first bad field: a method that is none of the three, or a threshold

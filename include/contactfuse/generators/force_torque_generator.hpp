@@ -36,6 +36,21 @@ struct ForceTorqueGeneratorConfig {
   /// least |f|/√3, always samples. First implementation's value, not yet tuned.
   double component_floor = 0.01;
   bool push_only = true;               ///< drop samples where f would pull the surface (false: the seed's rule)
+  /// With push_only, a sample is kept only where the force on the hand lies within this half-angle
+  /// [rad] of the inward surface normal: a contact's force lies in its friction cone (atan μ: 17° for
+  /// μ 0.3), widened for the sensor's bias. π/2 keeps every pushing sample (the earlier rule). A push
+  /// along a straight finger has its line of action graze the finger's side, where the normal is
+  /// across the force: those samples are dropped. In (0, π/2]; chosen on the touch experiment
+  /// (docs/experiment.md).
+  double friction_cone_rad = 1.0;
+  /// Keep only where the line of action first enters the hand (not in the seed): coming along the
+  /// force from the object's side, the contact is the first place the line meets the hand; a later
+  /// meeting would need the object inside the hand. The kept samples are ordered along f and cut at
+  /// the first gap longer than entry_gap_m. false: every place on the line. A single push along a
+  /// finger met the finger's tip and, 14 cm behind it along the same line, the palm's edge: two
+  /// contacts for one.
+  bool first_entry_only = true;
+  double entry_gap_m = 0.01;  ///< > 0
   std::vector<std::string> hand_links; ///< links whose spheres form the hand; empty = the sensor link's descendants
 
   /// Throws InputError naming the first bad field (hand_links are checked against the robot by the

@@ -25,8 +25,17 @@
 
 namespace contactfuse {
 
+/// The run config's condensation merge radius [m] (data/config/defaults.yml): chosen on the touch
+/// experiment, seeds 1–3 with the model errors (docs/experiment.md). The core's own default stays the
+/// seed's 0, so `fuse` and the C API condense as before unless asked.
+inline constexpr double kRunMergeRadiusM = 0.03;
+
 struct RunConfig {
-  IntegratorConfig integrator;
+  IntegratorConfig integrator = [] {
+    IntegratorConfig c;
+    c.condensation.merge_radius_m = kRunMergeRadiusM;
+    return c;
+  }();
   GeneratorSetConfig generators;
 
   /// Throws InputError naming the first bad field: the integrator's, then the generators'.
