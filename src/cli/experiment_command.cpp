@@ -33,8 +33,9 @@ stops at first contact plus an 8 mm push and holds, with the object sliding unde
 Force, Range, All, All+Simulator: the generators it enables, the same integrator; then All+Motion and
 the seed's own methods, the rows named ... (seed)) runs on every log as `contactfuse run` does.
 Model errors a real robot has are on by default: joint calibration offsets (--joint-offset), camera
-extrinsic error (--camera-translation-error, --camera-rotation-error) and contact friction (--friction);
---exact-models turns them off.
+extrinsic error (--camera-translation-error, --camera-rotation-error) and latency (--camera-latency), a
+real surface off its sphere model (--sphere-model-error), the hand's inertial load on the F/T sensor
+(--no-hand-inertia) and contact friction (--friction); --exact-models turns them all off.
 Measures (strict, at the last frame of each touch, the hold): true and reported contacts matched one to
 one within --match-radius (2 cm); matched/total contacts, touches whose every contact is matched, ε and
 σ over matched contacts, false = unmatched reported contacts at that frame, persistence (share of the
@@ -56,7 +57,7 @@ struct ExperimentArgs {
   std::string out_dir = "experiment";
   std::optional<int> threads;
   std::string rest = "settle";
-  bool exact_models = false;
+  bool exact_models = false, no_hand_inertia = false;
   std::vector<std::string> rows;  // empty: every configuration
   ExperimentConfig config;
 };
@@ -77,7 +78,9 @@ std::string model_errors_note(const ExperimentConfig& c) {
   const ModelErrorConfig& e = c.errors;
   return "; model errors: joint offsets σ " + format_number(1000 * e.joint_offset_rad) + " mrad, camera extrinsics σ " +
          format_number(1000 * e.camera_translation_m) + " mm and " + format_number(1000 * e.camera_rotation_rad) +
-         " mrad per axis, contact friction μ " + format_number(c.plan.friction_coefficient) +
+         " mrad per axis, camera latency " + format_number(e.camera_latency_s) + " s, sphere model off by σ " +
+         format_number(1000 * e.sphere_model_m) + " mm, hand inertia " + (e.hand_inertia ? "read" : "off") +
+         ", contact friction μ " + format_number(c.plan.friction_coefficient) +
          (c.plan.object_fixed ? ", the object fixed to the table" : ", the object free to slide");
 }
 
@@ -121,7 +124,8 @@ int experiment(ExperimentArgs& args) {
       if (std::none_of(chosen.begin(), chosen.end(), [&](const auto& c) { return c.name == args.config.space_configuration; }))
         args.config.space_configuration = chosen.front().name;
     }
-    if (args.exact_models) args.config.errors = {0.0, 0.0, 0.0}, args.config.plan.friction_coefficient = 0.0;
+    if (args.no_hand_inertia) args.config.errors.hand_inertia = false;
+    if (args.exact_models) args.config.errors = {0.0, 0.0, 0.0, 0.0, false, 0.0}, args.config.plan.friction_coefficient = 0.0;
     args.config.resting_rule = args.rest == "lowest" ? RestingRule::kLowestCentreOfMass : RestingRule::kSettle;
     args.config.validate();
     model = load_robot_description(args.robot_dir);
@@ -298,6 +302,17 @@ Command add_experiment_command(CLI::App& app) {
       ->type_name("RAD")
       ->capture_default_str()
       ->check(number_in(0.0, 1.0, false));
+  verb->add_option("--sphere-model-error", args->config.errors.sphere_model_m,
+                   "sigma of the real robot surface's difference from its sphere model (centres, radii), metres")
+      ->type_name("M")
+      ->capture_default_str()
+      ->check(number_in(0.0, 1.0, false));
+  verb->add_option("--camera-latency", args->config.errors.camera_latency_s,
+                   "depth camera latency, seconds, rounded to whole frames (the cloud shows an older scene)")
+      ->type_name("S")
+      ->capture_default_str()
+      ->check(number_in(0.0, 1.0, false));
+  verb->add_flag("--no-hand-inertia", args->no_hand_inertia, "the F/T sensor does not read the hand's inertial load");
   verb->add_option("--friction", args->config.plan.friction_coefficient,
                    "Coulomb friction coefficient at the hand's contacts (0 = frictionless)")
       ->type_name("MU")
@@ -306,7 +321,8 @@ Command add_experiment_command(CLI::App& app) {
   verb->add_flag("--fixed-object", args->config.plan.object_fixed,
                  "fix the object to the table, as the seed did (it never slides; the hand presses 3 mm)");
   verb->add_flag("--exact-models", args->exact_models,
-                 "no model error: joint offsets, camera extrinsic error and friction all 0 (the earlier experiment)");
+                 "no model error: joint offsets, camera extrinsics and latency, sphere model error, hand inertia\n"
+                 "and friction all off (the earlier, exact-model experiment)");
   verb->add_option("--rows", args->rows, "only these configurations, comma-separated (default: all nine)")
       ->type_name("LIST")
       ->delimiter(',');

@@ -456,4 +456,13 @@ void RobotModel::spheres_in_root(const LinkPoses& poses, const std::vector<std::
   }
 }
 
+void RobotModel::set_spheres(int link, std::vector<LinkSphere> spheres) {
+  if (link < 0 || static_cast<std::size_t>(link) >= spheres_.size())
+    throw ModelError("set_spheres: no link " + std::to_string(link) + " (the robot has " + std::to_string(spheres_.size()) + ")");
+  for (const LinkSphere& s : spheres)
+    if (!(s.center_m.allFinite() && std::isfinite(s.radius_m) && s.radius_m > 0))
+      throw ModelError("set_spheres: link '" + links_[static_cast<std::size_t>(link)].name + "': a sphere is not finite or has radius <= 0");
+  spheres_[static_cast<std::size_t>(link)] = std::move(spheres);
+}
+
 }  // namespace contactfuse

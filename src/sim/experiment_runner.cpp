@@ -37,8 +37,8 @@ struct PlacedObject {
 
 /// One touch's sensor log (docs/sensor_log.md): hand flags, then per frame the joint readings, the
 /// wrench and the perceived object pose (the pose of the mesh file's frame: the touch's pose · rest).
-ExperimentTouchLog write_log(const RobotDescription& model, const ExperimentObject& object, const PlacedObject& placed,
-                             const SimulatedTouch& touch, const ExperimentConfig& config) {
+ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& true_robot, const ExperimentObject& object,
+                             const PlacedObject& placed, const SimulatedTouch& touch, const ExperimentConfig& config) {
   const TriangleMesh& mesh = placed.mesh;
   ExperimentTouchLog out;
   out.object = object.name, out.touch = touch.index;
@@ -87,12 +87,36 @@ ExperimentTouchLog write_log(const RobotDescription& model, const ExperimentObje
   NoiseStream camera_noise(config.seed, stream_key(object.name, touch.index, "depth_camera"));
   Eigen::AlignedBox3d mesh_box;
   for (const Eigen::Vector3d& v : mesh.vertices) mesh_box.extend(v);
+  // The hand's inertial load (ModelErrorConfig::hand_inertia): −m·a of its centre of mass, a by
+  // central differences of the planned frames (0 at the ends), in the sensor frame.
+  const std::size_t frames = touch.frames.size();
+  std::vector<Wrench> inertia(frames);
+  if (ft && config.errors.hand_inertia && frames >= 3) {
+    const ForceTorqueModelConfig load;
+    const auto com = [&](std::size_t k) {
+      return robot.forward_kinematics(touch.frames[k].joints).at(static_cast<std::size_t>(model.sensors.force_torque_link)) * load.hand_com_m;
+    };
+    const double dt = touch.frames[1].t_s - touch.frames[0].t_s;
+    for (std::size_t k = 1; k + 1 < frames; ++k) {
+      const Eigen::Vector3d a = (com(k + 1) - 2 * com(k) + com(k - 1)) / (dt * dt);
+      const Eigen::Matrix3d to_sensor =
+          robot.forward_kinematics(touch.frames[k].joints).at(static_cast<std::size_t>(model.sensors.force_torque_link)).linear().transpose();
+      inertia[k].force_n = to_sensor * (-load.hand_mass_kg * a);
+      inertia[k].torque_nm = load.hand_com_m.cross(inertia[k].force_n);
+    }
+  }
+  // The camera's latency in whole frames: frame k's cloud shows frame k − lag.
+  std::size_t lag = 0;
+  if (frames >= 2) lag = static_cast<std::size_t>(std::lround(config.errors.camera_latency_s / (touch.frames[1].t_s - touch.frames[0].t_s)));
+  std::vector<JointValues> readings;  // per frame, for the camera's segmentation at the cloud's own time
   std::string& log = out.log;
   log = "{\"t\": 0, \"type\": \"hand\", \"commanded\": false, \"actuated\": false}\n";
-  for (const TouchFrame& frame : touch.frames) {
+  for (std::size_t k_frame = 0; k_frame < frames; ++k_frame) {
+    const TouchFrame& frame = touch.frames[k_frame];
     const std::string t = format_number(frame.t_s);
     JointValues read = encoder.measure(frame.joints, encoder_noise);
     for (auto& [name, value] : read) value += joint_offset.count(name) ? joint_offset.at(name) : 0.0;
+    readings.push_back(read);
     log += "{\"t\": " + t + ", \"type\": \"joints\", \"positions\": {";
     bool first = true;
     for (const auto& [name, value] : read) log += (first ? "\"" : ", \"") + name + "\": " + format_number(value), first = false;
@@ -109,7 +133,8 @@ ExperimentTouchLog write_log(const RobotDescription& model, const ExperimentObje
       log += "]}\n";
     }
     if (ft) {
-      const Wrench w = ft->measure(forces, poses);
+      Wrench w = ft->measure(forces, poses);
+      w.force_n += inertia[k_frame].force_n, w.torque_nm += inertia[k_frame].torque_nm;
       log += "{\"t\": " + t + ", \"type\": \"wrench\", \"wrench\": [" + format_number(w.force_n.x()) + ", " +
              format_number(w.force_n.y()) + ", " + format_number(w.force_n.z()) + ", " + format_number(w.torque_nm.x()) + ", " +
              format_number(w.torque_nm.y()) + ", " + format_number(w.torque_nm.z()) + "]}\n";
@@ -118,16 +143,19 @@ ExperimentTouchLog write_log(const RobotDescription& model, const ExperimentObje
       // The whole scene ray cast (object, table, the robot's own spheres, which occlude), then the
       // simple perception pipeline on it: no labels, geometry only, at the *logged* joints.
       const DepthCamera& camera = *model.sensors.camera;
-      const Eigen::Isometry3d camera_pose = poses.at(static_cast<std::size_t>(camera.link)) * camera.pose;
+      const std::size_t shown = k_frame >= lag ? k_frame - lag : 0;  // camera latency: an older scene
+      const TouchFrame& seen_frame = touch.frames[shown];
+      const LinkPoses seen_poses = robot.forward_kinematics(seen_frame.joints);
+      const Eigen::Isometry3d camera_pose = seen_poses.at(static_cast<std::size_t>(camera.link)) * camera.pose;
       Scene scene;
-      scene.add_mesh(object.name, mesh, frame.object_pose);
+      scene.add_mesh(object.name, mesh, seen_frame.object_pose);
       scene.add_table_plane(0.0, 3.0);
       SphereCloud robot_spheres;
-      robot.spheres_in_root(poses, {}, robot_spheres);
+      true_robot.spheres_in_root(seen_poses, {}, robot_spheres);  // the real surface occludes
       add_sphere_meshes(scene, "robot", robot_spheres);
       scene.commit();
       Eigen::AlignedBox3d box;
-      for (int corner = 0; corner < 8; ++corner) box.extend(frame.object_pose * mesh_box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)));
+      for (int corner = 0; corner < 8; ++corner) box.extend(seen_frame.object_pose * mesh_box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)));
       PointCloudSoA cloud =
           render_depth(scene, camera, camera_pose, camera_config, camera_noise, box_window(camera, camera_pose, box, 0.05));
       // The robot maps the camera's points to root through the pose it believes it has (an extrinsic error).
@@ -137,7 +165,7 @@ ExperimentTouchLog write_log(const RobotDescription& model, const ExperimentObje
         cloud.x[i] = p.x(), cloud.y[i] = p.y(), cloud.z[i] = p.z();
       }
       SphereCloud logged_spheres;
-      robot.spheres_in_root(robot.forward_kinematics(read), {}, logged_spheres);
+      robot.spheres_in_root(robot.forward_kinematics(readings[shown]), {}, logged_spheres);  // the model, at the cloud's time
       const PointCloudSoA seen = segment_object(cloud, logged_spheres, frame.object_pose.translation() + pose_error);
       log += "{\"t\": " + t + ", \"type\": \"points\", \"frame\": \"root\", \"points\": [";
       for (std::size_t i = 0; i < seen.size(); ++i) {
@@ -158,6 +186,25 @@ ExperimentTouchLog write_log(const RobotDescription& model, const ExperimentObje
     out.truth.push_back(std::move(truth));
   }
   return out;
+}
+
+/// The robot as it really is (ModelErrorConfig::sphere_model_m): the model's spheres, each centre and
+/// radius off by one draw per run; the model itself when the error is 0.
+RobotModel true_robot_of(const RobotModel& model, const ExperimentConfig& config) {
+  RobotModel robot = model;
+  const double sigma = config.errors.sphere_model_m;
+  if (sigma <= 0) return robot;
+  for (std::size_t l = 0; l < robot.links().size(); ++l) {
+    NoiseStream noise(config.seed, "run/sphere_model/" + robot.links()[l].name);
+    std::vector<LinkSphere> spheres = robot.spheres(static_cast<int>(l));
+    if (spheres.empty()) continue;
+    for (LinkSphere& s : spheres) {
+      s.center_m += Eigen::Vector3d(noise.gaussian(sigma), noise.gaussian(sigma), noise.gaussian(sigma));
+      s.radius_m = std::max(0.5 * s.radius_m, s.radius_m + noise.gaussian(sigma));
+    }
+    robot.set_spheres(static_cast<int>(l), std::move(spheres));
+  }
+  return robot;
 }
 
 /// The frames `run` writes (docs/formats.md), read back.
@@ -245,7 +292,8 @@ std::vector<ExperimentConfiguration> seed_configurations() {
 
 void ModelErrorConfig::validate() const {
   for (const auto& [name, v] : {std::pair{"joint_offset_rad", joint_offset_rad}, {"camera_translation_m", camera_translation_m},
-                                {"camera_rotation_rad", camera_rotation_rad}})
+                                {"camera_rotation_rad", camera_rotation_rad}, {"sphere_model_m", sphere_model_m},
+                                {"camera_latency_s", camera_latency_s}})
     if (!(std::isfinite(v) && v >= 0 && v <= 1)) throw InputError(std::string("experiment: ") + name + " must lie in [0, 1]");
 }
 
@@ -273,6 +321,7 @@ ExperimentResult run_experiment(const RobotDescription& model, const std::vector
   placed.reserve(objects.size());
   std::vector<const PlacedObject*> mesh_of;
   ExperimentResult result;
+  const RobotModel true_robot = true_robot_of(model.robot, config);
   for (const ExperimentObject& object : objects) {
     PlacedObject p;
     p.mesh = TriangleMesh::load(object.mesh_path);
@@ -285,7 +334,7 @@ ExperimentResult run_experiment(const RobotDescription& model, const std::vector
     const PlacedObject& here = placed.back();
     TouchPlanConfig plan = config.plan;
     plan.seed = config.seed;
-    for (SimulatedTouch& t : plan_touches(model.robot, model.sensors, object.name, here.mesh, config.touches_per_object, plan))
+    for (SimulatedTouch& t : plan_touches(true_robot, model.sensors, object.name, here.mesh, config.touches_per_object, plan))
       touches.emplace_back(&object, std::move(t)), mesh_of.push_back(&here);
   }
   const std::size_t n = touches.size(), rows = config.configurations.size();
@@ -298,7 +347,7 @@ ExperimentResult run_experiment(const RobotDescription& model, const std::vector
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
       const auto& [object, touch] = touches[i];
-      logs[i] = write_log(model, *object, *mesh_of[i], touch, config);
+      logs[i] = write_log(model, true_robot, *object, *mesh_of[i], touch, config);
       for (std::size_t r = 0; r < rows; ++r) {
         const ExperimentConfiguration& row = config.configurations[r];
         RunConfig run = with_only(config.run, row.generators);

@@ -521,3 +521,26 @@ TEST(RobotModel, TheUrdfParsersReasonIsPassedOn) {
 
 }  // namespace
 }  // namespace contactfuse
+
+namespace contactfuse {
+namespace {
+
+TEST(RobotModel, SetSpheresReplacesALinksSpheresAndRefusesBadOnes) {
+  RobotModel robot = RobotModel::from_urdf_file(CONTACTFUSE_DATA_DIR "/robot/robot.urdf");
+  robot.load_sphere_yaml(CONTACTFUSE_DATA_DIR "/robot/spheres.yml");
+  const int palm = robot.link_index("palm_link");
+  ASSERT_GE(palm, 0);
+  const std::size_t before = robot.sphere_count();
+  robot.set_spheres(palm, {{Eigen::Vector3d(0, 0, 0.01), 0.02}});
+  ASSERT_EQ(robot.spheres(palm).size(), 1u);
+  EXPECT_DOUBLE_EQ(robot.spheres(palm)[0].radius_m, 0.02);
+  EXPECT_LE(robot.sphere_count(), before);
+  EXPECT_THROW(robot.set_spheres(-1, {}), ModelError);
+  EXPECT_THROW(robot.set_spheres(static_cast<int>(robot.links().size()), {}), ModelError);
+  EXPECT_THROW(robot.set_spheres(palm, {{Eigen::Vector3d(0, 0, 0), 0.0}}), ModelError);
+  EXPECT_THROW(robot.set_spheres(palm, {{Eigen::Vector3d(std::nan(""), 0, 0), 0.01}}), ModelError);
+  EXPECT_EQ(robot.spheres(palm).size(), 1u) << "a refused call changes nothing";
+}
+
+}  // namespace
+}  // namespace contactfuse

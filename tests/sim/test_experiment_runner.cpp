@@ -74,7 +74,9 @@ TEST(ExperimentRunner, ASmallRunGivesTheSameResultsForOneAndTwoThreads) {
             rows.end());
   // The model errors change what the robot reads, never the truth.
   ExperimentConfig exact = config;
-  exact.errors = {0.0, 0.0, 0.0};
+  // The same real robot (its surface's error drawn alike), exact sensing: joint offsets, camera
+  // extrinsics and latency, inertia off.
+  exact.errors = {0.0, 0.0, 0.0, config.errors.sphere_model_m, false, 0.0};
   const ExperimentResult e = run_experiment(model, objects, exact);
   ASSERT_EQ(e.logs.size(), one.logs.size());
   EXPECT_NE(e.logs[0].log, one.logs[0].log) << "joint offsets and the camera's extrinsic error are in the readings";
@@ -84,6 +86,17 @@ TEST(ExperimentRunner, ASmallRunGivesTheSameResultsForOneAndTwoThreads) {
     for (std::size_t c = 0; c < e.logs[0].truth[k].contacts.size(); ++c)
       EXPECT_EQ(e.logs[0].truth[k].contacts[c].position_m, one.logs[0].truth[k].contacts[c].position_m);
   }
+  // The real surface off the sphere model moves the truth, by millimetres.
+  ExperimentConfig nominal = exact;
+  nominal.errors.sphere_model_m = 0.0;
+  const ExperimentResult n = run_experiment(model, objects, nominal);
+  ASSERT_FALSE(n.logs[0].truth.empty());
+  const auto& a = n.logs[0].truth.back().contacts;
+  const auto& b = e.logs[0].truth.back().contacts;
+  ASSERT_FALSE(a.empty());
+  ASSERT_FALSE(b.empty());
+  EXPECT_GT((a[0].position_m - b[0].position_m).norm(), 1e-5);
+  EXPECT_LT((a[0].position_m - b[0].position_m).norm(), 0.02);
   ExperimentConfig bad_errors = config;
   bad_errors.errors.joint_offset_rad = -1e-3;
   EXPECT_THROW(bad_errors.validate(), InputError);

@@ -113,6 +113,9 @@ class RobotModel {
   [[nodiscard]] std::vector<std::string> links_moved_by(int joint) const;
   [[nodiscard]] const std::vector<LinkSphere>& spheres(int link) const { return spheres_.at(static_cast<std::size_t>(link)); }
   [[nodiscard]] std::size_t sphere_count() const;
+  /// Replaces a link's spheres (e.g. a perturbed copy of the model, for a simulated robot whose surface
+  /// differs from its model). Throws ModelError for a link out of range or a radius not finite and > 0.
+  void set_spheres(int link, std::vector<LinkSphere> spheres);
 
   /// Link poses for the joint values given (name → rad or m). Unknown names, missing movable joints and
   /// values clamped to their limits are described in `report` when it is not null.

@@ -65,6 +65,19 @@ struct ModelErrorConfig {
   /// hand-eye calibration's residual: 5 mm and 5 mrad (0.3°).
   double camera_translation_m = 0.005;
   double camera_rotation_rad = 0.005;
+  /// σ [m] of the difference between the robot's real surface and its sphere model: every sphere's
+  /// centre (per axis) and radius of the *true* robot (the one that touches, occludes and makes the
+  /// truth) is off by this, drawn once per run; the generators keep the nominal model. 1.5 mm: a
+  /// sphere model fitted to a hand's meshes bulges and dents by a few millimetres. Radii stay ≥ half.
+  double sphere_model_m = 0.0015;
+  /// The F/T sensor also reads the hand's inertial load, −m·a of its centre of mass (hand_mass_kg of
+  /// ForceTorqueModelConfig; a from the planned motion), uncompensated as on most arms: 1.3 N when
+  /// the approach at 0.15 m/s slows to the push at first contact.
+  bool hand_inertia = true;
+  /// The depth camera's latency [s], rounded to whole frames of the log: the cloud logged at t shows
+  /// the scene (and is segmented at the joints) of t − latency. 0.1 s: a Kinect-class camera's frame
+  /// and driver delay (60–100 ms). The other streams' latencies are under a tenth of a frame at 10 Hz.
+  double camera_latency_s = 0.1;
   void validate() const;  ///< throws InputError naming the field
   friend bool operator==(const ModelErrorConfig&, const ModelErrorConfig&) = default;
 };
