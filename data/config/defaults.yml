@@ -39,12 +39,12 @@ generators:                     # each runs whenever its input is in a sensor fr
     tare_max: 0.25              # in the first frames, a taxel above this (pad units) means the pad is loaded
   force_torque:                 # regular, single-contact 1/n along the line of action (Eq. 4.8-4.9)
     enabled: true
-    replace: false              # each cloud replaces the generator's earlier entries (rule 7)
+    replace: true               # each cloud replaces the generator's earlier entries (rule 7; seed: false)
     source: force_torque
     force_noise_floor_n: 1.0    # |f| below this: no contact
     box_margin_m: 0.02          # growth of the hand's bounding box, the sampling volume
     sample_step_m: 0.0005       # sample spacing along each family's free coordinate
-    surface_tolerance_m: 0.003  # keep samples this close to the hand's sphere model
+    surface_tolerance_m: 0.01   # keep samples this close to the hand's sphere model (first value 0.003)
     component_floor: 0.01       # a force component under this fraction of |f| samples no line (Eq. 4.9); (0, 0.577]
     push_only: true             # drop samples where the force would pull the surface (false: seed rule)
     friction_cone_rad: 1.0      # with push_only: keep samples whose force lies within this of the inward normal (pi/2: any push)
@@ -53,7 +53,7 @@ generators:                     # each runs whenever its input is in a sensor fr
     hand_links: []              # the hand's links; empty = every link below the force-torque sensor
   range:                        # regular, single-contact 1/n on object motion (Eq. 4.10-4.11)
     enabled: true
-    replace: false              # each cloud replaces the generator's earlier entries (rule 7)
+    replace: true               # each cloud replaces the generator's earlier entries (rule 7; seed: false)
     source: range
     ogm_voxel_m: 0.002          # occupancy grid resolution (seed: 0.001)
     surface_tolerance_m: 0.003  # |distance to the robot| that counts as its surface

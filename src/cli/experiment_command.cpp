@@ -267,7 +267,7 @@ Command add_experiment_command(CLI::App& app) {
   verb->add_option("--seed", args->config.seed, "seed of the approach directions and every sensor's noise")
       ->type_name("N")
       ->capture_default_str();
-  verb->add_option("--noise", args->config.noise_scale, "multiplies every sensor noise and fault rate, S >= 0")
+  verb->add_option("--noise", args->config.noise_scale, "multiplies every sensor noise and fault rate, S >= 0 (not the model errors)")
       ->type_name("S")
       ->capture_default_str()
       ->check(number_in(0.0, 1000.0, false));

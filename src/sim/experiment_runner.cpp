@@ -261,6 +261,7 @@ RunConfig with_only(RunConfig run, const std::vector<std::string>& generators) {
 }  // namespace
 
 void use_seed_method(GeneratorSetConfig& g) {
+  g.force_torque.replace = g.range.replace = false;  // every cloud stays until it expires
   g.force_torque.config.push_only = false;  // both halves of the line of action (§4.4.3), no friction cone
   g.force_torque.config.first_entry_only = false;
   RangeGeneratorConfig& r = g.range.config;  // §4.4.4 as written, at the first implementation's T_max

@@ -136,9 +136,10 @@ generators:
 }
 
 TEST(RunConfig, ReplaceIsAPerGeneratorSwitch) {
-  const RunConfig c = load_run_config(write_config("replace", "generators: {force_torque: {replace: true}}\n"));
-  EXPECT_TRUE(c.generators.force_torque.replace);
-  EXPECT_FALSE(c.generators.tactile.replace);
+  const RunConfig c = load_run_config(write_config("replace", "generators: {force_torque: {replace: false}, tactile: {replace: true}}\n"));
+  EXPECT_FALSE(c.generators.force_torque.replace) << "the default (true) turned off";
+  EXPECT_TRUE(c.generators.tactile.replace);
+  EXPECT_TRUE(c.generators.range.replace) << "untouched: its default";
   EXPECT_FALSE(RunConfig{} == c);
 }
 

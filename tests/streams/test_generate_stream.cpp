@@ -141,7 +141,7 @@ TEST(GenerateStream, AGeneratorThatCannotUseItsInputIsReportedAndTheOthersGoOn) 
   EXPECT_NE(r.err.find("no_such_joint"), std::string::npos) << r.err;
   // force_torque, finger_pose and motion delivered at t = 0 (empty: no force, no deflection, one state).
   EXPECT_NE(r.out.find("{\"sources\":[\"force_torque\",\"finger_pose\",\"motion\"]}"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("{\"t\":0,\"source\":\"force_torque\",\"type\":\"regular\",\"points\":[],\"likelihood\":[]}"),
+  EXPECT_NE(r.out.find("{\"t\":0,\"source\":\"force_torque\",\"type\":\"regular\",\"points\":[],\"likelihood\":[],\"replace\":true}"),
             std::string::npos) << "a sub-threshold wrench gives an empty cloud: " << r.out;
 }
 
@@ -201,8 +201,8 @@ TEST(GenerateStream, TheConfigChoosesWhichGeneratorsRun) {
 
 TEST(GenerateStream, AReplacingGeneratorsCloudsCarryTheFlagAndOnlyItsNewestCloudCounts) {
   const std::string log = read_file(kLogs + "/force_touch.jsonl");
-  GeneratorSetConfig config;
-  config.force_torque.replace = true;
+  GeneratorSetConfig config;  // force_torque replaces by default
+  ASSERT_TRUE(config.force_torque.replace);
   const Result clouds = go(log, false, 0, config);
   std::size_t flagged = 0, other = 0;
   std::istringstream lines(clouds.out);
@@ -213,7 +213,9 @@ TEST(GenerateStream, AReplacingGeneratorsCloudsCarryTheFlagAndOnlyItsNewestCloud
   EXPECT_GT(flagged, 0u);
   EXPECT_EQ(other, 0u) << "every force-torque cloud replaces";
   // Fused: the space then holds only the newest force-torque cloud's voxels.
-  const Result plain = go(log, true, 0), replacing = go(log, true, 0, config);
+  GeneratorSetConfig piling = config;
+  piling.force_torque.replace = false;  // the seed: every cloud stays until it expires
+  const Result plain = go(log, true, 0, piling), replacing = go(log, true, 0, config);
   EXPECT_NE(plain.out, replacing.out) << "older single-contact clouds no longer pile up";
 }
 

@@ -30,7 +30,12 @@ struct ForceTorqueGeneratorConfig {
   double force_noise_floor_n = 1.0;    ///< |f| below this: no contact [N], > 0
   double box_margin_m = 0.02;          ///< growth of the hand's bounding box [m], ≥ 0
   double sample_step_m = 0.0005;       ///< spacing of samples along each family's free coordinate [m], ≥ 1e-6
-  double surface_tolerance_m = 0.003;  ///< keep samples with |signed distance to the hand| ≤ this [m], > 0
+  /// Keep samples with |signed distance to the hand| ≤ this [m], > 0. 1 cm (first value 3 mm): the
+  /// real surface is off the sphere model by millimetres and the joints by milliradians, so a line of
+  /// action through the true contact can pass a few millimetres from the model; measured on the touch
+  /// experiment with the model errors, seeds 1–3, Force / All matched at the hold: 3 mm 92 / 151,
+  /// 5 mm 96 / –, 7 mm 99 / 154, 1 cm 102 / 156, 1.5 cm 110 / 149 of 174 (docs/generators.md).
+  double surface_tolerance_m = 0.01;
   /// A force component under this fraction of |f| does not sample its family of Eq. 4.9 (dividing by
   /// it would stretch the line across the whole box). In (0, 1/√3], so the largest component, at
   /// least |f|/√3, always samples. First implementation's value, not yet tuned.

@@ -49,8 +49,12 @@ struct GeneratorSlot {
 
 struct GeneratorSetConfig {
   GeneratorSlot<TactileGeneratorConfig> tactile;
-  GeneratorSlot<ForceTorqueGeneratorConfig> force_torque;
-  GeneratorSlot<RangeGeneratorConfig> range;
+  /// The single-contact generators' clouds replace their earlier ones (not in the seed, which let them
+  /// expire): a wrench explains one contact, the latest; a transient (the hand's inertia at first
+  /// contact, a bias step) no longer stays a contact for the timeout. Measured on the touch experiment,
+  /// seeds 1–3 with the model errors: All's false contacts at the hold 52 → 9 on seed 1 (docs/experiment.md).
+  GeneratorSlot<ForceTorqueGeneratorConfig> force_torque{true, true, {}};
+  GeneratorSlot<RangeGeneratorConfig> range{true, true, {}};
   GeneratorSlot<FingerPoseConfig> finger_pose;
   /// A one-step prediction is superseded by the next one: its clouds replace (docs/experiment.md).
   GeneratorSlot<MotionEstimationConfig> motion{true, true, {}};
