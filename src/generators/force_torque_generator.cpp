@@ -28,7 +28,11 @@ void ForceTorqueGeneratorConfig::validate() const {
 
 ForceTorqueGenerator::ForceTorqueGenerator(const RobotModel& robot, const SensorModel& sensors,
                                            ForceTorqueGeneratorConfig config)
-    : robot_(robot), sensor_link_(sensors.force_torque_link), config_(std::move(config)) {
+    : robot_(robot),
+      sensor_link_(sensors.force_torque_link),
+      config_(std::move(config)),
+      hand_mass_kg_(sensors.hand_mass_kg),
+      hand_com_m_(sensors.hand_com_m) {
   if (sensor_link_ < 0) throw ModelError("the sensor model has no force_torque link");
   config_.validate();
   hand_ = config_.hand_links;
@@ -44,15 +48,20 @@ HypothesisCloud ForceTorqueGenerator::generate(const Eigen::Vector3d& force_sens
   cloud.t_s = t_s;
   if (poses.size() != robot_.links().size()) throw InputError("force-torque generator: link poses do not match the robot");
   if (!force_sensor.allFinite() || !torque_sensor.allFinite()) throw InputError("wrench is NaN or infinite");
-  if (!(force_sensor.norm() >= config_.force_noise_floor_n)) return cloud;
 
   // The wrench in the root frame, about the sensor origin o: τ = d × f with d = p − o (Eq. 4.8).
   const Eigen::Isometry3d& sensor = poses.at(static_cast<std::size_t>(sensor_link_));
-  const Eigen::Vector3d f = sensor.linear() * force_sensor;
+  Eigen::Vector3d contact_force = force_sensor, contact_torque = torque_sensor;
+  if (hand_mass_kg_) {  // the hand's weight (sensors.yml), in the sensor frame, off the reading
+    const Eigen::Vector3d weight = sensor.linear().transpose() * Eigen::Vector3d(0, 0, -9.81 * *hand_mass_kg_);
+    contact_force -= weight, contact_torque -= hand_com_m_.cross(weight);
+  }
+  if (!(contact_force.norm() >= config_.force_noise_floor_n)) return cloud;
+  const Eigen::Vector3d f = sensor.linear() * contact_force;
   // A point contact gives τ ⊥ f. Sensor noise adds a component along f that no contact point explains
   // and that makes the three families of Eq. 4.9 disagree (the seed saw them differ): remove it, and
   // the families describe one line.
-  Eigen::Vector3d tau = sensor.linear() * torque_sensor;
+  Eigen::Vector3d tau = sensor.linear() * contact_torque;
   tau -= tau.dot(f) / f.squaredNorm() * f;
   const Eigen::Vector3d o = sensor.translation();
 

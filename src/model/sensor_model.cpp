@@ -51,8 +51,17 @@ SensorModel read_sensors(const YAML::Node& root, const Reader& r, const RobotMod
   SensorModel out;
   r.known_keys(root, "the sensor file", {"force_torque", "tactile_pads", "depth_camera", "compliant_joints"});
   if (const YAML::Node ft = root["force_torque"]) {
-    r.known_keys(ft, "force_torque", {"link"});
+    r.known_keys(ft, "force_torque", {"link", "hand_mass_kg", "hand_com"});
     out.force_torque_link = link_of(r, ft, robot, "force_torque");
+    if (const YAML::Node m = ft["hand_mass_kg"]) {
+      const double mass = r.get<double>(ft, "hand_mass_kg", "force_torque");
+      if (!(std::isfinite(mass) && mass >= 0 && mass <= 1000)) r.fail(m, "force_torque: hand_mass_kg must lie in [0, 1000] kg");
+      out.hand_mass_kg = mass;
+      out.hand_com_m = vec3_or_zero(r, ft, "hand_com", "force_torque");
+      if (!out.hand_com_m.allFinite() || out.hand_com_m.norm() > 10) r.fail(m, "force_torque: hand_com must be finite, within 10 m");
+    } else if (ft["hand_com"]) {
+      r.fail(ft["hand_com"], "force_torque: hand_com needs hand_mass_kg");
+    }
   }
   if (const YAML::Node pads = root["tactile_pads"]) {
     if (!pads.IsSequence()) r.fail(pads, "tactile_pads must be a list");

@@ -157,6 +157,30 @@ TEST(ForceTorqueGenerator, TheFrictionConeAndTheFirstEntryKeepOnlyWhereTheForceC
   EXPECT_THROW(ForceTorqueGenerator(s.robot, s.sensors, bad), InputError);
 }
 
+TEST(ForceTorqueGenerator, TheHandsWeightFromTheSensorFileIsTakenOffTheWrench) {
+  const ArmAndHand s;
+  Eigen::Vector3d p, f;
+  s.finger_1_push(p, f);
+  Eigen::Vector3d force, torque;
+  s.wrench_at(p, f, force, torque);
+  // The same contact read by a sensor zeroed unloaded: the 1.2 kg hand's weight at its centre of mass too.
+  SensorModel heavy = s.sensors;
+  heavy.hand_mass_kg = 1.2, heavy.hand_com_m = {0.0, 0.0, 0.09};
+  const Eigen::Isometry3d& sensor = s.poses[static_cast<std::size_t>(s.sensors.force_torque_link)];
+  const Eigen::Vector3d weight = sensor.linear().transpose() * Eigen::Vector3d(0, 0, -9.81 * 1.2);
+  const Eigen::Vector3d raw_force = force + weight, raw_torque = torque + heavy.hand_com_m.cross(weight);
+  const HypothesisCloud compensated = ForceTorqueGenerator(s.robot, s.sensors).generate(force, torque, s.poses, 0.0);
+  const HypothesisCloud corrected = ForceTorqueGenerator(s.robot, heavy).generate(raw_force, raw_torque, s.poses, 0.0);
+  ASSERT_GT(compensated.size(), 0u);
+  ASSERT_EQ(corrected.size(), compensated.size());
+  for (std::size_t i = 0; i < corrected.size(); ++i) EXPECT_NEAR(corrected.x_m[i], compensated.x_m[i], 1e-9);
+  // Read as compensated, the raw wrench puts the contact elsewhere.
+  const HypothesisCloud wrong = ForceTorqueGenerator(s.robot, s.sensors).generate(raw_force, raw_torque, s.poses, 0.0);
+  double nearest = 1e9;
+  for (std::size_t i = 0; i < wrong.size(); ++i) nearest = std::min(nearest, (Eigen::Vector3d(wrong.x_m[i], wrong.y_m[i], wrong.z_m[i]) - p).norm());
+  EXPECT_GT(nearest, 0.01);
+}
+
 TEST(ForceTorqueGenerator, TheComponentFloorDecidesWhichFamiliesSample) {
   const ArmAndHand s;
   Eigen::Vector3d p, f;

@@ -478,6 +478,18 @@ TEST(SensorModel, UnknownKeysAreErrorsWithTheirLine) {
             0u);
   EXPECT_EQ(error("s4.yml", "force_torque:\n  link: tool\n  frame: x\n").rfind(":3: unknown key 'frame' in force_torque", 0), 0u);
   EXPECT_EQ(error("s5.yml", "force_torque:\n  link: tool\n"), "no error");
+  // The optional gravity correction: the hand's mass and centre of mass, checked.
+  EXPECT_EQ(error("s8.yml", "force_torque:\n  link: tool\n  hand_mass_kg: 1.2\n  hand_com: [0, 0, 0.09]\n"), "no error");
+  EXPECT_NE(error("s9.yml", "force_torque:\n  link: tool\n  hand_mass_kg: -1\n").find(":3: force_torque: hand_mass_kg must lie in [0, 1000]"),
+            std::string::npos);
+  EXPECT_NE(error("s10.yml", "force_torque:\n  link: tool\n  hand_com: [0, 0, 1]\n").find("hand_com needs hand_mass_kg"), std::string::npos);
+  {
+    const SensorModel m = SensorModel::from_yaml_file(write_temp("s11.yml", "force_torque:\n  link: tool\n  hand_mass_kg: 0.5\n  hand_com: [0, 0.01, 0.02]\n"), robot);
+    ASSERT_TRUE(m.hand_mass_kg.has_value());
+    EXPECT_DOUBLE_EQ(*m.hand_mass_kg, 0.5);
+    EXPECT_EQ(m.hand_com_m, Eigen::Vector3d(0, 0.01, 0.02));
+    EXPECT_FALSE(SensorModel::from_yaml_file(write_temp("s12.yml", "force_torque:\n  link: tool\n"), robot).hand_mass_kg.has_value());
+  }
   const RobotModel gripper = RobotModel::from_urdf_string(R"(<robot name="g"><link name="palm"/><link name="l"/><link name="r"/>
     <joint name="lj" type="prismatic"><parent link="palm"/><child link="l"/><axis xyz="0 1 0"/>
       <limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>

@@ -14,6 +14,7 @@
 // Thread-safety: generate() is const and may run concurrently.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,8 @@ class ForceTorqueGenerator {
   const RobotModel& robot_;
   int sensor_link_;
   ForceTorqueGeneratorConfig config_;
+  std::optional<double> hand_mass_kg_;  // sensors.yml's gravity correction, when given
+  Eigen::Vector3d hand_com_m_;
   std::vector<std::string> hand_;
 };
 

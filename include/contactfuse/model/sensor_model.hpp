@@ -1,6 +1,7 @@
 // contactfuse — the robot's sensors, from a YAML file beside the URDF (data/robot/sensors.yml):
 //
 //   force_torque: {link: ft_sensor_link}                         the wrench's frame
+//                 [hand_mass_kg: 1.2, hand_com: [x, y, z]]       optional: subtract the hand's weight
 //   tactile_pads: [{id, link, xyz, rpy, rows, cols, pitch}]       taxel grids on link surfaces
 //   depth_camera: {link, xyz, rpy, width, height, fx, fy, cx, cy}  pin-hole, optical frame z forward;
 //                                                                  on the root link it is a world pose
@@ -54,6 +55,12 @@ struct DepthCamera {
 
 struct SensorModel {
   int force_torque_link = -1;  ///< −1 when the robot has no wrist sensor
+  /// Optional gravity correction (`force_torque: {hand_mass_kg, hand_com}`): when set, the logged wrench
+  /// still holds the weight of the hand below the sensor (zeroed unloaded, not at a pose) and the
+  /// force-torque generator subtracts it, m·g at the centre of mass `hand_com_m` (sensor frame), g
+  /// 9.81 m/s² along the root frame's −z. Unset: the wrench is taken as gravity-compensated.
+  std::optional<double> hand_mass_kg;
+  Eigen::Vector3d hand_com_m = Eigen::Vector3d::Zero();
   std::vector<TactilePad> pads;
   std::optional<DepthCamera> camera;
   std::vector<int> compliant_joints;  ///< indices into RobotModel::joints()
