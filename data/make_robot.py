@@ -114,8 +114,8 @@ def main():
     os.makedirs(os.path.join(HERE, "objects"), exist_ok=True)
     write_obj("box.obj", box(0.06, 0.16, 0.22), "cereal box, 6 x 16 x 22 cm, base at z = 0")
     write_obj("cylinder.obj", cylinder([(0.0, 0.035), (0.12, 0.035)]), "can, radius 3.5 cm, height 12 cm")
-    write_obj("sprayer.obj", cylinder([(0.0, 0.045), (0.17, 0.045), (0.19, 0.018), (0.215, 0.016), (0.26, 0.02)]),
-              "sprayer bottle, 26 cm tall (body, shoulder, neck, head)")
+    write_obj("sprayer.obj", sprayer(), "sprayer bottle, 26 cm tall (body, shoulder, neck, head), with a nozzle and a "
+              "trigger towards -x (the robot's side; closed parts that overlap the head), centre of mass on the z axis")
     print("wrote data/robot/{robot.urdf,spheres.yml,sensors.yml} and data/objects/{box,cylinder,sprayer}.obj")
 
 
@@ -142,6 +142,33 @@ def cylinder(profile, segments=32):
         k2 = (k + 1) % segments
         f += [(bottom, k2, k), (top, last + k, last + k2)]
     return v, f
+
+
+def sprayer():
+    """The bottle of revolution, a nozzle sticking out of its head and a trigger below it (both towards -x,
+    the robot's side, where the touches come from), all shifted along x so that the volume centroid (signed tetrahedra, as src/sim/resting_pose
+    computes it) lies on the z axis: the object still rests as given."""
+    parts = [cylinder([(0.0, 0.045), (0.17, 0.045), (0.19, 0.018), (0.215, 0.016), (0.26, 0.02)]),
+             moved(box(0.045, 0.014, 0.014), (-0.035, 0.0, 0.232)),  # nozzle: x -5.75 to -1.25 cm, z 23.2-24.6 cm
+             moved(box(0.012, 0.012, 0.05), (-0.032, 0.0, 0.172))]   # trigger: x -3.8 to -2.6 cm, z 17.2-22.2 cm
+    v, f = [], []
+    for pv, pf in parts:
+        f += [(a + len(v), b + len(v), c + len(v)) for a, b, c in pf]
+        v += pv
+    volume, cx, cy = 0.0, 0.0, 0.0
+    for a, b, c in f:
+        (ax, ay, az), (bx, by, bz), (qx, qy, qz) = v[a], v[b], v[c]
+        w = (ax * (by * qz - bz * qy) - ay * (bx * qz - bz * qx) + az * (bx * qy - by * qx)) / 6.0
+        volume += w
+        cx += w * (ax + bx + qx) / 4.0
+        cy += w * (ay + by + qy) / 4.0
+    dx, dy = cx / volume, cy / volume
+    return [(x - dx, y - dy, z) for x, y, z in v], f
+
+
+def moved(mesh, offset):
+    v, f = mesh
+    return [(x + offset[0], y + offset[1], z + offset[2]) for x, y, z in v], f
 
 
 def write_obj(name, mesh, comment):

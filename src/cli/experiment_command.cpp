@@ -160,7 +160,7 @@ int experiment(ExperimentArgs& args) {
     result = run_experiment(*model, objects, args.config, progress);
     for (std::size_t i = 0; i < result.resting_poses.size() && i < objects.size(); ++i) {
       const RestingPose& rest = result.resting_poses[i];
-      if (rest.pose.linear().isIdentity(1e-12) && rest.pose.translation().norm() < 1e-9) continue;  // as given
+      if (rest.pose.linear().isIdentity(1e-12) && rest.pose.translation().norm() < 1e-6) continue;  // as given (to the OBJ's 10 µm)
       std::cerr << "contactfuse experiment: " << objects[i].name << " rests on its hull facet of outward normal (" << std::fixed
                 << std::setprecision(3) << rest.facet_normal.x() << ", " << rest.facet_normal.y() << ", " << rest.facet_normal.z()
                 << ") in the file's frame, centre of mass " << std::setprecision(2) << 100 * rest.com_height_m

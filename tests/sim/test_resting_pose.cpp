@@ -139,7 +139,7 @@ TEST(RestingPose, ShippedObjectsAlreadyRestCentred) {
     const TriangleMesh mesh = TriangleMesh::load_obj(path);
     const RestingPose rest = resting_pose(mesh, path);
     EXPECT_TRUE(rest.pose.linear().isIdentity(0.0)) << name;
-    EXPECT_LT(rest.pose.translation().norm(), 1e-9) << name << ": the reference point is the centre of mass in x-y";
+    EXPECT_LT(rest.pose.translation().norm(), 1e-6) << name << ": the reference point is the centre of mass in x-y (vertices to 10 µm)";
     EXPECT_EQ(rest.topples, 0) << name;
     EXPECT_TRUE(rest.volume_centroid) << name;
     check_rests(mesh, rest);
