@@ -40,7 +40,8 @@ std::pair<double, int> TactileGenerator::floor_of(const std::string& pad) const 
   for (std::size_t p = 0; p < sensors_.pads.size(); ++p)
     if (sensors_.pads[p].id == pad) {
       const PadFloor& f = floors_[p];
-      if (!config_.estimate_floor || f.frames < config_.floor_min_frames) return {config_.noise_floor, f.frames};
+      if (!config_.estimate_floor) return {config_.noise_floor, f.frames};
+      if (f.frames < config_.floor_min_frames) return {std::max(config_.noise_floor, config_.tare_max), f.frames};
       return {std::max(config_.floor_sigmas * pooled_sigma(f.variance, f.frames, config_.floor_window_frames), config_.noise_floor), f.frames};
     }
   return {config_.noise_floor, 0};
@@ -69,6 +70,9 @@ HypothesisCloud TactileGenerator::generate(const std::vector<TactileReading>& re
     const PadFloor& f = floors_[pad_index[k]];
     estimated[k] = config_.estimate_floor && f.frames >= config_.floor_min_frames;
     if (estimated[k]) floor[k] = std::max(config_.floor_sigmas * pooled_sigma(f.variance, f.frames, config_.floor_window_frames), config_.noise_floor);
+    // Warming up: nothing is known of the noise yet, so only a load (tare_max, raw) counts; a fixed
+    // 0.05 there put a doubled noise's taxels into the space for the timeout.
+    else if (config_.estimate_floor) floor[k] = std::max(config_.noise_floor, config_.tare_max);
   }
   const auto excess = [&](std::size_t k, std::size_t taxel) {
     const double v = readings[k].values[taxel];

@@ -89,9 +89,13 @@ TEST(TactileGenerator, TheFloorIsEstimatedFromContactFreeFramesSoNoiseIsNoContac
   const HypothesisCloud cloud = estimated.generate({press}, poses, 0.7);
   EXPECT_EQ(cloud.size(), 4u);
   EXPECT_EQ(estimated.floor_of("finger_2_tip").second, 7) << "a loaded frame does not enter the estimate";
-  // Before floor_min_frames contact-free frames, the fixed floor applies.
+  // Before floor_min_frames contact-free frames only a load counts (tare_max): noise makes nothing.
   TactileGenerator fresh(robot, sensors);
-  EXPECT_EQ(fresh.floor_of("finger_2_tip"), (std::pair<double, int>{0.05, 0}));
+  EXPECT_EQ(fresh.floor_of("finger_2_tip"), (std::pair<double, int>{0.25, 0}));
+  EXPECT_EQ(fresh.generate({noisy(0)}, poses, 0.0).size(), 0u) << "a first noisy frame is no contact";
+  TactileReading loaded = noisy(1);
+  for (const int i : {7, 8, 10, 11}) loaded.values[static_cast<std::size_t>(i)] += 0.6;
+  EXPECT_EQ(fresh.generate({loaded}, poses, 0.1).size(), 4u) << "a press is seen from the first frames";
   TactileGeneratorConfig bad;
   bad.floor_sigmas = 0;
   EXPECT_THROW(TactileGenerator(robot, sensors, bad), InputError);

@@ -37,7 +37,8 @@ struct TactileGeneratorConfig {
   /// noise σ (pooled over the pad's taxels) from contact-free frames, which no taxel of the pad exceeds
   /// its floor in (the first floor_min_frames frames: no taxel above tare_max). Then a taxel counts when
   /// it exceeds baseline + max(floor_sigmas · σ, noise_floor), and its value for Eq. 4.4 is the excess
-  /// over the baseline. Until a pad has floor_min_frames contact-free frames it uses noise_floor alone.
+  /// over the baseline. Until a pad has floor_min_frames contact-free frames only a load counts: a raw
+  /// value above max(noise_floor, tare_max).
   /// The estimate follows a drifting baseline over the last floor_window_frames contact-free frames.
   /// Measured on the touch experiment (docs/experiment.md): doubling the sensor noise no longer
   /// multiplies Tactile's false contacts.
@@ -61,7 +62,8 @@ class TactileGenerator {
   [[nodiscard]] HypothesisCloud generate(const std::vector<TactileReading>& readings, const LinkPoses& poses,
                                          double t_s);
   /// A pad's current floor above its baseline (floor_sigmas · σ, at least noise_floor) and its frames
-  /// of estimate; noise_floor and 0 before any.
+  /// of estimate; while warming up max(noise_floor, tare_max) on raw values (noise_floor alone when
+  /// estimate_floor is off).
   [[nodiscard]] std::pair<double, int> floor_of(const std::string& pad) const;
 
  private:
