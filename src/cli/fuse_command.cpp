@@ -156,6 +156,12 @@ Command add_fuse_command(CLI::App& app) {
                        format_number(default_threshold(CondensationMethod::kThreshold)) + " for threshold)")
       ->type_name("T")
       ->check(number_in(0.0, 1.0, true));
+  verb->add_option("--merge-radius", config.condensation.merge_radius_m,
+                   "cluster: clusters whose centroids lie within M metres are one contact\n"
+                   "(0 = the seed's 26-connected clusters alone; `run` configs use 0.03)")
+      ->type_name("M")
+      ->capture_default_str()
+      ->check(number_in(0.0, 10.0, false));
   add_frame_output_options(*verb, args->frame_output);
   verb->add_option("--max-voxels", config.limits.max_voxels,
                    "voxels the space may hold, in [1, 2^32 - 2]; a cloud that would pass\nit is rejected (named, counted) and the log goes on")

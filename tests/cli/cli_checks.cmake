@@ -52,6 +52,8 @@ if(NOT ply_header MATCHES "element vertex [1-9]" OR NOT ot_header MATCHES "Octom
 endif()
 expect_run(2 ${CLI} fuse ${DATA}/sample_fuse.jsonl --save-space /nonexistent/dir/space)
 expect_run(2 ${CLI} fuse ${DATA}/sample_fuse.jsonl --events --end-after 0)
+expect_run(2 ${CLI} fuse ${DATA}/sample_fuse.jsonl --merge-radius -0.01)
+expect_run(0 ${CLI} fuse ${DATA}/sample_fuse.jsonl --merge-radius 0.03 -o ${OUT}/sample_merged.jsonl)
 expect_run(2 ${CLI} fuse ${DATA}/sample_fuse.jsonl --events --track-radius -1)
 
 # experiment: a small run writes the table with the issue's header and every output file.
