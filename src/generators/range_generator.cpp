@@ -109,10 +109,10 @@ struct RangeGenerator::Impl {
   Eigen::Matrix4f guess = Eigen::Matrix4f::Identity();  // the last ICP result against `reference`
   bool moved = false;
   // hold_contact: the voxels (slots) of the last motion's hypotheses and their shares.
-  std::vector<std::size_t> latched;
-  std::vector<double> latched_share;
-  std::vector<std::uint8_t> is_latched;  // per slot
-  std::vector<std::string> warnings;     // of the last call
+  std::vector<std::size_t> latched{};
+  std::vector<double> latched_share{};
+  std::vector<std::uint8_t> is_latched{};  // per slot
+  std::vector<std::string> warnings{};     // of the last call
 
   bool code_of(const Eigen::Vector3d& p, std::uint64_t& code) const { return ogm.code_of(p, code); }
 };
