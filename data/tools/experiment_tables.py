@@ -2,7 +2,7 @@
 """Runs `contactfuse experiment` on several seeds and prints the Markdown tables of docs/experiment.md.
 
     python3 data/tools/experiment_tables.py --seeds 1 2 3 [--noise S] [--objects LIST] [--config FILE]
-        [--extra "--exact-models ..."] [--cli build/contactfuse] [--out build/tables]
+        [--extra="--exact-models ..."] [--cli build/contactfuse] [--out build/tables]
 
 Each cell holds the strict measures of one seed, read from DIR/table.csv (docs/experiment.md, Measures):
 contacts matched one-to-one within 2 cm at the hold / true contacts, touches detected / touches, ε cm,
@@ -50,7 +50,7 @@ def main():
     p.add_argument("--noise", type=float, default=1.0)
     p.add_argument("--objects")
     p.add_argument("--config")
-    p.add_argument("--extra", default="", help="more experiment options, one string")
+    p.add_argument("--extra", default="", help="more experiment options, one string: --extra=\"--fixed-object\"")
     p.add_argument("--cli", default="build/contactfuse")
     p.add_argument("--out", default="build/tables")
     p.add_argument("--threads", type=int, default=2)
