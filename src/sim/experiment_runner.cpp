@@ -93,15 +93,14 @@ ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& tr
   std::vector<Wrench> inertia(frames);
   if (ft && config.errors.hand_inertia && frames >= 3) {
     const ForceTorqueModelConfig load;
-    const auto com = [&](std::size_t k) {
-      return robot.forward_kinematics(touch.frames[k].joints).at(static_cast<std::size_t>(model.sensors.force_torque_link)) * load.hand_com_m;
-    };
+    std::vector<Eigen::Isometry3d> sensor_pose(frames);  // forward kinematics once per frame
+    for (std::size_t k = 0; k < frames; ++k)
+      sensor_pose[k] = robot.forward_kinematics(touch.frames[k].joints).at(static_cast<std::size_t>(model.sensors.force_torque_link));
     const double dt = touch.frames[1].t_s - touch.frames[0].t_s;
     for (std::size_t k = 1; k + 1 < frames; ++k) {
-      const Eigen::Vector3d a = (com(k + 1) - 2 * com(k) + com(k - 1)) / (dt * dt);
-      const Eigen::Matrix3d to_sensor =
-          robot.forward_kinematics(touch.frames[k].joints).at(static_cast<std::size_t>(model.sensors.force_torque_link)).linear().transpose();
-      inertia[k].force_n = to_sensor * (-load.hand_mass_kg * a);
+      const Eigen::Vector3d a =
+          (sensor_pose[k + 1] * load.hand_com_m - 2 * (sensor_pose[k] * load.hand_com_m) + sensor_pose[k - 1] * load.hand_com_m) / (dt * dt);
+      inertia[k].force_n = sensor_pose[k].linear().transpose() * (-load.hand_mass_kg * a);
       inertia[k].torque_nm = load.hand_com_m.cross(inertia[k].force_n);
     }
   }
