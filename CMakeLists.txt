@@ -127,6 +127,18 @@ target_link_libraries(contactfuse PUBLIC Eigen3::Eigen
                                           $<BUILD_INTERFACE:contactfuse_warnings>)
 add_library(contactfuse::contactfuse ALIAS contactfuse)
 
+# Precompiled headers: Eigen and the standard library are most of what each file parses (7 of a test
+# file's 11 s at -O3), and 2 cores parse them once per target instead of once per file. Off with
+# -DCONTACTFUSE_PCH=OFF, to check that every file includes what it uses (layout.include_rules does not).
+option(CONTACTFUSE_PCH "Precompile the headers most files include" ON)
+set(contactfuse_pch_headers <algorithm> <cmath> <cstdint> <filesystem> <fstream> <limits> <map> <memory> <optional>
+                            <sstream> <string> <utility> <vector> <Eigen/Core> <Eigen/Geometry>)
+if(CONTACTFUSE_PCH)
+  target_precompile_headers(contactfuse PRIVATE ${contactfuse_pch_headers})
+  # Its own code-generation options (a precompiled header must be built with the same ones).
+  set_source_files_properties(kernels/geometry/spheres.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+endif()
+
 # ROS 1 bags (docs/ros.md) through rosbag_storage, when Debian's librosbag-dev and the message packages
 # are there; otherwise a stub that refuses bags with a message saying why. Debian's ROS CMake configs
 # are a mix of catkin and ament and do not configure, so headers and libraries are found by hand. The
@@ -215,6 +227,9 @@ set_target_properties(contactfuse_cli PROPERTIES OUTPUT_NAME contactfuse)
 target_include_directories(contactfuse_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(contactfuse_cli PRIVATE contactfuse CLI11::CLI11 contactfuse_warnings)
 target_compile_definitions(contactfuse_cli PRIVATE CONTACTFUSE_VERSION="${PROJECT_VERSION}")
+if(CONTACTFUSE_PCH)
+  target_precompile_headers(contactfuse_cli PRIVATE ${contactfuse_pch_headers} <CLI/CLI.hpp>)
+endif()
 
 # The Python module `contactfuse` (pybind11, numpy), when Debian's pybind11-dev and python3-dev are
 # there. Debian's interpreter first: its numpy and pytest are the ones scripts/setup.sh installs.

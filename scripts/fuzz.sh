@@ -17,26 +17,37 @@ for t in $targets; do
   if grep -q "fuzz_$t:" <(cmake --build "$dir" --target help); then built+=("fuzz_$t"); fi
 done
 cmake --build "$dir" -j2 --target "${built[@]}"
-status=0
-for exe in "${built[@]}"; do
-  t=${exe#fuzz_}
+# Two targets at a time (each is one process on one core): the machine's 2 cores, half the wall time.
+fuzz_one() {
+  local exe=$1 t=${1#fuzz_} work
   work=$(mktemp -d)
   cp -r "tests/fuzz/corpus/$t/." "$work/"
   mkdir -p "$dir/findings/$t"
   # fuzz_python: LeakSanitizer cannot follow the embedded interpreter's own objects (it reports them
   # from the first input on, and its heap scans cut 4,700 runs a second to 25); a reference leak in the
   # module would still grow past -rss_limit_mb. Its RSS levels off near 640 MB (ASan's quarantine).
-  extra=()
-  asan=${ASAN_OPTIONS:-}
+  local extra=() asan=${ASAN_OPTIONS:-}
   if [ "$t" = python ]; then extra=(-detect_leaks=0); asan="${asan:+$asan:}detect_leaks=0"; fi
   if ASAN_OPTIONS="$asan" "$dir/tests/fuzz/$exe" "${extra[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
        -artifact_prefix="$dir/findings/$t/" -print_final_stats=1 "$work" > "$dir/findings/$t.log" 2>&1; then
-    echo "fuzz $t: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$dir/findings/$t.log" | grep -o '[0-9]*$') executions in ${seconds} s, clean"
+    echo "fuzz $t: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$dir/findings/$t.log" | grep -o '[0-9]*$') executions in ${seconds} s, clean" > "$dir/findings/$t.result"
   else
-    status=1
-    echo "fuzz $t: FOUND A PROBLEM (input in $dir/findings/$t/):"
-    grep -E "ERROR|SUMMARY|runtime error|deadly signal|Timeout|out-of-memory" "$dir/findings/$t.log" | head -5
+    { echo "fuzz $t: FOUND A PROBLEM (input in $dir/findings/$t/):"
+      grep -E "ERROR|SUMMARY|runtime error|deadly signal|Timeout|out-of-memory" "$dir/findings/$t.log" | head -5; } > "$dir/findings/$t.result"
   fi
   rm -rf "$work"
+}
+pids=()
+for exe in "${built[@]}"; do
+  fuzz_one "$exe" &
+  pids+=($!)
+  if [ ${#pids[@]} -ge 2 ]; then wait "${pids[0]}"; pids=("${pids[@]:1}"); fi
+done
+wait
+status=0
+for exe in "${built[@]}"; do
+  result="$dir/findings/${exe#fuzz_}.result"
+  cat "$result"
+  grep -q "FOUND A PROBLEM" "$result" && status=1
 done
 exit $status

@@ -56,7 +56,13 @@ target_include_directories(contactfuse_tests PRIVATE ${PROJECT_SOURCE_DIR}/kerne
 target_link_libraries(contactfuse_tests PRIVATE contactfuse TBB::tbb nlohmann_json::nlohmann_json GTest::gtest_main ${OCTOMAP_LIBRARIES}
                                                 contactfuse_warnings)
 target_compile_definitions(contactfuse_tests PRIVATE CONTACTFUSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+if(contactfuse_ros_found)
+  target_sources(contactfuse_tests PRIVATE io/test_ros_bag_reader.cpp)
+endif()
 gtest_discover_tests(contactfuse_tests DISCOVERY_TIMEOUT 60)
+if(CONTACTFUSE_PCH)  # see CMakeLists.txt
+  target_precompile_headers(contactfuse_tests PRIVATE ${contactfuse_pch_headers} <gtest/gtest.h> <nlohmann/json.hpp> <random>)
+endif()
 
 # ThreadSanitizer (-DCONTACTFUSE_SANITIZE=thread, scripts/tsan.sh): the kernels and the core compiled
 # again with their parallel loops on std::threads (kernels/parallel.hpp), which TSan sees, and their
@@ -135,7 +141,8 @@ if(Python3_Interpreter_FOUND)
   endif()
   add_test(NAME cli.memory_limits COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/memory_limits.py $<TARGET_FILE:contactfuse_cli>
                                           ${PROJECT_SOURCE_DIR}/data ${contactfuse_module_dir})
-  set_tests_properties(cli.memory_limits PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)  # its peaks, measured alone
+  # Each peak is of its own child process (getrusage), so other tests may run beside it.
+  set_tests_properties(cli.memory_limits PROPERTIES TIMEOUT 900)
   add_test(NAME cli.hostile_inputs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_inputs.py $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
   # The include rules of docs/architecture.md: each component includes only the ones below it.
   add_test(NAME layout.include_rules COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout_check.py ${PROJECT_SOURCE_DIR})

@@ -88,7 +88,12 @@ std::vector<std::uint32_t> message_records(const std::vector<std::uint8_t>& chun
     const std::uint32_t data_len = u32(chunk.data() + at + 4 + header_len);
     if (data_len > left - 8 - header_len) fail(chunk_at, "the chunk's record at its byte " + std::to_string(at) + " has data longer than the chunk");
     if (!parse_fields(chunk.data() + at + 4, header_len, f)) fail(chunk_at, "the chunk's record at its byte " + std::to_string(at) + " has a malformed header");
-    if (op_of(f) == 0x02) starts.push_back(static_cast<std::uint32_t>(at));
+    const int op = op_of(f);
+    if (op == 0x02) starts.push_back(static_cast<std::uint32_t>(at));
+    // A connection record's data is a header too (topic, type, md5sum, definition), and rosbag's parser
+    // (ros::Header::parse) trusts each field's length: a field past the data is a read outside it.
+    if (op == 0x07 && !parse_fields(chunk.data() + at + 8 + header_len, data_len, f))
+      fail(chunk_at, "the chunk's connection record at its byte " + std::to_string(at) + " has malformed connection fields");
     at += 8 + std::size_t{header_len} + data_len;
   }
   return starts;
@@ -200,7 +205,14 @@ BagStructure check_bag_structure(const std::string& path) {
         std::uint64_t chunk_pos = 0;
         if (!field_u64(f, "chunk_pos", chunk_pos) || !std::binary_search(chunk_starts.begin(), chunk_starts.end(), chunk_pos))
           fail(at, "a chunk info that points at no chunk");
-      } else if (op != 0x07 && op != 0x02) {
+      } else if (op == 0x07) {
+        // See message_records: the connection fields are parsed by a reader that trusts their lengths.
+        if (data_len > (1u << 24)) fail(at, "a connection record of " + std::to_string(data_len) + " bytes");
+        data.resize(data_len);
+        in.read(reinterpret_cast<char*>(data.data()), data_len);
+        if (!in) fail(at, "the file cannot be read here");
+        if (!parse_fields(data.data(), data_len, f)) fail(at, "a connection record with malformed connection fields");
+      } else if (op != 0x02) {
         fail(at, "a record of unknown op " + std::to_string(op));
       }
       if (op != 0x07 && op != 0x02) in_chunk_index = false;

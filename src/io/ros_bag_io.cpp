@@ -259,13 +259,25 @@ const char* role_name(Role role) {
   return "";
 }
 
+/// Closes a Bag that rosbag failed on, then destroys it; when even the close throws (its destructor
+/// would close again and throw), lets it go instead. A read-only Bag closes by fclose alone, which
+/// does not fail, so a batch of many damaged bags keeps no descriptors or memory of them.
+void close_failed(std::unique_ptr<rosbag::Bag>& bag) {
+  try {
+    bag->close();
+    bag.reset();
+  } catch (...) {
+    (void)bag.release();
+  }
+}
+
 }  // namespace
 
 struct SensorReader::Impl {
   std::string path;
   BagTopicMap topics;
   /// rosbag::Bag's destructor closes the bag, and throws when that fails: after a failed call the
-  /// Bag is let go of (its memory and descriptor kept until exit) rather than destroyed.
+  /// Bag is closed first (close_failed), and let go of only when that close throws too.
   std::unique_ptr<rosbag::Bag> bag = std::make_unique<rosbag::Bag>();
   std::unique_ptr<rosbag::View> view;
   rosbag::View::iterator it;
@@ -429,11 +441,11 @@ SensorReader::SensorReader(const std::string& path, const BagTopicMap& topics) :
     if (wanted.empty()) s.exhausted = true;
   } catch (const InputError&) {
     s.view.reset();
-    (void)s.bag.release();
+    close_failed(s.bag);
     throw;
   } catch (const std::exception& e) {  // rosbag::BagException and friends
     s.view.reset();
-    (void)s.bag.release();
+    close_failed(s.bag);
     std::string words;
     for (const std::string& text : said.texts()) words += "; rosbag: " + text;
     throw InputError("ROS bag '" + path + "' cannot be read: " + e.what() + words +

@@ -278,6 +278,17 @@ def robustness(work):
     open(os.path.join(work, "bz_short.bag"), "wb").write(data)
     code, _, err = run("convert", os.path.join(work, "bz_short.bag"), "-", "--topics", topics)
     check(code == 2 and "a bz2 chunk unpacks to" in err, f"a bz2 chunk shorter than its size: exit {code}\n{err[-300:]}")
+    # A connection record whose first field claims more bytes than its data has: rosbag's header
+    # parser read past the record (found by fuzz_ros_bag); refused by the structure check now.
+    data = bytearray(open(good, "rb").read())
+    index_pos = struct.unpack_from("<Q", data, fields[b"index_pos"][0])[0]
+    conn_header_len = struct.unpack_from("<I", data, index_pos)[0]
+    conn_data = index_pos + 4 + conn_header_len
+    conn_data_len = struct.unpack_from("<I", data, conn_data)[0]
+    struct.pack_into("<I", data, conn_data + 4, conn_data_len + 100)
+    open(os.path.join(work, "bad_connection.bag"), "wb").write(data)
+    code, _, err = run("convert", os.path.join(work, "bad_connection.bag"), "-", "--topics", topics)
+    check(code == 2 and "malformed connection fields" in err, f"a connection field past its record: exit {code}\n{err[-300:]}")
     # A message claiming 2^32 names in 24 bytes: rejected by its length, not gigabytes allocated.
     raw = os.path.join(work, "raw.bag")
     bag = rosbag.Bag(raw, "w")

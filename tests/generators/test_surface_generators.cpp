@@ -29,10 +29,18 @@ double off_surface(const RobotModel& robot, const JointValues& q, const std::vec
   return worst;
 }
 
+/// The motion generator's defaults (source "motion", likelihood 0.3) at 4 mm spacing on the given links.
+MotionEstimationConfig motion_config(const std::vector<std::string>& links) {
+  MotionEstimationConfig config;
+  config.spacing_m = 0.004;
+  config.links = links;
+  return config;
+}
+
 TEST(MotionEstimationGenerator, PredictsOneStepAheadOnTheHandSurface) {
   const RobotModel robot = shipped();
   const std::vector<std::string> hand{"palm_link", "finger_1_proximal", "finger_1_distal"};
-  MotionEstimationConfig seed{"motion", 0.3, 0.004, hand};
+  MotionEstimationConfig seed = motion_config(hand);
   seed.leading_only = false;  // the seed's method: the whole predicted surface
   MotionEstimationGenerator motion(robot, seed);
   EXPECT_EQ(motion.generate({{"arm_joint_1", 0.0}}, 0.0).size(), 0u) << "needs two states";
@@ -48,9 +56,9 @@ TEST(MotionEstimationGenerator, PredictsOneStepAheadOnTheHandSurface) {
 TEST(MotionEstimationGenerator, LeadingSurfaceOnlyIsTheSideMovingAhead) {
   const RobotModel robot = shipped();
   const std::vector<std::string> hand{"palm_link", "finger_1_proximal", "finger_1_distal"};
-  MotionEstimationConfig whole_config{"motion", 0.3, 0.004, hand};
+  MotionEstimationConfig whole_config = motion_config(hand);
   whole_config.leading_only = false;
-  MotionEstimationGenerator leading(robot, {"motion", 0.3, 0.004, hand}), whole(robot, whole_config);
+  MotionEstimationGenerator leading(robot, motion_config(hand)), whole(robot, whole_config);
   const JointValues q0{{"arm_joint_1", 0.0}, {"arm_joint_2", 0.5}}, q1{{"arm_joint_1", 0.02}, {"arm_joint_2", 0.5}};
   (void)leading.generate(q0, 0.0), (void)whole.generate(q0, 0.0);
   const HypothesisCloud ahead = leading.generate(q1, 0.1), all = whole.generate(q1, 0.1);
@@ -72,12 +80,12 @@ TEST(MotionEstimationGenerator, LeadingSurfaceOnlyIsTheSideMovingAhead) {
   // A still hand predicts no new contact; the seed's method still covers the whole hand.
   EXPECT_EQ(leading.generate(q1, 0.2).size(), 0u);
   EXPECT_EQ(whole.generate(q1, 0.2).size(), all.size());
-  MotionEstimationConfig strict{"motion", 0.3, 0.004, hand};
+  MotionEstimationConfig strict = motion_config(hand);
   strict.min_advance_m = 1.0;
   MotionEstimationGenerator slow(robot, strict);
   (void)slow.generate(q0, 0.0);
   EXPECT_EQ(slow.generate(q1, 0.1).size(), 0u) << "an advance under min_advance_m is noise";
-  MotionEstimationConfig held_config{"motion", 0.3, 0.004, hand};
+  MotionEstimationConfig held_config = motion_config(hand);
   held_config.held_joints = {"arm_joint_1"};  // as a compliant joint: moved by a push, not extrapolated
   MotionEstimationGenerator held(robot, held_config);
   (void)held.generate(q0, 0.0);

@@ -151,7 +151,10 @@ TEST(RobotModel, LongChainsLoadAndWalkInLinearTime) {
   constexpr int kLinks = 20000;
   std::string xml = "<robot name=\"chain\">";
   for (int i = 0; i < kLinks; ++i) xml += "<link name=\"l" + std::to_string(i) + "\"/>";
-  for (int i = 1; i < kLinks; ++i) xml += fixed_joint("j" + std::to_string(i), "l" + std::to_string(i - 1), "l" + std::to_string(i));
+  // Names appended, not built by "l" + std::to_string(i): GCC 12 reports that inlined operator+ as a
+  // memcpy of 2^63 bytes (-Wstringop-overflow, a false positive).
+  const auto name = [](char prefix, int i) { return std::string(1, prefix).append(std::to_string(i)); };
+  for (int i = 1; i < kLinks; ++i) xml += fixed_joint(name('j', i), name('l', i - 1), name('l', i));
   xml += "</robot>";
   const RobotModel robot = RobotModel::from_urdf_string(xml);
   ASSERT_EQ(robot.links().size(), static_cast<std::size_t>(kLinks));
@@ -174,7 +177,10 @@ TEST(RobotModel, SphereModelsAreBoundedInSpheresAndFileSize) {
   constexpr int kLinks = 10000;
   std::string xml = "<robot name=\"chain\">";
   for (int i = 0; i < kLinks; ++i) xml += "<link name=\"l" + std::to_string(i) + "\"/>";
-  for (int i = 1; i < kLinks; ++i) xml += fixed_joint("j" + std::to_string(i), "l" + std::to_string(i - 1), "l" + std::to_string(i));
+  // Names appended, not built by "l" + std::to_string(i): GCC 12 reports that inlined operator+ as a
+  // memcpy of 2^63 bytes (-Wstringop-overflow, a false positive).
+  const auto name = [](char prefix, int i) { return std::string(1, prefix).append(std::to_string(i)); };
+  for (int i = 1; i < kLinks; ++i) xml += fixed_joint(name('j', i), name('l', i - 1), name('l', i));
   xml += "</robot>";
   RobotModel robot = RobotModel::from_urdf_string(xml);
   const auto spheres = [&](int per_link, int links) {
