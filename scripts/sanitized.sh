@@ -1,17 +1,49 @@
 #!/usr/bin/env bash
-# The test suite under AddressSanitizer and UndefinedBehaviorSanitizer, then every fuzz target for a
-# bounded time (scripts/fuzz.sh), all in build-fuzz/ built by clang. scripts/test.sh runs this after
-# the Release suite, so CI proves it. Measured in a fresh clone: about 16 minutes on 2 cores.
-#   scripts/sanitized.sh [FUZZ_SECONDS_PER_TARGET=20]
-# Left out of the sanitized run, because they measure the build rather than the code: the Python
+# Tests under AddressSanitizer and UndefinedBehaviorSanitizer, then every fuzz target for a bounded
+# time (scripts/fuzz.sh), all in build-fuzz/ built by clang.
+#   scripts/sanitized.sh [FUZZ_SECONDS=20]        the whole suite through ctest, then the fuzz targets
+#                                                 (by hand, before a release; about 20 min on 2 cores)
+#   scripts/sanitized.sh --ci [FUZZ_SECONDS=10]   CI's share (scripts/test.sh): the unit tests and the
+#                                                 C API tests, in two processes, then the fuzz targets
+#                                                 (about 5 min on 2 cores)
+# Left out of the whole-suite run, because they measure the build rather than the code: the Python
 # module (an ASan library cannot be loaded into an uninstrumented python3), the install checks
 # (they configure a consumer without the sanitizers), SteadyState (it counts operator new, which ASan
 # replaces), capi.exports_only_the_c_api (the sanitizers export their own symbols) and
 # cli.memory_limits (ASan's shadow memory and quarantine multiply every peak it bounds).
+# Left out of CI's share as well: the command-line and script tests (each starts the CLI many times;
+# the Release suite runs them all), and the four unit tests that take over a minute each under the
+# sanitizers (60-90 times their Release time: the touch planner's and the experiment's geometry), so
+# that CI stays within 15 minutes. The whole-suite run has them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds=${1:-20}
+ci=0
+if [ "${1:-}" = "--ci" ]; then ci=1; shift; fi
+seconds=${1:-$([ $ci = 1 ] && echo 10 || echo 20)}
 source scripts/configure_sanitized.sh
-cmake --build "$dir" -j2 > "$dir.build.log" 2>&1 || { tail -40 "$dir.build.log"; exit 1; }
-ctest --test-dir "$dir" --output-on-failure -j2 -E '^python\.|^install\.|^SteadyState\.|^capi\.exports_only_the_c_api$|^cli\.memory_limits$'
+if [ $ci = 0 ]; then
+  cmake --build "$dir" -j2 > "$dir.build.log" 2>&1 || { tail -40 "$dir.build.log"; exit 1; }
+  ctest --test-dir "$dir" --output-on-failure -j2 -E '^python\.|^install\.|^SteadyState\.|^capi\.exports_only_the_c_api$|^cli\.memory_limits$'
+else
+  cmake --build "$dir" -j2 --target contactfuse_tests contactfuse_capi_tests > "$dir.build.log" 2>&1 || { tail -40 "$dir.build.log"; exit 1; }
+  slow=(TouchPlanner.TouchesFollowTheTimelineWithExactFirstContact TouchPlanner.PadTouchesMeetWithThePadsOftenTwoFingersAtOnce
+        ExperimentRunner.ASmallRunGivesTheSameResultsForOneAndTwoThreads GenerateStream.MangledLogsAreReportedNeverCrash)
+  filter="-$(IFS=:; echo "${slow[*]}")"
+  # gtest's own sharding: each process runs every other test, so the two cores share the work.
+  pids=()
+  for shard in 0 1; do
+    (cd "$dir/tests" && GTEST_TOTAL_SHARDS=2 GTEST_SHARD_INDEX=$shard ./contactfuse_tests --gtest_brief=1 --gtest_filter="$filter") \
+      > "$dir/unit_tests_$shard.log" 2>&1 &
+    pids+=($!)
+  done
+  status=0
+  (cd "$dir/tests" && ./contactfuse_capi_tests --gtest_brief=1) > "$dir/capi_tests.log" 2>&1 || { status=1; tail -40 "$dir/capi_tests.log"; }
+  for shard in 0 1; do
+    wait "${pids[$shard]}" || { status=1; tail -60 "$dir/unit_tests_$shard.log"; }
+  done
+  for log in "$dir/unit_tests_0.log" "$dir/unit_tests_1.log" "$dir/capi_tests.log"; do
+    echo "sanitized $(basename "$log" .log): $(grep -E '^\[==========\] [0-9]+ tests' "$log" | tail -1 | sed 's/^\[==========\] //')"
+  done
+  [ $status = 0 ] || { echo "sanitized unit tests: FAILED (logs in $dir/)"; exit 1; }
+fi
 bash scripts/fuzz.sh "$seconds"
