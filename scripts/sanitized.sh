@@ -12,9 +12,9 @@
 # replaces), capi.exports_only_the_c_api (the sanitizers export their own symbols) and
 # cli.memory_limits (ASan's shadow memory and quarantine multiply every peak it bounds).
 # Left out of CI's share as well: the command-line and script tests (each starts the CLI many times;
-# the Release suite runs them all), and the four unit tests that take over a minute each under the
-# sanitizers (60-90 times their Release time: the touch planner's and the experiment's geometry), so
-# that CI stays within 15 minutes. The whole-suite run has them.
+# the Release suite runs them all), and the unit tests that take over 10 s each under the sanitizers
+# (the touch planner's and the experiment's geometry at 60-90 times their Release time, and four
+# large-input checks), so that CI stays within 15 minutes. The whole-suite run has them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ci=0
@@ -27,6 +27,8 @@ if [ $ci = 0 ]; then
 else
   cmake --build "$dir" -j2 --target contactfuse_tests contactfuse_capi_tests > "$dir.build.log" 2>&1 || { tail -40 "$dir.build.log"; exit 1; }
   slow=(TouchPlanner.TouchesFollowTheTimelineWithExactFirstContact TouchPlanner.PadTouchesMeetWithThePadsOftenTwoFingersAtOnce
+        Expiry.QueuedExpiryMatchesAFullScanForAnyTimeOrder ThreadCount.LargeCloudsGiveBitIdenticalFramesWithOneAndTwoThreads
+        RestingPose.TheExperimentTouchesAUserMeshGivenInAnArbitraryPose RobotModel.SphereModelsAreBoundedInSpheresAndFileSize
         ExperimentRunner.ASmallRunGivesTheSameResultsForOneAndTwoThreads GenerateStream.MangledLogsAreReportedNeverCrash)
   filter="-$(IFS=:; echo "${slow[*]}")"
   # gtest's own sharding: each process runs every other test, so the two cores share the work.

@@ -23,6 +23,7 @@ scene:                          # static geometry for the range generator's occl
   table: true                   # a horizontal table plane
   table_height_m: 0.0           # its z in the robot's root frame
   table_half_size_m: 2.0        # its half extent along x and y
+  boxes: []                     # static boxes that are not the object (a shelf): occluders, e.g. [{min: [0.5, -0.3, 0], max: [0.6, 0.3, 0.4]}]
 
 generators:                     # each runs whenever its input is in a sensor frame and enabled is true
   joints_hold_s: 0.5            # a frame without joints: finger_pose and motion use the newest joint state this old or less

@@ -41,6 +41,9 @@ Sensor log records, one JSON object a line, in time order; records with the same
                                                                             frame camera (default) or root
   {"t": 0.1, "type": "object_pose", "mesh": "objects/box.obj", "position": [x, y, z],
    "orientation": [qx, qy, qz, qw]}                                         perceived object, root frame
+  {"t": 0, "type": "scene", "table_height_m": 0.0, "boxes": [{"min": [x, y, z], "max": [x, y, z]}]}
+                                                                            the config's scene, carried by the
+                                                                            log (before the first points)
 Relative paths are relative to the log's folder. Joint values and hand flags persist.
 A ROS 1 bag is read through a topic map (--topics, default DIR/topics.yml of --robot): JointState,
 WrenchStamped, PointCloud2, PoseStamped, Float32MultiArray (tactile) and Bool (hand) messages become

@@ -56,6 +56,34 @@ void sweep_spheres(const SphereCloud& s, double margin_m, MortonGrid& swept) {
   for (const std::uint64_t code : fresh) swept.append(code);
 }
 
+/// The scene's own checks (GeneratorSetConfig::validate and set_scene).
+void validate_scene(const GeneratorSetConfig& c) {
+  if (c.table) {
+    if (!std::isfinite(c.table_height_m)) throw InputError("scene: table_height_m must be finite");
+    if (!(std::isfinite(c.table_half_size_m) && c.table_half_size_m > 0))
+      throw InputError("scene: table_half_size_m must be finite and > 0");
+  }
+  for (std::size_t i = 0; i < c.scene_boxes.size(); ++i) {
+    const NullBox& b = c.scene_boxes[i];
+    if (!b.min_m.allFinite() || !b.max_m.allFinite() || (b.max_m.array() <= b.min_m.array()).any())
+      throw InputError("scene: box " + std::to_string(i) + " needs finite min < max on every axis");
+  }
+}
+
+/// The range generator's occluders: the table plane and the static boxes.
+Scene build_scene(const GeneratorSetConfig& c) {
+  Scene scene;
+  if (c.table) scene.add_table_plane(c.table_height_m, c.table_half_size_m);
+  for (std::size_t i = 0; i < c.scene_boxes.size(); ++i) {
+    const NullBox& b = c.scene_boxes[i];
+    Eigen::Isometry3d centre = Eigen::Isometry3d::Identity();
+    centre.translation() = (b.min_m + b.max_m) / 2;
+    scene.add_mesh("scene box " + std::to_string(i), TriangleMesh::box(b.max_m - b.min_m), centre);
+  }
+  scene.commit();
+  return scene;
+}
+
 }  // namespace
 
 struct GeneratorSet::Impl {
@@ -101,11 +129,7 @@ void GeneratorSetConfig::validate() const {
   null.config.validate();  // first: its spacing is also the swept voxels' edge
   tactile.config.validate();
   force_torque.config.validate();
-  if (table) {
-    if (!std::isfinite(table_height_m)) throw InputError("scene: table_height_m must be finite");
-    if (!(std::isfinite(table_half_size_m) && table_half_size_m > 0))
-      throw InputError("scene: table_half_size_m must be finite and > 0");
-  }
+  validate_scene(*this);
   range.config.validate();
   finger_pose.config.validate();
   motion.config.validate();
@@ -142,8 +166,7 @@ GeneratorSet::GeneratorSet(const RobotModel& robot, const SensorModel& sensors, 
   // frame that needs it.
   m.tactile.emplace(robot, sensors, c.tactile.config);
   if (sensors.force_torque_link >= 0) m.force_torque.emplace(robot, sensors, c.force_torque.config);
-  if (c.table) m.table.add_table_plane(c.table_height_m, c.table_half_size_m);
-  m.table.commit();
+  m.table = build_scene(c);
   m.range.emplace(robot, m.table, c.range.config);
   m.finger_pose.emplace(robot, sensors.compliant_joints, c.finger_pose.config);
   m.motion.emplace(robot, c.motion.config);
@@ -158,6 +181,24 @@ GeneratorSet::~GeneratorSet() = default;
 GeneratorSet::GeneratorSet(GeneratorSet&&) noexcept = default;
 GeneratorSet& GeneratorSet::operator=(GeneratorSet&&) noexcept = default;
 const GeneratorSetConfig& GeneratorSet::config() const { return impl_->config; }
+
+void GeneratorSet::set_scene(const SceneUpdate& update) {
+  Impl& m = *impl_;
+  if (m.range_initialized)
+    throw InputError("a scene record after the range generator's first view: its occupancy grid was built in the scene it had "
+                     "(give the scene before the first points record, or in the run config's scene)");
+  GeneratorSetConfig next = m.config;
+  if (update.table) next.table = *update.table;
+  if (update.table_height_m) next.table_height_m = *update.table_height_m;
+  if (update.table_half_size_m) next.table_half_size_m = *update.table_half_size_m;
+  if (update.boxes) next.scene_boxes = *update.boxes;
+  validate_scene(next);
+  Scene scene = build_scene(next);
+  m.range.reset();  // it refers to the scene being replaced
+  m.table = std::move(scene);
+  m.range.emplace(m.robot, m.table, m.config.range.config);
+  m.config = std::move(next);
+}
 
 GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
   Impl& m = *impl_;

@@ -12,6 +12,19 @@ namespace {
 
 using Reader = YamlReader<ConfigError>;
 
+/// A list of {min: [x, y, z], max: [x, y, z]} boxes (null boxes, the scene's static boxes).
+void read_boxes(const Reader& r, const YAML::Node& list, const char* key, const char* what, std::vector<NullBox>& out) {
+  if (!list.IsSequence()) r.fail(list, std::string(key) + " must be a list");
+  out.clear();
+  for (const YAML::Node& b : list) {
+    NullBox box;
+    r.fields(b, what, {{"min", [&](const YAML::Node& v) { box.min_m = r.vec3(v, "min"); }},
+                       {"max", [&](const YAML::Node& v) { box.max_m = r.vec3(v, "max"); }}});
+    if (!b["min"] || !b["max"]) r.fail(b, std::string(what) + " needs min and max");
+    out.push_back(box);
+  }
+}
+
 void read_generators(const YAML::Node& node, const Reader& r, GeneratorSetConfig& g) {
   r.fields(node, "generators", {
     {"tactile", [&](const YAML::Node& n) {
@@ -106,17 +119,7 @@ void read_generators(const YAML::Node& node, const Reader& r, GeneratorSetConfig
                                        {"spacing_m", r.real(s.config.spacing_m)}, {"swept", r.flag(g.null_swept)},
                                        {"swept_margin_m", r.real(g.null_swept_margin_m)},
                                        {"swept_links", r.names(g.null_swept_links)},
-                                       {"boxes", [&](const YAML::Node& list) {
-                                          if (!list.IsSequence()) r.fail(list, "generators.null.boxes must be a list");
-                                          g.null_boxes.clear();
-                                          for (const YAML::Node& b : list) {
-                                            NullBox box;
-                                            r.fields(b, "a null box", {{"min", [&](const YAML::Node& v) { box.min_m = r.vec3(v, "min"); }},
-                                                                      {"max", [&](const YAML::Node& v) { box.max_m = r.vec3(v, "max"); }}});
-                                            if (!b["min"] || !b["max"]) r.fail(b, "a null box needs min and max");
-                                            g.null_boxes.push_back(box);
-                                          }
-                                        }}});
+                                       {"boxes", [&](const YAML::Node& list) { read_boxes(r, list, "generators.null.boxes", "a null box", g.null_boxes); }}});
      }},
     {"joints_hold_s", r.real(g.joints_hold_s)},
   });
@@ -159,7 +162,8 @@ RunConfig load_run_config(const std::string& path) {
        }},
       {"scene", [&](const YAML::Node& n) {
          r.fields(n, "scene", {{"table", r.flag(c.generators.table)}, {"table_height_m", r.real(c.generators.table_height_m)},
-                               {"table_half_size_m", r.real(c.generators.table_half_size_m)}});
+                               {"table_half_size_m", r.real(c.generators.table_half_size_m)},
+                               {"boxes", [&](const YAML::Node& list) { read_boxes(r, list, "scene.boxes", "a scene box", c.generators.scene_boxes); }}});
        }},
       {"generators", [&](const YAML::Node& n) { read_generators(n, r, c.generators); }},
     });

@@ -26,8 +26,8 @@ namespace {
 
 using namespace json_fields;
 
-// {"points": [[x, y, z]]} is the deepest a record goes.
-constexpr int kMaxDepth = 3;
+// {"boxes": [{"min": [x, y, z]}]} (a scene record) is the deepest a record goes.
+constexpr int kMaxDepth = 4;
 constexpr double kMaxWrench = 1e12;  // N or N·m: like fuse's force bound, anything beyond is a unit error
 
 std::string resolve(const std::string& path, const std::string& base_dir) {
@@ -302,12 +302,43 @@ void parse_object_pose(const json& r, const std::string& base_dir, SensorRecord&
   out.object.pose.translation() = position;
 }
 
+void parse_scene(const json& r, SensorRecord& out) {
+  reject_unknown_fields(r, {"t", "type", "table", "table_height_m", "table_half_size_m", "boxes"}, "scene");
+  if (const auto it = r.find("table"); it != r.end()) {
+    if (!it->is_boolean()) throw InputError("table must be true or false, got " + describe(*it));
+    out.scene.table = it->get<bool>();
+  }
+  if (const auto it = r.find("table_height_m"); it != r.end()) out.scene.table_height_m = number(*it, "table_height_m");
+  if (const auto it = r.find("table_half_size_m"); it != r.end()) {
+    const double half = number(*it, "table_half_size_m");
+    if (!(half > 0)) throw InputError("table_half_size_m must be > 0, got " + format_number(half));
+    out.scene.table_half_size_m = half;
+  }
+  if (const auto it = r.find("boxes"); it != r.end()) {
+    if (!it->is_array()) throw InputError("boxes must be an array of {\"min\": [x, y, z], \"max\": [x, y, z]}, got " + describe(*it));
+    std::vector<NullBox> boxes;
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      const json& b = (*it)[i];
+      const std::string name = "boxes[" + std::to_string(i) + "]";
+      if (!b.is_object()) throw InputError(name + " must be an object {\"min\": [x, y, z], \"max\": [x, y, z]}, got " + describe(b));
+      reject_unknown_fields(b, {"min", "max"}, "scene box");
+      NullBox box;
+      box.min_m = vector3(require(b, "min", "scene box"), (name + ".min").c_str());
+      box.max_m = vector3(require(b, "max", "scene box"), (name + ".max").c_str());
+      if ((box.max_m.array() <= box.min_m.array()).any()) throw InputError(name + " needs min < max on every axis");
+      boxes.push_back(box);
+    }
+    out.scene.boxes = std::move(boxes);
+  }
+}
+
 }  // namespace
 
 constexpr EnumName<SensorRecord::Kind> kKindNames[] = {
     {SensorRecord::Kind::kJoints, "joints"},   {SensorRecord::Kind::kHand, "hand"},
     {SensorRecord::Kind::kWrench, "wrench"},   {SensorRecord::Kind::kTactile, "tactile"},
-    {SensorRecord::Kind::kPoints, "points"},   {SensorRecord::Kind::kObjectPose, "object_pose"}};
+    {SensorRecord::Kind::kPoints, "points"},   {SensorRecord::Kind::kObjectPose, "object_pose"},
+    {SensorRecord::Kind::kScene, "scene"}};
 
 const char* to_string(SensorRecord::Kind kind) { return name_of(kKindNames, kind); }
 
@@ -327,13 +358,14 @@ void parse_sensor_value(const json& r, const SensorModel& sensors, const std::st
     case SensorRecord::Kind::kTactile: return parse_tactile(r, sensors, out);
     case SensorRecord::Kind::kPoints: return parse_points(r, base_dir, out);
     case SensorRecord::Kind::kObjectPose: return parse_object_pose(r, base_dir, out);
+    case SensorRecord::Kind::kScene: return parse_scene(r, out);
   }
 }
 
 }  // namespace
 
 void parse_sensor_record(std::string_view line, const SensorModel& sensors, const std::string& base_dir, SensorRecord& out) {
-  parse_sensor_value(parse_record(line, kMaxDepth, "a points record's [[x, y, z], ...]"), sensors, base_dir, out);
+  parse_sensor_value(parse_record(line, kMaxDepth, "a scene record's {\"boxes\": [{\"min\": [x, y, z]}]}"), sensors, base_dir, out);
 }
 
 void parse_sensor_chunk(std::span<const std::byte> payload, const SensorModel& sensors, const std::string& base_dir,

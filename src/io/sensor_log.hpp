@@ -8,6 +8,8 @@
 //   {"t": 0.1, "type": "points", "frame": "camera", "points": [[x, y, z], …]}      or "pcd": "file.pcd"
 //   {"t": 0.1, "type": "object_pose", "mesh": "objects/box.obj", "position": [x, y, z],
 //    "orientation": [qx, qy, qz, qw]}
+//   {"t": 0, "type": "scene", "table": true, "table_height_m": 0.0, "table_half_size_m": 2.0,
+//    "boxes": [{"min": [x, y, z], "max": [x, y, z]}]}                          the run config's scene, each field optional
 //
 // parse_sensor_record() checks a record's shape and its values against the robot and its sensors
 // (known pad, its rows × cols, finite non-negative taxels, a unit quaternion); it throws InputError
@@ -21,13 +23,14 @@
 #include <string>
 #include <string_view>
 
+#include "contactfuse/generators/generator_set.hpp"
 #include "contactfuse/generators/sensor_frame.hpp"
 #include "contactfuse/model/sensor_model.hpp"
 
 namespace contactfuse {
 
 struct SensorRecord {
-  enum class Kind { kJoints, kHand, kWrench, kTactile, kPoints, kObjectPose };
+  enum class Kind { kJoints, kHand, kWrench, kTactile, kPoints, kObjectPose, kScene };
   Kind kind = Kind::kJoints;
   double t_s = 0.0;
   JointValues joints;
@@ -38,9 +41,10 @@ struct SensorRecord {
   std::size_t dropped_points = 0;  ///< a PCD's points without depth (NaN), left out of `points`
   bool points_in_camera_frame = true;
   ObjectPose object;
+  SceneUpdate scene;
 };
 
-/// The record's name in messages: "joints", "hand", "wrench", "tactile", "points", "object_pose".
+/// The record's name in messages: "joints", "hand", "wrench", "tactile", "points", "object_pose", "scene".
 const char* to_string(SensorRecord::Kind kind);
 
 void parse_sensor_record(std::string_view line, const SensorModel& sensors, const std::string& base_dir,

@@ -73,6 +73,18 @@ Approach approach_of(const RobotModel& robot, const SensorModel& sensors, int pa
     if (facing == 0) throw ModelError("touch plan: no tactile pad faces palm +x with the fingers straight (pads style)");
     a.lead_in_palm /= facing;
   }
+  if (style == ApproachStyle::kPalm) {
+    // The lead: the middle of the palm's +y side face, from the palm's own spheres.
+    double side = -1e9, z_low = 1e9, z_high = -1e9;
+    for (std::size_t i = 0; i < a.hand_in_palm.size(); ++i) {
+      if (a.hand_in_palm.link[i] != palm) continue;
+      side = std::max(side, a.hand_in_palm.cy[i] + a.hand_in_palm.r[i]);
+      z_low = std::min(z_low, a.hand_in_palm.cz[i] - a.hand_in_palm.r[i]);
+      z_high = std::max(z_high, a.hand_in_palm.cz[i] + a.hand_in_palm.r[i]);
+    }
+    if (side < -1e8) throw ModelError("touch plan: palm_link has no spheres (palm style)");
+    a.lead_in_palm = Eigen::Vector3d(0.0, side, (z_low + z_high) / 2);
+  }
   return a;
 }
 
@@ -80,10 +92,16 @@ Approach approach_of(const RobotModel& robot, const SensorModel& sensors, int pa
 /// Fingertip: palm z along d, palm x horizontal across it. Pads: palm x along d's horizontal part, palm
 /// z horizontal across it, so the straight fingers lie level with their pads facing that way (pads
 /// facing a d tilted down would meet a vertical wall on the finger's rounded side, 3–4 mm behind the
-/// pad plane, where no taxel is pressed). The palm is on the side nearer the robot's x axis.
+/// pad plane, where no taxel is pressed). The palm is on the side nearer the robot's x axis. Palm:
+/// palm y along d, palm z horizontal across it (the fingers point sideways, level), the arm behind.
 Eigen::Matrix3d palm_rotation(ApproachStyle style, const Eigen::Vector3d& d) {
   Eigen::Matrix3d r;
   const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(d).normalized();  // horizontal, left of d
+  if (style == ApproachStyle::kPalm) {
+    r.col(1) = d, r.col(2) = d.y() >= 0 ? -across : across;
+    r.col(0) = r.col(1).cross(r.col(2));
+    return r;
+  }
   if (style == ApproachStyle::kFingertip) {
     r.col(0) = across, r.col(2) = d;
   } else {
@@ -125,7 +143,14 @@ bool on_a_pad(const SensorModel& sensors, const LinkPoses& poses, const TrueCont
 
 }  // namespace
 
-const char* approach_style_name(ApproachStyle style) { return style == ApproachStyle::kPads ? "pads" : "fingertip"; }
+const char* approach_style_name(ApproachStyle style) {
+  switch (style) {
+    case ApproachStyle::kPads: return "pads";
+    case ApproachStyle::kPalm: return "palm";
+    case ApproachStyle::kFingertip: break;
+  }
+  return "fingertip";
+}
 
 void TouchPlanConfig::validate() const {
   const auto fail = [](const std::string& what) { throw InputError("touch plan: " + what); };
@@ -247,6 +272,8 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
         if (k == config.contact_tick && frame.contacts.empty()) usable = false;  // IK error kept it off
         if (k == config.contact_tick && approach.style == ApproachStyle::kPads)  // a pad touch meets with pads only
           for (const TrueContact& c : frame.contacts) usable = usable && on_a_pad(sensors, poses, c);
+        if (k == config.contact_tick && approach.style == ApproachStyle::kPalm)  // a palm touch meets with the palm
+          usable = usable && std::any_of(frame.contacts.begin(), frame.contacts.end(), [&](const TrueContact& c) { return c.link == palm; });
         touch.frames.push_back(std::move(frame));
       }
       if (!usable) return std::nullopt;

@@ -42,6 +42,11 @@ class Job {
     if (open_ && r.t_s > frame_.t_s) flush();
     if (stats_.write_failed) return;
     using Kind = SensorRecord::Kind;
+    if (r.kind == Kind::kScene) {  // the generators' state, not a sensor reading: it opens no frame
+      generators_.set_scene(r.scene);
+      newest_ = r.t_s;
+      return;
+    }
     const auto once = [&](bool taken) {
       if (taken) throw InputError(std::string("a second ") + to_string(r.kind) + " record at t = " + format_number(r.t_s) +
                                   " s: one a time (the first is kept)");
@@ -74,6 +79,7 @@ class Job {
         once(frame_.object.has_value());
         frame_.object = std::move(r.object);
         break;
+      case Kind::kScene: break;  // applied above
     }
     if (!open_) first_line_ = line;
     if (!lines_.count(r.kind)) lines_[r.kind] = line;

@@ -69,6 +69,37 @@ TEST(SensorLog, ParsesEveryRecordType) {
       << "a quarter turn about z, normalised";
 }
 
+TEST(SensorLog, ASceneRecordGivesOnlyTheFieldsItHasAndNamesEachBadOne) {
+  const SensorRecord all = parse(
+      R"({"t": 0, "type": "scene", "table": false, "table_height_m": 0.72, "table_half_size_m": 1.5, "boxes": [{"min": [0.5, -0.4, 0.72], "max": [0.6, 0.4, 1.1]}]})");
+  EXPECT_EQ(all.kind, SensorRecord::Kind::kScene);
+  ASSERT_TRUE(all.scene.table && all.scene.table_height_m && all.scene.table_half_size_m && all.scene.boxes);
+  EXPECT_FALSE(*all.scene.table);
+  EXPECT_EQ(*all.scene.table_height_m, 0.72);
+  EXPECT_EQ(*all.scene.table_half_size_m, 1.5);
+  ASSERT_EQ(all.scene.boxes->size(), 1u);
+  EXPECT_EQ((*all.scene.boxes)[0].min_m, Eigen::Vector3d(0.5, -0.4, 0.72));
+  EXPECT_EQ((*all.scene.boxes)[0].max_m, Eigen::Vector3d(0.6, 0.4, 1.1));
+  const SensorRecord height = parse(R"({"t": 0, "type": "scene", "table_height_m": -0.1})");
+  EXPECT_FALSE(height.scene.table || height.scene.table_half_size_m || height.scene.boxes) << "a field left out keeps the config's";
+  EXPECT_EQ(*height.scene.table_height_m, -0.1);
+  const SensorRecord none = parse(R"({"t": 0, "type": "scene", "boxes": []})");
+  ASSERT_TRUE(none.scene.boxes);
+  EXPECT_TRUE(none.scene.boxes->empty()) << "an empty list clears the config's boxes";
+  EXPECT_NE(error_of(R"({"t": 0, "type": "scene", "table": 1})").find("table must be true or false"), std::string::npos);
+  EXPECT_NE(error_of(R"({"t": 0, "type": "scene", "table_height_m": "high"})").find("table_height_m"), std::string::npos);
+  EXPECT_NE(error_of(R"({"t": 0, "type": "scene", "table_half_size_m": 0})").find("table_half_size_m must be > 0"), std::string::npos);
+  EXPECT_NE(error_of(R"({"t": 0, "type": "scene", "table_heigth_m": 0})").find("table_heigth_m"), std::string::npos) << "a misspelt field";
+  EXPECT_NE(error_of(R"({"t": 0, "type": "scene", "boxes": {"min": [0, 0, 0]}})").find("boxes must be an array"), std::string::npos);
+  EXPECT_NE(error_of(R"({"t": 0, "type": "scene", "boxes": [{"min": [0, 0, 0]}]})").find("max"), std::string::npos);
+  EXPECT_NE(error_of(R"({"t": 0, "type": "scene", "boxes": [{"min": [0, 0, 0], "max": [1, 0, 1]}]})").find("boxes[0] needs min < max"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"t": 0, "type": "scene", "boxes": [{"min": [0, 0, 0], "max": [1, 1, "high"]}]})").find("boxes[0].max"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"t": 0, "type": "scene", "boxes": [{"min": [0, 0, 0], "max": [1, 1, 1], "colour": 1}]})").find("colour"),
+            std::string::npos);
+}
+
 TEST(SensorLog, ReadsPcdFilesWithPcl) {
   const auto dir = std::filesystem::temp_directory_path() / "contactfuse_sensor_log_test";
   std::filesystem::create_directories(dir);
@@ -234,7 +265,7 @@ TEST(SensorLog, AJointsRecordWithManyNamesIsReadInLinearTime) {
 
 TEST(SensorLog, BadRecordsNameWhatIsWrong) {
   const std::pair<std::string, std::string> cases[] = {
-      {R"({"t": 0, "type": "smell"})", "type must be joints, hand, wrench, tactile, points or object_pose"},
+      {R"({"t": 0, "type": "smell"})", "type must be joints, hand, wrench, tactile, points, object_pose or scene"},
       {R"({"type": "joints", "positions": {}})", "missing field 't'"},
       {R"({"t": 0, "type": "joints", "positions": {"a": 1, "a": 2}})", "field \"a\" appears twice"},
       {R"({"t": 0, "type": "joints", "positions": {"a": "x"}})", "positions[\"a\"] must be a number"},
@@ -254,7 +285,8 @@ TEST(SensorLog, BadRecordsNameWhatIsWrong) {
       {R"({"t": 0, "type": "points", "points": [], "pcd": "a.pcd"})", "exactly one of 'points' and 'pcd'"},
       {R"({"t": 0, "type": "points", "frame": "world", "points": []})", "frame must be \"camera\" or \"root\""},
       {R"({"t": 0, "type": "points", "points": [[1, 2]]})", "points[0] must be an array of 3 numbers"},
-      {R"({"t": 0, "type": "points", "points": [[[1, 2, 3]]]})", "nested deeper"},
+      {R"({"t": 0, "type": "points", "points": [[[[1, 2, 3]]]]})", "nested deeper"},
+      {R"({"t": 0, "type": "points", "points": [[[1, 2, 3]]]})", "points[0] must be an array of 3 numbers"},
       {R"({"t": 0, "type": "object_pose", "position": [0, 0, 0], "orientation": [0, 0, 0, 2]})", "norm 2; a rotation quaternion"},
       {R"({"t": 0, "type": "object_pose", "position": [0, 0], "orientation": [0, 0, 0, 1]})", "position must be an array of 3"},
       {R"({"t": 0, "type": "object_pose", "position": [0, 0, 0]})", "missing field 'orientation'"},

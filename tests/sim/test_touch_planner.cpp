@@ -76,6 +76,7 @@ TEST(TouchPlanner, PadTouchesMeetWithThePadsOftenTwoFingersAtOnce) {
   const RobotDescription model = load_robot_description(CONTACTFUSE_DATA_DIR "/robot");
   const TriangleMesh cylinder = TriangleMesh::load_obj(CONTACTFUSE_DATA_DIR "/objects/cylinder.obj");
   TouchPlanConfig config;
+  config.styles = {ApproachStyle::kFingertip, ApproachStyle::kPads};
   const auto touches = plan_touches(model.robot, model.sensors, "cylinder", cylinder, 6, config);
   ASSERT_EQ(touches.size(), 6u);
   std::size_t on_pads = 0, two_contacts = 0, pads_touches = 0;
@@ -104,6 +105,31 @@ TEST(TouchPlanner, PadTouchesMeetWithThePadsOftenTwoFingersAtOnce) {
   EXPECT_GE(two_contacts, 1u) << "the two straight fingers meet the wall together";
   config.styles.clear();
   EXPECT_THROW(config.validate(), InputError);
+}
+
+TEST(TouchPlanner, PalmTouchesMeetWithThePalmsSideFace) {
+  const RobotDescription model = load_robot_description(CONTACTFUSE_DATA_DIR "/robot");
+  const TriangleMesh box = TriangleMesh::load_obj(CONTACTFUSE_DATA_DIR "/objects/box.obj");
+  TouchPlanConfig config;
+  config.styles = {ApproachStyle::kPalm};
+  const auto touches = plan_touches(model.robot, model.sensors, "box", box, 2, config);
+  ASSERT_EQ(touches.size(), 2u);
+  const int palm = model.robot.link_index("palm_link");
+  for (const SimulatedTouch& t : touches) {
+    SCOPED_TRACE("touch " + std::to_string(t.index));
+    EXPECT_EQ(t.style, ApproachStyle::kPalm);
+    EXPECT_STREQ(approach_style_name(t.style), "palm");
+    const TouchFrame& first = t.frames[static_cast<std::size_t>(config.contact_tick)];
+    const LinkPoses poses = model.robot.forward_kinematics(first.joints);
+    std::size_t on_side = 0;
+    for (const TrueContact& c : first.contacts) {
+      if (c.link != palm) continue;
+      const Eigen::Vector3d q = poses[static_cast<std::size_t>(palm)].inverse() * c.position_m;
+      on_side += q.y() > 0.045;  // the palm's +y side face is at 0.055 (its spheres)
+    }
+    EXPECT_GE(on_side, 1u) << "the palm's side face leads";
+    EXPECT_FALSE(t.frames.back().contacts.empty()) << "the hold keeps the contact";
+  }
 }
 
 }  // namespace

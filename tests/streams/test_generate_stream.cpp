@@ -328,6 +328,53 @@ TEST(GenerateStream, TheGeneratorSetRefusesConfigsThatCannotWork) {
   EXPECT_NE(error_of(step).find("sample_step_m must be at least 1e-6 m"), std::string::npos);
 }
 
+TEST(GenerateStream, ASceneRecordIsTheConfigsSceneGivenByTheLogBeforeTheFirstView) {
+  const std::string log = read_file(kLogs + "/camera_push.jsonl");
+  const auto run_with = [&](const std::string& text, const GeneratorSetConfig& config, GeneratorSetConfig* after = nullptr) {
+    GeneratorSet generators(models().robot, models().sensors, config);
+    Integrator integrator{IntegratorConfig{}};
+    std::istringstream in(text);
+    std::ostringstream out, err;
+    GenerateStreamOptions options;
+    options.base_dir = kLogs;
+    Result r;
+    r.stats = generate_stream(in, "log.jsonl", out, err, models().sensors, generators, &integrator, options);
+    r.out = out.str(), r.err = err.str();
+    if (after) *after = generators.config();
+    return r;
+  };
+  // A table 3 cm up (through the box's lower part) and a wall behind the box, from the config ...
+  GeneratorSetConfig configured;
+  configured.table_height_m = 0.03;
+  NullBox wall;
+  wall.min_m = {1.15, -0.5, 0.0}, wall.max_m = {1.2, 0.5, 0.5};
+  configured.scene_boxes = {wall};
+  const Result from_config = run_with(log, configured);
+  // ... and from the log's scene record: the same frames, byte for byte.
+  const std::string scene = R"({"t": 0, "type": "scene", "table_height_m": 0.03, "boxes": [{"min": [1.15, -0.5, 0], "max": [1.2, 0.5, 0.5]}]})";
+  GeneratorSetConfig applied;
+  const Result from_log = run_with(scene + "\n" + log, GeneratorSetConfig{}, &applied);
+  EXPECT_EQ(from_log.stats.rejected, 0u) << from_log.err;
+  EXPECT_EQ(from_log.stats.sensor_frames, from_config.stats.sensor_frames) << "a scene record opens no frame";
+  EXPECT_EQ(from_log.out, from_config.out);
+  EXPECT_EQ(applied.table_height_m, 0.03);
+  EXPECT_EQ(applied.scene_boxes, configured.scene_boxes);
+  EXPECT_TRUE(applied.table) << "a field the record leaves out keeps the config's";
+  // After the first view the grid is built: the record is refused on its line, and nothing changes.
+  const Result plain = run_with(log, GeneratorSetConfig{});
+  std::size_t lines = 0;
+  for (const char ch : log) lines += ch == '\n';
+  const std::string late = R"({"t": 0.9, "type": "scene", "table_height_m": 0.03})";
+  GeneratorSetConfig unchanged;
+  const Result refused = run_with(log + late + "\n", GeneratorSetConfig{}, &unchanged);
+  EXPECT_EQ(refused.stats.rejected, 1u);
+  EXPECT_NE(refused.err.find("log.jsonl:" + std::to_string(lines + 1) + ": a scene record after the range generator's first view"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_EQ(refused.out, plain.out);
+  EXPECT_EQ(unchanged.table_height_m, 0.0);
+}
+
 TEST(GenerateStream, MangledLogsAreReportedNeverCrash) {
   // Every line of two shipped logs cut short, a byte flipped, or a digit swapped for a letter, 400
   // mangled logs in all: each bad record is reported and skipped; nothing throws out of the stream.

@@ -13,6 +13,8 @@
 //   motion        frame.joints_updated                             (§4.5.1)
 //   simulator     frame.object                                     (§4.5.2)
 //   null          config.null_boxes is not empty, or null_swept: every frame (§4.2.1)
+// The scene (a table plane and static boxes) comes from the config, or from set_scene() before the
+// range generator's first view (a log's `scene` record).
 // Every generator that runs delivers a cloud, empty when it finds nothing (and none when it fails):
 // that is what tells the integrator's frame rule the source has reported. With a force-torque sensor,
 // motion and simulator cover the hand (the links the sensor carries) unless their `links` are given.
@@ -24,6 +26,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,6 +76,10 @@ struct GeneratorSetConfig {
   bool table = true;                 ///< the range generator's occlusion rays stop at a table plane
   double table_height_m = 0.0;       ///< z of the table plane in the root frame [m], finite
   double table_half_size_m = 2.0;    ///< its half extent along x and y [m], > 0
+  /// Static boxes of the scene that are not the object (a shelf, a fixture; corners in the root frame
+  /// [m], min < max on every axis): the range generator's occlusion rays (the object's hidden part,
+  /// when its grid is built) stop at them as at the table. Not null space: the robot may touch them.
+  std::vector<NullBox> scene_boxes;
   int threads = 0;                   ///< generators run in parallel on this many threads, ≥ 0; 0 = all cores
   /// Multi-rate sensors: on a sensor frame without a joint state, the generators that need joints
   /// (finger_pose, motion) still deliver, from the newest joint state if it is at most this old [s],
@@ -89,6 +96,14 @@ struct GeneratorSetConfig {
   /// GeneratorSet's constructor, which calls this first.
   void validate() const;
   friend bool operator==(const GeneratorSetConfig&, const GeneratorSetConfig&) = default;
+};
+
+/// A sensor log's `scene` record (docs/sensor_log.md): the config's scene, carried by the log. Each
+/// field given replaces the config's; a field left out keeps it.
+struct SceneUpdate {
+  std::optional<bool> table;
+  std::optional<double> table_height_m, table_half_size_m;
+  std::optional<std::vector<NullBox>> boxes;  ///< replaces scene_boxes as a whole
 };
 
 struct GeneratorFailure {
@@ -113,6 +128,10 @@ class GeneratorSet {
   /// Runs the generators whose input is in `frame`. A generator that throws on its input is listed in
   /// failures and delivers nothing; the others are unaffected.
   [[nodiscard]] GeneratedClouds generate(const SensorFrame& frame);
+
+  /// Replaces the scene (config().table… and scene_boxes) by what `update` gives. Only before the
+  /// range generator's first view: after it, and for a bad value, throws InputError and changes nothing.
+  void set_scene(const SceneUpdate& update);
 
   [[nodiscard]] const GeneratorSetConfig& config() const;
 

@@ -5,7 +5,7 @@
 //   threads: 0                                   parallel threads, 0 = all cores
 //   integrator: {voxel_size_m, timeout_s, method, threshold,
 //                tracking: {enabled, track_radius_m, end_after_frames, move_threshold_m}}
-//   scene: {table, table_height_m, table_half_size_m}
+//   scene: {table, table_height_m, table_half_size_m, boxes: [{min: [x, y, z], max: [x, y, z]}]}
 //   generators:
 //     tactile | force_torque | range | finger_pose | motion | simulator | null:
 //       {enabled: true, source: NAME, <the generator's parameters>}

@@ -8,16 +8,20 @@
 // Per touch: direction d = (cos e cos ψ, cos e sin ψ, −sin e) from a Halton point (bases 2, 3) with a
 // seeded shift, ψ within ±max_azimuth_rad of the robot-to-object direction (+x), e in
 // [0, max_elevation_rad] (from the side to from above); an aim point at a seeded height of the object.
-// Two approach styles alternate (touch i is scheduled with styles[i mod n]):
+// Three approach styles take turns (touch i is scheduled with styles[i mod n]):
 //   fingertip — finger 1 straight, fingers 2 and 3 curled, palm z along d: finger 1's tip leads;
 //   pads      — fingers 1 and 2 straight and level, one 5 cm above the other, finger 3 curled; the
 //               pads face the surface ahead (against the horizontal part of its normal where the aim
 //               line meets it, else d's horizontal part), the fingers lie level across it: a vertical
-//               wall often meets both pads at once (two simultaneous contacts).
+//               wall often meets both pads at once (two simultaneous contacts);
+//   palm      — fingers straight, palm y along d, palm z horizontal across it: the palm's side face
+//               leads (no tactile pad there: only the wrench, the camera and the models can tell),
+//               and a rounded object may meet a finger's side as well.
 // A candidate that cannot touch as scheduled (a pads touch whose first contact is not on pads: a flat
-// face wider than the fingers, which the palm's edge meets first) is tried in the next style.
+// face wider than the fingers, which the palm's edge meets first; a palm touch without a contact on
+// the palm) is tried in the next style.
 // The hand is placed far back along −d with its lead point (fingertip: the palm origin; pads: the
-// midpoint of the leading pads) on the aim line, and sphere-traced along d to its exact first contact; ticks before contact_tick stand off by
+// midpoint of the leading pads; palm: the middle of the palm's side face) on the aim line, and sphere-traced along d to its exact first contact; ticks before contact_tick stand off by
 // standoff_step_m a tick, then the palm pushes push_per_tick_m a tick for push_ticks ticks and holds.
 // The object stays until the hand is contact_compliance_m in, then slides along the horizontal part of
 // d with the hand. The arm is solved by inverse kinematics at every tick (warm started). A candidate
@@ -40,7 +44,7 @@
 namespace contactfuse {
 
 /// How the hand meets the object (see the top of this header).
-enum class ApproachStyle { kFingertip, kPads };
+enum class ApproachStyle { kFingertip, kPads, kPalm };
 [[nodiscard]] const char* approach_style_name(ApproachStyle style);
 
 struct TouchPlanConfig {
@@ -65,9 +69,10 @@ struct TouchPlanConfig {
   double max_azimuth_rad = 1.2;             ///< approach directions within ±69° of the robot's +x
   double max_elevation_rad = 0.9;           ///< from horizontal to 52° downward
   double aim_height_min = 0.3, aim_height_max = 0.8;  ///< aim at this fraction of the object's height
-  /// Touch i (in planning order) uses styles[i % size]. Default: alternate, so half the touches lead
-  /// with a finger pad (the tactile row needs them) and many of those make two contacts.
-  std::vector<ApproachStyle> styles{ApproachStyle::kFingertip, ApproachStyle::kPads};
+  /// Touch i (in planning order) uses styles[i % size]. Default: in turn, so a third of the touches
+  /// lead with a finger pad (the tactile row needs them; many of those make two contacts) and a third
+  /// with the palm, where no sensor but the wrench is.
+  std::vector<ApproachStyle> styles{ApproachStyle::kFingertip, ApproachStyle::kPads, ApproachStyle::kPalm};
   std::uint64_t seed = 1;
   void validate() const;
   friend bool operator==(const TouchPlanConfig&, const TouchPlanConfig&) = default;
