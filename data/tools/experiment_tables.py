@@ -57,6 +57,26 @@ def main():
     args = p.parse_args()
     results = [run(args, s) for s in args.seeds]
     names = [r["configuration"] for r in results[0]]
+    # The heading: All and Tactile over every seed, then All's matched contacts by approach style.
+    totals = []
+    for name in ("All", "Tactile"):
+        rows = [row for res in results for row in res if row["configuration"] == name]
+        if not rows:
+            continue
+        matched, total = sum(int(r["detected"]) for r in rows), sum(int(r["total"]) for r in rows)
+        touches = sum(int(r["touches_detected"]) for r in rows), sum(int(r["touches_total"]) for r in rows)
+        false = sum(int(r["false_contacts"]) for r in rows) / max(1, touches[1])
+        totals.append(f"{name}: {matched}/{total} ({100 * matched / max(1, total):.1f} %) matched, "
+                      f"{touches[0]}/{touches[1]} touches, {false:.2f} false a touch")
+    styles = {}
+    for seed in args.seeds:
+        with open(os.path.join(args.out, f"seed_{seed}", "touches.csv")) as f:
+            for row in csv.DictReader(f):
+                if row["configuration"] == "All" and row["in_last_frame"] == "1":
+                    m, t = styles.get(row["style"], (0, 0))
+                    styles[row["style"]] = (m + (row["matched"] == "1"), t + 1)
+    by_style = ", ".join(f"{style} {m}/{t}" for style, (m, t) in sorted(styles.items()))
+    print(f"({'; '.join(totals)}; All by style: {by_style})\n")
     print("| configuration | " + " | ".join(f"seed {s}" for s in args.seeds) +
           " | persistence, latency, loose (any frame ≤ 10 cm) |")
     print("|---|" + "---|" * len(args.seeds) + "---|")

@@ -153,8 +153,8 @@ py::array_t<double> points_of(const HypothesisCloudView& c) {
 class PyIntegrator {
  public:
   PyIntegrator(double voxel, double timeout, const std::string& method, std::optional<double> threshold, bool events,
-               int threads, std::size_t max_cloud_points, std::size_t max_voxels)
-      : integrator_(config(voxel, timeout, method, threshold, events, threads, {max_cloud_points, max_voxels})) {}
+               int threads, std::size_t max_cloud_points, std::size_t max_voxels, double merge_radius)
+      : integrator_(config(voxel, timeout, method, threshold, events, threads, {max_cloud_points, max_voxels}, merge_radius)) {}
 
   void declare_sources(const std::vector<std::string>& sources) { integrator_.declare_sources(sources); }
 
@@ -190,8 +190,9 @@ class PyIntegrator {
 
  private:
   static IntegratorConfig config(double voxel, double timeout, const std::string& method, std::optional<double> threshold,
-                                 bool events, int threads, const HypothesisSpace::Limits& limits) {
+                                 bool events, int threads, const HypothesisSpace::Limits& limits, double merge_radius) {
     IntegratorConfig c;
+    c.condensation.merge_radius_m = merge_radius;  // validated by the Integrator
     c.limits = limits;
     c.voxel_size_m = voxel;
     c.timeout_s = timeout;
@@ -333,15 +334,16 @@ PYBIND11_MODULE(contactfuse, m) {
   });
 
   py::class_<PyIntegrator>(m, "Integrator", "Clouds in, frames of contacts out (the `fuse` job). One thread at a time.")
-      .def(py::init<double, double, const std::string&, std::optional<double>, bool, int, std::size_t, std::size_t>(),
+      .def(py::init<double, double, const std::string&, std::optional<double>, bool, int, std::size_t, std::size_t, double>(),
            py::arg("voxel") = kDefaultVoxelSizeM, py::arg("timeout") = 1.0, py::arg("method") = "cluster",
            py::arg("threshold") = py::none(), py::arg("events") = false, py::arg("threads") = 0,
            py::arg("max_cloud_points") = HypothesisSpace::Limits{}.max_cloud_points,
-           py::arg("max_voxels") = HypothesisSpace::Limits{}.max_voxels,
+           py::arg("max_voxels") = HypothesisSpace::Limits{}.max_voxels, py::arg("merge_radius") = 0.0,
            "voxel edge [m]; timeout [s]; method cluster, centroid or threshold; threshold None = the method's "
            "default; events: track contacts and report events; threads 0 = all cores; a cloud of more than "
            "max_cloud_points points, or one that would make the space hold more than max_voxels voxels, "
-           "raises InputError (nothing changed)")
+           "raises InputError (nothing changed); merge_radius [m]: contacts closer than this are merged, "
+           "0 = none (fuse --merge-radius; run's config uses 0.03)")
       .def("declare_sources", &PyIntegrator::declare_sources, py::arg("sources"))
       .def("add_cloud", &PyIntegrator::add_cloud, py::arg("source"), py::arg("t"), py::arg("points"), py::arg("likelihood"),
            py::arg("type") = "regular", py::arg("force") = py::none(), py::arg("replace") = false,

@@ -116,6 +116,25 @@ def test_random_log_from_numpy_gives_the_clis_frames(tmp_path):
     assert "".join(again) == want
 
 
+def test_merge_radius_merges_as_fuse_does_and_is_checked(tmp_path):
+    # Two blobs 2 cm apart: two contacts by default, one with merge_radius 0.03, as `fuse --merge-radius`.
+    lines = [json.dumps({"sources": ["a"]})]
+    points = [[0.40, 0.1, 0.3], [0.401, 0.1, 0.3], [0.42, 0.1, 0.3], [0.421, 0.1, 0.3]]
+    lines.append(json.dumps({"t": 0.0, "source": "a", "points": points, "likelihood": 0.5}))
+    log = tmp_path / "two.jsonl"
+    log.write_text("\n".join(lines) + "\n")
+    for radius, count in ((0.0, 2), (0.03, 1)):
+        out = tmp_path / f"cli_{radius}.jsonl"
+        subprocess.run([CLI, "fuse", str(log), "-o", str(out), "--merge-radius", str(radius)], check=True)
+        fuser = cf.Integrator(merge_radius=radius)
+        fuser.declare_sources(["a"])
+        frame = fuser.add_cloud("a", 0.0, np.array(points), 0.5)
+        assert frame is not None and len(frame.contacts) == count
+        assert frame.json == out.read_text()
+    with pytest.raises(cf.InputError, match="merge_radius"):
+        cf.Integrator(merge_radius=-1.0)
+
+
 def test_bad_input_raises_the_clis_message(tmp_path):
     log = tmp_path / "bad.jsonl"
     log.write_text('{"t": 1.0, "source": "a", "points": [[0.1, 0.2, NaN]], "likelihood": 0.5}\n'
