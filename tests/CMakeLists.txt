@@ -142,7 +142,7 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME cli.memory_limits COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/memory_limits.py $<TARGET_FILE:contactfuse_cli>
                                           ${PROJECT_SOURCE_DIR}/data ${contactfuse_module_dir})
   # Each peak is of its own child process (getrusage), so other tests may run beside it.
-  set_tests_properties(cli.memory_limits PROPERTIES TIMEOUT 900)
+  set_tests_properties(cli.memory_limits PROPERTIES TIMEOUT 900 LABELS slow)  # scripts/check.sh leaves it out
   add_test(NAME cli.hostile_inputs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_inputs.py $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
   # The include rules of docs/architecture.md: each component includes only the ones below it.
   add_test(NAME layout.include_rules COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout_check.py ${PROJECT_SOURCE_DIR})
@@ -160,7 +160,7 @@ set_tests_properties(slurm.sharded_batch_matches_one_run PROPERTIES TIMEOUT 240 
 add_test(NAME install.consumer_builds_against_package
          COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/install_check -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
-set_tests_properties(install.consumer_builds_against_package PROPERTIES TIMEOUT 300)
+set_tests_properties(install.consumer_builds_against_package PROPERTIES TIMEOUT 300 LABELS slow)  # configures and builds a consumer
 
 # Steady-state fusion allocates nothing per cloud (its own binary: it replaces the global operator new).
 add_executable(contactfuse_alloc_tests alloc/test_steady_state_allocations.cpp)

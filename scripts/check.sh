@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The quick check, for a change in the making: installs dependencies, builds the library, CLI, Python
+# module and tests in Release (no benchmarks) in build/, and runs every test but those labelled `slow`
+# (cli.memory_limits: hostile sizes, about 95 s; install.consumer_builds_against_package: configures a
+# consumer). Every component keeps its tests: the kernels, the core, the generators, the formats, the
+# CLI, the C API, Python, ROS bags and Slurm. About 6 minutes on 2 cores from a fresh clone.
+# scripts/test.sh (CI) runs everything, the slow tests, the sanitizers and the fuzz targets too.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCONTACTFUSE_BUILD_BENCH=OFF -DCONTACTFUSE_BUILD_TESTS=ON
+cmake --build build -j2
+ctest --test-dir build --output-on-failure -j2 -LE slow
