@@ -184,9 +184,7 @@ add_test(NAME capi.c_example_matches_the_cli
                  -DLOG=${PROJECT_SOURCE_DIR}/data/sample_fuse.jsonl -DOUT=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/capi/capi_matches_cli.cmake)
 # Only the C API leaves the shared library.
-add_test(NAME capi.exports_only_the_c_api
-         COMMAND bash -c "nm -D --defined-only \"$0\" | awk '{print $3}' | grep -v '^cf_' | grep -v '^$' | grep -v '^CONTACTFUSE_' ; test $? -eq 1"
-                 $<TARGET_FILE:contactfuse_c>)
+add_test(NAME capi.exports_only_the_c_api COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/capi/exports_check.sh $<TARGET_FILE:contactfuse_c>)
 
 # The Python module: pytest against the CLI (skipped when the module is not built).
 if(TARGET contactfuse_python)
