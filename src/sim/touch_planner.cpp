@@ -276,6 +276,9 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
           usable = usable && std::any_of(frame.contacts.begin(), frame.contacts.end(), [&](const TrueContact& c) { return c.link == palm; });
         touch.frames.push_back(std::move(frame));
       }
+      // A touch whose contact is gone by the hold (a rounded face turning away under the push) has
+      // nothing to score at the frame a user acts on: the next style is tried instead.
+      if (usable && touch.frames.back().contacts.empty()) usable = false;
       if (!usable) return std::nullopt;
       return touch;
     };

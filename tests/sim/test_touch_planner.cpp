@@ -130,6 +130,12 @@ TEST(TouchPlanner, PalmTouchesMeetWithThePalmsSideFace) {
     EXPECT_GE(on_side, 1u) << "the palm's side face leads";
     EXPECT_FALSE(t.frames.back().contacts.empty()) << "the hold keeps the contact";
   }
+  // The sprayer's rounded body can turn away from the palm under the push: a touch that has lost its
+  // contact by the hold is not planned (there would be nothing to score at the frame a user acts on).
+  const TriangleMesh sprayer = TriangleMesh::load_obj(CONTACTFUSE_DATA_DIR "/objects/sprayer.obj");
+  config.styles = {ApproachStyle::kFingertip, ApproachStyle::kPads, ApproachStyle::kPalm};
+  for (const SimulatedTouch& t : plan_touches(model.robot, model.sensors, "sprayer", sprayer, 9, config))
+    EXPECT_FALSE(t.frames.back().contacts.empty()) << "sprayer touch " << t.index << " (" << approach_style_name(t.style) << ")";
 }
 
 }  // namespace

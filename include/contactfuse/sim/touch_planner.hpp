@@ -19,7 +19,7 @@
 //               and a rounded object may meet a finger's side as well.
 // A candidate that cannot touch as scheduled (a pads touch whose first contact is not on pads: a flat
 // face wider than the fingers, which the palm's edge meets first; a palm touch without a contact on
-// the palm) is tried in the next style.
+// the palm; any touch whose contact is gone by the last frame) is tried in the next style.
 // The hand is placed far back along −d with its lead point (fingertip: the palm origin; pads: the
 // midpoint of the leading pads; palm: the middle of the palm's side face) on the aim line, and sphere-traced along d to its exact first contact; ticks before contact_tick stand off by
 // standoff_step_m a tick, then the palm pushes push_per_tick_m a tick for push_ticks ticks and holds.
