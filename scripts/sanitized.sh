@@ -27,6 +27,7 @@ if [ $ci = 0 ]; then
 else
   cmake --build "$dir" -j2 --target contactfuse_tests contactfuse_capi_tests > "$dir.build.log" 2>&1 || { tail -40 "$dir.build.log"; exit 1; }
   slow=(TouchPlanner.TouchesFollowTheTimelineWithExactFirstContact TouchPlanner.PadTouchesMeetWithThePadsOftenTwoFingersAtOnce
+        TouchPlanner.PalmTouchesMeetWithThePalmsSideFace
         Expiry.QueuedExpiryMatchesAFullScanForAnyTimeOrder ThreadCount.LargeCloudsGiveBitIdenticalFramesWithOneAndTwoThreads
         RestingPose.TheExperimentTouchesAUserMeshGivenInAnArbitraryPose RobotModel.SphereModelsAreBoundedInSpheresAndFileSize
         ExperimentRunner.ASmallRunGivesTheSameResultsForOneAndTwoThreads GenerateStream.MangledLogsAreReportedNeverCrash)
