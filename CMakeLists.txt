@@ -29,6 +29,7 @@ if(CONTACTFUSE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -59,30 +60,44 @@ add_library(contactfuse_warnings INTERFACE)
 target_compile_options(contactfuse_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                                       -Wno-sign-conversion $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
-# kernels/: pure functions over spans, no state, no I/O. src/: stateful components. include/: public API.
-add_library(contactfuse
+# The library by layer (docs/architecture.md, "Targets"). Each layer is a static library that links
+# the one below it, so a frontend takes only what it uses:
+#   contactfuse::core        kernels/, src/util, src/core: the hypothesis space, fusion, condensation,
+#                            tracking. Eigen and oneTBB only.
+#   contactfuse::model       robots, scenes, meshes, sensor descriptions: + urdfdom, yaml-cpp, Embree,
+#                            tinyobjloader, Assimp
+#   contactfuse::generators  the hypothesis generators: + PCL (ICP)
+#   contactfuse::io          log formats, exports and the streams behind the verbs: + simdjson,
+#                            nlohmann_json, zstd, xxhash, OctoMap, PCL io
+#   contactfuse::ros         ROS 1 bags (rosbag), or a stub that refuses them when ROS is not there
+#   contactfuse::sim         the simulated experiment (Table 4.1)
+#   contactfuse::contactfuse all of them
+# Static libraries take only the object files a program uses: the C library below, which fuses
+# clouds, loads no PCL, Embree or ROS (tests/capi/loaded_libraries_check.sh).
+set(contactfuse_layer_targets contactfuse_core contactfuse_model contactfuse_generators contactfuse_ros contactfuse_io contactfuse_sim)
+add_library(contactfuse_core STATIC
   kernels/grid/voxelize.cpp
   kernels/grid/reduce_by_slot.cpp
   kernels/fusion/union_find.cpp
   kernels/geometry/spheres.cpp
-  src/util/report_once.cpp src/util/pcl_console.cpp
+  src/util/report_once.cpp
   src/core/morton_grid.cpp
   src/core/hypothesis_space.cpp src/core/expiry_queue.cpp
   src/core/cloud_validation.cpp
   src/core/condensation.cpp
   src/core/contact_tracker.cpp
   src/core/integrator.cpp
-  src/io/fuse_log.cpp
-  src/io/fuse_record_parser.cpp
-  src/io/fuse_log_reader.cpp
-  src/io/cfl_reader.cpp src/io/cfl_writer.cpp src/io/cfl_records.cpp src/io/cfl_value.cpp
-  src/io/frame_writer.cpp
-  src/streams/record_loop.cpp
-  src/streams/fuse_stream.cpp src/streams/log_input.cpp src/streams/convert_stream.cpp
-  src/core/types.cpp
+  src/core/types.cpp)
+target_link_libraries(contactfuse_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
+add_library(contactfuse_model STATIC
   src/model/robot_model.cpp
   src/model/scene.cpp src/model/mesh_loading.cpp
-  src/model/sensor_model.cpp
+  src/model/sensor_model.cpp)
+target_include_directories(contactfuse_model PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(contactfuse_model PUBLIC contactfuse_core
+                                        PRIVATE ${urdfdom_LIBRARIES} yaml-cpp embree tinyobjloader::tinyobjloader assimp)
+add_library(contactfuse_generators STATIC
+  src/util/pcl_console.cpp
   src/generators/force_torque_generator.cpp
   src/generators/tactile_generator.cpp
   src/generators/surface_generators.cpp
@@ -90,13 +105,27 @@ add_library(contactfuse
   src/generators/pose_refinement.cpp
   src/generators/range_generator.cpp src/generators/point_clusters.cpp
   src/generators/generator_set.cpp
-  src/generators/surface_sampler.cpp
+  src/generators/surface_sampler.cpp)
+target_link_libraries(contactfuse_generators PUBLIC contactfuse_model PRIVATE TBB::tbb pcl_common pcl_registration)
+add_library(contactfuse_io STATIC
+  src/io/fuse_log.cpp
+  src/io/fuse_record_parser.cpp
+  src/io/fuse_log_reader.cpp
+  src/io/cfl_reader.cpp src/io/cfl_writer.cpp src/io/cfl_records.cpp src/io/cfl_value.cpp
+  src/io/frame_writer.cpp
   src/io/run_config.cpp
   src/io/sensor_log.cpp
   src/io/bag_topics.cpp src/io/ros_bag_output.cpp
   src/io/space_export.cpp
+  src/streams/record_loop.cpp src/streams/bag_loop.cpp
+  src/streams/fuse_stream.cpp src/streams/log_input.cpp src/streams/convert_stream.cpp
   src/streams/generate_stream.cpp
-  src/streams/batch_run.cpp
+  src/streams/batch_run.cpp)
+target_include_directories(contactfuse_io PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(contactfuse_io PUBLIC contactfuse_generators
+                                     PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson yaml-cpp ${OCTOMAP_LIBRARIES}
+                                             pcl_common pcl_io zstd xxhash)
+add_library(contactfuse_sim STATIC
   src/sim/inverse_kinematics.cpp
   src/sim/contact_truth.cpp
   src/sim/noise.cpp
@@ -110,21 +139,26 @@ add_library(contactfuse
   src/sim/experiment_report.cpp
   src/sim/touch_planner.cpp
   src/sim/resting_pose.cpp
-  src/sim/experiment_runner.cpp
-)
-target_include_directories(contactfuse
-  PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kernels ${CMAKE_CURRENT_SOURCE_DIR}/src ${urdfdom_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
+  src/sim/experiment_runner.cpp)
+target_link_libraries(contactfuse_sim PUBLIC contactfuse_io PRIVATE TBB::tbb nlohmann_json::nlohmann_json pcl_common pcl_surface)
 # PCL's headers (and their Boost and FLANN) only where they are used. /usr/include is left out: as a
 # plain -I it would break libstdc++'s #include_next.
 set(contactfuse_pcl_includes ${PCL_INCLUDE_DIRS})
 list(REMOVE_ITEM contactfuse_pcl_includes /usr/include)
 set_source_files_properties(src/generators/range_generator.cpp src/io/sensor_log.cpp src/sim/resting_pose.cpp src/util/pcl_console.cpp PROPERTIES INCLUDE_DIRECTORIES "${contactfuse_pcl_includes}"
                             COMPILE_OPTIONS "-Wno-array-bounds")  # GCC 12 false positive inside PCL's Eigen code
-target_link_libraries(contactfuse PUBLIC Eigen3::Eigen
-                                  PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson ${urdfdom_LIBRARIES} yaml-cpp embree tinyobjloader::tinyobjloader ${OCTOMAP_LIBRARIES}
-                                          pcl_common pcl_io pcl_registration pcl_surface zstd xxhash assimp
-                                          $<BUILD_INTERFACE:contactfuse_warnings>)
+# Position-independent, so that libcontactfuse.so below can take what it uses.
+foreach(layer contactfuse_core contactfuse_model contactfuse_generators contactfuse_io contactfuse_sim)
+  target_include_directories(${layer} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kernels ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(${layer} PRIVATE $<BUILD_INTERFACE:contactfuse_warnings>)
+  set_target_properties(${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  string(REPLACE "contactfuse_" "" name ${layer})
+  set_target_properties(${layer} PROPERTIES EXPORT_NAME ${name})
+  add_library(contactfuse::${name} ALIAS ${layer})
+endforeach()
+add_library(contactfuse INTERFACE)
+target_link_libraries(contactfuse INTERFACE contactfuse_sim)
 add_library(contactfuse::contactfuse ALIAS contactfuse)
 
 # Precompiled headers: Eigen and the standard library are most of what each file parses (7 of a test
@@ -134,7 +168,10 @@ option(CONTACTFUSE_PCH "Precompile the headers most files include" ON)
 set(contactfuse_pch_headers <algorithm> <cmath> <cstdint> <filesystem> <fstream> <limits> <map> <memory> <optional>
                             <sstream> <string> <utility> <vector> <Eigen/Core> <Eigen/Geometry>)
 if(CONTACTFUSE_PCH)
-  target_precompile_headers(contactfuse PRIVATE ${contactfuse_pch_headers})
+  target_precompile_headers(contactfuse_core PRIVATE ${contactfuse_pch_headers})
+  foreach(layer contactfuse_model contactfuse_generators contactfuse_io contactfuse_sim)
+    target_precompile_headers(${layer} REUSE_FROM contactfuse_core)
+  endforeach()
   # Its own code-generation options (a precompiled header must be built with the same ones).
   set_source_files_properties(kernels/geometry/spheres.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 endif()
@@ -184,19 +221,20 @@ if(CONTACTFUSE_WITH_ROS)
   endif()
 endif()
 if(contactfuse_ros_found)
-  add_library(contactfuse_rosbag OBJECT src/io/ros_bag_io.cpp src/io/ros_bag_check.cpp)
-  set_target_properties(contactfuse_rosbag PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_CODE ON)
-  target_include_directories(contactfuse_rosbag PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_include_directories(contactfuse_rosbag SYSTEM PRIVATE ${contactfuse_ros_includes})
-  target_link_libraries(contactfuse_rosbag PRIVATE contactfuse_warnings)
-  target_sources(contactfuse PRIVATE $<TARGET_OBJECTS:contactfuse_rosbag>)
-  target_link_libraries(contactfuse PRIVATE ${contactfuse_ros_libraries})
+  add_library(contactfuse_ros STATIC src/io/ros_bag_io.cpp src/io/ros_bag_check.cpp)
+  set_target_properties(contactfuse_ros PROPERTIES CXX_STANDARD 17)
+  target_include_directories(contactfuse_ros SYSTEM PRIVATE ${contactfuse_ros_includes})
+  target_link_libraries(contactfuse_ros PRIVATE ${contactfuse_ros_libraries})
   message(STATUS "contactfuse: ROS bag support on")
 else()
-  target_sources(contactfuse PRIVATE src/io/ros_bag_unavailable.cpp)
+  add_library(contactfuse_ros STATIC src/io/ros_bag_unavailable.cpp)
 endif()
-# Position-independent, so that libcontactfuse.so below can take it in whole.
-set_target_properties(contactfuse PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(contactfuse_ros PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(contactfuse_ros PUBLIC contactfuse_core PRIVATE $<BUILD_INTERFACE:contactfuse_warnings>)
+set_target_properties(contactfuse_ros PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ros)
+add_library(contactfuse::ros ALIAS contactfuse_ros)
+target_link_libraries(contactfuse_io PUBLIC contactfuse_ros)
 
 # The C API (include/contactfuse/contactfuse.h) as libcontactfuse.so: the static library inside, and
 # only the cf_* functions exported (src/capi/exports.map), so it can sit beside anything.
@@ -212,8 +250,10 @@ set_target_properties(contactfuse_c PROPERTIES OUTPUT_NAME contactfuse EXPORT_NA
                                                LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/capi/exports.map)
 target_include_directories(contactfuse_c PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/kernels)
-target_link_libraries(contactfuse_c PRIVATE contactfuse contactfuse_warnings)
-target_link_options(contactfuse_c PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/capi/exports.map)
+# It fuses clouds and reads fuse logs: the core and the io layer's formats, and of their dependencies
+# only the ones those object files use (--as-needed drops the rest: no PCL, VTK, Embree or ROS).
+target_link_libraries(contactfuse_c PRIVATE contactfuse_io contactfuse_warnings)
+target_link_options(contactfuse_c PRIVATE -Wl,--as-needed -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/capi/exports.map)
 if(NOT CONTACTFUSE_SANITIZE)  # clang's sanitizer runtimes come with the executable, not the library
   target_link_options(contactfuse_c PRIVATE -Wl,--no-undefined)
 endif()
@@ -239,43 +279,101 @@ endif()
 find_package(Python3 COMPONENTS Interpreter Development.Module)
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG QUIET)
+# A package of two extension modules: _fusion (the core and the log formats, what `import contactfuse`
+# loads) and _run (the `run` verb: the whole library, with PCL and Embree, loaded on first use).
+set(contactfuse_python_dir ${CMAKE_CURRENT_BINARY_DIR}/python)  # PYTHONPATH for the tests
 if(pybind11_FOUND AND Python3_Development.Module_FOUND)
-  pybind11_add_module(contactfuse_python MODULE NO_EXTRAS src/python/contactfuse_py.cpp)  # no LTO: build time on 2 cores
-  set_target_properties(contactfuse_python PROPERTIES OUTPUT_NAME contactfuse LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python)
-  target_include_directories(contactfuse_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/kernels)
-  target_link_libraries(contactfuse_python PRIVATE contactfuse)
-  target_compile_definitions(contactfuse_python PRIVATE CONTACTFUSE_VERSION="${PROJECT_VERSION}")
-  install(TARGETS contactfuse_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
+  pybind11_add_module(contactfuse_python MODULE NO_EXTRAS src/python/fusion_module.cpp)  # no LTO: build time on 2 cores
+  target_link_libraries(contactfuse_python PRIVATE contactfuse_io)  # of it, the objects fusion uses
+  pybind11_add_module(contactfuse_python_run MODULE NO_EXTRAS src/python/run_module.cpp)
+  target_link_libraries(contactfuse_python_run PRIVATE contactfuse)
+  foreach(pair "contactfuse_python|_fusion" "contactfuse_python_run|_run")
+    string(REPLACE "|" ";" pair "${pair}")
+    list(GET pair 0 module)
+    list(GET pair 1 name)
+    set_target_properties(${module} PROPERTIES OUTPUT_NAME ${name} LIBRARY_OUTPUT_DIRECTORY ${contactfuse_python_dir}/contactfuse)
+    target_include_directories(${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/kernels)
+    target_compile_definitions(${module} PRIVATE CONTACTFUSE_VERSION="${PROJECT_VERSION}")
+    install(TARGETS ${module} LIBRARY DESTINATION lib/python3/dist-packages/contactfuse)
+  endforeach()
+  configure_file(src/python/contactfuse/__init__.py ${contactfuse_python_dir}/contactfuse/__init__.py COPYONLY)
+  install(FILES src/python/contactfuse/__init__.py DESTINATION lib/python3/dist-packages/contactfuse)
 else()
   message(STATUS "contactfuse: no pybind11-dev or python3-dev, so no Python module (scripts/setup.sh installs them)")
 endif()
 
-# Install: the library, its public headers, the CLI, and a CMake package, so that a frontend can
-# find_package(contactfuse) and link contactfuse::contactfuse (C++, static) or contactfuse::c (the C
-# API, libcontactfuse.so).
-include(GNUInstallDirs)
+# Install: the layers, the C library, the public headers, the CLI, and a CMake package, so that a
+# frontend can find_package(contactfuse COMPONENTS core) and link contactfuse::core (only Eigen and
+# TBB are looked for), or take contactfuse::contactfuse (C++, static, everything) or contactfuse::c
+# (the C API, libcontactfuse.so). Without COMPONENTS the package is all of them.
 include(CMakePackageConfigHelpers)
-install(TARGETS contactfuse EXPORT contactfuseTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(TARGETS contactfuse_c EXPORT contactfuseTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+foreach(layer ${contactfuse_layer_targets})
+  string(REPLACE "contactfuse_" "" name ${layer})
+  install(TARGETS ${layer} EXPORT contactfuse-${name} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT contactfuse-${name} NAMESPACE contactfuse:: FILE contactfuse-${name}-targets.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/contactfuse)
+endforeach()
+install(TARGETS contactfuse EXPORT contactfuse-contactfuse)
+install(EXPORT contactfuse-contactfuse NAMESPACE contactfuse:: FILE contactfuse-contactfuse-targets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/contactfuse)
+install(TARGETS contactfuse_c EXPORT contactfuse-c LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT contactfuse-c NAMESPACE contactfuse:: FILE contactfuse-c-targets.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/contactfuse)
 install(TARGETS contactfuse_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/contactfuse DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT contactfuseTargets NAMESPACE contactfuse:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/contactfuse)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfig.cmake [=[
+# find_package(contactfuse [COMPONENTS core model generators ros io sim contactfuse c]); none: all.
+# Each component finds only its own dependencies and those of the layers below it.
 include(CMakeFindDependencyMacro)
-find_dependency(Eigen3 3.4 NO_MODULE)
-# The static library's private dependencies must be found by whoever links it.
-find_dependency(TBB)
-find_dependency(nlohmann_json 3)
-find_dependency(simdjson)
-find_dependency(urdfdom)
-find_dependency(yaml-cpp)
-find_dependency(embree 3)
-find_dependency(tinyobjloader)
-find_dependency(octomap)
-# PCL, zstd, xxhash and assimp are linked by library name (pcl_common, pcl_io, pcl_registration, pcl_surface), which the linker finds on its own:
-# no find_package(PCL), and so no VTK and MPI, for whoever links contactfuse.
-include(${CMAKE_CURRENT_LIST_DIR}/contactfuseTargets.cmake)
+set(_cf_known core model generators ros io sim contactfuse c)
+set(_cf_below_model core)
+set(_cf_below_generators model)
+set(_cf_below_ros core)
+set(_cf_below_io generators ros)
+set(_cf_below_sim io)
+set(_cf_below_contactfuse sim)
+set(_cf_wanted ${contactfuse_FIND_COMPONENTS})
+if(NOT _cf_wanted)
+  set(_cf_wanted contactfuse c)
+endif()
+set(_cf_closure)
+while(_cf_wanted)
+  list(POP_FRONT _cf_wanted _cf_c)
+  if(NOT _cf_c IN_LIST _cf_known)
+    set(contactfuse_FOUND FALSE)
+    set(contactfuse_NOT_FOUND_MESSAGE "unknown component '${_cf_c}'; the components are ${_cf_known}")
+    return()
+  endif()
+  if(NOT _cf_c IN_LIST _cf_closure)
+    list(APPEND _cf_closure ${_cf_c})
+    list(APPEND _cf_wanted ${_cf_below_${_cf_c}})
+  endif()
+endwhile()
+# In layer order, lowest first, so that each targets file finds the layers it links.
+foreach(_cf_c IN LISTS _cf_known)
+  if(NOT _cf_c IN_LIST _cf_closure)
+    continue()
+  endif()
+  if(_cf_c STREQUAL "core")
+    find_dependency(Eigen3 3.4 NO_MODULE)
+    find_dependency(TBB)
+  elseif(_cf_c STREQUAL "model")
+    find_dependency(urdfdom)
+    find_dependency(yaml-cpp)
+    find_dependency(embree 3)
+    find_dependency(tinyobjloader)  # Assimp is linked by name
+  elseif(_cf_c STREQUAL "io")
+    find_dependency(nlohmann_json 3)
+    find_dependency(simdjson)
+    find_dependency(octomap)  # zstd, xxhash and PCL's io by name
+  elseif(_cf_c STREQUAL "sim")
+    find_dependency(nlohmann_json 3)
+  endif()
+  # PCL (pcl_common, pcl_registration, pcl_io, pcl_surface) and ROS are linked by library name or
+  # path, which the linker finds on its own: no find_package(PCL), and so no VTK and MPI.
+  include(${CMAKE_CURRENT_LIST_DIR}/contactfuse-${_cf_c}-targets.cmake)
+  set(contactfuse_${_cf_c}_FOUND TRUE)
+endforeach()
 ]=])
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/contactfuse)

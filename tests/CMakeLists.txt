@@ -137,7 +137,7 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   set(contactfuse_module_dir "")
   if(TARGET contactfuse_python)
-    set(contactfuse_module_dir $<TARGET_FILE_DIR:contactfuse_python>)
+    set(contactfuse_module_dir ${contactfuse_python_dir})
   endif()
   add_test(NAME cli.memory_limits COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/memory_limits.py $<TARGET_FILE:contactfuse_cli>
                                           ${PROJECT_SOURCE_DIR}/data ${contactfuse_module_dir})
@@ -159,7 +159,7 @@ set_tests_properties(slurm.sharded_batch_matches_one_run PROPERTIES TIMEOUT 240 
 # The installed package works for a frontend: find_package(contactfuse), link, run.
 add_test(NAME install.consumer_builds_against_package
          COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/install_check -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/install_check -DPYTHON=${Python3_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
 set_tests_properties(install.consumer_builds_against_package PROPERTIES TIMEOUT 300 LABELS slow)  # configures and builds a consumer
 
 # Steady-state fusion allocates nothing per cloud (its own binary: it replaces the global operator new).
@@ -185,10 +185,11 @@ add_test(NAME capi.c_example_matches_the_cli
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/capi/capi_matches_cli.cmake)
 # Only the C API leaves the shared library.
 add_test(NAME capi.exports_only_the_c_api COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/capi/exports_check.sh $<TARGET_FILE:contactfuse_c>)
+add_test(NAME capi.loads_no_sensor_side_libraries COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/capi/loaded_libraries_check.sh $<TARGET_FILE:contactfuse_c>)
 
 # The Python module: pytest against the CLI (skipped when the module is not built).
 if(TARGET contactfuse_python)
   add_test(NAME python.module_matches_the_cli COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python.module_matches_the_cli PROPERTIES TIMEOUT 300
-                       ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:contactfuse_python>;CF_CLI=$<TARGET_FILE:contactfuse_cli>;CF_DATA=${PROJECT_SOURCE_DIR}/data")
+                       ENVIRONMENT "PYTHONPATH=${contactfuse_python_dir};CF_CLI=$<TARGET_FILE:contactfuse_cli>;CF_DATA=${PROJECT_SOURCE_DIR}/data")
 endif()

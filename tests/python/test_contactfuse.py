@@ -5,6 +5,7 @@ set (tests/CMakeLists.txt)."""
 import json
 import os
 import subprocess
+import sys
 import threading
 
 import numpy as np
@@ -201,3 +202,30 @@ def test_run_reports_a_robot_folder_that_cannot_be_used(tmp_path):
         cf.run(os.path.join(DATA, "logs", "force_touch.jsonl"), str(tmp_path))
     with pytest.raises(OSError):
         cf.run(str(tmp_path / "missing.jsonl"), os.path.join(DATA, "robot"))
+
+
+def test_run_raises_the_packages_input_error(tmp_path):
+    # _run's errors are the package's exception types, not copies of their own.
+    config = tmp_path / "bad.yml"
+    config.write_text("integrator: {voxel_size_m: -1}\n")
+    with pytest.raises(cf.InputError):
+        cf.run(os.path.join(DATA, "logs", "force_touch.jsonl"), os.path.join(DATA, "robot"), config=str(config))
+
+
+def test_import_loads_only_the_fusion_part():
+    # In a fresh interpreter: fusing a cloud maps no PCL, VTK, Embree or ROS library; run does.
+    probe = r"""
+import re, os, contactfuse as cf
+def heavy():
+    maps = open("/proc/self/maps").read()
+    return sorted(set(re.findall(r"lib(?:pcl|vtk|embree|assimp|rosbag|octo)\w*", maps)))
+fuser = cf.Integrator(threads=1)
+fuser.declare_sources(["tactile"])
+assert fuser.add_cloud("tactile", 0.1, [[0.1, 0.2, 0.3]], 0.9) is not None
+print(heavy())
+cf.run(os.path.join(os.environ["CF_DATA"], "logs", "force_touch.jsonl"), os.path.join(os.environ["CF_DATA"], "robot"))
+print(heavy())
+"""
+    out = subprocess.run([sys.executable, "-c", probe], check=True, capture_output=True, text=True).stdout.splitlines()
+    assert out[0] == "[]", f"import contactfuse and a fused cloud loaded {out[0]}"
+    assert "libpcl" in out[1] and "libembree" in out[1], f"run loaded {out[1]}"

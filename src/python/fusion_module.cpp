@@ -1,5 +1,8 @@
-// The `contactfuse` Python module (pybind11): the integrator, frames as plain Python objects, and a
-// reader for `fuse` logs. Errors are Python exceptions carrying the message the CLI prints.
+// contactfuse._fusion, the fusion part of the `contactfuse` Python package (pybind11): the integrator,
+// frames as plain Python objects, and a reader for `fuse` logs. It links the core and the log formats
+// only: `import contactfuse` loads no PCL, VTK, Embree or ROS (src/python/contactfuse/__init__.py;
+// `run` is in _run, loaded on first use). Errors are Python exceptions carrying the message the CLI
+// prints.
 //
 //   import contactfuse as cf
 //   fuser = cf.Integrator(voxel=0.005, timeout=1.0, method="cluster", events=False, threads=0)
@@ -26,10 +29,7 @@
 
 #include "contactfuse/core/errors.hpp"
 #include "contactfuse/core/integrator.hpp"
-#include "contactfuse/io/run_config.hpp"
-#include "contactfuse/model/sensor_model.hpp"
 #include "contactfuse/streams/fuse_stream.hpp"
-#include "contactfuse/streams/generate_stream.hpp"
 #include "io/frame_writer.hpp"
 #include "io/fuse_log_reader.hpp"
 
@@ -270,52 +270,9 @@ class LogReader {
   FuseRecordView record_;
 };
 
-/// `contactfuse run` (or `generate`) on a sensor log, in process: the robot folder and an optional run
-/// config in, the output lines and the messages back. The lines are what the CLI writes, byte for byte.
-py::object run_log(const std::string& log, const std::string& robot, const std::optional<std::string>& config_path,
-                   bool events, const std::optional<int>& threads, bool generate) {
-  RunConfig config = config_path ? load_run_config(*config_path) : RunConfig{};
-  if (threads) config.generators.threads = config.integrator.threads = *threads;
-  config.integrator.tracking.enabled = config.integrator.tracking.enabled || events;
-  config.validate();
-  const RobotDescription model = load_robot_description(robot);
-  GeneratorSet generators(model.robot, model.sensors, config.generators);
-  std::optional<LogInput> in;  // JSON Lines or .cfl
-  try {
-    in.emplace(LogInput::open(log));
-  } catch (const InputError& e) {
-    PyErr_SetString(PyExc_OSError, e.what());
-    throw py::error_already_set();
-  }
-  GenerateStreamOptions options;
-  options.base_dir = std::filesystem::path(log).parent_path().string();
-  options.detach_after_s = config.integrator.timeout_s;  // as the CLI: a quiet source is detached once its entries expired
-  std::optional<Integrator> integrator;
-  if (!generate) integrator.emplace(config.integrator);
-  std::ostringstream out, err;
-  for (const std::string& w : model.spheres.warnings) err << "warning: " << w << '\n';
-  GenerateStats stats;
-  {
-    py::gil_scoped_release release;
-    stats = generate_log(*in, out, err, model.sensors, generators, integrator ? &*integrator : nullptr, options);
-  }
-  const std::string text = out.str();
-  py::list lines;
-  for (std::size_t begin = 0; begin < text.size();) {
-    const std::size_t end = text.find('\n', begin);
-    lines.append(py::str(text.substr(begin, end - begin + 1)));
-    begin = end == std::string::npos ? text.size() : end + 1;
-  }
-  py::dict d;
-  d["lines"] = lines, d["text"] = text, d["messages"] = err.str();
-  d["records"] = stats.records, d["rejected"] = stats.rejected, d["sensor_frames"] = stats.sensor_frames;
-  d["clouds"] = stats.clouds, d["failures"] = stats.failures, d["frames"] = stats.frames;
-  return py::module_::import("types").attr("SimpleNamespace")(**d);
-}
-
 }  // namespace
 
-PYBIND11_MODULE(contactfuse, m) {
+PYBIND11_MODULE(_fusion, m) {
   m.doc() = "contactfuse: where a robot is being touched, from every cue it has (fusion and condensation of contact hypotheses)";
   m.attr("__version__") = CONTACTFUSE_VERSION;
   static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
@@ -357,11 +314,6 @@ PYBIND11_MODULE(contactfuse, m) {
       .def(py::init<const std::string&>(), py::arg("path"))
       .def("__iter__", [](LogReader& r) -> LogReader& { return r; })
       .def("__next__", &LogReader::next);
-  m.def("run", &run_log, py::arg("log"), py::arg("robot"), py::arg("config") = py::none(), py::arg("events") = false,
-        py::arg("threads") = py::none(), py::arg("generate") = false,
-        "`contactfuse run LOG --robot DIR` in process (generate=True: `contactfuse generate`): returns .lines "
-        "(the CLI's output lines), .text, .messages (one per bad record) and the counts. Raises InputError, "
-        "Error (robot or config files) or OSError.");
   m.def("read_log", [](const std::string& path) { return std::make_unique<LogReader>(path); }, py::arg("path"),
         "Iterates over a `fuse` log's records (kind header, cloud or detach), JSON Lines or .cfl (told by its "
         "first bytes). .line is the record's line, or its chunk in a .cfl log. A bad record raises InputError "
