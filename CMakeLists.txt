@@ -30,6 +30,16 @@ if(CONTACTFUSE_FUZZ)
 endif()
 
 include(GNUInstallDirs)
+# ROS bags, the Python package and the tests that need python3-rosbag are optional: a machine without
+# them builds the rest and says what it left out. CI (scripts/test.sh, scripts/check.sh) requires
+# them all, so that a missing package fails the run instead of dropping tests.
+option(CONTACTFUSE_REQUIRE_ALL "Fail to configure when an optional component (ROS bags, Python) cannot be built" OFF)
+function(contactfuse_optional_missing what)
+  if(CONTACTFUSE_REQUIRE_ALL)
+    message(FATAL_ERROR "contactfuse: ${what}; CONTACTFUSE_REQUIRE_ALL is on (scripts/setup.sh installs every package)")
+  endif()
+  message(STATUS "contactfuse: ${what}")
+endfunction()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -120,7 +130,8 @@ add_library(contactfuse_io STATIC
   src/streams/record_loop.cpp src/streams/bag_loop.cpp
   src/streams/fuse_stream.cpp src/streams/log_input.cpp src/streams/convert_stream.cpp
   src/streams/generate_stream.cpp
-  src/streams/batch_run.cpp)
+  src/streams/batch_run.cpp
+  src/streams/pipeline.cpp)
 target_include_directories(contactfuse_io PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(contactfuse_io PUBLIC contactfuse_generators
                                      PRIVATE TBB::tbb nlohmann_json::nlohmann_json simdjson::simdjson yaml-cpp ${OCTOMAP_LIBRARIES}
@@ -215,7 +226,7 @@ if(CONTACTFUSE_WITH_ROS)
     endif()
   endforeach()
   if(contactfuse_ros_missing)
-    message(STATUS "contactfuse: no ROS bag support, missing ${contactfuse_ros_missing} (scripts/setup.sh installs librosbag-dev and the message packages)")
+    contactfuse_optional_missing("no ROS bag support, missing ${contactfuse_ros_missing} (scripts/setup.sh installs librosbag-dev and the message packages)")
   else()
     set(contactfuse_ros_found ON)
   endif()
@@ -239,26 +250,41 @@ target_link_libraries(contactfuse_io PUBLIC contactfuse_ros)
 # The C API (include/contactfuse/contactfuse.h) as libcontactfuse.so: the static library inside, and
 # only the cf_* functions exported (src/capi/exports.map), so it can sit beside anything.
 # Before 1.0 a minor version may change the ABI (cf_config grew in 0.2), so the soname is MAJOR.MINOR.
-add_library(contactfuse_c SHARED src/capi/contactfuse_c.cpp)
 if(PROJECT_VERSION_MAJOR EQUAL 0)
   set(contactfuse_soversion ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 else()
   set(contactfuse_soversion ${PROJECT_VERSION_MAJOR})
 endif()
-set_target_properties(contactfuse_c PROPERTIES OUTPUT_NAME contactfuse EXPORT_NAME c VERSION ${PROJECT_VERSION} SOVERSION ${contactfuse_soversion}
-                                               CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-                                               LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/capi/exports.map)
-target_include_directories(contactfuse_c PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
-                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/kernels)
-# It fuses clouds and reads fuse logs: the core and the io layer's formats, and of their dependencies
-# only the ones those object files use (--as-needed drops the rest: no PCL, VTK, Embree or ROS).
-target_link_libraries(contactfuse_c PRIVATE contactfuse_io contactfuse_warnings)
-target_link_options(contactfuse_c PRIVATE -Wl,--as-needed -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/capi/exports.map)
-if(NOT CONTACTFUSE_SANITIZE)  # clang's sanitizer runtimes come with the executable, not the library
-  target_link_options(contactfuse_c PRIVATE -Wl,--no-undefined)
-endif()
-target_compile_definitions(contactfuse_c PRIVATE CONTACTFUSE_VERSION="${PROJECT_VERSION}")
+# Two shared libraries carry the C API:
+#   libcontactfuse.so           contactfuse.h: fuses clouds and reads fuse logs. Of the core's and the
+#                               formats' dependencies it keeps only what those object files use
+#                               (--as-needed): no PCL, VTK, Embree or ROS is loaded with it.
+#   libcontactfuse_pipeline.so  contactfuse.h and pipeline.h: the same, and the sensor-level Pipeline
+#                               (generators, robot models: the whole library).
+add_library(contactfuse_capi_objects OBJECT src/capi/contactfuse_c.cpp)
+add_library(contactfuse_c SHARED $<TARGET_OBJECTS:contactfuse_capi_objects>)
+add_library(contactfuse_pipeline_c SHARED $<TARGET_OBJECTS:contactfuse_capi_objects> src/capi/pipeline_c.cpp)
+set_target_properties(contactfuse_c PROPERTIES OUTPUT_NAME contactfuse EXPORT_NAME c)
+set_target_properties(contactfuse_pipeline_c PROPERTIES OUTPUT_NAME contactfuse_pipeline EXPORT_NAME c_pipeline)
+target_link_libraries(contactfuse_capi_objects PRIVATE contactfuse_io contactfuse_warnings)  # for the include paths
+target_link_libraries(contactfuse_c PRIVATE contactfuse_io)
+target_link_libraries(contactfuse_pipeline_c PRIVATE contactfuse contactfuse_warnings)
+foreach(capi contactfuse_capi_objects contactfuse_c contactfuse_pipeline_c)
+  set_target_properties(${capi} PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${capi} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+                                     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/kernels)
+  target_compile_definitions(${capi} PRIVATE CONTACTFUSE_VERSION="${PROJECT_VERSION}")
+endforeach()
+foreach(capi contactfuse_c contactfuse_pipeline_c)
+  set_target_properties(${capi} PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${contactfuse_soversion}
+                                           LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/capi/exports.map)
+  target_link_options(${capi} PRIVATE -Wl,--as-needed -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/capi/exports.map)
+  if(NOT CONTACTFUSE_SANITIZE)  # clang's sanitizer runtimes come with the executable, not the library
+    target_link_options(${capi} PRIVATE -Wl,--no-undefined)
+  endif()
+endforeach()
 add_library(contactfuse::c ALIAS contactfuse_c)
+add_library(contactfuse::c_pipeline ALIAS contactfuse_pipeline_c)
 # `#pragma omp simd` in the kernels: vectorisation hints only, no OpenMP runtime.
 set_source_files_properties(kernels/geometry/spheres.cpp PROPERTIES COMPILE_OPTIONS "-fopenmp-simd;-fno-math-errno")
 
@@ -299,7 +325,7 @@ if(pybind11_FOUND AND Python3_Development.Module_FOUND)
   configure_file(src/python/contactfuse/__init__.py ${contactfuse_python_dir}/contactfuse/__init__.py COPYONLY)
   install(FILES src/python/contactfuse/__init__.py DESTINATION lib/python3/dist-packages/contactfuse)
 else()
-  message(STATUS "contactfuse: no pybind11-dev or python3-dev, so no Python module (scripts/setup.sh installs them)")
+  contactfuse_optional_missing("no pybind11-dev or python3-dev, so no Python module (scripts/setup.sh installs them)")
 endif()
 
 # Install: the layers, the C library, the public headers, the CLI, and a CMake package, so that a
@@ -316,13 +342,14 @@ endforeach()
 install(TARGETS contactfuse EXPORT contactfuse-contactfuse)
 install(EXPORT contactfuse-contactfuse NAMESPACE contactfuse:: FILE contactfuse-contactfuse-targets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/contactfuse)
-install(TARGETS contactfuse_c EXPORT contactfuse-c LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS contactfuse_c contactfuse_pipeline_c EXPORT contactfuse-c LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT contactfuse-c NAMESPACE contactfuse:: FILE contactfuse-c-targets.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/contactfuse)
 install(TARGETS contactfuse_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/contactfuse DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfig.cmake [=[
 # find_package(contactfuse [COMPONENTS core model generators ros io sim contactfuse c]); none: all.
+# c: contactfuse::c (libcontactfuse.so) and contactfuse::c_pipeline (libcontactfuse_pipeline.so).
 # Each component finds only its own dependencies and those of the layers below it.
 include(CMakeFindDependencyMacro)
 set(_cf_known core model generators ros io sim contactfuse c)

@@ -1,11 +1,12 @@
 # Sourced by scripts/sanitized.sh and scripts/fuzz.sh: configures build-fuzz/ (clang, ASan + UBSan,
 # the fuzz targets and the tests), the one sanitized build both use, and sets `dir` to it.
+set -euo pipefail  # the callers' settings, stated here too
 dir=build-fuzz
 # -O1 and line tables only (file:line in every report, no full debug info): ASan's advice, and a
 # sixth less compile time than -O2 -g.
 CC=clang CXX=clang++ cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCONTACTFUSE_FUZZ=ON \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
-  -DCONTACTFUSE_SANITIZE=address,undefined -DCONTACTFUSE_BUILD_TESTS=ON -DCONTACTFUSE_BUILD_BENCH=OFF > "$dir.configure.log" \
+  -DCONTACTFUSE_SANITIZE=address,undefined -DCONTACTFUSE_BUILD_TESTS=ON -DCONTACTFUSE_BUILD_BENCH=OFF -DCONTACTFUSE_REQUIRE_ALL=ON > "$dir.configure.log" \
   || { cat "$dir.configure.log"; exit 1; }
 # urdfdom leaks what it built of a URDF it refuses (its own code), and a rosbag::Bag being written whose
 # close failed is let go of on purpose: tests/fuzz/lsan.supp.

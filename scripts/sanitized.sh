@@ -3,13 +3,13 @@
 # time (scripts/fuzz.sh), all in build-fuzz/ built by clang.
 #   scripts/sanitized.sh [FUZZ_SECONDS=20]        the whole suite through ctest, then the fuzz targets
 #                                                 (by hand, before a release; about 20 min on 2 cores)
-#   scripts/sanitized.sh --ci [FUZZ_SECONDS=10]   CI's share (scripts/test.sh): the unit tests and the
-#                                                 C API tests, in two processes, then the fuzz targets
+#   scripts/sanitized.sh --ci [FUZZ_SECONDS=10]   CI's share (scripts/test.sh): the unit tests in two
+#                                                 processes, and the C API's (both libraries) beside them, then the fuzz targets
 #                                                 (about 5 min on 2 cores)
 # Left out of the whole-suite run, because they measure the build rather than the code: the Python
 # module (an ASan library cannot be loaded into an uninstrumented python3), the install checks
 # (they configure a consumer without the sanitizers), SteadyState (it counts operator new, which ASan
-# replaces), capi.exports_only_the_c_api (the sanitizers export their own symbols) and
+# replaces), the two export checks (the sanitizers export their own symbols) and
 # cli.memory_limits (ASan's shadow memory and quarantine multiply every peak it bounds).
 # Left out of CI's share as well: the command-line and script tests (each starts the CLI many times;
 # the Release suite runs them all), and the unit tests that take over 10 s each under the sanitizers
@@ -23,9 +23,9 @@ seconds=${1:-$([ $ci = 1 ] && echo 10 || echo 20)}
 source scripts/configure_sanitized.sh
 if [ $ci = 0 ]; then
   cmake --build "$dir" -j2 > "$dir.build.log" 2>&1 || { tail -40 "$dir.build.log"; exit 1; }
-  ctest --test-dir "$dir" --output-on-failure -j2 -E '^python\.|^install\.|^SteadyState\.|^capi\.exports_only_the_c_api$|^cli\.memory_limits$'
+  ctest --test-dir "$dir" --output-on-failure -j2 -E '^python\.|^install\.|^SteadyState\.|^capi\.(pipeline_library_)?exports_only_the_c_api$|^cli\.memory_limits$'
 else
-  cmake --build "$dir" -j2 --target contactfuse_tests contactfuse_capi_tests > "$dir.build.log" 2>&1 || { tail -40 "$dir.build.log"; exit 1; }
+  cmake --build "$dir" -j2 --target contactfuse_tests contactfuse_capi_tests contactfuse_capi_pipeline_tests > "$dir.build.log" 2>&1 || { tail -40 "$dir.build.log"; exit 1; }
   slow=(TouchPlanner.TouchesFollowTheTimelineWithExactFirstContact TouchPlanner.PadTouchesMeetWithThePadsOftenTwoFingersAtOnce
         TouchPlanner.PalmTouchesMeetWithThePalmsSideFace
         Expiry.QueuedExpiryMatchesAFullScanForAnyTimeOrder ThreadCount.LargeCloudsGiveBitIdenticalFramesWithOneAndTwoThreads
@@ -40,12 +40,13 @@ else
     pids+=($!)
   done
   status=0
-  (cd "$dir/tests" && ./contactfuse_capi_tests --gtest_brief=1) > "$dir/capi_tests.log" 2>&1 || { status=1; tail -40 "$dir/capi_tests.log"; }
+  (cd "$dir/tests" && ./contactfuse_capi_tests --gtest_brief=1 && ./contactfuse_capi_pipeline_tests --gtest_brief=1) \
+    > "$dir/capi_tests.log" 2>&1 || { status=1; tail -40 "$dir/capi_tests.log"; }
   for shard in 0 1; do
     wait "${pids[$shard]}" || { status=1; tail -60 "$dir/unit_tests_$shard.log"; }
   done
   for log in "$dir/unit_tests_0.log" "$dir/unit_tests_1.log" "$dir/capi_tests.log"; do
-    echo "sanitized $(basename "$log" .log): $(grep -E '^\[==========\] [0-9]+ tests' "$log" | tail -1 | sed 's/^\[==========\] //')"
+    echo "sanitized $(basename "$log" .log): $(grep -E '^\[==========\] [0-9]+ tests' "$log" | sed 's/^\[==========\] //' | paste -sd ';')"
   done
   [ $status = 0 ] || { echo "sanitized unit tests: FAILED (logs in $dir/)"; exit 1; }
 fi

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCONTACTFUSE_BUILD_BENCH=ON -DCONTACTFUSE_BUILD_TESTS=ON
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCONTACTFUSE_BUILD_BENCH=ON -DCONTACTFUSE_BUILD_TESTS=ON -DCONTACTFUSE_REQUIRE_ALL=ON
 cmake --build build -j2
 ctest --test-dir build --output-on-failure -j2
 # The unit tests under ASan + UBSan, and every fuzz target for 10 s (clang; RELIABILITY.md): CI's

@@ -115,7 +115,7 @@ if(contactfuse_ros_found AND Python3_EXECUTABLE)
   if(contactfuse_python_rosbag EQUAL 0)
     add_test(NAME cli.ros_bags COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/rosbag_check.py $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
   else()
-    message(STATUS "contactfuse: python3-rosbag not found, so no cli.ros_bags test (scripts/setup.sh installs it)")
+    contactfuse_optional_missing("python3-rosbag not found, so no cli.ros_bags test (scripts/setup.sh installs it)")
   endif()
 endif()
 add_test(NAME cli.batch_interrupted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_batch_interrupt.sh $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
@@ -134,6 +134,9 @@ set_tests_properties(cli.output_that_is_an_input_is_refused PROPERTIES TIMEOUT 6
 # The fuse contract checked end to end against an independent Python reference written from
 # docs/formats.md, on random logs the C++ tests never see.
 find_package(Python3 COMPONENTS Interpreter)
+if(NOT Python3_Interpreter_FOUND)
+  contactfuse_optional_missing("no python3, so no layout, hostile-input, contract and memory tests")
+endif()
 if(Python3_Interpreter_FOUND)
   set(contactfuse_module_dir "")
   if(TARGET contactfuse_python)
@@ -172,6 +175,12 @@ gtest_discover_tests(contactfuse_alloc_tests DISCOVERY_TIMEOUT 60)
 add_executable(contactfuse_capi_tests capi/test_capi.cpp)
 target_link_libraries(contactfuse_capi_tests PRIVATE contactfuse_c GTest::gtest_main contactfuse_warnings)
 gtest_discover_tests(contactfuse_capi_tests DISCOVERY_TIMEOUT 60)
+# The sensor-level C API through libcontactfuse_pipeline.so, against the C++ run job beside it.
+add_executable(contactfuse_capi_pipeline_tests capi/test_capi_pipeline.cpp)
+target_link_libraries(contactfuse_capi_pipeline_tests PRIVATE contactfuse_pipeline_c contactfuse nlohmann_json::nlohmann_json
+                                                              GTest::gtest_main contactfuse_warnings)
+target_compile_definitions(contactfuse_capi_pipeline_tests PRIVATE CONTACTFUSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(contactfuse_capi_pipeline_tests DISCOVERY_TIMEOUT 60)
 add_executable(capi_fuse_log capi/fuse_log.c)
 set_target_properties(capi_fuse_log PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(capi_fuse_log PRIVATE -Wall -Wextra -Wpedantic -Werror)
@@ -185,6 +194,8 @@ add_test(NAME capi.c_example_matches_the_cli
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/capi/capi_matches_cli.cmake)
 # Only the C API leaves the shared library.
 add_test(NAME capi.exports_only_the_c_api COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/capi/exports_check.sh $<TARGET_FILE:contactfuse_c>)
+add_test(NAME capi.pipeline_library_exports_only_the_c_api
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/capi/exports_check.sh $<TARGET_FILE:contactfuse_pipeline_c> cf_pipeline_create cf_pipeline_step)
 add_test(NAME capi.loads_no_sensor_side_libraries COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/capi/loaded_libraries_check.sh $<TARGET_FILE:contactfuse_c>)
 
 # The Python module: pytest against the CLI (skipped when the module is not built).

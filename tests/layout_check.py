@@ -17,8 +17,8 @@ def component_of(path):
         return "kernels", False
     if parts[0] == "src" and len(parts) > 2:
         return parts[1], False
-    if parts == ["include", "contactfuse", "contactfuse.h"]:
-        return "capi", True  # the C API's header
+    if parts in (["include", "contactfuse", "contactfuse.h"], ["include", "contactfuse", "pipeline.h"]):
+        return "capi", True  # the C API's headers
     if parts[:2] == ["include", "contactfuse"]:
         return (parts[2] if len(parts) > 3 else "umbrella"), True
     return None
@@ -74,9 +74,19 @@ def main():
                     dst = component_of(target)
                     if dst is None or not allowed(src, dst):
                         problems.append(f'{path}: {src[0]} may not include "{name}" ({target})')
+    # Every shell script stops at the first failing command, in a pipeline too: a test whose first
+    # command fails must not pass on what the last one printed.
+    for top in ["scripts", "tests", ".ci"]:
+        for folder, _, files in os.walk(os.path.join(root, top)):
+            for f in files:
+                path = os.path.join(folder, f)
+                if f.endswith(".sh") or (top == ".ci" and os.path.isfile(path)):
+                    checked += 1
+                    if not re.search(r"^\s*set -[a-z]*o pipefail|^\s*set -o pipefail", open(path, encoding="utf-8").read(), re.M):
+                        problems.append(f"{os.path.relpath(path, root)}: no `set -o pipefail`")
     for p in problems:
         print(p)
-    print(f"{checked} includes checked, {len(problems)} against the rules")
+    print(f"{checked} includes and scripts checked, {len(problems)} against the rules")
     return 1 if problems else 0
 
 

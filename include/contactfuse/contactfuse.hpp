@@ -41,3 +41,4 @@
 #include "contactfuse/sim/tactile_model.hpp"
 #include "contactfuse/streams/fuse_stream.hpp"
 #include "contactfuse/streams/generate_stream.hpp"
+#include "contactfuse/streams/pipeline.hpp"

@@ -2,10 +2,13 @@
 // and `generate` in process. It links the whole library (generators: PCL; models: Embree, Assimp), so
 // the package loads it on the first call of contactfuse.run (src/python/contactfuse/__init__.py). Its
 // errors are the exception types of contactfuse._fusion.
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -15,6 +18,8 @@
 #include "contactfuse/io/run_config.hpp"
 #include "contactfuse/model/sensor_model.hpp"
 #include "contactfuse/streams/generate_stream.hpp"
+#include "contactfuse/streams/pipeline.hpp"
+#include "python/frame_objects.hpp"
 
 namespace py = pybind11;
 using namespace contactfuse;
@@ -64,6 +69,101 @@ py::object run_log(const std::string& log, const std::string& robot, const std::
   return py::module_::import("types").attr("SimpleNamespace")(**d);
 }
 
+/// contactfuse.Pipeline: streams/pipeline.hpp with numpy and dicts in, frame objects out.
+class PyPipeline {
+ public:
+  PyPipeline(const std::string& robot, const std::optional<std::string>& config_path, const std::optional<int>& threads,
+             bool events) {
+    RunConfig config = config_path ? load_run_config(*config_path) : RunConfig{};
+    if (threads) config.generators.threads = config.integrator.threads = *threads;
+    config.integrator.tracking.enabled = config.integrator.tracking.enabled || events;
+    pipeline_.emplace(Pipeline::from_folder(robot, std::move(config)));
+  }
+
+  py::object step(double t, const std::optional<std::map<std::string, double>>& joints, std::optional<bool> hand_commanded,
+                  std::optional<bool> hand_actuated, const py::object& wrench, const py::object& tactile,
+                  const py::object& points, const std::string& points_frame, const py::object& object) {
+    SensorReadings r;
+    r.t_s = t;
+    if (joints) r.joints = JointValues(joints->begin(), joints->end());
+    r.hand_commanded = hand_commanded, r.hand_actuated = hand_actuated;
+    if (!wrench.is_none()) {
+      const auto w = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(wrench);
+      if (!w || w.ndim() != 1 || w.shape(0) != 6) throw InputError("wrench must be [fx, fy, fz, tx, ty, tz]");
+      r.wrench = Wrench{Eigen::Vector3d(w.at(0), w.at(1), w.at(2)), Eigen::Vector3d(w.at(3), w.at(4), w.at(5))};
+    }
+    if (!tactile.is_none()) {
+      if (!py::isinstance<py::dict>(tactile)) throw InputError("tactile must be a dict of pad id: values (rows x cols, row-major)");
+      for (const auto& [pad, values] : tactile.cast<py::dict>()) {
+        const auto v = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);
+        if (!v) throw InputError("tactile pad " + py::str(pad).cast<std::string>() + ": values must be numbers");
+        TactileReading reading;
+        reading.pad = py::str(pad).cast<std::string>();
+        reading.values.assign(v.data(), v.data() + v.size());  // (rows, cols) or flat, row-major
+        r.tactile.push_back(std::move(reading));
+      }
+    }
+    if (!points.is_none()) {
+      const auto p = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(points);
+      if (!p || p.ndim() != 2 || p.shape(1) != 3) throw InputError("points must be an array of shape (N, 3)");
+      PointCloudSoA cloud;
+      const auto n = static_cast<std::size_t>(p.shape(0));
+      cloud.x.resize(n), cloud.y.resize(n), cloud.z.resize(n);
+      const auto a = p.unchecked<2>();
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto k = static_cast<py::ssize_t>(i);
+        cloud.x[i] = a(k, 0), cloud.y[i] = a(k, 1), cloud.z[i] = a(k, 2);
+      }
+      r.points = std::move(cloud);
+      if (points_frame != "camera" && points_frame != "root")
+        throw InputError("points_frame must be \"camera\" or \"root\", got \"" + points_frame + '"');
+      r.points_in_camera_frame = points_frame == "camera";
+    }
+    if (!object.is_none()) r.object = object_pose(object);
+    PipelineStep out;
+    {
+      py::gil_scoped_release release;
+      out = pipeline_->step(std::move(r));
+    }
+    const bool events = pipeline_->config().integrator.tracking.enabled;
+    py::list frames, failures, fusion_failures;
+    for (const Frame& f : out.frames) frames.append(contactfuse::python::to_python(f, events));
+    for (const GeneratorFailure& f : out.failures) failures.append(py::make_tuple(f.generator, f.message));
+    for (const FusionFailure& f : out.fusion_failures) fusion_failures.append(py::make_tuple(f.source, f.t_s, f.message));
+    py::dict d;
+    d["frames"] = frames, d["clouds"] = out.clouds, d["warnings"] = out.warnings, d["failures"] = failures;
+    d["fusion_failures"] = fusion_failures;
+    return py::module_::import("types").attr("SimpleNamespace")(**d);
+  }
+
+ private:
+  /// {"position": [x, y, z], "orientation": [qx, qy, qz, qw], "mesh": path}, as an object_pose record.
+  static ObjectPose object_pose(const py::object& object) {
+    if (!py::isinstance<py::dict>(object))
+      throw InputError("object must be a dict {\"position\": [x, y, z], \"orientation\": [qx, qy, qz, qw], \"mesh\": path}");
+    const py::dict d = object.cast<py::dict>();
+    for (const auto& [key, value] : d) {
+      const std::string k = py::str(key).cast<std::string>();
+      if (k != "position" && k != "orientation" && k != "mesh") throw InputError("object has an unknown field \"" + k + '"');
+    }
+    if (!d.contains("position") || !d.contains("orientation")) throw InputError("object needs \"position\" and \"orientation\"");
+    const auto p = d["position"].cast<std::vector<double>>(), q = d["orientation"].cast<std::vector<double>>();
+    if (p.size() != 3) throw InputError("object position must be [x, y, z]");
+    if (q.size() != 4) throw InputError("object orientation must be a quaternion [qx, qy, qz, qw]");
+    ObjectPose pose;
+    if (d.contains("mesh")) pose.mesh_path = d["mesh"].cast<std::string>();
+    Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);
+    const double norm = rotation.norm();
+    if (!(std::abs(norm - 1.0) <= 0.01)) throw InputError("object orientation has norm " + std::to_string(norm) + "; a rotation quaternion has norm 1");
+    pose.pose = Eigen::Isometry3d::Identity();
+    pose.pose.linear() = rotation.normalized().toRotationMatrix();  // as a sensor log's object_pose record
+    pose.pose.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+    return pose;
+  }
+
+  std::optional<Pipeline> pipeline_;
+};
+
 }  // namespace
 
 PYBIND11_MODULE(_run, m) {
@@ -88,4 +188,19 @@ PYBIND11_MODULE(_run, m) {
   });
   m.def("run", &run_log, py::arg("log"), py::arg("robot"), py::arg("config") = py::none(), py::arg("events") = false,
         py::arg("threads") = py::none(), py::arg("generate") = false);
+  py::class_<PyPipeline>(m, "Pipeline",
+                         "The whole method online, one sensor frame a step (streams/pipeline.hpp): "
+                         "Pipeline(robot_folder, config=None, threads=None, events=False).step(t, joints={name: value}, "
+                         "hand_commanded=, hand_actuated=, wrench=[fx, fy, fz, tx, ty, tz], tactile={pad: values}, "
+                         "points=(N, 3), points_frame='camera' or 'root', object={'position', 'orientation' [qx, qy, qz, qw], "
+                         "'mesh'}) returns .frames (the frames the step completed, as Integrator.add_cloud's), .clouds, "
+                         ".warnings, .failures [(generator, message)] and .fusion_failures [(source, t, message)]. Joints and "
+                         "the hand flags hold until given again; the rest belongs to its step. Over a sensor log the frames "
+                         "are what `contactfuse run` writes. Bad readings raise InputError and change nothing; the GIL is "
+                         "released while a step runs.")
+      .def(py::init<const std::string&, const std::optional<std::string>&, const std::optional<int>&, bool>(), py::arg("robot"),
+           py::arg("config") = py::none(), py::arg("threads") = py::none(), py::arg("events") = false)
+      .def("step", &PyPipeline::step, py::arg("t"), py::arg("joints") = py::none(), py::arg("hand_commanded") = py::none(),
+           py::arg("hand_actuated") = py::none(), py::arg("wrench") = py::none(), py::arg("tactile") = py::none(),
+           py::arg("points") = py::none(), py::arg("points_frame") = "camera", py::arg("object") = py::none());
 }

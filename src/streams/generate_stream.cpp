@@ -12,6 +12,7 @@
 #include "io/cfl_writer.hpp"
 #include "io/frame_writer.hpp"
 #include "io/ros_bag_io.hpp"
+#include "streams/frame_fusion.hpp"
 #include "streams/log_input_impl.hpp"
 #include "streams/record_loop.hpp"
 #include "io/sensor_log.hpp"
@@ -25,7 +26,8 @@ class Job {
   Job(const std::string& name, std::ostream& out, std::ostream& err, GeneratorSet& generators, Integrator* integrator,
       GenerateStats& stats, const GenerateStreamOptions& options)
       : name_(name), out_(out), err_(err), generators_(generators), integrator_(integrator), stats_(stats),
-        detach_after_s_(options.detach_after_s), on_frame_(options.on_frame) {
+        book_(options.detach_after_s), on_frame_(options.on_frame) {
+    if (integrator_) fusion_.emplace(generators_, *integrator_, options.detach_after_s);
     if (!integrator_ && options.output_format == LogFormat::kCfl)
       binary_.emplace(out_, cfl::Content::kClouds, cfl::WriterOptions{options.zstd_level});
   }
@@ -123,49 +125,10 @@ class Job {
       ++stats_.failures;
       err_ << at(line_for(lines, f.generator, first_line_)) << ": " << f.generator << " generator: " << f.message << '\n';
     }
-    // Sources silent for longer than detach_after_s are detached: frames stop waiting for them.
-    for (std::size_t i = 0; i < declared_.size();) {
-      const std::string& source = declared_[i];
-      const bool delivers = std::any_of(generated.clouds.begin(), generated.clouds.end(),
-                                        [&](const HypothesisCloud& c) { return c.source == source; });
-      if (delivers || !(frame.t_s - last_delivery_[source] > detach_after_s_)) {
-        ++i;
-        continue;
-      }
-      if (integrator_) {
-        integrator_->detach(source, frame.t_s);
-      } else {
-        if (binary_) {
-          if (!written(binary_->detach(source, frame.t_s))) return;
-        } else {
-          text_.clear();
-          append_detach_json(text_, source, frame.t_s);
-          if (!write(text_)) return;
-        }
-      }
-      declared_.erase(declared_.begin() + static_cast<std::ptrdiff_t>(i));
-    }
-    for (const HypothesisCloud& cloud : generated.clouds) last_delivery_[cloud.source] = cloud.t_s;
-    // Sources new in this frame are declared before its first cloud, so the frame rule waits for
-    // every cloud of the frame (and `generate | fuse` does the same from the sources record).
-    std::vector<std::string> fresh;
-    for (const HypothesisCloud& cloud : generated.clouds)
-      if (std::find(declared_.begin(), declared_.end(), cloud.source) == declared_.end() &&
-          std::find(fresh.begin(), fresh.end(), cloud.source) == fresh.end())
-        fresh.push_back(cloud.source);
-    if (!fresh.empty()) {
-      if (integrator_) {
-        integrator_->declare_sources(fresh);
-      } else {
-        if (binary_) {
-          if (!written(binary_->sources(fresh))) return;
-        } else {
-          text_.clear();
-          append_sources_json(text_, fresh);
-          if (!write(text_)) return;
-        }
-      }
-      declared_.insert(declared_.end(), fresh.begin(), fresh.end());  // only once accepted
+    if (fusion_) {
+      fusion_->apply_source_changes(generated.clouds, frame.t_s);
+    } else if (!write_source_changes(generated.clouds, frame.t_s)) {
+      return;
     }
     for (const HypothesisCloud& cloud : generated.clouds) {
       ++stats_.clouds;
@@ -173,11 +136,11 @@ class Job {
       std::optional<Frame> written_frame;  // run: handed to on_frame once written
       if (binary_) {
         if (!written(binary_->cloud(cloud))) return;
-      } else if (!integrator_) {
+      } else if (!fusion_) {
         append_cloud_json(text_, cloud);
       } else {
         try {
-          if (auto fused = integrator_->add_cloud(cloud)) {
+          if (auto fused = fusion_->fuse(cloud)) {
             append_frame_json(text_, *fused, integrator_->config().tracking.enabled);
             if (on_frame_) written_frame = std::move(*fused);
             ++stats_.frames;
@@ -202,6 +165,32 @@ class Job {
         }
       }
     }
+  }
+
+  /// generate: the frame's source changes as records (SourceBook), before its clouds. False when the
+  /// output failed.
+  bool write_source_changes(const std::vector<HypothesisCloud>& clouds, double t_s) {
+    for (const std::string& source : book_.silent(clouds, t_s)) {
+      if (binary_) {
+        if (!written(binary_->detach(source, t_s))) return false;
+      } else {
+        text_.clear();
+        append_detach_json(text_, source, t_s);
+        if (!write(text_)) return false;
+      }
+      book_.forget(source);
+    }
+    const std::vector<std::string> fresh = book_.deliver(clouds);
+    if (fresh.empty()) return true;
+    if (binary_) {
+      if (!written(binary_->sources(fresh))) return false;
+    } else {
+      text_.clear();
+      append_sources_json(text_, fresh);
+      if (!write(text_)) return false;
+    }
+    book_.declare(fresh);
+    return true;
   }
 
   struct Place {
@@ -253,9 +242,8 @@ class Job {
   bool messages_ = false;
   std::map<SensorRecord::Kind, std::size_t> lines_;
   std::string text_;
-  std::vector<std::string> declared_;  // sources active now (declared, not detached since)
-  std::map<std::string, double> last_delivery_;
-  double detach_after_s_;
+  SourceBook book_;                   // generate: the sources, written as records
+  std::optional<FrameFusion> fusion_;  // run: the generators into the integrator
   const std::function<void(const Frame&, const Integrator&)>& on_frame_;
   std::optional<cfl::Writer> binary_;  // generate with LogFormat::kCfl
 };

@@ -229,3 +229,94 @@ print(heavy())
     out = subprocess.run([sys.executable, "-c", probe], check=True, capture_output=True, text=True).stdout.splitlines()
     assert out[0] == "[]", f"import contactfuse and a fused cloud loaded {out[0]}"
     assert "libpcl" in out[1] and "libembree" in out[1], f"run loaded {out[1]}"
+
+
+def read_pcd_ascii(path):
+    """The x y z of an ASCII PCD file, as float32 like the PCL reader keeps them (TYPE F, SIZE 4)."""
+    lines = open(path).read().splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("DATA")) + 1
+    assert lines[start - 1].split()[1] == "ascii"
+    return np.array([[float(v) for v in line.split()[:3]] for line in lines[start:] if line.strip()], dtype=np.float32)
+
+
+def steps_of_sensor_log(path):
+    """A sensor log's records grouped into steps by t: the keyword arguments of Pipeline.step, read
+    here with json from docs/sensor_log.md's record types, not through the library's reader."""
+    folder = os.path.dirname(path)
+    steps = {}
+    for line in open(path):
+        if not line.strip():
+            continue
+        r = json.loads(line)
+        s = steps.setdefault(r["t"], {"t": r["t"]})
+        kind = r["type"]
+        if kind == "joints":
+            s["joints"] = r["positions"]
+        elif kind == "hand":
+            for flag in ("commanded", "actuated"):
+                if flag in r:
+                    s["hand_" + flag] = r[flag]
+        elif kind == "wrench":
+            s["wrench"] = r["wrench"]
+        elif kind == "tactile":
+            s.setdefault("tactile", {})[r["pad"]] = r["values"]
+        elif kind == "points":
+            s["points_frame"] = r.get("frame", "camera")
+            pts = read_pcd_ascii(os.path.join(folder, r["pcd"])) if "pcd" in r else np.array(r["points"], dtype=float)
+            s["points"] = pts.astype(np.float64)
+        elif kind == "object_pose":
+            obj = {"position": r["position"], "orientation": r["orientation"]}
+            if "mesh" in r:
+                obj["mesh"] = os.path.join(folder, r["mesh"])
+            s["object"] = obj
+        else:
+            raise AssertionError(f"{path}: record type {kind} not handled by this test")
+    return [steps[t] for t in sorted(steps)]
+
+
+@pytest.mark.parametrize("name", ["camera_push", "finger_touch", "force_touch", "tactile_touch"])
+def test_pipeline_steps_give_what_run_writes(tmp_path, name):
+    # The shipped sensor logs, one step a sensor frame: the frames are run's output, byte for byte,
+    # with one thread and with two.
+    log, robot = os.path.join(DATA, "logs", name + ".jsonl"), os.path.join(DATA, "robot")
+    config = os.path.join(DATA, "config", "defaults.yml")
+    for events in (False, True):
+        out = tmp_path / "run.jsonl"
+        subprocess.run([CLI, "run", log, "--robot", robot, "--config", config, "-o", str(out)] + (["--events"] if events else []),
+                       check=True)
+        for threads in (1, 2):
+            pipeline = cf.Pipeline(robot, config=config, threads=threads, events=events)
+            text, clouds = [], 0
+            for step in steps_of_sensor_log(log):
+                result = pipeline.step(**step)
+                clouds += result.clouds
+                assert result.failures == [] and result.fusion_failures == [], f"{name} t = {step['t']}"
+                text += [f.json for f in result.frames]
+            assert clouds > 0
+            assert "".join(text) == out.read_text(), f"{name}: events {events}, threads {threads}"
+
+
+def test_pipeline_refuses_bad_readings_and_goes_on():
+    robot = os.path.join(DATA, "robot")
+    pipeline = cf.Pipeline(robot, threads=1)
+    first = steps_of_sensor_log(os.path.join(DATA, "logs", "tactile_touch.jsonl"))[0]
+    pipeline.step(**first)
+    with pytest.raises(cf.InputError, match="not after the previous step"):
+        pipeline.step(first["t"], wrench=[0, 0, 0, 0, 0, 0])
+    with pytest.raises(cf.InputError, match="wrench"):
+        pipeline.step(first["t"] + 0.1, wrench=[0, 0, float("nan"), 0, 0, 0])
+    with pytest.raises(cf.InputError, match="is not in the sensor model"):
+        pipeline.step(first["t"] + 0.1, tactile={"no_such_pad": [0.0]})
+    with pytest.raises(cf.InputError, match="taxels"):
+        pad = next(iter(first["tactile"]))
+        pipeline.step(first["t"] + 0.1, tactile={pad: [0.0, 1.0]})
+    with pytest.raises(cf.InputError, match="not finite"):
+        pipeline.step(first["t"] + 0.1, joints={"arm_joint_1": float("inf")})
+    with pytest.raises(cf.InputError, match="shape"):
+        pipeline.step(first["t"] + 0.1, points=np.zeros((4, 2)))
+    with pytest.raises(cf.InputError, match="norm"):
+        pipeline.step(first["t"] + 0.1, object={"position": [0, 0, 0], "orientation": [0, 0, 0, 2]})
+    # Nothing of those was taken: the next good step is a step like any other.
+    assert pipeline.step(first["t"] + 0.1, wrench=first["wrench"]).clouds > 0
+    with pytest.raises(cf.Error):
+        cf.Pipeline(os.path.join(DATA, "no_such_robot"))

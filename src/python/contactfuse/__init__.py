@@ -7,13 +7,24 @@ contact hypotheses).
     if frame: [(c.position, c.mass) for c in frame.contacts]
     for record in cf.read_log("clouds.jsonl"): ...                 # or "clouds.cfl"
     result = cf.run("touch.jsonl", robot="data/robot")              # the `run` verb in process
+    pipeline = cf.Pipeline("data/robot")                            # the robot's loop, one step a sensor frame
+    out = pipeline.step(0.1, joints={"arm_joint_1": 0.8}, wrench=[0, 0, -2, 0, 0, 0])   # out.frames
 
 Importing the package loads the fusion part only (the core and the log formats: no PCL, VTK, Embree
-or ROS). `run` loads the sensor side on its first call.
+or ROS). `run` and `Pipeline` load the sensor side on their first use.
 """
 from ._fusion import Error, FrameError, InputError, Integrator, LogReader, __version__, read_log
 
-__all__ = ["Error", "FrameError", "InputError", "Integrator", "LogReader", "read_log", "run", "__version__"]
+__all__ = ["Error", "FrameError", "InputError", "Integrator", "LogReader", "Pipeline", "read_log", "run", "__version__"]
+
+
+def __getattr__(name):
+    # contactfuse.Pipeline is the sensor side's (module _run), loaded when first asked for.
+    if name == "Pipeline":
+        from ._run import Pipeline
+
+        return Pipeline
+    raise AttributeError(f"module 'contactfuse' has no attribute {name!r}")
 
 
 def run(log, robot, config=None, events=False, threads=None, generate=False):
