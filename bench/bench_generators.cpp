@@ -21,7 +21,7 @@ namespace {
 /// The shipped robot (data/robot).
 RobotDescription shipped() { return load_robot_description(CONTACTFUSE_DATA_DIR "/robot"); }
 
-const std::vector<std::string> kHand{"palm_link", "finger_1_proximal", "finger_1_distal", "finger_2_proximal",
+const std::vector<std::string> kHand{"palm_link",       "finger_1_proximal", "finger_1_distal", "finger_2_proximal",
                                      "finger_2_distal", "finger_3_proximal", "finger_3_distal"};
 
 void report(benchmark::State& state, std::size_t hypotheses) {
@@ -78,13 +78,15 @@ void BM_Generator_FingerPose(benchmark::State& state) {
   (void)finger.generate({{"finger_1_distal_joint", 0.2}}, false, 0.0);  // sets the reference
   std::size_t hypotheses = 0;
   double t = 0.0;
-  for (auto _ : state) hypotheses += finger.generate({{"finger_1_distal_joint", 0.3}}, false, t += 0.01).size();  // deflected
+  for (auto _ : state)
+    hypotheses += finger.generate({{"finger_1_distal_joint", 0.3}}, false, t += 0.01).size();  // deflected
   report(state, hypotheses);
 }
 BENCHMARK(BM_Generator_FingerPose)->Unit(benchmark::kMicrosecond);
 
 void BM_Generator_NullBoxes(benchmark::State& state) {
-  const std::vector<NullBox> table{{Eigen::Vector3d(0.3, -0.3, -0.05), Eigen::Vector3d(0.9, 0.3, 0.0)}};  // under a table top
+  const std::vector<NullBox> table{
+      {Eigen::Vector3d(0.3, -0.3, -0.05), Eigen::Vector3d(0.9, 0.3, 0.0)}};  // under a table top
   std::size_t hypotheses = 0;
   for (auto _ : state) hypotheses += null_box_cloud(table, 0.0).size();
   report(state, hypotheses);
@@ -98,7 +100,8 @@ void BM_Generator_Simulator(benchmark::State& state) {
   SimulatorGenerator sim(s.robot, TriangleMesh::box({0.08, 0.08, 0.08}), config);
   const LinkPoses poses = s.robot.forward_kinematics({});
   Eigen::Isometry3d box = Eigen::Isometry3d::Identity();
-  box.translation() = poses[static_cast<std::size_t>(s.robot.link_index("palm_link"))].translation() + Eigen::Vector3d(0, 0, 0.1);
+  box.translation() =
+      poses[static_cast<std::size_t>(s.robot.link_index("palm_link"))].translation() + Eigen::Vector3d(0, 0, 0.1);
   std::size_t hypotheses = 0;
   for (auto _ : state) hypotheses += sim.generate(poses, box, 0.0).size();
   report(state, hypotheses);

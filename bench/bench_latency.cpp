@@ -153,10 +153,12 @@ std::string stream_log() {
     for (const Source& s : sources) {
       t += 0.001;
       std::snprintf(number, sizeof number, "%.6f", t);
-      out << R"({"t": )" << number << R"(, "source": ")" << s.name << R"(", "type": ")" << s.type << R"(", "points": [)";
+      out << R"({"t": )" << number << R"(, "source": ")" << s.name << R"(", "type": ")" << s.type
+          << R"(", "points": [)";
       for (int i = 0; i < 40; ++i) {
-        std::snprintf(number, sizeof number, "%s[%.6f, %.6f, %.6f]", i ? ", " : "", cx + s.offset_m + s.spread_m * unit(rng),
-                      0.1 + s.spread_m * unit(rng), 0.3 + s.spread_m * unit(rng));
+        std::snprintf(number, sizeof number, "%s[%.6f, %.6f, %.6f]", i ? ", " : "",
+                      cx + s.offset_m + s.spread_m * unit(rng), 0.1 + s.spread_m * unit(rng),
+                      0.3 + s.spread_m * unit(rng));
         out << number;
       }
       out << R"(], "likelihood": )" << s.likelihood << "}\n";
@@ -186,7 +188,13 @@ void BM_FuseCli_Log(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * 5000);  // frames
 }
-BENCHMARK(BM_FuseCli_Log)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(8);
+BENCHMARK(BM_FuseCli_Log)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(8);
 
 }  // namespace
 }  // namespace contactfuse::bench

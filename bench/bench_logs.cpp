@@ -39,7 +39,8 @@ std::vector<HypothesisCloud> stream_log(std::size_t records) {
     const char* source;
     std::size_t n;
     bool force;
-  } sources[] = {{"tactile", 64, false}, {"force_torque", 400, true}, {"simulator", 200, false}, {"free_space", 100, false}};
+  } sources[] = {
+      {"tactile", 64, false}, {"force_torque", 400, true}, {"simulator", 200, false}, {"free_space", 100, false}};
   std::vector<HypothesisCloud> out;
   for (std::size_t k = 0; k < records; ++k) {
     const auto& s = sources[k % 4];
@@ -47,8 +48,10 @@ std::vector<HypothesisCloud> stream_log(std::size_t records) {
     c.source = s.source;
     c.t_s = 0.001 * static_cast<double>(k);
     for (std::size_t i = 0; i < s.n; ++i) {
-      if (s.force) c.push_back(0.4 + d(rng), 0.1 + d(rng), 0.3 + d(rng), p(rng), d(rng), d(rng), -4 + d(rng));
-      else c.push_back(0.4 + d(rng), 0.1 + d(rng), 0.3 + d(rng), p(rng));
+      if (s.force)
+        c.push_back(0.4 + d(rng), 0.1 + d(rng), 0.3 + d(rng), p(rng), d(rng), d(rng), -4 + d(rng));
+      else
+        c.push_back(0.4 + d(rng), 0.1 + d(rng), 0.3 + d(rng), p(rng));
     }
     out.push_back(std::move(c));
   }

@@ -20,7 +20,6 @@
 namespace contactfuse::bench {
 namespace {
 
-
 void replay(benchmark::State& state, const std::string& log, GeneratorSetConfig config,
             const std::string& logs_dir = CONTACTFUSE_DATA_DIR "/logs") {
   static const RobotDescription models = load_robot_description(CONTACTFUSE_DATA_DIR "/robot");
@@ -41,7 +40,8 @@ void replay(benchmark::State& state, const std::string& log, GeneratorSetConfig 
     std::istringstream in(text.str());
     std::ostringstream out, err;
     state.ResumeTiming();
-    const GenerateStats stats = generate_stream(in, log, out, err, models.sensors, *generators, integrator.get(), options);
+    const GenerateStats stats =
+        generate_stream(in, log, out, err, models.sensors, *generators, integrator.get(), options);
     if (stats.rejected + stats.failures > 0) state.SkipWithError(err.str().c_str());
     frames += stats.sensor_frames, clouds += stats.clouds;
     state.PauseTiming();
@@ -72,7 +72,8 @@ std::string dense_view_logs() {
   namespace fs = std::filesystem;
   const fs::path root = fs::temp_directory_path() / "contactfuse_bench_dense_view";
   fs::create_directories(root / "logs"), fs::create_directories(root / "objects");
-  fs::copy_file(CONTACTFUSE_DATA_DIR "/objects/box.obj", root / "objects/box.obj", fs::copy_options::overwrite_existing);
+  fs::copy_file(CONTACTFUSE_DATA_DIR "/objects/box.obj", root / "objects/box.obj",
+                fs::copy_options::overwrite_existing);
   std::ifstream pcd(CONTACTFUSE_DATA_DIR "/logs/camera_push_first_view.pcd");
   std::string line;
   while (std::getline(pcd, line) && line != "DATA ascii") {

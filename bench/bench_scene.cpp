@@ -35,7 +35,11 @@ void BM_RayCast_Embree(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));  // rays
 }
-BENCHMARK(BM_RayCast_Embree)->Args({100000, 1})->Args({100000, 2})->ArgNames({"rays", "threads"})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RayCast_Embree)
+    ->Args({100000, 1})
+    ->Args({100000, 2})
+    ->ArgNames({"rays", "threads"})
+    ->Unit(benchmark::kMicrosecond);
 
 /// A depth camera's rays in pixel order (row-major, 400 × 250 over the same view): coherent packets.
 void BM_RayCast_Embree_Image(benchmark::State& state) {
@@ -44,7 +48,8 @@ void BM_RayCast_Embree_Image(benchmark::State& state) {
   std::vector<double> ox(n, 0.0), oy(n, 0.0), oz(n, 1.0), dx(n), dy(n), dz(n, -0.8);
   for (std::size_t r = 0; r < kRows; ++r)
     for (std::size_t c = 0; c < kCols; ++c)
-      dx[r * kCols + c] = 0.4 + 0.2 * static_cast<double>(c) / kCols, dy[r * kCols + c] = -0.1 + 0.2 * static_cast<double>(r) / kRows;
+      dx[r * kCols + c] = 0.4 + 0.2 * static_cast<double>(c) / kCols,
+                     dy[r * kCols + c] = -0.1 + 0.2 * static_cast<double>(r) / kRows;
   RayHits hits;
   tbb::task_arena arena(static_cast<int>(state.range(0)));
   for (auto _ : state) {
@@ -70,7 +75,11 @@ void BM_ClosestPoint_Embree(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));  // points
 }
-BENCHMARK(BM_ClosestPoint_Embree)->Args({100000, 1})->Args({100000, 2})->ArgNames({"points", "threads"})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ClosestPoint_Embree)
+    ->Args({100000, 1})
+    ->Args({100000, 2})
+    ->ArgNames({"points", "threads"})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace contactfuse::bench

@@ -11,18 +11,21 @@
 
 namespace contactfuse::kernels {
 
-inline constexpr Blocking kVoxelizeBlocking{8192, 2048};         ///< grid/voxelize: per point
-inline constexpr Blocking kUnionFindBlocking{16384, 1024};       ///< fusion/union_find: per candidate
-inline constexpr std::size_t kUnionFindRowGrain = 64;            ///< fusion/union_find: rows of the row sweep a task
-inline constexpr Blocking kSphereBlocking{8192, 2048};           ///< geometry/spheres: per point
-inline constexpr Blocking kCloudValidationBlocking{16384, 4096}; ///< core/cloud_validation: per point
-inline constexpr Blocking kSpaceUpdateBlocking{16384, 4096};     ///< core/hypothesis_space: per voxel
-inline constexpr std::size_t kRadixPartitionCutoff = 65536;    ///< grid/radix_sort: from here, partition first (bench/ figures)
-inline constexpr std::size_t kRadixPartitionBlock = 16384;     ///< grid/radix_sort: keys a block of the partition pass
-inline constexpr std::size_t kSlotReducePartitionCutoff = 8192;  ///< grid/reduce_by_slot: from here, partition by slot first (1e4-point update x1.2 over serial)
-inline constexpr Blocking kOgmBlocking{8192, 2048};              ///< generators/range: per OGM voxel
-inline constexpr std::size_t kOgmRaysPerChunk = 2048;            ///< generators/range: occlusion rays a task (their voxels deduped together)
-inline constexpr Blocking kRayBlocking{1024, 256};               ///< model/scene: per closest-point query
-inline constexpr Blocking kRayPacketBlocking{64, 16};            ///< model/scene: per packet of 16 rays (the ray figures above)
+inline constexpr Blocking kVoxelizeBlocking{8192, 2048};  ///< grid/voxelize: per point
+inline constexpr Blocking kUnionFindBlocking{16384, 1024};  ///< fusion/union_find: per candidate
+inline constexpr std::size_t kUnionFindRowGrain = 64;  ///< fusion/union_find: rows of the row sweep a task
+inline constexpr Blocking kSphereBlocking{8192, 2048};  ///< geometry/spheres: per point
+inline constexpr Blocking kCloudValidationBlocking{16384, 4096};  ///< core/cloud_validation: per point
+inline constexpr Blocking kSpaceUpdateBlocking{16384, 4096};  ///< core/hypothesis_space: per voxel
+inline constexpr std::size_t kRadixPartitionCutoff =
+    65536;  ///< grid/radix_sort: from here, partition first (bench/ figures)
+inline constexpr std::size_t kRadixPartitionBlock = 16384;  ///< grid/radix_sort: keys a block of the partition pass
+inline constexpr std::size_t kSlotReducePartitionCutoff =
+    8192;  ///< grid/reduce_by_slot: from here, partition by slot first (1e4-point update x1.2 over serial)
+inline constexpr Blocking kOgmBlocking{8192, 2048};  ///< generators/range: per OGM voxel
+inline constexpr std::size_t kOgmRaysPerChunk =
+    2048;  ///< generators/range: occlusion rays a task (their voxels deduped together)
+inline constexpr Blocking kRayBlocking{1024, 256};  ///< model/scene: per closest-point query
+inline constexpr Blocking kRayPacketBlocking{64, 16};  ///< model/scene: per packet of 16 rays (the ray figures above)
 
 }  // namespace contactfuse::kernels

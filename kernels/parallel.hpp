@@ -33,7 +33,7 @@ namespace contactfuse::kernels {
 
 struct Blocking {
   std::size_t serial_cutoff;  ///< below this many elements the loop runs inline
-  std::size_t grain;          ///< elements per task above it
+  std::size_t grain;  ///< elements per task above it
 };
 
 #if defined(CONTACTFUSE_STD_THREAD_BACKEND)

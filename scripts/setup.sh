@@ -31,6 +31,7 @@ packages=(
                          # the bag test writes its bags with python3-rosbag, not with contactfuse
   slurm-wlm munge        # the test of scripts/slurm/ starts a single-node Slurm (docs/batch.md)
   clang libfuzzer-14-dev # the sanitized suite and the fuzz targets (scripts/sanitized.sh, RELIABILITY.md)
+  clang-format           # the style of the C and C++ files, checked in CI (scripts/format.sh, .clang-format)
   time                   # GNU time: the peak memory of each run in tests/cli/memory_limits.py
 )
 

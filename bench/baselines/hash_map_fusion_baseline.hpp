@@ -28,10 +28,12 @@ class MapFusion {
 
   MapFusion(double voxel_m, std::size_t reserve_voxels) : voxel_m_(voxel_m) {
     index_.reserve(reserve_voxels);  // reserved, as a fair baseline must be
-    for (auto& c : columns_) c.likelihood.reserve(reserve_voxels), c.t.reserve(reserve_voxels), c.cloud.reserve(reserve_voxels);
+    for (auto& c : columns_)
+      c.likelihood.reserve(reserve_voxels), c.t.reserve(reserve_voxels), c.cloud.reserve(reserve_voxels);
   }
 
-  void add_cloud(const double* x, const double* y, const double* z, const double* p, std::size_t n, int source, double t) {
+  void add_cloud(const double* x, const double* y, const double* z, const double* p, std::size_t n, int source,
+                 double t) {
     Column& col = columns_[static_cast<std::size_t>(source)];
     ++cloud_;
     for (std::size_t i = 0; i < n; ++i) {

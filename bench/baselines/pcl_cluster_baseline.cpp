@@ -10,8 +10,7 @@
 namespace contactfuse::bench {
 
 std::size_t pcl_euclidean_clusters(const std::vector<double>& x, const std::vector<double>& y,
-                                   const std::vector<double>& z, double tolerance_m,
-                                   std::vector<int>& labels) {
+                                   const std::vector<double>& z, double tolerance_m, std::vector<int>& labels) {
   const std::size_t n = x.size();
   labels.assign(n, -1);
   // PCL's extract() returns nothing for an empty cloud anyway. Returning here
@@ -33,8 +32,8 @@ std::size_t pcl_euclidean_clusters(const std::vector<double>& x, const std::vect
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   cloud->points.resize(n);
   for (std::size_t i = 0; i < n; ++i)
-    cloud->points[i] = pcl::PointXYZ(static_cast<float>(x[i] - mx), static_cast<float>(y[i] - my),
-                                     static_cast<float>(z[i] - mz));
+    cloud->points[i] =
+        pcl::PointXYZ(static_cast<float>(x[i] - mx), static_cast<float>(y[i] - my), static_cast<float>(z[i] - mz));
   cloud->width = static_cast<std::uint32_t>(n);
   cloud->height = 1;  // unorganised: extract() would otherwise pick OrganizedNeighbor
   cloud->is_dense = true;

@@ -20,7 +20,6 @@ namespace contactfuse::bench {
 // (1 + 1e-6) is not: it split a connected 200-voxel diagonal chain into
 // 33-83 clusters even after re-centring.
 std::size_t pcl_euclidean_clusters(const std::vector<double>& x, const std::vector<double>& y,
-                                   const std::vector<double>& z, double tolerance_m,
-                                   std::vector<int>& labels);
+                                   const std::vector<double>& z, double tolerance_m, std::vector<int>& labels);
 
 }  // namespace contactfuse::bench

@@ -60,8 +60,7 @@ class HypothesisNode : public octomap::OcTreeNode {
 
 class HypothesisOcTree : public octomap::OccupancyOcTreeBase<HypothesisNode> {
  public:
-  explicit HypothesisOcTree(double resolution)
-      : octomap::OccupancyOcTreeBase<HypothesisNode>(resolution) {}
+  explicit HypothesisOcTree(double resolution) : octomap::OccupancyOcTreeBase<HypothesisNode>(resolution) {}
   HypothesisOcTree* create() const override { return new HypothesisOcTree(resolution); }
   std::string getTreeType() const override { return "HypothesisOcTree"; }
   // updateNode() prunes 8 equal siblings into their parent and deletes them.
@@ -113,9 +112,7 @@ struct SeedOctreeIntegrator::Impl {
         coord_limit(2.0 * 32768.0 * v) {}
 
   bool key_of(double x, double y, double z, octomap::OcTreeKey& key) const {
-    if (!(std::abs(x) < coord_limit && std::abs(y) < coord_limit &&
-          std::abs(z) < coord_limit))
-      return false;
+    if (!(std::abs(x) < coord_limit && std::abs(y) < coord_limit && std::abs(z) < coord_limit)) return false;
     return tree.coordToKeyChecked(x, y, z, key);
   }
 
@@ -125,14 +122,12 @@ struct SeedOctreeIntegrator::Impl {
   double coord_limit;
 };
 
-SeedOctreeIntegrator::SeedOctreeIntegrator(double voxel_size_m)
-    : impl_(std::make_unique<Impl>(voxel_size_m)) {}
+SeedOctreeIntegrator::SeedOctreeIntegrator(double voxel_size_m) : impl_(std::make_unique<Impl>(voxel_size_m)) {}
 
 SeedOctreeIntegrator::~SeedOctreeIntegrator() = default;
 
-void SeedOctreeIntegrator::add_cloud(const double* x, const double* y, const double* z,
-                                     const double* likelihood, std::size_t n, int source,
-                                     double t_s) {
+void SeedOctreeIntegrator::add_cloud(const double* x, const double* y, const double* z, const double* likelihood,
+                                     std::size_t n, int source, double t_s) {
   Impl& m = *impl_;
   for (std::size_t i = 0; i < n; ++i) {
     octomap::OcTreeKey key;
@@ -145,8 +140,8 @@ void SeedOctreeIntegrator::add_cloud(const double* x, const double* y, const dou
     HypothesisNode* leaf = m.tree.search(key);
     if (leaf != nullptr && leaf->bound) {
       auto& entries = leaf->it->entries;
-      auto same = std::find_if(entries.begin(), entries.end(),
-                               [source](const SourceEntry& e) { return e.source == source; });
+      auto same =
+          std::find_if(entries.begin(), entries.end(), [source](const SourceEntry& e) { return e.source == source; });
       if (same != entries.end()) {  // a source keeps only its newest evidence
         same->likelihood = likelihood[i];
         same->t_s = t_s;
@@ -163,9 +158,8 @@ void SeedOctreeIntegrator::add_cloud(const double* x, const double* y, const dou
   }
 }
 
-std::size_t SeedOctreeIntegrator::fused_above(double threshold, std::vector<double>& cx,
-                                              std::vector<double>& cy, std::vector<double>& cz,
-                                              std::vector<double>& h) const {
+std::size_t SeedOctreeIntegrator::fused_above(double threshold, std::vector<double>& cx, std::vector<double>& cy,
+                                              std::vector<double>& cz, std::vector<double>& h) const {
   cx.clear();
   cy.clear();
   cz.clear();
@@ -188,9 +182,9 @@ void SeedOctreeIntegrator::expire(double now_s, double timeout_s) {
   Impl& m = *impl_;
   for (auto it = m.list.begin(); it != m.list.end();) {
     auto& entries = it->entries;
-    entries.erase(std::remove_if(entries.begin(), entries.end(),
-                                 [&](const SourceEntry& e) { return now_s - e.t_s > timeout_s; }),
-                  entries.end());
+    entries.erase(
+        std::remove_if(entries.begin(), entries.end(), [&](const SourceEntry& e) { return now_s - e.t_s > timeout_s; }),
+        entries.end());
     if (entries.empty()) {
       m.tree.delete_leaf(it->key);
       it = m.list.erase(it);

@@ -21,20 +21,19 @@ class SeedOctreeIntegrator {
 
   // Alg. 4.1. Points coordToKeyChecked rejects (outside the tree, or not
   // finite) are skipped and added to rejected().
-  void add_cloud(const double* x, const double* y, const double* z,
-                 const double* likelihood, std::size_t n, int source, double t_s);
+  void add_cloud(const double* x, const double* y, const double* z, const double* likelihood, std::size_t n, int source,
+                 double t_s);
 
   // Eq. 4.14 (noisy-OR over per-source entries); out vectors are cleared first.
   // Output follows list order, i.e. order of first insertion.
-  std::size_t fused_above(double threshold, std::vector<double>& cx,
-                          std::vector<double>& cy, std::vector<double>& cz,
+  std::size_t fused_above(double threshold, std::vector<double>& cx, std::vector<double>& cy, std::vector<double>& cz,
                           std::vector<double>& h) const;
 
   // Drops entries with now_s - t > timeout_s; empty hypotheses leave both the
   // list and the tree.
   void expire(double now_s, double timeout_s);
 
-  std::size_t size() const;      // hypotheses in the list
+  std::size_t size() const;  // hypotheses in the list
   std::size_t rejected() const;  // points skipped by add_cloud, cumulative
 
  private:

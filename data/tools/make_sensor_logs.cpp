@@ -81,7 +81,8 @@ std::string joints_record(double t, const JointValues& q) {
 std::string wrench_record(double t, const World& w, const LinkPoses& poses, const Eigen::Vector3d& at,
                           const Eigen::Vector3d& force, Noise& noise, double force_noise, double torque_noise) {
   const Eigen::Isometry3d& s = poses.at(static_cast<std::size_t>(w.sensors.force_torque_link));
-  const Eigen::Vector3d f = s.linear().transpose() * force, tau = s.linear().transpose() * (at - s.translation()).cross(force);
+  const Eigen::Vector3d f = s.linear().transpose() * force,
+                        tau = s.linear().transpose() * (at - s.translation()).cross(force);
   std::string r = "{\"t\": " + num(t) + ", \"type\": \"wrench\", \"wrench\": [";
   for (int i = 0; i < 3; ++i) r += num4(f[i] + noise(force_noise)) + ", ";
   for (int i = 0; i < 3; ++i) r += num4(tau[i] + noise(torque_noise)) + (i < 2 ? ", " : "]}\n");
@@ -120,7 +121,8 @@ std::vector<JointValues> approach_joints(const World& w, const Eigen::Vector3d& 
   std::vector<JointValues> out;
   for (int k = 0; k < Approach::kTicks; ++k) {
     const double back = 0.01 * std::max(0, Approach::kTouch - k);
-    solve_ik(w.robot, w.arm, "palm_link", frame_of({0, 1, 0}, {0, 0, -1}, touch_palm - back * direction), q);  // warm start: last tick
+    solve_ik(w.robot, w.arm, "palm_link", frame_of({0, 1, 0}, {0, 0, -1}, touch_palm - back * direction),
+             q);  // warm start: last tick
     out.push_back(q);
   }
   return out;
@@ -144,7 +146,8 @@ void tactile_touch(const World& w, const std::string& out_dir) {
     const double force = press_force_n(k);
     log += joints_record(t, q[k]);
     log += wrench_record(t, w, poses, contact, -force * normal, noise, 0.05, 0.002);
-    log += "{\"t\": " + num(t) + ", \"type\": \"tactile\", \"pad\": \"finger_1_tip\", \"rows\": 8, \"cols\": 3, \"values\": [";
+    log += "{\"t\": " + num(t) +
+           ", \"type\": \"tactile\", \"pad\": \"finger_1_tip\", \"rows\": 8, \"cols\": 3, \"values\": [";
     for (int i = 0; i < pad->rows; ++i)
       for (int j = 0; j < pad->cols; ++j) {
         const double d = (link * pad->taxel_in_link(i, j) - contact).norm();
@@ -190,7 +193,7 @@ void finger_touch(const World& w, const std::string& out_dir) {
     const LinkPoses poses = w.robot.forward_kinematics(still);
     const Eigen::Isometry3d& distal = w.pose(poses, "finger_2_distal");
     contact = distal * Eigen::Vector3d(-0.0099, 0.0, 0.0275);  // the inner side: no pad there
-    const Eigen::Vector3d inward = distal.linear().col(0);       // into the finger from its inner side
+    const Eigen::Vector3d inward = distal.linear().col(0);  // into the finger from its inner side
     const double force = press_force_n(k);
     log += joints_record(t, still);
     log += wrench_record(t, w, poses, contact, force * inward, noise, 0.05, 0.002);
@@ -202,14 +205,24 @@ void finger_touch(const World& w, const std::string& out_dir) {
 void camera_push(const World& w, const std::string& data_dir, const std::string& out_dir) {
   // The hand points forward (+x) with its palm x along +y; finger 1 straight, fingers 2 and 3 curled back out of
   // the way; finger 1's tip reaches a box at tick 6 and pushes it 8 mm a tick for three ticks.
-  JointValues q = {{"arm_joint_1", 0.0}, {"arm_joint_2", 0.9}, {"arm_joint_3", 0.0}, {"arm_joint_4", -1.6},
-                   {"arm_joint_5", 0.0}, {"arm_joint_6", 0.7}, {"arm_joint_7", 0.0},
-                   {"finger_1_spread_joint", 0.0}, {"finger_1_proximal_joint", 0.0}, {"finger_1_distal_joint", 0.0},
-                   {"finger_2_spread_joint", 0.0}, {"finger_2_proximal_joint", 1.2}, {"finger_2_distal_joint", 0.0},
-                   {"finger_3_proximal_joint", 1.2}, {"finger_3_distal_joint", 0.0}};
+  JointValues q = {{"arm_joint_1", 0.0},
+                   {"arm_joint_2", 0.9},
+                   {"arm_joint_3", 0.0},
+                   {"arm_joint_4", -1.6},
+                   {"arm_joint_5", 0.0},
+                   {"arm_joint_6", 0.7},
+                   {"arm_joint_7", 0.0},
+                   {"finger_1_spread_joint", 0.0},
+                   {"finger_1_proximal_joint", 0.0},
+                   {"finger_1_distal_joint", 0.0},
+                   {"finger_2_spread_joint", 0.0},
+                   {"finger_2_proximal_joint", 1.2},
+                   {"finger_2_distal_joint", 0.0},
+                   {"finger_3_proximal_joint", 1.2},
+                   {"finger_3_distal_joint", 0.0}};
   constexpr int kTicks = 10, kTouch = 6;
   const double tip_reach = 0.06 + 0.07 + 0.055 + 0.0099;  // palm origin to finger 1's tip along palm z
-  const double face_at_touch = 1.00;                        // x of the box's −x face at the touch
+  const double face_at_touch = 1.00;  // x of the box's −x face at the touch
   const TriangleMesh box = TriangleMesh::load_obj(data_dir + "/objects/box.obj");  // 6 × 16 × 22 cm, base at z = 0
   const DepthCamera& camera = *w.sensors.camera;
   Noise noise{3};
@@ -244,16 +257,21 @@ void camera_push(const World& w, const std::string& data_dir, const std::string&
     scene.cast_rays({ox, oy, oz, dx, dy, dz, 5.0}, hits);
     std::vector<Eigen::Vector3d> points;  // optical frame: t · d_opt
     for (std::size_t i = 0; i < hits.t.size(); ++i)
-      if (std::isfinite(hits.t[i])) points.emplace_back(hits.t[i] * u_dir[0][i], hits.t[i] * u_dir[1][i], hits.t[i] * u_dir[2][i]);
+      if (std::isfinite(hits.t[i]))
+        points.emplace_back(hits.t[i] * u_dir[0][i], hits.t[i] * u_dir[1][i], hits.t[i] * u_dir[2][i]);
 
     log += joints_record(t, q);
     log += wrench_record(t, w, poses, contact, Eigen::Vector3d::Zero(), noise, 0.2, 0.01);  // light object: noise only
     if (k == 0) {  // the dense first view that builds the occupancy grid, as a PCD file read with PCL
-      std::string pcd = "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
-      pcd += "WIDTH " + std::to_string(points.size()) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(points.size()) + "\nDATA ascii\n";
+      std::string pcd =
+          "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 "
+          "1\n";
+      pcd += "WIDTH " + std::to_string(points.size()) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
+             std::to_string(points.size()) + "\nDATA ascii\n";
       for (const Eigen::Vector3d& p : points) pcd += num4(p.x()) + " " + num4(p.y()) + " " + num4(p.z()) + "\n";
       write(out_dir + "/camera_push_first_view.pcd", pcd);
-      log += "{\"t\": " + num(t) + ", \"type\": \"points\", \"frame\": \"camera\", \"pcd\": \"camera_push_first_view.pcd\"}\n";
+      log += "{\"t\": " + num(t) +
+             ", \"type\": \"points\", \"frame\": \"camera\", \"pcd\": \"camera_push_first_view.pcd\"}\n";
     } else {
       log += "{\"t\": " + num(t) + ", \"type\": \"points\", \"frame\": \"camera\", \"points\": [";
       for (std::size_t i = 0; i < points.size(); ++i) log += (i ? ", " : "") + vec(points[i], true);
@@ -261,8 +279,8 @@ void camera_push(const World& w, const std::string& data_dir, const std::string&
     }
     const Eigen::Quaterniond r(box_pose.linear());
     log += "{\"t\": " + num(t) + ", \"type\": \"object_pose\", \"mesh\": \"../objects/box.obj\", \"position\": " +
-           vec(box_pose.translation()) + ", \"orientation\": [" + num(r.x()) + ", " + num(r.y()) + ", " + num(r.z()) + ", " +
-           num(r.w()) + "]}\n";
+           vec(box_pose.translation()) + ", \"orientation\": [" + num(r.x()) + ", " + num(r.y()) + ", " + num(r.z()) +
+           ", " + num(r.w()) + "]}\n";
   }
   write(out_dir + "/camera_push.jsonl", log);
   write(out_dir + "/camera_push.truth.json", truth({contact}));
@@ -285,6 +303,7 @@ int main(int argc, char** argv) {
     std::cerr << "make_sensor_logs: " << e.what() << '\n';
     return 1;
   }
-  std::cout << "wrote " << argv[2] << "/{tactile_touch,force_touch,finger_touch,camera_push}.jsonl and their .truth.json\n";
+  std::cout << "wrote " << argv[2]
+            << "/{tactile_touch,force_touch,finger_touch,camera_push}.jsonl and their .truth.json\n";
   return 0;
 }

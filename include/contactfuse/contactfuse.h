@@ -55,12 +55,12 @@ extern "C" {
 
 typedef enum cf_status {
   CF_OK = 0,
-  CF_INVALID_INPUT = 1,    /* bad data: a malformed cloud or record, NaN, out of range, time going back */
+  CF_INVALID_INPUT = 1, /* bad data: a malformed cloud or record, NaN, out of range, time going back */
   CF_INVALID_ARGUMENT = 2, /* a NULL handle or pointer, an index out of range */
-  CF_OUT_OF_MEMORY = 3,    /* nothing changed */
-  CF_FRAME_FAILED = 4,     /* the cloud was fused, but its frame could not be built (out of memory) */
-  CF_IO_ERROR = 5,         /* a log cannot be opened or read */
-  CF_INTERNAL_ERROR = 6    /* anything else; the message says what */
+  CF_OUT_OF_MEMORY = 3, /* nothing changed */
+  CF_FRAME_FAILED = 4, /* the cloud was fused, but its frame could not be built (out of memory) */
+  CF_IO_ERROR = 5, /* a log cannot be opened or read */
+  CF_INTERNAL_ERROR = 6 /* anything else; the message says what */
 } cf_status;
 
 typedef enum cf_hypothesis_type { CF_REGULAR = 0, CF_SUPPORT = 1, CF_NULL = 2 } cf_hypothesis_type;
@@ -74,48 +74,48 @@ typedef enum cf_event_type { CF_STARTED = 0, CF_MOVED = 1, CF_ENDED = 2 } cf_eve
  * major version is 0 (0.2.0 added max_cloud_points and max_voxels), so a program built against an
  * older header must be rebuilt; the library's soname carries MAJOR.MINOR until 1.0. */
 typedef struct cf_config {
-  double voxel_size_m;        /* voxel edge [m], in [1e-6, 1e3]; default 0.005 (the seed's 5 mm) */
-  double timeout_s;           /* entries older than now - timeout are dropped [s], >= 0; default 1 */
-  cf_condensation method;     /* default CF_CLUSTER (the seed's experiments) */
-  double threshold;           /* tau in (0, 1]; 0 = the method's default (0.1 cluster/centroid, 0.6 threshold) */
-  int tracking;               /* 1: frames carry contact ids and events (`fuse --events`); default 0 */
-  double track_radius_m;      /* a contact continues a track this close [m]; default 0.02 */
-  int end_after_frames;       /* a track ends after this many frames without a contact, >= 1; default 1 */
-  double move_threshold_m;    /* moved: farther than this from the last reported position [m]; default 0.005 */
-  int threads;                /* worker threads of the parallel stages, in [0, 1024]; 0 = all cores (default) */
+  double voxel_size_m; /* voxel edge [m], in [1e-6, 1e3]; default 0.005 (the seed's 5 mm) */
+  double timeout_s; /* entries older than now - timeout are dropped [s], >= 0; default 1 */
+  cf_condensation method; /* default CF_CLUSTER (the seed's experiments) */
+  double threshold; /* tau in (0, 1]; 0 = the method's default (0.1 cluster/centroid, 0.6 threshold) */
+  int tracking; /* 1: frames carry contact ids and events (`fuse --events`); default 0 */
+  double track_radius_m; /* a contact continues a track this close [m]; default 0.02 */
+  int end_after_frames; /* a track ends after this many frames without a contact, >= 1; default 1 */
+  double move_threshold_m; /* moved: farther than this from the last reported position [m]; default 0.005 */
+  int threads; /* worker threads of the parallel stages, in [0, 1024]; 0 = all cores (default) */
   /* Bounded memory: a cloud past either limit is refused (CF_INVALID_INPUT, nothing changed). */
-  size_t max_cloud_points;    /* points in one cloud, >= 1; default 2^24 */
-  size_t max_voxels;          /* voxels the space holds, in [1, 2^32 - 2]; default 2^22 (RELIABILITY.md) */
+  size_t max_cloud_points; /* points in one cloud, >= 1; default 2^24 */
+  size_t max_voxels; /* voxels the space holds, in [1, 2^32 - 2]; default 2^22 (RELIABILITY.md) */
 } cf_config;
 
 /* One hypothesis cloud from one source at one time, as structure-of-arrays (`size` points). fx, fy,
  * fz are all NULL or all set. */
 typedef struct cf_cloud {
-  const char* source;         /* generator id, non-empty */
-  double t_s;                 /* log time [s] */
+  const char* source; /* generator id, non-empty */
+  double t_s; /* log time [s] */
   cf_hypothesis_type type;
-  int replace;                /* 1: the source's earlier entries are removed first (fusion rule 7) */
+  int replace; /* 1: the source's earlier entries are removed first (fusion rule 7) */
   size_t size;
   const double* x_m;
   const double* y_m;
   const double* z_m;
-  const double* likelihood;   /* p in [0, 1] per point */
-  const double* fx_n;         /* optional force per point [N] */
+  const double* likelihood; /* p in [0, 1] per point */
+  const double* fx_n; /* optional force per point [N] */
   const double* fy_n;
   const double* fz_n;
 } cf_cloud;
 
 /* One condensed contact of the current frame (seed §4.6.2). */
 typedef struct cf_contact {
-  double position_m[3];       /* likelihood-weighted centre */
-  double sigma_m;             /* likelihood-weighted spread */
-  double mass;                /* sum of H */
-  double likelihood;          /* max H */
+  double position_m[3]; /* likelihood-weighted centre */
+  double sigma_m; /* likelihood-weighted spread */
+  double mass; /* sum of H */
+  double likelihood; /* max H */
   size_t voxels;
-  size_t source_count;        /* names: cf_frame_contact_source() */
+  size_t source_count; /* names: cf_frame_contact_source() */
   int has_force;
   double force_n[3];
-  int64_t id;                 /* track id; -1 when not tracked */
+  int64_t id; /* track id; -1 when not tracked */
 } cf_contact;
 
 typedef struct cf_event {
@@ -123,7 +123,7 @@ typedef struct cf_event {
   int64_t id;
   double position_m[3];
   double likelihood;
-  size_t source_count;        /* names: cf_frame_event_source() */
+  size_t source_count; /* names: cf_frame_event_source() */
 } cf_event;
 
 typedef struct cf_integrator cf_integrator;
@@ -156,16 +156,17 @@ CF_API size_t cf_frame_event_count(const cf_integrator* integrator) CF_NOEXCEPT;
 CF_API cf_status cf_frame_event(const cf_integrator* integrator, size_t i, cf_event* out) CF_NOEXCEPT;
 CF_API const char* cf_frame_event_source(const cf_integrator* integrator, size_t event, size_t k) CF_NOEXCEPT;
 /* The frame as the line `contactfuse fuse` writes (newline included), events when with_events. */
-CF_API cf_status cf_frame_json(cf_integrator* integrator, int with_events, const char** text, size_t* length) CF_NOEXCEPT;
+CF_API cf_status cf_frame_json(cf_integrator* integrator, int with_events, const char** text,
+                               size_t* length) CF_NOEXCEPT;
 
 /* A `fuse` log (JSON Lines, docs/formats.md), read record by record. */
 typedef enum cf_record_kind { CF_RECORD_HEADER = 0, CF_RECORD_CLOUD = 1, CF_RECORD_DETACH = 2 } cf_record_kind;
 typedef struct cf_record {
   cf_record_kind kind;
-  size_t line;                /* 1-based line of the record in the log */
-  size_t source_count;        /* header: the declared sources */
+  size_t line; /* 1-based line of the record in the log */
+  size_t source_count; /* header: the declared sources */
   const char* const* sources;
-  cf_cloud cloud;             /* cloud: the whole cloud; detach: source and t_s */
+  cf_cloud cloud; /* cloud: the whole cloud; detach: source and t_s */
 } cf_record;
 
 CF_API cf_status cf_log_open(const char* path, cf_log** out) CF_NOEXCEPT;

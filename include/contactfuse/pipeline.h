@@ -32,33 +32,33 @@ extern "C" {
 
 /* One pad's taxels, row-major: values[i * cols + j] for taxel (i, j); rows x cols of sensors.yml. */
 typedef struct cf_tactile {
-  const char* pad;           /* the pad's id in sensors.yml */
+  const char* pad; /* the pad's id in sensors.yml */
   size_t size;
-  const double* values;      /* finite, >= 0, in the pad's units */
+  const double* values; /* finite, >= 0, in the pad's units */
 } cf_tactile;
 
 /* One step's readings. Fill with cf_readings_default() first (nothing given), then set what the
  * step has; the struct grows between minor versions while the major version is 0. */
 typedef struct cf_readings {
-  double t_s;                          /* [s], finite, after the previous step's */
-  size_t joint_count;                  /* 0: no joint state this step (the last one holds) */
+  double t_s; /* [s], finite, after the previous step's */
+  size_t joint_count; /* 0: no joint state this step (the last one holds) */
   const char* const* joint_names;
-  const double* joint_values;          /* [rad] or [m] */
-  int hand_commanded, hand_actuated;   /* 1 or 0; -1: unchanged (default) */
+  const double* joint_values; /* [rad] or [m] */
+  int hand_commanded, hand_actuated; /* 1 or 0; -1: unchanged (default) */
   int has_wrench;
-  double force_n[3], torque_nm[3];     /* in the force-torque sensor's frame */
+  double force_n[3], torque_nm[3]; /* in the force-torque sensor's frame */
   size_t tactile_count;
-  const cf_tactile* tactile;           /* at most one reading a pad */
-  int has_points;                      /* 1: x_m, y_m, z_m hold point_count segmented object points */
-  int points_in_root_frame;            /* 0: in the depth camera's optical frame (default); 1: root frame */
+  const cf_tactile* tactile; /* at most one reading a pad */
+  int has_points; /* 1: x_m, y_m, z_m hold point_count segmented object points */
+  int points_in_root_frame; /* 0: in the depth camera's optical frame (default); 1: root frame */
   size_t point_count;
   const double* x_m;
   const double* y_m;
   const double* z_m;
-  int has_object;                      /* 1: the perceived object pose below */
-  const char* object_mesh;             /* its OBJ file, or NULL (then the run config's simulator mesh) */
+  int has_object; /* 1: the perceived object pose below */
+  const char* object_mesh; /* its OBJ file, or NULL (then the run config's simulator mesh) */
   double object_position_m[3];
-  double object_orientation_xyzw[4];   /* unit quaternion (norm within 0.01 of 1) */
+  double object_orientation_xyzw[4]; /* unit quaternion (norm within 0.01 of 1) */
 } cf_readings;
 
 typedef struct cf_pipeline cf_pipeline;
@@ -82,13 +82,18 @@ CF_API const char* cf_pipeline_messages(const cf_pipeline* pipeline) CF_NOEXCEPT
 /* The last step's frames, frame < its frame_count. */
 CF_API double cf_pipeline_frame_time(const cf_pipeline* pipeline, size_t frame) CF_NOEXCEPT;
 CF_API size_t cf_pipeline_frame_contact_count(const cf_pipeline* pipeline, size_t frame) CF_NOEXCEPT;
-CF_API cf_status cf_pipeline_frame_contact(const cf_pipeline* pipeline, size_t frame, size_t i, cf_contact* out) CF_NOEXCEPT;
-CF_API const char* cf_pipeline_frame_contact_source(const cf_pipeline* pipeline, size_t frame, size_t contact, size_t k) CF_NOEXCEPT;
+CF_API cf_status cf_pipeline_frame_contact(const cf_pipeline* pipeline, size_t frame, size_t i,
+                                           cf_contact* out) CF_NOEXCEPT;
+CF_API const char* cf_pipeline_frame_contact_source(const cf_pipeline* pipeline, size_t frame, size_t contact,
+                                                    size_t k) CF_NOEXCEPT;
 CF_API size_t cf_pipeline_frame_event_count(const cf_pipeline* pipeline, size_t frame) CF_NOEXCEPT;
-CF_API cf_status cf_pipeline_frame_event(const cf_pipeline* pipeline, size_t frame, size_t i, cf_event* out) CF_NOEXCEPT;
-CF_API const char* cf_pipeline_frame_event_source(const cf_pipeline* pipeline, size_t frame, size_t event, size_t k) CF_NOEXCEPT;
+CF_API cf_status cf_pipeline_frame_event(const cf_pipeline* pipeline, size_t frame, size_t i,
+                                         cf_event* out) CF_NOEXCEPT;
+CF_API const char* cf_pipeline_frame_event_source(const cf_pipeline* pipeline, size_t frame, size_t event,
+                                                  size_t k) CF_NOEXCEPT;
 /* The frame as the line `contactfuse run` writes (newline included), events when the pipeline tracks. */
-CF_API cf_status cf_pipeline_frame_json(cf_pipeline* pipeline, size_t frame, const char** text, size_t* length) CF_NOEXCEPT;
+CF_API cf_status cf_pipeline_frame_json(cf_pipeline* pipeline, size_t frame, const char** text,
+                                        size_t* length) CF_NOEXCEPT;
 
 #ifdef __cplusplus
 }

@@ -28,8 +28,8 @@ constexpr std::uint8_t entry_type_flag(HypothesisType type) {
 
 struct SourceColumnView {
   std::span<const std::uint8_t> flags;  ///< EntryFlag bits; 0 = no entry
-  std::span<const double> likelihood;   ///< p of the entry
-  std::span<const double> t_s;          ///< log time the entry was written [s]
+  std::span<const double> likelihood;  ///< p of the entry
+  std::span<const double> t_s;  ///< log time the entry was written [s]
   std::span<const double> fx_n, fy_n, fz_n;  ///< force [N]; empty if the source never sent force
 };
 

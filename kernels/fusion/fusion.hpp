@@ -18,9 +18,9 @@
 namespace contactfuse::kernels {
 
 struct FusedVoxel {
-  double likelihood = 0.0;   ///< H of Eq. 4.14
-  std::uint8_t types = 0;    ///< OR of the entries' EntryFlag bits
-  std::uint64_t sources = 0; ///< bit s set when source s has an entry
+  double likelihood = 0.0;  ///< H of Eq. 4.14
+  std::uint8_t types = 0;  ///< OR of the entries' EntryFlag bits
+  std::uint64_t sources = 0;  ///< bit s set when source s has an entry
 };
 
 inline FusedVoxel fuse_voxel(std::span<const SourceColumnView> columns, std::size_t slot) {

@@ -34,7 +34,9 @@ struct KeyLayout {
   }
   std::uint64_t row_of(std::uint64_t key) const { return key >> bits_x; }
   std::uint64_t x_of(std::uint64_t key) const { return key & ((std::uint64_t{1} << bits_x) - 1); }
-  std::int64_t y_of_row(std::uint64_t row) const { return static_cast<std::int64_t>(row & ((std::uint64_t{1} << bits_y) - 1)); }
+  std::int64_t y_of_row(std::uint64_t row) const {
+    return static_cast<std::int64_t>(row & ((std::uint64_t{1} << bits_y) - 1));
+  }
   std::int64_t z_of_row(std::uint64_t row) const { return static_cast<std::int64_t>(row >> bits_y); }
   std::uint64_t row(std::int64_t y, std::int64_t z) const {
     return (static_cast<std::uint64_t>(z) << bits_y) | static_cast<std::uint64_t>(y);
@@ -47,11 +49,16 @@ constexpr std::uint64_t pack_index(const VoxelIndex& k) {
   return u(k.x) | (u(k.y) << 21) | (u(k.z) << 42);
 }
 constexpr VoxelIndex unpack_index(std::uint64_t p) {
-  const auto s = [](std::uint64_t u) { return static_cast<std::int32_t>(static_cast<std::int64_t>(u & 0x1fffffULL) - static_cast<std::int64_t>(kMortonBias)); };
+  const auto s = [](std::uint64_t u) {
+    return static_cast<std::int32_t>(static_cast<std::int64_t>(u & 0x1fffffULL) -
+                                     static_cast<std::int64_t>(kMortonBias));
+  };
   return {s(p), s(p >> 21), s(p >> 42)};
 }
 
-constexpr int bits_for(std::int64_t span) { return std::max(1, static_cast<int>(std::bit_width(static_cast<std::uint64_t>(span)))); }
+constexpr int bits_for(std::int64_t span) {
+  return std::max(1, static_cast<int>(std::bit_width(static_cast<std::uint64_t>(span))));
+}
 
 /// Rows are looked up in a dense table indexed by the packed row when the box's rows are few next to
 /// the voxels (the usual, compact case), else in a hash table.
@@ -72,7 +79,8 @@ std::uint32_t load(std::span<std::uint32_t> parent, std::uint32_t x) {
 template <bool kAtomic>
 bool replace(std::span<std::uint32_t> parent, std::uint32_t x, std::uint32_t expected, std::uint32_t desired) {
   if constexpr (kAtomic) {
-    return std::atomic_ref<std::uint32_t>(parent[x]).compare_exchange_strong(expected, desired, std::memory_order_relaxed);
+    return std::atomic_ref<std::uint32_t>(parent[x]).compare_exchange_strong(expected, desired,
+                                                                             std::memory_order_relaxed);
   }
   parent[x] = desired;
   return true;
@@ -111,7 +119,6 @@ void unite(std::span<std::uint32_t> parent, std::uint32_t a, std::uint32_t b) {
   }
 }
 
-
 /// The dense path is taken when the box's bit grid takes at most this many 64-bit words a voxel:
 /// compact clusters and clutter (the bench's cluttered sets at fill 0.3 take 0.05–0.3). Measured
 /// crossovers, random voxels in a cube, 1 thread: 1e5 voxels, dense ×1.6 faster at 2 words a voxel
@@ -123,7 +130,8 @@ constexpr std::size_t kDenseLargeFrom = 16384;  // voxels
 /// Runs join_row(row, atomic) over every row: serially with plain unions by size over `nodes` nodes,
 /// or in parallel tasks of kUnionFindRowGrain rows with lock-free unions. Both paths use it.
 template <class JoinRow>
-void join_all_rows(std::size_t rows, std::size_t nodes, bool parallel, std::vector<std::uint32_t>& size, JoinRow&& join_row) {
+void join_all_rows(std::size_t rows, std::size_t nodes, bool parallel, std::vector<std::uint32_t>& size,
+                   JoinRow&& join_row) {
   if (!parallel) {
     size.assign(nodes, 1);
     for (std::size_t row = 0; row < rows; ++row) join_row(row, std::false_type{});
@@ -148,14 +156,16 @@ static_assert(popcount64(0) == 0 && popcount64(~std::uint64_t{0}) == 64 && popco
 /// consecutive x in a row, numbered in grid order. id(row, x) is one popcount away: runs started in
 /// the words before x's, plus those started in its word up to x, minus one.
 struct RunGrid {
-  const std::uint64_t* bits;    // voxel present
+  const std::uint64_t* bits;  // voxel present
   const std::uint64_t* starts;  // run starts here: bit set and x − 1 not
-  const std::uint32_t* rank;    // runs started before each word, in grid order
+  const std::uint32_t* rank;  // runs started before each word, in grid order
   std::size_t words;
   bool test(std::size_t row, std::uint64_t x) const {
     return (x >> 6) < words && ((bits[row * words + (x >> 6)] >> (x & 63)) & 1) != 0;
   }
-  std::uint32_t id(std::size_t row, std::uint64_t x) const { return id_at((static_cast<std::uint64_t>(row * words) << 6) + x); }
+  std::uint32_t id(std::size_t row, std::uint64_t x) const {
+    return id_at((static_cast<std::uint64_t>(row * words) << 6) + x);
+  }
   /// Run of grid bit b (precondition: set).
   std::uint32_t id_at(std::uint64_t b) const {
     const std::size_t w = static_cast<std::size_t>(b >> 6);
@@ -196,7 +206,6 @@ void touching_runs(const RunGrid& g, std::size_t a, std::size_t b, OnPair&& on_p
   }
 }
 
-
 /// Labels through the box's bit grid (see kDenseWordsPerVoxelLarge): no sort and no row table. Unions
 /// join runs, not voxels, so a full row is one node; then each voxel takes its run's label.
 void label_dense_box(std::span<std::uint32_t> roots, UnionFindScratch& scratch, const VoxelIndex& lo,
@@ -215,7 +224,8 @@ void label_dense_box(std::span<std::uint32_t> roots, UnionFindScratch& scratch, 
   for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       const VoxelIndex k = unpack_index(bit_of[i]);
-      const auto row = static_cast<std::uint64_t>(std::int64_t{k.z} - lo.z) * sy + static_cast<std::uint64_t>(std::int64_t{k.y} - lo.y);
+      const auto row = static_cast<std::uint64_t>(std::int64_t{k.z} - lo.z) * sy +
+                       static_cast<std::uint64_t>(std::int64_t{k.y} - lo.y);
       bit_of[i] = (row * words << 6) + static_cast<std::uint64_t>(std::int64_t{k.x} - lo.x);
     }
   });
@@ -249,7 +259,8 @@ void label_dense_box(std::span<std::uint32_t> roots, UnionFindScratch& scratch, 
     const std::uint64_t y = row % sy, z = row / sy;
     for (const auto& [dy, dz] : kForwardRows) {
       if ((dy < 0 && y == 0) || (dy > 0 && y + 1 == sy) || (dz > 0 && z + 1 == sz)) continue;  // outside the box
-      const std::size_t other = static_cast<std::size_t>((z + static_cast<std::uint64_t>(dz)) * sy + y + static_cast<std::uint64_t>(static_cast<std::int64_t>(dy)));
+      const std::size_t other = static_cast<std::size_t>((z + static_cast<std::uint64_t>(dz)) * sy + y +
+                                                         static_cast<std::uint64_t>(static_cast<std::int64_t>(dy)));
       touching_runs(g, row, other, [&](std::uint32_t a, std::uint32_t b) {
         if (load<kAtomic>(parent, a) == load<kAtomic>(parent, b)) return;  // joined already, usually
         if constexpr (kAtomic) {
@@ -334,17 +345,25 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
   });
   const bool parallel = n >= kUnionFindSerialCutoff && max_concurrency() > 1;
   {
-    const auto span = [](std::int32_t a, std::int32_t b) { return static_cast<std::uint64_t>(std::int64_t{b} - a + 1); };
+    const auto span = [](std::int32_t a, std::int32_t b) {
+      return static_cast<std::uint64_t>(std::int64_t{b} - a + 1);
+    };
     const std::uint64_t words = (span(lo.x, hi.x) + 63) >> 6;
     // words × rows, each factor < 2^21: no overflow in 64 bits.
     const std::uint64_t per_voxel = n < kDenseLargeFrom ? kDenseWordsPerVoxelSmall : kDenseWordsPerVoxelLarge;
     if (words * span(lo.y, hi.y) * span(lo.z, hi.z) <= per_voxel * n)
       return label_dense_box(roots, scratch, lo, hi, parallel);
   }
-  KeyLayout layout{lo.x, lo.y, lo.z, std::int64_t{hi.y} - lo.y, std::int64_t{hi.z} - lo.z,
-                   bits_for(std::int64_t{hi.x} - lo.x), bits_for(std::int64_t{hi.y} - lo.y)};
+  KeyLayout layout{lo.x,
+                   lo.y,
+                   lo.z,
+                   std::int64_t{hi.y} - lo.y,
+                   std::int64_t{hi.z} - lo.z,
+                   bits_for(std::int64_t{hi.x} - lo.x),
+                   bits_for(std::int64_t{hi.y} - lo.y)};
   for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) keys[i] = {layout.key(unpack_index(cells[i])), static_cast<std::uint32_t>(i)};
+    for (std::size_t i = begin; i < end; ++i)
+      keys[i] = {layout.key(unpack_index(cells[i])), static_cast<std::uint32_t>(i)};
   });
   radix_sort_by_code(keys, scratch.sort_buffer, scratch.sort_counts);
 
@@ -352,7 +371,8 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
   auto& row_begin = scratch.row_begin;
   row_begin.clear();
   for (std::size_t p = 0; p < n; ++p)
-    if (p == 0 || layout.row_of(keys[p].code) != layout.row_of(keys[p - 1].code)) row_begin.push_back(static_cast<std::uint32_t>(p));
+    if (p == 0 || layout.row_of(keys[p].code) != layout.row_of(keys[p - 1].code))
+      row_begin.push_back(static_cast<std::uint32_t>(p));
   const std::size_t rows = row_begin.size();
   row_begin.push_back(static_cast<std::uint32_t>(n));
   auto& row_keys = scratch.row_keys;
@@ -361,7 +381,8 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
   const bool dense = dense_size <= std::max<std::uint64_t>(kDenseRowsPerVoxel * n, kDenseRowsMin);
   if (dense) {
     row_slots.assign(dense_size, kNoSlot);
-    for (std::size_t r = 0; r < rows; ++r) row_slots[layout.row_of(keys[row_begin[r]].code)] = static_cast<std::uint32_t>(r);
+    for (std::size_t r = 0; r < rows; ++r)
+      row_slots[layout.row_of(keys[row_begin[r]].code)] = static_cast<std::uint32_t>(r);
   } else {
     row_keys.assign(hash_index_capacity_for(rows), kNoMortonCode);  // packed rows < 2^42, never the sentinel
     row_slots.resize(row_keys.size());
@@ -426,7 +447,8 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
       std::uint32_t& s = smallest[find_root<false>(parent, static_cast<std::uint32_t>(p))];
       s = std::min(s, keys[p].index);
     }
-    for (std::size_t p = 0; p < n; ++p) roots[keys[p].index] = smallest[find_root<false>(parent, static_cast<std::uint32_t>(p))];
+    for (std::size_t p = 0; p < n; ++p)
+      roots[keys[p].index] = smallest[find_root<false>(parent, static_cast<std::uint32_t>(p))];
     return;
   }
   for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {

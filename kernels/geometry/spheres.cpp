@@ -31,7 +31,8 @@ double distance_to_union(const SphereSpans& s, double px, double py, double pz) 
 
 void signed_distance_to_spheres(const SphereSpans& spheres, const PointSpans& points, std::span<double> out) {
   for_blocks(kBlocking, points.size(), [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) out[i] = distance_to_union(spheres, points.x[i], points.y[i], points.z[i]);
+    for (std::size_t i = begin; i < end; ++i)
+      out[i] = distance_to_union(spheres, points.x[i], points.y[i], points.z[i]);
   });
 }
 
@@ -46,33 +47,37 @@ void classify_against_spheres(const SphereSpans& spheres, const PointSpans& poin
   // so that rounding cannot drop a sphere the full test would have counted.
   constexpr std::size_t kGroup = 64;
   const std::size_t groups = (points.size() + kGroup - 1) / kGroup;
-  for_blocks({kBlocking.serial_cutoff / kGroup, kBlocking.grain / kGroup}, groups, [&](std::size_t first, std::size_t last) {
-    std::vector<double> cx, cy, cz, r;
-    for (std::size_t group = first; group < last; ++group) {
-      const std::size_t g = group * kGroup, stop = std::min(points.size(), g + kGroup);
-      double lo[3] = {points.x[g], points.y[g], points.z[g]}, hi[3] = {lo[0], lo[1], lo[2]};
-      for (std::size_t i = g + 1; i < stop; ++i) {
-        const double p[3] = {points.x[i], points.y[i], points.z[i]};
-        for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
-      }
-      cx.clear(), cy.clear(), cz.clear(), r.clear();
-      for (std::size_t j = 0; j < spheres.size(); ++j) {
-        const double c[3] = {spheres.cx[j], spheres.cy[j], spheres.cz[j]};
-        double gap2 = 0.0;  // squared distance from the centre to the group's box
-        for (int a = 0; a < 3; ++a) {
-          const double d = std::max({lo[a] - c[a], 0.0, c[a] - hi[a]});
-          gap2 += d * d;
-        }
-        const double reach = spheres.r[j] + tolerance_m + 1e-9;
-        if (!(gap2 > reach * reach)) cx.push_back(c[0]), cy.push_back(c[1]), cz.push_back(c[2]), r.push_back(spheres.r[j]);
-      }
-      const SphereSpans near{cx, cy, cz, r};
-      for (std::size_t i = g; i < stop; ++i) {
-        const double d = distance_to_union(near, points.x[i], points.y[i], points.z[i]);
-        out[i] = d < -tolerance_m ? SurfaceClass::kInside : d <= tolerance_m ? SurfaceClass::kSurface : SurfaceClass::kOutside;
-      }
-    }
-  });
+  for_blocks({kBlocking.serial_cutoff / kGroup, kBlocking.grain / kGroup}, groups,
+             [&](std::size_t first, std::size_t last) {
+               std::vector<double> cx, cy, cz, r;
+               for (std::size_t group = first; group < last; ++group) {
+                 const std::size_t g = group * kGroup, stop = std::min(points.size(), g + kGroup);
+                 double lo[3] = {points.x[g], points.y[g], points.z[g]}, hi[3] = {lo[0], lo[1], lo[2]};
+                 for (std::size_t i = g + 1; i < stop; ++i) {
+                   const double p[3] = {points.x[i], points.y[i], points.z[i]};
+                   for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+                 }
+                 cx.clear(), cy.clear(), cz.clear(), r.clear();
+                 for (std::size_t j = 0; j < spheres.size(); ++j) {
+                   const double c[3] = {spheres.cx[j], spheres.cy[j], spheres.cz[j]};
+                   double gap2 = 0.0;  // squared distance from the centre to the group's box
+                   for (int a = 0; a < 3; ++a) {
+                     const double d = std::max({lo[a] - c[a], 0.0, c[a] - hi[a]});
+                     gap2 += d * d;
+                   }
+                   const double reach = spheres.r[j] + tolerance_m + 1e-9;
+                   if (!(gap2 > reach * reach))
+                     cx.push_back(c[0]), cy.push_back(c[1]), cz.push_back(c[2]), r.push_back(spheres.r[j]);
+                 }
+                 const SphereSpans near{cx, cy, cz, r};
+                 for (std::size_t i = g; i < stop; ++i) {
+                   const double d = distance_to_union(near, points.x[i], points.y[i], points.z[i]);
+                   out[i] = d < -tolerance_m   ? SurfaceClass::kInside
+                            : d <= tolerance_m ? SurfaceClass::kSurface
+                                               : SurfaceClass::kOutside;
+                 }
+               }
+             });
 }
 
 Box bounding_box_of_spheres(const SphereSpans& s, double margin_m) {
@@ -92,7 +97,8 @@ void sphere_lattice(double cx, double cy, double cz, double r, double spacing_m,
                     std::vector<double>& y, std::vector<double>& z) {
   const double golden_angle = std::numbers::pi * (3.0 - std::sqrt(5.0));
   // A sphere's area over a spacing² patch each; at least a few points even for tiny spheres.
-  const auto n = static_cast<std::size_t>(std::max(4.0, std::ceil(4.0 * std::numbers::pi * r * r / (spacing_m * spacing_m))));
+  const auto n =
+      static_cast<std::size_t>(std::max(4.0, std::ceil(4.0 * std::numbers::pi * r * r / (spacing_m * spacing_m))));
   for (std::size_t k = 0; k < n; ++k) {
     const double h = 1.0 - 2.0 * (static_cast<double>(k) + 0.5) / static_cast<double>(n);  // z in (−1, 1)
     const double ring = std::sqrt(1.0 - h * h), phi = golden_angle * static_cast<double>(k);

@@ -23,7 +23,7 @@ namespace contactfuse::kernels {
 
 struct SphereSpans {
   std::span<const double> cx, cy, cz;  ///< centres [m]
-  std::span<const double> r;           ///< radii [m], ≥ 0
+  std::span<const double> r;  ///< radii [m], ≥ 0
   std::size_t size() const { return r.size(); }
 };
 

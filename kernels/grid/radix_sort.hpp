@@ -39,7 +39,8 @@ inline void histogram(const CodeIndex* keys, std::size_t n, const std::array<int
   std::array<int, kDigits> shift;
   for (int d = 0; d < kDigits; ++d) shift[static_cast<std::size_t>(d)] = 8 * digits[static_cast<std::size_t>(d)];
   for (std::size_t i = 0; i < n; ++i)
-    for (int d = 0; d < kDigits; ++d) ++count[static_cast<std::size_t>(d)][(keys[i].code >> shift[static_cast<std::size_t>(d)]) & 0xffU];
+    for (int d = 0; d < kDigits; ++d)
+      ++count[static_cast<std::size_t>(d)][(keys[i].code >> shift[static_cast<std::size_t>(d)]) & 0xffU];
 }
 
 /// Stable LSD sort of data[0, n) on the bytes where `differing` has bits, with scratch[0, n) to
@@ -103,7 +104,8 @@ inline void radix_sort_by_code(std::vector<CodeIndex>& keys, std::vector<CodeInd
   parallel_range(blocks, 1, [&](std::size_t first, std::size_t last) {
     for (std::size_t b = first; b < last; ++b) {
       count[b].fill(0);
-      for (std::size_t i = b * kRadixPartitionBlock; i < std::min(n, (b + 1) * kRadixPartitionBlock); ++i) ++count[b][part(keys[i])];
+      for (std::size_t i = b * kRadixPartitionBlock; i < std::min(n, (b + 1) * kRadixPartitionBlock); ++i)
+        ++count[b][part(keys[i])];
     }
   });
   std::array<std::uint32_t, 257> part_begin{};
@@ -123,7 +125,8 @@ inline void radix_sort_by_code(std::vector<CodeIndex>& keys, std::vector<CodeInd
   const std::uint64_t below = differing & ((std::uint64_t{1} << shift) - 1);
   parallel_range(256, 1, [&](std::size_t first, std::size_t last) {
     for (std::size_t p = first; p < last; ++p)
-      detail::lsd_sort(buffer.data() + part_begin[p], keys.data() + part_begin[p], part_begin[p + 1] - part_begin[p], below);
+      detail::lsd_sort(buffer.data() + part_begin[p], keys.data() + part_begin[p], part_begin[p + 1] - part_begin[p],
+                       below);
   });
   keys.swap(buffer);
 }

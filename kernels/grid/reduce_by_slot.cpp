@@ -119,7 +119,8 @@ void reduce_by_slot(std::span<const std::uint32_t> point_slot, const CloudSpans&
   // 2. Each part on its own: its voxels met, in index order, then put in slot order.
   const auto reduce = [&](std::size_t p) {
     const std::size_t lo = p << shift, hi = partition ? std::min(slot_count, (p + 1) << shift) : slot_count;
-    s.part_voxels[p] = reduce_part(s, points, with_force, s.part_begin[p], s.part_begin[p + 1], lo, hi, partition, local_of_slot);
+    s.part_voxels[p] =
+        reduce_part(s, points, with_force, s.part_begin[p], s.part_begin[p + 1], lo, hi, partition, local_of_slot);
   };
   if (partition) {
     for_each_index(parts, reduce);

@@ -43,10 +43,10 @@ struct SlotReduceScratch {
     std::uint32_t slot, index;
     double p;
   };
-  std::vector<Entry> entries;                               // the points with a slot, by part
-  std::vector<std::array<std::uint32_t, 256>> block_counts; // partition: per block, per part
-  std::vector<std::uint32_t> touched, order;                // per part: voxels met, then in slot order
-  std::vector<VoxelSums> sums;                              // per part: one per voxel met
+  std::vector<Entry> entries;  // the points with a slot, by part
+  std::vector<std::array<std::uint32_t, 256>> block_counts;  // partition: per block, per part
+  std::vector<std::uint32_t> touched, order;  // per part: voxels met, then in slot order
+  std::vector<VoxelSums> sums;  // per part: one per voxel met
   std::vector<std::uint32_t> part_begin, part_voxels, out_begin;
 };
 

@@ -37,8 +37,10 @@ inline __m128i spread_axis(__m128d p, __m128d v, __m128d& ok) {
   // Clamped so that the conversion is defined for every lane (min returns its second operand for NaN).
   const __m128d qc = _mm_max_pd(_mm_min_pd(q, _mm_set1_pd(static_cast<double>(kVoxelIndexMax))), lo);
   const __m128i t = _mm_cvttpd_epi32(qc);  // truncation toward zero, two int32 in the low half
-  const __m128i above = _mm_shuffle_epi32(_mm_castpd_si128(_mm_cmpgt_pd(_mm_cvtepi32_pd(t), qc)), _MM_SHUFFLE(3, 3, 2, 0));
-  const __m128i k = _mm_add_epi32(_mm_add_epi32(t, above), _mm_set1_epi32(static_cast<int>(kMortonBias)));  // floor, biased
+  const __m128i above =
+      _mm_shuffle_epi32(_mm_castpd_si128(_mm_cmpgt_pd(_mm_cvtepi32_pd(t), qc)), _MM_SHUFFLE(3, 3, 2, 0));
+  const __m128i k =
+      _mm_add_epi32(_mm_add_epi32(t, above), _mm_set1_epi32(static_cast<int>(kMortonBias)));  // floor, biased
   __m128i x = _mm_unpacklo_epi32(k, _mm_setzero_si128());  // two uint64 lanes
   // The steps of spread_bits_3d (kernels/morton), spelled out: the shift counts must be immediates.
   x = _mm_and_si128(_mm_or_si128(x, _mm_slli_epi64(x, 32)), _mm_set1_epi64x(0x001f00000000ffffLL));

@@ -32,9 +32,9 @@ struct CloudSpans {
 };
 
 struct VoxelizedCloud {
-  std::vector<std::uint64_t> codes;    ///< ascending, unique
-  std::vector<double> likelihood;      ///< min(1, Σ p) per voxel
-  std::vector<double> fx, fy, fz;      ///< empty when the cloud carries no force
+  std::vector<std::uint64_t> codes;  ///< ascending, unique
+  std::vector<double> likelihood;  ///< min(1, Σ p) per voxel
+  std::vector<double> fx, fy, fz;  ///< empty when the cloud carries no force
   std::size_t size() const { return codes.size(); }
 };
 

@@ -23,14 +23,14 @@
 struct cf_integrator {
   contactfuse::Integrator integrator;
   contactfuse::Frame frame;  // the current frame
-  std::string json;          // cf_frame_json's text
+  std::string json;  // cf_frame_json's text
 };
 
 struct cf_log {
   std::string path;
   contactfuse::FuseLogReader reader;
   contactfuse::FuseRecordView record;  // a .cfl log's cloud: the mapped file's columns, not a copy
-  std::string source;                  // the record's source, NUL-terminated for C
+  std::string source;  // the record's source, NUL-terminated for C
   std::vector<const char*> source_names;
   explicit cf_log(const char* p) : path(p), reader(path, contactfuse::kDefaultMaxRecordBytes) {}
 };
@@ -48,13 +48,16 @@ contactfuse::HypothesisCloudView to_cloud(const cf_cloud& c) {
   if (type != CF_REGULAR && type != CF_SUPPORT && type != CF_NULL)
     throw contactfuse::InputError("cloud type " + std::to_string(type) + " is not regular, support or null");
   if (c.size > 0 && (c.x_m == nullptr || c.y_m == nullptr || c.z_m == nullptr || c.likelihood == nullptr))
-    throw contactfuse::InputError("cloud of " + std::to_string(c.size) + " points has a NULL coordinate or likelihood array");
+    throw contactfuse::InputError("cloud of " + std::to_string(c.size) +
+                                  " points has a NULL coordinate or likelihood array");
   const int forces = (c.fx_n != nullptr) + (c.fy_n != nullptr) + (c.fz_n != nullptr);
   if (forces != 0 && forces != 3) throw contactfuse::InputError("cloud force arrays: give all of fx, fy, fz or none");
   contactfuse::HypothesisCloudView cloud;
   cloud.source = c.source;
   cloud.t_s = c.t_s;
-  cloud.type = type == CF_REGULAR ? HypothesisType::kRegular : type == CF_SUPPORT ? HypothesisType::kSupport : HypothesisType::kNull;
+  cloud.type = type == CF_REGULAR   ? HypothesisType::kRegular
+               : type == CF_SUPPORT ? HypothesisType::kSupport
+                                    : HypothesisType::kNull;
   cloud.replace = c.replace != 0;
   if (c.size > 0) {
     cloud.x_m = {c.x_m, c.size}, cloud.y_m = {c.y_m, c.size}, cloud.z_m = {c.z_m, c.size};
@@ -165,7 +168,9 @@ cf_status cf_take_frame(cf_integrator* integrator) noexcept {
   });
 }
 
-double cf_frame_time(const cf_integrator* integrator) noexcept { return integrator != nullptr ? integrator->frame.t_s : NAN; }
+double cf_frame_time(const cf_integrator* integrator) noexcept {
+  return integrator != nullptr ? integrator->frame.t_s : NAN;
+}
 
 size_t cf_frame_contact_count(const cf_integrator* integrator) noexcept {
   return integrator != nullptr ? integrator->frame.contacts.size() : 0;
@@ -175,8 +180,7 @@ cf_status cf_frame_contact(const cf_integrator* integrator, size_t i, cf_contact
   if (integrator == nullptr) return null_argument("cf_frame_contact", "integrator");
   if (out == nullptr) return null_argument("cf_frame_contact", "out");
   const auto& contacts = integrator->frame.contacts;
-  if (i >= contacts.size())
-    return out_of_range("cf_frame_contact", "contact", i, contacts.size());
+  if (i >= contacts.size()) return out_of_range("cf_frame_contact", "contact", i, contacts.size());
   fill_contact(contacts[i], *out);
   return CF_OK;
 }
@@ -195,8 +199,7 @@ cf_status cf_frame_event(const cf_integrator* integrator, size_t i, cf_event* ou
   if (integrator == nullptr) return null_argument("cf_frame_event", "integrator");
   if (out == nullptr) return null_argument("cf_frame_event", "out");
   const auto& events = integrator->frame.events;
-  if (i >= events.size())
-    return out_of_range("cf_frame_event", "event", i, events.size());
+  if (i >= events.size()) return out_of_range("cf_frame_event", "event", i, events.size());
   fill_event(events[i], *out);
   return CF_OK;
 }
@@ -281,7 +284,8 @@ cf_status cf_log_next(cf_log* log, cf_record* record, int* has_record) noexcept 
         c.size = r.cloud.size();
         c.x_m = r.cloud.x_m.data(), c.y_m = r.cloud.y_m.data(), c.z_m = r.cloud.z_m.data();
         c.likelihood = r.cloud.likelihood.data();
-        if (r.cloud.has_force()) c.fx_n = r.cloud.fx_n.data(), c.fy_n = r.cloud.fy_n.data(), c.fz_n = r.cloud.fz_n.data();
+        if (r.cloud.has_force())
+          c.fx_n = r.cloud.fx_n.data(), c.fy_n = r.cloud.fy_n.data(), c.fz_n = r.cloud.fz_n.data();
         break;
       }
     }

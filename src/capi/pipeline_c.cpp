@@ -16,8 +16,8 @@
 struct cf_pipeline {
   contactfuse::Pipeline pipeline;
   std::vector<contactfuse::Frame> frames;  // the last step's
-  std::string messages;                    // the last step's warnings and failures
-  std::string json;                        // cf_pipeline_frame_json's text
+  std::string messages;  // the last step's warnings and failures
+  std::string json;  // cf_pipeline_frame_json's text
 };
 
 namespace {
@@ -37,7 +37,8 @@ contactfuse::SensorReadings to_readings(const cf_readings& c) {
   }
   const auto flag = [](int value, const char* what) -> std::optional<bool> {
     if (value == -1) return std::nullopt;
-    if (value != 0 && value != 1) throw InputError(std::string(what) + " must be 1, 0 or -1 (unchanged), got " + std::to_string(value));
+    if (value != 0 && value != 1)
+      throw InputError(std::string(what) + " must be 1, 0 or -1 (unchanged), got " + std::to_string(value));
     return value == 1;
   };
   r.hand_commanded = flag(c.hand_commanded, "hand_commanded");
@@ -45,7 +46,8 @@ contactfuse::SensorReadings to_readings(const cf_readings& c) {
   if (c.has_wrench)
     r.wrench = contactfuse::Wrench{Eigen::Vector3d(c.force_n[0], c.force_n[1], c.force_n[2]),
                                    Eigen::Vector3d(c.torque_nm[0], c.torque_nm[1], c.torque_nm[2])};
-  if (c.tactile_count > 0 && c.tactile == nullptr) throw InputError(std::to_string(c.tactile_count) + " tactile readings in a NULL array");
+  if (c.tactile_count > 0 && c.tactile == nullptr)
+    throw InputError(std::to_string(c.tactile_count) + " tactile readings in a NULL array");
   for (std::size_t k = 0; k < c.tactile_count; ++k) {
     const cf_tactile& t = c.tactile[k];
     if (t.pad == nullptr) throw InputError("tactile reading " + std::to_string(k) + " has a NULL pad id");
@@ -74,7 +76,8 @@ contactfuse::SensorReadings to_readings(const cf_readings& c) {
     Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);
     const double norm = rotation.norm();
     if (!(std::abs(norm - 1.0) <= 0.01))
-      throw InputError("object orientation has norm " + contactfuse::format_number(norm) + "; a rotation quaternion has norm 1");
+      throw InputError("object orientation has norm " + contactfuse::format_number(norm) +
+                       "; a rotation quaternion has norm 1");
     object.pose.linear() = rotation.normalized().toRotationMatrix();  // as a sensor log's object_pose record
     object.pose.translation() = Eigen::Vector3d(c.object_position_m[0], c.object_position_m[1], c.object_position_m[2]);
     r.object = std::move(object);
@@ -97,12 +100,14 @@ void cf_readings_default(cf_readings* readings) noexcept {
   readings->object_orientation_xyzw[3] = 1.0;
 }
 
-cf_status cf_pipeline_create(const char* robot_dir, const char* config_path, int threads, int events, cf_pipeline** out) noexcept {
+cf_status cf_pipeline_create(const char* robot_dir, const char* config_path, int threads, int events,
+                             cf_pipeline** out) noexcept {
   if (out == nullptr) return null_argument("cf_pipeline_create", "out");
   *out = nullptr;
   if (robot_dir == nullptr) return null_argument("cf_pipeline_create", "robot_dir");
   return guarded([&] {
-    contactfuse::RunConfig config = config_path != nullptr ? contactfuse::load_run_config(config_path) : contactfuse::RunConfig{};
+    contactfuse::RunConfig config =
+        config_path != nullptr ? contactfuse::load_run_config(config_path) : contactfuse::RunConfig{};
     if (threads != -1) config.generators.threads = config.integrator.threads = threads;  // validated by the pipeline
     if (events != 0) config.integrator.tracking.enabled = true;
     *out = new cf_pipeline{contactfuse::Pipeline::from_folder(robot_dir, std::move(config)), {}, {}, {}};
@@ -120,10 +125,11 @@ cf_status cf_pipeline_step(cf_pipeline* pipeline, const cf_readings* readings, s
     contactfuse::PipelineStep step = pipeline->pipeline.step(to_readings(*readings));
     std::string messages;
     for (const std::string& w : step.warnings) messages += "warning: " + w + '\n';
-    for (const contactfuse::GeneratorFailure& f : step.failures) messages += f.generator + " generator: " + f.message + '\n';
+    for (const contactfuse::GeneratorFailure& f : step.failures)
+      messages += f.generator + " generator: " + f.message + '\n';
     for (const contactfuse::FusionFailure& f : step.fusion_failures)
-      messages += "fusing the " + contactfuse::json_quoted(f.source) + " cloud at t = " + contactfuse::format_number(f.t_s) +
-                  " s: " + f.message + '\n';
+      messages += "fusing the " + contactfuse::json_quoted(f.source) +
+                  " cloud at t = " + contactfuse::format_number(f.t_s) + " s: " + f.message + '\n';
     pipeline->frames = std::move(step.frames);
     pipeline->messages = std::move(messages);
     if (frame_count != nullptr) *frame_count = pipeline->frames.size();
@@ -131,7 +137,9 @@ cf_status cf_pipeline_step(cf_pipeline* pipeline, const cf_readings* readings, s
   });
 }
 
-const char* cf_pipeline_messages(const cf_pipeline* pipeline) noexcept { return pipeline != nullptr ? pipeline->messages.c_str() : ""; }
+const char* cf_pipeline_messages(const cf_pipeline* pipeline) noexcept {
+  return pipeline != nullptr ? pipeline->messages.c_str() : "";
+}
 
 double cf_pipeline_frame_time(const cf_pipeline* pipeline, size_t frame) noexcept {
   const contactfuse::Frame* f = frame_at(pipeline, frame);
@@ -153,7 +161,8 @@ cf_status cf_pipeline_frame_contact(const cf_pipeline* pipeline, size_t frame, s
   return CF_OK;
 }
 
-const char* cf_pipeline_frame_contact_source(const cf_pipeline* pipeline, size_t frame, size_t contact, size_t k) noexcept {
+const char* cf_pipeline_frame_contact_source(const cf_pipeline* pipeline, size_t frame, size_t contact,
+                                             size_t k) noexcept {
   const contactfuse::Frame* f = frame_at(pipeline, frame);
   if (f == nullptr || contact >= f->contacts.size()) return nullptr;
   const auto& sources = f->contacts[contact].sources;

@@ -106,8 +106,8 @@ class OutputFile {
 /// is the same regular file as one of `reads` (same device and inode: a symlink or hard link to it
 /// counts) is refused before anything is opened, as is standard output when it is one: writing it
 /// would replace a file the verb has yet to read. Returns the reason when the output cannot be used.
-std::optional<std::string> open_output(const std::string& output, const std::vector<ReadFile>& reads,
-                                       OutputFile& file, std::ios::openmode mode = std::ios::out);
+std::optional<std::string> open_output(const std::string& output, const std::vector<ReadFile>& reads, OutputFile& file,
+                                       std::ios::openmode mode = std::ios::out);
 /// file.commit(); on failure prints "contactfuse VERB: reason" and returns 2, else 0.
 int commit_output(const std::string& verb, OutputFile& file);
 

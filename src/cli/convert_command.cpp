@@ -13,7 +13,8 @@
 namespace contactfuse::cli {
 namespace {
 
-constexpr const char* kFooter = R"X(IN is read as what it is: a .cfl log when it starts with the .cfl magic, else JSON Lines. OUT's
+constexpr const char* kFooter =
+    R"X(IN is read as what it is: a .cfl log when it starts with the .cfl magic, else JSON Lines. OUT's
 format is its extension's (.cfl or .jsonl); - (standard output) is JSON Lines unless --output-format
 says cfl; another name needs --output-format. OUT appears when complete (written as
 OUT.partial-PID, then renamed). A JSONL log is a hypothesis-cloud log (fuse input) when its first
@@ -55,7 +56,9 @@ int convert(ConvertArgs& args) {
   std::vector<ReadFile> reads = {{"input", args.input}};
   if (in->format() == LogFormat::kRosBag) {
     if (!args.topics_path)
-      return usage_error("convert", "input '" + args.input + "' is a ROS bag: give --topics FILE, the map of its topics to the sensors (docs/ros.md)");
+      return usage_error("convert",
+                         "input '" + args.input +
+                             "' is a ROS bag: give --topics FILE, the map of its topics to the sensors (docs/ros.md)");
     try {
       options.bag_topics = load_bag_topic_map(*args.topics_path);
     } catch (const ConfigError& e) {
@@ -63,7 +66,8 @@ int convert(ConvertArgs& args) {
     }
     reads.push_back({"topic map", *args.topics_path});
   } else if (args.topics_path) {
-    std::cerr << "contactfuse convert: warning: --topics is for ROS bags; '" << args.input << "' is not one, so it is not read\n";
+    std::cerr << "contactfuse convert: warning: --topics is for ROS bags; '" << args.input
+              << "' is not one, so it is not read\n";
   }
   OutputFile out_file;
   if (const auto error = open_output(args.output, reads, out_file, std::ios::binary))
@@ -77,8 +81,8 @@ int convert(ConvertArgs& args) {
     return usage_error("convert", e.what());
   }
   if (stats.write_failed) {
-    std::cerr << "contactfuse convert: write error on '" << (out_file.is_open() ? args.output : "<stdout>") << "' after record "
-              << stats.records << '\n';
+    std::cerr << "contactfuse convert: write error on '" << (out_file.is_open() ? args.output : "<stdout>")
+              << "' after record " << stats.records << '\n';
     return 2;
   }
   if (in->read_failed()) {
@@ -89,7 +93,8 @@ int convert(ConvertArgs& args) {
   std::cerr << "contactfuse convert: " << stats.records << " records";
   if (stats.content) std::cerr << " of a " << to_string(*stats.content);
   std::cerr << " read, " << stats.records - stats.rejected << " written as "
-            << (options.output_format == LogFormat::kCfl ? ".cfl" : "JSON Lines") << ", " << stats.rejected << " left out";
+            << (options.output_format == LogFormat::kCfl ? ".cfl" : "JSON Lines") << ", " << stats.rejected
+            << " left out";
   if (stats.damaged) std::cerr << "; the input is damaged: it was converted up to the damage reported above";
   std::cerr << '\n';
   return stats.rejected > 0 || stats.damaged ? 1 : 0;
@@ -103,17 +108,26 @@ Command add_convert_command(CLI::App& app) {
                                       "convert a log between JSON Lines and the .cfl binary format,\n"
                                       "losslessly (hypothesis-cloud logs and sensor logs)");
   verb->footer(kFooter);
-  verb->add_option("IN", args->input, "the log to read: JSON Lines, .cfl or a ROS bag (--topics), or - for standard input")->required()->type_name("");
-  verb->add_option("OUT", args->output, "the log to write: its extension (.cfl, .jsonl) picks the format; - is standard output")
+  verb->add_option("IN", args->input,
+                   "the log to read: JSON Lines, .cfl or a ROS bag (--topics), or - for standard input")
+      ->required()
+      ->type_name("");
+  verb->add_option("OUT", args->output,
+                   "the log to write: its extension (.cfl, .jsonl) picks the format; - is standard output")
       ->required()
       ->type_name("");
   verb->add_option_function<std::string>(
-          "--kind", [args](const std::string& k) { args->options.content = k == "clouds" ? LogContent::kClouds : LogContent::kSensors; },
-          "clouds (fuse input) or sensors (generate and run input): what a JSON Lines\nIN is, when its first record does not say")
+          "--kind",
+          [args](const std::string& k) {
+            args->options.content = k == "clouds" ? LogContent::kClouds : LogContent::kSensors;
+          },
+          "clouds (fuse input) or sensors (generate and run input): what a JSON Lines\nIN is, when its first record "
+          "does not say")
       ->type_name("KIND")
       ->check(CLI::IsMember({"clouds", "sensors"}));
-  verb->add_option("--topics", args->topics_path,
-                   "IN a ROS bag: the topic map that makes its messages sensor records\n(docs/ros.md); OUT is then a sensor log")
+  verb->add_option(
+          "--topics", args->topics_path,
+          "IN a ROS bag: the topic map that makes its messages sensor records\n(docs/ros.md); OUT is then a sensor log")
       ->type_name("FILE");
   add_log_output_options(*verb, args->output_format, args->options.zstd_level, "default: by OUT's name");
   add_max_record_option(*verb, args->max_record_bytes);

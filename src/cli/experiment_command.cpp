@@ -26,7 +26,8 @@
 namespace contactfuse::cli {
 namespace {
 
-constexpr const char* kFooter = R"(The shipped robot approaches each object on the table from seeded directions (docs/experiment.md),
+constexpr const char* kFooter =
+    R"(The shipped robot approaches each object on the table from seeded directions (docs/experiment.md),
 leading with finger 1's tip or with the tactile pads of two fingers (often two simultaneous contacts),
 stops at first contact plus an 8 mm push and holds, with the object sliding under the push (or fixed:
 --fixed-object). Every touch becomes a sensor log with exact ground truth; each configuration (Tactile,
@@ -84,7 +85,9 @@ std::string model_errors_note(const ExperimentConfig& c) {
          (c.plan.object_fixed ? ", the object fixed to the table" : ", the object free to slide");
 }
 
-void write_text(const std::filesystem::path& path, const std::string& text) { write_file_atomically<OutputError>(path.string(), text, "log"); }
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  write_file_atomically<OutputError>(path.string(), text, "log");
+}
 
 std::string truth_json(const ExperimentTouchLog& log) {
   const auto points = [](const FrameTruth& f) {
@@ -96,9 +99,11 @@ std::string truth_json(const ExperimentTouchLog& log) {
     }
     return s + "]";
   };
-  std::string s = "{\"contacts\": " + (log.truth.empty() ? std::string("[]") : points(log.truth.back())) + ", \"frames\": [";
+  std::string s =
+      "{\"contacts\": " + (log.truth.empty() ? std::string("[]") : points(log.truth.back())) + ", \"frames\": [";
   for (std::size_t k = 0; k < log.truth.size(); ++k)
-    s += (k ? ", " : "") + std::string("{\"t\": ") + format_number(log.truth[k].t_s) + ", \"contacts\": " + points(log.truth[k]) + "}";
+    s += (k ? ", " : "") + std::string("{\"t\": ") + format_number(log.truth[k].t_s) +
+         ", \"contacts\": " + points(log.truth[k]) + "}";
   return s + "]}\n";
 }
 
@@ -112,7 +117,8 @@ int experiment(ExperimentArgs& args) {
       std::vector<ExperimentConfiguration> chosen;
       for (const std::string& name : args.rows) {
         const auto& all = args.config.configurations;
-        const auto it = std::find_if(all.begin(), all.end(), [&](const ExperimentConfiguration& c) { return c.name == name; });
+        const auto it =
+            std::find_if(all.begin(), all.end(), [&](const ExperimentConfiguration& c) { return c.name == name; });
         if (it == all.end()) {
           std::string known;
           for (const auto& c : all) known += (known.empty() ? "" : ", ") + c.name;
@@ -121,11 +127,13 @@ int experiment(ExperimentArgs& args) {
         chosen.push_back(*it);
       }
       args.config.configurations = chosen;
-      if (std::none_of(chosen.begin(), chosen.end(), [&](const auto& c) { return c.name == args.config.space_configuration; }))
+      if (std::none_of(chosen.begin(), chosen.end(),
+                       [&](const auto& c) { return c.name == args.config.space_configuration; }))
         args.config.space_configuration = chosen.front().name;
     }
     if (args.no_hand_inertia) args.config.errors.hand_inertia = false;
-    if (args.exact_models) args.config.errors = {0.0, 0.0, 0.0, 0.0, false, 0.0}, args.config.plan.friction_coefficient = 0.0;
+    if (args.exact_models)
+      args.config.errors = {0.0, 0.0, 0.0, 0.0, false, 0.0}, args.config.plan.friction_coefficient = 0.0;
     args.config.resting_rule = args.rest == "lowest" ? RestingRule::kLowestCentreOfMass : RestingRule::kSettle;
     args.config.validate();
     model = load_robot_description(args.robot_dir);
@@ -160,12 +168,14 @@ int experiment(ExperimentArgs& args) {
     result = run_experiment(*model, objects, args.config, progress);
     for (std::size_t i = 0; i < result.resting_poses.size() && i < objects.size(); ++i) {
       const RestingPose& rest = result.resting_poses[i];
-      if (rest.pose.linear().isIdentity(1e-12) && rest.pose.translation().norm() < 1e-6) continue;  // as given (to the OBJ's 10 µm)
-      std::cerr << "contactfuse experiment: " << objects[i].name << " rests on its hull facet of outward normal (" << std::fixed
-                << std::setprecision(3) << rest.facet_normal.x() << ", " << rest.facet_normal.y() << ", " << rest.facet_normal.z()
-                << ") in the file's frame, centre of mass " << std::setprecision(2) << 100 * rest.com_height_m
-                << " cm above the table, " << rest.stable_facets << " of " << rest.facets << " facets stable, " << rest.topples
-                << " topples from the facet nearest -z" << std::defaultfloat << '\n';
+      if (rest.pose.linear().isIdentity(1e-12) && rest.pose.translation().norm() < 1e-6)
+        continue;  // as given (to the OBJ's 10 µm)
+      std::cerr << "contactfuse experiment: " << objects[i].name << " rests on its hull facet of outward normal ("
+                << std::fixed << std::setprecision(3) << rest.facet_normal.x() << ", " << rest.facet_normal.y() << ", "
+                << rest.facet_normal.z() << ") in the file's frame, centre of mass " << std::setprecision(2)
+                << 100 * rest.com_height_m << " cm above the table, " << rest.stable_facets << " of " << rest.facets
+                << " facets stable, " << rest.topples << " topples from the facet nearest -z" << std::defaultfloat
+                << '\n';
     }
     for (const std::string& note : result.notes) std::cerr << "contactfuse experiment: note: " << note << '\n';
     write_table_csv(result.table, (fs::path(args.out_dir) / "table.csv").string());
@@ -174,20 +184,27 @@ int experiment(ExperimentArgs& args) {
           << args.config.seed << ", noise scale " << format_number(args.config.noise_scale) << ", perceived pose error "
           << format_number(100 * args.config.pose_error_m) << " cm per axis" << model_errors_note(args.config)
           << ". Scored at each touch's last frame (the hold), one-to-one within "
-          << format_number(100 * args.config.metrics.match_radius_m) << " cm; persistence over every frame in contact; latency from "
+          << format_number(100 * args.config.metrics.match_radius_m)
+          << " cm; persistence over every frame in contact; latency from "
           << "the first true contact of " << format_number(args.config.metrics.started_force_n)
-          << " N to the first started event within the match radius (in brackets: the touches that have one). The loose column "
-          << "is the earlier measure (nearest contact of any frame within " << format_number(100 * args.config.metrics.any_frame_radius_m)
-          << " cm, not one-to-one), for comparison only. The seed's figures are from 43 touches on a real robot (§4.7.1), "
+          << " N to the first started event within the match radius (in brackets: the touches that have one). The "
+             "loose column "
+          << "is the earlier measure (nearest contact of any frame within "
+          << format_number(100 * args.config.metrics.any_frame_radius_m)
+          << " cm, not one-to-one), for comparison only. The seed's figures are from 43 touches on a real robot "
+             "(§4.7.1), "
           << "scored by hand, one contact a touch.";
     std::vector<std::string> names;
     for (const auto& c : args.config.configurations) names.push_back(c.name);
     std::ostringstream kinds;
-    kinds << "By touch: contacts matched at the hold in touches with one true contact / in touches with two or more (the "
-             "force-torque and range generators are single-contact: of simultaneous contacts they explain one at best):";
-    const auto one = summarize(touches_with(result.scores, false), names), more = summarize(touches_with(result.scores, true), names);
+    kinds
+        << "By touch: contacts matched at the hold in touches with one true contact / in touches with two or more (the "
+           "force-torque and range generators are single-contact: of simultaneous contacts they explain one at best):";
+    const auto one = summarize(touches_with(result.scores, false), names),
+               more = summarize(touches_with(result.scores, true), names);
     for (std::size_t k = 0; k < names.size(); ++k)
-      kinds << " " << names[k] << " " << one[k].detected << "/" << one[k].total << ", " << more[k].detected << "/" << more[k].total << ";";
+      kinds << " " << names[k] << " " << one[k].detected << "/" << one[k].total << ", " << more[k].detected << "/"
+            << more[k].total << ";";
     write_table_md(result.table, {notes.str(), kinds.str()}, (fs::path(args.out_dir) / "table.md").string());
     write_touches_csv(result.scores, (fs::path(args.out_dir) / "touches.csv").string());
     write_figure_svg(result.scores, names, (fs::path(args.out_dir) / "figure.svg").string());
@@ -208,24 +225,28 @@ int experiment(ExperimentArgs& args) {
   }
   // The strict measures first (experiment_metrics.hpp); the loose one last, for comparison.
   std::cout << std::left << std::setw(22) << "configuration" << std::setw(16) << "matched" << std::setw(10) << "touches"
-            << std::setw(8) << "eps cm" << std::setw(10) << "sigma cm" << std::setw(7) << "false" << std::setw(9) << "persist"
-            << std::setw(10) << "latency s" << "loose(10cm any frame)  seed: detected eps cm\n";
+            << std::setw(8) << "eps cm" << std::setw(10) << "sigma cm" << std::setw(7) << "false" << std::setw(9)
+            << "persist" << std::setw(10) << "latency s"
+            << "loose(10cm any frame)  seed: detected eps cm\n";
   for (const TableRow& r : result.table) {
     std::ostringstream matched, touches, loose;
-    matched << r.detected << "/" << r.total << " (" << std::fixed << std::setprecision(0) << 100 * r.detection_rate << "%)";
+    matched << r.detected << "/" << r.total << " (" << std::fixed << std::setprecision(0) << 100 * r.detection_rate
+            << "%)";
     touches << r.touches_detected << "/" << r.touches_total;
     loose << r.detected_any_frame << "/" << r.total;
     if (r.detected_any_frame) loose << ", " << std::fixed << std::setprecision(2) << r.epsilon_any_frame_cm;
     const auto number = [](bool defined, double v) {  // nothing matched: no ε or σ to show
       std::ostringstream f;
-      if (defined) f << std::fixed << std::setprecision(2) << v;
-      else f << "-";
+      if (defined)
+        f << std::fixed << std::setprecision(2) << v;
+      else
+        f << "-";
       return f.str();
     };
-    std::cout << std::setw(22) << r.configuration << std::setw(16) << matched.str() << std::setw(10) << touches.str() << std::setw(8)
-              << number(r.detected, r.epsilon_cm) << std::setw(10) << number(r.detected, r.sigma_cm) << std::setw(7) << r.false_contacts
-              << std::setw(9) << number(true, r.persistence) << std::setw(10) << number(r.latency_s.has_value(), r.latency_s.value_or(0))
-              << std::setw(23) << loose.str();
+    std::cout << std::setw(22) << r.configuration << std::setw(16) << matched.str() << std::setw(10) << touches.str()
+              << std::setw(8) << number(r.detected, r.epsilon_cm) << std::setw(10) << number(r.detected, r.sigma_cm)
+              << std::setw(7) << r.false_contacts << std::setw(9) << number(true, r.persistence) << std::setw(10)
+              << number(r.latency_s.has_value(), r.latency_s.value_or(0)) << std::setw(23) << loose.str();
     for (const SeedRow& s : kSeedTable)
       if (r.configuration == s.configuration) std::cout << s.detected << "/" << s.total << "  " << s.epsilon_cm;
     std::cout << '\n';
@@ -237,8 +258,10 @@ int experiment(ExperimentArgs& args) {
   if (result.failure_messages.size() > kShown)
     std::cerr << "contactfuse experiment: ... and " << result.failure_messages.size() - kShown << " more messages\n";
   if (result.generator_failures > 0)
-    std::cerr << "contactfuse experiment: " << result.generator_failures << " generator runs or records failed (exit status 1)\n";
-  std::cerr << "contactfuse experiment: outputs in " << args.out_dir << "/ (table.csv, table.md, touches.csv, figure.svg, "
+    std::cerr << "contactfuse experiment: " << result.generator_failures
+              << " generator runs or records failed (exit status 1)\n";
+  std::cerr << "contactfuse experiment: outputs in " << args.out_dir
+            << "/ (table.csv, table.md, touches.csv, figure.svg, "
             << "hypotheses.ply, hypotheses.ot)\n";
   return result.generator_failures > 0 ? 1 : 0;
 }
@@ -251,12 +274,15 @@ Command add_experiment_command(CLI::App& app) {
                                       "re-run the seed's touch experiment (Table 4.1) in simulation:\n"
                                       "touches, sensor logs, every configuration, the table and pictures");
   verb->footer(kFooter);
-  verb->add_option("--robot", args->robot_dir, "robot description folder (docs/robot.md)")->type_name("DIR")->capture_default_str();
+  verb->add_option("--robot", args->robot_dir, "robot description folder (docs/robot.md)")
+      ->type_name("DIR")
+      ->capture_default_str();
   verb->add_option("--objects", args->objects, "object names or OBJ paths, comma-separated")
       ->type_name("LIST")
       ->delimiter(',')
       ->default_str("box,cylinder,sprayer");
-  verb->add_option("--rest", args->rest, "resting pose of each object: settle (as given, toppled until stable) or lowest")
+  verb->add_option("--rest", args->rest,
+                   "resting pose of each object: settle (as given, toppled until stable) or lowest")
       ->type_name("RULE")
       ->capture_default_str()
       ->check(CLI::IsMember({"settle", "lowest"}));
@@ -267,13 +293,15 @@ Command add_experiment_command(CLI::App& app) {
   verb->add_option("--seed", args->config.seed, "seed of the approach directions and every sensor's noise")
       ->type_name("N")
       ->capture_default_str();
-  verb->add_option("--noise", args->config.noise_scale, "multiplies every sensor noise and fault rate, S >= 0 (not the model errors)")
+  verb->add_option("--noise", args->config.noise_scale,
+                   "multiplies every sensor noise and fault rate, S >= 0 (not the model errors)")
       ->type_name("S")
       ->capture_default_str()
       ->check(number_in(0.0, 1000.0, false));
-  verb->add_option("--pose-error", args->config.pose_error_m,
-                   "sigma per axis of the perceived object pose the simulator uses, metres (the seed's 0.02); x --noise;\n"
-                   "the simulator refines it on the camera's cloud first (simulator.refine; not in the (seed) rows)")
+  verb->add_option(
+          "--pose-error", args->config.pose_error_m,
+          "sigma per axis of the perceived object pose the simulator uses, metres (the seed's 0.02); x --noise;\n"
+          "the simulator refines it on the camera's cloud first (simulator.refine; not in the (seed) rows)")
       ->type_name("M")
       ->capture_default_str()
       ->check(number_in(0.0, 1.0, false));
@@ -326,9 +354,13 @@ Command add_experiment_command(CLI::App& app) {
   verb->add_option("--rows", args->rows, "only these configurations, comma-separated (default: all nine)")
       ->type_name("LIST")
       ->delimiter(',');
-  verb->add_option("--config", args->config_path, "YAML run config of every row (data/config/defaults.yml)")->type_name("FILE");
-  verb->add_option("--out", args->out_dir, "folder for the tables and pictures")->type_name("DIR")->capture_default_str();
-  verb->add_option("--write-logs", args->write_logs, "also write every touch's sensor log and truth here")->type_name("DIR");
+  verb->add_option("--config", args->config_path, "YAML run config of every row (data/config/defaults.yml)")
+      ->type_name("FILE");
+  verb->add_option("--out", args->out_dir, "folder for the tables and pictures")
+      ->type_name("DIR")
+      ->capture_default_str();
+  verb->add_option("--write-logs", args->write_logs, "also write every touch's sensor log and truth here")
+      ->type_name("DIR");
   add_threads_option(*verb, args->threads, "0");
   return [args] { return experiment(*args); };
 }

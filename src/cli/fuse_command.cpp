@@ -73,7 +73,8 @@ int fuse(FuseArgs& args) {
     return usage_error("fuse", e.what());
   }
   OutputFile out_file;
-  if (const auto error = open_output(args.output, {{"input", args.input}}, out_file)) return usage_error("fuse", *error);
+  if (const auto error = open_output(args.output, {{"input", args.input}}, out_file))
+    return usage_error("fuse", *error);
   std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream) : std::cout;
 
   Integrator integrator(config);
@@ -90,7 +91,8 @@ int fuse(FuseArgs& args) {
   }
   if (log->read_failed()) {
     std::cerr << "contactfuse fuse: read error on '" << args.input << "' after line " << stats.records << " ("
-              << stats.frames << " frames" << (out_file.is_open() ? "; the output file is not kept" : " written") << ")\n";
+              << stats.frames << " frames" << (out_file.is_open() ? "; the output file is not kept" : " written")
+              << ")\n";
     return 2;
   }
   if (const int status = commit_output("fuse", out_file)) return status;
@@ -111,29 +113,30 @@ int fuse(FuseArgs& args) {
 Command add_fuse_command(CLI::App& app) {
   auto args = std::make_shared<FuseArgs>();
   IntegratorConfig& config = args->config;
-  CLI::App* verb = app.add_subcommand(
-      "fuse",
-      "fuse hypothesis clouds (JSON Lines or .cfl) into frames of contacts,\n"
-      "one frame each time every active source has delivered a cloud");
+  CLI::App* verb = app.add_subcommand("fuse",
+                                      "fuse hypothesis clouds (JSON Lines or .cfl) into frames of contacts,\n"
+                                      "one frame each time every active source has delivered a cloud");
   verb->footer(kFooter);
   verb->add_option("INPUT", args->input,
-                   "JSON Lines file of records (below), or the same as a .cfl binary log\n(contactfuse convert; recognised by its first bytes), or - for standard input")
+                   "JSON Lines file of records (below), or the same as a .cfl binary log\n(contactfuse convert; "
+                   "recognised by its first bytes), or - for standard input")
       ->required()
       ->type_name("");
   add_output_option(*verb, args->output, "where frames go");
-  verb->add_option("--voxel", config.voxel_size_m,
-                   "voxel edge in metres, in [" + format_number(kMinVoxelSizeM) + ", " + format_number(kMaxVoxelSizeM) + "]")
+  verb->add_option(
+          "--voxel", config.voxel_size_m,
+          "voxel edge in metres, in [" + format_number(kMinVoxelSizeM) + ", " + format_number(kMaxVoxelSizeM) + "]")
       ->type_name("M")
       ->capture_default_str()
       ->check(number_in(kMinVoxelSizeM, kMaxVoxelSizeM, false));
-  verb->add_option("--timeout", config.timeout_s,
-                   "entries older than the newest time minus S seconds expire, S >= 0")
+  verb->add_option("--timeout", config.timeout_s, "entries older than the newest time minus S seconds expire, S >= 0")
       ->type_name("S")
       ->capture_default_str()
       ->check(number_in(0.0, std::numeric_limits<double>::infinity(), false));
 
   const std::string names = std::string(to_string(CondensationMethod::kCluster)) + ", " +
-                            to_string(CondensationMethod::kCentroid) + " or " + to_string(CondensationMethod::kThreshold);
+                            to_string(CondensationMethod::kCentroid) + " or " +
+                            to_string(CondensationMethod::kThreshold);
   verb->add_option_function<std::string>(
           "--method",
           [&config](const std::string& name) {  // the validator below has checked the name
@@ -147,7 +150,8 @@ Command add_fuse_command(CLI::App& app) {
       ->check(CLI::Validator(
           [names](std::string& name) -> std::string {
             CondensationMethod method;
-            return parse_condensation_method(name, method) ? std::string() : "must be " + names + ", got '" + name + "'";
+            return parse_condensation_method(name, method) ? std::string()
+                                                           : "must be " + names + ", got '" + name + "'";
           },
           ""));
   verb->add_option("--threshold", config.condensation.threshold,
@@ -164,7 +168,8 @@ Command add_fuse_command(CLI::App& app) {
       ->check(number_in(0.0, 10.0, false));
   add_frame_output_options(*verb, args->frame_output);
   verb->add_option("--max-voxels", config.limits.max_voxels,
-                   "voxels the space may hold, in [1, 2^32 - 2]; a cloud that would pass\nit is rejected (named, counted) and the log goes on")
+                   "voxels the space may hold, in [1, 2^32 - 2]; a cloud that would pass\nit is rejected (named, "
+                   "counted) and the log goes on")
       ->type_name("N")
       ->capture_default_str()
       ->check(whole_number_in(1, static_cast<long long>(HypothesisSpaceLimits::kMostVoxels)));

@@ -27,7 +27,8 @@
 namespace contactfuse::cli {
 namespace {
 
-constexpr const char* kFooter = R"(generate writes clouds of contact hypotheses, one per generator and sensor frame, in the input
+constexpr const char* kFooter =
+    R"(generate writes clouds of contact hypotheses, one per generator and sensor frame, in the input
 format of `contactfuse fuse`. run generates and fuses in one process and writes frames of contacts,
 exactly what `generate LOG | fuse -` gives with the same integrator settings.
 
@@ -85,8 +86,8 @@ struct GenerateArgs {
   std::optional<std::string> out_dir, shard;
   std::optional<std::string> config_path;
   std::optional<std::string> output_format;  // generate: jsonl or cfl
-  std::optional<std::string> topics_path;    // a ROS bag's topic map (default: ROBOT/topics.yml)
-  std::optional<std::string> bag_out;        // run: frames also as a ROS bag
+  std::optional<std::string> topics_path;  // a ROS bag's topic map (default: ROBOT/topics.yml)
+  std::optional<std::string> bag_out;  // run: frames also as a ROS bag
   bool strict_robot = false;
   std::optional<int> threads;
   FrameOutputOptions frame_output;
@@ -101,15 +102,18 @@ std::string load_topics(const char* verb, GenerateArgs& args, const std::string&
   namespace fs = std::filesystem;
   status = 0;
   if (!ros_bags_supported()) {
-    status = usage_error(verb, "input '" + bag + "' is a ROS bag, and this contactfuse was built without ROS bag support "
-                               "(librosbag-dev was not found, or CONTACTFUSE_WITH_ROS=OFF; scripts/setup.sh installs it)");
+    status = usage_error(
+        verb, "input '" + bag +
+                  "' is a ROS bag, and this contactfuse was built without ROS bag support "
+                  "(librosbag-dev was not found, or CONTACTFUSE_WITH_ROS=OFF; scripts/setup.sh installs it)");
     return "";
   }
   const std::string file = args.topics_path.value_or((fs::path(args.robot_dir) / "topics.yml").string());
   std::error_code error;
   if (!args.topics_path && !fs::exists(file, error)) {
-    status = usage_error(verb, "input '" + bag + "' is a ROS bag: give --topics FILE, the map of its topics to the sensors (" +
-                                   file + " does not exist; docs/ros.md)");
+    status = usage_error(verb, "input '" + bag +
+                                   "' is a ROS bag: give --topics FILE, the map of its topics to the sensors (" + file +
+                                   " does not exist; docs/ros.md)");
     return "";
   }
   try {
@@ -126,7 +130,8 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
     if (args.shard && !args.out_dir) return usage_error(verb, "--shard needs --out-dir");
     if (!args.out_dir && args.inputs.size() > 1) return usage_error(verb, "several logs need --out-dir DIR");
     if (args.out_dir && args.output != "-") return usage_error(verb, "-o and --out-dir exclude each other");
-    if (args.out_dir && args.frame_output.save_space) return usage_error(verb, "--save-space takes one log, not --out-dir");
+    if (args.out_dir && args.frame_output.save_space)
+      return usage_error(verb, "--save-space takes one log, not --out-dir");
     if (args.out_dir && std::find(args.inputs.begin(), args.inputs.end(), "-") != args.inputs.end())
       return usage_error(verb, "--out-dir reads files, not standard input (-)");
     if (!args.out_dir) args.input = args.inputs.front();
@@ -147,7 +152,8 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   } catch (const std::runtime_error& e) {  // ModelError, InputError: a file or value that cannot be used
     return usage_error(verb, e.what());
   }
-  for (const std::string& w : model->spheres.warnings) std::cerr << "contactfuse " << verb << ": warning: " << w << '\n';
+  for (const std::string& w : model->spheres.warnings)
+    std::cerr << "contactfuse " << verb << ": warning: " << w << '\n';
   if (run && args.out_dir) {
     if (args.bag_out) return usage_error(verb, "--bag-out takes one log, not --out-dir");
     return run_batch(args, config, *model);
@@ -167,7 +173,8 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
     std::error_code error;
     if (fs::is_directory(args.input, error))
       return usage_error(verb, "input '" + args.input + "' is a directory" +
-                                   (run ? std::string(": give --out-dir DIR to run every *.jsonl and *.cfl log in it") : std::string()));
+                                   (run ? std::string(": give --out-dir DIR to run every *.jsonl and *.cfl log in it")
+                                        : std::string()));
     options.base_dir = fs::path(args.input).parent_path().string();
   }
   try {
@@ -181,7 +188,8 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
     topics_file = load_topics(verb, args, args.input, status);
     if (status) return status;
   } else if (args.topics_path) {
-    std::cerr << "contactfuse " << verb << ": warning: --topics is for ROS bags; '" << args.input << "' is not one, so it is not read\n";
+    std::cerr << "contactfuse " << verb << ": warning: --topics is for ROS bags; '" << args.input
+              << "' is not one, so it is not read\n";
   }
   options.output_format = LogFormat::kJsonl;  // run writes frames
   if (!run)
@@ -209,7 +217,8 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
     std::error_code e1, e2;
     if (*args.bag_out == "-" ||
         (args.output != "-" && fs::weakly_canonical(*args.bag_out, e1) == fs::weakly_canonical(args.output, e2)))
-      return usage_error(verb, "--bag-out '" + *args.bag_out + "' is where -o writes the frames: give the bag another name");
+      return usage_error(verb,
+                         "--bag-out '" + *args.bag_out + "' is where -o writes the frames: give the bag another name");
     if (args.output == "-") reads.push_back({"standard output", "/dev/stdout"});
     if (const auto error = open_output(*args.bag_out, reads, bag_file)) return usage_error(verb, *error);
     bag_file.stream.close();  // rosbag writes it by name
@@ -230,7 +239,8 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
     return usage_error(verb, e.what());
   }
   if (stats.sink_failed) {  // --bag-out: reported where it happened, with the bag's name
-    std::cerr << "contactfuse " << verb << ": stopped at record " << stats.records << ": the ROS bag could not be written\n";
+    std::cerr << "contactfuse " << verb << ": stopped at record " << stats.records
+              << ": the ROS bag could not be written\n";
     return 2;
   }
   if (stats.write_failed || !out) {
@@ -239,7 +249,8 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
     return 2;
   }
   if (log->read_failed()) {
-    std::cerr << "contactfuse " << verb << ": read error on '" << args.input << "' after record " << stats.records << '\n';
+    std::cerr << "contactfuse " << verb << ": read error on '" << args.input << "' after record " << stats.records
+              << '\n';
     return 2;
   }
   if (bag) {  // closed first: a bag that cannot be finished leaves neither output in place
@@ -259,8 +270,10 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
             << stats.sensor_frames << " sensor frames, " << stats.clouds << " clouds";
   if (run) std::cerr << ", " << stats.frames << " frames written";
   if (stats.failures > 0) std::cerr << "; " << stats.failures << " generator or fusion failures";
-  if (run && stats.pending_clouds > 0) std::cerr << "; " << stats.pending_clouds << " clouds after the last frame completed no frame";
-  if (stats.dropped_points > 0) std::cerr << "; " << stats.dropped_points << " points without depth (NaN, in PCD files or PointCloud2) dropped";
+  if (run && stats.pending_clouds > 0)
+    std::cerr << "; " << stats.pending_clouds << " clouds after the last frame completed no frame";
+  if (stats.dropped_points > 0)
+    std::cerr << "; " << stats.dropped_points << " points without depth (NaN, in PCD files or PointCloud2) dropped";
   if (stats.damaged) std::cerr << "; the log is damaged: it was read up to the damage reported above";
   std::cerr << '\n';
   return stats.rejected > 0 || stats.failures > 0 || stats.damaged ? 1 : 0;
@@ -292,7 +305,8 @@ class BatchSignals {
   BatchSignals& operator=(const BatchSignals&) = delete;
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescription& model) {
@@ -306,7 +320,8 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
     return usage_error("run", e.what());
   }
   // Bags given by name run with the topic map (folders stand for their *.jsonl and *.cfl only).
-  if (const auto bag = std::find_if(logs.begin(), logs.end(), [](const std::string& l) { return is_ros_bag(l); }); bag != logs.end()) {
+  if (const auto bag = std::find_if(logs.begin(), logs.end(), [](const std::string& l) { return is_ros_bag(l); });
+      bag != logs.end()) {
     int status = 0;
     (void)load_topics("run", args, *bag, status);
     if (status) return status;
@@ -354,9 +369,10 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
     }
   }
   if (bar_open) std::cerr << '\n', bar_open = false;
-  const fs::path summary_path = fs::path(*args.out_dir) / (args.shard ? "shard-" + std::to_string(shard.index) + "-of-" +
-                                                                            std::to_string(shard.count) + ".json"
-                                                                      : std::string("summary.json"));
+  const fs::path summary_path =
+      fs::path(*args.out_dir) /
+      (args.shard ? "shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".json"
+                  : std::string("summary.json"));
   {
     const fs::path partial = summary_path.string() + ".partial";
     std::ofstream f(partial, std::ios::binary | std::ios::trunc);
@@ -379,8 +395,9 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
             << (summary.seconds > 0 ? static_cast<double>(summary.sensor_frames) / summary.seconds : 0.0)
             << " sensor frames/s); summary in " << summary_path.string() << '\n';
   if (summary.interrupted > 0) {
-    std::cerr << "contactfuse run: interrupted: " << summary.logs.size() - summary.interrupted << " logs finished (their outputs kept), "
-              << summary.interrupted << " stopped or not started (no output; status \"interrupted\" in " << summary_path.string() << ")\n";
+    std::cerr << "contactfuse run: interrupted: " << summary.logs.size() - summary.interrupted
+              << " logs finished (their outputs kept), " << summary.interrupted
+              << " stopped or not started (no output; status \"interrupted\" in " << summary_path.string() << ")\n";
     return 130;  // the shell's code for a run ended by SIGINT
   }
   if (summary.errors > 0) return 2;
@@ -392,10 +409,9 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
 Command add_generate_command(CLI::App& app, bool run) {
   auto args = std::make_shared<GenerateArgs>();
   const char* verb_name = run ? "run" : "generate";
-  CLI::App* verb = app.add_subcommand(
-      verb_name, run ? "generate and fuse in one process: a sensor log in, frames of\n"
-                       "contacts out (what generate LOG | fuse - writes)"
-                     : "turn a sensor log into hypothesis clouds (fuse's input)");
+  CLI::App* verb = app.add_subcommand(verb_name, run ? "generate and fuse in one process: a sensor log in, frames of\n"
+                                                       "contacts out (what generate LOG | fuse - writes)"
+                                                     : "turn a sensor log into hypothesis clouds (fuse's input)");
   verb->footer(kFooter);
   if (run) {
     verb->add_option("LOG", args->inputs,
@@ -414,7 +430,8 @@ Command add_generate_command(CLI::App& app, bool run) {
         ->type_name("I/N");
   } else {
     verb->add_option("LOG", args->input,
-                     "sensor log: JSON Lines (records below), .cfl (contactfuse convert) or a ROS\nbag (--topics), or - for standard input")
+                     "sensor log: JSON Lines (records below), .cfl (contactfuse convert) or a ROS\nbag (--topics), or "
+                     "- for standard input")
         ->required()
         ->type_name("");
   }
@@ -424,7 +441,8 @@ Command add_generate_command(CLI::App& app, bool run) {
       ->type_name("DIR")
       ->required();
   verb->add_flag("--strict-robot", args->strict_robot,
-                 "a link of the sphere model that the URDF lacks is an error\n(by default its spheres are left out, with a warning)");
+                 "a link of the sphere model that the URDF lacks is an error\n(by default its spheres are left out, "
+                 "with a warning)");
   verb->add_option("--config", args->config_path,
                    "YAML: which generators run, their parameters, integrator and scene\n"
                    "(every key optional; data/config/defaults.yml has them all)")
@@ -441,7 +459,8 @@ Command add_generate_command(CLI::App& app, bool run) {
                      "/contactfuse/hypotheses (PointCloud2: x y z likelihood candidate)")
         ->type_name("FILE.bag");
   if (!run) {
-    add_log_output_options(*verb, args->output_format, args->stream.zstd_level, "default: cfl for FILE.cfl, else jsonl");
+    add_log_output_options(*verb, args->output_format, args->stream.zstd_level,
+                           "default: cfl for FILE.cfl, else jsonl");
   }
   if (run) add_frame_output_options(*verb, args->frame_output);
   add_threads_option(*verb, args->threads, "the config's threads, else 0");

@@ -101,7 +101,8 @@ void add_output_option(CLI::App& verb, std::string& output, const std::string& w
       // -o=FILE is a file named "=FILE" to CLI11, as to getopt; nobody means that.
       ->check(CLI::Validator(
           [](std::string& path) -> std::string {
-            if (!path.empty() && path[0] == '=') return "'" + path + "' starts with '=': write -o FILE or --output=FILE";
+            if (!path.empty() && path[0] == '=')
+              return "'" + path + "' starts with '=': write -o FILE or --output=FILE";
             return {};
           },
           ""));
@@ -109,9 +110,9 @@ void add_output_option(CLI::App& verb, std::string& output, const std::string& w
 
 void add_threads_option(CLI::App& verb, std::optional<int>& threads, const std::string& default_text) {
   // IntegratorConfig::validate() accepts [0, 1024]; the verbs still call it, so a drift shows.
-  verb.add_option("--threads", threads,
-                  "parallel threads N in [0, 1024], 0 = all cores; output never\ndepends on it (default: " +
-                      default_text + ")")
+  verb.add_option(
+          "--threads", threads,
+          "parallel threads N in [0, 1024], 0 = all cores; output never\ndepends on it (default: " + default_text + ")")
       ->type_name("N")
       ->check(whole_number_in(0, 1024));
 }
@@ -144,11 +145,16 @@ std::optional<std::string> log_output_format(const std::string& output, const st
     const std::string t(tail);
     return output.size() >= t.size() && output.compare(output.size() - t.size(), t.size(), t) == 0;
   };
-  if (output_format) format = *output_format == "cfl" ? LogFormat::kCfl : LogFormat::kJsonl;
-  else if (ends_with(".cfl")) format = LogFormat::kCfl;
-  else if (ends_with(".jsonl") || output == "-") format = LogFormat::kJsonl;
-  else if (other) format = *other;
-  else return "cannot tell the format of '" + output + "' from its name: give --output-format jsonl or cfl";
+  if (output_format)
+    format = *output_format == "cfl" ? LogFormat::kCfl : LogFormat::kJsonl;
+  else if (ends_with(".cfl"))
+    format = LogFormat::kCfl;
+  else if (ends_with(".jsonl") || output == "-")
+    format = LogFormat::kJsonl;
+  else if (other)
+    format = *other;
+  else
+    return "cannot tell the format of '" + output + "' from its name: give --output-format jsonl or cfl";
   if (format == LogFormat::kCfl && output == "-" && isatty(STDOUT_FILENO))
     return std::string("refusing to write a binary .cfl log to a terminal: give an output file or redirect");
   return std::nullopt;
@@ -171,9 +177,9 @@ void add_frame_output_options(CLI::App& verb, FrameOutputOptions& options) {
                       format_number(defaults.track_radius_m) + ")")
       ->type_name("M")
       ->check(number_in(0.0, std::numeric_limits<double>::infinity(), false));
-  verb.add_option("--end-after", options.end_after_frames,
-                  "a track ends after K frames without its contact (default " +
-                      std::to_string(defaults.end_after_frames) + ")")
+  verb.add_option(
+          "--end-after", options.end_after_frames,
+          "a track ends after K frames without its contact (default " + std::to_string(defaults.end_after_frames) + ")")
       ->type_name("K")
       ->check(whole_number_in(1, 1000000));
   verb.add_option("--move-threshold", options.move_threshold_m,
@@ -242,8 +248,8 @@ int commit_output(const std::string& verb, OutputFile& file) {
   return 0;
 }
 
-std::optional<std::string> open_output(const std::string& output, const std::vector<ReadFile>& reads,
-                                       OutputFile& file, std::ios::openmode mode) {
+std::optional<std::string> open_output(const std::string& output, const std::vector<ReadFile>& reads, OutputFile& file,
+                                       std::ios::openmode mode) {
   const bool to_stdout = output == "-";
   if (const auto out = to_stdout ? regular_file_id(STDOUT_FILENO) : regular_file_id(output))
     for (const ReadFile& read : reads)
@@ -259,7 +265,8 @@ std::optional<std::string> open_output(const std::string& output, const std::vec
   file.path = output;
   file.partial = output;
   const bool alias = output.rfind("/dev/", 0) == 0 || output.rfind("/proc/", 0) == 0;
-  struct stat link {}, st {};
+  struct stat link {
+  }, st{};
   const bool present = ::lstat(output.c_str(), &link) == 0;
   bool aside = !alias && (!present || S_ISREG(link.st_mode));
   if (!alias && present && S_ISLNK(link.st_mode) && ::stat(output.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
@@ -277,7 +284,8 @@ std::optional<std::string> open_output(const std::string& output, const std::vec
         ::close(fd);
         break;
       }
-      if (errno != EEXIST || k > 100) return "cannot create '" + file.partial + "' to write output '" + output + "': " + std::strerror(errno);
+      if (errno != EEXIST || k > 100)
+        return "cannot create '" + file.partial + "' to write output '" + output + "': " + std::strerror(errno);
     }
   }
   // In place, nothing is truncated: /dev/stdout reopened with O_TRUNC would empty a file the shell
@@ -299,7 +307,8 @@ constexpr const char* kDescription =
     R"(contactfuse tells a robot where it is being touched: it fuses clouds of contact hypotheses from
 every cue the robot has into one voxel hypothesis space and condenses it into contacts.)";
 
-constexpr const char* kFooter = R"(Every verb has --help: what it reads and writes, its options with their units and defaults.
+constexpr const char* kFooter =
+    R"(Every verb has --help: what it reads and writes, its options with their units and defaults.
 Options take their value as --opt VALUE or --opt=VALUE; -o FILE is --output FILE; - as an input
 or output file is standard input or output. -o FILE appears when complete (written as
 FILE.partial-PID, then renamed): to watch frames as they come, write to standard output.
@@ -389,7 +398,8 @@ int main(int argc, char** argv) {
       std::cerr << "contactfuse: " << e.what();
     } else {
       const std::string& word = unknown.front();
-      std::cerr << "contactfuse: unknown " << (word.size() > 1 && word[0] == '-' ? "option" : "verb") << " '" << word << "'";
+      std::cerr << "contactfuse: unknown " << (word.size() > 1 && word[0] == '-' ? "option" : "verb") << " '" << word
+                << "'";
     }
     std::cerr << "\n(see contactfuse --help)\n";
     return 2;

@@ -20,7 +20,8 @@
 namespace contactfuse::cli {
 namespace {
 
-constexpr const char* kFooter = R"(By default it reads DIR/robot.urdf, DIR/spheres.yml and DIR/sensors.yml; the sphere and sensor
+constexpr const char* kFooter =
+    R"(By default it reads DIR/robot.urdf, DIR/spheres.yml and DIR/sensors.yml; the sphere and sensor
 files are optional. data/robot/ is a complete example (data/make_robot.py).
   robot.urdf     kinematic tree: fixed, revolute, continuous and prismatic joints
   spheres.yml    collision_spheres: {link: [{center: [x, y, z], radius: r}, ...]}, link frames, metres;
@@ -50,8 +51,8 @@ std::string pose_text(const Eigen::Isometry3d& pose) {
     yaw = std::atan2(-R(0, 1), R(1, 1)) + 0.0;
   }
   std::ostringstream out;
-  out << " at xyz (" << t.x() + 0.0 << ", " << t.y() + 0.0 << ", " << t.z() + 0.0 << ") m, rpy (" << roll << ", " << pitch
-      << ", " << yaw << ") rad";
+  out << " at xyz (" << t.x() + 0.0 << ", " << t.y() + 0.0 << ", " << t.z() + 0.0 << ") m, rpy (" << roll << ", "
+      << pitch << ", " << yaw << ") rad";
   return out.str();
 }
 
@@ -59,7 +60,8 @@ int robot(const RobotArgs& args) {
   if (!args.dir && !args.urdf) return usage_error("robot", "missing DIR (a folder with robot.urdf), or --urdf FILE");
   namespace fs = std::filesystem;
   const fs::path base = args.dir.value_or(".");
-  const auto optional_file = [&](const std::optional<std::string>& given, const char* name) -> std::optional<std::string> {
+  const auto optional_file = [&](const std::optional<std::string>& given,
+                                 const char* name) -> std::optional<std::string> {
     if (given) return given;
     if (fs::exists(base / name)) return (base / name).string();
     return std::nullopt;
@@ -92,8 +94,8 @@ int robot(const RobotArgs& args) {
   for (std::size_t l = 0; l < robot.links().size(); ++l) with_spheres += !robot.spheres(static_cast<int>(l)).empty();
   out << "robot " << robot.name() << " (" << urdf_path << ")\n"
       << "  " << robot.links().size() << " links, " << robot.joints().size() << " joints (" << counts[1]
-      << " revolute, " << counts[2] << " continuous, " << counts[3] << " prismatic, " << counts[0]
-      << " fixed), root " << robot.links().front().name << "\n"
+      << " revolute, " << counts[2] << " continuous, " << counts[3] << " prismatic, " << counts[0] << " fixed), root "
+      << robot.links().front().name << "\n"
       << "  " << robot.sphere_count() << " spheres on " << with_spheres << " links"
       << (spheres_path ? " (" + *spheres_path + ")" : std::string(" (no sphere model)")) << "\n";
   out << "joints:\n";
@@ -107,9 +109,11 @@ int robot(const RobotArgs& args) {
   if (spheres_path) {
     out << "spheres per link:";
     for (std::size_t l = 0; l < robot.links().size(); ++l)
-      if (const auto n = robot.spheres(static_cast<int>(l)).size(); n > 0) out << ' ' << robot.links()[l].name << '=' << n;
+      if (const auto n = robot.spheres(static_cast<int>(l)).size(); n > 0)
+        out << ' ' << robot.links()[l].name << '=' << n;
     out << '\n';
-    if (sphere_report.disabled_spheres > 0) out << "  " << sphere_report.disabled_spheres << " disabled spheres (negative radius) skipped\n";
+    if (sphere_report.disabled_spheres > 0)
+      out << "  " << sphere_report.disabled_spheres << " disabled spheres (negative radius) skipped\n";
     if (sphere_report.links_left_out > 0)
       out << "  " << sphere_report.links_left_out << " links with spheres not in collision_link_names left out\n";
     for (const std::string& w : sphere_report.warnings) out << "  warning: " << w << '\n';
@@ -118,11 +122,12 @@ int robot(const RobotArgs& args) {
     const auto link = [&](int i) { return robot.links()[static_cast<std::size_t>(i)].name; };
     out << "sensors (" << *sensors_path << "):\n";
     out << "  force-torque: "
-        << (sensor_model->force_torque_link >= 0 ? link(sensor_model->force_torque_link) + " (the wrench in its frame)" : "none")
+        << (sensor_model->force_torque_link >= 0 ? link(sensor_model->force_torque_link) + " (the wrench in its frame)"
+                                                 : "none")
         << '\n';
     for (const TactilePad& p : sensor_model->pads)
-      out << "  tactile pad " << p.id << " on " << link(p.link) << pose_text(p.origin) << ": " << p.rows << " x " << p.cols
-          << " taxels, pitch " << p.pitch_m * 1000 << " mm\n";
+      out << "  tactile pad " << p.id << " on " << link(p.link) << pose_text(p.origin) << ": " << p.rows << " x "
+          << p.cols << " taxels, pitch " << p.pitch_m * 1000 << " mm\n";
     if (const auto& c = sensor_model->camera)
       out << "  depth camera on " << link(c->link) << pose_text(c->pose) << ": " << c->width << " x " << c->height
           << " px, fx " << c->fx << ", fy " << c->fy << ", cx " << c->cx << ", cy " << c->cy << '\n';
@@ -142,18 +147,21 @@ int robot(const RobotArgs& args) {
 
 Command add_robot_command(CLI::App& app) {
   auto args = std::make_shared<RobotArgs>();
-  CLI::App* verb = app.add_subcommand(
-      "robot",
-      "load a robot description (URDF, sphere model, sensors) and print\n"
-      "a summary: links, joints with their limits, spheres per link, sensors");
+  CLI::App* verb = app.add_subcommand("robot",
+                                      "load a robot description (URDF, sphere model, sensors) and print\n"
+                                      "a summary: links, joints with their limits, spheres per link, sensors");
   verb->footer(kFooter);
-  verb->add_option("DIR", args->dir, "folder of robot.urdf, spheres.yml and sensors.yml\n(needed unless --urdf is given)")
+  verb->add_option("DIR", args->dir,
+                   "folder of robot.urdf, spheres.yml and sensors.yml\n(needed unless --urdf is given)")
       ->type_name("");
   verb->add_option("--urdf", args->urdf, "the URDF to read instead of DIR/robot.urdf")->type_name("FILE");
-  verb->add_option("--spheres", args->spheres, "the sphere model to read instead of DIR/spheres.yml")->type_name("FILE");
-  verb->add_option("--sensors", args->sensors, "the sensor description to read instead of DIR/sensors.yml")->type_name("FILE");
+  verb->add_option("--spheres", args->spheres, "the sphere model to read instead of DIR/spheres.yml")
+      ->type_name("FILE");
+  verb->add_option("--sensors", args->sensors, "the sensor description to read instead of DIR/sensors.yml")
+      ->type_name("FILE");
   verb->add_flag("--strict", args->strict,
-                 "a link of the sphere model that the URDF lacks is an error\n(by default its spheres are left out, with a warning)");
+                 "a link of the sphere model that the URDF lacks is an error\n(by default its spheres are left out, "
+                 "with a warning)");
   add_output_option(*verb, args->output, "where the summary goes");
   return [args] { return robot(*args); };
 }

@@ -40,7 +40,8 @@ void validate_cloud(const HypothesisCloudView& c) {
   if (c.source.empty()) throw InputError("cloud has an empty source id");
   if (!std::isfinite(c.t_s)) throw InputError("cloud time is NaN or infinite");
   if (static_cast<unsigned>(c.type) > static_cast<unsigned>(HypothesisType::kNull))
-    throw InputError("cloud type " + std::to_string(static_cast<unsigned>(c.type)) + " is not regular, support or null");
+    throw InputError("cloud type " + std::to_string(static_cast<unsigned>(c.type)) +
+                     " is not regular, support or null");
   const std::size_t n = c.x_m.size();
   if (c.y_m.size() != n || c.z_m.size() != n)
     throw InputError("x, y and z have different lengths (" + std::to_string(n) + ", " + std::to_string(c.y_m.size()) +
@@ -63,6 +64,5 @@ void validate_cloud(const HypothesisCloudView& c) {
   });
   if (first_bad.load() < n) throw InputError(point_problem(c, first_bad.load()));
 }
-
 
 }  // namespace contactfuse

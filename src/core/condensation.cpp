@@ -15,7 +15,6 @@
 #include <cstring>
 #include <numeric>
 
-
 #include "contactfuse/core/hypothesis_space.hpp"
 #include "core/hypothesis_space_impl.hpp"
 #include "fusion/fusion.hpp"
@@ -26,7 +25,6 @@
 
 namespace contactfuse {
 namespace {
-
 
 /// Candidates with H ≥ τ, in slot order. Slot order depends only on the input sequence (slots are
 /// assigned serially, compaction is stable), so reducing in this order is thread-independent, and it
@@ -121,9 +119,7 @@ std::size_t group_candidates(CondensationMethod method, Scratch& b) {
   group.assign(n, 0);
   std::size_t group_count = 0;
   switch (method) {
-    case CondensationMethod::kCentroid:
-      group_count = n == 0 ? 0 : 1;
-      break;
+    case CondensationMethod::kCentroid: group_count = n == 0 ? 0 : 1; break;
     case CondensationMethod::kThreshold:
       std::iota(group.begin(), group.end(), 0u);
       group_count = n;
@@ -155,7 +151,8 @@ std::size_t merge_near_groups(double radius_m, double voxel_m, std::size_t group
     centroid[group[i]] += h * kernels::voxel_code_centre(candidates.codes[i], voxel_m), mass[group[i]] += h;
   }
   const auto cell_of = [&](const Eigen::Vector3d& c) {
-    return Eigen::Vector3i(static_cast<int>(std::floor(c.x() / radius_m)), static_cast<int>(std::floor(c.y() / radius_m)),
+    return Eigen::Vector3i(static_cast<int>(std::floor(c.x() / radius_m)),
+                           static_cast<int>(std::floor(c.y() / radius_m)),
                            static_cast<int>(std::floor(c.z() / radius_m)));
   };
   const auto key_of = [](const Eigen::Vector3i& c) {
@@ -203,7 +200,8 @@ std::size_t merge_near_groups(double radius_m, double voxel_m, std::size_t group
 }  // namespace
 
 void CondensationConfig::validate() const {
-  if (method != CondensationMethod::kCluster && method != CondensationMethod::kCentroid && method != CondensationMethod::kThreshold)
+  if (method != CondensationMethod::kCluster && method != CondensationMethod::kCentroid &&
+      method != CondensationMethod::kThreshold)
     throw InputError("method must be cluster, centroid or threshold, got " + std::to_string(static_cast<int>(method)));
   if (threshold && !(*threshold > 0.0 && *threshold <= 1.0))
     throw InputError("threshold must lie in (0, 1], got " + format_number(*threshold));

@@ -11,7 +11,8 @@ namespace contactfuse {
 void TrackingConfig::validate() const {
   if (!(std::isfinite(track_radius_m) && track_radius_m >= 0.0))
     throw InputError("tracking: track_radius_m must be finite and >= 0, got " + format_number(track_radius_m));
-  if (end_after_frames < 1) throw InputError("tracking: end_after_frames must be >= 1, got " + std::to_string(end_after_frames));
+  if (end_after_frames < 1)
+    throw InputError("tracking: end_after_frames must be >= 1, got " + std::to_string(end_after_frames));
   if (!(std::isfinite(move_threshold_m) && move_threshold_m >= 0.0))
     throw InputError("tracking: move_threshold_m must be finite and >= 0, got " + format_number(move_threshold_m));
 }
@@ -44,7 +45,8 @@ void ContactTracker::update(Frame& frame) {
   }
 
   const auto event = [&](ContactEventType type, const Track& t) {
-    frame.events.push_back({type, t.id, type == ContactEventType::kEnded ? t.position_m : t.reported_m, t.likelihood, t.sources});
+    frame.events.push_back(
+        {type, t.id, type == ContactEventType::kEnded ? t.position_m : t.reported_m, t.likelihood, t.sources});
   };
   std::vector<Track> fresh;
   for (std::size_t c = 0; c < contacts.size(); ++c) {  // in contact (mass) order

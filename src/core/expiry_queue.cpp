@@ -52,7 +52,8 @@ void ExpiryQueue::filter(Keep&& keep, bool dedupe) noexcept {
     if (dedupe) {  // order within a batch does not matter; sorting is in place
       const auto begin = slots_.begin() + static_cast<std::ptrdiff_t>(first);
       std::sort(begin, slots_.begin() + static_cast<std::ptrdiff_t>(out));
-      out = static_cast<std::size_t>(std::unique(begin, slots_.begin() + static_cast<std::ptrdiff_t>(out)) - slots_.begin());
+      out = static_cast<std::size_t>(std::unique(begin, slots_.begin() + static_cast<std::ptrdiff_t>(out)) -
+                                     slots_.begin());
     }
     if (kept_batches > 0 && out == batches_[kept_batches - 1].end) continue;  // emptied: merged away
     batches_[kept_batches++] = {t, out};
@@ -68,7 +69,8 @@ void ExpiryQueue::remap(std::span<const std::uint32_t> old_to_new) noexcept {
 void ExpiryQueue::drop_stale(std::span<const std::uint8_t> flags, std::span<const double> t_s) noexcept {
   // Clouds at the same time share a batch: a slot they all wrote is queued once per cloud, and each
   // copy still names its entry, so repeats go too.
-  filter([&](std::uint32_t slot, double t) { return flags[slot] != 0 && t_s[slot] == t ? slot : kernels::kNoSlot; }, true);
+  filter([&](std::uint32_t slot, double t) { return flags[slot] != 0 && t_s[slot] == t ? slot : kernels::kNoSlot; },
+         true);
 }
 
 void ExpiryQueue::rebuild(std::span<const std::uint8_t> flags, std::span<const double> t_s) {

@@ -108,7 +108,7 @@ void HypothesisSpace::Impl::remove_all_entries_of(std::size_t s) {
 }
 
 std::optional<std::pair<std::size_t, std::size_t>> HypothesisSpace::Impl::expire_by_scan(std::size_t s, double now_s,
-                                                                                        double timeout_s) {
+                                                                                         double timeout_s) {
   const SpaceColumn& c = columns[s];
   // Within the pass every slot belongs to one thread, so the masks are safe.
   std::atomic<std::size_t> gone{0}, empty{0};
@@ -172,7 +172,8 @@ void HypothesisSpaceLimits::validate() const {
   if (max_cloud_points < 1) throw InputError("max_cloud_points must be at least 1, got 0");
   static_assert(kMostVoxels == std::size_t{kernels::kNoSlot} - 1, "slot numbers are 32-bit, kNoSlot marks none");
   if (max_voxels < 1 || max_voxels > kMostVoxels)
-    throw InputError("max_voxels must lie in [1, " + std::to_string(kMostVoxels) + "], got " + std::to_string(max_voxels));
+    throw InputError("max_voxels must lie in [1, " + std::to_string(kMostVoxels) + "], got " +
+                     std::to_string(max_voxels));
 }
 
 void HypothesisSpaceLimits::check_cloud_points(std::size_t points) const {
@@ -242,9 +243,10 @@ int HypothesisSpace::register_source(const std::string& name) {
 
 const std::vector<std::string>& HypothesisSpace::source_names() const { return impl_->names; }
 
-std::pair<std::size_t, std::size_t> HypothesisSpace::Impl::count_after(const std::optional<Expiry>& expiry, int replaced,
-                                                                        std::span<const std::uint32_t> hit_slots,
-                                                                        std::size_t misses) const {
+std::pair<std::size_t, std::size_t> HypothesisSpace::Impl::count_after(const std::optional<Expiry>& expiry,
+                                                                       int replaced,
+                                                                       std::span<const std::uint32_t> hit_slots,
+                                                                       std::size_t misses) const {
   // A voxel survives when one of its entries is neither expired (the test of expire_entries) nor
   // the replaced source's.
   const auto survives = [&](std::size_t slot) {
@@ -267,16 +269,16 @@ void HypothesisSpace::add_cloud(const HypothesisCloudView& cloud, std::optional<
   if (expire_first) check_expiry(*expire_first);
   m.limits.check_cloud_points(cloud.size());  // before any scratch is taken for it
   validate_cloud(cloud);
-  const kernels::CloudSpans spans{cloud.x_m, cloud.y_m, cloud.z_m, cloud.likelihood,
+  const kernels::CloudSpans spans{cloud.x_m,  cloud.y_m,  cloud.z_m, cloud.likelihood,
                                   cloud.fx_n, cloud.fy_n, cloud.fz_n};
   auto& keys = m.scratch.keys;
   if (const std::size_t bad = kernels::voxel_keys(spans, m.grid.voxel_size_m(), keys); bad != kernels::kAllInRange) {
     throw InputError("point " + std::to_string(bad) + " at (" + format_number(cloud.x_m[bad]) + ", " +
                      format_number(cloud.y_m[bad]) + ", " + format_number(cloud.z_m[bad]) +
                      ") m is outside the hypothesis space: voxel indices must lie in [" +
-                     std::to_string(kVoxelIndexMin) + ", " + std::to_string(kVoxelIndexMax) +
-                     "] per axis, about ±" + format_number(static_cast<double>(-kVoxelIndexMin) * m.grid.voxel_size_m()) +
-                     " m at " + format_number(m.grid.voxel_size_m()) + " m voxels");
+                     std::to_string(kVoxelIndexMin) + ", " + std::to_string(kVoxelIndexMax) + "] per axis, about ±" +
+                     format_number(static_cast<double>(-kVoxelIndexMin) * m.grid.voxel_size_m()) + " m at " +
+                     format_number(m.grid.voxel_size_m()) + " m voxels");
   }
 
   // Rule 2 in two halves. Each point's voxel is looked up in parallel. Points whose voxel already has
@@ -495,7 +497,9 @@ std::optional<HypothesisSpace::VoxelState> HypothesisSpace::voxel_at(const Eigen
     if (f == 0) continue;
     Entry e;
     e.source = m.names[s];
-    e.type = (f & kEntryNull) ? HypothesisType::kNull : (f & kEntrySupport) ? HypothesisType::kSupport : HypothesisType::kRegular;
+    e.type = (f & kEntryNull)      ? HypothesisType::kNull
+             : (f & kEntrySupport) ? HypothesisType::kSupport
+                                   : HypothesisType::kRegular;
     e.likelihood = c.likelihood[slot];
     e.t_s = c.t_s[slot];
     e.has_force = (f & kEntryHasForce) != 0;
@@ -514,7 +518,8 @@ std::vector<HypothesisSpace::FusedVoxel> HypothesisSpace::voxels() const {
     if (m.present[slot] == 0) continue;
     const std::uint64_t code = m.grid.codes()[slot];
     const kernels::FusedVoxel fused = kernels::fuse_voxel(views, slot);
-    out.push_back({kernels::decode_morton(code), m.grid.centre(code), fused.likelihood, kernels::is_contact_candidate(fused)});
+    out.push_back(
+        {kernels::decode_morton(code), m.grid.centre(code), fused.likelihood, kernels::is_contact_candidate(fused)});
   }
   return out;
 }

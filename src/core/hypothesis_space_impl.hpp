@@ -44,12 +44,12 @@ struct SpaceColumn {
 struct HypothesisSpace::Impl {
   Impl(double voxel_size_m, const HypothesisSpace::Limits& l) : grid(voxel_size_m), limits(l) {}
 
-  MortonGrid grid;                     // slot ↔ voxel; the columns below are indexed by slot
+  MortonGrid grid;  // slot ↔ voxel; the columns below are indexed by slot
   HypothesisSpace::Limits limits;
   std::vector<std::string> names;
-  std::vector<SpaceColumn> columns;    // per source
+  std::vector<SpaceColumn> columns;  // per source
   std::vector<std::uint64_t> present;  // slot → bit s set when source s has an entry there
-  std::vector<std::uint64_t> nulls;    // slot → bit s set when that entry is a null (fusion rule 4)
+  std::vector<std::uint64_t> nulls;  // slot → bit s set when that entry is a null (fusion rule 4)
   // slot → H of Eq. 4.14 if the voxel is a contact candidate, else −1: kept up to date as entries
   // change (refresh), so condensation thresholds it without fusing every slot each frame.
   std::vector<double> candidate_h;
@@ -62,12 +62,12 @@ struct HypothesisSpace::Impl {
   std::size_t entries = 0;
   // Reused between clouds so that a steady stream allocates nothing.
   kernels::VoxelizedCloud voxels;  // the cloud's new voxels (no slot yet), in code order
-  kernels::SlotVoxels hits;        // the cloud's voxels that have a slot (order: kernels/grid/reduce_by_slot)
+  kernels::SlotVoxels hits;  // the cloud's voxels that have a slot (order: kernels/grid/reduce_by_slot)
   kernels::VoxelizeScratch scratch;
   kernels::SlotReduceScratch slot_scratch;
-  std::vector<std::uint32_t> point_slot;     // point → slot of its voxel, or kNoSlot
+  std::vector<std::uint32_t> point_slot;  // point → slot of its voxel, or kNoSlot
   std::vector<std::uint32_t> local_of_slot;  // slot → kNoSlot between clouds (reduce_by_slot's map)
-  std::vector<std::uint32_t> slot_of;        // the cloud's voxels (hits, then new ones) → slot
+  std::vector<std::uint32_t> slot_of;  // the cloud's voxels (hits, then new ones) → slot
 
   /// Read-only views of every source's column, in source order, for the fusion loops.
   std::vector<SourceColumnView> column_views() const {

@@ -25,7 +25,8 @@ void IntegratorConfig::validate() const {
 
 struct Integrator::Impl {
   explicit Impl(const IntegratorConfig& c)
-      : config(c), arena(c.threads == 0 ? tbb::task_arena::automatic : c.threads), space(c.voxel_size_m, c.limits), tracker(c.tracking) {
+      : config(c), arena(c.threads == 0 ? tbb::task_arena::automatic : c.threads), space(c.voxel_size_m, c.limits),
+        tracker(c.tracking) {
     activation_order.reserve(HypothesisSpace::kMaxSources);  // so that activate() never allocates
     space.set_candidate_threshold(c.condensation.effective_threshold());  // the frames' candidates, marked
   }
@@ -36,7 +37,7 @@ struct Integrator::Impl {
   ContactTracker tracker;
   CondensationWorkspace workspace;
   double now_s = -std::numeric_limits<double>::infinity();
-  std::uint64_t active = 0;     // bit s: source s is active
+  std::uint64_t active = 0;  // bit s: source s is active
   std::uint64_t delivered = 0;  // bit s: source s sent a cloud since the last frame
   std::vector<int> activation_order;
 

@@ -66,7 +66,7 @@ class MortonGrid {
 
   double voxel_size_m_;
   std::vector<std::uint64_t> codes_;  // slot → code
-  std::vector<std::uint64_t> keys_;   // index cells: code or kNoMortonCode
+  std::vector<std::uint64_t> keys_;  // index cells: code or kNoMortonCode
   std::vector<std::uint32_t> slots_;  // index cells: slot
 };
 

@@ -19,7 +19,8 @@ void ForceTorqueGeneratorConfig::validate() const {
     throw InputError("force-torque generator: force_noise_floor_n must be > 0 (a zero force has no line of action)");
   if (!(std::isfinite(box_margin_m) && box_margin_m >= 0))
     throw InputError("force-torque generator: box_margin_m must be >= 0");
-  if (!(std::isfinite(entry_gap_m) && entry_gap_m > 0)) throw InputError("force-torque generator: entry_gap_m must be finite and > 0");
+  if (!(std::isfinite(entry_gap_m) && entry_gap_m > 0))
+    throw InputError("force-torque generator: entry_gap_m must be finite and > 0");
   if (!(friction_cone_rad > 0 && friction_cone_rad <= std::acos(0.0) + 1e-12))
     throw InputError("force-torque generator: friction_cone_rad must lie in (0, pi/2]");
   if (!(component_floor > 0 && component_floor <= 1.0 / std::sqrt(3.0)))
@@ -28,11 +29,8 @@ void ForceTorqueGeneratorConfig::validate() const {
 
 ForceTorqueGenerator::ForceTorqueGenerator(const RobotModel& robot, const SensorModel& sensors,
                                            ForceTorqueGeneratorConfig config)
-    : robot_(robot),
-      sensor_link_(sensors.force_torque_link),
-      config_(std::move(config)),
-      hand_mass_kg_(sensors.hand_mass_kg),
-      hand_com_m_(sensors.hand_com_m) {
+    : robot_(robot), sensor_link_(sensors.force_torque_link), config_(std::move(config)),
+      hand_mass_kg_(sensors.hand_mass_kg), hand_com_m_(sensors.hand_com_m) {
   if (sensor_link_ < 0) throw ModelError("the sensor model has no force_torque link");
   config_.validate();
   hand_ = config_.hand_links;
@@ -41,12 +39,14 @@ ForceTorqueGenerator::ForceTorqueGenerator(const RobotModel& robot, const Sensor
     if (robot.link_index(name) < 0) throw ModelError("force-torque generator: no link '" + name + "'");
 }
 
-HypothesisCloud ForceTorqueGenerator::generate(const Eigen::Vector3d& force_sensor, const Eigen::Vector3d& torque_sensor,
-                                               const LinkPoses& poses, double t_s) const {
+HypothesisCloud ForceTorqueGenerator::generate(const Eigen::Vector3d& force_sensor,
+                                               const Eigen::Vector3d& torque_sensor, const LinkPoses& poses,
+                                               double t_s) const {
   HypothesisCloud cloud;
   cloud.source = config_.source;
   cloud.t_s = t_s;
-  if (poses.size() != robot_.links().size()) throw InputError("force-torque generator: link poses do not match the robot");
+  if (poses.size() != robot_.links().size())
+    throw InputError("force-torque generator: link poses do not match the robot");
   if (!force_sensor.allFinite() || !torque_sensor.allFinite()) throw InputError("wrench is NaN or infinite");
 
   // The wrench in the root frame, about the sensor origin o: τ = d × f with d = p − o (Eq. 4.8).

@@ -21,9 +21,9 @@ namespace {
 
 /// The generator order of the header: the order clouds come back in.
 enum Slot { kTactile, kForceTorque, kRange, kFingerPose, kMotion, kSimulator, kNull, kSlots };
-constexpr EnumName<Slot> kNames[] = {{kTactile, "tactile"},       {kForceTorque, "force_torque"}, {kRange, "range"},
-                                     {kFingerPose, "finger_pose"}, {kMotion, "motion"},            {kSimulator, "simulator"},
-                                     {kNull, "null"}};
+constexpr EnumName<Slot> kNames[] = {
+    {kTactile, "tactile"}, {kForceTorque, "force_torque"}, {kRange, "range"}, {kFingerPose, "finger_pose"},
+    {kMotion, "motion"},   {kSimulator, "simulator"},      {kNull, "null"}};
 
 /// Adds to `swept` every voxel whose centre lies deeper than `margin_m` inside one of the spheres:
 /// deeper than that inside the union too. New voxels take slots in ascending code order.
@@ -35,8 +35,8 @@ void sweep_spheres(const SphereCloud& s, double margin_m, MortonGrid& swept) {
     if (reach <= 0) continue;
     const Eigen::Vector3d c(s.cx[j], s.cy[j], s.cz[j]);
     if (std::pow(2.0 * reach / voxel_m, 3) > 1e7)
-      throw InputError("null generator: a sphere of radius " + std::to_string(s.r[j]) + " m sweeps more than 1e7 voxels of " +
-                       std::to_string(voxel_m) + " m");
+      throw InputError("null generator: a sphere of radius " + std::to_string(s.r[j]) +
+                       " m sweeps more than 1e7 voxels of " + std::to_string(voxel_m) + " m");
     VoxelIndex lo, hi;
     if (!voxel_index_of(c.x() - reach, voxel_m, lo.x) || !voxel_index_of(c.y() - reach, voxel_m, lo.y) ||
         !voxel_index_of(c.z() - reach, voxel_m, lo.z) || !voxel_index_of(c.x() + reach, voxel_m, hi.x) ||
@@ -104,21 +104,23 @@ struct GeneratorSet::Impl {
   ReportOnce reports;
 
   Impl(const RobotModel& r, const SensorModel& s, GeneratorSetConfig c)
-      : robot(r), sensors(s), config(std::move(c)), arena(config.threads > 0 ? config.threads : tbb::task_arena::automatic),
-        swept(config.null.config.spacing_m) {}
+      : robot(r), sensors(s), config(std::move(c)),
+        arena(config.threads > 0 ? config.threads : tbb::task_arena::automatic), swept(config.null.config.spacing_m) {}
 };
 
 void GeneratorSetConfig::validate() const {
   if (threads < 0) throw InputError("threads must be >= 0 (0 = all cores)");
-  if (!(joints_hold_s >= 0.0) || !std::isfinite(joints_hold_s)) throw InputError("joints_hold_s must be finite and >= 0");
+  if (!(joints_hold_s >= 0.0) || !std::isfinite(joints_hold_s))
+    throw InputError("joints_hold_s must be finite and >= 0");
   // Every generator's source must be a distinct non-empty name: the integrator keys entries by it.
   const std::pair<const char*, const std::string*> sources[] = {
-      {"tactile", &tactile.config.source},         {"force_torque", &force_torque.config.source},
-      {"range", &range.config.source},             {"finger_pose", &finger_pose.config.source},
-      {"motion", &motion.config.source},           {"simulator", &simulator.config.source},
+      {"tactile", &tactile.config.source}, {"force_torque", &force_torque.config.source},
+      {"range", &range.config.source},     {"finger_pose", &finger_pose.config.source},
+      {"motion", &motion.config.source},   {"simulator", &simulator.config.source},
       {"null", &null.config.source}};
   for (std::size_t i = 0; i < std::size(sources); ++i) {
-    if (sources[i].second->empty()) throw InputError(std::string(sources[i].first) + " generator: source must not be empty");
+    if (sources[i].second->empty())
+      throw InputError(std::string(sources[i].first) + " generator: source must not be empty");
     for (std::size_t j = 0; j < i; ++j)
       if (*sources[j].second == *sources[i].second)
         throw InputError(std::string(sources[i].first) + " and " + sources[j].first + " generators both use source '" +
@@ -158,7 +160,8 @@ GeneratorSet::GeneratorSet(const RobotModel& robot, const SensorModel& sensors, 
   }
   // Compliant joints are moved by contacts, not by the robot: the motion prediction holds them.
   if (config.motion.config.held_joints.empty())
-    for (const int j : sensors.compliant_joints) config.motion.config.held_joints.push_back(robot.joints()[static_cast<std::size_t>(j)].name);
+    for (const int j : sensors.compliant_joints)
+      config.motion.config.held_joints.push_back(robot.joints()[static_cast<std::size_t>(j)].name);
   impl_ = std::make_unique<Impl>(robot, sensors, std::move(config));
   Impl& m = *impl_;
   const GeneratorSetConfig& c = m.config;
@@ -185,8 +188,9 @@ const GeneratorSetConfig& GeneratorSet::config() const { return impl_->config; }
 void GeneratorSet::set_scene(const SceneUpdate& update) {
   Impl& m = *impl_;
   if (m.range_initialized)
-    throw InputError("a scene record after the range generator's first view: its occupancy grid was built in the scene it had "
-                     "(give the scene before the first points record, or in the run config's scene)");
+    throw InputError(
+        "a scene record after the range generator's first view: its occupancy grid was built in the scene it had "
+        "(give the scene before the first points record, or in the run config's scene)");
   GeneratorSetConfig next = m.config;
   if (update.table) next.table = *update.table;
   if (update.table_height_m) next.table_height_m = *update.table_height_m;
@@ -257,7 +261,8 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
     }
   }
   if (refine && !points_error.empty()) {
-    const std::vector<std::string> warning{"simulator generator: pose not refined on the object points: " + points_error};
+    const std::vector<std::string> warning{"simulator generator: pose not refined on the object points: " +
+                                           points_error};
     for (std::string& w : m.reports.filter(warning)) out.warnings.push_back(std::move(w));
   }
   jobs[kRange] = [&] {
@@ -273,7 +278,9 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
     none.t_s = t;
     return none;
   };
-  jobs[kFingerPose] = [&] { return m.finger_pose->generate(frame.joints, frame.hand_commanded || frame.hand_actuated, t); };
+  jobs[kFingerPose] = [&] {
+    return m.finger_pose->generate(frame.joints, frame.hand_commanded || frame.hand_actuated, t);
+  };
   jobs[kMotion] = [&] {
     if (!frame.joints_updated) {  // held: the prediction from the newest joint state stands
       HypothesisCloud again = *m.last_motion;
@@ -291,7 +298,10 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
       throw InputError("the object pose names no mesh: give the record a \"mesh\" or set generators.simulator.mesh");
     auto it = m.simulators.find(mesh);
     if (it == m.simulators.end())
-      it = m.simulators.emplace(mesh, std::make_unique<SimulatorGenerator>(m.robot, TriangleMesh::load(mesh), c.simulator.config)).first;
+      it = m.simulators
+               .emplace(mesh,
+                        std::make_unique<SimulatorGenerator>(m.robot, TriangleMesh::load(mesh), c.simulator.config))
+               .first;
     return it->second->generate(poses, frame.object->pose, t, refine && points_error.empty() ? &root : nullptr);
   };
   jobs[kNull] = [&] {

@@ -48,8 +48,8 @@ PointCloudSoA largest_cluster(const PointCloudSoA& c, double gap) {
   };
   const auto key_of = [](const std::array<std::int64_t, 3>& q) {
     constexpr std::uint64_t kMask = (std::uint64_t{1} << kAxisBits) - 1;
-    return (static_cast<std::uint64_t>(q[0]) & kMask) << (2 * kAxisBits) | (static_cast<std::uint64_t>(q[1]) & kMask) << kAxisBits |
-           (static_cast<std::uint64_t>(q[2]) & kMask);
+    return (static_cast<std::uint64_t>(q[0]) & kMask) << (2 * kAxisBits) |
+           (static_cast<std::uint64_t>(q[1]) & kMask) << kAxisBits | (static_cast<std::uint64_t>(q[2]) & kMask);
   };
   std::vector<Keyed> keyed(n);
   for (std::size_t i = 0; i < n; ++i) {

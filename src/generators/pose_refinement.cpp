@@ -110,8 +110,8 @@ Eigen::Isometry3d point_to_plane_step(const Matches& m) {
 
 }  // namespace
 
-ObjectPoseRefinement refine_object_pose(const Scene& object, const PointCloudSoA& cloud_root, const Eigen::Isometry3d& initial,
-                                        const ObjectPoseRefinementConfig& config) {
+ObjectPoseRefinement refine_object_pose(const Scene& object, const PointCloudSoA& cloud_root,
+                                        const Eigen::Isometry3d& initial, const ObjectPoseRefinementConfig& config) {
   config.validate();
   ObjectPoseRefinement out;
   out.pose = initial;
@@ -127,7 +127,7 @@ ObjectPoseRefinement refine_object_pose(const Scene& object, const PointCloudSoA
     out.iterations = it + 1;
     const Eigen::Matrix3Xd q = moved(pose.inverse(), p);  // the cloud in the object frame
     const Matches m = match(object, q, radius);
-      if (static_cast<std::size_t>(m.cloud.cols()) < config.min_points) break;  // judged below, at the final radius
+    if (static_cast<std::size_t>(m.cloud.cols()) < config.min_points) break;  // judged below, at the final radius
     const Eigen::Isometry3d a = point_to_plane_step(m);
     pose = pose * a.inverse();
     const double step = (moved(a, m.cloud) - m.cloud).colwise().norm().maxCoeff();
@@ -143,7 +143,8 @@ ObjectPoseRefinement refine_object_pose(const Scene& object, const PointCloudSoA
   if (out.inliers < config.min_points)
     out.reason = std::to_string(out.inliers) + " points on the surface at the end, fewer than min_points";
   else if (static_cast<double>(out.inliers) < config.min_inlier_fraction * static_cast<double>(out.used))
-    out.reason = std::to_string(out.inliers) + " of " + std::to_string(out.used) + " points on the surface, under min_inlier_fraction";
+    out.reason = std::to_string(out.inliers) + " of " + std::to_string(out.used) +
+                 " points on the surface, under min_inlier_fraction";
   else if (out.rms_m > config.max_rms_m)
     out.reason = "residual " + std::to_string(out.rms_m) + " m above max_rms_m";
   out.accepted = out.reason.empty();

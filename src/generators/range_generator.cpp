@@ -46,7 +46,8 @@ constexpr std::size_t kFewestIcpPoints = 10;
 
 void check_cloud(const PointCloudSoA& c) {
   if (c.size() == 0) throw InputError("object point cloud is empty");
-  if (c.y.size() != c.size() || c.z.size() != c.size()) throw InputError("object point cloud: x, y, z differ in length");
+  if (c.y.size() != c.size() || c.z.size() != c.size())
+    throw InputError("object point cloud: x, y, z differ in length");
   for (std::size_t i = 0; i < c.size(); ++i)
     if (!std::isfinite(c.x[i]) || !std::isfinite(c.y[i]) || !std::isfinite(c.z[i]))
       throw InputError("object point " + std::to_string(i) + " is NaN or infinite");
@@ -66,15 +67,19 @@ PointCloudSoA object_points(const PointCloudSoA& input, double gap_m, std::vecto
     return s;
   };
   if (gap.widened)
-    warnings.push_back("range generator: the object points lie " + cm(gap.spacing_m) + " cm apart (median), beyond cloud_cluster_gap_m " +
-                       cm(gap_m) + " cm: joined at " + cm(gap.gap_m) + " cm instead (a sparse or subsampled cloud)");
+    warnings.push_back("range generator: the object points lie " + cm(gap.spacing_m) +
+                       " cm apart (median), beyond cloud_cluster_gap_m " + cm(gap_m) + " cm: joined at " +
+                       cm(gap.gap_m) + " cm instead (a sparse or subsampled cloud)");
   if (object.size() < input.size() / 2)
-    warnings.push_back("range generator: only " + std::to_string(object.size()) + " of " + std::to_string(input.size()) +
+    warnings.push_back("range generator: only " + std::to_string(object.size()) + " of " +
+                       std::to_string(input.size()) +
                        " object points form the largest piece: the cloud holds several objects or is not segmented "
                        "(docs/sensor_log.md, points)");
   if (object.size() < kFewestIcpPoints)
-    warnings.push_back("range generator: " + std::to_string(object.size()) + " object points are too few to track the object (ICP "
-                       "wants at least " + std::to_string(kFewestIcpPoints) + "): motion may be missed");
+    warnings.push_back("range generator: " + std::to_string(object.size()) +
+                       " object points are too few to track the object (ICP "
+                       "wants at least " +
+                       std::to_string(kFewestIcpPoints) + "): motion may be missed");
   return object;
 }
 
@@ -98,11 +103,11 @@ struct RangeGenerator::Impl {
   const RobotModel& robot;
   const Scene& scene;
   RangeGeneratorConfig config;
-  MortonGrid ogm;                    // OGM voxels at ogm_voxel_m, slots in ascending code order
-  std::vector<double> probability;   // per slot
-  std::vector<double> cx, cy, cz;    // voxel centres per slot (built once: the OGM never grows)
+  MortonGrid ogm;  // OGM voxels at ogm_voxel_m, slots in ascending code order
+  std::vector<double> probability;  // per slot
+  std::vector<double> cx, cy, cz;  // voxel centres per slot (built once: the OGM never grows)
   std::vector<kernels::SurfaceClass> where;  // scratch for the virtual sensor, reused frame to frame
-  PointCloudSoA reference;           // step 3's reference cloud (the previous or the anchor cloud)
+  PointCloudSoA reference;  // step 3's reference cloud (the previous or the anchor cloud)
   // The OGM's rigid pose: where its voxels are now, as a transform of where they were built. The
   // identity unless ogm_follows_object; `reference_pose` is its value when `reference` was taken.
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity(), reference_pose = Eigen::Isometry3d::Identity();
@@ -112,7 +117,7 @@ struct RangeGenerator::Impl {
   std::vector<std::size_t> latched{};
   std::vector<double> latched_share{};
   std::vector<std::uint8_t> is_latched{};  // per slot
-  std::vector<std::string> warnings{};     // of the last call
+  std::vector<std::string> warnings{};  // of the last call
 
   bool code_of(const Eigen::Vector3d& p, std::uint64_t& code) const { return ogm.code_of(p, code); }
 };
@@ -120,11 +125,14 @@ struct RangeGenerator::Impl {
 void RangeGeneratorConfig::validate() const {
   const auto fail = [](const std::string& what) { throw InputError("range generator: " + what); };
   if (source.empty()) fail("source must not be empty");
-  for (const auto& [name, v] : {std::pair{"ogm_voxel_m", ogm_voxel_m}, {"surface_tolerance_m", surface_tolerance_m},
+  for (const auto& [name, v] : {std::pair{"ogm_voxel_m", ogm_voxel_m},
+                                {"surface_tolerance_m", surface_tolerance_m},
                                 {"max_occlusion_m", max_occlusion_m}})
     if (!(std::isfinite(v) && v > 0)) fail(std::string(name) + " must be finite and > 0");
-  if (!(std::isfinite(motion_translation_m) && motion_translation_m >= 0)) fail("motion_translation_m must be finite and >= 0");
-  if (!(std::isfinite(motion_rotation_rad) && motion_rotation_rad >= 0)) fail("motion_rotation_rad must be finite and >= 0");
+  if (!(std::isfinite(motion_translation_m) && motion_translation_m >= 0))
+    fail("motion_translation_m must be finite and >= 0");
+  if (!(std::isfinite(motion_rotation_rad) && motion_rotation_rad >= 0))
+    fail("motion_rotation_rad must be finite and >= 0");
   if (!(occupied_threshold >= 0.0 && occupied_threshold <= 1.0)) fail("occupied_threshold must lie in [0, 1]");
   // Above one voxel a ray skips voxels it crosses; below 1/100 it visits each a hundred times for nothing.
   if (!(ogm_ray_step_voxels >= 0.01 && ogm_ray_step_voxels <= 1.0)) fail("ogm_ray_step_voxels must lie in [0.01, 1]");
@@ -139,13 +147,16 @@ void RangeGeneratorConfig::validate() const {
   if (!(ogm_occluded_prior >= 0.0 && ogm_occluded_prior <= 1.0)) fail("ogm_occluded_prior must lie in [0, 1]");
   if (ogm_max_voxels < 1 || ogm_max_voxels > (std::size_t{1} << 32)) fail("ogm_max_voxels must lie in [1, 2^32]");
   // P(z|c) = 1 would make Eq. 4.11 0 / 0 for a voxel of P(c) = 0.
-  for (const auto& [name, p] : {std::pair{"sensor_inside", sensor_inside}, {"sensor_surface", sensor_surface},
-                                {"sensor_still", sensor_still}, {"sensor_still_surface", sensor_still_surface}})
+  for (const auto& [name, p] : {std::pair{"sensor_inside", sensor_inside},
+                                {"sensor_surface", sensor_surface},
+                                {"sensor_still", sensor_still},
+                                {"sensor_still_surface", sensor_still_surface}})
     if (!(p >= 0.0 && p < 1.0)) fail(std::string(name) + " must lie in [0, 1)");
   if (motion_reference != MotionReference::kPrevious && motion_reference != MotionReference::kAnchor)
     fail("motion_reference must be previous or anchor");
   if (!(std::isfinite(share_lambda_m) && share_lambda_m >= 0)) fail("share_lambda_m must be finite and >= 0");
-  if (!(std::isfinite(cloud_cluster_gap_m) && cloud_cluster_gap_m >= 0)) fail("cloud_cluster_gap_m must be finite and >= 0");
+  if (!(std::isfinite(cloud_cluster_gap_m) && cloud_cluster_gap_m >= 0))
+    fail("cloud_cluster_gap_m must be finite and >= 0");
   if (!(icp_max_iterations >= 1 && icp_max_iterations <= 10000))  // a bound so that a typo cannot stall a frame
     fail("icp_max_iterations must lie in [1, 10000]");
   if (!(std::isfinite(icp_max_correspondence_m) && icp_max_correspondence_m > 0))
@@ -153,11 +164,13 @@ void RangeGeneratorConfig::validate() const {
   if (!(std::isfinite(icp_transformation_epsilon_m2) && icp_transformation_epsilon_m2 >= 0))
     fail("icp_transformation_epsilon_m2 must be finite and >= 0");
   if (!(icp_rotation_epsilon >= 0.0 && icp_rotation_epsilon <= 1.0)) fail("icp_rotation_epsilon must lie in [0, 1]");
-  if (!(std::isfinite(icp_fitness_epsilon) && icp_fitness_epsilon >= 0)) fail("icp_fitness_epsilon must be finite and >= 0");
+  if (!(std::isfinite(icp_fitness_epsilon) && icp_fitness_epsilon >= 0))
+    fail("icp_fitness_epsilon must be finite and >= 0");
 }
 
 RangeGenerator::RangeGenerator(const RobotModel& robot, const Scene& scene, RangeGeneratorConfig config)
-    : impl_(std::make_unique<Impl>(Impl{robot, scene, config, MortonGrid(config.ogm_voxel_m), {}, {}, {}, {}, {}, {}})) {
+    : impl_(
+          std::make_unique<Impl>(Impl{robot, scene, config, MortonGrid(config.ogm_voxel_m), {}, {}, {}, {}, {}, {}})) {
   const RangeGeneratorConfig& c = impl_->config;
   c.validate();
   silence_pcl_console();  // ICP's "not enough correspondences" would go to stderr bare, a line a frame
@@ -178,8 +191,8 @@ namespace {
 /// The chunks' voxels are then sorted together and deduped once more. The result is a set: the
 /// same for any chunking and thread count.
 std::vector<std::uint64_t> ogm_voxels_of_rays(const MortonGrid& grid, const RangeGeneratorConfig& config,
-                                             const PointCloudSoA& object, std::array<std::span<const double>, 3> d,
-                                             std::span<const double> hit_t) {
+                                              const PointCloudSoA& object, std::array<std::span<const double>, 3> d,
+                                              std::span<const double> hit_t) {
   const std::size_t n = object.size();
   const double v = config.ogm_voxel_m, step = config.ogm_ray_step_voxels * v;
   const std::size_t chunks = (n + kernels::kOgmRaysPerChunk - 1) / kernels::kOgmRaysPerChunk;
@@ -191,7 +204,8 @@ std::vector<std::uint64_t> ogm_voxels_of_rays(const MortonGrid& grid, const Rang
   const std::size_t stop_at = 2 * config.ogm_max_voxels;
   const auto too_many = [&] {
     return InputError("the first view (" + std::to_string(n) + " rays) would make more than " +
-                      std::to_string(config.ogm_max_voxels) + " OGM voxels (generators.range.ogm_max_voxels, about 115 bytes " +
+                      std::to_string(config.ogm_max_voxels) +
+                      " OGM voxels (generators.range.ogm_max_voxels, about 115 bytes " +
                       "each); give a coarser ogm_voxel_m or a shorter max_occlusion_m");
   };
   const auto unique_voxels = [](std::vector<std::uint64_t>& keys) {  // sorted: seen (bit 0 clear) first
@@ -206,7 +220,8 @@ std::vector<std::uint64_t> ogm_voxels_of_rays(const MortonGrid& grid, const Rang
         const Eigen::Vector3d p(object.x[i], object.y[i], object.z[i]), dir(d[0][i], d[1][i], d[2][i]);
         std::uint64_t code, last = kernels::kNoMortonCode;
         if (grid.code_of(p, code)) keys.push_back(code << 1), last = code;
-        const double reach = std::min(std::isfinite(hit_t[i]) ? hit_t[i] + v : config.max_occlusion_m, config.max_occlusion_m);
+        const double reach =
+            std::min(std::isfinite(hit_t[i]) ? hit_t[i] + v : config.max_occlusion_m, config.max_occlusion_m);
         for (double s = v; s < reach; s += step)
           if (grid.code_of(p + s * dir, code) && code != last) keys.push_back(code << 1 | 1), last = code;
       }
@@ -313,7 +328,9 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
   if (m.ogm.empty()) throw InputError("range generator: initialize() first");
   m.warnings.clear();
   const PointCloudSoA object = seen ? object_points(input, m.config.cloud_cluster_gap_m, m.warnings) : PointCloudSoA{};
-  if (!seen) m.warnings.push_back("range generator: an empty object cloud (occluded or cropped away): no motion test on that frame");
+  if (!seen)
+    m.warnings.push_back(
+        "range generator: an empty object cloud (occluded or cropped away): no motion test on that frame");
   HypothesisCloud cloud;
   cloud.source = m.config.source;
   cloud.t_s = t_s;
@@ -335,13 +352,15 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
     icp.setTransformationRotationEpsilon(m.config.icp_rotation_epsilon);
     icp.setEuclideanFitnessEpsilon(m.config.icp_fitness_epsilon);
     pcl::PointCloud<pcl::PointXYZ> aligned;
-    icp.align(aligned, anchored ? m.guess : Eigen::Matrix4f::Identity());  // against the anchor, start from the last answer
+    icp.align(aligned,
+              anchored ? m.guess : Eigen::Matrix4f::Identity());  // against the anchor, start from the last answer
     t = icp.getFinalTransformation();
     converged = icp.hasConverged();
   }
   const double translation = t.block<3, 1>(0, 3).cast<double>().norm();
   const double rotation = Eigen::AngleAxisd(t.block<3, 3>(0, 0).cast<double>()).angle();
-  const bool moved = converged && (translation >= m.config.motion_translation_m || rotation >= m.config.motion_rotation_rad);
+  const bool moved =
+      converged && (translation >= m.config.motion_translation_m || rotation >= m.config.motion_rotation_rad);
 
   // Step 2: the virtual contact sensor (Eq. 4.10) on every OGM voxel.
   if (poses.size() != m.robot.links().size()) throw InputError("range generator: link poses do not match the robot");
@@ -379,7 +398,8 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
                                     m.config.surface_tolerance_m, where);
   std::vector<std::size_t> touching;
   for (std::size_t i = 0; i < n; ++i) {
-    const bool inside = where[i] == kernels::SurfaceClass::kInside, surface = where[i] == kernels::SurfaceClass::kSurface;
+    const bool inside = where[i] == kernels::SurfaceClass::kInside,
+               surface = where[i] == kernels::SurfaceClass::kSurface;
     if (!(inside || surface)) continue;  // outside: P(z|c) = 0.5 changes nothing
     if (!m.moved && m.is_latched[i]) continue;  // hold_contact: the held contact's voxels keep their belief
     if (!m.moved) {  // the robot is there and nothing moved: free (seed: P(z|c) = 0 inside and on the surface)
@@ -399,7 +419,8 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
     for (const std::size_t i : touching) px.push_back(cx[i]), py.push_back(cy[i]), pz.push_back(cz[i]);
     kernels::signed_distance_to_spheres({spheres.cx, spheres.cy, spheres.cz, spheres.r}, {px, py, pz}, d);
     double sum = 0;
-    for (std::size_t k = 0; k < d.size(); ++k) sum += share[k] = distance_likelihood(std::max(d[k], 0.0), m.config.share_lambda_m);
+    for (std::size_t k = 0; k < d.size(); ++k)
+      sum += share[k] = distance_likelihood(std::max(d[k], 0.0), m.config.share_lambda_m);
     for (double& w : share) w /= sum;  // sum ≥ the largest weight > 0
   }
   if (m.config.hold_contact && m.moved) {  // latch this motion's hypotheses

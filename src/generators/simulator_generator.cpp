@@ -34,15 +34,16 @@ struct SimulatorGenerator::Impl {
   const RobotModel& robot;
   SimulatorGeneratorConfig config;
   SurfaceSampler sampler;  // the chosen links' surface samples
-  Scene object;            // at the identity: the robot's samples are moved into the object frame instead
-  std::mt19937_64 rng;     // the pose noise, seeded by config.noise_seed
+  Scene object;  // at the identity: the robot's samples are moved into the object frame instead
+  std::mt19937_64 rng;  // the pose noise, seeded by config.noise_seed
   Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();  // object frame: refined = given pose · correction
-  bool has_correction = false;                                    // a refinement was accepted
+  bool has_correction = false;  // a refinement was accepted
   ObjectPoseRefinement refinement;
   Eigen::Isometry3d last_pose = Eigen::Isometry3d::Identity();
 };
 
-SimulatorGenerator::SimulatorGenerator(const RobotModel& robot, const TriangleMesh& object, SimulatorGeneratorConfig config) {
+SimulatorGenerator::SimulatorGenerator(const RobotModel& robot, const TriangleMesh& object,
+                                       SimulatorGeneratorConfig config) {
   config.validate();  // first: a bad config is an InputError, whatever the mesh and the robot
   Scene scene;
   scene.add_mesh("object", object, Eigen::Isometry3d::Identity());
@@ -54,7 +55,15 @@ SimulatorGenerator::SimulatorGenerator(const RobotModel& robot, const TriangleMe
   }
   SurfaceSampler sampler(robot, std::move(links), config.spacing_m);
   const std::uint64_t seed = config.noise_seed;
-  impl_ = std::make_unique<Impl>(Impl{robot, std::move(config), std::move(sampler), std::move(scene), std::mt19937_64(seed), Eigen::Isometry3d::Identity(), false, {}, Eigen::Isometry3d::Identity()});
+  impl_ = std::make_unique<Impl>(Impl{robot,
+                                      std::move(config),
+                                      std::move(sampler),
+                                      std::move(scene),
+                                      std::mt19937_64(seed),
+                                      Eigen::Isometry3d::Identity(),
+                                      false,
+                                      {},
+                                      Eigen::Isometry3d::Identity()});
 }
 
 SimulatorGenerator::~SimulatorGenerator() = default;

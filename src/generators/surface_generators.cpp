@@ -36,8 +36,10 @@ void surface_of(const SurfaceSampler& sampler, const LinkPoses& poses, const std
 void MotionEstimationConfig::validate() const {
   if (source.empty()) throw InputError("motion estimation: source must not be empty");
   if (!(likelihood >= 0.0 && likelihood <= 1.0)) throw InputError("motion estimation: likelihood must lie in [0, 1]");
-  if (!(std::isfinite(spacing_m) && spacing_m >= 1e-4)) throw InputError("motion estimation: spacing_m must be at least 1e-4 m");
-  if (!(std::isfinite(min_advance_m) && min_advance_m >= 0)) throw InputError("motion estimation: min_advance_m must be finite and >= 0");
+  if (!(std::isfinite(spacing_m) && spacing_m >= 1e-4))
+    throw InputError("motion estimation: spacing_m must be at least 1e-4 m");
+  if (!(std::isfinite(min_advance_m) && min_advance_m >= 0))
+    throw InputError("motion estimation: min_advance_m must be finite and >= 0");
 }
 
 struct MotionEstimationGenerator::Impl {
@@ -64,7 +66,8 @@ void leading_surface_of(const SurfaceSampler& sampler, const RobotModel& robot, 
     std::size_t best = 0;
     double best_gap = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < spheres.size(); ++j) {
-      const double gap = std::abs((p - Eigen::Vector3d(spheres.cx[j], spheres.cy[j], spheres.cz[j])).norm() - spheres.r[j]);
+      const double gap =
+          std::abs((p - Eigen::Vector3d(spheres.cx[j], spheres.cy[j], spheres.cz[j])).norm() - spheres.r[j]);
       if (gap < best_gap) best_gap = gap, best = j;
     }
     if (spheres.size() == 0) break;
@@ -98,7 +101,8 @@ HypothesisCloud MotionEstimationGenerator::generate(const JointValues& q, double
   if (m.previous) {
     JointValues predicted = q;  // Eq. 4.13: q(t+1) = q(t) + (q(t) − q(t−1))
     for (auto& [name, value] : predicted) {
-      if (std::find(m.config.held_joints.begin(), m.config.held_joints.end(), name) != m.config.held_joints.end()) continue;
+      if (std::find(m.config.held_joints.begin(), m.config.held_joints.end(), name) != m.config.held_joints.end())
+        continue;
       if (const auto it = m.previous->find(name); it != m.previous->end()) value += value - it->second;
     }
     const LinkPoses next = m.robot.forward_kinematics(predicted);
@@ -115,23 +119,27 @@ HypothesisCloud MotionEstimationGenerator::generate(const JointValues& q, double
 void FingerPoseConfig::validate() const {
   if (source.empty()) throw InputError("finger pose: source must not be empty");
   // Below 0 every joint would always count as deflected.
-  if (!(std::isfinite(threshold_rad) && threshold_rad >= 0)) throw InputError("finger pose: threshold_rad must be finite and >= 0");
-  if (!(std::isfinite(spacing_m) && spacing_m >= 1e-4)) throw InputError("finger pose: spacing_m must be at least 1e-4 m");
+  if (!(std::isfinite(threshold_rad) && threshold_rad >= 0))
+    throw InputError("finger pose: threshold_rad must be finite and >= 0");
+  if (!(std::isfinite(spacing_m) && spacing_m >= 1e-4))
+    throw InputError("finger pose: spacing_m must be at least 1e-4 m");
 }
 
 struct FingerPoseGenerator::Impl {
   const RobotModel& robot;
   std::vector<int> joints;  // the compliant joints, indices into robot.joints()
   FingerPoseConfig config;
-  SurfaceSampler sampler;   // every link a compliant joint moves
+  SurfaceSampler sampler;  // every link a compliant joint moves
   std::map<int, double> reference;  // joint → the value a deviation is measured from (follows commands)
 };
 
-FingerPoseGenerator::FingerPoseGenerator(const RobotModel& robot, std::vector<int> compliant_joints, FingerPoseConfig config) {
+FingerPoseGenerator::FingerPoseGenerator(const RobotModel& robot, std::vector<int> compliant_joints,
+                                         FingerPoseConfig config) {
   config.validate();  // before the joints: a bad config is an InputError, whatever the robot
   std::vector<int> fingers;  // every link a compliant joint moves
   for (const int j : compliant_joints) {
-    if (j < 0 || static_cast<std::size_t>(j) >= robot.joints().size()) throw ModelError("finger pose: joint index out of range");
+    if (j < 0 || static_cast<std::size_t>(j) >= robot.joints().size())
+      throw ModelError("finger pose: joint index out of range");
     const auto below = link_indices(robot, robot.links_moved_by(j), "finger pose");  // a mimic-coupled finger too
     fingers.insert(fingers.end(), below.begin(), below.end());
   }
@@ -174,7 +182,8 @@ HypothesisCloud FingerPoseGenerator::generate(const JointValues& q, bool actuate
 void NullBoxConfig::validate() const {
   if (source.empty()) throw InputError("null generator: source must not be empty");
   // The floor of every surface spacing; a GeneratorSet also uses it as the swept voxels' edge.
-  if (!(std::isfinite(spacing_m) && spacing_m >= 1e-4)) throw InputError("null generator: spacing_m must be at least 1e-4 m");
+  if (!(std::isfinite(spacing_m) && spacing_m >= 1e-4))
+    throw InputError("null generator: spacing_m must be at least 1e-4 m");
 }
 
 std::size_t null_box_samples(const std::vector<NullBox>& boxes, double spacing_m) {

@@ -34,10 +34,10 @@ class SurfaceSampler {
 
  private:
   struct Link {
-    std::vector<Eigen::Vector3d> points;   // lattice points on the surface of this link's own union
+    std::vector<Eigen::Vector3d> points;  // lattice points on the surface of this link's own union
     std::vector<LinkSphere> spheres;
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // a sphere enclosing every sphere of the link
-    double radius = -1.0;                               // < 0: the link has no spheres
+    double radius = -1.0;  // < 0: the link has no spheres
   };
   std::vector<int> links_;
   std::vector<Link> cache_;  // parallel to links_

@@ -12,10 +12,13 @@ void TactileGeneratorConfig::validate() const {
   if (source.empty()) throw InputError("tactile generator: source must not be empty");
   if (!(std::isfinite(noise_floor) && noise_floor >= 0.0))  // below 0, zero taxels would be contacts
     throw InputError("tactile generator: noise_floor must be finite and >= 0");
-  if (!(std::isfinite(floor_sigmas) && floor_sigmas > 0.0)) throw InputError("tactile generator: floor_sigmas must be finite and > 0");
+  if (!(std::isfinite(floor_sigmas) && floor_sigmas > 0.0))
+    throw InputError("tactile generator: floor_sigmas must be finite and > 0");
   if (floor_min_frames < 1) throw InputError("tactile generator: floor_min_frames must be >= 1");
-  if (floor_window_frames < floor_min_frames) throw InputError("tactile generator: floor_window_frames must be >= floor_min_frames");
-  if (!(std::isfinite(tare_max) && tare_max > 0.0)) throw InputError("tactile generator: tare_max must be finite and > 0");
+  if (floor_window_frames < floor_min_frames)
+    throw InputError("tactile generator: floor_window_frames must be >= floor_min_frames");
+  if (!(std::isfinite(tare_max) && tare_max > 0.0))
+    throw InputError("tactile generator: tare_max must be finite and > 0");
 }
 
 TactileGenerator::TactileGenerator(const RobotModel& robot, const SensorModel& sensors, TactileGeneratorConfig config)
@@ -42,7 +45,9 @@ std::pair<double, int> TactileGenerator::floor_of(const std::string& pad) const 
       const PadFloor& f = floors_[p];
       if (!config_.estimate_floor) return {config_.noise_floor, f.frames};
       if (f.frames < config_.floor_min_frames) return {std::max(config_.noise_floor, config_.tare_max), f.frames};
-      return {std::max(config_.floor_sigmas * pooled_sigma(f.variance, f.frames, config_.floor_window_frames), config_.noise_floor), f.frames};
+      return {std::max(config_.floor_sigmas * pooled_sigma(f.variance, f.frames, config_.floor_window_frames),
+                       config_.noise_floor),
+              f.frames};
     }
   return {config_.noise_floor, 0};
 }
@@ -53,13 +58,16 @@ HypothesisCloud TactileGenerator::generate(const std::vector<TactileReading>& re
   std::vector<const TactilePad*> pads;
   std::vector<std::size_t> pad_index;
   for (const TactileReading& r : readings) {
-    const auto it = std::find_if(sensors_.pads.begin(), sensors_.pads.end(), [&](const TactilePad& p) { return p.id == r.pad; });
+    const auto it =
+        std::find_if(sensors_.pads.begin(), sensors_.pads.end(), [&](const TactilePad& p) { return p.id == r.pad; });
     if (it == sensors_.pads.end()) throw InputError("tactile frame for unknown pad '" + r.pad + "'");
     const std::size_t n = static_cast<std::size_t>(it->rows) * static_cast<std::size_t>(it->cols);
     if (r.values.size() != n)
-      throw InputError("pad '" + r.pad + "' has " + std::to_string(n) + " taxels, the frame has " + std::to_string(r.values.size()));
+      throw InputError("pad '" + r.pad + "' has " + std::to_string(n) + " taxels, the frame has " +
+                       std::to_string(r.values.size()));
     for (const double v : r.values)
-      if (!(std::isfinite(v) && v >= 0.0)) throw InputError("pad '" + r.pad + "': taxel values must be finite and >= 0");
+      if (!(std::isfinite(v) && v >= 0.0))
+        throw InputError("pad '" + r.pad + "': taxel values must be finite and >= 0");
     pads.push_back(&*it);
     pad_index.push_back(static_cast<std::size_t>(it - sensors_.pads.begin()));
   }
@@ -69,10 +77,13 @@ HypothesisCloud TactileGenerator::generate(const std::vector<TactileReading>& re
   for (std::size_t k = 0; k < readings.size(); ++k) {
     const PadFloor& f = floors_[pad_index[k]];
     estimated[k] = config_.estimate_floor && f.frames >= config_.floor_min_frames;
-    if (estimated[k]) floor[k] = std::max(config_.floor_sigmas * pooled_sigma(f.variance, f.frames, config_.floor_window_frames), config_.noise_floor);
+    if (estimated[k])
+      floor[k] = std::max(config_.floor_sigmas * pooled_sigma(f.variance, f.frames, config_.floor_window_frames),
+                          config_.noise_floor);
     // Warming up: nothing is known of the noise yet, so only a load (tare_max, raw) counts; a fixed
     // 0.05 there put a doubled noise's taxels into the space for the timeout.
-    else if (config_.estimate_floor) floor[k] = std::max(config_.noise_floor, config_.tare_max);
+    else if (config_.estimate_floor)
+      floor[k] = std::max(config_.noise_floor, config_.tare_max);
   }
   const auto excess = [&](std::size_t k, std::size_t taxel) {
     const double v = readings[k].values[taxel];
@@ -96,7 +107,8 @@ HypothesisCloud TactileGenerator::generate(const std::vector<TactileReading>& re
   for (std::size_t k = 0; k < readings.size(); ++k)
     for (int i = 0; i < pads[k]->rows; ++i)
       for (int j = 0; j < pads[k]->cols; ++j)
-        if (counts(k, i, j)) max_value = std::max(max_value, excess(k, static_cast<std::size_t>(i * pads[k]->cols + j)));
+        if (counts(k, i, j))
+          max_value = std::max(max_value, excess(k, static_cast<std::size_t>(i * pads[k]->cols + j)));
   HypothesisCloud cloud;
   cloud.source = config_.source;
   cloud.t_s = t_s;
@@ -115,12 +127,14 @@ HypothesisCloud TactileGenerator::generate(const std::vector<TactileReading>& re
   return cloud;
 }
 
-void TactileGenerator::update_floors(const std::vector<TactileReading>& readings, const std::vector<std::size_t>& pad_index,
-                                     const std::vector<double>& floor, const std::vector<bool>& estimated) {
+void TactileGenerator::update_floors(const std::vector<TactileReading>& readings,
+                                     const std::vector<std::size_t>& pad_index, const std::vector<double>& floor,
+                                     const std::vector<bool>& estimated) {
   for (std::size_t k = 0; k < readings.size(); ++k) {
     PadFloor& f = floors_[pad_index[k]];
     const std::vector<double>& values = readings[k].values;
-    if (f.mean.size() != values.size()) f.mean.assign(values.size(), 0.0), f.variance.assign(values.size(), 0.0), f.frames = 0;
+    if (f.mean.size() != values.size())
+      f.mean.assign(values.size(), 0.0), f.variance.assign(values.size(), 0.0), f.frames = 0;
     bool contact_free = true;  // no taxel loaded: above its floor, or in a warm-up frame above tare_max
     for (std::size_t i = 0; i < values.size() && contact_free; ++i)
       contact_free = estimated[k] ? values[i] - f.mean[i] <= floor[k] : values[i] <= config_.tare_max;

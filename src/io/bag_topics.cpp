@@ -23,7 +23,8 @@ BagTopicMap load_bag_topic_map(const std::string& path) {
   const auto topic = [&](const YAML::Node& n, const std::string& what) {
     if (!n.IsScalar()) r.fail(n, what + " must be a topic name");
     const std::string name = n.Scalar();
-    if (name.empty() || name.front() != '/') r.fail(n, what + " must be a topic name starting with '/', got '" + name + "'");
+    if (name.empty() || name.front() != '/')
+      r.fail(n, what + " must be a topic name starting with '/', got '" + name + "'");
     const auto [at, fresh] = used.emplace(name, n.Mark().line + 1);
     if (!fresh) r.fail(n, "topic " + name + " is mapped twice (first at line " + std::to_string(at->second) + ")");
     return name;
@@ -46,7 +47,8 @@ BagTopicMap load_bag_topic_map(const std::string& path) {
                  map.points.topic = entry(n, "points", {"topic", "frame"});
                  if (n.IsMap() && n["frame"]) {
                    const std::string frame = r.as<std::string>(n["frame"], "points.frame");
-                   if (frame != "camera" && frame != "root") r.fail(n["frame"], "points.frame must be camera or root, got '" + frame + "'");
+                   if (frame != "camera" && frame != "root")
+                     r.fail(n["frame"], "points.frame must be camera or root, got '" + frame + "'");
                    map.points.camera_frame = frame == "camera";
                  }
                }},

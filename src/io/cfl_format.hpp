@@ -17,7 +17,8 @@
 
 namespace contactfuse::cfl {
 
-static_assert(std::endian::native == std::endian::little, ".cfl is little-endian; a big-endian reader needs byte swaps");
+static_assert(std::endian::native == std::endian::little,
+              ".cfl is little-endian; a big-endian reader needs byte swaps");
 
 /// "\x89CFL\r\n\x1a\n": the high byte catches 7-bit transfers, \r\n and \x1a text-mode conversions.
 inline constexpr unsigned char kMagic[8] = {0x89, 'C', 'F', 'L', '\r', '\n', 0x1a, '\n'};
@@ -26,15 +27,15 @@ inline constexpr std::size_t kFileHeaderBytes = 32, kChunkHeaderBytes = 32, kAli
 
 /// What the records of a file are (file header, bytes 12–15).
 enum class Content : std::uint32_t {
-  kClouds = 1,   ///< hypothesis-cloud log: `fuse` input (chunk kinds kSources, kCloud, kDetach)
+  kClouds = 1,  ///< hypothesis-cloud log: `fuse` input (chunk kinds kSources, kCloud, kDetach)
   kSensors = 2,  ///< sensor log: `generate` and `run` input (chunk kind kSensorRecord)
 };
 
 /// A chunk's kind (chunk header, bytes 0–3).
 enum class ChunkKind : std::uint32_t {
-  kSources = 1,        ///< u32 count, then count × (u32 length, UTF-8 bytes)
-  kCloud = 2,          ///< CloudFixed, source bytes padded to 8, then f64 columns (below)
-  kDetach = 3,         ///< f64 t, u32 source length, u32 0, source bytes
+  kSources = 1,  ///< u32 count, then count × (u32 length, UTF-8 bytes)
+  kCloud = 2,  ///< CloudFixed, source bytes padded to 8, then f64 columns (below)
+  kDetach = 3,  ///< f64 t, u32 source length, u32 0, source bytes
   kSensorRecord = 16,  ///< one sensor-log record as a value tree (cfl_value.hpp)
 };
 
@@ -47,9 +48,9 @@ enum class Codec : std::uint32_t { kStored = 0, kZstd = 1 };
 struct CloudFixed {
   double t_s;
   std::uint64_t points;
-  std::uint8_t type;          ///< HypothesisType: 0 regular, 1 support, 2 null
-  std::uint8_t flags;         ///< kCloudReplace | kCloudHasForce
-  std::uint16_t reserved;     ///< 0
+  std::uint8_t type;  ///< HypothesisType: 0 regular, 1 support, 2 null
+  std::uint8_t flags;  ///< kCloudReplace | kCloudHasForce
+  std::uint16_t reserved;  ///< 0
   std::uint32_t source_bytes;
 };
 static_assert(sizeof(CloudFixed) == 24);

@@ -37,12 +37,14 @@ std::string hex(std::uint64_t v) {
 /// The file header's checks. Throws OpenError for a file that is not .cfl or that this reader does
 /// not read (another version, content or header size, with a header whose checksum holds); returns
 /// why the header is damaged (cut off, checksum), or nothing.
-std::optional<std::string> check_file_header(std::span<const std::byte> data, const std::string& name, Content& content) {
+std::optional<std::string> check_file_header(std::span<const std::byte> data, const std::string& name,
+                                             Content& content) {
   const std::size_t head = std::min(data.size(), sizeof kMagic);
   if (head == 0 || std::memcmp(data.data(), kMagic, head) != 0)
     throw OpenError(name + ": not a .cfl file (its first bytes are not the .cfl magic)");
   if (data.size() < kFileHeaderBytes)
-    return "the file header is cut off: " + std::to_string(data.size()) + " of " + std::to_string(kFileHeaderBytes) + " bytes";
+    return "the file header is cut off: " + std::to_string(data.size()) + " of " + std::to_string(kFileHeaderBytes) +
+           " bytes";
   const auto major = load<std::uint16_t>(data.data() + 8), minor = load<std::uint16_t>(data.data() + 10);
   const std::string version = std::to_string(major) + "." + std::to_string(minor);
   // The checksum first, so that a flipped bit reads as damage; the version decides only a header that
@@ -53,12 +55,17 @@ std::optional<std::string> check_file_header(std::span<const std::byte> data, co
   if (major != kVersionMajor || minor > kVersionMinor)
     throw OpenError(name + ": written in .cfl format version " + version + "; this contactfuse reads version " +
                     std::to_string(kVersionMajor) + "." + std::to_string(kVersionMinor) +
-                    (major > kVersionMajor || (major == kVersionMajor && minor > kVersionMinor) ? " (a newer contactfuse wrote it)" : ""));
+                    (major > kVersionMajor || (major == kVersionMajor && minor > kVersionMinor)
+                         ? " (a newer contactfuse wrote it)"
+                         : ""));
   const auto stored = load<std::uint32_t>(data.data() + 12);
   if (stored != static_cast<std::uint32_t>(Content::kClouds) && stored != static_cast<std::uint32_t>(Content::kSensors))
-    throw OpenError(name + ": unknown .cfl content " + std::to_string(stored) + " (1: hypothesis clouds, 2: sensor records)");
+    throw OpenError(name + ": unknown .cfl content " + std::to_string(stored) +
+                    " (1: hypothesis clouds, 2: sensor records)");
   if (load<std::uint32_t>(data.data() + 16) != kFileHeaderBytes || load<std::uint32_t>(data.data() + 20) != 0)
-    throw OpenError(name + ": the .cfl file header has a size other than 32 or non-zero reserved bytes, which version 1.0 does not");
+    throw OpenError(
+        name +
+        ": the .cfl file header has a size other than 32 or non-zero reserved bytes, which version 1.0 does not");
   content = static_cast<Content>(stored);
   return std::nullopt;
 }
@@ -73,7 +80,8 @@ Reader::Reader(std::unique_ptr<Mapping> mapping, std::vector<std::byte> owned, c
   data_ = mapping_ ? std::span<const std::byte>(static_cast<const std::byte*>(mapping_->address), mapping_->bytes)
                    : std::span<const std::byte>(owned_);
   if (auto damage = check_file_header(data_, name_, content_)) {
-    damage_ = "byte 0, the file header: " + *damage + "; none of the file's " + std::to_string(data_.size()) + " bytes were read";
+    damage_ = "byte 0, the file header: " + *damage + "; none of the file's " + std::to_string(data_.size()) +
+              " bytes were read";
     header_damaged_ = true;
     position_ = data_.size();
   }
@@ -133,7 +141,8 @@ Reader Reader::from_stream(std::istream& in, const std::string& name, std::size_
   return from_bytes(std::move(bytes), name, max_chunk_bytes);
 }
 
-Reader Reader::open_as(std::istream& in, const std::string& path, const std::string& name, std::size_t max_chunk_bytes) {
+Reader Reader::open_as(std::istream& in, const std::string& path, const std::string& name,
+                       std::size_t max_chunk_bytes) {
   struct stat st {};
   if (path != "-" && ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) return open(path, max_chunk_bytes);
   return from_stream(in, name, max_chunk_bytes);
@@ -155,8 +164,9 @@ bool Reader::next(Chunk& out) {
   const std::uint64_t at = position_, number = number_ + 1;
   const std::uint64_t left = data_.size() - at;
   if (left < kChunkHeaderBytes)
-    return fail(number, at, "truncated: " + std::to_string(left) + " bytes where a " + std::to_string(kChunkHeaderBytes) +
-                                "-byte chunk header was due");
+    return fail(number, at,
+                "truncated: " + std::to_string(left) + " bytes where a " + std::to_string(kChunkHeaderBytes) +
+                    "-byte chunk header was due");
   const std::byte* head = data_.data() + at;
   const auto kind = load<std::uint32_t>(head), codec = load<std::uint32_t>(head + 4);
   const auto stored = load<std::uint64_t>(head + 8), raw = load<std::uint64_t>(head + 16);
@@ -166,16 +176,19 @@ bool Reader::next(Chunk& out) {
   if (codec == static_cast<std::uint32_t>(Codec::kStored) && raw != stored)
     return fail(number, at, "a stored chunk whose two sizes differ (damaged)");
   if (stored > left - kChunkHeaderBytes)
-    return fail(number, at, "truncated: the chunk needs " + std::to_string(stored) + " payload bytes, " +
-                                std::to_string(left - kChunkHeaderBytes) + " remain");
+    return fail(number, at,
+                "truncated: the chunk needs " + std::to_string(stored) + " payload bytes, " +
+                    std::to_string(left - kChunkHeaderBytes) + " remain");
   const std::byte* payload = head + kChunkHeaderBytes;
   const std::uint64_t want = XXH3_64bits_withSeed(payload, stored, XXH3_64bits(head, 24));
   if (want != checksum)
-    return fail(number, at, "checksum mismatch (stored " + hex(checksum) + ", computed " + hex(want) + "): the chunk is damaged");
+    return fail(number, at,
+                "checksum mismatch (stored " + hex(checksum) + ", computed " + hex(want) + "): the chunk is damaged");
   const std::uint64_t end = std::min<std::uint64_t>(at + kChunkHeaderBytes + padded(stored), data_.size());
   for (const std::byte* p = payload + stored; p < data_.data() + end; ++p)
     if (*p != std::byte{0}) return fail(number, at, "non-zero padding after the payload (damaged)");
-  if (at + kChunkHeaderBytes + padded(stored) > data_.size()) return fail(number, at, "truncated in the chunk's padding");
+  if (at + kChunkHeaderBytes + padded(stored) > data_.size())
+    return fail(number, at, "truncated in the chunk's padding");
 
   // The chunks before this one are done with (a chunk's payload is valid until the next call): their
   // pages are let go now and then, so a mapped log of many GB stays a bounded part of our memory.

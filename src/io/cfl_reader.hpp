@@ -43,12 +43,11 @@ class OpenError : public Error {
 
 struct Chunk {
   ChunkKind kind = ChunkKind::kSources;  ///< as stored: may be a kind this reader does not know
-  std::uint64_t number = 0;              ///< 1-based, in file order
-  std::uint64_t offset = 0;              ///< byte offset of its chunk header in the file
-  std::span<const std::byte> payload;    ///< unpacked; 8-byte aligned; empty when over the limit
-  std::uint64_t raw_bytes = 0;           ///< the record's size: > the limit means rejected unread
+  std::uint64_t number = 0;  ///< 1-based, in file order
+  std::uint64_t offset = 0;  ///< byte offset of its chunk header in the file
+  std::span<const std::byte> payload;  ///< unpacked; 8-byte aligned; empty when over the limit
+  std::uint64_t raw_bytes = 0;  ///< the record's size: > the limit means rejected unread
 };
-
 
 class Reader {
  public:
@@ -58,7 +57,8 @@ class Reader {
   static Reader from_stream(std::istream& in, const std::string& name, std::size_t max_chunk_bytes);
   /// The .cfl log `in` reads (opened from `path`, "-" for standard input): mapped when `path` is a
   /// regular file, else read whole from `in`. Throws OpenError.
-  static Reader open_as(std::istream& in, const std::string& path, const std::string& name, std::size_t max_chunk_bytes);
+  static Reader open_as(std::istream& in, const std::string& path, const std::string& name,
+                        std::size_t max_chunk_bytes);
   /// Reads from `bytes` (e.g. all of standard input); `name` is used in messages.
   static Reader from_bytes(std::vector<std::byte> bytes, const std::string& name, std::size_t max_chunk_bytes);
   ~Reader();
@@ -78,7 +78,8 @@ class Reader {
 
  private:
   struct Mapping;
-  Reader(std::unique_ptr<Mapping> mapping, std::vector<std::byte> owned, const std::string& name, std::size_t max_chunk_bytes);
+  Reader(std::unique_ptr<Mapping> mapping, std::vector<std::byte> owned, const std::string& name,
+         std::size_t max_chunk_bytes);
   bool fail(std::uint64_t number, std::uint64_t offset, const std::string& why);
 
   std::unique_ptr<Mapping> mapping_;
@@ -91,7 +92,7 @@ class Reader {
   std::uint64_t released_ = 0;  // bytes of the mapping given back (madvise) as reading went past them
   static constexpr std::uint64_t kReleaseBytes = std::uint64_t{32} << 20;
   std::vector<std::uint64_t> unpacked_;  // zstd payloads, 8-byte aligned
-  void* zstd_ = nullptr;                 // ZSTD_DCtx, made on the first compressed chunk
+  void* zstd_ = nullptr;  // ZSTD_DCtx, made on the first compressed chunk
   std::optional<std::string> damage_;
   bool header_damaged_ = false;
 };

@@ -24,7 +24,8 @@ class Cursor {
   explicit Cursor(std::span<const std::byte> bytes) : bytes_(bytes) {}
   const std::byte* take(std::uint64_t n, const char* what) {
     if (n > bytes_.size() - at_)
-      throw InputError(std::string("the payload ends inside ") + what + " (" + std::to_string(bytes_.size()) + " bytes)");
+      throw InputError(std::string("the payload ends inside ") + what + " (" + std::to_string(bytes_.size()) +
+                       " bytes)");
     const std::byte* p = bytes_.data() + at_;
     at_ += static_cast<std::size_t>(n);
     return p;
@@ -43,7 +44,8 @@ class Cursor {
   std::size_t left() const { return bytes_.size() - at_; }
   std::span<const double> column(std::uint64_t n, const char* what) {
     if (n > (bytes_.size() - at_) / sizeof(double))
-      throw InputError(std::string("the payload ends inside ") + what + " (" + std::to_string(bytes_.size()) + " bytes)");
+      throw InputError(std::string("the payload ends inside ") + what + " (" + std::to_string(bytes_.size()) +
+                       " bytes)");
     return {reinterpret_cast<const double*>(take(n * sizeof(double), what)), static_cast<std::size_t>(n)};
   }
   void skip_padding(const char* what) {
@@ -54,7 +56,8 @@ class Cursor {
   }
   void finish(const char* kind) const {
     if (at_ != bytes_.size())
-      throw InputError(std::to_string(bytes_.size() - at_) + " bytes after the end of the " + kind + " record in its chunk");
+      throw InputError(std::to_string(bytes_.size() - at_) + " bytes after the end of the " + kind +
+                       " record in its chunk");
   }
 
  private:
@@ -73,8 +76,11 @@ void encode_sources(const std::vector<std::string>& names, std::string& payload)
 void encode_cloud(const HypothesisCloudView& c, std::string& payload) {
   payload.clear();
   const bool force = c.has_force();
-  const CloudFixed fixed{c.t_s, c.size(), static_cast<std::uint8_t>(c.type),
-                         static_cast<std::uint8_t>((c.replace ? kCloudReplace : 0) | (force ? kCloudHasForce : 0)), 0,
+  const CloudFixed fixed{c.t_s,
+                         c.size(),
+                         static_cast<std::uint8_t>(c.type),
+                         static_cast<std::uint8_t>((c.replace ? kCloudReplace : 0) | (force ? kCloudHasForce : 0)),
+                         0,
                          static_cast<std::uint32_t>(c.source.size())};
   if (c.source.size() > std::numeric_limits<std::uint32_t>::max()) throw InputError("a source name longer than 4 GiB");
   payload.reserve(sizeof fixed + padded(c.source.size()) + (force ? 7 : 4) * c.size() * sizeof(double));
@@ -129,9 +135,11 @@ void decode_fuse_chunk(const Chunk& chunk, FuseRecordView& out) {
       const std::uint64_t n = fixed.points;
       c.x_m = in.column(n, "the x column"), c.y_m = in.column(n, "the y column"), c.z_m = in.column(n, "the z column");
       c.likelihood = in.column(n, "the likelihood column");
-      if ((fixed.flags & kCloudHasForce) != 0 && n == 0) throw InputError("a cloud of no points flagged as carrying force");
+      if ((fixed.flags & kCloudHasForce) != 0 && n == 0)
+        throw InputError("a cloud of no points flagged as carrying force");
       if ((fixed.flags & kCloudHasForce) != 0)
-        c.fx_n = in.column(n, "the fx column"), c.fy_n = in.column(n, "the fy column"), c.fz_n = in.column(n, "the fz column");
+        c.fx_n = in.column(n, "the fx column"), c.fy_n = in.column(n, "the fy column"),
+        c.fz_n = in.column(n, "the fz column");
       in.finish("cloud");
       return;
     }
@@ -146,8 +154,7 @@ void decode_fuse_chunk(const Chunk& chunk, FuseRecordView& out) {
       in.finish("detach");
       return;
     }
-    case ChunkKind::kSensorRecord:
-      break;
+    case ChunkKind::kSensorRecord: break;
   }
   throw InputError("chunk kind " + std::to_string(static_cast<std::uint32_t>(chunk.kind)) +
                    " is not a record of a hypothesis-cloud log (1 sources, 2 cloud, 3 detach)");

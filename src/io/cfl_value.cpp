@@ -13,9 +13,17 @@ namespace {
 using nlohmann::json;
 
 enum Tag : std::uint8_t {
-  kNull = 0, kFalse = 1, kTrue = 2, kInteger = 3, kUnsigned = 4, kFloat = 5, kString = 6, kArray = 7, kObject = 8,
-  kFloatColumn = 9,    ///< u32 n, n f64
-  kTripleColumns = 10, ///< u32 n, then x, y, z: n f64 each (an array of n [x, y, z] float arrays)
+  kNull = 0,
+  kFalse = 1,
+  kTrue = 2,
+  kInteger = 3,
+  kUnsigned = 4,
+  kFloat = 5,
+  kString = 6,
+  kArray = 7,
+  kObject = 8,
+  kFloatColumn = 9,  ///< u32 n, n f64
+  kTripleColumns = 10,  ///< u32 n, then x, y, z: n f64 each (an array of n [x, y, z] float arrays)
 };
 
 void count(std::string& out, std::size_t n) {
@@ -40,8 +48,10 @@ void encode(const json& v, std::string& out) {
     case json::value_t::null: out += char(kNull); return;
     case json::value_t::boolean: out += char(v.get<bool>() ? kTrue : kFalse); return;
     case json::value_t::number_integer:  // "-0" is the integer 0 to the reader: stored as 0 is, unsigned
-      if (v.get<std::int64_t>() >= 0) out += char(kUnsigned), append(out, v.get<std::uint64_t>());
-      else out += char(kInteger), append(out, v.get<std::int64_t>());
+      if (v.get<std::int64_t>() >= 0)
+        out += char(kUnsigned), append(out, v.get<std::uint64_t>());
+      else
+        out += char(kInteger), append(out, v.get<std::int64_t>());
       return;
     case json::value_t::number_unsigned: out += char(kUnsigned), append(out, v.get<std::uint64_t>()); return;
     case json::value_t::number_float: out += char(kFloat), append(out, v.get<double>()); return;
@@ -90,21 +100,30 @@ class Decoder {
       case kUnsigned: return read<std::uint64_t>();
       case kFloat: return finite(read<double>());
       case kString: return text(read<std::uint32_t>(), "a string");
-      case kArray: case kObject: case kFloatColumn: case kTripleColumns: break;
-      default: throw InputError("unknown value tag " + std::to_string(int(tag)) + " at byte " + std::to_string(at_ - 1) + " of the payload");
+      case kArray:
+      case kObject:
+      case kFloatColumn:
+      case kTripleColumns: break;
+      default:
+        throw InputError("unknown value tag " + std::to_string(int(tag)) + " at byte " + std::to_string(at_ - 1) +
+                         " of the payload");
     }
-    if (depth >= max_depth_) throw InputError("the record is nested deeper than " + std::to_string(max_depth_) + " levels");
+    if (depth >= max_depth_)
+      throw InputError("the record is nested deeper than " + std::to_string(max_depth_) + " levels");
     const auto n = read<std::uint32_t>();
     // Every element takes at least one byte (an object member five): a count the payload cannot hold
     // is refused before anything is built for it.
-    if (tag == kArray && n > bytes_.size() - at_) throw InputError("an array of " + std::to_string(n) + " values in a shorter payload");
-    if (tag == kObject && n > (bytes_.size() - at_) / 5) throw InputError("an object of " + std::to_string(n) + " members in a shorter payload");
+    if (tag == kArray && n > bytes_.size() - at_)
+      throw InputError("an array of " + std::to_string(n) + " values in a shorter payload");
+    if (tag == kObject && n > (bytes_.size() - at_) / 5)
+      throw InputError("an object of " + std::to_string(n) + " members in a shorter payload");
     json out = tag == kObject ? json::object() : json::array();
     if (tag == kFloatColumn) {
       const std::byte* p = take(std::uint64_t{n} * 8);
       for (std::uint32_t i = 0; i < n; ++i) out.push_back(finite(load<double>(p + 8 * i)));
     } else if (tag == kTripleColumns) {
-      if (depth + 1 >= max_depth_) throw InputError("the record is nested deeper than " + std::to_string(max_depth_) + " levels");
+      if (depth + 1 >= max_depth_)
+        throw InputError("the record is nested deeper than " + std::to_string(max_depth_) + " levels");
       const std::byte* p = take(std::uint64_t{n} * 24);
       for (std::uint32_t i = 0; i < n; ++i)
         out.push_back({finite(load<double>(p + 8 * i)), finite(load<double>(p + 8 * (n + std::uint64_t{i}))),
@@ -122,12 +141,14 @@ class Decoder {
   }
 
   void finish() const {
-    if (at_ != bytes_.size()) throw InputError(std::to_string(bytes_.size() - at_) + " bytes after the record's value tree");
+    if (at_ != bytes_.size())
+      throw InputError(std::to_string(bytes_.size() - at_) + " bytes after the record's value tree");
   }
 
  private:
   const std::byte* take(std::uint64_t n) {
-    if (n > bytes_.size() - at_) throw InputError("the value tree ends early (" + std::to_string(bytes_.size()) + " bytes)");
+    if (n > bytes_.size() - at_)
+      throw InputError("the value tree ends early (" + std::to_string(bytes_.size()) + " bytes)");
     const std::byte* p = bytes_.data() + at_;
     at_ += static_cast<std::size_t>(n);
     return p;

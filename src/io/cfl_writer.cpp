@@ -32,8 +32,8 @@ bool Writer::chunk(ChunkKind kind, std::string_view payload) {
   if (options_.zstd_level > 0 && payload.size() >= 64) {
     if (zstd_ == nullptr && (zstd_ = ZSTD_createCCtx()) == nullptr) throw std::bad_alloc();
     packed_.resize(ZSTD_compressBound(payload.size()));
-    const std::size_t n = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_), packed_.data(), packed_.size(), payload.data(),
-                                            payload.size(), options_.zstd_level);
+    const std::size_t n = ZSTD_compressCCtx(static_cast<ZSTD_CCtx*>(zstd_), packed_.data(), packed_.size(),
+                                            payload.data(), payload.size(), options_.zstd_level);
     if (ZSTD_isError(n)) throw std::runtime_error(std::string("zstd: ") + ZSTD_getErrorName(n));
     if (n < payload.size()) codec = Codec::kZstd, stored = std::string_view(packed_.data(), n);
   }
@@ -42,7 +42,8 @@ bool Writer::chunk(ChunkKind kind, std::string_view payload) {
   append(head, static_cast<std::uint32_t>(codec));
   append(head, static_cast<std::uint64_t>(stored.size()));
   append(head, static_cast<std::uint64_t>(payload.size()));
-  append(head, static_cast<std::uint64_t>(XXH3_64bits_withSeed(stored.data(), stored.size(), XXH3_64bits(head.data(), 24))));
+  append(head,
+         static_cast<std::uint64_t>(XXH3_64bits_withSeed(stored.data(), stored.size(), XXH3_64bits(head.data(), 24))));
   static constexpr char kZeros[kAlignment] = {};
   out_.write(head.data(), static_cast<std::streamsize>(head.size()));
   out_.write(stored.data(), static_cast<std::streamsize>(stored.size()));

@@ -96,8 +96,9 @@ void append_cloud_json(std::string& out, const HypothesisCloudView& cloud) {
   const std::span<const double> p = cloud.likelihood;
   // Shared only when bit for bit the same (0 and -0 are not), so that reading it back is lossless,
   // and within [0, 1]: a reader refuses a single likelihood outside it (an array is checked later).
-  const bool shared = !p.empty() && p[0] >= 0.0 && p[0] <= 1.0 &&
-                      std::all_of(p.begin(), p.end(), [&](double v) { return std::bit_cast<std::uint64_t>(v) == std::bit_cast<std::uint64_t>(p[0]); });
+  const bool shared = !p.empty() && p[0] >= 0.0 && p[0] <= 1.0 && std::all_of(p.begin(), p.end(), [&](double v) {
+    return std::bit_cast<std::uint64_t>(v) == std::bit_cast<std::uint64_t>(p[0]);
+  });
   if (shared) {
     append_log_number(out, p[0]);
   } else {

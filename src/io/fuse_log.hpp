@@ -22,14 +22,14 @@ struct FuseRecord {
   enum class Kind { kHeader, kCloud, kDetach };
   Kind kind = Kind::kCloud;
   std::vector<std::string> sources;  ///< header: the declared sources
-  HypothesisCloud cloud;             ///< cloud; for detach only source and t_s are set
+  HypothesisCloud cloud;  ///< cloud; for detach only source and t_s are set
 };
 
 /// A record whose cloud is a view: of a FuseRecord's arrays, or of a .cfl chunk's columns in place.
 struct FuseRecordView {
   FuseRecord::Kind kind = FuseRecord::Kind::kCloud;
   std::vector<std::string> sources;  ///< header
-  HypothesisCloudView cloud;         ///< cloud; detach: source and t_s only
+  HypothesisCloudView cloud;  ///< cloud; detach: source and t_s only
 };
 
 /// Parses one line (without its newline) into `out`. Throws InputError; `out` is then unspecified.

@@ -36,10 +36,12 @@ bool FuseLogReader::next_chunk(FuseRecordView& out) {
   line_number_ = chunk.number;
   try {
     if (chunk.raw_bytes > max_record_bytes_)
-      throw InputError("record is " + std::to_string(chunk.raw_bytes) + " bytes; the limit is " + std::to_string(max_record_bytes_));
+      throw InputError("record is " + std::to_string(chunk.raw_bytes) + " bytes; the limit is " +
+                       std::to_string(max_record_bytes_));
     cfl::decode_fuse_chunk(chunk, out);
   } catch (const InputError& e) {
-    throw InputError(path_ + ": chunk " + std::to_string(chunk.number) + " (byte " + std::to_string(chunk.offset) + "): " + e.what());
+    throw InputError(path_ + ": chunk " + std::to_string(chunk.number) + " (byte " + std::to_string(chunk.offset) +
+                     "): " + e.what());
   }
   return true;
 }
@@ -56,7 +58,8 @@ bool FuseLogReader::next_text(FuseRecordView& out) {
   }
   const std::string where = path_ + ":" + std::to_string(line_number_) + ": ";
   if (length > max_record_bytes_)  // only its first bytes were kept: never parsed
-    throw InputError(where + "record is " + std::to_string(length) + " bytes; the limit is " + std::to_string(max_record_bytes_));
+    throw InputError(where + "record is " + std::to_string(length) + " bytes; the limit is " +
+                     std::to_string(max_record_bytes_));
   try {
     parser_.parse(line_, record_);
   } catch (const InputError& e) {

@@ -43,8 +43,15 @@ bool triples(dom::element e, std::vector<double>& a, std::vector<double>& b, std
 }
 
 enum Field : unsigned {
-  kT = 1u << 0, kSource = 1u << 1, kType = 1u << 2, kPoints = 1u << 3, kLikelihood = 1u << 4,
-  kForce = 1u << 5, kSources = 1u << 6, kDetach = 1u << 7, kReplace = 1u << 8,
+  kT = 1u << 0,
+  kSource = 1u << 1,
+  kType = 1u << 2,
+  kPoints = 1u << 3,
+  kLikelihood = 1u << 4,
+  kForce = 1u << 5,
+  kSources = 1u << 6,
+  kDetach = 1u << 7,
+  kReplace = 1u << 8,
 };
 
 unsigned field_of(std::string_view key) {
@@ -115,7 +122,8 @@ bool FuseRecordParser::parse_fast(std::string_view line, FuseRecord& out) {
   if (!(seen & kT) || !(seen & kSource) || !number(at(kT), c.t_s) || !text(at(kSource), c.source)) return false;
   if (seen & kDetach) {
     bool flag = false;
-    if (seen != (kT | kSource | kDetach) || at(kDetach).get_bool().get(flag) != simdjson::SUCCESS || !flag) return false;
+    if (seen != (kT | kSource | kDetach) || at(kDetach).get_bool().get(flag) != simdjson::SUCCESS || !flag)
+      return false;
     out.kind = FuseRecord::Kind::kDetach;
     return true;
   }

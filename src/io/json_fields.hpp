@@ -66,7 +66,8 @@ inline json parse_record(std::string_view line, int max_depth, const char* nesti
   return record;
 }
 
-inline void reject_unknown_fields(const json& record, std::initializer_list<const char*> allowed, const std::string& kind) {
+inline void reject_unknown_fields(const json& record, std::initializer_list<const char*> allowed,
+                                  const std::string& kind) {
   for (const auto& item : record.items()) {
     const bool known = std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return item.key() == a; });
     if (!known) throw InputError("unknown field " + json_quoted(item.key()) + " in a " + kind + " record");
@@ -94,12 +95,14 @@ inline std::string text(const json& value, const std::string& what) {
 /// An array of [a, b, c] number triples, appended to the three vectors.
 inline void triples(const json& value, const char* field, std::vector<double>& a, std::vector<double>& b,
                     std::vector<double>& c) {
-  if (!value.is_array()) throw InputError(std::string(field) + " must be an array of [x, y, z], got " + value.type_name());
+  if (!value.is_array())
+    throw InputError(std::string(field) + " must be an array of [x, y, z], got " + value.type_name());
   a.reserve(value.size()), b.reserve(value.size()), c.reserve(value.size());
   std::size_t i = 0;
   for (const json& t : value) {
     if (!t.is_array() || t.size() != 3 || !t[0].is_number() || !t[1].is_number() || !t[2].is_number())
-      throw InputError(std::string(field) + "[" + std::to_string(i) + "] must be an array of 3 numbers, got " + describe(t));
+      throw InputError(std::string(field) + "[" + std::to_string(i) + "] must be an array of 3 numbers, got " +
+                       describe(t));
     a.push_back(t[0].get<double>()), b.push_back(t[1].get<double>()), c.push_back(t[2].get<double>());
     ++i;
   }

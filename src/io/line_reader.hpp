@@ -30,7 +30,8 @@ class LineReader {
       const char* begin = buffer_.data() + pos_;
       const std::size_t available = end_ - pos_;
       const void* newline = std::memchr(begin, '\n', available);
-      const std::size_t take = newline ? static_cast<std::size_t>(static_cast<const char*>(newline) - begin) : available;
+      const std::size_t take =
+          newline ? static_cast<std::size_t>(static_cast<const char*>(newline) - begin) : available;
       if (line.size() < limit_ + 1) line.append(begin, std::min(take, limit_ + 1 - line.size()));  // + room for '\r'
       if (take > 0) last_ = begin[take - 1];
       length += take;
@@ -57,8 +58,9 @@ class LineReader {
         }
         buffer_[end_++] = static_cast<char>(c);
       }
-      end_ += static_cast<std::size_t>(buf->sgetn(
-          buffer_.data() + end_, std::min<std::streamsize>(buf->in_avail(), static_cast<std::streamsize>(buffer_.size() - end_))));
+      end_ += static_cast<std::size_t>(
+          buf->sgetn(buffer_.data() + end_,
+                     std::min<std::streamsize>(buf->in_avail(), static_cast<std::streamsize>(buffer_.size() - end_))));
     } catch (const std::ios_base::failure&) {  // e.g. reading a directory: a read error, not a crash
       in_.setstate(std::ios::badbit);
       return false;

@@ -69,14 +69,16 @@ int op_of(const Fields& f) {
 struct Failure {
   const std::string& path;
   [[noreturn]] void operator()(std::uint64_t at, const std::string& why) const {
-    throw InputError("ROS bag '" + path + "' cannot be read: it is damaged at byte " + std::to_string(at) + ": " + why +
-                     " (nothing of it is read: rosbag trusts these lengths; a bag cut short, such as a recording that was "
-                     "killed, has no index: `rosbag reindex` repairs it)");
+    throw InputError(
+        "ROS bag '" + path + "' cannot be read: it is damaged at byte " + std::to_string(at) + ": " + why +
+        " (nothing of it is read: rosbag trusts these lengths; a bag cut short, such as a recording that was "
+        "killed, has no index: `rosbag reindex` repairs it)");
   }
 };
 
 /// The start offsets of the message records (op 0x02) of an unpacked chunk, each inside it.
-std::vector<std::uint32_t> message_records(const std::vector<std::uint8_t>& chunk, std::uint64_t chunk_at, const Failure& fail) {
+std::vector<std::uint32_t> message_records(const std::vector<std::uint8_t>& chunk, std::uint64_t chunk_at,
+                                           const Failure& fail) {
   std::vector<std::uint32_t> starts;
   std::size_t at = 0;
   Fields f;
@@ -84,16 +86,20 @@ std::vector<std::uint32_t> message_records(const std::vector<std::uint8_t>& chun
     const std::size_t left = chunk.size() - at;
     if (left < 8) fail(chunk_at, "the chunk's record at its byte " + std::to_string(at) + " is cut short");
     const std::uint32_t header_len = u32(chunk.data() + at);
-    if (header_len > left - 8) fail(chunk_at, "the chunk's record at its byte " + std::to_string(at) + " has a header longer than the chunk");
+    if (header_len > left - 8)
+      fail(chunk_at, "the chunk's record at its byte " + std::to_string(at) + " has a header longer than the chunk");
     const std::uint32_t data_len = u32(chunk.data() + at + 4 + header_len);
-    if (data_len > left - 8 - header_len) fail(chunk_at, "the chunk's record at its byte " + std::to_string(at) + " has data longer than the chunk");
-    if (!parse_fields(chunk.data() + at + 4, header_len, f)) fail(chunk_at, "the chunk's record at its byte " + std::to_string(at) + " has a malformed header");
+    if (data_len > left - 8 - header_len)
+      fail(chunk_at, "the chunk's record at its byte " + std::to_string(at) + " has data longer than the chunk");
+    if (!parse_fields(chunk.data() + at + 4, header_len, f))
+      fail(chunk_at, "the chunk's record at its byte " + std::to_string(at) + " has a malformed header");
     const int op = op_of(f);
     if (op == 0x02) starts.push_back(static_cast<std::uint32_t>(at));
     // A connection record's data is a header too (topic, type, md5sum, definition), and rosbag's parser
     // (ros::Header::parse) trusts each field's length: a field past the data is a read outside it.
     if (op == 0x07 && !parse_fields(chunk.data() + at + 8 + header_len, data_len, f))
-      fail(chunk_at, "the chunk's connection record at its byte " + std::to_string(at) + " has malformed connection fields");
+      fail(chunk_at,
+           "the chunk's connection record at its byte " + std::to_string(at) + " has malformed connection fields");
     at += 8 + std::size_t{header_len} + data_len;
   }
   return starts;
@@ -105,7 +111,9 @@ std::optional<std::vector<std::uint8_t>> unpack(const std::string& compression, 
                                                 std::uint32_t size, std::uint64_t at, const Failure& fail) {
   if (size > kMaxChunkBytes) fail(at, "a chunk of " + std::to_string(size) + " bytes; at most 1 GiB is read");
   if (compression == "none") {
-    if (packed.size() != size) fail(at, "an uncompressed chunk of " + std::to_string(packed.size()) + " bytes says it has " + std::to_string(size));
+    if (packed.size() != size)
+      fail(at,
+           "an uncompressed chunk of " + std::to_string(packed.size()) + " bytes says it has " + std::to_string(size));
     return std::move(packed);
   }
   std::vector<std::uint8_t> out(size);
@@ -115,12 +123,14 @@ std::optional<std::vector<std::uint8_t>> unpack(const std::string& compression, 
                                     reinterpret_cast<char*>(out.data()), &produced) < 0)
       return std::nullopt;
   } else if (compression == "bz2") {
-    if (BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &produced, reinterpret_cast<char*>(packed.data()),
-                                   static_cast<unsigned int>(packed.size()), 0, 0) != BZ_OK)
+    if (BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &produced,
+                                   reinterpret_cast<char*>(packed.data()), static_cast<unsigned int>(packed.size()), 0,
+                                   0) != BZ_OK)
       return std::nullopt;  // rosbag fails on it too, before reading
     // rosbag's bz2 path does not compare the unpacked length with `size` and would read the rest of
     // its buffer at offsets nobody checked.
-    if (produced != size) fail(at, "a bz2 chunk unpacks to " + std::to_string(produced) + " bytes but says " + std::to_string(size));
+    if (produced != size)
+      fail(at, "a bz2 chunk unpacks to " + std::to_string(produced) + " bytes but says " + std::to_string(size));
   } else {
     fail(at, "a chunk compressed with '" + compression + "' (rosbag writes none, lz4 and bz2)");
   }
@@ -156,54 +166,65 @@ BagStructure check_bag_structure(const std::string& path) {
     std::uint8_t len[4];
     in.read(reinterpret_cast<char*>(len), 4);
     const std::uint32_t header_len = u32(len);
-    if (header_len > left - 8 || header_len > (1u << 24)) fail(at, "a record header of " + std::to_string(header_len) + " bytes");
+    if (header_len > left - 8 || header_len > (1u << 24))
+      fail(at, "a record header of " + std::to_string(header_len) + " bytes");
     header.resize(header_len);
     in.read(reinterpret_cast<char*>(header.data()), header_len);
     in.read(reinterpret_cast<char*>(len), 4);
     if (!in) fail(at, "the file cannot be read here");
     const std::uint32_t data_len = u32(len);
-    if (data_len > left - 8 - header_len) fail(at, "a record's data of " + std::to_string(data_len) + " bytes runs past the end of the file");
+    if (data_len > left - 8 - header_len)
+      fail(at, "a record's data of " + std::to_string(data_len) + " bytes runs past the end of the file");
     if (!parse_fields(header.data(), header_len, f)) fail(at, "a malformed record header");
     const int op = op_of(f);
     const std::uint64_t next = at + 8 + header_len + data_len;
     record_starts.push_back(at);
     // rosbag reads the bag header at byte 13, and from its index_pos on only connections and chunk
     // infos: anything else there, or a bag header elsewhere, is a bag rosbag would read differently.
-    if ((op == 0x03) != (at == 13)) fail(at, at == 13 ? "the first record is not the bag header" : "a second bag header");
-    if (index_pos != 0 && at >= index_pos && op != 0x07 && op != 0x06) fail(at, "a record of op " + std::to_string(op) + " in the index, where only connections and chunk infos belong");
+    if ((op == 0x03) != (at == 13))
+      fail(at, at == 13 ? "the first record is not the bag header" : "a second bag header");
+    if (index_pos != 0 && at >= index_pos && op != 0x07 && op != 0x06)
+      fail(at, "a record of op " + std::to_string(op) + " in the index, where only connections and chunk infos belong");
     if (op == 0x05) {  // a chunk: unpacked and walked, its index records follow
       std::uint32_t size = 0;
       const auto compression = f.find("compression");
       if (compression == f.end() || !field_u32(f, "size", size)) fail(at, "a chunk without compression or size");
-      if (data_len > kMaxChunkBytes) fail(at, "a chunk of " + std::to_string(data_len) + " bytes; at most 1 GiB is read");
+      if (data_len > kMaxChunkBytes)
+        fail(at, "a chunk of " + std::to_string(data_len) + " bytes; at most 1 GiB is read");
       data.resize(data_len);
       in.read(reinterpret_cast<char*>(data.data()), data_len);
       if (!in) fail(at, "the file cannot be read here");
       const std::optional<std::vector<std::uint8_t>> chunk = unpack(compression->second, data, size, at, fail);
       unreadable = !chunk;
-      if (chunk) messages = message_records(*chunk, at, fail);
-      else report.unpackable_chunks.push_back(at);
+      if (chunk)
+        messages = message_records(*chunk, at, fail);
+      else
+        report.unpackable_chunks.push_back(at);
       chunk_starts.push_back(at);
       in_chunk_index = true;
     } else if (op == 0x04) {  // the index of the chunk just read
       std::uint32_t ver = 0, count = 0;
       if (!in_chunk_index) fail(at, "an index record that follows no chunk");
-      if (!field_u32(f, "ver", ver) || !field_u32(f, "count", count) || ver != 1) fail(at, "an index record without ver 1 or count");
-      if (std::uint64_t{count} * 12 != data_len) fail(at, "an index record of " + std::to_string(count) + " entries in " + std::to_string(data_len) + " bytes");
+      if (!field_u32(f, "ver", ver) || !field_u32(f, "count", count) || ver != 1)
+        fail(at, "an index record without ver 1 or count");
+      if (std::uint64_t{count} * 12 != data_len)
+        fail(at, "an index record of " + std::to_string(count) + " entries in " + std::to_string(data_len) + " bytes");
       data.resize(data_len);
       in.read(reinterpret_cast<char*>(data.data()), data_len);
       if (!in) fail(at, "the file cannot be read here");
       for (std::uint32_t k = 0; k < count && !unreadable; ++k) {
         const std::uint32_t offset = u32(data.data() + 12 * k + 8);
         if (!std::binary_search(messages.begin(), messages.end(), offset))
-          fail(at, "index entry " + std::to_string(k) + " points at byte " + std::to_string(offset) + " of its chunk, where no message record starts");
+          fail(at, "index entry " + std::to_string(k) + " points at byte " + std::to_string(offset) +
+                       " of its chunk, where no message record starts");
       }
     } else {
       if (op == 0x03) {
         if (!field_u64(f, "index_pos", index_pos)) fail(at, "a bag header without index_pos");
       } else if (op == 0x06) {
         std::uint64_t chunk_pos = 0;
-        if (!field_u64(f, "chunk_pos", chunk_pos) || !std::binary_search(chunk_starts.begin(), chunk_starts.end(), chunk_pos))
+        if (!field_u64(f, "chunk_pos", chunk_pos) ||
+            !std::binary_search(chunk_starts.begin(), chunk_starts.end(), chunk_pos))
           fail(at, "a chunk info that points at no chunk");
       } else if (op == 0x07) {
         // See message_records: the connection fields are parsed by a reader that trusts their lengths.
@@ -223,7 +244,8 @@ BagStructure check_bag_structure(const std::string& path) {
   if (index_pos == 0) fail(13, "the bag header gives no index (the recording did not finish)");
   if (index_pos != file_size && !std::binary_search(record_starts.begin(), record_starts.end(), index_pos))
     fail(13, "the bag header's index_pos " + std::to_string(index_pos) + " is not where a record starts");
-  if (!chunk_starts.empty() && index_pos <= chunk_starts.back()) fail(13, "the bag header's index_pos is before its last chunk");
+  if (!chunk_starts.empty() && index_pos <= chunk_starts.back())
+    fail(13, "the bag header's index_pos is before its last chunk");
   return report;
 }
 

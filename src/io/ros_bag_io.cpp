@@ -99,8 +99,8 @@ void append_finite(std::string& out, double v, const std::string& what) {
 
 void joints_record(const sensor_msgs::JointState& m, double t, std::string& out) {
   if (m.name.size() != m.position.size())
-    throw InputError("JointState has " + std::to_string(m.name.size()) + " names and " + std::to_string(m.position.size()) +
-                     " positions");
+    throw InputError("JointState has " + std::to_string(m.name.size()) + " names and " +
+                     std::to_string(m.position.size()) + " positions");
   begin_record(out, t, "joints");
   out += ",\"positions\":{";
   std::set<std::string> seen;
@@ -117,7 +117,8 @@ void joints_record(const sensor_msgs::JointState& m, double t, std::string& out)
 void wrench_record(const geometry_msgs::WrenchStamped& m, double t, std::string& out) {
   begin_record(out, t, "wrench");
   out += ",\"wrench\":[";
-  const double v[6] = {m.wrench.force.x, m.wrench.force.y, m.wrench.force.z, m.wrench.torque.x, m.wrench.torque.y, m.wrench.torque.z};
+  const double v[6] = {m.wrench.force.x,  m.wrench.force.y,  m.wrench.force.z,
+                       m.wrench.torque.x, m.wrench.torque.y, m.wrench.torque.z};
   static const char* const names[6] = {"force.x", "force.y", "force.z", "torque.x", "torque.y", "torque.z"};
   for (int i = 0; i < 6; ++i) {
     if (i) out += ',';
@@ -130,17 +131,21 @@ void tactile_record(const std_msgs::Float32MultiArray& m, const BagTopicMap::Tac
   std::size_t rows = static_cast<std::size_t>(pad.rows), cols = static_cast<std::size_t>(pad.cols);
   const auto& dims = m.layout.dim;
   if (!dims.empty()) {
-    if (dims.size() != 2) throw InputError("Float32MultiArray layout has " + std::to_string(dims.size()) + " dimensions; a pad has 2 (rows, cols)");
+    if (dims.size() != 2)
+      throw InputError("Float32MultiArray layout has " + std::to_string(dims.size()) +
+                       " dimensions; a pad has 2 (rows, cols)");
     if (rows && (dims[0].size != rows || dims[1].size != cols))
-      throw InputError("Float32MultiArray layout is " + std::to_string(dims[0].size) + " x " + std::to_string(dims[1].size) +
-                       "; topics.yml gives " + std::to_string(rows) + " x " + std::to_string(cols));
+      throw InputError("Float32MultiArray layout is " + std::to_string(dims[0].size) + " x " +
+                       std::to_string(dims[1].size) + "; topics.yml gives " + std::to_string(rows) + " x " +
+                       std::to_string(cols));
     rows = dims[0].size, cols = dims[1].size;
     if (dims[1].stride != cols || dims[0].stride != rows * cols)
       throw InputError("Float32MultiArray layout strides are " + std::to_string(dims[0].stride) + ", " +
-                       std::to_string(dims[1].stride) + "; only dense row-major (" + std::to_string(rows * cols) + ", " +
-                       std::to_string(cols) + ") is read");
+                       std::to_string(dims[1].stride) + "; only dense row-major (" + std::to_string(rows * cols) +
+                       ", " + std::to_string(cols) + ") is read");
   } else if (!rows) {
-    throw InputError("Float32MultiArray has no layout: give rows and cols for pad " + json_quoted(pad.pad) + " in topics.yml");
+    throw InputError("Float32MultiArray has no layout: give rows and cols for pad " + json_quoted(pad.pad) +
+                     " in topics.yml");
   }
   const std::size_t offset = m.layout.data_offset, n = rows * cols;
   if (offset > m.data.size() || m.data.size() - offset != n)
@@ -191,8 +196,10 @@ void points_of(const sensor_msgs::PointCloud2& m, Message& out) {
   } f[3];
   const char* const names[3] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {
-    const auto it = std::find_if(m.fields.begin(), m.fields.end(), [&](const sensor_msgs::PointField& pf) { return pf.name == names[k]; });
-    if (it == m.fields.end()) throw InputError(std::string("PointCloud2 has no field ") + names[k] + "; it needs x, y and z");
+    const auto it = std::find_if(m.fields.begin(), m.fields.end(),
+                                 [&](const sensor_msgs::PointField& pf) { return pf.name == names[k]; });
+    if (it == m.fields.end())
+      throw InputError(std::string("PointCloud2 has no field ") + names[k] + "; it needs x, y and z");
     if (it->datatype != sensor_msgs::PointField::FLOAT32 && it->datatype != sensor_msgs::PointField::FLOAT64)
       throw InputError(std::string("PointCloud2 field ") + names[k] + " has datatype " + std::to_string(it->datatype) +
                        "; x, y and z must be FLOAT32 (7) or FLOAT64 (8)");
@@ -204,7 +211,8 @@ void points_of(const sensor_msgs::PointCloud2& m, Message& out) {
   }
   const std::uint64_t width = m.width, height = m.height, step = m.point_step, row = m.row_step;
   if (width && step * width > row)
-    throw InputError("PointCloud2 row_step " + std::to_string(row) + " is less than width x point_step = " + std::to_string(step * width));
+    throw InputError("PointCloud2 row_step " + std::to_string(row) +
+                     " is less than width x point_step = " + std::to_string(step * width));
   if (row * height > m.data.size())
     throw InputError("PointCloud2 data holds " + std::to_string(m.data.size()) + " bytes; height x row_step needs " +
                      std::to_string(row * height));
@@ -304,7 +312,7 @@ struct SensorReader::Impl {
   };
   std::priority_queue<Pending, std::vector<Pending>, std::greater<Pending>> pending;
   std::deque<std::pair<std::uint64_t, double>> arrivals;  ///< (number, receipt) of pending messages, by receipt
-  std::unordered_set<std::uint64_t> released;              ///< numbers that left before their turn in `arrivals`
+  std::unordered_set<std::uint64_t> released;  ///< numbers that left before their turn in `arrivals`
   double newest_receipt_s = -1.0;
   std::size_t pending_bytes = 0;  ///< of the messages in the reorder buffer
   std::vector<std::uint8_t> bytes;  ///< a message's serialized bytes, reused
@@ -318,8 +326,9 @@ struct SensorReader::Impl {
     if (m.getDataType() != route.expected_type || (m.getMD5Sum() != "*" && m.getMD5Sum() != md5_of(route.role))) {
       out.kind = Message::Kind::kRejected;
       out.t_s = stamp_s(ros::Time(), m.getTime(), false);
-      out.error = std::string(role_name(route.role)) + " message: it is a " + m.getDataType() + " (md5 " + m.getMD5Sum() +
-                  "); " + role_name(route.role) + " reads " + route.expected_type + " (md5 " + md5_of(route.role) + ")";
+      out.error = std::string(role_name(route.role)) + " message: it is a " + m.getDataType() + " (md5 " +
+                  m.getMD5Sum() + "); " + role_name(route.role) + " reads " + route.expected_type + " (md5 " +
+                  md5_of(route.role) + ")";
       return;
     }
     const bool hs = topics.header_stamps;
@@ -366,8 +375,10 @@ struct SensorReader::Impl {
       }
     } catch (const std::bad_alloc&) {  // a cloud larger than memory: this message only
       out.kind = Message::Kind::kRejected;
-      out.error = std::string(role_name(route.role)) + " message of " + std::to_string(m.size()) + " bytes: out of memory";
-      out.record.clear(), std::vector<double>().swap(out.x), std::vector<double>().swap(out.y), std::vector<double>().swap(out.z);
+      out.error =
+          std::string(role_name(route.role)) + " message of " + std::to_string(m.size()) + " bytes: out of memory";
+      out.record.clear(), std::vector<double>().swap(out.x), std::vector<double>().swap(out.y),
+          std::vector<double>().swap(out.z);
     } catch (const std::exception& e) {  // InputError, or bytes rosbag or ROS cannot read
       out.kind = Message::Kind::kRejected;
       out.error = std::string(role_name(route.role)) + " message: " + e.what();
@@ -393,7 +404,8 @@ SensorReader::SensorReader(const std::string& path, const BagTopicMap& topics) :
   if (s.routes.empty()) throw InputError("the topic map " + topics.file + " maps no topic");
   // Before rosbag, which trusts every length and offset.
   for (const std::uint64_t at : check_bag_structure(path).unpackable_chunks)
-    s.notes.push_back("the compressed chunk at byte " + std::to_string(at) + " does not unpack: each of its messages is rejected");
+    s.notes.push_back("the compressed chunk at byte " + std::to_string(at) +
+                      " does not unpack: each of its messages is rejected");
   ConsoleBridgeCapture said(64);  // rosbag's own words (such as a message it will not load) become notes
   const auto pass_on = [&] {
     for (const std::string& text : said.texts()) {
@@ -403,7 +415,8 @@ SensorReader::SensorReader(const std::string& path, const BagTopicMap& topics) :
       for (const auto& [topic, route] : s.routes)
         if (text.find("for topic " + topic + " ") != std::string::npos) ++s.refusals;
     }
-    if (said.uncounted()) s.notes.push_back("rosbag: " + std::to_string(said.uncounted()) + " more messages like these (not counted)");
+    if (said.uncounted())
+      s.notes.push_back("rosbag: " + std::to_string(said.uncounted()) + " more messages like these (not counted)");
   };
   try {
     s.bag->open(path, rosbag::bagmode::Read);
@@ -413,8 +426,8 @@ SensorReader::SensorReader(const std::string& path, const BagTopicMap& topics) :
     for (const rosbag::ConnectionInfo* c : all.getConnections()) {
       const auto [it, fresh] = types.emplace(c->topic, std::pair{c->datatype, c->md5sum});
       if (!fresh && it->second != std::pair{c->datatype, c->md5sum} && s.routes.count(c->topic))
-        throw InputError("ROS bag '" + path + "': topic " + c->topic + " has connections of two types (" + it->second.first +
-                         " and " + c->datatype + "); a mapped topic must carry one");
+        throw InputError("ROS bag '" + path + "': topic " + c->topic + " has connections of two types (" +
+                         it->second.first + " and " + c->datatype + "); a mapped topic must carry one");
     }
     std::vector<std::string> wanted;
     for (const auto& [topic, route] : s.routes) {
@@ -424,17 +437,20 @@ SensorReader::SensorReader(const std::string& path, const BagTopicMap& topics) :
         continue;
       }
       if (t->second.first != route.expected_type)
-        throw InputError("ROS bag '" + path + "': topic " + topic + " carries " + t->second.first + ", but the topic map maps it to " +
-                         role_name(route.role) + ", which reads " + route.expected_type);
+        throw InputError("ROS bag '" + path + "': topic " + topic + " carries " + t->second.first +
+                         ", but the topic map maps it to " + role_name(route.role) + ", which reads " +
+                         route.expected_type);
       if (t->second.second != md5_of(route.role) && t->second.second != "*")
         throw InputError("ROS bag '" + path + "': topic " + topic + "'s " + t->second.first + " has definition md5 " +
-                         t->second.second + "; this contactfuse reads " + md5_of(route.role) + " (another version of the message)");
+                         t->second.second + "; this contactfuse reads " + md5_of(route.role) +
+                         " (another version of the message)");
       wanted.push_back(topic);
     }
     for (const auto& [topic, type] : types)
       if (!s.routes.count(topic)) {
         rosbag::View one(*s.bag, rosbag::TopicQuery(topic));
-        s.notes.push_back("topic " + topic + " (" + type.first + ", " + std::to_string(one.size()) + " messages) is not in the topic map: not read");
+        s.notes.push_back("topic " + topic + " (" + type.first + ", " + std::to_string(one.size()) +
+                          " messages) is not in the topic map: not read");
       }
     s.view = std::make_unique<rosbag::View>(*s.bag, rosbag::TopicQuery(wanted));
     s.it = s.view->begin();
@@ -448,8 +464,9 @@ SensorReader::SensorReader(const std::string& path, const BagTopicMap& topics) :
     close_failed(s.bag);
     std::string words;
     for (const std::string& text : said.texts()) words += "; rosbag: " + text;
-    throw InputError("ROS bag '" + path + "' cannot be read: " + e.what() + words +
-                     " (a bag cut short, such as a recording that was killed, has no index: `rosbag reindex` repairs it)");
+    throw InputError(
+        "ROS bag '" + path + "' cannot be read: " + e.what() + words +
+        " (a bag cut short, such as a recording that was killed, has no index: `rosbag reindex` repairs it)");
   }
   pass_on();
 }
@@ -464,9 +481,12 @@ bool SensorReader::next(Message& out) {
     Impl& s;
     ~PassOn() {
       for (const std::string& text : said.texts())
-        if (!s.damage.empty()) s.damage += "; rosbag: " + text;
-        else if (s.late_notes.size() < kMaxLateNotes) s.late_notes.push_back("rosbag: " + text);
-        else ++s.late_dropped;
+        if (!s.damage.empty())
+          s.damage += "; rosbag: " + text;
+        else if (s.late_notes.size() < kMaxLateNotes)
+          s.late_notes.push_back("rosbag: " + text);
+        else
+          ++s.late_dropped;
       s.late_dropped += said.uncounted();
     }
   } pass_on{said, s};
@@ -487,8 +507,9 @@ bool SensorReader::next(Message& out) {
       s.convert(*s.it, *message);
       const ros::Time receipt = s.it->getTime();
       const double receipt_s = static_cast<double>(receipt.sec) + static_cast<double>(receipt.nsec) / 1e9;
-      const std::size_t bytes = sizeof(Message) + sizeof(Impl::Pending) + 2 * sizeof(void*) + message->record.capacity() +
-                                message->topic.capacity() + message->error.capacity() + 24 * message->x.capacity();
+      const std::size_t bytes = sizeof(Message) + sizeof(Impl::Pending) + 2 * sizeof(void*) +
+                                message->record.capacity() + message->topic.capacity() + message->error.capacity() +
+                                24 * message->x.capacity();
       s.newest_receipt_s = std::max(s.newest_receipt_s, receipt_s);
       s.pending_bytes += bytes;
       s.arrivals.emplace_back(message->number, receipt_s);
@@ -502,8 +523,10 @@ bool SensorReader::next(Message& out) {
   if (s.pending.empty()) return false;
   out = std::move(*s.pending.top().message);
   s.pending_bytes -= s.pending.top().bytes;
-  if (!s.arrivals.empty() && s.arrivals.front().first == out.number) s.arrivals.pop_front();
-  else s.released.insert(out.number);
+  if (!s.arrivals.empty() && s.arrivals.front().first == out.number)
+    s.arrivals.pop_front();
+  else
+    s.released.insert(out.number);
   s.pending.pop();
   return true;
 }
@@ -549,7 +572,8 @@ void FrameWriter::write(double t_s, const std::string& frame_id, const std::vect
                         const std::vector<float>& voxels) {
   if (!impl_->open) throw OutputError("ROS bag '" + impl_->path + "' is closed");
   if (!(t_s >= 0.0 && t_s < 4294967295.0))
-    throw OutputError("ROS bag '" + impl_->path + "': a frame at t = " + format_number(t_s) + " s has no ROS time (0 to 2^32 s)");
+    throw OutputError("ROS bag '" + impl_->path + "': a frame at t = " + format_number(t_s) +
+                      " s has no ROS time (0 to 2^32 s)");
   ros::Time stamp;
   stamp.fromSec(t_s);
   if (stamp < ros::TIME_MIN) stamp = ros::TIME_MIN;  // rosbag refuses time 0: a frame at t = 0 is at 1 ns

@@ -25,10 +25,10 @@ namespace contactfuse::rosbag_io {
 struct Message {
   enum class Kind { kRecord, kPoints, kRejected };
   Kind kind = Kind::kRecord;
-  std::string record;          ///< kRecord: the sensor-log record, one JSON object (docs/sensor_log.md)
-  std::string error;           ///< kRejected: why the message is not a record
-  double t_s = 0.0;            ///< the record's t
-  std::uint64_t number = 0;    ///< 1-based place among the mapped messages, in bag-time order
+  std::string record;  ///< kRecord: the sensor-log record, one JSON object (docs/sensor_log.md)
+  std::string error;  ///< kRejected: why the message is not a record
+  double t_s = 0.0;  ///< the record's t
+  std::uint64_t number = 0;  ///< 1-based place among the mapped messages, in bag-time order
   std::string topic;
   /// kPoints: finite points (a record too large to go through JSON text cheaply), in the mapped frame.
   std::vector<double> x, y, z;

@@ -11,7 +11,8 @@
 namespace contactfuse {
 
 RosBagFrameWriter::RosBagFrameWriter(const std::string& path, std::string frame_id, const std::string& name)
-    : writer_(std::make_unique<rosbag_io::FrameWriter>(path, name.empty() ? path : name)), frame_id_(std::move(frame_id)) {}
+    : writer_(std::make_unique<rosbag_io::FrameWriter>(path, name.empty() ? path : name)),
+      frame_id_(std::move(frame_id)) {}
 
 RosBagFrameWriter::~RosBagFrameWriter() = default;
 

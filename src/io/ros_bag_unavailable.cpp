@@ -9,12 +9,15 @@ bool ros_bags_supported() { return false; }
 
 namespace rosbag_io {
 namespace {
-constexpr const char* kWhy = "this contactfuse was built without ROS bag support (librosbag-dev was not found, or "
-                             "CONTACTFUSE_WITH_ROS=OFF; scripts/setup.sh installs it)";
+constexpr const char* kWhy =
+    "this contactfuse was built without ROS bag support (librosbag-dev was not found, or "
+    "CONTACTFUSE_WITH_ROS=OFF; scripts/setup.sh installs it)";
 }  // namespace
 
 struct SensorReader::Impl {};
-SensorReader::SensorReader(const std::string& path, const BagTopicMap&) { throw InputError("ROS bag '" + path + "': " + kWhy); }
+SensorReader::SensorReader(const std::string& path, const BagTopicMap&) {
+  throw InputError("ROS bag '" + path + "': " + kWhy);
+}
 SensorReader::~SensorReader() = default;
 bool SensorReader::next(Message&) { return false; }
 const std::string& SensorReader::damage() const {
@@ -30,7 +33,9 @@ const std::vector<std::string>& SensorReader::notes() const {
 }
 
 struct FrameWriter::Impl {};
-FrameWriter::FrameWriter(const std::string&, const std::string& name) { throw OutputError("ROS bag '" + name + "': " + kWhy); }
+FrameWriter::FrameWriter(const std::string&, const std::string& name) {
+  throw OutputError("ROS bag '" + name + "': " + kWhy);
+}
 FrameWriter::~FrameWriter() = default;
 void FrameWriter::write(double, const std::string&, const std::vector<MarkerSphere>&, const std::vector<float>&) {}
 void FrameWriter::close() {}

@@ -39,14 +39,16 @@ Eigen::Vector3d vector3(const json& value, const char* field) {
   if (!value.is_array() || value.size() != 3)
     throw InputError(std::string(field) + " must be an array of 3 numbers, got " + describe(value));
   Eigen::Vector3d v;
-  for (int i = 0; i < 3; ++i) v[i] = number(value[static_cast<std::size_t>(i)], std::string(field) + "[" + std::to_string(i) + "]");
+  for (int i = 0; i < 3; ++i)
+    v[i] = number(value[static_cast<std::size_t>(i)], std::string(field) + "[" + std::to_string(i) + "]");
   return v;
 }
 
 void parse_joints(const json& r, SensorRecord& out) {
   reject_unknown_fields(r, {"t", "type", "positions"}, "joints");
   const json& positions = require(r, "positions", "joints");
-  if (!positions.is_object()) throw InputError(std::string("positions must be an object of joint name: value, got ") + positions.type_name());
+  if (!positions.is_object())
+    throw InputError(std::string("positions must be an object of joint name: value, got ") + positions.type_name());
   for (const auto& item : positions.items()) {
     if (item.key().empty()) throw InputError("positions has an empty joint name");
     out.joints[item.key()] = number(item.value(), "positions[" + json_quoted(item.key()) + "]");
@@ -71,7 +73,8 @@ void parse_wrench(const json& r, SensorRecord& out) {
   double v[6];
   for (std::size_t i = 0; i < 6; ++i) {
     v[i] = number(w[i], "wrench[" + std::to_string(i) + "]");
-    if (!(std::abs(v[i]) <= kMaxWrench)) throw InputError("wrench[" + std::to_string(i) + "] = " + format_number(v[i]) + " is beyond ±1e12");
+    if (!(std::abs(v[i]) <= kMaxWrench))
+      throw InputError("wrench[" + std::to_string(i) + "] = " + format_number(v[i]) + " is beyond ±1e12");
   }
   out.wrench.force_n = {v[0], v[1], v[2]};
   out.wrench.torque_nm = {v[3], v[4], v[5]};
@@ -84,20 +87,24 @@ void parse_tactile(const json& r, const SensorModel& sensors, SensorRecord& out)
   for (const TactilePad& p : sensors.pads)
     if (p.id == out.tactile.pad) pad = &p;
   if (!pad) throw InputError("pad " + json_quoted(out.tactile.pad) + " is not in the sensor model");
-  const double rows = number(require(r, "rows", "tactile"), "rows"), cols = number(require(r, "cols", "tactile"), "cols");
+  const double rows = number(require(r, "rows", "tactile"), "rows"),
+               cols = number(require(r, "cols", "tactile"), "cols");
   if (rows != pad->rows || cols != pad->cols)
-    throw InputError("pad " + json_quoted(pad->id) + " is " + std::to_string(pad->rows) + " x " + std::to_string(pad->cols) +
-                     " taxels, the record says " + format_number(rows) + " x " + format_number(cols));
+    throw InputError("pad " + json_quoted(pad->id) + " is " + std::to_string(pad->rows) + " x " +
+                     std::to_string(pad->cols) + " taxels, the record says " + format_number(rows) + " x " +
+                     format_number(cols));
   const json& values = require(r, "values", "tactile");
   // sensors.yml bounds its pads, a SensorModel built in code may not: an int rows · cols that overflowed
   // to 0 accepted a record with no values.
   if (!pad->within_limits())
-    throw InputError("pad " + json_quoted(pad->id) + " is " + std::to_string(pad->rows) + " x " + std::to_string(pad->cols) +
-                     " taxels in the sensor model, beyond the limits (1 to " + std::to_string(TactilePad::kMaxSide) +
-                     " each, at most " + std::to_string(TactilePad::kMaxTaxels) + " taxels)");
+    throw InputError("pad " + json_quoted(pad->id) + " is " + std::to_string(pad->rows) + " x " +
+                     std::to_string(pad->cols) + " taxels in the sensor model, beyond the limits (1 to " +
+                     std::to_string(TactilePad::kMaxSide) + " each, at most " + std::to_string(TactilePad::kMaxTaxels) +
+                     " taxels)");
   const std::size_t n = static_cast<std::size_t>(pad->rows) * static_cast<std::size_t>(pad->cols);
   if (!values.is_array() || values.size() != n)
-    throw InputError("values must be an array of rows x cols = " + std::to_string(n) + " numbers, got " + describe(values));
+    throw InputError("values must be an array of rows x cols = " + std::to_string(n) + " numbers, got " +
+                     describe(values));
   out.tactile.values.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double v = number(values[i], "values[" + std::to_string(i) + "]");
@@ -163,18 +170,21 @@ std::size_t check_pcd_header(const std::string& path, std::uintmax_t file_bytes)
     } else if (key != "VERSION" && key != "VIEWPOINT") {
       // Nothing of the file is quoted: a path that names some other file (../../etc/passwd) must not
       // have its contents copied into our messages.
-      throw bad(n == 0 || (fields.empty() && types.empty() && !width) ? std::string("not a PCD file: its first line is not a PCD header line")
-                                                                    : "line " + std::to_string(n + 1) + " of the header is not a PCD header line");
+      throw bad(n == 0 || (fields.empty() && types.empty() && !width)
+                    ? std::string("not a PCD file: its first line is not a PCD header line")
+                    : "line " + std::to_string(n + 1) + " of the header is not a PCD header line");
     }
   }
   if (data.empty()) throw bad("no DATA line in the first 64 header lines");
-  if (data != "ascii" && data != "binary" && data != "binary_compressed") throw bad("DATA must be ascii, binary or binary_compressed");
+  if (data != "ascii" && data != "binary" && data != "binary_compressed")
+    throw bad("DATA must be ascii, binary or binary_compressed");
   if (counts.empty()) counts.assign(fields.size(), 1);
   if (sizes.size() != fields.size() || types.size() != fields.size() || counts.size() != fields.size())
     throw bad("FIELDS, SIZE, TYPE and COUNT list different numbers of entries");
   std::uint64_t point_bytes = 0;
   for (std::size_t i = 0; i < fields.size(); ++i) {
-    if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8) throw bad("SIZE of '" + fields[i] + "' must be 1, 2, 4 or 8");
+    if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8)
+      throw bad("SIZE of '" + fields[i] + "' must be 1, 2, 4 or 8");
     if (counts[i] == 0 || counts[i] > 4096) throw bad("COUNT of '" + fields[i] + "' must be in [1, 4096]");
     point_bytes += sizes[i] * counts[i];
   }
@@ -184,12 +194,12 @@ std::size_t check_pcd_header(const std::string& path, std::uintmax_t file_bytes)
     const auto i = static_cast<std::size_t>(it - fields.begin());
     // PCL would read any other type into a float x, y, z as 0 without a word.
     if (types[i] != "F" || sizes[i] != 4 || counts[i] != 1)
-      throw bad(std::string("field '") + axis + "' must be TYPE F, SIZE 4, COUNT 1 (float32), as PCL's PointXYZ reads it");
+      throw bad(std::string("field '") + axis +
+                "' must be TYPE F, SIZE 4, COUNT 1 (float32), as PCL's PointXYZ reads it");
   }
   if (!width) throw bad("no WIDTH");
   if (!height) height = 1;
-  if (*width > kMaxPoints || *height > kMaxPoints || *width * *height > kMaxPoints)
-    throw bad("more than 2^28 points");
+  if (*width > kMaxPoints || *height > kMaxPoints || *width * *height > kMaxPoints) throw bad("more than 2^28 points");
   if (!points) points = *width * *height;
   if (*points != *width * *height) throw bad("POINTS is not WIDTH x HEIGHT");
   const auto header = static_cast<std::uint64_t>(std::max<std::streamoff>(in.tellg(), 0));
@@ -199,8 +209,8 @@ std::size_t check_pcd_header(const std::string& path, std::uintmax_t file_bytes)
     // Refused here, naming nothing of the file; ascii data are numbers and never look like that. The
     // data is scanned in blocks (a binary body may hold no line break at all); PCL matches a keyword
     // only at the start of a line.
-    static constexpr const char* kKeywords[] = {"VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT",
-                                                "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+    static constexpr const char* kKeywords[] = {"VERSION", "FIELDS", "COLUMNS",   "SIZE",   "TYPE", "COUNT",
+                                                "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
     constexpr std::size_t kCarry = 16;  // longer than any keyword
     std::vector<char> block(std::size_t{1} << 20);
     std::string window = "\n";  // the data starts a line
@@ -214,8 +224,9 @@ std::size_t check_pcd_header(const std::string& path, std::uintmax_t file_bytes)
       for (std::size_t i = window.find('\n'); i != std::string::npos && i < scan_end; i = window.find('\n', i + 1))
         for (const char* k : kKeywords)
           if (window.compare(i + 1, std::strlen(k), k) == 0)
-            throw bad("byte " + std::to_string(window_at + i + 1) + " of the file starts a data line with the header keyword " +
-                      k + ", which PCL would read as a header line; the file is refused");
+            throw bad("byte " + std::to_string(window_at + i + 1) +
+                      " of the file starts a data line with the header keyword " + k +
+                      ", which PCL would read as a header line; the file is refused");
       const std::size_t keep = std::min(window.size(), kCarry);
       window_at += window.size() - keep;
       window.erase(0, window.size() - keep);
@@ -228,21 +239,25 @@ std::size_t check_pcd_header(const std::string& path, std::uintmax_t file_bytes)
   // Binary data holds every point; ascii needs at least "x y z\n" a point; compressed data starts with
   // its two sizes, checked below.
   const bool compressed = data == "binary_compressed";
-  const std::uint64_t need = data == "binary" ? *points * point_bytes : data == "ascii" ? *points * 6 : *points > 0 ? 8 : 0;
+  const std::uint64_t need = data == "binary"  ? *points * point_bytes
+                             : data == "ascii" ? *points * 6
+                             : *points > 0     ? 8
+                                               : 0;
   if (body < need) throw bad("the file is too short for its " + std::to_string(*points) + " points (truncated?)");
   if (compressed && *points > 0) {
     // PCL trusts the two 4-byte words after the header (compressed size, then uncompressed size, in the
     // host's byte order as PCL writes them): it resizes its buffer to the second (4 GB from a 1 KB file)
     // and maps the first many bytes, past the end of a short file.
     std::uint32_t size_words[2] = {0, 0};
-    if (!in.read(reinterpret_cast<char*>(size_words), sizeof size_words)) throw bad("cannot read the compressed data's sizes");
+    if (!in.read(reinterpret_cast<char*>(size_words), sizeof size_words))
+      throw bad("cannot read the compressed data's sizes");
     const std::uint64_t packed = size_words[0], unpacked = size_words[1];
     if (packed > body - 8)
-      throw bad("the compressed data is " + std::to_string(packed) + " bytes, more than the " + std::to_string(body - 8) +
-                " the file holds (truncated?)");
+      throw bad("the compressed data is " + std::to_string(packed) + " bytes, more than the " +
+                std::to_string(body - 8) + " the file holds (truncated?)");
     if (unpacked != *points * point_bytes)
-      throw bad("the compressed data unpacks to " + std::to_string(unpacked) + " bytes, not the " + std::to_string(*points) +
-                " points x " + std::to_string(point_bytes) + " bytes the header declares");
+      throw bad("the compressed data unpacks to " + std::to_string(unpacked) + " bytes, not the " +
+                std::to_string(*points) + " points x " + std::to_string(point_bytes) + " bytes the header declares");
     // LZF's densest code is a 3-byte back reference copying 264 bytes: no stream expands more than 88 times.
     if (unpacked > packed * 88)
       throw bad(std::to_string(packed) + " bytes of LZF data cannot unpack to " + std::to_string(unpacked) + " bytes");
@@ -254,7 +269,8 @@ std::size_t check_pcd_header(const std::string& path, std::uintmax_t file_bytes)
 /// and counted in `dropped`.
 void read_pcd(const std::string& path, PointCloudSoA& out, std::size_t& dropped) {
   // The size bound is the header's (check_pcd_header): points, fields and, compressed, the size words.
-  const std::uintmax_t bytes = regular_file_size<InputError>(path, std::numeric_limits<std::uintmax_t>::max(), "pcd file");
+  const std::uintmax_t bytes =
+      regular_file_size<InputError>(path, std::numeric_limits<std::uintmax_t>::max(), "pcd file");
   if (check_pcd_header(path, bytes) == 0) return;  // an empty view: nothing for PCL to read
   pcl::PointCloud<pcl::PointXYZ> cloud;
   pcl::PCDReader reader;  // returns < 0 on failure
@@ -275,11 +291,13 @@ void parse_points(const json& r, const std::string& base_dir, SensorRecord& out)
   reject_unknown_fields(r, {"t", "type", "frame", "points", "pcd"}, "points");
   if (const auto it = r.find("frame"); it != r.end()) {
     const std::string frame = text(*it, "frame");
-    if (frame != "camera" && frame != "root") throw InputError("frame must be \"camera\" or \"root\", got " + describe(*it));
+    if (frame != "camera" && frame != "root")
+      throw InputError("frame must be \"camera\" or \"root\", got " + describe(*it));
     out.points_in_camera_frame = frame == "camera";
   }
   const auto inline_points = r.find("points"), file = r.find("pcd");
-  if ((inline_points == r.end()) == (file == r.end())) throw InputError("a points record needs exactly one of 'points' and 'pcd'");
+  if ((inline_points == r.end()) == (file == r.end()))
+    throw InputError("a points record needs exactly one of 'points' and 'pcd'");
   if (inline_points != r.end())
     triples(*inline_points, "points", out.points.x, out.points.y, out.points.z);
   else
@@ -291,12 +309,14 @@ void parse_object_pose(const json& r, const std::string& base_dir, SensorRecord&
   if (const auto it = r.find("mesh"); it != r.end()) out.object.mesh_path = resolve(text(*it, "mesh"), base_dir);
   const Eigen::Vector3d position = vector3(require(r, "position", "object_pose"), "position");
   const json& q = require(r, "orientation", "object_pose");
-  if (!q.is_array() || q.size() != 4) throw InputError("orientation must be a quaternion [qx, qy, qz, qw], got " + describe(q));
+  if (!q.is_array() || q.size() != 4)
+    throw InputError("orientation must be a quaternion [qx, qy, qz, qw], got " + describe(q));
   Eigen::Quaterniond rotation;
   rotation.x() = number(q[0], "orientation[0]"), rotation.y() = number(q[1], "orientation[1]");
   rotation.z() = number(q[2], "orientation[2]"), rotation.w() = number(q[3], "orientation[3]");
   const double norm = rotation.norm();
-  if (!(std::abs(norm - 1.0) <= 0.01)) throw InputError("orientation has norm " + format_number(norm) + "; a rotation quaternion has norm 1");
+  if (!(std::abs(norm - 1.0) <= 0.01))
+    throw InputError("orientation has norm " + format_number(norm) + "; a rotation quaternion has norm 1");
   out.object.pose = Eigen::Isometry3d::Identity();
   out.object.pose.linear() = rotation.normalized().toRotationMatrix();
   out.object.pose.translation() = position;
@@ -315,12 +335,14 @@ void parse_scene(const json& r, SensorRecord& out) {
     out.scene.table_half_size_m = half;
   }
   if (const auto it = r.find("boxes"); it != r.end()) {
-    if (!it->is_array()) throw InputError("boxes must be an array of {\"min\": [x, y, z], \"max\": [x, y, z]}, got " + describe(*it));
+    if (!it->is_array())
+      throw InputError("boxes must be an array of {\"min\": [x, y, z], \"max\": [x, y, z]}, got " + describe(*it));
     std::vector<NullBox> boxes;
     for (std::size_t i = 0; i < it->size(); ++i) {
       const json& b = (*it)[i];
       const std::string name = "boxes[" + std::to_string(i) + "]";
-      if (!b.is_object()) throw InputError(name + " must be an object {\"min\": [x, y, z], \"max\": [x, y, z]}, got " + describe(b));
+      if (!b.is_object())
+        throw InputError(name + " must be an object {\"min\": [x, y, z], \"max\": [x, y, z]}, got " + describe(b));
       reject_unknown_fields(b, {"min", "max"}, "scene box");
       NullBox box;
       box.min_m = vector3(require(b, "min", "scene box"), (name + ".min").c_str());
@@ -335,9 +357,9 @@ void parse_scene(const json& r, SensorRecord& out) {
 }  // namespace
 
 constexpr EnumName<SensorRecord::Kind> kKindNames[] = {
-    {SensorRecord::Kind::kJoints, "joints"},   {SensorRecord::Kind::kHand, "hand"},
-    {SensorRecord::Kind::kWrench, "wrench"},   {SensorRecord::Kind::kTactile, "tactile"},
-    {SensorRecord::Kind::kPoints, "points"},   {SensorRecord::Kind::kObjectPose, "object_pose"},
+    {SensorRecord::Kind::kJoints, "joints"}, {SensorRecord::Kind::kHand, "hand"},
+    {SensorRecord::Kind::kWrench, "wrench"}, {SensorRecord::Kind::kTactile, "tactile"},
+    {SensorRecord::Kind::kPoints, "points"}, {SensorRecord::Kind::kObjectPose, "object_pose"},
     {SensorRecord::Kind::kScene, "scene"}};
 
 const char* to_string(SensorRecord::Kind kind) { return name_of(kKindNames, kind); }
@@ -364,8 +386,10 @@ void parse_sensor_value(const json& r, const SensorModel& sensors, const std::st
 
 }  // namespace
 
-void parse_sensor_record(std::string_view line, const SensorModel& sensors, const std::string& base_dir, SensorRecord& out) {
-  parse_sensor_value(parse_record(line, kMaxDepth, "a scene record's {\"boxes\": [{\"min\": [x, y, z]}]}"), sensors, base_dir, out);
+void parse_sensor_record(std::string_view line, const SensorModel& sensors, const std::string& base_dir,
+                         SensorRecord& out) {
+  parse_sensor_value(parse_record(line, kMaxDepth, "a scene record's {\"boxes\": [{\"min\": [x, y, z]}]}"), sensors,
+                     base_dir, out);
 }
 
 void parse_sensor_chunk(std::span<const std::byte> payload, const SensorModel& sensors, const std::string& base_dir,

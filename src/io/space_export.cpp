@@ -41,7 +41,8 @@ std::size_t write_space_ply(const HypothesisSpace& space, const std::string& pat
   for (const auto& v : voxels) {
     const VoxelColour c = likelihood_colour(v.fused_likelihood, v.candidate);
     line.clear();
-    line += format_number(v.centre_m.x()) + ' ' + format_number(v.centre_m.y()) + ' ' + format_number(v.centre_m.z()) + ' ';
+    line +=
+        format_number(v.centre_m.x()) + ' ' + format_number(v.centre_m.y()) + ' ' + format_number(v.centre_m.z()) + ' ';
     line += std::to_string(c.r) + ' ' + std::to_string(c.g) + ' ' + std::to_string(c.b) + ' ';
     line += format_number(v.fused_likelihood) + ' ' + (v.candidate ? "1" : "0") + '\n';
     out << line;
@@ -58,15 +59,16 @@ std::size_t write_space_octomap(const HypothesisSpace& space, const std::string&
     const octomap::point3d p(static_cast<float>(v.centre_m.x()), static_cast<float>(v.centre_m.y()),
                              static_cast<float>(v.centre_m.z()));
     if (!tree.coordToKeyChecked(p, key))
-      throw OutputError("cannot write OctoMap file '" + path + "': the voxel at (" + format_number(v.centre_m.x()) + ", " +
-                        format_number(v.centre_m.y()) + ", " + format_number(v.centre_m.z()) +
+      throw OutputError("cannot write OctoMap file '" + path + "': the voxel at (" + format_number(v.centre_m.x()) +
+                        ", " + format_number(v.centre_m.y()) + ", " + format_number(v.centre_m.z()) +
                         ") m lies beyond OctoMap's range of 2^15 voxels from the origin");
     const double occupancy = std::clamp(std::max(v.fused_likelihood, 0.51), 0.51, 0.999);
     tree.setNodeValue(key, octomap::logodds(occupancy), true);
     const VoxelColour c = likelihood_colour(v.fused_likelihood, v.candidate);
     tree.setNodeColor(key, c.r, c.g, c.b);
   }
-  if (tree.getRoot() != nullptr) tree.updateInnerOccupancy();  // an empty space has no root: OctoMap would dereference it
+  if (tree.getRoot() != nullptr)
+    tree.updateInnerOccupancy();  // an empty space has no root: OctoMap would dereference it
   AtomicFile<OutputError> file(path, "OctoMap file");  // whole or not at all
   if (!tree.write(file.partial())) throw OutputError("cannot write OctoMap file '" + path + "'");
   file.commit();

@@ -36,7 +36,6 @@ Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
   return t;
 }
 
-
 // tinyxml (under urdfdom) recurses once an element level and has no limit of its own: 1e5 nested
 // elements overflow the stack. A URDF goes 5 or 6 levels deep (robot, link, visual, geometry, mesh).
 constexpr int kMaxXmlDepth = 100;
@@ -69,8 +68,8 @@ void check_xml_depth(const std::string& xml, const std::string& file) {
         if (quote ? xml[j] == quote : xml[j] == '"' || xml[j] == '\'') quote = quote ? 0 : xml[j];
       if (j >= xml.size()) return;
       if (xml[j - 1] != '/' && ++depth > kMaxXmlDepth)
-        throw ModelError(file + ": XML elements nested more than " + std::to_string(kMaxXmlDepth) +
-                         " deep (at byte " + std::to_string(i) + "); a URDF needs a handful of levels");
+        throw ModelError(file + ": XML elements nested more than " + std::to_string(kMaxXmlDepth) + " deep (at byte " +
+                         std::to_string(i) + "); a URDF needs a handful of levels");
       i = j + 1;
     }
   }
@@ -96,7 +95,9 @@ class UrdfMessages {
 
 const char* to_string(JointType type) { return name_of(kJointTypeNames, type); }
 
-RobotModel RobotModel::from_urdf_file(const std::string& path) { return from_urdf_string(read_regular_file<ModelError>(path, kMaxUrdfBytes, "URDF file"), path); }
+RobotModel RobotModel::from_urdf_file(const std::string& path) {
+  return from_urdf_string(read_regular_file<ModelError>(path, kMaxUrdfBytes, "URDF file"), path);
+}
 
 RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::string& file) {
   check_xml_depth(xml, file);
@@ -122,10 +123,13 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
     model.link_by_name_.emplace(name, static_cast<int>(model.links_.size()));
     RobotLink link{name, parent_joint, ""};
     if (const urdf::LinkConstSharedPtr l = urdf->getLink(name)) {
-      const urdf::CollisionSharedPtr c = l->collision ? l->collision : (l->collision_array.empty() ? nullptr : l->collision_array.front());
+      const urdf::CollisionSharedPtr c =
+          l->collision ? l->collision : (l->collision_array.empty() ? nullptr : l->collision_array.front());
       if (c && c->geometry) {
         switch (c->geometry->type) {
-          case urdf::Geometry::MESH: link.collision = "mesh '" + static_cast<const urdf::Mesh&>(*c->geometry).filename + "'"; break;
+          case urdf::Geometry::MESH:
+            link.collision = "mesh '" + static_cast<const urdf::Mesh&>(*c->geometry).filename + "'";
+            break;
           case urdf::Geometry::BOX: link.collision = "box"; break;
           case urdf::Geometry::CYLINDER: link.collision = "cylinder"; break;
           case urdf::Geometry::SPHERE: link.collision = "sphere"; break;
@@ -146,10 +150,11 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
         throw ModelError(file + ": joint '" + j->name + "' has link '" + link->name + "' as both parent and child");
       if (const auto seen = model.link_by_name_.find(j->child_link_name); seen != model.link_by_name_.end()) {
         const int before = model.links_[static_cast<std::size_t>(seen->second)].parent_joint;
-        throw ModelError(file + ": joint '" + j->name + "' leads back to link '" + j->child_link_name + "', which " +
-                         (before < 0 ? std::string("is the root")
-                                     : "joint '" + model.joints_[static_cast<std::size_t>(before)].name + "' already reaches") +
-                         ": the joints must form a tree (no cycles, one parent a link)");
+        throw ModelError(
+            file + ": joint '" + j->name + "' leads back to link '" + j->child_link_name + "', which " +
+            (before < 0 ? std::string("is the root")
+                        : "joint '" + model.joints_[static_cast<std::size_t>(before)].name + "' already reaches") +
+            ": the joints must form a tree (no cycles, one parent a link)");
       }
       const urdf::LinkConstSharedPtr child = urdf->getLink(j->child_link_name);
       if (!child) throw ModelError(file + ": joint '" + j->name + "' names unknown link '" + j->child_link_name + "'");
@@ -161,8 +166,9 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
         case urdf::Joint::CONTINUOUS: joint.type = JointType::kContinuous; break;
         case urdf::Joint::PRISMATIC: joint.type = JointType::kPrismatic; break;
         default:
-          throw ModelError(file + ": joint '" + j->name + "' is floating, planar or unknown; supported are fixed, "
-                                  "revolute, continuous and prismatic");
+          throw ModelError(file + ": joint '" + j->name +
+                           "' is floating, planar or unknown; supported are fixed, "
+                           "revolute, continuous and prismatic");
       }
       joint.origin = to_isometry(j->parent_to_joint_origin_transform);
       const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
@@ -195,7 +201,9 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
   for (const auto& [follower, leader_name] : mimics) {
     RobotJoint& joint = model.joints_[static_cast<std::size_t>(follower)];
     const int leader = model.joint_index(leader_name);
-    if (leader < 0) throw ModelError(file + ": joint '" + joint.name + "' mimics joint '" + leader_name + "', which is not in the URDF");
+    if (leader < 0)
+      throw ModelError(file + ": joint '" + joint.name + "' mimics joint '" + leader_name +
+                       "', which is not in the URDF");
     if (model.joints_[static_cast<std::size_t>(leader)].type == JointType::kFixed)
       throw ModelError(file + ": joint '" + joint.name + "' mimics joint '" + leader_name + "', which is fixed");
     joint.mimic_of = leader;
@@ -232,7 +240,8 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
     YAML::Node holder = root;
     if (const YAML::Node cfg = root["robot_cfg"]) {
       holder = cfg["kinematics"];
-      if (!holder || !holder.IsMap()) r.fail(cfg, "a cuRobo robot_cfg needs a 'kinematics' map holding collision_spheres");
+      if (!holder || !holder.IsMap())
+        r.fail(cfg, "a cuRobo robot_cfg needs a 'kinematics' map holding collision_spheres");
     } else {
       r.known_keys(root, "the sphere model", {"collision_spheres", "collision_link_names", "robot"});
     }
@@ -242,7 +251,8 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
       keep = r.as<std::vector<std::string>>(names, "collision_link_names");
       for (const std::string& name : *keep)
         if (link_index(name) < 0)
-          report.warnings.push_back(r.where(names) + "collision_link_names names link '" + name + "', which is not in the URDF " + source_);
+          report.warnings.push_back(r.where(names) + "collision_link_names names link '" + name +
+                                    "', which is not in the URDF " + source_);
     }
     YAML::Node spheres = holder["collision_spheres"];
     if (!spheres) r.fail(holder, "no 'collision_spheres' map of link names");
@@ -258,7 +268,8 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
       const std::string file = named.is_absolute() ? named.string() : (folder / named).string();
       other.emplace(file, "sphere file", kMaxSphereFileBytes);
       if (!other->root().IsMap()) throw ModelError(file + ": expected a map with 'collision_spheres'");
-      other->known_keys(other->root(), "the sphere file", {"collision_spheres", "robot"});  // cuRobo's files name their robot
+      other->known_keys(other->root(), "the sphere file",
+                        {"collision_spheres", "robot"});  // cuRobo's files name their robot
       spheres = other->root()["collision_spheres"];
       if (!spheres) throw ModelError(file + ": no 'collision_spheres' map of link names");
       in = &*other;
@@ -304,8 +315,8 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
         if (index < 0) {
           // Sphere files are shared between variants of a robot (with and without a gripper, ...).
           if (options.strict_links) in->fail(entry.first, "link '" + link + "' is not in the URDF " + source_);
-          report.warnings.push_back(in->where(entry.first) + "link '" + link + "' is not in the URDF " + source_ + ": its " +
-                                    std::to_string(list.size()) + " spheres are left out");
+          report.warnings.push_back(in->where(entry.first) + "link '" + link + "' is not in the URDF " + source_ +
+                                    ": its " + std::to_string(list.size()) + " spheres are left out");
           continue;
         }
         auto& to = loaded[static_cast<std::size_t>(index)];
@@ -320,11 +331,14 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
   for (std::size_t l = 0; l < links_.size(); ++l) {
     if (links_[l].collision.empty() || !spheres_[l].empty()) continue;
     if (++bare <= 20)
-      report.warnings.push_back(path + ": link '" + links_[l].name + "' has collision geometry in the URDF (" + links_[l].collision +
-                                ") but no spheres: contactfuse models the robot by its spheres only (URDF meshes are not "
-                                "read), so no contact on it can be found; give it spheres (docs/robot.md)");
+      report.warnings.push_back(
+          path + ": link '" + links_[l].name + "' has collision geometry in the URDF (" + links_[l].collision +
+          ") but no spheres: contactfuse models the robot by its spheres only (URDF meshes are not "
+          "read), so no contact on it can be found; give it spheres (docs/robot.md)");
   }
-  if (bare > 20) report.warnings.push_back(path + ": " + std::to_string(bare - 20) + " more links with collision geometry and no spheres");
+  if (bare > 20)
+    report.warnings.push_back(path + ": " + std::to_string(bare - 20) +
+                              " more links with collision geometry and no spheres");
   return report;
 }
 
@@ -351,14 +365,16 @@ std::vector<std::string> RobotModel::links_moved_by(int joint) const {
   std::vector<char> moving(joints_.size(), 0);
   moving[static_cast<std::size_t>(joint)] = 1;
   for (const int follower : mimic_order_)
-    if (moving[static_cast<std::size_t>(joints_[static_cast<std::size_t>(follower)].mimic_of)]) moving[static_cast<std::size_t>(follower)] = 1;
+    if (moving[static_cast<std::size_t>(joints_[static_cast<std::size_t>(follower)].mimic_of)])
+      moving[static_cast<std::size_t>(follower)] = 1;
   std::vector<char> below(links_.size(), 0);
   for (std::size_t j = 0; j < joints_.size(); ++j)
     if (moving[j]) below[static_cast<std::size_t>(joints_[j].child_link)] = 1;
   std::vector<std::string> out;
   for (std::size_t l = 0; l < links_.size(); ++l) {  // a parent link before its children (breadth-first)
     const int parent = links_[l].parent_joint;
-    if (parent >= 0 && below[static_cast<std::size_t>(joints_[static_cast<std::size_t>(parent)].parent_link)]) below[l] = 1;
+    if (parent >= 0 && below[static_cast<std::size_t>(joints_[static_cast<std::size_t>(parent)].parent_link)])
+      below[l] = 1;
     if (below[l]) out.push_back(links_[l].name);
   }
   return out;
@@ -387,8 +403,10 @@ LinkPoses RobotModel::forward_kinematics(const std::map<std::string, double>& va
   };
   for (const auto& [name, value] : values) {
     const int j = joint_index(name);
-    if (j < 0) note("unknown joint '" + name + "' ignored");
-    else if (joints_[static_cast<std::size_t>(j)].type == JointType::kFixed) note("joint '" + name + "' is fixed; its value is ignored");
+    if (j < 0)
+      note("unknown joint '" + name + "' ignored");
+    else if (joints_[static_cast<std::size_t>(j)].type == JointType::kFixed)
+      note("joint '" + name + "' is fixed; its value is ignored");
   }
   std::vector<double> position(joints_.size(), 0.0);
   for (std::size_t index = 0; index < joints_.size(); ++index) {
@@ -431,12 +449,14 @@ LinkPoses RobotModel::forward_kinematics(const std::map<std::string, double>& va
     } else if (joint.type == JointType::kPrismatic) {
       motion.translate(q * joint.axis);
     }
-    poses[static_cast<std::size_t>(joint.child_link)] = poses[static_cast<std::size_t>(joint.parent_link)] * joint.origin * motion;
+    poses[static_cast<std::size_t>(joint.child_link)] =
+        poses[static_cast<std::size_t>(joint.parent_link)] * joint.origin * motion;
   }
   return poses;
 }
 
-void RobotModel::spheres_in_root(const LinkPoses& poses, const std::vector<std::string>& names, SphereCloud& out) const {
+void RobotModel::spheres_in_root(const LinkPoses& poses, const std::vector<std::string>& names,
+                                 SphereCloud& out) const {
   std::vector<int> chosen;
   if (names.empty()) {
     for (std::size_t i = 0; i < links_.size(); ++i) chosen.push_back(static_cast<int>(i));
@@ -458,10 +478,12 @@ void RobotModel::spheres_in_root(const LinkPoses& poses, const std::vector<std::
 
 void RobotModel::set_spheres(int link, std::vector<LinkSphere> spheres) {
   if (link < 0 || static_cast<std::size_t>(link) >= spheres_.size())
-    throw ModelError("set_spheres: no link " + std::to_string(link) + " (the robot has " + std::to_string(spheres_.size()) + ")");
+    throw ModelError("set_spheres: no link " + std::to_string(link) + " (the robot has " +
+                     std::to_string(spheres_.size()) + ")");
   for (const LinkSphere& s : spheres)
     if (!(s.center_m.allFinite() && std::isfinite(s.radius_m) && s.radius_m > 0))
-      throw ModelError("set_spheres: link '" + links_[static_cast<std::size_t>(link)].name + "': a sphere is not finite or has radius <= 0");
+      throw ModelError("set_spheres: link '" + links_[static_cast<std::size_t>(link)].name +
+                       "': a sphere is not finite or has radius <= 0");
   spheres_[static_cast<std::size_t>(link)] = std::move(spheres);
 }
 

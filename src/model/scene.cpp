@@ -9,7 +9,6 @@
 
 #include <embree3/rtcore.h>
 
-
 #include "blocking.hpp"
 
 namespace contactfuse {
@@ -52,7 +51,7 @@ struct Scene::Impl {
   RTCScene scene = nullptr;
   bool committed = false;
   std::vector<std::string> names;
-  std::vector<std::vector<Eigen::Vector3d>> vertices;   // scene frame, for exact closest points
+  std::vector<std::vector<Eigen::Vector3d>> vertices;  // scene frame, for exact closest points
   std::vector<std::vector<Eigen::Vector3i>> triangles;
   std::mutex error_mutex;
   std::string error;  // set by Embree's error callback
@@ -60,7 +59,8 @@ struct Scene::Impl {
   static void on_error(void* user, RTCError code, const char* message) {
     auto* self = static_cast<Impl*>(user);
     std::lock_guard<std::mutex> lock(self->error_mutex);
-    if (self->error.empty()) self->error = "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : "");
+    if (self->error.empty())
+      self->error = "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : "");
   }
 
   /// Throws the error Embree reported since the last check, naming what we were doing.
@@ -81,7 +81,8 @@ struct Scene::Impl {
 TriangleMesh TriangleMesh::box(const Eigen::Vector3d& size) {
   TriangleMesh m;
   const Eigen::Vector3d h = size / 2;
-  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1 ? h.x() : -h.x(), i & 2 ? h.y() : -h.y(), i & 4 ? h.z() : -h.z());
+  for (int i = 0; i < 8; ++i)
+    m.vertices.emplace_back(i & 1 ? h.x() : -h.x(), i & 2 ? h.y() : -h.y(), i & 4 ? h.z() : -h.z());
   // Two triangles per face, counter-clockwise seen from outside.
   const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& f : faces) m.triangles.emplace_back(f[0], f[1], f[2]), m.triangles.emplace_back(f[0], f[2], f[3]);
@@ -90,7 +91,8 @@ TriangleMesh TriangleMesh::box(const Eigen::Vector3d& size) {
 
 Scene::Scene() : impl_(std::make_unique<Impl>()) {
   impl_->device = rtcNewDevice(nullptr);
-  if (!impl_->device) throw SceneError("cannot create an Embree device: " + std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))));
+  if (!impl_->device)
+    throw SceneError("cannot create an Embree device: " + std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))));
   rtcSetDeviceErrorFunction(impl_->device, &Impl::on_error, impl_.get());
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);  // no cracks between a box's triangles
@@ -142,8 +144,10 @@ int Scene::add_mesh(const std::string& name, const TriangleMesh& mesh, const Eig
 
 int Scene::add_table_plane(double height_m, double half_size_m) {
   TriangleMesh quad;
-  quad.vertices = {{-half_size_m, -half_size_m, 0}, {half_size_m, -half_size_m, 0},
-                   {half_size_m, half_size_m, 0}, {-half_size_m, half_size_m, 0}};
+  quad.vertices = {{-half_size_m, -half_size_m, 0},
+                   {half_size_m, -half_size_m, 0},
+                   {half_size_m, half_size_m, 0},
+                   {-half_size_m, half_size_m, 0}};
   quad.triangles = {{0, 1, 2}, {0, 2, 3}};
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translate(Eigen::Vector3d(0, 0, height_m));
@@ -165,7 +169,8 @@ void Scene::cast_rays(const RayBatch& rays, RayHits& out) const {
   out.t.assign(n, std::numeric_limits<double>::infinity());
   out.geometry.assign(n, -1);
   RTCScene scene = impl_->scene;
-  const float t_max = std::isfinite(rays.t_max) ? static_cast<float>(rays.t_max) : std::numeric_limits<float>::infinity();
+  const float t_max =
+      std::isfinite(rays.t_max) ? static_cast<float>(rays.t_max) : std::numeric_limits<float>::infinity();
   // Full packets of 16 consecutive rays (rtcIntersect16, flagged coherent: the callers' rays are a
   // camera's pixels in row order, or a camera's rays to the points of one view); the last n mod 16
   // rays, and batches under kPacketCutoff (the touch planner's three-ray probes, where a packet's
@@ -240,8 +245,8 @@ void Scene::closest_points(std::span<const double> x, std::span<const double> y,
     auto* q = static_cast<QueryState*>(args->userPtr);
     const auto& v = q->scene->vertices[args->geomID];
     const Eigen::Vector3i& t = q->scene->triangles[args->geomID][args->primID];
-    const Eigen::Vector3d c = closest_on_triangle(q->p, v[static_cast<std::size_t>(t[0])], v[static_cast<std::size_t>(t[1])],
-                                                  v[static_cast<std::size_t>(t[2])]);
+    const Eigen::Vector3d c = closest_on_triangle(q->p, v[static_cast<std::size_t>(t[0])],
+                                                  v[static_cast<std::size_t>(t[1])], v[static_cast<std::size_t>(t[2])]);
     const double d = (c - q->p).norm();
     if (!(d < q->best_distance)) return false;  // also refuses a NaN
     q->best_distance = d, q->best = c, q->geometry = static_cast<int>(args->geomID);

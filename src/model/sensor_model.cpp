@@ -55,10 +55,12 @@ SensorModel read_sensors(const YAML::Node& root, const Reader& r, const RobotMod
     out.force_torque_link = link_of(r, ft, robot, "force_torque");
     if (const YAML::Node m = ft["hand_mass_kg"]) {
       const double mass = r.get<double>(ft, "hand_mass_kg", "force_torque");
-      if (!(std::isfinite(mass) && mass >= 0 && mass <= 1000)) r.fail(m, "force_torque: hand_mass_kg must lie in [0, 1000] kg");
+      if (!(std::isfinite(mass) && mass >= 0 && mass <= 1000))
+        r.fail(m, "force_torque: hand_mass_kg must lie in [0, 1000] kg");
       out.hand_mass_kg = mass;
       out.hand_com_m = vec3_or_zero(r, ft, "hand_com", "force_torque");
-      if (!out.hand_com_m.allFinite() || out.hand_com_m.norm() > 10) r.fail(m, "force_torque: hand_com must be finite, within 10 m");
+      if (!out.hand_com_m.allFinite() || out.hand_com_m.norm() > 10)
+        r.fail(m, "force_torque: hand_com must be finite, within 10 m");
     } else if (ft["hand_com"]) {
       r.fail(ft["hand_com"], "force_torque: hand_com needs hand_mass_kg");
     }
@@ -81,8 +83,8 @@ SensorModel read_sensors(const YAML::Node& root, const Reader& r, const RobotMod
         r.fail(p, what + ": rows and cols must be > 0 and pitch a positive length");
       if (!pad.within_limits())
         r.fail(p, what + ": " + std::to_string(pad.rows) + " x " + std::to_string(pad.cols) +
-                         " taxels is too many; rows and cols must be at most " + std::to_string(TactilePad::kMaxSide) +
-                         " and rows x cols at most " + std::to_string(TactilePad::kMaxTaxels));
+                      " taxels is too many; rows and cols must be at most " + std::to_string(TactilePad::kMaxSide) +
+                      " and rows x cols at most " + std::to_string(TactilePad::kMaxTaxels));
       for (const TactilePad& other : out.pads)
         if (other.id == pad.id) r.fail(p, what + " is listed twice");
       out.pads.push_back(pad);
@@ -92,7 +94,8 @@ SensorModel read_sensors(const YAML::Node& root, const Reader& r, const RobotMod
     DepthCamera c;
     r.known_keys(cam, "depth_camera", {"link", "xyz", "rpy", "width", "height", "fx", "fy", "cx", "cy"});
     c.link = link_of(r, cam, robot, "depth_camera");
-    const Eigen::Vector3d xyz = vec3_or_zero(r, cam, "xyz", "depth_camera"), rpy = vec3_or_zero(r, cam, "rpy", "depth_camera");
+    const Eigen::Vector3d xyz = vec3_or_zero(r, cam, "xyz", "depth_camera"),
+                          rpy = vec3_or_zero(r, cam, "rpy", "depth_camera");
     c.pose.linear() = rotation_from_rpy(rpy.x(), rpy.y(), rpy.z());
     c.pose.translation() = xyz;
     c.width = r.get<int>(cam, "width", "depth_camera"), c.height = r.get<int>(cam, "height", "depth_camera");
@@ -129,7 +132,8 @@ RobotDescription load_robot_description(const std::string& dir, const SphereLoad
   RobotModel robot = RobotModel::from_urdf_file((base / "robot.urdf").string());
   const std::filesystem::path spheres = base / "spheres.yml", sensors = base / "sensors.yml";
   std::error_code error;
-  if (!std::filesystem::exists(spheres, error)) throw ModelError("no sphere model '" + spheres.string() + "': the generators need one");
+  if (!std::filesystem::exists(spheres, error))
+    throw ModelError("no sphere model '" + spheres.string() + "': the generators need one");
   SphereLoadReport report = robot.load_sphere_yaml(spheres.string(), options);
   SensorModel model;
   if (std::filesystem::exists(sensors, error)) model = SensorModel::from_yaml_file(sensors.string(), robot);

@@ -61,10 +61,12 @@ void columns(const py::object& value, const char* what, std::size_t expect_n, bo
   py::array a = py::array::ensure(value);
   if (!a) throw InputError(std::string(what) + " must be an array of shape (N, 3)");
   if (a.ndim() != 2 || a.shape(1) != 3)
-    throw InputError(std::string(what) + " must be an array of shape (N, 3), got " + std::to_string(a.ndim()) + " dimensions");
+    throw InputError(std::string(what) + " must be an array of shape (N, 3), got " + std::to_string(a.ndim()) +
+                     " dimensions");
   const auto n = static_cast<std::size_t>(a.shape(0));
   if (check_n && n != expect_n)
-    throw InputError(std::string(what) + " must be an array of shape (" + std::to_string(expect_n) + ", 3), one vector a point");
+    throw InputError(std::string(what) + " must be an array of shape (" + std::to_string(expect_n) +
+                     ", 3), one vector a point");
   limits.check_cloud_points(n);  // before the copy below
   if (n == 0) return;
   if (F::check_(a) && (a.flags() & py::array::f_style) && a.strides(0) == static_cast<py::ssize_t>(sizeof(double))) {
@@ -103,7 +105,8 @@ void make_cloud(const std::string& source, double t_s, const py::object& points,
     const Array l = Array::ensure(likelihood);  // a float64 contiguous array is taken as it is
     if (!l) throw InputError("likelihood must be a number or an array of numbers");
     if (l.ndim() != 1 || static_cast<std::size_t>(l.shape(0)) != n)
-      throw InputError("likelihood has " + std::to_string(l.ndim() == 1 ? l.shape(0) : -1) + " values for " + std::to_string(n) + " points");
+      throw InputError("likelihood has " + std::to_string(l.ndim() == 1 ? l.shape(0) : -1) + " values for " +
+                       std::to_string(n) + " points");
     if (n > 0) v.likelihood = {l.data(), n};
     c.keep.push_back(l);
   }
@@ -124,7 +127,8 @@ class PyIntegrator {
  public:
   PyIntegrator(double voxel, double timeout, const std::string& method, std::optional<double> threshold, bool events,
                int threads, std::size_t max_cloud_points, std::size_t max_voxels, double merge_radius)
-      : integrator_(config(voxel, timeout, method, threshold, events, threads, {max_cloud_points, max_voxels}, merge_radius)) {}
+      : integrator_(
+            config(voxel, timeout, method, threshold, events, threads, {max_cloud_points, max_voxels}, merge_radius)) {}
 
   void declare_sources(const std::vector<std::string>& sources) { integrator_.declare_sources(sources); }
 
@@ -159,8 +163,9 @@ class PyIntegrator {
   std::size_t voxel_count() const { return integrator_.space().voxel_count(); }
 
  private:
-  static IntegratorConfig config(double voxel, double timeout, const std::string& method, std::optional<double> threshold,
-                                 bool events, int threads, const HypothesisSpace::Limits& limits, double merge_radius) {
+  static IntegratorConfig config(double voxel, double timeout, const std::string& method,
+                                 std::optional<double> threshold, bool events, int threads,
+                                 const HypothesisSpace::Limits& limits, double merge_radius) {
     IntegratorConfig c;
     c.condensation.merge_radius_m = merge_radius;  // validated by the Integrator
     c.limits = limits;
@@ -196,9 +201,7 @@ class LogReader {
     py::dict d;
     d["line"] = reader_->line();
     switch (r.kind) {
-      case FuseRecord::Kind::kHeader:
-        d["kind"] = "header", d["sources"] = r.sources;
-        break;
+      case FuseRecord::Kind::kHeader: d["kind"] = "header", d["sources"] = r.sources; break;
       case FuseRecord::Kind::kDetach:
         d["kind"] = "detach", d["source"] = std::string(r.cloud.source), d["t"] = r.cloud.t_s;
         break;
@@ -243,7 +246,9 @@ class LogReader {
 }  // namespace
 
 PYBIND11_MODULE(_fusion, m) {
-  m.doc() = "contactfuse: where a robot is being touched, from every cue it has (fusion and condensation of contact hypotheses)";
+  m.doc() =
+      "contactfuse: where a robot is being touched, from every cue it has (fusion and condensation of contact "
+      "hypotheses)";
   m.attr("__version__") = CONTACTFUSE_VERSION;
   static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
@@ -261,7 +266,8 @@ PYBIND11_MODULE(_fusion, m) {
   });
 
   py::class_<PyIntegrator>(m, "Integrator", "Clouds in, frames of contacts out (the `fuse` job). One thread at a time.")
-      .def(py::init<double, double, const std::string&, std::optional<double>, bool, int, std::size_t, std::size_t, double>(),
+      .def(py::init<double, double, const std::string&, std::optional<double>, bool, int, std::size_t, std::size_t,
+                    double>(),
            py::arg("voxel") = kDefaultVoxelSizeM, py::arg("timeout") = 1.0, py::arg("method") = "cluster",
            py::arg("threshold") = py::none(), py::arg("events") = false, py::arg("threads") = 0,
            py::arg("max_cloud_points") = HypothesisSpace::Limits{}.max_cloud_points,
@@ -272,8 +278,9 @@ PYBIND11_MODULE(_fusion, m) {
            "raises InputError (nothing changed); merge_radius [m]: contacts closer than this are merged, "
            "0 = none (fuse --merge-radius; run's config uses 0.03)")
       .def("declare_sources", &PyIntegrator::declare_sources, py::arg("sources"))
-      .def("add_cloud", &PyIntegrator::add_cloud, py::arg("source"), py::arg("t"), py::arg("points"), py::arg("likelihood"),
-           py::arg("type") = "regular", py::arg("force") = py::none(), py::arg("replace") = false,
+      .def("add_cloud", &PyIntegrator::add_cloud, py::arg("source"), py::arg("t"), py::arg("points"),
+           py::arg("likelihood"), py::arg("type") = "regular", py::arg("force") = py::none(),
+           py::arg("replace") = false,
            "Fuses one cloud; returns the frame it completed, or None. Raises InputError (nothing changed).")
       .def("detach", &PyIntegrator::detach, py::arg("source"), py::arg("t"))
       .def("take_frame", &PyIntegrator::take_frame, "Condenses now, whether or not the frame rule is met.")
@@ -284,8 +291,9 @@ PYBIND11_MODULE(_fusion, m) {
       .def(py::init<const std::string&>(), py::arg("path"))
       .def("__iter__", [](LogReader& r) -> LogReader& { return r; })
       .def("__next__", &LogReader::next);
-  m.def("read_log", [](const std::string& path) { return std::make_unique<LogReader>(path); }, py::arg("path"),
-        "Iterates over a `fuse` log's records (kind header, cloud or detach), JSON Lines or .cfl (told by its "
-        "first bytes). .line is the record's line, or its chunk in a .cfl log. A bad record raises InputError "
-        "and the iteration can go on; damage in a .cfl log raises InputError once, then the log ends.");
+  m.def(
+      "read_log", [](const std::string& path) { return std::make_unique<LogReader>(path); }, py::arg("path"),
+      "Iterates over a `fuse` log's records (kind header, cloud or detach), JSON Lines or .cfl (told by its "
+      "first bytes). .line is the record's line, or its chunk in a .cfl log. A bad record raises InputError "
+      "and the iteration can go on; damage in a .cfl log raises InputError once, then the log ends.");
 }

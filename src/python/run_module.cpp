@@ -45,7 +45,8 @@ py::object run_log(const std::string& log, const std::string& robot, const std::
   }
   GenerateStreamOptions options;
   options.base_dir = std::filesystem::path(log).parent_path().string();
-  options.detach_after_s = config.integrator.timeout_s;  // as the CLI: a quiet source is detached once its entries expired
+  options.detach_after_s =
+      config.integrator.timeout_s;  // as the CLI: a quiet source is detached once its entries expired
   std::optional<Integrator> integrator;
   if (!generate) integrator.emplace(config.integrator);
   std::ostringstream out, err;
@@ -80,9 +81,10 @@ class PyPipeline {
     pipeline_.emplace(Pipeline::from_folder(robot, std::move(config)));
   }
 
-  py::object step(double t, const std::optional<std::map<std::string, double>>& joints, std::optional<bool> hand_commanded,
-                  std::optional<bool> hand_actuated, const py::object& wrench, const py::object& tactile,
-                  const py::object& points, const std::string& points_frame, const py::object& object) {
+  py::object step(double t, const std::optional<std::map<std::string, double>>& joints,
+                  std::optional<bool> hand_commanded, std::optional<bool> hand_actuated, const py::object& wrench,
+                  const py::object& tactile, const py::object& points, const std::string& points_frame,
+                  const py::object& object) {
     SensorReadings r;
     r.t_s = t;
     if (joints) r.joints = JointValues(joints->begin(), joints->end());
@@ -93,7 +95,8 @@ class PyPipeline {
       r.wrench = Wrench{Eigen::Vector3d(w.at(0), w.at(1), w.at(2)), Eigen::Vector3d(w.at(3), w.at(4), w.at(5))};
     }
     if (!tactile.is_none()) {
-      if (!py::isinstance<py::dict>(tactile)) throw InputError("tactile must be a dict of pad id: values (rows x cols, row-major)");
+      if (!py::isinstance<py::dict>(tactile))
+        throw InputError("tactile must be a dict of pad id: values (rows x cols, row-major)");
       for (const auto& [pad, values] : tactile.cast<py::dict>()) {
         const auto v = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);
         if (!v) throw InputError("tactile pad " + py::str(pad).cast<std::string>() + ": values must be numbers");
@@ -129,7 +132,8 @@ class PyPipeline {
     py::list frames, failures, fusion_failures;
     for (const Frame& f : out.frames) frames.append(contactfuse::python::to_python(f, events));
     for (const GeneratorFailure& f : out.failures) failures.append(py::make_tuple(f.generator, f.message));
-    for (const FusionFailure& f : out.fusion_failures) fusion_failures.append(py::make_tuple(f.source, f.t_s, f.message));
+    for (const FusionFailure& f : out.fusion_failures)
+      fusion_failures.append(py::make_tuple(f.source, f.t_s, f.message));
     py::dict d;
     d["frames"] = frames, d["clouds"] = out.clouds, d["warnings"] = out.warnings, d["failures"] = failures;
     d["fusion_failures"] = fusion_failures;
@@ -140,13 +144,16 @@ class PyPipeline {
   /// {"position": [x, y, z], "orientation": [qx, qy, qz, qw], "mesh": path}, as an object_pose record.
   static ObjectPose object_pose(const py::object& object) {
     if (!py::isinstance<py::dict>(object))
-      throw InputError("object must be a dict {\"position\": [x, y, z], \"orientation\": [qx, qy, qz, qw], \"mesh\": path}");
+      throw InputError(
+          "object must be a dict {\"position\": [x, y, z], \"orientation\": [qx, qy, qz, qw], \"mesh\": path}");
     const py::dict d = object.cast<py::dict>();
     for (const auto& [key, value] : d) {
       const std::string k = py::str(key).cast<std::string>();
-      if (k != "position" && k != "orientation" && k != "mesh") throw InputError("object has an unknown field \"" + k + '"');
+      if (k != "position" && k != "orientation" && k != "mesh")
+        throw InputError("object has an unknown field \"" + k + '"');
     }
-    if (!d.contains("position") || !d.contains("orientation")) throw InputError("object needs \"position\" and \"orientation\"");
+    if (!d.contains("position") || !d.contains("orientation"))
+      throw InputError("object needs \"position\" and \"orientation\"");
     const auto p = d["position"].cast<std::vector<double>>(), q = d["orientation"].cast<std::vector<double>>();
     if (p.size() != 3) throw InputError("object position must be [x, y, z]");
     if (q.size() != 4) throw InputError("object orientation must be a quaternion [qx, qy, qz, qw]");
@@ -154,7 +161,8 @@ class PyPipeline {
     if (d.contains("mesh")) pose.mesh_path = d["mesh"].cast<std::string>();
     Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);
     const double norm = rotation.norm();
-    if (!(std::abs(norm - 1.0) <= 0.01)) throw InputError("object orientation has norm " + std::to_string(norm) + "; a rotation quaternion has norm 1");
+    if (!(std::abs(norm - 1.0) <= 0.01))
+      throw InputError("object orientation has norm " + std::to_string(norm) + "; a rotation quaternion has norm 1");
     pose.pose = Eigen::Isometry3d::Identity();
     pose.pose.linear() = rotation.normalized().toRotationMatrix();  // as a sensor log's object_pose record
     pose.pose.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
@@ -188,19 +196,21 @@ PYBIND11_MODULE(_run, m) {
   });
   m.def("run", &run_log, py::arg("log"), py::arg("robot"), py::arg("config") = py::none(), py::arg("events") = false,
         py::arg("threads") = py::none(), py::arg("generate") = false);
-  py::class_<PyPipeline>(m, "Pipeline",
-                         "The whole method online, one sensor frame a step (streams/pipeline.hpp): "
-                         "Pipeline(robot_folder, config=None, threads=None, events=False).step(t, joints={name: value}, "
-                         "hand_commanded=, hand_actuated=, wrench=[fx, fy, fz, tx, ty, tz], tactile={pad: values}, "
-                         "points=(N, 3), points_frame='camera' or 'root', object={'position', 'orientation' [qx, qy, qz, qw], "
-                         "'mesh'}) returns .frames (the frames the step completed, as Integrator.add_cloud's), .clouds, "
-                         ".warnings, .failures [(generator, message)] and .fusion_failures [(source, t, message)]. Joints and "
-                         "the hand flags hold until given again; the rest belongs to its step. Over a sensor log the frames "
-                         "are what `contactfuse run` writes. Bad readings raise InputError and change nothing; the GIL is "
-                         "released while a step runs.")
-      .def(py::init<const std::string&, const std::optional<std::string>&, const std::optional<int>&, bool>(), py::arg("robot"),
-           py::arg("config") = py::none(), py::arg("threads") = py::none(), py::arg("events") = false)
-      .def("step", &PyPipeline::step, py::arg("t"), py::arg("joints") = py::none(), py::arg("hand_commanded") = py::none(),
-           py::arg("hand_actuated") = py::none(), py::arg("wrench") = py::none(), py::arg("tactile") = py::none(),
-           py::arg("points") = py::none(), py::arg("points_frame") = "camera", py::arg("object") = py::none());
+  py::class_<PyPipeline>(
+      m, "Pipeline",
+      "The whole method online, one sensor frame a step (streams/pipeline.hpp): "
+      "Pipeline(robot_folder, config=None, threads=None, events=False).step(t, joints={name: value}, "
+      "hand_commanded=, hand_actuated=, wrench=[fx, fy, fz, tx, ty, tz], tactile={pad: values}, "
+      "points=(N, 3), points_frame='camera' or 'root', object={'position', 'orientation' [qx, qy, qz, qw], "
+      "'mesh'}) returns .frames (the frames the step completed, as Integrator.add_cloud's), .clouds, "
+      ".warnings, .failures [(generator, message)] and .fusion_failures [(source, t, message)]. Joints and "
+      "the hand flags hold until given again; the rest belongs to its step. Over a sensor log the frames "
+      "are what `contactfuse run` writes. Bad readings raise InputError and change nothing; the GIL is "
+      "released while a step runs.")
+      .def(py::init<const std::string&, const std::optional<std::string>&, const std::optional<int>&, bool>(),
+           py::arg("robot"), py::arg("config") = py::none(), py::arg("threads") = py::none(), py::arg("events") = false)
+      .def("step", &PyPipeline::step, py::arg("t"), py::arg("joints") = py::none(),
+           py::arg("hand_commanded") = py::none(), py::arg("hand_actuated") = py::none(),
+           py::arg("wrench") = py::none(), py::arg("tactile") = py::none(), py::arg("points") = py::none(),
+           py::arg("points_frame") = "camera", py::arg("object") = py::none());
 }

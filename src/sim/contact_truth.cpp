@@ -11,7 +11,8 @@ namespace {
 void gaps(const SphereCloud& s, const Scene& object, const Eigen::Vector3d& offset, double reach_m, ClosestPoints& hits,
           std::vector<double>& gap) {
   std::vector<double> x(s.size()), y(s.size()), z(s.size());
-  for (std::size_t j = 0; j < s.size(); ++j) x[j] = s.cx[j] + offset.x(), y[j] = s.cy[j] + offset.y(), z[j] = s.cz[j] + offset.z();
+  for (std::size_t j = 0; j < s.size(); ++j)
+    x[j] = s.cx[j] + offset.x(), y[j] = s.cy[j] + offset.y(), z[j] = s.cz[j] + offset.z();
   object.closest_points(x, y, z, reach_m, hits);
   gap.resize(s.size());
   for (std::size_t j = 0; j < s.size(); ++j) gap[j] = hits.distance[j] - s.r[j];  // +∞ when nothing is in reach
@@ -22,7 +23,8 @@ void gaps(const SphereCloud& s, const Scene& object, const Eigen::Vector3d& offs
 double travel_to_contact(const SphereCloud& spheres, const Scene& object, const Eigen::Vector3d& direction,
                          double max_travel_m, double tolerance_m) {
   const double length = direction.norm();
-  if (!(length > 0.0) || !std::isfinite(length)) throw InputError("travel_to_contact: the direction must be finite and not zero");
+  if (!(length > 0.0) || !std::isfinite(length))
+    throw InputError("travel_to_contact: the direction must be finite and not zero");
   if (spheres.size() == 0) return std::numeric_limits<double>::infinity();
   const Eigen::Vector3d d = direction / length;
   const double r_max = *std::max_element(spheres.r.begin(), spheres.r.end());
@@ -62,8 +64,10 @@ std::vector<TrueContact> true_contacts(const SphereCloud& spheres, const Scene& 
   std::vector<double> weight;
   for (std::size_t a = 0; a < touching.size(); ++a) {
     const std::size_t r = find(a);
-    if (r == a) patch_of[a] = out.size(), out.emplace_back(), weight.push_back(0.0);
-    else patch_of[a] = patch_of[r];
+    if (r == a)
+      patch_of[a] = out.size(), out.emplace_back(), weight.push_back(0.0);
+    else
+      patch_of[a] = patch_of[r];
   }
   std::vector<Eigen::Vector3d> plain(out.size(), Eigen::Vector3d::Zero());
   for (std::size_t a = 0; a < touching.size(); ++a) {
@@ -81,7 +85,8 @@ std::vector<TrueContact> true_contacts(const SphereCloud& spheres, const Scene& 
   for (std::size_t k = 0; k < out.size(); ++k) {
     TrueContact& c = out[k];
     // All grazing (depth 0): the plain mean of the surface points.
-    c.position_m = weight[k] > 0.0 ? Eigen::Vector3d(c.position_m / weight[k]) : Eigen::Vector3d(plain[k] / static_cast<double>(c.spheres));
+    c.position_m = weight[k] > 0.0 ? Eigen::Vector3d(c.position_m / weight[k])
+                                   : Eigen::Vector3d(plain[k] / static_cast<double>(c.spheres));
     c.normal.normalize();
   }
   return out;

@@ -45,8 +45,8 @@ PixelWindow box_window(const DepthCamera& camera, const Eigen::Isometry3d& camer
     u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
   }
   const auto clip = [](double x, int size) { return static_cast<int>(std::clamp(x, 0.0, static_cast<double>(size))); };
-  return {clip(std::floor(u0), camera.width), clip(std::floor(v0), camera.height), clip(std::ceil(u1) + 1, camera.width),
-          clip(std::ceil(v1) + 1, camera.height)};
+  return {clip(std::floor(u0), camera.width), clip(std::floor(v0), camera.height),
+          clip(std::ceil(u1) + 1, camera.width), clip(std::ceil(v1) + 1, camera.height)};
 }
 
 double measured_depth_m(double z_m, double fx_px, const DepthCameraModelConfig& config, NoiseStream& noise) {
@@ -65,7 +65,8 @@ PointCloudSoA render_depth(const Scene& scene, const DepthCamera& camera, const 
   config.validate();
   if (!camera.within_limits() || !(camera.fx > 0) || !(camera.fy > 0) || !std::isfinite(camera.fx) ||
       !std::isfinite(camera.fy) || !std::isfinite(camera.cx) || !std::isfinite(camera.cy))
-    throw InputError("depth camera model: the camera needs a size within DepthCamera's limits and finite, positive focal lengths");
+    throw InputError(
+        "depth camera model: the camera needs a size within DepthCamera's limits and finite, positive focal lengths");
   const PixelWindow w = window.empty() ? PixelWindow{0, 0, camera.width, camera.height} : window;
   const int width = w.u_end - w.u_begin, height = w.v_end - w.v_begin;
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
@@ -91,9 +92,15 @@ PointCloudSoA render_depth(const Scene& scene, const DepthCamera& camera, const 
   RayHits hits;
   scene.cast_rays({ox, oy, oz, dx, dy, dz, config.max_range_m * 2}, hits);
 
-  const auto hit_point = [&](std::size_t k) { return Eigen::Vector3d(o + hits.t[k] * Eigen::Vector3d(dx[k], dy[k], dz[k])); };
-  const auto same_mesh = [&](std::size_t k, std::size_t m) { return std::isfinite(hits.t[m]) && hits.geometry[m] == hits.geometry[k]; };
-  const auto jump = [&](std::size_t k, std::size_t m) { return std::abs(hits.t[m] - hits.t[k]) > config.max_depth_jump_m; };
+  const auto hit_point = [&](std::size_t k) {
+    return Eigen::Vector3d(o + hits.t[k] * Eigen::Vector3d(dx[k], dy[k], dz[k]));
+  };
+  const auto same_mesh = [&](std::size_t k, std::size_t m) {
+    return std::isfinite(hits.t[m]) && hits.geometry[m] == hits.geometry[k];
+  };
+  const auto jump = [&](std::size_t k, std::size_t m) {
+    return std::abs(hits.t[m] - hits.t[k]) > config.max_depth_jump_m;
+  };
   const double dropout = scaled_probability(config.dropout_probability, config.noise_scale);
   PointCloudSoA out;
   for (int v = 0; v < height; ++v)
@@ -101,8 +108,10 @@ PointCloudSoA render_depth(const Scene& scene, const DepthCamera& camera, const 
       const std::size_t k = static_cast<std::size_t>(v) * static_cast<std::size_t>(width) + static_cast<std::size_t>(u);
       const bool hole = noise.bernoulli(dropout);  // drawn for every pixel: the stream stays aligned
       double z = kNaN;
-      if (std::isfinite(hits.t[k])) z = measured_depth_m(hits.t[k], camera.fx, config, noise);
-      else (void)noise.gaussian();  // the one draw a hit makes
+      if (std::isfinite(hits.t[k]))
+        z = measured_depth_m(hits.t[k], camera.fx, config, noise);
+      else
+        (void)noise.gaussian();  // the one draw a hit makes
       if (hole || !std::isfinite(z)) continue;
       // A surface seen edge-on sends the projected pattern away: no return. A probe a tenth of a pixel
       // away that lands far off on the same mesh means that (or a fold of it): no return either. On a
@@ -112,7 +121,8 @@ PointCloudSoA render_depth(const Scene& scene, const DepthCamera& camera, const 
         const Eigen::Vector3d p = hit_point(k);
         const Eigen::Vector3d normal = (hit_point(n + k) - p).cross(hit_point(2 * n + k) - p);
         const Eigen::Vector3d ray(dx[k], dy[k], dz[k]);
-        if (normal.norm() > 0 && std::abs(normal.normalized().dot(ray.normalized())) < config.min_incidence_cos) continue;
+        if (normal.norm() > 0 && std::abs(normal.normalized().dot(ray.normalized())) < config.min_incidence_cos)
+          continue;
       }
       const Eigen::Vector3d p = camera_pose * Eigen::Vector3d(z * (w.u_begin + u - camera.cx) / camera.fx,
                                                               z * (w.v_begin + v - camera.cy) / camera.fy, z);

@@ -12,7 +12,8 @@ namespace contactfuse {
 
 void MetricsConfig::validate() const {
   const auto positive = [](double v, const char* name) {
-    if (!(std::isfinite(v) && v > 0.0)) throw InputError(std::string("metrics: ") + name + " must be finite and > 0, got " + format_number(v));
+    if (!(std::isfinite(v) && v > 0.0))
+      throw InputError(std::string("metrics: ") + name + " must be finite and > 0, got " + format_number(v));
   };
   positive(match_radius_m, "match_radius_m");
   positive(any_frame_radius_m, "any_frame_radius_m");
@@ -33,7 +34,8 @@ std::size_t TouchScore::contacts_at_end() const {
 }
 
 std::vector<std::pair<std::size_t, std::size_t>> match_one_to_one(const std::vector<Eigen::Vector3d>& truth,
-                                                                 const std::vector<Eigen::Vector3d>& reported, double radius_m) {
+                                                                  const std::vector<Eigen::Vector3d>& reported,
+                                                                  double radius_m) {
   std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
   for (std::size_t i = 0; i < truth.size(); ++i)
     for (std::size_t j = 0; j < reported.size(); ++j) {
@@ -83,14 +85,17 @@ void score_any_frame(const FrameTruth& t, const Frame& frame, double radius_m, s
   }
   for (std::size_t c = 0; c < frame.contacts.size(); ++c) {
     const std::int64_t id = frame.contacts[c].id;
-    if (id < 0) untracked_false += near[c] ? 0 : 1;
-    else track_near[id] = track_near[id] || near[c];
+    if (id < 0)
+      untracked_false += near[c] ? 0 : 1;
+    else
+      track_near[id] = track_near[id] || near[c];
   }
 }
 
 }  // namespace
 
-TouchScore score_touch(const std::vector<FrameTruth>& truth, const std::vector<Frame>& frames, const MetricsConfig& config) {
+TouchScore score_touch(const std::vector<FrameTruth>& truth, const std::vector<Frame>& frames,
+                       const MetricsConfig& config) {
   config.validate();
   TouchScore out;
   std::map<int, ContactScore> by_id;
@@ -135,7 +140,8 @@ TouchScore score_touch(const std::vector<FrameTruth>& truth, const std::vector<F
   for (const FrameTruth& t : truth) truth_at[t.t_s] = &t;
   for (const Frame& f : frames) {
     const auto it = truth_at.find(f.t_s);
-    if (it == truth_at.end()) score_any_frame(FrameTruth{f.t_s, {}}, f, config.any_frame_radius_m, by_id, track_near, untracked_false);
+    if (it == truth_at.end())
+      score_any_frame(FrameTruth{f.t_s, {}}, f, config.any_frame_radius_m, by_id, track_near, untracked_false);
   }
   // Latency: the first `started` event near a true contact of its frame, in time order.
   if (started_at) {
@@ -145,7 +151,8 @@ TouchScore score_touch(const std::vector<FrameTruth>& truth, const std::vector<F
       for (const ContactEvent& e : frame->events) {
         if (e.event != ContactEventType::kStarted) continue;
         bool near = false;
-        for (const TruthContact& c : tt->second->contacts) near = near || (c.position_m - e.position_m).norm() <= config.match_radius_m;
+        for (const TruthContact& c : tt->second->contacts)
+          near = near || (c.position_m - e.position_m).norm() <= config.match_radius_m;
         if (near) {
           out.latency_s = t_s - *started_at;
           break;
@@ -190,8 +197,10 @@ std::vector<TableRow> summarize(const std::vector<TouchScore>& scores, const std
       row.epsilon_cm = 100.0 * epsilon / static_cast<double>(row.detected);
       row.sigma_cm = 100.0 * sigma / static_cast<double>(row.detected);
     }
-    if (row.detected_any_frame > 0) row.epsilon_any_frame_cm = 100.0 * epsilon_any / static_cast<double>(row.detected_any_frame);
-    if (frames_in_contact > 0) row.persistence = static_cast<double>(frames_matched) / static_cast<double>(frames_in_contact);
+    if (row.detected_any_frame > 0)
+      row.epsilon_any_frame_cm = 100.0 * epsilon_any / static_cast<double>(row.detected_any_frame);
+    if (frames_in_contact > 0)
+      row.persistence = static_cast<double>(frames_matched) / static_cast<double>(frames_in_contact);
     if (row.latency_touches > 0) row.latency_s = latency / static_cast<double>(row.latency_touches);
     rows.push_back(row);
   }

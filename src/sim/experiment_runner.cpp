@@ -37,8 +37,9 @@ struct PlacedObject {
 
 /// One touch's sensor log (docs/sensor_log.md): hand flags, then per frame the joint readings, the
 /// wrench and the perceived object pose (the pose of the mesh file's frame: the touch's pose · rest).
-ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& true_robot, const ExperimentObject& object,
-                             const PlacedObject& placed, const SimulatedTouch& touch, const ExperimentConfig& config) {
+ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& true_robot,
+                             const ExperimentObject& object, const PlacedObject& placed, const SimulatedTouch& touch,
+                             const ExperimentConfig& config) {
   const TriangleMesh& mesh = placed.mesh;
   ExperimentTouchLog out;
   out.object = object.name, out.touch = touch.index;
@@ -53,12 +54,15 @@ ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& tr
   NoiseStream extrinsic(config.seed, "run/camera_extrinsic");
   Eigen::Isometry3d camera_error = Eigen::Isometry3d::Identity();  // believed = true · camera_error
   {
-    const double tx = extrinsic.gaussian(config.errors.camera_translation_m), ty = extrinsic.gaussian(config.errors.camera_translation_m),
+    const double tx = extrinsic.gaussian(config.errors.camera_translation_m),
+                 ty = extrinsic.gaussian(config.errors.camera_translation_m),
                  tz = extrinsic.gaussian(config.errors.camera_translation_m);
-    const Eigen::Vector3d rotation(extrinsic.gaussian(config.errors.camera_rotation_rad), extrinsic.gaussian(config.errors.camera_rotation_rad),
+    const Eigen::Vector3d rotation(extrinsic.gaussian(config.errors.camera_rotation_rad),
+                                   extrinsic.gaussian(config.errors.camera_rotation_rad),
                                    extrinsic.gaussian(config.errors.camera_rotation_rad));
     camera_error.translation() = Eigen::Vector3d(tx, ty, tz);
-    if (rotation.norm() > 0) camera_error.linear() = Eigen::AngleAxisd(rotation.norm(), rotation.normalized()).toRotationMatrix();
+    if (rotation.norm() > 0)
+      camera_error.linear() = Eigen::AngleAxisd(rotation.norm(), rotation.normalized()).toRotationMatrix();
   }
   NoiseStream encoder_noise(config.seed, stream_key(object.name, touch.index, "encoder_readings"));
   NoiseStream pose_noise(config.seed, stream_key(object.name, touch.index, "perceived_pose"));
@@ -95,18 +99,22 @@ ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& tr
     const ForceTorqueModelConfig load;
     std::vector<Eigen::Isometry3d> sensor_pose(frames);  // forward kinematics once per frame
     for (std::size_t k = 0; k < frames; ++k)
-      sensor_pose[k] = robot.forward_kinematics(touch.frames[k].joints).at(static_cast<std::size_t>(model.sensors.force_torque_link));
+      sensor_pose[k] = robot.forward_kinematics(touch.frames[k].joints)
+                           .at(static_cast<std::size_t>(model.sensors.force_torque_link));
     const double dt = touch.frames[1].t_s - touch.frames[0].t_s;
     for (std::size_t k = 1; k + 1 < frames; ++k) {
-      const Eigen::Vector3d a =
-          (sensor_pose[k + 1] * load.hand_com_m - 2 * (sensor_pose[k] * load.hand_com_m) + sensor_pose[k - 1] * load.hand_com_m) / (dt * dt);
+      const Eigen::Vector3d a = (sensor_pose[k + 1] * load.hand_com_m - 2 * (sensor_pose[k] * load.hand_com_m) +
+                                 sensor_pose[k - 1] * load.hand_com_m) /
+                                (dt * dt);
       inertia[k].force_n = sensor_pose[k].linear().transpose() * (-load.hand_mass_kg * a);
       inertia[k].torque_nm = load.hand_com_m.cross(inertia[k].force_n);
     }
   }
   // The camera's latency in whole frames: frame k's cloud shows frame k − lag.
   std::size_t lag = 0;
-  if (frames >= 2) lag = static_cast<std::size_t>(std::lround(config.errors.camera_latency_s / (touch.frames[1].t_s - touch.frames[0].t_s)));
+  if (frames >= 2)
+    lag = static_cast<std::size_t>(
+        std::lround(config.errors.camera_latency_s / (touch.frames[1].t_s - touch.frames[0].t_s)));
   std::vector<JointValues> readings;  // per frame, for the camera's segmentation at the cloud's own time
   std::string& log = out.log;
   log = "{\"t\": 0, \"type\": \"hand\", \"commanded\": false, \"actuated\": false}\n";
@@ -118,16 +126,18 @@ ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& tr
     readings.push_back(read);
     log += "{\"t\": " + t + ", \"type\": \"joints\", \"positions\": {";
     bool first = true;
-    for (const auto& [name, value] : read) log += (first ? "\"" : ", \"") + name + "\": " + format_number(value), first = false;
+    for (const auto& [name, value] : read)
+      log += (first ? "\"" : ", \"") + name + "\": " + format_number(value), first = false;
     log += "}}\n";
     std::vector<ContactForce> forces;
-    for (std::size_t i = 0; i < frame.contacts.size(); ++i) forces.push_back({frame.contacts[i], frame.forces_on_robot_n[i]});
+    for (std::size_t i = 0; i < frame.contacts.size(); ++i)
+      forces.push_back({frame.contacts[i], frame.forces_on_robot_n[i]});
     const LinkPoses poses = robot.forward_kinematics(frame.joints);
     for (std::size_t p = 0; p < pads.size(); ++p) {
       const TactilePad& pad = model.sensors.pads[p];
       const TactileReading r = pads[p].measure(forces, poses, pad_noise[p]);
-      log += "{\"t\": " + t + ", \"type\": \"tactile\", \"pad\": " + json_quoted(pad.id) + ", \"rows\": " +
-             std::to_string(pad.rows) + ", \"cols\": " + std::to_string(pad.cols) + ", \"values\": [";
+      log += "{\"t\": " + t + ", \"type\": \"tactile\", \"pad\": " + json_quoted(pad.id) +
+             ", \"rows\": " + std::to_string(pad.rows) + ", \"cols\": " + std::to_string(pad.cols) + ", \"values\": [";
       for (std::size_t v = 0; v < r.values.size(); ++v) log += (v ? ", " : "") + format_number(r.values[v]);
       log += "]}\n";
     }
@@ -135,8 +145,9 @@ ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& tr
       Wrench w = ft->measure(forces, poses);
       w.force_n += inertia[k_frame].force_n, w.torque_nm += inertia[k_frame].torque_nm;
       log += "{\"t\": " + t + ", \"type\": \"wrench\", \"wrench\": [" + format_number(w.force_n.x()) + ", " +
-             format_number(w.force_n.y()) + ", " + format_number(w.force_n.z()) + ", " + format_number(w.torque_nm.x()) + ", " +
-             format_number(w.torque_nm.y()) + ", " + format_number(w.torque_nm.z()) + "]}\n";
+             format_number(w.force_n.y()) + ", " + format_number(w.force_n.z()) + ", " +
+             format_number(w.torque_nm.x()) + ", " + format_number(w.torque_nm.y()) + ", " +
+             format_number(w.torque_nm.z()) + "]}\n";
     }
     if (model.sensors.camera) {
       // The whole scene ray cast (object, table, the robot's own spheres, which occlude), then the
@@ -154,9 +165,10 @@ ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& tr
       add_sphere_meshes(scene, "robot", robot_spheres);
       scene.commit();
       Eigen::AlignedBox3d box;
-      for (int corner = 0; corner < 8; ++corner) box.extend(seen_frame.object_pose * mesh_box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)));
-      PointCloudSoA cloud =
-          render_depth(scene, camera, camera_pose, camera_config, camera_noise, box_window(camera, camera_pose, box, 0.05));
+      for (int corner = 0; corner < 8; ++corner)
+        box.extend(seen_frame.object_pose * mesh_box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)));
+      PointCloudSoA cloud = render_depth(scene, camera, camera_pose, camera_config, camera_noise,
+                                         box_window(camera, camera_pose, box, 0.05));
       // The robot maps the camera's points to root through the pose it believes it has (an extrinsic error).
       const Eigen::Isometry3d believed_from_true = camera_pose * camera_error * camera_pose.inverse();
       for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -164,7 +176,8 @@ ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& tr
         cloud.x[i] = p.x(), cloud.y[i] = p.y(), cloud.z[i] = p.z();
       }
       SphereCloud logged_spheres;
-      robot.spheres_in_root(robot.forward_kinematics(readings[shown]), {}, logged_spheres);  // the model, at the cloud's time
+      robot.spheres_in_root(robot.forward_kinematics(readings[shown]), {},
+                            logged_spheres);  // the model, at the cloud's time
       const PointCloudSoA seen = segment_object(cloud, logged_spheres, frame.object_pose.translation() + pose_error);
       log += "{\"t\": " + t + ", \"type\": \"points\", \"frame\": \"root\", \"points\": [";
       for (std::size_t i = 0; i < seen.size(); ++i) {
@@ -175,9 +188,10 @@ ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& tr
     }
     const Eigen::Isometry3d file_pose = frame.object_pose * placed.rest;
     const Eigen::Quaterniond r(file_pose.linear());
-    log += "{\"t\": " + t + ", \"type\": \"object_pose\", \"mesh\": " + json_quoted(object.mesh_path) + ", \"position\": " +
-           vec(file_pose.translation() + pose_error) + ", \"orientation\": [" + format_number(r.x()) + ", " +
-           format_number(r.y()) + ", " + format_number(r.z()) + ", " + format_number(r.w()) + "]}\n";
+    log += "{\"t\": " + t + ", \"type\": \"object_pose\", \"mesh\": " + json_quoted(object.mesh_path) +
+           ", \"position\": " + vec(file_pose.translation() + pose_error) + ", \"orientation\": [" +
+           format_number(r.x()) + ", " + format_number(r.y()) + ", " + format_number(r.z()) + ", " +
+           format_number(r.w()) + "]}\n";
     FrameTruth truth;
     truth.t_s = frame.t_s;
     for (std::size_t i = 0; i < frame.contacts.size(); ++i)
@@ -229,7 +243,9 @@ std::vector<Frame> parse_frames(const std::string& text) {
       for (const auto& e : j.at("events")) {
         ContactEvent event;
         const std::string type = e.at("event").get<std::string>();
-        event.event = type == "started" ? ContactEventType::kStarted : type == "moved" ? ContactEventType::kMoved : ContactEventType::kEnded;
+        event.event = type == "started" ? ContactEventType::kStarted
+                      : type == "moved" ? ContactEventType::kMoved
+                                        : ContactEventType::kEnded;
         event.id = e.at("id").get<std::int64_t>();
         const auto& p = e.at("position");
         event.position_m = {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
@@ -242,10 +258,11 @@ std::vector<Frame> parse_frames(const std::string& text) {
 
 RunConfig with_only(RunConfig run, const std::vector<std::string>& generators) {
   GeneratorSetConfig& g = run.generators;
-  const std::map<std::string, bool*> slots = {{"tactile", &g.tactile.enabled}, {"force_torque", &g.force_torque.enabled},
-                                              {"range", &g.range.enabled},     {"finger_pose", &g.finger_pose.enabled},
-                                              {"motion", &g.motion.enabled},   {"simulator", &g.simulator.enabled},
-                                              {"null", &g.null.enabled}};
+  const std::map<std::string, bool*> slots = {
+      {"tactile", &g.tactile.enabled}, {"force_torque", &g.force_torque.enabled},
+      {"range", &g.range.enabled},     {"finger_pose", &g.finger_pose.enabled},
+      {"motion", &g.motion.enabled},   {"simulator", &g.simulator.enabled},
+      {"null", &g.null.enabled}};
   for (const auto& [name, flag] : slots) *flag = false;
   for (const std::string& name : generators) {
     const auto it = slots.find(name);
@@ -253,7 +270,7 @@ RunConfig with_only(RunConfig run, const std::vector<std::string>& generators) {
     *it->second = true;
   }
   run.generators.threads = run.integrator.threads = 1;  // touches are the parallel unit
-  run.integrator.tracking.enabled = true;               // false contacts are counted per track
+  run.integrator.tracking.enabled = true;  // false contacts are counted per track
   return run;
 }
 
@@ -291,15 +308,20 @@ std::vector<ExperimentConfiguration> seed_configurations() {
 }
 
 void ModelErrorConfig::validate() const {
-  for (const auto& [name, v] : {std::pair{"joint_offset_rad", joint_offset_rad}, {"camera_translation_m", camera_translation_m},
-                                {"camera_rotation_rad", camera_rotation_rad}, {"sphere_model_m", sphere_model_m},
+  for (const auto& [name, v] : {std::pair{"joint_offset_rad", joint_offset_rad},
+                                {"camera_translation_m", camera_translation_m},
+                                {"camera_rotation_rad", camera_rotation_rad},
+                                {"sphere_model_m", sphere_model_m},
                                 {"camera_latency_s", camera_latency_s}})
-    if (!(std::isfinite(v) && v >= 0 && v <= 1)) throw InputError(std::string("experiment: ") + name + " must lie in [0, 1]");
+    if (!(std::isfinite(v) && v >= 0 && v <= 1))
+      throw InputError(std::string("experiment: ") + name + " must lie in [0, 1]");
 }
 
 void ExperimentConfig::validate() const {
-  if (touches_per_object < 1 || touches_per_object > 1000) throw InputError("experiment: touches must lie in [1, 1000]");
-  if (!(std::isfinite(noise_scale) && noise_scale >= 0)) throw InputError("experiment: noise scale must be finite and >= 0");
+  if (touches_per_object < 1 || touches_per_object > 1000)
+    throw InputError("experiment: touches must lie in [1, 1000]");
+  if (!(std::isfinite(noise_scale) && noise_scale >= 0))
+    throw InputError("experiment: noise scale must be finite and >= 0");
   if (!(std::isfinite(pose_error_m) && pose_error_m >= 0 && pose_error_m <= 1))
     throw InputError("experiment: pose error must lie in [0, 1] m");
   if (threads < 0 || threads > 1024) throw InputError("experiment: threads must lie in [0, 1024]");
@@ -334,7 +356,8 @@ ExperimentResult run_experiment(const RobotDescription& model, const std::vector
     const PlacedObject& here = placed.back();
     TouchPlanConfig plan = config.plan;
     plan.seed = config.seed;
-    for (SimulatedTouch& t : plan_touches(true_robot, model.sensors, object.name, here.mesh, config.touches_per_object, plan))
+    for (SimulatedTouch& t :
+         plan_touches(true_robot, model.sensors, object.name, here.mesh, config.touches_per_object, plan))
       touches.emplace_back(&object, std::move(t)), mesh_of.push_back(&here);
   }
   const std::size_t n = touches.size(), rows = config.configurations.size();
@@ -358,19 +381,22 @@ ExperimentResult run_experiment(const RobotDescription& model, const std::vector
         options.detach_after_s = run.integrator.timeout_s;
         std::istringstream in(logs[i].log);
         std::ostringstream out, err;
-        const GenerateStats stats = generate_stream(in, object->name, out, err, model.sensors, generators, &integrator, options);
+        const GenerateStats stats =
+            generate_stream(in, object->name, out, err, model.sensors, generators, &integrator, options);
         failures[i] += stats.failures + stats.rejected;
         if (stats.failures + stats.rejected > 0) {
           std::istringstream lines(err.str());
           for (std::string line; std::getline(lines, line);)
-            if (!line.empty() && line.find(": warning: ") == std::string::npos) messages[i].push_back(row.name + ": touch " + std::to_string(touch.index) + " of " + line);
+            if (!line.empty() && line.find(": warning: ") == std::string::npos)
+              messages[i].push_back(row.name + ": touch " + std::to_string(touch.index) + " of " + line);
         }
         if (!config.space_prefix.empty() && i == config.space_touch && row.name == config.space_configuration) {
           write_space_ply(integrator.space(), config.space_prefix + ".ply");
           write_space_octomap(integrator.space(), config.space_prefix + ".ot");
         }
         TouchScore s = score_touch(logs[i].truth, parse_frames(out.str()), config.metrics);
-        s.configuration = row.name, s.object = object->name, s.touch = touch.index, s.style = approach_style_name(touch.style);
+        s.configuration = row.name, s.object = object->name, s.touch = touch.index,
+        s.style = approach_style_name(touch.style);
         scores[r * n + i] = std::move(s);
       }
       const std::size_t finished = ++done;

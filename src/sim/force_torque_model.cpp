@@ -43,7 +43,8 @@ ForceTorqueModel::ForceTorqueModel(const RobotModel& robot, int sensor_link, For
   if (sensor_link < 0 || static_cast<std::size_t>(sensor_link) >= robot.links().size())
     throw ModelError("force-torque model: the sensor link is not a link of the robot");
   below_.assign(robot.links().size(), 0);
-  for (const std::string& name : robot.links_in_subtree(sensor_link)) below_[static_cast<std::size_t>(robot.link_index(name))] = 1;
+  for (const std::string& name : robot.links_in_subtree(sensor_link))
+    below_[static_cast<std::size_t>(robot.link_index(name))] = 1;
   // The compensation's model of the hand, wrong by a fixed amount for the whole run.
   NoiseStream compensation(run_seed, "force_torque/compensation");
   const double s = config_.noise_scale;
@@ -73,7 +74,8 @@ Wrench ForceTorqueModel::contact_wrench(std::span<const ContactForce> contacts, 
 
 Wrench ForceTorqueModel::weight_error(const LinkPoses& poses) const {
   // The weight as the sensor feels it, m·g_s at c, minus what the compensation removes, m̂·g_s at ĉ.
-  const Eigen::Vector3d g_sensor = sensor_pose(poses).linear().transpose() * Eigen::Vector3d(0, 0, -config_.gravity_mps2);
+  const Eigen::Vector3d g_sensor =
+      sensor_pose(poses).linear().transpose() * Eigen::Vector3d(0, 0, -config_.gravity_mps2);
   const Eigen::Vector3d weight = config_.hand_mass_kg * g_sensor, believed = mass_estimate_kg_ * g_sensor;
   return {weight - believed, config_.hand_com_m.cross(weight) - com_estimate_m_.cross(believed)};
 }

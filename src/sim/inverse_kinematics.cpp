@@ -16,7 +16,8 @@ std::vector<std::string> arm_chain(const RobotModel& robot, const std::string& l
   for (int joint = robot.links()[static_cast<std::size_t>(at)].parent_joint; joint >= 0;
        joint = robot.links()[static_cast<std::size_t>(at)].parent_joint) {
     const RobotJoint& j = robot.joints()[static_cast<std::size_t>(joint)];
-    if (j.type != JointType::kFixed && j.mimic_of < 0) chain.push_back(j.name);  // a mimic follower is not a free variable
+    if (j.type != JointType::kFixed && j.mimic_of < 0)
+      chain.push_back(j.name);  // a mimic follower is not a free variable
     at = j.parent_link;
   }
   std::reverse(chain.begin(), chain.end());

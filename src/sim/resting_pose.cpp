@@ -18,19 +18,19 @@
 namespace contactfuse {
 namespace {
 
-constexpr double kFlatRelative = 1e-6;     ///< thickness / size below which the mesh is flat
-constexpr double kNoVolumeRelative = 1e-9; ///< |volume| / size³ below which the mesh encloses nothing
-constexpr double kPlaneRelative = 1e-6;    ///< a hull vertex this close (× size) to a facet's plane is on it
-constexpr double kStrictRelative = 1e-9;   ///< "strictly inside": this far (× size) from every edge
-constexpr double kTieRelative = 1e-6;      ///< equal centre-of-mass heights (× size) for kLowestCentreOfMass
+constexpr double kFlatRelative = 1e-6;  ///< thickness / size below which the mesh is flat
+constexpr double kNoVolumeRelative = 1e-9;  ///< |volume| / size³ below which the mesh encloses nothing
+constexpr double kPlaneRelative = 1e-6;  ///< a hull vertex this close (× size) to a facet's plane is on it
+constexpr double kStrictRelative = 1e-9;  ///< "strictly inside": this far (× size) from every edge
+constexpr double kTieRelative = 1e-6;  ///< equal centre-of-mass heights (× size) for kLowestCentreOfMass
 
 struct Facet {
-  Eigen::Vector3d normal;      ///< outward, unit
-  double offset = 0.0;         ///< support plane n·x = offset
-  std::vector<int> on_plane;   ///< mesh vertex ids on the plane, sorted
-  std::vector<int> polygon;    ///< the facet's outline, counter-clockwise seen from outside
-  double com_height = 0.0;     ///< offset − n·c
-  double margin = 0.0;         ///< signed distance of the projected centre of mass to the nearest edge
+  Eigen::Vector3d normal;  ///< outward, unit
+  double offset = 0.0;  ///< support plane n·x = offset
+  std::vector<int> on_plane;  ///< mesh vertex ids on the plane, sorted
+  std::vector<int> polygon;  ///< the facet's outline, counter-clockwise seen from outside
+  double com_height = 0.0;  ///< offset − n·c
+  double margin = 0.0;  ///< signed distance of the projected centre of mass to the nearest edge
   bool stable = false;
 };
 
@@ -90,7 +90,8 @@ RestingPose resting_pose(const TriangleMesh& mesh, const std::string& name, Rest
     for (int k = 0; k < 3; ++k) {
       const int i = mesh.triangles[t][k];
       if (i < 0 || i >= n_vertices)
-        fail(name, "triangle " + std::to_string(t) + " uses vertex " + std::to_string(i) + " of " + std::to_string(n_vertices));
+        fail(name, "triangle " + std::to_string(t) + " uses vertex " + std::to_string(i) + " of " +
+                       std::to_string(n_vertices));
       if (!mesh.vertices[static_cast<std::size_t>(i)].allFinite())
         fail(name, "vertex " + std::to_string(i + 1) + " is NaN or infinite");
       used[static_cast<std::size_t>(i)] = 1;
@@ -238,7 +239,8 @@ RestingPose resting_pose(const TriangleMesh& mesh, const std::string& name, Rest
         continue;
       }
       const double dh = facets[f].com_height - facets[best].com_height;
-      if (dh < -kTieRelative * size || (std::abs(dh) <= kTieRelative * size && nearer_down(facets[f], facets[best]))) best = f;
+      if (dh < -kTieRelative * size || (std::abs(dh) <= kTieRelative * size && nearer_down(facets[f], facets[best])))
+        best = f;
     }
     return best;
   };
@@ -280,7 +282,9 @@ RestingPose resting_pose(const TriangleMesh& mesh, const std::string& name, Rest
     if (chosen == facets.size()) {
       chosen = lowest();
       if (!out.note.empty()) out.note += "; ";
-      out.note += "settling '" + name + "' from its given orientation did not end on a stable facet: it rests on the one with the lowest centre of mass";
+      out.note += "settling '" + name +
+                  "' from its given orientation did not end on a stable facet: it rests on the one with the lowest "
+                  "centre of mass";
     }
   } else {
     chosen = lowest();

@@ -14,11 +14,12 @@ TriangleMesh icosphere(double radius_m, int subdivisions) {
   if (subdivisions < 0 || subdivisions > 6) throw InputError("icosphere: subdivisions must be in [0, 6]");
   // The icosahedron: the cyclic permutations of (0, ±1, ±φ).
   const double phi = (1.0 + std::sqrt(5.0)) / 2;
-  std::vector<Eigen::Vector3d> v = {{-1, phi, 0}, {1, phi, 0}, {-1, -phi, 0}, {1, -phi, 0}, {0, -1, phi}, {0, 1, phi},
-                                    {0, -1, -phi}, {0, 1, -phi}, {phi, 0, -1}, {phi, 0, 1}, {-phi, 0, -1}, {-phi, 0, 1}};
-  std::vector<Eigen::Vector3i> f = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                                    {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-                                    {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  std::vector<Eigen::Vector3d> v = {{-1, phi, 0}, {1, phi, 0}, {-1, -phi, 0}, {1, -phi, 0},
+                                    {0, -1, phi}, {0, 1, phi}, {0, -1, -phi}, {0, 1, -phi},
+                                    {phi, 0, -1}, {phi, 0, 1}, {-phi, 0, -1}, {-phi, 0, 1}};
+  std::vector<Eigen::Vector3i> f = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                                    {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                                    {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (Eigen::Vector3d& p : v) p.normalize();
   for (int level = 0; level < subdivisions; ++level) {
     std::map<std::pair<int, int>, int> midpoint;  // each edge split once, shared by its two faces
@@ -40,10 +41,11 @@ TriangleMesh icosphere(double radius_m, int subdivisions) {
   double nearest = 1.0;
   TriangleMesh mesh;
   for (Eigen::Vector3i& t : f) {
-    const Eigen::Vector3d &a = v[static_cast<std::size_t>(t[0])], &b = v[static_cast<std::size_t>(t[1])], &c = v[static_cast<std::size_t>(t[2])];
+    const Eigen::Vector3d &a = v[static_cast<std::size_t>(t[0])], &b = v[static_cast<std::size_t>(t[1])],
+                          &c = v[static_cast<std::size_t>(t[2])];
     const Eigen::Vector3d normal = (b - a).cross(c - a);
     nearest = std::min(nearest, std::abs(normal.normalized().dot(a)));  // the face plane's distance from the centre
-    if (normal.dot(a + b + c) < 0) std::swap(t[1], t[2]);                // counter-clockwise seen from outside
+    if (normal.dot(a + b + c) < 0) std::swap(t[1], t[2]);  // counter-clockwise seen from outside
   }
   mesh.vertices.reserve(v.size());
   for (const Eigen::Vector3d& p : v) mesh.vertices.push_back(p * (radius_m / nearest));

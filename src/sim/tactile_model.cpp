@@ -42,10 +42,12 @@ void TactileModelConfig::validate() const {
   require(finite_ge(noise_scale, 0), "noise_scale", "finite and >= 0");
 }
 
-TactileModel::TactileModel(const TactilePad& pad, TactileModelConfig config, std::uint64_t run_seed, std::string_view key)
+TactileModel::TactileModel(const TactilePad& pad, TactileModelConfig config, std::uint64_t run_seed,
+                           std::string_view key)
     : pad_(pad), config_(std::move(config)) {
   config_.validate();
-  if (!pad_.within_limits() || !(pad_.pitch_m > 0) || pad_.link < 0) throw InputError("tactile model: pad '" + pad_.id + "' is not a valid grid");
+  if (!pad_.within_limits() || !(pad_.pitch_m > 0) || pad_.link < 0)
+    throw InputError("tactile model: pad '" + pad_.id + "' is not a valid grid");
   step_ = config_.saturation / static_cast<double>((1 << config_.adc_bits) - 1);
   // Faults of the run, drawn once: which taxels are dead and each one's offset.
   NoiseStream fixed(run_seed, std::string(key) + "/" + pad_.id + "/fixed");
@@ -59,7 +61,8 @@ TactileModel::TactileModel(const TactilePad& pad, TactileModelConfig config, std
 }
 
 Eigen::Isometry3d TactileModel::pad_pose(const LinkPoses& poses) const {
-  if (static_cast<std::size_t>(pad_.link) >= poses.size()) throw InputError("tactile model: no pose for pad '" + pad_.id + "''s link");
+  if (static_cast<std::size_t>(pad_.link) >= poses.size())
+    throw InputError("tactile model: no pose for pad '" + pad_.id + "''s link");
   return poses[static_cast<std::size_t>(pad_.link)] * pad_.origin;
 }
 
@@ -71,7 +74,8 @@ bool TactileModel::presses(const TrueContact& contact, const Eigen::Isometry3d& 
          -contact.normal.dot(out) >= config_.min_facing_cos;
 }
 
-TactileReading TactileModel::measure(std::span<const ContactForce> contacts, const LinkPoses& poses, NoiseStream& noise) const {
+TactileReading TactileModel::measure(std::span<const ContactForce> contacts, const LinkPoses& poses,
+                                     NoiseStream& noise) const {
   const Eigen::Isometry3d pose = pad_pose(poses);
   const Eigen::Vector3d out = pose.linear().col(2);
   const std::size_t n = dead_.size();

@@ -45,17 +45,18 @@ struct Approach {
   Eigen::Vector3d lead_in_palm = Eigen::Vector3d::Zero();
 };
 
-Approach approach_of(const RobotModel& robot, const SensorModel& sensors, int palm, const std::vector<std::string>& hand,
-                     ApproachStyle style) {
+Approach approach_of(const RobotModel& robot, const SensorModel& sensors, int palm,
+                     const std::vector<std::string>& hand, ApproachStyle style) {
   Approach a;
   a.style = style;
   for (const RobotJoint& j : robot.joints())
     if (j.type != JointType::kFixed) a.posture[j.name] = 0.0;
   // Curled fingers bend away from the lead: fingers 2 and 3 for a fingertip touch (finger 1 straight
   // ahead, as camera_push), finger 3 alone for pads (it flexes toward palm −x, away from d).
-  const std::vector<const char*> curled = style == ApproachStyle::kFingertip
-                                              ? std::vector<const char*>{"finger_2_proximal_joint", "finger_3_proximal_joint"}
-                                              : std::vector<const char*>{"finger_3_proximal_joint"};
+  const std::vector<const char*> curled =
+      style == ApproachStyle::kFingertip
+          ? std::vector<const char*>{"finger_2_proximal_joint", "finger_3_proximal_joint"}
+          : std::vector<const char*>{"finger_3_proximal_joint"};
   for (const char* joint : curled)
     if (a.posture.count(joint)) a.posture[joint] = 1.2;
   const LinkPoses rest = robot.forward_kinematics(a.posture);
@@ -70,7 +71,8 @@ Approach approach_of(const RobotModel& robot, const SensorModel& sensors, int pa
       if (in_palm.linear().col(2).x() < 0.9) continue;
       a.lead_in_palm += in_palm.translation(), ++facing;
     }
-    if (facing == 0) throw ModelError("touch plan: no tactile pad faces palm +x with the fingers straight (pads style)");
+    if (facing == 0)
+      throw ModelError("touch plan: no tactile pad faces palm +x with the fingers straight (pads style)");
     a.lead_in_palm /= facing;
   }
   if (style == ApproachStyle::kPalm) {
@@ -113,7 +115,8 @@ Eigen::Matrix3d palm_rotation(ApproachStyle style, const Eigen::Vector3d& d) {
 
 /// The object's outward surface normal where the line aim − back·d + s·d first meets it, from three
 /// rays 2 mm apart (a plane through their hits); zero when one of them misses.
-Eigen::Vector3d surface_normal_ahead(const Scene& scene, const Eigen::Vector3d& aim, const Eigen::Vector3d& d, double back) {
+Eigen::Vector3d surface_normal_ahead(const Scene& scene, const Eigen::Vector3d& aim, const Eigen::Vector3d& d,
+                                     double back) {
   const Eigen::Vector3d u = Eigen::Vector3d::UnitZ().cross(d).normalized(), v = d.cross(u);
   const Eigen::Vector3d origins[3] = {aim - back * d, aim - back * d + 0.002 * u, aim - back * d + 0.002 * v};
   std::vector<double> ox, oy, oz, dx(3, d.x()), dy(3, d.y()), dz(3, d.z());
@@ -135,7 +138,8 @@ bool on_a_pad(const SensorModel& sensors, const LinkPoses& poses, const TrueCont
   for (const TactilePad& pad : sensors.pads) {
     if (pad.link != c.link) continue;
     const Eigen::Vector3d q = (poses[static_cast<std::size_t>(pad.link)] * pad.origin).inverse() * c.position_m;
-    if (std::abs(q.x()) <= pad.rows * pad.pitch_m / 2 && std::abs(q.y()) <= pad.cols * pad.pitch_m / 2 && std::abs(q.z()) <= 0.005)
+    if (std::abs(q.x()) <= pad.rows * pad.pitch_m / 2 && std::abs(q.y()) <= pad.cols * pad.pitch_m / 2 &&
+        std::abs(q.z()) <= 0.005)
       return true;
   }
   return false;
@@ -156,15 +160,20 @@ void TouchPlanConfig::validate() const {
   const auto fail = [](const std::string& what) { throw InputError("touch plan: " + what); };
   if (!object_xy_m.allFinite()) fail("object_xy_m must be finite");
   if (!(tick_s > 0 && std::isfinite(tick_s))) fail("tick_s must be finite and > 0");
-  if (contact_tick < 1 || ticks <= contact_tick + push_ticks) fail("need 1 <= contact_tick and contact_tick + push_ticks < ticks");
+  if (contact_tick < 1 || ticks <= contact_tick + push_ticks)
+    fail("need 1 <= contact_tick and contact_tick + push_ticks < ticks");
   if (push_ticks < 0) fail("push_ticks must be >= 0");
-  for (const auto& [name, v] : {std::pair{"standoff_step_m", standoff_step_m}, {"push_per_tick_m", push_per_tick_m},
-                                {"contact_compliance_m", contact_compliance_m}, {"contact_stiffness_n_per_m", contact_stiffness_n_per_m},
-                                {"friction_coefficient", friction_coefficient}, {"fixed_push_m", fixed_push_m}})
+  for (const auto& [name, v] : {std::pair{"standoff_step_m", standoff_step_m},
+                                {"push_per_tick_m", push_per_tick_m},
+                                {"contact_compliance_m", contact_compliance_m},
+                                {"contact_stiffness_n_per_m", contact_stiffness_n_per_m},
+                                {"friction_coefficient", friction_coefficient},
+                                {"fixed_push_m", fixed_push_m}})
     if (!(std::isfinite(v) && v >= 0)) fail(std::string(name) + " must be finite and >= 0");
   if (!(max_azimuth_rad >= 0 && max_azimuth_rad <= 3.0)) fail("max_azimuth_rad must lie in [0, 3]");
   if (!(max_elevation_rad >= 0 && max_elevation_rad <= 1.5)) fail("max_elevation_rad must lie in [0, 1.5]");
-  if (!(aim_height_min >= 0 && aim_height_min <= aim_height_max && aim_height_max <= 1)) fail("need 0 <= aim_height_min <= aim_height_max <= 1");
+  if (!(aim_height_min >= 0 && aim_height_min <= aim_height_max && aim_height_max <= 1))
+    fail("need 0 <= aim_height_min <= aim_height_max <= 1");
   if (styles.empty()) fail("styles must name at least one approach style");
 }
 
@@ -180,7 +189,8 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
   // otherwise cost the whole grid of starts at 1000 steps each.
   IkConfig ik;
   ik.max_iterations = 150;
-  const std::vector<std::string> hand = robot.links_in_subtree(sensors.force_torque_link >= 0 ? sensors.force_torque_link : palm);
+  const std::vector<std::string> hand =
+      robot.links_in_subtree(sensors.force_torque_link >= 0 ? sensors.force_torque_link : palm);
   const std::set<int> hand_links = [&] {
     std::set<int> s;
     for (const auto& l : hand) s.insert(robot.link_index(l));
@@ -202,12 +212,14 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
     const double u = std::fmod(radical_inverse(candidate + 1, 2) + shift_a, 1.0);
     const double v = std::fmod(radical_inverse(candidate + 1, 3) + shift_b, 1.0);
     const double azimuth = (2 * u - 1) * config.max_azimuth_rad, elevation = v * config.max_elevation_rad;
-    const Eigen::Vector3d d(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth), -std::sin(elevation));
+    const Eigen::Vector3d d(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
+                            -std::sin(elevation));
     NoiseStream aim_noise(config.seed, object + "/plan/" + std::to_string(candidate));
     const double h = aim_noise.uniform(config.aim_height_min, config.aim_height_max);
     Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();
     object_pose.translation() = Eigen::Vector3d(config.object_xy_m.x(), config.object_xy_m.y(), 0.0);
-    const Eigen::Vector3d aim = object_pose * Eigen::Vector3d(box.center().x(), box.center().y(), box.min().z() + h * height);
+    const Eigen::Vector3d aim =
+        object_pose * Eigen::Vector3d(box.center().x(), box.center().y(), box.min().z() + h * height);
     // The scheduled style first; where it cannot touch as planned (a pads touch whose first contact is
     // not on pads, e.g. a flat face wider than the fingers, which the palm's edge meets first) the
     // next style, so every candidate direction is used.
@@ -227,7 +239,8 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
       const double travel = travel_to_contact(transformed(approach.hand_in_palm, start), at_rest, d, 2 * back);
       if (!std::isfinite(travel)) return std::nullopt;  // the hand passes the object
       SimulatedTouch touch;
-      touch.object = object, touch.index = static_cast<int>(touches.size()), touch.direction = d, touch.style = approach.style;
+      touch.object = object, touch.index = static_cast<int>(touches.size()), touch.direction = d,
+      touch.style = approach.style;
       JointValues q = approach.posture;
       bool usable = true;
       double last_advance = 0.0, last_slide = 0.0;
@@ -238,7 +251,8 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
                                                  : config.push_per_tick_m * after;
         if (config.object_fixed) advance = std::min(advance, config.fixed_push_m);
         const double slide = config.object_fixed ? 0.0 : std::max(0.0, advance - config.contact_compliance_m);
-        const Eigen::Vector3d relative = (advance - last_advance) * d - (slide - last_slide) * Eigen::Vector3d(d.x(), d.y(), 0.0);
+        const Eigen::Vector3d relative =
+            (advance - last_advance) * d - (slide - last_slide) * Eigen::Vector3d(d.x(), d.y(), 0.0);
         if (relative.norm() > 1e-9) sliding = relative.normalized();  // still (the hold): stuck, as it last slid
         last_advance = advance, last_slide = slide;
         Eigen::Isometry3d pose = object_pose;
@@ -273,7 +287,8 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
         if (k == config.contact_tick && approach.style == ApproachStyle::kPads)  // a pad touch meets with pads only
           for (const TrueContact& c : frame.contacts) usable = usable && on_a_pad(sensors, poses, c);
         if (k == config.contact_tick && approach.style == ApproachStyle::kPalm)  // a palm touch meets with the palm
-          usable = usable && std::any_of(frame.contacts.begin(), frame.contacts.end(), [&](const TrueContact& c) { return c.link == palm; });
+          usable = usable && std::any_of(frame.contacts.begin(), frame.contacts.end(),
+                                         [&](const TrueContact& c) { return c.link == palm; });
         touch.frames.push_back(std::move(frame));
       }
       // A touch whose contact is gone by the hold (a rounded face turning away under the push) has

@@ -17,7 +17,8 @@ RecordStats read_bag(const std::string& path, const BagTopicMap& topics, const s
   while (reader.next(message)) {
     const RecordPlace place{input_name, message.number, 0, false, &message.topic};
     // A cloud's limit is on the JSON text it would be (about 24 bytes a point), as in a sensor log.
-    const std::size_t length = message.kind == rosbag_io::Message::Kind::kPoints ? 24 * message.x.size() : message.record.size();
+    const std::size_t length =
+        message.kind == rosbag_io::Message::Kind::kPoints ? 24 * message.x.size() : message.record.size();
     if (!process_record(place, length, options, err, stats, [&] {
           if (message.kind == rosbag_io::Message::Kind::kRejected) throw InputError(message.error);
           return handle(message);
@@ -25,7 +26,8 @@ RecordStats read_bag(const std::string& path, const BagTopicMap& topics, const s
       return stats;
   }
   for (const std::string& note : reader.late_notes()) err << input_name << ": warning: " << note << '\n';
-  if (reader.late_uncounted()) err << input_name << ": warning: rosbag: " << reader.late_uncounted() << " more messages while reading\n";
+  if (reader.late_uncounted())
+    err << input_name << ": warning: rosbag: " << reader.late_uncounted() << " more messages while reading\n";
   if (!reader.damage().empty()) {
     stats.damaged = true;
     err << input_name << ": the bag is damaged, " << reader.damage() << "; the rest was not read\n";

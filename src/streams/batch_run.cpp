@@ -43,8 +43,10 @@ bool ends_with(const std::string& s, const std::string& tail) {
 
 std::string frames_file_name(const std::string& log) {
   std::string name = fs::path(log).filename().string();
-  if (ends_with(name, ".jsonl")) name.resize(name.size() - 6);
-  else if (ends_with(name, ".cfl") || ends_with(name, ".bag")) name.resize(name.size() - 4);
+  if (ends_with(name, ".jsonl"))
+    name.resize(name.size() - 6);
+  else if (ends_with(name, ".cfl") || ends_with(name, ".bag"))
+    name.resize(name.size() - 4);
   return name + ".frames.jsonl";
 }
 
@@ -88,7 +90,8 @@ std::vector<std::string> list_logs(const std::vector<std::string>& inputs) {
 
 std::vector<std::string> shard_logs(const std::vector<std::string>& logs, LogShard shard) {
   if (shard.count == 0 || shard.index >= shard.count)
-    throw InputError("shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) + ": expected 0 <= I < N");
+    throw InputError("shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +
+                     ": expected 0 <= I < N");
   std::vector<std::string> out;
   for (std::size_t k = shard.index; k < logs.size(); k += shard.count) out.push_back(logs[k]);
   return out;
@@ -151,8 +154,10 @@ BatchLogResult run_one(const std::string& log, const RobotDescription& model, co
         r.error = "read error after record " + std::to_string(r.stats.records);
       } else {
         fs::rename(partial, output, error);
-        if (error) r.error = "cannot rename '" + partial.string() + "' to '" + output.string() + "': " + error.message();
-        else r.output = output.string();
+        if (error)
+          r.error = "cannot rename '" + partial.string() + "' to '" + output.string() + "': " + error.message();
+        else
+          r.output = output.string();
       }
       if (!r.error.empty() || r.interrupted) fs::remove(partial, error);  // nothing that looks complete stays behind
     }
@@ -163,8 +168,8 @@ BatchLogResult run_one(const std::string& log, const RobotDescription& model, co
 
 }  // namespace
 
-BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescription& model, const RunConfig& input_config,
-                      const BatchRunOptions& options) {
+BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescription& model,
+                      const RunConfig& input_config, const BatchRunOptions& options) {
   RunConfig config = input_config;
   config.generators.threads = config.integrator.threads = 1;  // the logs are the parallel unit
   config.validate();
@@ -172,7 +177,8 @@ BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescripti
   std::error_code error;
   fs::create_directories(options.out_dir, error);
   if (error || !fs::is_directory(options.out_dir))
-    throw OutputError("cannot create the output folder '" + options.out_dir + "'" + (error ? ": " + error.message() : ""));
+    throw OutputError("cannot create the output folder '" + options.out_dir + "'" +
+                      (error ? ": " + error.message() : ""));
 
   const auto start = std::chrono::steady_clock::now();
   BatchSummary summary;
@@ -182,29 +188,30 @@ BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescripti
   tbb::task_arena arena(options.threads == 0 ? tbb::task_arena::automatic : options.threads);
   arena.execute([&] {
     // Grain 1: a log is seconds of work, and logs differ in length.
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, logs.size(), 1), [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t i = range.begin(); i != range.end(); ++i) {
-        std::ostringstream messages;
-        try {
-          if (options.stop && options.stop->load()) {  // not started: nothing of it is written
-            summary.logs[i].log = logs[i];
-            summary.logs[i].interrupted = true;
-          } else {
-            summary.logs[i] = run_one(logs[i], model, config, options, messages);
-          }
-        } catch (const std::exception& e) {  // SceneError of a mesh, bad_alloc: this log only
-          summary.logs[i].log = logs[i];
-          summary.logs[i].error = e.what();
-          std::error_code ignored;
-          fs::remove(fs::path(options.out_dir) / (frames_file_name(logs[i]) + ".partial"), ignored);
-        }
-        // Counted under the lock too, so that progress() sees 1, 2, 3, ... in order.
-        const std::lock_guard<std::mutex> lock(call);
-        done += 1, frames_done += summary.logs[i].stats.sensor_frames;
-        if (options.report) options.report(summary.logs[i], messages.str());
-        if (options.progress) options.progress(done, logs.size(), frames_done);
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, logs.size(), 1),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                          std::ostringstream messages;
+                          try {
+                            if (options.stop && options.stop->load()) {  // not started: nothing of it is written
+                              summary.logs[i].log = logs[i];
+                              summary.logs[i].interrupted = true;
+                            } else {
+                              summary.logs[i] = run_one(logs[i], model, config, options, messages);
+                            }
+                          } catch (const std::exception& e) {  // SceneError of a mesh, bad_alloc: this log only
+                            summary.logs[i].log = logs[i];
+                            summary.logs[i].error = e.what();
+                            std::error_code ignored;
+                            fs::remove(fs::path(options.out_dir) / (frames_file_name(logs[i]) + ".partial"), ignored);
+                          }
+                          // Counted under the lock too, so that progress() sees 1, 2, 3, ... in order.
+                          const std::lock_guard<std::mutex> lock(call);
+                          done += 1, frames_done += summary.logs[i].stats.sensor_frames;
+                          if (options.report) options.report(summary.logs[i], messages.str());
+                          if (options.progress) options.progress(done, logs.size(), frames_done);
+                        }
+                      });
   });
   for (const BatchLogResult& r : summary.logs) {
     summary.records += r.stats.records, summary.rejected += r.stats.rejected;
@@ -218,12 +225,15 @@ BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescripti
 }
 
 std::string batch_summary_json(const BatchSummary& s, LogShard shard) {
-  std::string out = "{\"shard\": [" + std::to_string(shard.index) + ", " + std::to_string(shard.count) + "], \"logs\": [";
+  std::string out =
+      "{\"shard\": [" + std::to_string(shard.index) + ", " + std::to_string(shard.count) + "], \"logs\": [";
   for (std::size_t i = 0; i < s.logs.size(); ++i) {
     const BatchLogResult& r = s.logs[i];
-    out += (i ? ", " : "") + std::string("{\"log\": ") + json_quoted(r.log) + ", \"output\": " + json_quoted(r.output.empty() ? std::string() : fs::path(r.output).filename().string()) +
+    out += (i ? ", " : "") + std::string("{\"log\": ") + json_quoted(r.log) +
+           ", \"output\": " + json_quoted(r.output.empty() ? std::string() : fs::path(r.output).filename().string()) +
            ", \"status\": " + json_quoted(r.status()) + ", \"records\": " + std::to_string(r.stats.records) +
-           ", \"rejected\": " + std::to_string(r.stats.rejected) + ", \"sensor_frames\": " + std::to_string(r.stats.sensor_frames) +
+           ", \"rejected\": " + std::to_string(r.stats.rejected) +
+           ", \"sensor_frames\": " + std::to_string(r.stats.sensor_frames) +
            ", \"frames\": " + std::to_string(r.stats.frames) + ", \"failures\": " + std::to_string(r.stats.failures) +
            ", \"damaged\": " + (r.stats.damaged ? "true" : "false") + ", \"error\": " + json_quoted(r.error) + "}";
   }

@@ -30,9 +30,7 @@ class Sink {
       switch (kind) {
         case FuseRecord::Kind::kHeader: return writer_->sources(sources);
         case FuseRecord::Kind::kDetach: return writer_->detach(c.source, c.t_s);
-        case FuseRecord::Kind::kCloud:
-          fits(cloud_payload_bytes(c));
-          return writer_->cloud(c);
+        case FuseRecord::Kind::kCloud: fits(cloud_payload_bytes(c)); return writer_->cloud(c);
       }
     }
     text_.clear();
@@ -40,14 +38,18 @@ class Sink {
       append_sources_json(text_, sources);
     } else {
       check_finite(c);  // JSON has no NaN or infinity; a .cfl log can hold them
-      if (kind == FuseRecord::Kind::kDetach) append_detach_json(text_, c.source, c.t_s);
-      else append_cloud_json(text_, c);
+      if (kind == FuseRecord::Kind::kDetach)
+        append_detach_json(text_, c.source, c.t_s);
+      else
+        append_cloud_json(text_, c);
     }
     return static_cast<bool>(out_ << text_);
   }
   bool sensor_chunk(std::span<const std::byte> payload) {
     sensor_value_tree_to_json(payload, text_);  // checked as a record either way, not copied blind
-    if (writer_) return writer_->chunk(cfl::ChunkKind::kSensorRecord, {reinterpret_cast<const char*>(payload.data()), payload.size()});
+    if (writer_)
+      return writer_->chunk(cfl::ChunkKind::kSensorRecord,
+                            {reinterpret_cast<const char*>(payload.data()), payload.size()});
     text_ += '\n';
     return static_cast<bool>(out_ << text_);
   }
@@ -62,7 +64,8 @@ class Sink {
     const auto column = [](std::span<const double> v, const char* name) {
       for (std::size_t i = 0; i < v.size(); ++i)
         if (!std::isfinite(v[i]))
-          throw InputError(std::string(name) + "[" + std::to_string(i) + "] is NaN or infinite, which JSON cannot hold");
+          throw InputError(std::string(name) + "[" + std::to_string(i) +
+                           "] is NaN or infinite, which JSON cannot hold");
     };
     if (!std::isfinite(c.t_s)) throw InputError("t is NaN or infinite, which JSON cannot hold");
     column(c.x_m, "x"), column(c.y_m, "y"), column(c.z_m, "z"), column(c.likelihood, "likelihood");
@@ -100,7 +103,8 @@ ConvertStats convert_log(LogInput& log, std::ostream& out, std::ostream& err, co
   const auto sink_for = [&](LogContent content) -> Sink& {
     if (!sink) {
       stats.content = content;
-      sink = std::make_unique<Sink>(out, binary, content == LogContent::kClouds ? cfl::Content::kClouds : cfl::Content::kSensors,
+      sink = std::make_unique<Sink>(out, binary,
+                                    content == LogContent::kClouds ? cfl::Content::kClouds : cfl::Content::kSensors,
                                     options.zstd_level, in.max_record_bytes);
     }
     return *sink;
@@ -110,27 +114,33 @@ ConvertStats convert_log(LogInput& log, std::ostream& out, std::ostream& err, co
   RecordStats read;
   if (!in.bag_path.empty()) {
     if (!options.bag_topics)
-      throw InputError(in.name + " is a ROS bag: it needs a topic map saying which topic feeds which sensor (--topics FILE; docs/ros.md)");
-    if (options.content == LogContent::kClouds) throw InputError(in.name + " is a ROS bag: it converts to a sensor log, not a hypothesis-cloud log");
+      throw InputError(
+          in.name +
+          " is a ROS bag: it needs a topic map saying which topic feeds which sensor (--topics FILE; docs/ros.md)");
+    if (options.content == LogContent::kClouds)
+      throw InputError(in.name + " is a ROS bag: it converts to a sensor log, not a hypothesis-cloud log");
     Sink& to = sink_for(LogContent::kSensors);
     std::string line;
     read = read_bag(in.bag_path, *options.bag_topics, in.name, loop, err, [&](rosbag_io::Message& m) {
       if (m.kind != rosbag_io::Message::Kind::kPoints) return to.sensor_line(m.record);
       line = "{\"t\":";
       append_log_number(line, m.t_s);
-      line += m.camera_frame ? ",\"type\":\"points\",\"frame\":\"camera\",\"points\":[" : ",\"type\":\"points\",\"frame\":\"root\",\"points\":[";
+      line += m.camera_frame ? ",\"type\":\"points\",\"frame\":\"camera\",\"points\":["
+                             : ",\"type\":\"points\",\"frame\":\"root\",\"points\":[";
       for (std::size_t i = 0; i < m.x.size(); ++i) {
         if (i) line += ',';
         line += '[';
-        append_log_number(line, m.x[i]), line += ',', append_log_number(line, m.y[i]), line += ',', append_log_number(line, m.z[i]);
+        append_log_number(line, m.x[i]), line += ',', append_log_number(line, m.y[i]), line += ',',
+            append_log_number(line, m.z[i]);
         line += ']';
       }
       line += "]}";
       // The record limit is on the text a JSON Lines reader would meet (a float32 coordinate takes
       // up to 17 digits): a record over it is left out here, not written for every reader to refuse.
       if (!binary && line.size() > loop.max_record_bytes)
-        throw InputError("as JSON Lines this cloud of " + std::to_string(m.x.size()) + " points is " + std::to_string(line.size()) +
-                         " bytes, over the record limit of " + std::to_string(loop.max_record_bytes) +
+        throw InputError("as JSON Lines this cloud of " + std::to_string(m.x.size()) + " points is " +
+                         std::to_string(line.size()) + " bytes, over the record limit of " +
+                         std::to_string(loop.max_record_bytes) +
                          " (--max-record-mib); convert to .cfl, which holds it");
       if (m.dropped_points)
         err << in.name << ": message " << m.number << " on " << m.topic << ": " << m.dropped_points
@@ -142,7 +152,8 @@ ConvertStats convert_log(LogInput& log, std::ostream& out, std::ostream& err, co
     read = read_chunks(*in.cfl, in.name, loop, err, [&](const cfl::Chunk& chunk) {
       if (*stats.content == LogContent::kSensors) {
         if (chunk.kind != cfl::ChunkKind::kSensorRecord)
-          throw InputError("chunk kind " + std::to_string(static_cast<std::uint32_t>(chunk.kind)) + " is not a sensor record (16)");
+          throw InputError("chunk kind " + std::to_string(static_cast<std::uint32_t>(chunk.kind)) +
+                           " is not a sensor record (16)");
         return sink->sensor_chunk(chunk.payload);
       }
       cfl::decode_fuse_chunk(chunk, record);
@@ -157,8 +168,9 @@ ConvertStats convert_log(LogInput& log, std::ostream& out, std::ostream& err, co
           case RecordFamily::kFuse: sink_for(LogContent::kClouds); break;
           case RecordFamily::kSensor: sink_for(LogContent::kSensors); break;
           case RecordFamily::kUnknown:
-            throw InputError("neither a hypothesis-cloud record (\"source\" or \"sources\") nor a sensor record "
-                             "(\"type\"), so the log's kind is still unknown (convert --kind says it)");
+            throw InputError(
+                "neither a hypothesis-cloud record (\"source\" or \"sources\") nor a sensor record "
+                "(\"type\"), so the log's kind is still unknown (convert --kind says it)");
         }
       }
       if (*stats.content == LogContent::kSensors) return sink->sensor_line(line);

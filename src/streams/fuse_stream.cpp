@@ -23,7 +23,8 @@ struct FuseWork {
 /// Applies records in order and writes each frame as soon as it exists (streaming).
 class FuseApplier {
  public:
-  FuseApplier(std::ostream& out, Integrator& integrator, FuseStats& stats) : out_(out), integrator_(integrator), stats_(stats) {}
+  FuseApplier(std::ostream& out, Integrator& integrator, FuseStats& stats)
+      : out_(out), integrator_(integrator), stats_(stats) {}
 
   /// False when the output failed.
   bool apply(FuseRecord::Kind kind, const std::vector<std::string>& sources, const HypothesisCloudView& cloud) {
@@ -31,9 +32,7 @@ class FuseApplier {
       case FuseRecord::Kind::kHeader:  // anywhere: these sources are active from here on
         integrator_.declare_sources(sources);
         break;
-      case FuseRecord::Kind::kDetach:
-        integrator_.detach(std::string(cloud.source), cloud.t_s);
-        break;
+      case FuseRecord::Kind::kDetach: integrator_.detach(std::string(cloud.source), cloud.t_s); break;
       case FuseRecord::Kind::kCloud:
         if (auto frame = integrator_.add_cloud(cloud)) {
           text_.clear();
@@ -94,15 +93,16 @@ FuseStats fuse_log(LogInput& log, std::ostream& out, std::ostream& err, Integrat
   const std::string& input_name = in.name;
   FuseStats stats;
   if (!reader.header_damaged() && reader.content() != cfl::Content::kClouds)
-    throw InputError(input_name + ": a .cfl " + cfl::to_string(reader.content()) + ", not a hypothesis-cloud log: give it to generate or run");
+    throw InputError(input_name + ": a .cfl " + cfl::to_string(reader.content()) +
+                     ", not a hypothesis-cloud log: give it to generate or run");
   FuseApplier applier(out, integrator, stats);
   FuseRecordView record;
   // No parse stage to run ahead: a stored cloud's columns are read where they lie in the mapped file.
-  const RecordStats read = read_chunks(reader, input_name, {options.max_record_bytes, OtherRecordErrors::kPropagate}, err,
-                                       [&](const cfl::Chunk& chunk) {
-    cfl::decode_fuse_chunk(chunk, record);
-    return applier.apply(record.kind, record.sources, record.cloud);
-  });
+  const RecordStats read = read_chunks(reader, input_name, {options.max_record_bytes, OtherRecordErrors::kPropagate},
+                                       err, [&](const cfl::Chunk& chunk) {
+                                         cfl::decode_fuse_chunk(chunk, record);
+                                         return applier.apply(record.kind, record.sources, record.cloud);
+                                       });
   take_counts(read, stats);
   return stats;
 }

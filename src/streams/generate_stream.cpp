@@ -50,8 +50,9 @@ class Job {
       return;
     }
     const auto once = [&](bool taken) {
-      if (taken) throw InputError(std::string("a second ") + to_string(r.kind) + " record at t = " + format_number(r.t_s) +
-                                  " s: one a time (the first is kept)");
+      if (taken)
+        throw InputError(std::string("a second ") + to_string(r.kind) + " record at t = " + format_number(r.t_s) +
+                         " s: one a time (the first is kept)");
     };
     switch (r.kind) {
       case Kind::kJoints:
@@ -68,7 +69,8 @@ class Job {
         frame_.wrench = r.wrench;
         break;
       case Kind::kTactile:
-        once(std::any_of(frame_.tactile.begin(), frame_.tactile.end(), [&](const TactileReading& t) { return t.pad == r.tactile.pad; }));
+        once(std::any_of(frame_.tactile.begin(), frame_.tactile.end(),
+                         [&](const TactileReading& t) { return t.pad == r.tactile.pad; }));
         frame_.tactile.push_back(std::move(r.tactile));
         break;
       case Kind::kPoints:
@@ -120,10 +122,12 @@ class Job {
  private:
   void emit(const SensorFrame& frame, const std::map<SensorRecord::Kind, std::size_t>& lines) {
     const GeneratedClouds generated = generators_.generate(frame);
-    for (const std::string& w : generated.warnings) err_ << at(line_for(lines, "joints", first_line_)) << ": warning: " << w << '\n';
+    for (const std::string& w : generated.warnings)
+      err_ << at(line_for(lines, "joints", first_line_)) << ": warning: " << w << '\n';
     for (const GeneratorFailure& f : generated.failures) {
       ++stats_.failures;
-      err_ << at(line_for(lines, f.generator, first_line_)) << ": " << f.generator << " generator: " << f.message << '\n';
+      err_ << at(line_for(lines, f.generator, first_line_)) << ": " << f.generator << " generator: " << f.message
+           << '\n';
     }
     if (fusion_) {
       fusion_->apply_source_changes(generated.clouds, frame.t_s);
@@ -150,8 +154,8 @@ class Job {
           }
         } catch (const std::exception& e) {  // InputError (a point off the grid), FrameError, bad_alloc
           ++stats_.failures;
-          err_ << at(first_line_) << ": fusing the " << json_quoted(cloud.source) << " cloud at t = "
-               << format_number(cloud.t_s) << " s: " << e.what() << '\n';
+          err_ << at(first_line_) << ": fusing the " << json_quoted(cloud.source)
+               << " cloud at t = " << format_number(cloud.t_s) << " s: " << e.what() << '\n';
         }
       }
       if (!text_.empty() && !write(text_)) return;  // streaming: each result leaves as soon as it exists
@@ -219,10 +223,10 @@ class Job {
   static std::size_t line_for(const std::map<SensorRecord::Kind, std::size_t>& lines, const std::string& generator,
                               std::size_t fallback) {
     using Kind = SensorRecord::Kind;
-    static const std::map<std::string, Kind> inputs = {
-        {"tactile", Kind::kTactile}, {"force_torque", Kind::kWrench}, {"range", Kind::kPoints},
-        {"finger_pose", Kind::kJoints}, {"motion", Kind::kJoints}, {"joints", Kind::kJoints},
-        {"simulator", Kind::kObjectPose}};
+    static const std::map<std::string, Kind> inputs = {{"tactile", Kind::kTactile},     {"force_torque", Kind::kWrench},
+                                                       {"range", Kind::kPoints},        {"finger_pose", Kind::kJoints},
+                                                       {"motion", Kind::kJoints},       {"joints", Kind::kJoints},
+                                                       {"simulator", Kind::kObjectPose}};
     const auto input = inputs.find(generator);
     if (input == inputs.end()) return fallback;
     const auto it = lines.find(input->second);
@@ -242,7 +246,7 @@ class Job {
   bool messages_ = false;
   std::map<SensorRecord::Kind, std::size_t> lines_;
   std::string text_;
-  SourceBook book_;                   // generate: the sources, written as records
+  SourceBook book_;  // generate: the sources, written as records
   std::optional<FrameFusion> fusion_;  // run: the generators into the integrator
   const std::function<void(const Frame&, const Integrator&)>& on_frame_;
   std::optional<cfl::Writer> binary_;  // generate with LogFormat::kCfl
@@ -267,7 +271,9 @@ GenerateStats generate_stream(std::istream& in, const std::string& input_name, s
   };
   const RecordStats read = read_records_pipelined<SensorWork>(
       in, input_name, {options.max_record_bytes, OtherRecordErrors::kReject}, err, generators.config().threads,
-      [&] { return std::make_unique<SensorWork>(SensorWork{sensors, options.base_dir, {}}); },
+      [&] {
+        return std::make_unique<SensorWork>(SensorWork{sensors, options.base_dir, {}});
+      },
       [&](SensorWork& work, std::size_t line_number) {
         if (options.stop && options.stop->load()) return !(stats.interrupted = true);
         job.add(work.record, line_number);
@@ -285,34 +291,38 @@ namespace {
 GenerateStats generate_bag(LogInput::Impl& in, std::ostream& out, std::ostream& err, const SensorModel& sensors,
                            GeneratorSet& generators, Integrator* integrator, const GenerateStreamOptions& options) {
   if (!options.bag_topics)
-    throw InputError(in.name + " is a ROS bag: it needs a topic map saying which topic feeds which sensor (--topics FILE; docs/ros.md)");
+    throw InputError(
+        in.name +
+        " is a ROS bag: it needs a topic map saying which topic feeds which sensor (--topics FILE; docs/ros.md)");
   GenerateStats stats;
   Job job(in.name, out, err, generators, integrator, stats, options);
   job.number_messages();
   SensorRecord record;
-  const RecordStats read = read_bag(in.bag_path, *options.bag_topics, in.name, {options.max_record_bytes, OtherRecordErrors::kReject},
-                                    err, [&](rosbag_io::Message& m) {
-                                      if (options.stop && options.stop->load()) return !(stats.interrupted = true);
-                                      if (m.kind == rosbag_io::Message::Kind::kPoints) {
-                                        record = SensorRecord{};
-                                        record.kind = SensorRecord::Kind::kPoints;
-                                        record.t_s = m.t_s;
-                                        record.points.x = std::move(m.x), record.points.y = std::move(m.y), record.points.z = std::move(m.z);
-                                        record.points_in_camera_frame = m.camera_frame;
-                                        record.dropped_points = m.dropped_points;
-                                      } else {
-                                        parse_sensor_record(m.record, sensors, options.base_dir, record);
-                                      }
-                                      try {
-                                        job.add(record, m.number);
-                                      } catch (const InputError& e) {
-                                        if (std::string_view(e.what()).rfind("time goes backwards", 0) != 0) throw;
-                                        throw InputError(std::string(e.what()) + " (more than reorder_s late in stamp order; "
-                                                         "when one topic's stamps run on another clock, stamps: bag in the "
-                                                         "topic map orders by the bag's receipt times)");
-                                      }
-                                      return !stats.write_failed;
-                                    });
+  const RecordStats read =
+      read_bag(in.bag_path, *options.bag_topics, in.name, {options.max_record_bytes, OtherRecordErrors::kReject}, err,
+               [&](rosbag_io::Message& m) {
+                 if (options.stop && options.stop->load()) return !(stats.interrupted = true);
+                 if (m.kind == rosbag_io::Message::Kind::kPoints) {
+                   record = SensorRecord{};
+                   record.kind = SensorRecord::Kind::kPoints;
+                   record.t_s = m.t_s;
+                   record.points.x = std::move(m.x), record.points.y = std::move(m.y), record.points.z = std::move(m.z);
+                   record.points_in_camera_frame = m.camera_frame;
+                   record.dropped_points = m.dropped_points;
+                 } else {
+                   parse_sensor_record(m.record, sensors, options.base_dir, record);
+                 }
+                 try {
+                   job.add(record, m.number);
+                 } catch (const InputError& e) {
+                   if (std::string_view(e.what()).rfind("time goes backwards", 0) != 0) throw;
+                   throw InputError(std::string(e.what()) +
+                                    " (more than reorder_s late in stamp order; "
+                                    "when one topic's stamps run on another clock, stamps: bag in the "
+                                    "topic map orders by the bag's receipt times)");
+                 }
+                 return !stats.write_failed;
+               });
   stats.records = read.records;
   stats.rejected = read.rejected;
   stats.damaged = read.damaged;
@@ -330,20 +340,21 @@ GenerateStats generate_log(LogInput& log, std::ostream& out, std::ostream& err, 
   cfl::Reader& reader = *in.cfl;
   const std::string& input_name = in.name;
   if (!reader.header_damaged() && reader.content() != cfl::Content::kSensors)
-    throw InputError(input_name + ": a .cfl " + cfl::to_string(reader.content()) + ", not a sensor log: give it to fuse");
+    throw InputError(input_name + ": a .cfl " + cfl::to_string(reader.content()) +
+                     ", not a sensor log: give it to fuse");
   GenerateStats stats;
   Job job(input_name, out, err, generators, integrator, stats, options);
   SensorRecord record;
-  const RecordStats read = read_chunks(reader, input_name, {options.max_record_bytes, OtherRecordErrors::kReject}, err,
-                                       [&](const cfl::Chunk& chunk) {
-                                         if (options.stop && options.stop->load()) return !(stats.interrupted = true);
-                                         if (chunk.kind != cfl::ChunkKind::kSensorRecord)
-                                           throw InputError("chunk kind " + std::to_string(static_cast<std::uint32_t>(chunk.kind)) +
-                                                            " is not a sensor record (16)");
-                                         parse_sensor_chunk(chunk.payload, sensors, options.base_dir, record);
-                                         job.add(record, chunk.number);
-                                         return !stats.write_failed;
-                                       });
+  const RecordStats read = read_chunks(
+      reader, input_name, {options.max_record_bytes, OtherRecordErrors::kReject}, err, [&](const cfl::Chunk& chunk) {
+        if (options.stop && options.stop->load()) return !(stats.interrupted = true);
+        if (chunk.kind != cfl::ChunkKind::kSensorRecord)
+          throw InputError("chunk kind " + std::to_string(static_cast<std::uint32_t>(chunk.kind)) +
+                           " is not a sensor record (16)");
+        parse_sensor_chunk(chunk.payload, sensors, options.base_dir, record);
+        job.add(record, chunk.number);
+        return !stats.write_failed;
+      });
   stats.records = read.records;
   stats.rejected = read.rejected;
   stats.damaged = read.damaged;

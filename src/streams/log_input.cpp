@@ -12,13 +12,13 @@
 namespace contactfuse {
 namespace {
 
-
 /// A device other than a terminal or /dev/null (/dev/zero, /dev/urandom, a disk) is an endless or
 /// unbounded stream, not a log: reading it would never end. Files, pipes, sockets, terminals and
 /// /dev/null (an empty log) are read. Decided from stat(), without opening anything but a character
 /// device (to ask whether it is a terminal): opening a FIFO to look at it would wake its writer early.
 void refuse_devices(const struct stat& st, int fd, const std::string& path, const std::string& name) {
-  if (S_ISBLK(st.st_mode)) throw InputError("input '" + name + "' is a device, not a log: give a file, a pipe or - for standard input");
+  if (S_ISBLK(st.st_mode))
+    throw InputError("input '" + name + "' is a device, not a log: give a file, a pipe or - for standard input");
   if (!S_ISCHR(st.st_mode)) return;
   struct stat null {};
   if (::stat("/dev/null", &null) == 0 && S_ISCHR(null.st_mode) && null.st_rdev == st.st_rdev) return;  // empty: fine
@@ -29,12 +29,15 @@ void refuse_devices(const struct stat& st, int fd, const std::string& path, cons
     terminal = isatty(probe) != 0;
     ::close(probe);
   }
-  if (!terminal) throw InputError("input '" + name + "' is a device, not a log: give a file, a pipe or - for standard input");
+  if (!terminal)
+    throw InputError("input '" + name + "' is a device, not a log: give a file, a pipe or - for standard input");
 }
 
 }  // namespace
 
-const char* to_string(LogContent content) { return content == LogContent::kClouds ? "hypothesis-cloud log" : "sensor log"; }
+const char* to_string(LogContent content) {
+  return content == LogContent::kClouds ? "hypothesis-cloud log" : "sensor log";
+}
 
 LogInput::LogInput(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 LogInput::~LogInput() = default;

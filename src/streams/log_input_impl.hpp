@@ -39,9 +39,9 @@ struct LogInput::Impl {
   std::string name;
   std::size_t max_record_bytes = kDefaultMaxRecordBytes;
   std::optional<cfl::Reader> cfl;  ///< a .cfl log
-  std::ifstream file;              ///< a JSON Lines file
-  std::istream* text = nullptr;    ///< the JSON Lines stream: &file or &std::cin
-  std::string bag_path;            ///< a ROS bag: opened by its reader (rosbag needs the path)
+  std::ifstream file;  ///< a JSON Lines file
+  std::istream* text = nullptr;  ///< the JSON Lines stream: &file or &std::cin
+  std::string bag_path;  ///< a ROS bag: opened by its reader (rosbag needs the path)
   std::unique_ptr<PrefixedBuffer> prefixed;  ///< standard input that began with '#', looked at
   std::unique_ptr<std::istream> prefixed_stream;
 };

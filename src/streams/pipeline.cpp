@@ -13,10 +13,8 @@ namespace contactfuse {
 
 struct Pipeline::Impl {
   Impl(RobotDescription description, RunConfig run_config)
-      : robot(std::move(description)),
-        config((run_config.validate(), std::move(run_config))),
-        generators(robot.robot, robot.sensors, config.generators),
-        integrator(config.integrator),
+      : robot(std::move(description)), config((run_config.validate(), std::move(run_config))),
+        generators(robot.robot, robot.sensors, config.generators), integrator(config.integrator),
         // As `run`: a source is detached once its entries have expired.
         fusion(generators, integrator, config.integrator.timeout_s) {}
 
@@ -42,11 +40,12 @@ void check_finite(const Eigen::Vector3d& v, const std::string& what) {
 void check_readings(const SensorReadings& r, const SensorModel& sensors, double newest_t_s) {
   if (!std::isfinite(r.t_s)) throw InputError("t must be finite");
   if (!(r.t_s > newest_t_s))
-    throw InputError("t = " + format_number(r.t_s) + " s is not after the previous step's " + format_number(newest_t_s) +
-                     " s: one step a sensor frame, in time order");
+    throw InputError("t = " + format_number(r.t_s) + " s is not after the previous step's " +
+                     format_number(newest_t_s) + " s: one step a sensor frame, in time order");
   for (const auto& [joint, value] : r.joints) {
     if (joint.empty()) throw InputError("joints has an empty joint name");
-    if (!std::isfinite(value)) throw InputError("joint " + json_quoted(joint) + " = " + format_number(value) + " is not finite");
+    if (!std::isfinite(value))
+      throw InputError("joint " + json_quoted(joint) + " = " + format_number(value) + " is not finite");
   }
   if (r.wrench) {
     constexpr double kMaxWrench = 1e12;  // as a sensor log's wrench record
@@ -63,15 +62,17 @@ void check_readings(const SensorReadings& r, const SensorModel& sensors, double 
     if (!pad->within_limits())
       throw InputError("tactile pad " + json_quoted(t.pad) + " is beyond the limits of a pad in the sensor model");
     for (std::size_t j = 0; j < k; ++j)
-      if (r.tactile[j].pad == t.pad) throw InputError("tactile pad " + json_quoted(t.pad) + " is given twice: one reading a pad");
+      if (r.tactile[j].pad == t.pad)
+        throw InputError("tactile pad " + json_quoted(t.pad) + " is given twice: one reading a pad");
     const std::size_t n = static_cast<std::size_t>(pad->rows) * static_cast<std::size_t>(pad->cols);
     if (t.values.size() != n)
-      throw InputError("tactile pad " + json_quoted(t.pad) + " has " + std::to_string(pad->rows) + " x " + std::to_string(pad->cols) +
-                       " = " + std::to_string(n) + " taxels, got " + std::to_string(t.values.size()) + " values");
+      throw InputError("tactile pad " + json_quoted(t.pad) + " has " + std::to_string(pad->rows) + " x " +
+                       std::to_string(pad->cols) + " = " + std::to_string(n) + " taxels, got " +
+                       std::to_string(t.values.size()) + " values");
     for (std::size_t i = 0; i < n; ++i)
       if (!(t.values[i] >= 0.0) || !std::isfinite(t.values[i]))
-        throw InputError("tactile pad " + json_quoted(t.pad) + ": values[" + std::to_string(i) + "] = " +
-                         format_number(t.values[i]) + " is not a finite value >= 0");
+        throw InputError("tactile pad " + json_quoted(t.pad) + ": values[" + std::to_string(i) +
+                         "] = " + format_number(t.values[i]) + " is not a finite value >= 0");
   }
   if (r.points) {
     const PointCloudSoA& p = *r.points;

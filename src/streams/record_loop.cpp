@@ -45,8 +45,7 @@ bool process_record(const RecordPlace& place, std::size_t length, const RecordLo
     // Reported as changing nothing: the integrator gives the strong guarantee (fuse), and the
     // sensor-log parser writes only its output record (generate).
     ++stats.rejected;
-    err << place << ": out of memory reading this " << length
-        << "-byte record; it changed nothing\n";
+    err << place << ": out of memory reading this " << length << "-byte record; it changed nothing\n";
   } catch (const std::exception& e) {
     if (options.other_errors == OtherRecordErrors::kPropagate) throw;
     ++stats.rejected;
@@ -64,7 +63,8 @@ bool read_serially(LineReader& reader, std::size_t& line_number, const std::stri
     ++line_number;
     if (length <= options.max_record_bytes && blank_line(line)) continue;  // blank lines are not records
     ++taken;
-    if (!process_record(input_name, line_number, length, options, err, stats, [&] { return handle(line, line_number); }))
+    if (!process_record(input_name, line_number, length, options, err, stats,
+                        [&] { return handle(line, line_number); }))
       return false;
   }
   return taken == max_records;

@@ -52,7 +52,7 @@ namespace contactfuse {
 /// std::bad_alloc (which it always reports).
 enum class OtherRecordErrors {
   kPropagate,  ///< let it escape: the handler does not promise that such a record changed nothing
-  kReject,     ///< report it and count the record as rejected, like an InputError
+  kReject,  ///< report it and count the record as rejected, like an InputError
 };
 
 /// read_records_pipelined runs its first records serially and pipelines the rest only when they
@@ -69,11 +69,11 @@ struct RecordLoopOptions {
 };
 
 struct RecordStats {
-  std::size_t records = 0;        ///< non-blank lines read
-  std::size_t rejected = 0;       ///< records skipped for a reason printed on the error stream
+  std::size_t records = 0;  ///< non-blank lines read
+  std::size_t rejected = 0;  ///< records skipped for a reason printed on the error stream
   std::size_t failed_frames = 0;  ///< records taken whose frame could not be built (FrameError, printed)
-  bool write_failed = false;      ///< the handler reported a failed output; reading stopped there
-  bool damaged = false;           ///< a .cfl log ended at damage (reported on the error stream)
+  bool write_failed = false;  ///< the handler reported a failed output; reading stopped there
+  bool damaged = false;  ///< a .cfl log ended at damage (reported on the error stream)
 };
 
 /// Where a record is, for its messages: "INPUT:LINE" in a text log, "INPUT: chunk N (byte O)" in a .cfl
@@ -165,7 +165,8 @@ RecordStats read_records_pipelined(std::istream& in, const std::string& input_na
     if (!read_serially(reader, line_number, input_name, options, err, stats, serial, kPipelineProbeRecords))
       return stats;  // the input ended, or the output failed
     if (probed_bytes < options.pipeline_min_record_bytes * kPipelineProbeRecords) {
-      read_serially(reader, line_number, input_name, options, err, stats, serial, std::numeric_limits<std::size_t>::max());
+      read_serially(reader, line_number, input_name, options, err, stats, serial,
+                    std::numeric_limits<std::size_t>::max());
       return stats;
     }
   }
@@ -186,39 +187,35 @@ RecordStats read_records_pipelined(std::istream& in, const std::string& input_na
   arena.execute([&] {
     tbb::parallel_pipeline(
         in_flight,
-        tbb::make_filter<void, Token*>(tbb::filter_mode::serial_in_order,
-                                       [&](tbb::flow_control& control) -> Token* {
-                                         Token& t = *ring[sequence % in_flight];
-                                         for (;;) {
-                                           if (stop.load() || !reader.next(t.line, t.length)) {
-                                             control.stop();
-                                             return nullptr;
-                                           }
-                                           ++line_number;
-                                           if (too_long(t) || !blank_line(t.line)) break;  // blank lines are not records
-                                         }
-                                         t.line_number = line_number, t.error = nullptr;
-                                         ++sequence;
-                                         return &t;
-                                       }) &
-            tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel,
-                                             [&](Token* t) {
-                                               if (too_long(*t) || stop.load()) return t;
-                                               try {
-                                                 t->work->parse(t->line);
-                                               } catch (...) {  // reported in order, by the last stage
-                                                 t->error = std::current_exception();
-                                               }
-                                               return t;
-                                             }) &
-            tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, [&](Token* t) {
-              if (stop.load()) return;
-              const bool ok = process_record(input_name, t->line_number, t->length, options, err, stats, [&] {
-                if (t->error) std::rethrow_exception(t->error);
-                return apply(*t->work, t->line_number);
-              });
-              if (!ok) stop = true;
-            }));
+        tbb::make_filter<void, Token*>(tbb::filter_mode::serial_in_order, [&](tbb::flow_control& control) -> Token* {
+          Token& t = *ring[sequence % in_flight];
+          for (;;) {
+            if (stop.load() || !reader.next(t.line, t.length)) {
+              control.stop();
+              return nullptr;
+            }
+            ++line_number;
+            if (too_long(t) || !blank_line(t.line)) break;  // blank lines are not records
+          }
+          t.line_number = line_number, t.error = nullptr;
+          ++sequence;
+          return &t;
+        }) & tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel, [&](Token* t) {
+          if (too_long(*t) || stop.load()) return t;
+          try {
+            t->work->parse(t->line);
+          } catch (...) {  // reported in order, by the last stage
+            t->error = std::current_exception();
+          }
+          return t;
+        }) & tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, [&](Token* t) {
+          if (stop.load()) return;
+          const bool ok = process_record(input_name, t->line_number, t->length, options, err, stats, [&] {
+            if (t->error) std::rethrow_exception(t->error);
+            return apply(*t->work, t->line_number);
+          });
+          if (!ok) stop = true;
+        }));
   });
   return stats;
 }

@@ -32,9 +32,7 @@ class SourceBook {
     }
     return out;
   }
-  void forget(const std::string& source) {
-    declared_.erase(std::find(declared_.begin(), declared_.end(), source));
-  }
+  void forget(const std::string& source) { declared_.erase(std::find(declared_.begin(), declared_.end(), source)); }
 
   /// Records the clouds' deliveries; returns the sources among them not live yet, in cloud order.
   /// declare() them once their declaration is applied.
@@ -47,11 +45,13 @@ class SourceBook {
         fresh.push_back(cloud.source);
     return fresh;
   }
-  void declare(const std::vector<std::string>& sources) { declared_.insert(declared_.end(), sources.begin(), sources.end()); }
+  void declare(const std::vector<std::string>& sources) {
+    declared_.insert(declared_.end(), sources.begin(), sources.end());
+  }
 
  private:
   double detach_after_s_;
-  std::vector<std::string> declared_;            // live: declared, not detached since
+  std::vector<std::string> declared_;  // live: declared, not detached since
   std::map<std::string, double> last_delivery_;  // source → t of its newest cloud
 };
 

@@ -7,7 +7,8 @@ std::vector<std::string> ReportOnce::filter(const std::vector<std::string>& repo
   for (const std::string& line : report) {
     if (full_ || seen_.count(line)) continue;
     if (seen_.size() == kMaxRemembered) {
-      fresh.push_back("more than " + std::to_string(kMaxRemembered) + " different warnings: further ones are not listed");
+      fresh.push_back("more than " + std::to_string(kMaxRemembered) +
+                      " different warnings: further ones are not listed");
       full_ = true;
       continue;
     }

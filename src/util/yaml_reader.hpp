@@ -78,7 +78,8 @@ class YamlReader {
   }
 
   /// Applies each key of the map `node` to its setter; a key without one is an error naming the known ones.
-  void fields(const YAML::Node& node, const std::string& what, std::initializer_list<std::pair<const char*, Setter>> setters) const {
+  void fields(const YAML::Node& node, const std::string& what,
+              std::initializer_list<std::pair<const char*, Setter>> setters) const {
     if (!node.IsMap()) fail(node, what + " must be a map of keys");
     no_repeated_keys(node, what);
     for (const auto& item : node) {
@@ -123,17 +124,29 @@ class YamlReader {
       if (!item.first.IsScalar()) continue;  // reported as a wrong key type by the caller
       const std::string key = item.first.Scalar();
       const auto [at, fresh] = seen.emplace(key, item.first.Mark().line + 1);
-      if (!fresh) fail(item.first, "key '" + key + "' appears twice in " + what + " (first at line " + std::to_string(at->second) + ")");
+      if (!fresh)
+        fail(item.first,
+             "key '" + key + "' appears twice in " + what + " (first at line " + std::to_string(at->second) + ")");
     }
   }
 
   // Setters for fields(): each writes one typed value.
-  Setter real(double& out) const { return [&out](const YAML::Node& n) { out = n.as<double>(); }; }
-  Setter integer(int& out) const { return [&out](const YAML::Node& n) { out = n.as<int>(); }; }
+  Setter real(double& out) const {
+    return [&out](const YAML::Node& n) { out = n.as<double>(); };
+  }
+  Setter integer(int& out) const {
+    return [&out](const YAML::Node& n) { out = n.as<int>(); };
+  }
   /// A count: yaml-cpp refuses a minus sign or a fraction for an unsigned type (it takes `+1` and hex).
-  Setter count(std::size_t& out) const { return [&out](const YAML::Node& n) { out = n.as<std::size_t>(); }; }
-  Setter flag(bool& out) const { return [&out](const YAML::Node& n) { out = n.as<bool>(); }; }
-  Setter name(std::string& out) const { return [&out](const YAML::Node& n) { out = n.as<std::string>(); }; }
+  Setter count(std::size_t& out) const {
+    return [&out](const YAML::Node& n) { out = n.as<std::size_t>(); };
+  }
+  Setter flag(bool& out) const {
+    return [&out](const YAML::Node& n) { out = n.as<bool>(); };
+  }
+  Setter name(std::string& out) const {
+    return [&out](const YAML::Node& n) { out = n.as<std::string>(); };
+  }
   Setter names(std::vector<std::string>& out) const {
     return [&out](const YAML::Node& n) { out = n.as<std::vector<std::string>>(); };
   }

@@ -87,7 +87,9 @@ TEST(SteadyState, FusingCloudsAllocatesNothingOnceWarm) {
     const int total = k.warm_clouds + k.measured_clouds;
     for (int c = 0; c < total; ++c)
       clouds.push_back(box_cloud(c % 2 ? "tactile" : "ft", k.points, k.box_m, 0.01 * (c + 1), rng, c % 2 == 0));
-    const auto add = [&](int c) { space.add_cloud(clouds[static_cast<std::size_t>(c)], HypothesisSpace::Expiry{0.01 * (c + 1), 0.05}); };
+    const auto add = [&](int c) {
+      space.add_cloud(clouds[static_cast<std::size_t>(c)], HypothesisSpace::Expiry{0.01 * (c + 1), 0.05});
+    };
     for (int c = 0; c < k.warm_clouds; ++c) add(c);
     const std::size_t slots = space.slot_count();
     const std::size_t allocations = allocations_of([&] {

@@ -51,8 +51,10 @@ TEST(Baselines, PclClustersAreTheUnionFindComponents) {
       std::map<int, std::uint32_t> forward;
       std::map<std::uint32_t, int> backward;
       for (std::size_t i = 0; i < roots.size(); ++i) {
-        ASSERT_TRUE(forward.emplace(pcl[i], roots[i]).first->second == roots[i]) << "voxel " << i << ", tolerance " << tolerance;
-        ASSERT_TRUE(backward.emplace(roots[i], pcl[i]).first->second == pcl[i]) << "voxel " << i << ", tolerance " << tolerance;
+        ASSERT_TRUE(forward.emplace(pcl[i], roots[i]).first->second == roots[i])
+            << "voxel " << i << ", tolerance " << tolerance;
+        ASSERT_TRUE(backward.emplace(roots[i], pcl[i]).first->second == pcl[i])
+            << "voxel " << i << ", tolerance " << tolerance;
       }
       EXPECT_EQ(forward.size(), clusters);
       EXPECT_GT(clusters, 1u);

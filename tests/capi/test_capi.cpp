@@ -95,7 +95,8 @@ TEST(CApi, BadConfigAndNullArgumentsAreStatusesWithMessages) {
   EXPECT_EQ(cf_integrator_create(&config, &fuser), CF_INVALID_INPUT);
   EXPECT_EQ(cf_integrator_create(&config, nullptr), CF_INVALID_ARGUMENT);
   EXPECT_EQ(cf_add_cloud(nullptr, nullptr, nullptr), CF_INVALID_ARGUMENT);
-  EXPECT_NE(std::string(cf_last_error()).find("cf_add_cloud: integrator is NULL"), std::string::npos) << cf_last_error();
+  EXPECT_NE(std::string(cf_last_error()).find("cf_add_cloud: integrator is NULL"), std::string::npos)
+      << cf_last_error();
   EXPECT_EQ(cf_take_frame(nullptr), CF_INVALID_ARGUMENT);
   cf_integrator_destroy(nullptr);  // accepted
   cf_log_close(nullptr);
@@ -115,7 +116,7 @@ TEST(CApi, AFrameOfOneVoxel) {
   cf_contact c;
   ASSERT_EQ(cf_frame_contact(fuser, 0, &c), CF_OK);
   EXPECT_DOUBLE_EQ(c.position_m[0], 0.0025);  // the voxel's centre
-  EXPECT_DOUBLE_EQ(c.mass, 0.5);              // rule 2: the points' likelihoods add up in their voxel
+  EXPECT_DOUBLE_EQ(c.mass, 0.5);  // rule 2: the points' likelihoods add up in their voxel
   EXPECT_EQ(c.voxels, 1u);
   EXPECT_EQ(c.has_force, 0);
   EXPECT_EQ(c.id, -1);
@@ -171,7 +172,8 @@ TEST(CApi, LogReaderReportsABadRecordAndReadsOn) {
   {
     std::ofstream f(path);
     f << "{\"sources\": [\"a\"]}\n\n{\"t\": 1, \"source\": \"a\", \"points\": [[0, 0]], \"likelihood\": 0.5}\n"
-      << "{\"t\": 1, \"source\": \"a\", \"type\": \"regular\", \"points\": [[0.001, 0, 0], [0.002, 0, 0]], \"likelihood\": [0.5, 0.25]}\n"
+      << "{\"t\": 1, \"source\": \"a\", \"type\": \"regular\", \"points\": [[0.001, 0, 0], [0.002, 0, 0]], "
+         "\"likelihood\": [0.5, 0.25]}\n"
       << "{\"t\": 2, \"source\": \"a\", \"detach\": true}\n{\"sources\": [\"b\"]}\n";
   }
   cf_log* log = nullptr;

@@ -67,7 +67,8 @@ struct Step {
     for (const std::string& n : joint_names) joint_name_ptrs.push_back(n.c_str());
     r.joint_count = joint_names.size(), r.joint_names = joint_name_ptrs.data(), r.joint_values = joint_values.data();
     tactile.clear();
-    for (std::size_t k = 0; k < pads.size(); ++k) tactile.push_back({pads[k].c_str(), taxels[k].size(), taxels[k].data()});
+    for (std::size_t k = 0; k < pads.size(); ++k)
+      tactile.push_back({pads[k].c_str(), taxels[k].size(), taxels[k].data()});
     r.tactile_count = tactile.size(), r.tactile = tactile.data();
     r.point_count = x.size(), r.x_m = x.data(), r.y_m = y.data(), r.z_m = z.data();
     if (r.has_object && !mesh.empty()) r.object_mesh = mesh.c_str();
@@ -89,7 +90,8 @@ std::vector<Step> steps_of(const std::string& log) {
     if (fresh) cf_readings_default(&s.r), s.r.t_s = t;
     const std::string type = j["type"];
     if (type == "joints") {
-      for (const auto& [name, value] : j["positions"].items()) s.joint_names.push_back(name), s.joint_values.push_back(value);
+      for (const auto& [name, value] : j["positions"].items())
+        s.joint_names.push_back(name), s.joint_values.push_back(value);
     } else if (type == "hand") {
       if (j.contains("commanded")) s.r.hand_commanded = j["commanded"].get<bool>() ? 1 : 0;
       if (j.contains("actuated")) s.r.hand_actuated = j["actuated"].get<bool>() ? 1 : 0;
@@ -128,7 +130,9 @@ TEST_P(PipelineLog, StepsGiveTheFramesRunWrites) {
   for (const int events : {0, 1}) {
     for (const int threads : {1, 2}) {
       cf_pipeline* p = nullptr;
-      ASSERT_EQ(cf_pipeline_create((kData + "/robot").c_str(), (kData + "/config/defaults.yml").c_str(), threads, events, &p), CF_OK)
+      ASSERT_EQ(
+          cf_pipeline_create((kData + "/robot").c_str(), (kData + "/config/defaults.yml").c_str(), threads, events, &p),
+          CF_OK)
           << cf_last_error();
       std::string text;
       std::size_t contacts = 0;
@@ -154,7 +158,8 @@ TEST_P(PipelineLog, StepsGiveTheFramesRunWrites) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(ShippedLogs, PipelineLog, ::testing::Values("camera_push", "finger_touch", "force_touch", "tactile_touch"));
+INSTANTIATE_TEST_SUITE_P(ShippedLogs, PipelineLog,
+                         ::testing::Values("camera_push", "finger_touch", "force_touch", "tactile_touch"));
 
 TEST(CapiPipeline, BadReadingsAreRefusedAndChangeNothing) {
   cf_pipeline* p = nullptr;

@@ -48,7 +48,8 @@ TEST(Condensation, ClustersWithinTheMergeRadiusAreOneContact) {
   // Three pieces: (0,0,0)+(1,0,0) (centroid x ≈ 0.83), (3,0,0) two voxels past it (a gap of one voxel),
   // and (9,0,0) far away.
   HypothesisSpace space(1.0);
-  space.add_cloud(cloud("a", 0, {{0.2, 0.2, 0.2, 0.5}, {1.2, 0.2, 0.2, 0.25}, {3.2, 0.2, 0.2, 0.4}, {9.2, 0.2, 0.2, 0.3}}));
+  space.add_cloud(
+      cloud("a", 0, {{0.2, 0.2, 0.2, 0.5}, {1.2, 0.2, 0.2, 0.25}, {3.2, 0.2, 0.2, 0.4}, {9.2, 0.2, 0.2, 0.3}}));
   CondensationConfig seed{CondensationMethod::kCluster, std::nullopt};
   EXPECT_EQ(condense(space, seed).size(), 3u) << "the seed's components";
   CondensationConfig merged = seed;

@@ -40,11 +40,11 @@ std::string rejection(const std::function<void(Config&)>& change) {
   } while (0)
 
 // Config::member = value is within the documented range.
-#define EXPECT_ACCEPTS(Config, member, value)                                          \
-  do {                                                                                 \
-    Config c;                                                                          \
-    c.member = value;                                                                  \
-    EXPECT_NO_THROW(c.validate()) << #member " = " #value;                             \
+#define EXPECT_ACCEPTS(Config, member, value)              \
+  do {                                                     \
+    Config c;                                              \
+    c.member = value;                                      \
+    EXPECT_NO_THROW(c.validate()) << #member " = " #value; \
   } while (0)
 
 TEST(Configs, TheDefaultsAreValid) {
@@ -62,7 +62,8 @@ TEST(Configs, TheDefaultsAreValid) {
 }
 
 TEST(Configs, CondensationAndIntegrator) {
-  EXPECT_REJECTS(CondensationConfig, method, static_cast<CondensationMethod>(7), "method must be cluster, centroid or threshold");
+  EXPECT_REJECTS(CondensationConfig, method, static_cast<CondensationMethod>(7),
+                 "method must be cluster, centroid or threshold");
   EXPECT_REJECTS(CondensationConfig, threshold, 0.0, "threshold must lie in (0, 1]");
   EXPECT_REJECTS(CondensationConfig, threshold, 1.5, "threshold must lie in (0, 1]");
   EXPECT_REJECTS(CondensationConfig, threshold, kNaN, "threshold");
@@ -143,7 +144,8 @@ TEST(Configs, SurfaceGenerators) {
   EXPECT_REJECTS(MotionEstimationConfig, likelihood, 1.5, "motion estimation: likelihood must lie in [0, 1]");
   EXPECT_REJECTS(MotionEstimationConfig, likelihood, kNaN, "likelihood");
   EXPECT_REJECTS(MotionEstimationConfig, spacing_m, 1e-5, "motion estimation: spacing_m must be at least 1e-4 m");
-  EXPECT_REJECTS(MotionEstimationConfig, min_advance_m, -1e-3, "motion estimation: min_advance_m must be finite and >= 0");
+  EXPECT_REJECTS(MotionEstimationConfig, min_advance_m, -1e-3,
+                 "motion estimation: min_advance_m must be finite and >= 0");
   EXPECT_REJECTS(MotionEstimationConfig, min_advance_m, kNaN, "min_advance_m");
   EXPECT_REJECTS(FingerPoseConfig, source, "", "finger pose: source must not be empty");
   EXPECT_REJECTS(FingerPoseConfig, threshold_rad, -0.01, "finger pose: threshold_rad");
@@ -165,7 +167,8 @@ TEST(Configs, SurfaceGenerators) {
   EXPECT_REJECTS(S, refine.max_rms_m, 0.0, "pose refinement: max_rms_m must be > 0");
   using P = ObjectPoseRefinementConfig;
   EXPECT_REJECTS(P, start_correspondence_m, kNaN, "pose refinement: start_correspondence_m must be > 0");
-  EXPECT_REJECTS(P, final_correspondence_m, 0.1, "pose refinement: final_correspondence_m must lie in (0, start_correspondence_m]");
+  EXPECT_REJECTS(P, final_correspondence_m, 0.1,
+                 "pose refinement: final_correspondence_m must lie in (0, start_correspondence_m]");
   EXPECT_REJECTS(P, final_correspondence_m, 0.0, "final_correspondence_m");
   EXPECT_REJECTS(P, max_iterations, 0, "pose refinement: max_iterations must be >= 1");
   EXPECT_REJECTS(P, converged_step_m, -1.0, "pose refinement: converged_step_m");

@@ -129,8 +129,9 @@ void run_random_operations(int threads, std::uint64_t seed) {
         while (chosen.size() < n)
           chosen[{static_cast<int>(rng() % 24), static_cast<int>(rng() % 24), static_cast<int>(rng() % 24)}] = u(rng);
         const double type_draw = u(rng);
-        const HypothesisType type = type_draw < 0.7 ? HypothesisType::kRegular
-                                    : type_draw < 0.85 ? HypothesisType::kSupport : HypothesisType::kNull;
+        const HypothesisType type = type_draw < 0.7    ? HypothesisType::kRegular
+                                    : type_draw < 0.85 ? HypothesisType::kSupport
+                                                       : HypothesisType::kNull;
         HypothesisCloud c;
         c.source = kSources[static_cast<std::size_t>(s)];
         c.t_s = t;
@@ -219,7 +220,8 @@ TEST(Expiry, ASourceRewritingItsVoxelsStillExpiresAfterItsStaleSlotsAreDropped) 
   HypothesisSpace space(kVoxel);
   HypothesisCloud c;
   c.source = "a";
-  for (int i = 0; i < 1000; ++i) c.push_back(kVoxel * (i % 10 + 0.5), kVoxel * (i / 10 % 10 + 0.5), kVoxel * (i / 100 + 0.5), 0.5);
+  for (int i = 0; i < 1000; ++i)
+    c.push_back(kVoxel * (i % 10 + 0.5), kVoxel * (i / 10 % 10 + 0.5), kVoxel * (i / 100 + 0.5), 0.5);
   for (int k = 0; k < 200; ++k) {
     c.t_s = k;
     space.add_cloud(c, HypothesisSpace::Expiry{c.t_s, 1e9});

@@ -136,7 +136,8 @@ TEST(FusionRules, ReplaceMakesTheNewestCloudTheSourcesWholeBelief) {
 }
 
 TEST(FusionRules, ALikelihoodOfExactlyTauPasses) {
-  for (const auto method : {CondensationMethod::kCluster, CondensationMethod::kCentroid, CondensationMethod::kThreshold}) {
+  for (const auto method :
+       {CondensationMethod::kCluster, CondensationMethod::kCentroid, CondensationMethod::kThreshold}) {
     for (const double tau : {0.1, 0.3, 0.6, 0.7, 1.0}) {
       IntegratorConfig config;
       config.condensation.method = method;

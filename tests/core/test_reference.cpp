@@ -56,7 +56,8 @@ struct ReferenceIntegrator {
     std::map<Key, std::vector<std::size_t>> groups;  // in point order
     for (std::size_t i = 0; i < c.size(); ++i)
       groups[{std::lround(std::floor(c.x_m[i] / v)), std::lround(std::floor(c.y_m[i] / v)),
-              std::lround(std::floor(c.z_m[i] / v))}].push_back(i);
+              std::lround(std::floor(c.z_m[i] / v))}]
+          .push_back(i);
     for (const auto& [key, members] : groups) {
       double sum = 0;
       Eigen::Vector3d wf = Eigen::Vector3d::Zero();
@@ -143,7 +144,8 @@ struct ReferenceIntegrator {
       Eigen::Vector3d fs = Eigen::Vector3d::Zero();
       std::set<std::string> sources;
       const auto centre = [&](const Key& key) {
-        return Eigen::Vector3d((static_cast<double>(std::get<0>(key)) + 0.5) * v, (static_cast<double>(std::get<1>(key)) + 0.5) * v,
+        return Eigen::Vector3d((static_cast<double>(std::get<0>(key)) + 0.5) * v,
+                               (static_cast<double>(std::get<1>(key)) + 0.5) * v,
                                (static_cast<double>(std::get<2>(key)) + 0.5) * v);
       };
       for (const Key& key : g) {
@@ -174,9 +176,10 @@ struct LogStep {
 
 std::vector<LogStep> random_log(std::uint64_t seed, int steps, int max_points, double spread = 0.3) {
   std::mt19937_64 rng(seed);
-  const std::vector<std::pair<std::string, HypothesisType>> sources{
-      {"tactile", HypothesisType::kRegular}, {"ft", HypothesisType::kRegular},
-      {"sim", HypothesisType::kSupport}, {"free", HypothesisType::kNull}};
+  const std::vector<std::pair<std::string, HypothesisType>> sources{{"tactile", HypothesisType::kRegular},
+                                                                    {"ft", HypothesisType::kRegular},
+                                                                    {"sim", HypothesisType::kSupport},
+                                                                    {"free", HypothesisType::kNull}};
   std::uniform_real_distribution<double> u(0, 1), pos(-0.05, 0.05);
   std::vector<LogStep> log;
   double t = 0;
@@ -278,7 +281,9 @@ TEST_P(AgainstReference, RandomLogsGiveTheSameFrames) {
 INSTANTIATE_TEST_SUITE_P(Methods, AgainstReference,
                          ::testing::Values(CondensationMethod::kCluster, CondensationMethod::kCentroid,
                                            CondensationMethod::kThreshold),
-                         [](const ::testing::TestParamInfo<CondensationMethod>& p) { return std::string(to_string(p.param)); });
+                         [](const ::testing::TestParamInfo<CondensationMethod>& p) {
+                           return std::string(to_string(p.param));
+                         });
 
 bool bitwise_equal(const Frame& a, const Frame& b) {
   if (a.t_s != b.t_s || a.contacts.size() != b.contacts.size()) return false;
@@ -294,7 +299,8 @@ bool bitwise_equal(const Frame& a, const Frame& b) {
 TEST(ThreadCount, LargeCloudsGiveBitIdenticalFramesWithOneAndTwoThreads) {
   // Clouds large enough that every parallel stage runs in parallel (above the serial cutoffs).
   const auto log = random_log(77, 40, 60000, 3.0);  // ±15 cm around each centre: many clusters
-  for (const auto method : {CondensationMethod::kCluster, CondensationMethod::kCentroid, CondensationMethod::kThreshold}) {
+  for (const auto method :
+       {CondensationMethod::kCluster, CondensationMethod::kCentroid, CondensationMethod::kThreshold}) {
     IntegratorConfig config;
     config.condensation.method = method;
     config.condensation.threshold = 0.05;

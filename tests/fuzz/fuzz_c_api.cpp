@@ -35,8 +35,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (double& d : v)
       if (!take(&d, 8)) break;
     const std::size_t k = n;
-    cf_cloud cloud{names[op % 3], t, static_cast<cf_hypothesis_type>(op % 4), (op >> 3) & 1, k, v.data(), v.data() + k,
-                   v.data() + 2 * k, v.data() + 3 * k, nullptr, nullptr, nullptr};
+    cf_cloud cloud{names[op % 3],
+                   t,
+                   static_cast<cf_hypothesis_type>(op % 4),
+                   (op >> 3) & 1,
+                   k,
+                   v.data(),
+                   v.data() + k,
+                   v.data() + 2 * k,
+                   v.data() + 3 * k,
+                   nullptr,
+                   nullptr,
+                   nullptr};
     if (op & 0x40) cloud.fx_n = v.data() + 4 * k, cloud.fy_n = v.data() + 5 * k, cloud.fz_n = v.data() + 6 * k;
     int ready = 0;
     if (cf_add_cloud(fuser, &cloud, &ready) == CF_OK && ready) {

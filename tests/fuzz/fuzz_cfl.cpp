@@ -21,8 +21,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     SensorRecord sensor;
     while (reader.next(chunk)) {
       fuzz::expect_answer([&] {
-        if (chunk.kind == cfl::ChunkKind::kSensorRecord) parse_sensor_chunk(chunk.payload, robot.sensors, "", sensor);
-        else cfl::decode_fuse_chunk(chunk, fuse);
+        if (chunk.kind == cfl::ChunkKind::kSensorRecord)
+          parse_sensor_chunk(chunk.payload, robot.sensors, "", sensor);
+        else
+          cfl::decode_fuse_chunk(chunk, fuse);
       });
     }
     (void)reader.damage();

@@ -23,8 +23,10 @@ inline std::string_view text(const std::uint8_t* data, std::size_t size) {
 /// Writes the input to this process's scratch file (with `extension`) and returns its path.
 inline std::string as_file(const std::uint8_t* data, std::size_t size, const std::string& extension) {
   const std::string path =
-      (std::filesystem::temp_directory_path() / ("contactfuse_fuzz_" + std::to_string(::getpid()) + extension)).string();
-  std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+      (std::filesystem::temp_directory_path() / ("contactfuse_fuzz_" + std::to_string(::getpid()) + extension))
+          .string();
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
 }
 

@@ -66,9 +66,11 @@ py::object array_of(Python& p, FuzzedDataProvider& in, std::size_t n) {
   if (shape == 2) a = a.attr("reshape")(n, 3, 1);
   if (shape == 3) a = a.attr("reshape")(n * 3);
   if (shape == 4) a = p.np.attr("concatenate")(py::make_tuple(a, a)).attr("reshape")(2 * n, 3)[py::slice(0, 2 * n, 2)];
-  if (shape == 5) a = a.attr("reshape")(n, 3)[py::make_tuple(py::slice(py::none(), py::none(), py::none()), py::slice(0, 2, 1))];
+  if (shape == 5)
+    a = a.attr("reshape")(n, 3)[py::make_tuple(py::slice(py::none(), py::none(), py::none()), py::slice(0, 2, 1))];
   if (shape == 6) a = in.ConsumeBool() ? p.np.attr("float64")(1.0) : py::object(py::list());
-  if (in.ConsumeBool()) a = a.attr("astype")(kDtypes[in.ConsumeIntegralInRange<std::size_t>(0, std::size(kDtypes) - 1)]);
+  if (in.ConsumeBool())
+    a = a.attr("astype")(kDtypes[in.ConsumeIntegralInRange<std::size_t>(0, std::size(kDtypes) - 1)]);
   if (in.ConsumeBool()) a = p.np.attr("ascontiguousarray")(a);
   return a;
 }
@@ -90,11 +92,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const std::size_t n = in.ConsumeIntegralInRange<std::size_t>(0, 80);
       points = array_of(p, in, n);
       const int l = in.ConsumeIntegralInRange(0, 4);
-      likelihood = l == 0   ? py::object(py::float_(in.ConsumeFloatingPoint<double>()))
-                   : l == 1 ? py::object(py::int_(in.ConsumeIntegral<int>()))
-                   : l == 2 ? values(in, n + (in.ConsumeBool() ? 0 : 1), in.ConsumeBool()).attr("__abs__")()
-                   : l == 3 ? py::object(py::str("half"))
-                            : values(in, n, false).attr("astype")(kDtypes[in.ConsumeIntegralInRange<std::size_t>(0, std::size(kDtypes) - 1)]);
+      likelihood =
+          l == 0   ? py::object(py::float_(in.ConsumeFloatingPoint<double>()))
+          : l == 1 ? py::object(py::int_(in.ConsumeIntegral<int>()))
+          : l == 2 ? values(in, n + (in.ConsumeBool() ? 0 : 1), in.ConsumeBool()).attr("__abs__")()
+          : l == 3 ? py::object(py::str("half"))
+                   : values(in, n, false)
+                         .attr("astype")(kDtypes[in.ConsumeIntegralInRange<std::size_t>(0, std::size(kDtypes) - 1)]);
       if (in.ConsumeBool()) force = array_of(p, in, in.ConsumeBool() ? n : n + 1);
     } catch (const py::error_already_set&) {
       continue;
@@ -116,8 +120,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         std::abort();
       }
       if (op < 8 && fuser.attr("voxel_count").cast<std::size_t>() != voxels) {
-        std::fprintf(stderr, "add_cloud raised (%s) but changed the space: %zu voxels before, %zu after\n", e.what(), voxels,
-                     fuser.attr("voxel_count").cast<std::size_t>());
+        std::fprintf(stderr, "add_cloud raised (%s) but changed the space: %zu voxels before, %zu after\n", e.what(),
+                     voxels, fuser.attr("voxel_count").cast<std::size_t>());
         std::abort();
       }
     }

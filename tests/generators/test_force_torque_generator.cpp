@@ -18,8 +18,8 @@ struct ArmAndHand {
   RobotDescription model = load_robot_description(kRobot);
   const RobotModel& robot = model.robot;
   const SensorModel& sensors = model.sensors;
-  LinkPoses poses = robot.forward_kinematics({{"arm_joint_2", 0.6}, {"arm_joint_4", -0.9}, {"finger_1_proximal_joint", 0.7},
-                                              {"finger_1_distal_joint", 0.3}});
+  LinkPoses poses = robot.forward_kinematics(
+      {{"arm_joint_2", 0.6}, {"arm_joint_4", -0.9}, {"finger_1_proximal_joint", 0.7}, {"finger_1_distal_joint", 0.3}});
   /// A point on finger 1's distal surface and a 5 N force along its inward normal. It is turned 0.5 rad
   /// about the finger's axis so that it does not sit on a voxel face (the finger's plane is y = 0.025).
   void finger_1_push(Eigen::Vector3d& p, Eigen::Vector3d& f) const {
@@ -29,7 +29,8 @@ struct ArmAndHand {
     f = -5.0 * normal;
   }
   /// The reading a wrist sensor gives for force f applied at point p (both in the root frame).
-  void wrench_at(const Eigen::Vector3d& p, const Eigen::Vector3d& f, Eigen::Vector3d& force, Eigen::Vector3d& torque) const {
+  void wrench_at(const Eigen::Vector3d& p, const Eigen::Vector3d& f, Eigen::Vector3d& force,
+                 Eigen::Vector3d& torque) const {
     const Eigen::Isometry3d& s = poses[static_cast<std::size_t>(sensors.force_torque_link)];
     force = s.linear().transpose() * f;
     torque = s.linear().transpose() * (p - s.translation()).cross(f);
@@ -99,7 +100,8 @@ TEST(ForceTorqueGenerator, PushOnlyDropsWhereTheLineLeavesTheFinger) {
   ForceTorqueGeneratorConfig seed_rule;
   seed_rule.push_only = false;
   seed_rule.first_entry_only = false;  // the seed: every place on the line
-  const HypothesisCloud both = ForceTorqueGenerator(s.robot, s.sensors, seed_rule).generate(force, torque, s.poses, 0.0);
+  const HypothesisCloud both =
+      ForceTorqueGenerator(s.robot, s.sensors, seed_rule).generate(force, torque, s.poses, 0.0);
   const HypothesisCloud push = ForceTorqueGenerator(s.robot, s.sensors).generate(force, torque, s.poses, 0.0);
   EXPECT_GT(exit_samples(both), 0u) << "the seed's rule keeps the far side too";
   EXPECT_EQ(exit_samples(push), 0u) << "a contact there would have to pull";
@@ -136,15 +138,18 @@ TEST(ForceTorqueGenerator, TheFrictionConeAndTheFirstEntryKeepOnlyWhereTheForceC
   s.wrench_at(p, pushing, force, torque);
   ForceTorqueGeneratorConfig every_entry;
   every_entry.first_entry_only = false;
-  const HypothesisCloud all = ForceTorqueGenerator(s.robot, s.sensors, every_entry).generate(force, torque, s.poses, 0.0);
+  const HypothesisCloud all =
+      ForceTorqueGenerator(s.robot, s.sensors, every_entry).generate(force, torque, s.poses, 0.0);
   const HypothesisCloud first = ForceTorqueGenerator(s.robot, s.sensors).generate(force, torque, s.poses, 0.0);
   ASSERT_GT(first.size(), 0u);
   EXPECT_GT(near_p(first), 0u);
   EXPECT_LE(first.size(), all.size());
   std::vector<double> along;
-  for (std::size_t i = 0; i < first.size(); ++i) along.push_back((Eigen::Vector3d(first.x_m[i], first.y_m[i], first.z_m[i]) - p).dot(pushing.normalized()));
+  for (std::size_t i = 0; i < first.size(); ++i)
+    along.push_back((Eigen::Vector3d(first.x_m[i], first.y_m[i], first.z_m[i]) - p).dot(pushing.normalized()));
   std::sort(along.begin(), along.end());
-  for (std::size_t k = 1; k < along.size(); ++k) EXPECT_LE(along[k] - along[k - 1], ForceTorqueGeneratorConfig{}.entry_gap_m + 1e-12);
+  for (std::size_t k = 1; k < along.size(); ++k)
+    EXPECT_LE(along[k] - along[k - 1], ForceTorqueGeneratorConfig{}.entry_gap_m + 1e-12);
   EXPECT_LT(along.front(), 0.004) << "the run starts at the entry point p";
   double mass = 0.0;
   for (const double l : first.likelihood) mass += l;
@@ -177,7 +182,8 @@ TEST(ForceTorqueGenerator, TheHandsWeightFromTheSensorFileIsTakenOffTheWrench) {
   // Read as compensated, the raw wrench puts the contact elsewhere.
   const HypothesisCloud wrong = ForceTorqueGenerator(s.robot, s.sensors).generate(raw_force, raw_torque, s.poses, 0.0);
   double nearest = 1e9;
-  for (std::size_t i = 0; i < wrong.size(); ++i) nearest = std::min(nearest, (Eigen::Vector3d(wrong.x_m[i], wrong.y_m[i], wrong.z_m[i]) - p).norm());
+  for (std::size_t i = 0; i < wrong.size(); ++i)
+    nearest = std::min(nearest, (Eigen::Vector3d(wrong.x_m[i], wrong.y_m[i], wrong.z_m[i]) - p).norm());
   EXPECT_GT(nearest, 0.01);
 }
 

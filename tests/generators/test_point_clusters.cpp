@@ -51,8 +51,8 @@ TEST(LargestCluster, MatchesAllPairsSearchOnHardClouds) {
       const int points = 5 + static_cast<int>(u(rng) * (seed % 3 == 0 ? 400 : 60));
       for (int i = 0; i < points; ++i) push(c, cx + spread * u(rng), spread * u(rng), -0.5 + spread * u(rng));
     }
-    push(c, 5.0, 5.0, 5.0);                                    // an outlier far away
-    push(c, -1.0, 0.0, 0.0), push(c, -1.0 + gap, 0.0, 0.0);    // exactly the gap apart: joined
+    push(c, 5.0, 5.0, 5.0);  // an outlier far away
+    push(c, -1.0, 0.0, 0.0), push(c, -1.0 + gap, 0.0, 0.0);  // exactly the gap apart: joined
     const PointCloudSoA fast = largest_cluster(c, gap), slow = brute_force_largest(c, gap);
     EXPECT_EQ(fast.x, slow.x) << "seed " << seed;
     EXPECT_EQ(fast.y, slow.y) << "seed " << seed;
@@ -85,7 +85,7 @@ TEST(LargestCluster, ExactWhenTheCloudSpansMoreCubesThanTheHashKeyHolds) {
   // key. Two tight groups that collide that way must stay apart, and a stray point far away falls off.
   const double gap = 1e-5, cube = gap / 2, wrap = cube * 2097152.0;
   PointCloudSoA c;
-  for (int i = 0; i < 5; ++i) push(c, 1e-6 * i, 0, 0);         // 5 points within 4 µm
+  for (int i = 0; i < 5; ++i) push(c, 1e-6 * i, 0, 0);  // 5 points within 4 µm
   for (int i = 0; i < 3; ++i) push(c, wrap + 1e-6 * i, 0, 0);  // 3 points a key-wrap away
   push(c, 60.0, 0, 0);
   const PointCloudSoA kept = largest_cluster(c, gap);

@@ -19,8 +19,8 @@ PointCloudSoA seen_box(const Eigen::Isometry3d& pose, double noise_m, std::uint6
     c.x.push_back(q.x()), c.y.push_back(q.y()), c.z.push_back(q.z());
   };
   for (double y = -0.078; y <= 0.078; y += 0.004) {
-    for (double x = -0.028; x <= 0.028; x += 0.004) add({x, y, 0.22});   // top
-    for (double z = 0.002; z <= 0.218; z += 0.004) add({-0.03, y, z});   // front
+    for (double x = -0.028; x <= 0.028; x += 0.004) add({x, y, 0.22});  // top
+    for (double z = 0.002; z <= 0.218; z += 0.004) add({-0.03, y, z});  // front
   }
   for (double x = -0.028; x <= 0.028; x += 0.004)
     for (double z = 0.002; z <= 0.218; z += 0.004) add({x, -0.08, z});  // side
@@ -61,7 +61,8 @@ TEST(ObjectPoseRefinement, RefusesACloudThatIsNotTheObject) {
   truth.translation() = Eigen::Vector3d(0.85, 0.0, 0.0);
   PointCloudSoA plane;  // a flat 30 cm square well away from the perceived box
   for (double x = -0.15; x <= 0.15; x += 0.01)
-    for (double y = -0.15; y <= 0.15; y += 0.01) plane.x.push_back(0.85 + x), plane.y.push_back(y), plane.z.push_back(0.40);
+    for (double y = -0.15; y <= 0.15; y += 0.01)
+      plane.x.push_back(0.85 + x), plane.y.push_back(y), plane.z.push_back(0.40);
   const ObjectPoseRefinement r = refine_object_pose(object, plane, truth);
   EXPECT_FALSE(r.accepted);
   EXPECT_FALSE(r.reason.empty());
@@ -87,7 +88,8 @@ TEST(ObjectPoseRefinement, RecoversARotatedStartAndRefusesAFitThatLeavesMostOfTh
   // stays off the box, so the inlier fraction refuses it.
   PointCloudSoA plane;
   for (double x = -0.2; x <= 0.2; x += 0.01)
-    for (double y = -0.2; y <= 0.2; y += 0.01) plane.x.push_back(0.85 + x), plane.y.push_back(y), plane.z.push_back(0.225);
+    for (double y = -0.2; y <= 0.2; y += 0.01)
+      plane.x.push_back(0.85 + x), plane.y.push_back(y), plane.z.push_back(0.225);
   const ObjectPoseRefinement p = refine_object_pose(object, plane, truth);
   EXPECT_FALSE(p.accepted);
   EXPECT_NE(p.reason.find("min_inlier_fraction"), std::string::npos) << p.reason;

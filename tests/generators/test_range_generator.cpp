@@ -231,7 +231,8 @@ TEST(RangeGenerator, ADenseViewCastsOneRayPerVoxel) {
       const double v = 0.002, cx = (std::floor(view.x[i] / v) + 0.5) * v, cy = (std::floor(view.y[i] / v) + 0.5) * v,
                    cz = (std::floor(view.z[i] / v) + 0.5) * v;
       // Toward the voxel's centre: still in the point's voxel.
-      dense.x.push_back(view.x[i] + (cx - view.x[i]) * k / 9.0), dense.y.push_back(view.y[i] + (cy - view.y[i]) * k / 9.0);
+      dense.x.push_back(view.x[i] + (cx - view.x[i]) * k / 9.0),
+          dense.y.push_back(view.y[i] + (cy - view.y[i]) * k / 9.0);
       dense.z.push_back(view.z[i] + (cz - view.z[i]) * k / 9.0);
     }
   std::size_t voxels[2][2];  // [one ray per voxel][dense]
@@ -324,7 +325,8 @@ TEST(RangeGenerator, TheOgmFollowsARigidMotionOfTheObject) {
     // a voxel), and in front of the box where it was there is nothing.
     EXPECT_DOUBLE_EQ(range.ogm_probability(seen_point), -1.0);
     double best = -1;
-    for (const double e : {-0.002, 0.0, 0.002}) best = std::max(best, range.ogm_probability(seen_point - (0.015 + e) * s.out));
+    for (const double e : {-0.002, 0.0, 0.002})
+      best = std::max(best, range.ogm_probability(seen_point - (0.015 + e) * s.out));
     EXPECT_GT(best, 0.0);
     // The hypotheses are where the finger meets the box now.
     ASSERT_GT(cloud.size(), 0u);

@@ -17,7 +17,8 @@ TEST(SimulatorGenerator, PredictsContactsWhereTheHandMeetsTheObject) {
   const LinkPoses poses = robot.forward_kinematics({});
   // A box whose −x face touches the fingertip's +x side at the pad centre.
   const Eigen::Isometry3d& tip = poses[static_cast<std::size_t>(robot.link_index("finger_1_distal"))];
-  const Eigen::Vector3d touch = tip * Eigen::Vector3d(0.0099, 0, 0.0275), outward = tip.linear() * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d touch = tip * Eigen::Vector3d(0.0099, 0, 0.0275),
+                        outward = tip.linear() * Eigen::Vector3d::UnitX();
   Eigen::Isometry3d box = Eigen::Isometry3d::Identity();
   box.linear() = tip.linear();
   box.translation() = touch + 0.05 * outward;
@@ -42,8 +43,10 @@ TEST(SimulatorGenerator, PoseNoiseIsSeededAndReproducible) {
   config.links = {"palm_link", "finger_1_distal", "finger_2_distal", "finger_3_distal"};
   const LinkPoses poses = robot.forward_kinematics({});
   Eigen::Isometry3d box = Eigen::Isometry3d::Identity();
-  box.translation() = poses[static_cast<std::size_t>(robot.link_index("palm_link"))].translation() + Eigen::Vector3d(0, 0, 0.12);
-  SimulatorGenerator a(robot, TriangleMesh::box({0.08, 0.08, 0.08}), config), b(robot, TriangleMesh::box({0.08, 0.08, 0.08}), config);
+  box.translation() =
+      poses[static_cast<std::size_t>(robot.link_index("palm_link"))].translation() + Eigen::Vector3d(0, 0, 0.12);
+  SimulatorGenerator a(robot, TriangleMesh::box({0.08, 0.08, 0.08}), config),
+      b(robot, TriangleMesh::box({0.08, 0.08, 0.08}), config);
   std::size_t differing = 0;
   for (int k = 0; k < 5; ++k) {
     const HypothesisCloud ca = a.generate(poses, box, k), cb = b.generate(poses, box, k);
@@ -52,7 +55,6 @@ TEST(SimulatorGenerator, PoseNoiseIsSeededAndReproducible) {
   }
   EXPECT_GT(differing, 0u);
 }
-
 
 /// Points every 3 mm over the faces of an axis-aligned box (edge lengths `size`) at `pose`.
 PointCloudSoA box_surface(const Eigen::Vector3d& size, const Eigen::Isometry3d& pose) {
@@ -86,7 +88,8 @@ TEST(SimulatorGenerator, RefinesAPosePerceivedTwoCentimetresOffOnTheObjectsCloud
   const Eigen::Vector3d size(0.1, 0.1, 0.1);
   const LinkPoses poses = robot.forward_kinematics({});
   const Eigen::Isometry3d& tip = poses[static_cast<std::size_t>(robot.link_index("finger_1_distal"))];
-  const Eigen::Vector3d touch = tip * Eigen::Vector3d(0.0099, 0, 0.0275), outward = tip.linear() * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d touch = tip * Eigen::Vector3d(0.0099, 0, 0.0275),
+                        outward = tip.linear() * Eigen::Vector3d::UnitX();
   Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
   truth.linear() = tip.linear();
   truth.translation() = touch + 0.05 * outward;

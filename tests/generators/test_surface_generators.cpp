@@ -19,7 +19,8 @@ RobotModel shipped() {
 }
 
 /// Largest |signed distance| of the cloud's points to the spheres of `links` at joint values q.
-double off_surface(const RobotModel& robot, const JointValues& q, const std::vector<std::string>& links, const HypothesisCloud& c) {
+double off_surface(const RobotModel& robot, const JointValues& q, const std::vector<std::string>& links,
+                   const HypothesisCloud& c) {
   SphereCloud s;
   robot.spheres_in_root(robot.forward_kinematics(q), links, s);
   std::vector<double> d(c.size());
@@ -50,7 +51,8 @@ TEST(MotionEstimationGenerator, PredictsOneStepAheadOnTheHandSurface) {
   EXPECT_DOUBLE_EQ(cloud.likelihood[0], 0.3);
   // Eq. 4.13: arm_joint_1 0 → 0.1 predicts 0.2; arm_joint_2 had no previous value and stays.
   EXPECT_LT(off_surface(robot, {{"arm_joint_1", 0.2}, {"arm_joint_2", 0.3}}, hand, cloud), 1e-9);
-  EXPECT_GT(off_surface(robot, {{"arm_joint_1", 0.1}, {"arm_joint_2", 0.3}}, hand, cloud), 0.01) << "not the current pose";
+  EXPECT_GT(off_surface(robot, {{"arm_joint_1", 0.1}, {"arm_joint_2", 0.3}}, hand, cloud), 0.01)
+      << "not the current pose";
 }
 
 TEST(MotionEstimationGenerator, LeadingSurfaceOnlyIsTheSideMovingAhead) {
@@ -121,10 +123,12 @@ TEST(FingerPoseGenerator, ADeflectedLeaderCoversTheFingerThatMimicsIt) {
     <axis xyz="0 1 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>
   <joint name="right_joint" type="prismatic"><parent link="palm"/><child link="right"/>
     <axis xyz="0 1 0"/><limit lower="-0.04" upper="0" effort="1" velocity="1"/><mimic joint="left_joint" multiplier="-1"/></joint>
-</robot>)", "gripper.urdf");
+</robot>)",
+                                                  "gripper.urdf");
   const std::string spheres = (std::filesystem::temp_directory_path() / "cf_gripper_spheres.yml").string();
-  std::ofstream(spheres) << "collision_spheres:\n  left: [{center: [0, 0, 0.02], radius: 0.008}]\n"
-                            "  right: [{center: [0, 0, 0.02], radius: 0.008}]\n  palm: [{center: [0, 0, 0], radius: 0.02}]\n";
+  std::ofstream(spheres)
+      << "collision_spheres:\n  left: [{center: [0, 0, 0.02], radius: 0.008}]\n"
+         "  right: [{center: [0, 0, 0.02], radius: 0.008}]\n  palm: [{center: [0, 0, 0], radius: 0.02}]\n";
   robot.load_sphere_yaml(spheres);
   std::filesystem::remove(spheres);
   FingerPoseConfig config;

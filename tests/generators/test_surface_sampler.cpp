@@ -12,7 +12,7 @@ namespace {
 TEST(SurfaceSampler, SamplesTheSameSurfaceAsTheReference) {
   RobotModel robot = RobotModel::from_urdf_file(CONTACTFUSE_DATA_DIR "/robot/robot.urdf");
   robot.load_sphere_yaml(CONTACTFUSE_DATA_DIR "/robot/spheres.yml");
-  const std::vector<std::string> hand{"palm_link", "finger_1_proximal", "finger_1_distal", "finger_2_proximal",
+  const std::vector<std::string> hand{"palm_link",       "finger_1_proximal", "finger_1_distal", "finger_2_proximal",
                                       "finger_2_distal", "finger_3_proximal", "finger_3_distal"};
   std::vector<int> hand_index;
   for (const std::string& l : hand) hand_index.push_back(robot.link_index(l));
@@ -37,7 +37,8 @@ TEST(SurfaceSampler, SamplesTheSameSurfaceAsTheReference) {
       EXPECT_NEAR(static_cast<double>(x.size()), static_cast<double>(rx.size()), 0.03 * static_cast<double>(rx.size()));
       std::vector<double> d(x.size());
       kernels::signed_distance_to_spheres({spheres.cx, spheres.cy, spheres.cz, spheres.r}, {x, y, z}, d);
-      for (std::size_t i = 0; i < d.size(); ++i) ASSERT_NEAR(d[i], 0.0, 1e-9) << "point " << i << " is not on the union's surface";
+      for (std::size_t i = 0; i < d.size(); ++i)
+        ASSERT_NEAR(d[i], 0.0, 1e-9) << "point " << i << " is not on the union's surface";
       if (rx.size() > 6000) return;  // the coverage check below is quadratic
       double worst = 0.0;
       for (std::size_t i = 0; i < rx.size(); ++i) {

@@ -21,13 +21,13 @@ TEST(TactileGenerator, PressedTaxelsGiveTheirWorldPositionsWithTheValueLaw) {
   TactileReading tip{"finger_2_tip", std::vector<double>(24, 0.0)}, palm{"palm", std::vector<double>(64, 0.01)};
   tip.values[2 * 3 + 1] = 8.0;  // taxel (2, 1)
   tip.values[5 * 3 + 0] = 2.0;  // taxel (5, 0)
-  palm.values[0] = 4.0;         // taxel (0, 0); the rest is under the noise floor
+  palm.values[0] = 4.0;  // taxel (0, 0); the rest is under the noise floor
   const HypothesisCloud cloud = tactile.generate({tip, palm}, poses, 0.5);
   ASSERT_EQ(cloud.size(), 3u);
   EXPECT_EQ(cloud.source, "tactile");
-  EXPECT_DOUBLE_EQ(cloud.likelihood[0], 1.0);   // 8 / 8
+  EXPECT_DOUBLE_EQ(cloud.likelihood[0], 1.0);  // 8 / 8
   EXPECT_DOUBLE_EQ(cloud.likelihood[1], 0.25);  // 2 / 8
-  EXPECT_DOUBLE_EQ(cloud.likelihood[2], 0.5);   // 4 / 8: the maximum is the frame's
+  EXPECT_DOUBLE_EQ(cloud.likelihood[2], 0.5);  // 4 / 8: the maximum is the frame's
   const TactilePad& pad = sensors.pads[1];
   ASSERT_EQ(pad.id, "finger_2_tip");
   const Eigen::Vector3d want = poses[static_cast<std::size_t>(pad.link)] * pad.taxel_in_link(2, 1);
@@ -67,7 +67,8 @@ TEST(TactileGenerator, TheFloorIsEstimatedFromContactFreeFramesSoNoiseIsNoContac
   // the fixed floor of 0.05.
   const auto noisy = [](int frame) {
     TactileReading r{"finger_2_tip", std::vector<double>(24, 0.0)};
-    for (int i = 0; i < 24; ++i) r.values[static_cast<std::size_t>(i)] = 0.05 + 0.003 * i + 0.03 * (((i * 7 + frame * 13) % 5) - 2) / 2.0;
+    for (int i = 0; i < 24; ++i)
+      r.values[static_cast<std::size_t>(i)] = 0.05 + 0.003 * i + 0.03 * (((i * 7 + frame * 13) % 5) - 2) / 2.0;
     return r;
   };
   TactileGeneratorConfig fixed;
@@ -110,7 +111,8 @@ TEST(TactileGenerator, PadGridsAreBoundedWhenTheSensorModelIsRead) {
   const RobotModel robot = RobotModel::from_urdf_file(kRobot + "/robot.urdf");
   const auto path = (std::filesystem::temp_directory_path() / "contactfuse_test_pad_limits.yml").string();
   const auto error_for = [&](int rows, int cols) {
-    std::ofstream(path) << "tactile_pads:\n  - {id: big, link: palm_link, rows: " << rows << ", cols: " << cols << ", pitch: 0.001}\n";
+    std::ofstream(path) << "tactile_pads:\n  - {id: big, link: palm_link, rows: " << rows << ", cols: " << cols
+                        << ", pitch: 0.001}\n";
     try {
       (void)SensorModel::from_yaml_file(path, robot);
     } catch (const ModelError& e) {
@@ -118,10 +120,13 @@ TEST(TactileGenerator, PadGridsAreBoundedWhenTheSensorModelIsRead) {
     }
     return std::string("(loaded)");
   };
-  EXPECT_EQ(error_for(65536, 65536), path + ":2: tactile pad 'big': 65536 x 65536 taxels is too many; rows and cols must be at most "
-                                            "4096 and rows x cols at most 1048576");
+  EXPECT_EQ(error_for(65536, 65536),
+            path +
+                ":2: tactile pad 'big': 65536 x 65536 taxels is too many; rows and cols must be at most "
+                "4096 and rows x cols at most 1048576");
   EXPECT_NE(error_for(4097, 1).find("4097 x 1 taxels is too many"), std::string::npos);
-  EXPECT_NE(error_for(2048, 1024).find("2048 x 1024 taxels is too many"), std::string::npos) << "each side fits, the product does not";
+  EXPECT_NE(error_for(2048, 1024).find("2048 x 1024 taxels is too many"), std::string::npos)
+      << "each side fits, the product does not";
   EXPECT_EQ(error_for(4096, 256), "(loaded)") << "2^20 taxels is the limit";
   EXPECT_EQ(error_for(1, 4096), "(loaded)");
   std::filesystem::remove(path);

@@ -18,8 +18,9 @@ namespace fs = std::filesystem;
 class BagTopicsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("cf_bag_topics_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("cf_bag_topics_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -41,17 +42,17 @@ class BagTopicsTest : public ::testing::Test {
 };
 
 TEST_F(BagTopicsTest, ReadsEveryFormOfEveryKey) {
-  const BagTopicMap m = load_bag_topic_map(write(
-      "joints: /joint_states\n"
-      "wrench: /ft/wrench\n"
-      "points: {topic: /obj/points, frame: root}\n"
-      "tactile:\n"
-      "  finger_1_tip: /tactile/f1\n"
-      "  finger_2_tip: {topic: /tactile/f2, rows: 8, cols: 3}\n"
-      "object_pose: {topic: /obj/pose, mesh: objects/box.obj}\n"
-      "hand: {commanded: /hand/cmd, actuated: /hand/act}\n"
-      "stamps: bag\n"
-      "reorder_s: 0.25\n"));
+  const BagTopicMap m =
+      load_bag_topic_map(write("joints: /joint_states\n"
+                               "wrench: /ft/wrench\n"
+                               "points: {topic: /obj/points, frame: root}\n"
+                               "tactile:\n"
+                               "  finger_1_tip: /tactile/f1\n"
+                               "  finger_2_tip: {topic: /tactile/f2, rows: 8, cols: 3}\n"
+                               "object_pose: {topic: /obj/pose, mesh: objects/box.obj}\n"
+                               "hand: {commanded: /hand/cmd, actuated: /hand/act}\n"
+                               "stamps: bag\n"
+                               "reorder_s: 0.25\n"));
   EXPECT_EQ(m.joints, "/joint_states");
   EXPECT_EQ(m.wrench, "/ft/wrench");
   EXPECT_EQ(m.points.topic, "/obj/points");
@@ -63,7 +64,8 @@ TEST_F(BagTopicsTest, ReadsEveryFormOfEveryKey) {
   EXPECT_EQ(m.tactile[1].rows, 8);
   EXPECT_EQ(m.tactile[1].cols, 3);
   EXPECT_EQ(m.object_pose.topic, "/obj/pose");
-  EXPECT_EQ(m.object_pose.mesh, fs::absolute(dir_ / "objects/box.obj").lexically_normal().string());  // from the file's folder
+  EXPECT_EQ(m.object_pose.mesh,
+            fs::absolute(dir_ / "objects/box.obj").lexically_normal().string());  // from the file's folder
   EXPECT_EQ(m.hand.commanded, "/hand/cmd");
   EXPECT_EQ(m.hand.actuated, "/hand/act");
   EXPECT_FALSE(m.header_stamps);
@@ -84,13 +86,18 @@ TEST_F(BagTopicsTest, MistakesNameTheLineAndTheReason) {
     EXPECT_NE(e.find("topics.yml:2: unknown key 'forcetorque'"), std::string::npos) << e;
     EXPECT_NE(e.find("known: joints, wrench"), std::string::npos) << e;
   }
-  EXPECT_NE(error_of("joints: /j\nwrench: /j\n").find(":2: topic /j is mapped twice (first at line 1)"), std::string::npos);
-  EXPECT_NE(error_of("joints: joint_states\n").find(":1: joints must be a topic name starting with '/'"), std::string::npos);
-  EXPECT_NE(error_of("points: {topic: /p, frame: optical}\n").find("points.frame must be camera or root"), std::string::npos);
+  EXPECT_NE(error_of("joints: /j\nwrench: /j\n").find(":2: topic /j is mapped twice (first at line 1)"),
+            std::string::npos);
+  EXPECT_NE(error_of("joints: joint_states\n").find(":1: joints must be a topic name starting with '/'"),
+            std::string::npos);
+  EXPECT_NE(error_of("points: {topic: /p, frame: optical}\n").find("points.frame must be camera or root"),
+            std::string::npos);
   EXPECT_NE(error_of("points: {frame: root}\n").find("points needs 'topic'"), std::string::npos);
   EXPECT_NE(error_of("tactile: {f1: {topic: /t, rows: 8}}\n").find("needs both rows and cols"), std::string::npos);
-  EXPECT_NE(error_of("tactile: {f1: {topic: /t, rows: 0, cols: 3}}\n").find("rows and cols must be in [1, 4096]"), std::string::npos);
-  EXPECT_NE(error_of("tactile: {f1: {topic: /t, size: 3}}\n").find("unknown key 'size' in tactile.f1"), std::string::npos);
+  EXPECT_NE(error_of("tactile: {f1: {topic: /t, rows: 0, cols: 3}}\n").find("rows and cols must be in [1, 4096]"),
+            std::string::npos);
+  EXPECT_NE(error_of("tactile: {f1: {topic: /t, size: 3}}\n").find("unknown key 'size' in tactile.f1"),
+            std::string::npos);
   EXPECT_NE(error_of("joints: /j\nstamps: receipt\n").find(":2: stamps must be header or bag"), std::string::npos);
   EXPECT_NE(error_of("joints: /j\nreorder_s: -1\n").find("reorder_s must be in [0, 60] s"), std::string::npos);
   EXPECT_NE(error_of("joints: /j\nreorder_s: .nan\n").find("reorder_s must be in [0, 60] s"), std::string::npos);

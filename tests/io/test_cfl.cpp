@@ -38,8 +38,10 @@ HypothesisCloud random_cloud(std::mt19937_64& rng, int k) {
   c.replace = k % 4 == 1;
   const int n = static_cast<int>(rng() % 50);
   for (int i = 0; i < n; ++i) {
-    if (k % 2) c.push_back(u(rng), u(rng), u(rng), 0.5 * (u(rng) + 1), u(rng), u(rng), u(rng));
-    else c.push_back(u(rng), u(rng), u(rng), 0.5 * (u(rng) + 1));
+    if (k % 2)
+      c.push_back(u(rng), u(rng), u(rng), 0.5 * (u(rng) + 1), u(rng), u(rng), u(rng));
+    else
+      c.push_back(u(rng), u(rng), u(rng), 0.5 * (u(rng) + 1));
   }
   if (n > 2) c.x_m[1] = -0.0, c.y_m[2] = std::numeric_limits<double>::denorm_min();  // sign and subnormals kept
   return c;
@@ -177,7 +179,8 @@ TEST(Cfl, TruncationAnywhereStopsAtTheChunkItCuts) {
     }
     EXPECT_EQ(complete, expect) << "cut at " << cut;
     ASSERT_TRUE(r.damage()) << "cut at " << cut;
-    EXPECT_NE(r.damage()->find("byte " + std::to_string(starts[expect]) + ", chunk " + std::to_string(expect + 1) + ": truncated"),
+    EXPECT_NE(r.damage()->find("byte " + std::to_string(starts[expect]) + ", chunk " + std::to_string(expect + 1) +
+                               ": truncated"),
               std::string::npos)
         << *r.damage();
   }
@@ -199,7 +202,8 @@ TEST(Cfl, AFlippedByteIsFoundInItsChunk) {
     const auto hit = static_cast<std::size_t>(std::upper_bound(starts.begin(), starts.end(), at) - starts.begin()) - 1;
     ASSERT_TRUE(r.damage()) << "flip at " << at;
     EXPECT_EQ(complete, hit) << "flip at " << at << ": " << *r.damage();
-    EXPECT_NE(r.damage()->find("byte " + std::to_string(starts[hit]) + ", chunk " + std::to_string(hit + 1)), std::string::npos)
+    EXPECT_NE(r.damage()->find("byte " + std::to_string(starts[hit]) + ", chunk " + std::to_string(hit + 1)),
+              std::string::npos)
         << *r.damage();
   }
 }
@@ -214,14 +218,16 @@ TEST(Cfl, TheFileHeaderIsChecked) {
     (void)reader_of(newer);
     FAIL() << "a newer version was read";
   } catch (const cfl::OpenError& e) {
-    EXPECT_NE(std::string(e.what()).find("version 1.1; this contactfuse reads version 1.0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("version 1.1; this contactfuse reads version 1.0"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW((void)reader_of("{\"t\": 0}\n" + bytes), cfl::OpenError);  // not .cfl
   std::string flipped = bytes;
   flipped[10] = 1;  // the same byte flipped by damage: the checksum says so, and it is damage, not a version
   Reader damaged = reader_of(flipped);
   EXPECT_TRUE(damaged.header_damaged());
-  EXPECT_NE(damaged.damage()->find("checksum mismatch; it says format version 1.1"), std::string::npos) << *damaged.damage();
+  EXPECT_NE(damaged.damage()->find("checksum mismatch; it says format version 1.1"), std::string::npos)
+      << *damaged.damage();
   EXPECT_TRUE(reader_of(bytes.substr(0, 5)).header_damaged());  // cut inside the magic
   std::string bad = bytes;
   bad[13] ^= 1;  // content, under the header checksum
@@ -278,7 +284,7 @@ TEST(Cfl, MalformedPayloadsAreRejectedWithAReason) {
   };
   EXPECT_NO_THROW(decode(cfl::ChunkKind::kCloud, payload));
   EXPECT_THROW(decode(cfl::ChunkKind::kCloud, payload.substr(0, payload.size() - 8)), InputError);  // a column short
-  EXPECT_THROW(decode(cfl::ChunkKind::kCloud, payload + std::string(8, '\0')), InputError);          // bytes left over
+  EXPECT_THROW(decode(cfl::ChunkKind::kCloud, payload + std::string(8, '\0')), InputError);  // bytes left over
   std::string huge = payload;
   const std::uint64_t points = std::uint64_t{1} << 61;  // n · 8 would overflow
   std::memcpy(huge.data() + 8, &points, sizeof points);
@@ -322,7 +328,8 @@ TEST(CflValueTree, JsonValuesComeBackTheSame) {
   for (const std::string& line : records) {
     std::string payload, again;
     cfl::encode_value_tree(line, 3, payload);
-    const nlohmann::json back = cfl::decode_value_tree({reinterpret_cast<const std::byte*>(payload.data()), payload.size()}, 3);
+    const nlohmann::json back =
+        cfl::decode_value_tree({reinterpret_cast<const std::byte*>(payload.data()), payload.size()}, 3);
     const nlohmann::json want = nlohmann::json::parse(line);
     EXPECT_EQ(back, want) << line;
     EXPECT_EQ(back.dump(), want.dump()) << line;  // the same types too: 2 stays an integer, -0.0 a float

@@ -18,11 +18,11 @@ TEST(FuseLogReader, SkipsBlankLinesReportsBadRecordsWithTheirLineAndReadsOn) {
   const std::string path = ::testing::TempDir() + "fuse_log_reader.jsonl";
   {
     std::ofstream f(path);
-    f << "\n  \t\n{\"sources\": [\"a\"]}\n"                                                   // lines 1-3
-      << "{\"t\": 1, \"source\": \"a\", \"points\": [[0, 0, 0]], \"likelihood\": 0.5, \"pad\": \"" << std::string(80, 'x')
-      << "\"}\n"                                                                               // 4: too long
-      << "{\"t\": 1, \"source\": \"a\", \"points\": [[0, 0]], \"likelihood\": 0.5}\n"           // 5: bad point
-      << "{\"t\": 2, \"source\": \"a\", \"points\": [[0, 0, 0]], \"likelihood\": 0.5}\r\n";    // 6: CRLF
+    f << "\n  \t\n{\"sources\": [\"a\"]}\n"  // lines 1-3
+      << "{\"t\": 1, \"source\": \"a\", \"points\": [[0, 0, 0]], \"likelihood\": 0.5, \"pad\": \""
+      << std::string(80, 'x') << "\"}\n"  // 4: too long
+      << "{\"t\": 1, \"source\": \"a\", \"points\": [[0, 0]], \"likelihood\": 0.5}\n"  // 5: bad point
+      << "{\"t\": 2, \"source\": \"a\", \"points\": [[0, 0, 0]], \"likelihood\": 0.5}\r\n";  // 6: CRLF
   }
   FuseLogReader reader(path, 100);
   FuseRecordView r;

@@ -84,11 +84,13 @@ std::vector<std::string> corpus() {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-10.0, 10.0);
   for (int r = 0; r < 200; ++r) {
-    std::string line = R"({"t": )" + std::to_string(r) + R"(, "source": "s)" + std::to_string(r % 7) + R"(", "points": [)";
+    std::string line =
+        R"({"t": )" + std::to_string(r) + R"(, "source": "s)" + std::to_string(r % 7) + R"(", "points": [)";
     const int n = static_cast<int>(rng() % 20);
     for (int i = 0; i < n; ++i) {
       char buf[96];
-      std::snprintf(buf, sizeof buf, "%s[%.17g, %.3e, %lld]", i ? "," : "", u(rng), u(rng), static_cast<long long>(rng() % 1000) - 500);
+      std::snprintf(buf, sizeof buf, "%s[%.17g, %.3e, %lld]", i ? "," : "", u(rng), u(rng),
+                    static_cast<long long>(rng() % 1000) - 500);
       line += buf;
     }
     line += R"(], "likelihood": )" + std::to_string(static_cast<double>(rng() % 1000) / 1000.0) + "}";

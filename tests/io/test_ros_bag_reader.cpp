@@ -37,7 +37,9 @@ std::string header_only_bag(const fs::path& path) {
   field("index_pos", std::string(reinterpret_cast<const char*>(&index_pos), 8));
   std::string bag = "#ROSBAG V2.0\n";
   const std::uint32_t header_len = static_cast<std::uint32_t>(header.size()), data_len = 0;
-  bag.append(reinterpret_cast<const char*>(&header_len), 4).append(header).append(reinterpret_cast<const char*>(&data_len), 4);
+  bag.append(reinterpret_cast<const char*>(&header_len), 4)
+      .append(header)
+      .append(reinterpret_cast<const char*>(&data_len), 4);
   EXPECT_EQ(bag.size(), index_pos);
   std::ofstream(path, std::ios::binary) << bag;
   return path.string();
@@ -45,7 +47,8 @@ std::string header_only_bag(const fs::path& path) {
 
 TEST(RosBagReader, ABagRosbagRefusesIsAnInputErrorAndKeepsNoDescriptor) {
   const BagTopicMap topics = load_bag_topic_map(CONTACTFUSE_DATA_DIR "/robot/topics.yml");
-  const fs::path dir = fs::temp_directory_path() / ("cf_ros_bag_reader_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  const fs::path dir = fs::temp_directory_path() /
+                       ("cf_ros_bag_reader_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
   fs::create_directories(dir);
   const std::string path = header_only_bag(dir / "header_only.bag");
   const std::size_t before = open_descriptors();

@@ -16,8 +16,8 @@ namespace {
 
 std::string write_config(const std::string& name, const std::string& text) {
   // One file per process: CTest runs the tests of this file in parallel processes.
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("contactfuse_" + name + "_" + std::to_string(::getpid()) + ".yml");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("contactfuse_" + name + "_" + std::to_string(::getpid()) + ".yml");
   std::ofstream(path) << text;
   return path.string();
 }
@@ -84,7 +84,8 @@ TEST(RunConfig, TheShippedDefaultsFileListsEveryKeyTheReaderKnows) {
   for (const auto& [section, yaml] : sections)
     for (const std::string& key : known_keys(yaml)) {
       // As a key (indented, or at the top), or commented out when its default is "unset".
-      const bool listed = text.find("\n" + key + ":") != std::string::npos || text.find(" " + key + ":") != std::string::npos;
+      const bool listed =
+          text.find("\n" + key + ":") != std::string::npos || text.find(" " + key + ":") != std::string::npos;
       EXPECT_TRUE(listed) << section << "." << key << " is not in defaults.yml";
       ++checked;
     }
@@ -122,7 +123,8 @@ generators:
   EXPECT_FALSE(c.generators.range.config.ogm_follows_object);
   EXPECT_EQ(c.generators.range.config.share_lambda_m, 0.002);
   EXPECT_EQ(c.generators.range.config.sensor_still_surface, 0.3);
-  EXPECT_EQ(c.generators.range.config.sensor_inside, RangeGeneratorConfig{}.sensor_inside) << "unset keys keep their defaults";
+  EXPECT_EQ(c.generators.range.config.sensor_inside, RangeGeneratorConfig{}.sensor_inside)
+      << "unset keys keep their defaults";
   EXPECT_EQ(c.generators.simulator_mesh, (std::filesystem::path(path).parent_path() / "objects/cup.obj").string());
   EXPECT_EQ(c.generators.simulator.config.noise_seed, 7u);
   EXPECT_FALSE(c.generators.simulator.config.refine.enabled);
@@ -136,7 +138,8 @@ generators:
 }
 
 TEST(RunConfig, ReplaceIsAPerGeneratorSwitch) {
-  const RunConfig c = load_run_config(write_config("replace", "generators: {force_torque: {replace: false}, tactile: {replace: true}}\n"));
+  const RunConfig c = load_run_config(
+      write_config("replace", "generators: {force_torque: {replace: false}, tactile: {replace: true}}\n"));
   EXPECT_FALSE(c.generators.force_torque.replace) << "the default (true) turned off";
   EXPECT_TRUE(c.generators.tactile.replace);
   EXPECT_TRUE(c.generators.range.replace) << "untouched: its default";
@@ -144,23 +147,34 @@ TEST(RunConfig, ReplaceIsAPerGeneratorSwitch) {
 }
 
 TEST(RunConfig, MistakesAreErrorsWithTheLine) {
-  EXPECT_NE(error_of("generators:\n  tactile:\n    noise_flor: 0.1\n").find(":3: unknown key 'noise_flor' in generators.tactile"),
-            std::string::npos) << error_of("generators:\n  tactile:\n    noise_flor: 0.1\n");
-  EXPECT_NE(error_of("generators:\n  sonar: {}\n").find("unknown key 'sonar' in generators (known: tactile, force_torque"),
+  EXPECT_NE(error_of("generators:\n  tactile:\n    noise_flor: 0.1\n")
+                .find(":3: unknown key 'noise_flor' in generators.tactile"),
+            std::string::npos)
+      << error_of("generators:\n  tactile:\n    noise_flor: 0.1\n");
+  EXPECT_NE(
+      error_of("generators:\n  sonar: {}\n").find("unknown key 'sonar' in generators (known: tactile, force_torque"),
+      std::string::npos);
+  EXPECT_NE(error_of("integrator:\n  voxel_size_m: big\n").find(":2: integrator.voxel_size_m has the wrong type"),
             std::string::npos);
-  EXPECT_NE(error_of("integrator:\n  voxel_size_m: big\n").find(":2: integrator.voxel_size_m has the wrong type"), std::string::npos);
   // A key given twice was taken silently (the last or the first, as yaml-cpp iterates).
-  EXPECT_NE(error_of("threads: 1\nthreads: 2\n").find(":2: key 'threads' appears twice in the config (first at line 1)"),
-            std::string::npos) << error_of("threads: 1\nthreads: 2\n");
-  EXPECT_NE(error_of("integrator:\n  timeout_s: 1\n  timeout_s: 2\n").find(":3: key 'timeout_s' appears twice in integrator"),
-            std::string::npos);
-  EXPECT_NE(error_of("generators: {range: {icp_max_iterations: 2.5}}\n").find("generators.range.icp_max_iterations has the wrong type"),
-            std::string::npos) << "an iteration count is an integer";
-  EXPECT_NE(error_of("generators: {range: {motion_reference: last}}\n").find("generators.range.motion_reference must be previous or anchor"),
+  EXPECT_NE(
+      error_of("threads: 1\nthreads: 2\n").find(":2: key 'threads' appears twice in the config (first at line 1)"),
+      std::string::npos)
+      << error_of("threads: 1\nthreads: 2\n");
+  EXPECT_NE(
+      error_of("integrator:\n  timeout_s: 1\n  timeout_s: 2\n").find(":3: key 'timeout_s' appears twice in integrator"),
+      std::string::npos);
+  EXPECT_NE(error_of("generators: {range: {icp_max_iterations: 2.5}}\n")
+                .find("generators.range.icp_max_iterations has the wrong type"),
+            std::string::npos)
+      << "an iteration count is an integer";
+  EXPECT_NE(error_of("generators: {range: {motion_reference: last}}\n")
+                .find("generators.range.motion_reference must be previous or anchor"),
             std::string::npos);
   EXPECT_NE(error_of("integrator: {method: kmeans}\n").find("integrator.method must be cluster, centroid or threshold"),
             std::string::npos);
-  EXPECT_NE(error_of("generators: {null: {boxes: [{min: [0, 0, 0]}]}}\n").find("a null box needs min and max"), std::string::npos);
+  EXPECT_NE(error_of("generators: {null: {boxes: [{min: [0, 0, 0]}]}}\n").find("a null box needs min and max"),
+            std::string::npos);
   EXPECT_NE(error_of("generators: {null: {boxes: [{min: [0, 0], max: [1, 1, 1]}]}}\n").find("min must be [x, y, z]"),
             std::string::npos);
   EXPECT_NE(error_of("[1, 2]\n").find("the config must be a map"), std::string::npos);
@@ -169,7 +183,10 @@ TEST(RunConfig, MistakesAreErrorsWithTheLine) {
     (void)load_run_config("/nonexistent/config.yml");
     ADD_FAILURE() << "a missing file loaded";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot read config file '/nonexistent/config.yml': it does not exist or is not a regular file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(
+                  "cannot read config file '/nonexistent/config.yml': it does not exist or is not a regular file"),
+              std::string::npos)
+        << e.what();
   }
 }
 

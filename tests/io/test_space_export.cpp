@@ -22,7 +22,8 @@ HypothesisSpace sample_space() {
 }
 
 TEST(SpaceExport, ColoursFollowTheLikelihoodAndCandidacy) {
-  const VoxelColour low = likelihood_colour(0.0, true), high = likelihood_colour(1.0, true), mid = likelihood_colour(0.5, true);
+  const VoxelColour low = likelihood_colour(0.0, true), high = likelihood_colour(1.0, true),
+                    mid = likelihood_colour(0.5, true);
   EXPECT_LT(low.g, high.g);
   EXPECT_LT(low.r, mid.r);
   EXPECT_LT(mid.r, high.r);

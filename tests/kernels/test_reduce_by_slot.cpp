@@ -92,7 +92,8 @@ TEST(ReduceBySlot, SameVoxelsAsTheSortBitForBit) {
         std::map<std::uint32_t, std::size_t> first;
         for (std::size_t i = 0; i < point_slot.size(); ++i)
           if (point_slot[i] != kNoSlot) first.emplace(point_slot[i], i);
-        for (std::size_t j = 1; j < got.size(); ++j) ASSERT_LT(first.at(got.slots[j - 1]), first.at(got.slots[j])) << what;
+        for (std::size_t j = 1; j < got.size(); ++j)
+          ASSERT_LT(first.at(got.slots[j - 1]), first.at(got.slots[j])) << what;
       }
       EXPECT_TRUE(std::all_of(local_of_slot.begin(), local_of_slot.end(), [](std::uint32_t l) { return l == kNoSlot; }))
           << what << ": the slot map is left as it was found";

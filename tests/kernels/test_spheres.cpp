@@ -13,7 +13,9 @@ namespace {
 struct Model {
   std::vector<double> cx, cy, cz, r;
   SphereSpans spans() const { return {cx, cy, cz, r}; }
-  void add(double x, double y, double z, double radius) { cx.push_back(x), cy.push_back(y), cz.push_back(z), r.push_back(radius); }
+  void add(double x, double y, double z, double radius) {
+    cx.push_back(x), cy.push_back(y), cz.push_back(z), r.push_back(radius);
+  }
 };
 
 /// A hand-sized model: a palm of overlapping spheres and three fingers of chained ones.
@@ -53,8 +55,7 @@ TEST(Spheres, ClassifiesInsideSurfaceAndOutsideAsEq410Needs) {
   Model m;
   m.add(0, 0, 0, 0.01);
   m.add(0.015, 0, 0, 0.01);
-  const std::vector<double> x{0.0, 0.01, 0.0, 0.0, 0.025, 0.0251, 0.0075}, y{0, 0, 0.0105, 0.03, 0, 0, 0},
-      z(7, 0.0);
+  const std::vector<double> x{0.0, 0.01, 0.0, 0.0, 0.025, 0.0251, 0.0075}, y{0, 0, 0.0105, 0.03, 0, 0, 0}, z(7, 0.0);
   std::vector<SurfaceClass> c(x.size());
   classify_against_spheres(m.spans(), {x, y, z}, 0.001, c);
   const std::vector<SurfaceClass> want{SurfaceClass::kInside,  SurfaceClass::kInside,  SurfaceClass::kSurface,
@@ -62,7 +63,8 @@ TEST(Spheres, ClassifiesInsideSurfaceAndOutsideAsEq410Needs) {
                                        SurfaceClass::kInside};
   EXPECT_EQ(c, want);
   std::vector<SurfaceClass> none(1);
-  classify_against_spheres(Model{}.spans(), {std::vector<double>{0.0}, std::vector<double>{0.0}, std::vector<double>{0.0}}, 0.001, none);
+  classify_against_spheres(Model{}.spans(),
+                           {std::vector<double>{0.0}, std::vector<double>{0.0}, std::vector<double>{0.0}}, 0.001, none);
   EXPECT_EQ(none[0], SurfaceClass::kOutside) << "no spheres: everything is outside";
 }
 

@@ -73,7 +73,8 @@ TEST(UnionFind, MatchesBreadthFirstReferenceOnRandomClutter) {
 }
 
 /// n distinct voxels at random in a box of sx × sy × sz voxels from (x0, y0, z0).
-std::vector<std::uint64_t> box_codes(std::size_t n, int x0, int y0, int z0, int sx, int sy, int sz, std::uint64_t seed) {
+std::vector<std::uint64_t> box_codes(std::size_t n, int x0, int y0, int z0, int sx, int sy, int sz,
+                                     std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<int> kx(0, sx - 1), ky(0, sy - 1), kz(0, sz - 1);
   std::set<std::uint64_t> unique;
@@ -93,15 +94,17 @@ TEST(UnionFind, BitmaskAndMergeRowsMatchTheReferenceWithOneAndTwoThreads) {
     std::size_t n;
     int x0, y0, z0, sx, sy, sz;
   };
-  for (const Box& b : {Box{600, 0, 0, 0, 12, 12, 12}, Box{1500, 0, 0, 0, 12, 12, 12}, Box{3000, -150, -5, 3, 300, 10, 3},
-                       Box{8000, -150, -5, 3, 300, 10, 3}, Box{40000, -64, -20, -20, 128, 40, 40},
-                       Box{30000, 5, 0, 0, 400, 20, 20}, Box{3000, 0, 0, 0, 200000, 30, 30}, Box{30000, 0, 0, 0, 9000, 40, 40}}) {
+  for (const Box& b :
+       {Box{600, 0, 0, 0, 12, 12, 12}, Box{1500, 0, 0, 0, 12, 12, 12}, Box{3000, -150, -5, 3, 300, 10, 3},
+        Box{8000, -150, -5, 3, 300, 10, 3}, Box{40000, -64, -20, -20, 128, 40, 40}, Box{30000, 5, 0, 0, 400, 20, 20},
+        Box{3000, 0, 0, 0, 200000, 30, 30}, Box{30000, 0, 0, 0, 9000, 40, 40}}) {
     const auto codes = box_codes(b.n, b.x0, b.y0, b.z0, b.sx, b.sy, b.sz, b.n + static_cast<std::size_t>(b.sx));
     const auto want = reference_roots(codes);
     for (const int threads : {1, 2}) {
       std::vector<std::uint32_t> roots(codes.size());
       test::in_arena(threads, [&] { label_26_connected(codes, roots); });
-      EXPECT_EQ(roots, want) << b.n << " voxels in " << b.sx << " x " << b.sy << " x " << b.sz << ", " << threads << " threads";
+      EXPECT_EQ(roots, want) << b.n << " voxels in " << b.sx << " x " << b.sy << " x " << b.sz << ", " << threads
+                             << " threads";
     }
   }
 }

@@ -92,7 +92,10 @@ TEST(Voxelize, CodesEqualTheVoxelRuleOnBoundariesAndRandomPoints) {
     std::uniform_real_distribution<double> u(-1000.0, 1000.0);
     for (int i = 0; i < 20000; ++i) {
       const double face = k(rng) * v;
-      const double x = i % 4 == 0 ? face : i % 4 == 1 ? std::nextafter(face, -1e9) : i % 4 == 2 ? std::nextafter(face, 1e9) : u(rng);
+      const double x = i % 4 == 0   ? face
+                       : i % 4 == 1 ? std::nextafter(face, -1e9)
+                       : i % 4 == 2 ? std::nextafter(face, 1e9)
+                                    : u(rng);
       c.push_back(x, -x, x * 0.5, 0.1);
     }
     VoxelizedCloud out;
@@ -116,8 +119,9 @@ TEST(Voxelize, KeysAtTheEdgesOfTheGridFollowTheScalarRule) {
   // range's ends, in either lane, and report the first point off the grid.
   const double v = 0.005;
   const double lo = static_cast<double>(kVoxelIndexMin) * v, hi = (static_cast<double>(kVoxelIndexMax) + 1.0) * v;
-  const std::vector<double> edge = {lo, std::nextafter(lo, 0.0), std::nextafter(hi, 0.0), -0.0, 0.0,
-                                    std::nextafter(0.0, -1.0), v, std::nextafter(v, 0.0)};
+  const std::vector<double> edge = {
+      lo, std::nextafter(lo, 0.0), std::nextafter(hi, 0.0), -0.0, 0.0, std::nextafter(0.0, -1.0),
+      v,  std::nextafter(v, 0.0)};
   for (std::size_t lane = 0; lane < 3; ++lane) {
     HypothesisCloud c;
     for (std::size_t i = 0; i < lane; ++i) c.push_back(0.001, 0.002, 0.003, 0.1);  // shifts the lanes
@@ -126,7 +130,8 @@ TEST(Voxelize, KeysAtTheEdgesOfTheGridFollowTheScalarRule) {
     ASSERT_EQ(voxel_keys(spans(c), v, keys), kAllInRange) << "lane shift " << lane;
     for (std::size_t i = 0; i < c.size(); ++i) {
       VoxelIndex k;
-      ASSERT_TRUE(voxel_index_of(c.x_m[i], v, k.x) && voxel_index_of(c.y_m[i], v, k.y) && voxel_index_of(c.z_m[i], v, k.z));
+      ASSERT_TRUE(voxel_index_of(c.x_m[i], v, k.x) && voxel_index_of(c.y_m[i], v, k.y) &&
+                  voxel_index_of(c.z_m[i], v, k.z));
       EXPECT_EQ(keys[i].code, encode_morton(k)) << "point " << i << ", lane shift " << lane;
       EXPECT_EQ(keys[i].index, i);
     }
@@ -158,8 +163,10 @@ TEST(RadixSort, MatchesStableSortOnRandomCodesWithDuplicates) {
                            [](const CodeIndex& a, const CodeIndex& b) { return a.code < b.code; });
           test::in_arena(threads, [&] { radix_sort_by_code(keys, buffer); });
           for (std::size_t i = 0; i < keys.size(); ++i) {
-            ASSERT_EQ(keys[i].code, expected[i].code) << n << " keys, " << bits << " bits, skewed " << skewed << ", at " << i;
-            ASSERT_EQ(keys[i].index, expected[i].index) << n << " keys, " << bits << " bits, skewed " << skewed << ", at " << i;
+            ASSERT_EQ(keys[i].code, expected[i].code)
+                << n << " keys, " << bits << " bits, skewed " << skewed << ", at " << i;
+            ASSERT_EQ(keys[i].index, expected[i].index)
+                << n << " keys, " << bits << " bits, skewed " << skewed << ", at " << i;
           }
         }
 }

@@ -106,22 +106,29 @@ TEST(RobotModel, ReportOnceLetsEachMessageThroughOnce) {
 }
 
 std::string fixed_joint(const std::string& name, const std::string& parent, const std::string& child) {
-  return "<joint name=\"" + name + "\" type=\"fixed\"><parent link=\"" + parent + "\"/><child link=\"" + child + "\"/></joint>";
+  return "<joint name=\"" + name + "\" type=\"fixed\"><parent link=\"" + parent + "\"/><child link=\"" + child +
+         "\"/></joint>";
 }
 
 TEST(RobotModel, JointsThatDoNotFormATreeAreRejectedNamingTheJoint) {
   // urdfdom accepts these (each has one root); the walk from the root used to go round them for ever.
   const std::string links = "<robot name=\"r\"><link name=\"base\"/><link name=\"a\"/><link name=\"b\"/>";
-  const std::string cycle = links + fixed_joint("to_a", "base", "a") + fixed_joint("a_b", "a", "b") + fixed_joint("b_a", "b", "a") + "</robot>";
-  EXPECT_NE(urdf_error(cycle).find("hostile.urdf: joint 'b_a' leads back to link 'a', which joint 'to_a' already reaches"),
-            std::string::npos) << urdf_error(cycle);
-  const std::string self = links + fixed_joint("to_a", "base", "a") + fixed_joint("to_b", "base", "b") + fixed_joint("a_a", "a", "a") + "</robot>";
+  const std::string cycle = links + fixed_joint("to_a", "base", "a") + fixed_joint("a_b", "a", "b") +
+                            fixed_joint("b_a", "b", "a") + "</robot>";
+  EXPECT_NE(
+      urdf_error(cycle).find("hostile.urdf: joint 'b_a' leads back to link 'a', which joint 'to_a' already reaches"),
+      std::string::npos)
+      << urdf_error(cycle);
+  const std::string self = links + fixed_joint("to_a", "base", "a") + fixed_joint("to_b", "base", "b") +
+                           fixed_joint("a_a", "a", "a") + "</robot>";
   EXPECT_NE(urdf_error(self).find("hostile.urdf: joint 'a_a' has link 'a' as both parent and child"), std::string::npos)
       << urdf_error(self);
   // Two parents without a cycle: not a tree either, and it would list 'c' twice.
-  const std::string diamond = links + "<link name=\"c\"/>" + fixed_joint("to_a", "base", "a") + fixed_joint("to_b", "base", "b") +
-                              fixed_joint("a_c", "a", "c") + fixed_joint("b_c", "b", "c") + "</robot>";
-  EXPECT_NE(urdf_error(diamond).find("joint 'b_c' leads back to link 'c', which joint 'a_c' already reaches"), std::string::npos)
+  const std::string diamond = links + "<link name=\"c\"/>" + fixed_joint("to_a", "base", "a") +
+                              fixed_joint("to_b", "base", "b") + fixed_joint("a_c", "a", "c") +
+                              fixed_joint("b_c", "b", "c") + "</robot>";
+  EXPECT_NE(urdf_error(diamond).find("joint 'b_c' leads back to link 'c', which joint 'a_c' already reaches"),
+            std::string::npos)
       << urdf_error(diamond);
 }
 
@@ -131,7 +138,8 @@ TEST(RobotModel, DeeplyNestedXmlIsRejectedBeforeTheParserRecursesIntoIt) {
   for (int i = 0; i < 100000; ++i) deep += "<a>";
   for (int i = 0; i < 100000; ++i) deep += "</a>";
   deep += "</robot>";
-  EXPECT_NE(urdf_error(deep).find("hostile.urdf: XML elements nested more than 100 deep"), std::string::npos) << urdf_error(deep).substr(0, 200);
+  EXPECT_NE(urdf_error(deep).find("hostile.urdf: XML elements nested more than 100 deep"), std::string::npos)
+      << urdf_error(deep).substr(0, 200);
   std::string unclosed = "<robot name=\"r\">";
   for (int i = 0; i < 100000; ++i) unclosed += "<a b='>'>";
   EXPECT_NE(urdf_error(unclosed).find("nested more than 100 deep"), std::string::npos);
@@ -267,35 +275,54 @@ collision_spheres:
 
 TEST(RobotModel, BadFilesGiveClearErrorsNamingTheFile) {
   const auto message = [](auto&& f) { return error_of(f); };
-  EXPECT_NE(message([] { (void)RobotModel::from_urdf_file("/nonexistent/robot.urdf"); }).find("cannot read URDF file '/nonexistent/robot.urdf': it does not exist or is not a regular file"),
+  EXPECT_NE(message([] {
+              (void)RobotModel::from_urdf_file("/nonexistent/robot.urdf");
+            }).find("cannot read URDF file '/nonexistent/robot.urdf': it does not exist or is not a regular file"),
             std::string::npos);
   // Checked before anything opens the path: /dev/zero would be read until memory runs out.
-  EXPECT_NE(message([] { (void)RobotModel::from_urdf_file("/dev/zero"); }).find("cannot read URDF file '/dev/zero': it does not exist or is not a regular file"),
+  EXPECT_NE(message([] {
+              (void)RobotModel::from_urdf_file("/dev/zero");
+            }).find("cannot read URDF file '/dev/zero': it does not exist or is not a regular file"),
             std::string::npos);
   const std::string bad = write_temp("bad.urdf", "<robot name='x'><link name='a'/><joint name='j' type='revolute'>");
-  EXPECT_NE(message([&] { (void)RobotModel::from_urdf_file(bad); }).find(bad + ": not a valid URDF"), std::string::npos);
+  EXPECT_NE(message([&] { (void)RobotModel::from_urdf_file(bad); }).find(bad + ": not a valid URDF"),
+            std::string::npos);
   const std::string floating = write_temp("floating.urdf", R"(<robot name="f"><link name="a"/><link name="b"/>
     <joint name="free" type="floating"><parent link="a"/><child link="b"/></joint></robot>)");
-  EXPECT_NE(message([&] { (void)RobotModel::from_urdf_file(floating); }).find("joint 'free' is floating"), std::string::npos);
+  EXPECT_NE(message([&] { (void)RobotModel::from_urdf_file(floating); }).find("joint 'free' is floating"),
+            std::string::npos);
 
   RobotModel robot = RobotModel::from_urdf_string(kChain);
   const std::string broken = write_temp("broken.yml", "collision_spheres:\n  lower: [ {center: [0, 0\n");
   EXPECT_NE(message([&] { robot.load_sphere_yaml(broken); }).find(broken + ":"), std::string::npos);
   EXPECT_NE(message([&] { robot.load_sphere_yaml(broken); }).find("malformed YAML"), std::string::npos);
-  const std::string unknown = write_temp("unknown.yml", "collision_spheres:\n  elbow:\n    - {center: [0, 0, 0], radius: 0.1}\n");
-  EXPECT_NE(message([&] { robot.load_sphere_yaml(unknown, {.strict_links = true}); }).find(unknown + ":2: link 'elbow' is not in the URDF"),
+  const std::string unknown =
+      write_temp("unknown.yml", "collision_spheres:\n  elbow:\n    - {center: [0, 0, 0], radius: 0.1}\n");
+  EXPECT_NE(message([&] {
+              robot.load_sphere_yaml(unknown, {.strict_links = true});
+            }).find(unknown + ":2: link 'elbow' is not in the URDF"),
             std::string::npos);
-  const std::string infinite = write_temp("infinite.yml", "collision_spheres:\n  tool:\n    - {center: [0, 0, 0], radius: .inf}\n");
+  const std::string infinite =
+      write_temp("infinite.yml", "collision_spheres:\n  tool:\n    - {center: [0, 0, 0], radius: .inf}\n");
   EXPECT_NE(message([&] { robot.load_sphere_yaml(infinite); }).find("must be finite"), std::string::npos);
-  const std::string typo = write_temp("typo.yml", "collision_sphere:\n  tool:\n    - {center: [0, 0, 0], radius: 0.1}\n");
-  EXPECT_NE(message([&] { robot.load_sphere_yaml(typo); }).find(typo + ":1: unknown key 'collision_sphere' in the sphere model"),
+  const std::string typo =
+      write_temp("typo.yml", "collision_sphere:\n  tool:\n    - {center: [0, 0, 0], radius: 0.1}\n");
+  EXPECT_NE(message([&] {
+              robot.load_sphere_yaml(typo);
+            }).find(typo + ":1: unknown key 'collision_sphere' in the sphere model"),
             std::string::npos);
-  const std::string raduis = write_temp("raduis.yml", "collision_spheres:\n  tool:\n    - {center: [0, 0, 0], raduis: 0.1}\n");
-  EXPECT_NE(message([&] { robot.load_sphere_yaml(raduis); }).find(raduis + ":3: unknown key 'raduis' in a sphere"), std::string::npos);
+  const std::string raduis =
+      write_temp("raduis.yml", "collision_spheres:\n  tool:\n    - {center: [0, 0, 0], raduis: 0.1}\n");
+  EXPECT_NE(message([&] { robot.load_sphere_yaml(raduis); }).find(raduis + ":3: unknown key 'raduis' in a sphere"),
+            std::string::npos);
   EXPECT_EQ(robot.sphere_count(), 0u) << "a failed load keeps the previous spheres";
-  EXPECT_NE(message([&] { robot.load_sphere_yaml("/nonexistent/s.yml"); }).find("cannot read sphere model file '/nonexistent/s.yml'"),
+  EXPECT_NE(message([&] {
+              robot.load_sphere_yaml("/nonexistent/s.yml");
+            }).find("cannot read sphere model file '/nonexistent/s.yml'"),
             std::string::npos);
-  EXPECT_NE(message([&] { robot.load_sphere_yaml("/dev/zero"); }).find("sphere model file '/dev/zero': it does not exist or is not a regular file"),
+  EXPECT_NE(message([&] {
+              robot.load_sphere_yaml("/dev/zero");
+            }).find("sphere model file '/dev/zero': it does not exist or is not a regular file"),
             std::string::npos);
 }
 
@@ -348,10 +375,12 @@ collision_spheres:
   // the URDF, as in cuRobo's ur10e.yml), as cuRobo leaves them.
   EXPECT_EQ(report.links_left_out, 2u);
   ASSERT_EQ(report.warnings.size(), 2u);
-  EXPECT_NE(report.warnings[0].find(config + ":6: collision_link_names names link 'panda_leftfinger', which is not in the URDF chain.urdf"),
+  EXPECT_NE(report.warnings[0].find(
+                config + ":6: collision_link_names names link 'panda_leftfinger', which is not in the URDF chain.urdf"),
             std::string::npos)
       << report.warnings[0];
-  EXPECT_NE(report.warnings[1].find((dir / "spheres" / "chain.yml").string() + ":15: link 'panda_leftfinger' is not in the URDF"),
+  EXPECT_NE(report.warnings[1].find((dir / "spheres" / "chain.yml").string() +
+                                    ":15: link 'panda_leftfinger' is not in the URDF"),
             std::string::npos)
       << report.warnings[1];
   try {
@@ -393,12 +422,17 @@ TEST(RobotModel, ALinkWithCollisionGeometryButNoSpheresIsNamed) {
   <joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
     <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
   <joint name="k" type="fixed"><parent link="arm"/><child link="marker"/></joint>
-</robot>)", "r.urdf");
-  EXPECT_EQ(robot.links()[static_cast<std::size_t>(robot.link_index("arm"))].collision, "mesh 'package://r_description/meshes/arm.stl'");
-  const SphereLoadReport report = robot.load_sphere_yaml(write_temp("r_spheres.yml", "collision_spheres:\n  base: [{center: [0, 0, 0], radius: 0.05}]\n"));
+</robot>)",
+                                                  "r.urdf");
+  EXPECT_EQ(robot.links()[static_cast<std::size_t>(robot.link_index("arm"))].collision,
+            "mesh 'package://r_description/meshes/arm.stl'");
+  const SphereLoadReport report = robot.load_sphere_yaml(
+      write_temp("r_spheres.yml", "collision_spheres:\n  base: [{center: [0, 0, 0], radius: 0.05}]\n"));
   ASSERT_EQ(report.warnings.size(), 1u);
-  EXPECT_NE(report.warnings[0].find("link 'arm' has collision geometry in the URDF (mesh 'package://r_description/meshes/arm.stl') but no spheres"),
-            std::string::npos) << report.warnings[0];
+  EXPECT_NE(report.warnings[0].find("link 'arm' has collision geometry in the URDF (mesh "
+                                    "'package://r_description/meshes/arm.stl') but no spheres"),
+            std::string::npos)
+      << report.warnings[0];
 }
 
 // A gripper's second finger follows the first through <mimic>: value = multiplier · leader + offset.
@@ -429,14 +463,16 @@ TEST(RobotModel, MimicJointsFollowTheirLeader) {
   // What moves with a joint: its subtree and its followers'. The tree alone says only "left".
   EXPECT_EQ(robot.links_in_subtree(robot.link_index("left")), std::vector<std::string>{"left"});
   EXPECT_EQ(robot.links_moved_by(robot.joint_index("left_joint")), (std::vector<std::string>{"left", "right"}));
-  EXPECT_EQ(robot.links_moved_by(robot.joint_index("right_joint")), std::vector<std::string>{"right"}) << "a follower leads nothing";
+  EXPECT_EQ(robot.links_moved_by(robot.joint_index("right_joint")), std::vector<std::string>{"right"})
+      << "a follower leads nothing";
   EXPECT_TRUE(robot.links_moved_by(-1).empty());
   EXPECT_TRUE(robot.links_moved_by(99).empty());
 
   const auto error = [](const std::string& text) { return urdf_error(text, "m.urdf"); };
   std::string unknown = urdf;
   unknown.replace(unknown.find("joint=\"left_joint\""), 18, "joint=\"thumb\"");
-  EXPECT_NE(error(unknown).find("m.urdf: joint 'right_joint' mimics joint 'thumb', which is not in the URDF"), std::string::npos)
+  EXPECT_NE(error(unknown).find("m.urdf: joint 'right_joint' mimics joint 'thumb', which is not in the URDF"),
+            std::string::npos)
       << error(unknown);
   std::string ring = urdf;
   const std::string left_limit = "<limit lower=\"0\" upper=\"0.04\" effort=\"1\" velocity=\"1\"/>";
@@ -450,7 +486,8 @@ TEST(SensorModel, CameraSizeIsBoundedAndItsIntrinsicsFinite) {
   const RobotModel robot = RobotModel::from_urdf_string(kChain);
   const auto error = [&](int width, int height, const std::string& cx = "2") {
     const std::string path = write_temp("cam.yml", "depth_camera:\n  link: tool\n  width: " + std::to_string(width) +
-                                                       "\n  height: " + std::to_string(height) + "\n  fx: 1\n  fy: 1\n  cx: " + cx + "\n  cy: 2\n");
+                                                       "\n  height: " + std::to_string(height) +
+                                                       "\n  fx: 1\n  fy: 1\n  cx: " + cx + "\n  cy: 2\n");
     const std::string e = error_of([&] { (void)SensorModel::from_yaml_file(path, robot); });
     return e == "no error" ? e : e.substr(path.size());
   };
@@ -475,28 +512,41 @@ TEST(SensorModel, UnknownKeysAreErrorsWithTheirLine) {
     const std::string e = error_of([&] { (void)SensorModel::from_yaml_file(path, robot); });
     return e == "no error" ? e : e.substr(path.size());
   };
-  EXPECT_EQ(error("s1.yml", "forcetorque:\n  link: tool\n").rfind(":1: unknown key 'forcetorque' in the sensor file", 0), 0u);
-  EXPECT_EQ(error("s2.yml", "depth_camera:\n  link: tool\n  xzy: [0, 0, 0]\n  width: 4\n  height: 4\n  fx: 1\n  fy: 1\n  cx: 2\n  cy: 2\n")
+  EXPECT_EQ(
+      error("s1.yml", "forcetorque:\n  link: tool\n").rfind(":1: unknown key 'forcetorque' in the sensor file", 0), 0u);
+  EXPECT_EQ(error("s2.yml",
+                  "depth_camera:\n  link: tool\n  xzy: [0, 0, 0]\n  width: 4\n  height: 4\n  fx: 1\n  fy: 1\n  cx: 2\n "
+                  " cy: 2\n")
                 .rfind(":3: unknown key 'xzy' in depth_camera", 0),
             0u);
   EXPECT_EQ(error("s3.yml", "tactile_pads:\n  - {id: p, link: tool, rows: 2, cols: 2, pitch: 0.01, pich: 1}\n")
                 .rfind(":2: unknown key 'pich' in a tactile pad", 0),
             0u);
-  EXPECT_EQ(error("s4.yml", "force_torque:\n  link: tool\n  frame: x\n").rfind(":3: unknown key 'frame' in force_torque", 0), 0u);
+  EXPECT_EQ(
+      error("s4.yml", "force_torque:\n  link: tool\n  frame: x\n").rfind(":3: unknown key 'frame' in force_torque", 0),
+      0u);
   EXPECT_EQ(error("s5.yml", "force_torque:\n  link: tool\n"), "no error");
   // The optional gravity correction: the hand's mass and centre of mass, checked.
-  EXPECT_EQ(error("s8.yml", "force_torque:\n  link: tool\n  hand_mass_kg: 1.2\n  hand_com: [0, 0, 0.09]\n"), "no error");
-  EXPECT_NE(error("s9.yml", "force_torque:\n  link: tool\n  hand_mass_kg: -1\n").find(":3: force_torque: hand_mass_kg must lie in [0, 1000]"),
+  EXPECT_EQ(error("s8.yml", "force_torque:\n  link: tool\n  hand_mass_kg: 1.2\n  hand_com: [0, 0, 0.09]\n"),
+            "no error");
+  EXPECT_NE(error("s9.yml", "force_torque:\n  link: tool\n  hand_mass_kg: -1\n")
+                .find(":3: force_torque: hand_mass_kg must lie in [0, 1000]"),
             std::string::npos);
-  EXPECT_NE(error("s10.yml", "force_torque:\n  link: tool\n  hand_com: [0, 0, 1]\n").find("hand_com needs hand_mass_kg"), std::string::npos);
+  EXPECT_NE(
+      error("s10.yml", "force_torque:\n  link: tool\n  hand_com: [0, 0, 1]\n").find("hand_com needs hand_mass_kg"),
+      std::string::npos);
   {
-    const SensorModel m = SensorModel::from_yaml_file(write_temp("s11.yml", "force_torque:\n  link: tool\n  hand_mass_kg: 0.5\n  hand_com: [0, 0.01, 0.02]\n"), robot);
+    const SensorModel m = SensorModel::from_yaml_file(
+        write_temp("s11.yml", "force_torque:\n  link: tool\n  hand_mass_kg: 0.5\n  hand_com: [0, 0.01, 0.02]\n"),
+        robot);
     ASSERT_TRUE(m.hand_mass_kg.has_value());
     EXPECT_DOUBLE_EQ(*m.hand_mass_kg, 0.5);
     EXPECT_EQ(m.hand_com_m, Eigen::Vector3d(0, 0.01, 0.02));
-    EXPECT_FALSE(SensorModel::from_yaml_file(write_temp("s12.yml", "force_torque:\n  link: tool\n"), robot).hand_mass_kg.has_value());
+    EXPECT_FALSE(SensorModel::from_yaml_file(write_temp("s12.yml", "force_torque:\n  link: tool\n"), robot)
+                     .hand_mass_kg.has_value());
   }
-  const RobotModel gripper = RobotModel::from_urdf_string(R"(<robot name="g"><link name="palm"/><link name="l"/><link name="r"/>
+  const RobotModel gripper =
+      RobotModel::from_urdf_string(R"(<robot name="g"><link name="palm"/><link name="l"/><link name="r"/>
     <joint name="lj" type="prismatic"><parent link="palm"/><child link="l"/><axis xyz="0 1 0"/>
       <limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>
     <joint name="rj" type="prismatic"><parent link="palm"/><child link="r"/><axis xyz="0 1 0"/>

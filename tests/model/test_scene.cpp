@@ -179,7 +179,8 @@ TEST(TriangleMesh, LoadObjChecksThePathIsARegularFileBeforeOpeningIt) {
   const auto big = dir / "big.obj";
   std::ofstream(big).close();
   std::filesystem::resize_file(big, (std::uintmax_t{256} << 20) + 1);
-  EXPECT_EQ(error_for(big.string()), "cannot read mesh '" + big.string() + "': 268435457 bytes is more than the 256 MiB limit");
+  EXPECT_EQ(error_for(big.string()),
+            "cannot read mesh '" + big.string() + "': 268435457 bytes is more than the 256 MiB limit");
   std::filesystem::remove_all(dir);
 }
 

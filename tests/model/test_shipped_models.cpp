@@ -22,7 +22,8 @@ TEST(ShippedRobot, LoadsWithSpheresAndSensors) {
   robot.load_sphere_yaml(kRobot + "/spheres.yml");
   const SensorModel sensors = SensorModel::from_yaml_file(kRobot + "/sensors.yml", robot);
   int arm = 0;
-  for (const RobotJoint& j : robot.joints()) arm += j.name.rfind("arm_joint_", 0) == 0 && j.type == JointType::kRevolute;
+  for (const RobotJoint& j : robot.joints())
+    arm += j.name.rfind("arm_joint_", 0) == 0 && j.type == JointType::kRevolute;
   EXPECT_EQ(arm, 7) << "a 7-DoF arm";
   EXPECT_GT(robot.sphere_count(), 50u);
   EXPECT_EQ(robot.links()[static_cast<std::size_t>(sensors.force_torque_link)].name, "ft_sensor_link");
@@ -45,7 +46,8 @@ TEST(ShippedRobot, LoadsWithSpheresAndSensors) {
     const Eigen::Vector3d centre = bent[static_cast<std::size_t>(pad.link)] * pad.origin.translation();
     const std::vector<double> x{centre.x()}, y{centre.y()}, z{centre.z()};
     std::vector<double> d(1);
-    kernels::signed_distance_to_spheres({link_spheres.cx, link_spheres.cy, link_spheres.cz, link_spheres.r}, {x, y, z}, d);
+    kernels::signed_distance_to_spheres({link_spheres.cx, link_spheres.cy, link_spheres.cz, link_spheres.r}, {x, y, z},
+                                        d);
     EXPECT_NEAR(d[0], 0.0, 1e-9) << pad.id;
   }
 }
@@ -163,7 +165,8 @@ end_header
   const std::string empty = write("empty.obj", "");
   EXPECT_EQ(message(empty), "mesh '" + empty + "' is an empty file (0 bytes)");
   const std::string gltf = write("part.gltf", "{}");
-  EXPECT_NE(message(gltf).find("the format '.gltf' is not read"), std::string::npos) << message(gltf);  // would open its .bin
+  EXPECT_NE(message(gltf).find("the format '.gltf' is not read"), std::string::npos)
+      << message(gltf);  // would open its .bin
   const std::string junk = write("junk.stl", "this is not an STL file at all, nor anything else\n");
   EXPECT_EQ(message(junk).rfind("cannot read mesh '" + junk + "': ", 0), 0u) << message(junk);
   std::filesystem::remove_all(dir);

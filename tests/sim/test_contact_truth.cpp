@@ -18,7 +18,8 @@ Scene unit_box() {  // a 10 cm cube centred on the origin: faces at ±0.05 m
 SphereCloud spheres(std::initializer_list<std::array<double, 4>> list) {
   SphereCloud c;
   int link = 0;
-  for (const auto& s : list) c.cx.push_back(s[0]), c.cy.push_back(s[1]), c.cz.push_back(s[2]), c.r.push_back(s[3]), c.link.push_back(link++);
+  for (const auto& s : list)
+    c.cx.push_back(s[0]), c.cy.push_back(s[1]), c.cz.push_back(s[2]), c.r.push_back(s[3]), c.link.push_back(link++);
   return c;
 }
 
@@ -41,9 +42,8 @@ TEST(ContactTruth, PatchesGroupNearbySpheresAndWeightTheirPointsByDepth) {
   const Scene box = unit_box();
   // Two spheres pressing the +x face 4 mm and 2 mm deep, 1 cm apart in y; one grazing the −z face;
   // one clear of the box.
-  const auto c = true_contacts(spheres({{0.056, 0.0, 0, 0.01}, {0.058, 0.01, 0, 0.01}, {0, 0, -0.06, 0.01},
-                                        {0.3, 0, 0, 0.01}}),
-                               box);
+  const auto c = true_contacts(
+      spheres({{0.056, 0.0, 0, 0.01}, {0.058, 0.01, 0, 0.01}, {0, 0, -0.06, 0.01}, {0.3, 0, 0, 0.01}}), box);
   ASSERT_EQ(c.size(), 2u);
   EXPECT_EQ(c[0].spheres, 2u);
   EXPECT_NEAR(c[0].depth_m, 0.004, 1e-9);

@@ -34,7 +34,9 @@ Scene box_and_wall() {
 }
 
 /// Half a disparity step of depth at z: the most quantisation moves a depth.
-double half_step_m(double z, double fx, const DepthCameraModelConfig& c) { return z * z / (fx * c.baseline_m) * c.disparity_step_px / 2 * 1.01; }
+double half_step_m(double z, double fx, const DepthCameraModelConfig& c) {
+  return z * z / (fx * c.baseline_m) * c.disparity_step_px / 2 * 1.01;
+}
 
 TEST(DepthCameraModel, AxialSigmaGrowsAsDepthSquaredAndDepthsLieOnTheDisparityLadder) {
   const DepthCameraModelConfig config;
@@ -53,7 +55,8 @@ TEST(DepthCameraModel, AxialSigmaGrowsAsDepthSquaredAndDepthsLieOnTheDisparityLa
     EXPECT_NEAR(mean, z, 1e-3) << "z = " << z;
     // σ² = (a z²)² + Δ²/12 (rounding to steps Δ ∝ z²): both terms grow as z⁴.
     const double step = z * z / (525 * config.baseline_m) * config.disparity_step_px;
-    EXPECT_NEAR(sd[i], std::sqrt(std::pow(config.axial_noise_per_m * z * z, 2) + step * step / 12), 0.05 * sd[i]) << "z = " << z;
+    EXPECT_NEAR(sd[i], std::sqrt(std::pow(config.axial_noise_per_m * z * z, 2) + step * step / 12), 0.05 * sd[i])
+        << "z = " << z;
   }
   EXPECT_NEAR(sd[1] / sd[0], 4.0, 0.2);
   // Noise off: the depth is on the ladder f·b/(k·step), within half a step of the truth.
@@ -93,8 +96,9 @@ TEST(DepthCameraModel, ABoxBeforeAWallIsSeenAtItsDepth) {
   EXPECT_LE(on_box, 22 * 22);
 
   // The box's window holds all of it.
-  const PixelWindow roi = box_window(camera, Eigen::Isometry3d::Identity(),
-                                     Eigen::AlignedBox3d(Eigen::Vector3d(-0.1, -0.1, 1.0), Eigen::Vector3d(0.1, 0.1, 1.2)), 0.02);
+  const PixelWindow roi =
+      box_window(camera, Eigen::Isometry3d::Identity(),
+                 Eigen::AlignedBox3d(Eigen::Vector3d(-0.1, -0.1, 1.0), Eigen::Vector3d(0.1, 0.1, 1.2)), 0.02);
   EXPECT_FALSE(roi.empty());
   EXPECT_LT((roi.u_end - roi.u_begin) * (roi.v_end - roi.v_begin), 64 * 48);
   const PointCloudSoA part = render_depth(scene, camera, Eigen::Isometry3d::Identity(), quiet, noise, roi);
@@ -133,7 +137,8 @@ TEST(DepthCameraModel, GrazingSurfacesAndRandomHolesDropPixels) {
   NoiseStream noise(4, "test/grazing");
   const double deg = M_PI / 180;
   const Scene steep = tilted(85 * deg), moderate = tilted(50 * deg);
-  const std::size_t steep_hits = render_depth(steep, camera, Eigen::Isometry3d::Identity(), all_incidence, noise).size();
+  const std::size_t steep_hits =
+      render_depth(steep, camera, Eigen::Isometry3d::Identity(), all_incidence, noise).size();
   const std::size_t steep_kept = render_depth(steep, camera, Eigen::Isometry3d::Identity(), quiet, noise).size();
   EXPECT_GT(steep_hits, 100u);
   EXPECT_LT(steep_kept, steep_hits / 10) << "the pattern does not return from a surface seen edge-on";
@@ -147,7 +152,8 @@ TEST(DepthCameraModel, GrazingSurfacesAndRandomHolesDropPixels) {
   const Scene wall = box_and_wall();
   std::size_t kept = 0;
   const int frames = 20, pixels = 64 * 48 * frames;
-  for (int f = 0; f < frames; ++f) kept += render_depth(wall, camera, Eigen::Isometry3d::Identity(), holes, noise).size();
+  for (int f = 0; f < frames; ++f)
+    kept += render_depth(wall, camera, Eigen::Isometry3d::Identity(), holes, noise).size();
   EXPECT_NEAR(static_cast<double>(kept), pixels * 0.95, 3.3 * std::sqrt(pixels * 0.05 * 0.95));
 
   DepthCameraModelConfig bad;
@@ -163,14 +169,16 @@ TEST(DepthCameraModel, GrazingSurfacesAndRandomHolesDropPixels) {
 
 TEST(Segmentation, RemovesTableRobotAndFarPoints) {
   PointCloudSoA cloud;
-  const auto add = [&](double x, double y, double z) { cloud.x.push_back(x), cloud.y.push_back(y), cloud.z.push_back(z); };
-  add(1.05, 0.02, 0.003);   // table: within 1 cm of z = 0
-  add(1.00, 0.00, 0.10);    // object
-  add(0.95, 0.00, 0.175);   // 2.5 cm from a 2 cm sphere's centre: within the 1 cm margin, robot
-  add(0.95, 0.00, 0.185);   // 3.5 cm: kept (a hand point beyond the margin survives, as in a real pipeline)
-  add(1.02, 0.05, 0.20);    // object
-  add(1.50, 0.00, 0.10);    // outside the crop box (x > 1 + 0.16)
-  add(1.00, 0.00, -0.05);   // under the table
+  const auto add = [&](double x, double y, double z) {
+    cloud.x.push_back(x), cloud.y.push_back(y), cloud.z.push_back(z);
+  };
+  add(1.05, 0.02, 0.003);  // table: within 1 cm of z = 0
+  add(1.00, 0.00, 0.10);  // object
+  add(0.95, 0.00, 0.175);  // 2.5 cm from a 2 cm sphere's centre: within the 1 cm margin, robot
+  add(0.95, 0.00, 0.185);  // 3.5 cm: kept (a hand point beyond the margin survives, as in a real pipeline)
+  add(1.02, 0.05, 0.20);  // object
+  add(1.50, 0.00, 0.10);  // outside the crop box (x > 1 + 0.16)
+  add(1.00, 0.00, -0.05);  // under the table
   SphereCloud robot;
   robot.cx = {0.95}, robot.cy = {0.0}, robot.cz = {0.15}, robot.r = {0.02}, robot.link = {0};
   const PointCloudSoA kept = segment_object(cloud, robot, {1.0, 0.0, 0.0});
@@ -195,7 +203,8 @@ TEST(Segmentation, TheHandOccludesTheObjectAndSegmentationRemovesTableAndHand) {
   // camera 1 m away looking down at them (optical z forward, x right, y down), at fx = 210 px (depth
   // steps of 8 mm there).
   const Eigen::Vector3d eye(0.2, 0.0, 0.8), target(1.0, 0.0, 0.1);
-  const Eigen::Vector3d z = (target - eye).normalized(), x = z.cross(Eigen::Vector3d::UnitZ()).normalized(), y = z.cross(x);
+  const Eigen::Vector3d z = (target - eye).normalized(), x = z.cross(Eigen::Vector3d::UnitZ()).normalized(),
+                        y = z.cross(x);
   Eigen::Isometry3d camera_pose = Eigen::Isometry3d::Identity();
   camera_pose.linear() << x, y, z;
   camera_pose.translation() = eye;

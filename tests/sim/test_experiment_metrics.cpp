@@ -39,7 +39,8 @@ TEST(ExperimentMetrics, StrictMeasuresAreOneToOneAtTheLastFrame) {
   frames[1].t_s = 0.1;
   frames[2].t_s = 0.2, frames[2].contacts = {at(0.0075, 0.004, 1)}, frames[2].events = {started(1, 0.0075)};
   // The hold: one contact midway (within 2 cm of both true ones) and one 5 cm away.
-  frames[3].t_s = 0.3, frames[3].contacts = {at(0.0075, 0.003, 1), at(0.05, 0.01, 2)}, frames[3].events = {started(2, 0.05)};
+  frames[3].t_s = 0.3, frames[3].contacts = {at(0.0075, 0.003, 1), at(0.05, 0.01, 2)},
+  frames[3].events = {started(2, 0.05)};
   const TouchScore s = score_touch(truth, frames, MetricsConfig{});
   ASSERT_EQ(s.contacts.size(), 2u);
   EXPECT_EQ(s.contacts_at_end(), 2u);
@@ -53,7 +54,8 @@ TEST(ExperimentMetrics, StrictMeasuresAreOneToOneAtTheLastFrame) {
   EXPECT_EQ(s.contacts[0].frames_matched, 2u) << "matched at 0.2 and 0.3, nothing reported at 0.1";
   EXPECT_EQ(s.contacts[1].frames_matched, 0u);
   ASSERT_TRUE(s.latency_s.has_value());
-  EXPECT_NEAR(*s.latency_s, 0.0, 1e-12) << "force reached 0.1 N at 0.2, and the started event near a true contact came then";
+  EXPECT_NEAR(*s.latency_s, 0.0, 1e-12)
+      << "force reached 0.1 N at 0.2, and the started event near a true contact came then";
   // The loose measure: both true contacts "detected" by the one contact within 10 cm in any frame.
   EXPECT_TRUE(s.contacts[0].detected_any_frame);
   EXPECT_TRUE(s.contacts[1].detected_any_frame);
@@ -133,35 +135,40 @@ TEST(ExperimentReport, TablesAndFigureCarryTheRows) {
   const auto dir = std::filesystem::temp_directory_path() / ("contactfuse_report_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   TableRow tactile;
-  tactile.configuration = "Tactile", tactile.detected = 1, tactile.total = 2, tactile.detection_rate = 0.5, tactile.epsilon_cm = 3.0,
-  tactile.sigma_cm = 0.5, tactile.false_contacts = 2, tactile.touches_detected = 0, tactile.touches_total = 1, tactile.persistence = 0.25,
-  tactile.latency_s = 0.1, tactile.latency_touches = 1, tactile.detected_any_frame = 2, tactile.epsilon_any_frame_cm = 4.0;
+  tactile.configuration = "Tactile", tactile.detected = 1, tactile.total = 2, tactile.detection_rate = 0.5,
+  tactile.epsilon_cm = 3.0, tactile.sigma_cm = 0.5, tactile.false_contacts = 2, tactile.touches_detected = 0,
+  tactile.touches_total = 1, tactile.persistence = 0.25, tactile.latency_s = 0.1, tactile.latency_touches = 1,
+  tactile.detected_any_frame = 2, tactile.epsilon_any_frame_cm = 4.0;
   TableRow range;
   range.configuration = "Range", range.total = 2, range.touches_total = 1;
   write_table_csv({tactile, range}, (dir / "table.csv").string());
-  EXPECT_EQ(slurp((dir / "table.csv").string()),
-            "configuration,detected,total,detection_rate,epsilon_cm,sigma_cm,false_contacts,touches_detected,touches_total,"
-            "persistence,latency_s,detected_10cm_any_frame,epsilon_10cm_any_frame_cm\n"
-            "Tactile,1,2,0.5000,3.000,0.500,2,0,1,0.2500,0.100,2,4.000\nRange,0,2,0.0000,,,0,0,1,0.0000,,0,\n");
+  EXPECT_EQ(
+      slurp((dir / "table.csv").string()),
+      "configuration,detected,total,detection_rate,epsilon_cm,sigma_cm,false_contacts,touches_detected,touches_total,"
+      "persistence,latency_s,detected_10cm_any_frame,epsilon_10cm_any_frame_cm\n"
+      "Tactile,1,2,0.5000,3.000,0.500,2,0,1,0.2500,0.100,2,4.000\nRange,0,2,0.0000,,,0,0,1,0.0000,,0,\n");
   write_table_md({tactile}, {"Simulated."}, (dir / "table.md").string());
   const std::string md = slurp((dir / "table.md").string());
-  EXPECT_NE(md.find("| Tactile | 1/2 (50.0 %) | 0/1 (0.0 %) | 3.00 | ±0.50 | 2 | 25.0 % | 0.10 (1) | 2/2, 4.00 cm | 9/43 (20.9 %) | 1.25 |"),
+  EXPECT_NE(md.find("| Tactile | 1/2 (50.0 %) | 0/1 (0.0 %) | 3.00 | ±0.50 | 2 | 25.0 % | 0.10 (1) | 2/2, 4.00 cm | "
+                    "9/43 (20.9 %) | 1.25 |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("Simulated."), std::string::npos);
   TouchScore t;
   t.configuration = "Tactile", t.object = "box<1>", t.style = "pads";
   ContactScore hit, miss;
-  hit.id = 0, hit.in_last_frame = true, hit.matched = true, hit.epsilon_m = 0.03, hit.sigma_m = 0.005, hit.frames_in_contact = 2,
-  hit.frames_matched = 2, hit.detected_any_frame = true, hit.epsilon_any_frame_m = 0.03;
+  hit.id = 0, hit.in_last_frame = true, hit.matched = true, hit.epsilon_m = 0.03, hit.sigma_m = 0.005,
+  hit.frames_in_contact = 2, hit.frames_matched = 2, hit.detected_any_frame = true, hit.epsilon_any_frame_m = 0.03;
   miss.id = 1, miss.in_last_frame = true, miss.frames_in_contact = 1;
   t.contacts = {hit, miss};
   // One touch of two contacts: the split by touch kind puts it with the multi-contact ones.
   EXPECT_EQ(touches_with({t}, true).size(), 1u);
   EXPECT_TRUE(touches_with({t}, false).empty());
   write_touches_csv({t}, (dir / "touches.csv").string());
-  EXPECT_NE(slurp((dir / "touches.csv").string()).find("Tactile,box<1>,0,pads,0,1,1,3.000,0.500,2,2,0,,1,3.000\nTactile,box<1>,0,pads,1,1,0,,,1,0,0,,0,\n"),
-            std::string::npos);
+  EXPECT_NE(
+      slurp((dir / "touches.csv").string())
+          .find("Tactile,box<1>,0,pads,0,1,1,3.000,0.500,2,2,0,,1,3.000\nTactile,box<1>,0,pads,1,1,0,,,1,0,0,,0,\n"),
+      std::string::npos);
   write_figure_svg({t}, {"Tactile"}, (dir / "figure.svg").string());
   const std::string svg = slurp((dir / "figure.svg").string());
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);

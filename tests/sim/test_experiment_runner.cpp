@@ -70,8 +70,9 @@ TEST(ExperimentRunner, ASmallRunGivesTheSameResultsForOneAndTwoThreads) {
   EXPECT_EQ(seed.range.config.share_lambda_m, 0.0);
   EXPECT_FALSE(seed.motion.config.leading_only);
   EXPECT_NE(seed.range.config, GeneratorSetConfig{}.range.config) << "the defaults depart from the seed";
-  EXPECT_NE(std::find_if(rows.begin(), rows.end(), [](const ExperimentConfiguration& c) { return c.name == "Range (seed)"; }),
-            rows.end());
+  EXPECT_NE(
+      std::find_if(rows.begin(), rows.end(), [](const ExperimentConfiguration& c) { return c.name == "Range (seed)"; }),
+      rows.end());
   // The model errors change what the robot reads, never the truth.
   ExperimentConfig exact = config;
   // The same real robot (its surface's error drawn alike), exact sensing: joint offsets, camera

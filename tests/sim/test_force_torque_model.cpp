@@ -16,11 +16,11 @@ namespace {
 struct Fixture {
   RobotDescription model = load_robot_description(CONTACTFUSE_DATA_DIR "/robot");
   LinkPoses home = model.robot.forward_kinematics({});
-  LinkPoses turned = model.robot.forward_kinematics({{"arm_joint_2", 0.6}, {"arm_joint_4", -1.2}, {"arm_joint_6", 0.9},
-                                                     {"arm_joint_7", 0.4}});
+  LinkPoses turned = model.robot.forward_kinematics(
+      {{"arm_joint_2", 0.6}, {"arm_joint_4", -1.2}, {"arm_joint_6", 0.9}, {"arm_joint_7", 0.4}});
   [[nodiscard]] int link(const std::string& name) const { return model.robot.link_index(name); }
-  [[nodiscard]] ContactForce at(const std::string& link_name, const Eigen::Vector3d& in_link, const Eigen::Vector3d& force,
-                                const LinkPoses& poses) const {
+  [[nodiscard]] ContactForce at(const std::string& link_name, const Eigen::Vector3d& in_link,
+                                const Eigen::Vector3d& force, const LinkPoses& poses) const {
     ContactForce c;
     c.contact.link = link(link_name);
     c.contact.position_m = poses[static_cast<std::size_t>(c.contact.link)] * in_link;
@@ -42,7 +42,8 @@ TEST(ForceTorqueModel, TwoContactsSumExactlyWithTheNoiseOff) {
   const Eigen::Isometry3d& s = f.turned[static_cast<std::size_t>(f.model.sensors.force_torque_link)];
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
   for (int i = 0; i < 2; ++i) {
-    const Eigen::Vector3d p = s.inverse() * contacts[i].contact.position_m, fi = s.linear().transpose() * contacts[i].force_n;
+    const Eigen::Vector3d p = s.inverse() * contacts[i].contact.position_m,
+                          fi = s.linear().transpose() * contacts[i].force_n;
     force += fi, torque += p.cross(fi);  // in the sensor frame: f and p × f
   }
   const Wrench w = ft.measure(contacts, f.turned);
@@ -86,7 +87,8 @@ TEST(ForceTorqueModel, ReadingsAreBiasPlusGravityResidualWithSigmaPerAxis) {
   }
   for (int a = 0; a < 6; ++a) {
     const double sigma = a < 3 ? config.force_sigma_n : config.torque_sigma_nm;
-    const double expected = a < 3 ? ft.bias().force_n[a] + residual.force_n[a] : ft.bias().torque_nm[a - 3] + residual.torque_nm[a - 3];
+    const double expected =
+        a < 3 ? ft.bias().force_n[a] + residual.force_n[a] : ft.bias().torque_nm[a - 3] + residual.torque_nm[a - 3];
     const double mean = sum[a] / n, sd = std::sqrt(sum2[a] / n - mean * mean);
     EXPECT_NEAR(mean, expected, 5 * sigma / std::sqrt(n)) << "axis " << a;
     EXPECT_NEAR(sd, sigma, 5 * sigma / std::sqrt(2.0 * n)) << "axis " << a;
@@ -105,11 +107,13 @@ TEST(ForceTorqueModel, BiasIsDrawnPerTouchAndDriftWalks) {
   }
   const double axes = 3.0 * touches;
   EXPECT_NEAR(std::sqrt(sum2_f / axes), config.bias_force_sigma_n, 5 * config.bias_force_sigma_n / std::sqrt(2 * axes));
-  EXPECT_NEAR(std::sqrt(sum2_t / axes), config.bias_torque_sigma_nm, 5 * config.bias_torque_sigma_nm / std::sqrt(2 * axes));
+  EXPECT_NEAR(std::sqrt(sum2_t / axes), config.bias_torque_sigma_nm,
+              5 * config.bias_torque_sigma_nm / std::sqrt(2 * axes));
 
   // Drift alone, over many touches of 100 readings: the last reading's variance is 100 σ_drift².
   ForceTorqueModelConfig drift_only;
-  drift_only.force_sigma_n = drift_only.torque_sigma_nm = drift_only.bias_force_sigma_n = drift_only.bias_torque_sigma_nm = 0;
+  drift_only.force_sigma_n = drift_only.torque_sigma_nm = drift_only.bias_force_sigma_n =
+      drift_only.bias_torque_sigma_nm = 0;
   drift_only.mass_error_fraction = drift_only.com_error_sigma_m = 0;
   ForceTorqueModel walk(f.model.robot, f.model.sensors.force_torque_link, drift_only, 2);
   double sum2 = 0;

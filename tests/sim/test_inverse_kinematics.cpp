@@ -24,7 +24,8 @@ TEST(InverseKinematics, AMimicFollowerIsNoVariableOfTheChain) {
     <axis xyz="1 0 0"/><limit lower="0" upper="0.5" effort="1" velocity="1"/></joint>
   <joint name="follow" type="prismatic"><parent link="stage1"/><child link="stage2"/>
     <axis xyz="1 0 0"/><limit lower="0" upper="0.5" effort="1" velocity="1"/><mimic joint="lead"/></joint>
-</robot>)", "telescope.urdf");
+</robot>)",
+                                                        "telescope.urdf");
   const auto chain = arm_chain(robot, "stage2");
   ASSERT_EQ(chain, std::vector<std::string>{"lead"});
   JointValues q{{"lead", 0.0}};
@@ -43,7 +44,8 @@ TEST(InverseKinematics, SolvedPosesReachTheTargetAndUnreachableOnesAreNamed) {
   for (const auto& j : chain) q[j] = 0.0;
   const Eigen::Isometry3d target = frame_of({0, 1, 0}, {0, 0, -1}, {0.7, 0.0, 0.35});
   solve_ik(robot, chain, "palm_link", target, q);
-  const Eigen::Isometry3d reached = robot.forward_kinematics(q).at(static_cast<std::size_t>(robot.link_index("palm_link")));
+  const Eigen::Isometry3d reached =
+      robot.forward_kinematics(q).at(static_cast<std::size_t>(robot.link_index("palm_link")));
   EXPECT_LT((reached.translation() - target.translation()).norm(), 1e-9);
   EXPECT_LT(Eigen::AngleAxisd(reached.linear().transpose() * target.linear()).angle(), 1e-8);
   for (const auto& name : chain) {  // within the limits

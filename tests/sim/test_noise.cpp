@@ -34,11 +34,11 @@ TEST(Noise, GaussianHasUnitVarianceAndNormalTails) {
   for (double& v : x) v = s.gaussian();
   double sum = 0, sum2 = 0;
   int within_one = 0, beyond_three = 0;
-  for (const double v : x) sum += v, sum2 += v * v, within_one += std::abs(v) < 1, beyond_three += std::abs(v) > 3;
+  for (const double v : x) sum += v, sum2 += v * v, within_one += std::abs(v)<1, beyond_three += std::abs(v)> 3;
   const double n = kSamples, mean = sum / n, sd = std::sqrt((sum2 - n * mean * mean) / (n - 1));
-  EXPECT_NEAR(mean, 0.0, 5 / std::sqrt(n));          // SE of the mean: σ/√n
-  EXPECT_NEAR(sd, 1.0, 5 / std::sqrt(2 * n));        // SE of the sd of a normal: σ/√(2n)
-  const double p1 = 0.682689492, p3 = 0.002699796;   // P(|Z| < 1), P(|Z| > 3)
+  EXPECT_NEAR(mean, 0.0, 5 / std::sqrt(n));  // SE of the mean: σ/√n
+  EXPECT_NEAR(sd, 1.0, 5 / std::sqrt(2 * n));  // SE of the sd of a normal: σ/√(2n)
+  const double p1 = 0.682689492, p3 = 0.002699796;  // P(|Z| < 1), P(|Z| > 3)
   EXPECT_NEAR(within_one / n, p1, 5 * std::sqrt(p1 * (1 - p1) / n));
   EXPECT_NEAR(beyond_three / n, p3, 5 * std::sqrt(p3 * (1 - p3) / n));
   const Moments scaled = moments([&] { return s.gaussian(0.05); });
@@ -101,14 +101,17 @@ TEST(EncoderModel, BiasPerRunAndWhiteNoisePerReading) {
   const double n = kSamples;
   EXPECT_NEAR(sum_arm / n, 0.0, 5 * config.arm_noise_sigma_rad / std::sqrt(n)) << "the bias is constant";
   EXPECT_NEAR(std::sqrt(sum2_arm / n), config.arm_noise_sigma_rad, 5 * config.arm_noise_sigma_rad / std::sqrt(2 * n));
-  EXPECT_NEAR(std::sqrt(sum2_finger / n), config.finger_noise_sigma_rad, 5 * config.finger_noise_sigma_rad / std::sqrt(2 * n));
+  EXPECT_NEAR(std::sqrt(sum2_finger / n), config.finger_noise_sigma_rad,
+              5 * config.finger_noise_sigma_rad / std::sqrt(2 * n));
   EXPECT_TRUE(encoders.is_finger("finger_1_distal_joint"));
   EXPECT_FALSE(encoders.is_finger("arm_joint_2"));
 
   // The biases over many joints: N(0, σ_bias) for each class.
   const int joints = 4000;
-  const Moments arm = moments([&, i = 0]() mutable { return encoders.bias_rad("arm_joint_" + std::to_string(i++)); }, joints);
-  const Moments finger = moments([&, i = 0]() mutable { return encoders.bias_rad("finger_j" + std::to_string(i++)); }, joints);
+  const Moments arm =
+      moments([&, i = 0]() mutable { return encoders.bias_rad("arm_joint_" + std::to_string(i++)); }, joints);
+  const Moments finger =
+      moments([&, i = 0]() mutable { return encoders.bias_rad("finger_j" + std::to_string(i++)); }, joints);
   EXPECT_NEAR(arm.mean, 0.0, 5 * config.arm_bias_sigma_rad / std::sqrt(joints));
   EXPECT_NEAR(arm.sd, config.arm_bias_sigma_rad, 5 * config.arm_bias_sigma_rad / std::sqrt(2.0 * joints));
   EXPECT_NEAR(finger.sd, config.finger_bias_sigma_rad, 5 * config.finger_bias_sigma_rad / std::sqrt(2.0 * joints));

@@ -22,7 +22,8 @@ TriangleMesh transformed(TriangleMesh m, const Eigen::Isometry3d& pose) {
 Eigen::Isometry3d arbitrary_pose() {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = (Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()) *
-                   Eigen::AngleAxisd(-1.9, Eigen::Vector3d(-2, 1, 0.5).normalized())).toRotationMatrix();
+                   Eigen::AngleAxisd(-1.9, Eigen::Vector3d(-2, 1, 0.5).normalized()))
+                      .toRotationMatrix();
   pose.translation() = Eigen::Vector3d(0.4, -1.2, 0.8);
   return pose;
 }
@@ -63,7 +64,8 @@ TriangleMesh cylinder(double radius, double height, int segments = 32) {
   return m;
 }
 
-TriangleMesh tetrahedron(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, const Eigen::Vector3d& d) {
+TriangleMesh tetrahedron(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                         const Eigen::Vector3d& d) {
   TriangleMesh m;
   m.vertices = {a, b, c, d};
   m.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};  // outward for d above the ccw base a, b, c
@@ -87,7 +89,8 @@ TEST(RestingPose, ABoxGivenRotatedAndOffsetLiesFlatOnItsLargestFace) {
   EXPECT_EQ(settle.topples, 0);
   double nearest_down = 1.0;
   for (const Eigen::Vector3d axis : {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()})
-    for (const double sign : {-1.0, 1.0}) nearest_down = std::min(nearest_down, (sign * (arbitrary_pose().linear() * axis)).z());
+    for (const double sign : {-1.0, 1.0})
+      nearest_down = std::min(nearest_down, (sign * (arbitrary_pose().linear() * axis)).z());
   EXPECT_NEAR(settle.facet_normal.z(), nearest_down, 1e-12);
 }
 
@@ -139,7 +142,8 @@ TEST(RestingPose, ShippedObjectsAlreadyRestCentred) {
     const TriangleMesh mesh = TriangleMesh::load_obj(path);
     const RestingPose rest = resting_pose(mesh, path);
     EXPECT_TRUE(rest.pose.linear().isIdentity(0.0)) << name;
-    EXPECT_LT(rest.pose.translation().norm(), 1e-6) << name << ": the reference point is the centre of mass in x-y (vertices to 10 µm)";
+    EXPECT_LT(rest.pose.translation().norm(), 1e-6)
+        << name << ": the reference point is the centre of mass in x-y (vertices to 10 µm)";
     EXPECT_EQ(rest.topples, 0) << name;
     EXPECT_TRUE(rest.volume_centroid) << name;
     check_rests(mesh, rest);

@@ -74,8 +74,11 @@ TEST(TactileModel, ContactsOffThePadOrFacingAwayReadOnlyTheBaseline) {
   away.contact.normal = {0, 0, 1};  // the object is behind the pad
   ContactForce pulling = press(0, 0, 3.0);
   pulling.force_n = {0, 0, 3.0};  // pulls: no pressure
-  const std::vector<ContactForce> off = {press(0.021, 0, 3.0), press(0, 0.008, 3.0), away, pulling,
-                                         [] { ContactForce c = press(0, 0, 3.0); c.contact.position_m.z() = 0.01; return c; }()};
+  const std::vector<ContactForce> off = {press(0.021, 0, 3.0), press(0, 0.008, 3.0), away, pulling, [] {
+                                           ContactForce c = press(0, 0, 3.0);
+                                           c.contact.position_m.z() = 0.01;
+                                           return c;
+                                         }()};
   for (const ContactForce& c : off) {
     const TactileReading r = model.measure(std::vector{c}, kPoses, noise);
     EXPECT_TRUE(std::all_of(r.values.begin(), r.values.end(), [](double v) { return v == 0; }))
@@ -97,7 +100,9 @@ TEST(TactileModel, ContactsOffThePadOrFacingAwayReadOnlyTheBaseline) {
 }
 
 /// P(N(0, σ²) > t), the normal's upper tail.
-double upper_tail(double t, double sigma) { return sigma > 0 ? 0.5 * std::erfc(t / (std::sqrt(2.0) * sigma)) : (t < 0 ? 1.0 : 0.0); }
+double upper_tail(double t, double sigma) {
+  return sigma > 0 ? 0.5 * std::erfc(t / (std::sqrt(2.0) * sigma)) : (t < 0 ? 1.0 : 0.0);
+}
 
 TEST(TactileModel, FalseTaxelsAndDeadTaxelsAtTheirRates) {
   const TactilePad pad = pad_8x3();
@@ -114,8 +119,11 @@ TEST(TactileModel, FalseTaxelsAndDeadTaxelsAtTheirRates) {
     const double t = threshold - model.baseline()[k];
     double spike = 0;  // E over the spike's size U[min, max] of the tail, by the midpoint rule
     for (int m = 0; m < 200; ++m)
-      spike += upper_tail(t - (config.spike_min + (m + 0.5) / 200 * (config.spike_max - config.spike_min)), config.noise_sigma) / 200;
-    const double p = (1 - config.spike_probability) * upper_tail(t, config.noise_sigma) + config.spike_probability * spike;
+      spike += upper_tail(t - (config.spike_min + (m + 0.5) / 200 * (config.spike_max - config.spike_min)),
+                          config.noise_sigma) /
+               200;
+    const double p =
+        (1 - config.spike_probability) * upper_tail(t, config.noise_sigma) + config.spike_probability * spike;
     expected += frames * p, variance += frames * p * (1 - p);
   }
   NoiseStream noise(3, "box/1/tactile");
@@ -131,7 +139,8 @@ TEST(TactileModel, FalseTaxelsAndDeadTaxelsAtTheirRates) {
   int dead = 0, taxels = 0;
   for (int run = 0; run < 2000; ++run) {
     const TactileModel m(pad, config, static_cast<std::uint64_t>(run), "box/0");
-    dead += static_cast<int>(std::count(m.dead().begin(), m.dead().end(), 1)), taxels += static_cast<int>(m.dead().size());
+    dead += static_cast<int>(std::count(m.dead().begin(), m.dead().end(), 1)),
+        taxels += static_cast<int>(m.dead().size());
   }
   const double p = config.dead_fraction;
   EXPECT_NEAR(dead, taxels * p, 3.3 * std::sqrt(taxels * p * (1 - p)));

@@ -18,7 +18,8 @@ TEST(TouchPlanner, TouchesFollowTheTimelineWithExactFirstContact) {
     ASSERT_EQ(t.frames.size(), static_cast<std::size_t>(config.ticks));
     EXPECT_NEAR(t.direction.norm(), 1.0, 1e-12);
     EXPECT_GE(t.direction.x(), 0.0) << "away from the robot";
-    for (int k = 0; k < config.contact_tick; ++k) EXPECT_TRUE(t.frames[static_cast<std::size_t>(k)].contacts.empty()) << k;
+    for (int k = 0; k < config.contact_tick; ++k)
+      EXPECT_TRUE(t.frames[static_cast<std::size_t>(k)].contacts.empty()) << k;
     const TouchFrame& first = t.frames[static_cast<std::size_t>(config.contact_tick)];
     ASSERT_FALSE(first.contacts.empty());
     for (const TrueContact& c : first.contacts) EXPECT_LT(c.depth_m, 1e-5) << "first contact is a touch, not a push";
@@ -33,7 +34,8 @@ TEST(TouchPlanner, TouchesFollowTheTimelineWithExactFirstContact) {
       const Eigen::Vector3d& f = last.forces_on_robot_n[i];
       const double normal_n = config.contact_stiffness_n_per_m * c.depth_m;
       EXPECT_NEAR(f.dot(c.normal), normal_n, 1e-9) << "the normal part is the stiffness law";
-      EXPECT_LE((f - f.dot(c.normal) * c.normal).norm(), config.friction_coefficient * normal_n + 1e-9) << "Coulomb's bound";
+      EXPECT_LE((f - f.dot(c.normal) * c.normal).norm(), config.friction_coefficient * normal_n + 1e-9)
+          << "Coulomb's bound";
     }
     const double slid = (last.object_pose.translation() - t.frames.front().object_pose.translation()).norm();
     EXPECT_GT(slid, 0.0) << "the push moved the object";
@@ -55,16 +57,20 @@ TEST(TouchPlanner, TouchesFollowTheTimelineWithExactFirstContact) {
   ASSERT_EQ(held.size(), 3u);
   bool some_tangential = false;
   for (std::size_t i = 0; i < held.size(); ++i) {
-    EXPECT_EQ(held[i].frames.back().object_pose.translation(), held[i].frames.front().object_pose.translation()) << "fixed";
+    EXPECT_EQ(held[i].frames.back().object_pose.translation(), held[i].frames.front().object_pose.translation())
+        << "fixed";
     for (const TrueContact& c : held[i].frames.back().contacts) EXPECT_LE(c.depth_m, fixed.fixed_push_m + 1e-9);
     const TouchFrame& a = held[i].frames.back();
     const TouchFrame& b = smooth[i].frames.back();
     ASSERT_EQ(a.contacts.size(), b.contacts.size()) << "friction changes forces, not where the contacts are";
     for (std::size_t k = 0; k < a.contacts.size(); ++k) {
-      const Eigen::Vector3d tangential = a.forces_on_robot_n[k] - a.forces_on_robot_n[k].dot(a.contacts[k].normal) * a.contacts[k].normal;
+      const Eigen::Vector3d tangential =
+          a.forces_on_robot_n[k] - a.forces_on_robot_n[k].dot(a.contacts[k].normal) * a.contacts[k].normal;
       some_tangential = some_tangential || tangential.norm() > 0.1 * a.forces_on_robot_n[k].dot(a.contacts[k].normal);
       EXPECT_LE(tangential.dot(held[i].direction), 1e-9) << "friction on the robot resists the hand's motion";
-      EXPECT_NEAR((b.forces_on_robot_n[k] - b.forces_on_robot_n[k].dot(b.contacts[k].normal) * b.contacts[k].normal).norm(), 0.0, 1e-9);
+      EXPECT_NEAR(
+          (b.forces_on_robot_n[k] - b.forces_on_robot_n[k].dot(b.contacts[k].normal) * b.contacts[k].normal).norm(),
+          0.0, 1e-9);
     }
   }
   EXPECT_TRUE(some_tangential) << "a touch not square to the surface feels friction";
@@ -135,7 +141,8 @@ TEST(TouchPlanner, PalmTouchesMeetWithThePalmsSideFace) {
   const TriangleMesh sprayer = TriangleMesh::load_obj(CONTACTFUSE_DATA_DIR "/objects/sprayer.obj");
   config.styles = {ApproachStyle::kFingertip, ApproachStyle::kPads, ApproachStyle::kPalm};
   for (const SimulatedTouch& t : plan_touches(model.robot, model.sensors, "sprayer", sprayer, 9, config))
-    EXPECT_FALSE(t.frames.back().contacts.empty()) << "sprayer touch " << t.index << " (" << approach_style_name(t.style) << ")";
+    EXPECT_FALSE(t.frames.back().contacts.empty())
+        << "sprayer touch " << t.index << " (" << approach_style_name(t.style) << ")";
 }
 
 }  // namespace

@@ -67,12 +67,14 @@ TEST(BatchRun, ShardsDealTheSortedLogsRoundRobinAndCoverEachOnce) {
   EXPECT_THROW((void)shard_logs(logs, {3, 3}), InputError);
   EXPECT_EQ(parse_shard("2/5").index, 2u);
   EXPECT_EQ(parse_shard("2/5").count, 5u);
-  for (const char* bad : {"5/5", "1", "-1/3", "a/3", "1/0", "1/3x", "/3", ""}) EXPECT_THROW((void)parse_shard(bad), InputError) << bad;
+  for (const char* bad : {"5/5", "1", "-1/3", "a/3", "1/0", "1/3x", "/3", ""})
+    EXPECT_THROW((void)parse_shard(bad), InputError) << bad;
 }
 
 TEST(BatchRun, ListsAFoldersLogsSortedAndRefusesCollidingNames) {
   const fs::path dir = fresh("list");
-  for (const char* name : {"b.jsonl", "a.jsonl", "a.frames.jsonl", "notes.txt", "a.truth.json"}) std::ofstream(dir / name) << "\n";
+  for (const char* name : {"b.jsonl", "a.jsonl", "a.frames.jsonl", "notes.txt", "a.truth.json"})
+    std::ofstream(dir / name) << "\n";
   fs::create_directories(dir / "sub.jsonl");  // a folder named like a log is not one
   const std::vector<std::string> logs = list_logs({dir.string(), (dir / "a.jsonl").string()});
   ASSERT_EQ(logs.size(), 2u) << "the folder's two logs, the duplicate once";
@@ -91,7 +93,8 @@ TEST(BatchRun, EachLogsFramesAreASingleRunsForOneAndTwoThreadsAndABadLogIsReport
   const fs::path logs_dir = fresh("logs");
   for (const char* name : {"finger_touch", "force_touch", "tactile_touch"})
     fs::copy_file(kData + "/logs/" + name + ".jsonl", logs_dir / (std::string(name) + ".jsonl"));
-  std::ofstream(logs_dir / "broken.jsonl") << "{\"t\": 0, \"type\": \"hand\", \"commanded\": false, \"actuated\": false}\nnot json\n";
+  std::ofstream(logs_dir / "broken.jsonl")
+      << "{\"t\": 0, \"type\": \"hand\", \"commanded\": false, \"actuated\": false}\nnot json\n";
   std::vector<std::string> logs = list_logs({logs_dir.string()});
   ASSERT_EQ(logs.size(), 4u);
   logs.push_back((logs_dir / "removed_since.jsonl").string());  // listed, then gone: this log only fails
@@ -124,7 +127,8 @@ TEST(BatchRun, EachLogsFramesAreASingleRunsForOneAndTwoThreadsAndABadLogIsReport
       } else if (name == "broken.jsonl") {
         EXPECT_EQ(r.status(), "rejected");
         EXPECT_EQ(r.stats.rejected, 1u);
-        EXPECT_NE(messages_seen.find(r.log + ":2:"), std::string::npos) << "LOG:LINE of the bad record: " << messages_seen;
+        EXPECT_NE(messages_seen.find(r.log + ":2:"), std::string::npos)
+            << "LOG:LINE of the bad record: " << messages_seen;
       } else {
         EXPECT_EQ(r.status(), "ok") << name;
         ASSERT_FALSE(r.output.empty());

@@ -167,11 +167,11 @@ TEST(FuseStream, CrOnlyLinesAreBlank) {
 
 TEST(FuseStream, ALaterSourcesRecordMakesFramesWaitForTheNewSources) {
   // a alone gives a frame per cloud; once b is declared, frames wait until b has delivered too.
-  const RunResult r = run(
-      "{\"t\": 0, \"source\": \"a\", \"points\": [[0, 0, 0]], \"likelihood\": 1}\n"
-      "{\"sources\": [\"a\", \"b\"]}\n"
-      "{\"t\": 1, \"source\": \"a\", \"points\": [[0, 0, 0]], \"likelihood\": 1}\n"
-      "{\"t\": 2, \"source\": \"b\", \"points\": [[0.1, 0, 0]], \"likelihood\": 1}\n");
+  const RunResult r =
+      run("{\"t\": 0, \"source\": \"a\", \"points\": [[0, 0, 0]], \"likelihood\": 1}\n"
+          "{\"sources\": [\"a\", \"b\"]}\n"
+          "{\"t\": 1, \"source\": \"a\", \"points\": [[0, 0, 0]], \"likelihood\": 1}\n"
+          "{\"t\": 2, \"source\": \"b\", \"points\": [[0.1, 0, 0]], \"likelihood\": 1}\n");
   EXPECT_EQ(r.stats.rejected, 0u) << r.err;
   EXPECT_EQ(r.stats.frames, 2u);
   EXPECT_EQ(r.out.find("\"t\":1,"), std::string::npos) << "no frame before b delivered: " << r.out;
@@ -203,7 +203,8 @@ TEST(FuseStream, OverlongRecordsAreRejectedWithoutParsing) {
   EXPECT_EQ(stats.rejected, 1u);
   EXPECT_EQ(stats.frames, 1u);
   EXPECT_NE(err.str().find("in.jsonl:1: record is " + std::to_string(big.size()) + " bytes; the limit is 4096"),
-            std::string::npos) << err.str();
+            std::string::npos)
+      << err.str();
   EXPECT_NE(out.str().find("\"mass\":0.5,"), std::string::npos) << "the long record changed nothing: " << out.str();
 
   // A record of exactly the limit is accepted, with LF or CRLF: the '\r' is not part of it.
@@ -228,7 +229,8 @@ TEST(FuseLog, ParsesEveryRecordKind) {
   EXPECT_EQ(r.kind, FuseRecord::Kind::kDetach);
   EXPECT_EQ(r.cloud.source, "x");
   EXPECT_EQ(r.cloud.t_s, 2.0);
-  parse_fuse_record(R"({"t": 1.5, "source": "s", "type": "support", "points": [[1, 2, 3], [4, 5, 6]], "likelihood": 0.5})", r);
+  parse_fuse_record(
+      R"({"t": 1.5, "source": "s", "type": "support", "points": [[1, 2, 3], [4, 5, 6]], "likelihood": 0.5})", r);
   EXPECT_EQ(r.kind, FuseRecord::Kind::kCloud);
   EXPECT_EQ(r.cloud.type, HypothesisType::kSupport);
   EXPECT_EQ(r.cloud.likelihood, (std::vector<double>{0.5, 0.5}));

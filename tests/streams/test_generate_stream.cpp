@@ -46,7 +46,8 @@ Result go(const std::string& log, bool run, int threads = 0, GeneratorSetConfig 
   GenerateStreamOptions options;
   options.base_dir = kLogs;
   Result r;
-  r.stats = generate_stream(in, "log.jsonl", out, err, models().sensors, generators, run ? &integrator : nullptr, options);
+  r.stats =
+      generate_stream(in, "log.jsonl", out, err, models().sensors, generators, run ? &integrator : nullptr, options);
   r.out = out.str(), r.err = err.str();
   return r;
 }
@@ -54,7 +55,8 @@ Result go(const std::string& log, bool run, int threads = 0, GeneratorSetConfig 
 std::string last_line(const std::string& text) {
   const auto end = text.find_last_not_of('\n');
   const auto begin = text.rfind('\n', end);
-  return text.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin == std::string::npos ? 0 : begin + 1) + 1);
+  return text.substr(begin == std::string::npos ? 0 : begin + 1,
+                     end - (begin == std::string::npos ? 0 : begin + 1) + 1);
 }
 
 class SampleLog : public ::testing::TestWithParam<const char*> {};
@@ -73,12 +75,13 @@ TEST_P(SampleLog, LastFramesStrongestContactIsWithin2cmOfTheTruth) {
   double nearest = 1e9;
   const nlohmann::json truth = nlohmann::json::parse(read_file(kLogs + "/" + name + ".truth.json"));
   ASSERT_FALSE(truth["contacts"].empty());
-  for (const auto& c : truth["contacts"])
-    nearest = std::min(nearest, (p - Eigen::Vector3d(c[0], c[1], c[2])).norm());
+  for (const auto& c : truth["contacts"]) nearest = std::min(nearest, (p - Eigen::Vector3d(c[0], c[1], c[2])).norm());
   EXPECT_LT(nearest, 0.02) << name << ": strongest contact at " << p.transpose();
   // The evidence is the generator the log is about.
-  const std::map<std::string, std::string> evidence = {
-      {"tactile_touch", "tactile"}, {"force_touch", "force_torque"}, {"finger_touch", "finger_pose"}, {"camera_push", "range"}};
+  const std::map<std::string, std::string> evidence = {{"tactile_touch", "tactile"},
+                                                       {"force_touch", "force_torque"},
+                                                       {"finger_touch", "finger_pose"},
+                                                       {"camera_push", "range"}};
   const std::string expected = evidence.at(name);
   const auto& sources = strongest["sources"];
   EXPECT_NE(std::find(sources.begin(), sources.end(), expected), sources.end()) << strongest.dump();
@@ -99,7 +102,8 @@ TEST_P(SampleLog, RunIsGenerateThenFuseAndDoesNotDependOnThreads) {
   EXPECT_EQ(frames.str(), one.out);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shipped, SampleLog, ::testing::Values("tactile_touch", "force_touch", "finger_touch", "camera_push"));
+INSTANTIATE_TEST_SUITE_P(Shipped, SampleLog,
+                         ::testing::Values("tactile_touch", "force_touch", "finger_touch", "camera_push"));
 
 TEST(GenerateStream, BadRecordsAreReportedWithTheirLineAndChangeNothing) {
   const std::string clean = read_file(kLogs + "/tactile_touch.jsonl");
@@ -109,11 +113,12 @@ TEST(GenerateStream, BadRecordsAreReportedWithTheirLineAndChangeNothing) {
   int n = 0;
   while (std::getline(lines, line)) {
     dirty += line + "\n";
-    if (++n == 3) dirty += "{\"t\": 0, \"type\": \"wrench\", \"wrench\": [9, 9, 9, 0, 0, 0]}\n";  // line 4: a second wrench
+    if (++n == 3)
+      dirty += "{\"t\": 0, \"type\": \"wrench\", \"wrench\": [9, 9, 9, 0, 0, 0]}\n";  // line 4: a second wrench
     if (n == 8) {
       dirty += "{\"t\": 0.05, \"type\": \"joints\", \"positions\": {}}\n";  // line 10: t = 0.05 after 0.1
-      dirty += "{\"t\": 0.1, \"type\": \"tactile\", \"pad\": \"palm\"\n";    // line 11: truncated
-      dirty += "\n";                                                          // line 12: blank, not a record
+      dirty += "{\"t\": 0.1, \"type\": \"tactile\", \"pad\": \"palm\"\n";  // line 11: truncated
+      dirty += "\n";  // line 12: blank, not a record
     }
   }
   const Result good = go(clean, true), bad = go(dirty, true);
@@ -130,7 +135,8 @@ TEST(GenerateStream, AGeneratorThatCannotUseItsInputIsReportedAndTheOthersGoOn) 
       "{\"t\": 0, \"type\": \"joints\", \"positions\": {\"arm_joint_2\": 0.5, \"no_such_joint\": 1}}\n"
       "{\"t\": 0, \"type\": \"object_pose\", \"position\": [1, 0, 0], \"orientation\": [0, 0, 0, 1]}\n"
       "{\"t\": 0, \"type\": \"wrench\", \"wrench\": [0, 0, 0, 0, 0, 0]}\n"
-      "{\"t\": 0.1, \"type\": \"object_pose\", \"mesh\": \"missing.obj\", \"position\": [1, 0, 0], \"orientation\": [0, 0, 0, 1]}\n";
+      "{\"t\": 0.1, \"type\": \"object_pose\", \"mesh\": \"missing.obj\", \"position\": [1, 0, 0], \"orientation\": "
+      "[0, 0, 0, 1]}\n";
   const Result r = go(log, false);
   EXPECT_EQ(r.stats.rejected, 0u) << r.err;
   EXPECT_EQ(r.stats.failures, 2u) << r.err;
@@ -141,8 +147,10 @@ TEST(GenerateStream, AGeneratorThatCannotUseItsInputIsReportedAndTheOthersGoOn) 
   EXPECT_NE(r.err.find("no_such_joint"), std::string::npos) << r.err;
   // force_torque, finger_pose and motion delivered at t = 0 (empty: no force, no deflection, one state).
   EXPECT_NE(r.out.find("{\"sources\":[\"force_torque\",\"finger_pose\",\"motion\"]}"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("{\"t\":0,\"source\":\"force_torque\",\"type\":\"regular\",\"points\":[],\"likelihood\":[],\"replace\":true}"),
-            std::string::npos) << "a sub-threshold wrench gives an empty cloud: " << r.out;
+  EXPECT_NE(r.out.find("{\"t\":0,\"source\":\"force_torque\",\"type\":\"regular\",\"points\":[],\"likelihood\":[],"
+                       "\"replace\":true}"),
+            std::string::npos)
+      << "a sub-threshold wrench gives an empty cloud: " << r.out;
 }
 
 TEST(GenerateStream, ATactileRecordWithNoValuesIsABadRecord) {
@@ -152,13 +160,17 @@ TEST(GenerateStream, ATactileRecordWithNoValuesIsABadRecord) {
   sensors.pads[0].rows = sensors.pads[0].cols = 65536;
   GeneratorSet generators(models().robot, sensors, {});
   const std::string pad = sensors.pads[0].id;
-  std::istringstream in("{\"t\": 0, \"type\": \"wrench\", \"wrench\": [0, 0, 0, 0, 0, 0]}\n"
-                        "{\"t\": 0, \"type\": \"tactile\", \"pad\": \"" + pad + "\", \"rows\": 65536, \"cols\": 65536, \"values\": []}\n");
+  std::istringstream in(
+      "{\"t\": 0, \"type\": \"wrench\", \"wrench\": [0, 0, 0, 0, 0, 0]}\n"
+      "{\"t\": 0, \"type\": \"tactile\", \"pad\": \"" +
+      pad + "\", \"rows\": 65536, \"cols\": 65536, \"values\": []}\n");
   std::ostringstream out, err;
   const GenerateStats stats = generate_stream(in, "log.jsonl", out, err, sensors, generators, nullptr, {});
   EXPECT_EQ(stats.rejected, 1u) << err.str();
-  EXPECT_NE(err.str().find("log.jsonl:2: pad \"" + pad + "\" is 65536 x 65536 taxels in the sensor model, beyond the limits"),
-            std::string::npos) << err.str();
+  EXPECT_NE(
+      err.str().find("log.jsonl:2: pad \"" + pad + "\" is 65536 x 65536 taxels in the sensor model, beyond the limits"),
+      std::string::npos)
+      << err.str();
   EXPECT_EQ(out.str().find("\"source\":\"tactile\""), std::string::npos) << "no tactile cloud: " << out.str();
 }
 
@@ -178,8 +190,11 @@ TEST(GenerateStream, ManyUnknownJointNamesAreWarnedAboutBoundedly) {
   const Result r = go(log, false, 0, config);
   EXPECT_EQ(r.stats.rejected, 0u);
   std::size_t warnings = 0, unlisted = 0;
-  for (std::size_t at = r.err.find("warning: "); at != std::string::npos; at = r.err.find("warning: ", at + 1)) ++warnings;
-  for (std::size_t at = r.err.find("are not listed"); at != std::string::npos; at = r.err.find("are not listed", at + 1)) ++unlisted;
+  for (std::size_t at = r.err.find("warning: "); at != std::string::npos; at = r.err.find("warning: ", at + 1))
+    ++warnings;
+  for (std::size_t at = r.err.find("are not listed"); at != std::string::npos;
+       at = r.err.find("are not listed", at + 1))
+    ++unlisted;
   EXPECT_EQ(warnings, ReportOnce::kMaxRemembered + 1) << "the first ones, then one line for the rest";
   EXPECT_EQ(unlisted, 1u);
   EXPECT_NE(r.err.find("log.jsonl:1: warning: unknown joint 'ghost_0' ignored"), std::string::npos);
@@ -207,7 +222,8 @@ TEST(GenerateStream, AReplacingGeneratorsCloudsCarryTheFlagAndOnlyItsNewestCloud
   std::size_t flagged = 0, other = 0;
   std::istringstream lines(clouds.out);
   for (std::string line; std::getline(lines, line);) {
-    if (line.find("\"source\":\"force_torque\"") == std::string::npos || line.find("\"points\"") == std::string::npos) continue;
+    if (line.find("\"source\":\"force_torque\"") == std::string::npos || line.find("\"points\"") == std::string::npos)
+      continue;
     (line.find("\"replace\":true") != std::string::npos ? flagged : other) += 1;
   }
   EXPECT_GT(flagged, 0u);
@@ -229,7 +245,8 @@ TEST(GenerateStream, SweptSpaceIsNullAndDoesNotVetoTheTouch) {
   std::vector<std::size_t> sizes;
   std::istringstream lines(clouds.out);
   for (std::string line; std::getline(lines, line);)
-    if (line.find("\"source\":\"null_space\"") != std::string::npos) sizes.push_back(nlohmann::json::parse(line)["points"].size());
+    if (line.find("\"source\":\"null_space\"") != std::string::npos)
+      sizes.push_back(nlohmann::json::parse(line)["points"].size());
   ASSERT_EQ(sizes.size(), clouds.stats.sensor_frames);
   EXPECT_GT(sizes.front(), 0u);
   EXPECT_GT(sizes.back(), sizes.front()) << "the swept space grows while the hand moves";
@@ -238,9 +255,11 @@ TEST(GenerateStream, SweptSpaceIsNullAndDoesNotVetoTheTouch) {
   const Result run = go(log, true, 0, config);
   const nlohmann::json frame = nlohmann::json::parse(last_line(run.out));
   ASSERT_FALSE(frame["contacts"].empty());
-  const Eigen::Vector3d p(frame["contacts"][0]["position"][0], frame["contacts"][0]["position"][1], frame["contacts"][0]["position"][2]);
+  const Eigen::Vector3d p(frame["contacts"][0]["position"][0], frame["contacts"][0]["position"][1],
+                          frame["contacts"][0]["position"][2]);
   const nlohmann::json truth = nlohmann::json::parse(read_file(kLogs + "/force_touch.truth.json"));
-  EXPECT_LT((p - Eigen::Vector3d(truth["contacts"][0][0], truth["contacts"][0][1], truth["contacts"][0][2])).norm(), 0.02);
+  EXPECT_LT((p - Eigen::Vector3d(truth["contacts"][0][0], truth["contacts"][0][1], truth["contacts"][0][2])).norm(),
+            0.02);
 }
 
 TEST(GenerateStream, ASensorThatGoesQuietIsDetachedAndFramesGoOn) {
@@ -252,7 +271,9 @@ TEST(GenerateStream, ASensorThatGoesQuietIsDetachedAndFramesGoOn) {
     if (k <= 5) {
       std::string values = "[0";
       for (int i = 1; i < 24; ++i) values += ", 0";
-      log += "{\"t\": " + t + ", \"type\": \"tactile\", \"pad\": \"finger_1_tip\", \"rows\": 8, \"cols\": 3, \"values\": " + values + "]}\n";
+      log += "{\"t\": " + t +
+             ", \"type\": \"tactile\", \"pad\": \"finger_1_tip\", \"rows\": 8, \"cols\": 3, \"values\": " + values +
+             "]}\n";
     }
   }
   const Result clouds = go(log, false), frames = go(log, true);
@@ -330,7 +351,8 @@ TEST(GenerateStream, TheGeneratorSetRefusesConfigsThatCannotWork) {
 
 TEST(GenerateStream, ASceneRecordIsTheConfigsSceneGivenByTheLogBeforeTheFirstView) {
   const std::string log = read_file(kLogs + "/camera_push.jsonl");
-  const auto run_with = [&](const std::string& text, const GeneratorSetConfig& config, GeneratorSetConfig* after = nullptr) {
+  const auto run_with = [&](const std::string& text, const GeneratorSetConfig& config,
+                            GeneratorSetConfig* after = nullptr) {
     GeneratorSet generators(models().robot, models().sensors, config);
     Integrator integrator{IntegratorConfig{}};
     std::istringstream in(text);
@@ -351,7 +373,8 @@ TEST(GenerateStream, ASceneRecordIsTheConfigsSceneGivenByTheLogBeforeTheFirstVie
   configured.scene_boxes = {wall};
   const Result from_config = run_with(log, configured);
   // ... and from the log's scene record: the same frames, byte for byte.
-  const std::string scene = R"({"t": 0, "type": "scene", "table_height_m": 0.03, "boxes": [{"min": [1.15, -0.5, 0], "max": [1.2, 0.5, 0.5]}]})";
+  const std::string scene =
+      R"({"t": 0, "type": "scene", "table_height_m": 0.03, "boxes": [{"min": [1.15, -0.5, 0], "max": [1.2, 0.5, 0.5]}]})";
   GeneratorSetConfig applied;
   const Result from_log = run_with(scene + "\n" + log, GeneratorSetConfig{}, &applied);
   EXPECT_EQ(from_log.stats.rejected, 0u) << from_log.err;
@@ -368,7 +391,8 @@ TEST(GenerateStream, ASceneRecordIsTheConfigsSceneGivenByTheLogBeforeTheFirstVie
   GeneratorSetConfig unchanged;
   const Result refused = run_with(log + late + "\n", GeneratorSetConfig{}, &unchanged);
   EXPECT_EQ(refused.stats.rejected, 1u);
-  EXPECT_NE(refused.err.find("log.jsonl:" + std::to_string(lines + 1) + ": a scene record after the range generator's first view"),
+  EXPECT_NE(refused.err.find("log.jsonl:" + std::to_string(lines + 1) +
+                             ": a scene record after the range generator's first view"),
             std::string::npos)
       << refused.err;
   EXPECT_EQ(refused.out, plain.out);
@@ -391,7 +415,10 @@ TEST(GenerateStream, MangledLogsAreReportedNeverCrash) {
           const std::size_t at = rng() % line.size();
           switch (rng() % 3) {
             case 0: line.resize(at); break;
-            case 1: line[at] = static_cast<char>(rng() % 256); if (line[at] == '\n') line[at] = ' '; break;
+            case 1:
+              line[at] = static_cast<char>(rng() % 256);
+              if (line[at] == '\n') line[at] = ' ';
+              break;
             default: line[at] = "9e-]x,\"{"[rng() % 8]; break;
           }
         }
@@ -401,7 +428,8 @@ TEST(GenerateStream, MangledLogsAreReportedNeverCrash) {
       ASSERT_NO_THROW(r = go(mangled, (trial % 2) == 1)) << name << " trial " << trial;
       EXPECT_LE(r.stats.records, n);
       std::size_t messages = 0;
-      for (std::size_t at = r.err.find("log.jsonl:"); at != std::string::npos; at = r.err.find("log.jsonl:", at + 1)) ++messages;
+      for (std::size_t at = r.err.find("log.jsonl:"); at != std::string::npos; at = r.err.find("log.jsonl:", at + 1))
+        ++messages;
       EXPECT_GE(messages, r.stats.rejected) << "every rejection has its line";
     }
   }

@@ -63,7 +63,8 @@ TEST(AtomicFile, AFolderThatCannotBeWrittenIsAnOutputErrorNamingTheFile) {
     write_file_atomically<OutputError>("/nonexistent_folder_cf/table.csv", "x", "table");
     FAIL() << "written into a folder that does not exist";
   } catch (const OutputError& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot write table '/nonexistent_folder_cf/table.csv'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot write table '/nonexistent_folder_cf/table.csv'"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -21,8 +21,8 @@ namespace contactfuse {
 class HypothesisSpace;
 
 enum class CondensationMethod {
-  kCluster,    ///< H ≥ τ, 26-connected components (union-find), one contact each (merge_radius_m); τ = 0.1
-  kCentroid,   ///< H ≥ τ, one contact from all candidates; τ = 0.1
+  kCluster,  ///< H ≥ τ, 26-connected components (union-find), one contact each (merge_radius_m); τ = 0.1
+  kCentroid,  ///< H ≥ τ, one contact from all candidates; τ = 0.1
   kThreshold,  ///< H ≥ τ, one contact per voxel; τ = 0.6
 };
 
@@ -73,9 +73,8 @@ class CondensationWorkspace {
 /// Throws InputError for a bad config (CondensationConfig::validate). Parallel stages run in the
 /// caller's TBB arena.
 [[nodiscard]] std::vector<Contact> condense(const HypothesisSpace& space, const CondensationConfig& config,
-                              CondensationWorkspace& workspace);
+                                            CondensationWorkspace& workspace);
 /// The same with a temporary workspace.
 [[nodiscard]] std::vector<Contact> condense(const HypothesisSpace& space, const CondensationConfig& config);
-
 
 }  // namespace contactfuse

@@ -25,10 +25,10 @@
 namespace contactfuse {
 
 struct TrackingConfig {
-  bool enabled = false;            ///< Integrator: track contacts and emit events (`--events`)
-  double track_radius_m = 0.02;    ///< a contact continues a track this close [m] (`--track-radius`)
-  int end_after_frames = 1;        ///< a track ends after this many frames without a contact (`--end-after`)
-  double move_threshold_m = 0.005; ///< moved: farther than this from the last reported position [m]
+  bool enabled = false;  ///< Integrator: track contacts and emit events (`--events`)
+  double track_radius_m = 0.02;  ///< a contact continues a track this close [m] (`--track-radius`)
+  int end_after_frames = 1;  ///< a track ends after this many frames without a contact (`--end-after`)
+  double move_threshold_m = 0.005;  ///< moved: farther than this from the last reported position [m]
 
   /// Throws InputError naming the first bad field: radius and threshold finite and ≥ 0, end_after ≥ 1.
   void validate() const;
@@ -52,7 +52,7 @@ class ContactTracker {
     Eigen::Vector3d reported_m;  ///< where its last started / moved event put it
     double likelihood;
     std::vector<std::string> sources;
-    int missed;                  ///< frames in a row without a contact
+    int missed;  ///< frames in a row without a contact
   };
   TrackingConfig config_;
   std::vector<Track> tracks_;  // ascending id

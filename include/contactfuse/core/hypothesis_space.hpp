@@ -84,8 +84,8 @@ class HypothesisSpace {
     VoxelIndex index;
     Eigen::Vector3d centre_m = Eigen::Vector3d::Zero();
     double fused_likelihood = 0.0;  ///< Eq. 4.14 over the entries
-    bool candidate = false;         ///< ≥ 1 regular entry and no null entry
-    std::vector<Entry> entries;     ///< in source registration order
+    bool candidate = false;  ///< ≥ 1 regular entry and no null entry
+    std::vector<Entry> entries;  ///< in source registration order
   };
 
   /// Throws InputError unless voxel_size_m lies in [kMinVoxelSizeM, kMaxVoxelSizeM] (voxel_grid.hpp)

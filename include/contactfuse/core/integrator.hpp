@@ -34,10 +34,10 @@ struct IntegratorConfig {
   /// Entries older than now − timeout are dropped [s], ≥ 0. The seed leaves it to the generators'
   /// update rate (§4.6.1); 1 s is the first implementation's value, not yet tuned.
   double timeout_s = 1.0;
-  CondensationConfig condensation;           ///< method and threshold τ
-  int threads = 0;                           ///< parallelism of the stages, in [0, 1024]; 0 = all cores
-  TrackingConfig tracking;                   ///< enabled: frames carry contact ids and events
-  HypothesisSpace::Limits limits;            ///< points a cloud and voxels held; a cloud past one is refused
+  CondensationConfig condensation;  ///< method and threshold τ
+  int threads = 0;  ///< parallelism of the stages, in [0, 1024]; 0 = all cores
+  TrackingConfig tracking;  ///< enabled: frames carry contact ids and events
+  HypothesisSpace::Limits limits;  ///< points a cloud and voxels held; a cloud past one is refused
 
   /// Throws InputError naming the first bad field. The constructor of Integrator calls it.
   void validate() const;
@@ -69,7 +69,7 @@ class Integrator {
   /// Expires and condenses now, whether or not the frame rule is met; does not reset deliveries.
   [[nodiscard]] Frame take_frame();
 
-  [[nodiscard]] double now_s() const;            ///< newest time read; −∞ before the first record
+  [[nodiscard]] double now_s() const;  ///< newest time read; −∞ before the first record
   [[nodiscard]] std::vector<std::string> active_sources() const;  ///< in activation order
   [[nodiscard]] const HypothesisSpace& space() const;
   [[nodiscard]] const IntegratorConfig& config() const;

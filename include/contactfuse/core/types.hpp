@@ -25,7 +25,7 @@ namespace contactfuse {
 enum class HypothesisType : std::uint8_t {
   kRegular = 0,  ///< perceptual evidence from a real sensor
   kSupport = 1,  ///< context or prediction: raises fused likelihood, never a contact on its own
-  kNull = 2,     ///< a place where no contact can be: vetoes whatever it fuses with
+  kNull = 2,  ///< a place where no contact can be: vetoes whatever it fuses with
 };
 
 /// "regular", "support", "null".
@@ -36,12 +36,12 @@ enum class HypothesisType : std::uint8_t {
 /// A cloud of contact hypotheses from one source at one time, as structure-of-arrays: element i of
 /// x_m, y_m, z_m, likelihood (and fx_n, fy_n, fz_n when present) is hypothesis i.
 struct HypothesisCloud {
-  std::string source;                          ///< generator id, e.g. "force_torque"
+  std::string source;  ///< generator id, e.g. "force_torque"
   HypothesisType type = HypothesisType::kRegular;
-  double t_s = 0.0;                            ///< log time of the cloud [s]
-  std::vector<double> x_m, y_m, z_m;           ///< positions in the hypothesis-space frame [m]
-  std::vector<double> likelihood;              ///< p(c | x, g) in [0, 1]
-  std::vector<double> fx_n, fy_n, fz_n;        ///< optional force vectors [N]: all empty or all size()
+  double t_s = 0.0;  ///< log time of the cloud [s]
+  std::vector<double> x_m, y_m, z_m;  ///< positions in the hypothesis-space frame [m]
+  std::vector<double> likelihood;  ///< p(c | x, g) in [0, 1]
+  std::vector<double> fx_n, fy_n, fz_n;  ///< optional force vectors [N]: all empty or all size()
   /// When true, every earlier entry of this source is removed before the cloud is added, so the
   /// source's newest cloud is its whole belief (fusion rule 7; right for single-contact sources, Eq. 4.1).
   bool replace = false;
@@ -59,9 +59,9 @@ struct HypothesisCloud {
 struct HypothesisCloudView {
   std::string_view source;
   HypothesisType type = HypothesisType::kRegular;
-  double t_s = 0.0;                                     ///< [s]
-  std::span<const double> x_m, y_m, z_m, likelihood;    ///< [m], [m], [m], in [0, 1]
-  std::span<const double> fx_n, fy_n, fz_n;             ///< [N]: all empty or all size()
+  double t_s = 0.0;  ///< [s]
+  std::span<const double> x_m, y_m, z_m, likelihood;  ///< [m], [m], [m], in [0, 1]
+  std::span<const double> fx_n, fy_n, fz_n;  ///< [N]: all empty or all size()
   bool replace = false;
 
   HypothesisCloudView() = default;
@@ -76,21 +76,21 @@ struct HypothesisCloudView {
 /// One condensed contact (seed §4.6.2): a likelihood-weighted summary of a set of voxels.
 struct Contact {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< Σ H·c / Σ H over voxel centres c
-  double sigma_m = 0.0;       ///< sqrt(Σ H·|c − position|² / Σ H)
-  double mass = 0.0;          ///< Σ H
-  double likelihood = 0.0;    ///< max H
-  std::size_t voxels = 0;     ///< number of voxels condensed into this contact
+  double sigma_m = 0.0;  ///< sqrt(Σ H·|c − position|² / Σ H)
+  double mass = 0.0;  ///< Σ H
+  double likelihood = 0.0;  ///< max H
+  std::size_t voxels = 0;  ///< number of voxels condensed into this contact
   std::vector<std::string> sources;  ///< sorted union of the sources of the voxels' live entries
-  bool has_force = false;     ///< true when any of the voxels' live entries carried a force
+  bool has_force = false;  ///< true when any of the voxels' live entries carried a force
   Eigen::Vector3d force_n = Eigen::Vector3d::Zero();  ///< likelihood-weighted mean force [N]
-  std::int64_t id = -1;       ///< track id while it persists (ContactTracker); −1 when not tracked
+  std::int64_t id = -1;  ///< track id while it persists (ContactTracker); −1 when not tracked
 };
 
 /// What happened to a tracked contact in a frame (core/contact_tracker.hpp).
 enum class ContactEventType : std::uint8_t {
   kStarted = 0,  ///< a contact with no track near it: a new id
-  kMoved = 1,    ///< a track's position moved beyond the move threshold since its last event
-  kEnded = 2,    ///< a track unmatched for end_after frames: its id is not used again
+  kMoved = 1,  ///< a track's position moved beyond the move threshold since its last event
+  kEnded = 2,  ///< a track unmatched for end_after frames: its id is not used again
 };
 /// "started", "moved", "ended".
 [[nodiscard]] const char* to_string(ContactEventType type);

@@ -27,10 +27,10 @@
 namespace contactfuse {
 
 struct ForceTorqueGeneratorConfig {
-  std::string source = "force_torque"; ///< the clouds' source id, non-empty
-  double force_noise_floor_n = 1.0;    ///< |f| below this: no contact [N], > 0
-  double box_margin_m = 0.02;          ///< growth of the hand's bounding box [m], ≥ 0
-  double sample_step_m = 0.0005;       ///< spacing of samples along each family's free coordinate [m], ≥ 1e-6
+  std::string source = "force_torque";  ///< the clouds' source id, non-empty
+  double force_noise_floor_n = 1.0;  ///< |f| below this: no contact [N], > 0
+  double box_margin_m = 0.02;  ///< growth of the hand's bounding box [m], ≥ 0
+  double sample_step_m = 0.0005;  ///< spacing of samples along each family's free coordinate [m], ≥ 1e-6
   /// Keep samples with |signed distance to the hand| ≤ this [m], > 0. 1 cm (first value 3 mm): the
   /// real surface is off the sphere model by millimetres and the joints by milliradians, so a line of
   /// action through the true contact can pass a few millimetres from the model; measured on the touch
@@ -41,7 +41,7 @@ struct ForceTorqueGeneratorConfig {
   /// it would stretch the line across the whole box). In (0, 1/√3], so the largest component, at
   /// least |f|/√3, always samples. First implementation's value, not yet tuned.
   double component_floor = 0.01;
-  bool push_only = true;               ///< drop samples where f would pull the surface (false: the seed's rule)
+  bool push_only = true;  ///< drop samples where f would pull the surface (false: the seed's rule)
   /// With push_only, a sample is kept only where the force on the hand lies within this half-angle
   /// [rad] of the inward surface normal: a contact's force lies in its friction cone (atan μ: 17° for
   /// μ 0.3), widened for the sensor's bias. π/2 keeps every pushing sample (the earlier rule). A push
@@ -57,7 +57,7 @@ struct ForceTorqueGeneratorConfig {
   /// contacts for one.
   bool first_entry_only = true;
   double entry_gap_m = 0.01;  ///< > 0
-  std::vector<std::string> hand_links; ///< links whose spheres form the hand; empty = the sensor link's descendants
+  std::vector<std::string> hand_links;  ///< links whose spheres form the hand; empty = the sensor link's descendants
 
   /// Throws InputError naming the first bad field (hand_links are checked against the robot by the
   /// generator's constructor, which calls this).

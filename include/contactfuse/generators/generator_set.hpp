@@ -63,7 +63,7 @@ struct GeneratorSetConfig {
   GeneratorSlot<MotionEstimationConfig> motion{true, true, {}};
   GeneratorSlot<SimulatorGeneratorConfig> simulator;
   GeneratorSlot<NullBoxConfig> null;
-  std::vector<NullBox> null_boxes;   ///< world boxes where no contact can be [m]
+  std::vector<NullBox> null_boxes;  ///< world boxes where no contact can be [m]
   /// Also null: the space the robot has swept. A voxel (null.spacing_m) whose centre was deeper than
   /// null_swept_margin_m inside the robot's spheres at any joint state so far cannot hold an object
   /// (objects are assumed to move only when touched, as the range generator assumes).
@@ -72,15 +72,15 @@ struct GeneratorSetConfig {
   /// yet tuned.
   double null_swept_margin_m = 0.01;
   std::vector<std::string> null_swept_links;  ///< links that sweep; empty = all
-  std::string simulator_mesh;        ///< OBJ of the object; empty = the mesh the object record names
-  bool table = true;                 ///< the range generator's occlusion rays stop at a table plane
-  double table_height_m = 0.0;       ///< z of the table plane in the root frame [m], finite
-  double table_half_size_m = 2.0;    ///< its half extent along x and y [m], > 0
+  std::string simulator_mesh;  ///< OBJ of the object; empty = the mesh the object record names
+  bool table = true;  ///< the range generator's occlusion rays stop at a table plane
+  double table_height_m = 0.0;  ///< z of the table plane in the root frame [m], finite
+  double table_half_size_m = 2.0;  ///< its half extent along x and y [m], > 0
   /// Static boxes of the scene that are not the object (a shelf, a fixture; corners in the root frame
   /// [m], min < max on every axis): the range generator's occlusion rays (the object's hidden part,
   /// when its grid is built) stop at them as at the table. Not null space: the robot may touch them.
   std::vector<NullBox> scene_boxes;
-  int threads = 0;                   ///< generators run in parallel on this many threads, ≥ 0; 0 = all cores
+  int threads = 0;  ///< generators run in parallel on this many threads, ≥ 0; 0 = all cores
   /// Multi-rate sensors: on a sensor frame without a joint state, the generators that need joints
   /// (finger_pose, motion) still deliver, from the newest joint state if it is at most this old [s],
   /// ≥ 0: finger_pose on the held joints, motion its last prediction again. So a 100 Hz wrench
@@ -112,9 +112,9 @@ struct GeneratorFailure {
 };
 
 struct GeneratedClouds {
-  std::vector<HypothesisCloud> clouds;      ///< in the order of the table above
-  std::vector<GeneratorFailure> failures;   ///< generators that could not use this frame's input
-  std::vector<std::string> warnings;        ///< kinematics reports (missing or clamped joints), each once
+  std::vector<HypothesisCloud> clouds;  ///< in the order of the table above
+  std::vector<GeneratorFailure> failures;  ///< generators that could not use this frame's input
+  std::vector<std::string> warnings;  ///< kinematics reports (missing or clamped joints), each once
 };
 
 class GeneratorSet {

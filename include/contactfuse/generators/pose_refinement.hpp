@@ -26,19 +26,19 @@
 namespace contactfuse {
 
 struct ObjectPoseRefinementConfig {
-  bool enabled = true;                   ///< false: the perceived pose is used as given (the seed)
+  bool enabled = true;  ///< false: the perceived pose is used as given (the seed)
   double start_correspondence_m = 0.06;  ///< first matching radius [m], > 0: covers 2 cm per axis (3.5 cm) with room
-  double final_correspondence_m = 0.006; ///< smallest matching radius [m], in (0, start]
-  int max_iterations = 40;               ///< ≥ 1
+  double final_correspondence_m = 0.006;  ///< smallest matching radius [m], in (0, start]
+  int max_iterations = 40;  ///< ≥ 1
   /// Stop when a step moves every matched point less than this [m] and the radius no longer shrinks; > 0.
   double converged_step_m = 1e-5;
-  std::size_t min_points = 30;           ///< fewer matched points at the end: not accepted, ≥ 3
-  double min_inlier_fraction = 0.5;      ///< of the cloud, within the final radius at the end, in (0, 1]
+  std::size_t min_points = 30;  ///< fewer matched points at the end: not accepted, ≥ 3
+  double min_inlier_fraction = 0.5;  ///< of the cloud, within the final radius at the end, in (0, 1]
   /// Residual of the matched points at the end [m], > 0. They lie within final_correspondence_m, so
   /// at the defaults (6 mm: at most 3.5 mm for noise spread evenly in the band) the inlier fraction
   /// is what refuses a poor fit; this bound matters when it is set below final / √3.
   double max_rms_m = 0.004;
-  std::size_t max_points = 600;          ///< the cloud is thinned to about this many (every k-th point), ≥ 3
+  std::size_t max_points = 600;  ///< the cloud is thinned to about this many (every k-th point), ≥ 3
 
   /// Throws InputError naming the first bad field.
   void validate() const;
@@ -48,11 +48,11 @@ struct ObjectPoseRefinementConfig {
 struct ObjectPoseRefinement {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< object frame → root; the refined pose if accepted
   bool accepted = false;
-  double rms_m = 0.0;         ///< residual of the matched points at the end [m]
-  std::size_t inliers = 0;    ///< cloud points (of those used) within the final radius at the end
-  std::size_t used = 0;       ///< cloud points used (after thinning)
+  double rms_m = 0.0;  ///< residual of the matched points at the end [m]
+  std::size_t inliers = 0;  ///< cloud points (of those used) within the final radius at the end
+  std::size_t used = 0;  ///< cloud points used (after thinning)
   int iterations = 0;
-  std::string reason;         ///< why not accepted; empty when accepted
+  std::string reason;  ///< why not accepted; empty when accepted
 };
 
 /// `object` holds the object's mesh at the identity (its own frame); `cloud_root` its points in the

@@ -40,22 +40,22 @@ namespace contactfuse {
 /// Step 3's reference: the cloud that the current one is registered onto by ICP.
 enum class MotionReference {
   kPrevious,  ///< the previous cloud (the seed: t^k against t^(k−1))
-  kAnchor,    ///< the cloud of the last detected motion, the first cloud before any
+  kAnchor,  ///< the cloud of the last detected motion, the first cloud before any
 };
 [[nodiscard]] const char* motion_reference_name(MotionReference r);
 /// "previous" or "anchor"; false (out unchanged) for anything else.
 [[nodiscard]] bool parse_motion_reference(const std::string& text, MotionReference& out);
 
 struct RangeGeneratorConfig {
-  std::string source = "range";          ///< the clouds' source id, non-empty
-  double ogm_voxel_m = 0.002;            ///< OGM resolution [m], > 0 (seed: 0.001)
-  double surface_tolerance_m = 0.003;    ///< |distance to the robot| that counts as on its surface [m], > 0
+  std::string source = "range";  ///< the clouds' source id, non-empty
+  double ogm_voxel_m = 0.002;  ///< OGM resolution [m], > 0 (seed: 0.001)
+  double surface_tolerance_m = 0.003;  ///< |distance to the robot| that counts as on its surface [m], > 0
   /// T_max [m], ≥ 0. Measured on the touch experiment (docs/experiment.md): 2 mm against the anchor
   /// (the first implementation's 5 mm missed most pushes of a few millimetres).
   double motion_translation_m = 0.002;
-  double motion_rotation_rad = 0.05;     ///< Θ_max [rad], ≥ 0
-  double occupied_threshold = 0.6;       ///< OGM probability that makes a hypothesis on motion, in [0, 1]
-  double max_occlusion_m = 0.5;          ///< how far behind a point the occluded segment may reach [m], > 0
+  double motion_rotation_rad = 0.05;  ///< Θ_max [rad], ≥ 0
+  double occupied_threshold = 0.6;  ///< OGM probability that makes a hypothesis on motion, in [0, 1]
+  double max_occlusion_m = 0.5;  ///< how far behind a point the occluded segment may reach [m], > 0
   /// Step along each occlusion ray when the OGM is built, in OGM voxel edges. First implementation's
   /// value, not yet tuned: half a voxel, so that a ray misses few of the voxels it crosses.
   double ogm_ray_step_voxels = 0.5;
@@ -67,14 +67,14 @@ struct RangeGeneratorConfig {
   /// would make more is a generator failure naming this, before it takes the memory. 2^24: 20× the
   /// densest views measured (0.8–1.5 M voxels, docs/generators.md), in [1, 2^32].
   std::size_t ogm_max_voxels = std::size_t{1} << 24;
-  double ogm_seen_prior = 1.0;           ///< initial P(c) of a voxel holding an object point (the seed's value)
-  double ogm_occluded_prior = 0.5;       ///< initial P(c) of an occluded voxel: no information (the seed's value)
+  double ogm_seen_prior = 1.0;  ///< initial P(c) of a voxel holding an object point (the seed's value)
+  double ogm_occluded_prior = 0.5;  ///< initial P(c) of an occluded voxel: no information (the seed's value)
   /// The virtual contact sensor, P(z|c) of Eq. 4.10, by where a voxel is relative to the robot's
   /// spheres; each enters Eq. 4.11. Outside the robot Eq. 4.10 gives 0.5, no information, which
   /// leaves a voxel unchanged: those voxels are not updated. Each is in [0, 1); 0 sets P(c|z) to 0.
-  double sensor_inside = 0.0;            ///< inside the robot, when the object moved (the seed's value)
-  double sensor_surface = 0.9;           ///< on the robot's surface, when the object moved (the seed's value)
-  double sensor_still = 0.0;             ///< inside the robot, when it did not (the seed's value, §4.4.4)
+  double sensor_inside = 0.0;  ///< inside the robot, when the object moved (the seed's value)
+  double sensor_surface = 0.9;  ///< on the robot's surface, when the object moved (the seed's value)
+  double sensor_still = 0.0;  ///< inside the robot, when it did not (the seed's value, §4.4.4)
   /// On the robot's surface, when the object did not move, in [0, 1). The seed frees these too (0);
   /// 0.5, no information, would keep the voxels where a push below T_max already touches the object,
   /// but measured worse (docs/experiment.md), so the default is the seed's.
@@ -105,7 +105,7 @@ struct RangeGeneratorConfig {
   /// with a warning (point_clusters.hpp: cluster_gap_for); a 2.5 cm lattice was cut to one point.
   double cloud_cluster_gap_m = 0.02;
   /// Object motion by PCL's ICP (step 3). The first implementation's values, not yet tuned.
-  int icp_max_iterations = 30;           ///< iterations at most
+  int icp_max_iterations = 30;  ///< iterations at most
   double icp_max_correspondence_m = 0.05;  ///< point pairs farther apart than this are ignored [m]
   /// ICP also stops once a step moves less than √this [m] (PCL's transformation epsilon, in m²) and
   /// rotates by θ with cos θ ≥ 1 − this, unless icp_rotation_epsilon is set. 0: PCL's default (only
@@ -117,7 +117,7 @@ struct RangeGeneratorConfig {
   /// ICP also stops once the mean squared pair distance changes by less than this fraction from one
   /// step to the next (PCL's Euclidean fitness epsilon). 0: never (as PCL's default, −DBL_MAX).
   double icp_fitness_epsilon = 0.0;
-  std::vector<std::string> links;        ///< robot links of the virtual sensor; empty = all
+  std::vector<std::string> links;  ///< robot links of the virtual sensor; empty = all
 
   /// Throws InputError naming the first bad field (links are checked against the robot by the
   /// generator's constructor, which calls this).

@@ -35,7 +35,7 @@ using JointValues = std::map<std::string, double>;
 /// What the environment exerts on the hand, as the wrist's force-torque sensor measures it. A contact
 /// force f at point p (both in the sensor link's frame) reads as force_n = f, torque_nm = p × f.
 struct Wrench {
-  Eigen::Vector3d force_n = Eigen::Vector3d::Zero();    ///< [N], in the force-torque sensor link's frame
+  Eigen::Vector3d force_n = Eigen::Vector3d::Zero();  ///< [N], in the force-torque sensor link's frame
   Eigen::Vector3d torque_nm = Eigen::Vector3d::Zero();  ///< [N·m], about that frame's origin
 };
 
@@ -79,7 +79,7 @@ struct SensorFrame {
   /// finger-pose generator follows the joints and generates nothing.
   bool hand_commanded = false;
   bool hand_actuated = false;
-  std::optional<Wrench> wrench;         ///< the force-torque reading (needs SensorModel::force_torque_link)
+  std::optional<Wrench> wrench;  ///< the force-torque reading (needs SensorModel::force_torque_link)
   std::vector<TactileReading> tactile;  ///< one reading per pad that reported; they share one maximum (Eq. 4.4)
   std::optional<PointCloudSoA> points;  ///< segmented object points [m] (needs SensorModel::camera)
   /// true: `points` are in the depth camera's optical frame, moved to the root frame by the camera's

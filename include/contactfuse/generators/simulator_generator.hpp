@@ -32,15 +32,15 @@
 namespace contactfuse {
 
 struct SimulatorGeneratorConfig {
-  std::string source = "simulator";   ///< the clouds' source id, non-empty
-  double likelihood = 0.5;            ///< Eq. 4.3, in [0, 1]; the seed's value (§4.5.2)
+  std::string source = "simulator";  ///< the clouds' source id, non-empty
+  double likelihood = 0.5;  ///< Eq. 4.3, in [0, 1]; the seed's value (§4.5.2)
   /// Robot surface this close to the object counts as touching [m], > 0. First implementation's
   /// value, not yet tuned.
   double contact_tolerance_m = 0.004;
-  double spacing_m = 0.003;           ///< robot surface sample spacing [m], ≥ 1e-4
-  double pose_noise_m = 0.0;          ///< σ of Gaussian noise on the perceived position [m], ≥ 0 (seed experiment: 0.02)
-  std::uint64_t noise_seed = 1;       ///< seed of the noise generator: a run is reproducible
-  std::vector<std::string> links;     ///< links that can touch (e.g. the hand); empty = all
+  double spacing_m = 0.003;  ///< robot surface sample spacing [m], ≥ 1e-4
+  double pose_noise_m = 0.0;  ///< σ of Gaussian noise on the perceived position [m], ≥ 0 (seed experiment: 0.02)
+  std::uint64_t noise_seed = 1;  ///< seed of the noise generator: a run is reproducible
+  std::vector<std::string> links;  ///< links that can touch (e.g. the hand); empty = all
   /// Refining the perceived pose on the object's cloud; `enabled` false is the seed. Measured in
   /// docs/experiment.md.
   ObjectPoseRefinementConfig refine;

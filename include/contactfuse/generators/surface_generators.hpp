@@ -30,10 +30,10 @@
 namespace contactfuse {
 
 struct MotionEstimationConfig {
-  std::string source = "motion";     ///< the clouds' source id, non-empty
-  double likelihood = 0.3;           ///< Eq. 4.3, in [0, 1]; the seed's value (§4.5.1)
-  double spacing_m = 0.005;          ///< surface sample spacing [m], ≥ 1e-4; about one per 5 mm voxel
-  std::vector<std::string> links;    ///< the links predicted (e.g. the hand); empty = all
+  std::string source = "motion";  ///< the clouds' source id, non-empty
+  double likelihood = 0.3;  ///< Eq. 4.3, in [0, 1]; the seed's value (§4.5.1)
+  double spacing_m = 0.005;  ///< surface sample spacing [m], ≥ 1e-4; about one per 5 mm voxel
+  std::vector<std::string> links;  ///< the links predicted (e.g. the hand); empty = all
   /// Not in the seed (false is the seed's method: the whole predicted surface). True: only surface
   /// points whose predicted displacement along their outward normal is ≥ min_advance_m, the side the
   /// robot moves into; a still hand predicts nothing. Measured on the touch experiment
@@ -106,7 +106,7 @@ struct NullBox {
 
 struct NullBoxConfig {
   std::string source = "null_space";  ///< the clouds' source id, non-empty
-  double spacing_m = 0.005;            ///< sample spacing [m], ≥ 1e-4 (as every surface spacing); one per 5 mm voxel
+  double spacing_m = 0.005;  ///< sample spacing [m], ≥ 1e-4 (as every surface spacing); one per 5 mm voxel
 
   /// Throws InputError naming the first bad field. null_box_cloud() calls it.
   void validate() const;
@@ -122,6 +122,7 @@ inline constexpr double kMaxNullBoxSamples = 1e7;
 /// Regular grid samples of each box (likelihood 1: the type, not the value, is what vetoes). Throws
 /// InputError for a bad config, a box with min above max or non-finite corners, or one that needs
 /// more than 1e7 samples.
-[[nodiscard]] HypothesisCloud null_box_cloud(const std::vector<NullBox>& boxes, double t_s, const NullBoxConfig& config = {});
+[[nodiscard]] HypothesisCloud null_box_cloud(const std::vector<NullBox>& boxes, double t_s,
+                                             const NullBoxConfig& config = {});
 
 }  // namespace contactfuse

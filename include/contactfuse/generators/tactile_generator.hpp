@@ -43,10 +43,10 @@ struct TactileGeneratorConfig {
   /// Measured on the touch experiment (docs/experiment.md): doubling the sensor noise no longer
   /// multiplies Tactile's false contacts.
   bool estimate_floor = true;
-  double floor_sigmas = 5.0;     ///< > 0: a taxel's noise exceeds 5σ once in ~3.5 million frames
-  int floor_min_frames = 3;      ///< ≥ 1
-  int floor_window_frames = 100; ///< ≥ floor_min_frames
-  double tare_max = 0.25;        ///< > 0, pad units: a taxel above this in a warm-up frame means a load
+  double floor_sigmas = 5.0;  ///< > 0: a taxel's noise exceeds 5σ once in ~3.5 million frames
+  int floor_min_frames = 3;  ///< ≥ 1
+  int floor_window_frames = 100;  ///< ≥ floor_min_frames
+  double tare_max = 0.25;  ///< > 0, pad units: a taxel above this in a warm-up frame means a load
 
   /// Throws InputError naming the first bad field. The generator's constructor calls it.
   void validate() const;

@@ -25,12 +25,12 @@
 namespace contactfuse {
 
 struct BagTopicMap {
-  std::string file;    ///< where the map was read, for messages ("" when built in code)
+  std::string file;  ///< where the map was read, for messages ("" when built in code)
   std::string joints;  ///< sensor_msgs/JointState; "" = not read
   std::string wrench;  ///< geometry_msgs/WrenchStamped
   struct Points {
-    std::string topic;            ///< sensor_msgs/PointCloud2 with float32 or float64 x, y, z
-    bool camera_frame = true;     ///< true: the depth camera's optical frame; false: the robot's root frame
+    std::string topic;  ///< sensor_msgs/PointCloud2 with float32 or float64 x, y, z
+    bool camera_frame = true;  ///< true: the depth camera's optical frame; false: the robot's root frame
   } points;
   struct Tactile {
     std::string pad, topic;  ///< a pad of sensors.yml, and its std_msgs/Float32MultiArray topic
@@ -39,13 +39,13 @@ struct BagTopicMap {
   std::vector<Tactile> tactile;
   struct ObjectPose {
     std::string topic;  ///< geometry_msgs/PoseStamped: the perceived object's pose in the root frame
-    std::string mesh;   ///< its mesh (a relative path in the file starts at the file's folder); "" = none
+    std::string mesh;  ///< its mesh (a relative path in the file starts at the file's folder); "" = none
   } object_pose;
   struct Hand {
     std::string commanded, actuated;  ///< std_msgs/Bool topics
   } hand;
   bool header_stamps = true;  ///< t from the message header's stamp (bag receipt time for unstamped types)
-  double reorder_s = 0.5;     ///< [s] of bag time a message waits for earlier-stamped ones
+  double reorder_s = 0.5;  ///< [s] of bag time a message waits for earlier-stamped ones
 };
 
 /// Reads a topics.yml. Throws ConfigError "FILE:LINE: reason" for a missing or unreadable file,

@@ -32,11 +32,11 @@ enum class JointType { kFixed, kRevolute, kContinuous, kPrismatic };
 struct RobotJoint {
   std::string name;
   JointType type = JointType::kFixed;
-  int parent_link = -1, child_link = -1;           ///< indices into RobotModel::links()
+  int parent_link = -1, child_link = -1;  ///< indices into RobotModel::links()
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< parent link frame → joint frame
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();           ///< unit, in the joint frame
-  bool limited = false;                            ///< revolute and prismatic: lower ≤ q ≤ upper
-  double lower = 0.0, upper = 0.0;                 ///< [rad] or [m]
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  ///< unit, in the joint frame
+  bool limited = false;  ///< revolute and prismatic: lower ≤ q ≤ upper
+  double lower = 0.0, upper = 0.0;  ///< [rad] or [m]
   /// A URDF <mimic> joint follows another: q = mimic_multiplier · q[mimic_of] + mimic_offset (then
   /// its own limits); −1 when it moves on its own.
   int mimic_of = -1;
@@ -76,9 +76,9 @@ struct SphereLoadOptions {
 
 /// What loading a sphere model left out.
 struct SphereLoadReport {
-  std::vector<std::string> warnings;   ///< "FILE:LINE: ..." for links the URDF lacks, and the like
-  std::size_t disabled_spheres = 0;    ///< radius < 0: cuRobo's disabled spheres, skipped
-  std::size_t links_left_out = 0;      ///< links with spheres that collision_link_names does not list
+  std::vector<std::string> warnings;  ///< "FILE:LINE: ..." for links the URDF lacks, and the like
+  std::size_t disabled_spheres = 0;  ///< radius < 0: cuRobo's disabled spheres, skipped
+  std::size_t links_left_out = 0;  ///< links with spheres that collision_link_names does not list
 };
 
 class RobotModel {
@@ -90,7 +90,8 @@ class RobotModel {
   static constexpr std::uintmax_t kMaxSphereFileBytes = std::uintmax_t{8} << 20;
 
   [[nodiscard]] static RobotModel from_urdf_file(const std::string& path);
-  [[nodiscard]] static RobotModel from_urdf_string(const std::string& xml, const std::string& name_for_errors = "<urdf>");
+  [[nodiscard]] static RobotModel from_urdf_string(const std::string& xml,
+                                                   const std::string& name_for_errors = "<urdf>");
 
   /// Reads a sphere model (docs/robot.md): `collision_spheres: {link: [{center, radius}]}` at the top,
   /// or cuRobo's robot config (`robot_cfg: kinematics: collision_spheres:`), where collision_spheres
@@ -103,7 +104,7 @@ class RobotModel {
   [[nodiscard]] const std::string& name() const { return name_; }
   [[nodiscard]] const std::vector<RobotLink>& links() const { return links_; }
   [[nodiscard]] const std::vector<RobotJoint>& joints() const { return joints_; }  ///< parents before children
-  [[nodiscard]] int link_index(const std::string& name) const;   ///< −1 when unknown
+  [[nodiscard]] int link_index(const std::string& name) const;  ///< −1 when unknown
   [[nodiscard]] int joint_index(const std::string& name) const;  ///< −1 when unknown
   /// Names of `link` and every link below it (the links a joint above `link` moves), in index order.
   [[nodiscard]] std::vector<std::string> links_in_subtree(int link) const;
@@ -111,7 +112,9 @@ class RobotModel {
   /// below each joint that mimics it (directly or through another mimic), so that a gripper's coupled
   /// finger moves with the one it follows. Empty for an index out of range.
   [[nodiscard]] std::vector<std::string> links_moved_by(int joint) const;
-  [[nodiscard]] const std::vector<LinkSphere>& spheres(int link) const { return spheres_.at(static_cast<std::size_t>(link)); }
+  [[nodiscard]] const std::vector<LinkSphere>& spheres(int link) const {
+    return spheres_.at(static_cast<std::size_t>(link));
+  }
   [[nodiscard]] std::size_t sphere_count() const;
   /// Replaces a link's spheres (e.g. a perturbed copy of the model, for a simulated robot whose surface
   /// differs from its model). Throws ModelError for a link out of range or a radius not finite and > 0.

@@ -27,7 +27,7 @@
 namespace contactfuse {
 
 struct TriangleMesh {
-  std::vector<Eigen::Vector3d> vertices;   ///< [m], in the mesh frame
+  std::vector<Eigen::Vector3d> vertices;  ///< [m], in the mesh frame
   std::vector<Eigen::Vector3i> triangles;  ///< indices into vertices, counter-clockwise seen from outside
   /// An axis-aligned box centred on the origin with the given edge lengths [m].
   [[nodiscard]] static TriangleMesh box(const Eigen::Vector3d& size_m);
@@ -50,14 +50,14 @@ struct RayBatch {
 };
 
 struct RayHits {
-  std::vector<double> t;       ///< hit point = origin + t·direction; +∞ for a miss
-  std::vector<int> geometry;   ///< index of the mesh hit (add order), −1 for a miss
+  std::vector<double> t;  ///< hit point = origin + t·direction; +∞ for a miss
+  std::vector<int> geometry;  ///< index of the mesh hit (add order), −1 for a miss
 };
 
 struct ClosestPoints {
   std::vector<double> x, y, z;  ///< nearest surface point [m]; NaN when nothing is within the radius
-  std::vector<double> distance; ///< [m]; +∞ when nothing is within the radius
-  std::vector<int> geometry;    ///< −1 when nothing is within the radius
+  std::vector<double> distance;  ///< [m]; +∞ when nothing is within the radius
+  std::vector<int> geometry;  ///< −1 when nothing is within the radius
 };
 
 class Scene {

@@ -32,7 +32,8 @@ struct TactilePad {
   double pitch_m = 0.0;
   /// rows and cols in [1, kMaxSide] and rows · cols ≤ kMaxTaxels.
   [[nodiscard]] bool within_limits() const {
-    return rows >= 1 && cols >= 1 && rows <= kMaxSide && cols <= kMaxSide && static_cast<long long>(rows) * cols <= kMaxTaxels;
+    return rows >= 1 && cols >= 1 && rows <= kMaxSide && cols <= kMaxSide &&
+           static_cast<long long>(rows) * cols <= kMaxTaxels;
   }
   /// Taxel (i, j) in the link frame: the grid is centred on the pad origin, in its x-y plane.
   [[nodiscard]] Eigen::Vector3d taxel_in_link(int i, int j) const;

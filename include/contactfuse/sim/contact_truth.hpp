@@ -27,22 +27,23 @@ namespace contactfuse {
 
 struct TruthConfig {
   double touch_tolerance_m = 1e-6;  ///< a sphere touches when its gap to the surface is at most this
-  double patch_radius_m = 0.015;    ///< touching spheres whose surface points are this close form one patch
+  double patch_radius_m = 0.015;  ///< touching spheres whose surface points are this close form one patch
   friend bool operator==(const TruthConfig&, const TruthConfig&) = default;
 };
 
 struct TrueContact {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< on the object surface
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();      ///< unit, from the object into the robot
-  double depth_m = 0.0;                                   ///< deepest penetration of the patch's spheres
-  int link = -1;                                          ///< the deepest sphere's link
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< unit, from the object into the robot
+  double depth_m = 0.0;  ///< deepest penetration of the patch's spheres
+  int link = -1;  ///< the deepest sphere's link
   std::size_t spheres = 0;
 };
 
 /// Distance [m] the spheres can translate along `direction` (any length, not zero) before one touches
 /// the object, or +∞ when none does within max_travel_m. 0 when one already touches.
-[[nodiscard]] double travel_to_contact(const SphereCloud& spheres, const Scene& object, const Eigen::Vector3d& direction,
-                                       double max_travel_m, double tolerance_m = 1e-7);
+[[nodiscard]] double travel_to_contact(const SphereCloud& spheres, const Scene& object,
+                                       const Eigen::Vector3d& direction, double max_travel_m,
+                                       double tolerance_m = 1e-7);
 
 /// The patches where the spheres touch the object, in the order of their first sphere.
 [[nodiscard]] std::vector<TrueContact> true_contacts(const SphereCloud& spheres, const Scene& object,

@@ -27,18 +27,19 @@
 namespace contactfuse {
 
 struct DepthCameraModelConfig {
-  double axial_noise_per_m = 1.5e-3;  ///< ≥ 0, a of σ(z) = a·z² [1/m]: 3.8 mm at 1.6 m (Nguyen et al. 2012: 3.9 mm there)
-  double baseline_m = 0.075;          ///< > 0, projector–camera baseline of a Kinect v1
-  double disparity_step_px = 0.125;   ///< ≥ 0, disparity resolution (Kinect v1: 1/8 px); 0: no quantisation
-  double lateral_jitter_px = 0.8;     ///< ≥ 0, σ of each ray's pixel offset (design §3)
-  double min_incidence_cos = 0.15;    ///< in [0, 1]: below this |cos| of the angle to the surface normal, no return
+  double axial_noise_per_m =
+      1.5e-3;  ///< ≥ 0, a of σ(z) = a·z² [1/m]: 3.8 mm at 1.6 m (Nguyen et al. 2012: 3.9 mm there)
+  double baseline_m = 0.075;  ///< > 0, projector–camera baseline of a Kinect v1
+  double disparity_step_px = 0.125;  ///< ≥ 0, disparity resolution (Kinect v1: 1/8 px); 0: no quantisation
+  double lateral_jitter_px = 0.8;  ///< ≥ 0, σ of each ray's pixel offset (design §3)
+  double min_incidence_cos = 0.15;  ///< in [0, 1]: below this |cos| of the angle to the surface normal, no return
   double dropout_probability = 0.01;  ///< in [0, 1], per pixel: a random hole
-  double min_range_m = 0.5;           ///< ≥ 0, Kinect v1 returns nothing nearer (0.4–0.8 m by mode)
-  double max_range_m = 4.0;           ///< > min_range_m, … nor farther (its rated 4 m)
+  double min_range_m = 0.5;  ///< ≥ 0, Kinect v1 returns nothing nearer (0.4–0.8 m by mode)
+  double max_range_m = 4.0;  ///< > min_range_m, … nor farther (its rated 4 m)
   /// > 0: a probe ray 0.1 px from a pixel's that lands farther than this in depth on the same mesh means
   /// an edge-on surface or a fold, and no return (the probes give the surface normal for the incidence)
   double max_depth_jump_m = 0.03;
-  double noise_scale = 1.0;           ///< ≥ 0, multiplies a, the jitter and the dropout probability
+  double noise_scale = 1.0;  ///< ≥ 0, multiplies a, the jitter and the dropout probability
 
   void validate() const;  ///< throws InputError naming the first bad field
   friend bool operator==(const DepthCameraModelConfig&, const DepthCameraModelConfig&) = default;
@@ -58,17 +59,19 @@ struct PixelWindow {
 
 /// A true depth z [m] as the camera reads it: + N(0, (a·z²·noise_scale)²), rounded to the disparity
 /// ladder of focal length fx_px. NaN when it leaves the working range.
-[[nodiscard]] double measured_depth_m(double z_m, double fx_px, const DepthCameraModelConfig& config, NoiseStream& noise);
+[[nodiscard]] double measured_depth_m(double z_m, double fx_px, const DepthCameraModelConfig& config,
+                                      NoiseStream& noise);
 
 /// The depth image of `scene` (committed) from the optical frame `camera_pose` (root frame: z forward,
 /// x right, y down) over `window`, as points in the root frame, row-major pixel order. Draws a fixed
 /// number of numbers per pixel from `noise`. Throws InputError for a bad config or camera.
-[[nodiscard]] PointCloudSoA render_depth(const Scene& scene, const DepthCamera& camera, const Eigen::Isometry3d& camera_pose,
-                                         const DepthCameraModelConfig& config, NoiseStream& noise, const PixelWindow& window = {});
+[[nodiscard]] PointCloudSoA render_depth(const Scene& scene, const DepthCamera& camera,
+                                         const Eigen::Isometry3d& camera_pose, const DepthCameraModelConfig& config,
+                                         NoiseStream& noise, const PixelWindow& window = {});
 
 /// Thresholds of the segmentation (not noise: `--noise` leaves them).
 struct SegmentationConfig {
-  double table_height_m = 0.0;   ///< finite, the table plane's z (the run config's scene.table_height_m)
+  double table_height_m = 0.0;  ///< finite, the table plane's z (the run config's scene.table_height_m)
   double table_margin_m = 0.01;  ///< ≥ 0, points at most this above the table are table (design §3)
   double robot_margin_m = 0.01;  ///< ≥ 0, points this close to a robot sphere's surface are robot (self filter)
   /// The crop box, relative to the perceived object position (root axes): the largest shipped object
@@ -84,6 +87,7 @@ struct SegmentationConfig {
 /// outside the robot's spheres grown by the margin (spheres as the robot model places them at the
 /// joints the robot *reports*: the caller passes those).
 [[nodiscard]] PointCloudSoA segment_object(const PointCloudSoA& points, const SphereCloud& robot,
-                                           const Eigen::Vector3d& object_position_m, const SegmentationConfig& config = {});
+                                           const Eigen::Vector3d& object_position_m,
+                                           const SegmentationConfig& config = {});
 
 }  // namespace contactfuse

@@ -54,9 +54,9 @@ struct MetricsConfig {
 
 /// One true contact of one frame.
 struct TruthContact {
-  int id = 0;                                             ///< stable within the touch
+  int id = 0;  ///< stable within the touch
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< on the object surface
-  double force_n = 0.0;                                   ///< magnitude of the contact force
+  double force_n = 0.0;  ///< magnitude of the contact force
 };
 
 /// The true contacts of one frame.
@@ -68,8 +68,8 @@ struct FrameTruth {
 struct ContactScore {
   int id = 0;
   bool in_last_frame = false;  ///< the contact exists at the touch's last frame (counted in the table)
-  bool matched = false;        ///< matched one to one within the radius at the last frame
-  double epsilon_m = 0.0;      ///< at the last frame, when matched (0 otherwise)
+  bool matched = false;  ///< matched one to one within the radius at the last frame
+  double epsilon_m = 0.0;  ///< at the last frame, when matched (0 otherwise)
   double sigma_m = 0.0;
   std::size_t frames_in_contact = 0, frames_matched = 0;  ///< persistence = matched / in contact
   // The loose measure (any frame, 10 cm, not one-to-one), for comparison only.
@@ -82,12 +82,12 @@ struct ContactScore {
 struct TouchScore {
   std::string configuration, object;
   int touch = 0;
-  std::string style;                   ///< the approach style (touch_planner.hpp), set by the experiment
+  std::string style;  ///< the approach style (touch_planner.hpp), set by the experiment
   std::vector<ContactScore> contacts;  ///< by id
-  std::size_t false_contacts = 0;      ///< unmatched reported contacts at the last frame
+  std::size_t false_contacts = 0;  ///< unmatched reported contacts at the last frame
   std::size_t false_tracks_any_frame = 0;  ///< the loose count: tracks never within the loose radius
-  std::optional<double> latency_s;     ///< see the top of this header
-  bool started = false;                ///< some true contact reached started_force_n
+  std::optional<double> latency_s;  ///< see the top of this header
+  bool started = false;  ///< some true contact reached started_force_n
   /// Every true contact of the last frame matched (false when the last frame has none).
   [[nodiscard]] bool detected() const;
   [[nodiscard]] std::size_t contacts_at_end() const;
@@ -100,22 +100,21 @@ struct TouchScore {
                                      const MetricsConfig& config = {});
 
 /// One-to-one pairs (truth index, reported index) within radius_m, nearest first (see the top).
-[[nodiscard]] std::vector<std::pair<std::size_t, std::size_t>> match_one_to_one(const std::vector<Eigen::Vector3d>& truth,
-                                                                               const std::vector<Eigen::Vector3d>& reported,
-                                                                               double radius_m);
+[[nodiscard]] std::vector<std::pair<std::size_t, std::size_t>> match_one_to_one(
+    const std::vector<Eigen::Vector3d>& truth, const std::vector<Eigen::Vector3d>& reported, double radius_m);
 
 /// One row of Table 4.1: the strict measures, then the touches, persistence, latency and the loose measure.
 struct TableRow {
   std::string configuration;
-  std::size_t detected = 0, total = 0;      ///< true contacts of last frames: matched / all
-  double detection_rate = 0.0;              ///< detected / total
+  std::size_t detected = 0, total = 0;  ///< true contacts of last frames: matched / all
+  double detection_rate = 0.0;  ///< detected / total
   double epsilon_cm = 0.0, sigma_cm = 0.0;  ///< means over the matched contacts
-  std::size_t false_contacts = 0;           ///< unmatched reported contacts at last frames
+  std::size_t false_contacts = 0;  ///< unmatched reported contacts at last frames
   std::size_t touches_detected = 0, touches_total = 0;  ///< touches with true contacts at the end
-  double persistence = 0.0;                 ///< pooled: matched frames / frames in contact
-  std::optional<double> latency_s;          ///< mean over touches with a latency
-  std::size_t latency_touches = 0;          ///< how many touches that mean is over
-  std::size_t detected_any_frame = 0;       ///< the loose measure over the same true contacts
+  double persistence = 0.0;  ///< pooled: matched frames / frames in contact
+  std::optional<double> latency_s;  ///< mean over touches with a latency
+  std::size_t latency_touches = 0;  ///< how many touches that mean is over
+  std::size_t detected_any_frame = 0;  ///< the loose measure over the same true contacts
   double epsilon_any_frame_cm = 0.0;
 };
 

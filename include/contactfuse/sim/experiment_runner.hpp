@@ -85,19 +85,19 @@ struct ModelErrorConfig {
 struct ExperimentConfig {
   int touches_per_object = 15;  ///< the seed's 43 touches over 3 objects, rounded up to 15 each
   std::uint64_t seed = 1;
-  double noise_scale = 1.0;     ///< multiplies every sensor σ and fault probability (`--noise`)
+  double noise_scale = 1.0;  ///< multiplies every sensor σ and fault probability (`--noise`)
   /// σ per axis [m] of the perceived object pose the simulator generator and the camera's crop box
   /// use: the true position plus one N(0, σ·noise_scale) error per axis and touch (a calibration
   /// error, not jitter). The seed's 2 cm (§4.7.1); `--pose-error`, in [0, 1].
   double pose_error_m = 0.02;
-  int threads = 0;              ///< 0 = all cores
+  int threads = 0;  ///< 0 = all cores
   TouchPlanConfig plan;
   /// Every object is first put in its resting pose by this rule (sim/resting_pose.hpp): on the table
   /// (z = 0), centre of mass at the plan's object_xy_m. The shipped objects keep their orientation.
   RestingRule resting_rule = RestingRule::kSettle;
   ModelErrorConfig errors;
   MetricsConfig metrics;
-  RunConfig run;                ///< the generators' and integrator's parameters of every row
+  RunConfig run;  ///< the generators' and integrator's parameters of every row
   std::vector<ExperimentConfiguration> configurations = seed_configurations();
   /// When set, the hypothesis space of touch `space_touch` (in planning order) under configuration
   /// `space_configuration`, at the end of its log, goes to PREFIX.ply and PREFIX.ot (io/space_export).
@@ -110,8 +110,8 @@ struct ExperimentConfig {
 struct ExperimentTouchLog {
   std::string object;
   int touch = 0;
-  std::string log;                 ///< the sensor log (docs/sensor_log.md), object meshes by absolute path
-  std::vector<FrameTruth> truth;   ///< per frame
+  std::string log;  ///< the sensor log (docs/sensor_log.md), object meshes by absolute path
+  std::vector<FrameTruth> truth;  ///< per frame
 };
 
 struct ExperimentResult {
@@ -123,13 +123,14 @@ struct ExperimentResult {
   /// order.
   std::vector<std::string> failure_messages;
   std::vector<RestingPose> resting_poses;  ///< per object, as given
-  std::vector<std::string> notes;          ///< "OBJECT: …" where a resting pose needed a fallback
+  std::vector<std::string> notes;  ///< "OBJECT: …" where a resting pose needed a fallback
 };
 
 /// Called after each touch with (touches done, touches in all); from the caller's thread or a worker.
 using ExperimentProgress = std::function<void(std::size_t, std::size_t)>;
 
-[[nodiscard]] ExperimentResult run_experiment(const RobotDescription& model, const std::vector<ExperimentObject>& objects,
+[[nodiscard]] ExperimentResult run_experiment(const RobotDescription& model,
+                                              const std::vector<ExperimentObject>& objects,
                                               const ExperimentConfig& config, const ExperimentProgress& progress = {});
 
 }  // namespace contactfuse

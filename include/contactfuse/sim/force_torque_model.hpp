@@ -28,18 +28,19 @@ namespace contactfuse {
 /// Defaults: an ATI Mini45 class sensor (resolution 1/16 N and 1/752 N·m; noise of one count) and the
 /// shipped hand's weight as design §3 sets it.
 struct ForceTorqueModelConfig {
-  double force_sigma_n = 0.05;          ///< ≥ 0, white noise per axis per reading (Mini45: 1/16 N counts)
-  double torque_sigma_nm = 0.002;       ///< ≥ 0, per axis (Mini45: 1/752 N·m counts)
-  double bias_force_sigma_n = 0.10;     ///< ≥ 0, per axis per touch: the tare residual (two counts)
+  double force_sigma_n = 0.05;  ///< ≥ 0, white noise per axis per reading (Mini45: 1/16 N counts)
+  double torque_sigma_nm = 0.002;  ///< ≥ 0, per axis (Mini45: 1/752 N·m counts)
+  double bias_force_sigma_n = 0.10;  ///< ≥ 0, per axis per touch: the tare residual (two counts)
   double bias_torque_sigma_nm = 0.004;  ///< ≥ 0, per axis per touch
-  double drift_force_sigma_n = 0.005;   ///< ≥ 0, random-walk step per axis per reading (thermal drift)
+  double drift_force_sigma_n = 0.005;  ///< ≥ 0, random-walk step per axis per reading (thermal drift)
   double drift_torque_sigma_nm = 0.0002;  ///< ≥ 0, the same ratio to the torque noise as for force
-  double hand_mass_kg = 1.2;            ///< ≥ 0, the hand below the sensor (a three-finger hand of that class)
+  double hand_mass_kg = 1.2;  ///< ≥ 0, the hand below the sensor (a three-finger hand of that class)
   Eigen::Vector3d hand_com_m{0.0, 0.0, 0.09};  ///< the hand's centre of mass, sensor frame [m]
-  double mass_error_fraction = 0.02;    ///< ≥ 0, σ of the compensation's relative mass error (per run)
-  double com_error_sigma_m = 0.003;     ///< ≥ 0, σ of its CoM error per axis (per run)
-  double gravity_mps2 = 9.81;           ///< ≥ 0, along −z of the root frame (the table is z = const)
-  double noise_scale = 1.0;             ///< ≥ 0, multiplies every σ above, the compensation's errors too (not hand_mass_kg, hand_com_m)
+  double mass_error_fraction = 0.02;  ///< ≥ 0, σ of the compensation's relative mass error (per run)
+  double com_error_sigma_m = 0.003;  ///< ≥ 0, σ of its CoM error per axis (per run)
+  double gravity_mps2 = 9.81;  ///< ≥ 0, along −z of the root frame (the table is z = const)
+  double noise_scale =
+      1.0;  ///< ≥ 0, multiplies every σ above, the compensation's errors too (not hand_mass_kg, hand_com_m)
 
   void validate() const;  ///< throws InputError naming the first bad field
   friend bool operator==(const ForceTorqueModelConfig&, const ForceTorqueModelConfig&) = default;

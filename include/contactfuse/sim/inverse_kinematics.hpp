@@ -23,10 +23,10 @@ namespace contactfuse {
 
 struct IkConfig {
   double difference_step_rad = 1e-7;  ///< forward-difference step of the Jacobian
-  double damping = 1e-4;              ///< λ of the damped least squares
-  double max_step_rad = 0.1;          ///< each joint moves at most this much an iteration
+  double damping = 1e-4;  ///< λ of the damped least squares
+  double max_step_rad = 0.1;  ///< each joint moves at most this much an iteration
   int max_iterations = 1000;
-  double tolerance = 1e-10;           ///< |e| (metres and radians) at which the target counts as reached
+  double tolerance = 1e-10;  ///< |e| (metres and radians) at which the target counts as reached
   friend bool operator==(const IkConfig&, const IkConfig&) = default;
 };
 
@@ -47,6 +47,7 @@ void solve_ik(const RobotModel& robot, const std::vector<std::string>& chain, co
               const Eigen::Isometry3d& target, JointValues& q, const IkConfig& config = {});
 
 /// The pose with axes x, z (and y = z × x) at origin; x and z must be orthonormal.
-[[nodiscard]] Eigen::Isometry3d frame_of(const Eigen::Vector3d& x, const Eigen::Vector3d& z, const Eigen::Vector3d& origin);
+[[nodiscard]] Eigen::Isometry3d frame_of(const Eigen::Vector3d& x, const Eigen::Vector3d& z,
+                                         const Eigen::Vector3d& origin);
 
 }  // namespace contactfuse

@@ -30,9 +30,9 @@ class NoiseStream {
   NoiseStream(std::uint64_t run_seed, std::string_view key);
 
   [[nodiscard]] std::uint64_t next_u64();  ///< the raw splitmix64 output
-  [[nodiscard]] double uniform();          ///< in [0, 1), 53 random bits
+  [[nodiscard]] double uniform();  ///< in [0, 1), 53 random bits
   [[nodiscard]] double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  [[nodiscard]] double gaussian();         ///< N(0, 1), Box–Muller (the pair's second value is kept for the next call)
+  [[nodiscard]] double gaussian();  ///< N(0, 1), Box–Muller (the pair's second value is kept for the next call)
   [[nodiscard]] double gaussian(double sigma) { return sigma * gaussian(); }
   [[nodiscard]] bool bernoulli(double p) { return uniform() < p; }  ///< true with probability p (p ≤ 0: never)
 

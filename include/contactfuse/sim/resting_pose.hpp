@@ -46,12 +46,12 @@ inline constexpr double kFacetMergeRad = 2e-3;
 struct RestingPose {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< mesh frame → table frame
   Eigen::Vector3d centre_of_mass_m = Eigen::Vector3d::Zero();  ///< in the mesh frame
-  bool volume_centroid = true;    ///< false: the area centroid (open mesh, or no volume)
-  std::string note;               ///< why the area centroid was used; empty otherwise
+  bool volume_centroid = true;  ///< false: the area centroid (open mesh, or no volume)
+  std::string note;  ///< why the area centroid was used; empty otherwise
   Eigen::Vector3d facet_normal = -Eigen::Vector3d::UnitZ();  ///< outward normal of the facet down, mesh frame
-  double com_height_m = 0.0;      ///< the centre of mass above the table
+  double com_height_m = 0.0;  ///< the centre of mass above the table
   double stability_margin_m = 0.0;  ///< its projection's distance to the nearest facet edge
-  int topples = 0;                ///< kSettle: topples from the first facet to the resting one
+  int topples = 0;  ///< kSettle: topples from the first facet to the resting one
   std::size_t facets = 0, stable_facets = 0;  ///< of the hull
 };
 

@@ -37,9 +37,9 @@ struct ContactForce {
 /// 0.5 mrad) and the fingers' cheaper sensors (hall/potentiometer class, an order of magnitude worse,
 /// still ≪ the finger-pose generator's 0.05 rad threshold).
 struct EncoderModelConfig {
-  double arm_bias_sigma_rad = 5e-4;      ///< ≥ 0, per joint per run
-  double arm_noise_sigma_rad = 1e-4;     ///< ≥ 0, per reading
-  double finger_bias_sigma_rad = 2e-3;   ///< ≥ 0
+  double arm_bias_sigma_rad = 5e-4;  ///< ≥ 0, per joint per run
+  double arm_noise_sigma_rad = 1e-4;  ///< ≥ 0, per reading
+  double finger_bias_sigma_rad = 2e-3;  ///< ≥ 0
   double finger_noise_sigma_rad = 1e-3;  ///< ≥ 0
   /// Joints whose name starts with this are finger joints (the shipped hand's "finger_1_distal_joint"…);
   /// empty: every joint is an arm joint.

@@ -27,21 +27,21 @@
 namespace contactfuse {
 
 struct TactileModelConfig {
-  double gain_per_n = 1.0;              ///< > 0, units per newton of normal load (the generator's 0.05 floor = 50 mN)
-  double saturation = 4.0;              ///< > 0, units: the most a taxel reads (4 N on one taxel)
-  int adc_bits = 12;                    ///< in [1, 24]: 2^bits − 1 steps over [0, saturation] (DSA 9205: 12 bits)
-  double curvature_radius_m = 0.0099;   ///< > 0, R of the skin under the pad (the shipped distal spheres)
-  double footprint_sigma_m = 0.0015;    ///< ≥ 0, the elastomer's spread added to a/2
-  double max_behind_m = 0.001;          ///< ≥ 0, a contact this far below the pad plane (beyond its depth) still presses
-  double max_above_m = 0.004;           ///< ≥ 0, … and this far above it (a flat pad over a curved finger)
-  double min_facing_cos = 0.5;          ///< in [−1, 1]: the object within 60° of the pad's normal
-  double baseline_max = 0.02;           ///< ≥ 0, per-taxel offset U[0, this], fixed for the run (units)
-  double noise_sigma = 0.012;           ///< ≥ 0, per taxel per frame (units)
-  double spike_probability = 2e-4;      ///< in [0, 1], per taxel per frame: a false taxel
-  double spike_min = 0.05;              ///< ≥ 0, a spike adds U[spike_min, spike_max] (units)
-  double spike_max = 0.3;               ///< ≥ spike_min
-  double dead_fraction = 0.02;          ///< in [0, 1]: each taxel is dead for the run with this probability
-  double noise_scale = 1.0;             ///< ≥ 0, multiplies the σ, the baseline, and the two probabilities
+  double gain_per_n = 1.0;  ///< > 0, units per newton of normal load (the generator's 0.05 floor = 50 mN)
+  double saturation = 4.0;  ///< > 0, units: the most a taxel reads (4 N on one taxel)
+  int adc_bits = 12;  ///< in [1, 24]: 2^bits − 1 steps over [0, saturation] (DSA 9205: 12 bits)
+  double curvature_radius_m = 0.0099;  ///< > 0, R of the skin under the pad (the shipped distal spheres)
+  double footprint_sigma_m = 0.0015;  ///< ≥ 0, the elastomer's spread added to a/2
+  double max_behind_m = 0.001;  ///< ≥ 0, a contact this far below the pad plane (beyond its depth) still presses
+  double max_above_m = 0.004;  ///< ≥ 0, … and this far above it (a flat pad over a curved finger)
+  double min_facing_cos = 0.5;  ///< in [−1, 1]: the object within 60° of the pad's normal
+  double baseline_max = 0.02;  ///< ≥ 0, per-taxel offset U[0, this], fixed for the run (units)
+  double noise_sigma = 0.012;  ///< ≥ 0, per taxel per frame (units)
+  double spike_probability = 2e-4;  ///< in [0, 1], per taxel per frame: a false taxel
+  double spike_min = 0.05;  ///< ≥ 0, a spike adds U[spike_min, spike_max] (units)
+  double spike_max = 0.3;  ///< ≥ spike_min
+  double dead_fraction = 0.02;  ///< in [0, 1]: each taxel is dead for the run with this probability
+  double noise_scale = 1.0;  ///< ≥ 0, multiplies the σ, the baseline, and the two probabilities
 
   void validate() const;  ///< throws InputError naming the first bad field
   friend bool operator==(const TactileModelConfig&, const TactileModelConfig&) = default;
@@ -55,13 +55,14 @@ class TactileModel {
 
   /// One frame. Draws three numbers per taxel from `noise` whatever the contacts, so a stream stays
   /// aligned across frames. Throws InputError when poses do not hold the pad's link.
-  [[nodiscard]] TactileReading measure(std::span<const ContactForce> contacts, const LinkPoses& poses, NoiseStream& noise) const;
+  [[nodiscard]] TactileReading measure(std::span<const ContactForce> contacts, const LinkPoses& poses,
+                                       NoiseStream& noise) const;
 
   /// The pad frame in the root frame.
   [[nodiscard]] Eigen::Isometry3d pad_pose(const LinkPoses& poses) const;
   /// Whether the contact lies on the pad's area and faces it (the rule above).
   [[nodiscard]] bool presses(const TrueContact& contact, const Eigen::Isometry3d& pad_pose) const;
-  [[nodiscard]] const std::vector<char>& dead() const { return dead_; }          ///< per taxel, row-major
+  [[nodiscard]] const std::vector<char>& dead() const { return dead_; }  ///< per taxel, row-major
   [[nodiscard]] const std::vector<double>& baseline() const { return baseline_; }  ///< per taxel, units
   [[nodiscard]] double step() const { return step_; }  ///< one ADC count, units
 

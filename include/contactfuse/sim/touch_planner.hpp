@@ -49,13 +49,13 @@ enum class ApproachStyle { kFingertip, kPads, kPalm };
 
 struct TouchPlanConfig {
   Eigen::Vector2d object_xy_m{0.85, 0.0};  ///< where the object's reference point rests on the table (z = 0)
-  double tick_s = 0.1;                      ///< 10 Hz frames, as the shipped sample logs
-  int contact_tick = 4;                     ///< the tick of first contact
-  int ticks = 11;                           ///< frames per touch
-  double standoff_step_m = 0.015;           ///< before contact the hand is this much farther back a tick
-  double push_per_tick_m = 0.004;           ///< after contact the palm advances this much a tick …
-  int push_ticks = 2;                       ///< … for this many ticks (8 mm in all), then holds
-  double contact_compliance_m = 0.002;      ///< the object starts to slide once the hand is this far in
+  double tick_s = 0.1;  ///< 10 Hz frames, as the shipped sample logs
+  int contact_tick = 4;  ///< the tick of first contact
+  int ticks = 11;  ///< frames per touch
+  double standoff_step_m = 0.015;  ///< before contact the hand is this much farther back a tick
+  double push_per_tick_m = 0.004;  ///< after contact the palm advances this much a tick …
+  int push_ticks = 2;  ///< … for this many ticks (8 mm in all), then holds
+  double contact_compliance_m = 0.002;  ///< the object starts to slide once the hand is this far in
   double contact_stiffness_n_per_m = 2000;  ///< contact force = stiffness × depth (4 N at 2 mm)
   /// Coulomb friction at the robot–object contact: a tangential force of up to μ × the normal force
   /// against the hand's motion relative to the object's surface (kept, stuck, through the hold). 0.3:
@@ -65,9 +65,9 @@ struct TouchPlanConfig {
   /// The object is fixed to the table, as in the seed (§4.7.1, "the object is fixed and cannot be
   /// moved"): it never slides, and the hand presses at most fixed_push_m past first contact.
   bool object_fixed = false;
-  double fixed_push_m = 0.003;              ///< 6 N at the default stiffness
-  double max_azimuth_rad = 1.2;             ///< approach directions within ±69° of the robot's +x
-  double max_elevation_rad = 0.9;           ///< from horizontal to 52° downward
+  double fixed_push_m = 0.003;  ///< 6 N at the default stiffness
+  double max_azimuth_rad = 1.2;  ///< approach directions within ±69° of the robot's +x
+  double max_elevation_rad = 0.9;  ///< from horizontal to 52° downward
   double aim_height_min = 0.3, aim_height_max = 0.8;  ///< aim at this fraction of the object's height
   /// Touch i (in planning order) uses styles[i % size]. Default: in turn, so a third of the touches
   /// lead with a finger pad (the tactile row needs them; many of those make two contacts) and a third
@@ -80,9 +80,9 @@ struct TouchPlanConfig {
 
 struct TouchFrame {
   double t_s = 0.0;
-  JointValues joints;                      ///< true joint values (encoders add their noise)
+  JointValues joints;  ///< true joint values (encoders add their noise)
   Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();  ///< true, mesh frame → root
-  std::vector<TrueContact> contacts;       ///< exact truth of this frame
+  std::vector<TrueContact> contacts;  ///< exact truth of this frame
   std::vector<Eigen::Vector3d> forces_on_robot_n;  ///< per contact, root frame, from the object into the robot
 };
 

@@ -52,12 +52,12 @@ struct LogShard {
 [[nodiscard]] std::string frames_file_name(const std::string& log);
 
 struct BatchLogResult {
-  std::string log;             ///< as listed
-  std::string output;          ///< the frames file written (empty when none was)
+  std::string log;  ///< as listed
+  std::string output;  ///< the frames file written (empty when none was)
   GenerateStats stats;
-  std::string error;           ///< why the log could not be read or its output written; empty otherwise
-  double seconds = 0;          ///< wall time of this log
-  bool interrupted = false;    ///< BatchRunOptions::stop was set before it ended: no output
+  std::string error;  ///< why the log could not be read or its output written; empty otherwise
+  double seconds = 0;  ///< wall time of this log
+  bool interrupted = false;  ///< BatchRunOptions::stop was set before it ended: no output
   /// "ok", "rejected" (some records skipped), "failed" (some generator failed), "damaged" (a .cfl
   /// log read up to damage, which its messages locate), "error" (see error), "interrupted" (stopped,
   /// or never started, because BatchRunOptions::stop was set: its output removed).
@@ -74,7 +74,7 @@ struct BatchSummary {
 
 struct BatchRunOptions {
   std::string out_dir;  ///< created if missing
-  int threads = 0;      ///< logs in parallel: 0 = all cores
+  int threads = 0;  ///< logs in parallel: 0 = all cores
   GenerateStreamOptions stream;  ///< base_dir is set per log (its folder)
   /// After each log: logs done, total, sensor frames done so far.
   std::function<void(std::size_t, std::size_t, std::size_t)> progress;

@@ -33,14 +33,15 @@ struct ConvertOptions {
 };
 
 struct ConvertStats {
-  std::size_t records = 0;   ///< records read (non-blank lines, or chunks)
+  std::size_t records = 0;  ///< records read (non-blank lines, or chunks)
   std::size_t rejected = 0;  ///< left out, each reported on the error stream
   std::optional<LogContent> content;  ///< what the log held (unset: no record told)
   bool write_failed = false;
-  bool damaged = false;      ///< a .cfl input ended at damage (reported)
+  bool damaged = false;  ///< a .cfl input ended at damage (reported)
 };
 
 /// Throws InputError when zstd_level is outside [0, 19].
-[[nodiscard]] ConvertStats convert_log(LogInput& in, std::ostream& out, std::ostream& err, const ConvertOptions& options);
+[[nodiscard]] ConvertStats convert_log(LogInput& in, std::ostream& out, std::ostream& err,
+                                       const ConvertOptions& options);
 
 }  // namespace contactfuse

@@ -13,15 +13,14 @@
 
 namespace contactfuse {
 
-
 struct FuseStats {
-  std::size_t records = 0;        ///< non-blank lines read
-  std::size_t rejected = 0;       ///< records skipped for a reason printed on the error stream
-  std::size_t frames = 0;         ///< frames written
-  std::size_t pending_clouds = 0; ///< clouds fused after the last frame (no frame rule met since)
+  std::size_t records = 0;  ///< non-blank lines read
+  std::size_t rejected = 0;  ///< records skipped for a reason printed on the error stream
+  std::size_t frames = 0;  ///< frames written
+  std::size_t pending_clouds = 0;  ///< clouds fused after the last frame (no frame rule met since)
   std::size_t failed_frames = 0;  ///< clouds fused whose frame could not be built (out of memory)
-  bool write_failed = false;      ///< the output stream failed; reading stopped there
-  bool damaged = false;           ///< a .cfl log ended at damage (reported on the error stream)
+  bool write_failed = false;  ///< the output stream failed; reading stopped there
+  bool damaged = false;  ///< a .cfl log ended at damage (reported on the error stream)
 };
 
 struct FuseStreamOptions {
@@ -33,8 +32,8 @@ struct FuseStreamOptions {
 /// stdio) works but is read a byte at a time. A bad record is reported as
 /// "INPUT:LINE: reason", skipped, and changes no state. Every frame is written and flushed as soon as
 /// it is emitted.
-[[nodiscard]] FuseStats fuse_stream(std::istream& in, const std::string& input_name, std::ostream& out, std::ostream& err,
-                                    Integrator& integrator, const FuseStreamOptions& options = {});
+[[nodiscard]] FuseStats fuse_stream(std::istream& in, const std::string& input_name, std::ostream& out,
+                                    std::ostream& err, Integrator& integrator, const FuseStreamOptions& options = {});
 
 /// The same over a log in either format (log_input.hpp). A .cfl log's records are its chunks: a bad
 /// one is reported as "INPUT: chunk N (byte O): reason", and a log that ends at damage is fused up to

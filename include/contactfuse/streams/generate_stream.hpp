@@ -29,18 +29,18 @@
 namespace contactfuse {
 
 struct GenerateStats {
-  std::size_t records = 0;        ///< non-blank lines read
-  std::size_t rejected = 0;       ///< records skipped for a reason printed on the error stream
+  std::size_t records = 0;  ///< non-blank lines read
+  std::size_t rejected = 0;  ///< records skipped for a reason printed on the error stream
   std::size_t sensor_frames = 0;  ///< distinct times handed to the generators
-  std::size_t clouds = 0;         ///< clouds generated
-  std::size_t failures = 0;       ///< generator runs that could not use their input (printed)
-  std::size_t frames = 0;         ///< run: frames written
-  std::size_t pending_clouds = 0; ///< run: clouds after the last frame that completed none
-  std::size_t dropped_points = 0; ///< points of PCD files without depth (NaN: an organised cloud's holes)
-  bool write_failed = false;      ///< the output stream failed; reading stopped there
-  bool sink_failed = false;       ///< run: on_frame threw (reported); reading stopped there
-  bool interrupted = false;       ///< options.stop was set: reading stopped there, the open frame dropped
-  bool damaged = false;           ///< a .cfl log ended at damage (reported on the error stream)
+  std::size_t clouds = 0;  ///< clouds generated
+  std::size_t failures = 0;  ///< generator runs that could not use their input (printed)
+  std::size_t frames = 0;  ///< run: frames written
+  std::size_t pending_clouds = 0;  ///< run: clouds after the last frame that completed none
+  std::size_t dropped_points = 0;  ///< points of PCD files without depth (NaN: an organised cloud's holes)
+  bool write_failed = false;  ///< the output stream failed; reading stopped there
+  bool sink_failed = false;  ///< run: on_frame threw (reported); reading stopped there
+  bool interrupted = false;  ///< options.stop was set: reading stopped there, the open frame dropped
+  bool damaged = false;  ///< a .cfl log ended at damage (reported on the error stream)
 };
 
 struct GenerateStreamOptions {
@@ -71,8 +71,8 @@ struct GenerateStreamOptions {
 /// log (chunk numbers in messages, damage reported last and in stats.damaged); a ROS bag's mapped
 /// messages are its records, numbered in bag-time order (options.bag_topics). Throws InputError for a
 /// .cfl hypothesis-cloud log, a bag without a topic map, or a bag that cannot be read.
-[[nodiscard]] GenerateStats generate_log(LogInput& log, std::ostream& out, std::ostream& err, const SensorModel& sensors,
-                                         GeneratorSet& generators, Integrator* integrator,
+[[nodiscard]] GenerateStats generate_log(LogInput& log, std::ostream& out, std::ostream& err,
+                                         const SensorModel& sensors, GeneratorSet& generators, Integrator* integrator,
                                          const GenerateStreamOptions& options = {});
 
 }  // namespace contactfuse

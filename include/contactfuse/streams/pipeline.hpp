@@ -42,11 +42,11 @@ struct SensorReadings {
   double t_s = 0.0;  ///< [s], finite, not before the previous step's
   JointValues joints;  ///< joint name → value [rad or m]; empty: no joint state this step
   std::optional<bool> hand_commanded, hand_actuated;
-  std::optional<Wrench> wrench;         ///< in the force-torque sensor's frame
+  std::optional<Wrench> wrench;  ///< in the force-torque sensor's frame
   std::vector<TactileReading> tactile;  ///< at most one reading per pad
   std::optional<PointCloudSoA> points;  ///< segmented object points [m]
-  bool points_in_camera_frame = true;   ///< false: `points` are in the root frame
-  std::optional<ObjectPose> object;     ///< the perceived object pose (and its mesh)
+  bool points_in_camera_frame = true;  ///< false: `points` are in the root frame
+  std::optional<ObjectPose> object;  ///< the perceived object pose (and its mesh)
 };
 
 /// A cloud the integrator refused (a point off the grid, out of memory): nothing of it was fused.
@@ -57,10 +57,10 @@ struct FusionFailure {
 };
 
 struct PipelineStep {
-  std::vector<Frame> frames;                  ///< the frames this step's clouds completed, in order
-  std::size_t clouds = 0;                     ///< clouds the generators gave
-  std::vector<std::string> warnings;          ///< kinematics reports (missing or clamped joints), each once a run
-  std::vector<GeneratorFailure> failures;     ///< generators that could not use this step's input
+  std::vector<Frame> frames;  ///< the frames this step's clouds completed, in order
+  std::size_t clouds = 0;  ///< clouds the generators gave
+  std::vector<std::string> warnings;  ///< kinematics reports (missing or clamped joints), each once a run
+  std::vector<GeneratorFailure> failures;  ///< generators that could not use this step's input
   std::vector<FusionFailure> fusion_failures;
 };
 

@@ -17,6 +17,7 @@ int main() {
   cloud.t_s = 0.26;
   const auto frame = integrator.add_cloud(cloud);
   if (!frame || frame->contacts.size() != 1) return 1;
-  std::printf("core: contact of mass %.2f from %zu sources\n", frame->contacts[0].mass, frame->contacts[0].sources.size());
+  std::printf("core: contact of mass %.2f from %zu sources\n", frame->contacts[0].mass,
+              frame->contacts[0].sources.size());
   return frame->contacts[0].mass == 0.75 && frame->contacts[0].sources.size() == 2 ? 0 : 1;
 }
