@@ -115,8 +115,9 @@ add_library(contactfuse_generators STATIC
   src/generators/pose_refinement.cpp
   src/generators/range_generator.cpp src/generators/point_clusters.cpp
   src/generators/generator_set.cpp
-  src/generators/surface_sampler.cpp)
-target_link_libraries(contactfuse_generators PUBLIC contactfuse_model PRIVATE TBB::tbb pcl_common pcl_registration)
+  src/generators/surface_sampler.cpp
+  src/generators/generator_registry.cpp)
+target_link_libraries(contactfuse_generators PUBLIC contactfuse_model PRIVATE TBB::tbb pcl_common pcl_search pcl_kdtree pcl_registration)
 add_library(contactfuse_io STATIC
   src/io/fuse_log.cpp
   src/io/fuse_record_parser.cpp
@@ -346,6 +347,7 @@ install(TARGETS contactfuse_c contactfuse_pipeline_c EXPORT contactfuse-c LIBRAR
 install(EXPORT contactfuse-c NAMESPACE contactfuse:: FILE contactfuse-c-targets.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/contactfuse)
 install(TARGETS contactfuse_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/contactfuse DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES LICENSE CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/contactfuseConfig.cmake [=[
 # find_package(contactfuse [COMPONENTS core model generators ros io sim contactfuse c]); none: all.

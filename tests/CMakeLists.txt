@@ -46,6 +46,7 @@ add_executable(contactfuse_tests
   streams/test_generate_stream.cpp
   streams/test_batch_run.cpp
   generators/test_surface_sampler.cpp
+  generators/test_generator_registry.cpp
   core/test_fusion_rules.cpp
   core/test_contact_tracker.cpp
   core/test_morton_grid.cpp
@@ -162,7 +163,8 @@ set_tests_properties(slurm.sharded_batch_matches_one_run PROPERTIES TIMEOUT 240 
 # The installed package works for a frontend: find_package(contactfuse), link, run.
 add_test(NAME install.consumer_builds_against_package
          COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/install_check -DPYTHON=${Python3_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/install_check -DPYTHON=${Python3_EXECUTABLE}
+                 -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples -DDATA=${PROJECT_SOURCE_DIR}/data -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
 set_tests_properties(install.consumer_builds_against_package PROPERTIES TIMEOUT 300 LABELS slow)  # configures and builds a consumer
 
 # Steady-state fusion allocates nothing per cloud (its own binary: it replaces the global operator new).

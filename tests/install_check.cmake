@@ -3,6 +3,7 @@
 # then tests/consumer/layers once per layer (find_package(contactfuse COMPONENTS <layer>)). The core
 # consumer must load nothing but TBB and the C and C++ runtimes.
 # Inputs: -DBUILD=build dir -DSOURCE=tests/consumer -DOUT=scratch dir [-DPYTHON=interpreter]
+#         [-DEXAMPLES=examples -DDATA=data]
 file(REMOVE_RECURSE ${OUT}/prefix ${OUT}/consumer ${OUT}/layers)
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD} --prefix ${OUT}/prefix RESULT_VARIABLE rc OUTPUT_QUIET)
 if(rc)
@@ -49,6 +50,22 @@ foreach(layer core model generators io sim)
   build_and_run(${SOURCE}/layers ${OUT}/layers/${layer} -DCOMPONENT=${layer})
   run(${OUT}/layers/${layer}/layer_consumer)
 endforeach()
+
+# A generator from outside the library (examples/palm_band_generator) joins the run job through the
+# registry: its source is in the frames, the built-ins' are as without it.
+if(EXAMPLES AND DATA)
+  build_and_run(${EXAMPLES}/palm_band_generator ${OUT}/palm_band)
+  execute_process(COMMAND ${OUT}/palm_band/palm_band ${DATA}/robot ${DATA}/logs/force_touch.jsonl
+                          ${EXAMPLES}/palm_band_generator/run.yml
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE frames ERROR_VARIABLE err)
+  if(rc)
+    message(FATAL_ERROR "the palm_band example failed (${rc}): ${err}")
+  endif()
+  if(NOT frames MATCHES "\"palm_band\"" OR NOT frames MATCHES "\"force_torque\"")
+    message(FATAL_ERROR "the palm_band example's frames name no palm_band or force_torque contact:\n${frames}")
+  endif()
+  message(STATUS "${err}")
+endif()
 
 # The core alone: the shared libraries the program needs, as the loader resolves them.
 execute_process(COMMAND ldd ${OUT}/layers/core/layer_consumer RESULT_VARIABLE rc OUTPUT_VARIABLE loaded)

@@ -102,6 +102,12 @@ struct GeneratorSet::Impl {
   std::map<std::string, std::unique_ptr<SimulatorGenerator>> simulators;  // by mesh path
   MortonGrid swept;  // voxels swept by the robot so far, at the null spacing
   ReportOnce reports;
+  struct Extra {  // a generator that is not built in, after the slots
+    std::string name;
+    bool replace = false;
+    std::unique_ptr<Generator> generator;
+  };
+  std::vector<Extra> extras;
 
   Impl(const RobotModel& r, const SensorModel& s, GeneratorSetConfig c)
       : robot(r), sensors(s), config(std::move(c)),
@@ -125,6 +131,15 @@ void GeneratorSetConfig::validate() const {
       if (*sources[j].second == *sources[i].second)
         throw InputError(std::string(sources[i].first) + " and " + sources[j].first + " generators both use source '" +
                          *sources[i].second + "'");
+  }
+  for (std::size_t i = 0; i < registered.size(); ++i) {
+    const std::string& name = registered[i].name;
+    if (name.empty()) throw InputError("a registered generator's name must not be empty");
+    for (const auto& [builtin, source] : sources)
+      if (name == *source)
+        throw InputError("generator '" + name + "' uses the source of the " + builtin + " generator");
+    for (std::size_t j = 0; j < i; ++j)
+      if (registered[j].name == name) throw InputError("generator '" + name + "' is configured twice");
   }
   // Each generator's own parameters, whether or not it is enabled or its sensor exists: a config
   // that cannot work is refused before the first frame, not when a sensor first reports.
@@ -178,6 +193,28 @@ GeneratorSet::GeneratorSet(const RobotModel& robot, const SensorModel& sensors, 
   SimulatorGenerator probe(robot, TriangleMesh::box({0.1, 0.1, 0.1}), c.simulator.config);
   for (const std::string& l : c.null_swept_links)
     if (robot.link_index(l) < 0) throw ModelError("null generator: no link '" + l + "' to sweep");
+  for (const RegisteredGeneratorConfig& r : c.registered)
+    if (r.enabled) {
+      try {
+        m.extras.push_back({r.name, r.replace, make_registered_generator(r.name, robot, sensors, r.options)});
+      } catch (const InputError& e) {
+        throw InputError("generators." + r.name + ": " + e.what());
+      }
+    }
+}
+
+void GeneratorSet::add_generator(const std::string& name, std::unique_ptr<Generator> generator, bool replace) {
+  Impl& m = *impl_;
+  if (name.empty()) throw InputError("a generator's name must not be empty");
+  if (!generator) throw InputError("generator '" + name + "' is null");
+  const GeneratorSetConfig& c = m.config;
+  for (const std::string* source :
+       {&c.tactile.config.source, &c.force_torque.config.source, &c.range.config.source, &c.finger_pose.config.source,
+        &c.motion.config.source, &c.simulator.config.source, &c.null.config.source})
+    if (*source == name) throw InputError("generator '" + name + "': a built-in generator uses that source");
+  for (const Impl::Extra& e : m.extras)
+    if (e.name == name) throw InputError("generator '" + name + "' is in the set already");
+  m.extras.push_back({name, replace, std::move(generator)});
 }
 
 GeneratorSet::~GeneratorSet() = default;
@@ -221,11 +258,19 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
       c.simulator.enabled && frame.object.has_value(),
       c.null.enabled && (!c.null_boxes.empty() || c.null_swept),
   };
+  // The generators that are not built in: on a frame with one of their inputs.
+  const unsigned present = (frame.joints_updated ? kJointsInput : 0u) | (frame.wrench ? kWrenchInput : 0u) |
+                           (!frame.tactile.empty() ? kTactileInput : 0u) | (frame.points ? kPointsInput : 0u) |
+                           (frame.object ? kObjectInput : 0u) | kEveryFrame;
+  std::vector<char> run_extra(m.extras.size());
+  for (std::size_t e = 0; e < m.extras.size(); ++e) run_extra[e] = (m.extras[e].generator->inputs() & present) != 0;
+  const bool any_extra = std::find(run_extra.begin(), run_extra.end(), 1) != run_extra.end();
   // Forward kinematics once for every generator that needs link poses, and whenever joints arrive so
   // that an unknown or missing joint is reported at once (each message once).
   LinkPoses poses;
   const bool sweep = run[kNull] && c.null_swept && frame.joints_updated;
-  if (run[kTactile] || run[kForceTorque] || run[kRange] || run[kSimulator] || sweep || frame.joints_updated) {
+  if (run[kTactile] || run[kForceTorque] || run[kRange] || run[kSimulator] || sweep || frame.joints_updated ||
+      any_extra) {
     std::vector<std::string> report;
     poses = m.robot.forward_kinematics(frame.joints, &report);
     out.warnings = m.reports.filter(report);
@@ -322,6 +367,9 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
 
   // Each job touches only its own generator and slot, so they may run at once (seed §4.6.1: the
   // generators are independent processes); the slots keep the order fixed.
+  std::vector<std::optional<HypothesisCloud>> extra_clouds(m.extras.size());
+  std::vector<std::string> extra_errors(m.extras.size());
+  const GeneratorContext context{m.robot, m.sensors, poses};
   m.arena.execute([&] {
     tbb::task_group group;
     for (int s = 0; s < kSlots; ++s)
@@ -333,6 +381,18 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
             errors[s] = e.what();
           }
         });
+    for (std::size_t e = 0; e < m.extras.size(); ++e)
+      if (run_extra[e])
+        group.run([&, e] {
+          try {
+            extra_clouds[e] = m.extras[e].generator->generate(frame, context);
+            extra_clouds[e]->source = m.extras[e].name;
+            extra_clouds[e]->t_s = t;
+          } catch (const std::exception& error) {  // this generator only, as a built-in's
+            extra_clouds[e].reset();
+            extra_errors[e] = error.what();
+          }
+        });
     group.wait();
   });
   if (run[kRange] && m.range)  // what made the range generator use less of its cloud, each once
@@ -342,6 +402,11 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
   for (int s = 0; s < kSlots; ++s) {
     if (clouds[s]) clouds[s]->replace = replace[s], out.clouds.push_back(std::move(*clouds[s]));
     if (!errors[s].empty()) out.failures.push_back({name_of(kNames, static_cast<Slot>(s)), errors[s]});
+  }
+  for (std::size_t e = 0; e < m.extras.size(); ++e) {
+    if (extra_clouds[e])
+      extra_clouds[e]->replace = m.extras[e].replace, out.clouds.push_back(std::move(*extra_clouds[e]));
+    if (!extra_errors[e].empty()) out.failures.push_back({m.extras[e].name, extra_errors[e]});
   }
   return out;
 }

@@ -169,6 +169,31 @@ void read_generators(const YAML::Node& node, const Reader& r, GeneratorSetConfig
                         }}});
            }},
           {"joints_hold_s", r.real(g.joints_hold_s)},
+      },
+      // A generator of the registry (generators/generator.hpp): enabled, replace, and its own keys.
+      [&](const std::string& key, const YAML::Node& n) {
+        if (!generator_registered(key)) return false;
+        const std::string what = "generators." + key;
+        RegisteredGeneratorConfig config;
+        config.name = key;
+        if (!n.IsMap()) r.fail(n, what + " must be a map of keys");
+        r.no_repeated_keys(n, what);
+        for (const auto& item : n) {
+          const std::string field = r.as<std::string>(item.first, what + " key");
+          if (field == "enabled") {
+            r.flag(config.enabled)(item.second);
+          } else if (field == "replace") {
+            r.flag(config.replace)(item.second);
+          } else {
+            if (!item.second.IsScalar())
+              r.fail(item.second, what + "." + field + " must be a number, a word or true/false");
+            config.options[field] = item.second.Scalar();
+          }
+        }
+        for (RegisteredGeneratorConfig& existing : g.registered)
+          if (existing.name == key) r.fail(n, what + " is given twice");
+        g.registered.push_back(std::move(config));
+        return true;
       });
 }
 

@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "contactfuse/core/errors.hpp"
@@ -18,6 +19,7 @@
 #include "contactfuse/io/run_config.hpp"
 #include "contactfuse/model/sensor_model.hpp"
 #include "contactfuse/streams/generate_stream.hpp"
+#include "contactfuse/generators/generator.hpp"
 #include "contactfuse/streams/pipeline.hpp"
 #include "python/frame_objects.hpp"
 
@@ -70,15 +72,128 @@ py::object run_log(const std::string& log, const std::string& robot, const std::
   return py::module_::import("types").attr("SimpleNamespace")(**d);
 }
 
+/// A Python callable as a generator (generators/generator.hpp): called with the frame as a namespace
+/// (.t, .joints, .joints_updated, .hand_commanded, .hand_actuated, .wrench, .tactile, .points,
+/// .points_frame, .object), it returns (points (N, 3), likelihood (N,) or one number) or None (no
+/// hypotheses: an empty cloud). Runs with the GIL held, on a worker thread of the set.
+class PyGenerator final : public Generator {
+ public:
+  PyGenerator(py::function fn, unsigned inputs) : fn_(std::move(fn)), inputs_(inputs) {}
+  ~PyGenerator() override {
+    py::gil_scoped_acquire gil;
+    fn_ = py::function();
+  }
+  [[nodiscard]] unsigned inputs() const override { return inputs_; }
+
+  HypothesisCloud generate(const SensorFrame& frame, const GeneratorContext&) override {
+    py::gil_scoped_acquire gil;
+    try {
+      const py::object result = fn_(namespace_of(frame));
+      HypothesisCloud cloud;
+      if (result.is_none()) return cloud;
+      const auto pair = result.cast<py::tuple>();
+      if (pair.size() != 2) throw InputError("a Python generator returns (points, likelihood) or None");
+      const auto p = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(pair[0]);
+      if (!p || p.ndim() != 2 || p.shape(1) != 3) throw InputError("a Python generator's points must be (N, 3)");
+      const auto n = static_cast<std::size_t>(p.shape(0));
+      const auto l = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(pair[1]);
+      if (!l || !(l.ndim() == 0 || (l.ndim() == 1 && static_cast<std::size_t>(l.shape(0)) == n)))
+        throw InputError("a Python generator's likelihood must be one number or one a point");
+      const auto pts = p.unchecked<2>();
+      cloud.reserve(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto k = static_cast<py::ssize_t>(i);
+        cloud.push_back(pts(k, 0), pts(k, 1), pts(k, 2), l.ndim() == 0 ? *l.data() : l.data()[i]);
+      }
+      return cloud;  // the integrator checks the values (finite, likelihood in [0, 1])
+    } catch (py::error_already_set& e) {  // the message now, with the GIL: the set catches std::exception
+      throw std::runtime_error(std::string("Python: ") + e.what());
+    } catch (const py::cast_error& e) {
+      throw InputError(std::string("a Python generator returns (points, likelihood) or None: ") + e.what());
+    }
+  }
+
+ private:
+  static py::object namespace_of(const SensorFrame& f) {
+    py::dict d;
+    d["t"] = f.t_s, d["joints"] = py::cast(f.joints), d["joints_updated"] = f.joints_updated;
+    d["hand_commanded"] = f.hand_commanded, d["hand_actuated"] = f.hand_actuated;
+    d["wrench"] =
+        f.wrench ? py::object(py::make_tuple(f.wrench->force_n.x(), f.wrench->force_n.y(), f.wrench->force_n.z(),
+                                             f.wrench->torque_nm.x(), f.wrench->torque_nm.y(), f.wrench->torque_nm.z()))
+                 : py::object(py::none());
+    py::dict tactile;
+    for (const TactileReading& t : f.tactile)
+      tactile[py::str(t.pad)] = py::array_t<double>(t.values.size(), t.values.data());
+    d["tactile"] = tactile;
+    if (f.points) {
+      py::array_t<double> xyz({static_cast<py::ssize_t>(f.points->size()), py::ssize_t{3}});
+      auto m = xyz.mutable_unchecked<2>();
+      for (std::size_t i = 0; i < f.points->size(); ++i) {
+        const auto k = static_cast<py::ssize_t>(i);
+        m(k, 0) = f.points->x[i], m(k, 1) = f.points->y[i], m(k, 2) = f.points->z[i];
+      }
+      d["points"] = xyz;
+    } else {
+      d["points"] = py::none();
+    }
+    d["points_frame"] = f.points_in_camera_frame ? "camera" : "root";
+    if (f.object) {
+      py::dict o;
+      o["mesh"] = f.object->mesh_path;
+      o["position"] = contactfuse::python::vector3(f.object->pose.translation());
+      const Eigen::Quaterniond q(f.object->pose.linear());
+      o["orientation"] = py::make_tuple(q.x(), q.y(), q.z(), q.w());
+      d["object"] = o;
+    } else {
+      d["object"] = py::none();
+    }
+    return py::module_::import("types").attr("SimpleNamespace")(**d);
+  }
+
+  py::function fn_;
+  unsigned inputs_;
+};
+
+/// "joints", "wrench", "tactile", "points", "object", "every_frame" → GeneratorInput flags.
+unsigned generator_inputs(const std::vector<std::string>& names) {
+  static const std::map<std::string, unsigned> flags = {{"joints", kJointsInput},   {"wrench", kWrenchInput},
+                                                        {"tactile", kTactileInput}, {"points", kPointsInput},
+                                                        {"object", kObjectInput},   {"every_frame", kEveryFrame}};
+  unsigned out = 0;
+  for (const std::string& n : names) {
+    const auto it = flags.find(n);
+    if (it == flags.end())
+      throw InputError("generator input '" + n +
+                       "' is not one of joints, wrench, tactile, points, object, every_frame");
+    out |= it->second;
+  }
+  return out;
+}
+
 /// contactfuse.Pipeline: streams/pipeline.hpp with numpy and dicts in, frame objects out.
 class PyPipeline {
  public:
   PyPipeline(const std::string& robot, const std::optional<std::string>& config_path, const std::optional<int>& threads,
-             bool events) {
+             bool events, const std::optional<py::dict>& generators) {
     RunConfig config = config_path ? load_run_config(*config_path) : RunConfig{};
     if (threads) config.generators.threads = config.integrator.threads = *threads;
     config.integrator.tracking.enabled = config.integrator.tracking.enabled || events;
     pipeline_.emplace(Pipeline::from_folder(robot, std::move(config)));
+    if (generators)
+      for (const auto& [key, value] : *generators) {
+        const std::string name = py::str(key).cast<std::string>();
+        unsigned inputs = kEveryFrame;
+        py::object fn = py::reinterpret_borrow<py::object>(value);
+        if (py::isinstance<py::tuple>(value)) {  // (callable, [inputs])
+          const auto pair = value.cast<py::tuple>();
+          if (pair.size() != 2) throw InputError("generator '" + name + "': give a callable or (callable, [inputs])");
+          fn = pair[0];
+          inputs = generator_inputs(pair[1].cast<std::vector<std::string>>());
+        }
+        if (!PyCallable_Check(fn.ptr())) throw InputError("generator '" + name + "' is not callable");
+        pipeline_->add_generator(name, std::make_unique<PyGenerator>(fn.cast<py::function>(), inputs));
+      }
   }
 
   py::object step(double t, const std::optional<std::map<std::string, double>>& joints,
@@ -206,9 +321,13 @@ PYBIND11_MODULE(_run, m) {
       ".warnings, .failures [(generator, message)] and .fusion_failures [(source, t, message)]. Joints and "
       "the hand flags hold until given again; the rest belongs to its step. Over a sensor log the frames "
       "are what `contactfuse run` writes. Bad readings raise InputError and change nothing; the GIL is "
-      "released while a step runs.")
-      .def(py::init<const std::string&, const std::optional<std::string>&, const std::optional<int>&, bool>(),
-           py::arg("robot"), py::arg("config") = py::none(), py::arg("threads") = py::none(), py::arg("events") = false)
+      "released while a step runs. generators={name: fn or (fn, ['joints', 'wrench', 'tactile', 'points', 'object', "
+      "'every_frame'])}: Python generators beside the built-ins; fn(frame) returns (points (N, 3), "
+      "likelihood) or None, and its clouds' source is its name.")
+      .def(py::init<const std::string&, const std::optional<std::string>&, const std::optional<int>&, bool,
+                    const std::optional<py::dict>&>(),
+           py::arg("robot"), py::arg("config") = py::none(), py::arg("threads") = py::none(), py::arg("events") = false,
+           py::arg("generators") = py::none())
       .def("step", &PyPipeline::step, py::arg("t"), py::arg("joints") = py::none(),
            py::arg("hand_commanded") = py::none(), py::arg("hand_actuated") = py::none(),
            py::arg("wrench") = py::none(), py::arg("tactile") = py::none(), py::arg("points") = py::none(),

@@ -150,6 +150,10 @@ PipelineStep Pipeline::step_frame(const SensorFrame& frame) {
 
 void Pipeline::set_scene(const SceneUpdate& scene) { impl_->generators.set_scene(scene); }
 
+void Pipeline::add_generator(const std::string& name, std::unique_ptr<Generator> generator, bool replace) {
+  impl_->generators.add_generator(name, std::move(generator), replace);
+}
+
 const RobotDescription& Pipeline::robot() const { return impl_->robot; }
 const RunConfig& Pipeline::config() const { return impl_->config; }
 const Integrator& Pipeline::integrator() const { return impl_->integrator; }

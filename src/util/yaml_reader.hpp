@@ -80,6 +80,13 @@ class YamlReader {
   /// Applies each key of the map `node` to its setter; a key without one is an error naming the known ones.
   void fields(const YAML::Node& node, const std::string& what,
               std::initializer_list<std::pair<const char*, Setter>> setters) const {
+    fields(node, what, setters, nullptr);
+  }
+  /// The same, and a key none of `setters` knows goes to `other` (when set), which returns false
+  /// when it does not know the key either.
+  void fields(const YAML::Node& node, const std::string& what,
+              std::initializer_list<std::pair<const char*, Setter>> setters,
+              const std::function<bool(const std::string& key, const YAML::Node& value)>& other) const {
     if (!node.IsMap()) fail(node, what + " must be a map of keys");
     no_repeated_keys(node, what);
     for (const auto& item : node) {
@@ -87,6 +94,13 @@ class YamlReader {
       const Setter* setter = nullptr;
       for (const auto& [name, s] : setters)
         if (key == name) setter = &s;
+      if (!setter && other) {
+        try {
+          if (other(key, item.second)) continue;
+        } catch (const YAML::Exception&) {
+          fail(item.second, what + "." + key + " has the wrong type");
+        }
+      }
       if (!setter) {
         std::string known;
         for (const auto& [name, s] : setters) known += (known.empty() ? "" : ", ") + std::string(name);

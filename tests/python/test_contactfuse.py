@@ -320,3 +320,35 @@ def test_pipeline_refuses_bad_readings_and_goes_on():
     assert pipeline.step(first["t"] + 0.1, wrench=first["wrench"]).clouds > 0
     with pytest.raises(cf.Error):
         cf.Pipeline(os.path.join(DATA, "no_such_robot"))
+
+
+def test_python_generators_join_the_pipeline():
+    # A Python function beside the built-ins: its clouds carry its name into the frames; what it
+    # raises fails it for that step only; it sees the step's readings.
+    robot = os.path.join(DATA, "robot")
+    seen = []
+
+    def at_the_wrist(frame):
+        seen.append((frame.t, frame.wrench is not None, sorted(frame.joints)[:1]))
+        return np.array([[0.55, 0.0, 0.35]]), 0.5
+
+    def broken(frame):
+        raise RuntimeError("no sensor here")
+
+    pipeline = cf.Pipeline(robot, threads=2, generators={"wrist": (at_the_wrist, ["wrench"]), "broken": broken})
+    sources, failures = set(), []
+    for step in steps_of_sensor_log(os.path.join(DATA, "logs", "force_touch.jsonl")):
+        out = pipeline.step(**step)
+        failures += out.failures
+        for frame in out.frames:
+            for c in frame.contacts:
+                sources.update(c.sources)
+    assert "wrist" in sources and "force_torque" in sources
+    assert seen and all(has_wrench for _, has_wrench, _ in seen) and seen[0][2] == ["arm_joint_1"]
+    assert failures and all(g == "broken" and "no sensor here" in m for g, m in failures)
+    with pytest.raises(cf.InputError, match="not callable"):
+        cf.Pipeline(robot, generators={"x": 3})
+    with pytest.raises(cf.InputError, match="not one of"):
+        cf.Pipeline(robot, generators={"x": (broken, ["smell"])})
+    with pytest.raises(cf.InputError, match="built-in"):
+        cf.Pipeline(robot, generators={"tactile": broken})

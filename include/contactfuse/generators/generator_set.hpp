@@ -13,6 +13,8 @@
 //   motion        frame.joints_updated                             (§4.5.1)
 //   simulator     frame.object                                     (§4.5.2)
 //   null          config.null_boxes is not empty, or null_swept: every frame (§4.2.1)
+// and then the generators that are not built in (generators/generator.hpp: registered ones a run
+// config names, and those given to add_generator()), on frames with one of their inputs.
 // The scene (a table plane and static boxes) comes from the config, or from set_scene() before the
 // range generator's first view (a log's `scene` record).
 // Every generator that runs delivers a cloud, empty when it finds nothing (and none when it fails):
@@ -31,6 +33,7 @@
 #include <vector>
 
 #include "contactfuse/generators/force_torque_generator.hpp"
+#include "contactfuse/generators/generator.hpp"
 #include "contactfuse/generators/range_generator.hpp"
 #include "contactfuse/generators/sensor_frame.hpp"
 #include "contactfuse/generators/simulator_generator.hpp"
@@ -48,6 +51,15 @@ struct GeneratorSlot {
   bool replace = false;
   Config config;
   friend bool operator==(const GeneratorSlot&, const GeneratorSlot&) = default;
+};
+
+/// A generator of the registry (generators/generator.hpp), from a run config's `generators: {NAME: …}`.
+struct RegisteredGeneratorConfig {
+  std::string name;  ///< its registered name: its config key and its clouds' source
+  bool enabled = true;
+  bool replace = false;  ///< as GeneratorSlot::replace
+  GeneratorOptions options;  ///< the section's other keys
+  friend bool operator==(const RegisteredGeneratorConfig&, const RegisteredGeneratorConfig&) = default;
 };
 
 struct GeneratorSetConfig {
@@ -89,6 +101,8 @@ struct GeneratorSetConfig {
   /// the integrator's default timeout, chosen on reasoning (a joint stream silent for longer has
   /// stalled), not measured.
   double joints_hold_s = 0.5;
+  /// Generators of the registry, in config order; they run after the built-ins.
+  std::vector<RegisteredGeneratorConfig> registered;
 
   /// Throws InputError naming the first bad field, the generator's included: threads, the sources
   /// (non-empty and distinct), every generator's config (its validate()), the table, the null boxes
@@ -128,6 +142,11 @@ class GeneratorSet {
   /// Runs the generators whose input is in `frame`. A generator that throws on its input is listed in
   /// failures and delivers nothing; the others are unaffected.
   [[nodiscard]] GeneratedClouds generate(const SensorFrame& frame);
+
+  /// Adds a generator that is not built in (generators/generator.hpp) under `name`, its clouds'
+  /// source, after the built-ins and the config's registered ones. Throws InputError for an empty
+  /// name or one a generator of the set uses already.
+  void add_generator(const std::string& name, std::unique_ptr<Generator> generator, bool replace = false);
 
   /// Replaces the scene (config().table… and scene_boxes) by what `update` gives. Only before the
   /// range generator's first view: after it, and for a bad value, throws InputError and changes nothing.

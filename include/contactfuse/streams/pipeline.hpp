@@ -80,6 +80,8 @@ class Pipeline {
   PipelineStep step_frame(const SensorFrame& frame);
   /// A sensor log's `scene` record: the table and the static boxes the generators know of.
   void set_scene(const SceneUpdate& scene);
+  /// A generator that is not built in (generators/generator.hpp) joins the others: GeneratorSet's.
+  void add_generator(const std::string& name, std::unique_ptr<Generator> generator, bool replace = false);
 
   [[nodiscard]] const RobotDescription& robot() const;
   [[nodiscard]] const RunConfig& config() const;
