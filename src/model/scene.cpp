@@ -166,6 +166,19 @@ const std::string& Scene::geometry_name(int index) const { return impl_->names.a
 void Scene::cast_rays(const RayBatch& rays, RayHits& out) const {
   if (!impl_->committed) throw SceneError("cast_rays before commit()");
   const std::size_t n = rays.size();
+  // Embree takes rays in float and asserts that they are valid (Debian's build keeps its asserts):
+  // every origin and direction component within ±1.844e18 (its FLT_LARGE; NaN fails too). A point or
+  // joint value of a hostile log beyond that, or a zero direction, would abort the process. Refused
+  // here, the whole batch, before any ray is cast.
+  constexpr double kEmbreeLarge = 1.8e18;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v[6] = {rays.ox[i], rays.oy[i], rays.oz[i], rays.dx[i], rays.dy[i], rays.dz[i]};
+    bool within = true;
+    for (const double x : v) within = within && std::abs(x) <= kEmbreeLarge;
+    if (!within || (v[3] == 0.0 && v[4] == 0.0 && v[5] == 0.0))
+      throw SceneError("ray " + std::to_string(i) + " of " + std::to_string(n) +
+                       (within ? " has a zero direction" : " has an origin or direction beyond ±1.8e18 m, or NaN"));
+  }
   out.t.assign(n, std::numeric_limits<double>::infinity());
   out.geometry.assign(n, -1);
   RTCScene scene = impl_->scene;
@@ -260,6 +273,8 @@ void Scene::closest_points(std::span<const double> x, std::span<const double> y,
       QueryState state{impl, {x[i], y[i], z[i]}, {}, max_distance_m, -1};
       RTCPointQuery query{};
       query.x = static_cast<float>(x[i]), query.y = static_cast<float>(y[i]), query.z = static_cast<float>(z[i]);
+      // A point beyond ±1.8e18 m (or NaN) is near nothing (and Embree's asserts would abort on it).
+      if (!(std::abs(x[i]) <= 1.8e18 && std::abs(y[i]) <= 1.8e18 && std::abs(z[i]) <= 1.8e18)) continue;
       query.time = 0.0f;
       query.radius = static_cast<float>(max_distance_m);
       rtcPointQuery(impl->scene, &query, &context, visit, &state);

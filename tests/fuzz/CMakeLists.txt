@@ -2,7 +2,7 @@
 # -DCONTACTFUSE_FUZZ=ON by clang (Debian's clang and libfuzzer-14-dev), in a build folder of its own;
 # scripts/fuzz.sh configures it with ASan + UBSan, builds, and runs each target for a bounded time on
 # a copy of its seed corpus (tests/fuzz/corpus/<target>/).
-set(contactfuse_fuzz_targets fuse_record sensor_record pcd cfl urdf yaml c_api)
+set(contactfuse_fuzz_targets fuse_record sensor_record pcd cfl urdf yaml c_api pipeline)
 if(contactfuse_ros_found)
   list(APPEND contactfuse_fuzz_targets ros_bag)
 endif()
@@ -14,6 +14,8 @@ foreach(target ${contactfuse_fuzz_targets})
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   if(target STREQUAL "c_api")
     target_link_libraries(fuzz_${target} PRIVATE contactfuse_c)
+  elseif(target STREQUAL "pipeline")
+    target_link_libraries(fuzz_${target} PRIVATE contactfuse_pipeline_c)
   else()
     target_link_libraries(fuzz_${target} PRIVATE contactfuse TBB::tbb)
   endif()

@@ -186,3 +186,38 @@ TEST(TriangleMesh, LoadObjChecksThePathIsARegularFileBeforeOpeningIt) {
 
 }  // namespace
 }  // namespace contactfuse
+
+namespace contactfuse {
+namespace {
+
+// Embree asserts on rays with a component beyond ±1.844e18 (Debian's build keeps its asserts): a
+// hostile point or joint value once aborted the process there (found by fuzz_pipeline). Refused
+// instead, and such a query point is near nothing.
+TEST(SceneRays, RaysThatAreNotFiniteInFloatAreRefusedNotCast) {
+  Scene scene;
+  scene.add_mesh("box", TriangleMesh::box({0.1, 0.1, 0.1}), Eigen::Isometry3d::Identity());
+  scene.commit();
+  RayHits hits;
+  for (const double bad :
+       {1e19, 1e300, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    const std::vector<double> ox{0.0, bad}, zero{0.0, 0.0}, dx{1.0, 1.0};
+    EXPECT_THROW(scene.cast_rays({ox, zero, zero, dx, zero, zero}, hits), SceneError) << bad;
+    const std::vector<double> bad_dx{bad, 0.0}, dy{0.0, 1.0};
+    EXPECT_THROW(scene.cast_rays({zero, zero, zero, bad_dx, dy, zero}, hits), SceneError) << bad;
+  }
+  const std::vector<double> o{-1.0}, z{0.0}, d{0.0};
+  EXPECT_THROW(scene.cast_rays({o, z, z, d, z, z}, hits), SceneError);  // zero direction
+  const std::vector<double> one{1.0};
+  scene.cast_rays({o, z, z, one, z, z}, hits);  // a good ray still hits the box
+  ASSERT_EQ(hits.geometry.size(), 1u);
+  EXPECT_EQ(hits.geometry[0], 0);
+  ClosestPoints near;
+  const std::vector<double> far{1e19, 0.05};
+  const std::vector<double> zz{0.0, 0.0};
+  scene.closest_points(far, zz, zz, 1.0, near);
+  EXPECT_EQ(near.geometry[0], -1);
+  EXPECT_EQ(near.geometry[1], 0);
+}
+
+}  // namespace
+}  // namespace contactfuse
