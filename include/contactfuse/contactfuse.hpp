@@ -1,37 +1,58 @@
-// contactfuse — the whole public API in one include. A frontend that only fuses clouds needs
+// contactfuse — the whole public C++ API in one include (tests/layout_check.py checks it has every
+// public header). A frontend that only fuses clouds needs
 // core/integrator.hpp; one that runs the generators on its own robot needs generators/generator_set.hpp.
 //
 //   core/        clouds, frames, errors, the voxel rule, the hypothesis space, condensation, the integrator
 //   model/       robot (URDF, kinematics, spheres), its sensors, the scene of meshes (Embree)
 //   generators/  the seed's generators (§4.4–4.5), the likelihood laws, the sensor-frame inputs
-//                (sensor_frame.hpp), GeneratorSet for a whole frame
+//                (sensor_frame.hpp), GeneratorSet for a whole frame, generator.hpp for your own
 //   io/          the YAML run config of `contactfuse generate` and `run`; PLY and OctoMap export
-//   streams/     the `fuse`, `generate` and `run` jobs over C++ streams (what the CLI runs)
+//   streams/     the `fuse`, `generate` and `run` jobs over C++ streams (what the CLI runs), batches,
+//                Pipeline (the run job one sensor frame a step)
 //   sim/         simulated touches: inverse kinematics, exact ground truth against a mesh, the sensor
 //                models (seeded noise, force-torque, tactile, depth camera and segmentation, encoders)
 #pragma once
 
 #include "contactfuse/core/condensation.hpp"
+#include "contactfuse/core/contact_tracker.hpp"
 #include "contactfuse/core/errors.hpp"
 #include "contactfuse/core/hypothesis_space.hpp"
 #include "contactfuse/core/integrator.hpp"
 #include "contactfuse/core/types.hpp"
 #include "contactfuse/core/voxel_grid.hpp"
+
+#include "contactfuse/model/robot_model.hpp"
+#include "contactfuse/model/scene.hpp"
+#include "contactfuse/model/sensor_model.hpp"
+
 #include "contactfuse/generators/force_torque_generator.hpp"
+#include "contactfuse/generators/generator.hpp"
 #include "contactfuse/generators/generator_set.hpp"
 #include "contactfuse/generators/likelihood_laws.hpp"
+#include "contactfuse/generators/pose_refinement.hpp"
 #include "contactfuse/generators/range_generator.hpp"
 #include "contactfuse/generators/sensor_frame.hpp"
 #include "contactfuse/generators/simulator_generator.hpp"
 #include "contactfuse/generators/surface_generators.hpp"
 #include "contactfuse/generators/tactile_generator.hpp"
+
+#include "contactfuse/io/bag_topics.hpp"
+#include "contactfuse/io/ros_bag_output.hpp"
 #include "contactfuse/io/run_config.hpp"
 #include "contactfuse/io/space_export.hpp"
-#include "contactfuse/model/robot_model.hpp"
-#include "contactfuse/model/scene.hpp"
-#include "contactfuse/model/sensor_model.hpp"
+
+#include "contactfuse/streams/batch_run.hpp"
+#include "contactfuse/streams/convert_stream.hpp"
+#include "contactfuse/streams/fuse_stream.hpp"
+#include "contactfuse/streams/generate_stream.hpp"
+#include "contactfuse/streams/log_input.hpp"
+#include "contactfuse/streams/pipeline.hpp"
+
 #include "contactfuse/sim/contact_truth.hpp"
 #include "contactfuse/sim/depth_camera_model.hpp"
+#include "contactfuse/sim/experiment_metrics.hpp"
+#include "contactfuse/sim/experiment_report.hpp"
+#include "contactfuse/sim/experiment_runner.hpp"
 #include "contactfuse/sim/force_torque_model.hpp"
 #include "contactfuse/sim/inverse_kinematics.hpp"
 #include "contactfuse/sim/noise.hpp"
@@ -39,6 +60,4 @@
 #include "contactfuse/sim/sensor_models.hpp"
 #include "contactfuse/sim/sphere_mesh.hpp"
 #include "contactfuse/sim/tactile_model.hpp"
-#include "contactfuse/streams/fuse_stream.hpp"
-#include "contactfuse/streams/generate_stream.hpp"
-#include "contactfuse/streams/pipeline.hpp"
+#include "contactfuse/sim/touch_planner.hpp"
