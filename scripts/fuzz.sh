@@ -4,6 +4,10 @@
 # built by clang with AddressSanitizer and UndefinedBehaviorSanitizer in build-fuzz/.
 #   scripts/fuzz.sh                 20 s a target (.ci/run gives each 10 s, through scripts/sanitized.sh)
 #   scripts/fuzz.sh 3600            an hour a target (nightly)
+# Each target first replays its whole seed corpus (the regression inputs among it) however short the
+# budget, then fuzzes. The two slowest targets get twice the budget, so that they run a fair number of
+# inputs: ros_bag (rosbag opens every bag, ~60 a second) and pipeline (a pipeline built per input,
+# ~40 a second).
 # A crash, a leak, a sanitizer report, a hang over 10 s or 2 GB of memory stops the target, leaves
 # its input as build-fuzz/findings/<target>/crash-* (turn it into a regression test with its input)
 # and makes this script fail. Prints each target's executions.
@@ -26,11 +30,15 @@ fuzz_one() {
   # fuzz_python: LeakSanitizer cannot follow the embedded interpreter's own objects (it reports them
   # from the first input on, and its heap scans cut 4,700 runs a second to 25); a reference leak in the
   # module would still grow past -rss_limit_mb. Its RSS levels off near 640 MB (ASan's quarantine).
-  local extra=() asan=${ASAN_OPTIONS:-}
+  local extra=() asan=${ASAN_OPTIONS:-} budget=$seconds
   if [ "$t" = python ]; then extra=(-detect_leaks=0); asan="${asan:+$asan:}detect_leaks=0"; fi
-  if ASAN_OPTIONS="$asan" "$dir/tests/fuzz/$exe" "${extra[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
-       -artifact_prefix="$dir/findings/$t/" -print_final_stats=1 "$work" > "$dir/findings/$t.log" 2>&1; then
-    echo "fuzz $t: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$dir/findings/$t.log" | grep -o '[0-9]*$') executions in ${seconds} s, clean" > "$dir/findings/$t.result"
+  case "$t" in ros_bag | pipeline) budget=$((2 * seconds)) ;; esac
+  # -runs=0: every corpus input once, then stop; a regression fails here whatever the budget.
+  if ASAN_OPTIONS="$asan" "$dir/tests/fuzz/$exe" "${extra[@]}" -runs=0 -timeout=10 -rss_limit_mb=2048 \
+       -artifact_prefix="$dir/findings/$t/" "$work" > "$dir/findings/$t.log" 2>&1 &&
+     ASAN_OPTIONS="$asan" "$dir/tests/fuzz/$exe" "${extra[@]}" -max_total_time="$budget" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+       -artifact_prefix="$dir/findings/$t/" -print_final_stats=1 "$work" >> "$dir/findings/$t.log" 2>&1; then
+    echo "fuzz $t: its $(ls "tests/fuzz/corpus/$t" | wc -l) seeds replayed, $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$dir/findings/$t.log" | grep -o '[0-9]*$') executions in ${budget} s, clean" > "$dir/findings/$t.result"
   else
     { echo "fuzz $t: FOUND A PROBLEM (input in $dir/findings/$t/):"
       grep -E "ERROR|SUMMARY|runtime error|deadly signal|Timeout|out-of-memory" "$dir/findings/$t.log" | head -5; } > "$dir/findings/$t.result"

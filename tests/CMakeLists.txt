@@ -1,5 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# The test programs' own code generation, e.g. -Og: scripts/check.sh builds them so, since a test
+# file's time goes to optimising gtest's macros (two thirds of it at -O3), not to what it tests: the
+# library they link keeps the build type's flags. Empty (CI, scripts/test.sh): the build type's.
+set(CONTACTFUSE_TEST_OPTIMIZATION "" CACHE STRING "compile flag for the test programs' own code, e.g. -Og; empty: the build type's")
 
 add_executable(contactfuse_tests
   kernels/test_morton.cpp
@@ -61,6 +65,9 @@ if(contactfuse_ros_found)
   target_sources(contactfuse_tests PRIVATE io/test_ros_bag_reader.cpp)
 endif()
 gtest_discover_tests(contactfuse_tests DISCOVERY_TIMEOUT 60)
+if(CONTACTFUSE_TEST_OPTIMIZATION)
+  target_compile_options(contactfuse_tests PRIVATE ${CONTACTFUSE_TEST_OPTIMIZATION})
+endif()
 if(CONTACTFUSE_PCH)  # see CMakeLists.txt
   target_precompile_headers(contactfuse_tests PRIVATE ${contactfuse_pch_headers} <gtest/gtest.h> <nlohmann/json.hpp> <random>)
 endif()
@@ -183,6 +190,9 @@ target_link_libraries(contactfuse_capi_pipeline_tests PRIVATE contactfuse_pipeli
                                                               GTest::gtest_main contactfuse_warnings)
 target_compile_definitions(contactfuse_capi_pipeline_tests PRIVATE CONTACTFUSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(contactfuse_capi_pipeline_tests DISCOVERY_TIMEOUT 60)
+if(CONTACTFUSE_TEST_OPTIMIZATION)
+  target_compile_options(contactfuse_capi_pipeline_tests PRIVATE ${CONTACTFUSE_TEST_OPTIMIZATION})
+endif()
 add_executable(capi_fuse_log capi/fuse_log.c)
 set_target_properties(capi_fuse_log PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(capi_fuse_log PRIVATE -Wall -Wextra -Wpedantic -Werror)

@@ -74,13 +74,21 @@ def main():
                     dst = component_of(target)
                     if dst is None or not allowed(src, dst):
                         problems.append(f'{path}: {src[0]} may not include "{name}" ({target})')
-    # The umbrella header includes every public C++ header (it says it is the whole API).
-    umbrella = open(os.path.join(root, "include/contactfuse/contactfuse.hpp"), encoding="utf-8").read()
+    # The umbrella headers include every public C++ header: contactfuse.hpp the library's, and
+    # simulation.hpp the experiment's (sim/), which the library's does not.
+    umbrellas = {u: open(os.path.join(root, "include/contactfuse", u), encoding="utf-8").read()
+                 for u in ("contactfuse.hpp", "simulation.hpp")}
     for folder, _, files in os.walk(os.path.join(root, "include/contactfuse")):
         for f in files:
             rel = os.path.relpath(os.path.join(folder, f), os.path.join(root, "include"))
-            if f.endswith(".hpp") and rel.count("/") == 2 and f'#include "{rel}"' not in umbrella:
-                problems.append(f"include/contactfuse/contactfuse.hpp: does not include {rel}")
+            if not f.endswith(".hpp") or rel.count("/") != 2:
+                continue
+            home = "simulation.hpp" if rel.startswith("contactfuse/sim/") else "contactfuse.hpp"
+            other = "contactfuse.hpp" if home == "simulation.hpp" else "simulation.hpp"
+            if f'#include "{rel}"' not in umbrellas[home]:
+                problems.append(f"include/contactfuse/{home}: does not include {rel}")
+            if f'#include "{rel}"' in umbrellas[other]:
+                problems.append(f"include/contactfuse/{other}: includes {rel}, which is {home}'s")
     # Every shell script stops at the first failing command, in a pipeline too: a test whose first
     # command fails must not pass on what the last one printed.
     for top in ["scripts", "tests", ".ci"]:

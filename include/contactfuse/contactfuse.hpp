@@ -1,6 +1,7 @@
-// contactfuse — the whole public C++ API in one include (tests/layout_check.py checks it has every
-// public header). A frontend that only fuses clouds needs
-// core/integrator.hpp; one that runs the generators on its own robot needs generators/generator_set.hpp.
+// contactfuse — the library's public C++ API in one include (tests/layout_check.py checks it has every
+// public header but the simulation's, which contactfuse/simulation.hpp has). A frontend that only
+// fuses clouds needs core/integrator.hpp; one that runs the generators on its own robot needs
+// generators/generator_set.hpp, or streams/pipeline.hpp for the whole method a frame at a time.
 //
 //   core/        clouds, frames, errors, the voxel rule, the hypothesis space, condensation, the integrator
 //   model/       robot (URDF, kinematics, spheres), its sensors, the scene of meshes (Embree)
@@ -9,8 +10,7 @@
 //   io/          the YAML run config of `contactfuse generate` and `run`; PLY and OctoMap export
 //   streams/     the `fuse`, `generate` and `run` jobs over C++ streams (what the CLI runs), batches,
 //                Pipeline (the run job one sensor frame a step)
-//   sim/         simulated touches: inverse kinematics, exact ground truth against a mesh, the sensor
-//                models (seeded noise, force-torque, tactile, depth camera and segmentation, encoders)
+// Not here: sim/ (contactfuse::sim, contactfuse/simulation.hpp), the simulated touch experiment.
 #pragma once
 
 #include "contactfuse/core/condensation.hpp"
@@ -47,17 +47,3 @@
 #include "contactfuse/streams/generate_stream.hpp"
 #include "contactfuse/streams/log_input.hpp"
 #include "contactfuse/streams/pipeline.hpp"
-
-#include "contactfuse/sim/contact_truth.hpp"
-#include "contactfuse/sim/depth_camera_model.hpp"
-#include "contactfuse/sim/experiment_metrics.hpp"
-#include "contactfuse/sim/experiment_report.hpp"
-#include "contactfuse/sim/experiment_runner.hpp"
-#include "contactfuse/sim/force_torque_model.hpp"
-#include "contactfuse/sim/inverse_kinematics.hpp"
-#include "contactfuse/sim/noise.hpp"
-#include "contactfuse/sim/resting_pose.hpp"
-#include "contactfuse/sim/sensor_models.hpp"
-#include "contactfuse/sim/sphere_mesh.hpp"
-#include "contactfuse/sim/tactile_model.hpp"
-#include "contactfuse/sim/touch_planner.hpp"
