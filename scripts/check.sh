@@ -5,9 +5,8 @@
 # consumer). Every component keeps its tests: the kernels, the core, the generators, the formats, the
 # CLI, the C API, Python, ROS bags and Slurm. About 6 minutes on 2 cores from a fresh clone.
 # The test programs' own code is built at -Og (CONTACTFUSE_TEST_OPTIMIZATION; the library they test keeps
-# -O3): at -O3 they were half the build, for optimising gtest's macros.
-# scripts/test.sh (CI) runs everything, the slow tests, the sanitizers and the fuzz targets too, with
-# the test programs at -O3.
+# -O3): at -O3 they were half the build, for optimising gtest's macros. scripts/test.sh (CI) does the
+# same, and runs everything: the slow tests, the sanitizers and the fuzz targets too.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh

@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/format.sh --check  # the C and C++ style (.clang-format), before a build is spent
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCONTACTFUSE_BUILD_BENCH=ON -DCONTACTFUSE_BUILD_TESTS=ON -DCONTACTFUSE_REQUIRE_ALL=ON \
-  -DCONTACTFUSE_TEST_OPTIMIZATION=
+  -DCONTACTFUSE_TEST_OPTIMIZATION=-Og
 cmake --build build -j2
 ctest --test-dir build --output-on-failure -j2
 # The unit tests under ASan + UBSan, and every fuzz target for 10 s (clang; RELIABILITY.md): CI's

@@ -1,8 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-# The test programs' own code generation, e.g. -Og: scripts/check.sh builds them so, since a test
-# file's time goes to optimising gtest's macros (two thirds of it at -O3), not to what it tests: the
-# library they link keeps the build type's flags. Empty (CI, scripts/test.sh): the build type's.
+# The test programs' own code generation, e.g. -Og: scripts/check.sh and scripts/test.sh (CI) build
+# them so, since a test file's time goes to optimising gtest's macros (two thirds of it at -O3), not
+# to what it tests: the library they link keeps the build type's flags. Empty: the build type's.
 set(CONTACTFUSE_TEST_OPTIMIZATION "" CACHE STRING "compile flag for the test programs' own code, e.g. -Og; empty: the build type's")
 
 add_executable(contactfuse_tests

@@ -1,23 +1,18 @@
-// contactfuse::core alone: two sources fused into one contact (Eq. 4.14 with two regular clouds).
-#include <contactfuse/core/integrator.hpp>
+// contactfuse::core alone: the hypothesis space and condensation without the integrator (tests/consumer
+// has the integrator): two separate patches of voxels condense into two contacts, heavier first.
+#include <contactfuse/core/condensation.hpp>
+#include <contactfuse/core/hypothesis_space.hpp>
 
 #include <cstdio>
 
 int main() {
-  contactfuse::IntegratorConfig config;
-  config.threads = 2;
-  contactfuse::Integrator integrator(config);
-  integrator.declare_sources({"tactile", "force_torque"});
+  contactfuse::HypothesisSpace space(0.005);
   contactfuse::HypothesisCloud cloud;
-  cloud.source = "force_torque";
-  cloud.t_s = 0.25;
-  cloud.push_back(0.42, 0.10, 0.30, 0.5, 0, 0, -4);
-  if (integrator.add_cloud(cloud)) return 1;  // tactile has not reported yet
   cloud.source = "tactile";
-  cloud.t_s = 0.26;
-  const auto frame = integrator.add_cloud(cloud);
-  if (!frame || frame->contacts.size() != 1) return 1;
-  std::printf("core: contact of mass %.2f from %zu sources\n", frame->contacts[0].mass,
-              frame->contacts[0].sources.size());
-  return frame->contacts[0].mass == 0.75 && frame->contacts[0].sources.size() == 2 ? 0 : 1;
+  for (int i = 0; i < 3; ++i) cloud.push_back(0.10 + 0.005 * i, 0.0, 0.0, 0.8);  // three voxels in a row
+  cloud.push_back(0.30, 0.0, 0.0, 0.6);  // one, 20 cm away
+  space.add_cloud(cloud);
+  const std::vector<contactfuse::Contact> contacts = contactfuse::condense(space, contactfuse::CondensationConfig{});
+  std::printf("core: %zu voxels, %zu contacts\n", space.voxel_count(), contacts.size());
+  return space.voxel_count() == 4 && contacts.size() == 2 && contacts[0].voxels == 3 ? 0 : 1;
 }
