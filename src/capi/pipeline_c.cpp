@@ -70,17 +70,10 @@ contactfuse::SensorReadings to_readings(const cf_readings& c) {
     r.points_in_camera_frame = c.points_in_root_frame == 0;
   }
   if (c.has_object) {
-    contactfuse::ObjectPose object;
-    if (c.object_mesh != nullptr) object.mesh_path = c.object_mesh;
     const double* q = c.object_orientation_xyzw;
-    Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);
-    const double norm = rotation.norm();
-    if (!(std::abs(norm - 1.0) <= 0.01))
-      throw InputError("object orientation has norm " + contactfuse::format_number(norm) +
-                       "; a rotation quaternion has norm 1");
-    object.pose.linear() = rotation.normalized().toRotationMatrix();  // as a sensor log's object_pose record
-    object.pose.translation() = Eigen::Vector3d(c.object_position_m[0], c.object_position_m[1], c.object_position_m[2]);
-    r.object = std::move(object);
+    r.object = contactfuse::object_pose(
+        Eigen::Vector3d(c.object_position_m[0], c.object_position_m[1], c.object_position_m[2]),
+        Eigen::Vector4d(q[0], q[1], q[2], q[3]), c.object_mesh != nullptr ? c.object_mesh : "");
   }
   return r;
 }

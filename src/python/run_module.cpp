@@ -272,16 +272,8 @@ class PyPipeline {
     const auto p = d["position"].cast<std::vector<double>>(), q = d["orientation"].cast<std::vector<double>>();
     if (p.size() != 3) throw InputError("object position must be [x, y, z]");
     if (q.size() != 4) throw InputError("object orientation must be a quaternion [qx, qy, qz, qw]");
-    ObjectPose pose;
-    if (d.contains("mesh")) pose.mesh_path = d["mesh"].cast<std::string>();
-    Eigen::Quaterniond rotation(q[3], q[0], q[1], q[2]);
-    const double norm = rotation.norm();
-    if (!(std::abs(norm - 1.0) <= 0.01))
-      throw InputError("object orientation has norm " + std::to_string(norm) + "; a rotation quaternion has norm 1");
-    pose.pose = Eigen::Isometry3d::Identity();
-    pose.pose.linear() = rotation.normalized().toRotationMatrix();  // as a sensor log's object_pose record
-    pose.pose.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
-    return pose;
+    return contactfuse::object_pose(Eigen::Vector3d(p[0], p[1], p[2]), Eigen::Vector4d(q[0], q[1], q[2], q[3]),
+                                    d.contains("mesh") ? d["mesh"].cast<std::string>() : std::string());
   }
 
   std::optional<Pipeline> pipeline_;

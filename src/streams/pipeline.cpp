@@ -94,6 +94,19 @@ void check_readings(const SensorReadings& r, const SensorModel& sensors, double 
 
 }  // namespace
 
+ObjectPose object_pose(const Eigen::Vector3d& position_m, const Eigen::Vector4d& orientation_xyzw,
+                       std::string mesh_path) {
+  const Eigen::Quaterniond rotation(orientation_xyzw[3], orientation_xyzw[0], orientation_xyzw[1], orientation_xyzw[2]);
+  const double norm = rotation.norm();
+  if (!(std::abs(norm - 1.0) <= 0.01))
+    throw InputError("object orientation has norm " + format_number(norm) + "; a rotation quaternion has norm 1");
+  ObjectPose pose;
+  pose.mesh_path = std::move(mesh_path);
+  pose.pose.linear() = rotation.normalized().toRotationMatrix();  // as io/sensor_log.cpp's object_pose record
+  pose.pose.translation() = position_m;
+  return pose;
+}
+
 Pipeline::Pipeline(RobotDescription robot, RunConfig config)
     : impl_(std::make_unique<Impl>(std::move(robot), std::move(config))) {}
 

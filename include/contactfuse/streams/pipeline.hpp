@@ -49,6 +49,12 @@ struct SensorReadings {
   std::optional<ObjectPose> object;  ///< the perceived object pose (and its mesh)
 };
 
+/// The object pose of a position [m] and an orientation quaternion [qx, qy, qz, qw], as a sensor
+/// log's object_pose record gives them: the quaternion's norm must be within 0.01 of 1 (InputError
+/// otherwise), and it is normalised. For the C and Python steps, which take the pose that way.
+[[nodiscard]] ObjectPose object_pose(const Eigen::Vector3d& position_m, const Eigen::Vector4d& orientation_xyzw,
+                                     std::string mesh_path = {});
+
 /// A cloud the integrator refused (a point off the grid, out of memory): nothing of it was fused.
 struct FusionFailure {
   std::string source;
