@@ -1,6 +1,7 @@
 #include "contactfuse/generators/generator_set.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iterator>
 #include <functional>
@@ -114,16 +115,24 @@ struct GeneratorSet::Impl {
         arena(config.threads > 0 ? config.threads : tbb::task_arena::automatic), swept(config.null.config.spacing_m) {}
 };
 
+/// Each built-in generator's name and the source its clouds carry: the names a generator that is not
+/// built in may not take.
+static std::array<std::pair<const char*, const std::string*>, kSlots> builtin_sources(const GeneratorSetConfig& c) {
+  return {{{"tactile", &c.tactile.config.source},
+           {"force_torque", &c.force_torque.config.source},
+           {"range", &c.range.config.source},
+           {"finger_pose", &c.finger_pose.config.source},
+           {"motion", &c.motion.config.source},
+           {"simulator", &c.simulator.config.source},
+           {"null", &c.null.config.source}}};
+}
+
 void GeneratorSetConfig::validate() const {
   if (threads < 0) throw InputError("threads must be >= 0 (0 = all cores)");
   if (!(joints_hold_s >= 0.0) || !std::isfinite(joints_hold_s))
     throw InputError("joints_hold_s must be finite and >= 0");
   // Every generator's source must be a distinct non-empty name: the integrator keys entries by it.
-  const std::pair<const char*, const std::string*> sources[] = {
-      {"tactile", &tactile.config.source}, {"force_torque", &force_torque.config.source},
-      {"range", &range.config.source},     {"finger_pose", &finger_pose.config.source},
-      {"motion", &motion.config.source},   {"simulator", &simulator.config.source},
-      {"null", &null.config.source}};
+  const auto sources = builtin_sources(*this);
   for (std::size_t i = 0; i < std::size(sources); ++i) {
     if (sources[i].second->empty())
       throw InputError(std::string(sources[i].first) + " generator: source must not be empty");
@@ -207,11 +216,9 @@ void GeneratorSet::add_generator(const std::string& name, std::unique_ptr<Genera
   Impl& m = *impl_;
   if (name.empty()) throw InputError("a generator's name must not be empty");
   if (!generator) throw InputError("generator '" + name + "' is null");
-  const GeneratorSetConfig& c = m.config;
-  for (const std::string* source :
-       {&c.tactile.config.source, &c.force_torque.config.source, &c.range.config.source, &c.finger_pose.config.source,
-        &c.motion.config.source, &c.simulator.config.source, &c.null.config.source})
-    if (*source == name) throw InputError("generator '" + name + "': a built-in generator uses that source");
+  for (const auto& [builtin, source] : builtin_sources(m.config))
+    if (*source == name)
+      throw InputError("generator '" + name + "': the built-in " + builtin + " generator uses that source");
   for (const Impl::Extra& e : m.extras)
     if (e.name == name) throw InputError("generator '" + name + "' is in the set already");
   m.extras.push_back({name, replace, std::move(generator)});
