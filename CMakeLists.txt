@@ -91,6 +91,7 @@ add_library(contactfuse_core STATIC
   kernels/fusion/union_find.cpp
   kernels/geometry/spheres.cpp
   src/util/report_once.cpp
+  src/util/whole_file.cpp
   src/core/morton_grid.cpp
   src/core/hypothesis_space.cpp src/core/expiry_queue.cpp
   src/core/cloud_validation.cpp
@@ -116,7 +117,8 @@ add_library(contactfuse_generators STATIC
   src/generators/range_generator.cpp src/generators/point_clusters.cpp
   src/generators/generator_set.cpp
   src/generators/surface_sampler.cpp
-  src/generators/generator_registry.cpp)
+  src/generators/generator_registry.cpp
+  src/generators/builtin_generators.cpp)
 target_link_libraries(contactfuse_generators PUBLIC contactfuse_model PRIVATE TBB::tbb pcl_common pcl_search pcl_kdtree pcl_registration)
 add_library(contactfuse_io STATIC
   src/io/fuse_log.cpp

@@ -12,6 +12,7 @@
 #include "contactfuse/core/contact_tracker.hpp"
 #include "contactfuse/core/hypothesis_space.hpp"
 #include "contactfuse/streams/log_input.hpp"
+#include "util/whole_file.hpp"
 
 namespace CLI {
 class App;
@@ -79,28 +80,8 @@ struct ReadFile {
   std::string what, path;
 };
 
-/// An -o FILE as it is written: under FILE.partial-PID in FILE's folder, renamed to FILE by commit(),
-/// so that a failed or killed run never leaves a file that looks complete (and an earlier FILE stays
-/// until the new one is whole). Destroyed uncommitted, it removes the partial file. An output that is
-/// not a regular file (/dev/null, a FIFO, anything under /dev or /proc, a dangling symlink) is
-/// written in place; through a symlink to a regular file, the target is replaced.
-class OutputFile {
- public:
-  OutputFile() = default;
-  ~OutputFile();
-  OutputFile(const OutputFile&) = delete;
-  OutputFile& operator=(const OutputFile&) = delete;
-
-  [[nodiscard]] bool is_open() const { return stream.is_open(); }
-  /// Flushes, closes and renames into place; returns the reason when that fails. Nothing for stdout.
-  std::optional<std::string> commit();
-
-  std::ofstream stream;
-  std::string path, partial;  ///< FILE (a symlink's target), and the name it is written under
-
- private:
-  bool committed_ = false;
-};
+/// An -o FILE as it is written: whole or not at all (util/whole_file.hpp); closed for standard output.
+using OutputFile = WholeFile;
 
 /// Opens `output` for writing into `file`; "-" leaves `file` closed (standard output). An output that
 /// is the same regular file as one of `reads` (same device and inode: a symlink or hard link to it

@@ -72,7 +72,7 @@ int convert(ConvertArgs& args) {
   OutputFile out_file;
   if (const auto error = open_output(args.output, reads, out_file, std::ios::binary))
     return usage_error("convert", *error);
-  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream) : std::cout;
+  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream()) : std::cout;
 
   ConvertStats stats;
   try {

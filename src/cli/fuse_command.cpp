@@ -75,7 +75,7 @@ int fuse(FuseArgs& args) {
   OutputFile out_file;
   if (const auto error = open_output(args.output, {{"input", args.input}}, out_file))
     return usage_error("fuse", *error);
-  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream) : std::cout;
+  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream()) : std::cout;
 
   Integrator integrator(config);
   FuseStats stats;

@@ -204,7 +204,7 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   if (args.config_path) reads.push_back({"config", *args.config_path});
   if (!topics_file.empty()) reads.push_back({"topic map", topics_file});
   if (const auto error = open_output(args.output, reads, out_file)) return usage_error(verb, *error);
-  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream) : std::cout;
+  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream()) : std::cout;
 
   std::optional<Integrator> integrator;
   if (run) integrator.emplace(config.integrator);
@@ -221,12 +221,12 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
                          "--bag-out '" + *args.bag_out + "' is where -o writes the frames: give the bag another name");
     if (args.output == "-") reads.push_back({"standard output", "/dev/stdout"});
     if (const auto error = open_output(*args.bag_out, reads, bag_file)) return usage_error(verb, *error);
-    bag_file.stream.close();  // rosbag writes it by name
+    bag_file.stream().close();  // rosbag writes it by name
     std::string root;
     for (const RobotLink& link : robot.links())
       if (link.parent_joint < 0) root = link.name;
     try {
-      bag.emplace(bag_file.partial, root, *args.bag_out);
+      bag.emplace(bag_file.partial(), root, *args.bag_out);
     } catch (const OutputError& e) {
       return usage_error(verb, e.what());
     }
@@ -374,15 +374,14 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
       (args.shard ? "shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".json"
                   : std::string("summary.json"));
   {
-    const fs::path partial = summary_path.string() + ".partial";
-    std::ofstream f(partial, std::ios::binary | std::ios::trunc);
-    f << batch_summary_json(summary, shard);
-    f.close();
-    std::error_code error;
-    if (f) fs::rename(partial, summary_path, error);
-    if (!f || error) {
-      fs::remove(partial, error);  // nothing that looks like a summary stays behind
-      std::cerr << "contactfuse run: cannot write '" << summary_path.string() << "'\n";
+    WholeFile f;
+    std::optional<std::string> why = f.open(summary_path.string());
+    if (!why) {
+      f.stream() << batch_summary_json(summary, shard);
+      why = f.commit();
+    }
+    if (why) {  // nothing that looks like a summary stays behind
+      std::cerr << "contactfuse run: cannot write '" << summary_path.string() << "': " << *why << "\n";
       return 2;
     }
   }

@@ -212,34 +212,6 @@ int usage_error(const std::string& verb, const std::string& message) {
   return 2;
 }
 
-OutputFile::~OutputFile() {
-  if (committed_ || partial.empty() || partial == path) return;
-  if (stream.is_open()) stream.close();
-  std::error_code ignored;
-  std::filesystem::remove(partial, ignored);  // not committed: nothing that looks complete stays
-}
-
-std::optional<std::string> OutputFile::commit() {
-  if (partial.empty()) return std::nullopt;  // standard output
-  if (stream.is_open()) {  // closed already when another library wrote the partial file by name
-    stream.close();
-    if (!stream) return "write error on '" + path + "' (closing it)";
-  }
-  if (partial == path) {  // written in place (a device, a pipe, a descriptor alias)
-    committed_ = true;
-    return std::nullopt;
-  }
-  // The destination is checked again: only a regular file, or nothing, is ever replaced.
-  struct stat st {};
-  if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-    return "'" + path + "' is no longer a regular file; the output is left in '" + partial + "'";
-  std::error_code error;
-  std::filesystem::rename(partial, path, error);
-  if (error) return "cannot rename '" + partial + "' to '" + path + "': " + error.message();
-  committed_ = true;
-  return std::nullopt;
-}
-
 int commit_output(const std::string& verb, OutputFile& file) {
   if (const auto error = file.commit()) {
     std::cerr << "contactfuse " << verb << ": " << *error << '\n';
@@ -258,45 +230,7 @@ std::optional<std::string> open_output(const std::string& output, const std::vec
                read.what + (read.path == "-" ? " (standard input)" : " '" + read.path + "'") +
                ": refusing to write over a file being read; choose another output";
   if (to_stdout) return std::nullopt;
-  // Only a regular file (or none yet) is written aside and renamed into place. Everything else is
-  // written as it is: a device or a pipe (/dev/null, /dev/full, a FIFO), whatever is under /dev or
-  // /proc (/dev/stdout names the shell's file: renaming onto it would drop what it held), a dangling
-  // symlink. A symlink to a regular file: its target is replaced, and the link stays a link.
-  file.path = output;
-  file.partial = output;
-  const bool alias = output.rfind("/dev/", 0) == 0 || output.rfind("/proc/", 0) == 0;
-  struct stat link {
-  }, st{};
-  const bool present = ::lstat(output.c_str(), &link) == 0;
-  bool aside = !alias && (!present || S_ISREG(link.st_mode));
-  if (!alias && present && S_ISLNK(link.st_mode) && ::stat(output.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
-    std::error_code error;
-    const std::string target = std::filesystem::canonical(output, error).string();
-    if (!error && !target.empty()) file.path = target, aside = true;
-  }
-  if (aside) {
-    // A fresh name, created here and nowhere else (O_EXCL, no symlink followed): a name planted in a
-    // shared folder cannot redirect the write.
-    for (int k = 0;; ++k) {
-      file.partial = file.path + ".partial-" + std::to_string(::getpid()) + (k ? "-" + std::to_string(k) : "");
-      const int fd = ::open(file.partial.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-      if (fd >= 0) {
-        ::close(fd);
-        break;
-      }
-      if (errno != EEXIST || k > 100)
-        return "cannot create '" + file.partial + "' to write output '" + output + "': " + std::strerror(errno);
-    }
-  }
-  // In place, nothing is truncated: /dev/stdout reopened with O_TRUNC would empty a file the shell
-  // opened for appending (>>); a device or pipe has nothing to truncate.
-  file.stream.open(file.partial, mode | std::ios::out | (aside ? std::ios::trunc : std::ios::app));
-  if (!file.stream) {
-    if (file.partial != file.path) ::unlink(file.partial.c_str());
-    file.partial.clear();
-    return "cannot open output '" + output + "' for writing";
-  }
-  return std::nullopt;
+  return file.open(output, mode);
 }
 
 }  // namespace contactfuse::cli

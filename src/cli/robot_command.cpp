@@ -87,7 +87,7 @@ int robot(const RobotArgs& args) {
   if (spheres_path) reads.push_back({"sphere model", *spheres_path});
   if (sensors_path) reads.push_back({"sensor description", *sensors_path});
   if (const auto error = open_output(args.output, reads, out_file)) return usage_error("robot", *error);
-  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream) : std::cout;
+  std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream()) : std::cout;
 
   std::size_t counts[4] = {0, 0, 0, 0}, with_spheres = 0;
   for (const RobotJoint& j : robot.joints()) ++counts[static_cast<int>(j.type)];

@@ -1,10 +1,12 @@
 // The registry of generators that are not built in (generators/generator.hpp): name → factory, for
-// run configs that name them. A process-wide table, guarded, filled before configs are read.
+// run configs that name them. A process-wide table, guarded, filled before configs are read. The
+// built-ins are builtin_generators.hpp's list.
 #include <algorithm>
 #include <mutex>
 
 #include "contactfuse/core/errors.hpp"
 #include "contactfuse/generators/generator.hpp"
+#include "generators/builtin_generators.hpp"
 
 namespace contactfuse {
 namespace {
@@ -22,8 +24,11 @@ Registry& registry() {
 }  // namespace
 
 const std::vector<std::string>& builtin_generators() {
-  static const std::vector<std::string> names = {"tactile", "force_torque", "range", "finger_pose",
-                                                 "motion",  "simulator",    "null"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> keys;
+    for (const BuiltinSource& b : builtin_sources(GeneratorSetConfig{})) keys.emplace_back(b.name);
+    return keys;
+  }();
   return names;
 }
 

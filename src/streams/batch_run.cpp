@@ -16,6 +16,7 @@
 
 #include "contactfuse/core/errors.hpp"
 #include "util/text_format.hpp"
+#include "util/whole_file.hpp"
 
 namespace contactfuse {
 namespace fs = std::filesystem;
@@ -128,10 +129,9 @@ BatchLogResult run_one(const std::string& log, const RobotDescription& model, co
   }
   if (r.error.empty()) {
     const fs::path output = fs::path(options.out_dir) / frames_file_name(log);
-    const fs::path partial = fs::path(output.string() + ".partial");
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      r.error = "cannot write '" + partial.string() + "'";
+    WholeFile out;  // removes its partial file unless committed: nothing that looks complete stays behind
+    if (const auto why = out.open(output.string())) {
+      r.error = *why;
     } else {
       GeneratorSet generators(model.robot, model.sensors, config.generators);
       Integrator integrator(config.integrator);
@@ -139,27 +139,22 @@ BatchLogResult run_one(const std::string& log, const RobotDescription& model, co
       stream.base_dir = fs::path(log).parent_path().string();
       stream.stop = options.stop;
       try {
-        r.stats = generate_log(*in, out, err, model.sensors, generators, &integrator, stream);
+        r.stats = generate_log(*in, out.stream(), err, model.sensors, generators, &integrator, stream);
       } catch (const InputError& e) {  // a .cfl hypothesis-cloud log, not a sensor log
         r.error = e.what();
       }
-      out.close();
-      std::error_code error;
       if (!r.error.empty()) {
       } else if (r.stats.interrupted) {
         r.interrupted = true;
-      } else if (r.stats.write_failed || !out) {
-        r.error = "write error on '" + partial.string() + "'";
+      } else if (r.stats.write_failed || !out.stream()) {
+        r.error = "write error on '" + out.partial() + "'";
       } else if (in->read_failed()) {
         r.error = "read error after record " + std::to_string(r.stats.records);
+      } else if (const auto not_renamed = out.commit()) {
+        r.error = *not_renamed;
       } else {
-        fs::rename(partial, output, error);
-        if (error)
-          r.error = "cannot rename '" + partial.string() + "' to '" + output.string() + "': " + error.message();
-        else
-          r.output = output.string();
+        r.output = output.string();
       }
-      if (!r.error.empty() || r.interrupted) fs::remove(partial, error);  // nothing that looks complete stays behind
     }
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -201,9 +196,7 @@ BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescripti
                             }
                           } catch (const std::exception& e) {  // SceneError of a mesh, bad_alloc: this log only
                             summary.logs[i].log = logs[i];
-                            summary.logs[i].error = e.what();
-                            std::error_code ignored;
-                            fs::remove(fs::path(options.out_dir) / (frames_file_name(logs[i]) + ".partial"), ignored);
+                            summary.logs[i].error = e.what();  // run_one's WholeFile removed its partial file
                           }
                           // Counted under the lock too, so that progress() sees 1, 2, 3, ... in order.
                           const std::lock_guard<std::mutex> lock(call);

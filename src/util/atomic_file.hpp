@@ -1,66 +1,39 @@
-// A file that appears whole or not at all: written as PATH.partial-PID in the same folder and renamed
-// onto PATH by commit(), so a run killed (or failing) half-way never leaves a file that looks
-// complete, and an earlier PATH stays until the new one is whole. Destroyed uncommitted, it removes
-// the partial file. For files a verb writes by name (experiment tables, figures, hypothesis spaces);
-// the CLI's -o has its own OutputFile, which also handles devices and pipes.
+// A WholeFile (whole_file.hpp) that throws: for the files a verb or a library writes by name
+// (experiment tables, figures, logs, hypothesis spaces), where a failure is an exception.
 //
-//   AtomicFile<OutputError> f(path);  f.stream() << text;  f.commit();   throws Error naming `what` and path
+//   AtomicFile<OutputError> f(path, "table");  f.stream() << text;  f.commit();   throws Error naming `what` and path
 //   write_file_atomically<OutputError>(path, text, "table");
 //   AtomicFile<OutputError> f(path); tree.write(f.partial()); f.commit();   a library that writes by name
 // Error is the caller's exception type (util sits below core and its errors).
 // Thread-safety: one object, one thread.
 #pragma once
 
-#include <unistd.h>
-
-#include <filesystem>
-#include <fstream>
 #include <string>
-#include <system_error>
+
+#include "util/whole_file.hpp"
 
 namespace contactfuse {
 
 template <class Error>
 class AtomicFile {
  public:
-  explicit AtomicFile(std::string path, std::string what = "file")
-      : path_(std::move(path)), partial_(path_ + ".partial-" + std::to_string(::getpid())), what_(std::move(what)) {}
-  ~AtomicFile() {
-    if (committed_) return;
-    if (stream_.is_open()) stream_.close();
-    std::error_code ignored;
-    std::filesystem::remove(partial_, ignored);
+  /// Creates the partial file. Throws Error ("cannot write WHAT 'PATH': why") when it cannot be.
+  explicit AtomicFile(std::string path, std::string what = "file") : path_(std::move(path)), what_(std::move(what)) {
+    if (const auto why = file_.open(path_)) throw Error("cannot write " + what_ + " '" + path_ + "': " + *why);
   }
-  AtomicFile(const AtomicFile&) = delete;
-  AtomicFile& operator=(const AtomicFile&) = delete;
 
-  /// The stream onto the partial file, opened at first use. Throws OutputError when it cannot be.
-  std::ofstream& stream() {
-    if (!stream_.is_open()) {
-      stream_.open(partial_, std::ios::binary | std::ios::trunc);
-      if (!stream_) throw Error("cannot write " + what_ + " '" + path_ + "'");
-    }
-    return stream_;
-  }
+  [[nodiscard]] std::ofstream& stream() { return file_.stream(); }
   /// The partial file's name, for a library that writes a file by name.
-  [[nodiscard]] const std::string& partial() const { return partial_; }
+  [[nodiscard]] const std::string& partial() const { return file_.partial(); }
 
-  /// Closes and renames into place. Throws OutputError when the data or the rename failed.
+  /// Closes and renames into place. Throws Error when the data or the rename failed.
   void commit() {
-    if (stream_.is_open()) {
-      stream_.close();
-      if (!stream_) throw Error("writing " + what_ + " '" + path_ + "' failed");
-    }
-    std::error_code error;
-    std::filesystem::rename(partial_, path_, error);
-    if (error) throw Error("cannot write " + what_ + " '" + path_ + "': " + error.message());
-    committed_ = true;
+    if (const auto why = file_.commit()) throw Error("cannot write " + what_ + " '" + path_ + "': " + *why);
   }
 
  private:
-  std::string path_, partial_, what_;
-  std::ofstream stream_;
-  bool committed_ = false;
+  std::string path_, what_;
+  WholeFile file_;
 };
 
 template <class Error>

@@ -42,21 +42,43 @@ enum GeneratorInput : unsigned {
   kEveryFrame = 1u << 5,  ///< every frame
 };
 
+/// What a frame holds, for Generator::runs_on.
+struct FrameInputs {
+  unsigned present = 0;  ///< GeneratorInput flags of the frame (kEveryFrame always)
+  /// A joint state of this frame, or one held from at most GeneratorSetConfig::joints_hold_s ago.
+  bool joints_fresh = false;
+};
+
 /// What the set has computed for the frame, shared by its generators.
 struct GeneratorContext {
   const RobotModel& robot;
   const SensorModel& sensors;
-  const LinkPoses& poses;  ///< every link's pose in the root frame at frame.joints
+  const LinkPoses& poses;  ///< every link's pose in the root frame at frame.joints (see reads_link_poses)
+  /// frame.points in the root frame, computed once when a generator that runs asks for them
+  /// (reads_points_in_root); null otherwise, or when they could not be placed: points_error says why.
+  const PointCloudSoA* points_in_root = nullptr;
+  std::string points_error;
 };
 
+/// The built-in generators (generator_set.hpp's table) implement this interface too: GeneratorSet
+/// runs one list of them, built-ins first.
 class Generator {
  public:
   virtual ~Generator() = default;
   /// GeneratorInput flags, or-ed.
   [[nodiscard]] virtual unsigned inputs() const = 0;
+  /// Whether it runs on a frame with these inputs: by default, when the frame has one of inputs().
+  [[nodiscard]] virtual bool runs_on(const FrameInputs& frame) const { return (inputs() & frame.present) != 0; }
+  /// Whether it reads GeneratorContext::poses (forward kinematics is skipped on a frame no generator
+  /// that runs reads them, unless a joint state arrived).
+  [[nodiscard]] virtual bool reads_link_poses() const { return true; }
+  /// Whether it reads GeneratorContext::points_in_root on this frame.
+  [[nodiscard]] virtual bool reads_points_in_root(const SensorFrame& /*frame*/) const { return false; }
   /// The frame's cloud (its source is set to the generator's name). An empty cloud says "I looked
   /// and found nothing", which the integrator's frame rule counts as reporting.
   virtual HypothesisCloud generate(const SensorFrame& frame, const GeneratorContext& context) = 0;
+  /// What made the last call use less of its input, for GeneratedClouds::warnings (each reported once).
+  [[nodiscard]] virtual std::vector<std::string> take_warnings() { return {}; }
 };
 
 /// A generator's config section: every key but `enabled` and `replace`, its scalar value as written.

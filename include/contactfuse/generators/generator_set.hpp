@@ -13,8 +13,10 @@
 //   motion        frame.joints_updated                             (§4.5.1)
 //   simulator     frame.object                                     (§4.5.2)
 //   null          config.null_boxes is not empty, or null_swept: every frame (§4.2.1)
-// and then the generators that are not built in (generators/generator.hpp: registered ones a run
-// config names, and those given to add_generator()), on frames with one of their inputs.
+// (finger_pose and motion also on frames that hold a joint state: joints_hold_s) and then the
+// generators that are not built in (registered ones a run config names, and those given to
+// add_generator()), on frames with one of their inputs. All of them are Generators
+// (generators/generator.hpp); the built-ins are src/generators/builtin_generators.cpp.
 // The scene (a table plane and static boxes) comes from the config, or from set_scene() before the
 // range generator's first view (a log's `scene` record).
 // Every generator that runs delivers a cloud, empty when it finds nothing (and none when it fails):
