@@ -110,7 +110,7 @@ void BM_Stream_ChangedComponents(benchmark::State& state) {
     }
     for (const auto& [code, h] : before) {  // a removed candidate changes the components around it
       if (now.count(code) != 0) continue;
-      const VoxelIndex k = kernels::decode_morton(code);
+      const kernels::VoxelIndex k = kernels::decode_morton(code);
       for (int dx = -1; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dz = -1; dz <= 1; ++dz)

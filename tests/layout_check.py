@@ -37,8 +37,8 @@ def allowed(src, dst):
     (sc, spub), (dc, dpub) = src, dst
     if sc == "umbrella":
         return dpub
-    if sc == "kernels" and dc == "core" and dpub:
-        return True  # the public core data types (voxel rule, hypothesis types); nothing of src/
+    if sc == "kernels":
+        return dc == "kernels"  # the kernels depend on nothing of the project: no public header either
     if sc == "cli":  # the command line: the public API, and the leaf helpers of util
         return dpub or dc in ("util", "cli")
     if spub and not dpub:

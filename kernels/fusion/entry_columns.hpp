@@ -10,21 +10,16 @@
 #include <cstdint>
 #include <span>
 
-#include "contactfuse/core/types.hpp"
-
 namespace contactfuse {
 
-/// Bits of an entry's flag byte. Exactly one type bit is set in a present entry.
+/// Bits of an entry's flag byte. Exactly one type bit is set in a present entry: bit t for
+/// HypothesisType t (regular 0, support 1, null 2; the core maps them).
 enum EntryFlag : std::uint8_t {
   kEntryRegular = 1u << 0,
   kEntrySupport = 1u << 1,
   kEntryNull = 1u << 2,
   kEntryHasForce = 1u << 3,
 };
-
-constexpr std::uint8_t entry_type_flag(HypothesisType type) {
-  return static_cast<std::uint8_t>(1u << static_cast<unsigned>(type));
-}
 
 struct SourceColumnView {
   std::span<const std::uint8_t> flags;  ///< EntryFlag bits; 0 = no entry

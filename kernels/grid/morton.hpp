@@ -14,7 +14,7 @@
 
 #include <Eigen/Core>
 
-#include "contactfuse/core/voxel_grid.hpp"
+#include "grid/voxel_rule.hpp"
 
 namespace contactfuse::kernels {
 

@@ -20,6 +20,20 @@
 namespace contactfuse {
 namespace {
 
+/// An entry's type bit (kernels' EntryFlag): bit t for HypothesisType t.
+constexpr std::uint8_t entry_type_flag(HypothesisType type) {
+  static_assert(kEntryRegular == 1u << static_cast<unsigned>(HypothesisType::kRegular) &&
+                kEntrySupport == 1u << static_cast<unsigned>(HypothesisType::kSupport) &&
+                kEntryNull == 1u << static_cast<unsigned>(HypothesisType::kNull));
+  return static_cast<std::uint8_t>(1u << static_cast<unsigned>(type));
+}
+
+/// The public index of a voxel's code.
+VoxelIndex voxel_index_of_code(std::uint64_t code) {
+  const kernels::VoxelIndex k = kernels::decode_morton(code);
+  return {k.x, k.y, k.z};
+}
+
 constexpr kernels::Blocking kBlocking = kernels::kSpaceUpdateBlocking;
 
 /// For the loops that change the space: the body must be idempotent per element. If TBB cannot
@@ -276,8 +290,9 @@ void HypothesisSpace::add_cloud(const HypothesisCloudView& cloud, std::optional<
     throw InputError("point " + std::to_string(bad) + " at (" + format_number(cloud.x_m[bad]) + ", " +
                      format_number(cloud.y_m[bad]) + ", " + format_number(cloud.z_m[bad]) +
                      ") m is outside the hypothesis space: voxel indices must lie in [" +
-                     std::to_string(kVoxelIndexMin) + ", " + std::to_string(kVoxelIndexMax) + "] per axis, about ±" +
-                     format_number(static_cast<double>(-kVoxelIndexMin) * m.grid.voxel_size_m()) + " m at " +
+                     std::to_string(kernels::kVoxelIndexMin) + ", " + std::to_string(kernels::kVoxelIndexMax) +
+                     "] per axis, about ±" +
+                     format_number(static_cast<double>(-kernels::kVoxelIndexMin) * m.grid.voxel_size_m()) + " m at " +
                      format_number(m.grid.voxel_size_m()) + " m voxels");
   }
 
@@ -487,7 +502,7 @@ std::optional<HypothesisSpace::VoxelState> HypothesisSpace::voxel_at(const Eigen
 
   const kernels::FusedVoxel fused = kernels::fuse_voxel(m.column_views(), slot);
   VoxelState out;
-  out.index = kernels::decode_morton(code);
+  out.index = voxel_index_of_code(code);
   out.centre_m = m.grid.centre(code);
   out.fused_likelihood = fused.likelihood;
   out.candidate = kernels::is_contact_candidate(fused);
@@ -519,7 +534,7 @@ std::vector<HypothesisSpace::FusedVoxel> HypothesisSpace::voxels() const {
     const std::uint64_t code = m.grid.codes()[slot];
     const kernels::FusedVoxel fused = kernels::fuse_voxel(views, slot);
     out.push_back(
-        {kernels::decode_morton(code), m.grid.centre(code), fused.likelihood, kernels::is_contact_candidate(fused)});
+        {voxel_index_of_code(code), m.grid.centre(code), fused.likelihood, kernels::is_contact_candidate(fused)});
   }
   return out;
 }

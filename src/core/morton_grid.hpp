@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 
+#include "contactfuse/core/voxel_grid.hpp"
 #include "grid/hash_index.hpp"
 #include "grid/morton.hpp"
 

@@ -8,7 +8,6 @@
 #include <optional>
 #include <utility>
 
-#include "contactfuse/core/voxel_grid.hpp"
 #include "core/morton_grid.hpp"
 #include "grid/morton.hpp"
 
@@ -41,15 +40,19 @@ void sweep_spheres(const SphereCloud& s, double margin_m, MortonGrid& swept) {
     if (std::pow(2.0 * reach / voxel_m, 3) > 1e7)
       throw InputError("null generator: a sphere of radius " + std::to_string(s.r[j]) +
                        " m sweeps more than 1e7 voxels of " + std::to_string(voxel_m) + " m");
-    VoxelIndex lo, hi;
-    if (!voxel_index_of(c.x() - reach, voxel_m, lo.x) || !voxel_index_of(c.y() - reach, voxel_m, lo.y) ||
-        !voxel_index_of(c.z() - reach, voxel_m, lo.z) || !voxel_index_of(c.x() + reach, voxel_m, hi.x) ||
-        !voxel_index_of(c.y() + reach, voxel_m, hi.y) || !voxel_index_of(c.z() + reach, voxel_m, hi.z))
+    kernels::VoxelIndex lo, hi;
+    if (!kernels::voxel_index_of(c.x() - reach, voxel_m, lo.x) ||
+        !kernels::voxel_index_of(c.y() - reach, voxel_m, lo.y) ||
+        !kernels::voxel_index_of(c.z() - reach, voxel_m, lo.z) ||
+        !kernels::voxel_index_of(c.x() + reach, voxel_m, hi.x) ||
+        !kernels::voxel_index_of(c.y() + reach, voxel_m, hi.y) ||
+        !kernels::voxel_index_of(c.z() + reach, voxel_m, hi.z))
       continue;  // off the grid: nothing there can be fused either
     for (std::int32_t x = lo.x; x <= hi.x; ++x)
       for (std::int32_t y = lo.y; y <= hi.y; ++y)
         for (std::int32_t z = lo.z; z <= hi.z; ++z) {
-          const Eigen::Vector3d centre(voxel_centre(x, voxel_m), voxel_centre(y, voxel_m), voxel_centre(z, voxel_m));
+          const Eigen::Vector3d centre(kernels::voxel_centre(x, voxel_m), kernels::voxel_centre(y, voxel_m),
+                                       kernels::voxel_centre(z, voxel_m));
           if ((centre - c).norm() < reach) fresh.push_back(kernels::encode_morton({x, y, z}));
         }
   }
@@ -244,9 +247,9 @@ class NullBuiltin final : public Generator {
 }  // namespace
 
 std::vector<BuiltinSource> builtin_sources(const GeneratorSetConfig& c) {
-  return {{"tactile", &c.tactile.config.source},     {"force_torque", &c.force_torque.config.source},
-          {"range", &c.range.config.source},         {"finger_pose", &c.finger_pose.config.source},
-          {"motion", &c.motion.config.source},       {"simulator", &c.simulator.config.source},
+  return {{"tactile", &c.tactile.config.source}, {"force_torque", &c.force_torque.config.source},
+          {"range", &c.range.config.source},     {"finger_pose", &c.finger_pose.config.source},
+          {"motion", &c.motion.config.source},   {"simulator", &c.simulator.config.source},
           {"null", &c.null.config.source}};
 }
 

@@ -13,7 +13,7 @@ TEST(MortonGrid, PointAndCentreRulesAreTheVoxelRule) {
   const MortonGrid grid(0.005);
   std::uint64_t code = 0;
   ASSERT_TRUE(grid.code_of({0.0049, -0.0001, 0.0125}, code));
-  EXPECT_EQ(kernels::decode_morton(code), (VoxelIndex{0, -1, 2}));
+  EXPECT_EQ(kernels::decode_morton(code), (kernels::VoxelIndex{0, -1, 2}));
   EXPECT_TRUE(grid.centre(code).isApprox(Eigen::Vector3d(0.0025, -0.0025, 0.0125), 1e-15));
   EXPECT_FALSE(grid.code_of({std::nan(""), 0, 0}, code));
   EXPECT_FALSE(grid.code_of({1e9, 0, 0}, code)) << "off the 21-bit grid";
