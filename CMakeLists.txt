@@ -1,6 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 # C is enabled because Debian's VTK config (pulled in by PCL) looks for MPI's C target.
 project(contactfuse VERSION 0.2.0 LANGUAGES C CXX)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)  # for scripts/tidy.sh (clang-tidy)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -19,14 +20,14 @@ if(CONTACTFUSE_SANITIZE)
   add_compile_options(-fsanitize=${CONTACTFUSE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=${CONTACTFUSE_SANITIZE})
 endif()
-# libFuzzer targets (tests/fuzz/, scripts/fuzz.sh): clang only; every target gets coverage
-# instrumentation, the fuzz executables link libFuzzer's main.
+# libFuzzer targets (tests/fuzz/, scripts/fuzz.sh): clang only. The code they fuzz (the library's
+# layers, the C libraries and the Python modules) gets coverage instrumentation, and the fuzz
+# executables link libFuzzer's main; the test programs' own code does not (see the end of this file).
 option(CONTACTFUSE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
 if(CONTACTFUSE_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "CONTACTFUSE_FUZZ needs clang: CC=clang CXX=clang++ cmake ... (scripts/fuzz.sh does this)")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 include(GNUInstallDirs)
@@ -421,5 +422,15 @@ if(CONTACTFUSE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(CONTACTFUSE_FUZZ)
+  # Coverage counters only where libFuzzer needs them: the code under fuzz. The unit tests link the
+  # same instrumented libraries (the counters cost them little); their own code, gtest's macros
+  # included, is built without.
+  foreach(target contactfuse_core contactfuse_model contactfuse_generators contactfuse_io contactfuse_ros
+                 contactfuse_sim contactfuse_capi_objects contactfuse_c contactfuse_pipeline_c
+                 contactfuse_python contactfuse_python_run)
+    if(TARGET ${target})
+      target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+    endif()
+  endforeach()
   add_subdirectory(tests/fuzz)
 endif()

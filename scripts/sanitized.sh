@@ -2,19 +2,18 @@
 # Tests under AddressSanitizer and UndefinedBehaviorSanitizer, then every fuzz target for a bounded
 # time (scripts/fuzz.sh), all in build-fuzz/ built by clang.
 #   scripts/sanitized.sh [FUZZ_SECONDS=20]        the whole suite through ctest, then the fuzz targets
-#                                                 (by hand, before a release; about 20 min on 2 cores)
+#                                                 (by hand, before a release)
 #   scripts/sanitized.sh --ci [FUZZ_SECONDS=10]   CI's share (scripts/test.sh): the unit tests in two
 #                                                 processes, and the C API's (both libraries) beside them, then the fuzz targets
-#                                                 (about 5 min on 2 cores)
 # Left out of the whole-suite run, because they measure the build rather than the code: the Python
 # module (an ASan library cannot be loaded into an uninstrumented python3), the install checks
 # (they configure a consumer without the sanitizers), SteadyState (it counts operator new, which ASan
 # replaces), the two export checks (the sanitizers export their own symbols) and
 # cli.memory_limits (ASan's shadow memory and quarantine multiply every peak it bounds).
 # Left out of CI's share as well: the command-line and script tests (each starts the CLI many times;
-# the Release suite runs them all), and the unit tests that take over 10 s each under the sanitizers
-# (the touch planner's and the experiment's geometry at 60-90 times their Release time, and four
-# large-input checks), so that CI stays within 15 minutes. The whole-suite run has them.
+# the Release suite runs them all), and the sphere model's size limits (a 10,000-link URDF and 1e5
+# spheres: the limits themselves, which cannot be shrunk). The experiment-heavy tests run in CI's
+# share on a smaller case (tests/test_util.hpp, test::sized), so that CI stays within 15 minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ci=0
@@ -26,11 +25,7 @@ if [ $ci = 0 ]; then
   ctest --test-dir "$dir" --output-on-failure -j2 -E '^python\.|^install\.|^SteadyState\.|^capi\.(pipeline_library_)?exports_only_the_c_api$|^cli\.memory_limits$'
 else
   cmake --build "$dir" -j2 --target contactfuse_tests contactfuse_capi_tests contactfuse_capi_pipeline_tests > "$dir.build.log" 2>&1 || { tail -40 "$dir.build.log"; exit 1; }
-  slow=(TouchPlanner.TouchesFollowTheTimelineWithExactFirstContact TouchPlanner.PadTouchesMeetWithThePadsOftenTwoFingersAtOnce
-        TouchPlanner.PalmTouchesMeetWithThePalmsSideFace
-        Expiry.QueuedExpiryMatchesAFullScanForAnyTimeOrder ThreadCount.LargeCloudsGiveBitIdenticalFramesWithOneAndTwoThreads
-        RestingPose.TheExperimentTouchesAUserMeshGivenInAnArbitraryPose RobotModel.SphereModelsAreBoundedInSpheresAndFileSize
-        ExperimentRunner.ASmallRunGivesTheSameResultsForOneAndTwoThreads GenerateStream.MangledLogsAreReportedNeverCrash)
+  slow=(RobotModel.SphereModelsAreBoundedInSpheresAndFileSize)
   filter="-$(IFS=:; echo "${slow[*]}")"
   # gtest's own sharding: each process runs every other test, so the two cores share the work.
   pids=()

@@ -396,12 +396,13 @@ std::size_t RobotModel::sphere_count() const {
   return n;
 }
 
-LinkPoses RobotModel::forward_kinematics(const std::map<std::string, double>& values,
-                                         std::vector<std::string>* report) const {
+std::vector<double> RobotModel::joint_positions(const std::map<std::string, double>& values,
+                                                std::vector<std::string>* report) const {
   const auto note = [&](std::string text) {
     if (report) report->push_back(std::move(text));
   };
   for (const auto& [name, value] : values) {
+    if (!report) break;  // only a report needs these
     const int j = joint_index(name);
     if (j < 0)
       note("unknown joint '" + name + "' ignored");
@@ -439,20 +440,47 @@ LinkPoses RobotModel::forward_kinematics(const std::map<std::string, double>& va
            "': its value is taken from that joint, not from the log");
     position[static_cast<std::size_t>(follower)] = q;
   }
+  return position;
+}
+
+/// The motion a joint at q adds to its origin: a rotation about its axis, or a shift along it.
+static Eigen::Isometry3d joint_motion(const RobotJoint& joint, double q) {
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
+  if (joint.type == JointType::kRevolute || joint.type == JointType::kContinuous) {
+    motion.rotate(Eigen::AngleAxisd(q, joint.axis));
+  } else if (joint.type == JointType::kPrismatic) {
+    motion.translate(q * joint.axis);
+  }
+  return motion;
+}
+
+LinkPoses RobotModel::forward_kinematics(const std::map<std::string, double>& values,
+                                         std::vector<std::string>* report) const {
+  const std::vector<double> position = joint_positions(values, report);
   LinkPoses poses(links_.size(), Eigen::Isometry3d::Identity());
   for (std::size_t index = 0; index < joints_.size(); ++index) {  // parents first
     const RobotJoint& joint = joints_[index];
-    const double q = position[index];
-    Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
-    if (joint.type == JointType::kRevolute || joint.type == JointType::kContinuous) {
-      motion.rotate(Eigen::AngleAxisd(q, joint.axis));
-    } else if (joint.type == JointType::kPrismatic) {
-      motion.translate(q * joint.axis);
-    }
     poses[static_cast<std::size_t>(joint.child_link)] =
-        poses[static_cast<std::size_t>(joint.parent_link)] * joint.origin * motion;
+        poses[static_cast<std::size_t>(joint.parent_link)] * joint.origin * joint_motion(joint, position[index]);
   }
   return poses;
+}
+
+Eigen::Isometry3d RobotModel::link_pose(const std::map<std::string, double>& values, int link) const {
+  if (link < 0 || static_cast<std::size_t>(link) >= links_.size())
+    throw ModelError(source_ + ": no link " + std::to_string(link));
+  const std::vector<double> position = joint_positions(values, nullptr);
+  std::vector<int> path;  // the joints from `link` up to the root
+  for (int j = links_[static_cast<std::size_t>(link)].parent_joint; j >= 0;
+       j = links_[static_cast<std::size_t>(joints_[static_cast<std::size_t>(j)].parent_link)].parent_joint)
+    path.push_back(j);
+  // The products forward_kinematics forms, root first, so the pose is the same to the bit.
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  for (auto it = path.rbegin(); it != path.rend(); ++it) {
+    const RobotJoint& joint = joints_[static_cast<std::size_t>(*it)];
+    pose = pose * joint.origin * joint_motion(joint, position[static_cast<std::size_t>(*it)]);
+  }
+  return pose;
 }
 
 void RobotModel::spheres_in_root(const LinkPoses& poses, const std::vector<std::string>& names,

@@ -29,7 +29,7 @@ bool descend_ik(const RobotModel& robot, const std::vector<std::string>& chain, 
   const int link_index = robot.link_index(link);
   if (link_index < 0) throw ModelError("inverse kinematics: no link '" + link + "'");
   const auto error = [&](const JointValues& values) {
-    const Eigen::Isometry3d p = robot.forward_kinematics(values).at(static_cast<std::size_t>(link_index));
+    const Eigen::Isometry3d p = robot.link_pose(values, link_index);
     Eigen::Matrix<double, 6, 1> e;
     e.head<3>() = target.translation() - p.translation();
     const Eigen::AngleAxisd r(target.linear() * p.linear().transpose());
@@ -47,10 +47,12 @@ bool descend_ik(const RobotModel& robot, const std::vector<std::string>& chain, 
   for (int iteration = 0; iteration < config.max_iterations; ++iteration) {
     const Eigen::Matrix<double, 6, 1> e = error(q);
     if (e.norm() < config.tolerance) return true;
-    for (Eigen::Index j = 0; j < n; ++j) {
-      JointValues moved = q;
-      moved[chain[static_cast<std::size_t>(j)]] += config.difference_step_rad;
-      jacobian.col(j) = (e - error(moved)) / config.difference_step_rad;
+    for (Eigen::Index j = 0; j < n; ++j) {  // one joint moved at a time, then put back exactly
+      double& value = q[chain[static_cast<std::size_t>(j)]];
+      const double kept = value;
+      value += config.difference_step_rad;
+      jacobian.col(j) = (e - error(q)) / config.difference_step_rad;
+      value = kept;
     }
     const Eigen::Matrix<double, 6, 6> damped =
         jacobian * jacobian.transpose() + config.damping * Eigen::Matrix<double, 6, 6>::Identity();

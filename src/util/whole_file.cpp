@@ -40,7 +40,8 @@ std::optional<std::string> WholeFile::open(const std::string& output, std::ios::
         break;
       }
       if (errno != EEXIST || k > 100) {
-        const std::string why = "cannot create '" + partial_ + "' to write output '" + output + "': " + std::strerror(errno);
+        const std::string why =
+            "cannot create '" + partial_ + "' to write output '" + output + "': " + std::strerror(errno);
         partial_.clear();
         return why;
       }

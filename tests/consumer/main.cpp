@@ -1,4 +1,4 @@
-// The README's embedding example, built against the installed package: prints the fused contact.
+// The embedding example of docs/usage.md (C++ API), built against the installed package: prints the fused contact.
 #include <contactfuse/contactfuse.hpp>
 
 #include <cstdio>

@@ -111,7 +111,7 @@ void run_random_operations(int threads, std::uint64_t seed) {
     RefSpace ref;
     const double timeout = 0.25;
     double t = 0.0;
-    for (int step = 0; step < 400; ++step) {
+    for (int step = 0; step < test::sized(400, 120); ++step) {
       const double op = u(rng);
       // Mostly forward in time, sometimes back: the queues must then fall back to a scan.
       t += u(rng) < 0.15 ? -0.3 * u(rng) : 0.08 * u(rng);

@@ -298,7 +298,7 @@ bool bitwise_equal(const Frame& a, const Frame& b) {
 
 TEST(ThreadCount, LargeCloudsGiveBitIdenticalFramesWithOneAndTwoThreads) {
   // Clouds large enough that every parallel stage runs in parallel (above the serial cutoffs).
-  const auto log = random_log(77, 40, 60000, 3.0);  // ±15 cm around each centre: many clusters
+  const auto log = random_log(77, test::sized(40, 16), 60000, 3.0);  // ±15 cm around each centre: many clusters
   for (const auto method :
        {CondensationMethod::kCluster, CondensationMethod::kCentroid, CondensationMethod::kThreshold}) {
     IntegratorConfig config;
@@ -319,7 +319,7 @@ TEST(ThreadCount, LargeCloudsGiveBitIdenticalFramesWithOneAndTwoThreads) {
       ++frames;
       contacts += a->contacts.size();
     }
-    EXPECT_GT(frames, 5u);
+    EXPECT_GE(frames, static_cast<std::size_t>(test::sized(6, 4)));
     if (method != CondensationMethod::kCentroid) {
       EXPECT_GT(contacts, 10 * frames) << "must cover many contacts";
     }

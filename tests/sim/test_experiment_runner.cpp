@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "contactfuse/sim/experiment_runner.hpp"
+#include "test_util.hpp"
 
 namespace contactfuse {
 namespace {
@@ -15,19 +16,20 @@ TEST(ExperimentRunner, ASmallRunGivesTheSameResultsForOneAndTwoThreads) {
   const RobotDescription model = load_robot_description(CONTACTFUSE_DATA_DIR "/robot");
   const std::vector<ExperimentObject> objects = {{"box", CONTACTFUSE_DATA_DIR "/objects/box.obj"}};
   ExperimentConfig config;
-  config.touches_per_object = 2;
+  const auto touches = static_cast<std::size_t>(test::sized(2, 1));
+  config.touches_per_object = static_cast<int>(touches);
   config.configurations = {{"Force", {"force_torque"}}, {"All+Simulator", {"force_torque", "simulator"}}};
   config.threads = 1;
   const ExperimentResult one = run_experiment(model, objects, config);
   config.threads = 2;
   std::atomic<std::size_t> calls{0};
   const ExperimentResult two = run_experiment(model, objects, config, [&](std::size_t, std::size_t total) {
-    EXPECT_EQ(total, 2u);
+    EXPECT_EQ(total, touches);
     ++calls;  // from either worker
   });
-  EXPECT_EQ(calls.load(), 2u);
+  EXPECT_EQ(calls.load(), touches);
   ASSERT_EQ(one.table.size(), 2u);
-  ASSERT_EQ(one.logs.size(), 2u);
+  ASSERT_EQ(one.logs.size(), touches);
   for (std::size_t i = 0; i < one.logs.size(); ++i) EXPECT_EQ(one.logs[i].log, two.logs[i].log) << "touch " << i;
   for (std::size_t r = 0; r < 2; ++r) {
     EXPECT_EQ(one.table[r].detected, two.table[r].detected);
@@ -37,7 +39,7 @@ TEST(ExperimentRunner, ASmallRunGivesTheSameResultsForOneAndTwoThreads) {
     EXPECT_EQ(one.table[r].persistence, two.table[r].persistence);
     EXPECT_EQ(one.table[r].latency_s, two.table[r].latency_s);
     EXPECT_EQ(one.table[r].touches_detected, two.table[r].touches_detected);
-    EXPECT_GE(one.table[r].total, 2u) << "every touch has at least one true contact";
+    EXPECT_GE(one.table[r].total, touches) << "every touch has at least one true contact";
   }
   EXPECT_EQ(one.generator_failures, 0u);
   EXPECT_GT(one.table[0].detected_any_frame, 0u) << "the wrist sensor sees a push of a few newtons";

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "contactfuse/sim/touch_planner.hpp"
+#include "test_util.hpp"
 
 namespace contactfuse {
 namespace {
@@ -10,8 +11,9 @@ TEST(TouchPlanner, TouchesFollowTheTimelineWithExactFirstContact) {
   const RobotDescription model = load_robot_description(CONTACTFUSE_DATA_DIR "/robot");
   const TriangleMesh box = TriangleMesh::load_obj(CONTACTFUSE_DATA_DIR "/objects/box.obj");
   TouchPlanConfig config;
-  const auto touches = plan_touches(model.robot, model.sensors, "box", box, 3, config);
-  ASSERT_EQ(touches.size(), 3u);
+  const int n = test::sized(3, 2);
+  const auto touches = plan_touches(model.robot, model.sensors, "box", box, n, config);
+  ASSERT_EQ(touches.size(), static_cast<std::size_t>(n));
   const std::vector<std::string> hand = model.robot.links_in_subtree(model.sensors.force_torque_link);
   for (const SimulatedTouch& t : touches) {
     SCOPED_TRACE("touch " + std::to_string(t.index));
@@ -42,19 +44,19 @@ TEST(TouchPlanner, TouchesFollowTheTimelineWithExactFirstContact) {
     EXPECT_LE(slid, config.push_per_tick_m * config.push_ticks);
   }
   // Deterministic for a seed, different for another.
-  const auto again = plan_touches(model.robot, model.sensors, "box", box, 3, config);
-  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(again[i].direction, touches[i].direction);
+  const auto again = plan_touches(model.robot, model.sensors, "box", box, n, config);
+  for (std::size_t i = 0; i < touches.size(); ++i) EXPECT_EQ(again[i].direction, touches[i].direction);
   config.seed = 2;
   const auto other = plan_touches(model.robot, model.sensors, "box", box, 1, config);
   EXPECT_NE(other[0].direction, touches[0].direction);
   // Friction opposes the hand's motion across the surface; a fixed object stays where it is.
   TouchPlanConfig fixed = config;
   fixed.object_fixed = true, fixed.seed = 1;
-  const auto held = plan_touches(model.robot, model.sensors, "box", box, 3, fixed);
+  const auto held = plan_touches(model.robot, model.sensors, "box", box, n, fixed);
   TouchPlanConfig frictionless = fixed;
   frictionless.friction_coefficient = 0.0;
-  const auto smooth = plan_touches(model.robot, model.sensors, "box", box, 3, frictionless);
-  ASSERT_EQ(held.size(), 3u);
+  const auto smooth = plan_touches(model.robot, model.sensors, "box", box, n, frictionless);
+  ASSERT_EQ(held.size(), static_cast<std::size_t>(n));
   bool some_tangential = false;
   for (std::size_t i = 0; i < held.size(); ++i) {
     EXPECT_EQ(held[i].frames.back().object_pose.translation(), held[i].frames.front().object_pose.translation())
@@ -82,9 +84,13 @@ TEST(TouchPlanner, PadTouchesMeetWithThePadsOftenTwoFingersAtOnce) {
   const RobotDescription model = load_robot_description(CONTACTFUSE_DATA_DIR "/robot");
   const TriangleMesh cylinder = TriangleMesh::load_obj(CONTACTFUSE_DATA_DIR "/objects/cylinder.obj");
   TouchPlanConfig config;
+  // Fingertip and pads alternate; under the sanitizers, two pads touches only (the fingertip's are
+  // the other tests').
   config.styles = {ApproachStyle::kFingertip, ApproachStyle::kPads};
-  const auto touches = plan_touches(model.robot, model.sensors, "cylinder", cylinder, 6, config);
-  ASSERT_EQ(touches.size(), 6u);
+  if (test::kSanitized) config.styles = {ApproachStyle::kPads};
+  const int n = test::sized(6, 2);
+  const auto touches = plan_touches(model.robot, model.sensors, "cylinder", cylinder, n, config);
+  ASSERT_EQ(touches.size(), static_cast<std::size_t>(n));
   std::size_t on_pads = 0, two_contacts = 0, pads_touches = 0;
   for (const SimulatedTouch& t : touches) {
     SCOPED_TRACE("touch " + std::to_string(t.index));
@@ -118,8 +124,9 @@ TEST(TouchPlanner, PalmTouchesMeetWithThePalmsSideFace) {
   const TriangleMesh box = TriangleMesh::load_obj(CONTACTFUSE_DATA_DIR "/objects/box.obj");
   TouchPlanConfig config;
   config.styles = {ApproachStyle::kPalm};
-  const auto touches = plan_touches(model.robot, model.sensors, "box", box, 2, config);
-  ASSERT_EQ(touches.size(), 2u);
+  const int n = test::sized(2, 1);
+  const auto touches = plan_touches(model.robot, model.sensors, "box", box, n, config);
+  ASSERT_EQ(touches.size(), static_cast<std::size_t>(n));
   const int palm = model.robot.link_index("palm_link");
   for (const SimulatedTouch& t : touches) {
     SCOPED_TRACE("touch " + std::to_string(t.index));
@@ -140,7 +147,8 @@ TEST(TouchPlanner, PalmTouchesMeetWithThePalmsSideFace) {
   // contact by the hold is not planned (there would be nothing to score at the frame a user acts on).
   const TriangleMesh sprayer = TriangleMesh::load_obj(CONTACTFUSE_DATA_DIR "/objects/sprayer.obj");
   config.styles = {ApproachStyle::kFingertip, ApproachStyle::kPads, ApproachStyle::kPalm};
-  for (const SimulatedTouch& t : plan_touches(model.robot, model.sensors, "sprayer", sprayer, 9, config))
+  for (const SimulatedTouch& t :
+       plan_touches(model.robot, model.sensors, "sprayer", sprayer, test::sized(9, 3), config))
     EXPECT_FALSE(t.frames.back().contacts.empty())
         << "sprayer touch " << t.index << " (" << approach_style_name(t.style) << ")";
 }

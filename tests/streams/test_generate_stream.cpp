@@ -10,6 +10,7 @@
 #include "contactfuse/streams/fuse_stream.hpp"
 #include "contactfuse/streams/generate_stream.hpp"
 #include "util/report_once.hpp"
+#include "test_util.hpp"
 
 namespace contactfuse {
 namespace {
@@ -401,11 +402,12 @@ TEST(GenerateStream, ASceneRecordIsTheConfigsSceneGivenByTheLogBeforeTheFirstVie
 
 TEST(GenerateStream, MangledLogsAreReportedNeverCrash) {
   // Every line of two shipped logs cut short, a byte flipped, or a digit swapped for a letter, 400
-  // mangled logs in all: each bad record is reported and skipped; nothing throws out of the stream.
+  // mangled logs in all (40 under the sanitizers; the fuzz targets mangle far more there): each bad
+  // record is reported and skipped; nothing throws out of the stream.
   std::mt19937_64 rng(11);
   for (const char* name : {"tactile_touch", "finger_touch"}) {
     const std::string clean = read_file(kLogs + "/" + std::string(name) + ".jsonl");
-    for (int trial = 0; trial < 200; ++trial) {
+    for (int trial = 0; trial < test::sized(200, 20); ++trial) {
       std::istringstream lines(clean);
       std::string mangled, line;
       std::size_t n = 0;

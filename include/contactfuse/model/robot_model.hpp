@@ -124,12 +124,20 @@ class RobotModel {
   /// values clamped to their limits are described in `report` when it is not null.
   [[nodiscard]] LinkPoses forward_kinematics(const std::map<std::string, double>& joint_values,
                                              std::vector<std::string>* report = nullptr) const;
+  /// One link's pose of forward_kinematics(joint_values), bit for bit, from the joints on its path
+  /// only (what inverse kinematics needs many times an iteration). Throws ModelError for a bad index.
+  [[nodiscard]] Eigen::Isometry3d link_pose(const std::map<std::string, double>& joint_values, int link) const;
 
   /// Appends the spheres of the named links (all links when `links` is empty) in the root frame.
   /// Throws ModelError for an unknown link name.
   void spheres_in_root(const LinkPoses& poses, const std::vector<std::string>& links, SphereCloud& out) const;
 
  private:
+  /// Every joint's value for `values`: defaults for missing ones, clamped to the limits, mimic
+  /// followers from their leaders; what was not as given goes to `report`.
+  [[nodiscard]] std::vector<double> joint_positions(const std::map<std::string, double>& values,
+                                                    std::vector<std::string>* report) const;
+
   std::string name_, source_;
   std::vector<RobotLink> links_;
   std::vector<RobotJoint> joints_;
