@@ -32,6 +32,7 @@ packages=(
   slurm-wlm munge        # the test of scripts/slurm/ starts a single-node Slurm (docs/batch.md)
   clang libfuzzer-14-dev # the sanitized suite and the fuzz targets (scripts/sanitized.sh, RELIABILITY.md)
   clang-format           # the style of the C and C++ files, checked in CI (scripts/format.sh, .clang-format)
+  clang-tidy             # the checks of .clang-tidy on the lines a change touches, in CI (scripts/tidy.sh)
   time                   # GNU time: the peak memory of each run in tests/cli/memory_limits.py
 )
 

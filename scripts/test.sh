@@ -10,6 +10,7 @@ bash scripts/format.sh --check  # the C and C++ style (.clang-format), before a 
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCONTACTFUSE_BUILD_BENCH=ON -DCONTACTFUSE_BUILD_TESTS=ON -DCONTACTFUSE_REQUIRE_ALL=ON \
   -DCONTACTFUSE_TEST_OPTIMIZATION=-Og
 cmake --build build -j2
+bash scripts/tidy.sh  # .clang-tidy on the lines the last commit (and the working tree) changed
 ctest --test-dir build --output-on-failure -j2
 # The unit tests under ASan + UBSan, and every fuzz target for 10 s (clang; RELIABILITY.md): CI's
 # share, to stay within its time; scripts/sanitized.sh is the whole suite, scripts/fuzz.sh 3600 the

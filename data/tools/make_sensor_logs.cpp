@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -134,6 +135,7 @@ void tactile_touch(const World& w, const std::string& out_dir) {
   const TactilePad* pad = nullptr;
   for (const TactilePad& p : w.sensors.pads)
     if (p.id == "finger_1_tip") pad = &p;
+  if (pad == nullptr) throw std::runtime_error("the robot's sensors have no pad finger_1_tip");
   Noise noise{1};
   std::string log = "{\"t\": 0, \"type\": \"hand\", \"commanded\": false, \"actuated\": false}\n";
   Eigen::Vector3d contact;

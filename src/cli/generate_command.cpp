@@ -108,7 +108,7 @@ std::string load_topics(const char* verb, GenerateArgs& args, const std::string&
                   "(librosbag-dev was not found, or CONTACTFUSE_WITH_ROS=OFF; scripts/setup.sh installs it)");
     return "";
   }
-  const std::string file = args.topics_path.value_or((fs::path(args.robot_dir) / "topics.yml").string());
+  std::string file = args.topics_path.value_or((fs::path(args.robot_dir) / "topics.yml").string());
   std::error_code error;
   if (!args.topics_path && !fs::exists(file, error)) {
     status = usage_error(verb, "input '" + bag +

@@ -168,7 +168,7 @@ void RangeGeneratorConfig::validate() const {
     fail("icp_fitness_epsilon must be finite and >= 0");
 }
 
-RangeGenerator::RangeGenerator(const RobotModel& robot, const Scene& scene, RangeGeneratorConfig config)
+RangeGenerator::RangeGenerator(const RobotModel& robot, const Scene& scene, const RangeGeneratorConfig& config)
     : impl_(
           std::make_unique<Impl>(Impl{robot, scene, config, MortonGrid(config.ogm_voxel_m), {}, {}, {}, {}, {}, {}})) {
   const RangeGeneratorConfig& c = impl_->config;

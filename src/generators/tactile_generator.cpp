@@ -94,7 +94,8 @@ HypothesisCloud TactileGenerator::generate(const std::vector<TactileReading>& re
     const TactilePad& pad = *pads[k];
     const auto above = [&](int a, int b) {
       return a >= 0 && b >= 0 && a < pad.rows && b < pad.cols &&
-             excess(k, static_cast<std::size_t>(a * pad.cols + b)) > floor[k];
+             excess(k, static_cast<std::size_t>(a) * static_cast<std::size_t>(pad.cols) + static_cast<std::size_t>(b)) >
+                 floor[k];
     };
     if (!above(i, j)) return false;
     if (!config_.drop_isolated_taxels) return true;
@@ -108,7 +109,9 @@ HypothesisCloud TactileGenerator::generate(const std::vector<TactileReading>& re
     for (int i = 0; i < pads[k]->rows; ++i)
       for (int j = 0; j < pads[k]->cols; ++j)
         if (counts(k, i, j))
-          max_value = std::max(max_value, excess(k, static_cast<std::size_t>(i * pads[k]->cols + j)));
+          max_value =
+              std::max(max_value, excess(k, static_cast<std::size_t>(i) * static_cast<std::size_t>(pads[k]->cols) +
+                                                static_cast<std::size_t>(j)));
   HypothesisCloud cloud;
   cloud.source = config_.source;
   cloud.t_s = t_s;
@@ -118,7 +121,8 @@ HypothesisCloud TactileGenerator::generate(const std::vector<TactileReading>& re
     for (int i = 0; i < pad.rows; ++i)
       for (int j = 0; j < pad.cols; ++j) {
         if (!counts(k, i, j)) continue;
-        const double v = excess(k, static_cast<std::size_t>(i * pad.cols + j));
+        const double v =
+            excess(k, static_cast<std::size_t>(i) * static_cast<std::size_t>(pad.cols) + static_cast<std::size_t>(j));
         const Eigen::Vector3d p = link * pad.taxel_in_link(i, j);
         cloud.push_back(p.x(), p.y(), p.z(), value_likelihood(v, max_value));  // Eq. 4.4 / 4.6
       }

@@ -22,7 +22,7 @@ BagTopicMap load_bag_topic_map(const std::string& path) {
   std::map<std::string, int> used;  // topic → line, so that no topic feeds two sensors
   const auto topic = [&](const YAML::Node& n, const std::string& what) {
     if (!n.IsScalar()) r.fail(n, what + " must be a topic name");
-    const std::string name = n.Scalar();
+    std::string name = n.Scalar();
     if (name.empty() || name.front() != '/')
       r.fail(n, what + " must be a topic name starting with '/', got '" + name + "'");
     const auto [at, fresh] = used.emplace(name, n.Mark().line + 1);

@@ -290,6 +290,7 @@ PYBIND11_MODULE(_run, m) {
   static PyObject* const error = py::object(fusion.attr("Error")).release().ptr();
   static PyObject* const input_error = py::object(fusion.attr("InputError")).release().ptr();
   static PyObject* const frame_error = py::object(fusion.attr("FrameError")).release().ptr();
+  // NOLINTNEXTLINE(performance-unnecessary-value-param): pybind11 takes a void(*)(std::exception_ptr)
   py::register_local_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

@@ -86,7 +86,7 @@ Wrench ForceTorqueModel::gravity_residual(const LinkPoses& poses) const {
 }
 
 void ForceTorqueModel::start_touch(NoiseStream noise, const LinkPoses& tare_poses) {
-  noise_ = std::move(noise);
+  noise_ = noise;
   const double s = config_.noise_scale;
   bias_.force_n = gaussian3(noise_, config_.bias_force_sigma_n * s);
   bias_.torque_nm = gaussian3(noise_, config_.bias_torque_sigma_nm * s);

@@ -212,7 +212,7 @@ RestingPose resting_pose(const TriangleMesh& mesh, const std::string& name, Rest
     if (facet.polygon.size() >= 3) {
       facet.margin = std::numeric_limits<double>::infinity();
       for (std::size_t k = 0; k < facet.polygon.size(); ++k) {
-        const Eigen::Vector3d a3 = V(facet.polygon[k]), b3 = V(facet.polygon[(k + 1) % facet.polygon.size()]);
+        const Eigen::Vector3d &a3 = V(facet.polygon[k]), &b3 = V(facet.polygon[(k + 1) % facet.polygon.size()]);
         const Eigen::Vector2d a(u.dot(a3), w.dot(a3)), b(u.dot(b3), w.dot(b3));
         const Eigen::Vector2d e = b - a;
         const double d = (e.x() * (p - a).y() - e.y() * (p - a).x()) / e.norm();

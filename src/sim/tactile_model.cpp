@@ -44,7 +44,7 @@ void TactileModelConfig::validate() const {
 
 TactileModel::TactileModel(const TactilePad& pad, TactileModelConfig config, std::uint64_t run_seed,
                            std::string_view key)
-    : pad_(pad), config_(std::move(config)) {
+    : pad_(pad), config_(config) {
   config_.validate();
   if (!pad_.within_limits() || !(pad_.pitch_m > 0) || pad_.link < 0)
     throw InputError("tactile model: pad '" + pad_.id + "' is not a valid grid");
@@ -92,7 +92,8 @@ TactileReading TactileModel::measure(std::span<const ContactForce> contacts, con
       const double mx = interval_mass((i - (pad_.rows - 1) / 2.0) * pad_.pitch_m, half, q.x(), sigma);
       for (int j = 0; j < pad_.cols; ++j) {
         const double my = interval_mass((j - (pad_.cols - 1) / 2.0) * pad_.pitch_m, half, q.y(), sigma);
-        signal[static_cast<std::size_t>(i * pad_.cols + j)] += config_.gain_per_n * load_n * mx * my;
+        signal[static_cast<std::size_t>(i) * static_cast<std::size_t>(pad_.cols) + static_cast<std::size_t>(j)] +=
+            config_.gain_per_n * load_n * mx * my;
       }
     }
   }

@@ -3,6 +3,7 @@
 // once the stream has warmed up. Its own binary, because it replaces the global operator new to count
 // the calls.
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <functional>
 #include <new>
@@ -52,7 +53,7 @@ HypothesisCloud box_cloud(const std::string& source, std::size_t n, double box_m
 HypothesisCloud lattice(const std::string& source, double box_m) {
   HypothesisCloud c;
   c.source = source;
-  const int side = static_cast<int>(box_m / kVoxelM + 0.5);
+  const int side = static_cast<int>(std::lround(box_m / kVoxelM));
   for (int x = 0; x < side; ++x)
     for (int y = 0; y < side; ++y)
       for (int z = 0; z < side; ++z) c.push_back((x + 0.5) * kVoxelM, (y + 0.5) * kVoxelM, (z + 0.5) * kVoxelM, 0.1);

@@ -34,8 +34,8 @@ std::string rejection(const std::function<void(Config&)>& change) {
 
 // Config::member = value must be refused with a message containing `named`.
 #define EXPECT_REJECTS(Config, member, value, named)                                             \
-  do {                                                                                           \
-    const std::string message_ = rejection<Config>([](Config& c) { c.member = value; });         \
+  do { /* NOLINTNEXTLINE(bugprone-macro-parentheses): Config is a type, member a field name */   \
+    const std::string message_ = rejection<Config>([](Config& c) { c.member = (value); });       \
     EXPECT_NE(message_.find(named), std::string::npos) << #member " = " #value ": " << message_; \
   } while (0)
 

@@ -220,8 +220,10 @@ TEST(Expiry, ASourceRewritingItsVoxelsStillExpiresAfterItsStaleSlotsAreDropped) 
   HypothesisSpace space(kVoxel);
   HypothesisCloud c;
   c.source = "a";
-  for (int i = 0; i < 1000; ++i)
-    c.push_back(kVoxel * (i % 10 + 0.5), kVoxel * (i / 10 % 10 + 0.5), kVoxel * (i / 100 + 0.5), 0.5);
+  for (int i = 0; i < 1000; ++i) {  // a 10³ block of voxels, x fastest
+    const int x = i % 10, y = i / 10 % 10, z = i / 100;
+    c.push_back(kVoxel * (x + 0.5), kVoxel * (y + 0.5), kVoxel * (z + 0.5), 0.5);
+  }
   for (int k = 0; k < 200; ++k) {
     c.t_s = k;
     space.add_cloud(c, HypothesisSpace::Expiry{c.t_s, 1e9});

@@ -373,7 +373,7 @@ TEST(RangeGenerator, PointsApartFromTheObjectsCloudMakeNoOgmVoxels) {
 
 TEST(RangeGenerator, SharesFavourTheVoxelsTheRobotReaches) {
   const FingerAndBox s;
-  double spread[2];  // max / min share
+  double spread[2] = {0, 0};  // max / min share
   for (const bool weighted : {false, true}) {
     RangeGeneratorConfig config;
     config.links = s.finger;

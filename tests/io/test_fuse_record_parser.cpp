@@ -13,6 +13,7 @@ namespace {
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i)
+    // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): the bits are the point (-0.0, NaN payloads)
     if (std::memcmp(&a[i], &b[i], sizeof(double)) != 0) return false;
   return true;
 }
@@ -24,6 +25,7 @@ void expect_same(const FuseRecord& fast, const FuseRecord& ref, const std::strin
     return;
   }
   const HypothesisCloud &a = fast.cloud, &b = ref.cloud;
+  // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): the bits are the point
   EXPECT_EQ(std::memcmp(&a.t_s, &b.t_s, sizeof(double)), 0) << line;
   EXPECT_EQ(a.source, b.source) << line;
   if (fast.kind == FuseRecord::Kind::kDetach) return;

@@ -30,7 +30,7 @@ std::string read_file(const fs::path& path) {
 
 /// A fresh folder under the test's temporary directory.
 fs::path fresh(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("contactfuse_batch_" + name);
+  fs::path p = fs::temp_directory_path() / ("contactfuse_batch_" + name);
   fs::remove_all(p);
   fs::create_directories(p);
   return p;

@@ -83,7 +83,7 @@ TEST_P(SampleLog, LastFramesStrongestContactIsWithin2cmOfTheTruth) {
                                                        {"force_touch", "force_torque"},
                                                        {"finger_touch", "finger_pose"},
                                                        {"camera_push", "range"}};
-  const std::string expected = evidence.at(name);
+  const std::string& expected = evidence.at(name);
   const auto& sources = strongest["sources"];
   EXPECT_NE(std::find(sources.begin(), sources.end(), expected), sources.end()) << strongest.dump();
 }
@@ -325,7 +325,7 @@ TEST(GenerateStream, AWrenchFasterThanTheJointsMakesAFrameEveryWrench) {
 }
 
 TEST(GenerateStream, TheGeneratorSetRefusesConfigsThatCannotWork) {
-  const auto error_of = [](GeneratorSetConfig c) {
+  const auto error_of = [](const GeneratorSetConfig& c) {
     try {
       GeneratorSet set(models().robot, models().sensors, c);
     } catch (const std::exception& e) {

@@ -24,7 +24,7 @@ std::string read(const fs::path& p) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("cf_atomic_" + name);
+  fs::path d = fs::temp_directory_path() / ("cf_atomic_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

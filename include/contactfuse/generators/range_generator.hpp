@@ -128,7 +128,7 @@ struct RangeGeneratorConfig {
 class RangeGenerator {
  public:
   /// Throws InputError for a bad config (RangeGeneratorConfig::validate), ModelError for an unknown link.
-  RangeGenerator(const RobotModel& robot, const Scene& scene, RangeGeneratorConfig config = {});
+  RangeGenerator(const RobotModel& robot, const Scene& scene, const RangeGeneratorConfig& config = {});
   ~RangeGenerator();
 
   /// Step 1; `object` in the root frame. Throws InputError for an empty cloud or non-finite points.
