@@ -129,8 +129,8 @@ add_library(contactfuse_io STATIC
   src/io/frame_writer.cpp
   src/io/run_config.cpp
   src/io/sensor_log.cpp
-  src/io/bag_topics.cpp src/io/ros_bag_output.cpp
-  src/io/space_export.cpp
+  src/ros/bag_topics.cpp src/ros/ros_bag_output.cpp
+  src/export/space_export.cpp
   src/streams/record_loop.cpp src/streams/bag_loop.cpp
   src/streams/fuse_stream.cpp src/streams/log_input.cpp src/streams/convert_stream.cpp
   src/streams/generate_stream.cpp
@@ -236,13 +236,13 @@ if(CONTACTFUSE_WITH_ROS)
   endif()
 endif()
 if(contactfuse_ros_found)
-  add_library(contactfuse_ros STATIC src/io/ros_bag_io.cpp src/io/ros_bag_check.cpp)
+  add_library(contactfuse_ros STATIC src/ros/ros_bag_io.cpp src/ros/ros_bag_check.cpp)
   set_target_properties(contactfuse_ros PROPERTIES CXX_STANDARD 17)
   target_include_directories(contactfuse_ros SYSTEM PRIVATE ${contactfuse_ros_includes})
   target_link_libraries(contactfuse_ros PRIVATE ${contactfuse_ros_libraries})
   message(STATUS "contactfuse: ROS bag support on")
 else()
-  add_library(contactfuse_ros STATIC src/io/ros_bag_unavailable.cpp)
+  add_library(contactfuse_ros STATIC src/ros/ros_bag_unavailable.cpp)
 endif()
 target_include_directories(contactfuse_ros PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

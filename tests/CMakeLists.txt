@@ -20,7 +20,7 @@ add_executable(contactfuse_tests
   io/test_fuse_record_parser.cpp
   io/test_fuse_log_reader.cpp
   io/test_cfl.cpp
-  io/test_bag_topics.cpp
+  ros/test_bag_topics.cpp
   util/test_atomic_file.cpp
   kernels/test_spheres.cpp
   model/test_robot_model.cpp
@@ -35,7 +35,7 @@ add_executable(contactfuse_tests
   generators/test_point_clusters.cpp
   io/test_sensor_log.cpp
   io/test_run_config.cpp
-  io/test_space_export.cpp
+  export/test_space_export.cpp
   sim/test_inverse_kinematics.cpp
   sim/test_contact_truth.cpp
   sim/test_noise.cpp
@@ -62,7 +62,7 @@ target_link_libraries(contactfuse_tests PRIVATE contactfuse TBB::tbb nlohmann_js
                                                 contactfuse_warnings)
 target_compile_definitions(contactfuse_tests PRIVATE CONTACTFUSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 if(contactfuse_ros_found)
-  target_sources(contactfuse_tests PRIVATE io/test_ros_bag_reader.cpp)
+  target_sources(contactfuse_tests PRIVATE ros/test_ros_bag_reader.cpp)
 endif()
 gtest_discover_tests(contactfuse_tests DISCOVERY_TIMEOUT 60)
 if(CONTACTFUSE_TEST_OPTIMIZATION)

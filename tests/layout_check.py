@@ -6,7 +6,7 @@ import re
 import sys
 
 # Component order, lowest first; a component may include itself and anything lower.
-ORDER = ["kernels", "util", "core", "model", "generators", "io", "streams", "sim", "capi", "python"]
+ORDER = ["kernels", "util", "core", "export", "ros", "model", "generators", "io", "streams", "sim", "capi", "python"]
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"', re.M)
 
 

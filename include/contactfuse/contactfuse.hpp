@@ -36,10 +36,10 @@
 #include "contactfuse/generators/surface_generators.hpp"
 #include "contactfuse/generators/tactile_generator.hpp"
 
-#include "contactfuse/io/bag_topics.hpp"
-#include "contactfuse/io/ros_bag_output.hpp"
+#include "contactfuse/ros/bag_topics.hpp"
+#include "contactfuse/ros/ros_bag_output.hpp"
 #include "contactfuse/io/run_config.hpp"
-#include "contactfuse/io/space_export.hpp"
+#include "contactfuse/export/space_export.hpp"
 
 #include "contactfuse/streams/batch_run.hpp"
 #include "contactfuse/streams/convert_stream.hpp"

@@ -7,7 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/cli.hpp"
-#include "contactfuse/io/bag_topics.hpp"
+#include "contactfuse/ros/bag_topics.hpp"
 #include "contactfuse/streams/convert_stream.hpp"
 
 namespace contactfuse::cli {

@@ -18,8 +18,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/cli.hpp"
-#include "contactfuse/io/bag_topics.hpp"
-#include "contactfuse/io/ros_bag_output.hpp"
+#include "contactfuse/ros/bag_topics.hpp"
+#include "contactfuse/ros/ros_bag_output.hpp"
 #include "contactfuse/io/run_config.hpp"
 #include "contactfuse/streams/batch_run.hpp"
 #include "contactfuse/streams/generate_stream.hpp"

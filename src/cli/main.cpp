@@ -18,7 +18,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/cli.hpp"
-#include "contactfuse/io/space_export.hpp"
+#include "contactfuse/export/space_export.hpp"
 #include "util/text_format.hpp"
 
 namespace contactfuse::cli {

@@ -10,7 +10,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "contactfuse/io/space_export.hpp"
+#include "contactfuse/export/space_export.hpp"
 #include "contactfuse/sim/depth_camera_model.hpp"
 #include "contactfuse/sim/force_torque_model.hpp"
 #include "contactfuse/sim/resting_pose.hpp"

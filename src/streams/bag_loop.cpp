@@ -2,7 +2,7 @@
 // that read sensor logs (generate, run, convert) use it, so whoever only fuses links no ROS.
 #include <ostream>
 
-#include "io/ros_bag_io.hpp"
+#include "ros/ros_bag_io.hpp"
 #include "streams/record_loop.hpp"
 
 namespace contactfuse {

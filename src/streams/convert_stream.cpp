@@ -8,7 +8,7 @@
 #include "io/cfl_records.hpp"
 #include "io/cfl_writer.hpp"
 #include "io/frame_writer.hpp"
-#include "io/ros_bag_io.hpp"
+#include "ros/ros_bag_io.hpp"
 #include "io/fuse_record_parser.hpp"
 #include "io/sensor_log.hpp"
 #include "streams/log_input_impl.hpp"

@@ -11,7 +11,7 @@
 
 #include "io/cfl_writer.hpp"
 #include "io/frame_writer.hpp"
-#include "io/ros_bag_io.hpp"
+#include "ros/ros_bag_io.hpp"
 #include "streams/frame_fusion.hpp"
 #include "streams/log_input_impl.hpp"
 #include "streams/record_loop.hpp"

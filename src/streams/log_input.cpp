@@ -6,7 +6,7 @@
 
 #include <iostream>
 
-#include "contactfuse/io/bag_topics.hpp"
+#include "contactfuse/ros/bag_topics.hpp"
 #include "streams/log_input_impl.hpp"
 
 namespace contactfuse {

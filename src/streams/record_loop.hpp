@@ -34,7 +34,7 @@
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
-#include "contactfuse/io/bag_topics.hpp"
+#include "contactfuse/ros/bag_topics.hpp"
 #include "contactfuse/streams/fuse_stream.hpp"  // kDefaultMaxRecordBytes
 #include "io/line_reader.hpp"
 

@@ -1,8 +1,8 @@
 // A ROS bag through the shipped topic map: our structure and length checks, then rosbag on what they
-// passed (src/io/ros_bag_check.cpp says why rosbag cannot take a bag unchecked).
-#include "contactfuse/io/bag_topics.hpp"
+// passed (src/ros/ros_bag_check.cpp says why rosbag cannot take a bag unchecked).
+#include "contactfuse/ros/bag_topics.hpp"
 #include "fuzz_common.hpp"
-#include "io/ros_bag_io.hpp"
+#include "ros/ros_bag_io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace contactfuse;

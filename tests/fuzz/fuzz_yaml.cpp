@@ -1,6 +1,6 @@
 // The YAML files: sphere model, sensor description, run config and ROS topic map, each read from the
 // same bytes (they share one reading layer, util/yaml_reader.hpp).
-#include "contactfuse/io/bag_topics.hpp"
+#include "contactfuse/ros/bag_topics.hpp"
 #include "contactfuse/io/run_config.hpp"
 #include "contactfuse/model/sensor_model.hpp"
 #include "fuzz_common.hpp"

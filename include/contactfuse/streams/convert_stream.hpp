@@ -17,7 +17,7 @@
 #include <iosfwd>
 #include <optional>
 
-#include "contactfuse/io/bag_topics.hpp"
+#include "contactfuse/ros/bag_topics.hpp"
 #include "contactfuse/streams/log_input.hpp"
 
 namespace contactfuse {

@@ -22,7 +22,7 @@
 
 #include "contactfuse/generators/generator_set.hpp"
 #include "contactfuse/core/integrator.hpp"
-#include "contactfuse/io/bag_topics.hpp"
+#include "contactfuse/ros/bag_topics.hpp"
 #include "contactfuse/model/sensor_model.hpp"
 #include "contactfuse/streams/fuse_stream.hpp"  // kDefaultMaxRecordBytes
 

@@ -1,5 +1,5 @@
 // contactfuse::io alone: an empty hypothesis space written as a PLY file.
-#include <contactfuse/io/space_export.hpp>
+#include <contactfuse/export/space_export.hpp>
 
 #include <cstdio>
 #include <filesystem>

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "contactfuse/io/bag_topics.hpp"
+#include "contactfuse/ros/bag_topics.hpp"
 
 namespace contactfuse::rosbag_io {
 

@@ -1,7 +1,7 @@
 // ROS bags when contactfuse is built without ROS (CONTACTFUSE_WITH_ROS=OFF, or librosbag-dev not
 // found): every use says so, naming the file.
 #include "contactfuse/core/errors.hpp"
-#include "io/ros_bag_io.hpp"
+#include "ros/ros_bag_io.hpp"
 
 namespace contactfuse {
 

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 #include <octomap/ColorOcTree.h>
 
-#include "contactfuse/io/space_export.hpp"
+#include "contactfuse/export/space_export.hpp"
 #include "test_util.hpp"
 
 namespace contactfuse {

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "contactfuse/core/errors.hpp"
-#include "contactfuse/io/bag_topics.hpp"
+#include "contactfuse/ros/bag_topics.hpp"
 
 namespace contactfuse {
 namespace {

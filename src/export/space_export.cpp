@@ -1,4 +1,4 @@
-#include "contactfuse/io/space_export.hpp"
+#include "contactfuse/export/space_export.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "contactfuse/core/errors.hpp"
-#include "contactfuse/io/bag_topics.hpp"
-#include "io/ros_bag_io.hpp"
+#include "contactfuse/ros/bag_topics.hpp"
+#include "ros/ros_bag_io.hpp"
 
 namespace contactfuse {
 namespace {

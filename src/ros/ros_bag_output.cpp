@@ -1,12 +1,12 @@
-// Fused frames to a ROS bag (contactfuse/io/ros_bag_output.hpp): contacts and voxels to plain arrays
+// Fused frames to a ROS bag (contactfuse/ros/ros_bag_output.hpp): contacts and voxels to plain arrays
 // here, the ROS messages in ros_bag_io.cpp.
-#include "contactfuse/io/ros_bag_output.hpp"
+#include "contactfuse/ros/ros_bag_output.hpp"
 
 #include <algorithm>
 #include <limits>
 
-#include "contactfuse/io/space_export.hpp"
-#include "io/ros_bag_io.hpp"
+#include "contactfuse/export/space_export.hpp"
+#include "ros/ros_bag_io.hpp"
 
 namespace contactfuse {
 

@@ -1,6 +1,6 @@
-// ROS 1 bags (src/io/ros_bag_io.hpp). Compiled as C++17: the generated ROS message headers use
+// ROS 1 bags (src/ros/ros_bag_io.hpp). Compiled as C++17: the generated ROS message headers use
 // std::allocator<void>::rebind, which C++20 removed.
-#include "io/ros_bag_io.hpp"
+#include "ros/ros_bag_io.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,7 +23,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "contactfuse/core/errors.hpp"
-#include "io/ros_bag_check.hpp"
+#include "ros/ros_bag_check.hpp"
 #include "util/console_capture.hpp"
 #include "util/text_format.hpp"
 

@@ -5,7 +5,7 @@
 // holds message records 0x02 and connection records 0x07), 0x04 the index of the chunk before it
 // (count entries of u32 sec, u32 nsec, u32 offset into the unpacked chunk), 0x07 connections and
 // 0x06 chunk infos (chunk_pos) after index_pos.
-#include "io/ros_bag_check.hpp"
+#include "ros/ros_bag_check.hpp"
 
 #include <bzlib.h>
 #include <roslz4/lz4s.h>

@@ -1,5 +1,5 @@
-// topics.yml (contactfuse/io/bag_topics.hpp): strict keys, every topic absolute and used once.
-#include "contactfuse/io/bag_topics.hpp"
+// topics.yml (contactfuse/ros/bag_topics.hpp): strict keys, every topic absolute and used once.
+#include "contactfuse/ros/bag_topics.hpp"
 
 #include <sys/stat.h>
 
