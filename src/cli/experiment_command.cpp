@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -107,52 +108,43 @@ std::string truth_json(const ExperimentTouchLog& log) {
   return s + "]}\n";
 }
 
-int experiment(ExperimentArgs& args) {
-  namespace fs = std::filesystem;
-  std::optional<RobotDescription> model;
-  try {
-    if (args.config_path) args.config.run = load_run_config(*args.config_path);
-    if (args.threads) args.config.threads = *args.threads;
-    if (!args.rows.empty()) {
-      std::vector<ExperimentConfiguration> chosen;
-      for (const std::string& name : args.rows) {
-        const auto& all = args.config.configurations;
-        const auto it =
-            std::find_if(all.begin(), all.end(), [&](const ExperimentConfiguration& c) { return c.name == name; });
-        if (it == all.end()) {
-          std::string known;
-          for (const auto& c : all) known += (known.empty() ? "" : ", ") + c.name;
-          throw InputError("--rows: no configuration '" + name + "' (known: " + known + ")");
-        }
-        chosen.push_back(*it);
+/// The command line's choices on top of the run config: the rows, the model errors, the resting rule.
+/// Throws Error for a row that does not exist or a value out of range.
+void apply_experiment_options(ExperimentArgs& args) {
+  if (args.config_path) args.config.run = load_run_config(*args.config_path);
+  if (args.threads) args.config.threads = *args.threads;
+  if (!args.rows.empty()) {
+    std::vector<ExperimentConfiguration> chosen;
+    for (const std::string& name : args.rows) {
+      const auto& all = args.config.configurations;
+      const auto it =
+          std::find_if(all.begin(), all.end(), [&](const ExperimentConfiguration& c) { return c.name == name; });
+      if (it == all.end()) {
+        std::string known;
+        for (const auto& c : all) known += (known.empty() ? "" : ", ") + c.name;
+        throw InputError("--rows: no configuration '" + name + "' (known: " + known + ")");
       }
-      args.config.configurations = chosen;
-      if (std::none_of(chosen.begin(), chosen.end(),
-                       [&](const auto& c) { return c.name == args.config.space_configuration; }))
-        args.config.space_configuration = chosen.front().name;
+      chosen.push_back(*it);
     }
-    if (args.no_hand_inertia) args.config.errors.hand_inertia = false;
-    if (args.exact_models)
-      args.config.errors = {0.0, 0.0, 0.0, 0.0, false, 0.0}, args.config.plan.friction_coefficient = 0.0;
-    args.config.resting_rule = args.rest == "lowest" ? RestingRule::kLowestCentreOfMass : RestingRule::kSettle;
-    args.config.validate();
-    model = load_robot_description(args.robot_dir);
-  } catch (const Error& e) {
-    return usage_error("experiment", e.what());
+    args.config.configurations = chosen;
+    if (std::none_of(chosen.begin(), chosen.end(),
+                     [&](const auto& c) { return c.name == args.config.space_configuration; }))
+      args.config.space_configuration = chosen.front().name;
   }
-  for (const std::string& w : model->spheres.warnings) std::cerr << "contactfuse experiment: warning: " << w << '\n';
-  const std::vector<ExperimentObject> objects = resolve_objects(args);
-  std::error_code error;
-  fs::create_directories(args.out_dir, error);
-  if (error) return usage_error("experiment", "cannot create output folder '" + args.out_dir + "': " + error.message());
-  args.config.space_prefix = (fs::path(args.out_dir) / "hypotheses").string();
+  if (args.no_hand_inertia) args.config.errors.hand_inertia = false;
+  if (args.exact_models)
+    args.config.errors = {0.0, 0.0, 0.0, 0.0, false, 0.0}, args.config.plan.friction_coefficient = 0.0;
+  args.config.resting_rule = args.rest == "lowest" ? RestingRule::kLowestCentreOfMass : RestingRule::kSettle;
+  args.config.validate();
+}
 
-  // Progress on standard error: a bar on a terminal, plain lines otherwise.
+/// Progress on standard error: a bar on a terminal, plain lines otherwise. Called from any worker.
+std::function<void(std::size_t, std::size_t)> touch_progress() {
   const bool terminal = ::isatty(STDERR_FILENO) == 1;
   const auto start = std::chrono::steady_clock::now();
-  std::mutex print;
-  const auto progress = [&](std::size_t done, std::size_t total) {
-    const std::lock_guard<std::mutex> lock(print);
+  auto print = std::make_shared<std::mutex>();
+  return [terminal, start, print](std::size_t done, std::size_t total) {
+    const std::lock_guard<std::mutex> lock(*print);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (terminal) {
       const std::size_t filled = total ? 30 * done / total : 30;
@@ -163,67 +155,71 @@ int experiment(ExperimentArgs& args) {
       std::cerr << "contactfuse experiment: " << done << "/" << total << " touches\n";
     }
   };
-  ExperimentResult result;
-  try {
-    result = run_experiment(*model, objects, args.config, progress);
-    for (std::size_t i = 0; i < result.resting_poses.size() && i < objects.size(); ++i) {
-      const RestingPose& rest = result.resting_poses[i];
-      if (rest.pose.linear().isIdentity(1e-12) && rest.pose.translation().norm() < 1e-6)
-        continue;  // as given (to the OBJ's 10 µm)
-      std::cerr << "contactfuse experiment: " << objects[i].name << " rests on its hull facet of outward normal ("
-                << std::fixed << std::setprecision(3) << rest.facet_normal.x() << ", " << rest.facet_normal.y() << ", "
-                << rest.facet_normal.z() << ") in the file's frame, centre of mass " << std::setprecision(2)
-                << 100 * rest.com_height_m << " cm above the table, " << rest.stable_facets << " of " << rest.facets
-                << " facets stable, " << rest.topples << " topples from the facet nearest -z" << std::defaultfloat
-                << '\n';
-    }
-    for (const std::string& note : result.notes) std::cerr << "contactfuse experiment: note: " << note << '\n';
-    write_table_csv(result.table, (fs::path(args.out_dir) / "table.csv").string());
-    std::ostringstream notes;
-    notes << "Simulated: " << objects.size() << " objects, " << args.config.touches_per_object << " touches each, seed "
-          << args.config.seed << ", noise scale " << format_number(args.config.noise_scale) << ", perceived pose error "
-          << format_number(100 * args.config.pose_error_m) << " cm per axis" << model_errors_note(args.config)
-          << ". Scored at each touch's last frame (the hold), one-to-one within "
-          << format_number(100 * args.config.metrics.match_radius_m)
-          << " cm; persistence over every frame in contact; latency from "
-          << "the first true contact of " << format_number(args.config.metrics.started_force_n)
-          << " N to the first started event within the match radius (in brackets: the touches that have one). The "
-             "loose column "
-          << "is the earlier measure (nearest contact of any frame within "
-          << format_number(100 * args.config.metrics.any_frame_radius_m)
-          << " cm, not one-to-one), for comparison only. The seed's figures are from 43 touches on a real robot "
-             "(§4.7.1), "
-          << "scored by hand, one contact a touch.";
-    std::vector<std::string> names;
-    for (const auto& c : args.config.configurations) names.push_back(c.name);
-    std::ostringstream kinds;
-    kinds
-        << "By touch: contacts matched at the hold in touches with one true contact / in touches with two or more (the "
-           "force-torque and range generators are single-contact: of simultaneous contacts they explain one at best):";
-    const auto one = summarize(touches_with(result.scores, false), names),
-               more = summarize(touches_with(result.scores, true), names);
-    for (std::size_t k = 0; k < names.size(); ++k)
-      kinds << " " << names[k] << " " << one[k].detected << "/" << one[k].total << ", " << more[k].detected << "/"
-            << more[k].total << ";";
-    write_table_md(result.table, {notes.str(), kinds.str()}, (fs::path(args.out_dir) / "table.md").string());
-    write_touches_csv(result.scores, (fs::path(args.out_dir) / "touches.csv").string());
-    write_figure_svg(result.scores, names, (fs::path(args.out_dir) / "figure.svg").string());
-    if (args.write_logs) {
-      fs::create_directories(*args.write_logs);
-      for (const ExperimentTouchLog& log : result.logs) {
-        std::ostringstream name;
-        name << log.object << '_' << std::setw(2) << std::setfill('0') << log.touch;
-        write_text(fs::path(*args.write_logs) / (name.str() + ".jsonl"), log.log);
-        write_text(fs::path(*args.write_logs) / (name.str() + ".truth.json"), truth_json(log));
-      }
-    }
-  } catch (const OutputError& e) {
-    std::cerr << "contactfuse experiment: " << e.what() << '\n';
-    return 2;
-  } catch (const Error& e) {  // a mesh that cannot be read, an object no approach reaches
-    return usage_error("experiment", e.what());
+}
+
+/// Each object set on the table in another pose than its file's: the facet it rests on, and why.
+void report_resting_poses(const ExperimentResult& result, const std::vector<ExperimentObject>& objects) {
+  for (std::size_t i = 0; i < result.resting_poses.size() && i < objects.size(); ++i) {
+    const RestingPose& rest = result.resting_poses[i];
+    if (rest.pose.linear().isIdentity(1e-12) && rest.pose.translation().norm() < 1e-6)
+      continue;  // as given (to the OBJ's 10 µm)
+    std::cerr << "contactfuse experiment: " << objects[i].name << " rests on its hull facet of outward normal ("
+              << std::fixed << std::setprecision(3) << rest.facet_normal.x() << ", " << rest.facet_normal.y() << ", "
+              << rest.facet_normal.z() << ") in the file's frame, centre of mass " << std::setprecision(2)
+              << 100 * rest.com_height_m << " cm above the table, " << rest.stable_facets << " of " << rest.facets
+              << " facets stable, " << rest.topples << " topples from the facet nearest -z" << std::defaultfloat
+              << '\n';
   }
-  // The strict measures first (experiment_metrics.hpp); the loose one last, for comparison.
+}
+
+/// table.csv, table.md (with the notes on what was simulated and how it was scored), touches.csv,
+/// figure.svg, and with --write-logs every touch's sensor log and truth. Throws OutputError.
+void write_experiment_files(const ExperimentArgs& args, const std::vector<ExperimentObject>& objects,
+                            const ExperimentResult& result) {
+  namespace fs = std::filesystem;
+  write_table_csv(result.table, (fs::path(args.out_dir) / "table.csv").string());
+  std::ostringstream notes;
+  notes << "Simulated: " << objects.size() << " objects, " << args.config.touches_per_object << " touches each, seed "
+        << args.config.seed << ", noise scale " << format_number(args.config.noise_scale) << ", perceived pose error "
+        << format_number(100 * args.config.pose_error_m) << " cm per axis" << model_errors_note(args.config)
+        << ". Scored at each touch's last frame (the hold), one-to-one within "
+        << format_number(100 * args.config.metrics.match_radius_m)
+        << " cm; persistence over every frame in contact; latency from "
+        << "the first true contact of " << format_number(args.config.metrics.started_force_n)
+        << " N to the first started event within the match radius (in brackets: the touches that have one). The "
+           "loose column "
+        << "is the earlier measure (nearest contact of any frame within "
+        << format_number(100 * args.config.metrics.any_frame_radius_m)
+        << " cm, not one-to-one), for comparison only. The seed's figures are from 43 touches on a real robot "
+           "(§4.7.1), "
+        << "scored by hand, one contact a touch.";
+  std::vector<std::string> names;
+  for (const auto& c : args.config.configurations) names.push_back(c.name);
+  std::ostringstream kinds;
+  kinds << "By touch: contacts matched at the hold in touches with one true contact / in touches with two or more (the "
+           "force-torque and range generators are single-contact: of simultaneous contacts they explain one at best):";
+  const auto one = summarize(touches_with(result.scores, false), names),
+             more = summarize(touches_with(result.scores, true), names);
+  for (std::size_t k = 0; k < names.size(); ++k)
+    kinds << " " << names[k] << " " << one[k].detected << "/" << one[k].total << ", " << more[k].detected << "/"
+          << more[k].total << ";";
+  write_table_md(result.table, {notes.str(), kinds.str()}, (fs::path(args.out_dir) / "table.md").string());
+  write_touches_csv(result.scores, (fs::path(args.out_dir) / "touches.csv").string());
+  write_figure_svg(result.scores, names, (fs::path(args.out_dir) / "figure.svg").string());
+  if (args.write_logs) {
+    fs::create_directories(*args.write_logs);
+    for (const ExperimentTouchLog& log : result.logs) {
+      std::ostringstream name;
+      name << log.object << '_' << std::setw(2) << std::setfill('0') << log.touch;
+      write_text(fs::path(*args.write_logs) / (name.str() + ".jsonl"), log.log);
+      write_text(fs::path(*args.write_logs) / (name.str() + ".truth.json"), truth_json(log));
+    }
+  }
+}
+
+/// The table on standard output: the strict measures first (experiment_metrics.hpp); the loose one
+/// last, for comparison, and the seed's figures beside.
+void print_table(const ExperimentResult& result) {
   std::cout << std::left << std::setw(22) << "configuration" << std::setw(16) << "matched" << std::setw(10) << "touches"
             << std::setw(8) << "eps cm" << std::setw(10) << "sigma cm" << std::setw(7) << "false" << std::setw(9)
             << "persist" << std::setw(10) << "latency s"
@@ -251,7 +247,11 @@ int experiment(ExperimentArgs& args) {
       if (r.configuration == s.configuration) std::cout << s.detected << "/" << s.total << "  " << s.epsilon_cm;
     std::cout << '\n';
   }
-  // The logs are generated, so a failure is ours or the config's: say which, never only the status.
+}
+
+/// What failed, on standard error: the logs are generated, so a failure is ours or the config's: say
+/// which, never only the status.
+void report_failures(const ExperimentResult& result, const std::string& out_dir) {
   constexpr std::size_t kShown = 10;
   for (std::size_t i = 0; i < result.failure_messages.size() && i < kShown; ++i)
     std::cerr << "contactfuse experiment: " << result.failure_messages[i] << '\n';
@@ -260,9 +260,39 @@ int experiment(ExperimentArgs& args) {
   if (result.generator_failures > 0)
     std::cerr << "contactfuse experiment: " << result.generator_failures
               << " generator runs or records failed (exit status 1)\n";
-  std::cerr << "contactfuse experiment: outputs in " << args.out_dir
-            << "/ (table.csv, table.md, touches.csv, figure.svg, "
+  std::cerr << "contactfuse experiment: outputs in " << out_dir << "/ (table.csv, table.md, touches.csv, figure.svg, "
             << "hypotheses.ply, hypotheses.ot)\n";
+}
+
+int experiment(ExperimentArgs& args) {
+  namespace fs = std::filesystem;
+  std::optional<RobotDescription> model;
+  try {
+    apply_experiment_options(args);
+    model = load_robot_description(args.robot_dir);
+  } catch (const Error& e) {
+    return usage_error("experiment", e.what());
+  }
+  for (const std::string& w : model->spheres.warnings) std::cerr << "contactfuse experiment: warning: " << w << '\n';
+  const std::vector<ExperimentObject> objects = resolve_objects(args);
+  std::error_code error;
+  fs::create_directories(args.out_dir, error);
+  if (error) return usage_error("experiment", "cannot create output folder '" + args.out_dir + "': " + error.message());
+  args.config.space_prefix = (fs::path(args.out_dir) / "hypotheses").string();
+  ExperimentResult result;
+  try {
+    result = run_experiment(*model, objects, args.config, touch_progress());
+    report_resting_poses(result, objects);
+    for (const std::string& note : result.notes) std::cerr << "contactfuse experiment: note: " << note << '\n';
+    write_experiment_files(args, objects, result);
+  } catch (const OutputError& e) {
+    std::cerr << "contactfuse experiment: " << e.what() << '\n';
+    return 2;
+  } catch (const Error& e) {  // a mesh that cannot be read, an object no approach reaches
+    return usage_error("experiment", e.what());
+  }
+  print_table(result);
+  report_failures(result, args.out_dir);
   return result.generator_failures > 0 ? 1 : 0;
 }
 

@@ -124,20 +124,22 @@ std::string load_topics(const char* verb, GenerateArgs& args, const std::string&
   return file;
 }
 
-int generate(const char* verb, bool run, GenerateArgs& args) {
-  namespace fs = std::filesystem;
-  if (run) {
-    if (args.shard && !args.out_dir) return usage_error(verb, "--shard needs --out-dir");
-    if (!args.out_dir && args.inputs.size() > 1) return usage_error(verb, "several logs need --out-dir DIR");
-    if (args.out_dir && args.output != "-") return usage_error(verb, "-o and --out-dir exclude each other");
-    if (args.out_dir && args.frame_output.save_space)
-      return usage_error(verb, "--save-space takes one log, not --out-dir");
-    if (args.out_dir && std::find(args.inputs.begin(), args.inputs.end(), "-") != args.inputs.end())
-      return usage_error(verb, "--out-dir reads files, not standard input (-)");
-    if (!args.out_dir) args.input = args.inputs.front();
-  }
-  RunConfig config;
-  std::optional<RobotDescription> model;
+/// The option combinations `run` refuses (usage errors), before anything is read; nullopt when they hold.
+std::optional<int> refuse_run_options(const char* verb, GenerateArgs& args) {
+  if (args.shard && !args.out_dir) return usage_error(verb, "--shard needs --out-dir");
+  if (!args.out_dir && args.inputs.size() > 1) return usage_error(verb, "several logs need --out-dir DIR");
+  if (args.out_dir && args.output != "-") return usage_error(verb, "-o and --out-dir exclude each other");
+  if (args.out_dir && args.frame_output.save_space)
+    return usage_error(verb, "--save-space takes one log, not --out-dir");
+  if (args.out_dir && std::find(args.inputs.begin(), args.inputs.end(), "-") != args.inputs.end())
+    return usage_error(verb, "--out-dir reads files, not standard input (-)");
+  if (!args.out_dir) args.input = args.inputs.front();
+  return std::nullopt;
+}
+
+/// The run config (with the options that override it, validated) and the robot description.
+std::optional<int> load_config_and_robot(const char* verb, GenerateArgs& args, RunConfig& config,
+                                         std::optional<RobotDescription>& model) {
   try {
     if (args.config_path) config = load_run_config(*args.config_path);
     if (args.threads) config.generators.threads = config.integrator.threads = *args.threads;
@@ -154,21 +156,15 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   }
   for (const std::string& w : model->spheres.warnings)
     std::cerr << "contactfuse " << verb << ": warning: " << w << '\n';
-  if (run && args.out_dir) {
-    if (args.bag_out) return usage_error(verb, "--bag-out takes one log, not --out-dir");
-    return run_batch(args, config, *model);
-  }
-  const RobotModel& robot = model->robot;
-  const SensorModel& sensors = model->sensors;
-  std::optional<GeneratorSet> generators;
-  try {
-    generators.emplace(robot, sensors, config.generators);
-  } catch (const std::exception& e) {  // ModelError, InputError, SceneError; bad_alloc for absurd sizes
-    return usage_error(verb, std::string("config: ") + e.what());
-  }
+  return std::nullopt;
+}
 
+/// The sensor log, opened in its format (JSON Lines, .cfl or a ROS bag with its topic map, whose file
+/// goes to `topics_file`).
+std::optional<int> open_log(const char* verb, bool run, GenerateArgs& args, std::optional<LogInput>& log,
+                            std::string& topics_file) {
+  namespace fs = std::filesystem;
   GenerateStreamOptions& options = args.stream;
-  std::optional<LogInput> log;
   if (args.input != "-") {
     std::error_code error;
     if (fs::is_directory(args.input, error))
@@ -182,7 +178,6 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   } catch (const InputError& e) {
     return usage_error(verb, e.what());
   }
-  std::string topics_file;
   if (log->format() == LogFormat::kRosBag) {
     int status = 0;
     topics_file = load_topics(verb, args, args.input, status);
@@ -191,6 +186,109 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
     std::cerr << "contactfuse " << verb << ": warning: --topics is for ROS bags; '" << args.input
               << "' is not one, so it is not read\n";
   }
+  return std::nullopt;
+}
+
+/// --bag-out: the same frames as a ROS bag, written aside and renamed when complete, like -o; each
+/// frame reaches it through options.on_frame.
+std::optional<int> open_bag_output(const char* verb, GenerateArgs& args, const RobotModel& robot,
+                                   std::vector<ReadFile>& reads, OutputFile& bag_file,
+                                   std::optional<RosBagFrameWriter>& bag) {
+  namespace fs = std::filesystem;
+  // The frames file is not there yet (or is standard output): compared by name and by what
+  // standard output is.
+  std::error_code e1, e2;
+  if (*args.bag_out == "-" ||
+      (args.output != "-" && fs::weakly_canonical(*args.bag_out, e1) == fs::weakly_canonical(args.output, e2)))
+    return usage_error(verb,
+                       "--bag-out '" + *args.bag_out + "' is where -o writes the frames: give the bag another name");
+  if (args.output == "-") reads.push_back({"standard output", "/dev/stdout"});
+  if (const auto error = open_output(*args.bag_out, reads, bag_file)) return usage_error(verb, *error);
+  bag_file.stream().close();  // rosbag writes it by name
+  std::string root;
+  for (const RobotLink& link : robot.links())
+    if (link.parent_joint < 0) root = link.name;
+  try {
+    bag.emplace(bag_file.partial(), root, *args.bag_out);
+  } catch (const OutputError& e) {
+    return usage_error(verb, e.what());
+  }
+  args.stream.on_frame = [&bag](const Frame& frame, const Integrator& fused) { bag->write(frame, fused.space()); };
+  return std::nullopt;
+}
+
+/// After the log: what failed on the way (exit status 2), else the outputs put in place, the bag
+/// first (a bag that cannot be finished leaves neither output in place).
+std::optional<int> finish_outputs(const char* verb, const GenerateArgs& args, const GenerateStats& stats,
+                                  const LogInput& log, const std::ostream& out, OutputFile& out_file,
+                                  std::optional<RosBagFrameWriter>& bag, OutputFile& bag_file) {
+  if (stats.sink_failed) {  // --bag-out: reported where it happened, with the bag's name
+    std::cerr << "contactfuse " << verb << ": stopped at record " << stats.records
+              << ": the ROS bag could not be written\n";
+    return 2;
+  }
+  if (stats.write_failed || !out) {
+    std::cerr << "contactfuse " << verb << ": write error on '" << (out_file.is_open() ? args.output : "<stdout>")
+              << "'; stopped at record " << stats.records << '\n';
+    return 2;
+  }
+  if (log.read_failed()) {
+    std::cerr << "contactfuse " << verb << ": read error on '" << args.input << "' after record " << stats.records
+              << '\n';
+    return 2;
+  }
+  if (bag) {
+    try {
+      bag->close();
+    } catch (const OutputError& e) {
+      std::cerr << "contactfuse " << verb << ": " << e.what() << '\n';
+      return 2;
+    }
+  }
+  if (const int status = commit_output(verb, out_file)) return status;
+  if (bag)
+    if (const int status = commit_output(verb, bag_file)) return status;
+  return std::nullopt;
+}
+
+/// The last line on standard error: what was read, generated and written, and what went wrong.
+void print_summary(const char* verb, bool run, const GenerateStats& stats) {
+  std::cerr << "contactfuse " << verb << ": " << stats.records << " records read, " << stats.rejected << " rejected, "
+            << stats.sensor_frames << " sensor frames, " << stats.clouds << " clouds";
+  if (run) std::cerr << ", " << stats.frames << " frames written";
+  if (stats.failures > 0) std::cerr << "; " << stats.failures << " generator or fusion failures";
+  if (run && stats.pending_clouds > 0)
+    std::cerr << "; " << stats.pending_clouds << " clouds after the last frame completed no frame";
+  if (stats.dropped_points > 0)
+    std::cerr << "; " << stats.dropped_points << " points without depth (NaN, in PCD files or PointCloud2) dropped";
+  if (stats.damaged) std::cerr << "; the log is damaged: it was read up to the damage reported above";
+  std::cerr << '\n';
+}
+
+int generate(const char* verb, bool run, GenerateArgs& args) {
+  namespace fs = std::filesystem;
+  if (run)
+    if (const auto refused = refuse_run_options(verb, args)) return *refused;
+  RunConfig config;
+  std::optional<RobotDescription> model;
+  if (const auto failed = load_config_and_robot(verb, args, config, model)) return *failed;
+  if (run && args.out_dir) {
+    if (args.bag_out) return usage_error(verb, "--bag-out takes one log, not --out-dir");
+    return run_batch(args, config, *model);
+  }
+  const RobotModel& robot = model->robot;
+  const SensorModel& sensors = model->sensors;
+  std::optional<GeneratorSet> generators;
+  try {
+    generators.emplace(robot, sensors, config.generators);
+  } catch (const std::exception& e) {  // ModelError, InputError, SceneError; bad_alloc for absurd sizes
+    return usage_error(verb, std::string("config: ") + e.what());
+  }
+  std::optional<LogInput> log;
+  std::string topics_file;
+  if (const auto failed = open_log(verb, run, args, log, topics_file)) return *failed;
+
+  GenerateStreamOptions& options = args.stream;
   options.output_format = LogFormat::kJsonl;  // run writes frames
   if (!run)
     if (const auto error = log_output_format(args.output, args.output_format, LogFormat::kJsonl, options.output_format))
@@ -205,77 +303,23 @@ int generate(const char* verb, bool run, GenerateArgs& args) {
   if (!topics_file.empty()) reads.push_back({"topic map", topics_file});
   if (const auto error = open_output(args.output, reads, out_file)) return usage_error(verb, *error);
   std::ostream& out = out_file.is_open() ? static_cast<std::ostream&>(out_file.stream()) : std::cout;
-
   std::optional<Integrator> integrator;
   if (run) integrator.emplace(config.integrator);
-  // --bag-out: the same frames as a ROS bag, written aside and renamed when complete, like -o.
   OutputFile bag_file;
   std::optional<RosBagFrameWriter> bag;
-  if (args.bag_out) {
-    // The frames file is not there yet (or is standard output): compared by name and by what
-    // standard output is.
-    std::error_code e1, e2;
-    if (*args.bag_out == "-" ||
-        (args.output != "-" && fs::weakly_canonical(*args.bag_out, e1) == fs::weakly_canonical(args.output, e2)))
-      return usage_error(verb,
-                         "--bag-out '" + *args.bag_out + "' is where -o writes the frames: give the bag another name");
-    if (args.output == "-") reads.push_back({"standard output", "/dev/stdout"});
-    if (const auto error = open_output(*args.bag_out, reads, bag_file)) return usage_error(verb, *error);
-    bag_file.stream().close();  // rosbag writes it by name
-    std::string root;
-    for (const RobotLink& link : robot.links())
-      if (link.parent_joint < 0) root = link.name;
-    try {
-      bag.emplace(bag_file.partial(), root, *args.bag_out);
-    } catch (const OutputError& e) {
-      return usage_error(verb, e.what());
-    }
-    options.on_frame = [&bag](const Frame& frame, const Integrator& fused) { bag->write(frame, fused.space()); };
-  }
+  if (args.bag_out)
+    if (const auto failed = open_bag_output(verb, args, robot, reads, bag_file, bag)) return *failed;
+
   GenerateStats stats;
   try {
     stats = generate_log(*log, out, std::cerr, sensors, *generators, integrator ? &*integrator : nullptr, options);
   } catch (const InputError& e) {  // a .cfl hypothesis-cloud log
     return usage_error(verb, e.what());
   }
-  if (stats.sink_failed) {  // --bag-out: reported where it happened, with the bag's name
-    std::cerr << "contactfuse " << verb << ": stopped at record " << stats.records
-              << ": the ROS bag could not be written\n";
-    return 2;
-  }
-  if (stats.write_failed || !out) {
-    std::cerr << "contactfuse " << verb << ": write error on '" << (out_file.is_open() ? args.output : "<stdout>")
-              << "'; stopped at record " << stats.records << '\n';
-    return 2;
-  }
-  if (log->read_failed()) {
-    std::cerr << "contactfuse " << verb << ": read error on '" << args.input << "' after record " << stats.records
-              << '\n';
-    return 2;
-  }
-  if (bag) {  // closed first: a bag that cannot be finished leaves neither output in place
-    try {
-      bag->close();
-    } catch (const OutputError& e) {
-      std::cerr << "contactfuse " << verb << ": " << e.what() << '\n';
-      return 2;
-    }
-  }
-  if (const int status = commit_output(verb, out_file)) return status;
-  if (bag)
-    if (const int status = commit_output(verb, bag_file)) return status;
+  if (const auto failed = finish_outputs(verb, args, stats, *log, out, out_file, bag, bag_file)) return *failed;
   if (integrator)
     if (const int status = save_space_files(verb, args.frame_output, integrator->space())) return status;
-  std::cerr << "contactfuse " << verb << ": " << stats.records << " records read, " << stats.rejected << " rejected, "
-            << stats.sensor_frames << " sensor frames, " << stats.clouds << " clouds";
-  if (run) std::cerr << ", " << stats.frames << " frames written";
-  if (stats.failures > 0) std::cerr << "; " << stats.failures << " generator or fusion failures";
-  if (run && stats.pending_clouds > 0)
-    std::cerr << "; " << stats.pending_clouds << " clouds after the last frame completed no frame";
-  if (stats.dropped_points > 0)
-    std::cerr << "; " << stats.dropped_points << " points without depth (NaN, in PCD files or PointCloud2) dropped";
-  if (stats.damaged) std::cerr << "; the log is damaged: it was read up to the damage reported above";
-  std::cerr << '\n';
+  print_summary(verb, run, stats);
   return stats.rejected > 0 || stats.failures > 0 || stats.damaged ? 1 : 0;
 }
 

@@ -121,148 +121,215 @@ std::optional<std::uint64_t> whole(const std::string& word) {
   return v;
 }
 
+/// The header fields the checks need, as the lines up to DATA give them (nothing checked yet).
+struct PcdHeader {
+  std::vector<std::string> fields, types;
+  std::vector<std::uint64_t> sizes, counts;
+  std::optional<std::uint64_t> width, height, points;
+  std::string data;  // the DATA kind; empty until the DATA line is read
+};
+
+/// The error for a pcd file that fails a header check.
+InputError pcd_error(const std::string& path, const std::string& why) {
+  return InputError("pcd file '" + path + "': " + why);
+}
+
+/// Appends the whole numbers of a SIZE or COUNT line to `out`.
+void append_whole_numbers(const std::string& path, const std::string& key, const std::vector<std::string>& words,
+                          std::vector<std::uint64_t>& out) {
+  for (const std::string& w : words) {
+    const auto v = whole(w);
+    if (!v) throw pcd_error(path, key + " must list whole numbers, got '" + w.substr(0, 20) + "'");
+    out.push_back(*v);
+  }
+}
+
+/// The one whole number of a WIDTH, HEIGHT or POINTS line.
+std::uint64_t one_whole_number(const std::string& path, const std::string& key, const std::vector<std::string>& words) {
+  const std::optional<std::uint64_t> v = words.size() == 1 ? whole(words[0]) : std::nullopt;
+  if (!v) throw pcd_error(path, key + " must be one whole number");
+  return *v;
+}
+
+/// Records header line `n` (from 0, comments counted) in `header`; refuses a line that is no PCD header line.
+void parse_pcd_header_line(const std::string& path, const std::string& line, int n, PcdHeader& header) {
+  std::istringstream words(line);
+  std::string key, word;
+  words >> key;
+  std::vector<std::string> rest;
+  while (words >> word) rest.push_back(word);
+  if (key == "FIELDS") {
+    header.fields = rest;
+  } else if (key == "TYPE") {
+    header.types = rest;
+  } else if (key == "SIZE") {
+    append_whole_numbers(path, key, rest, header.sizes);
+  } else if (key == "COUNT") {
+    append_whole_numbers(path, key, rest, header.counts);
+  } else if (key == "WIDTH") {
+    header.width = one_whole_number(path, key, rest);
+  } else if (key == "HEIGHT") {
+    header.height = one_whole_number(path, key, rest);
+  } else if (key == "POINTS") {
+    header.points = one_whole_number(path, key, rest);
+  } else if (key == "DATA") {
+    header.data = rest.empty() ? "?" : rest[0];
+  } else if (key != "VERSION" && key != "VIEWPOINT") {
+    // Nothing of the file is quoted: a path that names some other file (../../etc/passwd) must not
+    // have its contents copied into our messages.
+    throw pcd_error(path, n == 0 || (header.fields.empty() && header.types.empty() && !header.width)
+                              ? std::string("not a PCD file: its first line is not a PCD header line")
+                              : "line " + std::to_string(n + 1) + " of the header is not a PCD header line");
+  }
+}
+
+/// Reads the header lines up to and including DATA (at most 64), leaving `in` at the start of the data.
+PcdHeader read_pcd_header_lines(std::istream& in, const std::string& path) {
+  PcdHeader header;
+  std::string line;
+  for (int n = 0; n < 64 && header.data.empty(); ++n) {
+    if (!std::getline(in, line)) throw pcd_error(path, "the header ends before its DATA line");
+    if (line.empty() || line[0] == '#') continue;
+    parse_pcd_header_line(path, line, n, header);
+  }
+  if (header.data.empty()) throw pcd_error(path, "no DATA line in the first 64 header lines");
+  return header;
+}
+
+/// Checks FIELDS, SIZE, TYPE and COUNT agree and hold sizes PCL reads; returns the bytes of one point.
+std::uint64_t check_pcd_fields(const PcdHeader& header, const std::string& path) {
+  const std::vector<std::string>& fields = header.fields;
+  const std::vector<std::uint64_t>& sizes = header.sizes;
+  const std::vector<std::uint64_t>& counts = header.counts;
+  if (sizes.size() != fields.size() || header.types.size() != fields.size() || counts.size() != fields.size())
+    throw pcd_error(path, "FIELDS, SIZE, TYPE and COUNT list different numbers of entries");
+  std::uint64_t point_bytes = 0;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8)
+      throw pcd_error(path, "SIZE of '" + fields[i] + "' must be 1, 2, 4 or 8");
+    if (counts[i] == 0 || counts[i] > 4096) throw pcd_error(path, "COUNT of '" + fields[i] + "' must be in [1, 4096]");
+    point_bytes += sizes[i] * counts[i];
+  }
+  return point_bytes;
+}
+
+/// Checks the header has x, y and z fields of the one layout PCL's PointXYZ reads (float32).
+void check_pcd_xyz_fields(const PcdHeader& header, const std::string& path) {
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto it = std::find(header.fields.begin(), header.fields.end(), axis);
+    if (it == header.fields.end()) throw pcd_error(path, std::string("no '") + axis + "' field");
+    const auto i = static_cast<std::size_t>(it - header.fields.begin());
+    // PCL would read any other type into a float x, y, z as 0 without a word.
+    if (header.types[i] != "F" || header.sizes[i] != 4 || header.counts[i] != 1)
+      throw pcd_error(path, std::string("field '") + axis +
+                                "' must be TYPE F, SIZE 4, COUNT 1 (float32), as PCL's PointXYZ reads it");
+  }
+}
+
+/// Checks WIDTH, HEIGHT and POINTS agree and bound the allocation; returns the number of points.
+std::uint64_t check_pcd_point_count(const PcdHeader& header, const std::string& path) {
+  constexpr std::uint64_t kMaxPoints = std::uint64_t{1} << 28;  // 268 M points: far beyond any depth image
+  if (!header.width) throw pcd_error(path, "no WIDTH");
+  const std::uint64_t width = *header.width, height = header.height.value_or(1);  // no HEIGHT: one row
+  if (width > kMaxPoints || height > kMaxPoints || width * height > kMaxPoints)
+    throw pcd_error(path, "more than 2^28 points");
+  const std::uint64_t points = header.points.value_or(width * height);
+  if (points != width * height) throw pcd_error(path, "POINTS is not WIDTH x HEIGHT");
+  return points;
+}
+
+/// Refuses data with a line that starts with a header keyword, then puts `in` back at the data's start.
+void reject_header_keywords_in_data(std::istream& in, std::uint64_t header_bytes, const std::string& path) {
+  // PCL 1.13 goes on parsing header lines after DATA: a line of the data that starts with a header
+  // keyword (COLUMNS, WIDTH, ...) is taken as one, and crashes it (found by tests/fuzz, fuzz_pcd).
+  // Refused here, naming nothing of the file; ascii data are numbers and never look like that. The
+  // data is scanned in blocks (a binary body may hold no line break at all); PCL matches a keyword
+  // only at the start of a line.
+  static constexpr const char* kKeywords[] = {"VERSION", "FIELDS", "COLUMNS",   "SIZE",   "TYPE", "COUNT",
+                                              "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  constexpr std::size_t kCarry = 16;  // longer than any keyword
+  std::vector<char> block(std::size_t{1} << 20);
+  std::string window = "\n";  // the data starts a line
+  std::uint64_t window_at = header_bytes - 1;  // file offset of window[0]
+  for (;;) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (got == 0) break;
+    window.append(block.data(), got);
+    const std::size_t scan_end = in ? window.size() - std::min(window.size(), kCarry) : window.size();
+    for (std::size_t i = window.find('\n'); i != std::string::npos && i < scan_end; i = window.find('\n', i + 1))
+      for (const char* k : kKeywords)
+        if (window.compare(i + 1, std::strlen(k), k) == 0)
+          throw pcd_error(path, "byte " + std::to_string(window_at + i + 1) +
+                                    " of the file starts a data line with the header keyword " + k +
+                                    ", which PCL would read as a header line; the file is refused");
+    const std::size_t keep = std::min(window.size(), kCarry);
+    window_at += window.size() - keep;
+    window.erase(0, window.size() - keep);
+    if (!in) break;
+  }
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(header_bytes));
+}
+
+/// Checks the data after the header is long enough for the points in its DATA kind.
+void check_pcd_body_size(const std::string& data, std::uint64_t points, std::uint64_t point_bytes,
+                         std::uint64_t body_bytes, const std::string& path) {
+  // Binary data holds every point; ascii needs at least "x y z\n" a point; compressed data starts with
+  // its two sizes, checked in check_pcd_compressed_sizes.
+  const std::uint64_t need_bytes = data == "binary"  ? points * point_bytes
+                                   : data == "ascii" ? points * 6
+                                   : points > 0      ? 8
+                                                     : 0;
+  if (body_bytes < need_bytes)
+    throw pcd_error(path, "the file is too short for its " + std::to_string(points) + " points (truncated?)");
+}
+
+/// Checks the two size words that start compressed data (read from `in`) against the file and the header.
+void check_pcd_compressed_sizes(std::istream& in, std::uint64_t points, std::uint64_t point_bytes,
+                                std::uint64_t body_bytes, const std::string& path) {
+  // PCL trusts the two 4-byte words after the header (compressed size, then uncompressed size, in the
+  // host's byte order as PCL writes them): it resizes its buffer to the second (4 GB from a 1 KB file)
+  // and maps the first many bytes, past the end of a short file.
+  std::uint32_t size_words[2] = {0, 0};
+  if (!in.read(reinterpret_cast<char*>(size_words), sizeof size_words))
+    throw pcd_error(path, "cannot read the compressed data's sizes");
+  const std::uint64_t packed_bytes = size_words[0], unpacked_bytes = size_words[1];
+  // check_pcd_body_size saw to body_bytes >= 8.
+  if (packed_bytes > body_bytes - 8)
+    throw pcd_error(path, "the compressed data is " + std::to_string(packed_bytes) + " bytes, more than the " +
+                              std::to_string(body_bytes - 8) + " the file holds (truncated?)");
+  if (unpacked_bytes != points * point_bytes)
+    throw pcd_error(path, "the compressed data unpacks to " + std::to_string(unpacked_bytes) + " bytes, not the " +
+                              std::to_string(points) + " points x " + std::to_string(point_bytes) +
+                              " bytes the header declares");
+  // LZF's densest code is a 3-byte back reference copying 264 bytes: no stream expands more than 88 times.
+  if (unpacked_bytes > packed_bytes * 88)
+    throw pcd_error(path, std::to_string(packed_bytes) + " bytes of LZF data cannot unpack to " +
+                              std::to_string(unpacked_bytes) + " bytes");
+}
+
 /// Checks a PCD header before PCL reads the file: Debian's PCL 1.13 dereferences garbage on a file
 /// without a valid header, reads fields it cannot convert as zeros, and allocates whatever the header
 /// claims. Returns the number of points the header declares.
 std::size_t check_pcd_header(const std::string& path, std::uintmax_t file_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("pcd file '" + path + "' cannot be opened");
-  const auto bad = [&](const std::string& why) { return InputError("pcd file '" + path + "': " + why); };
-  constexpr std::uint64_t kMaxPoints = std::uint64_t{1} << 28;  // 268 M points: far beyond any depth image
-  std::vector<std::string> fields, types;
-  std::vector<std::uint64_t> sizes, counts;
-  std::optional<std::uint64_t> width, height, points;
-  std::string line, data;
-  for (int n = 0; n < 64 && data.empty(); ++n) {
-    if (!std::getline(in, line)) throw bad("the header ends before its DATA line");
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream words(line);
-    std::string key, word;
-    words >> key;
-    std::vector<std::string> rest;
-    while (words >> word) rest.push_back(word);
-    const auto numbers = [&](std::vector<std::uint64_t>& out) {
-      for (const std::string& w : rest) {
-        const auto v = whole(w);
-        if (!v) throw bad(key + " must list whole numbers, got '" + w.substr(0, 20) + "'");
-        out.push_back(*v);
-      }
-    };
-    const auto one = [&](std::optional<std::uint64_t>& out) {
-      if (rest.size() != 1 || !(out = whole(rest[0]))) throw bad(key + " must be one whole number");
-    };
-    if (key == "FIELDS") {
-      fields = rest;
-    } else if (key == "TYPE") {
-      types = rest;
-    } else if (key == "SIZE") {
-      numbers(sizes);
-    } else if (key == "COUNT") {
-      numbers(counts);
-    } else if (key == "WIDTH") {
-      one(width);
-    } else if (key == "HEIGHT") {
-      one(height);
-    } else if (key == "POINTS") {
-      one(points);
-    } else if (key == "DATA") {
-      data = rest.empty() ? "?" : rest[0];
-    } else if (key != "VERSION" && key != "VIEWPOINT") {
-      // Nothing of the file is quoted: a path that names some other file (../../etc/passwd) must not
-      // have its contents copied into our messages.
-      throw bad(n == 0 || (fields.empty() && types.empty() && !width)
-                    ? std::string("not a PCD file: its first line is not a PCD header line")
-                    : "line " + std::to_string(n + 1) + " of the header is not a PCD header line");
-    }
-  }
-  if (data.empty()) throw bad("no DATA line in the first 64 header lines");
-  if (data != "ascii" && data != "binary" && data != "binary_compressed")
-    throw bad("DATA must be ascii, binary or binary_compressed");
-  if (counts.empty()) counts.assign(fields.size(), 1);
-  if (sizes.size() != fields.size() || types.size() != fields.size() || counts.size() != fields.size())
-    throw bad("FIELDS, SIZE, TYPE and COUNT list different numbers of entries");
-  std::uint64_t point_bytes = 0;
-  for (std::size_t i = 0; i < fields.size(); ++i) {
-    if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8)
-      throw bad("SIZE of '" + fields[i] + "' must be 1, 2, 4 or 8");
-    if (counts[i] == 0 || counts[i] > 4096) throw bad("COUNT of '" + fields[i] + "' must be in [1, 4096]");
-    point_bytes += sizes[i] * counts[i];
-  }
-  for (const char* axis : {"x", "y", "z"}) {
-    const auto it = std::find(fields.begin(), fields.end(), axis);
-    if (it == fields.end()) throw bad(std::string("no '") + axis + "' field");
-    const auto i = static_cast<std::size_t>(it - fields.begin());
-    // PCL would read any other type into a float x, y, z as 0 without a word.
-    if (types[i] != "F" || sizes[i] != 4 || counts[i] != 1)
-      throw bad(std::string("field '") + axis +
-                "' must be TYPE F, SIZE 4, COUNT 1 (float32), as PCL's PointXYZ reads it");
-  }
-  if (!width) throw bad("no WIDTH");
-  if (!height) height = 1;
-  if (*width > kMaxPoints || *height > kMaxPoints || *width * *height > kMaxPoints) throw bad("more than 2^28 points");
-  if (!points) points = *width * *height;
-  if (*points != *width * *height) throw bad("POINTS is not WIDTH x HEIGHT");
-  const auto header = static_cast<std::uint64_t>(std::max<std::streamoff>(in.tellg(), 0));
-  {
-    // PCL 1.13 goes on parsing header lines after DATA: a line of the data that starts with a header
-    // keyword (COLUMNS, WIDTH, ...) is taken as one, and crashes it (found by tests/fuzz, fuzz_pcd).
-    // Refused here, naming nothing of the file; ascii data are numbers and never look like that. The
-    // data is scanned in blocks (a binary body may hold no line break at all); PCL matches a keyword
-    // only at the start of a line.
-    static constexpr const char* kKeywords[] = {"VERSION", "FIELDS", "COLUMNS",   "SIZE",   "TYPE", "COUNT",
-                                                "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
-    constexpr std::size_t kCarry = 16;  // longer than any keyword
-    std::vector<char> block(std::size_t{1} << 20);
-    std::string window = "\n";  // the data starts a line
-    std::uint64_t window_at = header - 1;  // file offset of window[0]
-    for (;;) {
-      in.read(block.data(), static_cast<std::streamsize>(block.size()));
-      const auto got = static_cast<std::size_t>(in.gcount());
-      if (got == 0) break;
-      window.append(block.data(), got);
-      const std::size_t scan_end = in ? window.size() - std::min(window.size(), kCarry) : window.size();
-      for (std::size_t i = window.find('\n'); i != std::string::npos && i < scan_end; i = window.find('\n', i + 1))
-        for (const char* k : kKeywords)
-          if (window.compare(i + 1, std::strlen(k), k) == 0)
-            throw bad("byte " + std::to_string(window_at + i + 1) +
-                      " of the file starts a data line with the header keyword " + k +
-                      ", which PCL would read as a header line; the file is refused");
-      const std::size_t keep = std::min(window.size(), kCarry);
-      window_at += window.size() - keep;
-      window.erase(0, window.size() - keep);
-      if (!in) break;
-    }
-    in.clear();
-    in.seekg(static_cast<std::streamoff>(header));
-  }
-  const std::uint64_t body = file_bytes > header ? file_bytes - header : 0;
-  // Binary data holds every point; ascii needs at least "x y z\n" a point; compressed data starts with
-  // its two sizes, checked below.
-  const bool compressed = data == "binary_compressed";
-  const std::uint64_t need = data == "binary"  ? *points * point_bytes
-                             : data == "ascii" ? *points * 6
-                             : *points > 0     ? 8
-                                               : 0;
-  if (body < need) throw bad("the file is too short for its " + std::to_string(*points) + " points (truncated?)");
-  if (compressed && *points > 0) {
-    // PCL trusts the two 4-byte words after the header (compressed size, then uncompressed size, in the
-    // host's byte order as PCL writes them): it resizes its buffer to the second (4 GB from a 1 KB file)
-    // and maps the first many bytes, past the end of a short file.
-    std::uint32_t size_words[2] = {0, 0};
-    if (!in.read(reinterpret_cast<char*>(size_words), sizeof size_words))
-      throw bad("cannot read the compressed data's sizes");
-    const std::uint64_t packed = size_words[0], unpacked = size_words[1];
-    if (packed > body - 8)
-      throw bad("the compressed data is " + std::to_string(packed) + " bytes, more than the " +
-                std::to_string(body - 8) + " the file holds (truncated?)");
-    if (unpacked != *points * point_bytes)
-      throw bad("the compressed data unpacks to " + std::to_string(unpacked) + " bytes, not the " +
-                std::to_string(*points) + " points x " + std::to_string(point_bytes) + " bytes the header declares");
-    // LZF's densest code is a 3-byte back reference copying 264 bytes: no stream expands more than 88 times.
-    if (unpacked > packed * 88)
-      throw bad(std::to_string(packed) + " bytes of LZF data cannot unpack to " + std::to_string(unpacked) + " bytes");
-  }
-  return static_cast<std::size_t>(*points);
+  PcdHeader header = read_pcd_header_lines(in, path);
+  if (header.data != "ascii" && header.data != "binary" && header.data != "binary_compressed")
+    throw pcd_error(path, "DATA must be ascii, binary or binary_compressed");
+  if (header.counts.empty()) header.counts.assign(header.fields.size(), 1);  // no COUNT line: one of each field
+  const std::uint64_t point_bytes = check_pcd_fields(header, path);
+  check_pcd_xyz_fields(header, path);
+  const std::uint64_t points = check_pcd_point_count(header, path);
+
+  const auto header_bytes = static_cast<std::uint64_t>(std::max<std::streamoff>(in.tellg(), 0));
+  reject_header_keywords_in_data(in, header_bytes, path);  // leaves `in` back at the data's start
+  const std::uint64_t body_bytes = file_bytes > header_bytes ? file_bytes - header_bytes : 0;
+  check_pcd_body_size(header.data, points, point_bytes, body_bytes, path);
+  if (header.data == "binary_compressed" && points > 0)
+    check_pcd_compressed_sizes(in, points, point_bytes, body_bytes, path);
+  return static_cast<std::size_t>(points);
 }
 
 /// Reads x, y, z; points without depth (NaN or infinite, as an organised cloud marks them) are dropped

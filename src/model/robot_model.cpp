@@ -91,6 +91,148 @@ class UrdfMessages {
   ConsoleBridgeCapture capture_;
 };
 
+/// urdfdom's model of `xml`. Throws, with what urdfdom said into `messages`, when it refuses the text,
+/// and when the model has no root: the walk over the tree starts there.
+urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& file,
+                                         const UrdfMessages& messages) {
+  urdf::ModelInterfaceSharedPtr urdf;
+  try {
+    urdf = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {  // some malformed values throw from inside urdfdom
+    throw ModelError(file + ": not a valid URDF robot description (" + e.what() + ")" + messages.reason());
+  }
+  if (!urdf) throw ModelError(file + ": not a valid URDF robot description" + messages.reason());
+  if (!urdf->getRoot()) throw ModelError(file + ": URDF has no root link");
+  return urdf;
+}
+
+/// RobotLink::collision of a link: its first <collision> geometry, for messages only; "" when none.
+std::string collision_description(const urdf::Link& link) {
+  const urdf::CollisionSharedPtr c =
+      link.collision ? link.collision : (link.collision_array.empty() ? nullptr : link.collision_array.front());
+  if (!c || !c->geometry) return "";
+  switch (c->geometry->type) {
+    case urdf::Geometry::MESH: return "mesh '" + static_cast<const urdf::Mesh&>(*c->geometry).filename + "'";
+    case urdf::Geometry::BOX: return "box";
+    case urdf::Geometry::CYLINDER: return "cylinder";
+    case urdf::Geometry::SPHERE: return "sphere";
+  }
+  return "";  // a geometry type newer than this switch: described as none
+}
+
+/// Appends link `name` of `robot` under the next index, reached through joint `parent_joint` (-1: the root).
+void add_link(const urdf::ModelInterface& robot, const std::string& name, int parent_joint,
+              std::vector<RobotLink>& links, std::unordered_map<std::string, int>& link_by_name) {
+  link_by_name.emplace(name, static_cast<int>(links.size()));
+  const urdf::LinkConstSharedPtr link = robot.getLink(name);
+  links.push_back(RobotLink{name, parent_joint, link ? collision_description(*link) : ""});
+}
+
+/// The child link of joint `j` below `parent`. Throws unless the walk meets it for the first time:
+/// urdfdom accepts a joint back to its own link, cycles and links with two parents once there is a
+/// root, and a child link it does not have.
+urdf::LinkConstSharedPtr new_child_link(const urdf::ModelInterface& robot, const urdf::Joint& j,
+                                        const urdf::Link& parent, const std::string& file,
+                                        const std::vector<RobotLink>& links, const std::vector<RobotJoint>& joints,
+                                        const std::unordered_map<std::string, int>& link_by_name) {
+  if (j.child_link_name == parent.name)
+    throw ModelError(file + ": joint '" + j.name + "' has link '" + parent.name + "' as both parent and child");
+  if (const auto seen = link_by_name.find(j.child_link_name); seen != link_by_name.end()) {
+    const int before = links[static_cast<std::size_t>(seen->second)].parent_joint;
+    throw ModelError(file + ": joint '" + j.name + "' leads back to link '" + j.child_link_name + "', which " +
+                     (before < 0 ? std::string("is the root")
+                                 : "joint '" + joints[static_cast<std::size_t>(before)].name + "' already reaches") +
+                     ": the joints must form a tree (no cycles, one parent a link)");
+  }
+  urdf::LinkConstSharedPtr child = robot.getLink(j.child_link_name);
+  if (!child) throw ModelError(file + ": joint '" + j.name + "' names unknown link '" + j.child_link_name + "'");
+  return child;
+}
+
+/// Our type of URDF joint `j`; throws for the types forward kinematics does not move.
+JointType joint_type_of(const urdf::Joint& j, const std::string& file) {
+  switch (j.type) {
+    case urdf::Joint::FIXED: return JointType::kFixed;
+    case urdf::Joint::REVOLUTE: return JointType::kRevolute;
+    case urdf::Joint::CONTINUOUS: return JointType::kContinuous;
+    case urdf::Joint::PRISMATIC: return JointType::kPrismatic;
+    default:
+      throw ModelError(file + ": joint '" + j.name +
+                       "' is floating, planar or unknown; supported are fixed, "
+                       "revolute, continuous and prismatic");
+  }
+}
+
+/// Whether joint `j`'s <mimic> is followed: a fixed joint has no value to take from its leader.
+bool follows_mimic(const urdf::Joint& j, JointType type) { return j.mimic && type != JointType::kFixed; }
+
+/// Joint `j` as ours, checked: name, type, origin, unit axis, limits and mimic rule. Its links and
+/// mimic leader are indices the walk and resolve_mimic_leaders fill in.
+RobotJoint joint_from_urdf(const urdf::Joint& j, const std::string& file) {
+  RobotJoint joint;
+  joint.name = j.name;
+  joint.type = joint_type_of(j, file);
+  joint.origin = to_isometry(j.parent_to_joint_origin_transform);
+  const Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
+  if (joint.type != JointType::kFixed) {
+    if (!(axis.norm() > 0.0)) throw ModelError(file + ": joint '" + j.name + "' has a zero axis");
+    joint.axis = axis.normalized();
+  }
+  if ((joint.type == JointType::kRevolute || joint.type == JointType::kPrismatic) && j.limits) {
+    joint.limited = true;
+    joint.lower = j.limits->lower;
+    joint.upper = j.limits->upper;
+    if (!(joint.lower <= joint.upper))
+      throw ModelError(file + ": joint '" + j.name + "' has lower limit above upper limit");
+  }
+  if (follows_mimic(j, joint.type)) {
+    joint.mimic_multiplier = j.mimic->multiplier;
+    joint.mimic_offset = j.mimic->offset;
+    if (!std::isfinite(joint.mimic_multiplier) || !std::isfinite(joint.mimic_offset))
+      throw ModelError(file + ": joint '" + j.name + "' has a mimic multiplier or offset that is not finite");
+  }
+  return joint;
+}
+
+/// A <mimic> joint's index and the name of the joint it follows, in the order the walk met them.
+using MimicNames = std::vector<std::pair<int, std::string>>;
+
+/// Sets each <mimic> joint's mimic_of; throws for a leader the URDF does not have or that is fixed.
+void resolve_mimic_leaders(const MimicNames& mimics, const std::unordered_map<std::string, int>& joint_by_name,
+                           const std::string& file, std::vector<RobotJoint>& joints) {
+  for (const auto& [follower, leader_name] : mimics) {
+    RobotJoint& joint = joints[static_cast<std::size_t>(follower)];
+    const auto found = joint_by_name.find(leader_name);
+    if (found == joint_by_name.end())
+      throw ModelError(file + ": joint '" + joint.name + "' mimics joint '" + leader_name +
+                       "', which is not in the URDF");
+    const int leader = found->second;
+    if (joints[static_cast<std::size_t>(leader)].type == JointType::kFixed)
+      throw ModelError(file + ": joint '" + joint.name + "' mimics joint '" + leader_name + "', which is fixed");
+    joint.mimic_of = leader;
+  }
+}
+
+/// The <mimic> joints, each after the joint it follows (a follower may lead another), for
+/// joint_positions to fill in one pass; throws for a ring of mimics, which has no first value.
+std::vector<int> mimic_order(const MimicNames& mimics, const std::vector<RobotJoint>& joints, const std::string& file) {
+  std::vector<int> order;
+  std::vector<char> placed(joints.size(), 0);
+  for (std::size_t j = 0; j < joints.size(); ++j) placed[j] = joints[j].mimic_of < 0;
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (const auto& [follower, name] : mimics) {
+      const auto f = static_cast<std::size_t>(follower);
+      if (placed[f] || !placed[static_cast<std::size_t>(joints[f].mimic_of)]) continue;
+      placed[f] = 1, progress = true;
+      order.push_back(follower);
+    }
+  }
+  if (order.size() != mimics.size())
+    throw ModelError(file + ": the <mimic> joints follow each other in a ring; one of them must move on its own");
+  return order;
+}
+
 }  // namespace
 
 const char* to_string(JointType type) { return name_of(kJointTypeNames, type); }
@@ -104,14 +246,7 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
   // urdfdom says why it refuses a file through console_bridge, on stderr: its words are caught here
   // and carried by our error instead. Handler and level are process-wide, so both are put back.
   UrdfMessages messages;
-  urdf::ModelInterfaceSharedPtr urdf;
-  try {
-    urdf = urdf::parseURDF(xml);
-  } catch (const std::exception& e) {  // some malformed values throw from inside urdfdom
-    throw ModelError(file + ": not a valid URDF robot description (" + e.what() + ")" + messages.reason());
-  }
-  if (!urdf) throw ModelError(file + ": not a valid URDF robot description" + messages.reason());
-  if (!urdf->getRoot()) throw ModelError(file + ": URDF has no root link");
+  const urdf::ModelInterfaceSharedPtr urdf = parse_urdf(xml, file, messages);
 
   RobotModel model;
   model.name_ = urdf->getName();
@@ -119,109 +254,30 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
   // Breadth-first from the root: joints come parents first, which is the order FK walks them, and a
   // link's index is above its parent's. Each link is reached once: urdfdom accepts joints that go round
   // in a cycle or give a link two parents as long as there is a root, and the walk must not follow them.
-  const auto add_link = [&](const std::string& name, int parent_joint) {
-    model.link_by_name_.emplace(name, static_cast<int>(model.links_.size()));
-    RobotLink link{name, parent_joint, ""};
-    if (const urdf::LinkConstSharedPtr l = urdf->getLink(name)) {
-      const urdf::CollisionSharedPtr c =
-          l->collision ? l->collision : (l->collision_array.empty() ? nullptr : l->collision_array.front());
-      if (c && c->geometry) {
-        switch (c->geometry->type) {
-          case urdf::Geometry::MESH:
-            link.collision = "mesh '" + static_cast<const urdf::Mesh&>(*c->geometry).filename + "'";
-            break;
-          case urdf::Geometry::BOX: link.collision = "box"; break;
-          case urdf::Geometry::CYLINDER: link.collision = "cylinder"; break;
-          case urdf::Geometry::SPHERE: link.collision = "sphere"; break;
-        }
-      }
-    }
-    model.links_.push_back(std::move(link));
-  };
-  std::vector<std::pair<int, std::string>> mimics;  // a <mimic> joint and the name of the joint it follows
+  MimicNames mimics;
   std::queue<std::pair<urdf::LinkConstSharedPtr, int>> todo;  // a link and its index
   todo.push({urdf->getRoot(), 0});
-  add_link(urdf->getRoot()->name, -1);
+  add_link(*urdf, urdf->getRoot()->name, -1, model.links_, model.link_by_name_);
   while (!todo.empty()) {
     const auto [link, parent] = todo.front();
     todo.pop();
     for (const urdf::JointSharedPtr& j : link->child_joints) {
-      if (j->child_link_name == link->name)
-        throw ModelError(file + ": joint '" + j->name + "' has link '" + link->name + "' as both parent and child");
-      if (const auto seen = model.link_by_name_.find(j->child_link_name); seen != model.link_by_name_.end()) {
-        const int before = model.links_[static_cast<std::size_t>(seen->second)].parent_joint;
-        throw ModelError(
-            file + ": joint '" + j->name + "' leads back to link '" + j->child_link_name + "', which " +
-            (before < 0 ? std::string("is the root")
-                        : "joint '" + model.joints_[static_cast<std::size_t>(before)].name + "' already reaches") +
-            ": the joints must form a tree (no cycles, one parent a link)");
-      }
-      const urdf::LinkConstSharedPtr child = urdf->getLink(j->child_link_name);
-      if (!child) throw ModelError(file + ": joint '" + j->name + "' names unknown link '" + j->child_link_name + "'");
-      RobotJoint joint;
-      joint.name = j->name;
-      switch (j->type) {
-        case urdf::Joint::FIXED: joint.type = JointType::kFixed; break;
-        case urdf::Joint::REVOLUTE: joint.type = JointType::kRevolute; break;
-        case urdf::Joint::CONTINUOUS: joint.type = JointType::kContinuous; break;
-        case urdf::Joint::PRISMATIC: joint.type = JointType::kPrismatic; break;
-        default:
-          throw ModelError(file + ": joint '" + j->name +
-                           "' is floating, planar or unknown; supported are fixed, "
-                           "revolute, continuous and prismatic");
-      }
-      joint.origin = to_isometry(j->parent_to_joint_origin_transform);
-      const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
-      if (joint.type != JointType::kFixed) {
-        if (!(axis.norm() > 0.0)) throw ModelError(file + ": joint '" + j->name + "' has a zero axis");
-        joint.axis = axis.normalized();
-      }
-      if ((joint.type == JointType::kRevolute || joint.type == JointType::kPrismatic) && j->limits) {
-        joint.limited = true;
-        joint.lower = j->limits->lower;
-        joint.upper = j->limits->upper;
-        if (!(joint.lower <= joint.upper))
-          throw ModelError(file + ": joint '" + j->name + "' has lower limit above upper limit");
-      }
-      if (j->mimic && joint.type != JointType::kFixed) {
-        mimics.push_back({static_cast<int>(model.joints_.size()), j->mimic->joint_name});
-        joint.mimic_multiplier = j->mimic->multiplier;
-        joint.mimic_offset = j->mimic->offset;
-        if (!std::isfinite(joint.mimic_multiplier) || !std::isfinite(joint.mimic_offset))
-          throw ModelError(file + ": joint '" + j->name + "' has a mimic multiplier or offset that is not finite");
-      }
+      const urdf::LinkConstSharedPtr child =
+          new_child_link(*urdf, *j, *link, file, model.links_, model.joints_, model.link_by_name_);
+      RobotJoint joint = joint_from_urdf(*j, file);
+      const int index = static_cast<int>(model.joints_.size());
+      // Its leader may come later in the walk: resolved once every joint has its index.
+      if (follows_mimic(*j, joint.type)) mimics.push_back({index, j->mimic->joint_name});
       joint.parent_link = parent;
       joint.child_link = static_cast<int>(model.links_.size());
       todo.push({child, joint.child_link});
-      add_link(j->child_link_name, static_cast<int>(model.joints_.size()));
-      model.joint_by_name_.emplace(joint.name, static_cast<int>(model.joints_.size()));
+      add_link(*urdf, j->child_link_name, index, model.links_, model.link_by_name_);
+      model.joint_by_name_.emplace(joint.name, index);
       model.joints_.push_back(joint);
     }
   }
-  for (const auto& [follower, leader_name] : mimics) {
-    RobotJoint& joint = model.joints_[static_cast<std::size_t>(follower)];
-    const int leader = model.joint_index(leader_name);
-    if (leader < 0)
-      throw ModelError(file + ": joint '" + joint.name + "' mimics joint '" + leader_name +
-                       "', which is not in the URDF");
-    if (model.joints_[static_cast<std::size_t>(leader)].type == JointType::kFixed)
-      throw ModelError(file + ": joint '" + joint.name + "' mimics joint '" + leader_name + "', which is fixed");
-    joint.mimic_of = leader;
-  }
-  // Followers after their leaders (a follower may lead another); a ring of mimics has no first value.
-  std::vector<char> placed(model.joints_.size(), 0);
-  for (std::size_t j = 0; j < model.joints_.size(); ++j) placed[j] = model.joints_[j].mimic_of < 0;
-  for (bool progress = true; progress;) {
-    progress = false;
-    for (const auto& [follower, name] : mimics) {
-      const auto f = static_cast<std::size_t>(follower);
-      if (placed[f] || !placed[static_cast<std::size_t>(model.joints_[f].mimic_of)]) continue;
-      placed[f] = 1, progress = true;
-      model.mimic_order_.push_back(follower);
-    }
-  }
-  if (model.mimic_order_.size() != mimics.size())
-    throw ModelError(file + ": the <mimic> joints follow each other in a ring; one of them must move on its own");
+  resolve_mimic_leaders(mimics, model.joint_by_name_, file, model.joints_);
+  model.mimic_order_ = mimic_order(mimics, model.joints_, file);
   model.spheres_.resize(model.links_.size());
   return model;
 }
