@@ -119,6 +119,19 @@ void unite(std::span<std::uint32_t> parent, std::uint32_t a, std::uint32_t b) {
   }
 }
 
+/// Joins a's and b's components (by size when serial). Inline: out of line, small boxes ran 5 % slower.
+template <bool kAtomic>
+inline void join(std::span<std::uint32_t> parent, std::span<std::uint32_t> size, std::uint32_t a, std::uint32_t b) {
+  // Most pairs are joined already, and most nodes point straight at their root: equal parents
+  // settle it without walking either path.
+  if (load<kAtomic>(parent, a) == load<kAtomic>(parent, b)) return;
+  if constexpr (kAtomic) {
+    unite<true>(parent, a, b);
+  } else {
+    unite_by_size(parent, size, a, b);
+  }
+}
+
 /// The dense path is taken when the box's bit grid takes at most this many 64-bit words a voxel:
 /// compact clusters and clutter (the bench's cluttered sets at fill 0.3 take 0.05–0.3). Measured
 /// crossovers, random voxels in a cube, 1 thread: 1e5 voxels, dense ×1.6 faster at 2 words a voxel
@@ -139,6 +152,14 @@ void join_all_rows(std::size_t rows, std::size_t nodes, bool parallel, std::vect
   }
   parallel_range(rows, kUnionFindRowGrain, [&](std::size_t begin, std::size_t end) {
     for (std::size_t row = begin; row < end; ++row) join_row(row, std::true_type{});
+  });
+}
+
+/// Sizes parent to `nodes` nodes, each its own root.
+void make_singletons(std::vector<std::uint32_t>& parent, std::size_t nodes) {
+  parent.resize(nodes);
+  for_blocks(kBlocking, nodes, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t r = begin; r < end; ++r) parent[r] = static_cast<std::uint32_t>(r);
   });
 }
 
@@ -206,22 +227,10 @@ void touching_runs(const RunGrid& g, std::size_t a, std::size_t b, OnPair&& on_p
   }
 }
 
-/// Labels through the box's bit grid (see kDenseWordsPerVoxelLarge): no sort and no row table. Unions
-/// join runs, not voxels, so a full row is one node; then each voxel takes its run's label.
-void label_dense_box(std::span<std::uint32_t> roots, UnionFindScratch& scratch, const VoxelIndex& lo,
-                     const VoxelIndex& hi, bool parallel) {
-  const std::size_t n = roots.size();
-  const auto sx = static_cast<std::uint64_t>(std::int64_t{hi.x} - lo.x + 1);
-  const auto sy = static_cast<std::uint64_t>(std::int64_t{hi.y} - lo.y + 1);
-  const auto sz = static_cast<std::uint64_t>(std::int64_t{hi.z} - lo.z + 1);
-  const std::size_t words = static_cast<std::size_t>((sx + 63) >> 6), rows = static_cast<std::size_t>(sy * sz);
-  const std::size_t total = words * rows;
-
-  // 1. Each voxel's bit (row · 64 · words + x), in place of its packed index, and the grid. Bits are
-  //    set serially: the grid is a few hundred kB for a million voxels, so the scattered writes stay
-  //    in cache.
-  auto& bit_of = scratch.xs;
-  for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
+/// Replaces each voxel's packed index by its grid bit: row · 64 · words + x, row y + sy · z from lo.
+void grid_bit_of_each_voxel(std::span<std::uint64_t> bit_of, const VoxelIndex& lo, std::uint64_t sy,
+                            std::size_t words) {
+  for_blocks(kBlocking, bit_of.size(), [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       const VoxelIndex k = unpack_index(bit_of[i]);
       const auto row = static_cast<std::uint64_t>(std::int64_t{k.z} - lo.z) * sy +
@@ -229,14 +238,18 @@ void label_dense_box(std::span<std::uint32_t> roots, UnionFindScratch& scratch, 
       bit_of[i] = (row * words << 6) + static_cast<std::uint64_t>(std::int64_t{k.x} - lo.x);
     }
   });
-  auto& grid = scratch.row_keys;  // reused: the sort path's row hash is not needed here
-  grid.assign(total, 0);
-  for (std::size_t i = 0; i < n; ++i) grid[bit_of[i] >> 6] |= std::uint64_t{1} << (bit_of[i] & 63);
+}
 
-  // 2. Run starts per word (a run may continue from the word before, in the same row), and the runs
-  //    started before each word: one prefix over the grid, in grid order.
-  auto& starts = scratch.run_starts;
-  auto& rank = scratch.run_rank;
+/// Clears the grid to `total_words` words, then sets each voxel's bit.
+void set_grid_bits(std::span<const std::uint64_t> bit_of, std::size_t total_words, std::vector<std::uint64_t>& grid) {
+  grid.assign(total_words, 0);
+  for (std::size_t i = 0; i < bit_of.size(); ++i) grid[bit_of[i] >> 6] |= std::uint64_t{1} << (bit_of[i] & 63);
+}
+
+/// Marks the run starts in each grid word and counts the runs before it; returns the number of runs.
+std::uint32_t mark_run_starts(std::span<const std::uint64_t> grid, std::size_t words,
+                              std::vector<std::uint64_t>& starts, std::vector<std::uint32_t>& rank) {
+  const std::size_t total = grid.size();
   starts.resize(total), rank.resize(total);
   std::uint32_t runs = 0;
   for (std::size_t w = 0; w < total; ++w) {
@@ -245,44 +258,34 @@ void label_dense_box(std::span<std::uint32_t> roots, UnionFindScratch& scratch, 
     rank[w] = runs;
     runs += static_cast<std::uint32_t>(popcount64(starts[w]));
   }
-  const RunGrid g{grid.data(), starts.data(), rank.data(), words};
+  return runs;
+}
 
-  // 3. Union over runs: each row with its four forward rows (the rows of the 13 forward neighbours;
-  //    its own row needs nothing, a run is one node). Rows are independent tasks; unions lock-free.
-  auto& parent = scratch.parent;
-  parent.resize(runs);
-  for_blocks(kBlocking, runs, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t r = begin; r < end; ++r) parent[r] = static_cast<std::uint32_t>(r);
-  });
-  auto& size = scratch.size;
-  const auto join_row = [&]<bool kAtomic>(std::size_t row, std::bool_constant<kAtomic>) {
-    const std::uint64_t y = row % sy, z = row / sy;
-    for (const auto& [dy, dz] : kForwardRows) {
-      if ((dy < 0 && y == 0) || (dy > 0 && y + 1 == sy) || (dz > 0 && z + 1 == sz)) continue;  // outside the box
-      const std::size_t other = static_cast<std::size_t>((z + static_cast<std::uint64_t>(dz)) * sy + y +
-                                                         static_cast<std::uint64_t>(static_cast<std::int64_t>(dy)));
-      touching_runs(g, row, other, [&](std::uint32_t a, std::uint32_t b) {
-        if (load<kAtomic>(parent, a) == load<kAtomic>(parent, b)) return;  // joined already, usually
-        if constexpr (kAtomic) {
-          unite<true>(parent, a, b);
-        } else {
-          unite_by_size(parent, size, a, b);
-        }
-      });
-    }
-  };
-  join_all_rows(rows, runs, parallel, size, join_row);
+/// Joins the runs of grid row `row` (of sy × sz rows) to the runs they touch in its four forward rows.
+template <bool kAtomic>
+void join_grid_row(const RunGrid& g, std::uint64_t sy, std::uint64_t sz, std::size_t row,
+                   std::span<std::uint32_t> parent, std::span<std::uint32_t> size) {
+  const std::uint64_t y = row % sy, z = row / sy;
+  for (const auto& [dy, dz] : kForwardRows) {
+    if ((dy < 0 && y == 0) || (dy > 0 && y + 1 == sy) || (dz > 0 && z + 1 == sz)) continue;  // outside the box
+    const std::size_t other = static_cast<std::size_t>((z + static_cast<std::uint64_t>(dz)) * sy + y +
+                                                       static_cast<std::uint64_t>(static_cast<std::int64_t>(dy)));
+    touching_runs(g, row, other, [&](std::uint32_t a, std::uint32_t b) { join<kAtomic>(parent, size, a, b); });
+  }
+}
 
-  // 4. Each voxel's run, then the smallest input index per component (unique: the same for either
-  //    path, any thread count and any schedule).
-  auto& run_of = scratch.row_begin;  // reused
+/// Sets each voxel's run, from its grid bit.
+void run_of_each_voxel(const RunGrid& g, std::span<const std::uint64_t> bit_of, std::vector<std::uint32_t>& run_of) {
+  const std::size_t n = bit_of.size();
   run_of.resize(n);
   for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) run_of[i] = g.id_at(bit_of[i]);
   });
-  // Every run's root first (one pass in run order; parent is only read), so that a voxel's label is
-  // two loads instead of a walk up its tree.
-  auto& root_of = scratch.run_root;
+}
+
+/// Sets each run's root, walking up parent without changing it.
+void root_of_each_run(std::span<const std::uint32_t> parent, std::vector<std::uint32_t>& root_of) {
+  const std::size_t runs = parent.size();
   root_of.resize(runs);
   for_blocks(kBlocking, runs, [&](std::size_t begin, std::size_t end) {
     for (std::size_t r = begin; r < end; ++r) {
@@ -291,8 +294,13 @@ void label_dense_box(std::span<std::uint32_t> roots, UnionFindScratch& scratch, 
       root_of[r] = root;
     }
   });
-  auto& smallest = scratch.smallest;
-  smallest.assign(runs, kNoSlot);
+}
+
+/// Sets roots[i] to the smallest voxel index in voxel i's component (the root of its run, run_of[i]).
+void label_by_smallest_voxel(std::span<const std::uint32_t> run_of, std::span<const std::uint32_t> root_of,
+                             std::vector<std::uint32_t>& smallest, std::span<std::uint32_t> roots, bool parallel) {
+  const std::size_t n = run_of.size();
+  smallest.assign(root_of.size(), kNoSlot);
   if (!parallel) {
     for (std::size_t i = 0; i < n; ++i) {
       std::uint32_t& m = smallest[root_of[run_of[i]]];
@@ -314,24 +322,59 @@ void label_dense_box(std::span<std::uint32_t> roots, UnionFindScratch& scratch, 
   });
 }
 
-}  // namespace
+/// Labels through the box's bit grid (see kDenseWordsPerVoxelLarge): no sort and no row table. Unions
+/// join runs, not voxels, so a full row is one node; then each voxel takes its run's label.
+void label_dense_box(std::span<std::uint32_t> roots, UnionFindScratch& scratch, const VoxelIndex& lo,
+                     const VoxelIndex& hi, bool parallel) {
+  const auto sx = static_cast<std::uint64_t>(std::int64_t{hi.x} - lo.x + 1);
+  const auto sy = static_cast<std::uint64_t>(std::int64_t{hi.y} - lo.y + 1);
+  const auto sz = static_cast<std::uint64_t>(std::int64_t{hi.z} - lo.z + 1);
+  const std::size_t words = static_cast<std::size_t>((sx + 63) >> 6), rows = static_cast<std::size_t>(sy * sz);
 
-void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uint32_t> roots,
-                        UnionFindScratch& scratch) {
-  const std::size_t n = codes.size();
-  if (n == 0) return;
+  // 1. Each voxel's bit (row · 64 · words + x), in place of its packed index, and the grid. Bits are
+  //    set serially: the grid is a few hundred kB for a million voxels, so the scattered writes stay
+  //    in cache.
+  auto& bit_of = scratch.xs;
+  grid_bit_of_each_voxel(bit_of, lo, sy, words);
+  auto& grid = scratch.row_keys;  // reused: the sort path's row hash is not needed here
+  set_grid_bits(bit_of, words * rows, grid);
 
-  // 1. The candidates' bounding box, then sort by packed row-major key; keys[p].index is the input
-  //    index of sorted position p.
-  auto& keys = scratch.keys;
-  keys.resize(n);
-  // Min and max are order-independent: blocks merge their boxes in any order.
-  // Each index is decoded once, into cells (packed), for the path below to read.
-  auto& cells = scratch.xs;
-  cells.resize(n);
+  // 2. Run starts per word (a run may continue from the word before, in the same row), and the runs
+  //    started before each word: one prefix over the grid, in grid order.
+  const std::uint32_t runs = mark_run_starts(grid, words, scratch.run_starts, scratch.run_rank);
+  const RunGrid g{grid.data(), scratch.run_starts.data(), scratch.run_rank.data(), words};
+
+  // 3. Union over runs: each row with its four forward rows (the rows of the 13 forward neighbours;
+  //    its own row needs nothing, a run is one node). Rows are independent tasks; unions lock-free.
+  auto& parent = scratch.parent;
+  make_singletons(parent, runs);
+  auto& size = scratch.size;
+  join_all_rows(rows, runs, parallel, size, [&]<bool kAtomic>(std::size_t row, std::bool_constant<kAtomic>) {
+    join_grid_row<kAtomic>(g, sy, sz, row, parent, size);
+  });
+
+  // 4. Each voxel's run, then the smallest input index per component (unique: the same for either
+  //    path, any thread count and any schedule).
+  auto& run_of = scratch.row_begin;  // reused
+  run_of_each_voxel(g, bit_of, run_of);
+  // Every run's root first (one pass in run order; parent is only read), so that a voxel's label is
+  // two loads instead of a walk up its tree.
+  auto& root_of = scratch.run_root;
+  root_of_each_run(parent, root_of);
+  label_by_smallest_voxel(run_of, root_of, scratch.smallest, roots, parallel);
+}
+
+/// The candidates' bounding box, corners included.
+struct Box {
+  VoxelIndex lo, hi;
+};
+
+/// Decodes each code into cells (packed, see pack_index) and returns the voxels' bounding box.
+Box decode_and_bound(std::span<const std::uint64_t> codes, std::span<std::uint64_t> cells) {
   VoxelIndex lo = decode_morton(codes[0]), hi = lo;
   std::mutex merge;
-  for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
+  // Min and max are order-independent: blocks merge their boxes in any order.
+  for_blocks(kBlocking, codes.size(), [&](std::size_t begin, std::size_t end) {
     VoxelIndex l = decode_morton(codes[begin]), h = l;
     for (std::size_t i = begin; i < end; ++i) {
       const VoxelIndex c = decode_morton(codes[i]);
@@ -343,40 +386,66 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
     lo.x = std::min(lo.x, l.x), lo.y = std::min(lo.y, l.y), lo.z = std::min(lo.z, l.z);
     hi.x = std::max(hi.x, h.x), hi.y = std::max(hi.y, h.y), hi.z = std::max(hi.z, h.z);
   });
-  const bool parallel = n >= kUnionFindSerialCutoff && max_concurrency() > 1;
-  {
-    const auto span = [](std::int32_t a, std::int32_t b) {
-      return static_cast<std::uint64_t>(std::int64_t{b} - a + 1);
-    };
-    const std::uint64_t words = (span(lo.x, hi.x) + 63) >> 6;
-    // words × rows, each factor < 2^21: no overflow in 64 bits.
-    const std::uint64_t per_voxel = n < kDenseLargeFrom ? kDenseWordsPerVoxelSmall : kDenseWordsPerVoxelLarge;
-    if (words * span(lo.y, hi.y) * span(lo.z, hi.z) <= per_voxel * n)
-      return label_dense_box(roots, scratch, lo, hi, parallel);
-  }
-  KeyLayout layout{lo.x,
-                   lo.y,
-                   lo.z,
-                   std::int64_t{hi.y} - lo.y,
-                   std::int64_t{hi.z} - lo.z,
-                   bits_for(std::int64_t{hi.x} - lo.x),
-                   bits_for(std::int64_t{hi.y} - lo.y)};
-  for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
+  return {lo, hi};
+}
+
+/// Whether the box's bit grid is small enough next to the n voxels for the dense path.
+bool takes_dense_path(const Box& box, std::size_t n) {
+  const auto span = [](std::int32_t a, std::int32_t b) { return static_cast<std::uint64_t>(std::int64_t{b} - a + 1); };
+  const std::uint64_t words = (span(box.lo.x, box.hi.x) + 63) >> 6;
+  // words × rows, each factor < 2^21: no overflow in 64 bits.
+  const std::uint64_t per_voxel = n < kDenseLargeFrom ? kDenseWordsPerVoxelSmall : kDenseWordsPerVoxelLarge;
+  return words * span(box.lo.y, box.hi.y) * span(box.lo.z, box.hi.z) <= per_voxel * n;
+}
+
+/// The row-major key layout packed to the box.
+KeyLayout key_layout_of(const Box& box) {
+  const VoxelIndex& lo = box.lo;
+  const VoxelIndex& hi = box.hi;
+  return {lo.x,
+          lo.y,
+          lo.z,
+          std::int64_t{hi.y} - lo.y,
+          std::int64_t{hi.z} - lo.z,
+          bits_for(std::int64_t{hi.x} - lo.x),
+          bits_for(std::int64_t{hi.y} - lo.y)};
+}
+
+/// Sets keys[i] to cell i's key and input index, then sorts them by key.
+void sort_by_key(std::span<const std::uint64_t> cells, const KeyLayout& layout, std::vector<CodeIndex>& keys,
+                 std::vector<CodeIndex>& sort_buffer, RadixBlockCounts& sort_counts) {
+  for_blocks(kBlocking, keys.size(), [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i)
       keys[i] = {layout.key(unpack_index(cells[i])), static_cast<std::uint32_t>(i)};
   });
-  radix_sort_by_code(keys, scratch.sort_buffer, scratch.sort_counts);
+  radix_sort_by_code(keys, sort_buffer, sort_counts);
+}
 
-  // 2. Runs of equal (y, z): row_begin[r] .. row_begin[r + 1], and a table from row to run number.
-  auto& row_begin = scratch.row_begin;
+/// Fills row_begin with each row's first sorted position, then n; returns the number of rows.
+std::size_t find_row_begins(std::span<const CodeIndex> keys, const KeyLayout& layout,
+                            std::vector<std::uint32_t>& row_begin) {
+  const std::size_t n = keys.size();
   row_begin.clear();
   for (std::size_t p = 0; p < n; ++p)
     if (p == 0 || layout.row_of(keys[p].code) != layout.row_of(keys[p - 1].code))
       row_begin.push_back(static_cast<std::uint32_t>(p));
   const std::size_t rows = row_begin.size();
   row_begin.push_back(static_cast<std::uint32_t>(n));
-  auto& row_keys = scratch.row_keys;
-  auto& row_slots = scratch.row_slots;
+  return rows;
+}
+
+/// Packed row → row number (kNoSlot if empty): a dense table over the box's rows, or a hash table.
+struct RowTable {
+  std::span<const std::uint64_t> keys;  // the hash table's packed rows; unused when dense
+  std::span<const std::uint32_t> slots;
+  bool dense;
+  std::uint32_t find(std::uint64_t row) const { return dense ? slots[row] : hash_index_find(keys, slots, row); }
+};
+
+/// Fills the table from each row's packed row to its row number (see kDenseRowsPerVoxel).
+RowTable index_rows(std::span<const CodeIndex> keys, std::span<const std::uint32_t> row_begin, const KeyLayout& layout,
+                    std::vector<std::uint64_t>& row_keys, std::vector<std::uint32_t>& row_slots) {
+  const std::size_t n = keys.size(), rows = row_begin.size() - 1;  // row_begin ends with n
   const std::uint64_t dense_size = (static_cast<std::uint64_t>(layout.span_z) + 1) << layout.bits_y;
   const bool dense = dense_size <= std::max<std::uint64_t>(kDenseRowsPerVoxel * n, kDenseRowsMin);
   if (dense) {
@@ -389,58 +458,66 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
     for (std::size_t r = 0; r < rows; ++r)
       hash_index_insert(row_keys, row_slots, layout.row_of(keys[row_begin[r]].code), static_cast<std::uint32_t>(r));
   }
-  const auto find_row = [&](std::uint64_t row) {
-    return dense ? row_slots[row] : hash_index_find(row_keys, row_slots, row);
-  };
+  return {row_keys, row_slots, dense};
+}
 
-  // 3. Union over sorted positions: each row with itself (x + 1) and with its four forward rows, by a
-  //    two-pointer merge over x. Rows are independent tasks; unions are lock-free.
-  auto& parent = scratch.parent;
-  parent.resize(n);
-  for_blocks(kBlocking, n, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t p = begin; p < end; ++p) parent[p] = static_cast<std::uint32_t>(p);
-  });
-  auto& size = scratch.size;
-  const auto join = [&]<bool kAtomic>(std::uint32_t a, std::uint32_t b, std::bool_constant<kAtomic>) {
-    // Most pairs are joined already, and most nodes point straight at their root: equal parents
-    // settle it without walking either path.
-    if (load<kAtomic>(parent, a) == load<kAtomic>(parent, b)) return;
-    if constexpr (kAtomic) {
-      unite<true>(parent, a, b);
-    } else {
-      unite_by_size(parent, size, a, b);
-    }
-  };
-  // x of each sorted position: the merge loops below read nothing else. 64-bit on purpose: a 32-bit
-  // array may alias `parent`, and every union would then reload it (measured 30 % slower).
-  auto& xs = scratch.xs;
+/// Sets the x of each sorted position.
+void x_of_each_position(std::span<const CodeIndex> keys, const KeyLayout& layout, std::vector<std::uint64_t>& xs) {
+  const std::size_t n = keys.size();
   xs.resize(n);
   for (std::size_t p = 0; p < n; ++p) xs[p] = layout.x_of(keys[p].code);
-  const auto join_row = [&]<bool kAtomic>(std::size_t r, std::bool_constant<kAtomic> atomic) {
-    const std::uint32_t a0 = row_begin[r], a1 = row_begin[r + 1];
-    for (std::uint32_t p = a0; p + 1 < a1; ++p)
-      if (xs[p + 1] == xs[p] + 1) join(p, p + 1, atomic);
-    const std::uint64_t row = layout.row_of(keys[a0].code);
-    const std::int64_t y = layout.y_of_row(row), z = layout.z_of_row(row);
-    for (const auto& [dy, dz] : kForwardRows) {
-      const std::int64_t ny = y + dy, nz = z + dz;
-      if (ny < 0 || ny > layout.span_y || nz > layout.span_z) continue;  // outside the box: no voxel there
-      const std::uint32_t other = find_row(layout.row(ny, nz));
-      if (other == kNoSlot) continue;
-      std::uint32_t q = row_begin[other];
-      const std::uint32_t q1 = row_begin[other + 1];
-      for (std::uint32_t p = a0; p < a1 && q < q1; ++p) {
-        const std::uint64_t x = xs[p];
-        while (q < q1 && xs[q] + 1 < x) ++q;  // skip the other row's x < x − 1
-        for (std::uint32_t s = q; s < q1 && xs[s] <= x + 1; ++s) join(p, s, atomic);
-      }
-    }
-  };
-  join_all_rows(rows, n, parallel, size, join_row);
+}
 
-  // 4. Label each input by the smallest input index of its component (the answer is unique, so it
-  //    does not depend on which root the unions happened to pick).
-  auto& smallest = scratch.smallest;
+/// The sorted path's rows: row r is sorted positions row_begin[r] .. row_begin[r + 1], p at x = xs[p].
+struct SortedRows {
+  std::span<const std::uint32_t> row_begin;
+  std::span<const std::uint64_t> xs;
+  std::span<const CodeIndex> keys;
+  KeyLayout layout;
+  RowTable table;
+};
+
+/// Joins each position p of row [a0, a1) to p + 1 when that is at x + 1: its forward neighbour in the row.
+template <bool kAtomic>
+void join_along_row(std::span<const std::uint64_t> xs, std::uint32_t a0, std::uint32_t a1,
+                    std::span<std::uint32_t> parent, std::span<std::uint32_t> size) {
+  for (std::uint32_t p = a0; p + 1 < a1; ++p)
+    if (xs[p + 1] == xs[p] + 1) join<kAtomic>(parent, size, p, p + 1);
+}
+
+/// Joins each position of row [a0, a1) to those of row [q, q1) within 1 in x: a two-pointer merge over x.
+template <bool kAtomic>
+void join_rows_by_merge(std::span<const std::uint64_t> xs, std::uint32_t a0, std::uint32_t a1, std::uint32_t q,
+                        std::uint32_t q1, std::span<std::uint32_t> parent, std::span<std::uint32_t> size) {
+  for (std::uint32_t p = a0; p < a1 && q < q1; ++p) {
+    const std::uint64_t x = xs[p];
+    while (q < q1 && xs[q] + 1 < x) ++q;  // skip the other row's x < x − 1
+    for (std::uint32_t s = q; s < q1 && xs[s] <= x + 1; ++s) join<kAtomic>(parent, size, p, s);
+  }
+}
+
+/// Joins the positions of row r to their 13 forward neighbours: along the row, then in its 4 forward rows.
+template <bool kAtomic>
+void join_sorted_row(const SortedRows& sorted, std::size_t r, std::span<std::uint32_t> parent,
+                     std::span<std::uint32_t> size) {
+  const KeyLayout& layout = sorted.layout;
+  const std::uint32_t a0 = sorted.row_begin[r], a1 = sorted.row_begin[r + 1];
+  join_along_row<kAtomic>(sorted.xs, a0, a1, parent, size);
+  const std::uint64_t row = layout.row_of(sorted.keys[a0].code);
+  const std::int64_t y = layout.y_of_row(row), z = layout.z_of_row(row);
+  for (const auto& [dy, dz] : kForwardRows) {
+    const std::int64_t ny = y + dy, nz = z + dz;
+    if (ny < 0 || ny > layout.span_y || nz > layout.span_z) continue;  // outside the box: no voxel there
+    const std::uint32_t other = sorted.table.find(layout.row(ny, nz));
+    if (other == kNoSlot) continue;
+    join_rows_by_merge<kAtomic>(sorted.xs, a0, a1, sorted.row_begin[other], sorted.row_begin[other + 1], parent, size);
+  }
+}
+
+/// Sets roots[keys[p].index] to the smallest input index in sorted position p's component.
+void label_by_smallest_input(std::span<const CodeIndex> keys, std::span<std::uint32_t> parent,
+                             std::vector<std::uint32_t>& smallest, std::span<std::uint32_t> roots, bool parallel) {
+  const std::size_t n = keys.size();
   smallest.assign(n, kNoSlot);
   if (!parallel) {
     for (std::size_t p = 0; p < n; ++p) {
@@ -463,6 +540,50 @@ void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uin
     for (std::size_t p = begin; p < end; ++p)
       roots[keys[p].index] = smallest[find_root<true>(parent, static_cast<std::uint32_t>(p))];
   });
+}
+
+}  // namespace
+
+void label_26_connected(std::span<const std::uint64_t> codes, std::span<std::uint32_t> roots,
+                        UnionFindScratch& scratch) {
+  const std::size_t n = codes.size();
+  if (n == 0) return;
+
+  // 1. The candidates' bounding box, then sort by packed row-major key; keys[p].index is the input
+  //    index of sorted position p.
+  auto& keys = scratch.keys;
+  keys.resize(n);
+  // Each index is decoded once, into cells (packed), for the path below to read.
+  auto& cells = scratch.xs;
+  cells.resize(n);
+  const Box box = decode_and_bound(codes, cells);
+  const bool parallel = n >= kUnionFindSerialCutoff && max_concurrency() > 1;
+  if (takes_dense_path(box, n)) return label_dense_box(roots, scratch, box.lo, box.hi, parallel);
+  const KeyLayout layout = key_layout_of(box);
+  sort_by_key(cells, layout, keys, scratch.sort_buffer, scratch.sort_counts);
+
+  // 2. Runs of equal (y, z): row_begin[r] .. row_begin[r + 1], and a table from row to run number.
+  auto& row_begin = scratch.row_begin;
+  const std::size_t rows = find_row_begins(keys, layout, row_begin);
+  const RowTable table = index_rows(keys, row_begin, layout, scratch.row_keys, scratch.row_slots);
+
+  // 3. Union over sorted positions: each row with itself (x + 1) and with its four forward rows, by a
+  //    two-pointer merge over x. Rows are independent tasks; unions are lock-free.
+  auto& parent = scratch.parent;
+  make_singletons(parent, n);
+  // x of each sorted position: the merge loops below read nothing else. 64-bit on purpose: a 32-bit
+  // array may alias `parent`, and every union would then reload it (measured 30 % slower).
+  auto& xs = scratch.xs;
+  x_of_each_position(keys, layout, xs);
+  const SortedRows sorted{row_begin, xs, keys, layout, table};
+  auto& size = scratch.size;
+  join_all_rows(rows, n, parallel, size, [&]<bool kAtomic>(std::size_t r, std::bool_constant<kAtomic>) {
+    join_sorted_row<kAtomic>(sorted, r, parent, size);
+  });
+
+  // 4. Label each input by the smallest input index of its component (the answer is unique, so it
+  //    does not depend on which root the unions happened to pick).
+  label_by_smallest_input(keys, parent, scratch.smallest, roots, parallel);
 }
 
 }  // namespace contactfuse::kernels

@@ -278,6 +278,211 @@ std::pair<std::size_t, std::size_t> HypothesisSpace::Impl::count_after(const std
   return {kept, added};
 }
 
+namespace {
+
+/// Rule 1's range check failed at point `bad`: the message names the point, the range and its extent in metres.
+[[noreturn]] void throw_point_outside_space(const HypothesisCloudView& cloud, std::size_t bad, double voxel_size_m) {
+  throw InputError("point " + std::to_string(bad) + " at (" + format_number(cloud.x_m[bad]) + ", " +
+                   format_number(cloud.y_m[bad]) + ", " + format_number(cloud.z_m[bad]) +
+                   ") m is outside the hypothesis space: voxel indices must lie in [" +
+                   std::to_string(kernels::kVoxelIndexMin) + ", " + std::to_string(kernels::kVoxelIndexMax) +
+                   "] per axis, about ±" + format_number(static_cast<double>(-kernels::kVoxelIndexMin) * voxel_size_m) +
+                   " m at " + format_number(voxel_size_m) + " m voxels");
+}
+
+/// Rule 2's split: keeps only the keys of the points with no slot (point_slot), still in index order.
+inline void keep_miss_keys(std::vector<kernels::CodeIndex>& keys, std::span<const std::uint32_t> point_slot) {
+  const std::size_t np = keys.size();
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < np; ++i) {  // the misses' keys, still in index order
+    keys[w] = keys[i];
+    w += point_slot[i] == kernels::kNoSlot ? 1 : 0;
+  }
+  keys.resize(w);
+}
+
+/// Prepare a known source's first force: its force columns, zero in the `slots` held, room for `total`.
+inline void reserve_force_aside(std::size_t slots, std::size_t total, std::vector<double>& fx, std::vector<double>& fy,
+                                std::vector<double>& fz) {
+  fx.reserve(total), fy.reserve(total), fz.reserve(total);
+  fx.resize(slots, 0.0), fy.resize(slots, 0.0), fz.resize(slots, 0.0);
+}
+
+/// Prepare the cloud's source's queue (rule 5 without a scan) for its `nv` slots; a new source's needs only room.
+inline void prepare_expiry_queue(SpaceColumn& c, bool new_source, std::size_t total, std::size_t nv) {
+  // The queue of the cloud's source: room for this cloud; a rebuild from its column when it is
+  // unordered; when stale slots (written again since) have piled up past twice the slots, one pass
+  // drops them (a source that rewrites its voxels every cloud would otherwise grow it without bound).
+  if (!new_source) {
+    if (!c.expiry.ordered()) {
+      c.expiry.rebuild(c.flags, c.t_s);
+    } else if (c.expiry.pending() > 2 * total + 4096) {
+      c.expiry.drop_stale(c.flags, c.t_s);
+    }
+  }
+  c.expiry.reserve_push(nv);
+}
+
+/// Commit a source's first force: the columns built aside (a known source's) or empty ones join col.
+inline void install_force_columns(SpaceColumn& col, bool with_force, std::vector<double>& fx, std::vector<double>& fy,
+                                  std::vector<double>& fz) {
+  if (!fx.empty() || (with_force && !col.force_allocated)) {
+    col.fx.swap(fx), col.fy.swap(fy), col.fz.swap(fz);
+    col.force_allocated = true;
+  }
+}
+
+}  // namespace
+
+void HypothesisSpace::Impl::find_point_slots(std::span<const kernels::CodeIndex> keys) {
+  const std::size_t np = keys.size();
+  point_slot.resize(np);
+  kernels::for_blocks(kBlocking, np, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) point_slot[i] = grid.find(keys[i].code);
+  });
+}
+
+void HypothesisSpace::Impl::reduce_hits_by_slot(const kernels::CloudSpans& points) {
+  if (local_of_slot.size() < grid.size()) local_of_slot.resize(grid.size(), kernels::kNoSlot);
+  kernels::reduce_by_slot(point_slot, points, grid.size(), std::span(local_of_slot).first(grid.size()), hits,
+                          slot_scratch);
+}
+
+void HypothesisSpace::Impl::reduce_to_voxels(std::vector<kernels::CodeIndex>& keys, const kernels::CloudSpans& points) {
+  // Rule 2 in two halves. Each point's voxel is looked up in parallel. Points whose voxel already has
+  // a slot are reduced by slot, with no sort (kernels/reduce_by_slot): the steady state of a stream,
+  // where a cloud revisits the voxels of the last ones. Only the rest are sorted by code into new
+  // voxels, appended in code order at the commit (place_cloud_voxels), so slot numbers do not depend
+  // on the schedule. Either way a voxel's sums run over its points in index order, as a sort of the
+  // whole cloud would have them.
+  find_point_slots(keys);
+  keep_miss_keys(keys, point_slot);
+  kernels::group_voxels(keys, points, voxels, scratch);
+  reduce_hits_by_slot(points);
+}
+
+void HypothesisSpace::Impl::check_voxel_limit(const std::optional<Expiry>& expiry, int replaced, std::size_t misses,
+                                              std::size_t nv) const {
+  // Limits. The cloud's hits in emptied slots come back as voxels too, so live + misses + those is
+  // what the space would hold at most. Only past the limit is the exact count taken: what survives
+  // the cloud's own expiry (rule 5) and replacement (rule 7), and the cloud's voxels not among it.
+  // live + every cloud voxel bounds that again without a look at the hits: the steady state stops here.
+  if (live_voxels + nv > limits.max_voxels) {
+    std::size_t revived = 0;
+    for (const std::uint32_t slot : hits.slots) revived += present[slot] == 0 ? 1 : 0;
+    if (live_voxels + misses + revived > limits.max_voxels) {
+      const auto [kept, added] = count_after(expiry, replaced, hits.slots, misses);
+      if (kept + added > limits.max_voxels)
+        throw InputError("cloud would add " + std::to_string(added) + " voxels to the " + std::to_string(kept) +
+                         " held, over the limit of " + std::to_string(limits.max_voxels) + " voxels (max_voxels)");
+    }
+  }
+}
+
+void HypothesisSpace::Impl::reserve_for_cloud(std::size_t total, std::size_t nv) {
+  grid.reserve(total);  // the grid's contents do not change: only its capacity
+  reserve_geometric(present, total);
+  reserve_geometric(nulls, total);
+  reserve_geometric(candidate_h, total);
+  reserve_geometric(above, total);
+  reserve_geometric(local_of_slot, total);
+  slot_of.resize(nv);
+  for (SpaceColumn& c : columns) c.reserve_for(total);
+}
+
+void HypothesisSpace::Impl::prepare_new_source(std::string_view source, bool with_force, std::size_t total,
+                                               SpaceColumn& fresh, std::string& name) {
+  fresh.force_allocated = with_force;
+  fresh.resize(total);
+  name = source;
+  names.reserve(names.size() + 1);
+  columns.reserve(columns.size() + 1);
+}
+
+int HypothesisSpace::Impl::add_prepared_source(std::string&& name, SpaceColumn&& fresh) {
+  names.push_back(std::move(name));  // into the capacity prepare_new_source reserved: no allocation
+  columns.push_back(std::move(fresh));
+  return static_cast<int>(names.size() - 1);
+}
+
+void HypothesisSpace::Impl::place_cloud_voxels(std::size_t hit_count, std::size_t misses, std::size_t total) {
+  std::copy(hits.slots.begin(), hits.slots.end(), slot_of.begin());
+  for (std::size_t j = 0; j < misses; ++j) slot_of[hit_count + j] = grid.append(voxels.codes[j]);
+  present.resize(total, 0), nulls.resize(total, 0), candidate_h.resize(total, -1.0), above.resize(total, 0);
+  local_of_slot.resize(total, kernels::kNoSlot);
+  for (SpaceColumn& c : columns) c.resize(total);
+}
+
+inline void HypothesisSpace::Impl::discard_entry(std::size_t s, std::size_t slot, std::size_t& removed,
+                                                 std::size_t& emptied) {
+  const auto [r, e] = remove_entry(s, slot);  // own older entry: replaced, then discarded
+  if (r != 0) refresh(slot);
+  removed += r, emptied += e;
+}
+
+inline void HypothesisSpace::Impl::delete_other_entries(std::uint64_t own, std::size_t slot, std::size_t& removed,
+                                                        std::size_t& emptied) {
+  for (std::uint64_t others = present[slot] & ~own; others != 0; others &= others - 1) {
+    const auto [r, e] = remove_entry(static_cast<std::size_t>(std::countr_zero(others)), slot);
+    removed += r, emptied += e;  // never empties it: a null of s is about to be written
+  }
+}
+
+inline void HypothesisSpace::Impl::write_voxel_values(SpaceColumn& col, std::size_t slot, std::size_t j,
+                                                      std::size_t hit_count, bool with_force) {
+  if (j < hit_count) {  // voxels that had a slot first, then the new ones
+    col.likelihood[slot] = hits.likelihood[j];
+    if (with_force) col.fx[slot] = hits.fx[j], col.fy[slot] = hits.fy[j], col.fz[slot] = hits.fz[j];
+  } else {
+    const std::size_t k = j - hit_count;
+    col.likelihood[slot] = voxels.likelihood[k];
+    if (with_force) col.fx[slot] = voxels.fx[k], col.fy[slot] = voxels.fy[k], col.fz[slot] = voxels.fz[k];
+  }
+}
+
+void HypothesisSpace::Impl::store_cloud_entries(const HypothesisCloudView& cloud, std::size_t s, std::size_t hit_count,
+                                                bool with_force) {
+  // Rules 3 and 4, per voxel of the cloud: (voxel, s) ← (likelihood, t, type[, force]); a null entry
+  // deletes every other entry of its voxel, and a regular or support entry in a voxel holding another
+  // source's null is not stored. Voxels of one cloud are distinct slots, so the writes
+  // do not race.
+  SpaceColumn& col = columns[s];
+  const std::uint64_t own = std::uint64_t{1} << s;
+  const bool is_null = cloud.type == HypothesisType::kNull;
+  const std::uint8_t flags = static_cast<std::uint8_t>(entry_type_flag(cloud.type) | (with_force ? kEntryHasForce : 0));
+  std::atomic<std::size_t> added_total{0}, removed_total{0}, woken_total{0}, emptied_total{0};
+  const bool counted = for_blocks_to_the_end(slot_of.size(), [&](std::size_t begin, std::size_t end) {
+    std::size_t added = 0, removed = 0, woken = 0, emptied = 0;
+    for (std::size_t j = begin; j < end; ++j) {
+      const std::uint32_t slot = slot_of[j];
+      if (!is_null && (nulls[slot] & ~own) != 0) {  // discarded by another source's null
+        discard_entry(s, slot, removed, emptied);
+        continue;
+      }
+      // deletes every other entry of the voxel, other sources' nulls included
+      if (is_null) delete_other_entries(own, slot, removed, emptied);
+      if ((present[slot] & own) == 0) {
+        ++added;
+        if (present[slot] == 0) ++woken;
+      }
+      present[slot] |= own;
+      nulls[slot] = is_null ? (nulls[slot] | own) : (nulls[slot] & ~own);
+      col.flags[slot] = flags;
+      col.t_s[slot] = cloud.t_s;
+      write_voxel_values(col, slot, j, hit_count, with_force);
+      refresh(slot);
+    }
+    added_total += added, removed_total += removed, woken_total += woken, emptied_total += emptied;
+  });
+  col.expiry.push(cloud.t_s, slot_of);  // reserved by prepare_expiry_queue; discarded slots are checked when popped
+  if (counted) {
+    entries = entries + added_total.load() - removed_total.load();
+    live_voxels = live_voxels + woken_total.load() - emptied_total.load();
+  } else {
+    recount();
+  }
+}
+
 void HypothesisSpace::add_cloud(const HypothesisCloudView& cloud, std::optional<Expiry> expire_first) {
   Impl& m = *impl_;
   if (expire_first) check_expiry(*expire_first);
@@ -286,36 +491,10 @@ void HypothesisSpace::add_cloud(const HypothesisCloudView& cloud, std::optional<
   const kernels::CloudSpans spans{cloud.x_m,  cloud.y_m,  cloud.z_m, cloud.likelihood,
                                   cloud.fx_n, cloud.fy_n, cloud.fz_n};
   auto& keys = m.scratch.keys;
-  if (const std::size_t bad = kernels::voxel_keys(spans, m.grid.voxel_size_m(), keys); bad != kernels::kAllInRange) {
-    throw InputError("point " + std::to_string(bad) + " at (" + format_number(cloud.x_m[bad]) + ", " +
-                     format_number(cloud.y_m[bad]) + ", " + format_number(cloud.z_m[bad]) +
-                     ") m is outside the hypothesis space: voxel indices must lie in [" +
-                     std::to_string(kernels::kVoxelIndexMin) + ", " + std::to_string(kernels::kVoxelIndexMax) +
-                     "] per axis, about ±" +
-                     format_number(static_cast<double>(-kernels::kVoxelIndexMin) * m.grid.voxel_size_m()) + " m at " +
-                     format_number(m.grid.voxel_size_m()) + " m voxels");
-  }
+  if (const std::size_t bad = kernels::voxel_keys(spans, m.grid.voxel_size_m(), keys); bad != kernels::kAllInRange)
+    throw_point_outside_space(cloud, bad, m.grid.voxel_size_m());
 
-  // Rule 2 in two halves. Each point's voxel is looked up in parallel. Points whose voxel already has
-  // a slot are reduced by slot, with no sort (kernels/reduce_by_slot): the steady state of a stream,
-  // where a cloud revisits the voxels of the last ones. Only the rest are sorted by code into new
-  // voxels, appended below in code order, so slot numbers do not depend on the schedule. Either way
-  // a voxel's sums run over its points in index order, as a sort of the whole cloud would have them.
-  const std::size_t np = keys.size();
-  m.point_slot.resize(np);
-  kernels::for_blocks(kBlocking, np, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) m.point_slot[i] = m.grid.find(keys[i].code);
-  });
-  std::size_t w = 0;
-  for (std::size_t i = 0; i < np; ++i) {  // the misses' keys, still in index order
-    keys[w] = keys[i];
-    w += m.point_slot[i] == kernels::kNoSlot ? 1 : 0;
-  }
-  keys.resize(w);
-  kernels::group_voxels(keys, spans, m.voxels, m.scratch);
-  if (m.local_of_slot.size() < m.grid.size()) m.local_of_slot.resize(m.grid.size(), kernels::kNoSlot);
-  kernels::reduce_by_slot(m.point_slot, spans, m.grid.size(), std::span(m.local_of_slot).first(m.grid.size()), m.hits,
-                          m.slot_scratch);
+  m.reduce_to_voxels(keys, spans);  // rule 2
 
   // Prepare. Everything that can throw — a bad source, a full space, an allocation — happens before
   // the first change to the space, so a failed call leaves it exactly as it was.
@@ -324,20 +503,7 @@ void HypothesisSpace::add_cloud(const HypothesisCloudView& cloud, std::optional<
   if (new_source) check_source_limit(std::string(cloud.source));
 
   const std::size_t hits = m.hits.size(), misses = m.voxels.size(), nv = hits + misses;
-  // Limits. The cloud's hits in emptied slots come back as voxels too, so live + misses + those is
-  // what the space would hold at most. Only past the limit is the exact count taken: what survives
-  // the cloud's own expiry (rule 5) and replacement (rule 7), and the cloud's voxels not among it.
-  // live + every cloud voxel bounds that again without a look at the hits: the steady state stops here.
-  if (m.live_voxels + nv > m.limits.max_voxels) {
-    std::size_t revived = 0;
-    for (const std::uint32_t slot : m.hits.slots) revived += m.present[slot] == 0 ? 1 : 0;
-    if (m.live_voxels + misses + revived > m.limits.max_voxels) {
-      const auto [kept, added] = m.count_after(expire_first, cloud.replace ? s : -1, m.hits.slots, misses);
-      if (kept + added > m.limits.max_voxels)
-        throw InputError("cloud would add " + std::to_string(added) + " voxels to the " + std::to_string(kept) +
-                         " held, over the limit of " + std::to_string(m.limits.max_voxels) + " voxels (max_voxels)");
-    }
-  }
+  m.check_voxel_limit(expire_first, cloud.replace ? s : -1, misses, nv);
   if (m.grid.size() + misses > m.limits.max_voxels && m.grid.size() > m.live_voxels) {
     // The slots, emptied ones included, would pass the limit: compact (the voxels stay, in their
     // order) and look the cloud up again. That call does not come back here (slots = live voxels
@@ -348,119 +514,27 @@ void HypothesisSpace::add_cloud(const HypothesisCloudView& cloud, std::optional<
   }
   const std::size_t total = m.grid.size() + misses;
   const bool with_force = cloud.has_force();
-
-  m.grid.reserve(total);  // the grid's contents do not change: only its capacity
-  reserve_geometric(m.present, total);
-  reserve_geometric(m.nulls, total);
-  reserve_geometric(m.candidate_h, total);
-  reserve_geometric(m.above, total);
-  reserve_geometric(m.local_of_slot, total);
-  m.slot_of.resize(nv);
-  for (SpaceColumn& c : m.columns) c.reserve_for(total);
+  m.reserve_for_cloud(total, nv);
   SpaceColumn fresh;  // the new source's column, complete before it joins the space
   std::string name;
-  if (new_source) {
-    fresh.force_allocated = with_force;
-    fresh.resize(total);
-    name = cloud.source;
-    m.names.reserve(m.names.size() + 1);
-    m.columns.reserve(m.columns.size() + 1);
-  }
+  if (new_source) m.prepare_new_source(cloud.source, with_force, total, fresh, name);
   std::vector<double> fx, fy, fz;  // a known source's first force: its force columns, built aside
-  if (with_force && !new_source && !m.columns[static_cast<std::size_t>(s)].force_allocated) {
-    fx.reserve(total), fy.reserve(total), fz.reserve(total);
-    fx.resize(m.grid.size(), 0.0), fy.resize(m.grid.size(), 0.0), fz.resize(m.grid.size(), 0.0);
-  }
-
-  // The queue of the cloud's source: room for this cloud; a rebuild from its column when it is
-  // unordered; when stale slots (written again since) have piled up past twice the slots, one pass
-  // drops them (a source that rewrites its voxels every cloud would otherwise grow it without bound).
-  if (!new_source) {
-    SpaceColumn& c = m.columns[static_cast<std::size_t>(s)];
-    if (!c.expiry.ordered()) {
-      c.expiry.rebuild(c.flags, c.t_s);
-    } else if (c.expiry.pending() > 2 * total + 4096) {
-      c.expiry.drop_stale(c.flags, c.t_s);
-    }
-    c.expiry.reserve_push(nv);
-  } else {
-    fresh.expiry.reserve_push(nv);
-  }
+  if (with_force && !new_source && !m.columns[static_cast<std::size_t>(s)].force_allocated)
+    reserve_force_aside(m.grid.size(), total, fx, fy, fz);
+  prepare_expiry_queue(new_source ? fresh : m.columns[static_cast<std::size_t>(s)], new_source, total, nv);
 
   // Commit: no allocation and nothing that throws from here on.
-  if (new_source) {
-    m.names.push_back(std::move(name));
-    m.columns.push_back(std::move(fresh));
-    s = static_cast<int>(m.names.size() - 1);
-  }
-  SpaceColumn& col = m.columns[static_cast<std::size_t>(s)];
-  if (!fx.empty() || (with_force && !col.force_allocated)) {
-    col.fx.swap(fx), col.fy.swap(fy), col.fz.swap(fz);
-    col.force_allocated = true;
-  }
-  std::copy(m.hits.slots.begin(), m.hits.slots.end(), m.slot_of.begin());
-  for (std::size_t j = 0; j < misses; ++j) m.slot_of[hits + j] = m.grid.append(m.voxels.codes[j]);
-  m.present.resize(total, 0), m.nulls.resize(total, 0), m.candidate_h.resize(total, -1.0), m.above.resize(total, 0);
-  m.local_of_slot.resize(total, kernels::kNoSlot);
-  for (SpaceColumn& c : m.columns) c.resize(total);
+  if (new_source) s = m.add_prepared_source(std::move(name), std::move(fresh));
+  const auto s_index = static_cast<std::size_t>(s);
+  install_force_columns(m.columns[s_index], with_force, fx, fy, fz);
+  m.place_cloud_voxels(hits, misses, total);
 
   // Fusion rules 5 and 7, in this order: what has expired at the cloud's time can no longer discard
   // or be discarded, and a replacing source's earlier belief is gone before its new one arrives.
   if (expire_first) m.expire_entries(expire_first->now_s, expire_first->timeout_s);
-  const auto s_index = static_cast<std::size_t>(s);
   if (cloud.replace) m.remove_all_entries_of(s_index);
 
-  // Rules 3 and 4, per voxel of the cloud: (voxel, s) ← (likelihood, t, type[, force]); a null entry
-  // deletes every other entry of its voxel, and a regular or support entry in a voxel holding another
-  // source's null is not stored. Voxels of one cloud are distinct slots, so the writes
-  // do not race.
-  const std::uint64_t own = std::uint64_t{1} << s;
-  const bool is_null = cloud.type == HypothesisType::kNull;
-  const std::uint8_t flags = static_cast<std::uint8_t>(entry_type_flag(cloud.type) | (with_force ? kEntryHasForce : 0));
-  std::atomic<std::size_t> added_total{0}, removed_total{0}, woken_total{0}, emptied_total{0};
-  const bool counted = for_blocks_to_the_end(nv, [&](std::size_t begin, std::size_t end) {
-    std::size_t added = 0, removed = 0, woken = 0, emptied = 0;
-    for (std::size_t j = begin; j < end; ++j) {
-      const std::uint32_t slot = m.slot_of[j];
-      if (!is_null && (m.nulls[slot] & ~own) != 0) {  // discarded by another source's null
-        const auto [r, e] = m.remove_entry(s_index, slot);  // own older entry: replaced, then discarded
-        if (r != 0) m.refresh(slot);
-        removed += r, emptied += e;
-        continue;
-      }
-      if (is_null) {  // deletes every other entry of the voxel, other sources' nulls included
-        for (std::uint64_t others = m.present[slot] & ~own; others != 0; others &= others - 1) {
-          const auto [r, e] = m.remove_entry(static_cast<std::size_t>(std::countr_zero(others)), slot);
-          removed += r, emptied += e;  // never empties it: a null of s is about to be written
-        }
-      }
-      if ((m.present[slot] & own) == 0) {
-        ++added;
-        if (m.present[slot] == 0) ++woken;
-      }
-      m.present[slot] |= own;
-      m.nulls[slot] = is_null ? (m.nulls[slot] | own) : (m.nulls[slot] & ~own);
-      col.flags[slot] = flags;
-      col.t_s[slot] = cloud.t_s;
-      if (j < hits) {  // voxels that had a slot first, then the new ones
-        col.likelihood[slot] = m.hits.likelihood[j];
-        if (with_force) col.fx[slot] = m.hits.fx[j], col.fy[slot] = m.hits.fy[j], col.fz[slot] = m.hits.fz[j];
-      } else {
-        const std::size_t k = j - hits;
-        col.likelihood[slot] = m.voxels.likelihood[k];
-        if (with_force) col.fx[slot] = m.voxels.fx[k], col.fy[slot] = m.voxels.fy[k], col.fz[slot] = m.voxels.fz[k];
-      }
-      m.refresh(slot);
-    }
-    added_total += added, removed_total += removed, woken_total += woken, emptied_total += emptied;
-  });
-  col.expiry.push(cloud.t_s, m.slot_of);  // reserved above; discarded slots are checked when popped
-  if (counted) {
-    m.entries = m.entries + added_total.load() - removed_total.load();
-    m.live_voxels = m.live_voxels + woken_total.load() - emptied_total.load();
-  } else {
-    m.recount();
-  }
+  m.store_cloud_entries(cloud, s_index, hits, with_force);  // rules 3 and 4
   m.compact_if_sparse();
 }
 

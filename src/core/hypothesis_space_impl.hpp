@@ -13,6 +13,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -122,6 +123,39 @@ struct HypothesisSpace::Impl {
   /// Drops emptied slots once they outnumber both kCompactMinDead and the live voxels. Out of memory
   /// leaves the space as it was (compact() allocates before it moves anything), only less compact.
   void compact_if_sparse();
+
+  // add_cloud's steps, in its order (hypothesis_space.cpp). The inline ones are defined there only,
+  // for its hot loop, and used nowhere else.
+
+  /// Rule 2: the cloud's points (`keys` of rule 1) merged per voxel, into `hits` (voxels with a slot) and
+  /// `voxels` (new ones, in code order). Writes scratch only, not the space.
+  void reduce_to_voxels(std::vector<kernels::CodeIndex>& keys, const kernels::CloudSpans& points);
+  /// Rule 2, first half: point_slot[i] = the slot of point i's voxel, or kNoSlot (a new voxel).
+  void find_point_slots(std::span<const kernels::CodeIndex> keys);
+  /// Rule 2 for the points whose voxel has a slot (point_slot): reduced by slot into `hits`.
+  void reduce_hits_by_slot(const kernels::CloudSpans& points);
+  /// max_voxels: throws InputError when the cloud's `nv` voxels (`misses` of them new) would pass it
+  /// after expiry at `expiry` and the removal of source `replaced`'s entries (−1: none).
+  void check_voxel_limit(const std::optional<HypothesisSpace::Expiry>& expiry, int replaced, std::size_t misses,
+                         std::size_t nv) const;
+  /// Prepare: capacity for `total` slots in every array and the slots of the cloud's `nv` voxels.
+  void reserve_for_cloud(std::size_t total, std::size_t nv);
+  /// Prepare a new source: its column `fresh` of `total` slots, its `name`, room in names and columns.
+  void prepare_new_source(std::string_view source, bool with_force, std::size_t total, SpaceColumn& fresh,
+                          std::string& name);
+  /// Commit a new source prepared by prepare_new_source (no allocation); returns its index.
+  int add_prepared_source(std::string&& name, SpaceColumn&& fresh);
+  /// Commit: the cloud's voxels get their slots in slot_of, every array its length `total`.
+  void place_cloud_voxels(std::size_t hit_count, std::size_t misses, std::size_t total);
+  /// Rules 3 and 4 in every voxel of the cloud for source s, then its slots queued (rule 5), the counts.
+  void store_cloud_entries(const HypothesisCloudView& cloud, std::size_t s, std::size_t hit_count, bool with_force);
+  /// Rule 4, discard: source s's entry in a voxel holding another source's null goes, none is stored.
+  inline void discard_entry(std::size_t s, std::size_t slot, std::size_t& removed, std::size_t& emptied);
+  /// Rule 4, null: every entry of the voxel but the null's source's (bit `own`) goes.
+  inline void delete_other_entries(std::uint64_t own, std::size_t slot, std::size_t& removed, std::size_t& emptied);
+  /// Rule 3's values for the cloud's voxel j: its reduced likelihood (and force) into col at `slot`.
+  inline void write_voxel_values(SpaceColumn& col, std::size_t slot, std::size_t j, std::size_t hit_count,
+                                 bool with_force);
 };
 
 }  // namespace contactfuse
