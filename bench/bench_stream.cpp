@@ -94,7 +94,8 @@ void BM_Stream_ChangedComponents(benchmark::State& state) {
     ++f;
     std::map<std::uint64_t, double> now;
     for (const auto& v : integrator.space().voxels())
-      if (v.candidate && v.fused_likelihood >= tau) now.emplace(kernels::encode_morton(v.index), v.fused_likelihood);
+      if (v.candidate && v.fused_likelihood >= tau)
+        now.emplace(kernels::encode_morton(v.index.x, v.index.y, v.index.z), v.fused_likelihood);
     std::vector<std::uint64_t> codes;
     for (const auto& [code, h] : now) codes.push_back(code);
     std::vector<std::uint32_t> roots(codes.size());
