@@ -48,6 +48,11 @@ struct GeneratorSet::Impl {
   std::vector<Member> members;  // the built-ins in the header's order, then the others: the clouds' order
   std::size_t range = 0;  // the range built-in's member, which set_scene replaces
   ReportOnce reports;
+  // Each frame's per-generator results, kept between frames so that a frame allocates none of them.
+  std::vector<char> run;
+  std::vector<std::optional<HypothesisCloud>> clouds;
+  std::vector<std::optional<std::string>> errors;
+  std::vector<std::vector<std::string>> warnings;
 
   Impl(const RobotModel& r, const SensorModel& s, GeneratorSetConfig c)
       : robot(r), sensors(s), config(std::move(c)),
@@ -175,7 +180,8 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
   // A joint state of this frame, or one held from at most joints_hold_s ago (multi-rate sensors).
   inputs.joints_fresh = frame.joints_updated || (t - frame.joints_t_s <= m.config.joints_hold_s);
   const std::size_t n = m.members.size();
-  std::vector<char> run(n);
+  std::vector<char>& run = m.run;
+  run.assign(n, 0);
   bool kinematics = frame.joints_updated, points = false;
   for (std::size_t i = 0; i < n; ++i) {
     const Generator& g = *m.members[i].generator;
@@ -216,9 +222,10 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
 
   // Each generator touches only its own state and slot, so they may run at once (seed §4.6.1: the
   // generators are independent processes); the slots keep the order fixed.
-  std::vector<std::optional<HypothesisCloud>> clouds(n);
-  std::vector<std::optional<std::string>> errors(n);
-  std::vector<std::vector<std::string>> warnings(n);
+  auto& clouds = m.clouds;
+  auto& errors = m.errors;
+  auto& warnings = m.warnings;
+  clouds.assign(n, std::nullopt), errors.assign(n, std::nullopt), warnings.assign(n, {});
   m.arena.execute([&] {
     tbb::task_group group;
     for (std::size_t i = 0; i < n; ++i)
@@ -235,7 +242,8 @@ GeneratedClouds GeneratorSet::generate(const SensorFrame& frame) {
           try {
             warnings[i] = member.generator->take_warnings();
           } catch (const std::exception& e) {
-            errors[i] = errors[i].value_or("") + (errors[i] ? "; " : "") + "its warnings: " + e.what();
+            const std::string why = std::string("its warnings: ") + e.what();
+            errors[i] = errors[i] ? *errors[i] + "; " + why : why;
           }
         });
     group.wait();
