@@ -111,6 +111,8 @@ target_link_libraries(contactfuse_model PUBLIC contactfuse_core
 add_library(contactfuse_generators STATIC
   src/util/pcl_console.cpp
   src/generators/force_torque_generator.cpp
+  src/generators/steady_wrench.cpp
+  src/generators/wrench_bias.cpp
   src/generators/tactile_generator.cpp
   src/generators/surface_generators.cpp
   src/generators/simulator_generator.cpp

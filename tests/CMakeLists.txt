@@ -27,6 +27,7 @@ add_executable(contactfuse_tests
   model/test_scene.cpp
   model/test_shipped_models.cpp
   generators/test_force_torque_generator.cpp
+  generators/test_wrench_conditioning.cpp
   generators/test_tactile_generator.cpp
   generators/test_surface_generators.cpp
   generators/test_simulator_generator.cpp

@@ -46,11 +46,21 @@ generators:                     # each runs whenever its input is in a sensor fr
     box_margin_m: 0.02          # growth of the hand's bounding box, the sampling volume
     sample_step_m: 0.0005       # sample spacing along each family's free coordinate
     surface_tolerance_m: 0.01   # keep samples this close to the hand's sphere model (first value 0.003)
+    miss_tolerance_m: 0.03      # no sample that close, but the line passes within this: its nearest approach, on the hand (0: off)
     component_floor: 0.01       # a force component under this fraction of |f| samples no line (Eq. 4.9); (0, 0.577]
     push_only: true             # drop samples where the force would pull the surface (false: seed rule)
     friction_cone_rad: 1.0      # with push_only: keep samples whose force lies within this of the inward normal (pi/2: any push)
     first_entry_only: true      # keep where the line of action first enters the hand (seed: every place on the line)
     entry_gap_m: 0.01           # the first run of samples along the force ends at a gap longer than this
+    estimate_bias: true         # the sensor's offset from contact-free readings, taken off each reading (seed: false)
+    bias_min_frames: 3          # contact-free readings before the estimate is used
+    bias_window_frames: 20      # the offset is the mean of the last this many contact-free readings
+    bias_gate_n: 0.5            # a reading within this of the offset is contact-free
+    bias_warmup_gate_n: 1.0     # before bias_min_frames, a reading under this is contact-free (a larger offset: tare it first)
+    average_steady: true        # a steady contact's readings averaged (seed: false)
+    steady_max_frames: 5        # readings in the mean at most
+    steady_gate_n: 0.5          # a reading joins the run when its force is this close to the run's mean
+    steady_gate_m: 0.03         # and its line of action this close to the mean's
     hand_links: []              # the hand's links; empty = every link below the force-torque sensor
   range:                        # regular, single-contact 1/n on object motion (Eq. 4.10-4.11)
     enabled: true
@@ -60,6 +70,8 @@ generators:                     # each runs whenever its input is in a sensor fr
     surface_tolerance_m: 0.003  # |distance to the robot| that counts as its surface
     motion_translation_m: 0.002 # T_max: ICP translation that means the object moved (measured; first value 0.005)
     motion_rotation_rad: 0.05   # Θ_max: ICP rotation that means the object moved
+    robot_motion_window_s: 0.15 # a motion counts only when the robot moved within this before the cloud (<= 0: off, seed)
+    robot_motion_min_m: 0.001   # the robot moved: a sphere centre went this far since the previous cloud
     occupied_threshold: 0.6     # OGM probability that makes a hypothesis on motion
     max_occlusion_m: 0.5        # longest occluded segment behind an object point
     ogm_ray_step_voxels: 0.5    # step along an occlusion ray, in OGM voxel edges; [0.01, 1]
@@ -75,6 +87,7 @@ generators:                     # each runs whenever its input is in a sensor fr
     motion_reference: anchor    # ICP against: anchor (the cloud of the last detected motion) or previous (seed)
     ogm_follows_object: true    # the OGM moves rigidly with the detected motion (false: seed, it stays)
     share_lambda_m: 0.00025     # hypothesis shares by Eq. 4.5 on the distance outside the robot; 0 = 1/n (seed)
+    table_clearance_m: 0.02     # points less than this above the scene's table are dropped first (0: every point, seed)
     cloud_cluster_gap_m: 0.02   # each cloud cut to its largest component joined by steps <= this; 0 = every point (seed)
     icp_max_iterations: 30      # ICP object tracking: iterations at most
     icp_max_correspondence_m: 0.05  # ICP ignores point pairs farther apart

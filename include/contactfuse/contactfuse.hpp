@@ -33,8 +33,10 @@
 #include "contactfuse/generators/range_generator.hpp"
 #include "contactfuse/generators/sensor_frame.hpp"
 #include "contactfuse/generators/simulator_generator.hpp"
+#include "contactfuse/generators/steady_wrench.hpp"
 #include "contactfuse/generators/surface_generators.hpp"
 #include "contactfuse/generators/tactile_generator.hpp"
+#include "contactfuse/generators/wrench_bias.hpp"
 
 #include "contactfuse/ros/bag_topics.hpp"
 #include "contactfuse/ros/ros_bag_output.hpp"

@@ -80,17 +80,24 @@ class TactileBuiltin final : public Generator {
 /// §4.4.3: the wrench's line of action on the sensor's links.
 class ForceTorqueBuiltin final : public Generator {
  public:
-  ForceTorqueBuiltin(const RobotModel& robot, const SensorModel& sensors, const ForceTorqueGeneratorConfig& config) {
+  ForceTorqueBuiltin(const RobotModel& robot, const SensorModel& sensors, const ForceTorqueGeneratorConfig& config)
+      : bias_(config.bias), steady_(config.steady) {
     if (sensors.force_torque_link >= 0) force_torque_.emplace(robot, sensors, config);
   }
   [[nodiscard]] unsigned inputs() const override { return kWrenchInput; }
   HypothesisCloud generate(const SensorFrame& frame, const GeneratorContext& context) override {
     if (!force_torque_) throw InputError("a wrench arrived but the sensor model has no force_torque sensor");
-    return force_torque_->generate(frame.wrench->force_n, frame.wrench->torque_nm, context.poses, frame.t_s);
+    // The hand's weight off first, then the offset learnt on contact-free readings (wrench_bias.hpp),
+    // then a steady contact's readings averaged (steady_wrench.hpp).
+    const Wrench contact =
+        steady_.average(bias_.remove(force_torque_->contact_wrench(*frame.wrench, context.poses)));
+    return force_torque_->line_of_action(contact, context.poses, frame.t_s);
   }
 
  private:
   std::optional<ForceTorqueGenerator> force_torque_;
+  WrenchBias bias_;
+  SteadyWrench steady_;
 };
 
 /// §4.4.4: the object's motion seen by the depth camera; its first cloud builds the OGM (step 1).
@@ -109,7 +116,7 @@ class RangeBuiltin final : public Generator {
     const Eigen::Isometry3d camera_pose = context.poses.at(static_cast<std::size_t>(camera.link)) * camera.pose;
     if (initialized_) return range_.generate(context.poses, *context.points_in_root, frame.t_s);
     range_.initialize(camera_pose.translation(), *context.points_in_root);
-    initialized_ = true;
+    initialized_ = range_.ogm_voxels() > 0;  // a view left empty (all on the table) waits for the next
     HypothesisCloud none;
     none.source = source_;
     none.t_s = frame.t_s;

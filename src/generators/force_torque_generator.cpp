@@ -17,6 +17,7 @@ void ForceTorqueGeneratorConfig::validate() const {
     throw InputError("force-torque generator: surface_tolerance_m must be > 0");
   if (!(std::isfinite(force_noise_floor_n) && force_noise_floor_n > 0))
     throw InputError("force-torque generator: force_noise_floor_n must be > 0 (a zero force has no line of action)");
+  if (!std::isfinite(miss_tolerance_m)) throw InputError("force-torque generator: miss_tolerance_m must be finite");
   if (!(std::isfinite(box_margin_m) && box_margin_m >= 0))
     throw InputError("force-torque generator: box_margin_m must be >= 0");
   if (!(std::isfinite(entry_gap_m) && entry_gap_m > 0))
@@ -25,6 +26,8 @@ void ForceTorqueGeneratorConfig::validate() const {
     throw InputError("force-torque generator: friction_cone_rad must lie in (0, pi/2]");
   if (!(component_floor > 0 && component_floor <= 1.0 / std::sqrt(3.0)))
     throw InputError("force-torque generator: component_floor must lie in (0, 1/√3 = 0.577]");
+  bias.validate();
+  steady.validate();
 }
 
 ForceTorqueGenerator::ForceTorqueGenerator(const RobotModel& robot, const SensorModel& sensors,
@@ -42,20 +45,35 @@ ForceTorqueGenerator::ForceTorqueGenerator(const RobotModel& robot, const Sensor
 HypothesisCloud ForceTorqueGenerator::generate(const Eigen::Vector3d& force_sensor,
                                                const Eigen::Vector3d& torque_sensor, const LinkPoses& poses,
                                                double t_s) const {
+  return line_of_action(contact_wrench(Wrench{force_sensor, torque_sensor}, poses), poses, t_s);
+}
+
+Wrench ForceTorqueGenerator::contact_wrench(const Wrench& reading, const LinkPoses& poses) const {
+  if (poses.size() != robot_.links().size())
+    throw InputError("force-torque generator: link poses do not match the robot");
+  if (!reading.force_n.allFinite() || !reading.torque_nm.allFinite()) throw InputError("wrench is NaN or infinite");
+  Wrench contact = reading;
+  if (hand_mass_kg_) {  // the hand's weight (sensors.yml), in the sensor frame, off the reading
+    const Eigen::Isometry3d& sensor = poses.at(static_cast<std::size_t>(sensor_link_));
+    const Eigen::Vector3d weight = sensor.linear().transpose() * Eigen::Vector3d(0, 0, -9.81 * *hand_mass_kg_);
+    contact.force_n -= weight, contact.torque_nm -= hand_com_m_.cross(weight);
+  }
+  return contact;
+}
+
+HypothesisCloud ForceTorqueGenerator::line_of_action(const Wrench& contact, const LinkPoses& poses,
+                                                     double t_s) const {
   HypothesisCloud cloud;
   cloud.source = config_.source;
   cloud.t_s = t_s;
   if (poses.size() != robot_.links().size())
     throw InputError("force-torque generator: link poses do not match the robot");
-  if (!force_sensor.allFinite() || !torque_sensor.allFinite()) throw InputError("wrench is NaN or infinite");
+  if (!contact.force_n.allFinite() || !contact.torque_nm.allFinite()) throw InputError("wrench is NaN or infinite");
 
   // The wrench in the root frame, about the sensor origin o: τ = d × f with d = p − o (Eq. 4.8).
   const Eigen::Isometry3d& sensor = poses.at(static_cast<std::size_t>(sensor_link_));
-  Eigen::Vector3d contact_force = force_sensor, contact_torque = torque_sensor;
-  if (hand_mass_kg_) {  // the hand's weight (sensors.yml), in the sensor frame, off the reading
-    const Eigen::Vector3d weight = sensor.linear().transpose() * Eigen::Vector3d(0, 0, -9.81 * *hand_mass_kg_);
-    contact_force -= weight, contact_torque -= hand_com_m_.cross(weight);
-  }
+  const Eigen::Vector3d& contact_force = contact.force_n;
+  const Eigen::Vector3d& contact_torque = contact.torque_nm;
   if (!(contact_force.norm() >= config_.force_noise_floor_n)) return cloud;
   const Eigen::Vector3d f = sensor.linear() * contact_force;
   // A point contact gives τ ⊥ f. Sensor noise adds a component along f that no contact point explains
@@ -100,20 +118,40 @@ HypothesisCloud ForceTorqueGenerator::generate(const Eigen::Vector3d& force_sens
   std::vector<char> keep(x.size(), 0);
   std::size_t kept = 0;
   const double cone_cos = std::max(0.0, std::cos(config_.friction_cone_rad));  // π/2: f · outward ≤ 0
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!(std::abs(distance[i]) <= config_.surface_tolerance_m)) continue;
-    if (config_.push_only) {
-      std::size_t nearest = 0;
-      double best = std::numeric_limits<double>::infinity();
-      for (std::size_t j = 0; j < hand.size(); ++j) {
-        const double d = std::hypot(x[i] - hand.cx[j], y[i] - hand.cy[j], z[i] - hand.cz[j]) - hand.r[j];
-        if (d < best) best = d, nearest = j;
-      }
-      const Eigen::Vector3d outward(x[i] - hand.cx[nearest], y[i] - hand.cy[nearest], z[i] - hand.cz[nearest]);
-      // In the cone: the angle between −f and the outward normal at most friction_cone_rad.
-      if (-f.dot(outward) < cone_cos * f.norm() * outward.norm()) continue;
+  // The nearest sphere of a sample, and whether f at the sample lies in the friction cone there.
+  const auto nearest_sphere = [&](std::size_t i) {
+    std::size_t nearest = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < hand.size(); ++j) {
+      const double d = std::hypot(x[i] - hand.cx[j], y[i] - hand.cy[j], z[i] - hand.cz[j]) - hand.r[j];
+      if (d < best) best = d, nearest = j;
     }
-    keep[i] = 1, ++kept;
+    return nearest;
+  };
+  const auto pushes = [&](std::size_t i) {
+    if (!config_.push_only) return true;
+    const std::size_t j = nearest_sphere(i);
+    const Eigen::Vector3d outward(x[i] - hand.cx[j], y[i] - hand.cy[j], z[i] - hand.cz[j]);
+    // In the cone: the angle between −f and the outward normal at most friction_cone_rad.
+    return -f.dot(outward) >= cone_cos * f.norm() * outward.norm();
+  };
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (std::abs(distance[i]) <= config_.surface_tolerance_m && pushes(i)) keep[i] = 1, ++kept;
+  if (kept == 0 && config_.miss_tolerance_m > config_.surface_tolerance_m) {
+    // The line passes the hand within miss_tolerance_m but not within surface_tolerance_m: a weak or
+    // noisy wrench's line is that far off. Its nearest approach, projected onto the hand, is the contact.
+    double closest = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (distance[i] > 0 && distance[i] <= config_.miss_tolerance_m && distance[i] < closest && pushes(i))
+        closest = distance[i];
+    for (std::size_t i = 0; std::isfinite(closest) && i < x.size(); ++i) {
+      if (!(distance[i] > 0 && distance[i] <= closest + config_.sample_step_m * 4 && pushes(i))) continue;
+      const std::size_t j = nearest_sphere(i);
+      const Eigen::Vector3d c(hand.cx[j], hand.cy[j], hand.cz[j]);
+      const Eigen::Vector3d on = c + hand.r[j] * (Eigen::Vector3d(x[i], y[i], z[i]) - c).normalized();
+      x[i] = on.x(), y[i] = on.y(), z[i] = on.z();
+      keep[i] = 1, ++kept;
+    }
   }
   if (config_.first_entry_only && kept > 0) {  // the first run of samples along f, where the line enters the hand
     const Eigen::Vector3d along = f.normalized();

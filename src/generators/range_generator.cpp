@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -55,7 +56,17 @@ void check_cloud(const PointCloudSoA& c) {
 
 /// The object's points: the cloud's largest component (cloud_cluster_gap_m, widened to the cloud's
 /// point spacing when the gap shatters it), with a warning for each way the cloud was cut short.
-PointCloudSoA object_points(const PointCloudSoA& input, double gap_m, std::vector<std::string>& warnings) {
+PointCloudSoA object_points(const PointCloudSoA& all, std::optional<double> table_m, double clearance_m,
+                            double gap_m, std::vector<std::string>& warnings) {
+  PointCloudSoA above;  // off the table first: the cluster cut must not join the object through it
+  const bool clear_table = table_m && clearance_m > 0;
+  if (clear_table) {
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (all.z[i] > *table_m + clearance_m)
+        above.x.push_back(all.x[i]), above.y.push_back(all.y[i]), above.z.push_back(all.z[i]);
+  }
+  const PointCloudSoA& input = clear_table ? above : all;
+  if (input.size() == 0) return {};  // all on the table: the caller says so
   PointCloudSoA object;
   const ClusterGap gap = cluster_gap_for(input, gap_m, object);
   const auto cm = [](double m) {  // to 0.1 mm: the message is for people
@@ -99,6 +110,17 @@ constexpr EnumName<MotionReference> kReferences[] = {{MotionReference::kPrevious
 const char* motion_reference_name(MotionReference r) { return name_of(kReferences, r); }
 bool parse_motion_reference(const std::string& text, MotionReference& out) { return value_of(kReferences, text, out); }
 
+namespace {
+/// Whether a sphere centre moved by min_m or more between two clouds of the same spheres. With no
+/// cloud before (the first frame after the first view) nothing says the robot was still: it moved.
+bool robot_moved(const SphereCloud& before, const SphereCloud& now, double min_m) {
+  if (before.size() != now.size()) return true;
+  for (std::size_t k = 0; k < now.size(); ++k)
+    if (std::hypot(now.cx[k] - before.cx[k], now.cy[k] - before.cy[k], now.cz[k] - before.cz[k]) >= min_m) return true;
+  return false;
+}
+}  // namespace
+
 struct RangeGenerator::Impl {
   const RobotModel& robot;
   const Scene& scene;
@@ -118,6 +140,9 @@ struct RangeGenerator::Impl {
   std::vector<double> latched_share{};
   std::vector<std::uint8_t> is_latched{};  // per slot
   std::vector<std::string> warnings{};  // of the last call
+  // robot_motion_window_s: the robot's spheres at the previous cloud, and when it last moved.
+  SphereCloud last_spheres{};
+  double robot_moved_t_s = -std::numeric_limits<double>::infinity();
 
   bool code_of(const Eigen::Vector3d& p, std::uint64_t& code) const { return ogm.code_of(p, code); }
 };
@@ -155,6 +180,7 @@ void RangeGeneratorConfig::validate() const {
   if (motion_reference != MotionReference::kPrevious && motion_reference != MotionReference::kAnchor)
     fail("motion_reference must be previous or anchor");
   if (!(std::isfinite(share_lambda_m) && share_lambda_m >= 0)) fail("share_lambda_m must be finite and >= 0");
+  if (!(std::isfinite(table_clearance_m) && table_clearance_m >= 0)) fail("table_clearance_m must be finite and >= 0");
   if (!(std::isfinite(cloud_cluster_gap_m) && cloud_cluster_gap_m >= 0))
     fail("cloud_cluster_gap_m must be finite and >= 0");
   if (!(icp_max_iterations >= 1 && icp_max_iterations <= 10000))  // a bound so that a typo cannot stall a frame
@@ -164,6 +190,9 @@ void RangeGeneratorConfig::validate() const {
   if (!(std::isfinite(icp_transformation_epsilon_m2) && icp_transformation_epsilon_m2 >= 0))
     fail("icp_transformation_epsilon_m2 must be finite and >= 0");
   if (!(icp_rotation_epsilon >= 0.0 && icp_rotation_epsilon <= 1.0)) fail("icp_rotation_epsilon must lie in [0, 1]");
+  if (!std::isfinite(robot_motion_window_s)) fail("robot_motion_window_s must be finite");
+  if (!(std::isfinite(robot_motion_min_m) && robot_motion_min_m >= 0))
+    fail("robot_motion_min_m must be finite and >= 0");
   if (!(std::isfinite(icp_fitness_epsilon) && icp_fitness_epsilon >= 0))
     fail("icp_fitness_epsilon must be finite and >= 0");
 }
@@ -277,7 +306,13 @@ void RangeGenerator::initialize(const Eigen::Vector3d& camera, const PointCloudS
   Impl& m = *impl_;
   check_cloud(input);
   m.warnings.clear();
-  const PointCloudSoA object = object_points(input, m.config.cloud_cluster_gap_m, m.warnings);
+  const PointCloudSoA object = object_points(input, m.scene.table_height_m(), m.config.table_clearance_m,
+                                             m.config.cloud_cluster_gap_m, m.warnings);
+  if (object.size() == 0) {  // all on the table (or the hand hides the object): no OGM from this view
+    m.warnings.push_back("range generator: no object point lies table_clearance_m above the table in this view: "
+                         "the occupancy grid waits for the next view");
+    return;
+  }
   // One occlusion ray per OGM voxel of the view: points that share a voxel make the same seen voxel,
   // and rays from at most a voxel apart cross nearly the same occluded ones. So a dense view costs
   // its surface in voxels, not its points (a 1.2 M-point view at 2 mm: ~40 k rays).
@@ -323,14 +358,19 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
   Impl& m = *impl_;
   // An empty cloud (the hand hides the object, or the crop missed it) is no error once the OGM is
   // built: no motion can be seen, so the frame is a still one (Eq. 4.10 and the held contact go on).
-  const bool seen = input.size() > 0;
-  if (seen) check_cloud(input);
+  const bool given = input.size() > 0;
+  if (given) check_cloud(input);
   if (m.ogm.empty()) throw InputError("range generator: initialize() first");
   m.warnings.clear();
-  const PointCloudSoA object = seen ? object_points(input, m.config.cloud_cluster_gap_m, m.warnings) : PointCloudSoA{};
+  const PointCloudSoA object = given ? object_points(input, m.scene.table_height_m(), m.config.table_clearance_m,
+                                                     m.config.cloud_cluster_gap_m, m.warnings)
+                                     : PointCloudSoA{};
+  const bool seen = object.size() > 0;  // a cloud all on the table is as good as none
   if (!seen)
-    m.warnings.push_back(
-        "range generator: an empty object cloud (occluded or cropped away): no motion test on that frame");
+    m.warnings.push_back(given ? "range generator: no object point lies table_clearance_m above the table: no "
+                                 "motion test on that frame"
+                               : "range generator: an empty object cloud (occluded or cropped away): no motion "
+                                 "test on that frame");
   HypothesisCloud cloud;
   cloud.source = m.config.source;
   cloud.t_s = t_s;
@@ -359,14 +399,17 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
   }
   const double translation = t.block<3, 1>(0, 3).cast<double>().norm();
   const double rotation = Eigen::AngleAxisd(t.block<3, 3>(0, 0).cast<double>()).angle();
-  const bool moved =
-      converged && (translation >= m.config.motion_translation_m || rotation >= m.config.motion_rotation_rad);
-
-  // Step 2: the virtual contact sensor (Eq. 4.10) on every OGM voxel.
   if (poses.size() != m.robot.links().size()) throw InputError("range generator: link poses do not match the robot");
   SphereCloud spheres;
   m.robot.spheres_in_root(poses, m.config.links, spheres);
   // Nothing below throws: the state changes from here on.
+  if (robot_moved(m.last_spheres, spheres, m.config.robot_motion_min_m)) m.robot_moved_t_s = t_s;
+  m.last_spheres = spheres;
+  const bool pushed = m.config.robot_motion_window_s <= 0 || t_s - m.robot_moved_t_s <= m.config.robot_motion_window_s;
+  const bool moved = converged && pushed &&
+                     (translation >= m.config.motion_translation_m || rotation >= m.config.motion_rotation_rad);
+
+  // Step 2: the virtual contact sensor (Eq. 4.10) on every OGM voxel.
   m.moved = moved;
   if (moved && m.config.ogm_follows_object) {
     // ICP maps this cloud onto the reference (in coordinates centred at `origin`); the object moved

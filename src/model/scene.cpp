@@ -51,6 +51,7 @@ struct Scene::Impl {
   RTCScene scene = nullptr;
   bool committed = false;
   std::vector<std::string> names;
+  std::optional<double> table_height_m;
   std::vector<std::vector<Eigen::Vector3d>> vertices;  // scene frame, for exact closest points
   std::vector<std::vector<Eigen::Vector3i>> triangles;
   std::mutex error_mutex;
@@ -151,8 +152,12 @@ int Scene::add_table_plane(double height_m, double half_size_m) {
   quad.triangles = {{0, 1, 2}, {0, 2, 3}};
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translate(Eigen::Vector3d(0, 0, height_m));
-  return add_mesh("table", quad, pose);
+  const int index = add_mesh("table", quad, pose);
+  impl_->table_height_m = std::max(impl_->table_height_m.value_or(height_m), height_m);
+  return index;
 }
+
+std::optional<double> Scene::table_height_m() const { return impl_->table_height_m; }
 
 void Scene::commit() {
   rtcCommitScene(impl_->scene);

@@ -280,6 +280,9 @@ void use_seed_method(GeneratorSetConfig& g) {
   g.force_torque.replace = g.range.replace = false;  // every cloud stays until it expires
   g.force_torque.config.push_only = false;  // both halves of the line of action (§4.4.3), no friction cone
   g.force_torque.config.first_entry_only = false;
+  g.force_torque.config.bias.enabled = false;  // the reading taken as the contacts' wrench
+  g.force_torque.config.steady.enabled = false;  // each reading on its own
+  g.force_torque.config.miss_tolerance_m = 0.0;  // a line that misses the hand makes nothing
   RangeGeneratorConfig& r = g.range.config;  // §4.4.4 as written, at the first implementation's T_max
   r.motion_reference = MotionReference::kPrevious;
   r.ogm_follows_object = false;
@@ -288,6 +291,8 @@ void use_seed_method(GeneratorSetConfig& g) {
   r.cloud_cluster_gap_m = 0.0;  // every point of the cloud
   r.motion_translation_m = 0.005;
   r.hold_contact = false;  // hypotheses only on frames of motion
+  r.robot_motion_window_s = 0.0;  // any motion ICP sees
+  r.table_clearance_m = 0.0;
   g.tactile.config.drop_isolated_taxels = false;  // every taxel over the fixed floor
   g.tactile.config.estimate_floor = false;
   g.motion.config.leading_only = false;  // the whole predicted surface (§4.5.1)

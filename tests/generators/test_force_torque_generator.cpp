@@ -162,6 +162,40 @@ TEST(ForceTorqueGenerator, TheFrictionConeAndTheFirstEntryKeepOnlyWhereTheForceC
   EXPECT_THROW(ForceTorqueGenerator(s.robot, s.sensors, bad), InputError);
 }
 
+TEST(ForceTorqueGenerator, ALineThatMissesTheHandByLessThanTheMissToleranceMeetsItWhereItPassesNearest) {
+  const ArmAndHand s;
+  Eigen::Vector3d p, f;
+  s.finger_1_push(p, f);
+  // The same push with its line 2.5 cm to the side of the finger, beyond surface_tolerance_m (1 cm)
+  // of its 1 cm spheres: the noise of a weak reading can put it there.
+  const Eigen::Isometry3d& tip = s.poses[static_cast<std::size_t>(s.robot.link_index("finger_1_distal"))];
+  const Eigen::Vector3d side = f.normalized().cross(tip.linear() * Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d off = p + 0.025 * side;
+  Eigen::Vector3d force, torque;
+  s.wrench_at(off, f, force, torque);
+  ForceTorqueGeneratorConfig strict;
+  strict.miss_tolerance_m = 0.0;  // the seed: a line that misses makes nothing
+  EXPECT_EQ(ForceTorqueGenerator(s.robot, s.sensors, strict).generate(force, torque, s.poses, 0.0).size(), 0u);
+  const HypothesisCloud near = ForceTorqueGenerator(s.robot, s.sensors).generate(force, torque, s.poses, 0.0);
+  ASSERT_GT(near.size(), 0u);
+  SphereCloud hand;
+  s.robot.spheres_in_root(s.poses, s.robot.links_in_subtree(s.sensors.force_torque_link), hand);
+  double mass = 0.0;
+  for (std::size_t i = 0; i < near.size(); ++i) {
+    const Eigen::Vector3d q(near.x_m[i], near.y_m[i], near.z_m[i]);
+    double gap = 1e9;
+    for (std::size_t j = 0; j < hand.size(); ++j)
+      gap = std::min(gap, (q - Eigen::Vector3d(hand.cx[j], hand.cy[j], hand.cz[j])).norm() - hand.r[j]);
+    EXPECT_NEAR(gap, 0.0, 1e-9) << "projected onto the hand, hypothesis " << i;
+    EXPECT_LT((q - p).norm(), 0.025) << "on the finger, on the side the line passes, hypothesis " << i;
+    mass += near.likelihood[i];
+  }
+  EXPECT_NEAR(mass, 1.0, 1e-12);
+  // 5 cm to the side is beyond the 3 cm miss tolerance: nothing.
+  s.wrench_at(p + 0.05 * side, f, force, torque);
+  EXPECT_EQ(ForceTorqueGenerator(s.robot, s.sensors).generate(force, torque, s.poses, 0.0).size(), 0u);
+}
+
 TEST(ForceTorqueGenerator, TheHandsWeightFromTheSensorFileIsTakenOffTheWrench) {
   const ArmAndHand s;
   Eigen::Vector3d p, f;

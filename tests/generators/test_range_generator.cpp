@@ -287,6 +287,7 @@ TEST(RangeGenerator, APushSlowerThanTmaxAFrameAddsUpAgainstTheAnchor) {
     config.links = s.finger;
     config.motion_translation_m = 0.005;
     config.motion_reference = reference;
+    config.robot_motion_window_s = 0.0;  // the hand stays away: what moves the box is not the point here
     RangeGenerator range(s.robot, s.table, config);
     range.initialize(s.camera, s.seen(0.0));
     // 2 mm a frame, the hand away: each step is below T_max, the third adds up to 6 mm.
@@ -301,6 +302,67 @@ TEST(RangeGenerator, APushSlowerThanTmaxAFrameAddsUpAgainstTheAnchor) {
     (void)range.generate(s.away, s.seen(0.006), 0.4);
     EXPECT_FALSE(range.last_motion()) << motion_reference_name(reference);
   }
+}
+
+TEST(RangeGenerator, AMotionCountsOnlyWhenTheRobotMovedJustBefore) {
+  const FingerAndBox s;
+  RangeGeneratorConfig config;
+  config.links = s.finger;
+  const auto run = [&](const LinkPoses& before) {  // the hand at `before` for two clouds, then touching
+    RangeGenerator range(s.robot, s.table, config);
+    range.initialize(s.camera, s.seen(0.0));
+    (void)range.generate(before, s.seen(0.0), 0.1);
+    (void)range.generate(before, s.seen(0.0), 0.2);
+    const std::size_t a = range.generate(s.touching, s.seen(0.0), 0.3).size();
+    const HypothesisCloud pushed = range.generate(s.touching, s.seen(0.015), 0.4);
+    return std::pair{a, pushed.size()};
+  };
+  // The hand came in at 0.3 s and the box moved at 0.4 s (within robot_motion_window_s 0.15 s): a push.
+  EXPECT_GT(run(s.away).second, 0u);
+  // The hand had stood on the box since 0.1 s when it moved: not this hand's push, no hypotheses.
+  EXPECT_EQ(run(s.touching).second, 0u);
+  config.robot_motion_window_s = 0.0;  // off: any motion ICP sees (the seed)
+  EXPECT_GT(run(s.touching).second, 0u);
+  config.robot_motion_window_s = std::nan("");
+  EXPECT_THROW(RangeGenerator(s.robot, s.table, config), InputError);
+}
+
+TEST(RangeGenerator, PointsNearTheTableAreDroppedAndAViewOfNothingElseBuildsNoGrid) {
+  const FingerAndBox s;
+  RangeGeneratorConfig config;
+  config.links = s.finger;
+  const double table_z = s.box.translation().z() - 0.2;  // the fixture's table plane
+  PointCloudSoA on_table;  // a patch of table points up to 1.5 cm high
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j)
+      on_table.x.push_back(0.5 + 0.003 * i), on_table.y.push_back(0.003 * j),
+          on_table.z.push_back(table_z + 0.015 * ((i + j) % 2));
+  RangeGenerator range(s.robot, s.table, config);
+  range.initialize(s.camera, on_table);
+  EXPECT_EQ(range.ogm_voxels(), 0u) << "every point lies within table_clearance_m (2 cm) of the table";
+  ASSERT_EQ(range.last_warnings().size(), 1u);
+  EXPECT_NE(range.last_warnings()[0].find("table_clearance_m"), std::string::npos) << range.last_warnings()[0];
+  // The box with that patch beside it: the patch makes no OGM voxel, so the grid is the box's alone.
+  PointCloudSoA both = s.seen(0.0);
+  const std::size_t box_points = both.size();
+  RangeGenerator box_only(s.robot, s.table, config);
+  box_only.initialize(s.camera, both);
+  for (std::size_t k = 0; k < on_table.size(); ++k)
+    both.x.push_back(on_table.x[k]), both.y.push_back(on_table.y[k]), both.z.push_back(on_table.z[k]);
+  ASSERT_GT(box_points, 0u);
+  RangeGenerator with_patch(s.robot, s.table, config);
+  with_patch.initialize(s.camera, both);
+  EXPECT_EQ(with_patch.ogm_voxels(), box_only.ogm_voxels());
+  EXPECT_EQ(with_patch.ogm_probability(Eigen::Vector3d(0.5, 0.0, table_z)), -1.0);
+  config.table_clearance_m = 0.0;  // the seed: every point
+  RangeGenerator every(s.robot, s.table, config);
+  every.initialize(s.camera, on_table);
+  EXPECT_GT(every.ogm_voxels(), 0u);
+  // A cloud all on the table after the first view is no motion test, with a warning, and no error.
+  EXPECT_EQ(with_patch.generate(s.touching, on_table, 0.1).size(), 0u);
+  EXPECT_FALSE(with_patch.last_motion());
+  ASSERT_FALSE(with_patch.last_warnings().empty());
+  EXPECT_NE(with_patch.last_warnings()[0].find("table_clearance_m"), std::string::npos);
 }
 
 TEST(RangeGenerator, TheOgmFollowsARigidMotionOfTheObject) {

@@ -44,6 +44,19 @@ TEST(Scene, RaysHitTheBoxAndTableAtAnalyticPoints) {
   EXPECT_EQ(limited.geometry[0], -1) << "t_max stops the ray before the box";
 }
 
+TEST(Scene, RemembersTheHighestTablePlane) {
+  Scene none;
+  none.add_mesh("box", TriangleMesh::box({0.1, 0.1, 0.1}), Eigen::Isometry3d::Identity());
+  EXPECT_FALSE(none.table_height_m().has_value()) << "a box is not a table";
+  const Scene one = box_on_table();
+  ASSERT_TRUE(one.table_height_m().has_value());
+  EXPECT_DOUBLE_EQ(*one.table_height_m(), 0.0);
+  Scene two;
+  two.add_table_plane(0.7, 1.0);
+  two.add_table_plane(-0.2, 1.0);
+  EXPECT_DOUBLE_EQ(*two.table_height_m(), 0.7);
+}
+
 TEST(Scene, PacketsOfSixteenGiveEachRayItsOwnAnswerWhateverItsNeighbours) {
   // 101 rays (six packets of 16 and a tail of 5 cast one at a time): straight down onto the box's
   // top or the table beside it, in an order that mixes both in every packet. Each ray's answer

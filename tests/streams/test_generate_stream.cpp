@@ -324,6 +324,58 @@ TEST(GenerateStream, AWrenchFasterThanTheJointsMakesAFrameEveryWrench) {
   EXPECT_EQ(fused.str(), frames.out) << err.str();
 }
 
+TEST(GenerateStream, TheForceTorqueOffsetIsLearntOnFreeReadingsAndTakenOffAPush) {
+  // A 5 N push on finger 1's tip, read with a 0.8 N offset across its lever arm that the sensor had before the
+  // push too: the line of action through the offset reading passes centimetres off the tip.
+  const RobotModel& robot = models().robot;
+  const JointValues joints{{"arm_joint_2", 0.6}, {"arm_joint_4", -0.9}, {"finger_1_proximal_joint", 0.7}};
+  const LinkPoses poses = robot.forward_kinematics(joints);
+  const Eigen::Isometry3d& tip = poses[static_cast<std::size_t>(robot.link_index("finger_1_distal"))];
+  const Eigen::Vector3d normal = tip.linear() * Eigen::Vector3d(std::cos(0.5), std::sin(0.5), 0.0);
+  const Eigen::Vector3d p = tip * Eigen::Vector3d(0, 0, 0.0275) + 0.0099 * normal, f = -5.0 * normal;
+  const Eigen::Isometry3d& sensor = poses[static_cast<std::size_t>(models().sensors.force_torque_link)];
+  const Eigen::Vector3d offset = 0.8 * (p - sensor.translation()).cross(f).normalized();  // turns the line most
+  const Eigen::Vector3d push_f = sensor.linear().transpose() * (f + offset),
+                        push_t = sensor.linear().transpose() * (p - sensor.translation()).cross(f),
+                        free_f = sensor.linear().transpose() * offset;
+  std::string log;
+  std::string positions = "{";
+  for (const auto& [name, value] : joints) positions += (positions.size() > 1 ? ", \"" : "\"") + name + "\": " + std::to_string(value);
+  positions += "}";
+  const auto vec = [](const Eigen::Vector3d& v) {
+    std::ostringstream o;
+    o.precision(17);
+    o << v.x() << ", " << v.y() << ", " << v.z();
+    return o.str();
+  };
+  for (int k = 0; k < 10; ++k) {
+    const std::string t = std::to_string(0.1 * k);
+    log += "{\"t\": " + t + ", \"type\": \"joints\", \"positions\": " + positions + "}\n";
+    log += "{\"t\": " + t + ", \"type\": \"wrench\", \"wrench\": [" +
+           (k < 5 ? vec(free_f) + ", 0, 0, 0" : vec(push_f) + ", " + vec(push_t)) + "]}\n";
+  }
+  const auto nearest_of_last_cloud = [&](const GeneratorSetConfig& config) {
+    const Result r = go(log, false, 1, config);
+    EXPECT_EQ(r.stats.rejected + r.stats.failures, 0u) << r.err;
+    double nearest = 1e9;
+    std::istringstream lines(r.out);
+    for (std::string line; std::getline(lines, line);) {
+      const nlohmann::json j = nlohmann::json::parse(line);
+      if (j.value("source", "") != "force_torque" || j.value("t", 0.0) < 0.85) continue;
+      for (const auto& q : j.at("points"))
+        nearest = std::min(nearest, (Eigen::Vector3d(q[0], q[1], q[2]) - p).norm());
+    }
+    return nearest;
+  };
+  GeneratorSetConfig tared;
+  tared.tactile.enabled = tared.range.enabled = tared.finger_pose.enabled = tared.motion.enabled = false;
+  tared.simulator.enabled = tared.null.enabled = false;
+  EXPECT_LT(nearest_of_last_cloud(tared), 0.003) << "the offset learnt on the five free readings";
+  GeneratorSetConfig raw = tared;
+  raw.force_torque.config.bias.enabled = false;  // the seed: the reading is the contact's wrench
+  EXPECT_GT(nearest_of_last_cloud(raw), 0.005);
+}
+
 TEST(GenerateStream, TheGeneratorSetRefusesConfigsThatCannotWork) {
   const auto error_of = [](const GeneratorSetConfig& c) {
     try {

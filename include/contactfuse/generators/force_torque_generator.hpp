@@ -20,6 +20,8 @@
 
 #include <Eigen/Core>
 
+#include "contactfuse/generators/steady_wrench.hpp"
+#include "contactfuse/generators/wrench_bias.hpp"
 #include "contactfuse/model/robot_model.hpp"
 #include "contactfuse/model/sensor_model.hpp"
 #include "contactfuse/core/types.hpp"
@@ -37,6 +39,10 @@ struct ForceTorqueGeneratorConfig {
   /// experiment with the model errors, seeds 1–3, Force / All matched at the hold: 3 mm 92 / 151,
   /// 5 mm 96 / –, 7 mm 99 / 154, 1 cm 102 / 156, 1.5 cm 110 / 149 of 174 (docs/generators.md).
   double surface_tolerance_m = 0.01;
+  /// When no sample is that close, but the line passes within this of the hand [m] (not in the seed):
+  /// its nearest approach, projected onto the hand, is the contact. A 1.5 N push read with 0.1 N of
+  /// noise puts the line ~1.2 cm off at a fingertip 20 cm from the sensor. ≤ surface_tolerance_m: off.
+  double miss_tolerance_m = 0.03;
   /// A force component under this fraction of |f| does not sample its family of Eq. 4.9 (dividing by
   /// it would stretch the line across the whole box). In (0, 1/√3], so the largest component, at
   /// least |f|/√3, always samples. First implementation's value, not yet tuned.
@@ -58,6 +64,12 @@ struct ForceTorqueGeneratorConfig {
   bool first_entry_only = true;
   double entry_gap_m = 0.01;  ///< > 0
   std::vector<std::string> hand_links;  ///< links whose spheres form the hand; empty = the sensor link's descendants
+  /// The sensor's offset estimated from contact-free readings and taken off each reading before its
+  /// line of action (wrench_bias.hpp; not in the seed). Applied by the set's built-in, which keeps
+  /// state between frames; generate() below is the stateless step and does not apply it.
+  WrenchBiasConfig bias;
+  /// Then a steady contact's readings averaged (steady_wrench.hpp; not in the seed), by the built-in too.
+  SteadyWrenchConfig steady;
 
   /// Throws InputError naming the first bad field (hand_links are checked against the robot by the
   /// generator's constructor, which calls this).
@@ -71,8 +83,14 @@ class ForceTorqueGenerator {
   /// InputError for a bad config (ForceTorqueGeneratorConfig::validate).
   ForceTorqueGenerator(const RobotModel& robot, const SensorModel& sensors, ForceTorqueGeneratorConfig config = {});
 
+  /// line_of_action(contact_wrench(reading)): the wrench is taken as the contacts' but for the hand's weight.
   [[nodiscard]] HypothesisCloud generate(const Eigen::Vector3d& force_n, const Eigen::Vector3d& torque_nm,
                                          const LinkPoses& poses, double t_s) const;
+  /// The reading less the hand's weight at `poses` when sensors.yml gives the hand's mass, else the
+  /// reading. Throws InputError for a non-finite reading or poses that do not match the robot.
+  [[nodiscard]] Wrench contact_wrench(const Wrench& reading, const LinkPoses& poses) const;
+  /// The hypotheses of a wrench that is the contacts' alone, in the sensor frame (Eq. 4.8–4.9).
+  [[nodiscard]] HypothesisCloud line_of_action(const Wrench& contact, const LinkPoses& poses, double t_s) const;
 
   [[nodiscard]] const std::vector<std::string>& hand_links() const { return hand_; }
 

@@ -86,6 +86,14 @@ struct RangeGeneratorConfig {
   /// while the hand still presses (Range matched 8 of 31 contacts at the hold against 17 at its best
   /// frame on logs of an independent physics engine). false: the seed.
   bool hold_contact = true;
+  /// A detected motion counts only when the robot moved within this long before the cloud [s] (not in
+  /// the seed, whose premise it is: §4.4.4 reads the object's motion as the robot's push). Moved: a
+  /// sphere centre of `links` went robot_motion_min_m or more since the previous cloud. Allow for the
+  /// camera's latency: the default is a Kinect-class 0.1 s plus half a frame at 10 Hz. Without it,
+  /// ICP's answer on a still scene (noise, the hand's occlusion) made Range's false contacts while the
+  /// hand held still (docs/experiment.md). ≤ 0: off (the seed).
+  double robot_motion_window_s = 0.15;
+  double robot_motion_min_m = 0.001;  ///< ≥ 0 [m]
   /// Step 3's reference cloud (see MotionReference; the seed: kPrevious).
   MotionReference motion_reference = MotionReference::kAnchor;
   /// On detected motion, the OGM moves rigidly with the object by ICP's transform (the object is
@@ -104,6 +112,13 @@ struct RangeGeneratorConfig {
   /// them, the median spacing is above half the gap) is joined at 2.5 × its median spacing instead,
   /// with a warning (point_clusters.hpp: cluster_gap_for); a 2.5 cm lattice was cut to one point.
   double cloud_cluster_gap_m = 0.02;
+  /// Before that, points less than this above the scene's table plane are dropped (not in the seed),
+  /// ≥ 0 [m]. A producer's table band is often narrower than the camera's noise: a Kinect-class camera
+  /// 1.7 m away has 4 mm axial noise and 8 mm disparity steps, and the touch experiment's 1 cm band
+  /// left 70 % of a cloud on the table. Those points hold ICP to the still table and, where a finger
+  /// passes low, make contacts on it. Range then sees no contact in an object's lowest 2 cm (Force
+  /// does). Only with a table in the scene; 0: every point (the seed).
+  double table_clearance_m = 0.02;
   /// Object motion by PCL's ICP (step 3). The first implementation's values, not yet tuned.
   int icp_max_iterations = 30;  ///< iterations at most
   double icp_max_correspondence_m = 0.05;  ///< point pairs farther apart than this are ignored [m]
@@ -132,6 +147,8 @@ class RangeGenerator {
   ~RangeGenerator();
 
   /// Step 1; `object` in the root frame. Throws InputError for an empty cloud or non-finite points.
+  /// A cloud of which no point is left (all on the table) builds nothing: ogm_voxels() stays 0, with a
+  /// warning, and the next view may initialize again.
   void initialize(const Eigen::Vector3d& camera_origin_m, const PointCloudSoA& object);
   /// Steps 2–4, `object` in the root frame; an empty cloud unless the object moved.
   [[nodiscard]] HypothesisCloud generate(const LinkPoses& poses, const PointCloudSoA& object, double t_s);

@@ -16,6 +16,7 @@
 
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -71,6 +72,8 @@ class Scene {
   int add_mesh(const std::string& name, const TriangleMesh& mesh, const Eigen::Isometry3d& pose);
   /// A horizontal square at z = height_m reaching half_size_m from the origin along x and y.
   int add_table_plane(double height_m, double half_size_m);
+  /// The height of the highest table plane added, if any (the range generator keeps its points clear of it).
+  [[nodiscard]] std::optional<double> table_height_m() const;
   /// Builds the acceleration structure; queries need it, adding after it needs another commit().
   void commit();
 
