@@ -10,7 +10,7 @@ target_include_directories(contactfuse_baselines PRIVATE ${OCTOMAP_INCLUDE_DIRS}
 target_link_libraries(contactfuse_baselines PRIVATE ${OCTOMAP_LIBRARIES} pcl_common pcl_search pcl_kdtree
                                                     pcl_segmentation Eigen3::Eigen)
 
-add_executable(contactfuse_bench bench_fusion.cpp bench_condensation.cpp bench_stream.cpp bench_spheres.cpp bench_scene.cpp bench_generators.cpp bench_run.cpp bench_batch.cpp bench_latency.cpp bench_logs.cpp bench_hostile.cpp)
+add_executable(contactfuse_bench bench_fusion.cpp bench_condensation.cpp bench_stream.cpp bench_spheres.cpp bench_scene.cpp bench_generators.cpp bench_run.cpp bench_batch.cpp bench_latency.cpp bench_logs.cpp bench_hostile.cpp bench_pipeline.cpp)
 target_include_directories(contactfuse_bench PRIVATE ${PROJECT_SOURCE_DIR}/kernels ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(contactfuse_bench PRIVATE contactfuse contactfuse_baselines TBB::tbb benchmark::benchmark_main absl::flat_hash_map
                                                 contactfuse_warnings)

@@ -2,7 +2,7 @@
 """Runs `contactfuse experiment` on several seeds and prints the Markdown tables of docs/experiment.md.
 
     python3 data/tools/experiment_tables.py --seeds 1 2 3 [--noise S] [--objects LIST] [--config FILE]
-        [--extra="--exact-models ..."] [--cli build/contactfuse] [--out build/tables]
+        [--extra="--exact-models ..."] [--cli build/contactfuse] [--out build/tables] [--reuse]
 
 Each cell holds the strict measures of one seed, read from DIR/table.csv (docs/experiment.md, Measures):
 contacts matched one-to-one within 2 cm at the hold / true contacts, touches detected / touches, ε cm,
@@ -26,7 +26,8 @@ def run(args, seed):
     if args.config:
         cmd += ["--config", args.config]
     cmd += shlex.split(args.extra)
-    subprocess.run(cmd, check=False, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    if not (args.reuse and os.path.exists(os.path.join(out, "table.csv"))):
+        subprocess.run(cmd, check=False, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     with open(os.path.join(out, "table.csv")) as f:
         return list(csv.DictReader(f))
 
@@ -54,6 +55,7 @@ def main():
     p.add_argument("--cli", default="build/contactfuse")
     p.add_argument("--out", default="build/tables")
     p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--reuse", action="store_true", help="print from OUT/seed_N of an earlier run where it exists")
     args = p.parse_args()
     results = [run(args, s) for s in args.seeds]
     names = [r["configuration"] for r in results[0]]
@@ -68,15 +70,25 @@ def main():
         false = sum(int(r["false_contacts"]) for r in rows) / max(1, touches[1])
         totals.append(f"{name}: {matched}/{total} ({100 * matched / max(1, total):.1f} %) matched, "
                       f"{touches[0]}/{touches[1]} touches, {false:.2f} false a touch")
-    styles = {}
+    # All's matched contacts by approach style, and by touches of one true contact at the hold
+    # against those of two or more (a wrench has one resultant: the second kind is where it is short).
+    styles, kinds = {}, {}
     for seed in args.seeds:
         with open(os.path.join(args.out, f"seed_{seed}", "touches.csv")) as f:
-            for row in csv.DictReader(f):
-                if row["configuration"] == "All" and row["in_last_frame"] == "1":
-                    m, t = styles.get(row["style"], (0, 0))
-                    styles[row["style"]] = (m + (row["matched"] == "1"), t + 1)
+            rows = [r for r in csv.DictReader(f) if r["configuration"] == "All" and r["in_last_frame"] == "1"]
+        per_touch = {}
+        for row in rows:
+            key = (row["object"], row["touch"])
+            per_touch[key] = per_touch.get(key, 0) + 1
+        for row in rows:
+            m, t = styles.get(row["style"], (0, 0))
+            styles[row["style"]] = (m + (row["matched"] == "1"), t + 1)
+            kind = "one" if per_touch[(row["object"], row["touch"])] == 1 else "several"
+            m, t = kinds.get(kind, (0, 0))
+            kinds[kind] = (m + (row["matched"] == "1"), t + 1)
     by_style = ", ".join(f"{style} {m}/{t}" for style, (m, t) in sorted(styles.items()))
-    print(f"({'; '.join(totals)}; All by style: {by_style})\n")
+    by_kind = ", ".join(f"{kind} {m}/{t}" for kind, (m, t) in sorted(kinds.items()))
+    print(f"({'; '.join(totals)}; All by style: {by_style}; by contacts in the touch: {by_kind})\n")
     print("| configuration | " + " | ".join(f"seed {s}" for s in args.seeds) +
           " | persistence, latency, loose (any frame ≤ 10 cm) |")
     print("|---|" + "---|" * len(args.seeds) + "---|")

@@ -61,6 +61,17 @@ typedef struct cf_readings {
   double object_orientation_xyzw[4]; /* unit quaternion (norm within 0.01 of 1) */
 } cf_readings;
 
+/* A sensor log's `scene` record (docs/sensor_log.md): what the range generator's occlusion rays stop
+ * at. Fill with cf_scene_default() first (nothing changes), then set what the scene gives. */
+typedef struct cf_scene {
+  int table; /* 1 a table plane, 0 none; -1: unchanged (default) */
+  double table_height_m; /* its z in the root frame; NaN: unchanged (default) */
+  double table_half_size_m; /* > 0; NaN: unchanged (default) */
+  int replace_boxes; /* 1: the static boxes become boxes[0, box_count); 0: unchanged (default) */
+  size_t box_count;
+  const double* boxes; /* 6 a box: min x, y, z, then max x, y, z [m], root frame, min < max */
+} cf_scene;
+
 typedef struct cf_pipeline cf_pipeline;
 
 CF_API void cf_readings_default(cf_readings* readings) CF_NOEXCEPT;
@@ -75,6 +86,10 @@ CF_API void cf_pipeline_destroy(cf_pipeline* pipeline) CF_NOEXCEPT;
  * could not use its input, or a cloud that could not be fused, is not a failure of the step: it is
  * in cf_pipeline_messages(). */
 CF_API cf_status cf_pipeline_step(cf_pipeline* pipeline, const cf_readings* readings, size_t* frame_count) CF_NOEXCEPT;
+/* The scene, before the range generator's first view (its first step with points). CF_INVALID_INPUT:
+ * after that view, or a bad value (NaN height with table 1 is fine: unchanged); nothing changed. */
+CF_API void cf_scene_default(cf_scene* scene) CF_NOEXCEPT;
+CF_API cf_status cf_pipeline_set_scene(cf_pipeline* pipeline, const cf_scene* scene) CF_NOEXCEPT;
 /* The last step's warnings and failures, one a line ("" when none), e.g.
  * "tactile generator: ..." or "fusing the \"range\" cloud at t = 0.3 s: ...". */
 CF_API const char* cf_pipeline_messages(const cf_pipeline* pipeline) CF_NOEXCEPT;

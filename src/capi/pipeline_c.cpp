@@ -130,6 +130,41 @@ cf_status cf_pipeline_step(cf_pipeline* pipeline, const cf_readings* readings, s
   });
 }
 
+void cf_scene_default(cf_scene* scene) noexcept {
+  if (scene == nullptr) return;
+  *scene = cf_scene{};
+  scene->table = -1;
+  scene->table_height_m = scene->table_half_size_m = NAN;
+}
+
+cf_status cf_pipeline_set_scene(cf_pipeline* pipeline, const cf_scene* scene) noexcept {
+  if (pipeline == nullptr) return null_argument("cf_pipeline_set_scene", "pipeline");
+  if (scene == nullptr) return null_argument("cf_pipeline_set_scene", "scene");
+  if (scene->replace_boxes != 0 && scene->box_count > 0 && scene->boxes == nullptr)
+    return null_argument("cf_pipeline_set_scene", "scene->boxes");
+  return guarded([&] {
+    contactfuse::SceneUpdate update;
+    if (scene->table != -1) {
+      if (scene->table != 0 && scene->table != 1)
+        throw contactfuse::InputError("cf_scene.table must be 1, 0 or -1 (unchanged), got " +
+                                      std::to_string(scene->table));
+      update.table = scene->table == 1;
+    }
+    if (!std::isnan(scene->table_height_m)) update.table_height_m = scene->table_height_m;
+    if (!std::isnan(scene->table_half_size_m)) update.table_half_size_m = scene->table_half_size_m;
+    if (scene->replace_boxes != 0) {
+      std::vector<contactfuse::NullBox> boxes(scene->box_count);
+      for (std::size_t i = 0; i < boxes.size(); ++i) {
+        const double* b = scene->boxes + 6 * i;
+        boxes[i].min_m = Eigen::Vector3d(b[0], b[1], b[2]), boxes[i].max_m = Eigen::Vector3d(b[3], b[4], b[5]);
+      }
+      update.boxes = std::move(boxes);
+    }
+    pipeline->pipeline.set_scene(update);
+    return CF_OK;
+  });
+}
+
 const char* cf_pipeline_messages(const cf_pipeline* pipeline) noexcept {
   return pipeline != nullptr ? pipeline->messages.c_str() : "";
 }

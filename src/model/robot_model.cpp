@@ -457,13 +457,14 @@ std::vector<double> RobotModel::joint_positions(const std::map<std::string, doub
   const auto note = [&](std::string text) {
     if (report) report->push_back(std::move(text));
   };
-  for (const auto& [name, value] : values) {
-    if (!report) break;  // only a report needs these
-    const int j = joint_index(name);
-    if (j < 0)
-      note("unknown joint '" + name + "' ignored");
-    else if (joints_[static_cast<std::size_t>(j)].type == JointType::kFixed)
-      note("joint '" + name + "' is fixed; its value is ignored");
+  if (report) {  // only a report needs these
+    for (const auto& [name, value] : values) {
+      const int j = joint_index(name);
+      if (j < 0)
+        note("unknown joint '" + name + "' ignored");
+      else if (joints_[static_cast<std::size_t>(j)].type == JointType::kFixed)
+        note("joint '" + name + "' is fixed; its value is ignored");
+    }
   }
   std::vector<double> position(joints_.size(), 0.0);
   for (std::size_t index = 0; index < joints_.size(); ++index) {

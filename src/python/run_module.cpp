@@ -255,6 +255,24 @@ class PyPipeline {
     return py::module_::import("types").attr("SimpleNamespace")(**d);
   }
 
+  /// A sensor log's scene record: what is given replaces the config's, before the first view.
+  void set_scene(std::optional<bool> table, std::optional<double> table_height_m,
+                 std::optional<double> table_half_size_m,
+                 const std::optional<std::vector<std::vector<std::vector<double>>>>& boxes) {
+    SceneUpdate update;
+    update.table = table, update.table_height_m = table_height_m, update.table_half_size_m = table_half_size_m;
+    if (boxes) {
+      std::vector<NullBox> out;
+      for (const auto& b : *boxes) {
+        if (b.size() != 2 || b[0].size() != 3 || b[1].size() != 3)
+          throw InputError("scene boxes must be [[min x, y, z], [max x, y, z]] each");
+        out.push_back(NullBox{Eigen::Vector3d(b[0][0], b[0][1], b[0][2]), Eigen::Vector3d(b[1][0], b[1][1], b[1][2])});
+      }
+      update.boxes = std::move(out);
+    }
+    pipeline_->set_scene(update);
+  }
+
  private:
   /// {"position": [x, y, z], "orientation": [qx, qy, qz, qw], "mesh": path}, as an object_pose record.
   static ObjectPose object_pose(const py::object& object) {
@@ -324,5 +342,11 @@ PYBIND11_MODULE(_run, m) {
       .def("step", &PyPipeline::step, py::arg("t"), py::arg("joints") = py::none(),
            py::arg("hand_commanded") = py::none(), py::arg("hand_actuated") = py::none(),
            py::arg("wrench") = py::none(), py::arg("tactile") = py::none(), py::arg("points") = py::none(),
-           py::arg("points_frame") = "camera", py::arg("object") = py::none());
+           py::arg("points_frame") = "camera", py::arg("object") = py::none())
+      .def("set_scene", &PyPipeline::set_scene,
+           "A sensor log's scene record, before the first step with points: table (bool), table_height_m, "
+           "table_half_size_m, boxes [[min xyz], [max xyz]] (replacing the config's); what is not given stays. "
+           "After the range generator's first view, or for a bad value, raises InputError and changes nothing.",
+           py::arg("table") = py::none(), py::arg("table_height_m") = py::none(),
+           py::arg("table_half_size_m") = py::none(), py::arg("boxes") = py::none());
 }

@@ -161,6 +161,76 @@ TEST_P(PipelineLog, StepsGiveTheFramesRunWrites) {
 INSTANTIATE_TEST_SUITE_P(ShippedLogs, PipelineLog,
                          ::testing::Values("camera_push", "finger_touch", "force_touch", "tactile_touch"));
 
+/// camera_push through the C pipeline, with `scene` set before the first step; its frames' JSON.
+std::string camera_push_frames(const cf_scene* scene) {
+  cf_pipeline* p = nullptr;
+  EXPECT_EQ(cf_pipeline_create((kData + "/robot").c_str(), (kData + "/config/defaults.yml").c_str(), 1, 0, &p), CF_OK);
+  if (scene != nullptr) {
+    EXPECT_EQ(cf_pipeline_set_scene(p, scene), CF_OK) << cf_last_error();
+  }
+  std::string text;
+  for (Step& step : steps_of(kData + "/logs/camera_push.jsonl")) {
+    std::size_t frames = 0;
+    EXPECT_EQ(cf_pipeline_step(p, &step.readings(), &frames), CF_OK) << cf_last_error();
+    for (std::size_t i = 0; i < frames; ++i) {
+      const char* json = nullptr;
+      std::size_t length = 0;
+      EXPECT_EQ(cf_pipeline_frame_json(p, i, &json, &length), CF_OK);
+      text.append(json, length);
+    }
+  }
+  cf_scene late;
+  cf_scene_default(&late);
+  late.table_height_m = 0.1;
+  EXPECT_EQ(cf_pipeline_set_scene(p, &late), CF_INVALID_INPUT) << "after the range generator's first view";
+  EXPECT_NE(std::string(cf_last_error()).find("first view"), std::string::npos) << cf_last_error();
+  cf_pipeline_destroy(p);
+  return text;
+}
+
+TEST(CapiPipeline, TheSceneSetBeforeTheFirstViewIsTheLogsSceneRecord) {
+  cf_scene unchanged;
+  cf_scene_default(&unchanged);
+  EXPECT_EQ(camera_push_frames(&unchanged), run_output(kData + "/logs/camera_push.jsonl", false))
+      << "a default scene changes nothing";
+  // A shelf box and the table 4 cm up: the frames are run's on the log with that scene record first.
+  const double shelf[6] = {0.2, -0.6, 0.0, 0.3, -0.5, 0.4};
+  cf_scene scene;
+  cf_scene_default(&scene);
+  scene.table_height_m = 0.04;
+  scene.replace_boxes = 1, scene.box_count = 1, scene.boxes = shelf;
+  const std::string with_scene = camera_push_frames(&scene);
+  std::ifstream in(kData + "/logs/camera_push.jsonl");
+  std::ostringstream log;
+  log << "{\"t\": 0, \"type\": \"scene\", \"table_height_m\": 0.04, "
+         "\"boxes\": [{\"min\": [0.2, -0.6, 0.0], \"max\": [0.3, -0.5, 0.4]}]}\n"
+      << in.rdbuf();
+  std::string text = log.str();  // its mesh path is relative to its folder: made absolute
+  for (std::size_t at = 0; (at = text.find("\"../objects/", at)) != std::string::npos;)
+    text.replace(at, 12, "\"" + kData + "/objects/");
+  const std::string path = ::testing::TempDir() + "camera_push_scene.jsonl";
+  std::ofstream(path) << text;
+  // The log's PCD is relative to its folder: copy it beside.
+  std::ifstream pcd(kData + "/logs/camera_push_first_view.pcd", std::ios::binary);
+  std::ofstream(::testing::TempDir() + "camera_push_first_view.pcd", std::ios::binary) << pcd.rdbuf();
+  EXPECT_EQ(with_scene, run_output(path, false));
+  EXPECT_NE(with_scene, run_output(kData + "/logs/camera_push.jsonl", false)) << "the scene changed something";
+  cf_pipeline* p = nullptr;
+  ASSERT_EQ(cf_pipeline_create((kData + "/robot").c_str(), nullptr, 1, 0, &p), CF_OK);
+  cf_scene bad;
+  cf_scene_default(&bad);
+  bad.table = 2;
+  EXPECT_EQ(cf_pipeline_set_scene(p, &bad), CF_INVALID_INPUT);
+  cf_scene_default(&bad);
+  bad.replace_boxes = 1, bad.box_count = 1, bad.boxes = nullptr;
+  EXPECT_EQ(cf_pipeline_set_scene(p, &bad), CF_INVALID_ARGUMENT);
+  const double inverted[6] = {0.3, 0, 0, 0.2, 1, 1};
+  bad.boxes = inverted;
+  EXPECT_EQ(cf_pipeline_set_scene(p, &bad), CF_INVALID_INPUT) << "min must be below max";
+  EXPECT_EQ(cf_pipeline_set_scene(p, nullptr), CF_INVALID_ARGUMENT);
+  cf_pipeline_destroy(p);
+}
+
 TEST(CapiPipeline, BadReadingsAreRefusedAndChangeNothing) {
   cf_pipeline* p = nullptr;
   ASSERT_EQ(cf_pipeline_create((kData + "/robot").c_str(), nullptr, 1, 1, &p), CF_OK) << cf_last_error();

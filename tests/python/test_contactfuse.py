@@ -4,6 +4,7 @@ while a cloud is fused. Run by CTest with PYTHONPATH at the build's python/ fold
 set (tests/CMakeLists.txt)."""
 import json
 import os
+import shutil
 import subprocess
 import sys
 import threading
@@ -320,6 +321,40 @@ def test_pipeline_refuses_bad_readings_and_goes_on():
     assert pipeline.step(first["t"] + 0.1, wrench=first["wrench"]).clouds > 0
     with pytest.raises(cf.Error):
         cf.Pipeline(os.path.join(DATA, "no_such_robot"))
+
+
+def test_pipeline_set_scene_is_the_logs_scene_record(tmp_path):
+    robot = os.path.join(DATA, "robot")
+    log = os.path.join(DATA, "logs", "camera_push.jsonl")
+    steps = steps_of_sensor_log(log)
+
+    def frames(scene):
+        pipeline = cf.Pipeline(robot, config=os.path.join(DATA, "config", "defaults.yml"), threads=1)
+        if scene is not None:
+            pipeline.set_scene(**scene)
+        text = [f.json for step in steps for f in pipeline.step(**step).frames]
+        with pytest.raises(cf.InputError, match="first view"):
+            pipeline.set_scene(table_height_m=0.1)
+        return "".join(text)
+
+    scene = {"table_height_m": 0.04, "boxes": [[[0.2, -0.6, 0.0], [0.3, -0.5, 0.4]]]}
+    with_scene = frames(scene)
+    record = ('{"t": 0, "type": "scene", "table_height_m": 0.04, '
+              '"boxes": [{"min": [0.2, -0.6, 0.0], "max": [0.3, -0.5, 0.4]}]}\n')
+    copy = tmp_path / "camera_push.jsonl"
+    mesh = os.path.join(DATA, "objects") + "/"  # the log's mesh path is relative to its folder
+    copy.write_text(record + open(log).read().replace('"../objects/', '"' + mesh))
+    shutil.copy(os.path.join(DATA, "logs", "camera_push_first_view.pcd"), tmp_path)
+    out = tmp_path / "out.jsonl"
+    subprocess.run([CLI, "run", str(copy), "--robot", robot, "--config", os.path.join(DATA, "config", "defaults.yml"),
+                    "-o", str(out)], check=True)
+    assert with_scene == out.read_text()
+    assert with_scene != frames(None), "the scene changed something"
+    pipeline = cf.Pipeline(robot, threads=1)
+    with pytest.raises(cf.InputError, match="boxes"):
+        pipeline.set_scene(boxes=[[[0, 0, 0]]])
+    with pytest.raises(cf.InputError):
+        pipeline.set_scene(boxes=[[[0.3, 0, 0], [0.2, 1, 1]]])
 
 
 def test_python_generators_join_the_pipeline():
