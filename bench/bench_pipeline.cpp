@@ -30,11 +30,12 @@ SensorReadings readings_at(const Pipeline& pipeline, std::size_t step, bool tact
   r.wrench = Wrench{Eigen::Vector3d(0.3, -0.2, -3.0), Eigen::Vector3d(0.06, 0.09, 0.0)};
   if (tactile)
     for (const TactilePad& pad : pipeline.robot().sensors.pads) {
-      TactileReading reading{pad.id, std::vector<double>(static_cast<std::size_t>(pad.rows * pad.cols), 0.0)};
-      reading.values[static_cast<std::size_t>(pad.cols + 1)] = 0.8;  // a 2 × 2 patch near a corner
-      reading.values[static_cast<std::size_t>(pad.cols + 2)] = 0.6;
-      reading.values[static_cast<std::size_t>(2 * pad.cols + 1)] = 0.6;
-      reading.values[static_cast<std::size_t>(2 * pad.cols + 2)] = 0.4;
+      const auto rows = static_cast<std::size_t>(pad.rows), cols = static_cast<std::size_t>(pad.cols);
+      TactileReading reading{pad.id, std::vector<double>(rows * cols, 0.0)};
+      reading.values[cols + 1] = 0.8;  // a 2 × 2 patch near a corner
+      reading.values[cols + 2] = 0.6;
+      reading.values[2 * cols + 1] = 0.6;
+      reading.values[2 * cols + 2] = 0.4;
       r.tactile.push_back(std::move(reading));
     }
   return r;
@@ -43,7 +44,7 @@ SensorReadings readings_at(const Pipeline& pipeline, std::size_t step, bool tact
 void run_steps(benchmark::State& state, bool tactile) {
   Pipeline pipeline = make_pipeline(static_cast<int>(state.range(0)));
   std::size_t step = 0, frames = 0;
-  for (auto _ : state) {
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): Google Benchmark's loop variable
     state.PauseTiming();
     SensorReadings r = readings_at(pipeline, step++, tactile);
     state.ResumeTiming();

@@ -20,7 +20,7 @@ Wrench WrenchBias::remove(const Wrench& reading) {
   if (!reading.force_n.allFinite() || !reading.torque_nm.allFinite())
     throw InputError("wrench is NaN or infinite");
   if (!config_.enabled) return reading;
-  const Wrench contact{reading.force_n - offset_.force_n, reading.torque_nm - offset_.torque_nm};
+  Wrench contact{reading.force_n - offset_.force_n, reading.torque_nm - offset_.torque_nm};
   const bool warming_up = window_.size() < static_cast<std::size_t>(config_.min_frames);
   if (contact.force_n.norm() < (warming_up ? config_.warmup_gate_n : config_.gate_n)) {  // contact-free: a tare sample
     window_.push_back(reading);
