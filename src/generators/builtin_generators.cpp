@@ -89,8 +89,7 @@ class ForceTorqueBuiltin final : public Generator {
     if (!force_torque_) throw InputError("a wrench arrived but the sensor model has no force_torque sensor");
     // The hand's weight off first, then the offset learnt on contact-free readings (wrench_bias.hpp),
     // then a steady contact's readings averaged (steady_wrench.hpp).
-    const Wrench contact =
-        steady_.average(bias_.remove(force_torque_->contact_wrench(*frame.wrench, context.poses)));
+    const Wrench contact = steady_.average(bias_.remove(force_torque_->contact_wrench(*frame.wrench, context.poses)));
     return force_torque_->line_of_action(contact, context.poses, frame.t_s);
   }
 

@@ -61,8 +61,7 @@ Wrench ForceTorqueGenerator::contact_wrench(const Wrench& reading, const LinkPos
   return contact;
 }
 
-HypothesisCloud ForceTorqueGenerator::line_of_action(const Wrench& contact, const LinkPoses& poses,
-                                                     double t_s) const {
+HypothesisCloud ForceTorqueGenerator::line_of_action(const Wrench& contact, const LinkPoses& poses, double t_s) const {
   HypothesisCloud cloud;
   cloud.source = config_.source;
   cloud.t_s = t_s;

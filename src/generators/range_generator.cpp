@@ -56,8 +56,8 @@ void check_cloud(const PointCloudSoA& c) {
 
 /// The object's points: the cloud's largest component (cloud_cluster_gap_m, widened to the cloud's
 /// point spacing when the gap shatters it), with a warning for each way the cloud was cut short.
-PointCloudSoA object_points(const PointCloudSoA& all, std::optional<double> table_m, double clearance_m,
-                            double gap_m, std::vector<std::string>& warnings) {
+PointCloudSoA object_points(const PointCloudSoA& all, std::optional<double> table_m, double clearance_m, double gap_m,
+                            std::vector<std::string>& warnings) {
   PointCloudSoA above;  // off the table first: the cluster cut must not join the object through it
   const bool clear_table = table_m && clearance_m > 0;
   if (clear_table) {
@@ -309,8 +309,9 @@ void RangeGenerator::initialize(const Eigen::Vector3d& camera, const PointCloudS
   const PointCloudSoA object = object_points(input, m.scene.table_height_m(), m.config.table_clearance_m,
                                              m.config.cloud_cluster_gap_m, m.warnings);
   if (object.size() == 0) {  // all on the table (or the hand hides the object): no OGM from this view
-    m.warnings.push_back("range generator: no object point lies table_clearance_m above the table in this view: "
-                         "the occupancy grid waits for the next view");
+    m.warnings.push_back(
+        "range generator: no object point lies table_clearance_m above the table in this view: "
+        "the occupancy grid waits for the next view");
     return;
   }
   // One occlusion ray per OGM voxel of the view: points that share a voxel make the same seen voxel,
@@ -406,8 +407,8 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
   if (robot_moved(m.last_spheres, spheres, m.config.robot_motion_min_m)) m.robot_moved_t_s = t_s;
   m.last_spheres = spheres;
   const bool pushed = m.config.robot_motion_window_s <= 0 || t_s - m.robot_moved_t_s <= m.config.robot_motion_window_s;
-  const bool moved = converged && pushed &&
-                     (translation >= m.config.motion_translation_m || rotation >= m.config.motion_rotation_rad);
+  const bool moved =
+      converged && pushed && (translation >= m.config.motion_translation_m || rotation >= m.config.motion_rotation_rad);
 
   // Step 2: the virtual contact sensor (Eq. 4.10) on every OGM voxel.
   m.moved = moved;

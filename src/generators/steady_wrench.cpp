@@ -33,8 +33,7 @@ void SteadyWrenchConfig::validate() const {
 SteadyWrench::SteadyWrench(SteadyWrenchConfig config) : config_(config) { config_.validate(); }
 
 Wrench SteadyWrench::average(const Wrench& reading) {
-  if (!reading.force_n.allFinite() || !reading.torque_nm.allFinite())
-    throw InputError("wrench is NaN or infinite");
+  if (!reading.force_n.allFinite() || !reading.torque_nm.allFinite()) throw InputError("wrench is NaN or infinite");
   if (!config_.enabled) return reading;
   if (!run_.empty()) {
     const Wrench mean = mean_of(run_);

@@ -17,8 +17,7 @@ void WrenchBiasConfig::validate() const {
 WrenchBias::WrenchBias(WrenchBiasConfig config) : config_(config) { config_.validate(); }
 
 Wrench WrenchBias::remove(const Wrench& reading) {
-  if (!reading.force_n.allFinite() || !reading.torque_nm.allFinite())
-    throw InputError("wrench is NaN or infinite");
+  if (!reading.force_n.allFinite() || !reading.torque_nm.allFinite()) throw InputError("wrench is NaN or infinite");
   if (!config_.enabled) return reading;
   Wrench contact{reading.force_n - offset_.force_n, reading.torque_nm - offset_.torque_nm};
   const bool warming_up = window_.size() < static_cast<std::size_t>(config_.min_frames);

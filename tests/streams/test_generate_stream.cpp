@@ -340,7 +340,8 @@ TEST(GenerateStream, TheForceTorqueOffsetIsLearntOnFreeReadingsAndTakenOffAPush)
                         free_f = sensor.linear().transpose() * offset;
   std::string log;
   std::string positions = "{";
-  for (const auto& [name, value] : joints) positions += (positions.size() > 1 ? ", \"" : "\"") + name + "\": " + std::to_string(value);
+  for (const auto& [name, value] : joints)
+    positions += (positions.size() > 1 ? ", \"" : "\"") + name + "\": " + std::to_string(value);
   positions += "}";
   const auto vec = [](const Eigen::Vector3d& v) {
     std::ostringstream o;
@@ -362,8 +363,7 @@ TEST(GenerateStream, TheForceTorqueOffsetIsLearntOnFreeReadingsAndTakenOffAPush)
     for (std::string line; std::getline(lines, line);) {
       const nlohmann::json j = nlohmann::json::parse(line);
       if (j.value("source", "") != "force_torque" || j.value("t", 0.0) < 0.85) continue;
-      for (const auto& q : j.at("points"))
-        nearest = std::min(nearest, (Eigen::Vector3d(q[0], q[1], q[2]) - p).norm());
+      for (const auto& q : j.at("points")) nearest = std::min(nearest, (Eigen::Vector3d(q[0], q[1], q[2]) - p).norm());
     }
     return nearest;
   };
