@@ -101,6 +101,7 @@ endif()
 add_test(NAME cli.fuse_sample
          COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:contactfuse_cli> -DDATA=${PROJECT_SOURCE_DIR}/data
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_checks.cmake)
+set_tests_properties(cli.fuse_sample PROPERTIES COST 35)  # one of the longest: started first (cli.memory_limits)
 
 # The shipped sample sensor logs are what their simulator writes today.
 add_test(NAME data.sample_logs_are_current
@@ -154,7 +155,9 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME cli.memory_limits COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/memory_limits.py $<TARGET_FILE:contactfuse_cli>
                                           ${PROJECT_SOURCE_DIR}/data ${contactfuse_module_dir})
   # Each peak is of its own child process (getrusage), so other tests may run beside it.
-  set_tests_properties(cli.memory_limits PROPERTIES TIMEOUT 900 LABELS slow)  # scripts/check.sh leaves it out
+  # COST: the longest tests start first, so that `ctest -j2` on a fresh build (no timing history)
+  # does not leave one running alone at the end.
+  set_tests_properties(cli.memory_limits PROPERTIES TIMEOUT 900 LABELS slow COST 80)  # scripts/check.sh leaves it out
   add_test(NAME cli.hostile_inputs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_inputs.py $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
   # The include rules of docs/architecture.md: each component includes only the ones below it.
   add_test(NAME layout.include_rules COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout_check.py ${PROJECT_SOURCE_DIR})
@@ -173,7 +176,7 @@ add_test(NAME install.consumer_builds_against_package
          COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/install_check -DPYTHON=${Python3_EXECUTABLE}
                  -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples -DDATA=${PROJECT_SOURCE_DIR}/data -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
-set_tests_properties(install.consumer_builds_against_package PROPERTIES TIMEOUT 300 LABELS slow)  # configures and builds a consumer
+set_tests_properties(install.consumer_builds_against_package PROPERTIES TIMEOUT 300 LABELS slow COST 30)  # configures and builds a consumer
 
 # Steady-state fusion allocates nothing per cloud (its own binary: it replaces the global operator new).
 add_executable(contactfuse_alloc_tests alloc/test_steady_state_allocations.cpp)

@@ -134,6 +134,11 @@ TEST_P(PipelineLog, StepsGiveTheFramesRunWrites) {
           cf_pipeline_create((kData + "/robot").c_str(), (kData + "/config/defaults.yml").c_str(), threads, events, &p),
           CF_OK)
           << cf_last_error();
+      if (threads == 2) {  // a default scene changes nothing: the frames below are still run's
+        cf_scene none;
+        cf_scene_default(&none);
+        ASSERT_EQ(cf_pipeline_set_scene(p, &none), CF_OK) << cf_last_error();
+      }
       std::string text;
       std::size_t contacts = 0;
       for (Step& step : steps_of(log)) {
@@ -189,10 +194,6 @@ std::string camera_push_frames(const cf_scene* scene) {
 }
 
 TEST(CapiPipeline, TheSceneSetBeforeTheFirstViewIsTheLogsSceneRecord) {
-  cf_scene unchanged;
-  cf_scene_default(&unchanged);
-  EXPECT_EQ(camera_push_frames(&unchanged), run_output(kData + "/logs/camera_push.jsonl", false))
-      << "a default scene changes nothing";
   // A shelf box and the table 4 cm up: the frames are run's on the log with that scene record first.
   const double shelf[6] = {0.2, -0.6, 0.0, 0.3, -0.5, 0.4};
   cf_scene scene;
