@@ -128,6 +128,7 @@ class PipelineLog : public ::testing::TestWithParam<const char*> {};
 TEST_P(PipelineLog, StepsGiveTheFramesRunWrites) {
   const std::string log = kData + "/logs/" + GetParam() + ".jsonl";
   for (const int events : {0, 1}) {
+    const std::string expected = run_output(log, events != 0);  // once: the threads do not change it
     for (const int threads : {1, 2}) {
       cf_pipeline* p = nullptr;
       ASSERT_EQ(
@@ -158,7 +159,7 @@ TEST_P(PipelineLog, StepsGiveTheFramesRunWrites) {
       }
       cf_pipeline_destroy(p);
       EXPECT_GT(contacts, 0u);
-      EXPECT_EQ(text, run_output(log, events != 0)) << GetParam() << ": events " << events << ", threads " << threads;
+      EXPECT_EQ(text, expected) << GetParam() << ": events " << events << ", threads " << threads;
     }
   }
 }

@@ -11,7 +11,7 @@ TEST(TouchPlanner, TouchesFollowTheTimelineWithExactFirstContact) {
   const RobotDescription model = load_robot_description(CONTACTFUSE_DATA_DIR "/robot");
   const TriangleMesh box = TriangleMesh::load_obj(CONTACTFUSE_DATA_DIR "/objects/box.obj");
   TouchPlanConfig config;
-  const int n = test::sized(3, 2);
+  const int n = test::sized(3, 1);  // one touch under the sanitizers: 6 s there
   const auto touches = plan_touches(model.robot, model.sensors, "box", box, n, config);
   ASSERT_EQ(touches.size(), static_cast<std::size_t>(n));
   const std::vector<std::string> hand = model.robot.links_in_subtree(model.sensors.force_torque_link);

@@ -2,11 +2,14 @@
 //
 //   ForceTorqueGenerator ft(robot, sensors, config);
 //   HypothesisCloud cloud = ft.generate(force_n, torque_nm, poses, t_s);   wrench in the sensor frame
+//   = ft.line_of_action(ft.contact_wrench(reading, poses), poses, t_s)    the two steps; between them
+//     the set's built-in takes off the offset (wrench_bias.hpp) and averages (steady_wrench.hpp)
 //
 // Single-contact: below the force noise floor the cloud is empty. Otherwise the torque's component
 // along f (noise: a point contact has none) is removed and the line of action τ = d × f (Eq. 4.8) is sampled three ways (Eq. 4.9, one family per non-zero force component) across
 // the hand's bounding box grown by a margin, the samples within a tolerance of the hand's sphere model
-// are kept, and each gets 1/n (Eq. 4.1) and the measured force, in the root frame.
+// are kept (none within it, but some within miss_tolerance_m: the nearest approach, projected onto the
+// hand), and each gets 1/n (Eq. 4.1) and the measured force, in the root frame.
 // Sign convention: the wrench is what the environment exerts on the hand. A contact can only push, so
 // by default (`push_only`, not in the seed) a sample is kept only where that force points into the
 // hand's surface (f · outward normal ≤ 0): where the line leaves the hand again it would have to pull.
