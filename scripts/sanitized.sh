@@ -12,8 +12,9 @@
 # cli.memory_limits (ASan's shadow memory and quarantine multiply every peak it bounds).
 # Left out of CI's share as well: the command-line and script tests (each starts the CLI many times;
 # the Release suite runs them all), and the sphere model's size limits (a 10,000-link URDF and 1e5
-# spheres: the limits themselves, which cannot be shrunk). The experiment-heavy tests run in CI's
-# share on a smaller case (tests/test_util.hpp, test::sized), so that CI stays within 15 minutes.
+# spheres: the limits themselves, which cannot be shrunk), and the four simulation tests that still
+# take over 5 s there. The other experiment-heavy tests run in CI's share on a smaller case
+# (tests/test_util.hpp, test::sized), so that CI stays within 15 minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ci=0
@@ -25,7 +26,14 @@ if [ $ci = 0 ]; then
   ctest --test-dir "$dir" --output-on-failure -j2 -E '^python\.|^install\.|^SteadyState\.|^capi\.(pipeline_library_)?exports_only_the_c_api$|^cli\.memory_limits$'
 else
   cmake --build "$dir" -j2 --target contactfuse_tests contactfuse_capi_tests contactfuse_capi_pipeline_tests > "$dir.build.log" 2>&1 || { tail -40 "$dir.build.log"; exit 1; }
-  slow=(RobotModel.SphereModelsAreBoundedInSpheresAndFileSize)
+  # The sphere model's size limits, and the four simulation tests over 5 s under the sanitizers (the
+  # touch planner's and the experiment's; the Release suite runs them, and their library code runs
+  # here in the other tests): CI's 15 minutes.
+  slow=(RobotModel.SphereModelsAreBoundedInSpheresAndFileSize
+        ExperimentRunner.ASmallRunGivesTheSameResultsForOneAndTwoThreads
+        TouchPlanner.PalmTouchesMeetWithThePalmsSideFace
+        TouchPlanner.PadTouchesMeetWithThePadsOftenTwoFingersAtOnce
+        RestingPose.TheExperimentTouchesAUserMeshGivenInAnArbitraryPose)
   filter="-$(IFS=:; echo "${slow[*]}")"
   # gtest's own sharding: each process runs every other test, so the two cores share the work.
   pids=()

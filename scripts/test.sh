@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fresh machine to a tested build: installs dependencies, builds everything (library, CLI, tests,
 # benchmarks) and runs the whole test suite with CTest; then the unit tests under ASan + UBSan and
-# every fuzz target for 10 s (scripts/sanitized.sh --ci). CI runs this; it must stay under 15 minutes
+# every fuzz target for 7 s (scripts/sanitized.sh --ci). CI runs this; it must stay under 15 minutes
 # on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,7 +12,7 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCONTACTFUSE_BUILD_BENC
 cmake --build build -j2
 bash scripts/tidy.sh  # .clang-tidy on the lines the last commit (and the working tree) changed
 ctest --test-dir build --output-on-failure -j2
-# The unit tests under ASan + UBSan, and every fuzz target for 10 s (clang; RELIABILITY.md): CI's
+# The unit tests under ASan + UBSan, and every fuzz target for 7 s (clang; RELIABILITY.md): CI's
 # share, to stay within its time; scripts/sanitized.sh is the whole suite, scripts/fuzz.sh 3600 the
 # nightly fuzzing.
-bash scripts/sanitized.sh --ci 10
+bash scripts/sanitized.sh --ci 7
