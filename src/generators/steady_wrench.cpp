@@ -3,16 +3,10 @@
 #include <cmath>
 
 #include "contactfuse/core/types.hpp"
+#include "generators/wrench_mean.hpp"
 
 namespace contactfuse {
 namespace {
-
-Wrench mean_of(const std::deque<Wrench>& run) {
-  Wrench sum;
-  for (const Wrench& w : run) sum.force_n += w.force_n, sum.torque_nm += w.torque_nm;
-  const double n = static_cast<double>(run.size());
-  return {sum.force_n / n, sum.torque_nm / n};
-}
 
 /// The point of the line of action nearest the sensor's origin: f × τ / |f|² (τ = d × f, Eq. 4.8).
 Eigen::Vector3d line_foot(const Wrench& w) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "contactfuse/core/types.hpp"
+#include "generators/wrench_mean.hpp"
 
 namespace contactfuse {
 
@@ -25,11 +26,7 @@ Wrench WrenchBias::remove(const Wrench& reading) {
     window_.push_back(reading);
     if (window_.size() > static_cast<std::size_t>(config_.window_frames)) window_.pop_front();
     if (window_.size() >= static_cast<std::size_t>(config_.min_frames)) {
-      // Summed afresh (a window of tens): a running sum would carry rounding through a long log.
-      Wrench sum;
-      for (const Wrench& w : window_) sum.force_n += w.force_n, sum.torque_nm += w.torque_nm;
-      const double n = static_cast<double>(window_.size());
-      offset_ = {sum.force_n / n, sum.torque_nm / n};
+      offset_ = mean_of(window_);
     }
   }
   return contact;
