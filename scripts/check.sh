@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The quick check, for a change in the making: installs dependencies, builds the library, CLI, Python
 # module and tests in Release (no benchmarks) in build/, and runs every test but those labelled `slow`
-# (cli.memory_limits: hostile sizes, about 95 s; install.consumer_builds_against_package: configures a
+# (cli.memory_limits: hostile sizes, the longest; install.consumer_builds_against_package: configures a
 # consumer). Every component keeps its tests: the kernels, the core, the generators, the formats, the
 # CLI, the C API, Python, ROS bags and Slurm. Its target: under 6 minutes on 2 cores from a fresh clone.
 # The test programs' own code is built at -Og (CONTACTFUSE_TEST_OPTIMIZATION; the library they test keeps

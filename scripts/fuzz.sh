@@ -2,7 +2,7 @@
 # Every libFuzzer target (tests/fuzz/) for a bounded time each, on a copy of its seed corpus
 # (tests/fuzz/corpus/<target>/: the shipped logs' records, robot files, config, a .cfl and a bag),
 # built by clang with AddressSanitizer and UndefinedBehaviorSanitizer in build-fuzz/.
-#   scripts/fuzz.sh                 20 s a target (.ci/run gives each 10 s, through scripts/sanitized.sh)
+#   scripts/fuzz.sh                 20 s a target (.ci/run gives each 7 s, through scripts/sanitized.sh --ci 7)
 #   scripts/fuzz.sh 3600            an hour a target (nightly)
 # Each target first replays its whole seed corpus (the regression inputs among it) however short the
 # budget, then fuzzes. The two slowest targets get twice the budget, so that they run a fair number of

@@ -7,7 +7,8 @@
 //   model/       robot (URDF, kinematics, spheres), its sensors, the scene of meshes (Embree)
 //   generators/  the seed's generators (§4.4–4.5), the likelihood laws, the sensor-frame inputs
 //                (sensor_frame.hpp), GeneratorSet for a whole frame, generator.hpp for your own
-//   io/          the YAML run config of `contactfuse generate` and `run`; PLY and OctoMap export
+//   io/          the YAML run config of `contactfuse generate` and `run`
+//   export/      the hypothesis space as PLY and OctoMap files
 //   streams/     the `fuse`, `generate` and `run` jobs over C++ streams (what the CLI runs), batches,
 //                Pipeline (the run job one sensor frame a step)
 // Not here: sim/ (contactfuse::sim, contactfuse/simulation.hpp), the simulated touch experiment.

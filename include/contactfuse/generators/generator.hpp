@@ -15,7 +15,7 @@
 // check (throw InputError naming the key). It runs on a frame that has any of its inputs, after the
 // built-in generators and concurrently with them (one call at a time per generator), and its cloud's
 // source is its name. What it throws fails that frame only: GeneratedClouds::failures names it.
-// examples/proximity_generator/ is one, built against the installed package; Python's
+// examples/palm_band_generator/ is one, built against the installed package; Python's
 // contactfuse.Pipeline(generators={name: callable}) wraps a Python function the same way.
 #pragma once
 
