@@ -131,6 +131,7 @@ add_library(contactfuse_io STATIC
   src/io/frame_writer.cpp
   src/io/run_config.cpp
   src/io/sensor_log.cpp
+  src/io/sensor_checks.cpp
   src/ros/bag_topics.cpp src/ros/ros_bag_output.cpp
   src/export/space_export.cpp
   src/streams/record_loop.cpp src/streams/bag_loop.cpp

@@ -16,6 +16,7 @@ add_executable(contactfuse_tests
   core/test_integrator.cpp
   core/test_reference.cpp
   streams/test_record_loop.cpp
+  streams/test_pipeline.cpp
   streams/test_fuse_stream.cpp
   io/test_fuse_record_parser.cpp
   io/test_fuse_log_reader.cpp

@@ -20,6 +20,7 @@
 #include "util/file_reading.hpp"
 #include "io/cfl_value.hpp"
 #include "io/json_fields.hpp"
+#include "io/sensor_checks.hpp"
 
 namespace contactfuse {
 namespace {
@@ -28,7 +29,6 @@ using namespace json_fields;
 
 // {"boxes": [{"min": [x, y, z]}]} (a scene record) is the deepest a record goes.
 constexpr int kMaxDepth = 4;
-constexpr double kMaxWrench = 1e12;  // N or N·m: like fuse's force bound, anything beyond is a unit error
 
 std::string resolve(const std::string& path, const std::string& base_dir) {
   const std::filesystem::path p(path);  // pure path arithmetic: nothing here touches the disk
@@ -50,8 +50,9 @@ void parse_joints(const json& r, SensorRecord& out) {
   if (!positions.is_object())
     throw InputError(std::string("positions must be an object of joint name: value, got ") + positions.type_name());
   for (const auto& item : positions.items()) {
-    if (item.key().empty()) throw InputError("positions has an empty joint name");
-    out.joints[item.key()] = number(item.value(), "positions[" + json_quoted(item.key()) + "]");
+    const double value = number(item.value(), "positions[" + json_quoted(item.key()) + "]");
+    sensor_checks::check_joint("positions", item.key(), value);
+    out.joints[item.key()] = value;
   }
 }
 
@@ -73,8 +74,7 @@ void parse_wrench(const json& r, SensorRecord& out) {
   double v[6];
   for (std::size_t i = 0; i < 6; ++i) {
     v[i] = number(w[i], "wrench[" + std::to_string(i) + "]");
-    if (!(std::abs(v[i]) <= kMaxWrench))
-      throw InputError("wrench[" + std::to_string(i) + "] = " + format_number(v[i]) + " is beyond ±1e12");
+    sensor_checks::check_wrench_component(i, v[i]);
   }
   out.wrench.force_n = {v[0], v[1], v[2]};
   out.wrench.torque_nm = {v[3], v[4], v[5]};
@@ -83,10 +83,7 @@ void parse_wrench(const json& r, SensorRecord& out) {
 void parse_tactile(const json& r, const SensorModel& sensors, SensorRecord& out) {
   reject_unknown_fields(r, {"t", "type", "pad", "rows", "cols", "values"}, "tactile");
   out.tactile.pad = text(require(r, "pad", "tactile"), "pad");
-  const TactilePad* pad = nullptr;
-  for (const TactilePad& p : sensors.pads)
-    if (p.id == out.tactile.pad) pad = &p;
-  if (!pad) throw InputError("pad " + json_quoted(out.tactile.pad) + " is not in the sensor model");
+  const TactilePad* pad = &sensor_checks::tactile_pad(sensors, out.tactile.pad);
   const double rows = number(require(r, "rows", "tactile"), "rows"),
                cols = number(require(r, "cols", "tactile"), "cols");
   if (rows != pad->rows || cols != pad->cols)
@@ -94,21 +91,14 @@ void parse_tactile(const json& r, const SensorModel& sensors, SensorRecord& out)
                      std::to_string(pad->cols) + " taxels, the record says " + format_number(rows) + " x " +
                      format_number(cols));
   const json& values = require(r, "values", "tactile");
-  // sensors.yml bounds its pads, a SensorModel built in code may not: an int rows · cols that overflowed
-  // to 0 accepted a record with no values.
-  if (!pad->within_limits())
-    throw InputError("pad " + json_quoted(pad->id) + " is " + std::to_string(pad->rows) + " x " +
-                     std::to_string(pad->cols) + " taxels in the sensor model, beyond the limits (1 to " +
-                     std::to_string(TactilePad::kMaxSide) + " each, at most " + std::to_string(TactilePad::kMaxTaxels) +
-                     " taxels)");
-  const std::size_t n = static_cast<std::size_t>(pad->rows) * static_cast<std::size_t>(pad->cols);
+  const std::size_t n = sensor_checks::taxel_count(*pad);
   if (!values.is_array() || values.size() != n)
     throw InputError("values must be an array of rows x cols = " + std::to_string(n) + " numbers, got " +
                      describe(values));
   out.tactile.values.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double v = number(values[i], "values[" + std::to_string(i) + "]");
-    if (!(v >= 0.0)) throw InputError("values[" + std::to_string(i) + "] = " + format_number(v) + " is negative");
+    sensor_checks::check_taxel(i, v);
     out.tactile.values[i] = v;
   }
 }
@@ -381,11 +371,8 @@ void parse_object_pose(const json& r, const std::string& base_dir, SensorRecord&
   Eigen::Quaterniond rotation;
   rotation.x() = number(q[0], "orientation[0]"), rotation.y() = number(q[1], "orientation[1]");
   rotation.z() = number(q[2], "orientation[2]"), rotation.w() = number(q[3], "orientation[3]");
-  const double norm = rotation.norm();
-  if (!(std::abs(norm - 1.0) <= 0.01))
-    throw InputError("orientation has norm " + format_number(norm) + "; a rotation quaternion has norm 1");
   out.object.pose = Eigen::Isometry3d::Identity();
-  out.object.pose.linear() = rotation.normalized().toRotationMatrix();
+  out.object.pose.linear() = sensor_checks::rotation_of(rotation);
   out.object.pose.translation() = position;
 }
 

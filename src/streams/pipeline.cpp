@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "contactfuse/core/errors.hpp"
+#include "io/sensor_checks.hpp"
 #include "streams/frame_fusion.hpp"
 #include "util/text_format.hpp"
 
@@ -36,43 +37,35 @@ void check_finite(const Eigen::Vector3d& v, const std::string& what) {
   if (!v.allFinite()) throw InputError(what + " must be finite");
 }
 
-/// The checks a sensor log's parser makes (io/sensor_log.cpp), on readings given as values.
+/// The checks a sensor log's parser makes (io/sensor_checks.hpp, in its words), on readings given as
+/// values; and what values can get wrong that a record cannot (a pad given twice, x, y, z of unequal
+/// lengths, a pose that is not a rigid motion).
 void check_readings(const SensorReadings& r, const SensorModel& sensors, double newest_t_s) {
   if (!std::isfinite(r.t_s)) throw InputError("t must be finite");
   if (!(r.t_s > newest_t_s))
     throw InputError("t = " + format_number(r.t_s) + " s is not after the previous step's " +
                      format_number(newest_t_s) + " s: one step a sensor frame, in time order");
-  for (const auto& [joint, value] : r.joints) {
-    if (joint.empty()) throw InputError("joints has an empty joint name");
-    if (!std::isfinite(value))
-      throw InputError("joint " + json_quoted(joint) + " = " + format_number(value) + " is not finite");
-  }
-  if (r.wrench) {
-    constexpr double kMaxWrench = 1e12;  // as a sensor log's wrench record
-    for (int i = 0; i < 3; ++i)
-      if (!(std::abs(r.wrench->force_n[i]) <= kMaxWrench) || !(std::abs(r.wrench->torque_nm[i]) <= kMaxWrench))
-        throw InputError("wrench has a component that is not finite or beyond ±1e12");
-  }
+  for (const auto& [joint, value] : r.joints) sensor_checks::check_joint("joints", joint, value);
+  if (r.wrench)
+    for (std::size_t i = 0; i < 6; ++i)
+      sensor_checks::check_wrench_component(i, i < 3 ? r.wrench->force_n[static_cast<Eigen::Index>(i)]
+                                                     : r.wrench->torque_nm[static_cast<Eigen::Index>(i - 3)]);
   for (std::size_t k = 0; k < r.tactile.size(); ++k) {
     const TactileReading& t = r.tactile[k];
-    const TactilePad* pad = nullptr;
-    for (const TactilePad& p : sensors.pads)
-      if (p.id == t.pad) pad = &p;
-    if (!pad) throw InputError("tactile pad " + json_quoted(t.pad) + " is not in the sensor model");
-    if (!pad->within_limits())
-      throw InputError("tactile pad " + json_quoted(t.pad) + " is beyond the limits of a pad in the sensor model");
+    const TactilePad& pad = sensor_checks::tactile_pad(sensors, t.pad);
     for (std::size_t j = 0; j < k; ++j)
       if (r.tactile[j].pad == t.pad)
-        throw InputError("tactile pad " + json_quoted(t.pad) + " is given twice: one reading a pad");
-    const std::size_t n = static_cast<std::size_t>(pad->rows) * static_cast<std::size_t>(pad->cols);
+        throw InputError("pad " + json_quoted(t.pad) + " is given twice: one reading a pad");
+    const std::size_t n = sensor_checks::taxel_count(pad);
     if (t.values.size() != n)
-      throw InputError("tactile pad " + json_quoted(t.pad) + " has " + std::to_string(pad->rows) + " x " +
-                       std::to_string(pad->cols) + " = " + std::to_string(n) + " taxels, got " +
+      throw InputError("pad " + json_quoted(t.pad) + " has " + std::to_string(pad.rows) + " x " +
+                       std::to_string(pad.cols) + " = " + std::to_string(n) + " taxels, got " +
                        std::to_string(t.values.size()) + " values");
-    for (std::size_t i = 0; i < n; ++i)
-      if (!(t.values[i] >= 0.0) || !std::isfinite(t.values[i]))
-        throw InputError("tactile pad " + json_quoted(t.pad) + ": values[" + std::to_string(i) +
-                         "] = " + format_number(t.values[i]) + " is not a finite value >= 0");
+    try {
+      for (std::size_t i = 0; i < n; ++i) sensor_checks::check_taxel(i, t.values[i]);
+    } catch (const InputError& e) {
+      throw InputError("pad " + json_quoted(t.pad) + ": " + e.what());
+    }
   }
   if (r.points) {
     const PointCloudSoA& p = *r.points;
@@ -97,12 +90,9 @@ void check_readings(const SensorReadings& r, const SensorModel& sensors, double 
 ObjectPose object_pose(const Eigen::Vector3d& position_m, const Eigen::Vector4d& orientation_xyzw,
                        std::string mesh_path) {
   const Eigen::Quaterniond rotation(orientation_xyzw[3], orientation_xyzw[0], orientation_xyzw[1], orientation_xyzw[2]);
-  const double norm = rotation.norm();
-  if (!(std::abs(norm - 1.0) <= 0.01))
-    throw InputError("object orientation has norm " + format_number(norm) + "; a rotation quaternion has norm 1");
   ObjectPose pose;
   pose.mesh_path = std::move(mesh_path);
-  pose.pose.linear() = rotation.normalized().toRotationMatrix();  // as io/sensor_log.cpp's object_pose record
+  pose.pose.linear() = sensor_checks::rotation_of(rotation);  // as a sensor log's object_pose record
   pose.pose.translation() = position_m;
   return pose;
 }
