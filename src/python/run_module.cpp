@@ -30,14 +30,19 @@ namespace {
 
 /// `contactfuse run` (or `generate`) on a sensor log, in process: the robot folder and an optional run
 /// config in, the output lines and the messages back. The lines are what the CLI writes, byte for byte.
+/// generators={name: fn or (fn, [inputs])} as generators (PyGenerator), in the dict's order.
+std::vector<std::pair<std::string, std::unique_ptr<Generator>>> python_generators(const std::optional<py::dict>& dict);
+
 py::object run_log(const std::string& log, const std::string& robot, const std::optional<std::string>& config_path,
-                   bool events, const std::optional<int>& threads, bool generate) {
+                   bool events, const std::optional<int>& threads, bool generate,
+                   const std::optional<py::dict>& python) {
   RunConfig config = config_path ? load_run_config(*config_path) : RunConfig{};
   if (threads) config.generators.threads = config.integrator.threads = *threads;
   config.integrator.tracking.enabled = config.integrator.tracking.enabled || events;
   config.validate();
   const RobotDescription model = load_robot_description(robot);
   GeneratorSet generators(model.robot, model.sensors, config.generators);
+  for (auto& [name, generator] : python_generators(python)) generators.add_generator(name, std::move(generator));
   std::optional<LogInput> in;  // JSON Lines or .cfl
   try {
     in.emplace(LogInput::open(log));
@@ -171,6 +176,25 @@ unsigned generator_inputs(const std::vector<std::string>& names) {
   return out;
 }
 
+std::vector<std::pair<std::string, std::unique_ptr<Generator>>> python_generators(const std::optional<py::dict>& dict) {
+  std::vector<std::pair<std::string, std::unique_ptr<Generator>>> out;
+  if (!dict) return out;
+  for (const auto& [key, value] : *dict) {
+    const std::string name = py::str(key).cast<std::string>();
+    unsigned inputs = kEveryFrame;
+    py::object fn = py::reinterpret_borrow<py::object>(value);
+    if (py::isinstance<py::tuple>(value)) {  // (callable, [inputs])
+      const auto pair = value.cast<py::tuple>();
+      if (pair.size() != 2) throw InputError("generator '" + name + "': give a callable or (callable, [inputs])");
+      fn = pair[0];
+      inputs = generator_inputs(pair[1].cast<std::vector<std::string>>());
+    }
+    if (!PyCallable_Check(fn.ptr())) throw InputError("generator '" + name + "' is not callable");
+    out.emplace_back(name, std::make_unique<PyGenerator>(fn.cast<py::function>(), inputs));
+  }
+  return out;
+}
+
 /// contactfuse.Pipeline: streams/pipeline.hpp with numpy and dicts in, frame objects out.
 class PyPipeline {
  public:
@@ -180,20 +204,7 @@ class PyPipeline {
     if (threads) config.generators.threads = config.integrator.threads = *threads;
     config.integrator.tracking.enabled = config.integrator.tracking.enabled || events;
     pipeline_.emplace(Pipeline::from_folder(robot, std::move(config)));
-    if (generators)
-      for (const auto& [key, value] : *generators) {
-        const std::string name = py::str(key).cast<std::string>();
-        unsigned inputs = kEveryFrame;
-        py::object fn = py::reinterpret_borrow<py::object>(value);
-        if (py::isinstance<py::tuple>(value)) {  // (callable, [inputs])
-          const auto pair = value.cast<py::tuple>();
-          if (pair.size() != 2) throw InputError("generator '" + name + "': give a callable or (callable, [inputs])");
-          fn = pair[0];
-          inputs = generator_inputs(pair[1].cast<std::vector<std::string>>());
-        }
-        if (!PyCallable_Check(fn.ptr())) throw InputError("generator '" + name + "' is not callable");
-        pipeline_->add_generator(name, std::make_unique<PyGenerator>(fn.cast<py::function>(), inputs));
-      }
+    for (auto& [name, generator] : python_generators(generators)) pipeline_->add_generator(name, std::move(generator));
   }
 
   py::object step(double t, const std::optional<std::map<std::string, double>>& joints,
@@ -321,7 +332,7 @@ PYBIND11_MODULE(_run, m) {
     }
   });
   m.def("run", &run_log, py::arg("log"), py::arg("robot"), py::arg("config") = py::none(), py::arg("events") = false,
-        py::arg("threads") = py::none(), py::arg("generate") = false);
+        py::arg("threads") = py::none(), py::arg("generate") = false, py::arg("generators") = py::none());
   py::class_<PyPipeline>(
       m, "Pipeline",
       "The whole method online, one sensor frame a step (streams/pipeline.hpp): "

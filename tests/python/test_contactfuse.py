@@ -381,6 +381,15 @@ def test_python_generators_join_the_pipeline():
     assert "wrist" in sources and "force_torque" in sources
     assert seen and all(has_wrench for _, has_wrench, _ in seen) and seen[0][2] == ["arm_joint_1"]
     assert failures and all(g == "broken" and "no sensor here" in m for g, m in failures)
+    # The same generators join a whole log's run: their name in its frames, what they raise in its messages.
+    seen.clear()
+    ran = cf.run(os.path.join(DATA, "logs", "force_touch.jsonl"), robot, threads=2,
+                 generators={"wrist": (at_the_wrist, ["wrench"]), "broken": broken})
+    assert '"wrist"' in ran.text and '"force_torque"' in ran.text
+    assert seen and all(has_wrench for _, has_wrench, _ in seen)
+    assert ran.failures > 0 and "broken generator: Python: RuntimeError: no sensor here" in ran.messages
+    with pytest.raises(cf.InputError, match="not callable"):
+        cf.run(os.path.join(DATA, "logs", "force_touch.jsonl"), robot, generators={"x": 3})
     with pytest.raises(cf.InputError, match="not callable"):
         cf.Pipeline(robot, generators={"x": 3})
     with pytest.raises(cf.InputError, match="not one of"):

@@ -51,7 +51,8 @@ TEST(Pipeline, RefusesWhatASensorLogRefusesInTheSameWords) {
   {
     SensorReadings r;
     r.wrench = Wrench{Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(4, 5, 1e13)};
-    cases.push_back({R"({"t": 1, "type": "wrench", "wrench": [1, 2, 3, 4, 5, 1e13]})", r, "wrench[5] = 1e+13 is beyond ±1e12"});
+    cases.push_back(
+        {R"({"t": 1, "type": "wrench", "wrench": [1, 2, 3, 4, 5, 1e13]})", r, "wrench[5] = 1e+13 is beyond ±1e12"});
   }
   {
     SensorReadings r;
@@ -63,9 +64,10 @@ TEST(Pipeline, RefusesWhatASensorLogRefusesInTheSameWords) {
     SensorReadings r;
     r.tactile.push_back({"finger_1_tip", std::vector<double>(24, 0.0)});
     r.tactile.back().values[3] = -1;
-    cases.push_back({R"({"t": 1, "type": "tactile", "pad": "finger_1_tip", "rows": 8, "cols": 3, "values": [0, 0, 0, -1, )" +
-                         taxels(20, "0").substr(1) + "}",
-                     r, "values[3] = -1 is negative"});
+    cases.push_back(
+        {R"({"t": 1, "type": "tactile", "pad": "finger_1_tip", "rows": 8, "cols": 3, "values": [0, 0, 0, -1, )" +
+             taxels(20, "0").substr(1) + "}",
+         r, "values[3] = -1 is negative"});
   }
   {
     SensorReadings r;

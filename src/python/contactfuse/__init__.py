@@ -27,13 +27,16 @@ def __getattr__(name):
     raise AttributeError(f"module 'contactfuse' has no attribute {name!r}")
 
 
-def run(log, robot, config=None, events=False, threads=None, generate=False):
+def run(log, robot, config=None, events=False, threads=None, generate=False, generators=None):
     """`contactfuse run LOG --robot DIR` in process (generate=True: `contactfuse generate`).
 
     Returns .lines (the CLI's output lines), .text, .messages (one per bad record) and the counts
     (.records, .rejected, .sensor_frames, .clouds, .failures, .frames). config: a run config file
-    (None: the defaults); threads: None = the config's. Raises InputError, Error (robot or config
-    files) or OSError. The first call loads the generators and models (PCL, Embree, Assimp)."""
+    (None: the defaults); threads: None = the config's. generators={name: fn or (fn, [inputs])}:
+    Python generators beside the built-ins, as Pipeline's (fn(frame) returns (points (N, 3),
+    likelihood) or None; what it raises is a failure of that frame, in .messages). Raises InputError,
+    Error (robot or config files) or OSError. The first call loads the generators and models (PCL,
+    Embree, Assimp)."""
     from ._run import run as run_in_process
 
-    return run_in_process(log, robot, config, events, threads, generate)
+    return run_in_process(log, robot, config, events, threads, generate, generators)
