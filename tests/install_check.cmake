@@ -34,6 +34,9 @@ endfunction()
 build_and_run(${SOURCE} ${OUT}/consumer)
 run(${OUT}/consumer/consumer)
 run(${OUT}/consumer/consumer_c)
+if(DATA)
+  run("${OUT}/consumer/consumer_c_pipeline;${DATA}/robot")
+endif()
 
 # The installed Python package, when the build has it: fusion from the prefix's dist-packages.
 if(PYTHON AND EXISTS ${OUT}/prefix/lib/python3/dist-packages/contactfuse/__init__.py)

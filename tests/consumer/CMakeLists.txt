@@ -8,3 +8,6 @@ target_link_libraries(consumer PRIVATE contactfuse::contactfuse)
 # The C API through the same package: contactfuse::c is libcontactfuse.so.
 add_executable(consumer_c consumer_c.c)
 target_link_libraries(consumer_c PRIVATE contactfuse::c)
+# The C robot loop: contactfuse::c_pipeline is libcontactfuse_pipeline.so (pipeline.h).
+add_executable(consumer_c_pipeline consumer_c_pipeline.c)
+target_link_libraries(consumer_c_pipeline PRIVATE contactfuse::c_pipeline)
