@@ -145,7 +145,101 @@ struct RangeGenerator::Impl {
   double robot_moved_t_s = -std::numeric_limits<double>::infinity();
 
   bool code_of(const Eigen::Vector3d& p, std::uint64_t& code) const { return ogm.code_of(p, code); }
+
+  /// Step 3's answer: ICP of `object` onto the reference cloud, in coordinates centred at `origin`.
+  struct Registration {
+    Eigen::Matrix4f transform = Eigen::Matrix4f::Identity();
+    bool converged = false;
+  };
+  [[nodiscard]] Registration register_onto_reference(const PointCloudSoA& object, const Eigen::Vector3d& origin) const;
+  /// Step 2, Eq. 4.10–4.11 on every OGM voxel against the spheres (in the OGM's frame); the voxels the
+  /// robot's surface meets after a motion with P(c) ≥ occupied_threshold, in slot order.
+  [[nodiscard]] std::vector<std::size_t> sense_contact(const SphereCloud& spheres);
+  /// Step 4's shares of those voxels: 1/n (the seed), or Eq. 4.5 then Eq. 4.1 (share_lambda_m).
+  [[nodiscard]] std::vector<double> shares_of(const std::vector<std::size_t>& touching,
+                                              const SphereCloud& spheres) const;
+  /// hold_contact: a motion's hypotheses latched; on a still frame, the latched voxels the robot still
+  /// meets replace `touching` and `share` (shares renormalised), or the latch is let go.
+  void hold_contact(std::vector<std::size_t>& touching, std::vector<double>& share);
 };
+
+RangeGenerator::Impl::Registration RangeGenerator::Impl::register_onto_reference(const PointCloudSoA& object,
+                                                                                 const Eigen::Vector3d& origin) const {
+  const bool anchored = config.motion_reference == MotionReference::kAnchor;
+  pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+  icp.setInputSource(to_pcl(object, origin));
+  icp.setInputTarget(to_pcl(reference, origin));
+  icp.setMaximumIterations(config.icp_max_iterations);
+  icp.setMaxCorrespondenceDistance(config.icp_max_correspondence_m);
+  icp.setTransformationEpsilon(config.icp_transformation_epsilon_m2);
+  icp.setTransformationRotationEpsilon(config.icp_rotation_epsilon);
+  icp.setEuclideanFitnessEpsilon(config.icp_fitness_epsilon);
+  pcl::PointCloud<pcl::PointXYZ> aligned;
+  icp.align(aligned, anchored ? guess : Eigen::Matrix4f::Identity());  // against the anchor, start from the last answer
+  return {icp.getFinalTransformation(), icp.hasConverged()};
+}
+
+std::vector<std::size_t> RangeGenerator::Impl::sense_contact(const SphereCloud& spheres) {
+  // Eq. 4.10's three cases; the voxels are in Morton order, so the kernel's pruning works well.
+  kernels::classify_against_spheres({spheres.cx, spheres.cy, spheres.cz, spheres.r}, {cx, cy, cz},
+                                    config.surface_tolerance_m, where);
+  std::vector<std::size_t> touching;
+  for (std::size_t i = 0; i < ogm.size(); ++i) {
+    const bool inside = where[i] == kernels::SurfaceClass::kInside,
+               surface = where[i] == kernels::SurfaceClass::kSurface;
+    if (!(inside || surface)) continue;  // outside: P(z|c) = 0.5 changes nothing
+    if (!moved && is_latched[i]) continue;  // hold_contact: the held contact's voxels keep their belief
+    if (!moved) {  // the robot is there and nothing moved: free (seed: P(z|c) = 0 inside and on the surface)
+      probability[i] = bayes_update(probability[i], inside ? config.sensor_still : config.sensor_still_surface);
+    } else if (inside) {
+      probability[i] = bayes_update(probability[i], config.sensor_inside);
+    } else {
+      probability[i] = bayes_update(probability[i], config.sensor_surface);
+      if (probability[i] >= config.occupied_threshold) touching.push_back(i);
+    }
+  }
+  return touching;
+}
+
+std::vector<double> RangeGenerator::Impl::shares_of(const std::vector<std::size_t>& touching,
+                                                    const SphereCloud& spheres) const {
+  std::vector<double> share(touching.size(), uniform_share(touching.size()));
+  if (config.share_lambda_m > 0 && !touching.empty()) {  // Eq. 4.5 on the distance outside the robot, then Eq. 4.1
+    std::vector<double> px, py, pz, d(touching.size());
+    for (const std::size_t i : touching) px.push_back(cx[i]), py.push_back(cy[i]), pz.push_back(cz[i]);
+    kernels::signed_distance_to_spheres({spheres.cx, spheres.cy, spheres.cz, spheres.r}, {px, py, pz}, d);
+    double sum = 0;
+    for (std::size_t k = 0; k < d.size(); ++k)
+      sum += share[k] = distance_likelihood(std::max(d[k], 0.0), config.share_lambda_m);
+    for (double& w : share) w /= sum;  // sum ≥ the largest weight > 0
+  }
+  return share;
+}
+
+void RangeGenerator::Impl::hold_contact(std::vector<std::size_t>& touching, std::vector<double>& share) {
+  if (moved) {  // latch this motion's hypotheses
+    for (const std::size_t i : latched) is_latched[i] = 0;
+    latched = touching, latched_share = share;
+    for (const std::size_t i : latched) is_latched[i] = 1;
+    return;
+  }
+  if (latched.empty()) return;
+  std::vector<std::size_t> kept;  // still: the latched voxels the robot still meets
+  std::vector<double> kept_share;
+  double sum = 0;
+  for (std::size_t k = 0; k < latched.size(); ++k) {
+    const std::size_t i = latched[k];
+    if (where[i] == kernels::SurfaceClass::kOutside) continue;
+    kept.push_back(i), kept_share.push_back(latched_share[k]), sum += latched_share[k];
+  }
+  if (kept.empty() || !(sum > 0)) {  // the robot let go: so does the latch
+    for (const std::size_t i : latched) is_latched[i] = 0;
+    latched.clear(), latched_share.clear();
+  } else {
+    touching = std::move(kept), share = std::move(kept_share);
+    for (double& w : share) w /= sum;  // Eq. 4.1 over what is held
+  }
+}
 
 void RangeGeneratorConfig::validate() const {
   const auto fail = [](const std::string& what) { throw InputError("range generator: " + what); };
@@ -381,23 +475,9 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
   // below T_max a frame adds up.
   const bool anchored = m.config.motion_reference == MotionReference::kAnchor;
   const Eigen::Vector3d origin(m.reference.x[0], m.reference.y[0], m.reference.z[0]);
-  Eigen::Matrix4f t = Eigen::Matrix4f::Identity();
-  bool converged = false;
-  if (seen) {
-    pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-    icp.setInputSource(to_pcl(object, origin));
-    icp.setInputTarget(to_pcl(m.reference, origin));
-    icp.setMaximumIterations(m.config.icp_max_iterations);
-    icp.setMaxCorrespondenceDistance(m.config.icp_max_correspondence_m);
-    icp.setTransformationEpsilon(m.config.icp_transformation_epsilon_m2);
-    icp.setTransformationRotationEpsilon(m.config.icp_rotation_epsilon);
-    icp.setEuclideanFitnessEpsilon(m.config.icp_fitness_epsilon);
-    pcl::PointCloud<pcl::PointXYZ> aligned;
-    icp.align(aligned,
-              anchored ? m.guess : Eigen::Matrix4f::Identity());  // against the anchor, start from the last answer
-    t = icp.getFinalTransformation();
-    converged = icp.hasConverged();
-  }
+  const Impl::Registration icp = seen ? m.register_onto_reference(object, origin) : Impl::Registration{};
+  const Eigen::Matrix4f& t = icp.transform;
+  const bool converged = icp.converged;
   const double translation = t.block<3, 1>(0, 3).cast<double>().norm();
   const double rotation = Eigen::AngleAxisd(t.block<3, 3>(0, 0).cast<double>()).angle();
   if (poses.size() != m.robot.links().size()) throw InputError("range generator: link poses do not match the robot");
@@ -434,63 +514,13 @@ HypothesisCloud RangeGenerator::generate(const LinkPoses& poses, const PointClou
     const Eigen::Vector3d c = to_ogm * Eigen::Vector3d(spheres.cx[k], spheres.cy[k], spheres.cz[k]);
     spheres.cx[k] = c.x(), spheres.cy[k] = c.y(), spheres.cz[k] = c.z();
   }
-  const std::size_t n = m.ogm.size();
-  const std::vector<double>&cx = m.cx, &cy = m.cy, &cz = m.cz;
-  std::vector<kernels::SurfaceClass>& where = m.where;
-  // Eq. 4.10's three cases; the voxels are in Morton order, so the kernel's pruning works well.
-  kernels::classify_against_spheres({spheres.cx, spheres.cy, spheres.cz, spheres.r}, {cx, cy, cz},
-                                    m.config.surface_tolerance_m, where);
-  std::vector<std::size_t> touching;
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool inside = where[i] == kernels::SurfaceClass::kInside,
-               surface = where[i] == kernels::SurfaceClass::kSurface;
-    if (!(inside || surface)) continue;  // outside: P(z|c) = 0.5 changes nothing
-    if (!m.moved && m.is_latched[i]) continue;  // hold_contact: the held contact's voxels keep their belief
-    if (!m.moved) {  // the robot is there and nothing moved: free (seed: P(z|c) = 0 inside and on the surface)
-      m.probability[i] = bayes_update(m.probability[i], inside ? m.config.sensor_still : m.config.sensor_still_surface);
-    } else if (inside) {
-      m.probability[i] = bayes_update(m.probability[i], m.config.sensor_inside);
-    } else {
-      m.probability[i] = bayes_update(m.probability[i], m.config.sensor_surface);
-      if (m.probability[i] >= m.config.occupied_threshold) touching.push_back(i);
-    }
-  }
-  // Step 4: on motion, hypotheses at the likely occupied voxels that touch the robot: 1/n (the seed)
-  // or shares by Eq. 4.5 (share_lambda_m).
-  std::vector<double> share(touching.size(), uniform_share(touching.size()));
-  if (m.config.share_lambda_m > 0 && !touching.empty()) {  // Eq. 4.5 on the distance outside the robot, then Eq. 4.1
-    std::vector<double> px, py, pz, d(touching.size());
-    for (const std::size_t i : touching) px.push_back(cx[i]), py.push_back(cy[i]), pz.push_back(cz[i]);
-    kernels::signed_distance_to_spheres({spheres.cx, spheres.cy, spheres.cz, spheres.r}, {px, py, pz}, d);
-    double sum = 0;
-    for (std::size_t k = 0; k < d.size(); ++k)
-      sum += share[k] = distance_likelihood(std::max(d[k], 0.0), m.config.share_lambda_m);
-    for (double& w : share) w /= sum;  // sum ≥ the largest weight > 0
-  }
-  if (m.config.hold_contact && m.moved) {  // latch this motion's hypotheses
-    for (const std::size_t i : m.latched) m.is_latched[i] = 0;
-    m.latched = touching, m.latched_share = share;
-    for (const std::size_t i : m.latched) m.is_latched[i] = 1;
-  } else if (m.config.hold_contact && !m.latched.empty()) {  // still: the latched voxels the robot still meets
-    std::vector<std::size_t> kept;
-    std::vector<double> kept_share;
-    double sum = 0;
-    for (std::size_t k = 0; k < m.latched.size(); ++k) {
-      const std::size_t i = m.latched[k];
-      if (where[i] == kernels::SurfaceClass::kOutside) continue;
-      kept.push_back(i), kept_share.push_back(m.latched_share[k]), sum += m.latched_share[k];
-    }
-    if (kept.empty() || !(sum > 0)) {  // the robot let go: so does the latch
-      for (const std::size_t i : m.latched) m.is_latched[i] = 0;
-      m.latched.clear(), m.latched_share.clear();
-    } else {
-      touching = std::move(kept), share = std::move(kept_share);
-      for (double& w : share) w /= sum;  // Eq. 4.1 over what is held
-    }
-  }
+  std::vector<std::size_t> touching = m.sense_contact(spheres);
+  // Step 4: on motion, hypotheses at the likely occupied voxels that touch the robot.
+  std::vector<double> share = m.shares_of(touching, spheres);
+  if (m.config.hold_contact) m.hold_contact(touching, share);
   for (std::size_t k = 0; k < touching.size(); ++k) {
     const std::size_t i = touching[k];
-    const Eigen::Vector3d c = m.pose * Eigen::Vector3d(cx[i], cy[i], cz[i]);  // where the voxel is now
+    const Eigen::Vector3d c = m.pose * Eigen::Vector3d(m.cx[i], m.cy[i], m.cz[i]);  // where the voxel is now
     cloud.push_back(c.x(), c.y(), c.z(), share[k]);
   }
   return cloud;

@@ -35,6 +35,125 @@ struct PlacedObject {
   Eigen::Isometry3d rest = Eigen::Isometry3d::Identity();
 };
 
+/// The run's calibration offset of each joint (ModelErrorConfig::joint_offset_rad): one draw per joint
+/// and run, added to every reading of it.
+JointValues joint_offsets_of_run(const JointValues& joints, const ExperimentConfig& config) {
+  JointValues offset;
+  for (const auto& [name, value] : joints)
+    offset[name] = NoiseStream(config.seed, "run/joint_offset/" + name).gaussian(config.errors.joint_offset_rad);
+  return offset;
+}
+
+/// The run's camera extrinsic error: believed camera pose = true · this (one draw per run).
+Eigen::Isometry3d camera_error_of_run(const ExperimentConfig& config) {
+  NoiseStream extrinsic(config.seed, "run/camera_extrinsic");
+  Eigen::Isometry3d camera_error = Eigen::Isometry3d::Identity();
+  const double tx = extrinsic.gaussian(config.errors.camera_translation_m),
+               ty = extrinsic.gaussian(config.errors.camera_translation_m),
+               tz = extrinsic.gaussian(config.errors.camera_translation_m);
+  const Eigen::Vector3d rotation(extrinsic.gaussian(config.errors.camera_rotation_rad),
+                                 extrinsic.gaussian(config.errors.camera_rotation_rad),
+                                 extrinsic.gaussian(config.errors.camera_rotation_rad));
+  camera_error.translation() = Eigen::Vector3d(tx, ty, tz);
+  if (rotation.norm() > 0)
+    camera_error.linear() = Eigen::AngleAxisd(rotation.norm(), rotation.normalized()).toRotationMatrix();
+  return camera_error;
+}
+
+/// The hand's inertial load on the F/T sensor per frame (ModelErrorConfig::hand_inertia): −m·a of its
+/// centre of mass, a by central differences of the planned frames (0 at the ends), in the sensor frame.
+std::vector<Wrench> hand_inertial_load(const RobotDescription& model, const SimulatedTouch& touch) {
+  const std::size_t frames = touch.frames.size();
+  std::vector<Wrench> inertia(frames);
+  if (frames < 3) return inertia;
+  const ForceTorqueModelConfig load;
+  std::vector<Eigen::Isometry3d> sensor_pose(frames);  // forward kinematics once per frame
+  for (std::size_t k = 0; k < frames; ++k)
+    sensor_pose[k] = model.robot.forward_kinematics(touch.frames[k].joints)
+                         .at(static_cast<std::size_t>(model.sensors.force_torque_link));
+  const double dt = touch.frames[1].t_s - touch.frames[0].t_s;
+  for (std::size_t k = 1; k + 1 < frames; ++k) {
+    const Eigen::Vector3d a = (sensor_pose[k + 1] * load.hand_com_m - 2 * (sensor_pose[k] * load.hand_com_m) +
+                               sensor_pose[k - 1] * load.hand_com_m) /
+                              (dt * dt);
+    inertia[k].force_n = sensor_pose[k].linear().transpose() * (-load.hand_mass_kg * a);
+    inertia[k].torque_nm = load.hand_com_m.cross(inertia[k].force_n);
+  }
+  return inertia;
+}
+
+/// A sensor log's records (docs/sensor_log.md), appended to `log` at time `t` (as written).
+void append_joints_record(std::string& log, const std::string& t, const JointValues& read) {
+  log += "{\"t\": " + t + ", \"type\": \"joints\", \"positions\": {";
+  bool first = true;
+  for (const auto& [name, value] : read)
+    log += (first ? "\"" : ", \"") + name + "\": " + format_number(value), first = false;
+  log += "}}\n";
+}
+
+void append_tactile_record(std::string& log, const std::string& t, const TactilePad& pad, const TactileReading& r) {
+  log += "{\"t\": " + t + ", \"type\": \"tactile\", \"pad\": " + json_quoted(pad.id) +
+         ", \"rows\": " + std::to_string(pad.rows) + ", \"cols\": " + std::to_string(pad.cols) + ", \"values\": [";
+  for (std::size_t v = 0; v < r.values.size(); ++v) log += (v ? ", " : "") + format_number(r.values[v]);
+  log += "]}\n";
+}
+
+void append_wrench_record(std::string& log, const std::string& t, const Wrench& w) {
+  log += "{\"t\": " + t + ", \"type\": \"wrench\", \"wrench\": [" + format_number(w.force_n.x()) + ", " +
+         format_number(w.force_n.y()) + ", " + format_number(w.force_n.z()) + ", " + format_number(w.torque_nm.x()) +
+         ", " + format_number(w.torque_nm.y()) + ", " + format_number(w.torque_nm.z()) + "]}\n";
+}
+
+void append_points_record(std::string& log, const std::string& t, const PointCloudSoA& points) {
+  log += "{\"t\": " + t + ", \"type\": \"points\", \"frame\": \"root\", \"points\": [";
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (i > 0) log += ", ";
+    append_triple(log, points.x[i], points.y[i], points.z[i], ", ");
+  }
+  log += "]}\n";
+}
+
+/// What a depth camera view needs besides the frame: the camera, its noise model and extrinsic error,
+/// the object's mesh (in its resting pose) and that mesh's bounding box.
+struct CameraShot {
+  const DepthCamera& camera;
+  const DepthCameraModelConfig& config;
+  const Eigen::Isometry3d& extrinsic_error;
+  const std::string& object_name;
+  const TriangleMesh& mesh;
+  const Eigen::AlignedBox3d& mesh_box;
+};
+
+/// The segmented object points of the scene of `seen` (object, table and the real robot's spheres,
+/// which occlude), ray cast, mapped to root through the camera pose the robot believes, and segmented
+/// at the joints it read then (`read`), geometry only, around the perceived object position.
+PointCloudSoA camera_points(const CameraShot& shot, const RobotModel& robot, const RobotModel& true_robot,
+                            const TouchFrame& seen, const JointValues& read, const Eigen::Vector3d& perceived_object_m,
+                            NoiseStream& noise) {
+  const LinkPoses seen_poses = robot.forward_kinematics(seen.joints);
+  const Eigen::Isometry3d camera_pose = seen_poses.at(static_cast<std::size_t>(shot.camera.link)) * shot.camera.pose;
+  Scene scene;
+  scene.add_mesh(shot.object_name, shot.mesh, seen.object_pose);
+  scene.add_table_plane(0.0, 3.0);
+  SphereCloud robot_spheres;
+  true_robot.spheres_in_root(seen_poses, {}, robot_spheres);  // the real surface occludes
+  add_sphere_meshes(scene, "robot", robot_spheres);
+  scene.commit();
+  Eigen::AlignedBox3d box;
+  for (int corner = 0; corner < 8; ++corner)
+    box.extend(seen.object_pose * shot.mesh_box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)));
+  PointCloudSoA cloud = render_depth(scene, shot.camera, camera_pose, shot.config, noise,
+                                     box_window(shot.camera, camera_pose, box, 0.05));
+  const Eigen::Isometry3d believed_from_true = camera_pose * shot.extrinsic_error * camera_pose.inverse();
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d p = believed_from_true * Eigen::Vector3d(cloud.x[i], cloud.y[i], cloud.z[i]);
+    cloud.x[i] = p.x(), cloud.y[i] = p.y(), cloud.z[i] = p.z();
+  }
+  SphereCloud logged_spheres;
+  robot.spheres_in_root(robot.forward_kinematics(read), {}, logged_spheres);  // the model, at the cloud's time
+  return segment_object(cloud, logged_spheres, perceived_object_m);
+}
+
 /// One touch's sensor log (docs/sensor_log.md): hand flags, then per frame the joint readings, the
 /// wrench and the perceived object pose (the pose of the mesh file's frame: the touch's pose · rest).
 ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& true_robot,
@@ -47,23 +166,8 @@ ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& tr
   EncoderModelConfig encoders;
   encoders.noise_scale = config.noise_scale;
   const EncoderModel encoder(encoders, config.seed, stream_key(object.name, touch.index, "encoders"));
-  // Calibration errors of the run (ModelErrorConfig): one draw per joint, and one camera pose error.
-  JointValues joint_offset;
-  for (const auto& [name, value] : touch.frames.front().joints)
-    joint_offset[name] = NoiseStream(config.seed, "run/joint_offset/" + name).gaussian(config.errors.joint_offset_rad);
-  NoiseStream extrinsic(config.seed, "run/camera_extrinsic");
-  Eigen::Isometry3d camera_error = Eigen::Isometry3d::Identity();  // believed = true · camera_error
-  {
-    const double tx = extrinsic.gaussian(config.errors.camera_translation_m),
-                 ty = extrinsic.gaussian(config.errors.camera_translation_m),
-                 tz = extrinsic.gaussian(config.errors.camera_translation_m);
-    const Eigen::Vector3d rotation(extrinsic.gaussian(config.errors.camera_rotation_rad),
-                                   extrinsic.gaussian(config.errors.camera_rotation_rad),
-                                   extrinsic.gaussian(config.errors.camera_rotation_rad));
-    camera_error.translation() = Eigen::Vector3d(tx, ty, tz);
-    if (rotation.norm() > 0)
-      camera_error.linear() = Eigen::AngleAxisd(rotation.norm(), rotation.normalized()).toRotationMatrix();
-  }
+  const JointValues joint_offset = joint_offsets_of_run(touch.frames.front().joints, config);
+  const Eigen::Isometry3d camera_error = camera_error_of_run(config);
   NoiseStream encoder_noise(config.seed, stream_key(object.name, touch.index, "encoder_readings"));
   NoiseStream pose_noise(config.seed, stream_key(object.name, touch.index, "perceived_pose"));
   const Eigen::Vector3d pose_error(pose_noise.gaussian(config.pose_error_m * config.noise_scale),
@@ -91,25 +195,9 @@ ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& tr
   NoiseStream camera_noise(config.seed, stream_key(object.name, touch.index, "depth_camera"));
   Eigen::AlignedBox3d mesh_box;
   for (const Eigen::Vector3d& v : mesh.vertices) mesh_box.extend(v);
-  // The hand's inertial load (ModelErrorConfig::hand_inertia): −m·a of its centre of mass, a by
-  // central differences of the planned frames (0 at the ends), in the sensor frame.
   const std::size_t frames = touch.frames.size();
   std::vector<Wrench> inertia(frames);
-  if (ft && config.errors.hand_inertia && frames >= 3) {
-    const ForceTorqueModelConfig load;
-    std::vector<Eigen::Isometry3d> sensor_pose(frames);  // forward kinematics once per frame
-    for (std::size_t k = 0; k < frames; ++k)
-      sensor_pose[k] = robot.forward_kinematics(touch.frames[k].joints)
-                           .at(static_cast<std::size_t>(model.sensors.force_torque_link));
-    const double dt = touch.frames[1].t_s - touch.frames[0].t_s;
-    for (std::size_t k = 1; k + 1 < frames; ++k) {
-      const Eigen::Vector3d a = (sensor_pose[k + 1] * load.hand_com_m - 2 * (sensor_pose[k] * load.hand_com_m) +
-                                 sensor_pose[k - 1] * load.hand_com_m) /
-                                (dt * dt);
-      inertia[k].force_n = sensor_pose[k].linear().transpose() * (-load.hand_mass_kg * a);
-      inertia[k].torque_nm = load.hand_com_m.cross(inertia[k].force_n);
-    }
-  }
+  if (ft && config.errors.hand_inertia) inertia = hand_inertial_load(model, touch);
   // The camera's latency in whole frames: frame k's cloud shows frame k − lag.
   std::size_t lag = 0;
   if (frames >= 2)
@@ -124,67 +212,26 @@ ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& tr
     JointValues read = encoder.measure(frame.joints, encoder_noise);
     for (auto& [name, value] : read) value += joint_offset.count(name) ? joint_offset.at(name) : 0.0;
     readings.push_back(read);
-    log += "{\"t\": " + t + ", \"type\": \"joints\", \"positions\": {";
-    bool first = true;
-    for (const auto& [name, value] : read)
-      log += (first ? "\"" : ", \"") + name + "\": " + format_number(value), first = false;
-    log += "}}\n";
+    append_joints_record(log, t, read);
     std::vector<ContactForce> forces;
     for (std::size_t i = 0; i < frame.contacts.size(); ++i)
       forces.push_back({frame.contacts[i], frame.forces_on_robot_n[i]});
     const LinkPoses poses = robot.forward_kinematics(frame.joints);
     for (std::size_t p = 0; p < pads.size(); ++p) {
       const TactilePad& pad = model.sensors.pads[p];
-      const TactileReading r = pads[p].measure(forces, poses, pad_noise[p]);
-      log += "{\"t\": " + t + ", \"type\": \"tactile\", \"pad\": " + json_quoted(pad.id) +
-             ", \"rows\": " + std::to_string(pad.rows) + ", \"cols\": " + std::to_string(pad.cols) + ", \"values\": [";
-      for (std::size_t v = 0; v < r.values.size(); ++v) log += (v ? ", " : "") + format_number(r.values[v]);
-      log += "]}\n";
+      append_tactile_record(log, t, pad, pads[p].measure(forces, poses, pad_noise[p]));
     }
     if (ft) {
       Wrench w = ft->measure(forces, poses);
       w.force_n += inertia[k_frame].force_n, w.torque_nm += inertia[k_frame].torque_nm;
-      log += "{\"t\": " + t + ", \"type\": \"wrench\", \"wrench\": [" + format_number(w.force_n.x()) + ", " +
-             format_number(w.force_n.y()) + ", " + format_number(w.force_n.z()) + ", " +
-             format_number(w.torque_nm.x()) + ", " + format_number(w.torque_nm.y()) + ", " +
-             format_number(w.torque_nm.z()) + "]}\n";
+      append_wrench_record(log, t, w);
     }
     if (model.sensors.camera) {
-      // The whole scene ray cast (object, table, the robot's own spheres, which occlude), then the
-      // simple perception pipeline on it: no labels, geometry only, at the *logged* joints.
-      const DepthCamera& camera = *model.sensors.camera;
       const std::size_t shown = k_frame >= lag ? k_frame - lag : 0;  // camera latency: an older scene
-      const TouchFrame& seen_frame = touch.frames[shown];
-      const LinkPoses seen_poses = robot.forward_kinematics(seen_frame.joints);
-      const Eigen::Isometry3d camera_pose = seen_poses.at(static_cast<std::size_t>(camera.link)) * camera.pose;
-      Scene scene;
-      scene.add_mesh(object.name, mesh, seen_frame.object_pose);
-      scene.add_table_plane(0.0, 3.0);
-      SphereCloud robot_spheres;
-      true_robot.spheres_in_root(seen_poses, {}, robot_spheres);  // the real surface occludes
-      add_sphere_meshes(scene, "robot", robot_spheres);
-      scene.commit();
-      Eigen::AlignedBox3d box;
-      for (int corner = 0; corner < 8; ++corner)
-        box.extend(seen_frame.object_pose * mesh_box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)));
-      PointCloudSoA cloud = render_depth(scene, camera, camera_pose, camera_config, camera_noise,
-                                         box_window(camera, camera_pose, box, 0.05));
-      // The robot maps the camera's points to root through the pose it believes it has (an extrinsic error).
-      const Eigen::Isometry3d believed_from_true = camera_pose * camera_error * camera_pose.inverse();
-      for (std::size_t i = 0; i < cloud.size(); ++i) {
-        const Eigen::Vector3d p = believed_from_true * Eigen::Vector3d(cloud.x[i], cloud.y[i], cloud.z[i]);
-        cloud.x[i] = p.x(), cloud.y[i] = p.y(), cloud.z[i] = p.z();
-      }
-      SphereCloud logged_spheres;
-      robot.spheres_in_root(robot.forward_kinematics(readings[shown]), {},
-                            logged_spheres);  // the model, at the cloud's time
-      const PointCloudSoA seen = segment_object(cloud, logged_spheres, frame.object_pose.translation() + pose_error);
-      log += "{\"t\": " + t + ", \"type\": \"points\", \"frame\": \"root\", \"points\": [";
-      for (std::size_t i = 0; i < seen.size(); ++i) {
-        if (i > 0) log += ", ";
-        append_triple(log, seen.x[i], seen.y[i], seen.z[i], ", ");
-      }
-      log += "]}\n";
+      const CameraShot shot{*model.sensors.camera, camera_config, camera_error, object.name, mesh, mesh_box};
+      const PointCloudSoA seen = camera_points(shot, robot, true_robot, touch.frames[shown], readings[shown],
+                                               frame.object_pose.translation() + pose_error, camera_noise);
+      append_points_record(log, t, seen);
     }
     const Eigen::Isometry3d file_pose = frame.object_pose * placed.rest;
     const Eigen::Quaterniond r(file_pose.linear());
