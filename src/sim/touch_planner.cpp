@@ -177,6 +177,118 @@ void TouchPlanConfig::validate() const {
   if (styles.empty()) fail("styles must name at least one approach style");
 }
 
+namespace {
+
+/// What every candidate touch of one object shares.
+struct PlanContext {
+  const RobotModel& robot;
+  const SensorModel& sensors;
+  const std::string& object;
+  const TriangleMesh& mesh;
+  const TouchPlanConfig& config;
+  int palm;
+  std::vector<std::string> chain;  // the arm's joints up to the palm
+  IkConfig ik;
+  std::set<int> hand_links;
+};
+
+/// The contact forces on the robot: normal by the contact's stiffness, and Coulomb friction against
+/// the hand's last sliding direction relative to the object, in each contact's plane.
+std::vector<Eigen::Vector3d> contact_forces(const std::vector<TrueContact>& contacts, const Eigen::Vector3d& sliding,
+                                            const TouchPlanConfig& config) {
+  std::vector<Eigen::Vector3d> forces;
+  for (const TrueContact& c : contacts) {
+    const double normal_n = config.contact_stiffness_n_per_m * c.depth_m;
+    const Eigen::Vector3d tangential = sliding - sliding.dot(c.normal) * c.normal;  // in the contact plane
+    Eigen::Vector3d force = normal_n * c.normal;
+    if (tangential.norm() > 1e-9) force -= config.friction_coefficient * normal_n * tangential.normalized();
+    forces.push_back(force);
+  }
+  return forces;
+}
+
+/// Whether tick k of a touch is one the plan may keep: nothing but the base near the table, only the
+/// hand touching, no contact before the contact tick and one at it, made by the style's part.
+bool tick_usable(const PlanContext& c, const Approach& approach, int k, const SphereCloud& all, const LinkPoses& poses,
+                 const std::vector<TrueContact>& contacts) {
+  for (std::size_t j = 0; j < all.size(); ++j)
+    if (!(all.cz[j] - all.r[j] > 0.002 || all.link[j] == 0)) return false;
+  for (const TrueContact& contact : contacts)
+    if (!c.hand_links.count(contact.link)) return false;  // the arm touched: not a hand touch
+  if (k < c.config.contact_tick && !contacts.empty()) return false;  // touched early (a second part)
+  if (k != c.config.contact_tick) return true;
+  if (contacts.empty()) return false;  // IK error kept it off
+  if (approach.style == ApproachStyle::kPads)  // a pad touch meets with pads only
+    return std::all_of(contacts.begin(), contacts.end(),
+                       [&](const TrueContact& contact) { return on_a_pad(c.sensors, poses, contact); });
+  if (approach.style == ApproachStyle::kPalm)  // a palm touch meets with the palm
+    return std::any_of(contacts.begin(), contacts.end(),
+                       [&](const TrueContact& contact) { return contact.link == c.palm; });
+  return true;
+}
+
+/// One candidate: the hand from `back` before the aim point along d, in the approach's posture, to first
+/// contact, the push and the hold, the object sliding under it (or fixed); nothing when the hand passes
+/// the object, IK fails, or a tick is not usable (tick_usable), or no contact is left at the hold.
+std::optional<SimulatedTouch> try_touch(const PlanContext& c, const Approach& approach,
+                                        const Eigen::Isometry3d& object_pose, const Scene& at_rest,
+                                        const Eigen::Vector3d& aim, const Eigen::Vector3d& d, int index) {
+  const TouchPlanConfig& config = c.config;
+  const double back = 0.40;
+  // Pads face the surface they will meet: against its normal's horizontal part where it has one.
+  Eigen::Vector3d facing = d;
+  if (approach.style == ApproachStyle::kPads) {
+    const Eigen::Vector3d n = surface_normal_ahead(at_rest, aim, d, back);
+    if (std::hypot(n.x(), n.y()) > 0.5) facing = -n;
+  }
+  const Eigen::Matrix3d rotation = palm_rotation(approach.style, facing);
+  Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
+  start.linear() = rotation;
+  start.translation() = aim - back * d - rotation * approach.lead_in_palm;
+  const double travel = travel_to_contact(transformed(approach.hand_in_palm, start), at_rest, d, 2 * back);
+  if (!std::isfinite(travel)) return std::nullopt;  // the hand passes the object
+  SimulatedTouch touch;
+  touch.object = c.object, touch.index = index, touch.direction = d, touch.style = approach.style;
+  JointValues q = approach.posture;
+  double last_advance = 0.0, last_slide = 0.0;
+  Eigen::Vector3d sliding = d;  // the hand's last motion relative to the object (friction opposes it)
+  for (int k = 0; k < config.ticks; ++k) {
+    const int after = std::clamp(k - config.contact_tick, 0, config.push_ticks);
+    double advance =
+        k < config.contact_tick ? -config.standoff_step_m * (config.contact_tick - k) : config.push_per_tick_m * after;
+    if (config.object_fixed) advance = std::min(advance, config.fixed_push_m);
+    const double slide = config.object_fixed ? 0.0 : std::max(0.0, advance - config.contact_compliance_m);
+    const Eigen::Vector3d relative =
+        (advance - last_advance) * d - (slide - last_slide) * Eigen::Vector3d(d.x(), d.y(), 0.0);
+    if (relative.norm() > 1e-9) sliding = relative.normalized();  // still (the hold): stuck, as it last slid
+    last_advance = advance, last_slide = slide;
+    Eigen::Isometry3d pose = object_pose;
+    pose.translation() += slide * Eigen::Vector3d(d.x(), d.y(), 0.0);
+    Eigen::Isometry3d palm_target = start;
+    palm_target.translation() += (travel + advance) * d;
+    try {
+      solve_ik(c.robot, c.chain, "palm_link", palm_target, q, c.ik);
+    } catch (const ModelError&) {
+      return std::nullopt;
+    }
+    TouchFrame frame;
+    frame.t_s = k * config.tick_s, frame.joints = q, frame.object_pose = pose;
+    const LinkPoses poses = c.robot.forward_kinematics(q);
+    SphereCloud all;
+    c.robot.spheres_in_root(poses, {}, all);
+    frame.contacts = true_contacts(all, object_scene(c.object, c.mesh, pose));
+    frame.forces_on_robot_n = contact_forces(frame.contacts, sliding, config);
+    if (!tick_usable(c, approach, k, all, poses, frame.contacts)) return std::nullopt;
+    touch.frames.push_back(std::move(frame));
+  }
+  // A touch whose contact is gone by the hold (a rounded face turning away under the push) has
+  // nothing to score at the frame a user acts on: the next style is tried instead.
+  if (touch.frames.back().contacts.empty()) return std::nullopt;
+  return touch;
+}
+
+}  // namespace
+
 std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorModel& sensors, const std::string& object,
                                          const TriangleMesh& mesh, int count, const TouchPlanConfig& config) {
   config.validate();
@@ -184,18 +296,13 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
   if (mesh.vertices.empty()) throw InputError("touch plan: object '" + object + "' has no vertices");
   const int palm = robot.link_index("palm_link");
   if (palm < 0) throw ModelError("touch plan: the robot has no palm_link");
-  const std::vector<std::string> chain = arm_chain(robot, "palm_link");
+  PlanContext context{robot, sensors, object, mesh, config, palm, arm_chain(robot, "palm_link"), {}, {}};
   // Damped least squares converges in tens of steps from a warm start; an unreachable target would
   // otherwise cost the whole grid of starts at 1000 steps each.
-  IkConfig ik;
-  ik.max_iterations = 150;
+  context.ik.max_iterations = 150;
   const std::vector<std::string> hand =
       robot.links_in_subtree(sensors.force_torque_link >= 0 ? sensors.force_torque_link : palm);
-  const std::set<int> hand_links = [&] {
-    std::set<int> s;
-    for (const auto& l : hand) s.insert(robot.link_index(l));
-    return s;
-  }();
+  for (const auto& l : hand) context.hand_links.insert(robot.link_index(l));
   std::vector<Approach> approaches;
   for (const ApproachStyle style : config.styles) approaches.push_back(approach_of(robot, sensors, palm, hand, style));
 
@@ -223,82 +330,10 @@ std::vector<SimulatedTouch> plan_touches(const RobotModel& robot, const SensorMo
     // The scheduled style first; where it cannot touch as planned (a pads touch whose first contact is
     // not on pads, e.g. a flat face wider than the fingers, which the palm's edge meets first) the
     // next style, so every candidate direction is used.
-    const double back = 0.40;
     const Scene at_rest = object_scene(object, mesh, object_pose);  // one scene for every style tried
-    const auto try_touch = [&](const Approach& approach) -> std::optional<SimulatedTouch> {
-      // Pads face the surface they will meet: against its normal's horizontal part where it has one.
-      Eigen::Vector3d facing = d;
-      if (approach.style == ApproachStyle::kPads) {
-        const Eigen::Vector3d n = surface_normal_ahead(at_rest, aim, d, back);
-        if (std::hypot(n.x(), n.y()) > 0.5) facing = -n;
-      }
-      const Eigen::Matrix3d rotation = palm_rotation(approach.style, facing);
-      Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
-      start.linear() = rotation;
-      start.translation() = aim - back * d - rotation * approach.lead_in_palm;
-      const double travel = travel_to_contact(transformed(approach.hand_in_palm, start), at_rest, d, 2 * back);
-      if (!std::isfinite(travel)) return std::nullopt;  // the hand passes the object
-      SimulatedTouch touch;
-      touch.object = object, touch.index = static_cast<int>(touches.size()), touch.direction = d,
-      touch.style = approach.style;
-      JointValues q = approach.posture;
-      bool usable = true;
-      double last_advance = 0.0, last_slide = 0.0;
-      Eigen::Vector3d sliding = d;  // the hand's last motion relative to the object (friction opposes it)
-      for (int k = 0; k < config.ticks && usable; ++k) {
-        const int after = std::clamp(k - config.contact_tick, 0, config.push_ticks);
-        double advance = k < config.contact_tick ? -config.standoff_step_m * (config.contact_tick - k)
-                                                 : config.push_per_tick_m * after;
-        if (config.object_fixed) advance = std::min(advance, config.fixed_push_m);
-        const double slide = config.object_fixed ? 0.0 : std::max(0.0, advance - config.contact_compliance_m);
-        const Eigen::Vector3d relative =
-            (advance - last_advance) * d - (slide - last_slide) * Eigen::Vector3d(d.x(), d.y(), 0.0);
-        if (relative.norm() > 1e-9) sliding = relative.normalized();  // still (the hold): stuck, as it last slid
-        last_advance = advance, last_slide = slide;
-        Eigen::Isometry3d pose = object_pose;
-        pose.translation() += slide * Eigen::Vector3d(d.x(), d.y(), 0.0);
-        Eigen::Isometry3d palm_target = start;
-        palm_target.translation() += (travel + advance) * d;
-        try {
-          solve_ik(robot, chain, "palm_link", palm_target, q, ik);
-        } catch (const ModelError&) {
-          usable = false;
-          break;
-        }
-        TouchFrame frame;
-        frame.t_s = k * config.tick_s, frame.joints = q, frame.object_pose = pose;
-        const LinkPoses poses = robot.forward_kinematics(q);
-        SphereCloud all;
-        robot.spheres_in_root(poses, {}, all);
-        for (std::size_t j = 0; j < all.size() && usable; ++j)
-          usable = all.cz[j] - all.r[j] > 0.002 || all.link[j] == 0;  // nothing but the base near the table
-        const Scene scene = object_scene(object, mesh, pose);
-        frame.contacts = true_contacts(all, scene);
-        for (const TrueContact& c : frame.contacts) {
-          if (!hand_links.count(c.link)) usable = false;  // the arm touched: not a hand touch
-          const double normal_n = config.contact_stiffness_n_per_m * c.depth_m;
-          const Eigen::Vector3d tangential = sliding - sliding.dot(c.normal) * c.normal;  // in the contact plane
-          Eigen::Vector3d force = normal_n * c.normal;
-          if (tangential.norm() > 1e-9) force -= config.friction_coefficient * normal_n * tangential.normalized();
-          frame.forces_on_robot_n.push_back(force);
-        }
-        if (k < config.contact_tick && !frame.contacts.empty()) usable = false;  // touched early (a second part)
-        if (k == config.contact_tick && frame.contacts.empty()) usable = false;  // IK error kept it off
-        if (k == config.contact_tick && approach.style == ApproachStyle::kPads)  // a pad touch meets with pads only
-          for (const TrueContact& c : frame.contacts) usable = usable && on_a_pad(sensors, poses, c);
-        if (k == config.contact_tick && approach.style == ApproachStyle::kPalm)  // a palm touch meets with the palm
-          usable = usable && std::any_of(frame.contacts.begin(), frame.contacts.end(),
-                                         [&](const TrueContact& c) { return c.link == palm; });
-        touch.frames.push_back(std::move(frame));
-      }
-      // A touch whose contact is gone by the hold (a rounded face turning away under the push) has
-      // nothing to score at the frame a user acts on: the next style is tried instead.
-      if (usable && touch.frames.back().contacts.empty()) usable = false;
-      if (!usable) return std::nullopt;
-      return touch;
-    };
     for (std::size_t k = 0; k < approaches.size(); ++k)
-      if (auto touch = try_touch(approaches[(touches.size() + k) % approaches.size()])) {
+      if (auto touch = try_touch(context, approaches[(touches.size() + k) % approaches.size()], object_pose, at_rest,
+                                 aim, d, static_cast<int>(touches.size()))) {
         touches.push_back(std::move(*touch));
         break;
       }
