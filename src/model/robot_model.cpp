@@ -233,6 +233,62 @@ std::vector<int> mimic_order(const MimicNames& mimics, const std::vector<RobotJo
   return order;
 }
 
+using SphereReader = YamlReader<ModelError>;
+
+/// cuRobo keeps the spheres in a file of their own, named (by `spheres`, a scalar) relative to the
+/// config at `path`: that file opened and checked, `spheres` set to its collision_spheres.
+SphereReader open_sphere_file(const SphereReader& r, const std::string& path, YAML::Node& spheres) {
+  const std::filesystem::path named(r.as<std::string>(spheres, "collision_spheres"));
+  // Relative to the config itself: a symlink to cuRobo's file finds cuRobo's spheres folder.
+  std::error_code error;
+  const std::filesystem::path real = std::filesystem::canonical(path, error);
+  const std::filesystem::path folder = (error ? std::filesystem::path(path) : real).parent_path();
+  const std::string file = named.is_absolute() ? named.string() : (folder / named).string();
+  SphereReader other(file, "sphere file", RobotModel::kMaxSphereFileBytes);
+  if (!other.root().IsMap()) throw ModelError(file + ": expected a map with 'collision_spheres'");
+  other.known_keys(other.root(), "the sphere file", {"collision_spheres", "robot"});  // cuRobo's files name their robot
+  spheres = other.root()["collision_spheres"];
+  if (!spheres) throw ModelError(file + ": no 'collision_spheres' map of link names");
+  return other;
+}
+
+/// One `{center: [x, y, z], radius: r}`; nothing for a disabled sphere (cuRobo's radius < 0).
+std::optional<LinkSphere> read_sphere(const SphereReader& in, const YAML::Node& s) {
+  in.known_keys(s, "a sphere", {"center", "radius"});
+  const YAML::Node c = s["center"], radius = s["radius"];
+  if (!c || !c.IsSequence() || c.size() != 3 || !radius || !radius.IsScalar())
+    in.fail(s, "a sphere needs center: [x, y, z] and radius: r");
+  LinkSphere sphere;
+  try {
+    sphere.center_m = {c[0].as<double>(), c[1].as<double>(), c[2].as<double>()};
+    sphere.radius_m = radius.as<double>();
+  } catch (const YAML::Exception&) {
+    in.fail(s, "sphere center and radius must be numbers");
+  }
+  if (!sphere.center_m.allFinite() || !std::isfinite(sphere.radius_m))
+    in.fail(s, "sphere center and radius must be finite");
+  if (sphere.radius_m < 0.0) return std::nullopt;
+  return sphere;
+}
+
+/// The robot is its spheres: a link the URDF gives collision geometry but the sphere model leaves
+/// without spheres cannot be touched, and a user converting a URDF should hear which ones (20 named).
+void warn_of_links_without_spheres(const std::string& path, const std::vector<RobotLink>& links,
+                                   const std::vector<std::vector<LinkSphere>>& spheres, SphereLoadReport& report) {
+  std::size_t bare = 0;
+  for (std::size_t l = 0; l < links.size(); ++l) {
+    if (links[l].collision.empty() || !spheres[l].empty()) continue;
+    if (++bare <= 20)
+      report.warnings.push_back(
+          path + ": link '" + links[l].name + "' has collision geometry in the URDF (" + links[l].collision +
+          ") but no spheres: contactfuse models the robot by its spheres only (URDF meshes are not "
+          "read), so no contact on it can be found; give it spheres (docs/robot.md)");
+  }
+  if (bare > 20)
+    report.warnings.push_back(path + ": " + std::to_string(bare - 20) +
+                              " more links with collision geometry and no spheres");
+}
+
 }  // namespace
 
 const char* to_string(JointType type) { return name_of(kJointTypeNames, type); }
@@ -283,7 +339,7 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
 }
 
 SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const SphereLoadOptions& options) {
-  using Reader = YamlReader<ModelError>;
+  using Reader = SphereReader;
   const Reader r(path, "sphere model file", kMaxSphereFileBytes);
   const YAML::Node& root = r.root();
   if (!root.IsMap()) throw ModelError(path + ": expected a map with 'collision_spheres' (or a cuRobo robot_cfg)");
@@ -312,24 +368,9 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
     }
     YAML::Node spheres = holder["collision_spheres"];
     if (!spheres) r.fail(holder, "no 'collision_spheres' map of link names");
-    // cuRobo keeps the spheres in a file of their own, named relative to the config.
-    std::optional<Reader> other;
-    const Reader* in = &r;
-    if (spheres.IsScalar()) {
-      const std::filesystem::path named(r.as<std::string>(spheres, "collision_spheres"));
-      // Relative to the config itself: a symlink to cuRobo's file finds cuRobo's spheres folder.
-      std::error_code error;
-      const std::filesystem::path real = std::filesystem::canonical(path, error);
-      const std::filesystem::path folder = (error ? std::filesystem::path(path) : real).parent_path();
-      const std::string file = named.is_absolute() ? named.string() : (folder / named).string();
-      other.emplace(file, "sphere file", kMaxSphereFileBytes);
-      if (!other->root().IsMap()) throw ModelError(file + ": expected a map with 'collision_spheres'");
-      other->known_keys(other->root(), "the sphere file",
-                        {"collision_spheres", "robot"});  // cuRobo's files name their robot
-      spheres = other->root()["collision_spheres"];
-      if (!spheres) throw ModelError(file + ": no 'collision_spheres' map of link names");
-      in = &*other;
-    }
+    std::optional<Reader> other;  // cuRobo's spheres file, when the config names one
+    if (spheres.IsScalar()) other.emplace(open_sphere_file(r, path, spheres));
+    const Reader* in = other ? &*other : &r;
     if (!spheres.IsMap()) in->fail(spheres, "collision_spheres must be a map of link names to lists of spheres");
     in->no_repeated_keys(spheres, "collision_spheres");
     std::size_t sphere_count = 0;  // enabled spheres of the links used
@@ -345,27 +386,15 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
         std::vector<LinkSphere> list;
         const bool known = link_index(link) >= 0;
         for (const YAML::Node& s : entry.second) {
-          in->known_keys(s, "a sphere", {"center", "radius"});
-          const YAML::Node c = s["center"], radius = s["radius"];
-          if (!c || !c.IsSequence() || c.size() != 3 || !radius || !radius.IsScalar())
-            in->fail(s, "a sphere needs center: [x, y, z] and radius: r");
-          LinkSphere sphere;
-          try {
-            sphere.center_m = {c[0].as<double>(), c[1].as<double>(), c[2].as<double>()};
-            sphere.radius_m = radius.as<double>();
-          } catch (const YAML::Exception&) {
-            in->fail(s, "sphere center and radius must be numbers");
-          }
-          if (!sphere.center_m.allFinite() || !std::isfinite(sphere.radius_m))
-            in->fail(s, "sphere center and radius must be finite");
-          if (sphere.radius_m < 0.0) {  // cuRobo's convention: a disabled sphere
+          const std::optional<LinkSphere> sphere = read_sphere(*in, s);
+          if (!sphere) {  // cuRobo's convention: a disabled sphere
             ++report.disabled_spheres;
             continue;
           }
           if (known && ++sphere_count > kMaxSpheres)  // a link the URDF lacks is left out (below)
             in->fail(s, "more than " + std::to_string(kMaxSpheres) + " spheres: a sphere model may have at most " +
                             std::to_string(kMaxSpheres) + " (every generator measures its points against each)");
-          list.push_back(sphere);
+          list.push_back(*sphere);
         }
         const int index = link_index(link);
         if (index < 0) {
@@ -381,20 +410,7 @@ SphereLoadReport RobotModel::load_sphere_yaml(const std::string& path, const Sph
     });
   });  // e.g. a link name that is not a scalar: FILE:LINE from yaml-cpp
   spheres_ = std::move(loaded);  // all or nothing
-  // The robot is its spheres: a link the URDF gives collision geometry but the sphere model leaves
-  // without spheres cannot be touched, and a user converting a URDF should hear which ones.
-  std::size_t bare = 0;
-  for (std::size_t l = 0; l < links_.size(); ++l) {
-    if (links_[l].collision.empty() || !spheres_[l].empty()) continue;
-    if (++bare <= 20)
-      report.warnings.push_back(
-          path + ": link '" + links_[l].name + "' has collision geometry in the URDF (" + links_[l].collision +
-          ") but no spheres: contactfuse models the robot by its spheres only (URDF meshes are not "
-          "read), so no contact on it can be found; give it spheres (docs/robot.md)");
-  }
-  if (bare > 20)
-    report.warnings.push_back(path + ": " + std::to_string(bare - 20) +
-                              " more links with collision geometry and no spheres");
+  warn_of_links_without_spheres(path, links_, spheres_, report);
   return report;
 }
 
