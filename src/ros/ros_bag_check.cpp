@@ -138,6 +138,134 @@ std::optional<std::vector<std::uint8_t>> unpack(const std::string& compression, 
   return out;
 }
 
+/// The walk over a bag's top-level records: the file, what has been seen so far, and one check per
+/// kind of record. Each check leaves the stream at the record's end.
+class BagWalk {
+ public:
+  BagWalk(const std::string& path, std::ifstream& in, std::uint64_t file_size)
+      : fail_{path}, in_(in), file_size_(file_size) {}
+
+  void walk(BagStructure& report) {
+    std::uint64_t at = 13;
+    while (at < file_size_) at = record(at, report);
+    if (index_pos_ == 0) fail_(13, "the bag header gives no index (the recording did not finish)");
+    if (index_pos_ != file_size_ && !std::binary_search(record_starts_.begin(), record_starts_.end(), index_pos_))
+      fail_(13, "the bag header's index_pos " + std::to_string(index_pos_) + " is not where a record starts");
+    if (!chunk_starts_.empty() && index_pos_ <= chunk_starts_.back())
+      fail_(13, "the bag header's index_pos is before its last chunk");
+  }
+
+ private:
+  /// The record at `at`: its lengths and header checked, then its kind's check; the next record's start.
+  std::uint64_t record(std::uint64_t at, BagStructure& report) {
+    const std::uint64_t left = file_size_ - at;
+    if (left < 8) fail_(at, "a record is cut short");
+    std::uint8_t len[4];
+    in_.read(reinterpret_cast<char*>(len), 4);
+    const std::uint32_t header_len = u32(len);
+    if (header_len > left - 8 || header_len > (1u << 24))
+      fail_(at, "a record header of " + std::to_string(header_len) + " bytes");
+    header_.resize(header_len);
+    in_.read(reinterpret_cast<char*>(header_.data()), header_len);
+    in_.read(reinterpret_cast<char*>(len), 4);
+    if (!in_) fail_(at, "the file cannot be read here");
+    const std::uint32_t data_len = u32(len);
+    if (data_len > left - 8 - header_len)
+      fail_(at, "a record's data of " + std::to_string(data_len) + " bytes runs past the end of the file");
+    if (!parse_fields(header_.data(), header_len, f_)) fail_(at, "a malformed record header");
+    const int op = op_of(f_);
+    const std::uint64_t next = at + 8 + header_len + data_len;
+    record_starts_.push_back(at);
+    // rosbag reads the bag header at byte 13, and from its index_pos on only connections and chunk
+    // infos: anything else there, or a bag header elsewhere, is a bag rosbag would read differently.
+    if ((op == 0x03) != (at == 13))
+      fail_(at, at == 13 ? "the first record is not the bag header" : "a second bag header");
+    if (index_pos_ != 0 && at >= index_pos_ && op != 0x07 && op != 0x06)
+      fail_(at,
+            "a record of op " + std::to_string(op) + " in the index, where only connections and chunk infos belong");
+    if (op == 0x05) {
+      chunk(at, data_len, report);
+    } else if (op == 0x04) {
+      chunk_index(at, data_len);
+    } else {
+      other(at, op, data_len);
+      in_.seekg(static_cast<std::streamoff>(next));
+    }
+    return next;
+  }
+
+  void read_data(std::uint64_t at, std::uint32_t data_len) {
+    data_.resize(data_len);
+    in_.read(reinterpret_cast<char*>(data_.data()), data_len);
+    if (!in_) fail_(at, "the file cannot be read here");
+  }
+
+  /// A chunk: unpacked and walked (its message records' offsets kept for the index records after it).
+  void chunk(std::uint64_t at, std::uint32_t data_len, BagStructure& report) {
+    std::uint32_t size = 0;
+    const auto compression = f_.find("compression");
+    if (compression == f_.end() || !field_u32(f_, "size", size)) fail_(at, "a chunk without compression or size");
+    if (data_len > kMaxChunkBytes)
+      fail_(at, "a chunk of " + std::to_string(data_len) + " bytes; at most 1 GiB is read");
+    read_data(at, data_len);
+    const std::optional<std::vector<std::uint8_t>> unpacked = unpack(compression->second, data_, size, at, fail_);
+    unreadable_ = !unpacked;
+    if (unpacked)
+      messages_ = message_records(*unpacked, at, fail_);
+    else
+      report.unpackable_chunks.push_back(at);
+    chunk_starts_.push_back(at);
+    in_chunk_index_ = true;
+  }
+
+  /// The index of the chunk just read: each entry at a message record of that chunk.
+  void chunk_index(std::uint64_t at, std::uint32_t data_len) {
+    std::uint32_t ver = 0, count = 0;
+    if (!in_chunk_index_) fail_(at, "an index record that follows no chunk");
+    if (!field_u32(f_, "ver", ver) || !field_u32(f_, "count", count) || ver != 1)
+      fail_(at, "an index record without ver 1 or count");
+    if (std::uint64_t{count} * 12 != data_len)
+      fail_(at, "an index record of " + std::to_string(count) + " entries in " + std::to_string(data_len) + " bytes");
+    read_data(at, data_len);
+    for (std::uint32_t k = 0; k < count && !unreadable_; ++k) {
+      const std::uint32_t offset = u32(data_.data() + 12 * k + 8);
+      if (!std::binary_search(messages_.begin(), messages_.end(), offset))
+        fail_(at, "index entry " + std::to_string(k) + " points at byte " + std::to_string(offset) +
+                      " of its chunk, where no message record starts");
+    }
+  }
+
+  /// The bag header, a chunk info, a connection or a message data record outside a chunk.
+  void other(std::uint64_t at, int op, std::uint32_t data_len) {
+    if (op == 0x03) {
+      if (!field_u64(f_, "index_pos", index_pos_)) fail_(at, "a bag header without index_pos");
+    } else if (op == 0x06) {
+      std::uint64_t chunk_pos = 0;
+      if (!field_u64(f_, "chunk_pos", chunk_pos) ||
+          !std::binary_search(chunk_starts_.begin(), chunk_starts_.end(), chunk_pos))
+        fail_(at, "a chunk info that points at no chunk");
+    } else if (op == 0x07) {
+      // See message_records: the connection fields are parsed by a reader that trusts their lengths.
+      if (data_len > (1u << 24)) fail_(at, "a connection record of " + std::to_string(data_len) + " bytes");
+      read_data(at, data_len);
+      if (!parse_fields(data_.data(), data_len, f_)) fail_(at, "a connection record with malformed connection fields");
+    } else if (op != 0x02) {
+      fail_(at, "a record of unknown op " + std::to_string(op));
+    }
+    if (op != 0x07 && op != 0x02) in_chunk_index_ = false;
+  }
+
+  const Failure fail_;
+  std::ifstream& in_;
+  const std::uint64_t file_size_;
+  std::uint64_t index_pos_ = 0;
+  std::vector<std::uint8_t> header_, data_;
+  Fields f_;
+  std::vector<std::uint64_t> chunk_starts_, record_starts_;
+  std::vector<std::uint32_t> messages_;  // of the last chunk, for the index records after it
+  bool in_chunk_index_ = false, unreadable_ = false;
+};
+
 }  // namespace
 
 BagStructure check_bag_structure(const std::string& path) {
@@ -154,98 +282,7 @@ BagStructure check_bag_structure(const std::string& path) {
   if (std::memcmp(magic, "#ROSBAG V2.0\n", 13) != 0)
     throw InputError("ROS bag '" + path + "' is of format " + std::string(magic + 8, 4) +
                      "; contactfuse reads format 2.0 (`rosbag fix` migrates older bags)");
-  std::uint64_t at = 13, index_pos = 0;
-  std::vector<std::uint8_t> header, data;
-  Fields f;
-  std::vector<std::uint64_t> chunk_starts, record_starts;
-  std::vector<std::uint32_t> messages;  // of the last chunk, for the index records after it
-  bool in_chunk_index = false, unreadable = false;
-  while (at < file_size) {
-    const std::uint64_t left = file_size - at;
-    if (left < 8) fail(at, "a record is cut short");
-    std::uint8_t len[4];
-    in.read(reinterpret_cast<char*>(len), 4);
-    const std::uint32_t header_len = u32(len);
-    if (header_len > left - 8 || header_len > (1u << 24))
-      fail(at, "a record header of " + std::to_string(header_len) + " bytes");
-    header.resize(header_len);
-    in.read(reinterpret_cast<char*>(header.data()), header_len);
-    in.read(reinterpret_cast<char*>(len), 4);
-    if (!in) fail(at, "the file cannot be read here");
-    const std::uint32_t data_len = u32(len);
-    if (data_len > left - 8 - header_len)
-      fail(at, "a record's data of " + std::to_string(data_len) + " bytes runs past the end of the file");
-    if (!parse_fields(header.data(), header_len, f)) fail(at, "a malformed record header");
-    const int op = op_of(f);
-    const std::uint64_t next = at + 8 + header_len + data_len;
-    record_starts.push_back(at);
-    // rosbag reads the bag header at byte 13, and from its index_pos on only connections and chunk
-    // infos: anything else there, or a bag header elsewhere, is a bag rosbag would read differently.
-    if ((op == 0x03) != (at == 13))
-      fail(at, at == 13 ? "the first record is not the bag header" : "a second bag header");
-    if (index_pos != 0 && at >= index_pos && op != 0x07 && op != 0x06)
-      fail(at, "a record of op " + std::to_string(op) + " in the index, where only connections and chunk infos belong");
-    if (op == 0x05) {  // a chunk: unpacked and walked, its index records follow
-      std::uint32_t size = 0;
-      const auto compression = f.find("compression");
-      if (compression == f.end() || !field_u32(f, "size", size)) fail(at, "a chunk without compression or size");
-      if (data_len > kMaxChunkBytes)
-        fail(at, "a chunk of " + std::to_string(data_len) + " bytes; at most 1 GiB is read");
-      data.resize(data_len);
-      in.read(reinterpret_cast<char*>(data.data()), data_len);
-      if (!in) fail(at, "the file cannot be read here");
-      const std::optional<std::vector<std::uint8_t>> chunk = unpack(compression->second, data, size, at, fail);
-      unreadable = !chunk;
-      if (chunk)
-        messages = message_records(*chunk, at, fail);
-      else
-        report.unpackable_chunks.push_back(at);
-      chunk_starts.push_back(at);
-      in_chunk_index = true;
-    } else if (op == 0x04) {  // the index of the chunk just read
-      std::uint32_t ver = 0, count = 0;
-      if (!in_chunk_index) fail(at, "an index record that follows no chunk");
-      if (!field_u32(f, "ver", ver) || !field_u32(f, "count", count) || ver != 1)
-        fail(at, "an index record without ver 1 or count");
-      if (std::uint64_t{count} * 12 != data_len)
-        fail(at, "an index record of " + std::to_string(count) + " entries in " + std::to_string(data_len) + " bytes");
-      data.resize(data_len);
-      in.read(reinterpret_cast<char*>(data.data()), data_len);
-      if (!in) fail(at, "the file cannot be read here");
-      for (std::uint32_t k = 0; k < count && !unreadable; ++k) {
-        const std::uint32_t offset = u32(data.data() + 12 * k + 8);
-        if (!std::binary_search(messages.begin(), messages.end(), offset))
-          fail(at, "index entry " + std::to_string(k) + " points at byte " + std::to_string(offset) +
-                       " of its chunk, where no message record starts");
-      }
-    } else {
-      if (op == 0x03) {
-        if (!field_u64(f, "index_pos", index_pos)) fail(at, "a bag header without index_pos");
-      } else if (op == 0x06) {
-        std::uint64_t chunk_pos = 0;
-        if (!field_u64(f, "chunk_pos", chunk_pos) ||
-            !std::binary_search(chunk_starts.begin(), chunk_starts.end(), chunk_pos))
-          fail(at, "a chunk info that points at no chunk");
-      } else if (op == 0x07) {
-        // See message_records: the connection fields are parsed by a reader that trusts their lengths.
-        if (data_len > (1u << 24)) fail(at, "a connection record of " + std::to_string(data_len) + " bytes");
-        data.resize(data_len);
-        in.read(reinterpret_cast<char*>(data.data()), data_len);
-        if (!in) fail(at, "the file cannot be read here");
-        if (!parse_fields(data.data(), data_len, f)) fail(at, "a connection record with malformed connection fields");
-      } else if (op != 0x02) {
-        fail(at, "a record of unknown op " + std::to_string(op));
-      }
-      if (op != 0x07 && op != 0x02) in_chunk_index = false;
-      in.seekg(static_cast<std::streamoff>(next));
-    }
-    at = next;
-  }
-  if (index_pos == 0) fail(13, "the bag header gives no index (the recording did not finish)");
-  if (index_pos != file_size && !std::binary_search(record_starts.begin(), record_starts.end(), index_pos))
-    fail(13, "the bag header's index_pos " + std::to_string(index_pos) + " is not where a record starts");
-  if (!chunk_starts.empty() && index_pos <= chunk_starts.back())
-    fail(13, "the bag header's index_pos is before its last chunk");
+  BagWalk(path, in, file_size).walk(report);
   return report;
 }
 
