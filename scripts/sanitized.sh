@@ -23,7 +23,7 @@ seconds=${1:-$([ $ci = 1 ] && echo 10 || echo 20)}
 source scripts/configure_sanitized.sh
 if [ $ci = 0 ]; then
   cmake --build "$dir" -j2 > "$dir.build.log" 2>&1 || { tail -40 "$dir.build.log"; exit 1; }
-  ctest --test-dir "$dir" --output-on-failure -j2 -E '^python\.|^install\.|^SteadyState\.|^capi\.(pipeline_library_)?exports_only_the_c_api$|^cli\.memory_limits$'
+  ctest --test-dir "$dir" --output-on-failure -j2 -LE fuzz -E '^python\.|^install\.|^SteadyState\.|^capi\.(pipeline_library_)?exports_only_the_c_api$|^cli\.memory_limits$'
 else
   cmake --build "$dir" -j2 --target contactfuse_tests contactfuse_capi_tests contactfuse_capi_pipeline_tests > "$dir.build.log" 2>&1 || { tail -40 "$dir.build.log"; exit 1; }
   # The sphere model's size limits, and the four simulation tests over 5 s under the sanitizers (the

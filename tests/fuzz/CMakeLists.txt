@@ -21,6 +21,21 @@ foreach(target ${contactfuse_fuzz_targets})
   endif()
 endforeach()
 
+# Every target's seed corpus replayed once as a test (label `fuzz`): the regression inputs among the
+# seeds fail it. ctest -L fuzz in this folder; scripts/fuzz.sh replays them too, then fuzzes.
+# The sanitizers' options of scripts/configure_sanitized.sh; ARGN: more variables (NAME=VALUE).
+function(contactfuse_fuzz_corpus_test target)
+  add_test(NAME fuzz.${target}.corpus_replays_clean
+           COMMAND fuzz_${target} -runs=0 -timeout=10 -rss_limit_mb=2048 ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/${target})
+  set_tests_properties(
+    fuzz.${target}.corpus_replays_clean
+    PROPERTIES LABELS fuzz TIMEOUT 300
+               ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/fuzz/lsan.supp:print_suppressions=0;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1;${ARGN}")
+endfunction()
+foreach(target ${contactfuse_fuzz_targets})
+  contactfuse_fuzz_corpus_test(${target})
+endforeach()
+
 # The Python module's add_cloud, through an embedded interpreter that imports the module built here.
 if(TARGET contactfuse_python)
   find_package(Python3 COMPONENTS Development.Embed)
@@ -31,6 +46,8 @@ if(TARGET contactfuse_python)
     target_compile_options(fuzz_python PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_python PRIVATE -fsanitize=fuzzer)
     target_link_libraries(fuzz_python PRIVATE pybind11::headers Python3::Python)
+    # LeakSanitizer cannot follow the embedded interpreter's objects (scripts/fuzz.sh).
+    contactfuse_fuzz_corpus_test(python ASAN_OPTIONS=detect_leaks=0)
   else()
     contactfuse_optional_missing("no embeddable Python (python3-dev), so no fuzz_python")
   endif()
