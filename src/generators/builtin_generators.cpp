@@ -252,27 +252,66 @@ class NullBuiltin final : public Generator {
 
 }  // namespace
 
+namespace {
+
+/// A table entry for the slot `Slot` of GeneratorSetConfig.
+template <auto Slot>
+BuiltinKind kind(const char* name,
+                 std::unique_ptr<Generator> (*make)(const RobotModel&, const SensorModel&, const GeneratorSetConfig&)) {
+  return {name,
+          [](const GeneratorSetConfig& c) {
+            const auto& s = c.*Slot;
+            return BuiltinKind::Slot{s.enabled, s.replace, &s.config.source};
+          },
+          [](GeneratorSetConfig& c) { return &(c.*Slot).enabled; }, make};
+}
+
+}  // namespace
+
+const std::vector<BuiltinKind>& builtin_kinds() {
+  using G = GeneratorSetConfig;
+  using R = const RobotModel&;
+  using S = const SensorModel&;
+  static const std::vector<BuiltinKind> kinds = {
+      kind<&G::tactile>("tactile",
+                        [](R r, S s, const G& c) -> std::unique_ptr<Generator> {
+                          return std::make_unique<TactileBuiltin>(r, s, c.tactile.config);
+                        }),
+      kind<&G::force_torque>("force_torque",
+                             [](R r, S s, const G& c) -> std::unique_ptr<Generator> {
+                               return std::make_unique<ForceTorqueBuiltin>(r, s, c.force_torque.config);
+                             }),
+      kind<&G::range>("range", [](R r, S s, const G& c) { return make_range_generator(r, s, c); }),
+      kind<&G::finger_pose>("finger_pose",
+                            [](R r, S s, const G& c) -> std::unique_ptr<Generator> {
+                              return std::make_unique<FingerPoseBuiltin>(r, s, c.finger_pose.config);
+                            }),
+      kind<&G::motion>("motion",
+                       [](R r, S, const G& c) -> std::unique_ptr<Generator> {
+                         return std::make_unique<MotionBuiltin>(r, c.motion.config);
+                       }),
+      kind<&G::simulator>(
+          "simulator",
+          [](R r, S, const G& c) -> std::unique_ptr<Generator> { return std::make_unique<SimulatorBuiltin>(r, c); }),
+      kind<&G::null>(
+          "null", [](R r, S, const G& c) -> std::unique_ptr<Generator> { return std::make_unique<NullBuiltin>(r, c); }),
+  };
+  return kinds;
+}
+
 std::vector<BuiltinSource> builtin_sources(const GeneratorSetConfig& c) {
-  return {{"tactile", &c.tactile.config.source}, {"force_torque", &c.force_torque.config.source},
-          {"range", &c.range.config.source},     {"finger_pose", &c.finger_pose.config.source},
-          {"motion", &c.motion.config.source},   {"simulator", &c.simulator.config.source},
-          {"null", &c.null.config.source}};
+  std::vector<BuiltinSource> out;
+  for (const BuiltinKind& k : builtin_kinds()) out.push_back({k.name, k.slot(c).source});
+  return out;
 }
 
 std::vector<BuiltinGenerator> make_builtin_generators(const RobotModel& robot, const SensorModel& sensors,
                                                       const GeneratorSetConfig& c) {
-  const std::vector<BuiltinSource> names = builtin_sources(c);  // the same order
   std::vector<BuiltinGenerator> set;
-  const auto add = [&](const auto& slot, std::unique_ptr<Generator> generator) {
-    set.push_back({names[set.size()].name, slot.enabled, slot.replace, std::move(generator)});
-  };
-  add(c.tactile, std::make_unique<TactileBuiltin>(robot, sensors, c.tactile.config));
-  add(c.force_torque, std::make_unique<ForceTorqueBuiltin>(robot, sensors, c.force_torque.config));
-  add(c.range, make_range_generator(robot, sensors, c));
-  add(c.finger_pose, std::make_unique<FingerPoseBuiltin>(robot, sensors, c.finger_pose.config));
-  add(c.motion, std::make_unique<MotionBuiltin>(robot, c.motion.config));
-  add(c.simulator, std::make_unique<SimulatorBuiltin>(robot, c));
-  add(c.null, std::make_unique<NullBuiltin>(robot, c));
+  for (const BuiltinKind& k : builtin_kinds()) {
+    const BuiltinKind::Slot slot = k.slot(c);
+    set.push_back({k.name, slot.enabled, slot.replace, k.make(robot, sensors, c)});
+  }
   return set;
 }
 

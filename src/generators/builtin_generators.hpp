@@ -19,6 +19,24 @@ struct BuiltinGenerator {
   std::unique_ptr<Generator> generator;
 };
 
+/// A built-in kind of generator: its config key, its slot in a GeneratorSetConfig and its factory.
+/// builtin_kinds() is the one table of them, in generator_set.hpp's order: the set builds its
+/// built-ins from it, and the names, the sources' check and enable_only() read it.
+struct BuiltinKind {
+  /// What a slot says: its switches and the source its clouds carry.
+  struct Slot {
+    bool enabled, replace;
+    const std::string* source;
+  };
+  const char* name;
+  Slot (*slot)(const GeneratorSetConfig& config);
+  bool* (*enabled)(GeneratorSetConfig& config);  ///< the slot's switch, to set
+  /// Makes it from its slot (`config` validated and completed); checks links and parameters now.
+  std::unique_ptr<Generator> (*make)(const RobotModel& robot, const SensorModel& sensors,
+                                     const GeneratorSetConfig& config);
+};
+[[nodiscard]] const std::vector<BuiltinKind>& builtin_kinds();
+
 /// A built-in's config key and the source its clouds carry (the names no other generator may take).
 struct BuiltinSource {
   const char* name;

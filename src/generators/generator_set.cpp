@@ -59,6 +59,33 @@ struct GeneratorSet::Impl {
         arena(config.threads > 0 ? config.threads : tbb::task_arena::automatic) {}
 };
 
+void enable_only(GeneratorSetConfig& config, const std::vector<std::string>& names) {
+  GeneratorSetConfig next = config;
+  for (const BuiltinKind& k : builtin_kinds()) *k.enabled(next) = false;
+  for (RegisteredGeneratorConfig& r : next.registered) r.enabled = false;
+  for (const std::string& name : names) {
+    const auto& kinds = builtin_kinds();
+    const auto builtin = std::find_if(kinds.begin(), kinds.end(), [&](const BuiltinKind& k) { return name == k.name; });
+    if (builtin != kinds.end()) {
+      *builtin->enabled(next) = true;
+      continue;
+    }
+    const auto section = std::find_if(next.registered.begin(), next.registered.end(),
+                                      [&](const RegisteredGeneratorConfig& r) { return r.name == name; });
+    if (section != next.registered.end()) {
+      section->enabled = true;
+    } else if (generator_registered(name)) {
+      next.registered.push_back({name, true, false, {}});
+    } else {
+      std::string known;
+      for (const BuiltinKind& k : kinds) known += (known.empty() ? "" : ", ") + std::string(k.name);
+      throw InputError("no generator '" + name + "': the built-in ones are " + known +
+                       ", and no generator of that name is registered");
+    }
+  }
+  config = std::move(next);
+}
+
 void GeneratorSetConfig::validate() const {
   if (threads < 0) throw InputError("threads must be >= 0 (0 = all cores)");
   if (!(joints_hold_s >= 0.0) || !std::isfinite(joints_hold_s))

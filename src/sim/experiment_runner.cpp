@@ -304,17 +304,10 @@ std::vector<Frame> parse_frames(const std::string& text) {
 }
 
 RunConfig with_only(RunConfig run, const std::vector<std::string>& generators) {
-  GeneratorSetConfig& g = run.generators;
-  const std::map<std::string, bool*> slots = {
-      {"tactile", &g.tactile.enabled}, {"force_torque", &g.force_torque.enabled},
-      {"range", &g.range.enabled},     {"finger_pose", &g.finger_pose.enabled},
-      {"motion", &g.motion.enabled},   {"simulator", &g.simulator.enabled},
-      {"null", &g.null.enabled}};
-  for (const auto& [name, flag] : slots) *flag = false;
-  for (const std::string& name : generators) {
-    const auto it = slots.find(name);
-    if (it == slots.end()) throw InputError("experiment: no generator '" + name + "'");
-    *it->second = true;
+  try {
+    enable_only(run.generators, generators);
+  } catch (const InputError& e) {
+    throw InputError(std::string("experiment: ") + e.what());
   }
   run.generators.threads = run.integrator.threads = 1;  // touches are the parallel unit
   run.integrator.tracking.enabled = true;  // false contacts are counted per track

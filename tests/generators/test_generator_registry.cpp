@@ -124,6 +124,41 @@ TEST(GeneratorRegistry, ARunConfigNamesItAndItsOptionsReachIt) {
   }
 }
 
+TEST(GeneratorRegistry, EnableOnlyTakesBuiltInAndRegisteredNames) {
+  register_origin_once();
+  GeneratorSetConfig config;
+  config.registered.push_back({"test_origin", true, false, {{"likelihood", "0.25"}}});
+  enable_only(config, {"force_torque", "tactile"});
+  EXPECT_TRUE(config.tactile.enabled && config.force_torque.enabled);
+  EXPECT_FALSE(config.range.enabled || config.finger_pose.enabled || config.motion.enabled ||
+               config.simulator.enabled || config.null.enabled);
+  ASSERT_EQ(config.registered.size(), 1u);
+  EXPECT_FALSE(config.registered[0].enabled);  // off: not named
+  EXPECT_TRUE(config.force_torque.replace);  // the switches only
+  enable_only(config, {"test_origin", "range"});
+  EXPECT_TRUE(config.range.enabled && config.registered[0].enabled);
+  EXPECT_FALSE(config.tactile.enabled);
+  EXPECT_EQ(config.registered[0].options.at("likelihood"), "0.25");  // its section kept
+  // A registered generator without a section gets one with no options.
+  GeneratorSetConfig bare;
+  enable_only(bare, {"test_origin"});
+  ASSERT_EQ(bare.registered.size(), 1u);
+  EXPECT_EQ(bare.registered[0].name, "test_origin");
+  EXPECT_TRUE(bare.registered[0].options.empty());
+  // A name that is neither: refused, naming the built-ins, and nothing changed.
+  const GeneratorSetConfig before = config;
+  try {
+    enable_only(config, {"range", "sonar"});
+    FAIL() << "an unknown generator was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no generator 'sonar'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("tactile, force_torque, range"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(config, before);
+  EXPECT_EQ(builtin_generators(), (std::vector<std::string>{"tactile", "force_torque", "range", "finger_pose", "motion",
+                                                            "simulator", "null"}));
+}
+
 TEST(GeneratorRegistry, ItRunsAfterTheBuiltInsOnItsInputsAndFailsAlone) {
   register_origin_once();
   const RobotDescription model = load_robot_description(kRobot);

@@ -114,6 +114,12 @@ struct GeneratorSetConfig {
   friend bool operator==(const GeneratorSetConfig&, const GeneratorSetConfig&) = default;
 };
 
+/// Turns on exactly the generators named, every other one off: built-ins by their config keys
+/// (generator_set.hpp's table), registered ones by their names (generators/generator.hpp; one the
+/// config has no section for gets a section with no options). Throws InputError for a name that is
+/// neither, and changes nothing then. E.g. {"force_torque", "tactile"}: the experiment's rows.
+void enable_only(GeneratorSetConfig& config, const std::vector<std::string>& names);
+
 /// A sensor log's `scene` record (docs/sensor_log.md): the config's scene, carried by the log. Each
 /// field given replaces the config's; a field left out keeps it.
 struct SceneUpdate {
