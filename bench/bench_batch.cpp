@@ -4,8 +4,18 @@
 // files. Items are sensor frames (11 per log); Arg is the number of logs run at once.
 //
 //   BM_Batch_ExperimentLogs/threads
+//
+// And one long log, as a robot that touches the same object again and again records it: the box's 15
+// touch logs one after the other, times shifted so that they follow on (1.1 s a touch), the whole
+// repeated kLongLogRounds times (990 sensor frames, 99 s of robot time at 10 Hz); one log, the
+// generators and the integrator on Arg threads (issue "Whole-pipeline throughput": an hour at 30 Hz
+// in two minutes is 900 sensor frames/s).
+//
+//   BM_Batch_LongLog/threads
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
 
 #include <benchmark/benchmark.h>
 
@@ -44,6 +54,38 @@ const std::vector<std::string>& experiment_logs() {
   return logs;
 }
 
+constexpr int kLongLogRounds = 6;
+
+/// A sensor log's line with its time `"t": T` shifted by `offset_s` (every record starts so).
+std::string shifted(const std::string& line, double offset_s) {
+  const std::string key = "{\"t\": ";
+  if (line.rfind(key, 0) != 0) return line;
+  const std::size_t end = line.find(',', key.size());
+  const double t = std::stod(line.substr(key.size(), end - key.size())) + offset_s;
+  std::ostringstream number;
+  number.precision(17);
+  number << t;
+  return key + number.str() + line.substr(end);
+}
+
+/// The long log (see the top), written once per process.
+const std::string& long_log() {
+  static const std::string path = [] {
+    const fs::path p = fs::temp_directory_path() / "contactfuse_bench_long_log.jsonl";
+    std::ofstream out(p, std::ios::binary);
+    double offset_s = 0.0;
+    for (int round = 0; round < kLongLogRounds; ++round)
+      for (const std::string& log : experiment_logs()) {
+        if (fs::path(log).filename().string().rfind("box_", 0) != 0) continue;
+        std::ifstream in(log, std::ios::binary);
+        for (std::string line; std::getline(in, line);) out << shifted(line, offset_s) << '\n';
+        offset_s += 1.1;  // a touch's 11 frames at 10 Hz
+      }
+    return p.string();
+  }();
+  return path;
+}
+
 void BM_Batch_ExperimentLogs(benchmark::State& state) {
   const std::vector<std::string>& logs = experiment_logs();
   BatchRunOptions options;
@@ -59,6 +101,24 @@ void BM_Batch_ExperimentLogs(benchmark::State& state) {
   state.counters["logs"] = static_cast<double>(logs.size());
 }
 BENCHMARK(BM_Batch_ExperimentLogs)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+void BM_Batch_LongLog(benchmark::State& state) {
+  const std::vector<std::string> logs = {long_log()};
+  BatchRunOptions options;
+  options.out_dir = (fs::temp_directory_path() / "contactfuse_bench_long_frames").string();
+  options.threads = 1;  // one log
+  RunConfig config;
+  config.generators.threads = config.integrator.threads = static_cast<int>(state.range(0));
+  std::size_t frames = 0;
+  for (auto _ : state) {
+    const BatchSummary s = run_logs(logs, models(), config, options);
+    if (s.errors + s.failures + s.rejected > 0) state.SkipWithError("the long log failed");
+    frames += s.sensor_frames;
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(frames));
+  state.counters["sensor_frames"] = static_cast<double>(frames) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_Batch_LongLog)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 
 }  // namespace
 }  // namespace contactfuse::bench

@@ -61,7 +61,8 @@ def targets(runs, t):
             ("in-process stream, frames/s", "BM_Stream_Integrator/threads:{}", 1, "", 100_000),
             ("fuse CLI 5,000 frames, frames/s", "BM_FuseCli_Log/threads:{}/", 1, "", 20_000),
             ("Embree rays/s/core, camera image (packets)", "BM_RayCast_Embree_Image/threads:{}", 1e-6, " M", 25),
-            ("run, the experiment's logs as a batch, sensor frames/s", "BM_Batch_ExperimentLogs/{}/", 1, "", 1_000)):
+            ("run, the experiment's logs as a batch, sensor frames/s", "BM_Batch_ExperimentLogs/{}/", 1, "", 1_000),
+            ("run, one long log of repeated touches, sensor frames/s", "BM_Batch_LongLog/{}/", 1, "", 900)):
         for threads in (1, 2):
             prefix = name.format(threads)  # names may go on with /iterations:N, /real_time
             r = next((v for k, v in rate.items() if k == prefix or k.startswith(prefix if prefix.endswith("/") else prefix + "/")), None)
