@@ -21,6 +21,9 @@
 
 #include "contactfuse/sim/experiment_runner.hpp"
 #include "contactfuse/streams/batch_run.hpp"
+#include "contactfuse/streams/generate_stream.hpp"
+#include "contactfuse/streams/log_input.hpp"
+#include "util/text_format.hpp"
 
 namespace contactfuse::bench {
 namespace {
@@ -62,10 +65,7 @@ std::string shifted(const std::string& line, double offset_s) {
   if (line.rfind(key, 0) != 0) return line;
   const std::size_t end = line.find(',', key.size());
   const double t = std::stod(line.substr(key.size(), end - key.size())) + offset_s;
-  std::ostringstream number;
-  number.precision(17);
-  number << t;
-  return key + number.str() + line.substr(end);
+  return key + format_number(t) + line.substr(end);
 }
 
 /// The long log (see the top), written once per process.
@@ -103,22 +103,27 @@ void BM_Batch_ExperimentLogs(benchmark::State& state) {
 BENCHMARK(BM_Batch_ExperimentLogs)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 void BM_Batch_LongLog(benchmark::State& state) {
-  const std::vector<std::string> logs = {long_log()};
-  BatchRunOptions options;
-  options.out_dir = (fs::temp_directory_path() / "contactfuse_bench_long_frames").string();
-  options.threads = 1;  // one log
+  // The run job as `contactfuse run` does it (run_logs would run each log on one thread: the logs are
+  // its parallel unit), the frames to a string.
   RunConfig config;
   config.generators.threads = config.integrator.threads = static_cast<int>(state.range(0));
+  GenerateStreamOptions options;
+  options.base_dir = fs::path(long_log()).parent_path().string();
+  options.detach_after_s = config.integrator.timeout_s;
   std::size_t frames = 0;
   for (auto _ : state) {
-    const BatchSummary s = run_logs(logs, models(), config, options);
-    if (s.errors + s.failures + s.rejected > 0) state.SkipWithError("the long log failed");
+    GeneratorSet generators(models().robot, models().sensors, config.generators);
+    Integrator integrator(config.integrator);
+    LogInput log = LogInput::open(long_log());
+    std::ostringstream out, err;
+    const GenerateStats s = generate_log(log, out, err, models().sensors, generators, &integrator, options);
+    if (s.failures + s.rejected > 0 || s.write_failed) state.SkipWithError("the long log failed");
     frames += s.sensor_frames;
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(frames));
   state.counters["sensor_frames"] = static_cast<double>(frames) / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_Batch_LongLog)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_Batch_LongLog)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 }  // namespace contactfuse::bench
