@@ -51,9 +51,12 @@ Eigen::Isometry3d camera_error_of_run(const ExperimentConfig& config) {
   const double tx = extrinsic.gaussian(config.errors.camera_translation_m),
                ty = extrinsic.gaussian(config.errors.camera_translation_m),
                tz = extrinsic.gaussian(config.errors.camera_translation_m);
-  const Eigen::Vector3d rotation(extrinsic.gaussian(config.errors.camera_rotation_rad),
-                                 extrinsic.gaussian(config.errors.camera_rotation_rad),
-                                 extrinsic.gaussian(config.errors.camera_rotation_rad));
+  // Named draws: the order of a constructor's arguments is unspecified (z first: the order GCC took,
+  // which the published tables were made with).
+  const double rz = extrinsic.gaussian(config.errors.camera_rotation_rad),
+               ry = extrinsic.gaussian(config.errors.camera_rotation_rad),
+               rx = extrinsic.gaussian(config.errors.camera_rotation_rad);
+  const Eigen::Vector3d rotation(rx, ry, rz);
   camera_error.translation() = Eigen::Vector3d(tx, ty, tz);
   if (rotation.norm() > 0)
     camera_error.linear() = Eigen::AngleAxisd(rotation.norm(), rotation.normalized()).toRotationMatrix();
@@ -170,9 +173,10 @@ ExperimentTouchLog write_log(const RobotDescription& model, const RobotModel& tr
   const Eigen::Isometry3d camera_error = camera_error_of_run(config);
   NoiseStream encoder_noise(config.seed, stream_key(object.name, touch.index, "encoder_readings"));
   NoiseStream pose_noise(config.seed, stream_key(object.name, touch.index, "perceived_pose"));
-  const Eigen::Vector3d pose_error(pose_noise.gaussian(config.pose_error_m * config.noise_scale),
-                                   pose_noise.gaussian(config.pose_error_m * config.noise_scale),
-                                   pose_noise.gaussian(config.pose_error_m * config.noise_scale));
+  const double sigma_m = config.pose_error_m * config.noise_scale;
+  const double ez = pose_noise.gaussian(sigma_m), ey = pose_noise.gaussian(sigma_m),
+               ex = pose_noise.gaussian(sigma_m);  // named, z first: as camera_error_of_run
+  const Eigen::Vector3d pose_error(ex, ey, ez);
   std::optional<ForceTorqueModel> ft;
   if (model.sensors.force_torque_link >= 0) {
     ForceTorqueModelConfig c;
@@ -259,7 +263,8 @@ RobotModel true_robot_of(const RobotModel& model, const ExperimentConfig& config
     std::vector<LinkSphere> spheres = robot.spheres(static_cast<int>(l));
     if (spheres.empty()) continue;
     for (LinkSphere& s : spheres) {
-      s.center_m += Eigen::Vector3d(noise.gaussian(sigma), noise.gaussian(sigma), noise.gaussian(sigma));
+      const double dz = noise.gaussian(sigma), dy = noise.gaussian(sigma), dx = noise.gaussian(sigma);  // z first
+      s.center_m += Eigen::Vector3d(dx, dy, dz);
       s.radius_m = std::max(0.5 * s.radius_m, s.radius_m + noise.gaussian(sigma));
     }
     robot.set_spheres(static_cast<int>(l), std::move(spheres));
