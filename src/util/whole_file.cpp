@@ -10,6 +10,21 @@
 #include <system_error>
 
 namespace contactfuse {
+namespace {
+
+/// fsync of `path` (a file, or a folder with O_DIRECTORY): the reason when it fails.
+std::optional<std::string> sync_to_disk(const std::string& path, int flags, const char* what) {
+  const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
+  if (fd < 0) return std::string("cannot open ") + what + " '" + path + "' to flush it: " + std::strerror(errno);
+  const int rc = ::fsync(fd);
+  const int fsync_errno = errno;
+  ::close(fd);
+  if (rc != 0 && fsync_errno != EINVAL && fsync_errno != EROFS)  // EINVAL/EROFS: nothing to flush there
+    return std::string("cannot flush ") + what + " '" + path + "' to disk: " + std::strerror(fsync_errno);
+  return std::nullopt;
+}
+
+}  // namespace
 
 WholeFile::~WholeFile() {
   if (committed_ || partial_.empty() || partial_ == path_) return;
@@ -74,10 +89,16 @@ std::optional<std::string> WholeFile::commit() {
     committed_ = true;  // keeps the partial file, which the message names
     return "'" + path_ + "' is no longer a regular file; the output is left in '" + partial_ + "'";
   }
+  // On disk before it takes the name: a crash or power loss after the rename must not leave a complete-
+  // looking file with nothing in it (ext4 and XFS may order the rename before the data).
+  if (auto why = sync_to_disk(partial_, O_RDONLY, "output")) return why;
   std::error_code error;
   std::filesystem::rename(partial_, path_, error);
   if (error) return "cannot rename '" + partial_ + "' to '" + path_ + "': " + error.message();
   committed_ = true;
+  // And the rename itself, through the folder's entry (its failure leaves the file whole: not an error).
+  const std::string folder = std::filesystem::path(path_).parent_path().string();
+  (void)sync_to_disk(folder.empty() ? "." : folder, O_RDONLY | O_DIRECTORY, "folder");
   return std::nullopt;
 }
 

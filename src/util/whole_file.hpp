@@ -6,7 +6,8 @@
 //   if (auto why = f.commit()) fail(*why);        closed, checked and renamed onto PATH
 //
 // A run killed or failing half-way never leaves a file that looks complete, and an earlier PATH stays
-// until the new one is whole: destroyed uncommitted, the object removes its partial file. The partial
+// until the new one is whole (commit() flushes the file to disk with fsync before the rename, and the
+// folder after it, so that a power loss cannot either): destroyed uncommitted, the object removes its partial file. The partial
 // name is fresh and created with O_EXCL and no symlink followed, so a name planted in a shared folder
 // cannot redirect the write. An output that is not a regular file (/dev/null, a FIFO, anything under
 // /dev or /proc, a dangling symlink) is written in place; through a symlink to a regular file, the
