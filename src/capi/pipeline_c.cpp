@@ -24,6 +24,14 @@ namespace {
 
 using namespace contactfuse::capi;
 
+/// A C tri-state flag: 1 or 0, or -1 for "unchanged" (nothing).
+std::optional<bool> optional_flag(int value, const char* what) {
+  if (value == -1) return std::nullopt;
+  if (value != 0 && value != 1)
+    throw contactfuse::InputError(std::string(what) + " must be 1, 0 or -1 (unchanged), got " + std::to_string(value));
+  return value == 1;
+}
+
 /// The caller's readings as a step's (copied: a step keeps nothing of the caller's arrays).
 contactfuse::SensorReadings to_readings(const cf_readings& c) {
   using contactfuse::InputError;
@@ -35,14 +43,8 @@ contactfuse::SensorReadings to_readings(const cf_readings& c) {
     if (c.joint_names[i] == nullptr) throw InputError("joint name " + std::to_string(i) + " is NULL");
     r.joints[c.joint_names[i]] = c.joint_values[i];
   }
-  const auto flag = [](int value, const char* what) -> std::optional<bool> {
-    if (value == -1) return std::nullopt;
-    if (value != 0 && value != 1)
-      throw InputError(std::string(what) + " must be 1, 0 or -1 (unchanged), got " + std::to_string(value));
-    return value == 1;
-  };
-  r.hand_commanded = flag(c.hand_commanded, "hand_commanded");
-  r.hand_actuated = flag(c.hand_actuated, "hand_actuated");
+  r.hand_commanded = optional_flag(c.hand_commanded, "hand_commanded");
+  r.hand_actuated = optional_flag(c.hand_actuated, "hand_actuated");
   if (c.has_wrench)
     r.wrench = contactfuse::Wrench{Eigen::Vector3d(c.force_n[0], c.force_n[1], c.force_n[2]),
                                    Eigen::Vector3d(c.torque_nm[0], c.torque_nm[1], c.torque_nm[2])};
@@ -144,12 +146,7 @@ cf_status cf_pipeline_set_scene(cf_pipeline* pipeline, const cf_scene* scene) no
     return null_argument("cf_pipeline_set_scene", "scene->boxes");
   return guarded([&] {
     contactfuse::SceneUpdate update;
-    if (scene->table != -1) {
-      if (scene->table != 0 && scene->table != 1)
-        throw contactfuse::InputError("cf_scene.table must be 1, 0 or -1 (unchanged), got " +
-                                      std::to_string(scene->table));
-      update.table = scene->table == 1;
-    }
+    update.table = optional_flag(scene->table, "cf_scene.table");
     if (!std::isnan(scene->table_height_m)) update.table_height_m = scene->table_height_m;
     if (!std::isnan(scene->table_half_size_m)) update.table_half_size_m = scene->table_half_size_m;
     if (scene->replace_boxes != 0) {

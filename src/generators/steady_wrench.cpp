@@ -30,14 +30,14 @@ Wrench SteadyWrench::average(const Wrench& reading) {
   if (!reading.force_n.allFinite() || !reading.torque_nm.allFinite()) throw InputError("wrench is NaN or infinite");
   if (!config_.enabled) return reading;
   if (!run_.empty()) {
-    const Wrench mean = mean_of(run_);
-    const bool agrees = (reading.force_n - mean.force_n).norm() <= config_.gate_n &&
-                        (line_foot(reading) - line_foot(mean)).norm() <= config_.gate_m;
+    const bool agrees = (reading.force_n - mean_.force_n).norm() <= config_.gate_n &&
+                        (line_foot(reading) - line_foot(mean_)).norm() <= config_.gate_m;
     if (!agrees) run_.clear();
   }
   run_.push_back(reading);
   if (run_.size() > static_cast<std::size_t>(config_.max_frames)) run_.pop_front();
-  return mean_of(run_);
+  mean_ = mean_of(run_);
+  return mean_;
 }
 
 }  // namespace contactfuse

@@ -470,16 +470,19 @@ std::size_t RobotModel::sphere_count() const {
 
 std::vector<double> RobotModel::joint_positions(const std::map<std::string, double>& values,
                                                 std::vector<std::string>* report) const {
-  const auto note = [&](std::string text) {
-    if (report) report->push_back(std::move(text));
+  // The message is built only when there is a report to take it: forward kinematics runs per frame and
+  // per IK step without one.
+  const auto note = [&](const auto& make_text) {
+    if (report) report->push_back(make_text());
   };
   if (report) {  // only a report needs these
-    for (const auto& [name, value] : values) {
+    for (const auto& entry : values) {  // a named pair: clang 14 cannot capture a structured binding
+      const std::string& name = entry.first;
       const int j = joint_index(name);
       if (j < 0)
-        note("unknown joint '" + name + "' ignored");
+        note([&] { return "unknown joint '" + name + "' ignored"; });
       else if (joints_[static_cast<std::size_t>(j)].type == JointType::kFixed)
-        note("joint '" + name + "' is fixed; its value is ignored");
+        note([&] { return "joint '" + name + "' is fixed; its value is ignored"; });
     }
   }
   std::vector<double> position(joints_.size(), 0.0);
@@ -489,14 +492,15 @@ std::vector<double> RobotModel::joint_positions(const std::map<std::string, doub
     if (joint.type != JointType::kFixed && joint.mimic_of < 0) {
       const auto it = values.find(joint.name);
       if (it == values.end()) {
-        note("joint '" + joint.name + "' missing; using its default");
+        note([&] { return "joint '" + joint.name + "' missing; using its default"; });
       } else if (!std::isfinite(it->second)) {
-        note("joint '" + joint.name + "' is not finite; using its default");
+        note([&] { return "joint '" + joint.name + "' is not finite; using its default"; });
       } else {
         q = it->second;
       }
       if (joint.limited && (q < joint.lower || q > joint.upper)) {
-        if (it != values.end() && std::isfinite(it->second)) note("joint '" + joint.name + "' clamped to its limits");
+        if (it != values.end() && std::isfinite(it->second))
+          note([&] { return "joint '" + joint.name + "' clamped to its limits"; });
         q = std::clamp(q, joint.lower, joint.upper);
       }
     }
@@ -509,8 +513,10 @@ std::vector<double> RobotModel::joint_positions(const std::map<std::string, doub
     // A log that also gives the follower's value (a gripper's JointState lists both fingers): the
     // URDF's rule wins; only a value that disagrees with it is worth a word.
     if (const auto it = values.find(joint.name); it != values.end() && !(std::abs(it->second - q) <= 1e-9))
-      note("joint '" + joint.name + "' mimics '" + joints_[static_cast<std::size_t>(joint.mimic_of)].name +
-           "': its value is taken from that joint, not from the log");
+      note([&] {
+        return "joint '" + joint.name + "' mimics '" + joints_[static_cast<std::size_t>(joint.mimic_of)].name +
+               "': its value is taken from that joint, not from the log";
+      });
     position[static_cast<std::size_t>(follower)] = q;
   }
   return position;

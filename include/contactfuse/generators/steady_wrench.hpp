@@ -42,6 +42,7 @@ class SteadyWrench {
  private:
   SteadyWrenchConfig config_;
   std::deque<Wrench> run_;  // the readings of the current steady run, oldest first
+  Wrench mean_{};  // mean_of(run_), as the last call returned it (run_ changes only there)
 };
 
 }  // namespace contactfuse
