@@ -17,12 +17,18 @@
 
 namespace contactfuse::cfl {
 
-/// A read-only private mapping of a whole file, unmapped on destruction.
+/// A read-only private mapping of a whole file, unmapped on destruction. The file stays open, so that
+/// its size can be checked again before each chunk is touched.
 struct Reader::Mapping {
   void* address = nullptr;
   std::size_t bytes = 0;
+  int fd = -1;
+  Mapping() = default;
+  Mapping(const Mapping&) = delete;
+  Mapping& operator=(const Mapping&) = delete;
   ~Mapping() {
     if (address != nullptr) munmap(address, bytes);
+    if (fd >= 0) ::close(fd);
   }
 };
 
@@ -115,18 +121,14 @@ Reader Reader::open(const std::string& path, std::size_t max_chunk_bytes) {
     throw OpenError(path + ": not a regular file; a .cfl log is read from a file (or from standard input with -)");
   }
   auto mapping = std::make_unique<Mapping>();
+  mapping->fd = fd;  // closed with the mapping
   mapping->bytes = static_cast<std::size_t>(st.st_size);
   if (mapping->bytes > 0) {
     void* address = mmap(nullptr, mapping->bytes, PROT_READ, MAP_PRIVATE, fd, 0);
-    if (address == MAP_FAILED) {
-      const int error = errno;
-      ::close(fd);
-      throw OpenError(path + ": cannot map the file: " + std::strerror(error));
-    }
+    if (address == MAP_FAILED) throw OpenError(path + ": cannot map the file: " + std::strerror(errno));
     mapping->address = address;
     madvise(address, mapping->bytes, MADV_SEQUENTIAL);
   }
-  ::close(fd);  // the mapping keeps the file
   return Reader(std::move(mapping), {}, path, max_chunk_bytes);
 }
 
@@ -159,9 +161,26 @@ bool Reader::fail(std::uint64_t number, std::uint64_t offset, const std::string&
   return false;
 }
 
+bool Reader::shrunk(std::uint64_t number, std::uint64_t at) {
+  // A mapped page past the file's end ends the process with SIGBUS when touched: the size is checked
+  // before a chunk is, so that a file cut short by another process reads as damage. (Cut between this
+  // check and the use of the chunk, it still kills: write a new log under another name.)
+  struct stat st {};
+  if (fstat(mapping_->fd, &st) != 0) {
+    fail(number, at, std::string("cannot check the file's size: ") + std::strerror(errno));
+    return true;
+  }
+  if (static_cast<std::uint64_t>(st.st_size) >= data_.size()) return false;
+  fail(number, at,
+       "the file shrank from " + std::to_string(data_.size()) + " to " + std::to_string(st.st_size) +
+           " bytes while it was read (cut or rewritten by another process)");
+  return true;
+}
+
 bool Reader::next(Chunk& out) {
   if (damage_ || position_ >= data_.size()) return false;
   const std::uint64_t at = position_, number = number_ + 1;
+  if (mapping_ && shrunk(number, at)) return false;
   const std::uint64_t left = data_.size() - at;
   if (left < kChunkHeaderBytes)
     return fail(number, at,

@@ -15,8 +15,10 @@
 // whose record is over the limit is handed out with an empty payload and its raw_bytes, for the caller
 // to reject unread (as a text log's over-long line), and reading goes on.
 //
-// A mapped file must not shrink while it is read: a truncation from outside (another process
-// rewriting it) makes the kernel end the process with SIGBUS. Write a new log under another name.
+// A mapped file cut short from outside while it is read (another process truncating or rewriting it)
+// reads as damage: the file's size is checked again before each chunk is touched. A cut between that
+// check and the caller's use of the chunk still makes the kernel end the process with SIGBUS, so
+// write a new log under another name. Bytes appended while the file is read are not seen.
 // Thread-safety: one reader, one thread at a time.
 #pragma once
 
@@ -81,6 +83,8 @@ class Reader {
   Reader(std::unique_ptr<Mapping> mapping, std::vector<std::byte> owned, const std::string& name,
          std::size_t max_chunk_bytes);
   bool fail(std::uint64_t number, std::uint64_t offset, const std::string& why);
+  /// True (and damage() set) when the mapped file is now shorter than it was mapped.
+  bool shrunk(std::uint64_t number, std::uint64_t at);
 
   std::unique_ptr<Mapping> mapping_;
   std::vector<std::byte> owned_;

@@ -2,6 +2,7 @@
 // from the mapping, damage found at the chunk where it is with everything before it intact, newer
 // versions refused, malformed payloads rejected with a reason, value trees lossless.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <bit>
 #include <cmath>
@@ -157,6 +158,36 @@ TEST(Cfl, MappedCloudsAreReadInPlace) {
     if (first == nullptr) first = chunk.payload.data() - chunk.offset;
     EXPECT_EQ(chunk.payload.data() - chunk.offset, first) << "chunk " << chunk.number << " is not in the mapping";
   }
+  fs::remove(path);
+}
+
+TEST(Cfl, AMappedFileCutShortWhileItIsReadIsDamageNotACrash) {
+  // Another process truncating a log we have mapped: touching a page past the new end would end the
+  // process with SIGBUS. The reader checks the size before each chunk and stops there with a reason.
+  const auto want = clouds(200);  // many pages past the cut
+  const fs::path path = fs::temp_directory_path() / "contactfuse_test_cut_while_read.cfl";
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << write_log(want, 0);
+  }
+  const auto size = fs::file_size(path);
+  Reader r = Reader::open(path.string(), kLimit);
+  Chunk chunk;
+  std::size_t read = 0;
+  while (read < 5 && r.next(chunk)) ++read;
+  ASSERT_EQ(read, 5u);
+  const std::uint64_t next_chunk = chunk.offset + cfl::kChunkHeaderBytes + cfl::padded(chunk.raw_bytes);
+  // Cut at the start of the page that holds the next chunk's header: touching it would be SIGBUS.
+  const auto page = static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE));
+  const std::uint64_t cut = next_chunk / page * page;
+  fs::resize_file(path, cut);
+  EXPECT_FALSE(r.next(chunk));
+  ASSERT_TRUE(r.damage());
+  EXPECT_NE(r.damage()->find("byte " + std::to_string(next_chunk) + ", chunk 6: the file shrank from " +
+                             std::to_string(size) + " to " + std::to_string(cut) + " bytes while it was read"),
+            std::string::npos)
+      << *r.damage();
+  EXPECT_FALSE(r.next(chunk));  // and it stays stopped
   fs::remove(path);
 }
 
