@@ -59,6 +59,9 @@ find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
 find_path(ASSIMP_INCLUDE_DIR assimp/Importer.hpp REQUIRED)  # STL, PLY, DAE meshes (libassimp-dev)
 find_library(ASSIMP_LIBRARY assimp REQUIRED)
 find_library(XXHASH_LIBRARY xxhash REQUIRED)
+# FLANN's k-d tree (header-only; generators/serial_kdtree): its index's unused save and load need lz4.
+find_path(FLANN_INCLUDE_DIR flann/algorithms/kdtree_single_index.h REQUIRED)
+find_library(LZ4_LIBRARY lz4 REQUIRED)
 # PCL (object tracking by ICP in the range generator, the convex hull (qhull) of a resting pose, and the
 # benchmark baselines). Debian's PCL config
 # pulls VTK, whose config needs MPI's C target: find MPI first. Link only the PCL libraries used.
@@ -117,12 +120,14 @@ add_library(contactfuse_generators STATIC
   src/generators/surface_generators.cpp
   src/generators/simulator_generator.cpp
   src/generators/pose_refinement.cpp
-  src/generators/range_generator.cpp src/generators/point_clusters.cpp
+  src/generators/range_generator.cpp src/generators/point_clusters.cpp src/generators/serial_kdtree.cpp
   src/generators/generator_set.cpp
   src/generators/surface_sampler.cpp
   src/generators/generator_registry.cpp
   src/generators/builtin_generators.cpp)
-target_link_libraries(contactfuse_generators PUBLIC contactfuse_model PRIVATE TBB::tbb pcl_common pcl_search pcl_kdtree pcl_registration)
+# lz4 by path, as zstd and xxhash, so that the installed package needs no FLANN target.
+target_link_libraries(contactfuse_generators PUBLIC contactfuse_model PRIVATE TBB::tbb pcl_common pcl_search pcl_kdtree pcl_registration ${LZ4_LIBRARY})
+target_include_directories(contactfuse_generators PRIVATE ${FLANN_INCLUDE_DIR})
 add_library(contactfuse_io STATIC
   src/io/fuse_log.cpp
   src/io/fuse_record_parser.cpp

@@ -9,6 +9,7 @@ packages=(
   libtbb-dev             # oneTBB: parallel_sort, parallel_for, task_arena
   libembree-dev          # Embree 3: ray casting (OGM initialisation, scene queries)
   libpcl-dev             # PCL 1.13: baseline EuclideanClusterExtraction, ICP, PCD I/O
+  libflann-dev liblz4-dev  # FLANN's k-d tree, searched directly by the range generator's ICP (PCL's own)
   libopenmpi-dev         # VTK's CMake config (pulled by PCL) needs MPI's target
   liboctomap-dev         # OctoMap: the seed's OcTree baseline
   liburdfdom-dev         # URDF robot descriptions

@@ -35,6 +35,7 @@ add_executable(contactfuse_tests
   generators/test_pose_refinement.cpp
   generators/test_range_generator.cpp
   generators/test_point_clusters.cpp
+  generators/test_serial_kdtree.cpp
   io/test_sensor_log.cpp
   io/test_run_config.cpp
   export/test_space_export.cpp
@@ -61,6 +62,7 @@ add_executable(contactfuse_tests
 target_include_directories(contactfuse_tests PRIVATE ${PROJECT_SOURCE_DIR}/kernels ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}
                                                    ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(contactfuse_tests PRIVATE contactfuse TBB::tbb nlohmann_json::nlohmann_json GTest::gtest_main ${OCTOMAP_LIBRARIES}
+                                                pcl_search pcl_kdtree  # SerialKdTree against PCL's tree
                                                 contactfuse_warnings)
 target_compile_definitions(contactfuse_tests PRIVATE CONTACTFUSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 if(contactfuse_ros_found)

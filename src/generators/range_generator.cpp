@@ -22,6 +22,7 @@
 #include "core/morton_grid.hpp"
 #include "blocking.hpp"
 #include "generators/point_clusters.hpp"
+#include "generators/serial_kdtree.hpp"
 #include "geometry/spheres.hpp"
 #include "grid/morton.hpp"
 #include "util/enum_table.hpp"
@@ -167,6 +168,7 @@ RangeGenerator::Impl::Registration RangeGenerator::Impl::register_onto_reference
                                                                                  const Eigen::Vector3d& origin) const {
   const bool anchored = config.motion_reference == MotionReference::kAnchor;
   pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+  icp.setSearchMethodTarget(std::make_shared<SerialKdTree>());  // PCL's answers, no OpenMP region a query
   icp.setInputSource(to_pcl(object, origin));
   icp.setInputTarget(to_pcl(reference, origin));
   icp.setMaximumIterations(config.icp_max_iterations);
