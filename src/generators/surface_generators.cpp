@@ -51,6 +51,64 @@ struct MotionEstimationGenerator::Impl {
 
 namespace {
 
+/// One link's spheres, contiguous in a SphereCloud, and a ball that holds them all: no point is nearer
+/// any of their surfaces than it is to the ball (0 inside it).
+struct LinkBall {
+  std::size_t begin = 0, end = 0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius_m = 0.0;
+  [[nodiscard]] double lower_bound(const Eigen::Vector3d& p) const {
+    return std::max(0.0, (p - centre).norm() - radius_m);
+  }
+};
+
+std::vector<LinkBall> link_balls(const SphereCloud& spheres) {
+  std::vector<LinkBall> balls;
+  for (std::size_t begin = 0; begin < spheres.size();) {
+    LinkBall ball{begin, begin};
+    while (ball.end < spheres.size() && spheres.link[ball.end] == spheres.link[begin]) {
+      ball.centre += Eigen::Vector3d(spheres.cx[ball.end], spheres.cy[ball.end], spheres.cz[ball.end]);
+      ++ball.end;
+    }
+    ball.centre /= static_cast<double>(ball.end - begin);
+    for (std::size_t j = begin; j < ball.end; ++j)
+      ball.radius_m =
+          std::max(ball.radius_m,
+                   (Eigen::Vector3d(spheres.cx[j], spheres.cy[j], spheres.cz[j]) - ball.centre).norm() + spheres.r[j]);
+    balls.push_back(ball);
+    begin = ball.end;
+  }
+  return balls;
+}
+
+/// The sphere whose surface p is nearest (| |p − c| − r | least; on a tie the first in order), as a
+/// scan of every sphere finds it. Links whose ball is farther than the nearest surface of the link
+/// nearest by ball cannot hold it and are skipped; the slack (far above rounding, far below a
+/// sphere) keeps rounding from skipping the sphere the full scan would pick.
+std::size_t nearest_surface(const SphereCloud& spheres, const std::vector<LinkBall>& balls, const Eigen::Vector3d& p,
+                            std::vector<double>& bounds) {
+  constexpr double kSlackM = 1e-9;
+  const auto gap = [&](std::size_t j) {
+    return std::abs((p - Eigen::Vector3d(spheres.cx[j], spheres.cy[j], spheres.cz[j])).norm() - spheres.r[j]);
+  };
+  bounds.resize(balls.size());
+  std::size_t closest = 0;
+  for (std::size_t b = 0; b < balls.size(); ++b) {
+    bounds[b] = balls[b].lower_bound(p);
+    if (bounds[b] < bounds[closest]) closest = b;
+  }
+  double bound = std::numeric_limits<double>::infinity();
+  for (std::size_t j = balls[closest].begin; j < balls[closest].end; ++j) bound = std::min(bound, gap(j));
+  std::size_t best = 0;
+  double best_gap = std::numeric_limits<double>::infinity();
+  for (std::size_t b = 0; b < balls.size(); ++b) {
+    if (bounds[b] > bound + kSlackM) continue;
+    for (std::size_t j = balls[b].begin; j < balls[b].end; ++j)
+      if (const double g = gap(j); g < best_gap) best_gap = g, best = j;
+  }
+  return best;
+}
+
 /// The predicted surface points that advance along their outward normal by at least min_advance_m.
 /// A sample lies on the sphere it is nearest the surface of (the union's surface); its normal is that
 /// sphere's, its displacement the same body point's motion from `now` to `next` (Eq. 4.13's step).
@@ -60,17 +118,13 @@ void leading_surface_of(const SurfaceSampler& sampler, const RobotModel& robot, 
   sampler.sample(next, {}, x, y, z);
   SphereCloud spheres;
   robot.spheres_in_root(next, config.links, spheres);
+  if (spheres.size() == 0) return;
+  const std::vector<LinkBall> balls = link_balls(spheres);
+  std::vector<double> bounds;
   const double likelihood = binary_likelihood(config.likelihood);
   for (std::size_t i = 0; i < x.size(); ++i) {
     const Eigen::Vector3d p(x[i], y[i], z[i]);
-    std::size_t best = 0;
-    double best_gap = std::numeric_limits<double>::infinity();
-    for (std::size_t j = 0; j < spheres.size(); ++j) {
-      const double gap =
-          std::abs((p - Eigen::Vector3d(spheres.cx[j], spheres.cy[j], spheres.cz[j])).norm() - spheres.r[j]);
-      if (gap < best_gap) best_gap = gap, best = j;
-    }
-    if (spheres.size() == 0) break;
+    const std::size_t best = nearest_surface(spheres, balls, p, bounds);
     const Eigen::Vector3d c(spheres.cx[best], spheres.cy[best], spheres.cz[best]);
     const double r = (p - c).norm();
     if (r == 0.0) continue;  // a zero-radius sphere has no direction

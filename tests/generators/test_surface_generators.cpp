@@ -1,10 +1,14 @@
+#include <bit>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <random>
 
 #include <gtest/gtest.h>
 
 #include "contactfuse/model/sensor_model.hpp"
 #include "contactfuse/generators/surface_generators.hpp"
+#include "generators/surface_sampler.hpp"
 #include "geometry/spheres.hpp"
 
 namespace contactfuse {
@@ -92,6 +96,68 @@ TEST(MotionEstimationGenerator, LeadingSurfaceOnlyIsTheSideMovingAhead) {
   MotionEstimationGenerator held(robot, held_config);
   (void)held.generate(q0, 0.0);
   EXPECT_EQ(held.generate(q1, 0.1).size(), 0u);
+}
+
+/// The leading surface as a scan of every sphere finds it (the serial reference of the generator's
+/// pruned search): for each predicted sample, the sphere whose surface is nearest (first on a tie),
+/// its outward normal and the same body point's motion.
+HypothesisCloud leading_by_full_scan(const RobotModel& robot, const MotionEstimationConfig& config,
+                                     const JointValues& q0, const JointValues& q1) {
+  JointValues predicted = q1;
+  for (auto& [name, value] : predicted) value += value - q0.at(name);
+  const LinkPoses now = robot.forward_kinematics(q1), next = robot.forward_kinematics(predicted);
+  std::vector<int> links;
+  for (const std::string& l : config.links) links.push_back(robot.link_index(l));
+  const SurfaceSampler sampler(robot, links, config.spacing_m);
+  std::vector<double> x, y, z;
+  sampler.sample(next, {}, x, y, z);
+  SphereCloud spheres;
+  robot.spheres_in_root(next, config.links, spheres);
+  HypothesisCloud cloud;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const Eigen::Vector3d p(x[i], y[i], z[i]);
+    std::size_t best = 0;
+    double best_gap = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < spheres.size(); ++j) {
+      const double gap =
+          std::abs((p - Eigen::Vector3d(spheres.cx[j], spheres.cy[j], spheres.cz[j])).norm() - spheres.r[j]);
+      if (gap < best_gap) best_gap = gap, best = j;
+    }
+    const Eigen::Vector3d c(spheres.cx[best], spheres.cy[best], spheres.cz[best]);
+    const auto link = static_cast<std::size_t>(spheres.link[best]);
+    const Eigen::Vector3d before = now[link] * (next[link].inverse() * p);
+    if ((p - before).dot((p - c) / (p - c).norm()) >= config.min_advance_m) cloud.push_back(p.x(), p.y(), p.z(), 0.3);
+  }
+  return cloud;
+}
+
+TEST(MotionEstimationGenerator, TheLeadingSurfaceIsTheFullScansBitForBit) {
+  const RobotModel robot = shipped();
+  const MotionEstimationConfig config =
+      motion_config({"palm_link", "finger_1_proximal", "finger_1_distal", "finger_2_proximal", "finger_2_distal",
+                     "finger_3_proximal", "finger_3_distal"});
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> angle(-0.6, 0.6), step(-0.03, 0.03);
+  std::size_t compared = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    JointValues q0, q1;
+    for (const std::string& joint : {"arm_joint_1", "arm_joint_2", "arm_joint_4", "arm_joint_6",
+                                     "finger_1_proximal_joint", "finger_2_proximal_joint", "finger_3_distal_joint"}) {
+      q0[joint] = angle(rng);
+      q1[joint] = q0[joint] + step(rng);
+    }
+    MotionEstimationGenerator motion(robot, config);
+    (void)motion.generate(q0, 0.0);
+    const HypothesisCloud got = motion.generate(q1, 0.1), want = leading_by_full_scan(robot, config, q0, q1);
+    ASSERT_EQ(got.size(), want.size()) << "trial " << trial;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(got.x_m[i]), std::bit_cast<std::uint64_t>(want.x_m[i])) << i;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(got.y_m[i]), std::bit_cast<std::uint64_t>(want.y_m[i])) << i;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(got.z_m[i]), std::bit_cast<std::uint64_t>(want.z_m[i])) << i;
+    }
+    compared += got.size();
+  }
+  EXPECT_GT(compared, 500u) << "the trials should move the hand enough to predict a leading surface";
 }
 
 TEST(FingerPoseGenerator, DeflectedCompliantJointCoversItsFinger) {
