@@ -3,7 +3,8 @@
 //   ForceTorque   one wrench → sample the line of action across the hand's box → keep the samples on
 //                 the hand's spheres
 //   Tactile       four pads (3 × 24 + 64 taxels), all pressed
-//   Motion        predicted hand surface (palm and three fingers) at 5 mm spacing
+//   Motion        predicted hand surface (palm and three fingers) at 5 mm spacing, its leading side
+//                 (the default) as the bent arm turns 0.02 rad a frame about its base
 //   FingerPose    a compliant distal joint deflected: its finger's surface at 3 mm spacing
 //   NullBoxes     a 60 × 60 × 5 cm box under the table at 5 mm spacing
 //   Simulator     hand surface samples against a box mesh at its perceived pose
@@ -25,6 +26,8 @@ const std::vector<std::string> kHand{"palm_link",       "finger_1_proximal", "fi
                                      "finger_2_distal", "finger_3_proximal", "finger_3_distal"};
 
 void report(benchmark::State& state, std::size_t hypotheses) {
+  // A generator that made nothing timed its early return: the input no longer exercises it.
+  if (hypotheses == 0) state.SkipWithError("the generator made no hypotheses: the benchmark's input is stale");
   state.SetItemsProcessed(state.iterations());  // frames
   state.counters["hypotheses/frame"] = static_cast<double>(hypotheses) / static_cast<double>(state.iterations());
   state.counters["hypotheses/s"] = benchmark::Counter(static_cast<double>(hypotheses), benchmark::Counter::kIsRate);
@@ -66,8 +69,15 @@ void BM_Generator_MotionEstimation(benchmark::State& state) {
   config.links = kHand;
   MotionEstimationGenerator motion(s.robot, config);
   std::size_t hypotheses = 0;
-  double q = 0.0;
-  for (auto _ : state) hypotheses += motion.generate({{"arm_joint_1", q += 0.001}}, q).size();
+  // The arm bent at the shoulder (arm_joint_2 0.5 rad) and turning about its base 0.02 rad a frame:
+  // the hand moves about 1.5 cm a frame, past min_advance_m (a still or creeping hand predicts
+  // nothing); a sawtooth of 50 frames keeps the joint in range.
+  (void)motion.generate({{"arm_joint_1", -0.02}, {"arm_joint_2", 0.5}}, 0.0);  // the state it predicts from
+  std::size_t frame = 0;
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): Google Benchmark's loop idiom
+    const double q = 0.02 * static_cast<double>(frame++ % 50);
+    hypotheses += motion.generate({{"arm_joint_1", q}, {"arm_joint_2", 0.5}}, 0.1 * static_cast<double>(frame)).size();
+  }
   report(state, hypotheses);
 }
 BENCHMARK(BM_Generator_MotionEstimation)->Unit(benchmark::kMicrosecond);

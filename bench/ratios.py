@@ -3,15 +3,22 @@
 Google Benchmark JSON run.
 
     OMP_WAIT_POLICY=PASSIVE ./build/bench/contactfuse_bench --benchmark_out=bench.json --benchmark_out_format=json
-    python3 bench/ratios.py bench.json
+    python3 bench/ratios.py bench.json                              # as text
+    python3 bench/ratios.py bench.json --update docs/benchmarks.md  # the figures of the docs
 
 Prints, per input size, baseline time / contactfuse time for 1 and 2 threads; then each target with
 the figure measured in the same run and whether it is met. Ratios from one run are what to compare:
-absolute times on a shared 2-core machine drift between runs.
+absolute times on a shared 2-core machine drift between runs. --update rewrites the part of FILE
+between the BEGIN and END lines below with the same tables in Markdown, every benchmark's time,
+rate and counters before them: the docs' figures come from a run, none is copied by hand.
 """
+import datetime
 import json
 import re
 import sys
+
+BEGIN = "<!-- BEGIN ratios.py: made by `python3 bench/ratios.py bench.json --update docs/benchmarks.md`; edit the script, not this part -->"
+END = "<!-- END ratios.py -->"
 
 PAIRS = [
     ("fusion insert", "BM_FusionInsert_Contactfuse", "BM_FusionInsert_SeedOctree", "seed OcTree+list"),
@@ -81,8 +88,8 @@ def targets(runs, t):
     return rows
 
 
-def main(path):
-    runs = json.load(open(path))["benchmarks"]
+def table_times(runs):
+    """name -> real time in µs of the iteration runs, keyed as (stage, size, threads) for the ratios."""
     t = {}
     for r in runs:
         if r.get("run_type", "iteration") != "iteration" or r.get("error_occurred"):
@@ -90,13 +97,111 @@ def main(path):
         m = re.match(r"(\w+)/\w+:(\d+)(?:/threads:(\d+))?", r["name"])
         if m:
             t[(m.group(1), int(m.group(2)), int(m.group(3) or 0))] = r["real_time"]  # microseconds
-    print(f"{'stage':14} {'baseline':18} {'size':>9} {'ours 1t µs':>11} {'ours 2t µs':>11} {'base µs':>11} {'×1t':>7} {'×2t':>7}")
+    return t
+
+
+def ratio_rows(t):
+    """(stage, baseline, n, ours 1t µs, ours 2t µs, baseline µs) for every pair measured at a size."""
+    rows = []
     for stage, ours, base, label in PAIRS:
         for n in (1_000, 10_000, 100_000, 1_000_000):
             b, o1, o2 = t.get((base, n, 0)), t.get((ours, n, 1)), t.get((ours, n, 2))
-            if b is None or o1 is None or o2 is None:
-                continue
-            print(f"{stage:14} {label:18} {n:>9} {o1:>11.1f} {o2:>11.1f} {b:>11.1f} {b / o1:>7.1f} {b / o2:>7.1f}")
+            if b is not None and o1 is not None and o2 is not None:
+                rows.append((stage, label, n, o1, o2, b))
+    return rows
+
+
+def with_unit(value, unit):
+    """A time in its benchmark's unit as the shortest of s, ms, µs, ns that keeps it >= 1."""
+    seconds = value * {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}[unit]
+    for name, scale in (("s", 1.0), ("ms", 1e-3), ("µs", 1e-6)):
+        if seconds >= scale:
+            return f"{seconds / scale:.3g} {name}"
+    return f"{seconds / 1e-9:.3g} ns"
+
+
+def rate(value):
+    """A rate per second with a k/M/G prefix."""
+    for prefix, scale in (("G", 1e9), ("M", 1e6), ("k", 1e3)):
+        if value >= scale:
+            return f"{value / scale:.3g} {prefix}/s"
+    return f"{value:.3g} /s"
+
+
+STANDARD = {"name", "family_index", "per_family_instance_index", "run_name", "run_type", "repetitions",
+            "repetition_index", "threads", "iterations", "real_time", "cpu_time", "time_unit",
+            "items_per_second", "bytes_per_second", "label", "aggregate_name", "aggregate_unit",
+            "error_occurred", "error_message"}
+
+
+def markdown(runs, context, t):
+    """The Markdown block of --update: when and where, every benchmark, the ratios, the targets."""
+    out = []
+    cpus, mhz = context.get("num_cpus"), context.get("mhz_per_cpu")
+    out.append(f"Run of {context.get('date', '?')}: {cpus} CPUs at {mhz} MHz, {len(runs)} runs, the "
+               "build of scripts/test.sh (Release, GCC). Real (wall-clock) time per "
+               "iteration; the rate is items per second (hypotheses, voxels, frames or records: the "
+               "benchmark's own unit), the counters are the benchmark's.")
+    out += ["", "### Every benchmark", "", "| benchmark | time | rate | counters |", "|---|---:|---:|---|"]
+    for r in runs:
+        if r.get("run_type", "iteration") != "iteration":
+            continue
+        if r.get("error_occurred"):
+            out.append(f"| `{r['name']}` | error: {r.get('error_message', '')} | | |")
+            continue
+        speed = rate(r["items_per_second"]) if "items_per_second" in r else ""
+        if "bytes_per_second" in r:
+            speed = (speed + ", " if speed else "") + f"{r['bytes_per_second'] / 1e6:.3g} MB/s"
+        counters = ", ".join(f"{k} {v:.4g}" for k, v in r.items() if k not in STANDARD and isinstance(v, (int, float)))
+        out.append(f"| `{r['name']}` | {with_unit(r['real_time'], r.get('time_unit', 'ns'))} | {speed} | {counters} |")
+    fits = [r for r in runs if r.get("aggregate_name") == "BigO"]
+    if fits:
+        rms = {r["name"][:-len("_RMS")]: r for r in runs if r.get("aggregate_name") == "RMS"}
+        out += ["", "### Complexity fits", "",
+                "Google Benchmark's fit over the sizes: the cost per item (byte) and how far the sizes "
+                "stray from the fitted curve (RMS, relative).", "",
+                "| benchmark | fit | coefficient | RMS |", "|---|---|---:|---:|"]
+        for r in fits:
+            base = r["name"][:-len("_BigO")]
+            spread = rms.get(base, {}).get("rms", None)
+            coefficient = with_unit(r["real_coefficient"], r.get("time_unit", "ns"))
+            out.append(f"| `{base}` | O({r.get('big_o', '?')}) | {coefficient} | "
+                       f"{'' if spread is None else f'{spread:.0%}'} |")
+    rows = ratio_rows(t)
+    if rows:
+        out += ["", "### Against the baselines", "",
+                "Baseline time / contactfuse time, on the same input in the same run.", "",
+                "| stage | baseline | n | ×, 1 thread | ×, 2 threads |", "|---|---|---:|---:|---:|"]
+        for stage, label, n, o1, o2, b in rows:
+            out.append(f"| {stage} | {label} | 1e{len(str(n)) - 1} | {b / o1:.1f} | {b / o2:.1f} |")
+    goals = targets(runs, t)
+    if goals:
+        out += ["", "### Targets", "", "| target | measured | target | met |", "|---|---:|---:|---|"]
+        for what, measured, goal, met in goals:
+            out.append(f"| {what} | {measured} | {goal.replace('<=', '≤').replace('>=', '≥')} | {'yes' if met else 'no'} |")
+    return "\n".join(out)
+
+
+def update(path, block):
+    """Replaces the text between BEGIN and END in the file at path (both lines kept)."""
+    text = open(path, encoding="utf-8").read()
+    start, end = text.find(BEGIN), text.find(END)
+    if start < 0 or end < start:
+        sys.exit(f"ratios.py: {path} has no part to update (a line '{BEGIN}' and, after it, '{END}')")
+    open(path, "w", encoding="utf-8").write(text[:start + len(BEGIN)] + "\n\n" + block + "\n\n" + text[end:])
+
+
+def main(args):
+    if not args or args[0].startswith("-") or (len(args) not in (1, 3)) or (len(args) == 3 and args[1] != "--update"):
+        sys.exit("usage: ratios.py BENCH.json [--update FILE.md]")
+    run = json.load(open(args[0]))
+    runs, t = run["benchmarks"], table_times(run["benchmarks"])
+    if len(args) == 3:
+        update(args[2], markdown(runs, run.get("context", {}), t))
+        return
+    print(f"{'stage':14} {'baseline':18} {'size':>9} {'ours 1t µs':>11} {'ours 2t µs':>11} {'base µs':>11} {'×1t':>7} {'×2t':>7}")
+    for stage, label, n, o1, o2, b in ratio_rows(t):
+        print(f"{stage:14} {label:18} {n:>9} {o1:>11.1f} {o2:>11.1f} {b:>11.1f} {b / o1:>7.1f} {b / o2:>7.1f}")
     rows = targets(runs, t)
     if rows:
         print()
@@ -106,4 +211,4 @@ def main(path):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "bench.json")
+    main(sys.argv[1:])
