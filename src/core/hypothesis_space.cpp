@@ -487,6 +487,14 @@ void HypothesisSpace::add_cloud(const HypothesisCloudView& cloud, std::optional<
   Impl& m = *impl_;
   if (expire_first) check_expiry(*expire_first);
   m.limits.check_cloud_points(cloud.size());  // before any scratch is taken for it
+  // A cloud past kept_scratch_points gives its scratch back when it is done, fused or refused.
+  struct ReleaseLargeScratch {
+    Impl& m;
+    bool large;
+    ~ReleaseLargeScratch() {
+      if (large) m.release_scratch();
+    }
+  } release{m, cloud.size() > m.limits.kept_scratch_points};
   validate_cloud(cloud);
   const kernels::CloudSpans spans{cloud.x_m,  cloud.y_m,  cloud.z_m, cloud.likelihood,
                                   cloud.fx_n, cloud.fy_n, cloud.fz_n};
@@ -614,6 +622,31 @@ std::vector<HypothesisSpace::FusedVoxel> HypothesisSpace::voxels() const {
 }
 
 std::size_t HypothesisSpace::slot_count() const { return impl_->grid.size(); }
+
+std::size_t HypothesisSpace::scratch_bytes() const { return impl_->scratch_bytes(); }
+
+namespace {
+template <class T>
+std::size_t bytes_of(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+std::size_t HypothesisSpace::Impl::scratch_bytes() const {
+  return bytes_of(voxels.codes) + bytes_of(voxels.likelihood) + bytes_of(voxels.fx) + bytes_of(voxels.fy) +
+         bytes_of(voxels.fz) + bytes_of(hits.slots) + bytes_of(hits.likelihood) + bytes_of(hits.fx) +
+         bytes_of(hits.fy) + bytes_of(hits.fz) + bytes_of(scratch.keys) + bytes_of(scratch.sort_buffer) +
+         bytes_of(scratch.sort_counts) + bytes_of(scratch.run_begin) + bytes_of(slot_scratch.entries) +
+         bytes_of(slot_scratch.block_counts) + bytes_of(slot_scratch.touched) + bytes_of(slot_scratch.order) +
+         bytes_of(slot_scratch.sums) + bytes_of(slot_scratch.part_begin) + bytes_of(slot_scratch.part_voxels) +
+         bytes_of(slot_scratch.out_begin) + bytes_of(point_slot) + bytes_of(slot_of);
+}
+
+void HypothesisSpace::Impl::release_scratch() {
+  voxels = {}, hits = {}, scratch = {}, slot_scratch = {};
+  std::vector<std::uint32_t>().swap(point_slot);
+  std::vector<std::uint32_t>().swap(slot_of);
+}
 
 void HypothesisSpace::set_candidate_threshold(double threshold) {
   Impl& m = *impl_;

@@ -70,6 +70,11 @@ struct HypothesisSpace::Impl {
   std::vector<std::uint32_t> local_of_slot;  // slot → kNoSlot between clouds (reduce_by_slot's map)
   std::vector<std::uint32_t> slot_of;  // the cloud's voxels (hits, then new ones) → slot
 
+  /// Capacities of the buffers above that a cloud's size sets (not local_of_slot: the space's).
+  std::size_t scratch_bytes() const;
+  /// Gives those buffers back (after a cloud of more than Limits::kept_scratch_points points).
+  void release_scratch();
+
   /// Read-only views of every source's column, in source order, for the fusion loops.
   std::vector<SourceColumnView> column_views() const {
     std::vector<SourceColumnView> out;

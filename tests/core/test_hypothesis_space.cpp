@@ -280,5 +280,43 @@ TEST(HypothesisSpace, LimitsAreValidated) {
   EXPECT_EQ(HypothesisSpace(0.01, {.max_cloud_points = 7}).limits().max_cloud_points, 7u);
 }
 
+/// n points on a 1 mm lattice, rows of 1,000 along x 1 mm apart along y, likelihood 0.3.
+HypothesisCloud lattice_cloud(const std::string& source, std::size_t n) {
+  HypothesisCloud c;
+  c.source = source;
+  c.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t column = i % 1000, row = i / 1000 % 1000, layer = i / 1000000;  // lattice indices
+    c.push_back(0.001 * static_cast<double>(column), 0.001 * static_cast<double>(row),
+                0.001 * static_cast<double>(layer), 0.3);
+  }
+  return c;
+}
+
+TEST(HypothesisSpace, ACloudPastTheKeptScratchGivesItBackFusedOrRefused) {
+  // The scratch of a stream's clouds stays for the next one (a steady stream allocates nothing,
+  // tests/alloc/); one cloud over kept_scratch_points must not keep ~150 bytes a point for the run.
+  HypothesisSpace::Limits limits;
+  EXPECT_EQ(limits.kept_scratch_points, std::size_t{1} << 21) << "the documented default";
+  limits.kept_scratch_points = 20000;  // a small bound, so that the test's clouds stay small
+  const HypothesisCloud small = lattice_cloud("a", 5000);
+  const HypothesisCloud huge = lattice_cloud("a", limits.kept_scratch_points + 1);
+  HypothesisSpace space(0.005, limits);
+  space.add_cloud(small);
+  const std::size_t kept = space.scratch_bytes();
+  EXPECT_GE(kept, 5000u * 12) << "a small cloud's scratch stays (at least its keys)";
+  space.add_cloud(huge);
+  EXPECT_EQ(space.scratch_bytes(), 0u) << "the huge cloud was fused and gave its scratch back";
+  EXPECT_GT(space.voxel_count(), 800u);
+  space.add_cloud(small);
+  EXPECT_GT(space.scratch_bytes(), 0u) << "the next small cloud keeps its scratch again";
+
+  limits.max_voxels = 500;  // the small cloud's 200 voxels fit, the huge one's 1,000 do not
+  HypothesisSpace limited(0.005, limits);
+  limited.add_cloud(small);
+  EXPECT_THROW(limited.add_cloud(huge), InputError);  // over max_voxels, after it was voxelized
+  EXPECT_EQ(limited.scratch_bytes(), 0u) << "refused, and its scratch given back too";
+}
+
 }  // namespace
 }  // namespace contactfuse

@@ -44,8 +44,8 @@ class CondensationWorkspace;
 struct HypothesisSpaceLimits {
   /// The largest max_voxels: slot numbers are 32-bit, and 2^32 − 1 marks "no slot".
   static constexpr std::size_t kMostVoxels = (std::size_t{1} << 32) - 2;
-  /// Points in one cloud. add_cloud's scratch, kept for the next cloud, is at most about 150 bytes a
-  /// point (measured: 1.45 GB for 1e7 points), so 2^24 bounds it near 2.4 GB.
+  /// Points in one cloud. add_cloud's scratch is about 150 bytes a point while the cloud is fused
+  /// (measured: 1.45 GB for 1e7 points), so 2^24 bounds it near 2.4 GB.
   std::size_t max_cloud_points = std::size_t{1} << 24;
   /// Voxels held once the cloud is in, after its own expiry and replacement (a cloud back in an
   /// emptied voxel counts as new). A voxel of two sources costs
@@ -53,6 +53,12 @@ struct HypothesisSpaceLimits {
   /// is a contact adds about 600 bytes a voxel (2^22 isolated voxels through `fuse`: 3.1 GB).
   /// At most 2^32 − 2.
   std::size_t max_voxels = std::size_t{1} << 22;
+  /// A cloud of at most this many points leaves add_cloud's scratch in place for the next cloud, so
+  /// that a steady stream allocates nothing; a larger one gives it back when it is done (fused or
+  /// refused), so that one huge cloud does not hold its 150 bytes a point for the rest of the run.
+  /// 2^21 (about 300 MB kept at most): above the largest cloud a 64 MiB record holds (about 2 M
+  /// points in `.cfl`) and the densest first view measured (1.2 M). Any value; 0 keeps nothing.
+  std::size_t kept_scratch_points = std::size_t{1} << 21;
   /// Throws InputError naming the first bad field (each ≥ 1, max_voxels ≤ 2^32 − 2).
   void validate() const;
   /// Throws InputError when a cloud of `points` points is over max_cloud_points. add_cloud calls it;
@@ -150,6 +156,10 @@ class HypothesisSpace {
   /// Voxel slots held, emptied ones not yet compacted included: the space's memory is about
   /// slot_count() × (16 + 17 × sources) bytes plus the index.
   [[nodiscard]] std::size_t slot_count() const;
+
+  /// Bytes of add_cloud's scratch held between clouds (capacities of its per-point and per-voxel
+  /// buffers): what Limits::kept_scratch_points bounds.
+  [[nodiscard]] std::size_t scratch_bytes() const;
 
   /// Keeps the candidate voxels that pass threshold τ (H ≥ τ − kThresholdTolerance) marked as the
   /// space changes, so that condense() with that τ reads a byte per voxel, eight at a time, instead
