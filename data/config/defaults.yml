@@ -18,6 +18,7 @@ integrator:                     # as `contactfuse fuse` (docs/formats.md)
     move_threshold_m: 0.005     # a moved event beyond this distance from the last reported position
   max_cloud_points: 16777216    # 2^24: a cloud with more points is rejected (RELIABILITY.md, bounded memory)
   max_voxels: 4194304           # 2^22: a cloud that would make the space hold more voxels is rejected
+  max_contacts: 1024            # a frame reports the most massive contacts, the rest counted in contacts_dropped
 
 scene:                          # static geometry for the range generator's occlusion rays
   table: true                   # a horizontal table plane

@@ -150,6 +150,8 @@ CF_API cf_status cf_take_frame(cf_integrator* integrator) CF_NOEXCEPT;
 /* The current frame: the last one completed or taken (empty at time 0 before any). */
 CF_API double cf_frame_time(const cf_integrator* integrator) CF_NOEXCEPT;
 CF_API size_t cf_frame_contact_count(const cf_integrator* integrator) CF_NOEXCEPT;
+/* Contacts the frame left out past its limit of 1024 (the least massive; the C++ max_contacts). */
+CF_API size_t cf_frame_contacts_dropped(const cf_integrator* integrator) CF_NOEXCEPT;
 CF_API cf_status cf_frame_contact(const cf_integrator* integrator, size_t i, cf_contact* out) CF_NOEXCEPT;
 CF_API const char* cf_frame_contact_source(const cf_integrator* integrator, size_t contact, size_t k) CF_NOEXCEPT;
 CF_API size_t cf_frame_event_count(const cf_integrator* integrator) CF_NOEXCEPT;

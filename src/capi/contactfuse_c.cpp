@@ -176,6 +176,10 @@ size_t cf_frame_contact_count(const cf_integrator* integrator) noexcept {
   return integrator != nullptr ? integrator->frame.contacts.size() : 0;
 }
 
+size_t cf_frame_contacts_dropped(const cf_integrator* integrator) noexcept {
+  return integrator != nullptr ? integrator->frame.contacts_dropped : 0;
+}
+
 cf_status cf_frame_contact(const cf_integrator* integrator, size_t i, cf_contact* out) noexcept {
   if (integrator == nullptr) return null_argument("cf_frame_contact", "integrator");
   if (out == nullptr) return null_argument("cf_frame_contact", "out");

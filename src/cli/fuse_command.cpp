@@ -166,6 +166,12 @@ Command add_fuse_command(CLI::App& app) {
       ->type_name("M")
       ->capture_default_str()
       ->check(number_in(0.0, 10.0, false));
+  verb->add_option("--max-contacts", config.condensation.max_contacts,
+                   "contacts a frame reports, in [1, 2^32]: the most massive; the frame's\n"
+                   "\"contacts_dropped\" counts the rest")
+      ->type_name("N")
+      ->capture_default_str()
+      ->check(whole_number_in(1, 1LL << 32));
   add_frame_output_options(*verb, args->frame_output);
   verb->add_option("--max-voxels", config.limits.max_voxels,
                    "voxels the space may hold, in [1, 2^32 - 2]; a cloud that would pass\nit is rejected (named, "

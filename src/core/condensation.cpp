@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
+#include <limits>
 #include <numeric>
 
 #include "contactfuse/core/hypothesis_space.hpp"
@@ -44,6 +45,9 @@ struct Scratch {
   std::vector<std::uint32_t> group, roots, order;
   kernels::UnionFindScratch union_find;
   // Per-group sums of the reduction, reused from frame to frame.
+  std::vector<double> group_mass;
+  std::vector<std::uint32_t> rank;  // group -> its contact's index, or kDropped past max_contacts
+  std::size_t dropped = 0;  // groups of the last call past max_contacts
   std::vector<std::uint64_t> source_mask, first_code;
   std::vector<Eigen::Vector3d> force_sum, force_plain;
   std::vector<double> force_weight, spread;
@@ -58,6 +62,7 @@ struct CondensationWorkspace::Buffers : Scratch {};
 CondensationWorkspace::CondensationWorkspace() : buffers_(std::make_unique<Buffers>()) {}
 CondensationWorkspace::~CondensationWorkspace() = default;
 CondensationWorkspace::CondensationWorkspace(CondensationWorkspace&&) noexcept = default;
+std::size_t CondensationWorkspace::contacts_dropped() const { return buffers_->dropped; }
 CondensationWorkspace& CondensationWorkspace::operator=(CondensationWorkspace&&) noexcept = default;
 
 namespace {
@@ -207,6 +212,7 @@ void CondensationConfig::validate() const {
     throw InputError("threshold must lie in (0, 1], got " + format_number(*threshold));
   if (!(std::isfinite(merge_radius_m) && merge_radius_m >= 0.0))
     throw InputError("merge_radius_m must be finite and >= 0, got " + format_number(merge_radius_m));
+  if (max_contacts < 1) throw InputError("max_contacts must be at least 1, got 0");
 }
 
 std::vector<Contact> condense(const HypothesisSpace& space, const CondensationConfig& config) {
@@ -232,19 +238,43 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
   const double v = space.voxel_size_m();
   const auto centre = [v](std::uint64_t code) { return kernels::voxel_code_centre(code, v); };
 
-  // Reductions in candidate order. Σ H·c / Σ H, then a second pass for the spread about that position.
-  std::vector<Contact> contacts(group_count);
-  auto& source_mask = b.source_mask;
+  // The contacts' order first (descending mass; equal masses by their smallest Morton code, which
+  // makes the order total), so that only the first max_contacts are built: a frame of a million
+  // isolated voxels must not make a million contacts. The masses are summed in candidate order, as
+  // the contacts' below, so they are the same numbers.
+  auto& mass = b.group_mass;
   auto& first_code = b.first_code;
+  mass.assign(group_count, 0.0), first_code.assign(group_count, kernels::kNoMortonCode);
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    mass[group[i]] += candidates.likelihood[i];
+    first_code[group[i]] = std::min(first_code[group[i]], candidates.codes[i]);
+  }
+  auto& order = b.order;
+  order.resize(group_count);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t l, std::uint32_t r) {
+    return mass[l] != mass[r] ? mass[l] > mass[r] : first_code[l] < first_code[r];
+  });
+  const std::size_t kept = std::min(group_count, config.max_contacts);
+  b.dropped = group_count - kept;
+  constexpr std::uint32_t kDropped = std::numeric_limits<std::uint32_t>::max();
+  auto& rank = b.rank;
+  rank.assign(group_count, kDropped);
+  for (std::size_t r = 0; r < kept; ++r) rank[order[r]] = static_cast<std::uint32_t>(r);
+
+  // Reductions in candidate order. Σ H·c / Σ H, then a second pass for the spread about that position.
+  std::vector<Contact> contacts(kept);
+  auto& source_mask = b.source_mask;
   auto& force_sum = b.force_sum;
   auto& force_weight = b.force_weight;
   auto& force_count = b.force_count;
   auto& force_plain = b.force_plain;
-  source_mask.assign(group_count, 0), first_code.assign(group_count, kernels::kNoMortonCode);
-  force_sum.assign(group_count, Eigen::Vector3d::Zero()), force_plain.assign(group_count, Eigen::Vector3d::Zero());
-  force_weight.assign(group_count, 0.0), force_count.assign(group_count, 0);
+  source_mask.assign(kept, 0);
+  force_sum.assign(kept, Eigen::Vector3d::Zero()), force_plain.assign(kept, Eigen::Vector3d::Zero());
+  force_weight.assign(kept, 0.0), force_count.assign(kept, 0);
   for (std::size_t i = 0; i < candidates.size(); ++i) {
-    const std::uint32_t g = group[i];
+    const std::uint32_t g = rank[group[i]];
+    if (g == kDropped) continue;
     const double h = candidates.likelihood[i];
     Contact& k = contacts[g];
     k.position_m += h * centre(candidates.codes[i]);
@@ -252,7 +282,6 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
     k.likelihood = std::max(k.likelihood, h);
     ++k.voxels;
     source_mask[g] |= candidates.sources[i];
-    first_code[g] = std::min(first_code[g], candidates.codes[i]);
     Eigen::Vector3d f;
     if (kernels::voxel_force(columns, candidates.slots[i], f)) {
       force_sum[g] += h * f;
@@ -264,13 +293,14 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
   // τ > 0, so every group has mass > 0.
   for (Contact& k : contacts) k.position_m /= k.mass;
   auto& spread = b.spread;
-  spread.assign(group_count, 0.0);
+  spread.assign(kept, 0.0);
   for (std::size_t i = 0; i < candidates.size(); ++i) {
-    const Contact& k = contacts[group[i]];
-    spread[group[i]] += candidates.likelihood[i] * (centre(candidates.codes[i]) - k.position_m).squaredNorm();
+    const std::uint32_t g = rank[group[i]];
+    if (g == kDropped) continue;
+    spread[g] += candidates.likelihood[i] * (centre(candidates.codes[i]) - contacts[g].position_m).squaredNorm();
   }
   const auto& names = space.source_names();
-  for (std::size_t g = 0; g < group_count; ++g) {
+  for (std::size_t g = 0; g < kept; ++g) {
     Contact& k = contacts[g];
     k.sigma_m = std::sqrt(spread[g] / k.mass);
     for (std::size_t s = 0; s < names.size(); ++s)
@@ -282,17 +312,7 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
                                         : Eigen::Vector3d(force_plain[g] / force_count[g]);
     }
   }
-  // Descending mass; equal masses by their smallest Morton code, which makes the order total.
-  auto& order = b.order;
-  order.resize(group_count);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t l, std::uint32_t r) {
-    return contacts[l].mass != contacts[r].mass ? contacts[l].mass > contacts[r].mass : first_code[l] < first_code[r];
-  });
-  std::vector<Contact> sorted;
-  sorted.reserve(group_count);
-  for (const std::uint32_t g : order) sorted.push_back(std::move(contacts[g]));
-  return sorted;
+  return contacts;  // in rank order: descending mass
 }
 
 }  // namespace contactfuse

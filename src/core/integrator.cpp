@@ -60,6 +60,7 @@ struct Integrator::Impl {
     arena.execute([&] {
       space.expire(now_s, config.timeout_s);  // rule 5, at the newest time read
       out.contacts = condense(space, config.condensation, workspace);
+      out.contacts_dropped = workspace.contacts_dropped();
     });
     if (config.tracking.enabled) tracker.update(out);
     return out;

@@ -46,6 +46,7 @@ void append_frame_json(std::string& out, const Frame& frame, bool with_events) {
     out += '}';
   }
   out += ']';
+  if (frame.contacts_dropped > 0) out += ",\"contacts_dropped\":" + std::to_string(frame.contacts_dropped);
   if (with_events) {
     out += ",\"events\":[";
     for (std::size_t i = 0; i < frame.events.size(); ++i) {

@@ -267,6 +267,7 @@ RunConfig load_run_config(const std::string& path) {
                              }},
                             {"max_cloud_points", r.count(c.integrator.limits.max_cloud_points)},
                             {"max_voxels", r.count(c.integrator.limits.max_voxels)},
+                            {"max_contacts", r.count(c.integrator.condensation.max_contacts)},
                         });
                   }},
                  {"scene",

@@ -1,6 +1,7 @@
 // Frames as plain Python objects (types.SimpleNamespace), the same in both modules of the package:
 // .t, .contacts (.position, .sigma, .mass, .likelihood, .voxels, .sources, .force, .id), .events
-// (.event, .id, .position, .likelihood, .sources) and .json, the line `contactfuse fuse` writes.
+// (.event, .id, .position, .likelihood, .sources), .contacts_dropped (the contacts past max_contacts
+// left out) and .json, the line `contactfuse fuse` writes.
 #pragma once
 
 #include <pybind11/numpy.h>
@@ -45,6 +46,7 @@ inline py::object to_python(const Frame& frame, bool with_events) {
   append_frame_json(json, frame, with_events);
   py::dict d;
   d["t"] = frame.t_s, d["contacts"] = contacts, d["events"] = events, d["json"] = json;
+  d["contacts_dropped"] = frame.contacts_dropped;  // past max_contacts, the least massive
   return record(**d);
 }
 

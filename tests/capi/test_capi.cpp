@@ -82,6 +82,26 @@ TEST(CApi, CloudsPastTheLimitsAreInvalidInputAndChangeNothing) {
   EXPECT_NE(std::string(cf_last_error()).find("max_voxels must lie in"), std::string::npos) << cf_last_error();
 }
 
+TEST(CApi, AFrameOfMoreThanItsContactLimitCountsWhatItLeftOut) {
+  cf_config config;
+  cf_config_default(&config);
+  cf_integrator* fuser = nullptr;
+  ASSERT_EQ(cf_integrator_create(&config, &fuser), CF_OK) << cf_last_error();
+  Points isolated;  // 1,100 voxels 1 cm apart on 5 mm voxels: a contact each
+  for (int i = 0; i < 1100; ++i) {
+    const int column = i % 100, row = i / 100;
+    isolated.x.push_back(0.01 * column + 0.0025), isolated.y.push_back(0.01 * row + 0.0025);
+    isolated.z.push_back(0.0025), isolated.p.push_back(0.5 + 0.0001 * i);
+  }
+  const cf_cloud cloud = cloud_of(isolated, "a", 1.0);
+  ASSERT_EQ(cf_add_cloud(fuser, &cloud, nullptr), CF_OK) << cf_last_error();
+  ASSERT_EQ(cf_take_frame(fuser), CF_OK);
+  EXPECT_EQ(cf_frame_contact_count(fuser), 1024u);
+  EXPECT_EQ(cf_frame_contacts_dropped(fuser), 76u);
+  EXPECT_EQ(cf_frame_contacts_dropped(nullptr), 0u);
+  cf_integrator_destroy(fuser);
+}
+
 TEST(CApi, BadConfigAndNullArgumentsAreStatusesWithMessages) {
   cf_config config;
   cf_config_default(&config);

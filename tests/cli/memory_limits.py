@@ -11,7 +11,8 @@ through GNU time (getrusage of that child alone), and must stay under the docume
     measures;
   - a record over the limit (a 100 MB line) is rejected without being held: under 200 MB;
   - the voxel limit's worst case: a cloud of 2^22 isolated voxels (the default max_voxels), each
-    its own contact in the frame: under 6 GB;
+    its own cluster: the frame reports the 1024 most massive (max_contacts) and counts the rest,
+    under 2.2 GB (6 GB and 3.1 GB measured before max_contacts, every voxel a contact);
   - a 10,000-link chain with 1e6 spheres (a 40 MB sphere file): refused before it is parsed, under
     200 MB (the chain's URDF takes 85); with 100 000 spheres (the limit) it loads, under 1 GB; a
     camera of 100 000 x 100 000 pixels is refused when sensors.yml is read, under 200 MB;
@@ -165,7 +166,8 @@ def main():
         print(f"a 100 MB line: exit {code}, peak {mb:.0f} MB")
         check(code == 1 and "the limit is" in err and mb < 200, f"a 100 MB line: exit {code}, {mb:.0f} MB (bound 200)\n{err[-300:]}")
 
-        # The default voxel limit's worst case: 2^22 isolated voxels, each a contact of the frame.
+        # The default voxel limit's worst case: 2^22 isolated voxels, each a cluster of the frame; the
+        # frame reports the 1024 most massive (--max-contacts) and counts the rest.
         n = 1 << 22
         wide = os.path.join(work, "widest.jsonl")
         with open(wide, "w") as f:
@@ -178,9 +180,11 @@ def main():
         os.remove(wide)
         code, mb, err = peak_mb(["fuse", "--max-record-mib", "512", wide + ".cfl", "-o", os.path.join(work, "widest.frames")])
         frames = open(os.path.join(work, "widest.frames")).read() if code == 0 else ""
-        print(f"2^22 isolated voxels (the default max_voxels), each a contact: exit {code}, peak {mb:.0f} MB")
-        check(code == 0 and frames.count('"position"') == n and mb < 6000,
-              f"2^22 isolated voxels: exit {code}, {frames.count(chr(34) + 'position' + chr(34))} contacts, {mb:.0f} MB (bound 6000)\n{err[-300:]}")
+        print(f"2^22 isolated voxels (the default max_voxels), each a cluster: exit {code}, peak {mb:.0f} MB")
+        reported = frames.count('"position"')
+        dropped = json.loads(frames.splitlines()[0]).get("contacts_dropped") if frames else None
+        check(code == 0 and reported == 1024 and dropped == n - 1024 and mb < 2200,
+              f"2^22 isolated voxels: exit {code}, {reported} contacts, {dropped} dropped, {mb:.0f} MB (bound 2200)\n{err[-300:]}")
         os.remove(wide + ".cfl")
         frames = None
 

@@ -123,6 +123,33 @@ TEST(Condensation, EqualMassesAreOrderedBySmallestMortonCode) {
   EXPECT_DOUBLE_EQ(contacts[2].position_m.x(), 9.5);
 }
 
+TEST(Condensation, AFrameReportsTheMostMassiveMaxContactsAndCountsTheRest) {
+  // Ten isolated voxels (a contact each), masses 0.15 ... 0.6, one with a force.
+  HypothesisSpace space(1.0);
+  HypothesisCloud c = cloud("a", 0, {});
+  for (int i = 0; i < 10; ++i) c.push_back(2.0 * i + 0.5, 0.5, 0.5, 0.15 + 0.05 * i);
+  space.add_cloud(c);
+  CondensationConfig all{CondensationMethod::kCluster, std::nullopt};
+  CondensationWorkspace workspace;
+  const std::vector<Contact> every = condense(space, all, workspace);
+  ASSERT_EQ(every.size(), 10u);
+  EXPECT_EQ(workspace.contacts_dropped(), 0u);
+  EXPECT_EQ(all.max_contacts, CondensationConfig::kDefaultMaxContacts);
+  CondensationConfig bounded = all;
+  bounded.max_contacts = 3;
+  const std::vector<Contact> top = condense(space, bounded, workspace);
+  ASSERT_EQ(top.size(), 3u);
+  EXPECT_EQ(workspace.contacts_dropped(), 7u);
+  for (std::size_t i = 0; i < top.size(); ++i) {  // the same contacts as the unbounded call's first three
+    EXPECT_EQ(top[i].mass, every[i].mass);
+    EXPECT_EQ(top[i].position_m, every[i].position_m);
+    EXPECT_EQ(top[i].sources, every[i].sources);
+  }
+  EXPECT_DOUBLE_EQ(top[0].mass, 0.6) << "the most massive first";
+  bounded.max_contacts = 0;
+  EXPECT_THROW((void)condense(space, bounded), InputError);
+}
+
 TEST(Condensation, RejectsThresholdOutsideUnitInterval) {
   HypothesisSpace space;
   EXPECT_THROW(condense(space, {CondensationMethod::kCluster, 0.0}), InputError);

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "contactfuse/core/condensation.hpp"
 #include "contactfuse/core/hypothesis_space.hpp"
 #include "core/expiry_queue.hpp"
@@ -85,6 +87,7 @@ void expect_same(const HypothesisSpace& space, const RefSpace& ref, int step) {
   CondensationConfig config;
   config.method = CondensationMethod::kThreshold;
   config.threshold = 1e-9;
+  config.max_contacts = std::numeric_limits<std::size_t>::max();  // every candidate voxel, however many
   const auto contacts = condense(space, config);
   const auto key_of = [](const Eigen::Vector3d& p) {  // a contact's position is H·c / H: c up to rounding
     return Key{static_cast<int>(std::lround(p.x() / kVoxel - 0.5)), static_cast<int>(std::lround(p.y() / kVoxel - 0.5)),

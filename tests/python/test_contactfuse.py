@@ -137,6 +137,18 @@ def test_merge_radius_merges_as_fuse_does_and_is_checked(tmp_path):
         cf.Integrator(merge_radius=-1.0)
 
 
+def test_a_frame_past_its_contact_limit_counts_what_it_left_out():
+    # 1,100 isolated voxels, a contact each: the frame keeps the 1,024 most massive (max_contacts).
+    i = np.arange(1100)
+    points = np.stack([0.01 * (i % 100) + 0.0025, 0.01 * (i // 100) + 0.0025, np.full(1100, 0.0025)], axis=1)
+    fuser = cf.Integrator()
+    fuser.declare_sources(["a"])
+    frame = fuser.add_cloud("a", 0.0, points, 0.5 + 0.0001 * i)
+    assert len(frame.contacts) == 1024 and frame.contacts_dropped == 76
+    assert json.loads(frame.json)["contacts_dropped"] == 76
+    assert frame.contacts[0].likelihood == pytest.approx(0.5 + 0.0001 * 1099)
+
+
 def test_bad_input_raises_the_clis_message(tmp_path):
     log = tmp_path / "bad.jsonl"
     log.write_text('{"t": 1.0, "source": "a", "points": [[0.1, 0.2, NaN]], "likelihood": 0.5}\n'

@@ -146,6 +146,29 @@ TEST(FuseStream, FramesRoundTripExactlyThroughTheJsonOutput) {
   EXPECT_EQ(back["contacts"][0]["position"][2].get<double>(), k.position_m.z());
   EXPECT_EQ(back["contacts"][0]["mass"].get<double>(), k.mass);
   EXPECT_EQ(back["contacts"][0]["sources"][0].get<std::string>(), k.sources[0]);
+  EXPECT_FALSE(back.contains("contacts_dropped")) << "written only when the frame left contacts out";
+  f.contacts_dropped = 12;
+  text.clear();
+  append_frame_json(text, f);
+  EXPECT_EQ(nlohmann::json::parse(text)["contacts_dropped"].get<std::size_t>(), 12u);
+}
+
+TEST(FuseStream, MaxContactsBoundsAFrameAndTheLineCountsTheRest) {
+  // Five isolated voxels, four of them past --max-contacts 1 (as `fuse --max-contacts 1` sets it).
+  std::istringstream in(R"({"sources":["a"]}
+{"t":0,"source":"a","points":[[0.5,0.5,0.5],[2.5,0.5,0.5],[4.5,0.5,0.5],[6.5,0.5,0.5],[8.5,0.5,0.5]],"likelihood":[0.2,0.3,0.9,0.4,0.5]}
+)");
+  std::ostringstream out;
+  IntegratorConfig config;
+  config.voxel_size_m = 1.0;
+  config.condensation.max_contacts = 1;
+  Integrator integrator(config);
+  std::ostringstream err;
+  (void)fuse_stream(in, "in.jsonl", out, err, integrator);
+  const auto frame = nlohmann::json::parse(out.str());
+  ASSERT_EQ(frame["contacts"].size(), 1u);
+  EXPECT_EQ(frame["contacts"][0]["likelihood"].get<double>(), 0.9);
+  EXPECT_EQ(frame["contacts_dropped"].get<std::size_t>(), 4u);
 }
 
 TEST(FuseStream, ShippedSampleIsCleanAndSameWithOneAndTwoThreads) {

@@ -45,10 +45,16 @@ struct CondensationConfig {
   /// rule reports as several contacts a centimetre apart. ≥ 0; the run config's default is measured
   /// on the touch experiment (docs/experiment.md).
   double merge_radius_m = 0.0;
+  /// The most contacts a frame reports, ≥ 1: the most massive, the rest left out and counted
+  /// (CondensationWorkspace::contacts_dropped, Frame::contacts_dropped), so that a space of isolated
+  /// voxels (a contact each) cannot make a frame of millions. 1024: the touch experiment's frames
+  /// have at most a handful (4 in seed 2's logs); the threshold method makes one a voxel above τ.
+  std::size_t max_contacts = kDefaultMaxContacts;
+  static constexpr std::size_t kDefaultMaxContacts = 1024;
   double effective_threshold() const { return threshold ? *threshold : default_threshold(method); }
 
-  /// Throws InputError naming the first bad field: a method that is none of the three, or a threshold
-  /// set outside (0, 1].
+  /// Throws InputError naming the first bad field: a method that is none of the three, a threshold
+  /// set outside (0, 1], a negative merge radius or max_contacts 0.
   void validate() const;
   friend bool operator==(const CondensationConfig&, const CondensationConfig&) = default;
 };
@@ -61,6 +67,8 @@ class CondensationWorkspace {
   ~CondensationWorkspace();
   CondensationWorkspace(CondensationWorkspace&&) noexcept;
   CondensationWorkspace& operator=(CondensationWorkspace&&) noexcept;
+  /// Contacts the last condense() with this workspace left out past max_contacts.
+  [[nodiscard]] std::size_t contacts_dropped() const;
 
  private:
   friend std::vector<Contact> condense(const HypothesisSpace&, const CondensationConfig&, CondensationWorkspace&);

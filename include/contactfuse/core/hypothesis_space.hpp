@@ -49,8 +49,8 @@ struct HypothesisSpaceLimits {
   std::size_t max_cloud_points = std::size_t{1} << 24;
   /// Voxels held once the cloud is in, after its own expiry and replacement (a cloud back in an
   /// emptied voxel counts as new). A voxel of two sources costs
-  /// about 150 bytes, 17 more a source (measured: 1e6 voxels, 150 MB); a frame in which every voxel
-  /// is a contact adds about 600 bytes a voxel (2^22 isolated voxels through `fuse`: 3.1 GB).
+  /// about 150 bytes, 17 more a source (measured: 1e6 voxels, 150 MB); a frame's contacts are
+  /// bounded apart, by CondensationConfig::max_contacts.
   /// At most 2^32 − 2.
   std::size_t max_voxels = std::size_t{1} << 22;
   /// A cloud of at most this many points leaves add_cloud's scratch in place for the next cloud, so

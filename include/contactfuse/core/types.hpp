@@ -107,8 +107,9 @@ struct ContactEvent {
 /// tracked, the frame's events (started and moved in contact order, then ended by id).
 struct Frame {
   double t_s = 0.0;
-  std::vector<Contact> contacts;
+  std::vector<Contact> contacts;  ///< descending mass, at most CondensationConfig::max_contacts
   std::vector<ContactEvent> events;
+  std::size_t contacts_dropped = 0;  ///< contacts past max_contacts, the least massive, left out
 };
 
 }  // namespace contactfuse
