@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstddef>
 #include <cstring>
 #include <limits>
 #include <numeric>
@@ -252,10 +253,12 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
   auto& order = b.order;
   order.resize(group_count);
   std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t l, std::uint32_t r) {
-    return mass[l] != mass[r] ? mass[l] > mass[r] : first_code[l] < first_code[r];
-  });
   const std::size_t kept = std::min(group_count, config.max_contacts);
+  // The order is total, so sorting only the first `kept` gives them as a full sort would.
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(kept), order.end(),
+                    [&](std::uint32_t l, std::uint32_t r) {
+                      return mass[l] != mass[r] ? mass[l] > mass[r] : first_code[l] < first_code[r];
+                    });
   b.dropped = group_count - kept;
   constexpr std::uint32_t kDropped = std::numeric_limits<std::uint32_t>::max();
   auto& rank = b.rank;
@@ -278,7 +281,6 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
     const double h = candidates.likelihood[i];
     Contact& k = contacts[g];
     k.position_m += h * centre(candidates.codes[i]);
-    k.mass += h;
     k.likelihood = std::max(k.likelihood, h);
     ++k.voxels;
     source_mask[g] |= candidates.sources[i];
@@ -290,8 +292,11 @@ std::vector<Contact> condense(const HypothesisSpace& space, const CondensationCo
       ++force_count[g];
     }
   }
-  // τ > 0, so every group has mass > 0.
-  for (Contact& k : contacts) k.position_m /= k.mass;
+  // τ > 0, so every group has mass > 0 (summed above, in this same candidate order).
+  for (std::size_t r = 0; r < kept; ++r) {
+    contacts[r].mass = mass[order[r]];
+    contacts[r].position_m /= contacts[r].mass;
+  }
   auto& spread = b.spread;
   spread.assign(kept, 0.0);
   for (std::size_t i = 0; i < candidates.size(); ++i) {
