@@ -142,7 +142,7 @@ add_library(contactfuse_io STATIC
   src/streams/record_loop.cpp src/streams/bag_loop.cpp
   src/streams/fuse_stream.cpp src/streams/log_input.cpp src/streams/convert_stream.cpp
   src/streams/generate_stream.cpp
-  src/streams/batch_run.cpp
+  src/streams/batch_run.cpp src/streams/batch_entry.cpp
   src/streams/pipeline.cpp)
 target_include_directories(contactfuse_io PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(contactfuse_io PUBLIC contactfuse_generators

@@ -132,6 +132,8 @@ if(contactfuse_ros_found AND Python3_EXECUTABLE)
   endif()
 endif()
 add_test(NAME cli.batch_interrupted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_batch_interrupt.sh $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
+add_test(NAME cli.batch_killed_and_resumed COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_batch_resume.sh $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(cli.batch_killed_and_resumed PROPERTIES TIMEOUT 120)
 add_test(NAME cli.convert_and_cfl_logs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_convert.sh $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli.convert_and_cfl_logs PROPERTIES TIMEOUT 120)
 

@@ -7,7 +7,11 @@
 #   sbatch --array=0-$((N-1)) --cpus-per-task=2 scripts/slurm/contactfuse_array.sbatch CLI ROBOT_DIR OUT N
 #
 # The shard is the array task id itself, so one failed task can be re-run alone (sbatch --array=5 ...).
+# Every task runs with --resume: a task re-queued after a lost node, a time limit or `scontrol
+# requeue` (or re-run by hand) keeps the logs it had finished, verified, and runs the rest
+# (docs/batch.md, "Resuming"); a first run finds nothing to resume (submit.sh removes old summaries).
 #SBATCH --job-name=contactfuse
+#SBATCH --requeue
 #SBATCH --output=contactfuse-%A_%a.log
 set -euo pipefail
 if [ "$#" -ne 4 ]; then
@@ -27,7 +31,7 @@ echo "contactfuse array task $index: shard $index/$count of ${#logs[@]} logs on 
 # Exit 1 (some records rejected or a generator failed) is a result the summary records, not a failed
 # task; 2 (a log could not be read or written, bad usage) and 3 are failures.
 set +e
-"$cli" run "${logs[@]}" --robot "$robot" --out-dir "$out" --shard "$index/$count" --threads "$threads"
+"$cli" run "${logs[@]}" --robot "$robot" --out-dir "$out" --shard "$index/$count" --threads "$threads" --resume
 status=$?
 set -e
 [ "$status" -le 1 ] || exit "$status"

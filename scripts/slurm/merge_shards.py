@@ -7,7 +7,8 @@ Reads OUT/shard-I-of-N.json for I = 0 .. N-1 (docs/batch.md), checks that every 
 every log of OUT/logs.txt (when submit.sh wrote it) was run exactly once and that every log's frames
 file exists, and writes OUT/summary.json: the logs of all shards sorted by path, with the totals. Prints one line per problem and a summary. Exit status 0
 when every log is "ok", 1 when some were "rejected" or "failed" (their records are in the summary),
-2 when a shard is missing or broken, a log ran twice, a frames file is missing, or a log is "error".
+2 when a shard is missing or broken, a log ran twice, a frames file is missing, a log is "error", or
+the shards ran with different settings (their "fingerprint").
 """
 import json
 import os
@@ -19,7 +20,7 @@ def main(argv):
         print(__doc__.strip().splitlines()[2].strip(), file=sys.stderr)
         return 2
     out, count = argv[1], int(argv[2])
-    problems, logs = [], []
+    problems, logs, fingerprints = [], [], {}
     for index in range(count):
         path = os.path.join(out, f"shard-{index}-of-{count}.json")
         try:
@@ -34,6 +35,7 @@ def main(argv):
         if not isinstance(shard, dict) or not isinstance(shard.get("logs"), list):
             problems.append(f"{path}: not a shard summary (an object with a list of logs)")
             continue
+        fingerprints.setdefault(shard.get("fingerprint"), []).append(index)
         if shard.get("shard") != [index, count]:
             problems.append(f"{path}: says shard {shard.get('shard')}, expected [{index}, {count}]")
         for entry in shard["logs"]:
@@ -41,6 +43,9 @@ def main(argv):
                 logs.append(entry)
             else:
                 problems.append(f"{path}: an entry without a log path: {entry!r}")
+    if len(fingerprints) > 1:  # shards run with different settings are not one batch
+        groups = "; ".join(f"shards {ids} with {fp!r}" for fp, ids in fingerprints.items())
+        problems.append(f"the shards ran with different settings (config, robot, options or version): {groups}")
     seen = {}
     for entry in logs:
         log = entry.get("log")

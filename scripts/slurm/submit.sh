@@ -23,7 +23,7 @@ case "$count" in '' | *[!0-9]* | 0) echo "submit.sh: N must be a positive intege
 [ "${#logs[@]}" -gt 0 ] || { echo "submit.sh: no log or folder given before --" >&2; exit 2; }
 here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$out"
-rm -f "$out"/shard-*-of-*.json "$out/summary.json"
+rm -f "$out"/shard-*-of-*.json "$out"/shard-*-of-*.journal "$out/summary.json"  # a new batch: nothing to resume
 # The list, once: the same rule and byte order (LC_ALL=C) as contactfuse run's own listing.
 for input in "${logs[@]}"; do
   if [ -d "$input" ]; then

@@ -77,7 +77,8 @@ DIR/<name>.frames.jsonl per log (what run LOG writes, byte for byte), DIR/summar
 runs share I of N of the sorted logs (DIR/shard-I-of-N.json); scripts/slurm/ submits a job array and
 merges the shards. Exit 2 also when some log could not be read or written (the others still run).
 SIGINT or SIGTERM stops a batch: finished outputs stay, the unfinished are removed, summary.json
-says which ("interrupted"), exit 130.
+says which ("interrupted"), exit 130. Each finished log is also appended to DIR/summary.journal as it
+finishes, so that run --resume, after a signal or a kill -9, runs only the logs not finished since.
 Formats: docs/sensor_log.md, docs/formats.md, docs/batch.md; generators: docs/generators.md.)";
 
 struct GenerateArgs {
@@ -89,6 +90,7 @@ struct GenerateArgs {
   std::optional<std::string> topics_path;  // a ROS bag's topic map (default: ROBOT/topics.yml)
   std::optional<std::string> bag_out;  // run: frames also as a ROS bag
   bool strict_robot = false;
+  bool resume = false;  // run --out-dir: carry over the logs an earlier run of the batch finished
   std::optional<int> threads;
   FrameOutputOptions frame_output;
   GenerateStreamOptions stream;
@@ -127,6 +129,7 @@ std::string load_topics(const char* verb, GenerateArgs& args, const std::string&
 /// The option combinations `run` refuses (usage errors), before anything is read; nullopt when they hold.
 std::optional<int> refuse_run_options(const char* verb, GenerateArgs& args) {
   if (args.shard && !args.out_dir) return usage_error(verb, "--shard needs --out-dir");
+  if (args.resume && !args.out_dir) return usage_error(verb, "--resume needs --out-dir");
   if (!args.out_dir && args.inputs.size() > 1) return usage_error(verb, "several logs need --out-dir DIR");
   if (args.out_dir && args.output != "-") return usage_error(verb, "-o and --out-dir exclude each other");
   if (args.out_dir && args.frame_output.save_space)
@@ -353,6 +356,30 @@ class BatchSignals {
   }, old_term_{};
 };
 
+/// What shapes a log's frames besides the log itself: the version, the bytes of the config, of the
+/// robot's files and of the topic map, and the options; --threads, --shard and the inputs do not.
+/// (Meshes a URDF or a log names are not in it: docs/batch.md, "Resuming".)
+std::string batch_fingerprint(const GenerateArgs& args) {
+  namespace fs = std::filesystem;
+  std::string text = std::string("contactfuse ") + CONTACTFUSE_VERSION + "\n";
+  const auto add_file = [&](const std::string& what, const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text += what + " " + (in.is_open() ? std::to_string(bytes.size()) : std::string("absent")) + "\n" + bytes + "\n";
+  };
+  if (args.config_path) add_file("config", *args.config_path);
+  for (const char* name : {"robot.urdf", "spheres.yml", "sensors.yml", "topics.yml"})
+    add_file(name, (fs::path(args.robot_dir) / name).string());
+  if (args.topics_path) add_file("topics", *args.topics_path);
+  const FrameOutputOptions& f = args.frame_output;
+  const auto optional_number = [](const auto& value) { return value ? std::to_string(*value) : std::string("-"); };
+  text += "strict_robot " + std::to_string(args.strict_robot) + " events " + std::to_string(f.events) +
+          " track_radius_m " + optional_number(f.track_radius_m) + " move_threshold_m " +
+          optional_number(f.move_threshold_m) + " end_after_frames " + optional_number(f.end_after_frames) +
+          " max_record_bytes " + std::to_string(args.stream.max_record_bytes) + "\n";
+  return settings_fingerprint(text);
+}
+
 int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescription& model) {
   namespace fs = std::filesystem;
   LogShard shard;
@@ -400,6 +427,33 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
       std::cerr << "contactfuse run: " << line.str() << '\n';
     }
   };
+  const fs::path summary_path =
+      fs::path(*args.out_dir) /
+      (args.shard ? "shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".json"
+                  : std::string("summary.json"));
+  options.journal = batch_journal_path(summary_path.string());
+  options.shard = shard;
+  options.fingerprint = batch_fingerprint(args);
+  BatchProgress earlier;
+  if (args.resume) {
+    try {
+      earlier = read_batch_progress(summary_path.string(), options.journal);
+    } catch (const InputError& e) {
+      return usage_error("run", e.what());
+    }
+    for (const std::string& note : earlier.notes) std::cerr << "contactfuse run: resume: " << note << '\n';
+    if (earlier.source.empty())
+      std::cerr << "contactfuse run: resume: no summary or journal in " << *args.out_dir << ": every log runs\n";
+    options.resume = &earlier;
+    std::error_code ignored;  // the summary's own partial files a kill left (the logs' are the library's)
+    for (fs::directory_iterator it(*args.out_dir, ignored), end; !ignored && it != end; it.increment(ignored))
+      if (it->path().filename().string().rfind(summary_path.filename().string() + ".partial-", 0) == 0)
+        fs::remove(it->path(), ignored);
+  } else {
+    // A batch started anew: an earlier summary must not pass for this one's if it is killed.
+    std::error_code ignored;
+    fs::remove(summary_path, ignored);
+  }
   // Ctrl-C or a scheduler's SIGTERM: finished logs keep their outputs, running ones stop and lose
   // theirs, and the summary below still says which is which.
   options.stop = &batch_stop;
@@ -408,15 +462,14 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
     const BatchSignals signals;
     try {
       summary = run_logs(logs, model, config, options);
-    } catch (const Error& e) {  // the config (checked once, before any log) or the output folder
+    } catch (const Error& e) {  // the config (checked once, before any log), the output folder, the journal
       return usage_error("run", e.what());
     }
   }
   if (bar_open) std::cerr << '\n', bar_open = false;
-  const fs::path summary_path =
-      fs::path(*args.out_dir) /
-      (args.shard ? "shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".json"
-                  : std::string("summary.json"));
+  if (!summary.journal_error.empty())
+    std::cerr << "contactfuse run: warning: " << summary.journal_error
+              << ": the logs finished after it cannot be resumed from it (the summary still lists them)\n";
   {
     WholeFile f;
     std::optional<std::string> why = f.open(summary_path.string());
@@ -424,18 +477,23 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
       f.stream() << batch_summary_json(summary, shard);
       why = f.commit();
     }
-    if (why) {  // nothing that looks like a summary stays behind
+    if (why) {  // nothing that looks like a summary stays behind; the journal stays for --resume
       std::cerr << "contactfuse run: cannot write '" << summary_path.string() << "': " << *why << "\n";
       return 2;
     }
+    std::error_code ignored;  // the summary holds every entry now
+    fs::remove(options.journal, ignored);
   }
+  std::size_t frames_run = 0;  // the rate is of the logs run now, not of those carried over
+  for (const BatchLogResult& r : summary.logs) frames_run += r.resumed ? 0 : r.stats.sensor_frames;
   std::cerr << "contactfuse run: " << summary.logs.size() << " logs";
   if (args.shard) std::cerr << " (shard " << shard.index << "/" << shard.count << ")";
   std::cerr << ", " << summary.records << " records, " << summary.rejected << " rejected, " << summary.sensor_frames
             << " sensor frames, " << summary.frames << " frames written, " << summary.failures
-            << " generator or fusion failures, " << summary.errors << " logs not processed; " << std::fixed
-            << std::setprecision(1) << summary.seconds << " s (" << std::setprecision(0)
-            << (summary.seconds > 0 ? static_cast<double>(summary.sensor_frames) / summary.seconds : 0.0)
+            << " generator or fusion failures, " << summary.errors << " logs not processed";
+  if (args.resume) std::cerr << ", " << summary.resumed << " carried over from the earlier run";
+  std::cerr << "; " << std::fixed << std::setprecision(1) << summary.seconds << " s (" << std::setprecision(0)
+            << (summary.seconds > 0 ? static_cast<double>(frames_run) / summary.seconds : 0.0)
             << " sensor frames/s); summary in " << summary_path.string() << '\n';
   if (summary.interrupted > 0) {
     std::cerr << "contactfuse run: interrupted: " << summary.logs.size() - summary.interrupted
@@ -471,6 +529,11 @@ Command add_generate_command(CLI::App& app, bool run) {
                      "with --out-dir: only share I of N (0 <= I < N) of the logs sorted by path,\n"
                      "dealt round robin; writes DIR/shard-I-of-N.json (scripts/slurm/)")
         ->type_name("I/N");
+    verb->add_flag("--resume", args->resume,
+                   "with --out-dir: keep the logs an earlier, killed or interrupted run of\n"
+                   "the same batch finished (their entry in DIR/summary.json or its journal\n"
+                   "DIR/summary.journal verified against the log and the frames file), run\n"
+                   "the others; the settings must be the same (docs/batch.md, Resuming)");
   } else {
     verb->add_option("LOG", args->input,
                      "sensor log: JSON Lines (records below), .cfl (contactfuse convert) or a ROS\nbag (--topics), or "

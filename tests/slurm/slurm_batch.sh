@@ -120,3 +120,33 @@ assert strip(merged["logs"]) == strip(single["logs"])
 assert merged["totals"]["frames"] == single["totals"]["frames"]
 PY
 echo "slurm: 3 shards of $n_logs logs merged; frames identical to the unsharded run"
+
+# A finished task re-queued (as after a lost node) resumes: it keeps its verified logs and rebuilds the
+# frames file that went missing.
+shard1=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["logs"][0]["output"])' "$out/shard-1-of-3.json")
+rm "$out/$shard1"
+scontrol requeue "${array}_1" || fail "scontrol requeue ${array}_1 refused"
+# A re-queued job is held until a begin time Slurm sets some time ahead; start it now.
+scontrol update JobId="${array}_1" StartTime=now || fail "cannot move the re-queued task's start to now"
+for _ in $(seq 600); do
+  [ -f "$out/$shard1" ] && [ -z "$(squeue -h -j "$array" 2> /dev/null)" ] && break
+  sleep 0.2
+done
+[ -f "$out/$shard1" ] || fail "the re-queued task did not rebuild $shard1"
+cmp -s "$out/$shard1" "$dir/single/$shard1" || fail "the re-queued task's $shard1 differs from the single run's"
+grep -q "its earlier output is not kept (its frames file .* is gone)" "$out"/contactfuse-"$array"_1.log \
+  || fail "the re-queued task did not resume: $(cat "$out"/contactfuse-"$array"_1.log)"
+echo "slurm: a re-queued task resumed and rebuilt only its missing frames file"
+
+# Shards run with different settings are not merged as one batch.
+python3 - "$out/shard-2-of-3.json" << 'PY'
+import json, sys
+shard = json.load(open(sys.argv[1]))
+shard["fingerprint"] = "0" * 16
+json.dump(shard, open(sys.argv[1], "w"))
+PY
+status=0
+python3 "$scripts/slurm/merge_shards.py" "$out" 3 2> "$dir/merge.err" || status=$?
+[ "$status" -eq 2 ] && grep -q "ran with different settings" "$dir/merge.err" \
+  || fail "merge of shards with different settings: exit $status, $(cat "$dir/merge.err")"
+echo "slurm: shards with different settings refused by the merge"

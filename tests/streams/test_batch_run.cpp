@@ -1,5 +1,6 @@
 // Batch runs (include/contactfuse/streams/batch_run.hpp): listing, sharding, and that each log's frames
 // are what a single run writes, for any thread count, with bad logs reported and the others kept.
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "contactfuse/streams/batch_run.hpp"
+#include "streams/batch_entry.hpp"
 
 namespace contactfuse {
 namespace {
@@ -150,6 +152,169 @@ TEST(BatchRun, EachLogsFramesAreASingleRunsForOneAndTwoThreadsAndABadLogIsReport
       if (!r.output.empty()) outputs[threads - 1] += read_file(r.output);
   }
   EXPECT_EQ(outputs[0], outputs[1]) << "summary and frames identical for 1 and 2 threads";
+}
+
+/// The three shipped logs that need no mesh, copied to a fresh folder.
+std::vector<std::string> three_logs(const std::string& name) {
+  const fs::path dir = fresh(name);
+  for (const char* log : {"finger_touch", "force_touch", "tactile_touch"})
+    fs::copy_file(kData + "/logs/" + log + ".jsonl", dir / (std::string(log) + ".jsonl"));
+  return list_logs({dir.string()});
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+TEST(BatchRun, AKilledBatchResumesFromItsJournalAndRunsOnlyWhatDidNotFinish) {
+  const std::vector<std::string> logs = three_logs("resume_logs");
+  const fs::path out = fresh("resume_out");
+  BatchRunOptions options;
+  options.out_dir = out.string();
+  options.journal = (out / "summary.journal").string();
+  options.fingerprint = settings_fingerprint("the settings");
+  const BatchSummary whole = run_logs(logs, models(), RunConfig{}, options);
+  ASSERT_EQ(whole.errors, 0u);
+  std::vector<std::string> journal = lines_of(read_file(options.journal));
+  ASSERT_EQ(journal.size(), 4u) << "a header and one line per log";
+  EXPECT_EQ(batch::parse_journal_header(journal[0]), options.fingerprint);
+
+  // What kill -9 leaves: the header, the first log to finish, the second one's line cut short, and
+  // the third log's frames file written but its line not yet (it must run again: nothing vouches for it).
+  std::string why;
+  const auto first = batch::parse_entry(journal[1], out.string(), why);
+  ASSERT_TRUE(first) << why;
+  std::ofstream(options.journal, std::ios::trunc) << journal[0] << '\n'
+                                                  << journal[1] << '\n'
+                                                  << journal[2].substr(0, journal[2].size() / 2);
+  const BatchProgress earlier = read_batch_progress((out / "summary.json").string(), options.journal);
+  EXPECT_EQ(earlier.fingerprint, options.fingerprint);
+  ASSERT_EQ(earlier.entries.size(), 1u);
+  EXPECT_EQ(earlier.entries[0].log, first->log);
+  ASSERT_EQ(earlier.notes.size(), 1u);
+  EXPECT_NE(earlier.notes[0].find("summary.journal:3: cut short"), std::string::npos) << earlier.notes[0];
+  std::ofstream(out / (fs::path(first->output).filename().string() + ".partial-999999")) << "half";
+
+  for (const int threads : {1, 2}) {
+    BatchRunOptions again = options;
+    again.threads = threads;
+    again.resume = &earlier;
+    std::size_t progress_calls = 0;
+    again.progress = [&](std::size_t, std::size_t, std::size_t) { ++progress_calls; };
+    const BatchSummary resumed = run_logs(logs, models(), RunConfig{}, again);
+    EXPECT_EQ(resumed.resumed, 1u);
+    EXPECT_EQ(progress_calls, 2u) << "progress after each log run, not after the one carried over";
+    for (const BatchLogResult& r : resumed.logs) EXPECT_EQ(r.resumed, r.log == first->log) << r.log;
+    EXPECT_EQ(batch_summary_json(resumed, {0, 1}), batch_summary_json(whole, {0, 1}))
+        << "each log once, with what the uninterrupted batch recorded (" << threads << " threads)";
+    for (const BatchLogResult& r : whole.logs) EXPECT_EQ(read_file(r.output), single_run(r.log));
+    for (const auto& e : fs::directory_iterator(out))
+      EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << "a killed run's partial stays: " << e.path();
+    // The resumed run appended to the journal after terminating the cut line: every log is in it.
+    const BatchProgress after = read_batch_progress((out / "summary.json").string(), options.journal);
+    std::set<std::string> journaled;
+    for (const BatchLogResult& e : after.entries) journaled.insert(e.log);
+    EXPECT_EQ(journaled, std::set<std::string>(logs.begin(), logs.end()));
+  }
+}
+
+TEST(BatchRun, AResumeDistrustsChangedFilesAndRefusesOtherSettings) {
+  const std::vector<std::string> logs = three_logs("distrust_logs");
+  const fs::path out = fresh("distrust_out");
+  BatchRunOptions options;
+  options.out_dir = out.string();
+  options.fingerprint = settings_fingerprint("a");
+  const BatchSummary whole = run_logs(logs, models(), RunConfig{}, options);
+  {
+    std::ofstream summary(out / "summary.json");
+    summary << batch_summary_json(whole, {0, 1});
+  }
+  const BatchProgress earlier = read_batch_progress((out / "summary.json").string(), (out / "none.journal").string());
+  ASSERT_EQ(earlier.entries.size(), 3u);
+  EXPECT_TRUE(earlier.notes.empty());
+
+  // The same size, one byte different: only the hash tells.
+  std::string changed = read_file(whole.logs[0].output);
+  changed[changed.size() / 2] = changed[changed.size() / 2] == 'x' ? 'y' : 'x';
+  std::ofstream(whole.logs[0].output, std::ios::binary | std::ios::trunc) << changed;
+  EXPECT_NE(batch::verify_entry(earlier.entries[0]).value_or("").find("changed since it was written"),
+            std::string::npos);
+  const auto log_time = fs::last_write_time(logs[1]);
+  fs::last_write_time(logs[1], log_time - std::chrono::hours(1));
+  EXPECT_NE(batch::verify_entry(earlier.entries[1]).value_or("").find("the log changed since"), std::string::npos);
+  EXPECT_EQ(batch::verify_entry(earlier.entries[2]), std::nullopt);
+
+  BatchRunOptions again = options;
+  again.resume = &earlier;
+  std::string messages;
+  again.report = [&](const BatchLogResult&, const std::string& m) { messages += m; };
+  const BatchSummary resumed = run_logs(logs, models(), RunConfig{}, again);
+  EXPECT_EQ(resumed.resumed, 1u);
+  EXPECT_NE(messages.find(logs[0] + ": its earlier output is not kept"), std::string::npos) << messages;
+  EXPECT_NE(messages.find(logs[1] + ": its earlier output is not kept"), std::string::npos) << messages;
+  EXPECT_EQ(read_file(whole.logs[0].output), single_run(logs[0])) << "the changed frames file is rebuilt";
+  EXPECT_NE(resumed.logs[1].receipt.log_mtime_ns, whole.logs[1].receipt.log_mtime_ns) << "the log's new time";
+
+  again.fingerprint = settings_fingerprint("b");
+  try {
+    (void)run_logs(logs, models(), RunConfig{}, again);
+    ADD_FAILURE() << "a resume with other settings ran";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("was written with other settings"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BatchRun, SummaryEntriesReadBackAsWrittenAndABadOneIsNamed) {
+  BatchLogResult r;
+  r.log = "logs/a b\"c.jsonl";
+  r.output = "/out/a b\"c.frames.jsonl";
+  r.stats.records = 12, r.stats.rejected = 2, r.stats.sensor_frames = 5, r.stats.frames = 4, r.stats.failures = 1;
+  r.receipt = {.log_bytes = 100, .log_mtime_ns = -5, .frames_bytes = 300, .frames_xxh3 = 0xfedcba9876543210u};
+  for (const bool damaged : {false, true}) {
+    r.stats.damaged = damaged;
+    std::string why;
+    const auto back = batch::parse_entry(batch::entry_json(r), "/out", why);
+    ASSERT_TRUE(back) << why;
+    EXPECT_EQ(back->log, r.log);
+    EXPECT_EQ(back->output, r.output);
+    EXPECT_EQ(back->status(), damaged ? "damaged" : "failed");
+    EXPECT_EQ(back->receipt, r.receipt);
+    EXPECT_EQ(batch::entry_json(*back), batch::entry_json(r));
+  }
+  BatchLogResult stopped;
+  stopped.log = "x.jsonl";
+  stopped.interrupted = true;
+  std::string why;
+  const auto back = batch::parse_entry(batch::entry_json(stopped), "/out", why);
+  ASSERT_TRUE(back) << why;
+  EXPECT_EQ(back->status(), "interrupted");
+  EXPECT_NE(batch::verify_entry(*back).value_or("").find("without output"), std::string::npos);
+
+  const std::string good = batch::entry_json(r);
+  const auto refused = [&](const std::string& text, const std::string& reason) {
+    std::string because;
+    EXPECT_FALSE(batch::parse_entry(text, "/out", because)) << text;
+    EXPECT_NE(because.find(reason), std::string::npos) << because;
+  };
+  refused("[1]", "not a JSON object");
+  nlohmann::json j = nlohmann::json::parse(good);
+  j.erase("frames");
+  refused(j.dump(), "\"frames\"");
+  j = nlohmann::json::parse(good);
+  j["records"] = -1;
+  refused(j.dump(), "no count field \"records\"");
+  j = nlohmann::json::parse(good);
+  j["status"] = "ok";
+  refused(j.dump(), "is not what its counts give");
+  j = nlohmann::json::parse(good);
+  j["output"] = "../elsewhere.frames.jsonl";
+  refused(j.dump(), "not a file name in the output folder");
+  j = nlohmann::json::parse(good);
+  j["frames_xxh3"] = "12";
+  refused(j.dump(), "not 16 hex digits");
 }
 
 }  // namespace

@@ -15,12 +15,20 @@
 // Sharding (`--shard I/N`, for a Slurm job array or any other set of machines): the logs, sorted by
 // path, are dealt round robin; shard I takes those at positions k with k mod N = I. Every shard of
 // one list therefore sees the same split, and the shards together take every log exactly once.
+//
+// Resuming (`run --resume`, docs/batch.md "Resuming"): each finished log's summary entry is appended
+// to a journal as it finishes, with a receipt (the log's size and modification time, the frames
+// file's size and XXH3-64). A batch killed at any point (kill -9, a lost node) is resumed by reading
+// the journal and the summary back (read_batch_progress) and passing them as `resume`: a log whose
+// entry still verifies against its files is carried over, every other one runs again, and each log
+// is in the summary once.
 // Thread-safety: run_logs() may be called from any thread; `progress` and `report` are called from
 // the worker threads, one call at a time.
 #pragma once
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -51,10 +59,22 @@ struct LogShard {
 /// "DIR/a/b.jsonl", "DIR/a/b.cfl" and "DIR/a/b.bag" → "b.frames.jsonl"; another name gets ".frames.jsonl" appended.
 [[nodiscard]] std::string frames_file_name(const std::string& log);
 
+/// What makes a finished log's output checkable by a later run: the log as it was read and the frames
+/// file as it was written. All zero for a log without output.
+struct OutputReceipt {
+  std::uint64_t log_bytes = 0;
+  std::int64_t log_mtime_ns = 0;  ///< the log's modification time, ns since the epoch
+  std::uint64_t frames_bytes = 0;
+  std::uint64_t frames_xxh3 = 0;  ///< XXH3-64 of the frames file (`xxhsum -H3`)
+  friend bool operator==(const OutputReceipt&, const OutputReceipt&) = default;
+};
+
 struct BatchLogResult {
   std::string log;  ///< as listed
   std::string output;  ///< the frames file written (empty when none was)
   GenerateStats stats;
+  OutputReceipt receipt;
+  bool resumed = false;  ///< carried over from an earlier run of the batch (BatchRunOptions::resume), not run
   std::string error;  ///< why the log could not be read or its output written; empty otherwise
   double seconds = 0;  ///< wall time of this log
   bool interrupted = false;  ///< BatchRunOptions::stop was set before it ended: no output
@@ -69,14 +89,43 @@ struct BatchSummary {
   std::size_t records = 0, rejected = 0, sensor_frames = 0, frames = 0, failures = 0, errors = 0;
   std::size_t damaged = 0;  ///< .cfl logs read only up to damage (status "damaged")
   std::size_t interrupted = 0;  ///< logs stopped or not started (status "interrupted")
+  std::size_t resumed = 0;  ///< logs carried over from an earlier run (BatchLogResult::resumed)
+  std::string fingerprint;  ///< BatchRunOptions::fingerprint
+  /// Why the journal stopped being written, if it did (the logs after it are not resumable; the batch
+  /// and its outputs are unaffected).
+  std::string journal_error;
   double seconds = 0;
 };
+
+/// What an earlier run of a batch left in its output folder (its summary and its journal), for
+/// BatchRunOptions::resume.
+struct BatchProgress {
+  std::string fingerprint;  ///< the settings the entries were made with (empty when nothing was found)
+  std::string source;  ///< the file the fingerprint was read from
+  std::vector<BatchLogResult> entries;  ///< the summary's, then the journal's: a later entry of a log wins
+  /// Lines or entries that could not be used, each as "FILE:LINE: why" (their logs simply run again).
+  std::vector<std::string> notes;
+};
+
+/// Reads the summary and the journal an earlier run left (either or both may be missing). A journal
+/// whose last line was cut by a kill, or any entry that does not parse, is a note, not an error: its
+/// log runs again. Throws InputError when a file exists but cannot be read, or when the two files
+/// name different settings.
+[[nodiscard]] BatchProgress read_batch_progress(const std::string& summary_path, const std::string& journal_path);
+
+/// A fingerprint of settings given as text: 16 hex digits of its XXH3-64.
+[[nodiscard]] std::string settings_fingerprint(const std::string& settings);
+
+/// The journal beside a summary file: "DIR/summary.json" → "DIR/summary.journal" (not *.jsonl, so a
+/// folder of logs that holds the output folder's files does not take it for a log).
+[[nodiscard]] std::string batch_journal_path(const std::string& summary_path);
 
 struct BatchRunOptions {
   std::string out_dir;  ///< created if missing
   int threads = 0;  ///< logs in parallel: 0 = all cores
   GenerateStreamOptions stream;  ///< base_dir is set per log (its folder)
-  /// After each log: logs done, total, sensor frames done so far.
+  /// After each log run (not after those carried over): logs done (carried over ones included), total,
+  /// sensor frames run so far (carried over ones not).
   std::function<void(std::size_t, std::size_t, std::size_t)> progress;
   /// Each log's messages (one per line, "LOG:LINE: reason"), when it finishes.
   std::function<void(const BatchLogResult&, const std::string& messages)> report;
@@ -84,6 +133,19 @@ struct BatchRunOptions {
   /// at their next record and their partial output is removed; finished outputs stay. All of them
   /// are "interrupted" in the summary.
   const std::atomic<bool>* stop = nullptr;
+  /// Appended with each finished log's summary entry and receipt (one JSON line, flushed to disk),
+  /// so that a killed batch can be resumed; empty: no journal. Without `resume` it is started anew.
+  std::string journal;
+  LogShard shard;  ///< the share of the list these logs are, recorded in the journal
+  /// What the settings that shape a log's frames hash to (the CLI's: the version, the config, the
+  /// robot's files, the options); kept in the journal and the summary.
+  std::string fingerprint;
+  /// An earlier run's entries (read_batch_progress): a log whose entry verifies (a final status with
+  /// output, the log's size and modification time unchanged, the frames file's size and hash as
+  /// recorded) is carried over instead of run, and partial files a killed run left for these logs'
+  /// outputs are removed. Throws InputError when it was read from files (its source is not empty) with
+  /// another fingerprint than `fingerprint`.
+  const BatchProgress* resume = nullptr;
 };
 
 /// Runs every log. Throws InputError for a bad config (as GeneratorSet does), OutputError when the
