@@ -134,6 +134,15 @@ endif()
 add_test(NAME cli.batch_interrupted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_batch_interrupt.sh $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
 add_test(NAME cli.batch_killed_and_resumed COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_batch_resume.sh $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli.batch_killed_and_resumed PROPERTIES TIMEOUT 120)
+# Faults of the machine (a full tmpfs, a folder made read-only, EIO and a growing log injected into
+# read(2) by a preloaded library). Not under the sanitizers: ASan must be the first library loaded.
+if(NOT CONTACTFUSE_SANITIZE)
+  add_library(contactfuse_fault_injection MODULE faults/fault_injection.c)
+  target_link_libraries(contactfuse_fault_injection PRIVATE ${CMAKE_DL_LIBS})
+  add_test(NAME cli.machine_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_machine_faults.sh
+           $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data $<TARGET_FILE:contactfuse_fault_injection>)
+  set_tests_properties(cli.machine_faults PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+endif()
 add_test(NAME cli.convert_and_cfl_logs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_convert.sh $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli.convert_and_cfl_logs PROPERTIES TIMEOUT 120)
 

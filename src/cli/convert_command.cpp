@@ -81,12 +81,18 @@ int convert(ConvertArgs& args) {
     return usage_error("convert", e.what());
   }
   if (stats.write_failed) {
-    std::cerr << "contactfuse convert: write error on '" << (out_file.is_open() ? args.output : "<stdout>")
-              << "' after record " << stats.records << '\n';
+    std::cerr << "contactfuse convert: write error on '" << (out_file.is_open() ? args.output : "<stdout>") << "'"
+              << (out_file.is_open() ? write_failure_reason(args.output) : "") << " after record " << stats.records
+              << '\n';
     return 2;
   }
   if (in->read_failed()) {
     std::cerr << "contactfuse convert: read error on '" << args.input << "' after record " << stats.records << '\n';
+    return 2;
+  }
+  if (const auto changed = in->changed_while_read()) {
+    std::cerr << "contactfuse convert: " << *changed << (out_file.is_open() ? " (the output file is not kept)" : "")
+              << '\n';
     return 2;
   }
   if (const int status = commit_output("convert", out_file)) return status;

@@ -85,14 +85,20 @@ int fuse(FuseArgs& args) {
     return usage_error("fuse", e.what());
   }
   if (stats.write_failed || !out) {
-    std::cerr << "contactfuse fuse: write error on '" << (out_file.is_open() ? args.output : "<stdout>") << "' after "
-              << stats.frames << " frames; stopped at record " << stats.records << '\n';
+    std::cerr << "contactfuse fuse: write error on '" << (out_file.is_open() ? args.output : "<stdout>") << "'"
+              << (out_file.is_open() ? write_failure_reason(args.output) : "") << " after " << stats.frames
+              << " frames; stopped at record " << stats.records << '\n';
     return 2;
   }
   if (log->read_failed()) {
     std::cerr << "contactfuse fuse: read error on '" << args.input << "' after line " << stats.records << " ("
               << stats.frames << " frames" << (out_file.is_open() ? "; the output file is not kept" : " written")
               << ")\n";
+    return 2;
+  }
+  if (const auto changed = log->changed_while_read()) {
+    std::cerr << "contactfuse fuse: " << *changed << (out_file.is_open() ? " (the output file is not kept)" : "")
+              << '\n';
     return 2;
   }
   if (const int status = commit_output("fuse", out_file)) return status;

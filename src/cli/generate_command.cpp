@@ -232,12 +232,18 @@ std::optional<int> finish_outputs(const char* verb, const GenerateArgs& args, co
   }
   if (stats.write_failed || !out) {
     std::cerr << "contactfuse " << verb << ": write error on '" << (out_file.is_open() ? args.output : "<stdout>")
-              << "'; stopped at record " << stats.records << '\n';
+              << "'" << (out_file.is_open() ? write_failure_reason(args.output) : "") << "; stopped at record "
+              << stats.records << '\n';
     return 2;
   }
   if (log.read_failed()) {
     std::cerr << "contactfuse " << verb << ": read error on '" << args.input << "' after record " << stats.records
               << '\n';
+    return 2;
+  }
+  if (const auto changed = log.changed_while_read()) {
+    std::cerr << "contactfuse " << verb << ": " << *changed
+              << (out_file.is_open() ? " (the output file is not kept)" : "") << '\n';
     return 2;
   }
   if (bag) {

@@ -17,7 +17,7 @@ class LineReader {
  public:
   LineReader(std::istream& in, std::size_t limit) : in_(in), limit_(limit), buffer_(std::size_t{1} << 20) {}
 
-  /// False at end of input (or on a read error: the stream's badbit is then set) with nothing read.
+  /// False at end of input with nothing read, and on a read error (the stream's badbit is then set).
   /// `length` is the full length of the line without its newline and without a final '\r'.
   bool next(std::string& line, std::size_t& length) {
     line.clear();
@@ -25,7 +25,9 @@ class LineReader {
     last_ = '\0';
     bool any = false;
     for (;;) {
-      if (pos_ == end_ && !refill()) return any && finish(line, length);
+      // A read error cuts the line it is in: that is no record (the caller reports the error after the
+      // last whole one), so it is not handed on to be refused as malformed.
+      if (pos_ == end_ && !refill()) return any && !in_.bad() && finish(line, length);
       any = true;
       const char* begin = buffer_.data() + pos_;
       const std::size_t available = end_ - pos_;

@@ -155,9 +155,11 @@ BatchLogResult run_one(const std::string& log, const RobotDescription& model, co
       } else if (r.stats.interrupted) {
         r.interrupted = true;
       } else if (r.stats.write_failed || !out.stream()) {
-        r.error = "write error on '" + out.partial() + "'";
+        r.error = "write error on '" + out.partial() + "'" + write_failure_reason(out.partial());
       } else if (in->read_failed()) {
         r.error = "read error after record " + std::to_string(r.stats.records);
+      } else if (const auto changed = in->changed_while_read()) {
+        r.error = *changed;
       } else if (const auto not_renamed = out.commit()) {
         r.error = *not_renamed;
       } else {

@@ -69,6 +69,7 @@ LogInput LogInput::open(const std::string& path, std::size_t max_record_bytes) {
     }
   } else {
     if (::stat(path.c_str(), &st) == 0) refuse_devices(st, -1, path, path);
+    impl->watched = S_ISREG(st.st_mode), impl->opened = st;
     if (is_ros_bag(path)) {  // rosbag opens it by name: its index is at the end
       impl->bag_path = path;
       return LogInput(std::move(impl));
@@ -103,5 +104,20 @@ LogContent LogInput::cfl_content() const {
   return impl_->cfl && impl_->cfl->content() == cfl::Content::kSensors ? LogContent::kSensors : LogContent::kClouds;
 }
 bool LogInput::read_failed() const { return impl_->text != nullptr && impl_->text->bad(); }
+
+std::optional<std::string> LogInput::changed_while_read() const {
+  if (!impl_->watched) return std::nullopt;
+  const struct stat& was = impl_->opened;
+  struct stat now {};
+  if (::stat(impl_->name.c_str(), &now) != 0) return "'" + impl_->name + "' was removed or renamed while it was read";
+  if (now.st_dev != was.st_dev || now.st_ino != was.st_ino)
+    return "'" + impl_->name + "' was replaced by another file while it was read";
+  if (now.st_size != was.st_size || now.st_mtim.tv_sec != was.st_mtim.tv_sec ||
+      now.st_mtim.tv_nsec != was.st_mtim.tv_nsec)
+    return "'" + impl_->name + "' changed while it was read (" + std::to_string(was.st_size) + " bytes when opened, " +
+           std::to_string(now.st_size) + " at the end): its frames would mix two versions of it; run it again once " +
+           "it is complete";
+  return std::nullopt;
+}
 
 }  // namespace contactfuse

@@ -1,6 +1,8 @@
 // What a LogInput holds (contactfuse/streams/log_input.hpp): a .cfl reader, or a text stream.
 #pragma once
 
+#include <sys/stat.h>
+
 #include <fstream>
 #include <istream>
 #include <memory>
@@ -44,6 +46,10 @@ struct LogInput::Impl {
   std::string bag_path;  ///< a ROS bag: opened by its reader (rosbag needs the path)
   std::unique_ptr<PrefixedBuffer> prefixed;  ///< standard input that began with '#', looked at
   std::unique_ptr<std::istream> prefixed_stream;
+  /// A named regular file as it was when opened (changed_while_read() compares): device, inode, size
+  /// and modification time; `watched` false for standard input, pipes and devices.
+  bool watched = false;
+  struct stat opened {};
 };
 
 }  // namespace contactfuse

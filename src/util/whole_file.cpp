@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -25,6 +26,16 @@ std::optional<std::string> sync_to_disk(const std::string& path, int flags, cons
 }
 
 }  // namespace
+
+std::string write_failure_reason(const std::string& path) {
+  std::string folder = std::filesystem::path(path).parent_path().string();
+  struct statvfs fs {};
+  if (::statvfs(folder.empty() ? "." : folder.c_str(), &fs) != 0) return "";
+  if ((fs.f_flag & ST_RDONLY) != 0) return ": Read-only file system";
+  // Root may write into the blocks reserved for it (f_bfree); everyone else only into f_bavail.
+  if ((::geteuid() == 0 ? fs.f_bfree : fs.f_bavail) == 0) return ": No space left on device (its file system is full)";
+  return "";
+}
 
 WholeFile::~WholeFile() {
   if (committed_ || partial_.empty() || partial_ == path_) return;
@@ -77,7 +88,7 @@ std::optional<std::string> WholeFile::commit() {
   if (partial_.empty() || committed_) return std::nullopt;
   if (stream_.is_open()) {  // closed already when another library wrote the partial file by name
     stream_.close();
-    if (!stream_) return "write error on '" + path_ + "' (closing it)";
+    if (!stream_) return "write error on '" + path_ + "' (closing it)" + write_failure_reason(partial_);
   }
   if (partial_ == path_) {  // written in place (a device, a pipe, a descriptor alias)
     committed_ = true;
@@ -94,7 +105,15 @@ std::optional<std::string> WholeFile::commit() {
   if (auto why = sync_to_disk(partial_, O_RDONLY, "output")) return why;
   std::error_code error;
   std::filesystem::rename(partial_, path_, error);
-  if (error) return "cannot rename '" + partial_ + "' to '" + path_ + "': " + error.message();
+  if (error) {
+    std::string why = "cannot rename '" + partial_ + "' to '" + path_ + "': " + error.message();
+    std::error_code kept;
+    if (!std::filesystem::remove(partial_, kept) || kept)  // a folder made read-only refuses this too
+      why += "; '" + partial_ + "' stays (it cannot be removed either" + (kept ? ": " + kept.message() : "") +
+             "; run --resume removes a batch's)";
+    committed_ = true;  // nothing more to try
+    return why;
+  }
   committed_ = true;
   // And the rename itself, through the folder's entry (its failure leaves the file whole: not an error).
   const std::string folder = std::filesystem::path(path_).parent_path().string();

@@ -22,6 +22,11 @@
 
 namespace contactfuse {
 
+/// Why writing under `path` may have failed, as the file system says now: ": No space left on device
+/// (its file system is full)" or ": Read-only file system", else empty. For messages about a stream
+/// whose write failed (an ofstream keeps no errno).
+[[nodiscard]] std::string write_failure_reason(const std::string& path);
+
 class WholeFile {
  public:
   WholeFile() = default;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "contactfuse/streams/batch_run.hpp"
+#include "contactfuse/streams/log_input.hpp"
 #include "streams/batch_entry.hpp"
 
 namespace contactfuse {
@@ -264,6 +265,26 @@ TEST(BatchRun, AResumeDistrustsChangedFilesAndRefusesOtherSettings) {
     ADD_FAILURE() << "a resume with other settings ran";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("was written with other settings"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LogInput, SaysWhenTheFileItReadsChangedGrewOrWasReplaced) {
+  const fs::path dir = fresh("changing");
+  const fs::path log = dir / "log.jsonl";
+  std::ofstream(log) << "{\"t\": 0, \"type\": \"hand\", \"commanded\": false, \"actuated\": false}\n";
+  {
+    const LogInput in = LogInput::open(log.string());
+    EXPECT_EQ(in.changed_while_read(), std::nullopt);
+    std::ofstream(log, std::ios::app) << "\n";
+    const std::string why = in.changed_while_read().value_or("");
+    EXPECT_NE(why.find("changed while it was read (64 bytes when opened, 65 at the end)"), std::string::npos) << why;
+  }
+  {
+    const LogInput in = LogInput::open(log.string());
+    fs::rename(log, dir / "moved.jsonl");
+    EXPECT_NE(in.changed_while_read().value_or("").find("was removed or renamed"), std::string::npos);
+    std::ofstream(log) << "\n";
+    EXPECT_NE(in.changed_while_read().value_or("").find("was replaced by another file"), std::string::npos);
   }
 }
 

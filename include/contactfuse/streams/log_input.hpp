@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "contactfuse/core/errors.hpp"
@@ -45,6 +46,10 @@ class LogInput {
   [[nodiscard]] LogContent cfl_content() const;
   /// True when reading a JSON Lines log failed (not at a bad record: the stream itself).
   [[nodiscard]] bool read_failed() const;
+  /// Why the named file read is not the one opened any more (it grew, shrank, was rewritten, replaced
+  /// or removed meanwhile), or nullopt; always nullopt for standard input, pipes and devices. Callers
+  /// keep no output of a log that changed under them.
+  [[nodiscard]] std::optional<std::string> changed_while_read() const;
 
   struct Impl;
   Impl& impl() { return *impl_; }

@@ -1,0 +1,56 @@
+/* Faults of the machine for tests/cli/cli_machine_faults.sh, preloaded into the CLI
+ * (LD_PRELOAD=libcontactfuse_fault_injection.so):
+ *   CF_FAULT=eio:SUFFIX:OFFSET    read(2) of a file whose path ends with SUFFIX fails with EIO once
+ *                                 OFFSET bytes of it were read: a disk error in the middle of a log
+ *   CF_FAULT=grow:SUFFIX:OFFSET   the first read of it past OFFSET appends a blank line to the file
+ *                                 first: a recorder still writing the log while it is read
+ * Every other read is the C library's. */
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+typedef ssize_t (*read_function)(int, void*, size_t);
+
+static int path_ends_with(int fd, const char* suffix, char* path, size_t size) {
+  char link[64];
+  snprintf(link, sizeof link, "/proc/self/fd/%d", fd);
+  const ssize_t n = readlink(link, path, size - 1);
+  if (n <= 0) return 0;
+  path[n] = '\0';
+  const size_t length = strlen(suffix);
+  return (size_t)n >= length && strcmp(path + n - length, suffix) == 0;
+}
+
+ssize_t read(int fd, void* buffer, size_t count) {
+  static read_function real_read = NULL;
+  static int grown = 0;
+  if (real_read == NULL) real_read = (read_function)dlsym(RTLD_NEXT, "read");
+  const char* spec = getenv("CF_FAULT");
+  char kind[8], suffix[PATH_MAX], path[PATH_MAX];
+  long long offset = 0;
+  if (spec != NULL && sscanf(spec, "%7[^:]:%4095[^:]:%lld", kind, suffix, &offset) == 3 &&
+      path_ends_with(fd, suffix, path, sizeof path)) {
+    const off_t at = lseek(fd, 0, SEEK_CUR);
+    if (strcmp(kind, "eio") == 0 && at >= 0) {
+      if (at >= offset) {
+        errno = EIO;
+        return -1;
+      }
+      if ((long long)(at + (off_t)count) > offset) count = (size_t)(offset - at);
+    } else if (strcmp(kind, "grow") == 0 && at >= offset && !grown) {
+      grown = 1;
+      const int out = open(path, O_WRONLY | O_APPEND | O_CLOEXEC);
+      if (out >= 0) {
+        if (write(out, "\n", 1) != 1) perror("fault_injection: grow");
+        close(out);
+      }
+    }
+  }
+  return real_read(fd, buffer, count);
+}
