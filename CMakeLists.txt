@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 # C is enabled because Debian's VTK config (pulled in by PCL) looks for MPI's C target.
-project(contactfuse VERSION 0.2.0 LANGUAGES C CXX)
+project(contactfuse VERSION 0.3.0 LANGUAGES C CXX)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)  # for scripts/tidy.sh (clang-tidy)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -261,7 +261,7 @@ target_link_libraries(contactfuse_io PUBLIC contactfuse_ros)
 
 # The C API (include/contactfuse/contactfuse.h) as libcontactfuse.so: the static library inside, and
 # only the cf_* functions exported (src/capi/exports.map), so it can sit beside anything.
-# Before 1.0 a minor version may change the ABI (cf_config grew in 0.2), so the soname is MAJOR.MINOR.
+# Before 1.0 a minor version may change the ABI (cf_config grew in 0.2 and 0.3), so the soname is MAJOR.MINOR.
 if(PROJECT_VERSION_MAJOR EQUAL 0)
   set(contactfuse_soversion ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 else()

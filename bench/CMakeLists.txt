@@ -17,3 +17,8 @@ target_link_libraries(contactfuse_bench PRIVATE contactfuse contactfuse_baseline
 target_compile_definitions(contactfuse_bench PRIVATE CONTACTFUSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                                                   CONTACTFUSE_CLI="$<TARGET_FILE:contactfuse_cli>")
 add_dependencies(contactfuse_bench contactfuse_cli)  # the latency benchmark runs the CLI
+
+# The soak's in-process stream (scripts/soak.py; CTest soak.memory_is_flat at test size).
+add_executable(contactfuse_soak_stream soak_stream.cpp)
+target_include_directories(contactfuse_soak_stream PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(contactfuse_soak_stream PRIVATE contactfuse_io contactfuse_warnings)

@@ -179,6 +179,12 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/contract_check.py $<TARGET_FILE:contactfuse_cli> 40)
 endif()
 
+# Memory over a long run (scripts/soak.py at test size; --full by hand): needs the benchmarks' soak tool.
+if(TARGET contactfuse_soak_stream)
+  add_test(NAME soak.memory_is_flat COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/soak.py ${PROJECT_BINARY_DIR})
+  set_tests_properties(soak.memory_is_flat PROPERTIES TIMEOUT 300)
+endif()
+
 # scripts/slurm/ on a real single-node Slurm that the test starts (skipped without slurm-wlm or root).
 add_test(NAME slurm.sharded_batch_matches_one_run
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_batch.sh $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data

@@ -71,7 +71,7 @@ typedef enum cf_event_type { CF_STARTED = 0, CF_MOVED = 1, CF_ENDED = 2 } cf_eve
 
 /* The integrator's settings; cf_config_default() gives the CLI's defaults. Always fill it with
  * cf_config_default() first, then set fields: the struct grows between minor versions while the
- * major version is 0 (0.2.0 added max_cloud_points and max_voxels), so a program built against an
+ * major version is 0 (0.2.0 added max_cloud_points and max_voxels, 0.3.0 max_contacts), so a program built against an
  * older header must be rebuilt; the library's soname carries MAJOR.MINOR until 1.0. */
 typedef struct cf_config {
   double voxel_size_m; /* voxel edge [m], in [1e-6, 1e3]; default 0.005 (the seed's 5 mm) */
@@ -86,6 +86,9 @@ typedef struct cf_config {
   /* Bounded memory: a cloud past either limit is refused (CF_INVALID_INPUT, nothing changed). */
   size_t max_cloud_points; /* points in one cloud, >= 1; default 2^24 */
   size_t max_voxels; /* voxels the space holds, in [1, 2^32 - 2]; default 2^22 (RELIABILITY.md) */
+  /* contacts a frame reports, >= 1: the most massive; cf_frame_contacts_dropped() counts the rest;
+   * default 1024 (RELIABILITY.md) */
+  size_t max_contacts;
 } cf_config;
 
 /* One hypothesis cloud from one source at one time, as structure-of-arrays (`size` points). fx, fy,

@@ -89,6 +89,7 @@ void cf_config_default(cf_config* config) noexcept {
   config->threads = d.threads;
   config->max_cloud_points = d.limits.max_cloud_points;
   config->max_voxels = d.limits.max_voxels;
+  config->max_contacts = d.condensation.max_contacts;
 }
 
 cf_status cf_integrator_create(const cf_config* config, cf_integrator** out) noexcept {
@@ -115,6 +116,7 @@ cf_status cf_integrator_create(const cf_config* config, cf_integrator** out) noe
       c.threads = config->threads;
       c.limits.max_cloud_points = config->max_cloud_points;
       c.limits.max_voxels = config->max_voxels;
+      c.condensation.max_contacts = config->max_contacts;
     }
     *out = new cf_integrator{contactfuse::Integrator(c), {}, {}};  // the constructor validates c
     return CF_OK;

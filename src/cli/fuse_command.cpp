@@ -109,6 +109,10 @@ int fuse(FuseArgs& args) {
   if (stats.failed_frames > 0) std::cerr << "; " << stats.failed_frames << " frames lost to memory";
   if (stats.pending_clouds > 0)
     std::cerr << "; " << stats.pending_clouds << " clouds after the last frame completed no frame";
+  if (stats.frames_dropping_contacts > 0)
+    std::cerr << "; " << stats.frames_dropping_contacts << " frames had more than " << config.condensation.max_contacts
+              << " contacts and left out their " << stats.contacts_dropped
+              << " least massive (--max-contacts; \"contacts_dropped\" in those frames)";
   if (stats.damaged) std::cerr << "; the log is damaged: it was read up to the damage reported above";
   std::cerr << '\n';
   return stats.rejected > 0 || stats.failed_frames > 0 || stats.damaged ? 1 : 0;

@@ -270,6 +270,10 @@ void print_summary(const char* verb, bool run, const GenerateStats& stats) {
     std::cerr << "; " << stats.pending_clouds << " clouds after the last frame completed no frame";
   if (stats.dropped_points > 0)
     std::cerr << "; " << stats.dropped_points << " points without depth (NaN, in PCD files or PointCloud2) dropped";
+  if (run && stats.frames_dropping_contacts > 0)
+    std::cerr << "; " << stats.frames_dropping_contacts << " frames had more than max_contacts contacts and left out "
+              << stats.contacts_dropped
+              << ", the least massive (integrator.max_contacts; \"contacts_dropped\" in those frames)";
   if (stats.damaged) std::cerr << "; the log is damaged: it was read up to the damage reported above";
   std::cerr << '\n';
 }
@@ -498,6 +502,12 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
             << " sensor frames, " << summary.frames << " frames written, " << summary.failures
             << " generator or fusion failures, " << summary.errors << " logs not processed";
   if (args.resume) std::cerr << ", " << summary.resumed << " carried over from the earlier run";
+  std::size_t over = 0, dropped = 0;
+  for (const BatchLogResult& r : summary.logs)
+    over += r.stats.frames_dropping_contacts, dropped += r.stats.contacts_dropped;
+  if (over > 0)
+    std::cerr << ", " << over << " frames over integrator.max_contacts (" << dropped
+              << " contacts left out, the least massive; \"contacts_dropped\" in those frames)";
   std::cerr << "; " << std::fixed << std::setprecision(1) << summary.seconds << " s (" << std::setprecision(0)
             << (summary.seconds > 0 ? static_cast<double>(frames_run) / summary.seconds : 0.0)
             << " sensor frames/s); summary in " << summary_path.string() << '\n';

@@ -100,6 +100,8 @@ Reader& Reader::operator=(Reader&& other) noexcept {
   ZSTD_freeDCtx(static_cast<ZSTD_DCtx*>(zstd_));
   mapping_ = std::move(other.mapping_);
   owned_ = std::move(other.owned_);
+  stream_ = std::exchange(other.stream_, nullptr);
+  window_ = std::move(other.window_);
   data_ = other.data_;  // a vector's buffer moves with it, so the span stays valid
   name_ = std::move(other.name_);
   max_chunk_bytes_ = other.max_chunk_bytes_;
@@ -133,14 +135,25 @@ Reader Reader::open(const std::string& path, std::size_t max_chunk_bytes) {
 }
 
 Reader Reader::from_stream(std::istream& in, const std::string& name, std::size_t max_chunk_bytes) {
-  std::vector<std::byte> bytes;
-  char block[1 << 16];
-  while (in.read(block, sizeof block) || in.gcount() > 0) {
-    const auto* p = reinterpret_cast<const std::byte*>(block);
-    bytes.insert(bytes.end(), p, p + in.gcount());
-  }
+  // The file header alone first: the chunks are read as next() asks for them.
+  std::vector<std::byte> header(kFileHeaderBytes);
+  in.read(reinterpret_cast<char*>(header.data()), static_cast<std::streamsize>(header.size()));
   if (in.bad()) throw OpenError(name + ": read error");
-  return from_bytes(std::move(bytes), name, max_chunk_bytes);
+  header.resize(static_cast<std::size_t>(in.gcount()));
+  const bool whole = header.size() == kFileHeaderBytes;
+  Reader reader(nullptr, std::move(header), name, max_chunk_bytes);
+  if (whole && !reader.header_damaged_) reader.stream_ = &in;
+  if (whole && reader.header_damaged_ && reader.damage_) {  // what follows the header was not looked at
+    const std::string file_said = "; none of the file's 32 bytes were read";
+    if (const auto at = reader.damage_->rfind(file_said); at != std::string::npos)
+      reader.damage_->replace(at, file_said.size(), "; none of the stream was read");
+  }
+  return reader;
+}
+
+std::size_t Reader::read_stream(std::byte* to, std::size_t n) {
+  stream_->read(reinterpret_cast<char*>(to), static_cast<std::streamsize>(n));
+  return static_cast<std::size_t>(stream_->gcount());
 }
 
 Reader Reader::open_as(std::istream& in, const std::string& path, const std::string& name,
@@ -155,8 +168,11 @@ Reader Reader::from_bytes(std::vector<std::byte> bytes, const std::string& name,
 }
 
 bool Reader::fail(std::uint64_t number, std::uint64_t offset, const std::string& why) {
-  damage_ = "byte " + std::to_string(offset) + ", chunk " + std::to_string(number) + ": " + why + "; the last " +
-            std::to_string(data_.size() - offset) + " bytes of the file were not read";
+  // A stream's length is not known, and is not read to find out: it may be a pipe that never ends.
+  damage_ = "byte " + std::to_string(offset) + ", chunk " + std::to_string(number) + ": " + why +
+            (stream_ ? std::string("; the rest of the stream was not read")
+                     : "; the last " + std::to_string(data_.size() - offset) + " bytes of the file were not read");
+  if (stream_) stream_ = nullptr;  // nothing more is read
   position_ = data_.size();
   return false;
 }
@@ -178,6 +194,7 @@ bool Reader::shrunk(std::uint64_t number, std::uint64_t at) {
 }
 
 bool Reader::next(Chunk& out) {
+  if (stream_) return next_streamed(out);
   if (damage_ || position_ >= data_.size()) return false;
   const std::uint64_t at = position_, number = number_ + 1;
   if (mapping_ && shrunk(number, at)) return false;
@@ -243,6 +260,97 @@ bool Reader::next(Chunk& out) {
       return fail(number, at, std::string("zstd: ") + (ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short output"));
     out.payload = {reinterpret_cast<const std::byte*>(unpacked_.data()), raw};
   }
+  return true;
+}
+
+bool Reader::next_streamed(Chunk& out) {
+  // The checks of next() in its order, on bytes read in: a chunk header, its payload (into the window
+  // when it is handed out, else hashed block by block and dropped), its padding.
+  const std::uint64_t at = position_, number = number_ + 1;
+  std::byte head[kChunkHeaderBytes];
+  const std::size_t got = read_stream(head, sizeof head);
+  if (got == 0 && !stream_->bad()) {
+    stream_ = nullptr;  // the end, between chunks: a whole log
+    return false;
+  }
+  if (stream_->bad()) return fail(number, at, "read error");
+  if (got < kChunkHeaderBytes)
+    return fail(number, at,
+                "truncated: " + std::to_string(got) + " bytes where a " + std::to_string(kChunkHeaderBytes) +
+                    "-byte chunk header was due");
+  const auto kind = load<std::uint32_t>(head), codec = load<std::uint32_t>(head + 4);
+  const auto stored = load<std::uint64_t>(head + 8), raw = load<std::uint64_t>(head + 16);
+  const auto checksum = load<std::uint64_t>(head + 24);
+  if (codec != static_cast<std::uint32_t>(Codec::kStored) && codec != static_cast<std::uint32_t>(Codec::kZstd))
+    return fail(number, at, "unknown codec " + std::to_string(codec) + " in the chunk header (damaged?)");
+  if (codec == static_cast<std::uint32_t>(Codec::kStored) && raw != stored)
+    return fail(number, at, "a stored chunk whose two sizes differ (damaged)");
+  // Kept whole only when it is handed out and fits the limit (a zstd frame of a chunk within it is
+  // smaller than the limit plus zstd's bound); otherwise checked in blocks and dropped.
+  const bool keep = raw <= max_chunk_bytes_ && stored <= ZSTD_compressBound(max_chunk_bytes_);
+  XXH3_state_t* state = XXH3_createState();
+  if (state == nullptr) throw std::bad_alloc();
+  (void)XXH3_64bits_reset_withSeed(state, XXH3_64bits(head, 24));
+  std::uint64_t read = 0;
+  std::byte block[1 << 16];
+  if (keep) window_.resize(stored / 8 + 1);
+  while (read < stored) {
+    const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(stored - read, sizeof block));
+    std::byte* to = keep ? reinterpret_cast<std::byte*>(window_.data()) + read : block;
+    const std::size_t n = read_stream(to, want);
+    (void)XXH3_64bits_update(state, to, n);
+    read += n;
+    if (n < want) break;
+  }
+  const std::uint64_t want = XXH3_64bits_digest(state);
+  XXH3_freeState(state);
+  if (stream_->bad()) return fail(number, at, "read error");
+  if (read < stored)
+    return fail(
+        number, at,
+        "truncated: the chunk needs " + std::to_string(stored) + " payload bytes, " + std::to_string(read) + " remain");
+  if (want != checksum)
+    return fail(number, at,
+                "checksum mismatch (stored " + hex(checksum) + ", computed " + hex(want) + "): the chunk is damaged");
+  std::byte padding[kAlignment];
+  const std::size_t pad = padded(stored) - stored, pad_got = read_stream(padding, pad);
+  for (std::size_t i = 0; i < pad_got; ++i)
+    if (padding[i] != std::byte{0}) return fail(number, at, "non-zero padding after the payload (damaged)");
+  if (pad_got < pad) return fail(number, at, "truncated in the chunk's padding");
+
+  out.kind = static_cast<ChunkKind>(kind);
+  out.number = number;
+  out.offset = at;
+  out.raw_bytes = raw;
+  position_ = at + kChunkHeaderBytes + padded(stored);
+  number_ = number;
+  if (raw > max_chunk_bytes_) {  // a whole chunk, only too big: the caller rejects it unread, as a long line
+    out.payload = {};
+    return true;
+  }
+  if (!keep)
+    return fail(number, at,
+                "a zstd frame of " + std::to_string(stored) + " bytes for " + std::to_string(raw) +
+                    " bytes of content (damaged)");
+  const auto* payload = reinterpret_cast<const std::byte*>(window_.data());
+  if (codec == static_cast<std::uint32_t>(Codec::kStored)) {
+    out.payload = {payload, stored};
+    return true;
+  }
+  if (zstd_ == nullptr && (zstd_ = ZSTD_createDCtx()) == nullptr) throw std::bad_alloc();
+  const unsigned long long size = ZSTD_getFrameContentSize(payload, stored);
+  if (size != raw) return fail(number, at, "the zstd frame does not declare the chunk's size " + std::to_string(raw));
+  try {
+    unpacked_.resize(raw / 8 + 1);
+  } catch (const std::bad_alloc&) {
+    return fail(number, at, "out of memory unpacking the chunk's " + std::to_string(raw) + " bytes");
+  }
+  const std::size_t unpacked =
+      ZSTD_decompressDCtx(static_cast<ZSTD_DCtx*>(zstd_), unpacked_.data(), raw, payload, stored);
+  if (ZSTD_isError(unpacked) || unpacked != raw)
+    return fail(number, at,
+                std::string("zstd: ") + (ZSTD_isError(unpacked) ? ZSTD_getErrorName(unpacked) : "short output"));
+  out.payload = {reinterpret_cast<const std::byte*>(unpacked_.data()), raw};
   return true;
 }
 

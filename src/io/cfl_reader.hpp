@@ -1,7 +1,9 @@
-// Reading a .cfl log chunk by chunk from a memory-mapped file (or from bytes in memory, for standard
-// input). A stored chunk's payload is a span into the mapping: nothing is copied, and a cloud's
-// columns reach the integrator as they lie in the file (cfl_records.hpp). A zstd chunk is unpacked
-// into the reader's buffer.
+// Reading a .cfl log chunk by chunk from a memory-mapped file, from bytes in memory, or from a stream
+// (standard input, a pipe). A stored chunk's payload is a span into the mapping: nothing is copied,
+// and a cloud's columns reach the integrator as they lie in the file (cfl_records.hpp). A zstd chunk
+// is unpacked into the reader's buffer. A stream is read one chunk at a time into a buffer the size
+// of the largest chunk handed out (a chunk over the limit is checked in blocks and skipped), so
+// standard input of any length takes bounded memory.
 //
 //   cfl::Reader log = cfl::Reader::open("clouds.cfl", max_chunk_bytes);   throws OpenError
 //   cfl::Chunk chunk;
@@ -55,10 +57,11 @@ class Reader {
  public:
   /// Maps a regular file. Throws OpenError naming the path and the reason.
   static Reader open(const std::string& path, std::size_t max_chunk_bytes);
-  /// Reads the whole stream first (a pipe cannot be mapped). Throws OpenError.
+  /// Reads `in` (a pipe cannot be mapped) chunk by chunk as next() asks; `in` must outlive the reader.
+  /// Throws OpenError.
   static Reader from_stream(std::istream& in, const std::string& name, std::size_t max_chunk_bytes);
   /// The .cfl log `in` reads (opened from `path`, "-" for standard input): mapped when `path` is a
-  /// regular file, else read whole from `in`. Throws OpenError.
+  /// regular file, else streamed from `in`. Throws OpenError.
   static Reader open_as(std::istream& in, const std::string& path, const std::string& name,
                         std::size_t max_chunk_bytes);
   /// Reads from `bytes` (e.g. all of standard input); `name` is used in messages.
@@ -71,7 +74,8 @@ class Reader {
   [[nodiscard]] Content content() const { return content_; }
   /// True when the file header itself is damaged: no chunk can be read.
   [[nodiscard]] bool header_damaged() const { return header_damaged_; }
-  [[nodiscard]] std::uint64_t size_bytes() const { return data_.size(); }
+  /// The file's size; of a stream, the bytes read so far.
+  [[nodiscard]] std::uint64_t size_bytes() const { return stream_ ? position_ : data_.size(); }
 
   /// The next chunk; false at the end of the file or at damage (then damage() is set).
   bool next(Chunk& out);
@@ -85,9 +89,15 @@ class Reader {
   bool fail(std::uint64_t number, std::uint64_t offset, const std::string& why);
   /// True (and damage() set) when the mapped file is now shorter than it was mapped.
   bool shrunk(std::uint64_t number, std::uint64_t at);
+  /// next() of a stream: the chunk read in, with the checks a mapped chunk gets.
+  bool next_streamed(Chunk& out);
+  /// Up to `n` bytes of the stream into `to`; how many there were before its end (or a read error).
+  std::size_t read_stream(std::byte* to, std::size_t n);
 
   std::unique_ptr<Mapping> mapping_;
   std::vector<std::byte> owned_;
+  std::istream* stream_ = nullptr;  // from_stream: read as next() asks
+  std::vector<std::uint64_t> window_;  // a streamed chunk's payload, 8-byte aligned
   std::span<const std::byte> data_;
   std::string name_;
   std::size_t max_chunk_bytes_;

@@ -1,5 +1,7 @@
 #include "io/fuse_log_reader.hpp"
 
+#include <sys/stat.h>
+
 #include "io/cfl_records.hpp"
 
 namespace contactfuse {
@@ -7,10 +9,11 @@ namespace contactfuse {
 FuseLogReader::FuseLogReader(const std::string& path, std::size_t max_record_bytes)
     : path_(path), max_record_bytes_(max_record_bytes), file_(path, std::ios::binary) {
   if (!file_) throw ReadError(path + ": cannot open for reading");
-  if (file_.peek() == cfl::kMagic[0]) {  // a .cfl log: mapped, or read whole from a pipe
+  if (file_.peek() == cfl::kMagic[0]) {  // a .cfl log: mapped, or streamed from a pipe through file_
     try {
       cfl_.emplace(cfl::Reader::open_as(file_, path, path, max_record_bytes));
-      file_.close();
+      struct stat st {};
+      if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) file_.close();  // mapped
     } catch (const cfl::OpenError& e) {
       throw ReadError(e.what());
     }

@@ -126,9 +126,10 @@ py::array_t<double> points_of(const HypothesisCloudView& c) {
 class PyIntegrator {
  public:
   PyIntegrator(double voxel, double timeout, const std::string& method, std::optional<double> threshold, bool events,
-               int threads, std::size_t max_cloud_points, std::size_t max_voxels, double merge_radius)
-      : integrator_(
-            config(voxel, timeout, method, threshold, events, threads, {max_cloud_points, max_voxels}, merge_radius)) {}
+               int threads, std::size_t max_cloud_points, std::size_t max_voxels, double merge_radius,
+               std::size_t max_contacts)
+      : integrator_(config(voxel, timeout, method, threshold, events, threads, {max_cloud_points, max_voxels},
+                           merge_radius, max_contacts)) {}
 
   void declare_sources(const std::vector<std::string>& sources) { integrator_.declare_sources(sources); }
 
@@ -165,9 +166,10 @@ class PyIntegrator {
  private:
   static IntegratorConfig config(double voxel, double timeout, const std::string& method,
                                  std::optional<double> threshold, bool events, int threads,
-                                 const HypothesisSpace::Limits& limits, double merge_radius) {
+                                 const HypothesisSpace::Limits& limits, double merge_radius, std::size_t max_contacts) {
     IntegratorConfig c;
     c.condensation.merge_radius_m = merge_radius;  // validated by the Integrator
+    c.condensation.max_contacts = max_contacts;
     c.limits = limits;
     c.voxel_size_m = voxel;
     c.timeout_s = timeout;
@@ -268,16 +270,18 @@ PYBIND11_MODULE(_fusion, m) {
 
   py::class_<PyIntegrator>(m, "Integrator", "Clouds in, frames of contacts out (the `fuse` job). One thread at a time.")
       .def(py::init<double, double, const std::string&, std::optional<double>, bool, int, std::size_t, std::size_t,
-                    double>(),
+                    double, std::size_t>(),
            py::arg("voxel") = kDefaultVoxelSizeM, py::arg("timeout") = 1.0, py::arg("method") = "cluster",
            py::arg("threshold") = py::none(), py::arg("events") = false, py::arg("threads") = 0,
            py::arg("max_cloud_points") = HypothesisSpace::Limits{}.max_cloud_points,
            py::arg("max_voxels") = HypothesisSpace::Limits{}.max_voxels, py::arg("merge_radius") = 0.0,
+           py::arg("max_contacts") = CondensationConfig::kDefaultMaxContacts,
            "voxel edge [m]; timeout [s]; method cluster, centroid or threshold; threshold None = the method's "
            "default; events: track contacts and report events; threads 0 = all cores; a cloud of more than "
            "max_cloud_points points, or one that would make the space hold more than max_voxels voxels, "
            "raises InputError (nothing changed); merge_radius [m]: contacts closer than this are merged, "
-           "0 = none (fuse --merge-radius; run's config uses 0.03)")
+           "0 = none (fuse --merge-radius; run's config uses 0.03); max_contacts: contacts a frame reports, "
+           "the most massive (frame.contacts_dropped counts the rest)")
       .def("declare_sources", &PyIntegrator::declare_sources, py::arg("sources"))
       .def("add_cloud", &PyIntegrator::add_cloud, py::arg("source"), py::arg("t"), py::arg("points"),
            py::arg("likelihood"), py::arg("type") = "regular", py::arg("force") = py::none(),

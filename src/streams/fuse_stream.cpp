@@ -41,6 +41,8 @@ class FuseApplier {
           if (!out_) return false;
           ++stats_.frames;
           stats_.pending_clouds = 0;
+          stats_.frames_dropping_contacts += frame->contacts_dropped > 0 ? 1 : 0;
+          stats_.contacts_dropped += frame->contacts_dropped;
         } else {
           ++stats_.pending_clouds;
         }

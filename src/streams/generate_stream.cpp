@@ -149,6 +149,8 @@ class Job {
             if (on_frame_) written_frame = std::move(*fused);
             ++stats_.frames;
             stats_.pending_clouds = 0;
+            stats_.frames_dropping_contacts += fused->contacts_dropped > 0 ? 1 : 0;
+            stats_.contacts_dropped += fused->contacts_dropped;
           } else {
             ++stats_.pending_clouds;
           }

@@ -83,7 +83,10 @@ LogInput LogInput::open(const std::string& path, std::size_t max_record_bytes) {
   try {
     if (in->peek() == cfl::kMagic[0]) {
       impl->cfl.emplace(cfl::Reader::open_as(*in, path, impl->name, max_record_bytes));
-      if (impl->file.is_open()) impl->file.close();
+      // A regular file was mapped: its stream is not needed. A FIFO given by name is read through it.
+      struct stat file {};
+      if (impl->file.is_open() && path != "-" && ::stat(path.c_str(), &file) == 0 && S_ISREG(file.st_mode))
+        impl->file.close();
     } else {
       impl->text = in;
     }

@@ -100,6 +100,18 @@ TEST(CApi, AFrameOfMoreThanItsContactLimitCountsWhatItLeftOut) {
   EXPECT_EQ(cf_frame_contacts_dropped(fuser), 76u);
   EXPECT_EQ(cf_frame_contacts_dropped(nullptr), 0u);
   cf_integrator_destroy(fuser);
+
+  EXPECT_EQ(config.max_contacts, 1024u) << "cf_config_default";
+  config.max_contacts = 10;
+  ASSERT_EQ(cf_integrator_create(&config, &fuser), CF_OK) << cf_last_error();
+  ASSERT_EQ(cf_add_cloud(fuser, &cloud, nullptr), CF_OK) << cf_last_error();
+  ASSERT_EQ(cf_take_frame(fuser), CF_OK);
+  EXPECT_EQ(cf_frame_contact_count(fuser), 10u);
+  EXPECT_EQ(cf_frame_contacts_dropped(fuser), 1090u);
+  cf_integrator_destroy(fuser);
+  config.max_contacts = 0;
+  EXPECT_EQ(cf_integrator_create(&config, &fuser), CF_INVALID_INPUT);
+  EXPECT_NE(std::string(cf_last_error()).find("max_contacts"), std::string::npos) << cf_last_error();
 }
 
 TEST(CApi, BadConfigAndNullArgumentsAreStatusesWithMessages) {

@@ -9,9 +9,11 @@ through GNU time (getrusage of that child alone), and must stay under the docume
     space holds one cloud a source, so the peak is within 64 MB of the peak after 1 000 clouds;
   - a first view of 1.2 M points (the range generator's OGM): under 600 MB, as docs/generators.md
     measures;
+  - a .cfl log of 200 clouds (128 MB) piped into `fuse -`: read chunk by chunk, under half its size;
   - a record over the limit (a 100 MB line) is rejected without being held: under 200 MB;
   - the voxel limit's worst case: a cloud of 2^22 isolated voxels (the default max_voxels), each
-    its own cluster: the frame reports the 1024 most massive (max_contacts) and counts the rest,
+    its own cluster: the frame reports the 1024 most massive (max_contacts) and counts the rest, and
+    the summary line counts them too,
     under 2.2 GB (6 GB and 3.1 GB measured before max_contacts, every voxel a contact);
   - a 10,000-link chain with 1e6 spheres (a 40 MB sphere file): refused before it is parsed, under
     200 MB (the chain's URDF takes 85); with 100 000 spheres (the limit) it loads, under 1 GB; a
@@ -162,6 +164,26 @@ def main():
         long_line = os.path.join(work, "long.jsonl")
         with open(long_line, "w") as f:
             f.write('{"t": 0, "source": "a", "points": [' + "[0.1, 0.1, 0.3]," * 7000000 + '[0, 0, 0]], "likelihood": 0.5}\n')
+        # A .cfl log on standard input is read chunk by chunk: 200 clouds of 20 000 points (128 MB),
+        # piped, take what one cloud does, not the whole log.
+        piped = os.path.join(work, "piped.jsonl")
+        points = ",".join(f"[{rng.uniform(0, 0.2):.4f},{rng.uniform(0, 0.2):.4f},0.3]" for _ in range(20000))
+        with open(piped, "w") as f:
+            for k in range(200):
+                f.write(f'{{"t": {k * 0.01:.2f}, "source": "a", "likelihood": 0.5, "points": [{points}]}}\n')
+        code = subprocess.run([CLI, "convert", piped, piped + ".cfl"], capture_output=True).returncode
+        check(code == 0, f"converting the piped log: exit {code}")
+        size_mb = os.path.getsize(piped + ".cfl") / 2**20
+        os.remove(piped)
+        with tempfile.NamedTemporaryFile("r") as rss, open(piped + ".cfl", "rb") as stdin:
+            p = subprocess.run(["/usr/bin/time", "-f", "%M", "-o", rss.name, CLI, "fuse", "-", "-o", "/dev/null"],
+                               stdin=stdin, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+            code, mb, err = p.returncode, int(open(rss.name).read().split()[-1]) / 1024.0, p.stderr.decode()
+        print(f"a {size_mb:.0f} MB .cfl log on standard input: exit {code}, peak {mb:.0f} MB")
+        check(code == 0 and "200 records read" in err and mb < size_mb / 2,
+              f"a {size_mb:.0f} MB .cfl log on standard input: exit {code}, {mb:.0f} MB (bound {size_mb / 2:.0f})\n{err[-300:]}")
+        os.remove(piped + ".cfl")
+
         code, mb, err = peak_mb(["fuse", long_line])
         print(f"a 100 MB line: exit {code}, peak {mb:.0f} MB")
         check(code == 1 and "the limit is" in err and mb < 200, f"a 100 MB line: exit {code}, {mb:.0f} MB (bound 200)\n{err[-300:]}")
@@ -185,6 +207,8 @@ def main():
         dropped = json.loads(frames.splitlines()[0]).get("contacts_dropped") if frames else None
         check(code == 0 and reported == 1024 and dropped == n - 1024 and mb < 2200,
               f"2^22 isolated voxels: exit {code}, {reported} contacts, {dropped} dropped, {mb:.0f} MB (bound 2200)\n{err[-300:]}")
+        check(f"1 frames had more than 1024 contacts and left out their {n - 1024} least massive" in err,
+              f"2^22 isolated voxels: the summary line does not count the dropped contacts\n{err[-300:]}")
         os.remove(wide + ".cfl")
         frames = None
 

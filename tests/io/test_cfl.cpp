@@ -293,6 +293,57 @@ TEST(Cfl, AChunkOverTheLimitIsHandedOutUnreadAndReadingGoesOn) {
   EXPECT_GE(over, 1u);
 }
 
+/// What a reader hands out, chunk by chunk, and its damage without the part that says how much was
+/// left unread (a stream does not know).
+std::vector<std::string> everything_read(Reader r) {
+  std::vector<std::string> seen;
+  Chunk c;
+  while (r.next(c))
+    seen.push_back(std::to_string(static_cast<int>(c.kind)) + " " + std::to_string(c.number) + " " +
+                   std::to_string(c.offset) + " " + std::to_string(c.raw_bytes) + " " +
+                   std::string(reinterpret_cast<const char*>(c.payload.data()), c.payload.size()));
+  if (r.damage()) seen.push_back("damage: " + r.damage()->substr(0, r.damage()->find("; the ")));
+  if (r.damage() && r.header_damaged()) seen.back() = "damage: " + r.damage()->substr(0, r.damage()->find("; none "));
+  return seen;
+}
+
+TEST(Cfl, AStreamIsReadChunkByChunkAsTheSameBytesInMemory) {
+  // Clean logs stored and compressed, cut every 61 bytes, a byte flipped in 300 places, a tiny limit:
+  // the stream reader hands out the same chunks and finds the same damage as the reader of bytes.
+  std::vector<std::pair<std::string, std::size_t>> cases;  // bytes, limit
+  for (const int level : {0, 3}) {
+    const std::string bytes = write_log(clouds(10), level);
+    cases.emplace_back(bytes, kLimit);
+    cases.emplace_back(bytes, 64);
+    for (std::size_t cut = 0; cut < bytes.size(); cut += 61) cases.emplace_back(bytes.substr(0, cut), kLimit);
+    std::mt19937 rng(11 + level);
+    for (int trial = 0; trial < 150; ++trial) {
+      std::string damaged = bytes;
+      const std::size_t at = rng() % bytes.size();
+      damaged[at] = static_cast<char>(damaged[at] ^ (1 << (rng() % 8)));
+      cases.emplace_back(damaged, trial % 5 == 0 ? 64 : kLimit);
+    }
+  }
+  std::size_t damaged_cases = 0;
+  for (const auto& [bytes, limit] : cases) {
+    if (bytes.empty() || bytes[0] != static_cast<char>(cfl::kMagic[0])) continue;  // not .cfl: refused alike
+    const auto* p = reinterpret_cast<const std::byte*>(bytes.data());
+    std::vector<std::string> in_memory, streamed;
+    try {
+      in_memory = everything_read(Reader::from_bytes(std::vector<std::byte>(p, p + bytes.size()), "log.cfl", limit));
+    } catch (const cfl::OpenError& e) {
+      std::istringstream in(bytes);
+      EXPECT_THROW((void)Reader::from_stream(in, "log.cfl", limit), cfl::OpenError) << e.what();
+      continue;
+    }
+    std::istringstream in(bytes);
+    streamed = everything_read(Reader::from_stream(in, "log.cfl", limit));
+    EXPECT_EQ(streamed, in_memory) << bytes.size() << " bytes, limit " << limit;
+    damaged_cases += !in_memory.empty() && in_memory.back().rfind("damage: ", 0) == 0;
+  }
+  EXPECT_GT(damaged_cases, 200u) << "the cases hold damage of every kind";
+}
+
 TEST(Cfl, MalformedPayloadsAreRejectedWithAReason) {
   // Well-formed chunks (valid checksums) whose payloads do not hold their records.
   HypothesisCloud c;

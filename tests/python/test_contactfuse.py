@@ -147,6 +147,12 @@ def test_a_frame_past_its_contact_limit_counts_what_it_left_out():
     assert len(frame.contacts) == 1024 and frame.contacts_dropped == 76
     assert json.loads(frame.json)["contacts_dropped"] == 76
     assert frame.contacts[0].likelihood == pytest.approx(0.5 + 0.0001 * 1099)
+    few = cf.Integrator(max_contacts=10)
+    few.declare_sources(["a"])
+    frame = few.add_cloud("a", 0.0, points, 0.5 + 0.0001 * i)
+    assert len(frame.contacts) == 10 and frame.contacts_dropped == 1090
+    with pytest.raises(cf.InputError, match="max_contacts"):
+        cf.Integrator(max_contacts=0)
 
 
 def test_bad_input_raises_the_clis_message(tmp_path):

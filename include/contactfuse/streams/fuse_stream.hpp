@@ -19,6 +19,9 @@ struct FuseStats {
   std::size_t frames = 0;  ///< frames written
   std::size_t pending_clouds = 0;  ///< clouds fused after the last frame (no frame rule met since)
   std::size_t failed_frames = 0;  ///< clouds fused whose frame could not be built (out of memory)
+  /// Frames that had more contacts than CondensationConfig::max_contacts, and the contacts they left
+  /// out (each such frame says how many in "contacts_dropped").
+  std::size_t frames_dropping_contacts = 0, contacts_dropped = 0;
   bool write_failed = false;  ///< the output stream failed; reading stopped there
   bool damaged = false;  ///< a .cfl log ended at damage (reported on the error stream)
 };

@@ -35,6 +35,8 @@ struct GenerateStats {
   std::size_t clouds = 0;  ///< clouds generated
   std::size_t failures = 0;  ///< generator runs that could not use their input (printed)
   std::size_t frames = 0;  ///< run: frames written
+  /// run: frames over CondensationConfig::max_contacts, and the contacts they left out.
+  std::size_t frames_dropping_contacts = 0, contacts_dropped = 0;
   std::size_t pending_clouds = 0;  ///< run: clouds after the last frame that completed none
   std::size_t dropped_points = 0;  ///< points of PCD files without depth (NaN: an organised cloud's holes)
   bool write_failed = false;  ///< the output stream failed; reading stopped there
