@@ -20,5 +20,5 @@ add_dependencies(contactfuse_bench contactfuse_cli)  # the latency benchmark run
 
 # The soak's in-process stream (scripts/soak.py; CTest soak.memory_is_flat at test size).
 add_executable(contactfuse_soak_stream soak_stream.cpp)
-target_include_directories(contactfuse_soak_stream PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(contactfuse_soak_stream PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/kernels ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(contactfuse_soak_stream PRIVATE contactfuse_io contactfuse_warnings)

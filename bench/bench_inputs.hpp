@@ -13,6 +13,19 @@ namespace contactfuse::bench {
 
 inline constexpr double kVoxelM = 0.005;
 
+/// n hypotheses of `source` around (cx, 0.1, 0.3), normally spread by spread_m, each of likelihood p:
+/// one generator's cloud around a contact (the stream benchmarks and the soak).
+inline HypothesisCloud gaussian_blob(const std::string& source, HypothesisType type, std::size_t n, double spread_m,
+                                     double p, std::mt19937_64& rng, double cx) {
+  std::normal_distribution<double> d(0.0, spread_m);
+  HypothesisCloud c;
+  c.source = source;
+  c.type = type;
+  c.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) c.push_back(cx + d(rng), 0.1 + d(rng), 0.3 + d(rng), p);
+  return c;
+}
+
 /// n hypotheses spread so that they fill about n / 2 voxels of a cube (two per voxel on average, as a
 /// dense generator cloud does), likelihood in (0, 0.5].
 inline HypothesisCloud random_cloud(std::size_t n, const std::string& source, std::uint64_t seed) {

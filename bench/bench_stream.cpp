@@ -16,6 +16,7 @@
 #include <random>
 #include <sstream>
 
+#include "bench_inputs.hpp"
 #include "contactfuse/core/integrator.hpp"
 #include "fusion/union_find.hpp"
 #include "grid/morton.hpp"
@@ -26,27 +27,16 @@
 namespace contactfuse::bench {
 namespace {
 
-HypothesisCloud blob(const std::string& source, HypothesisType type, std::size_t n, double spread_m, double p,
-                     std::mt19937_64& rng, double cx) {
-  std::normal_distribution<double> d(0.0, spread_m);
-  HypothesisCloud c;
-  c.source = source;
-  c.type = type;
-  c.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) c.push_back(cx + d(rng), 0.1 + d(rng), 0.3 + d(rng), p);
-  return c;
-}
-
 /// A small pool of pre-made frames of the stream, so that generating input is not timed.
 std::vector<std::array<HypothesisCloud, 4>> stream_frames() {
   std::mt19937_64 rng(1);
   std::vector<std::array<HypothesisCloud, 4>> frames;
   for (int f = 0; f < 32; ++f) {
     const double cx = 0.4 + 0.001 * f;
-    frames.push_back({blob("tactile", HypothesisType::kRegular, 64, 0.004, 0.6, rng, cx),
-                      blob("force_torque", HypothesisType::kRegular, 400, 0.02, 1.0 / 400, rng, cx),
-                      blob("simulator", HypothesisType::kSupport, 200, 0.006, 0.5, rng, cx),
-                      blob("free_space", HypothesisType::kNull, 100, 0.01, 1.0, rng, cx + 0.05)});
+    frames.push_back({gaussian_blob("tactile", HypothesisType::kRegular, 64, 0.004, 0.6, rng, cx),
+                      gaussian_blob("force_torque", HypothesisType::kRegular, 400, 0.02, 1.0 / 400, rng, cx),
+                      gaussian_blob("simulator", HypothesisType::kSupport, 200, 0.006, 0.5, rng, cx),
+                      gaussian_blob("free_space", HypothesisType::kNull, 100, 0.01, 1.0, rng, cx + 0.05)});
   }
   return frames;
 }

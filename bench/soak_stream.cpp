@@ -23,12 +23,14 @@
 #include <string>
 #include <vector>
 
+#include "bench_inputs.hpp"
 #include "contactfuse/core/integrator.hpp"
 #include "io/frame_writer.hpp"
 
 namespace {
 
 using namespace contactfuse;
+using bench::gaussian_blob;
 
 /// The resident set size now [KiB], from /proc/self/statm.
 double rss_kib() {
@@ -36,17 +38,6 @@ double rss_kib() {
   double pages = 0, resident = 0;
   statm >> pages >> resident;
   return resident * static_cast<double>(::sysconf(_SC_PAGESIZE)) / 1024.0;
-}
-
-HypothesisCloud blob(const char* source, HypothesisType type, std::size_t n, double spread_m, double p,
-                     std::mt19937_64& rng, double cx) {
-  std::normal_distribution<double> d(0.0, spread_m);
-  HypothesisCloud c;
-  c.source = source;
-  c.type = type;
-  c.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) c.push_back(cx + d(rng), 0.1 + d(rng), 0.3 + d(rng), p);
-  return c;
 }
 
 }  // namespace
@@ -70,10 +61,10 @@ int main(int argc, char** argv) {
   std::vector<std::array<HypothesisCloud, 4>> pool;
   for (int k = 0; k < 200; ++k) {
     const double cx = 0.4 + 0.0002 * k;
-    pool.push_back({blob("tactile", HypothesisType::kRegular, 64, 0.004, 0.6, rng, cx),
-                    blob("force_torque", HypothesisType::kRegular, 400, 0.02, 1.0 / 400, rng, cx),
-                    blob("simulator", HypothesisType::kSupport, 200, 0.006, 0.5, rng, cx),
-                    blob("free_space", HypothesisType::kNull, 100, 0.01, 1.0, rng, cx + 0.05)});
+    pool.push_back({gaussian_blob("tactile", HypothesisType::kRegular, 64, 0.004, 0.6, rng, cx),
+                    gaussian_blob("force_torque", HypothesisType::kRegular, 400, 0.02, 1.0 / 400, rng, cx),
+                    gaussian_blob("simulator", HypothesisType::kSupport, 200, 0.006, 0.5, rng, cx),
+                    gaussian_blob("free_space", HypothesisType::kNull, 100, 0.01, 1.0, rng, cx + 0.05)});
   }
   std::string line;
   std::uint64_t digest = 1469598103934665603ull;  // FNV-1a 64 over every frame's JSON line

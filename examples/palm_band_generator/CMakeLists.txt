@@ -5,6 +5,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(palm_band_generator CXX)
 set(CMAKE_CXX_STANDARD 20)
-find_package(contactfuse 0.2 REQUIRED COMPONENTS io)  # the run job; it brings generators, model, core
+find_package(contactfuse 0.3 REQUIRED COMPONENTS io)  # the run job; it brings generators, model, core
 add_executable(palm_band main.cpp palm_band_generator.cpp)
 target_link_libraries(palm_band PRIVATE contactfuse::io)

@@ -76,6 +76,30 @@ std::optional<std::string> check_file_header(std::span<const std::byte> data, co
   return std::nullopt;
 }
 
+/// A chunk header's fields (docs/formats.md, "Binary logs").
+struct ChunkHead {
+  std::uint32_t kind, codec;
+  std::uint64_t stored, raw, checksum;
+};
+
+ChunkHead parse_chunk_head(const std::byte* head) {
+  return {load<std::uint32_t>(head), load<std::uint32_t>(head + 4), load<std::uint64_t>(head + 8),
+          load<std::uint64_t>(head + 16), load<std::uint64_t>(head + 24)};
+}
+
+/// What is wrong with the header's codec and sizes on their own, or nothing.
+std::optional<std::string> chunk_head_problem(const ChunkHead& h) {
+  if (h.codec != static_cast<std::uint32_t>(Codec::kStored) && h.codec != static_cast<std::uint32_t>(Codec::kZstd))
+    return "unknown codec " + std::to_string(h.codec) + " in the chunk header (damaged?)";
+  if (h.codec == static_cast<std::uint32_t>(Codec::kStored) && h.raw != h.stored)
+    return std::string("a stored chunk whose two sizes differ (damaged)");
+  return std::nullopt;
+}
+
+std::string checksum_mismatch(std::uint64_t stored, std::uint64_t computed) {
+  return "checksum mismatch (stored " + hex(stored) + ", computed " + hex(computed) + "): the chunk is damaged";
+}
+
 }  // namespace
 
 const char* to_string(Content content) { return content == Content::kClouds ? "hypothesis-cloud log" : "sensor log"; }
@@ -204,22 +228,16 @@ bool Reader::next(Chunk& out) {
                 "truncated: " + std::to_string(left) + " bytes where a " + std::to_string(kChunkHeaderBytes) +
                     "-byte chunk header was due");
   const std::byte* head = data_.data() + at;
-  const auto kind = load<std::uint32_t>(head), codec = load<std::uint32_t>(head + 4);
-  const auto stored = load<std::uint64_t>(head + 8), raw = load<std::uint64_t>(head + 16);
-  const auto checksum = load<std::uint64_t>(head + 24);
-  if (codec != static_cast<std::uint32_t>(Codec::kStored) && codec != static_cast<std::uint32_t>(Codec::kZstd))
-    return fail(number, at, "unknown codec " + std::to_string(codec) + " in the chunk header (damaged?)");
-  if (codec == static_cast<std::uint32_t>(Codec::kStored) && raw != stored)
-    return fail(number, at, "a stored chunk whose two sizes differ (damaged)");
+  const ChunkHead h = parse_chunk_head(head);
+  const std::uint64_t stored = h.stored;
+  if (const auto problem = chunk_head_problem(h)) return fail(number, at, *problem);
   if (stored > left - kChunkHeaderBytes)
     return fail(number, at,
                 "truncated: the chunk needs " + std::to_string(stored) + " payload bytes, " +
                     std::to_string(left - kChunkHeaderBytes) + " remain");
   const std::byte* payload = head + kChunkHeaderBytes;
   const std::uint64_t want = XXH3_64bits_withSeed(payload, stored, XXH3_64bits(head, 24));
-  if (want != checksum)
-    return fail(number, at,
-                "checksum mismatch (stored " + hex(checksum) + ", computed " + hex(want) + "): the chunk is damaged");
+  if (want != h.checksum) return fail(number, at, checksum_mismatch(h.checksum, want));
   const std::uint64_t end = std::min<std::uint64_t>(at + kChunkHeaderBytes + padded(stored), data_.size());
   for (const std::byte* p = payload + stored; p < data_.data() + end; ++p)
     if (*p != std::byte{0}) return fail(number, at, "non-zero padding after the payload (damaged)");
@@ -234,6 +252,11 @@ bool Reader::next(Chunk& out) {
     if (upto > released_) madvise(static_cast<char*>(mapping_->address) + released_, upto - released_, MADV_DONTNEED);
     released_ = upto;
   }
+  return hand_out(out, number, at, h.kind, h.codec, stored, h.raw, payload);
+}
+
+bool Reader::hand_out(Chunk& out, std::uint64_t number, std::uint64_t at, std::uint32_t kind, std::uint32_t codec,
+                      std::uint64_t stored, std::uint64_t raw, const std::byte* payload) {
   out.kind = static_cast<ChunkKind>(kind);
   out.number = number;
   out.offset = at;
@@ -246,20 +269,20 @@ bool Reader::next(Chunk& out) {
   }
   if (codec == static_cast<std::uint32_t>(Codec::kStored)) {
     out.payload = {payload, stored};
-  } else {
-    if (zstd_ == nullptr && (zstd_ = ZSTD_createDCtx()) == nullptr) throw std::bad_alloc();
-    const unsigned long long size = ZSTD_getFrameContentSize(payload, stored);
-    if (size != raw) return fail(number, at, "the zstd frame does not declare the chunk's size " + std::to_string(raw));
-    try {
-      unpacked_.resize(raw / 8 + 1);
-    } catch (const std::bad_alloc&) {
-      return fail(number, at, "out of memory unpacking the chunk's " + std::to_string(raw) + " bytes");
-    }
-    const std::size_t got = ZSTD_decompressDCtx(static_cast<ZSTD_DCtx*>(zstd_), unpacked_.data(), raw, payload, stored);
-    if (ZSTD_isError(got) || got != raw)
-      return fail(number, at, std::string("zstd: ") + (ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short output"));
-    out.payload = {reinterpret_cast<const std::byte*>(unpacked_.data()), raw};
+    return true;
   }
+  if (zstd_ == nullptr && (zstd_ = ZSTD_createDCtx()) == nullptr) throw std::bad_alloc();
+  const unsigned long long size = ZSTD_getFrameContentSize(payload, stored);
+  if (size != raw) return fail(number, at, "the zstd frame does not declare the chunk's size " + std::to_string(raw));
+  try {
+    unpacked_.resize(raw / 8 + 1);
+  } catch (const std::bad_alloc&) {
+    return fail(number, at, "out of memory unpacking the chunk's " + std::to_string(raw) + " bytes");
+  }
+  const std::size_t got = ZSTD_decompressDCtx(static_cast<ZSTD_DCtx*>(zstd_), unpacked_.data(), raw, payload, stored);
+  if (ZSTD_isError(got) || got != raw)
+    return fail(number, at, std::string("zstd: ") + (ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short output"));
+  out.payload = {reinterpret_cast<const std::byte*>(unpacked_.data()), raw};
   return true;
 }
 
@@ -278,13 +301,9 @@ bool Reader::next_streamed(Chunk& out) {
     return fail(number, at,
                 "truncated: " + std::to_string(got) + " bytes where a " + std::to_string(kChunkHeaderBytes) +
                     "-byte chunk header was due");
-  const auto kind = load<std::uint32_t>(head), codec = load<std::uint32_t>(head + 4);
-  const auto stored = load<std::uint64_t>(head + 8), raw = load<std::uint64_t>(head + 16);
-  const auto checksum = load<std::uint64_t>(head + 24);
-  if (codec != static_cast<std::uint32_t>(Codec::kStored) && codec != static_cast<std::uint32_t>(Codec::kZstd))
-    return fail(number, at, "unknown codec " + std::to_string(codec) + " in the chunk header (damaged?)");
-  if (codec == static_cast<std::uint32_t>(Codec::kStored) && raw != stored)
-    return fail(number, at, "a stored chunk whose two sizes differ (damaged)");
+  const ChunkHead h = parse_chunk_head(head);
+  const std::uint64_t stored = h.stored, raw = h.raw;
+  if (const auto problem = chunk_head_problem(h)) return fail(number, at, *problem);
   // Kept whole only when it is handed out and fits the limit (a zstd frame of a chunk within it is
   // smaller than the limit plus zstd's bound); otherwise checked in blocks and dropped.
   const bool keep = raw <= max_chunk_bytes_ && stored <= ZSTD_compressBound(max_chunk_bytes_);
@@ -309,49 +328,18 @@ bool Reader::next_streamed(Chunk& out) {
     return fail(
         number, at,
         "truncated: the chunk needs " + std::to_string(stored) + " payload bytes, " + std::to_string(read) + " remain");
-  if (want != checksum)
-    return fail(number, at,
-                "checksum mismatch (stored " + hex(checksum) + ", computed " + hex(want) + "): the chunk is damaged");
+  if (want != h.checksum) return fail(number, at, checksum_mismatch(h.checksum, want));
   std::byte padding[kAlignment];
   const std::size_t pad = padded(stored) - stored, pad_got = read_stream(padding, pad);
   for (std::size_t i = 0; i < pad_got; ++i)
     if (padding[i] != std::byte{0}) return fail(number, at, "non-zero padding after the payload (damaged)");
   if (pad_got < pad) return fail(number, at, "truncated in the chunk's padding");
 
-  out.kind = static_cast<ChunkKind>(kind);
-  out.number = number;
-  out.offset = at;
-  out.raw_bytes = raw;
-  position_ = at + kChunkHeaderBytes + padded(stored);
-  number_ = number;
-  if (raw > max_chunk_bytes_) {  // a whole chunk, only too big: the caller rejects it unread, as a long line
-    out.payload = {};
-    return true;
-  }
-  if (!keep)
+  if (!keep && raw <= max_chunk_bytes_)
     return fail(number, at,
                 "a zstd frame of " + std::to_string(stored) + " bytes for " + std::to_string(raw) +
                     " bytes of content (damaged)");
-  const auto* payload = reinterpret_cast<const std::byte*>(window_.data());
-  if (codec == static_cast<std::uint32_t>(Codec::kStored)) {
-    out.payload = {payload, stored};
-    return true;
-  }
-  if (zstd_ == nullptr && (zstd_ = ZSTD_createDCtx()) == nullptr) throw std::bad_alloc();
-  const unsigned long long size = ZSTD_getFrameContentSize(payload, stored);
-  if (size != raw) return fail(number, at, "the zstd frame does not declare the chunk's size " + std::to_string(raw));
-  try {
-    unpacked_.resize(raw / 8 + 1);
-  } catch (const std::bad_alloc&) {
-    return fail(number, at, "out of memory unpacking the chunk's " + std::to_string(raw) + " bytes");
-  }
-  const std::size_t unpacked =
-      ZSTD_decompressDCtx(static_cast<ZSTD_DCtx*>(zstd_), unpacked_.data(), raw, payload, stored);
-  if (ZSTD_isError(unpacked) || unpacked != raw)
-    return fail(number, at,
-                std::string("zstd: ") + (ZSTD_isError(unpacked) ? ZSTD_getErrorName(unpacked) : "short output"));
-  out.payload = {reinterpret_cast<const std::byte*>(unpacked_.data()), raw};
-  return true;
+  return hand_out(out, number, at, h.kind, h.codec, stored, raw, reinterpret_cast<const std::byte*>(window_.data()));
 }
 
 }  // namespace contactfuse::cfl

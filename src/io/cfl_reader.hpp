@@ -91,6 +91,9 @@ class Reader {
   bool shrunk(std::uint64_t number, std::uint64_t at);
   /// next() of a stream: the chunk read in, with the checks a mapped chunk gets.
   bool next_streamed(Chunk& out);
+  /// The checked chunk handed out: its payload as stored, or unpacked (zstd), or empty over the limit.
+  bool hand_out(Chunk& out, std::uint64_t number, std::uint64_t at, std::uint32_t kind, std::uint32_t codec,
+                std::uint64_t stored, std::uint64_t raw, const std::byte* payload);
   /// Up to `n` bytes of the stream into `to`; how many there were before its end (or a read error).
   std::size_t read_stream(std::byte* to, std::size_t n);
 

@@ -2,7 +2,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(contactfuse_consumer C CXX)
 set(CMAKE_CXX_STANDARD 20)
-find_package(contactfuse 0.2 REQUIRED)
+find_package(contactfuse 0.3 REQUIRED)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE contactfuse::contactfuse)
 # The C API through the same package: contactfuse::c is libcontactfuse.so.

@@ -9,7 +9,7 @@ set(layers core model generators io sim)
 if(NOT COMPONENT IN_LIST layers)
   message(FATAL_ERROR "-DCOMPONENT= one of ${layers}")
 endif()
-find_package(contactfuse 0.2 REQUIRED COMPONENTS ${COMPONENT})
+find_package(contactfuse 0.3 REQUIRED COMPONENTS ${COMPONENT})
 # What each layer brings in (contactfuseConfig.cmake): a package found for a layer above is a defect.
 set(packages_model urdfdom yaml-cpp embree tinyobjloader)
 set(packages_io nlohmann_json simdjson octomap)
