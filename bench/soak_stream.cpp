@@ -74,15 +74,14 @@ int main(int argc, char** argv) {
   for (long long f = 1; f <= frames; ++f) {
     const long long phase = f % 400;
     std::array<HypothesisCloud, 4>& clouds = pool[static_cast<std::size_t>(phase < 200 ? phase : 399 - phase)];
-    std::optional<Frame> frame;
     for (HypothesisCloud& c : clouds) {
       c.t_s = (t += 0.001);
-      frame = integrator.add_cloud(c);
-    }
-    if (frame) {
-      line.clear();
-      append_frame_json(line, *frame, true);
-      for (const char ch : line) digest = (digest ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+      // Whichever cloud completes a frame, every frame is hashed.
+      if (const std::optional<Frame> frame = integrator.add_cloud(c)) {
+        line.clear();
+        append_frame_json(line, *frame, true);
+        for (const char ch : line) digest = (digest ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+      }
     }
     if (f % every == 0) {
       const double rss = rss_kib();

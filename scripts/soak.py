@@ -80,8 +80,9 @@ def run(build, rounds):
     with tempfile.TemporaryDirectory() as folder:
         log, sensor_frames = long_log(folder, rounds)
         start = time.monotonic()
+        err_file = open(os.path.join(folder, "run.err"), "w+", encoding="utf-8")  # a pipe left unread could fill
         process = subprocess.Popen([cli, "run", log, "--robot", os.path.join(DATA, "robot"), "-o",
-                                    os.path.join(folder, "frames.jsonl")], stderr=subprocess.PIPE, text=True)
+                                    os.path.join(folder, "frames.jsonl")], stderr=err_file, text=True)
         samples = []  # (seconds, RSS KiB)
         while process.poll() is None:
             try:
@@ -93,7 +94,9 @@ def run(build, rounds):
                 pass
             time.sleep(0.02)
         seconds = time.monotonic() - start
-        err = process.stderr.read()
+        err_file.seek(0)
+        err = err_file.read()
+        err_file.close()
         if process.returncode != 0:
             print(f"run: FAILED: exit {process.returncode}: {err.strip().splitlines()[-1] if err.strip() else ''}")
             return False
@@ -101,11 +104,13 @@ def run(build, rounds):
         print(f"run: FAILED: only {len(samples)} samples of its memory; make the log longer")
         return False
     rss_10 = next(rss for t, rss in samples if t >= 0.1 * seconds)
-    rss_end, peak = samples[-1][1], max(rss for _, rss in samples)
+    # The largest sample after 10 %: the last one may be taken while the process exits and frees.
+    rss_end = max(rss for t, rss in samples if t >= 0.1 * seconds)
+    peak = max(rss for _, rss in samples)
     ok = flat(rss_10, rss_end)
     print(f"run: {rounds} rounds, {sensor_frames} sensor frames in {seconds:.1f} s "
           f"({sensor_frames / seconds:.0f} sensor frames/s), RSS at 10 % {rss_10 / 1024:.1f} MiB, at the end "
-          f"{rss_end / 1024:.1f} MiB, peak {peak / 1024:.1f} MiB, growth {(rss_end - rss_10) / 1024:.2f} MiB"
+          f"{rss_end / 1024:.1f} MiB (the largest after 10 %), peak {peak / 1024:.1f} MiB, growth {(rss_end - rss_10) / 1024:.2f} MiB"
           + ("" if ok else "; FAILED: memory grew after the warm-up"))
     return ok
 

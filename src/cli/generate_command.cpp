@@ -459,11 +459,8 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
     for (fs::directory_iterator it(*args.out_dir, ignored), end; !ignored && it != end; it.increment(ignored))
       if (it->path().filename().string().rfind(summary_path.filename().string() + ".partial-", 0) == 0)
         fs::remove(it->path(), ignored);
-  } else {
-    // A batch started anew: an earlier summary must not pass for this one's if it is killed.
-    std::error_code ignored;
-    fs::remove(summary_path, ignored);
   }
+  options.summary = summary_path.string();  // run_logs removes an earlier one when starting anew
   // Ctrl-C or a scheduler's SIGTERM: finished logs keep their outputs, running ones stop and lose
   // theirs, and the summary below still says which is which.
   options.stop = &batch_stop;

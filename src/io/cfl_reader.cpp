@@ -93,6 +93,12 @@ std::optional<std::string> chunk_head_problem(const ChunkHead& h) {
     return "unknown codec " + std::to_string(h.codec) + " in the chunk header (damaged?)";
   if (h.codec == static_cast<std::uint32_t>(Codec::kStored) && h.raw != h.stored)
     return std::string("a stored chunk whose two sizes differ (damaged)");
+  // The writer's one zstd frame is never larger than zstd's bound for its content; a larger one is
+  // damage, found before its bytes are read (a stream cannot read up to 2^64 of them to find out).
+  if (h.codec == static_cast<std::uint32_t>(Codec::kZstd) && h.raw <= std::uint64_t{1} << 48 &&
+      h.stored > ZSTD_compressBound(static_cast<std::size_t>(h.raw)))
+    return "a zstd frame of " + std::to_string(h.stored) + " bytes for " + std::to_string(h.raw) +
+           " bytes of content, more than zstd ever makes (damaged)";
   return std::nullopt;
 }
 
@@ -125,6 +131,7 @@ Reader& Reader::operator=(Reader&& other) noexcept {
   mapping_ = std::move(other.mapping_);
   owned_ = std::move(other.owned_);
   stream_ = std::exchange(other.stream_, nullptr);
+  read_failed_ = other.read_failed_;
   window_ = std::move(other.window_);
   data_ = other.data_;  // a vector's buffer moves with it, so the span stays valid
   name_ = std::move(other.name_);
@@ -296,7 +303,10 @@ bool Reader::next_streamed(Chunk& out) {
     stream_ = nullptr;  // the end, between chunks: a whole log
     return false;
   }
-  if (stream_->bad()) return fail(number, at, "read error");
+  if (stream_->bad()) {
+    read_failed_ = true;
+    return fail(number, at, "read error");
+  }
   if (got < kChunkHeaderBytes)
     return fail(number, at,
                 "truncated: " + std::to_string(got) + " bytes where a " + std::to_string(kChunkHeaderBytes) +
@@ -304,17 +314,18 @@ bool Reader::next_streamed(Chunk& out) {
   const ChunkHead h = parse_chunk_head(head);
   const std::uint64_t stored = h.stored, raw = h.raw;
   if (const auto problem = chunk_head_problem(h)) return fail(number, at, *problem);
-  // Kept whole only when it is handed out and fits the limit (a zstd frame of a chunk within it is
-  // smaller than the limit plus zstd's bound); otherwise checked in blocks and dropped.
-  const bool keep = raw <= max_chunk_bytes_ && stored <= ZSTD_compressBound(max_chunk_bytes_);
+  // Kept whole only when it is handed out (within the limit: a zstd frame of such a chunk is within
+  // zstd's bound of it, chunk_head_problem); otherwise checked in blocks and dropped.
+  const bool keep = raw <= max_chunk_bytes_;
   XXH3_state_t* state = XXH3_createState();
   if (state == nullptr) throw std::bad_alloc();
   (void)XXH3_64bits_reset_withSeed(state, XXH3_64bits(head, 24));
   std::uint64_t read = 0;
   std::byte block[1 << 16];
-  if (keep) window_.resize(stored / 8 + 1);
   while (read < stored) {
     const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(stored - read, sizeof block));
+    // The window grows with the bytes that arrive, not with what a header claims.
+    if (keep && window_.size() * 8 < read + want) window_.resize((read + want) / 8 + 1);
     std::byte* to = keep ? reinterpret_cast<std::byte*>(window_.data()) + read : block;
     const std::size_t n = read_stream(to, want);
     (void)XXH3_64bits_update(state, to, n);
@@ -323,7 +334,10 @@ bool Reader::next_streamed(Chunk& out) {
   }
   const std::uint64_t want = XXH3_64bits_digest(state);
   XXH3_freeState(state);
-  if (stream_->bad()) return fail(number, at, "read error");
+  if (stream_->bad()) {
+    read_failed_ = true;
+    return fail(number, at, "read error");
+  }
   if (read < stored)
     return fail(
         number, at,
@@ -335,10 +349,6 @@ bool Reader::next_streamed(Chunk& out) {
     if (padding[i] != std::byte{0}) return fail(number, at, "non-zero padding after the payload (damaged)");
   if (pad_got < pad) return fail(number, at, "truncated in the chunk's padding");
 
-  if (!keep && raw <= max_chunk_bytes_)
-    return fail(number, at,
-                "a zstd frame of " + std::to_string(stored) + " bytes for " + std::to_string(raw) +
-                    " bytes of content (damaged)");
   return hand_out(out, number, at, h.kind, h.codec, stored, raw, reinterpret_cast<const std::byte*>(window_.data()));
 }
 

@@ -11,7 +11,7 @@
 //   if (log.damage()) report(*log.damage());                  "byte O, chunk N: why; K bytes not read"
 //
 // Every chunk is checked before it is handed out: a complete header, a known codec, a payload inside
-// the file, its checksum, zero padding. The first chunk that fails ends the reading (its lengths
+// the file, its checksum, zero padding, a zstd frame within zstd's bound. The first chunk that fails ends the reading (its lengths
 // cannot be trusted, so nothing after it can be found) and damage() says where, so a truncated or
 // corrupted log is processed up to the damage and the rest is never skipped silently. A whole chunk
 // whose record is over the limit is handed out with an empty payload and its raw_bytes, for the caller
@@ -74,8 +74,10 @@ class Reader {
   [[nodiscard]] Content content() const { return content_; }
   /// True when the file header itself is damaged: no chunk can be read.
   [[nodiscard]] bool header_damaged() const { return header_damaged_; }
-  /// The file's size; of a stream, the bytes read so far.
-  [[nodiscard]] std::uint64_t size_bytes() const { return stream_ ? position_ : data_.size(); }
+  /// True when the log is a mapped file (its stream is not needed); false for bytes and streams.
+  [[nodiscard]] bool mapped() const { return mapping_ != nullptr; }
+  /// True when reading a stream failed (an I/O error, not damage: damage() says where it stopped).
+  [[nodiscard]] bool read_failed() const { return read_failed_; }
 
   /// The next chunk; false at the end of the file or at damage (then damage() is set).
   bool next(Chunk& out);
@@ -101,6 +103,7 @@ class Reader {
   std::vector<std::byte> owned_;
   std::istream* stream_ = nullptr;  // from_stream: read as next() asks
   std::vector<std::uint64_t> window_;  // a streamed chunk's payload, 8-byte aligned
+  bool read_failed_ = false;
   std::span<const std::byte> data_;
   std::string name_;
   std::size_t max_chunk_bytes_;

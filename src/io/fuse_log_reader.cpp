@@ -1,7 +1,5 @@
 #include "io/fuse_log_reader.hpp"
 
-#include <sys/stat.h>
-
 #include "io/cfl_records.hpp"
 
 namespace contactfuse {
@@ -12,8 +10,7 @@ FuseLogReader::FuseLogReader(const std::string& path, std::size_t max_record_byt
   if (file_.peek() == cfl::kMagic[0]) {  // a .cfl log: mapped, or streamed from a pipe through file_
     try {
       cfl_.emplace(cfl::Reader::open_as(file_, path, path, max_record_bytes));
-      struct stat st {};
-      if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) file_.close();  // mapped
+      if (cfl_->mapped()) file_.close();  // else it is read through file_
     } catch (const cfl::OpenError& e) {
       throw ReadError(e.what());
     }

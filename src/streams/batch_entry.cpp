@@ -39,6 +39,8 @@ std::string entry_json(const BatchLogResult& r) {
          ", \"sensor_frames\": " + std::to_string(r.stats.sensor_frames) +
          ", \"frames\": " + std::to_string(r.stats.frames) + ", \"failures\": " + std::to_string(r.stats.failures) +
          ", \"damaged\": " + (r.stats.damaged ? "true" : "false") + ", \"error\": " + json_quoted(r.error) +
+         ", \"frames_dropping_contacts\": " + std::to_string(r.stats.frames_dropping_contacts) +
+         ", \"contacts_dropped\": " + std::to_string(r.stats.contacts_dropped) +
          ", \"log_bytes\": " + std::to_string(k.log_bytes) + ", \"log_mtime_ns\": " + std::to_string(k.log_mtime_ns) +
          ", \"frames_bytes\": " + std::to_string(k.frames_bytes) +
          ", \"frames_xxh3\": " + json_quoted(r.output.empty() ? std::string() : hex64(k.frames_xxh3)) + "}";
@@ -71,8 +73,9 @@ std::optional<BatchLogResult> parse_entry(const std::string& text, const std::st
       !text_field("error", r.error) || !text_field("frames_xxh3", hash) || !count_field("records", r.stats.records) ||
       !count_field("rejected", r.stats.rejected) || !count_field("sensor_frames", r.stats.sensor_frames) ||
       !count_field("frames", r.stats.frames) || !count_field("failures", r.stats.failures) ||
-      !count_field("log_bytes", r.receipt.log_bytes) || !count_field("log_mtime_ns", r.receipt.log_mtime_ns) ||
-      !count_field("frames_bytes", r.receipt.frames_bytes))
+      !count_field("frames_dropping_contacts", r.stats.frames_dropping_contacts) ||
+      !count_field("contacts_dropped", r.stats.contacts_dropped) || !count_field("log_bytes", r.receipt.log_bytes) ||
+      !count_field("log_mtime_ns", r.receipt.log_mtime_ns) || !count_field("frames_bytes", r.receipt.frames_bytes))
     return std::nullopt;
   if (damaged == e.end() || !damaged->is_boolean()) {
     why = "no true/false field \"damaged\"";
@@ -108,7 +111,7 @@ std::string journal_header(const std::string& fingerprint, LogShard shard) {
 
 std::optional<std::string> parse_journal_header(const std::string& line) {
   const json h = json::parse(line, nullptr, false);
-  if (h.is_discarded() || !h.is_object() || h.value("journal", 0) != 1 || !h.contains("fingerprint") ||
+  if (h.is_discarded() || !h.is_object() || !h.contains("journal") || h["journal"] != 1 || !h.contains("fingerprint") ||
       !h["fingerprint"].is_string())
     return std::nullopt;
   return h["fingerprint"].get<std::string>();
@@ -148,7 +151,11 @@ std::optional<std::string> hash_frames(const std::string& frames, OutputReceipt&
 }
 
 std::optional<std::string> verify_entry(const BatchLogResult& entry) {
-  if (entry.output.empty()) return "it ended \"" + entry.status() + "\", without output";
+  if (entry.output.empty() || entry.interrupted || !entry.error.empty())
+    return "it ended \"" + entry.status() + "\", without output";
+  if (fs::path(entry.output).filename() != frames_file_name(entry.log))
+    return "its entry names the output '" + fs::path(entry.output).filename().string() + "', not '" +
+           frames_file_name(entry.log) + "'";
   OutputReceipt now;
   if (!stat_log(entry.log, now)) return std::string("the log cannot be read: ") + std::strerror(errno);
   if (now.log_bytes != entry.receipt.log_bytes || now.log_mtime_ns != entry.receipt.log_mtime_ns)
@@ -207,7 +214,10 @@ BatchProgress read_batch_progress(const std::string& summary_path, const std::st
     const json s = json::parse(*text, nullptr, false);
     if (s.is_discarded() || !s.is_object() || !s.contains("logs") || !s["logs"].is_array())
       throw InputError("'" + summary_path + "' is not a batch summary (docs/batch.md): remove it to start over");
-    take_fingerprint(progress, s.value("fingerprint", std::string()), summary_path);
+    const auto fingerprint = s.find("fingerprint");  // absent in a summary of an older contactfuse
+    take_fingerprint(progress,
+                     fingerprint != s.end() && fingerprint->is_string() ? fingerprint->get<std::string>() : "",
+                     summary_path);
     std::size_t n = 0;
     for (const json& e : s["logs"]) {
       ++n;

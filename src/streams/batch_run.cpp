@@ -271,6 +271,12 @@ BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescripti
   Journal journal;
   if (!options.journal.empty())
     journal.open(options.journal, batch::journal_header(options.fingerprint, options.shard), options.resume != nullptr);
+  if (!options.resume && !options.summary.empty()) {
+    // A batch started anew, its config and folder checked: an earlier summary must not pass for this
+    // one's if it is killed.
+    std::error_code ignored;
+    fs::remove(options.summary, ignored);
+  }
 
   const auto start = std::chrono::steady_clock::now();
   BatchSummary summary;
@@ -286,15 +292,15 @@ BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescripti
           for (std::size_t i = range.begin(); i != range.end(); ++i) {
             std::ostringstream messages;
             bool carried = false;
-            if (const auto e = earlier.find(logs[i]); e != earlier.end()) {
-              if (const auto why = batch::verify_entry(*e->second)) {
-                messages << logs[i] << ": its earlier output is not kept (" << *why << "): it runs again\n";
-              } else {
-                summary.logs[i] = *e->second;
-                summary.logs[i].resumed = carried = true;
-              }
-            }
             try {
+              if (const auto e = earlier.find(logs[i]); e != earlier.end()) {
+                if (const auto why = batch::verify_entry(*e->second)) {
+                  messages << logs[i] << ": its earlier output is not kept (" << *why << "): it runs again\n";
+                } else {
+                  summary.logs[i] = *e->second;
+                  summary.logs[i].resumed = carried = true;
+                }
+              }
               if (carried) {
               } else if (options.stop && options.stop->load()) {  // not started: nothing of it is written
                 summary.logs[i].log = logs[i];
@@ -309,8 +315,13 @@ BatchSummary run_logs(const std::vector<std::string>& logs, const RobotDescripti
             // Counted under the lock too, so that progress() sees 1, 2, 3, ... in order.
             const std::lock_guard<std::mutex> lock(call);
             // A carried entry is in the summary or the journal already.
-            if (!carried && !summary.logs[i].interrupted)
-              journal.append(batch::entry_json(summary.logs[i]), summary.journal_error);
+            if (!carried && !summary.logs[i].interrupted) {
+              try {
+                journal.append(batch::entry_json(summary.logs[i]), summary.journal_error);
+              } catch (const std::exception& e) {  // bad_alloc: this entry is not resumable, the batch goes on
+                if (summary.journal_error.empty()) summary.journal_error = e.what();
+              }
+            }
             done += 1, frames_done += carried ? 0 : summary.logs[i].stats.sensor_frames;
             if (options.report) options.report(summary.logs[i], messages.str());
             if (options.progress && !carried) options.progress(done, logs.size(), frames_done);

@@ -84,9 +84,7 @@ LogInput LogInput::open(const std::string& path, std::size_t max_record_bytes) {
     if (in->peek() == cfl::kMagic[0]) {
       impl->cfl.emplace(cfl::Reader::open_as(*in, path, impl->name, max_record_bytes));
       // A regular file was mapped: its stream is not needed. A FIFO given by name is read through it.
-      struct stat file {};
-      if (impl->file.is_open() && path != "-" && ::stat(path.c_str(), &file) == 0 && S_ISREG(file.st_mode))
-        impl->file.close();
+      if (impl->file.is_open() && impl->cfl->mapped()) impl->file.close();
     } else {
       impl->text = in;
     }
@@ -106,7 +104,9 @@ LogFormat LogInput::format() const {
 LogContent LogInput::cfl_content() const {
   return impl_->cfl && impl_->cfl->content() == cfl::Content::kSensors ? LogContent::kSensors : LogContent::kClouds;
 }
-bool LogInput::read_failed() const { return impl_->text != nullptr && impl_->text->bad(); }
+bool LogInput::read_failed() const {
+  return (impl_->text != nullptr && impl_->text->bad()) || (impl_->cfl && impl_->cfl->read_failed());
+}
 
 std::optional<std::string> LogInput::changed_while_read() const {
   if (!impl_->watched) return std::nullopt;

@@ -108,7 +108,8 @@ std::optional<std::string> WholeFile::commit() {
   if (error) {
     std::string why = "cannot rename '" + partial_ + "' to '" + path_ + "': " + error.message();
     std::error_code kept;
-    if (!std::filesystem::remove(partial_, kept) || kept)  // a folder made read-only refuses this too
+    std::filesystem::remove(partial_, kept);
+    if (kept)  // a folder made read-only refuses this too
       why += "; '" + partial_ + "' stays (it cannot be removed either" + (kept ? ": " + kept.message() : "") +
              "; run --resume removes a batch's)";
     committed_ = true;  // nothing more to try

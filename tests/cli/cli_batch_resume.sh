@@ -35,16 +35,20 @@ while [ "$killed" -lt "$kills" ]; do
   sleep "0.$(printf '%03d' $((RANDOM % 280 + 20)))"  # 0.02-0.3 s: most kills land with logs running
   signal=KILL
   [ $((killed % 7)) -eq 3 ] && signal=TERM  # a scheduler's stop among the kills
-  if kill -"$signal" "$pid" 2> /dev/null; then
-    killed=$((killed + 1))
-  fi
-  wait "$pid" 2> /dev/null || true
+  kill -"$signal" "$pid" 2> /dev/null || true
+  status=0
+  wait "$pid" 2> /dev/null || status=$?
+  # A kill counts only if it ended the run (137 SIGKILL; 130 our SIGTERM handler, 143 before it); one that came
+  # after the batch had finished (0) does not.
+  case "$status" in 137 | 130 | 143) killed=$((killed + 1)) ;; esac
 done
 run --out-dir "$out" --resume 2> "$dir/last.err" || fail "the last resume: $(tail -3 "$dir/last.err")"
-grep -q "carried over from the earlier run" "$dir/last.err" || fail "the last resume carried nothing over: $(tail -2 "$dir/last.err")"
+grep -q ", [1-9][0-9]* carried over from the earlier run" "$dir/last.err" \
+  || fail "the last resume carried nothing over: $(tail -1 "$dir/last.err")"
+carried=$(grep -o ", [0-9]* carried over" "$dir/last.err" | grep -o "[0-9]*")
 ! ls "$out" | grep -q 'partial\|journal' || fail "left behind: $(ls "$out" | grep 'partial\|journal')"
 diff -r "$dir/reference" "$out" > "$dir/diff" || fail "the resumed batch differs from the uninterrupted one: $(head -5 "$dir/diff")"
-echo "killed $killed times ($((attempts - killed)) runs ended before their signal): outputs and summary identical"
+echo "killed $killed times ($((attempts - killed)) runs ended before their signal); the last resume carried $carried of 80 logs over and ran the rest: outputs and summary identical"
 
 # What --resume must not keep.
 frames=$out/force_touch_05.frames.jsonl

@@ -104,6 +104,7 @@ CF_FAULT="eio:force_17.jsonl:2000" LD_PRELOAD=$faults "$cli" run "$log" --robot 
 [ "$status" -eq 2 ] && grep -q "read error on '$log' after record" "$dir/eio_single.err" \
   || fail "read error, single run: exit $status, $(tail -2 "$dir/eio_single.err")"
 [ ! -e "$dir/eio_single.jsonl" ] || fail "read error, single run: the output was kept"
+no_partials "$dir/eio"
 ! grep -q "malformed" "$dir/eio_single.err" || fail "read error, single run: the line it cut was refused as a record"
 no_partials "$dir"
 echo "read error: exit 2 naming the log and the record, its output not kept, the other logs' kept"
@@ -124,5 +125,6 @@ CF_FAULT="grow:force_05.jsonl:1000" LD_PRELOAD=$faults "$cli" run "$dir/logs" --
   || fail "growing log in a batch: exit $status, $(tail -2 "$dir/grow_batch.err")"
 [ ! -e "$dir/grow/force_05.frames.jsonl" ] && [ "$(same_as_reference "$dir/grow")" -eq 39 ] \
   || fail "growing log in a batch: the outputs"
+no_partials "$dir/grow"
 echo "growing log: exit 2 naming it, its output not kept"
 echo "cli_machine_faults: all passed"

@@ -136,6 +136,9 @@ struct BatchRunOptions {
   /// Appended with each finished log's summary entry and receipt (one JSON line, flushed to disk),
   /// so that a killed batch can be resumed; empty: no journal. Without `resume` it is started anew.
   std::string journal;
+  /// The summary file the caller writes at the end: without `resume`, an earlier one of that name is
+  /// removed once the config and the output folder are checked (empty: none).
+  std::string summary;
   LogShard shard;  ///< the share of the list these logs are, recorded in the journal
   /// What the settings that shape a log's frames hash to (the CLI's: the version, the config, the
   /// robot's files, the options); kept in the journal and the summary.
