@@ -429,10 +429,12 @@ if(CONTACTFUSE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(CONTACTFUSE_FUZZ)
-  # Coverage counters only where libFuzzer needs them: the code under fuzz. The unit tests link the
-  # same instrumented libraries (the counters cost them little); their own code, gtest's macros
-  # included, is built without.
+# The libraries' coverage counters, which guide libFuzzer into the code under fuzz. On for long fuzzing
+# (scripts/fuzz.sh of a minute or more, in build-fuzz-coverage/); off in the sanitized tree the unit
+# tests and CI's short fuzzing share (build-fuzz/), so that the tests link libraries without them:
+# there each fuzz target is guided by its own code only, and replays its corpus in full.
+option(CONTACTFUSE_FUZZ_COVERAGE "with CONTACTFUSE_FUZZ: the libraries carry libFuzzer's coverage counters" ON)
+if(CONTACTFUSE_FUZZ AND CONTACTFUSE_FUZZ_COVERAGE)
   foreach(target contactfuse_core contactfuse_model contactfuse_generators contactfuse_io contactfuse_ros
                  contactfuse_sim contactfuse_capi_objects contactfuse_c contactfuse_pipeline_c
                  contactfuse_python contactfuse_python_run)
@@ -440,5 +442,7 @@ if(CONTACTFUSE_FUZZ)
       target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
     endif()
   endforeach()
+endif()
+if(CONTACTFUSE_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

@@ -3,7 +3,8 @@
 # (tests/fuzz/corpus/<target>/: the shipped logs' records, robot files, config, a .cfl and a bag),
 # built by clang with AddressSanitizer and UndefinedBehaviorSanitizer in build-fuzz/.
 #   scripts/fuzz.sh                 20 s a target (.ci/run gives each 7 s, through scripts/sanitized.sh --ci 7)
-#   scripts/fuzz.sh 3600            an hour a target (nightly)
+#   scripts/fuzz.sh 3600            an hour a target (nightly); from 60 s on, in build-fuzz-coverage/,
+#                                   whose libraries carry libFuzzer's coverage counters
 # Each target first replays its whole seed corpus (the regression inputs among it) however short the
 # budget, then fuzzes. The two slowest targets get twice the budget, so that they run a fair number of
 # inputs: ros_bag (rosbag opens every bag, ~60 a second) and pipeline (a pipeline built per input,
@@ -14,6 +15,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-20}
+# A minute or more a target is real fuzzing: the libraries' coverage guides it (build-fuzz-coverage/).
+# Shorter is a smoke run beside the unit tests, in their tree (build-fuzz/, no counters in the libraries).
+if [ "$seconds" -ge 60 ]; then export FUZZ_COVERAGE=ON; fi
 source scripts/configure_sanitized.sh
 targets=$(cd tests/fuzz && ls fuzz_*.cpp | sed 's/^fuzz_//; s/\.cpp$//')
 built=()

@@ -23,6 +23,7 @@
 #include "contactfuse/io/run_config.hpp"
 #include "contactfuse/streams/batch_run.hpp"
 #include "contactfuse/streams/generate_stream.hpp"
+#include "util/text_format.hpp"
 
 namespace contactfuse::cli {
 namespace {
@@ -382,10 +383,11 @@ std::string batch_fingerprint(const GenerateArgs& args) {
     add_file(name, (fs::path(args.robot_dir) / name).string());
   if (args.topics_path) add_file("topics", *args.topics_path);
   const FrameOutputOptions& f = args.frame_output;
-  const auto optional_number = [](const auto& value) { return value ? std::to_string(*value) : std::string("-"); };
+  // Shortest round-trip numbers: two radii that differ in the 7th digit are two settings.
+  const auto length = [](const std::optional<double>& m) { return m ? format_number(*m) : std::string("-"); };
   text += "strict_robot " + std::to_string(args.strict_robot) + " events " + std::to_string(f.events) +
-          " track_radius_m " + optional_number(f.track_radius_m) + " move_threshold_m " +
-          optional_number(f.move_threshold_m) + " end_after_frames " + optional_number(f.end_after_frames) +
+          " track_radius_m " + length(f.track_radius_m) + " move_threshold_m " + length(f.move_threshold_m) +
+          " end_after_frames " + (f.end_after_frames ? std::to_string(*f.end_after_frames) : std::string("-")) +
           " max_record_bytes " + std::to_string(args.stream.max_record_bytes) + "\n";
   return settings_fingerprint(text);
 }
