@@ -133,7 +133,8 @@ if(contactfuse_ros_found AND Python3_EXECUTABLE)
 endif()
 add_test(NAME cli.batch_interrupted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_batch_interrupt.sh $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
 add_test(NAME cli.batch_killed_and_resumed COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_batch_resume.sh $<TARGET_FILE:contactfuse_cli> ${PROJECT_SOURCE_DIR}/data)
-set_tests_properties(cli.batch_killed_and_resumed PROPERTIES TIMEOUT 120)
+# slow: 20 kills take about 12 s; the quick check has BatchRun's resume tests, CI runs this one.
+set_tests_properties(cli.batch_killed_and_resumed PROPERTIES TIMEOUT 120 LABELS slow)
 # Faults of the machine (a full tmpfs, a folder made read-only, EIO and a growing log injected into
 # read(2) by a preloaded library). Not under the sanitizers: ASan must be the first library loaded.
 if(NOT CONTACTFUSE_SANITIZE)
