@@ -1,6 +1,7 @@
 // Deterministic benchmark inputs shared by the fusion and condensation benchmarks.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -24,6 +25,15 @@ inline HypothesisCloud gaussian_blob(const std::string& source, HypothesisType t
   c.reserve(n);
   for (std::size_t i = 0; i < n; ++i) c.push_back(cx + d(rng), 0.1 + d(rng), 0.3 + d(rng), p);
   return c;
+}
+
+/// One frame of the four-source stream around a contact at x = cx: tactile 64 points, force-torque
+/// 400, support 200, null 100 (BM_Stream_Integrator and the soak).
+inline std::array<HypothesisCloud, 4> four_source_frame(std::mt19937_64& rng, double cx) {
+  return {gaussian_blob("tactile", HypothesisType::kRegular, 64, 0.004, 0.6, rng, cx),
+          gaussian_blob("force_torque", HypothesisType::kRegular, 400, 0.02, 1.0 / 400, rng, cx),
+          gaussian_blob("simulator", HypothesisType::kSupport, 200, 0.006, 0.5, rng, cx),
+          gaussian_blob("free_space", HypothesisType::kNull, 100, 0.01, 1.0, rng, cx + 0.05)};
 }
 
 /// n hypotheses spread so that they fill about n / 2 voxels of a cube (two per voxel on average, as a

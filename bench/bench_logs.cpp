@@ -150,5 +150,20 @@ void BM_ParseLog_CflMapped(benchmark::State& state) {
 }
 BENCHMARK(BM_ParseLog_CflMapped)->Unit(benchmark::kMillisecond);
 
+void BM_ParseLog_CflStream(benchmark::State& state) {
+  // Standard input's path: the same bytes read chunk by chunk from a stream (making the stream is not
+  // timed), against BM_ParseLog_Cfl's bytes in memory and BM_ParseLog_CflMapped's mapped file.
+  const std::string bytes = cfl_bytes(0);
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): the benchmark loop
+    state.PauseTiming();
+    auto in = std::make_unique<std::istringstream>(bytes);
+    state.ResumeTiming();
+    cfl::Reader reader = cfl::Reader::from_stream(*in, "bench.cfl", kLimit);
+    benchmark::DoNotOptimize(read_cfl(reader));
+  }
+  count(state, bytes.size());
+}
+BENCHMARK(BM_ParseLog_CflStream)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace contactfuse::bench

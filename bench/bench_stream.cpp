@@ -33,10 +33,7 @@ std::vector<std::array<HypothesisCloud, 4>> stream_frames() {
   std::vector<std::array<HypothesisCloud, 4>> frames;
   for (int f = 0; f < 32; ++f) {
     const double cx = 0.4 + 0.001 * f;
-    frames.push_back({gaussian_blob("tactile", HypothesisType::kRegular, 64, 0.004, 0.6, rng, cx),
-                      gaussian_blob("force_torque", HypothesisType::kRegular, 400, 0.02, 1.0 / 400, rng, cx),
-                      gaussian_blob("simulator", HypothesisType::kSupport, 200, 0.006, 0.5, rng, cx),
-                      gaussian_blob("free_space", HypothesisType::kNull, 100, 0.01, 1.0, rng, cx + 0.05)});
+    frames.push_back(four_source_frame(rng, cx));
   }
   return frames;
 }

@@ -30,7 +30,7 @@
 namespace {
 
 using namespace contactfuse;
-using bench::gaussian_blob;
+using bench::four_source_frame;
 
 /// The resident set size now [KiB], from /proc/self/statm.
 double rss_kib() {
@@ -61,10 +61,7 @@ int main(int argc, char** argv) {
   std::vector<std::array<HypothesisCloud, 4>> pool;
   for (int k = 0; k < 200; ++k) {
     const double cx = 0.4 + 0.0002 * k;
-    pool.push_back({gaussian_blob("tactile", HypothesisType::kRegular, 64, 0.004, 0.6, rng, cx),
-                    gaussian_blob("force_torque", HypothesisType::kRegular, 400, 0.02, 1.0 / 400, rng, cx),
-                    gaussian_blob("simulator", HypothesisType::kSupport, 200, 0.006, 0.5, rng, cx),
-                    gaussian_blob("free_space", HypothesisType::kNull, 100, 0.01, 1.0, rng, cx + 0.05)});
+    pool.push_back(four_source_frame(rng, cx));
   }
   std::string line;
   std::uint64_t digest = 1469598103934665603ull;  // FNV-1a 64 over every frame's JSON line
