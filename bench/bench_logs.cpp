@@ -9,8 +9,9 @@
 //   Cfl/stored    every chunk of an in-memory .cfl through the reader's checks (XXH3, sizes,
 //                 padding) and decode_fuse_chunk: spans into the buffer, nothing copied
 //   Cfl/zstd      the same with zstd level 3 chunks, unpacked into the reader's buffer
-//   CflMapped     stored chunks from a memory-mapped file (Reader::open): page faults included,
-//                 the file in the page cache
+//   CflFile       stored chunks read from a file (Reader::open, what `fuse FILE.cfl` does), the
+//                 file in the page cache: one copy a chunk into the reader's buffer
+//   CflStream     the same bytes from a stream in memory (standard input's path)
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -134,7 +135,8 @@ void BM_ParseLog_Cfl(benchmark::State& state) {
 }
 BENCHMARK(BM_ParseLog_Cfl)->Arg(0)->Arg(3)->ArgName("zstd")->Unit(benchmark::kMillisecond);
 
-void BM_ParseLog_CflMapped(benchmark::State& state) {
+void BM_ParseLog_CflFile(benchmark::State& state) {
+  // Before 0.3.0 a file was memory-mapped instead (docs/benchmarks.md, "Tried and dropped").
   const std::string bytes = cfl_bytes(0);
   const std::filesystem::path path = std::filesystem::temp_directory_path() / "contactfuse_bench_log.cfl";
   {
@@ -148,11 +150,11 @@ void BM_ParseLog_CflMapped(benchmark::State& state) {
   std::filesystem::remove(path);
   count(state, bytes.size());
 }
-BENCHMARK(BM_ParseLog_CflMapped)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ParseLog_CflFile)->Unit(benchmark::kMillisecond);
 
 void BM_ParseLog_CflStream(benchmark::State& state) {
   // Standard input's path: the same bytes read chunk by chunk from a stream (making the stream is not
-  // timed), against BM_ParseLog_Cfl's bytes in memory and BM_ParseLog_CflMapped's mapped file.
+  // timed), against BM_ParseLog_Cfl's bytes in memory and BM_ParseLog_CflFile's file.
   const std::string bytes = cfl_bytes(0);
   for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): the benchmark loop
     state.PauseTiming();

@@ -29,7 +29,7 @@ struct cf_integrator {
 struct cf_log {
   std::string path;
   contactfuse::FuseLogReader reader;
-  contactfuse::FuseRecordView record;  // a .cfl log's cloud: the mapped file's columns, not a copy
+  contactfuse::FuseRecordView record;  // a .cfl log's cloud: the columns of its chunk as read, not a copy
   std::string source;  // the record's source, NUL-terminated for C
   std::vector<const char*> source_names;
   explicit cf_log(const char* p) : path(p), reader(path, contactfuse::kDefaultMaxRecordBytes) {}

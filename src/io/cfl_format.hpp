@@ -1,6 +1,6 @@
 // The .cfl binary log (version 1.0, docs/formats.md "Binary logs"): the layout both the reader and
 // the writer follow. Little-endian throughout; every chunk starts at a multiple of 8 bytes, so the
-// arrays of a stored (uncompressed) cloud can be read in place from a memory-mapped file.
+// arrays of a stored (uncompressed) cloud can be used in place from the buffer a chunk is read into.
 //
 //   file header, 32 bytes   magic, version, content (clouds or sensor records), XXH3-64 of itself
 //   chunk, repeated         32-byte chunk header (kind, codec, sizes, XXH3-64), payload, zero padding

@@ -1,9 +1,6 @@
 #include "io/cfl_reader.hpp"
 
-#include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -16,21 +13,6 @@
 #include <zstd.h>
 
 namespace contactfuse::cfl {
-
-/// A read-only private mapping of a whole file, unmapped on destruction. The file stays open, so that
-/// its size can be checked again before each chunk is touched.
-struct Reader::Mapping {
-  void* address = nullptr;
-  std::size_t bytes = 0;
-  int fd = -1;
-  Mapping() = default;
-  Mapping(const Mapping&) = delete;
-  Mapping& operator=(const Mapping&) = delete;
-  ~Mapping() {
-    if (address != nullptr) munmap(address, bytes);
-    if (fd >= 0) ::close(fd);
-  }
-};
 
 namespace {
 
@@ -110,11 +92,8 @@ std::string checksum_mismatch(std::uint64_t stored, std::uint64_t computed) {
 
 const char* to_string(Content content) { return content == Content::kClouds ? "hypothesis-cloud log" : "sensor log"; }
 
-Reader::Reader(std::unique_ptr<Mapping> mapping, std::vector<std::byte> owned, const std::string& name,
-               std::size_t max_chunk_bytes)
-    : mapping_(std::move(mapping)), owned_(std::move(owned)), name_(name), max_chunk_bytes_(max_chunk_bytes) {
-  data_ = mapping_ ? std::span<const std::byte>(static_cast<const std::byte*>(mapping_->address), mapping_->bytes)
-                   : std::span<const std::byte>(owned_);
+Reader::Reader(std::vector<std::byte> owned, const std::string& name, std::size_t max_chunk_bytes)
+    : owned_(std::move(owned)), data_(owned_), name_(name), max_chunk_bytes_(max_chunk_bytes) {
   if (auto damage = check_file_header(data_, name_, content_)) {
     damage_ = "byte 0, the file header: " + *damage + "; none of the file's " + std::to_string(data_.size()) +
               " bytes were read";
@@ -128,16 +107,18 @@ Reader::Reader(Reader&& other) noexcept { *this = std::move(other); }
 Reader& Reader::operator=(Reader&& other) noexcept {
   if (this == &other) return *this;
   ZSTD_freeDCtx(static_cast<ZSTD_DCtx*>(zstd_));
-  mapping_ = std::move(other.mapping_);
   owned_ = std::move(other.owned_);
+  own_stream_ = std::move(other.own_stream_);
   stream_ = std::exchange(other.stream_, nullptr);
+  file_bytes_ = other.file_bytes_, streamed_ = other.streamed_, file_cut_ = other.file_cut_;
+  ahead_ = std::move(other.ahead_), ahead_at_ = other.ahead_at_;
   read_failed_ = other.read_failed_;
   window_ = std::move(other.window_);
   data_ = other.data_;  // a vector's buffer moves with it, so the span stays valid
   name_ = std::move(other.name_);
   max_chunk_bytes_ = other.max_chunk_bytes_;
   content_ = other.content_;
-  position_ = other.position_, number_ = other.number_, released_ = other.released_;
+  position_ = other.position_, number_ = other.number_;
   header_damaged_ = other.header_damaged_;
   unpacked_ = std::move(other.unpacked_);
   zstd_ = std::exchange(other.zstd_, nullptr);
@@ -146,89 +127,112 @@ Reader& Reader::operator=(Reader&& other) noexcept {
 }
 
 Reader Reader::open(const std::string& path, std::size_t max_chunk_bytes) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);  // O_NONBLOCK: a FIFO must not hang us
-  if (fd < 0) throw OpenError(path + ": cannot open for reading: " + std::strerror(errno));
+  // Asked before opening: opening a FIFO for reading would wait for a writer.
   struct stat st {};
-  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
+  if (::stat(path.c_str(), &st) != 0) throw OpenError(path + ": cannot open for reading: " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
     throw OpenError(path + ": not a regular file; a .cfl log is read from a file (or from standard input with -)");
-  }
-  auto mapping = std::make_unique<Mapping>();
-  mapping->fd = fd;  // closed with the mapping
-  mapping->bytes = static_cast<std::size_t>(st.st_size);
-  if (mapping->bytes > 0) {
-    void* address = mmap(nullptr, mapping->bytes, PROT_READ, MAP_PRIVATE, fd, 0);
-    if (address == MAP_FAILED) throw OpenError(path + ": cannot map the file: " + std::strerror(errno));
-    mapping->address = address;
-    madvise(address, mapping->bytes, MADV_SEQUENTIAL);
-  }
-  return Reader(std::move(mapping), {}, path, max_chunk_bytes);
+  auto file = std::make_unique<std::ifstream>(path, std::ios::binary);
+  if (!*file) throw OpenError(path + ": cannot open for reading: " + std::strerror(errno));
+  Reader reader = from_stream(*file, path, max_chunk_bytes, static_cast<std::uint64_t>(st.st_size));
+  reader.own_stream_ = std::move(file);  // the stream moves with its pointer: stream_ stays valid
+  return reader;
 }
 
-Reader Reader::from_stream(std::istream& in, const std::string& name, std::size_t max_chunk_bytes) {
+Reader Reader::from_stream(std::istream& in, const std::string& name, std::size_t max_chunk_bytes,
+                           std::optional<std::uint64_t> file_bytes) {
   // The file header alone first: the chunks are read as next() asks for them.
-  std::vector<std::byte> header(kFileHeaderBytes);
+  std::vector<std::byte> header(
+      static_cast<std::size_t>(std::min<std::uint64_t>(kFileHeaderBytes, file_bytes.value_or(kFileHeaderBytes))));
   in.read(reinterpret_cast<char*>(header.data()), static_cast<std::streamsize>(header.size()));
   if (in.bad()) throw OpenError(name + ": read error");
   header.resize(static_cast<std::size_t>(in.gcount()));
   const bool whole = header.size() == kFileHeaderBytes;
-  Reader reader(nullptr, std::move(header), name, max_chunk_bytes);
+  const std::uint64_t got = header.size();
+  Reader reader(std::move(header), name, max_chunk_bytes);
+  reader.file_bytes_ = file_bytes, reader.streamed_ = got;
   if (whole && !reader.header_damaged_) reader.stream_ = &in;
   if (whole && reader.header_damaged_ && reader.damage_) {  // what follows the header was not looked at
     const std::string file_said = "; none of the file's 32 bytes were read";
     if (const auto at = reader.damage_->rfind(file_said); at != std::string::npos)
-      reader.damage_->replace(at, file_said.size(), "; none of the stream was read");
+      reader.damage_->replace(at, file_said.size(),
+                              file_bytes ? "; none of the file's " + std::to_string(*file_bytes) + " bytes were read"
+                                         : std::string("; none of the stream was read"));
   }
   return reader;
 }
 
-std::size_t Reader::read_stream(std::byte* to, std::size_t n) {
+std::size_t Reader::read_from_stream(std::byte* to, std::size_t n) {
+  if (file_bytes_) n = static_cast<std::size_t>(std::min<std::uint64_t>(n, *file_bytes_ - streamed_));
   stream_->read(reinterpret_cast<char*>(to), static_cast<std::streamsize>(n));
-  return static_cast<std::size_t>(stream_->gcount());
+  const auto got = static_cast<std::size_t>(stream_->gcount());
+  streamed_ += got;
+  // Short of the size the file had when opened: another process cut it (or rewrote it) meanwhile.
+  if (file_bytes_ && got < n && !stream_->bad()) file_cut_ = true;
+  return got;
+}
+
+std::size_t Reader::read_stream(std::byte* to, std::size_t n) {
+  // A pipe is read for what the chunk needs and no more: a read ahead would wait for bytes a live
+  // writer has not sent yet.
+  if (!file_bytes_) return read_from_stream(to, n);
+  // A file is read ahead in large blocks: a chunk's few bytes at a time would cost a system call each
+  // (2.5x the time of BM_ParseLog_CflFile on its small chunks).
+  std::size_t done = 0;
+  while (done < n) {
+    if (ahead_at_ == ahead_.size()) {
+      if (n - done >= kReadAheadBytes) {  // a long read goes straight where it is wanted
+        const std::size_t got = read_from_stream(to + done, n - done);
+        done += got;
+        break;
+      }
+      // No larger than what is left of the file: a small log takes a small block.
+      ahead_.resize(static_cast<std::size_t>(std::min<std::uint64_t>(kReadAheadBytes, *file_bytes_ - streamed_)));
+      ahead_.resize(read_from_stream(ahead_.data(), ahead_.size()));
+      ahead_at_ = 0;
+      if (ahead_.empty()) break;
+    }
+    const std::size_t take = std::min(n - done, ahead_.size() - ahead_at_);
+    std::memcpy(to + done, ahead_.data() + ahead_at_, take);
+    ahead_at_ += take, done += take;
+  }
+  return done;
 }
 
 Reader Reader::open_as(std::istream& in, const std::string& path, const std::string& name,
                        std::size_t max_chunk_bytes) {
   struct stat st {};
-  if (path != "-" && ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) return open(path, max_chunk_bytes);
+  if (path != "-" && ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode))
+    return from_stream(in, name, max_chunk_bytes, static_cast<std::uint64_t>(st.st_size));
   return from_stream(in, name, max_chunk_bytes);
 }
 
 Reader Reader::from_bytes(std::vector<std::byte> bytes, const std::string& name, std::size_t max_chunk_bytes) {
-  return Reader(nullptr, std::move(bytes), name, max_chunk_bytes);
+  return Reader(std::move(bytes), name, max_chunk_bytes);
 }
 
-bool Reader::fail(std::uint64_t number, std::uint64_t offset, const std::string& why) {
-  // A stream's length is not known, and is not read to find out: it may be a pipe that never ends.
-  damage_ = "byte " + std::to_string(offset) + ", chunk " + std::to_string(number) + ": " + why +
-            (stream_ ? std::string("; the rest of the stream was not read")
-                     : "; the last " + std::to_string(data_.size() - offset) + " bytes of the file were not read");
+bool Reader::fail(std::uint64_t number, std::uint64_t offset, std::string why) {
+  if (file_cut_)
+    why = "the file ended at byte " + std::to_string(streamed_) + " while it was read; it had " +
+          std::to_string(*file_bytes_) + " bytes when opened (cut or rewritten by another process)";
+  // A pipe's length is not known, and is not read to find out: it may never end.
+  std::string rest;
+  if (stream_ && !file_bytes_)
+    rest = "; the rest of the stream was not read";
+  else {
+    const std::uint64_t size = file_bytes_.value_or(data_.size());
+    rest = "; the last " + std::to_string(size - std::min(offset, size)) + " bytes of the file were not read";
+  }
+  damage_ = "byte " + std::to_string(offset) + ", chunk " + std::to_string(number) + ": " + why + rest;
   if (stream_) stream_ = nullptr;  // nothing more is read
   position_ = data_.size();
   return false;
-}
-
-bool Reader::shrunk(std::uint64_t number, std::uint64_t at) {
-  // A mapped page past the file's end ends the process with SIGBUS when touched: the size is checked
-  // before a chunk is, so that a file cut short by another process reads as damage. (Cut between this
-  // check and the use of the chunk, it still kills: write a new log under another name.)
-  struct stat st {};
-  if (fstat(mapping_->fd, &st) != 0) {
-    fail(number, at, std::string("cannot check the file's size: ") + std::strerror(errno));
-    return true;
-  }
-  if (static_cast<std::uint64_t>(st.st_size) >= data_.size()) return false;
-  fail(number, at,
-       "the file shrank from " + std::to_string(data_.size()) + " to " + std::to_string(st.st_size) +
-           " bytes while it was read (cut or rewritten by another process)");
-  return true;
 }
 
 bool Reader::next(Chunk& out) {
   if (stream_) return next_streamed(out);
   if (damage_ || position_ >= data_.size()) return false;
   const std::uint64_t at = position_, number = number_ + 1;
-  if (mapping_ && shrunk(number, at)) return false;
   const std::uint64_t left = data_.size() - at;
   if (left < kChunkHeaderBytes)
     return fail(number, at,
@@ -251,14 +255,6 @@ bool Reader::next(Chunk& out) {
   if (at + kChunkHeaderBytes + padded(stored) > data_.size())
     return fail(number, at, "truncated in the chunk's padding");
 
-  // The chunks before this one are done with (a chunk's payload is valid until the next call): their
-  // pages are let go now and then, so a mapped log of many GB stays a bounded part of our memory.
-  if (mapping_ && at - released_ >= kReleaseBytes) {
-    const std::uint64_t page = static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE));
-    const std::uint64_t upto = at / page * page;
-    if (upto > released_) madvise(static_cast<char*>(mapping_->address) + released_, upto - released_, MADV_DONTNEED);
-    released_ = upto;
-  }
   return hand_out(out, number, at, h.kind, h.codec, stored, h.raw, payload);
 }
 
@@ -299,7 +295,7 @@ bool Reader::next_streamed(Chunk& out) {
   const std::uint64_t at = position_, number = number_ + 1;
   std::byte head[kChunkHeaderBytes];
   const std::size_t got = read_stream(head, sizeof head);
-  if (got == 0 && !stream_->bad()) {
+  if (got == 0 && !stream_->bad() && !file_cut_) {
     stream_ = nullptr;  // the end, between chunks: a whole log
     return false;
   }

@@ -1,9 +1,8 @@
-// Reading a .cfl log chunk by chunk from a memory-mapped file, from bytes in memory, or from a stream
-// (standard input, a pipe). A stored chunk's payload is a span into the mapping: nothing is copied,
-// and a cloud's columns reach the integrator as they lie in the file (cfl_records.hpp). A zstd chunk
-// is unpacked into the reader's buffer. A stream is read one chunk at a time into a buffer the size
-// of the largest chunk handed out (a chunk over the limit is checked in blocks and skipped), so
-// standard input of any length takes bounded memory.
+// Reading a .cfl log chunk by chunk from a file, from a stream (standard input, a pipe) or from bytes
+// in memory. A file or a stream is read one chunk at a time into a buffer the size of the largest
+// chunk handed out (a chunk over the limit is checked in blocks and skipped), so a log of any length
+// takes bounded memory; a stored cloud's columns reach the integrator as they lie in that buffer
+// (cfl_records.hpp), a zstd chunk is unpacked into another.
 //
 //   cfl::Reader log = cfl::Reader::open("clouds.cfl", max_chunk_bytes);   throws OpenError
 //   cfl::Chunk chunk;
@@ -17,10 +16,11 @@
 // whose record is over the limit is handed out with an empty payload and its raw_bytes, for the caller
 // to reject unread (as a text log's over-long line), and reading goes on.
 //
-// A mapped file cut short from outside while it is read (another process truncating or rewriting it)
-// reads as damage: the file's size is checked again before each chunk is touched. A cut between that
-// check and the caller's use of the chunk still makes the kernel end the process with SIGBUS, so
-// write a new log under another name. Bytes appended while the file is read are not seen.
+// A file is read, not memory-mapped: a mapped file cut short by another process ends the process with
+// SIGBUS when a missing page is touched, and reading measured faster and smaller on the logs of
+// docs/formats.md. A file is read up to the size it had when opened: one cut short while it is read is
+// damage at the chunk it cuts ("the file ended at byte E while it was read; it had A bytes when
+// opened"), and bytes appended to it are not read.
 // Thread-safety: one reader, one thread at a time.
 #pragma once
 
@@ -55,13 +55,15 @@ struct Chunk {
 
 class Reader {
  public:
-  /// Maps a regular file. Throws OpenError naming the path and the reason.
+  /// Opens a regular file and reads it as next() asks. Throws OpenError naming the path and the reason.
   static Reader open(const std::string& path, std::size_t max_chunk_bytes);
-  /// Reads `in` (a pipe cannot be mapped) chunk by chunk as next() asks; `in` must outlive the reader.
-  /// Throws OpenError.
-  static Reader from_stream(std::istream& in, const std::string& name, std::size_t max_chunk_bytes);
-  /// The .cfl log `in` reads (opened from `path`, "-" for standard input): mapped when `path` is a
-  /// regular file, else streamed from `in`. Throws OpenError.
+  /// Reads `in` chunk by chunk as next() asks; `in` must outlive the reader. `file_bytes`: the size of
+  /// the regular file `in` reads (no more is read, and a file that ends before it was cut while it
+  /// was read), or nothing for a pipe. Throws OpenError.
+  static Reader from_stream(std::istream& in, const std::string& name, std::size_t max_chunk_bytes,
+                            std::optional<std::uint64_t> file_bytes = std::nullopt);
+  /// The .cfl log `in` reads (opened from `path`, "-" for standard input), with the file's size when
+  /// `path` is a regular file. Throws OpenError.
   static Reader open_as(std::istream& in, const std::string& path, const std::string& name,
                         std::size_t max_chunk_bytes);
   /// Reads from `bytes` (e.g. all of standard input); `name` is used in messages.
@@ -74,8 +76,6 @@ class Reader {
   [[nodiscard]] Content content() const { return content_; }
   /// True when the file header itself is damaged: no chunk can be read.
   [[nodiscard]] bool header_damaged() const { return header_damaged_; }
-  /// True when the log is a mapped file (its stream is not needed); false for bytes and streams.
-  [[nodiscard]] bool mapped() const { return mapping_ != nullptr; }
   /// True when reading a stream failed (an I/O error, not damage: damage() says where it stopped).
   [[nodiscard]] bool read_failed() const { return read_failed_; }
 
@@ -85,23 +85,28 @@ class Reader {
   [[nodiscard]] const std::optional<std::string>& damage() const { return damage_; }
 
  private:
-  struct Mapping;
-  Reader(std::unique_ptr<Mapping> mapping, std::vector<std::byte> owned, const std::string& name,
-         std::size_t max_chunk_bytes);
-  bool fail(std::uint64_t number, std::uint64_t offset, const std::string& why);
-  /// True (and damage() set) when the mapped file is now shorter than it was mapped.
-  bool shrunk(std::uint64_t number, std::uint64_t at);
-  /// next() of a stream: the chunk read in, with the checks a mapped chunk gets.
+  Reader(std::vector<std::byte> owned, const std::string& name, std::size_t max_chunk_bytes);
+  bool fail(std::uint64_t number, std::uint64_t offset, std::string why);
+  /// next() of a file or a stream: the chunk read in, with the checks a chunk in memory gets.
   bool next_streamed(Chunk& out);
   /// The checked chunk handed out: its payload as stored, or unpacked (zstd), or empty over the limit.
   bool hand_out(Chunk& out, std::uint64_t number, std::uint64_t at, std::uint32_t kind, std::uint32_t codec,
                 std::uint64_t stored, std::uint64_t raw, const std::byte* payload);
-  /// Up to `n` bytes of the stream into `to`; how many there were before its end (or a read error).
+  /// Up to `n` bytes of the stream into `to`, a file's through the read-ahead block; how many there
+  /// were before its end (or a read error).
   std::size_t read_stream(std::byte* to, std::size_t n);
+  /// read_stream without the read-ahead, not past file_bytes_.
+  std::size_t read_from_stream(std::byte* to, std::size_t n);
 
-  std::unique_ptr<Mapping> mapping_;
   std::vector<std::byte> owned_;
+  std::unique_ptr<std::istream> own_stream_;  // open(): the file it reads
   std::istream* stream_ = nullptr;  // from_stream: read as next() asks
+  std::optional<std::uint64_t> file_bytes_;  // a file's size when opened: read no further
+  std::uint64_t streamed_ = 0;  // bytes read from the stream, its file header included
+  bool file_cut_ = false;  // the file ended before file_bytes_
+  std::vector<std::byte> ahead_;  // a file's bytes read ahead, from ahead_at_ on
+  std::size_t ahead_at_ = 0;
+  static constexpr std::size_t kReadAheadBytes = std::size_t{256} << 10;
   std::vector<std::uint64_t> window_;  // a streamed chunk's payload, 8-byte aligned
   bool read_failed_ = false;
   std::span<const std::byte> data_;
@@ -109,8 +114,6 @@ class Reader {
   std::size_t max_chunk_bytes_;
   Content content_ = Content::kClouds;
   std::uint64_t position_ = kFileHeaderBytes, number_ = 0;
-  std::uint64_t released_ = 0;  // bytes of the mapping given back (madvise) as reading went past them
-  static constexpr std::uint64_t kReleaseBytes = std::uint64_t{32} << 20;
   std::vector<std::uint64_t> unpacked_;  // zstd payloads, 8-byte aligned
   void* zstd_ = nullptr;  // ZSTD_DCtx, made on the first compressed chunk
   std::optional<std::string> damage_;

@@ -1,6 +1,6 @@
 // The records of a .cfl log, encoded into chunk payloads and decoded from them (layouts in
 // cfl_format.hpp and docs/formats.md). A decoded cloud is a view: its columns are spans into the
-// payload (the mapped file, for a stored chunk), handed to the integrator without a copy.
+// payload (the reader's chunk buffer, for a stored chunk), handed to the integrator without a copy.
 //
 // Sensor records are value trees (cfl_value.hpp): any JSON record, with its number arrays and
 // [x, y, z] arrays stored as f64 columns, decoded back to the same JSON values.

@@ -7,10 +7,9 @@ namespace contactfuse {
 FuseLogReader::FuseLogReader(const std::string& path, std::size_t max_record_bytes)
     : path_(path), max_record_bytes_(max_record_bytes), file_(path, std::ios::binary) {
   if (!file_) throw ReadError(path + ": cannot open for reading");
-  if (file_.peek() == cfl::kMagic[0]) {  // a .cfl log: mapped, or streamed from a pipe through file_
+  if (file_.peek() == cfl::kMagic[0]) {  // a .cfl log: read through file_, a file or a pipe
     try {
       cfl_.emplace(cfl::Reader::open_as(file_, path, path, max_record_bytes));
-      if (cfl_->mapped()) file_.close();  // else it is read through file_
     } catch (const cfl::OpenError& e) {
       throw ReadError(e.what());
     }

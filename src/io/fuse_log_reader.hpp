@@ -34,7 +34,7 @@ class FuseLogReader {
   /// sensor records.
   FuseLogReader(const std::string& path, std::size_t max_record_bytes);
 
-  /// The next record into `out`, whose cloud views the reader's memory (a .cfl log's mapping, or the
+  /// The next record into `out`, whose cloud views the reader's memory (a .cfl log's chunk, or the
   /// record parsed from text) until the next call; false at the end. Throws InputError for a bad
   /// record (skipped: the next call reads on) or damage, and ReadError when reading fails.
   bool next(FuseRecordView& out);

@@ -99,7 +99,7 @@ FuseStats fuse_log(LogInput& log, std::ostream& out, std::ostream& err, Integrat
                      ", not a hypothesis-cloud log: give it to generate or run");
   FuseApplier applier(out, integrator, stats);
   FuseRecordView record;
-  // No parse stage to run ahead: a stored cloud's columns are read where they lie in the mapped file.
+  // No parse stage to run ahead: a stored cloud's columns are used where they lie in the chunk read.
   const RecordStats read = read_chunks(reader, input_name, {options.max_record_bytes, OtherRecordErrors::kPropagate},
                                        err, [&](const cfl::Chunk& chunk) {
                                          cfl::decode_fuse_chunk(chunk, record);

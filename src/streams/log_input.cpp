@@ -83,8 +83,6 @@ LogInput LogInput::open(const std::string& path, std::size_t max_record_bytes) {
   try {
     if (in->peek() == cfl::kMagic[0]) {
       impl->cfl.emplace(cfl::Reader::open_as(*in, path, impl->name, max_record_bytes));
-      // A regular file was mapped: its stream is not needed. A FIFO given by name is read through it.
-      if (impl->file.is_open() && impl->cfl->mapped()) impl->file.close();
     } else {
       impl->text = in;
     }

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Faults of the machine, not of the data: a full disk, an output folder made read-only mid-batch, a
-# read error in the middle of a log, a log still growing while it is read. Each must end with a message
+# read error in the middle of a log, a log still growing while it is read, a disk that cannot flush. Each must end with a message
 # naming the file and what happened, exit status 2, the outputs finished before it intact (byte for
 # byte a clean run's), no partial file, and a batch that --resume finishes once the fault is gone.
 #   cli_machine_faults.sh CLI DATA_DIR FAULT_LIBRARY
@@ -127,4 +127,32 @@ CF_FAULT="grow:force_05.jsonl:1000" LD_PRELOAD=$faults "$cli" run "$dir/logs" --
   || fail "growing log in a batch: the outputs"
 no_partials "$dir/grow"
 echo "growing log: exit 2 naming it, its output not kept"
+
+# 5. fsync fails (a disk that cannot flush what was written): one log's frames in a batch, a single
+# run's output over an earlier file, the batch journal.
+status=0
+CF_FAULT="fsync:force_09.frames.jsonl.partial:0" LD_PRELOAD=$faults "$cli" run "$dir/logs" --robot "$data/robot" \
+  --out-dir "$dir/fsync" 2> "$dir/fsync.err" || status=$?
+[ "$status" -eq 2 ] || fail "failing fsync in a batch: exit $status, not 2"
+grep -q "force_09.jsonl: cannot flush output '$dir/fsync/force_09.frames.jsonl.partial-[0-9]*' to disk: Input/output error" \
+  "$dir/fsync.err" || fail "failing fsync in a batch: not named: $(grep -v ETA "$dir/fsync.err" | head -3)"
+[ ! -e "$dir/fsync/force_09.frames.jsonl" ] && [ "$(same_as_reference "$dir/fsync")" -eq 39 ] \
+  || fail "failing fsync in a batch: the outputs"
+no_partials "$dir/fsync"
+"$cli" run "$dir/logs" --robot "$data/robot" --out-dir "$dir/fsync" --resume 2> /dev/null \
+  && [ "$(same_as_reference "$dir/fsync")" -eq 40 ] || fail "failing fsync in a batch, resumed: not every frames file"
+echo "an earlier output" > "$dir/flushed.jsonl"
+status=0
+CF_FAULT="fsync:flushed.jsonl.partial:0" LD_PRELOAD=$faults "$cli" run "$data/logs/force_touch.jsonl" --robot "$data/robot" \
+  -o "$dir/flushed.jsonl" 2> "$dir/fsync_single.err" || status=$?
+[ "$status" -eq 2 ] && grep -q "cannot flush output '$dir/flushed.jsonl.partial-[0-9]*' to disk: Input/output error" "$dir/fsync_single.err" \
+  || fail "failing fsync, single run: exit $status, $(tail -2 "$dir/fsync_single.err")"
+[ "$(cat "$dir/flushed.jsonl")" = "an earlier output" ] || fail "failing fsync, single run: the earlier output was replaced"
+status=0
+CF_FAULT="fsync:summary.journal:0" LD_PRELOAD=$faults "$cli" run "$dir/logs" --robot "$data/robot" --out-dir "$dir/fsync_journal" \
+  2> "$dir/fsync_journal.err" || status=$?
+[ "$status" -eq 2 ] && grep -q "cannot flush the batch journal '$dir/fsync_journal/summary.journal' to disk: Input/output error" \
+  "$dir/fsync_journal.err" || fail "failing journal fsync: exit $status, $(grep -v ETA "$dir/fsync_journal.err" | head -3)"
+no_partials "$dir"
+echo "failing fsync: exit 2 naming the file, the earlier output intact, the other logs' kept"
 echo "cli_machine_faults: all passed"

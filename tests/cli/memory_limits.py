@@ -9,7 +9,8 @@ through GNU time (getrusage of that child alone), and must stay under the docume
     space holds one cloud a source, so the peak is within 64 MB of the peak after 1 000 clouds;
   - a first view of 1.2 M points (the range generator's OGM): under 600 MB, as docs/generators.md
     measures;
-  - a .cfl log of 200 clouds (128 MB) piped into `fuse -`: read chunk by chunk, under half its size;
+  - a .cfl log of 200 clouds (128 MB) piped into `fuse -`, and given by name: read chunk by chunk,
+    under half its size;
   - a record over the limit (a 100 MB line) is rejected without being held: under 200 MB;
   - the voxel limit's worst case: a cloud of 2^22 isolated voxels (the default max_voxels), each
     its own cluster: the frame reports the 1024 most massive (max_contacts) and counts the rest, and
@@ -18,7 +19,9 @@ through GNU time (getrusage of that child alone), and must stay under the docume
   - a 10,000-link chain with 1e6 spheres (a 40 MB sphere file): refused before it is parsed, under
     200 MB (the chain's URDF takes 85); with 100 000 spheres (the limit) it loads, under 1 GB; a
     camera of 100 000 x 100 000 pixels is refused when sensors.yml is read, under 200 MB;
-  - through the Python module (when built): a 1e7-point cloud in a 10 cm cube, fused; the same
+  - through the Python module (when built): a 1e7-point cloud in a 10 cm cube, fused, and the same
+    between small clouds, after which its scratch is given back (resident set within 64 MB of
+    before it); the same
     spread over +-4 km, refused by max_voxels; one over max_cloud_points, refused before it is
     copied; and a stream of clouds filling the space to max_voxels, the next one refused.
 
@@ -79,6 +82,19 @@ if case in ("compact", "spread", "points"):
         print("accepted", fuser.voxel_count)
     except cf.InputError as e:
         print("refused", fuser.voxel_count, e)
+elif case == "release":    # a 1e7-point cloud between small ones: its scratch (~1.45 GB) is given back
+    def rss_mb(field):
+        with open("/proc/self/status") as status:
+            return next(int(line.split()[1]) for line in status if line.startswith(field + ":")) / 1024.0
+    fuser, small = cf.Integrator(threads=2), rng.uniform(-0.05, 0.05, size=(1000, 3))
+    fuser.add_cloud("a", 0.0, small, 0.5)
+    before = rss_mb("VmRSS")
+    pts = rng.uniform(-0.05, 0.05, size=(n, 3))
+    fuser.add_cloud("a", 1.0, pts, 0.5)
+    del pts
+    for k in range(10):
+        fuser.add_cloud("a", 2.0 + k, small, 0.5)
+    print(f"released before {before:.0f} peak {rss_mb('VmHWM'):.0f} after {rss_mb('VmRSS'):.0f}")
 elif case == "fill":       # clouds of 100 000 new voxels each, until max_voxels (2^20) refuses one
     fuser = cf.Integrator(threads=2, max_voxels=1 << 20, timeout=1e9)
     fuser.declare_sources(["a", "quiet"])   # "quiet" never reports: no frame, only the space grows
@@ -182,6 +198,11 @@ def main():
         print(f"a {size_mb:.0f} MB .cfl log on standard input: exit {code}, peak {mb:.0f} MB")
         check(code == 0 and "200 records read" in err and mb < size_mb / 2,
               f"a {size_mb:.0f} MB .cfl log on standard input: exit {code}, {mb:.0f} MB (bound {size_mb / 2:.0f})\n{err[-300:]}")
+        # The same log by name: read chunk by chunk too, not mapped (82 MB when it was).
+        code, mb, err = peak_mb(["fuse", piped + ".cfl", "-o", "/dev/null"])
+        print(f"the same .cfl log as a file: exit {code}, peak {mb:.0f} MB")
+        check(code == 0 and "200 records read" in err and mb < size_mb / 2,
+              f"a {size_mb:.0f} MB .cfl log as a file: exit {code}, {mb:.0f} MB (bound {size_mb / 2:.0f})\n{err[-300:]}")
         os.remove(piped + ".cfl")
 
         code, mb, err = peak_mb(["fuse", long_line])
@@ -255,6 +276,15 @@ def main():
                 "points": ("refused", "cloud of 10000000 points is over the limit of 1000000 points a cloud", 500),
                 "fill": ("refused", "refused 10 1000000 cloud would add 100000 voxels to the 1000000 held", 400),
             }
+            # The scratch a 1e7-point cloud took (past kept_scratch_points) is given back: the resident
+            # set after it and ten small clouds is within 64 MB of the set before it.
+            code, mb, err, out = peak_mb([case_script, "release"], program=[sys.executable], env=env)
+            print(f"Python module, release: exit {code}, peak {mb:.0f} MB: {out.strip()[:120]}")
+            words = out.split()
+            released = code == 0 and len(words) == 7 and words[0] == "released"
+            before, peak, after = (float(words[k]) for k in (2, 4, 6)) if released else (0, 0, 0)
+            check(released and peak - before > 1000 and after - before < 64,
+                  f"Python module, release: exit {code}: {out.strip()[:200]}\n{err[-300:]}")
             for case, (word, text, bound) in expected.items():
                 code, mb, err, out = peak_mb([case_script, case], program=[sys.executable], env=env)
                 print(f"Python module, {case}: exit {code}, peak {mb:.0f} MB: {out.strip()[:120]}")

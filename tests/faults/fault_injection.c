@@ -4,7 +4,9 @@
  *                                 OFFSET bytes of it were read: a disk error in the middle of a log
  *   CF_FAULT=grow:SUFFIX:OFFSET   the first read of it past OFFSET appends a blank line to the file
  *                                 first: a recorder still writing the log while it is read
- * Every other read is the C library's. */
+ *   CF_FAULT=fsync:PART:0         fsync(2) of a file whose path contains PART fails with EIO: a disk
+ *                                 that cannot flush what was written to it
+ * Every other read and fsync is the C library's. */
 #define _GNU_SOURCE
 #include <dlfcn.h>
 #include <errno.h>
@@ -16,6 +18,7 @@
 #include <unistd.h>
 
 typedef ssize_t (*read_function)(int, void*, size_t);
+typedef int (*fsync_function)(int);
 
 static int path_ends_with(int fd, const char* suffix, char* path, size_t size) {
   char link[64];
@@ -25,6 +28,29 @@ static int path_ends_with(int fd, const char* suffix, char* path, size_t size) {
   path[n] = '\0';
   const size_t length = strlen(suffix);
   return (size_t)n >= length && strcmp(path + n - length, suffix) == 0;
+}
+
+static int path_contains(int fd, const char* part) {
+  char link[64], path[PATH_MAX];
+  snprintf(link, sizeof link, "/proc/self/fd/%d", fd);
+  const ssize_t n = readlink(link, path, sizeof path - 1);
+  if (n <= 0) return 0;
+  path[n] = '\0';
+  return strstr(path, part) != NULL;
+}
+
+int fsync(int fd) {
+  static fsync_function real_fsync = NULL;
+  if (real_fsync == NULL) real_fsync = (fsync_function)dlsym(RTLD_NEXT, "fsync");
+  const char* spec = getenv("CF_FAULT");
+  char kind[8], part[PATH_MAX];
+  long long unused = 0;
+  if (spec != NULL && sscanf(spec, "%7[^:]:%4095[^:]:%lld", kind, part, &unused) == 3 && strcmp(kind, "fsync") == 0 &&
+      path_contains(fd, part)) {
+    errno = EIO;
+    return -1;
+  }
+  return real_fsync(fd);
 }
 
 ssize_t read(int fd, void* buffer, size_t count) {

@@ -2,7 +2,6 @@
 // from the mapping, damage found at the chunk where it is with everything before it intact, newer
 // versions refused, malformed payloads rejected with a reason, value trees lossless.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <bit>
 #include <cmath>
@@ -135,7 +134,7 @@ TEST(Cfl, RecordsComeBackBitForBitStoredAndCompressed) {
   EXPECT_LE(write_log(want, 3).size(), write_log(want, 0).size());
 }
 
-TEST(Cfl, MappedCloudsAreReadInPlace) {
+TEST(Cfl, AFileIsReadChunkByChunkWithItsCloudsInPlace) {
   const auto want = clouds(10);
   const fs::path path = fs::temp_directory_path() / "contactfuse_test_in_place.cfl";
   {
@@ -143,28 +142,28 @@ TEST(Cfl, MappedCloudsAreReadInPlace) {
     f << write_log(want, 0);
   }
   Reader r = Reader::open(path.string(), kLimit);
+  EXPECT_EQ(read_all(r, want), want.size() + 2);
+  EXPECT_FALSE(r.damage());
+  Reader again = Reader::open(path.string(), kLimit);
   Chunk chunk;
   FuseRecordView record;
-  ASSERT_TRUE(r.next(chunk));  // the header
-  const std::byte* first = nullptr;
-  while (r.next(chunk)) {
+  while (again.next(chunk)) {
     cfl::decode_fuse_chunk(chunk, record);
     if (record.kind != FuseRecord::Kind::kCloud || record.cloud.size() == 0) continue;
-    // The columns are the chunk's payload, 8-byte aligned, and successive chunks lie in one mapping.
+    // The columns are the chunk's payload as read, 8-byte aligned: nothing is copied out of it.
     const auto* x = reinterpret_cast<const std::byte*>(record.cloud.x_m.data());
     EXPECT_GE(x, chunk.payload.data());
     EXPECT_LT(x, chunk.payload.data() + chunk.payload.size());
     EXPECT_EQ(reinterpret_cast<std::uintptr_t>(x) % 8, 0u);
-    if (first == nullptr) first = chunk.payload.data() - chunk.offset;
-    EXPECT_EQ(chunk.payload.data() - chunk.offset, first) << "chunk " << chunk.number << " is not in the mapping";
   }
   fs::remove(path);
 }
 
-TEST(Cfl, AMappedFileCutShortWhileItIsReadIsDamageNotACrash) {
-  // Another process truncating a log we have mapped: touching a page past the new end would end the
-  // process with SIGBUS. The reader checks the size before each chunk and stops there with a reason.
-  const auto want = clouds(200);  // many pages past the cut
+TEST(Cfl, AFileCutShortWhileItIsReadIsDamageNotACrash) {
+  // Another process truncating a log we read: a mapped file would end the process with SIGBUS at the
+  // first missing page; read, it is damage at the chunk the cut reaches, named as a cut. The cuts lie
+  // past what the reader has read ahead (256 KiB blocks).
+  const auto want = clouds(2000);
   const fs::path path = fs::temp_directory_path() / "contactfuse_test_cut_while_read.cfl";
   {
     std::ofstream f(path, std::ios::binary);
@@ -176,18 +175,57 @@ TEST(Cfl, AMappedFileCutShortWhileItIsReadIsDamageNotACrash) {
   std::size_t read = 0;
   while (read < 5 && r.next(chunk)) ++read;
   ASSERT_EQ(read, 5u);
-  const std::uint64_t next_chunk = chunk.offset + cfl::kChunkHeaderBytes + cfl::padded(chunk.raw_bytes);
-  // Cut at the start of the page that holds the next chunk's header: touching it would be SIGBUS.
-  const auto page = static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE));
-  const std::uint64_t cut = next_chunk / page * page;
+  ASSERT_GT(size, 2u << 20);
+  const std::uint64_t cut = size / 2;
   fs::resize_file(path, cut);
-  EXPECT_FALSE(r.next(chunk));
+  while (r.next(chunk)) ++read;
+  EXPECT_LT(read, want.size());
   ASSERT_TRUE(r.damage());
-  EXPECT_NE(r.damage()->find("byte " + std::to_string(next_chunk) + ", chunk 6: the file shrank from " +
-                             std::to_string(size) + " to " + std::to_string(cut) + " bytes while it was read"),
+  EXPECT_NE(r.damage()->find("while it was read; it had " + std::to_string(size) +
+                             " bytes when opened (cut or rewritten by another process)"),
             std::string::npos)
       << *r.damage();
   EXPECT_FALSE(r.next(chunk));  // and it stays stopped
+  fs::remove(path);
+
+  // Cut at a chunk's start: still a cut, not the end of a whole log.
+  const std::string bytes = write_log(want, 0);
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << bytes;
+  }
+  Reader at_boundary = Reader::open(path.string(), kLimit);
+  ASSERT_TRUE(at_boundary.next(chunk) && at_boundary.next(chunk));
+  const std::vector<std::uint64_t> starts = chunk_starts(bytes);
+  const std::uint64_t cut_at = *std::lower_bound(starts.begin(), starts.end(), std::uint64_t{1} << 20);
+  ASSERT_LT(cut_at, bytes.size());
+  fs::resize_file(path, cut_at);
+  while (at_boundary.next(chunk)) {
+  }
+  ASSERT_TRUE(at_boundary.damage());
+  EXPECT_NE(at_boundary.damage()->find("byte " + std::to_string(cut_at) + ", chunk "), std::string::npos)
+      << *at_boundary.damage();
+  EXPECT_NE(at_boundary.damage()->find("the file ended at byte " + std::to_string(cut_at) + " while it was read"),
+            std::string::npos)
+      << *at_boundary.damage();
+  fs::remove(path);
+}
+
+TEST(Cfl, BytesAppendedWhileAFileIsReadAreNotRead) {
+  const auto want = clouds(20);
+  const fs::path path = fs::temp_directory_path() / "contactfuse_test_grown_while_read.cfl";
+  const std::string bytes = write_log(want, 0);
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << bytes;
+  }
+  Reader r = Reader::open(path.string(), kLimit);
+  {
+    std::ofstream f(path, std::ios::binary | std::ios::app);
+    f << std::string(4096, 'x');  // damage, were it read
+  }
+  EXPECT_EQ(read_all(r, want), want.size() + 2);
+  EXPECT_FALSE(r.damage()) << *r.damage();
   fs::remove(path);
 }
 
@@ -342,6 +380,47 @@ TEST(Cfl, AStreamIsReadChunkByChunkAsTheSameBytesInMemory) {
     damaged_cases += !in_memory.empty() && in_memory.back().rfind("damage: ", 0) == 0;
   }
   EXPECT_GT(damaged_cases, 200u) << "the cases hold damage of every kind";
+}
+
+TEST(Cfl, AFileIsReadAsItsBytesWhateverTheSizeOfItsChunks) {
+  // Small chunks served from the reader's 256 KiB read-ahead, and a 670 KB cloud read past it
+  // straight into the chunk's buffer; clean, cut, flipped: the chunks and the damage, word for word,
+  // are those of the same bytes in memory.
+  std::vector<HypothesisCloud> mixed = clouds(30);
+  HypothesisCloud big;
+  big.source = "source_1";
+  big.t_s = 0.5;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 12000; ++i) big.push_back(u(rng), u(rng), u(rng), 0.5, u(rng), u(rng), u(rng));
+  mixed.insert(mixed.begin() + 20, big);
+  const std::string bytes = write_log(mixed, 0);
+  ASSERT_GT(bytes.size(), 2u * (256u << 10));
+  std::vector<std::string> cases = {bytes};
+  for (std::size_t cut = 100; cut < bytes.size(); cut += bytes.size() / 7) cases.push_back(bytes.substr(0, cut));
+  for (const std::size_t at : {bytes.size() / 3, bytes.size() / 2, bytes.size() - 40}) {
+    std::string flipped = bytes;
+    flipped[at] = static_cast<char>(flipped[at] ^ 1);
+    cases.push_back(flipped);
+  }
+  const auto whole = [](Reader r) {
+    std::vector<std::string> seen;
+    Chunk c;
+    while (r.next(c))
+      seen.push_back(std::to_string(c.number) + " " + std::to_string(c.offset) + " " +
+                     std::string(reinterpret_cast<const char*>(c.payload.data()), c.payload.size()));
+    if (r.damage()) seen.push_back("damage: " + *r.damage());
+    return seen;
+  };
+  std::size_t damaged = 0;
+  for (const std::string& log : cases) {
+    const auto* p = reinterpret_cast<const std::byte*>(log.data());
+    const auto in_memory = whole(Reader::from_bytes(std::vector<std::byte>(p, p + log.size()), "log.cfl", kLimit));
+    std::istringstream in(log);
+    EXPECT_EQ(whole(Reader::from_stream(in, "log.cfl", kLimit, log.size())), in_memory) << log.size() << " bytes";
+    damaged += in_memory.back().rfind("damage: ", 0) == 0;
+  }
+  EXPECT_EQ(damaged, cases.size() - 1) << "every case but the clean log holds damage";
 }
 
 TEST(Cfl, MalformedPayloadsAreRejectedWithAReason) {
