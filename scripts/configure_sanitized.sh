@@ -1,7 +1,7 @@
 # Sourced by scripts/sanitized.sh and scripts/fuzz.sh: configures a sanitized clang tree (ASan +
 # UBSan, the fuzz targets and the tests) and sets `dir` to it:
 #   build-fuzz/            the libraries without libFuzzer's coverage counters: the unit tests, and
-#                          fuzzing for short budgets (CI's 7 s: corpus replay and a smoke run)
+#                          fuzzing for short budgets (CI's tests/fuzz/budgets.txt: corpus replay and a smoke run)
 #   build-fuzz-coverage/   with them (FUZZ_COVERAGE=ON, which scripts/fuzz.sh sets for a minute or
 #                          more a target): libFuzzer guided through the libraries' code
 set -euo pipefail  # the callers' settings, stated here too

@@ -3,8 +3,9 @@
 # time (scripts/fuzz.sh), all in build-fuzz/ built by clang.
 #   scripts/sanitized.sh [FUZZ_SECONDS=20]        the whole suite through ctest, then the fuzz targets
 #                                                 (by hand, before a release)
-#   scripts/sanitized.sh --ci [FUZZ_SECONDS=10]   CI's share (scripts/test.sh): the unit tests in two
+#   scripts/sanitized.sh --ci [FUZZ_SECONDS=ci]   CI's share (scripts/test.sh): the unit tests in two
 #                                                 processes, and the C API's (both libraries) beside them, then the fuzz targets
+#                                                 (ci: each its budget of tests/fuzz/budgets.txt)
 # Left out of the whole-suite run, because they measure the build rather than the code: the Python
 # module (an ASan library cannot be loaded into an uninstrumented python3), the install checks
 # (they configure a consumer without the sanitizers), SteadyState (it counts operator new, which ASan
@@ -19,7 +20,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ci=0
 if [ "${1:-}" = "--ci" ]; then ci=1; shift; fi
-seconds=${1:-$([ $ci = 1 ] && echo 10 || echo 20)}
+seconds=${1:-$([ $ci = 1 ] && echo ci || echo 20)}
 source scripts/configure_sanitized.sh
 if [ $ci = 0 ]; then
   cmake --build "$dir" -j2 > "$dir.build.log" 2>&1 || { tail -40 "$dir.build.log"; exit 1; }

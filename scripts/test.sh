@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fresh machine to a tested build: installs dependencies, builds everything (library, CLI, tests,
 # benchmarks) and runs the whole test suite with CTest; then the unit tests under ASan + UBSan and
-# every fuzz target for 7 s (scripts/sanitized.sh --ci). CI runs this; it must stay under 15 minutes
+# every fuzz target for its CI budget (scripts/sanitized.sh --ci, tests/fuzz/budgets.txt). CI runs this; it must stay under 15 minutes
 # on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,7 +22,7 @@ wait "$tidy" || tidy_status=$?
 cat build/tidy.log
 [ "$tests" -eq 0 ] || { echo "test.sh: the Release tests failed"; exit "$tests"; }
 [ "$tidy_status" -eq 0 ] || { echo "test.sh: clang-tidy reported findings (above)"; exit "$tidy_status"; }
-# The unit tests under ASan + UBSan, and every fuzz target for 7 s (clang; RELIABILITY.md): CI's
-# share, to stay within its time; scripts/sanitized.sh is the whole suite, scripts/fuzz.sh 3600 the
-# nightly fuzzing.
-bash scripts/sanitized.sh --ci 7
+# The unit tests under ASan + UBSan, and every fuzz target for its budget (clang; RELIABILITY.md):
+# CI's share, to stay within its time; scripts/sanitized.sh is the whole suite, scripts/fuzz.sh 3600
+# the nightly fuzzing.
+bash scripts/sanitized.sh --ci
