@@ -9,7 +9,7 @@
  *   cf_integrator_destroy(fuser);
  *
  *   cf_log* log;  cf_log_open("clouds.jsonl", &log);  cf_log_next(log, &record)   a `fuse` log, record by record
- *                                                  (JSON Lines or .cfl; a .cfl log's arrays are its mapped columns)
+ *                                                  (JSON Lines or .cfl; a .cfl log's arrays are its chunk's columns)
  *
  * Errors: every call that can fail returns a cf_status; CF_OK is 0. After a failure,
  * cf_last_error() returns the message (the same text the CLI prints), for the calling thread, until

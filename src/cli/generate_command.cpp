@@ -471,7 +471,10 @@ int run_batch(GenerateArgs& args, const RunConfig& config, const RobotDescriptio
     const BatchSignals signals;
     try {
       summary = run_logs(logs, model, config, options);
-    } catch (const Error& e) {  // the config (checked once, before any log), the output folder, the journal
+    } catch (const OutputError& e) {  // the output folder or the journal: the machine's, not the command's
+      std::cerr << "contactfuse run: " << e.what() << '\n';
+      return 2;
+    } catch (const Error& e) {  // the config (checked once, before any log)
       return usage_error("run", e.what());
     }
   }

@@ -133,7 +133,7 @@ void add_log_output_options(CLI::App& verb, std::optional<std::string>& output_f
       ->check(CLI::IsMember({"jsonl", "cfl"}));
   verb.add_option("--zstd", zstd_level,
                   "with .cfl output, compress each chunk with zstd at level L in [1, 19] where\n"
-                  "it saves bytes (0: stored, so that mapped clouds are read in place)")
+                  "it saves bytes (0: stored, so that clouds are used in place as read)")
       ->type_name("L")
       ->capture_default_str()
       ->check(whole_number_in(0, 19));

@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -111,7 +112,7 @@ Reader& Reader::operator=(Reader&& other) noexcept {
   own_stream_ = std::move(other.own_stream_);
   stream_ = std::exchange(other.stream_, nullptr);
   file_bytes_ = other.file_bytes_, streamed_ = other.streamed_, file_cut_ = other.file_cut_;
-  ahead_ = std::move(other.ahead_), ahead_at_ = other.ahead_at_;
+  ahead_ = std::move(other.ahead_), ahead_at_ = other.ahead_at_, read_ahead_bytes_ = other.read_ahead_bytes_;
   read_failed_ = other.read_failed_;
   window_ = std::move(other.window_);
   data_ = other.data_;  // a vector's buffer moves with it, so the span stays valid
@@ -140,7 +141,7 @@ Reader Reader::open(const std::string& path, std::size_t max_chunk_bytes) {
 }
 
 Reader Reader::from_stream(std::istream& in, const std::string& name, std::size_t max_chunk_bytes,
-                           std::optional<std::uint64_t> file_bytes) {
+                           std::optional<std::uint64_t> file_bytes, std::size_t read_ahead_bytes) {
   // The file header alone first: the chunks are read as next() asks for them.
   std::vector<std::byte> header(
       static_cast<std::size_t>(std::min<std::uint64_t>(kFileHeaderBytes, file_bytes.value_or(kFileHeaderBytes))));
@@ -150,7 +151,8 @@ Reader Reader::from_stream(std::istream& in, const std::string& name, std::size_
   const bool whole = header.size() == kFileHeaderBytes;
   const std::uint64_t got = header.size();
   Reader reader(std::move(header), name, max_chunk_bytes);
-  reader.file_bytes_ = file_bytes, reader.streamed_ = got;
+  reader.file_bytes_ = file_bytes, reader.streamed_ = got,
+  reader.read_ahead_bytes_ = std::max<std::size_t>(1, read_ahead_bytes);
   if (whole && !reader.header_damaged_) reader.stream_ = &in;
   if (whole && reader.header_damaged_ && reader.damage_) {  // what follows the header was not looked at
     const std::string file_said = "; none of the file's 32 bytes were read";
@@ -181,13 +183,13 @@ std::size_t Reader::read_stream(std::byte* to, std::size_t n) {
   std::size_t done = 0;
   while (done < n) {
     if (ahead_at_ == ahead_.size()) {
-      if (n - done >= kReadAheadBytes) {  // a long read goes straight where it is wanted
+      if (n - done >= read_ahead_bytes_) {  // a long read goes straight where it is wanted
         const std::size_t got = read_from_stream(to + done, n - done);
         done += got;
         break;
       }
       // No larger than what is left of the file: a small log takes a small block.
-      ahead_.resize(static_cast<std::size_t>(std::min<std::uint64_t>(kReadAheadBytes, *file_bytes_ - streamed_)));
+      ahead_.resize(static_cast<std::size_t>(std::min<std::uint64_t>(read_ahead_bytes_, *file_bytes_ - streamed_)));
       ahead_.resize(read_from_stream(ahead_.data(), ahead_.size()));
       ahead_at_ = 0;
       if (ahead_.empty()) break;
@@ -211,17 +213,24 @@ Reader Reader::from_bytes(std::vector<std::byte> bytes, const std::string& name,
   return Reader(std::move(bytes), name, max_chunk_bytes);
 }
 
+std::string Reader::truncated(std::string why) const {
+  // Reading ahead finds the end where the cut left it, or past it when the cut fell in bytes already
+  // read: at or before streamed_.
+  if (!file_cut_) return why;
+  return "the file ended at or before byte " + std::to_string(streamed_) + " while it was read, short of the " +
+         std::to_string(*file_bytes_) + " bytes it had when opened (cut or rewritten by another process)";
+}
+
 bool Reader::fail(std::uint64_t number, std::uint64_t offset, std::string why) {
-  if (file_cut_)
-    why = "the file ended at byte " + std::to_string(streamed_) + " while it was read; it had " +
-          std::to_string(*file_bytes_) + " bytes when opened (cut or rewritten by another process)";
   // A pipe's length is not known, and is not read to find out: it may never end.
   std::string rest;
   if (stream_ && !file_bytes_)
     rest = "; the rest of the stream was not read";
   else {
     const std::uint64_t size = file_bytes_.value_or(data_.size());
-    rest = "; the last " + std::to_string(size - std::min(offset, size)) + " bytes of the file were not read";
+    rest = "; the last " + std::to_string(size - std::min(offset, size)) +
+           (file_cut_ ? " of the " + std::to_string(size) + " bytes the file had when opened were not read"
+                      : " bytes of the file were not read");
   }
   damage_ = "byte " + std::to_string(offset) + ", chunk " + std::to_string(number) + ": " + why + rest;
   if (stream_) stream_ = nullptr;  // nothing more is read
@@ -305,8 +314,8 @@ bool Reader::next_streamed(Chunk& out) {
   }
   if (got < kChunkHeaderBytes)
     return fail(number, at,
-                "truncated: " + std::to_string(got) + " bytes where a " + std::to_string(kChunkHeaderBytes) +
-                    "-byte chunk header was due");
+                truncated("truncated: " + std::to_string(got) + " bytes where a " + std::to_string(kChunkHeaderBytes) +
+                          "-byte chunk header was due"));
   const ChunkHead h = parse_chunk_head(head);
   const std::uint64_t stored = h.stored, raw = h.raw;
   if (const auto problem = chunk_head_problem(h)) return fail(number, at, *problem);
@@ -318,6 +327,12 @@ bool Reader::next_streamed(Chunk& out) {
   (void)XXH3_64bits_reset_withSeed(state, XXH3_64bits(head, 24));
   std::uint64_t read = 0;
   std::byte block[1 << 16];
+  if (keep && file_bytes_ && stored <= *file_bytes_ - std::min(*file_bytes_, at + kChunkHeaderBytes)) {
+    // A file that holds the whole payload: read at once, past the read-ahead when it is larger.
+    if (window_.size() * 8 < stored) window_.resize(stored / 8 + 1);
+    read = read_stream(reinterpret_cast<std::byte*>(window_.data()), stored);
+    (void)XXH3_64bits_update(state, window_.data(), read);
+  }
   while (read < stored) {
     const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(stored - read, sizeof block));
     // The window grows with the bytes that arrive, not with what a header claims.
@@ -335,15 +350,15 @@ bool Reader::next_streamed(Chunk& out) {
     return fail(number, at, "read error");
   }
   if (read < stored)
-    return fail(
-        number, at,
-        "truncated: the chunk needs " + std::to_string(stored) + " payload bytes, " + std::to_string(read) + " remain");
+    return fail(number, at,
+                truncated("truncated: the chunk needs " + std::to_string(stored) + " payload bytes, " +
+                          std::to_string(read) + " remain"));
   if (want != h.checksum) return fail(number, at, checksum_mismatch(h.checksum, want));
   std::byte padding[kAlignment];
   const std::size_t pad = padded(stored) - stored, pad_got = read_stream(padding, pad);
   for (std::size_t i = 0; i < pad_got; ++i)
     if (padding[i] != std::byte{0}) return fail(number, at, "non-zero padding after the payload (damaged)");
-  if (pad_got < pad) return fail(number, at, "truncated in the chunk's padding");
+  if (pad_got < pad) return fail(number, at, truncated("truncated in the chunk's padding"));
 
   return hand_out(out, number, at, h.kind, h.codec, stored, raw, reinterpret_cast<const std::byte*>(window_.data()));
 }

@@ -18,9 +18,12 @@
 //
 // A file is read, not memory-mapped: a mapped file cut short by another process ends the process with
 // SIGBUS when a missing page is touched, and reading measured faster and smaller on the logs of
-// docs/formats.md. A file is read up to the size it had when opened: one cut short while it is read is
-// damage at the chunk it cuts ("the file ended at byte E while it was read; it had A bytes when
-// opened"), and bytes appended to it are not read.
+// docs/formats.md. A file is read ahead in 256 KiB blocks (a payload larger than that straight into
+// its buffer), up to the size it had when opened: bytes appended to it are not read, and one cut
+// short while it is read is damage where reading finds its end ("the file ended at or before byte E
+// while it was read, short of the A bytes it had when opened"). A cut in bytes already read ahead is
+// not seen (a log of up to a block is read whole at the first chunk): LogInput::changed_while_read
+// is what tells a caller that the file changed.
 // Thread-safety: one reader, one thread at a time.
 #pragma once
 
@@ -59,9 +62,12 @@ class Reader {
   static Reader open(const std::string& path, std::size_t max_chunk_bytes);
   /// Reads `in` chunk by chunk as next() asks; `in` must outlive the reader. `file_bytes`: the size of
   /// the regular file `in` reads (no more is read, and a file that ends before it was cut while it
-  /// was read), or nothing for a pipe. Throws OpenError.
+  /// was read; read ahead in blocks of `read_ahead_bytes`), or nothing for a pipe. Throws OpenError.
   static Reader from_stream(std::istream& in, const std::string& name, std::size_t max_chunk_bytes,
-                            std::optional<std::uint64_t> file_bytes = std::nullopt);
+                            std::optional<std::uint64_t> file_bytes = std::nullopt,
+                            std::size_t read_ahead_bytes = kReadAheadBytes);
+  /// A file's read-ahead block.
+  static constexpr std::size_t kReadAheadBytes = std::size_t{256} << 10;
   /// The .cfl log `in` reads (opened from `path`, "-" for standard input), with the file's size when
   /// `path` is a regular file. Throws OpenError.
   static Reader open_as(std::istream& in, const std::string& path, const std::string& name,
@@ -87,6 +93,8 @@ class Reader {
  private:
   Reader(std::vector<std::byte> owned, const std::string& name, std::size_t max_chunk_bytes);
   bool fail(std::uint64_t number, std::uint64_t offset, std::string why);
+  /// `why` of a truncated chunk, or the cut that made it when the file ended before its size at open.
+  [[nodiscard]] std::string truncated(std::string why) const;
   /// next() of a file or a stream: the chunk read in, with the checks a chunk in memory gets.
   bool next_streamed(Chunk& out);
   /// The checked chunk handed out: its payload as stored, or unpacked (zstd), or empty over the limit.
@@ -106,7 +114,7 @@ class Reader {
   bool file_cut_ = false;  // the file ended before file_bytes_
   std::vector<std::byte> ahead_;  // a file's bytes read ahead, from ahead_at_ on
   std::size_t ahead_at_ = 0;
-  static constexpr std::size_t kReadAheadBytes = std::size_t{256} << 10;
+  std::size_t read_ahead_bytes_ = kReadAheadBytes;
   std::vector<std::uint64_t> window_;  // a streamed chunk's payload, 8-byte aligned
   bool read_failed_ = false;
   std::span<const std::byte> data_;

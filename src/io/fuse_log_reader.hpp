@@ -33,6 +33,9 @@ class FuseLogReader {
   /// Throws ReadError when the file cannot be opened, or is a .cfl log of a newer version or of
   /// sensor records.
   FuseLogReader(const std::string& path, std::size_t max_record_bytes);
+  // Its .cfl reader reads through file_: moved, it would read a stream that is gone.
+  FuseLogReader(const FuseLogReader&) = delete;
+  FuseLogReader& operator=(const FuseLogReader&) = delete;
 
   /// The next record into `out`, whose cloud views the reader's memory (a .cfl log's chunk, or the
   /// record parsed from text) until the next call; false at the end. Throws InputError for a bad

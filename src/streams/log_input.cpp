@@ -82,7 +82,11 @@ LogInput LogInput::open(const std::string& path, std::size_t max_record_bytes) {
   // A JSON Lines log cannot start with 0x89 (a UTF-8 continuation byte).
   try {
     if (in->peek() == cfl::kMagic[0]) {
-      impl->cfl.emplace(cfl::Reader::open_as(*in, path, impl->name, max_record_bytes));
+      // A regular file is read up to the size it had when it was opened (stat above, the one that
+      // changed_while_read compares with).
+      impl->cfl.emplace(impl->watched ? cfl::Reader::from_stream(*in, impl->name, max_record_bytes,
+                                                                 static_cast<std::uint64_t>(impl->opened.st_size))
+                                      : cfl::Reader::from_stream(*in, impl->name, max_record_bytes));
     } else {
       impl->text = in;
     }

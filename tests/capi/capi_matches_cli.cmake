@@ -1,5 +1,5 @@
 # The C example against the CLI on one log, with and without events, and on the log converted to .cfl
-# (read by cf_log_next from the mapped file): the frames must be byte-identical. -DEXAMPLE= -DCLI= -DLOG= -DOUT=
+# (read by cf_log_next chunk by chunk): the frames must be byte-identical. -DEXAMPLE= -DCLI= -DLOG= -DOUT=
 execute_process(COMMAND ${CLI} convert ${LOG} ${OUT}/capi_log.cfl RESULT_VARIABLE rc ERROR_QUIET)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "convert ${LOG} to .cfl exited ${rc}")

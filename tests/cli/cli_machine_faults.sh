@@ -148,11 +148,24 @@ CF_FAULT="fsync:flushed.jsonl.partial:0" LD_PRELOAD=$faults "$cli" run "$data/lo
 [ "$status" -eq 2 ] && grep -q "cannot flush output '$dir/flushed.jsonl.partial-[0-9]*' to disk: Input/output error" "$dir/fsync_single.err" \
   || fail "failing fsync, single run: exit $status, $(tail -2 "$dir/fsync_single.err")"
 [ "$(cat "$dir/flushed.jsonl")" = "an earlier output" ] || fail "failing fsync, single run: the earlier output was replaced"
+# The journal: its first line cannot be flushed, so the batch could not be resumed: refused before
+# any log runs. Flushed three times, then failing: the batch runs on and its summary makes the
+# journal needless, so it ends well with a warning.
 status=0
 CF_FAULT="fsync:summary.journal:0" LD_PRELOAD=$faults "$cli" run "$dir/logs" --robot "$data/robot" --out-dir "$dir/fsync_journal" \
   2> "$dir/fsync_journal.err" || status=$?
-[ "$status" -eq 2 ] && grep -q "cannot flush the batch journal '$dir/fsync_journal/summary.journal' to disk: Input/output error" \
+[ "$status" -eq 2 ] && grep -q "^contactfuse run: cannot flush the batch journal '$dir/fsync_journal/summary.journal' to disk: Input/output error$" \
   "$dir/fsync_journal.err" || fail "failing journal fsync: exit $status, $(grep -v ETA "$dir/fsync_journal.err" | head -3)"
+! grep -q -- "--help" "$dir/fsync_journal.err" || fail "failing journal fsync: a machine's fault is not a usage error"
+[ "$(same_as_reference "$dir/fsync_journal")" -eq 0 ] || fail "failing journal fsync: logs ran without a journal"
+status=0
+CF_FAULT="fsync:summary.journal:3" LD_PRELOAD=$faults "$cli" run "$dir/logs" --robot "$data/robot" --out-dir "$dir/fsync_journal" \
+  2> "$dir/fsync_journal.err" || status=$?
+[ "$status" -eq 0 ] && grep -q "warning: cannot flush the batch journal '$dir/fsync_journal/summary.journal' to disk: Input/output error" \
+  "$dir/fsync_journal.err" || fail "journal fsync failing mid-batch: exit $status, $(grep -v ETA "$dir/fsync_journal.err" | head -3)"
+[ "$(same_as_reference "$dir/fsync_journal")" -eq 40 ] && [ -s "$dir/fsync_journal/summary.json" ] \
+  || fail "journal fsync failing mid-batch: the batch did not run on"
+no_partials "$dir/fsync_journal"
 no_partials "$dir"
 echo "failing fsync: exit 2 naming the file, the earlier output intact, the other logs' kept"
 echo "cli_machine_faults: all passed"

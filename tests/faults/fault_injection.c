@@ -4,8 +4,8 @@
  *                                 OFFSET bytes of it were read: a disk error in the middle of a log
  *   CF_FAULT=grow:SUFFIX:OFFSET   the first read of it past OFFSET appends a blank line to the file
  *                                 first: a recorder still writing the log while it is read
- *   CF_FAULT=fsync:PART:0         fsync(2) of a file whose path contains PART fails with EIO: a disk
- *                                 that cannot flush what was written to it
+ *   CF_FAULT=fsync:PART:N         fsync(2) of a file whose path contains PART fails with EIO after N
+ *                                 such calls succeeded: a disk that cannot flush what was written
  * Every other read and fsync is the C library's. */
 #define _GNU_SOURCE
 #include <dlfcn.h>
@@ -43,10 +43,11 @@ int fsync(int fd) {
   static fsync_function real_fsync = NULL;
   if (real_fsync == NULL) real_fsync = (fsync_function)dlsym(RTLD_NEXT, "fsync");
   const char* spec = getenv("CF_FAULT");
+  static long long flushed = 0;
   char kind[8], part[PATH_MAX];
-  long long unused = 0;
-  if (spec != NULL && sscanf(spec, "%7[^:]:%4095[^:]:%lld", kind, part, &unused) == 3 && strcmp(kind, "fsync") == 0 &&
-      path_contains(fd, part)) {
+  long long succeed = 0;
+  if (spec != NULL && sscanf(spec, "%7[^:]:%4095[^:]:%lld", kind, part, &succeed) == 3 && strcmp(kind, "fsync") == 0 &&
+      path_contains(fd, part) && flushed++ >= succeed) {
     errno = EIO;
     return -1;
   }

@@ -1,5 +1,5 @@
-// The .cfl format: records written and read back bit for bit (stored and zstd), clouds read in place
-// from the mapping, damage found at the chunk where it is with everything before it intact, newer
+// The .cfl format: records written and read back bit for bit (stored and zstd), clouds used in place
+// in the chunk read, a file read as its bytes are, damage found at the chunk where it is with everything before it intact, newer
 // versions refused, malformed payloads rejected with a reason, value trees lossless.
 #include <gtest/gtest.h>
 
@@ -161,8 +161,8 @@ TEST(Cfl, AFileIsReadChunkByChunkWithItsCloudsInPlace) {
 
 TEST(Cfl, AFileCutShortWhileItIsReadIsDamageNotACrash) {
   // Another process truncating a log we read: a mapped file would end the process with SIGBUS at the
-  // first missing page; read, it is damage at the chunk the cut reaches, named as a cut. The cuts lie
-  // past what the reader has read ahead (256 KiB blocks).
+  // first missing page; read, it is damage where reading finds the end, named as a cut. The first two
+  // cuts lie past what the reader has read ahead (256 KiB blocks), the third inside it.
   const auto want = clouds(2000);
   const fs::path path = fs::temp_directory_path() / "contactfuse_test_cut_while_read.cfl";
   {
@@ -181,8 +181,12 @@ TEST(Cfl, AFileCutShortWhileItIsReadIsDamageNotACrash) {
   while (r.next(chunk)) ++read;
   EXPECT_LT(read, want.size());
   ASSERT_TRUE(r.damage());
-  EXPECT_NE(r.damage()->find("while it was read; it had " + std::to_string(size) +
-                             " bytes when opened (cut or rewritten by another process)"),
+  EXPECT_NE(
+      r.damage()->find("the file ended at or before byte " + std::to_string(cut) + " while it was read, short of the " +
+                       std::to_string(size) + " bytes it had when opened (cut or rewritten by another process)"),
+      std::string::npos)
+      << *r.damage();
+  EXPECT_NE(r.damage()->find(" of the " + std::to_string(size) + " bytes the file had when opened were not read"),
             std::string::npos)
       << *r.damage();
   EXPECT_FALSE(r.next(chunk));  // and it stays stopped
@@ -205,9 +209,30 @@ TEST(Cfl, AFileCutShortWhileItIsReadIsDamageNotACrash) {
   ASSERT_TRUE(at_boundary.damage());
   EXPECT_NE(at_boundary.damage()->find("byte " + std::to_string(cut_at) + ", chunk "), std::string::npos)
       << *at_boundary.damage();
-  EXPECT_NE(at_boundary.damage()->find("the file ended at byte " + std::to_string(cut_at) + " while it was read"),
-            std::string::npos)
+  EXPECT_NE(
+      at_boundary.damage()->find("the file ended at or before byte " + std::to_string(cut_at) + " while it was read"),
+      std::string::npos)
       << *at_boundary.damage();
+  fs::remove(path);
+
+  // A cut in bytes already read ahead: those chunks are handed out as they were read, and reading
+  // stops at the end of the block with the cut named (at or before that byte).
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << bytes;
+  }
+  Reader inside = Reader::open(path.string(), kLimit);
+  ASSERT_TRUE(inside.next(chunk) && inside.next(chunk));
+  const std::uint64_t cut_inside = *std::lower_bound(starts.begin(), starts.end(), std::uint64_t{100} << 10);
+  fs::resize_file(path, cut_inside);
+  std::uint64_t last_offset = 0;
+  while (inside.next(chunk)) last_offset = chunk.offset;
+  EXPECT_GE(last_offset, cut_inside) << "the chunks read ahead before the cut are handed out";
+  ASSERT_TRUE(inside.damage());
+  EXPECT_NE(inside.damage()->find("the file ended at or before byte " +
+                                  std::to_string(Reader::kReadAheadBytes + cfl::kFileHeaderBytes)),
+            std::string::npos)
+      << *inside.damage();
   fs::remove(path);
 }
 
@@ -383,9 +408,9 @@ TEST(Cfl, AStreamIsReadChunkByChunkAsTheSameBytesInMemory) {
 }
 
 TEST(Cfl, AFileIsReadAsItsBytesWhateverTheSizeOfItsChunks) {
-  // Small chunks served from the reader's 256 KiB read-ahead, and a 670 KB cloud read past it
-  // straight into the chunk's buffer; clean, cut, flipped: the chunks and the damage, word for word,
-  // are those of the same bytes in memory.
+  // Small chunks served from the reader's read-ahead, and a 670 KB cloud read past it straight into
+  // the chunk's buffer, with blocks of 256 KiB (the default), 4 KiB and 61 bytes; clean, cut,
+  // flipped: the chunks and the damage, word for word, are those of the same bytes in memory.
   std::vector<HypothesisCloud> mixed = clouds(30);
   HypothesisCloud big;
   big.source = "source_1";
@@ -416,8 +441,11 @@ TEST(Cfl, AFileIsReadAsItsBytesWhateverTheSizeOfItsChunks) {
   for (const std::string& log : cases) {
     const auto* p = reinterpret_cast<const std::byte*>(log.data());
     const auto in_memory = whole(Reader::from_bytes(std::vector<std::byte>(p, p + log.size()), "log.cfl", kLimit));
-    std::istringstream in(log);
-    EXPECT_EQ(whole(Reader::from_stream(in, "log.cfl", kLimit, log.size())), in_memory) << log.size() << " bytes";
+    for (const std::size_t block : {Reader::kReadAheadBytes, std::size_t{4096}, std::size_t{61}}) {
+      std::istringstream in(log);
+      EXPECT_EQ(whole(Reader::from_stream(in, "log.cfl", kLimit, log.size(), block)), in_memory)
+          << log.size() << " bytes, blocks of " << block;
+    }
     damaged += in_memory.back().rfind("damage: ", 0) == 0;
   }
   EXPECT_EQ(damaged, cases.size() - 1) << "every case but the clean log holds damage";

@@ -2,7 +2,7 @@
 //
 //   HypothesisType   regular / support / null (seed §4.2.1)
 //   HypothesisCloud  one generator's output at one time, structure-of-arrays
-//   HypothesisCloudView  the same over memory the caller owns (a mapped log, numpy or C arrays)
+//   HypothesisCloudView  the same over memory the caller owns (a .cfl chunk, numpy or C arrays)
 //   Contact, Frame   what condensation returns (seed §4.6.2)
 //   errors           contactfuse/core/errors.hpp (InputError and the rest), included here
 //
@@ -53,7 +53,7 @@ struct HypothesisCloud {
   void push_back(double x, double y, double z, double p, double fx, double fy, double fz);
 };
 
-/// A hypothesis cloud whose arrays belong to someone else: the spans of a memory-mapped .cfl log, a
+/// A hypothesis cloud whose arrays belong to someone else: the spans of a .cfl log's chunk as read, a
 /// caller's numpy or C arrays. What the integrator takes; nothing is copied before fusion. It holds
 /// pointers only: valid while the memory it views is, and a HypothesisCloud converts to it implicitly.
 struct HypothesisCloudView {

@@ -6,8 +6,9 @@
 //   FuseStats s = fuse_log(log, std::cout, std::cerr, integrator);         (fuse_stream.hpp)
 //   GenerateStats g = generate_log(log, out, err, sensors, generators, nullptr);   (generate_stream.hpp)
 //
-// A .cfl regular file is memory-mapped: its clouds reach the integrator without a copy. A .cfl log on
-// a pipe or standard input is read into memory whole first; a JSON Lines log is streamed.
+// A .cfl log, a file or a pipe, is read chunk by chunk (a file ahead in 256 KiB blocks, up to its size
+// when opened): a stored cloud reaches the integrator as it lies in the chunk read, without a copy. A
+// JSON Lines log is streamed record by record.
 // Thread-safety: one LogInput, one thread at a time.
 #pragma once
 
