@@ -57,7 +57,10 @@ fuzz_one() {
 }
 # Longest budget first, the next target as soon as either core is free: the wall time is near half
 # the budgets' sum.
-order=$(for exe in "${built[@]}"; do echo "$(budget_of "${exe#fuzz_}") $exe"; done | sort -k1,1nr -k2 | awk '{ print $2 }')
+# A target without a budget is scheduled too (0), so that fuzz_one reports it.
+order=$(for exe in "${built[@]}"; do b=$(budget_of "${exe#fuzz_}"); echo "${b:-0} $exe"; done | sort -k1,1nr -k2 | awk '{ print $2 }')
+mkdir -p "$dir/findings"
+rm -f "$dir"/findings/*.result  # an earlier run's verdicts must not stand in for this one's
 running=0
 for exe in $order; do
   if [ "$running" -ge 2 ]; then wait -n || true; running=$((running - 1)); fi
@@ -68,7 +71,12 @@ wait
 status=0
 for exe in "${built[@]}"; do
   result="$dir/findings/${exe#fuzz_}.result"
+  if [ ! -s "$result" ]; then
+    echo "fuzz ${exe#fuzz_}: FOUND A PROBLEM: it left no result (killed?)"
+    status=1
+    continue
+  fi
   cat "$result"
-  grep -q "FOUND A PROBLEM" "$result" && status=1
+  if grep -q "FOUND A PROBLEM" "$result"; then status=1; fi
 done
 exit $status

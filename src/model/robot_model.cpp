@@ -91,6 +91,41 @@ class UrdfMessages {
   ConsoleBridgeCapture capture_;
 };
 
+/// Throws at the first byte that is not UTF-8 text, or at a NUL. tinyxml (under urdfdom) steps over a
+/// name's characters by the length their first byte announces: a sequence cut off at the end of the
+/// text stepped past its terminator and read beyond the buffer (fuzz_urdf found it, 2026-12-25), and
+/// a NUL would end the text tinyxml sees early, the rest silently unread. Strict UTF-8 (no overlong
+/// forms, surrogates or code points past U+10FFFF), as XML 1.0 asks of a document that declares no
+/// other encoding.
+void check_utf8_text(const std::string& xml, const std::string& file) {
+  const auto* p = reinterpret_cast<const unsigned char*>(xml.data());
+  const std::size_t n = xml.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char b = p[i];
+    std::size_t length = 0;
+    unsigned char low = 0x80, high = 0xBF;  // the second byte's range
+    if (b == 0) {
+      throw ModelError(file + ": a NUL byte at byte " + std::to_string(i) + "; a URDF is UTF-8 text");
+    } else if (b < 0x80) {
+      ++i;
+      continue;
+    } else if (b >= 0xC2 && b <= 0xDF) {
+      length = 2;
+    } else if (b >= 0xE0 && b <= 0xEF) {
+      length = 3, low = b == 0xE0 ? 0xA0 : 0x80, high = b == 0xED ? 0x9F : 0xBF;
+    } else if (b >= 0xF0 && b <= 0xF4) {
+      length = 4, low = b == 0xF0 ? 0x90 : 0x80, high = b == 0xF4 ? 0x8F : 0xBF;
+    }
+    bool valid = length != 0 && i + length <= n && p[i + 1] >= low && p[i + 1] <= high;
+    for (std::size_t k = 2; valid && k < length; ++k) valid = p[i + k] >= 0x80 && p[i + k] <= 0xBF;
+    if (!valid)
+      throw ModelError(file + ": not UTF-8 text at byte " + std::to_string(i) +
+                       (i + length > n && length != 0 ? " (a character cut off at the end)" : "") +
+                       "; a URDF is read as UTF-8 (convert it, e.g. iconv -f latin1 -t utf-8)");
+    i += length;
+  }
+}
+
 /// urdfdom's model of `xml`. Throws, with what urdfdom said into `messages`, when it refuses the text,
 /// and when the model has no root: the walk over the tree starts there.
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& file,
@@ -298,6 +333,7 @@ RobotModel RobotModel::from_urdf_file(const std::string& path) {
 }
 
 RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::string& file) {
+  check_utf8_text(xml, file);
   check_xml_depth(xml, file);
   // urdfdom says why it refuses a file through console_bridge, on stderr: its words are caught here
   // and carried by our error instead. Handler and level are process-wide, so both are put back.

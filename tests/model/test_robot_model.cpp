@@ -132,6 +132,31 @@ TEST(RobotModel, JointsThatDoNotFormATreeAreRejectedNamingTheJoint) {
       << urdf_error(diamond);
 }
 
+TEST(RobotModel, TextThatIsNotUtf8IsRejectedBeforeTheParserReadsIt) {
+  // tinyxml stepped past the end of a name whose last character was cut off (a heap overflow under
+  // ASan: tests/fuzz/corpus/urdf/cut_utf8_name.urdf); a NUL hid the rest of the file from it.
+  const std::string head = "<robot name=\"r\"><link name=\"base\"/><link name=\"fi";
+  const std::string cut = head + "\xcc";
+  EXPECT_NE(urdf_error(cut).find("hostile.urdf: not UTF-8 text at byte " + std::to_string(head.size()) +
+                                 " (a character cut off at the end)"),
+            std::string::npos)
+      << urdf_error(cut);
+  const std::string latin1 = head + "\xe9\"/></robot>";
+  EXPECT_NE(urdf_error(latin1).find("not UTF-8 text at byte " + std::to_string(head.size()) + ";"), std::string::npos)
+      << urdf_error(latin1);
+  for (const std::string bad :
+       {"\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "\xe2\x82"})  // overlong, surrogate, > U+10FFFF, short
+    EXPECT_NE(urdf_error(head + bad + "\"/></robot>").find("not UTF-8 text at byte " + std::to_string(head.size())),
+              std::string::npos)
+        << urdf_error(head + bad);
+  std::string nul = head + "\"/></robot>";
+  nul.insert(10, 1, '\0');
+  EXPECT_NE(urdf_error(nul).find("a NUL byte at byte 10"), std::string::npos) << urdf_error(nul);
+  // UTF-8 is read: a name in Greek, a comment with a 4-byte character.
+  const std::string greek = "<robot name=\"\xce\xb1\"><!-- \xf0\x9f\xa4\x96 --><link name=\"base\"/></robot>";
+  EXPECT_EQ(urdf_error(greek), "(loaded)");
+}
+
 TEST(RobotModel, DeeplyNestedXmlIsRejectedBeforeTheParserRecursesIntoIt) {
   // tinyxml recurses once an element level: 1e5 levels used to overflow the stack.
   std::string deep = "<robot name=\"r\"><link name=\"base\"/>";
