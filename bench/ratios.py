@@ -2,13 +2,15 @@
 """Speed ratios of contactfuse against its baselines, and the throughput targets of issue 10, from one
 Google Benchmark JSON run.
 
-    OMP_WAIT_POLICY=PASSIVE ./build/bench/contactfuse_bench --benchmark_out=bench.json --benchmark_out_format=json
+    OMP_WAIT_POLICY=PASSIVE ./build/bench/contactfuse_bench --benchmark_repetitions=3 --benchmark_out=bench.json --benchmark_out_format=json
     python3 bench/ratios.py bench.json                              # as text
     python3 bench/ratios.py bench.json --update docs/benchmarks.md  # the figures of the docs
 
 Prints, per input size, baseline time / contactfuse time for 1 and 2 threads; then each target with
 the figure measured in the same run and whether it is met. Ratios from one run are what to compare:
-absolute times on a shared 2-core machine drift between runs. --update rewrites the part of FILE
+absolute times on a shared 2-core machine drift between runs. With --benchmark_repetitions, each
+benchmark's median stands for it: single runs at 1e6 points were seen 1.4-3x off on the 2-core VM
+(2026-12-25), enough to turn a ratio around. --update rewrites the part of FILE
 between the BEGIN and END lines below with the same tables in Markdown, every benchmark's time,
 rate and counters before them: the docs' figures come from a run, none is copied by hand.
 """
@@ -31,6 +33,24 @@ PAIRS = [
     ("fusion update", "BM_FusionUpdate_Contactfuse", "BM_FusionUpdate_AbslMap", "absl::flat_hash_map"),
     ("fusion update", "BM_FusionUpdate_Contactfuse", "BM_FusionUpdate_StdMap", "std::unordered_map"),
 ]
+
+
+def medians_as_runs(runs):
+    """The runs with each repeated benchmark's median in place of its repetitions (named as a single
+    run is, so that every lookup below finds it); complexity fits kept; means and deviations left out."""
+    medians = {r["run_name"] for r in runs if r.get("aggregate_name") == "median"}
+    if not medians:
+        return runs
+    out = []
+    for r in runs:
+        if r.get("run_type", "iteration") == "iteration" and r.get("run_name", r["name"]) in medians:
+            continue  # one of its repetitions
+        if r.get("aggregate_name") == "median":
+            r = dict(r, name=r["run_name"], run_type="iteration")
+        elif r.get("aggregate_name") in ("mean", "stddev", "cv"):
+            continue
+        out.append(r)
+    return out
 
 
 def rates(runs):
@@ -138,7 +158,9 @@ def markdown(runs, context, t):
     """The Markdown block of --update: when and where, every benchmark, the ratios, the targets."""
     out = []
     cpus, mhz = context.get("num_cpus"), context.get("mhz_per_cpu")
-    out.append(f"Run of {context.get('date', '?')}: {cpus} CPUs at {mhz} MHz, {len(runs)} runs, the "
+    repeated = max((r.get("repetitions", 1) for r in runs), default=1)
+    each = f"medians of {repeated} repetitions" if repeated > 1 else "one run each"
+    out.append(f"Run of {context.get('date', '?')}: {cpus} CPUs at {mhz} MHz, {len(runs)} benchmarks ({each}), the "
                "build of scripts/test.sh (Release, GCC). Real (wall-clock) time per "
                "iteration; the rate is items per second (hypotheses, voxels, frames or records: the "
                "benchmark's own unit), the counters are the benchmark's.")
@@ -195,7 +217,8 @@ def main(args):
     if not args or args[0].startswith("-") or (len(args) not in (1, 3)) or (len(args) == 3 and args[1] != "--update"):
         sys.exit("usage: ratios.py BENCH.json [--update FILE.md]")
     run = json.load(open(args[0]))
-    runs, t = run["benchmarks"], table_times(run["benchmarks"])
+    runs = medians_as_runs(run["benchmarks"])
+    t = table_times(runs)
     if len(args) == 3:
         update(args[2], markdown(runs, run.get("context", {}), t))
         return
