@@ -110,7 +110,7 @@ std::optional<std::string> WholeFile::commit() {
     std::error_code kept;
     std::filesystem::remove(partial_, kept);
     if (kept)  // a folder made read-only refuses this too
-      why += "; '" + partial_ + "' stays (it cannot be removed either" + (kept ? ": " + kept.message() : "") +
+      why += "; '" + partial_ + "' stays (it cannot be removed either: " + kept.message() +
              "; run --resume removes a batch's)";
     committed_ = true;  // nothing more to try
     return why;

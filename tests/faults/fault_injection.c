@@ -20,23 +20,24 @@
 typedef ssize_t (*read_function)(int, void*, size_t);
 typedef int (*fsync_function)(int);
 
-static int path_ends_with(int fd, const char* suffix, char* path, size_t size) {
+/* The path `fd` was opened by into `path`; its length, or 0. */
+static size_t path_of(int fd, char* path, size_t size) {
   char link[64];
   snprintf(link, sizeof link, "/proc/self/fd/%d", fd);
   const ssize_t n = readlink(link, path, size - 1);
   if (n <= 0) return 0;
   path[n] = '\0';
-  const size_t length = strlen(suffix);
-  return (size_t)n >= length && strcmp(path + n - length, suffix) == 0;
+  return (size_t)n;
+}
+
+static int path_ends_with(int fd, const char* suffix, char* path, size_t size) {
+  const size_t n = path_of(fd, path, size), length = strlen(suffix);
+  return n > 0 && n >= length && strcmp(path + n - length, suffix) == 0;
 }
 
 static int path_contains(int fd, const char* part) {
-  char link[64], path[PATH_MAX];
-  snprintf(link, sizeof link, "/proc/self/fd/%d", fd);
-  const ssize_t n = readlink(link, path, sizeof path - 1);
-  if (n <= 0) return 0;
-  path[n] = '\0';
-  return strstr(path, part) != NULL;
+  char path[PATH_MAX];
+  return path_of(fd, path, sizeof path) > 0 && strstr(path, part) != NULL;
 }
 
 int fsync(int fd) {
